@@ -1,0 +1,5 @@
+add_executable(pomeseg-cli main.cpp cli_output.cpp info_command.cpp)
+target_link_libraries(pomeseg-cli PRIVATE pomeseg::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(pomeseg-cli PRIVATE POMESEG_VERSION="${PROJECT_VERSION}")
+pomeseg_target_defaults(pomeseg-cli)
+install(TARGETS pomeseg-cli RUNTIME DESTINATION bin COMPONENT applications)

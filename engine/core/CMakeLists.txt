@@ -1,0 +1,3 @@
+pomeseg_engine_module(core
+  SOURCES point_cloud.cpp progress.cpp error.cpp
+  PUBLIC_DEPS Eigen3::Eigen)

@@ -1,0 +1,6 @@
+pomeseg_engine_module(io
+  SOURCES
+    ascii_body_check.cpp atomic_file.cpp cloud_file_info.cpp cloud_reader.cpp cloud_writer.cpp header_text.cpp
+    pcd_header.cpp pcl_cloud_conversion.cpp pcl_silence.cpp ply_header.cpp
+  PUBLIC_DEPS pomeseg::core
+  PRIVATE_DEPS pcl_common pcl_io)

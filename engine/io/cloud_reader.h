@@ -1,0 +1,40 @@
+/// @brief Reading PCD and PLY files (through PCL) into core::PointCloud, with validation and clear errors.
+#pragma once
+
+#include "engine/core/point_cloud.h"
+#include "engine/io/cloud_file_info.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pomeseg::io {
+
+struct CloudReadOptions {
+  ReadLimits limits;
+  /// Keep points with NaN / infinite coordinates (organised sensor clouds have them where depth is
+  /// missing). Off by default: they are dropped, counted and reported.
+  bool keepNonFinite = false;
+};
+
+/// A cloud read from a file, with what its header said and what the reader had to do.
+struct LoadedCloud {
+  core::PointCloud cloud;
+  CloudFileInfo info;
+  std::uint64_t nonFinitePoints = 0;  ///< points whose coordinates are NaN or infinite
+  std::vector<std::string> warnings;  ///< one line each, e.g. dropped points, skipped fields
+};
+
+/// The format implied by the file name's extension (.pcd / .ply, any case). Throws InputError.
+[[nodiscard]] CloudFormat formatFromPath(const std::filesystem::path& path);
+
+/// Validates the header only (fast, reads at most the first MiB and the file size).
+[[nodiscard]] CloudFileInfo readCloudHeader(const std::filesystem::path& path, const ReadLimits& limits = {});
+
+/// Reads a whole PCD or PLY file. Throws core::InputError naming the file and what is wrong when
+/// the file is missing, unreadable, truncated, malformed, or holds no point with finite coordinates.
+///
+/// Threading: safe to call concurrently on different files.
+[[nodiscard]] LoadedCloud readCloud(const std::filesystem::path& path, const CloudReadOptions& options = {});
+
+}  // namespace pomeseg::io

@@ -1,0 +1,43 @@
+#include "engine/io/cloud_writer.h"
+
+#include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
+#include "engine/io/cloud_reader.h"
+#include "engine/io/pcl_cloud_conversion.h"
+#include "engine/io/pcl_silence.h"
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+namespace pomeseg::io {
+
+void writeCloud(const std::filesystem::path& path, const core::PointCloud& cloud, CloudEncoding encoding) {
+  detail::silencePclConsole();
+  if (!cloud.valid()) {
+    throw core::InputError(path.string(), "refusing to write an inconsistent cloud (channel sizes differ)");
+  }
+  const CloudFormat format = formatFromPath(path);
+  pcl::PCLPointCloud2 blob;
+  detail::toPcl(cloud, blob);
+  const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+  const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+
+  replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
+    int status = 0;
+    if (format == CloudFormat::Pcd) {
+      pcl::PCDWriter writer;
+      status = encoding == CloudEncoding::BinaryCompressed ? writer.writeBinaryCompressed(tmp.string(), blob, origin, orientation)
+               : encoding == CloudEncoding::Binary         ? writer.writeBinary(tmp.string(), blob, origin, orientation)
+                                                           : writer.writeASCII(tmp.string(), blob, origin, orientation, 8);
+    } else {
+      pcl::PLYWriter writer;
+      status = writer.write(tmp.string(), blob, origin, orientation, encoding != CloudEncoding::Ascii, false);
+    }
+    if (status < 0) {
+      throw core::InputError(path.string(), "cannot write the file (disk full or no permission?)");
+    }
+  });
+}
+
+}  // namespace pomeseg::io

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# @brief Installs every Debian 12 package pomeseg needs to build, test and run (idempotent; run as root).
+#
+# Usage: scripts/setup-debian12.sh            (quiet when everything is already installed)
+#        POMESEG_SETUP_VERBOSE=1 scripts/setup-debian12.sh
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build ccache pkg-config git
+  # GUI: Qt 6 widgets + OpenGL, the xcb platform plugin, fonts
+  qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-qpa-plugins libgl-dev fonts-dejavu-core
+  # 3D, point clouds, planning, images
+  libvtk9-dev libpcl-dev libompl-dev libopencv-dev libeigen3-dev libfcl-dev libccd-dev libtbb-dev
+  # utilities
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # rendering without a GPU: X virtual framebuffer + Mesa llvmpipe
+  xvfb xauth libgl1-mesa-dri mesa-utils
+  # packaging
+  dpkg-dev file
+)
+
+if [[ ${EUID} -ne 0 ]]; then
+  echo "setup-debian12.sh: must run as root (try: sudo $0)" >&2
+  exit 1
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  [[ -n ${POMESEG_SETUP_VERBOSE:-} ]] && echo "setup-debian12.sh: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "setup-debian12.sh: installing ${#missing[@]} package(s): ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup-debian12.sh: done"
