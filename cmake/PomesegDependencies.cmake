@@ -7,6 +7,10 @@
 #  3. OpenCV highgui links Qt5: only core, imgproc and imgcodecs are used.
 #  4. VTK is GLX-only and its Qt widget is Qt5-only: the Qt6 bridge is ours (widgets/).
 
+#  5. Finding PCL loads VTK's Qt5 module and so Qt5's config; Qt5 and Qt6 would both define the
+#     versionless Qt::Core. Versionless targets are switched off; use Qt6:: names.
+set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
+
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -18,7 +22,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonColor CommonTransforms
   FiltersCore FiltersSources FiltersGeneral
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
-  InteractionStyle)
+  InteractionStyle InteractionWidgets)
 
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search octree filters features
   sample_consensus segmentation registration)

@@ -1,0 +1,102 @@
+#include "app/gui/gui_options.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QRegularExpression>
+
+namespace pomeseg::app {
+
+std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString& error, bool& exitNow) {
+  exitNow = false;
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      QStringLiteral("pomeseg: multi-view probabilistic segmentation of pome fruit with a low-cost RGB-D camera."));
+  const QCommandLineOption helpOption = parser.addHelpOption();
+  const QCommandLineOption versionOption = parser.addVersionOption();
+  const QCommandLineOption open(QStringLiteral("open"), QStringLiteral("Open a PCD or PLY point cloud."), QStringLiteral("FILE"));
+  const QCommandLineOption demo(QStringLiteral("demo"), QStringLiteral("Start on the built-in sample scene (the default)."));
+  const QCommandLineOption screenshot(QStringLiteral("screenshot"),
+                                      QStringLiteral("Render the view to OUT (.png or .jpg) and exit."), QStringLiteral("OUT"));
+  const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Size of the 3D view in pixels (e.g. 800x600)."),
+                                QStringLiteral("WxH"));
+  const QCommandLineOption color(QStringLiteral("color-mode"), QStringLiteral("rgb, height or uniform."), QStringLiteral("MODE"));
+  const QCommandLineOption pointSize(QStringLiteral("point-size"), QStringLiteral("Point size in pixels (1-20)."),
+                                     QStringLiteral("N"));
+  parser.addOptions({open, demo, screenshot, size, color, pointSize});
+  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("Point cloud to open (same as --open)."),
+                               QStringLiteral("[FILE]"));
+
+  if (!parser.parse(arguments)) {
+    error = parser.errorText();
+    return std::nullopt;
+  }
+  if (parser.isSet(helpOption)) {
+    exitNow = true;
+    parser.showHelp(0);  // prints and exits the process with status 0
+  }
+  if (parser.isSet(versionOption)) {
+    exitNow = true;
+    parser.showVersion();
+  }
+
+  GuiOptions options;
+  const QStringList positional = parser.positionalArguments();
+  if (positional.size() > 1) {
+    error = QStringLiteral("more than one FILE given: %1").arg(positional.join(QLatin1Char(' ')));
+    return std::nullopt;
+  }
+  if (parser.isSet(open) && !positional.isEmpty()) {
+    error = QStringLiteral("give the file either with --open or as FILE, not both");
+    return std::nullopt;
+  }
+  options.openFile = parser.isSet(open) ? parser.value(open) : positional.value(0);
+  options.demo = parser.isSet(demo);
+  if (options.demo && !options.openFile.isEmpty()) {
+    error = QStringLiteral("--demo and --open cannot be combined");
+    return std::nullopt;
+  }
+  options.screenshot = parser.value(screenshot);
+  if (parser.isSet(size)) {
+    const auto match = QRegularExpression(QStringLiteral("^(\\d{1,5})x(\\d{1,5})$")).match(parser.value(size));
+    const int w = match.hasMatch() ? match.captured(1).toInt() : 0;
+    const int h = match.hasMatch() ? match.captured(2).toInt() : 0;
+    if (w < 64 || h < 64 || w > 8192 || h > 8192) {
+      error = QStringLiteral("--size '%1': expected WxH with each side 64..8192").arg(parser.value(size));
+      return std::nullopt;
+    }
+    options.viewSize = QSize(w, h);
+  } else if (!options.screenshot.isEmpty()) {
+    options.viewSize = QSize(1024, 768);
+  }
+  if (parser.isSet(color)) {
+    options.colorMode = widgets::colorModeFromName(parser.value(color));
+    if (!options.colorMode) {
+      error = QStringLiteral("--color-mode '%1': expected rgb, height or uniform").arg(parser.value(color));
+      return std::nullopt;
+    }
+  }
+  if (parser.isSet(pointSize)) {
+    bool ok = false;
+    const double value = parser.value(pointSize).toDouble(&ok);
+    if (!ok || value < 1.0 || value > 20.0) {
+      error = QStringLiteral("--point-size '%1': expected a number 1..20").arg(parser.value(pointSize));
+      return std::nullopt;
+    }
+    options.pointSize = value;
+  }
+  return options;
+}
+
+QString defaultSampleCloud() {
+  const QString name = QStringLiteral("samples/apple-trellis-sample.pcd");
+  const QString installed =
+      QDir(QCoreApplication::applicationDirPath()).absoluteFilePath(QStringLiteral("../share/pomeseg/datasets/") + name);
+  if (QFileInfo::exists(installed)) {
+    return QDir::cleanPath(installed);
+  }
+  return QStringLiteral(POMESEG_SOURCE_DATASETS_DIR "/") + name;
+}
+
+}  // namespace pomeseg::app

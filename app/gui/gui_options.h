@@ -1,0 +1,30 @@
+/// @brief GuiOptions: the pomeseg GUI's command line (--open, --demo, --screenshot, --size, ...).
+#pragma once
+
+#include "widgets/color_mode.h"
+
+#include <QSize>
+#include <QString>
+#include <QStringList>
+
+#include <optional>
+
+namespace pomeseg::app {
+
+struct GuiOptions {
+  QString openFile;    ///< --open FILE or the positional FILE
+  bool demo = false;   ///< --demo: the built-in sample scene
+  QString screenshot;  ///< --screenshot OUT.png: render, save, exit
+  QSize viewSize;      ///< --size WxH of the 3D view (screenshots default to 1024x768)
+  std::optional<widgets::ColorMode> colorMode;
+  std::optional<double> pointSize;
+};
+
+/// Parses `arguments` (argv as strings). On error returns nullopt and sets `error` to one line;
+/// for --help / --version sets `exitNow` after printing.
+[[nodiscard]] std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString& error, bool& exitNow);
+
+/// The bundled sample cloud: installed share/pomeseg/datasets or, in a build tree, the source's.
+[[nodiscard]] QString defaultSampleCloud();
+
+}  // namespace pomeseg::app

@@ -1,0 +1,425 @@
+#include "widgets/main_window.h"
+
+#include "engine/core/error.h"
+#include "widgets/point_cloud_view.h"
+#include "widgets/view_defaults.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QImageWriter>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTreeWidget>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include <cstdio>
+
+// The resource bundle lives in this static library: make sure the linker keeps and registers it.
+static void initPomesegResources() { Q_INIT_RESOURCE(pomeseg); }
+
+namespace pomeseg::widgets {
+namespace {
+
+constexpr int kMaxRecentFiles = 8;
+
+QString formatCount(std::uint64_t n) { return QLocale::c().toString(static_cast<qulonglong>(n)); }
+
+QString formatVector(const Eigen::Vector3f& v) {
+  return QStringLiteral("%1, %2, %3").arg(v.x(), 0, 'f', 4).arg(v.y(), 0, 'f', 4).arg(v.z(), 0, 'f', 4);
+}
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  initPomesegResources();
+  setObjectName(QStringLiteral("MainWindow"));
+  setWindowTitle(QStringLiteral("pomeseg"));
+  setWindowIcon(QIcon(QStringLiteral(":/pomeseg/icons/pomeseg.svg")));
+  view_ = new PointCloudView(this);
+  view_->setObjectName(QStringLiteral("PointCloudView"));
+  setCentralWidget(view_);
+
+  statusPoints_ = new QLabel(tr("No cloud"), this);
+  statusFrame_ = new QLabel(this);
+  statusPick_ = new QLabel(this);
+  statusBar()->addWidget(statusPoints_);
+  statusBar()->addWidget(statusPick_, 1);
+  statusBar()->addPermanentWidget(statusFrame_);
+
+  createActions();
+  createMenus();
+  createDocks();
+  restoreSettings();
+
+  connect(view_, &PointCloudView::pointPicked, this, &MainWindow::showPicked);
+  connect(view_, &PointCloudView::pickMissed, this, [this] { statusPick_->setText(tr("Nothing under the cursor")); });
+  connect(view_, &PointCloudView::frameRendered, this, [this](double ms, bool low) {
+    statusFrame_->setText(low ? tr("%1 ms (moving: reduced detail)").arg(ms, 0, 'f', 0) : tr("%1 ms").arg(ms, 0, 'f', 0));
+  });
+  connect(&loader_, &QFutureWatcher<LoadResult>::finished, this, &MainWindow::onLoaded);
+}
+
+MainWindow::~MainWindow() { loader_.waitForFinished(); }
+
+void MainWindow::createActions() {
+  openAction_ = new QAction(QIcon::fromTheme(QStringLiteral("document-open")), tr("&Open…"), this);
+  openAction_->setShortcut(QKeySequence::Open);
+  openAction_->setStatusTip(tr("Open a PCD or PLY point cloud"));
+  connect(openAction_, &QAction::triggered, this, &MainWindow::chooseFileToOpen);
+
+  screenshotAction_ = new QAction(tr("Save &Screenshot…"), this);
+  screenshotAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
+  connect(screenshotAction_, &QAction::triggered, this, &MainWindow::chooseScreenshotFile);
+
+  quitAction_ = new QAction(tr("&Quit"), this);
+  quitAction_->setShortcut(QKeySequence::Quit);
+  connect(quitAction_, &QAction::triggered, this, &QWidget::close);
+
+  resetCameraAction_ = new QAction(tr("&Reset Camera"), this);
+  resetCameraAction_->setShortcut(QKeySequence(Qt::Key_R));
+  connect(resetCameraAction_, &QAction::triggered, view_, &PointCloudView::resetCamera);
+
+  biggerPointsAction_ = new QAction(tr("&Bigger Points"), this);
+  biggerPointsAction_->setShortcuts({QKeySequence(Qt::Key_Plus), QKeySequence(Qt::Key_Equal)});
+  connect(biggerPointsAction_, &QAction::triggered, this, [this] { setPointSize(view_->pointSize() + 1.0); });
+  smallerPointsAction_ = new QAction(tr("&Smaller Points"), this);
+  smallerPointsAction_->setShortcut(QKeySequence(Qt::Key_Minus));
+  connect(smallerPointsAction_, &QAction::triggered, this, [this] { setPointSize(view_->pointSize() - 1.0); });
+
+  axesAction_ = new QAction(tr("Orientation &Axes"), this);
+  axesAction_->setCheckable(true);
+  axesAction_->setChecked(true);
+  axesAction_->setShortcut(QKeySequence(Qt::Key_A));
+  connect(axesAction_, &QAction::toggled, view_, &PointCloudView::setOrientationAxesVisible);
+
+  colorGroup_ = new QActionGroup(this);
+  const std::pair<ColorMode, QString> colors[] = {
+      {ColorMode::Rgb, tr("Colour by &RGB")}, {ColorMode::Height, tr("Colour by &Height")}, {ColorMode::Uniform, tr("&Uniform Colour")}};
+  for (int i = 0; i < 3; ++i) {
+    auto* action = new QAction(colors[i].second, colorGroup_);
+    action->setCheckable(true);
+    action->setShortcut(QKeySequence(Qt::Key_1 + i));
+    action->setData(colorModeName(colors[i].first));
+    const ColorMode mode = colors[i].first;
+    connect(action, &QAction::triggered, this, [this, mode] { setColorMode(mode); });
+    colorActions_[i] = action;
+  }
+  colorActions_[0]->setChecked(true);
+
+  upGroup_ = new QActionGroup(this);
+  upActions_[0] = new QAction(tr("Up Is +Z (Robot Base Frame)"), upGroup_);
+  upActions_[1] = new QAction(tr("Up Is −Y (Camera Optical Frame)"), upGroup_);
+  for (int i = 0; i < 2; ++i) {
+    upActions_[i]->setCheckable(true);
+    const UpAxis up = i == 0 ? UpAxis::PlusZ : UpAxis::MinusY;
+    connect(upActions_[i], &QAction::triggered, this, [this, up] { view_->setUpAxis(up); });
+  }
+  upActions_[0]->setChecked(true);
+}
+
+void MainWindow::createMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(openAction_);
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  file->addSeparator();
+  file->addAction(screenshotAction_);
+  file->addSeparator();
+  file->addAction(quitAction_);
+
+  viewMenu_ = menuBar()->addMenu(tr("&View"));
+  viewMenu_->addAction(resetCameraAction_);
+  viewMenu_->addSeparator();
+  for (QAction* a : colorActions_) {
+    viewMenu_->addAction(a);
+  }
+  viewMenu_->addSeparator();
+  viewMenu_->addAction(biggerPointsAction_);
+  viewMenu_->addAction(smallerPointsAction_);
+  viewMenu_->addSeparator();
+  for (QAction* a : upActions_) {
+    viewMenu_->addAction(a);
+  }
+  viewMenu_->addAction(axesAction_);
+  viewMenu_->addSeparator();
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  QAction* shortcuts = help->addAction(tr("&Keyboard and Mouse…"), this, &MainWindow::showShortcuts);
+  shortcuts->setShortcut(QKeySequence::HelpContents);
+  help->addAction(tr("&About pomeseg…"), this, &MainWindow::showAbout);
+  help->addAction(tr("About &Qt…"), qApp, &QApplication::aboutQt);
+}
+
+void MainWindow::createDocks() {
+  info_ = new QTreeWidget(this);
+  info_->setObjectName(QStringLiteral("CloudInfo"));
+  info_->setColumnCount(2);
+  info_->setHeaderLabels({tr("Property"), tr("Value")});
+  info_->header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  info_->setRootIsDecorated(false);
+  infoDock_ = new QDockWidget(tr("Cloud"), this);
+  infoDock_->setObjectName(QStringLiteral("CloudDock"));
+  infoDock_->setWidget(info_);
+  addDockWidget(Qt::RightDockWidgetArea, infoDock_);
+
+  log_ = new QPlainTextEdit(this);
+  log_->setObjectName(QStringLiteral("Log"));
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(5000);
+  logDock_ = new QDockWidget(tr("Log"), this);
+  logDock_->setObjectName(QStringLiteral("LogDock"));
+  logDock_->setWidget(log_);
+  addDockWidget(Qt::BottomDockWidgetArea, logDock_);
+
+  viewMenu_->addAction(infoDock_->toggleViewAction());
+  viewMenu_->addAction(logDock_->toggleViewAction());
+}
+
+void MainWindow::restoreSettings() {
+  QString defaultsError;
+  const ViewDefaults defaults = loadViewDefaults(QStringLiteral(":/pomeseg/config/default.json"), &defaultsError);
+  if (!defaultsError.isEmpty()) {
+    log(tr("Default configuration: %1").arg(defaultsError));
+  }
+  view_->setBackground(defaults.backgroundTop, defaults.backgroundBottom);
+  view_->setLevelOfDetailBudget(defaults.levelOfDetailPoints);
+  QSettings settings;
+  if (!restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray())) {
+    resize(1280, 800);
+  }
+  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  if (const auto mode = colorModeFromName(settings.value(QStringLiteral("view/colorMode"), colorModeName(defaults.colorMode)).toString())) {
+    setColorMode(*mode);
+  }
+  setPointSize(settings.value(QStringLiteral("view/pointSize"), defaults.pointSize).toDouble());
+  axesAction_->setChecked(settings.value(QStringLiteral("view/orientationAxes"), true).toBool());
+  rebuildRecentMenu();
+}
+
+void MainWindow::saveSettings() const {
+  QSettings settings;
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+  settings.setValue(QStringLiteral("view/colorMode"), colorModeName(view_->colorMode()));
+  settings.setValue(QStringLiteral("view/pointSize"), view_->pointSize());
+  settings.setValue(QStringLiteral("view/orientationAxes"), axesAction_->isChecked());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!batch_) {
+    saveSettings();
+  }
+  QMainWindow::closeEvent(event);
+}
+
+void MainWindow::setColorMode(ColorMode mode) {
+  view_->setColorMode(mode);
+  for (QAction* a : colorActions_) {
+    a->setChecked(a->data().toString() == colorModeName(mode));
+  }
+}
+
+void MainWindow::setPointSize(double size) {
+  view_->setPointSize(size);
+  statusBar()->showMessage(tr("Point size %1 px").arg(view_->pointSize()), 1500);
+}
+
+void MainWindow::openFile(const QString& path) {
+  if (isLoading()) {
+    reportError(tr("Busy"), tr("%1 is still loading; try again when it is shown.").arg(loadingFile_));
+    return;
+  }
+  loadingFile_ = path;
+  openAction_->setEnabled(false);
+  statusPoints_->setText(tr("Loading %1…").arg(QFileInfo(path).fileName()));
+  log(tr("Opening %1").arg(path));
+  loader_.setFuture(QtConcurrent::run([path]() -> LoadResult {
+    try {
+      return {std::make_shared<const io::LoadedCloud>(io::readCloud(path.toStdString())), {}};
+    } catch (const core::InputError& e) {
+      return {nullptr, QString::fromStdString(e.what())};
+    } catch (const std::bad_alloc&) {
+      return {nullptr, path + QStringLiteral(": not enough memory to load this file")};
+    } catch (const std::exception& e) {
+      return {nullptr, path + QStringLiteral(": ") + QString::fromStdString(e.what())};
+    }
+  }));
+}
+
+bool MainWindow::isLoading() const { return loader_.isRunning(); }
+
+void MainWindow::onLoaded() {
+  openAction_->setEnabled(true);
+  const LoadResult result = loader_.result();
+  const QString path = loadingFile_;
+  loadingFile_.clear();
+  if (!result.loaded) {
+    statusPoints_->setText(currentFile_.isEmpty() ? tr("No cloud") : statusPoints_->text());
+    reportError(tr("Cannot open file"), result.error);
+    emit loadFailed(path, result.error);
+    return;
+  }
+  const io::LoadedCloud& loaded = *result.loaded;
+  currentFile_ = path;
+  // Organised sensor clouds are in the camera optical frame (y down); maps are z-up.
+  const UpAxis up = loaded.info.height > 1 ? UpAxis::MinusY : UpAxis::PlusZ;
+  upActions_[up == UpAxis::PlusZ ? 0 : 1]->setChecked(true);
+  // Share the cloud without copying: the aliasing pointer keeps the LoadedCloud alive.
+  view_->setCloud(std::shared_ptr<const core::PointCloud>(result.loaded, &result.loaded->cloud), up);
+  showCloudInfo(loaded);
+  for (const auto& w : loaded.warnings) {
+    log(tr("%1: %2").arg(QFileInfo(path).fileName(), QString::fromStdString(w)));
+  }
+  statusPoints_->setText(tr("%1 points").arg(formatCount(view_->shownPoints())));
+  setWindowTitle(tr("%1 — pomeseg").arg(QFileInfo(path).fileName()));
+  addRecentFile(path);
+  log(tr("Loaded %1: %2 points").arg(path, formatCount(view_->shownPoints())));
+  emit loadFinished(path);
+}
+
+void MainWindow::showCloudInfo(const io::LoadedCloud& loaded) {
+  info_->clear();
+  const auto add = [this](const QString& key, const QString& value) {
+    auto* item = new QTreeWidgetItem(info_, {key, value});
+    item->setToolTip(1, value);
+  };
+  const auto& info = loaded.info;
+  add(tr("File"), QString::fromStdString(info.path.filename().string()));
+  add(tr("Format"), QStringLiteral("%1 (%2)").arg(io::formatName(info.format), QString::fromStdString(info.encoding)));
+  add(tr("Points"), formatCount(info.points) +
+                        (info.height > 1 ? tr(" (organised %1 × %2)").arg(info.width).arg(info.height) : QString()));
+  add(tr("Shown"), formatCount(loaded.cloud.size()));
+  if (loaded.nonFinitePoints > 0) {
+    add(tr("NaN / infinite"), formatCount(loaded.nonFinitePoints));
+  }
+  QStringList fields;
+  for (const auto& f : info.fields) {
+    fields << QString::fromStdString(f.name);
+  }
+  add(tr("Fields"), fields.join(QStringLiteral(" ")));
+  const auto b = loaded.cloud.bounds();
+  add(tr("Min"), formatVector(b.min));
+  add(tr("Max"), formatVector(b.max));
+  add(tr("Extent"), formatVector(b.extent()));
+}
+
+void MainWindow::showPicked(const PickedPoint& picked) {
+  QString text = tr("Point %1 at (%2) m").arg(picked.index).arg(formatVector(picked.position));
+  if (picked.color) {
+    text += tr("  rgb %1 %2 %3").arg(picked.color->r).arg(picked.color->g).arg(picked.color->b);
+  }
+  statusPick_->setText(text);
+  log(text);
+}
+
+void MainWindow::addRecentFile(const QString& path) {
+  QSettings settings;
+  QStringList recent = settings.value(QStringLiteral("files/recent")).toStringList();
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  recent.removeAll(absolute);
+  recent.prepend(absolute);
+  while (recent.size() > kMaxRecentFiles) {
+    recent.removeLast();
+  }
+  settings.setValue(QStringLiteral("files/recent"), recent);
+  settings.setValue(QStringLiteral("files/lastDirectory"), QFileInfo(absolute).absolutePath());
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recentMenu_->clear();
+  const QStringList recent = QSettings().value(QStringLiteral("files/recent")).toStringList();
+  for (const QString& path : recent) {
+    recentMenu_->addAction(QFileInfo(path).fileName(), this, [this, path] { openFile(path); })->setToolTip(path);
+  }
+  recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::chooseFileToOpen() {
+  const QString dir = QSettings().value(QStringLiteral("files/lastDirectory")).toString();
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open Point Cloud"), dir,
+                                                    tr("Point clouds (*.pcd *.ply *.PCD *.PLY);;All files (*)"));
+  if (!path.isEmpty()) {
+    openFile(path);
+  }
+}
+
+QString MainWindow::saveScreenshot(const QString& path) {
+  const QImage image = view_->renderImage();
+  QImageWriter writer(path);
+  if (!writer.write(image)) {
+    return tr("%1: cannot write screenshot: %2").arg(path, writer.errorString());
+  }
+  log(tr("Saved screenshot %1 (%2 × %3 px)").arg(path).arg(image.width()).arg(image.height()));
+  return {};
+}
+
+void MainWindow::chooseScreenshotFile() {
+  const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
+  const QString dir = QSettings().value(QStringLiteral("files/lastDirectory")).toString();
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"),
+                                                    dir + QStringLiteral("/pomeseg-%1.png").arg(stamp),
+                                                    tr("Images (*.png *.jpg)"));
+  if (path.isEmpty()) {
+    return;
+  }
+  if (const QString error = saveScreenshot(path); !error.isEmpty()) {
+    reportError(tr("Cannot save screenshot"), error);
+  } else {
+    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+  }
+}
+
+void MainWindow::showShortcuts() {
+  QMessageBox::information(
+      this, tr("Keyboard and Mouse"),
+      tr("<table>"
+         "<tr><td><b>Left drag</b></td><td>rotate</td></tr>"
+         "<tr><td><b>Shift + left drag</b>, <b>middle drag</b></td><td>pan</td></tr>"
+         "<tr><td><b>Right drag</b>, <b>wheel</b></td><td>zoom</td></tr>"
+         "<tr><td><b>Ctrl + left drag</b></td><td>spin about the view axis</td></tr>"
+         "<tr><td><b>Click</b></td><td>pick a point (shown in the status bar and log)</td></tr>"
+         "<tr><td><b>Double click</b></td><td>rotate about the picked point</td></tr>"
+         "<tr><td><b>R</b></td><td>reset camera</td></tr>"
+         "<tr><td><b>1 / 2 / 3</b></td><td>colour by RGB / height / uniform</td></tr>"
+         "<tr><td><b>+ / −</b></td><td>bigger / smaller points</td></tr>"
+         "<tr><td><b>Arrows</b></td><td>rotate in 10° steps</td></tr>"
+         "<tr><td><b>Page Up / Down</b></td><td>zoom in / out</td></tr>"
+         "<tr><td><b>A</b></td><td>orientation axes</td></tr>"
+         "<tr><td><b>Ctrl+O</b>, <b>Ctrl+Shift+S</b>, <b>Ctrl+Q</b></td><td>open, screenshot, quit</td></tr>"
+         "</table>"));
+}
+
+void MainWindow::showAbout() {
+  QMessageBox::about(this, tr("About pomeseg"),
+                     tr("<h3>pomeseg %1</h3>"
+                        "<p>Multi-view probabilistic segmentation of pome fruit with a low-cost RGB-D camera.</p>"
+                        "<p>Qt %2, VTK 9.1, PCL 1.13.</p>")
+                         .arg(QApplication::applicationVersion(), QString::fromLatin1(qVersion())));
+}
+
+void MainWindow::reportError(const QString& title, const QString& message) {
+  log(tr("Error: %1").arg(message));
+  if (batch_) {
+    std::fprintf(stderr, "pomeseg: %s\n", qPrintable(QString(message).replace(QLatin1Char('\n'), QLatin1Char(' '))));
+    return;
+  }
+  QMessageBox::warning(this, title, message);
+}
+
+void MainWindow::log(const QString& line) {
+  log_->appendPlainText(QStringLiteral("%1  %2").arg(QTime::currentTime().toString(QStringLiteral("HH:mm:ss")), line));
+}
+
+}  // namespace pomeseg::widgets

@@ -1,0 +1,119 @@
+/// @brief MainWindow: pomeseg's main window (3D view, docks, menus, file loading, screenshots).
+#pragma once
+
+#include "engine/io/cloud_reader.h"
+#include "widgets/color_mode.h"
+
+#include <QFutureWatcher>
+#include <QMainWindow>
+#include <QPointer>
+#include <QString>
+
+#include <memory>
+#include <optional>
+
+class QAction;
+class QActionGroup;
+class QDockWidget;
+class QLabel;
+class QMenu;
+class QPlainTextEdit;
+class QTreeWidget;
+
+namespace pomeseg::widgets {
+
+class PointCloudView;
+struct PickedPoint;
+
+/// The application window. Files load on a worker thread (QtConcurrent) and are handed to the
+/// GUI thread as shared_ptr<const PointCloud>; the window never blocks while a file loads.
+///
+/// In batch mode (`setBatchMode(true)`, used by `--screenshot`) errors go to stderr and end the
+/// application with a non-zero status instead of opening a dialog.
+///
+/// Threading: GUI thread only.
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  [[nodiscard]] PointCloudView* view() const { return view_; }
+
+  /// Starts loading `path` in the background; loadFinished() or loadFailed() follows.
+  void openFile(const QString& path);
+  [[nodiscard]] bool isLoading() const;
+  [[nodiscard]] QString currentFile() const { return currentFile_; }
+
+  void setBatchMode(bool batch) { batch_ = batch; }
+  /// Renders the view and writes it as PNG/JPEG (format from the suffix). Returns an error
+  /// message, or an empty string on success.
+  QString saveScreenshot(const QString& path);
+
+  void setColorMode(ColorMode mode);
+  void setPointSize(double size);
+
+  /// Writes the current layout and view settings to QSettings (also done on close).
+  void saveSettings() const;
+
+  /// Appends one line to the log panel (and to stderr in batch mode).
+  void log(const QString& line);
+
+ signals:
+  void loadFinished(const QString& path);
+  void loadFailed(const QString& path, const QString& message);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void createActions();
+  void createMenus();
+  void createDocks();
+  void restoreSettings();
+  void onLoaded();
+  void showCloudInfo(const io::LoadedCloud& loaded);
+  void showPicked(const PickedPoint& picked);
+  void addRecentFile(const QString& path);
+  void rebuildRecentMenu();
+  void chooseFileToOpen();
+  void chooseScreenshotFile();
+  void showShortcuts();
+  void showAbout();
+  void reportError(const QString& title, const QString& message);
+
+  PointCloudView* view_ = nullptr;
+  QDockWidget* infoDock_ = nullptr;
+  QDockWidget* logDock_ = nullptr;
+  QTreeWidget* info_ = nullptr;
+  QPlainTextEdit* log_ = nullptr;
+  QLabel* statusPoints_ = nullptr;
+  QLabel* statusFrame_ = nullptr;
+  QLabel* statusPick_ = nullptr;
+
+  QAction* openAction_ = nullptr;
+  QAction* screenshotAction_ = nullptr;
+  QAction* quitAction_ = nullptr;
+  QAction* resetCameraAction_ = nullptr;
+  QAction* biggerPointsAction_ = nullptr;
+  QAction* smallerPointsAction_ = nullptr;
+  QAction* axesAction_ = nullptr;
+  QActionGroup* colorGroup_ = nullptr;
+  QActionGroup* upGroup_ = nullptr;
+  QAction* colorActions_[3] = {};
+  QAction* upActions_[2] = {};
+  QMenu* recentMenu_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+
+  struct LoadResult {
+    std::shared_ptr<const io::LoadedCloud> loaded;
+    QString error;
+  };
+  QFutureWatcher<LoadResult> loader_;
+  QString loadingFile_;
+  QString currentFile_;
+  bool batch_ = false;
+};
+
+}  // namespace pomeseg::widgets
