@@ -1,1 +1,14 @@
-# placeholder
+# @brief CPack: a Debian package with the programs, desktop entry, icon, default config and datasets.
+set(CPACK_PACKAGE_NAME "pomeseg")
+set(CPACK_PACKAGE_VENDOR "pomeseg developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
+set(CPACK_PACKAGE_CONTACT "pomeseg developers <dev@pomeseg.invalid>")
+set(CPACK_GENERATOR "DEB;TGZ")
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+set(CPACK_DEBIAN_PACKAGE_SECTION "science")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # runtime dependencies from the binaries (dpkg-shlibdeps)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_COMPONENTS_ALL applications datasets)
+include(CPack)

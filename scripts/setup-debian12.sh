@@ -22,11 +22,6 @@ packages=(
   dpkg-dev file
 )
 
-if [[ ${EUID} -ne 0 ]]; then
-  echo "setup-debian12.sh: must run as root (try: sudo $0)" >&2
-  exit 1
-fi
-
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
@@ -37,6 +32,11 @@ done
 if [[ ${#missing[@]} -eq 0 ]]; then
   [[ -n ${POMESEG_SETUP_VERBOSE:-} ]] && echo "setup-debian12.sh: all ${#packages[@]} packages already installed"
   exit 0
+fi
+
+if [[ ${EUID} -ne 0 ]]; then
+  echo "setup-debian12.sh: ${#missing[@]} package(s) missing (${missing[*]}); run as root (e.g. sudo $0)" >&2
+  exit 1
 fi
 
 echo "setup-debian12.sh: installing ${#missing[@]} package(s): ${missing[*]}"

@@ -215,7 +215,8 @@ CloudFileInfo readPcdHeader(const std::filesystem::path& path, const ReadLimits&
   }
   const std::uint64_t declared = points.value_or(info.width * info.height);
   if (info.height != 0 && info.width > limits.maxPoints / info.height) {
-    fail(path, "WIDTH x HEIGHT is larger than the limit of " + std::to_string(limits.maxPoints) + " points");
+    fail(path, "WIDTH " + std::to_string(info.width) + " x HEIGHT " + std::to_string(info.height) +
+                   " is more than the limit of " + std::to_string(limits.maxPoints) + " points");
   }
   if (declared != info.width * info.height) {
     fail(path, "POINTS " + std::to_string(declared) + " does not match WIDTH x HEIGHT = " +

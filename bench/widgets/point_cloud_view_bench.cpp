@@ -1,0 +1,106 @@
+// Frame time of the 3D view (VTK offscreen render + read-back) for 100k and 1M points, at full
+// detail and at the level of detail used while the camera moves, with an empty view as the
+// reference measured in the same run. Run: xvfb-run -a pomeseg-bench-view [--benchmark_format=json]
+#include "widgets/point_cloud_view.h"
+
+#include <QApplication>
+#include <QMouseEvent>
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <random>
+
+namespace {
+
+using pomeseg::core::PointCloud;
+using pomeseg::widgets::PointCloudView;
+
+/// A coloured cloud of `n` points on a noisy sphere shell with a ground plane: dense like a scan.
+std::shared_ptr<const PointCloud> scanLikeCloud(std::size_t n) {
+  auto cloud = std::make_shared<PointCloud>();
+  std::mt19937 rng(1);
+  std::normal_distribution<float> gauss(0.F, 1.F);
+  std::uniform_real_distribution<float> u(-1.F, 1.F);
+  cloud->points.reserve(n);
+  cloud->colors.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3f p;
+    if (i % 3 == 0) {
+      p = Eigen::Vector3f(u(rng), u(rng), -0.5F + 0.002F * gauss(rng));
+    } else {
+      p = Eigen::Vector3f(gauss(rng), gauss(rng), gauss(rng)).normalized() * 0.4F;
+    }
+    cloud->points.push_back(p);
+    cloud->colors.push_back({static_cast<std::uint8_t>(128 + 120 * p.x()), static_cast<std::uint8_t>(128 + 120 * p.y()),
+                             static_cast<std::uint8_t>(128 + 120 * p.z())});
+  }
+  cloud->width = static_cast<std::uint32_t>(n);
+  return cloud;
+}
+
+std::unique_ptr<PointCloudView> makeView(std::size_t points) {
+  auto view = std::make_unique<PointCloudView>();
+  view->setFixedSize(800, 600);
+  view->show();
+  QApplication::processEvents();
+  if (points > 0) {
+    view->setCloud(scanLikeCloud(points));
+  }
+  (void)view->renderImage();  // first frame uploads the buffers
+  return view;
+}
+
+void BM_FrameFullDetail(benchmark::State& state) {
+  const auto view = makeView(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(view->renderImage());
+  }
+  state.counters["points"] = static_cast<double>(view->shownPoints());
+}
+
+void BM_FrameWhileMoving(benchmark::State& state) {
+  const auto view = makeView(static_cast<std::size_t>(state.range(0)));
+  view->setLevelOfDetailBudget(200'000);
+  // Hold the left button and move: every frame is drawn at reduced detail, as during a drag.
+  const QPointF centre(400, 300);
+  QMouseEvent press(QEvent::MouseButtonPress, centre, view->mapToGlobal(centre), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(view.get(), &press);
+  double dx = 4.0;
+  for (auto _ : state) {
+    const QPointF p = centre + QPointF(dx, 0.0);
+    QMouseEvent move(QEvent::MouseMove, p, view->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(view.get(), &move);
+    view->repaint();
+    dx = -dx;
+  }
+  state.counters["low_detail"] = view->lastFrameWasLowDetail() ? 1.0 : 0.0;
+  QMouseEvent release(QEvent::MouseButtonRelease, centre, view->mapToGlobal(centre), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(view.get(), &release);
+}
+
+void BM_SetCloud(benchmark::State& state) {
+  auto view = makeView(0);
+  const auto cloud = scanLikeCloud(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    view->setCloud(cloud);
+    benchmark::DoNotOptimize(view->renderImage());
+  }
+}
+
+BENCHMARK(BM_FrameFullDetail)->Arg(0)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameWhileMoving)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SetCloud)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,93 @@
+// The pomeseg program's command line: --open FILE --screenshot OUT.png renders and exits.
+#include "tests/support/image_compare.h"
+#include "tests/support/run_process.h"
+#include "tests/support/test_paths.h"
+
+#include <QImage>
+
+#include <gtest/gtest.h>
+
+namespace pomeseg::test {
+namespace {
+
+ProcessResult runGui(const std::vector<std::string>& args, const std::map<std::string, std::string>& env = {}) {
+  return runProcess(program("pomeseg"), args, std::chrono::seconds(120), env);
+}
+
+void expectGuiError(const ProcessResult& r, const std::vector<std::string>& parts) {
+  EXPECT_FALSE(r.timedOut);
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  const auto lines = r.errLines();
+  ASSERT_EQ(lines.size(), 1U) << r.err;
+  EXPECT_EQ(lines[0].rfind("pomeseg: ", 0), 0U) << lines[0];
+  for (const auto& part : parts) {
+    EXPECT_NE(lines[0].find(part), std::string::npos) << "'" << part << "' not in: " << lines[0];
+  }
+}
+
+TEST(GuiScreenshot, RendersARealFileAndExits) {
+  TempDir dir;
+  const auto out = dir / "apple.png";
+  const ProcessResult r =
+      runGui({"--open", realData("uw-apple/apple.pcd").string(), "--screenshot", out.string(), "--size", "320x240"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const QImage image(QString::fromStdString(out.string()));
+  ASSERT_FALSE(image.isNull());
+  EXPECT_EQ(image.size(), QSize(320, 240));
+  // The apple fills a good part of the view, and its colour is red-dominated.
+  const QColor background = image.pixelColor(2, 2);
+  const double covered = foregroundFraction(image, background, 20);
+  EXPECT_GT(covered, 0.05) << saveForInspection(image, "gui_screenshot_apple");
+  EXPECT_LT(covered, 0.9) << saveForInspection(image, "gui_screenshot_apple");
+}
+
+TEST(GuiScreenshot, DefaultsToTheBundledSample) {
+  TempDir dir;
+  const auto out = dir / "default.png";
+  const ProcessResult r = runGui({"--screenshot", out.string(), "--size", "400x300", "--color-mode", "height"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const QImage image(QString::fromStdString(out.string()));
+  ASSERT_EQ(image.size(), QSize(400, 300));
+  EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.05);
+}
+
+TEST(GuiScreenshot, BrokenFileFailsWithOneLine) {
+  TempDir dir;
+  copyTruncated(realData("pcl-data/tutorials/pairwise/capture0001.pcd"), dir / "cut.pcd", 3000);
+  const ProcessResult r = runGui({"--open", (dir / "cut.pcd").string(), "--screenshot", (dir / "x.png").string()});
+  expectGuiError(r, {"cut.pcd", "truncated"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+TEST(GuiScreenshot, MissingFileFailsWithOneLine) {
+  TempDir dir;
+  const ProcessResult r = runGui({"--open", "/nonexistent/a.ply", "--screenshot", (dir / "x.png").string()});
+  expectGuiError(r, {"/nonexistent/a.ply", "no such file"});
+}
+
+TEST(GuiScreenshot, UnwritableOutputFails) {
+  const ProcessResult r =
+      runGui({"--open", realData("uw-apple/apple.pcd").string(), "--screenshot", "/nonexistent/dir/x.png"});
+  expectGuiError(r, {"/nonexistent/dir/x.png", "cannot write screenshot"});
+}
+
+TEST(GuiCommandLine, BadOptionValues) {
+  expectGuiError(runGui({"--size", "huge", "--screenshot", "/tmp/x.png"}), {"--size 'huge'"});
+  expectGuiError(runGui({"--color-mode", "purple", "--screenshot", "/tmp/x.png"}), {"--color-mode 'purple'"});
+  expectGuiError(runGui({"--point-size", "0", "--screenshot", "/tmp/x.png"}), {"--point-size '0'"});
+  expectGuiError(runGui({"--frobnicate"}), {"frobnicate"});
+}
+
+TEST(GuiCommandLine, HelpExitsCleanly) {
+  const ProcessResult r = runGui({"--help"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("--screenshot"), std::string::npos) << r.out;
+}
+
+TEST(GuiCommandLine, NoDisplayIsAClearError) {
+  const ProcessResult r = runGui({"--screenshot", "/tmp/x.png"}, {{"DISPLAY", ""}, {"QT_QPA_PLATFORM", ""}});
+  expectGuiError(r, {"no X display", "xvfb-run"});
+}
+
+}  // namespace
+}  // namespace pomeseg::test

@@ -1,0 +1,50 @@
+// GoogleTest main for GUI tests: a real QApplication on the X display (run under xvfb-run -a),
+// isolated settings, and VTK's error output captured so tests can fail on it.
+#include "tests/support/gui_test_main.h"
+
+#include <QApplication>
+#include <QStandardPaths>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+namespace pomeseg::test {
+namespace {
+std::unique_ptr<widgets::VtkMessageLog> vtkLog;
+}
+
+const widgets::VtkMessageLog& vtkMessages() { return *vtkLog; }
+
+void VtkCleanTest::SetUp() { errorsBefore_ = vtkLog->errors(); }
+
+void VtkCleanTest::TearDown() {
+  EXPECT_EQ(vtkLog->errors(), errorsBefore_) << "VTK reported an error during the test: " << vtkLog->lastError();
+}
+
+}  // namespace pomeseg::test
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  if (testing::GTEST_FLAG(list_tests)) {
+    return RUN_ALL_TESTS();  // test discovery: no display needed
+  }
+  if (std::getenv("DISPLAY") == nullptr) {
+    std::cerr << "GUI tests need an X display: run them under xvfb-run -a\n";
+    return 1;
+  }
+  QStandardPaths::setTestModeEnabled(true);  // settings go to a test location, not the user's
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("pomeseg-tests"));
+  QApplication::setApplicationName(QStringLiteral("pomeseg-tests"));
+  pomeseg::test::vtkLog = std::make_unique<pomeseg::widgets::VtkMessageLog>([](auto level, const std::string& text) {
+    if (level != pomeseg::widgets::VtkMessageLog::Level::Text) {
+      std::cerr << "VTK: " << text << '\n';
+    }
+  });
+  const int status = RUN_ALL_TESTS();
+  pomeseg::test::vtkLog.reset();
+  return status;
+}

@@ -1,0 +1,22 @@
+/// @brief Fixture for GUI tests that fails a test when VTK reports an error during it.
+#pragma once
+
+#include "widgets/vtk_message_log.h"
+
+#include <gtest/gtest.h>
+
+namespace pomeseg::test {
+
+/// The process-wide VTK message capture installed by the GUI test main.
+[[nodiscard]] const widgets::VtkMessageLog& vtkMessages();
+
+class VtkCleanTest : public testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+ private:
+  int errorsBefore_ = 0;
+};
+
+}  // namespace pomeseg::test
