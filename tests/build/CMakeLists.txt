@@ -1,0 +1,5 @@
+# Build hygiene: nothing links Qt5 (Debian's PCL/VTK/OpenCV can drag it in); the engine is Qt-free.
+add_test(NAME build_no_qt5_linkage
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_linkage.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
+add_test(NAME build_no_qt5_linkage_self_test COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_linkage.sh" --self-test)
+set_tests_properties(build_no_qt5_linkage build_no_qt5_linkage_self_test PROPERTIES LABELS build)
