@@ -66,7 +66,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(view_, &PointCloudView::pointPicked, this, &MainWindow::showPicked);
   connect(view_, &PointCloudView::pickMissed, this, [this] { statusPick_->setText(tr("Nothing under the cursor")); });
   connect(view_, &PointCloudView::frameRendered, this, [this](double ms, bool low) {
-    statusFrame_->setText(low ? tr("%1 ms (moving: reduced detail)").arg(ms, 0, 'f', 0) : tr("%1 ms").arg(ms, 0, 'f', 0));
+    statusFrame_->setText(low ? tr("Frame %1 ms (moving: reduced detail)").arg(ms, 0, 'f', 0)
+                              : tr("Frame %1 ms").arg(ms, 0, 'f', 0));
   });
   connect(&loader_, &QFutureWatcher<LoadResult>::finished, this, &MainWindow::onLoaded);
 }
@@ -93,10 +94,16 @@ void MainWindow::createActions() {
 
   biggerPointsAction_ = new QAction(tr("&Bigger Points"), this);
   biggerPointsAction_->setShortcuts({QKeySequence(Qt::Key_Plus), QKeySequence(Qt::Key_Equal)});
-  connect(biggerPointsAction_, &QAction::triggered, this, [this] { setPointSize(view_->pointSize() + 1.0); });
+  connect(biggerPointsAction_, &QAction::triggered, this, [this] {
+    setPointSize(view_->pointSize() + 1.0);
+    statusBar()->showMessage(tr("Point size %1 px").arg(view_->pointSize()), 1500);
+  });
   smallerPointsAction_ = new QAction(tr("&Smaller Points"), this);
   smallerPointsAction_->setShortcut(QKeySequence(Qt::Key_Minus));
-  connect(smallerPointsAction_, &QAction::triggered, this, [this] { setPointSize(view_->pointSize() - 1.0); });
+  connect(smallerPointsAction_, &QAction::triggered, this, [this] {
+    setPointSize(view_->pointSize() - 1.0);
+    statusBar()->showMessage(tr("Point size %1 px").arg(view_->pointSize()), 1500);
+  });
 
   axesAction_ = new QAction(tr("Orientation &Axes"), this);
   axesAction_->setCheckable(true);
@@ -198,7 +205,10 @@ void MainWindow::restoreSettings() {
   if (!restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray())) {
     resize(1280, 800);
   }
-  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  if (!restoreState(settings.value(QStringLiteral("window/state")).toByteArray())) {
+    resizeDocks({infoDock_}, {300}, Qt::Horizontal);  // first start: a slim log, a readable info panel
+    resizeDocks({logDock_}, {140}, Qt::Vertical);
+  }
   if (const auto mode = colorModeFromName(settings.value(QStringLiteral("view/colorMode"), colorModeName(defaults.colorMode)).toString())) {
     setColorMode(*mode);
   }
@@ -230,10 +240,7 @@ void MainWindow::setColorMode(ColorMode mode) {
   }
 }
 
-void MainWindow::setPointSize(double size) {
-  view_->setPointSize(size);
-  statusBar()->showMessage(tr("Point size %1 px").arg(view_->pointSize()), 1500);
-}
+void MainWindow::setPointSize(double size) { view_->setPointSize(size); }
 
 void MainWindow::openFile(const QString& path) {
   if (isLoading()) {

@@ -8,7 +8,13 @@
 #include <QPainter>
 #include <QWheelEvent>
 
+#include <vtkActor.h>
 #include <vtkAxesActor.h>
+#include <vtkCellArray.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCommand.h>
@@ -38,6 +44,9 @@ struct PointCloudView::VtkParts {
   vtkNew<vtkAxesActor> axes;
   vtkNew<vtkOrientationMarkerWidget> axesWidget;
   vtkNew<vtkCallbackCommand> renderRequested;
+  vtkNew<vtkPolyData> marker;
+  vtkNew<vtkPolyDataMapper> markerMapper;
+  vtkNew<vtkActor> markerActor;
 };
 
 PointCloudView::PointCloudView(QWidget* parent)
@@ -81,6 +90,15 @@ PointCloudView::PointCloudView(QWidget* parent)
   layer_ = std::make_unique<PointCloudLayer>(renderer_);
   layer_->setPointSize(pointSize_);
 
+  // The picked-point marker: one large yellow point drawn over the cloud.
+  vtk_->markerMapper->SetInputData(vtk_->marker);
+  vtk_->markerActor->SetMapper(vtk_->markerMapper);
+  vtk_->markerActor->GetProperty()->SetColor(1.0, 0.85, 0.0);
+  vtk_->markerActor->GetProperty()->LightingOff();
+  vtk_->markerActor->PickableOff();
+  vtk_->markerActor->VisibilityOff();
+  renderer_->AddActor(vtk_->markerActor);
+
   wheelSettle_.setSingleShot(true);
   wheelSettle_.setInterval(kWheelSettleMs);
   connect(&wheelSettle_, &QTimer::timeout, this, &PointCloudView::requestRender);
@@ -94,7 +112,25 @@ PointCloudView::~PointCloudView() {
   surface_.reset();
 }
 
+void PointCloudView::setPickMarker(const std::optional<Eigen::Vector3f>& position) {
+  if (position) {
+    vtkNew<vtkPoints> points;
+    points->InsertNextPoint(position->x(), position->y(), position->z());
+    vtkNew<vtkCellArray> verts;
+    const vtkIdType id = 0;
+    verts->InsertNextCell(1, &id);
+    vtk_->marker->SetPoints(points);
+    vtk_->marker->SetVerts(verts);
+    vtk_->marker->Modified();
+  }
+  vtk_->markerActor->SetVisibility(position ? 1 : 0);
+  requestRender();
+}
+
+bool PointCloudView::pickMarkerVisible() const { return vtk_->markerActor->GetVisibility() != 0; }
+
 void PointCloudView::setCloud(std::shared_ptr<const core::PointCloud> cloud, UpAxis up) {
+  setPickMarker(std::nullopt);
   upAxis_ = up;
   layer_->setUpAxis(up);
   layer_->setCloud(std::move(cloud));
@@ -168,10 +204,36 @@ void PointCloudView::resetCamera() {
     renderer_->ResetCamera(-1, 1, -1, 1, -1, 1);
   } else {
     renderer_->ResetCamera(b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(), b.max.z());
+    fitBoxInView(b);
   }
   renderer_->ResetCameraClippingRange();
   requestRender();
   emit cameraChanged();
+}
+
+void PointCloudView::fitBoxInView(const core::Bounds& box) {
+  // VTK fits the bounding sphere, which leaves flat or elongated clouds small. Dolly until the
+  // box's projected corners fill kFitFraction of the tighter view axis (a few fixed-point steps:
+  // under perspective the near corners grow faster than the far ones).
+  constexpr double kFitFraction = 0.85;
+  const QSize pixels = renderPixelSize();
+  surface_->window()->SetSize(pixels.width(), pixels.height());
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    double extent = 0.0;
+    for (int corner = 0; corner < 8; ++corner) {
+      renderer_->SetWorldPoint((corner & 1) != 0 ? box.max.x() : box.min.x(), (corner & 2) != 0 ? box.max.y() : box.min.y(),
+                               (corner & 4) != 0 ? box.max.z() : box.min.z(), 1.0);
+      renderer_->WorldToView();
+      const double* v = renderer_->GetViewPoint();
+      extent = std::max({extent, std::abs(v[0]), std::abs(v[1])});
+    }
+    if (extent <= 0.0 || !std::isfinite(extent) || std::abs(extent - kFitFraction) < 0.01) {
+      break;
+    }
+    camera->Dolly(std::clamp(kFitFraction / extent, 0.25, 4.0));
+    renderer_->ResetCameraClippingRange();
+  }
 }
 
 void PointCloudView::rotateCamera(double azimuthDegrees, double elevationDegrees) {
@@ -229,6 +291,7 @@ void PointCloudView::renderFrame(bool lowDetail) {
   surface_->setPixelSize(pixels);
   vtk_->interactor->SetSize(pixels.width(), pixels.height());
   layer_->setPointSize(pointSize_ * devicePixelRatioF());
+  vtk_->markerActor->GetProperty()->SetPointSize(static_cast<float>((pointSize_ + 8.0) * devicePixelRatioF()));
   layer_->setLowDetail(lowDetail);
   renderer_->ResetCameraClippingRange();
   frame_ = surface_->render();
@@ -318,8 +381,10 @@ void PointCloudView::mouseReleaseEvent(QMouseEvent* event) {
   requestRender();  // back to full detail
   if (wasClick) {
     if (const auto picked = pickAt(event->position().toPoint())) {
+      setPickMarker(picked->position);
       emit pointPicked(*picked);
     } else {
+      setPickMarker(std::nullopt);
       emit pickMissed(event->position().toPoint());
     }
   }

@@ -90,6 +90,10 @@ class PointCloudView : public QWidget {
   /// returns it (device pixel ratio set). Used for screenshots, tests and benchmarks.
   [[nodiscard]] QImage renderImage();
 
+  /// Marks a point in the view (a click sets it to the picked point); nullopt hides the marker.
+  void setPickMarker(const std::optional<Eigen::Vector3f>& position);
+  [[nodiscard]] bool pickMarkerVisible() const;
+
   /// Picks the point under `widgetPosition` (logical pixels); nullopt over background.
   [[nodiscard]] std::optional<PickedPoint> pickAt(QPoint widgetPosition);
 
@@ -120,6 +124,7 @@ class PointCloudView : public QWidget {
   void forwardMouse(QMouseEvent* event, unsigned long vtkEvent);
   [[nodiscard]] QPoint toVtk(QPointF widgetPosition) const;
   void centreRotationOn(const Eigen::Vector3f& point);
+  void fitBoxInView(const core::Bounds& box);
 
   std::unique_ptr<OffscreenRenderSurface> surface_;
   vtkRenderer* renderer_ = nullptr;  // owned by surface_'s window (smart pointer inside)

@@ -94,13 +94,20 @@ TEST_F(PointCloudViewInteraction, ClickPicksThePointUnderTheCursor) {
   ASSERT_EQ(picked.count(), 1);
   EXPECT_EQ(missed.count(), 0);
   const auto point = picked.at(0).at(0).value<PickedPoint>();
-  // (140, 160) is 60 px left of and 10 px below the centre: x ≈ -60 * 1.38 / 400, y ≈ 10 * 1.04 / 300.
+  // The plane (0.8 m wide) spans 340 px; (140, 160) is 60 px left of and 10 px below the centre.
   EXPECT_NEAR(point.position.z(), 1.0F, 1e-6F);
-  EXPECT_NEAR(point.position.x(), -0.207F, 0.012F);
-  EXPECT_NEAR(point.position.y(), 0.035F, 0.012F);
+  EXPECT_NEAR(point.position.x(), -60.F * 0.8F / 340.F, 0.01F);
+  EXPECT_NEAR(point.position.y(), 10.F * 0.6F / 255.F, 0.01F);
   ASSERT_TRUE(point.color.has_value());
   EXPECT_EQ(*point.color, (core::Rgb8{255, 0, 0}));
   EXPECT_EQ(view->cloud()->points[point.index], point.position);
+  // The picked point is marked in yellow at the click.
+  EXPECT_TRUE(view->pickMarkerVisible());
+  const QImage image = view->renderImage();
+  const QColor marked = image.pixelColor(QPoint(140, 160) * image.devicePixelRatio());
+  EXPECT_GT(marked.red(), 200) << marked.name().toStdString();
+  EXPECT_GT(marked.green(), 180) << marked.name().toStdString();
+  EXPECT_LT(marked.blue(), 60) << marked.name().toStdString();
 }
 
 TEST_F(PointCloudViewInteraction, ClickOnBackgroundMisses) {
@@ -110,6 +117,7 @@ TEST_F(PointCloudViewInteraction, ClickOnBackgroundMisses) {
   sendMouse(view.get(), QEvent::MouseButtonRelease, {10, 10}, Qt::LeftButton, Qt::NoButton);
   EXPECT_EQ(picked.count(), 0);
   EXPECT_EQ(missed.count(), 1);
+  EXPECT_FALSE(view->pickMarkerVisible());
 }
 
 TEST_F(PointCloudViewInteraction, ADragIsNotAPick) {
@@ -130,7 +138,7 @@ TEST_F(PointCloudViewInteraction, DoubleClickCentresRotationOnThePickedPoint) {
   sendMouse(view.get(), QEvent::MouseButtonDblClick, {140, 160}, Qt::LeftButton, Qt::LeftButton);
   const CameraPose after = view->cameraPose();
   EXPECT_NEAR(after.focalPoint.z(), 1.0, 1e-6);
-  EXPECT_NEAR(after.focalPoint.x(), -0.207, 0.012);
+  EXPECT_NEAR(after.focalPoint.x(), -60.0 * 0.8 / 340.0, 0.01);
   EXPECT_TRUE(direction(after).isApprox(direction(initial), 1e-6));
 }
 

@@ -29,20 +29,25 @@ TEST_F(PointCloudViewTest, RendersAKnownCloudWithTheRightColoursInTheRightPlaces
   ASSERT_EQ(image.size(), QSize(400, 300) * expectedPixelRatio());
   EXPECT_DOUBLE_EQ(image.devicePixelRatio(), expectedPixelRatio());
 
-  // The plane spans ±0.4 x ±0.3 m seen from 1.93 m (VTK fits its bounding sphere): left half red,
-  // right half green, top band blue (y points down), corners background. Not mirrored, not flipped.
+  // Reset fits the plane's box to 85% of the view: x 30..370, y 22..278 px. Left half red, right
+  // half green, top band (y < -0.2 m, y points down) blue, corners background. Not mirrored, not
+  // flipped.
   const auto where = [&](QPointF p) { return pixelAt(image, p).name().toStdString() + " at " + std::to_string(p.x()) + "," + std::to_string(p.y()); };
   EXPECT_TRUE(colorNear(pixelAt(image, {140, 160}), Qt::red, 8)) << where({140, 160});
   EXPECT_TRUE(colorNear(pixelAt(image, {260, 160}), Qt::green, 8)) << where({260, 160});
-  EXPECT_TRUE(colorNear(pixelAt(image, {200, 78}), Qt::blue, 8)) << where({200, 78});
+  EXPECT_TRUE(colorNear(pixelAt(image, {200, 42}), Qt::blue, 8)) << where({200, 42});
+  EXPECT_TRUE(colorNear(pixelAt(image, {200, 75}), Qt::red, 8) || colorNear(pixelAt(image, {200, 75}), Qt::green, 8))
+      << where({200, 75});
+  EXPECT_TRUE(colorNear(pixelAt(image, {20, 150}), Qt::black, 4)) << where({20, 150});
+  EXPECT_TRUE(colorNear(pixelAt(image, {380, 150}), Qt::black, 4)) << where({380, 150});
   EXPECT_TRUE(colorNear(pixelAt(image, {140, 225}), Qt::red, 8)) << where({140, 225});
   for (const QPointF corner : {QPointF(5, 5), QPointF(395, 5), QPointF(5, 295), QPointF(395, 295)}) {
     EXPECT_TRUE(colorNear(pixelAt(image, corner), Qt::black, 4)) << where(corner);
   }
-  // The plane covers about (0.8 / 1.38) x (0.6 / 1.04) = 33% of the view.
+  // The plane covers about 0.85 x 0.85 = 72% of the view.
   const double covered = foregroundFraction(image, Qt::black);
-  EXPECT_GT(covered, 0.28);
-  EXPECT_LT(covered, 0.40);
+  EXPECT_GT(covered, 0.66);
+  EXPECT_LT(covered, 0.78);
   const std::string name = "known_plane_" + std::to_string(image.width()) + "x" + std::to_string(image.height());
   const std::string problem = checkAgainstBaseline(image, "widgets/baselines", name);
   EXPECT_TRUE(problem.empty()) << problem;
@@ -80,8 +85,8 @@ TEST_F(PointCloudViewTest, UniformAndHeightColouring) {
   // lowest (viridis purple).
   view->setColorMode(ColorMode::Height);
   image = view->renderImage();
-  const QColor top = pixelAt(image, {200, 70});
-  const QColor bottom = pixelAt(image, {200, 228});
+  const QColor top = pixelAt(image, {200, 30});
+  const QColor bottom = pixelAt(image, {200, 270});
   EXPECT_GT(top.red() + top.green(), 400) << top.name().toStdString();
   EXPECT_LT(bottom.green(), 60) << bottom.name().toStdString();
   EXPECT_GT(bottom.blue(), bottom.green()) << bottom.name().toStdString();

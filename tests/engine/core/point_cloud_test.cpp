@@ -38,9 +38,9 @@ TEST(PointCloud, EmptyCloudHasEmptyBounds) {
 TEST(PointCloud, ValidityChecksChannelSizes) {
   PointCloud cloud = threePoints();
   EXPECT_TRUE(cloud.valid());
-  cloud.colors.resize(2);
+  cloud.colors.assign(2, Rgb8{1, 2, 3});
   EXPECT_FALSE(cloud.valid());
-  cloud.colors.resize(3);
+  cloud.colors.assign(3, Rgb8{1, 2, 3});
   EXPECT_TRUE(cloud.valid());
   cloud.fields.push_back({"label", {1.F, 2.F}});
   EXPECT_FALSE(cloud.valid());

@@ -62,8 +62,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, CloudRoundTrip,
                          testing::Values(Case{"c.pcd", CloudEncoding::BinaryCompressed}, Case{"b.pcd", CloudEncoding::Binary},
                                          Case{"a.pcd", CloudEncoding::Ascii}, Case{"b.ply", CloudEncoding::Binary},
                                          Case{"a.ply", CloudEncoding::Ascii}),
-                         [](const auto& info) {
-                           std::string name = info.param.name;
+                         [](const testing::TestParamInfo<Case>& param) {
+                           std::string name = param.param.name;
                            name[1] = '_';
                            return name;
                          });
