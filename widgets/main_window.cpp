@@ -290,7 +290,9 @@ void MainWindow::onLoaded() {
   }
   statusPoints_->setText(tr("%1 points").arg(formatCount(view_->shownPoints())));
   setWindowTitle(tr("%1 — pomeseg").arg(QFileInfo(path).fileName()));
-  addRecentFile(path);
+  if (!batch_) {
+    addRecentFile(path);  // scripted runs (--screenshot) leave the user's settings alone
+  }
   log(tr("Loaded %1: %2 points").arg(path, formatCount(view_->shownPoints())));
   emit loadFinished(path);
 }

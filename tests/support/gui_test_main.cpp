@@ -3,7 +3,9 @@
 #include "tests/support/gui_test_main.h"
 
 #include <QApplication>
+#include <QSettings>
 #include <QStandardPaths>
+#include <QTemporaryDir>
 
 #include <gtest/gtest.h>
 
@@ -35,8 +37,12 @@ int main(int argc, char** argv) {
     std::cerr << "GUI tests need an X display: run them under xvfb-run -a\n";
     return 1;
   }
-  QStandardPaths::setTestModeEnabled(true);  // settings go to a test location, not the user's
+  QStandardPaths::setTestModeEnabled(true);  // nothing goes to the user's folders
   QApplication app(argc, argv);
+  // CTest runs test processes in parallel: each gets its own settings folder.
+  const QTemporaryDir settingsDir;
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settingsDir.path());
+  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settingsDir.path());
   QApplication::setOrganizationName(QStringLiteral("pomeseg-tests"));
   QApplication::setApplicationName(QStringLiteral("pomeseg-tests"));
   pomeseg::test::vtkLog = std::make_unique<pomeseg::widgets::VtkMessageLog>([](auto level, const std::string& text) {
