@@ -1,3 +1,3 @@
-# @brief Shipped data: the sample cloud the GUI opens by default (later: scene presets).
-install(DIRECTORY samples/ DESTINATION share/pomeseg/datasets/samples COMPONENT datasets
-        FILES_MATCHING PATTERN "*.pcd" PATTERN "*.json" PATTERN "*.py")
+# @brief Shipped data: scene presets for the simulator.
+install(DIRECTORY scenes/ DESTINATION share/pomeseg/datasets/scenes COMPONENT datasets
+        FILES_MATCHING PATTERN "*.json" PATTERN "*.md")

@@ -3,15 +3,17 @@ set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 add_library(pomeseg_widgets STATIC
   color_mode.cpp main_window.cpp offscreen_render_surface.cpp point_cloud_layer.cpp point_cloud_view.cpp
-  view_defaults.cpp vtk_message_log.cpp
+  scene_jobs.cpp view_defaults.cpp vtk_message_log.cpp
   ${PROJECT_SOURCE_DIR}/resources/pomeseg.qrc)
 add_library(pomeseg::widgets ALIAS pomeseg_widgets)
 target_include_directories(pomeseg_widgets PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(pomeseg_widgets
   PUBLIC pomeseg::core pomeseg::io Qt6::Widgets Qt6::Concurrent
-  PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
+  PRIVATE pomeseg::sim pomeseg::perception
+          VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
           VTK::InteractionStyle VTK::InteractionWidgets VTK::RenderingAnnotation VTK::RenderingFreeType)
 pomeseg_target_defaults(pomeseg_widgets)
+target_compile_definitions(pomeseg_widgets PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 # VTK's object factories (OpenGL2 render window, interactor styles, fonts) must be registered.
 vtk_module_autoinit(TARGETS pomeseg_widgets
   MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingAnnotation)

@@ -1,6 +1,7 @@
 #include "widgets/main_window.h"
 
 #include "engine/core/error.h"
+#include "engine/io/data_paths.h"
 #include "widgets/point_cloud_view.h"
 #include "widgets/view_defaults.h"
 
@@ -19,11 +20,13 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPlainTextEdit>
+#include <QProgressBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTreeWidget>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include <atomic>
 #include <cstdio>
 
 // The resource bundle lives in this static library: make sure the linker keeps and registers it.
@@ -42,7 +45,34 @@ QString formatVector(const Eigen::Vector3f& v) {
 
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+/// Forwards engine progress (any thread) to the status bar (GUI thread), at most ~30 updates/s.
+class MainWindow::ProgressRelay final : public core::ProgressSink {
+ public:
+  explicit ProgressRelay(MainWindow* window) : window_(window) {}
+  void report(std::string_view /*stage*/, double fraction, std::string_view message) override {
+    const qint64 now = QDateTime::currentMSecsSinceEpoch();
+    if (now - last_.load() < 33 && fraction < 1.0) {
+      return;
+    }
+    last_ = now;
+    const int percent = static_cast<int>(fraction * 100.0);
+    const QString text = QString::fromUtf8(message.data(), static_cast<qsizetype>(message.size()));
+    QMetaObject::invokeMethod(
+        window_, [w = window_, percent, text] {
+          if (w->isLoading()) {
+            w->progress_->setValue(percent);
+            w->progress_->setFormat(text.isEmpty() ? QStringLiteral("%p%") : text + QStringLiteral("  %p%"));
+          }
+        },
+        Qt::QueuedConnection);
+  }
+
+ private:
+  MainWindow* window_;
+  std::atomic<qint64> last_{0};
+};
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_unique<ProgressRelay>(this)) {
   initPomesegResources();
   setObjectName(QStringLiteral("MainWindow"));
   setWindowTitle(QStringLiteral("pomeseg"));
@@ -57,6 +87,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   statusBar()->addWidget(statusPoints_);
   statusBar()->addWidget(statusPick_, 1);
   statusBar()->addPermanentWidget(statusFrame_);
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 100);
+  progress_->setMaximumWidth(320);
+  progress_->setTextVisible(true);
+  progress_->hide();
+  statusBar()->addPermanentWidget(progress_);
+  datasets_ = QString::fromStdString(io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR).string());
 
   createActions();
   createMenus();
@@ -69,16 +106,24 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusFrame_->setText(low ? tr("Frame %1 ms (moving: reduced detail)").arg(ms, 0, 'f', 0)
                               : tr("Frame %1 ms").arg(ms, 0, 'f', 0));
   });
-  connect(&loader_, &QFutureWatcher<LoadResult>::finished, this, &MainWindow::onLoaded);
+  connect(&loader_, &QFutureWatcher<LoadedScene>::finished, this, &MainWindow::onLoaded);
 }
 
-MainWindow::~MainWindow() { loader_.waitForFinished(); }
+MainWindow::~MainWindow() {
+  jobStop_.request_stop();
+  loader_.waitForFinished();
+}
 
 void MainWindow::createActions() {
   openAction_ = new QAction(QIcon::fromTheme(QStringLiteral("document-open")), tr("&Open…"), this);
   openAction_->setShortcut(QKeySequence::Open);
   openAction_->setStatusTip(tr("Open a PCD or PLY point cloud"));
   connect(openAction_, &QAction::triggered, this, &MainWindow::chooseFileToOpen);
+
+  stopAction_ = new QAction(tr("S&top Loading"), this);
+  stopAction_->setShortcut(QKeySequence(Qt::Key_Escape));
+  stopAction_->setEnabled(false);
+  connect(stopAction_, &QAction::triggered, this, &MainWindow::stopJob);
 
   screenshotAction_ = new QAction(tr("Save &Screenshot…"), this);
   screenshotAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
@@ -140,6 +185,15 @@ void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(openAction_);
   recentMenu_ = file->addMenu(tr("Open &Recent"));
+  demoMenu_ = file->addMenu(tr("Simulated &Orchard"));
+  for (const QString& preset : {QStringLiteral("trellis-demo"), QStringLiteral("trellis-dense"), QStringLiteral("single-apple")}) {
+    demoMenu_->addAction(preset, this, [this, preset] {
+      DemoOptions options;
+      options.preset = preset;
+      openDemo(options);
+    });
+  }
+  file->addAction(stopAction_);
   file->addSeparator();
   file->addAction(screenshotAction_);
   file->addSeparator();
@@ -227,6 +281,7 @@ void MainWindow::saveSettings() const {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  jobStop_.request_stop();
   if (!batch_) {
     saveSettings();
   }
@@ -243,84 +298,79 @@ void MainWindow::setColorMode(ColorMode mode) {
 void MainWindow::setPointSize(double size) { view_->setPointSize(size); }
 
 void MainWindow::openFile(const QString& path) {
+  startJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
+           [path](const std::stop_token&, core::ProgressSink&) { return loadCloudFile(path); });
+}
+
+void MainWindow::openDemo(const DemoOptions& options) {
+  const std::filesystem::path datasets = datasets_.toStdString();
+  startJob(tr("Simulating a scan of %1").arg(options.preset), [options, datasets](const std::stop_token& stop, core::ProgressSink& sink) {
+    return simulateDemo(options, datasets, core::Progress(sink, "demo"), stop);
+  });
+}
+
+void MainWindow::stopJob() {
   if (isLoading()) {
-    reportError(tr("Busy"), tr("%1 is still loading; try again when it is shown.").arg(loadingFile_));
+    jobStop_.request_stop();
+    log(tr("Stopping %1…").arg(loadingFile_));
+  }
+}
+
+void MainWindow::startJob(const QString& what, std::function<LoadedScene(const std::stop_token&, core::ProgressSink&)> job) {
+  if (isLoading()) {
+    reportError(tr("Busy"), tr("%1 is still running; stop it (Esc) or wait until it is shown.").arg(loadingFile_));
     return;
   }
-  loadingFile_ = path;
+  loadingFile_ = what;
+  jobStop_ = std::stop_source();
   openAction_->setEnabled(false);
-  statusPoints_->setText(tr("Loading %1…").arg(QFileInfo(path).fileName()));
-  log(tr("Opening %1").arg(path));
-  loader_.setFuture(QtConcurrent::run([path]() -> LoadResult {
-    try {
-      return {std::make_shared<const io::LoadedCloud>(io::readCloud(path.toStdString())), {}};
-    } catch (const core::InputError& e) {
-      return {nullptr, QString::fromStdString(e.what())};
-    } catch (const std::bad_alloc&) {
-      return {nullptr, path + QStringLiteral(": not enough memory to load this file")};
-    } catch (const std::exception& e) {
-      return {nullptr, path + QStringLiteral(": ") + QString::fromStdString(e.what())};
-    }
-  }));
+  demoMenu_->setEnabled(false);
+  stopAction_->setEnabled(true);
+  progress_->setValue(0);
+  progress_->setFormat(what + QStringLiteral("…"));
+  progress_->show();
+  statusPoints_->setText(what + QStringLiteral("…"));
+  log(what);
+  loader_.setFuture(QtConcurrent::run([job = std::move(job), stop = jobStop_.get_token(), sink = relay_.get()] { return job(stop, *sink); }));
 }
 
 bool MainWindow::isLoading() const { return loader_.isRunning(); }
 
 void MainWindow::onLoaded() {
   openAction_->setEnabled(true);
-  const LoadResult result = loader_.result();
-  const QString path = loadingFile_;
+  demoMenu_->setEnabled(true);
+  stopAction_->setEnabled(false);
+  progress_->hide();
+  const LoadedScene scene = loader_.result();
   loadingFile_.clear();
-  if (!result.loaded) {
-    statusPoints_->setText(currentFile_.isEmpty() ? tr("No cloud") : statusPoints_->text());
-    reportError(tr("Cannot open file"), result.error);
-    emit loadFailed(path, result.error);
+  if (!scene.cloud) {
+    statusPoints_->setText(currentFile_.isEmpty() ? tr("No cloud") : tr("%1 points").arg(formatCount(view_->shownPoints())));
+    reportError(tr("Cannot open"), scene.error);
+    emit loadFailed(scene.source, scene.error);
     return;
   }
-  const io::LoadedCloud& loaded = *result.loaded;
-  currentFile_ = path;
-  // Organised sensor clouds are in the camera optical frame (y down); maps are z-up.
-  const UpAxis up = loaded.info.height > 1 ? UpAxis::MinusY : UpAxis::PlusZ;
-  upActions_[up == UpAxis::PlusZ ? 0 : 1]->setChecked(true);
-  // Share the cloud without copying: the aliasing pointer keeps the LoadedCloud alive.
-  view_->setCloud(std::shared_ptr<const core::PointCloud>(result.loaded, &result.loaded->cloud), up);
-  showCloudInfo(loaded);
-  for (const auto& w : loaded.warnings) {
-    log(tr("%1: %2").arg(QFileInfo(path).fileName(), QString::fromStdString(w)));
+  currentFile_ = scene.source;
+  upActions_[scene.up == UpAxis::PlusZ ? 0 : 1]->setChecked(true);
+  view_->setCloud(scene.cloud, scene.up);
+  showCloudInfo(scene);
+  for (const auto& w : scene.warnings) {
+    log(tr("%1: %2").arg(scene.title, w));
   }
   statusPoints_->setText(tr("%1 points").arg(formatCount(view_->shownPoints())));
-  setWindowTitle(tr("%1 — pomeseg").arg(QFileInfo(path).fileName()));
-  if (!batch_) {
-    addRecentFile(path);  // scripted runs (--screenshot) leave the user's settings alone
+  setWindowTitle(tr("%1 — pomeseg").arg(scene.title));
+  if (!batch_ && QFileInfo::exists(scene.source)) {
+    addRecentFile(scene.source);  // scripted runs (--screenshot) leave the user's settings alone
   }
-  log(tr("Loaded %1: %2 points").arg(path, formatCount(view_->shownPoints())));
-  emit loadFinished(path);
+  log(tr("Showing %1: %2 points").arg(scene.source, formatCount(view_->shownPoints())));
+  emit loadFinished(scene.source);
 }
 
-void MainWindow::showCloudInfo(const io::LoadedCloud& loaded) {
+void MainWindow::showCloudInfo(const LoadedScene& scene) {
   info_->clear();
-  const auto add = [this](const QString& key, const QString& value) {
+  for (const auto& [key, value] : scene.info) {
     auto* item = new QTreeWidgetItem(info_, {key, value});
     item->setToolTip(1, value);
-  };
-  const auto& info = loaded.info;
-  add(tr("File"), QString::fromStdString(info.path.filename().string()));
-  add(tr("Format"), QStringLiteral("%1 (%2)").arg(io::formatName(info.format), QString::fromStdString(info.encoding)));
-  add(tr("Points"), formatCount(info.points) +
-                        (info.height > 1 ? tr(" (organised %1 × %2)").arg(info.width).arg(info.height) : QString()));
-  add(tr("Shown"), formatCount(loaded.cloud.size()));
-  if (loaded.nonFinitePoints > 0) {
-    add(tr("NaN / infinite"), formatCount(loaded.nonFinitePoints));
   }
-  QStringList fields;
-  for (const auto& f : info.fields) {
-    fields << QString::fromStdString(f.name);
-  }
-  add(tr("Fields"), fields.join(QStringLiteral(" ")));
-  const auto b = loaded.cloud.bounds();
-  add(tr("Min"), formatVector(b.min));
-  add(tr("Max"), formatVector(b.max));
-  add(tr("Extent"), formatVector(b.extent()));
 }
 
 void MainWindow::showPicked(const PickedPoint& picked) {

@@ -1,16 +1,18 @@
 /// @brief MainWindow: pomeseg's main window (3D view, docks, menus, file loading, screenshots).
 #pragma once
 
-#include "engine/io/cloud_reader.h"
 #include "widgets/color_mode.h"
+#include "widgets/scene_jobs.h"
 
 #include <QFutureWatcher>
 #include <QMainWindow>
 #include <QPointer>
 #include <QString>
 
+#include <functional>
 #include <memory>
 #include <optional>
+#include <stop_token>
 
 class QAction;
 class QActionGroup;
@@ -18,6 +20,7 @@ class QDockWidget;
 class QLabel;
 class QMenu;
 class QPlainTextEdit;
+class QProgressBar;
 class QTreeWidget;
 
 namespace pomeseg::widgets {
@@ -25,8 +28,9 @@ namespace pomeseg::widgets {
 class PointCloudView;
 struct PickedPoint;
 
-/// The application window. Files load on a worker thread (QtConcurrent) and are handed to the
-/// GUI thread as shared_ptr<const PointCloud>; the window never blocks while a file loads.
+/// The application window. Files load, and scans are simulated, on a worker thread (QtConcurrent);
+/// results reach the GUI thread as shared_ptr<const PointCloud>; the window never blocks. One job
+/// runs at a time; closing the window stops it.
 ///
 /// In batch mode (`setBatchMode(true)`, used by `--screenshot`) errors go to stderr and end the
 /// application with a non-zero status instead of opening a dialog.
@@ -43,8 +47,15 @@ class MainWindow : public QMainWindow {
 
   /// Starts loading `path` in the background; loadFinished() or loadFailed() follows.
   void openFile(const QString& path);
+  /// Simulates a scan of a scene preset in the background and shows the merged views.
+  void openDemo(const DemoOptions& options = {});
+  /// Asks the running job to stop (a simulation stops within a view).
+  void stopJob();
   [[nodiscard]] bool isLoading() const;
+  /// The file path or simulation description of what is shown.
   [[nodiscard]] QString currentFile() const { return currentFile_; }
+  /// Where scene presets are found (defaults to the installed or source-tree datasets folder).
+  void setDatasetsDirectory(const QString& path) { datasets_ = path; }
 
   void setBatchMode(bool batch) { batch_ = batch; }
   /// Renders the view and writes it as PNG/JPEG (format from the suffix). Returns an error
@@ -72,8 +83,9 @@ class MainWindow : public QMainWindow {
   void createMenus();
   void createDocks();
   void restoreSettings();
+  void startJob(const QString& what, std::function<LoadedScene(const std::stop_token&, core::ProgressSink&)> job);
   void onLoaded();
-  void showCloudInfo(const io::LoadedCloud& loaded);
+  void showCloudInfo(const LoadedScene& scene);
   void showPicked(const PickedPoint& picked);
   void addRecentFile(const QString& path);
   void rebuildRecentMenu();
@@ -91,8 +103,11 @@ class MainWindow : public QMainWindow {
   QLabel* statusPoints_ = nullptr;
   QLabel* statusFrame_ = nullptr;
   QLabel* statusPick_ = nullptr;
+  QProgressBar* progress_ = nullptr;
 
   QAction* openAction_ = nullptr;
+  QAction* stopAction_ = nullptr;
+  QMenu* demoMenu_ = nullptr;
   QAction* screenshotAction_ = nullptr;
   QAction* quitAction_ = nullptr;
   QAction* resetCameraAction_ = nullptr;
@@ -106,11 +121,11 @@ class MainWindow : public QMainWindow {
   QMenu* recentMenu_ = nullptr;
   QMenu* viewMenu_ = nullptr;
 
-  struct LoadResult {
-    std::shared_ptr<const io::LoadedCloud> loaded;
-    QString error;
-  };
-  QFutureWatcher<LoadResult> loader_;
+  class ProgressRelay;
+  std::unique_ptr<ProgressRelay> relay_;
+  std::stop_source jobStop_;
+  QFutureWatcher<LoadedScene> loader_;
+  QString datasets_;
   QString loadingFile_;
   QString currentFile_;
   bool batch_ = false;

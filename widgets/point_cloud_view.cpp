@@ -191,8 +191,9 @@ void PointCloudView::resetCamera() {
   vtkCamera* camera = renderer_->GetActiveCamera();
   const core::Bounds b = layer_->bounds();
   const Eigen::Vector3d centre = b.empty() ? Eigen::Vector3d::Zero().eval() : b.center().cast<double>().eval();
-  // Base frame: look along +y from slightly above; camera frame: look along +z like the sensor.
-  const Eigen::Vector3d direction = upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 1.0, -0.35).normalized()
+  // Base frame: from behind the robot towards the scene (+x, the arm's forward), slightly from
+  // above; camera frame: along +z, as the sensor saw it.
+  const Eigen::Vector3d direction = upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(1.0, 0.0, -0.3).normalized()
                                                              : Eigen::Vector3d(0.0, 0.0, 1.0);
   const Eigen::Vector3d up = upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 0.0, 1.0) : Eigen::Vector3d(0.0, -1.0, 0.0);
   camera->SetFocalPoint(centre.data());

@@ -12,5 +12,9 @@ using CommandAction = std::function<int()>;
 
 /// Adds `info FILE`.
 void addInfoCommand(CLI::App& app, CommandAction& action);
+/// Adds `simulate (--preset NAME | --scene FILE) --views N --seed S --out DIR`.
+void addSimulateCommand(CLI::App& app, CommandAction& action);
+/// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
+void addRobotCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pomeseg::cli

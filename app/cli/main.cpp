@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
 
   cli::CommandAction action;
   cli::addInfoCommand(app, action);
+  cli::addSimulateCommand(app, action);
+  cli::addRobotCommand(app, action);
 
   if (argc > 1 && argv[1][0] != '-') {
     const std::string name = argv[1];

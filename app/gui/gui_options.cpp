@@ -2,8 +2,6 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
-#include <QDir>
-#include <QFileInfo>
 #include <QRegularExpression>
 
 namespace pomeseg::app {
@@ -16,7 +14,13 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
   const QCommandLineOption helpOption = parser.addHelpOption();
   const QCommandLineOption versionOption = parser.addVersionOption();
   const QCommandLineOption open(QStringLiteral("open"), QStringLiteral("Open a PCD or PLY point cloud."), QStringLiteral("FILE"));
-  const QCommandLineOption demo(QStringLiteral("demo"), QStringLiteral("Start on the built-in sample scene (the default)."));
+  const QCommandLineOption demo(QStringLiteral("demo"), QStringLiteral("Start on the simulated orchard (the default without a file)."));
+  const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("Scene of the simulated orchard: trellis-demo, trellis-dense, single-apple."),
+                                  QStringLiteral("NAME"), QStringLiteral("trellis-demo"));
+  const QCommandLineOption views(QStringLiteral("views"), QStringLiteral("Views of the simulated scan (1-50)."), QStringLiteral("N"),
+                                 QStringLiteral("5"));
+  const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("Seed of the simulated scene."), QStringLiteral("S"),
+                                QStringLiteral("1"));
   const QCommandLineOption screenshot(QStringLiteral("screenshot"),
                                       QStringLiteral("Render the view to OUT (.png or .jpg) and exit."), QStringLiteral("OUT"));
   const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Size of the 3D view in pixels (e.g. 800x600)."),
@@ -24,7 +28,7 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
   const QCommandLineOption color(QStringLiteral("color-mode"), QStringLiteral("rgb, height or uniform."), QStringLiteral("MODE"));
   const QCommandLineOption pointSize(QStringLiteral("point-size"), QStringLiteral("Point size in pixels (1-20)."),
                                      QStringLiteral("N"));
-  parser.addOptions({open, demo, screenshot, size, color, pointSize});
+  parser.addOptions({open, demo, preset, views, seed, screenshot, size, color, pointSize});
   parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("Point cloud to open (same as --open)."),
                                QStringLiteral("[FILE]"));
 
@@ -57,6 +61,23 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
     error = QStringLiteral("--demo and --open cannot be combined");
     return std::nullopt;
   }
+  options.preset = parser.value(preset);
+  if (options.preset != QStringLiteral("trellis-demo") && options.preset != QStringLiteral("trellis-dense") &&
+      options.preset != QStringLiteral("single-apple")) {
+    error = QStringLiteral("--preset '%1': expected trellis-demo, trellis-dense or single-apple").arg(options.preset);
+    return std::nullopt;
+  }
+  bool ok = false;
+  options.views = parser.value(views).toInt(&ok);
+  if (!ok || options.views < 1 || options.views > 50) {
+    error = QStringLiteral("--views '%1': expected a whole number 1..50").arg(parser.value(views));
+    return std::nullopt;
+  }
+  options.seed = parser.value(seed).toULongLong(&ok);
+  if (!ok) {
+    error = QStringLiteral("--seed '%1': expected a non-negative whole number").arg(parser.value(seed));
+    return std::nullopt;
+  }
   options.screenshot = parser.value(screenshot);
   if (parser.isSet(size)) {
     const auto match = QRegularExpression(QStringLiteral("^(\\d{1,5})x(\\d{1,5})$")).match(parser.value(size));
@@ -78,7 +99,7 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
     }
   }
   if (parser.isSet(pointSize)) {
-    bool ok = false;
+    ok = false;
     const double value = parser.value(pointSize).toDouble(&ok);
     if (!ok || value < 1.0 || value > 20.0) {
       error = QStringLiteral("--point-size '%1': expected a number 1..20").arg(parser.value(pointSize));
@@ -87,16 +108,6 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
     options.pointSize = value;
   }
   return options;
-}
-
-QString defaultSampleCloud() {
-  const QString name = QStringLiteral("samples/apple-trellis-sample.pcd");
-  const QString installed =
-      QDir(QCoreApplication::applicationDirPath()).absoluteFilePath(QStringLiteral("../share/pomeseg/datasets/") + name);
-  if (QFileInfo::exists(installed)) {
-    return QDir::cleanPath(installed);
-  }
-  return QStringLiteral(POMESEG_SOURCE_DATASETS_DIR "/") + name;
 }
 
 }  // namespace pomeseg::app

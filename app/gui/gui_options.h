@@ -13,7 +13,10 @@ namespace pomeseg::app {
 
 struct GuiOptions {
   QString openFile;    ///< --open FILE or the positional FILE
-  bool demo = false;   ///< --demo: the built-in sample scene
+  bool demo = false;   ///< --demo: the simulated orchard (also the default without a file)
+  QString preset = QStringLiteral("trellis-demo");  ///< --preset for the simulated orchard
+  int views = 5;                                    ///< --views
+  std::uint64_t seed = 1;                           ///< --seed
   QString screenshot;  ///< --screenshot OUT.png: render, save, exit
   QSize viewSize;      ///< --size WxH of the 3D view (screenshots default to 1024x768)
   std::optional<widgets::ColorMode> colorMode;
@@ -23,8 +26,5 @@ struct GuiOptions {
 /// Parses `arguments` (argv as strings). On error returns nullopt and sets `error` to one line;
 /// for --help / --version sets `exitNow` after printing.
 [[nodiscard]] std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString& error, bool& exitNow);
-
-/// The bundled sample cloud: installed share/pomeseg/datasets or, in a build tree, the source's.
-[[nodiscard]] QString defaultSampleCloud();
 
 }  // namespace pomeseg::app

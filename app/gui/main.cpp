@@ -63,7 +63,6 @@ int main(int argc, char** argv) {
   if (options->viewSize.isValid()) {
     window.view()->setFixedSize(options->viewSize);
   }
-  const QString file = options->openFile.isEmpty() ? app::defaultSampleCloud() : options->openFile;
 
   int status = 0;
   if (batch) {
@@ -81,7 +80,15 @@ int main(int argc, char** argv) {
     });
   }
   window.show();
-  window.openFile(file);
+  if (options->openFile.isEmpty()) {
+    widgets::DemoOptions demo;
+    demo.preset = options->preset;
+    demo.views = options->views;
+    demo.seed = options->seed;
+    window.openDemo(demo);
+  } else {
+    window.openFile(options->openFile);
+  }
   const int loopStatus = QApplication::exec();
   return batch ? status : loopStatus;
 }

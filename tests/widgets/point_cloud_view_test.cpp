@@ -57,9 +57,9 @@ TEST_F(PointCloudViewTest, ZUpConventionPutsPositiveZAtTheTop) {
   auto view = makeView(QSize(300, 300));
   auto cloud = std::make_shared<core::PointCloud>();
   for (int i = 0; i <= 100; ++i) {
-    for (int k = 0; k <= 100; ++k) {  // a vertical wall at y = 0: red above z = 0.5, blue below
+    for (int k = 0; k <= 100; ++k) {  // a vertical wall at x = 1 facing the robot: red above z = 0.5, blue below
       const float z = 0.01F * k;
-      cloud->points.emplace_back(0.01F * i, 0.F, z);
+      cloud->points.emplace_back(1.F, 0.01F * i, z);
       cloud->colors.push_back(z > 0.5F ? core::Rgb8{255, 0, 0} : core::Rgb8{0, 0, 255});
     }
   }

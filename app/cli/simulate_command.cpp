@@ -1,0 +1,108 @@
+// pomeseg-cli simulate: writes a simulated session (Sawyer + SR300 over a trellis scene).
+#include "app/cli/cli_output.h"
+#include "app/cli/commands.h"
+#include "engine/core/error.h"
+#include "engine/io/data_paths.h"
+#include "engine/sim/session_simulation.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+
+namespace pomeseg::cli {
+namespace {
+
+struct SimulateOptions {
+  std::string preset;
+  std::string scene;
+  int views = 5;
+  std::uint64_t seed = 1;
+  std::string out;
+  double fkErrorMm = 3.0;
+  double fkErrorDeg = 0.3;
+  bool noNoise = false;
+  bool overwrite = false;
+  bool json = false;
+  bool quiet = false;
+};
+
+class StderrProgress final : public core::ProgressSink {
+ public:
+  explicit StderrProgress(bool enabled) : enabled_(enabled) {}
+  void report(std::string_view /*stage*/, double fraction, std::string_view message) override {
+    if (enabled_) {
+      std::cerr << "\rpomeseg-cli: simulate " << static_cast<int>(std::lround(fraction * 100)) << "% " << message << "        "
+                << (fraction >= 1.0 ? "\n" : "") << std::flush;
+    }
+  }
+
+ private:
+  bool enabled_;
+};
+
+}  // namespace
+
+void addSimulateCommand(CLI::App& app, CommandAction& action) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Simulate a scan (Sawyer + SR300) of a trellis scene and write a session folder");
+  auto* preset = cmd->add_option("--preset", o->preset, "Scene preset: trellis-demo, trellis-dense, single-apple");
+  auto* scene = cmd->add_option("--scene", o->scene, "Scene file (JSON, see datasets/scenes/README.md)");
+  preset->excludes(scene);
+  cmd->add_option("--views", o->views, "Number of views")->capture_default_str()->check(CLI::Range(1, 200));
+  cmd->add_option("--seed", o->seed, "Seed for the scene layout, the sensor noise and the FK error")->capture_default_str();
+  cmd->add_option("--out", o->out, "Session folder to write")->required();
+  cmd->add_option("--fk-error-mm", o->fkErrorMm, "Error of the arm's reported camera position per view (mm)")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--fk-error-deg", o->fkErrorDeg, "Error of the arm's reported camera orientation per view (degrees)")
+      ->capture_default_str()->check(CLI::Range(0.0, 20.0));
+  cmd->add_flag("--no-noise", o->noNoise, "Render ideal depth and colour (no sensor noise)");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace a session already in --out");
+  cmd->add_flag("--json", o->json, "Print one JSON summary object on stdout");
+  cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
+  cmd->callback([o, &action] {
+    action = [o] {
+      if (o->preset.empty() && o->scene.empty()) {
+        o->preset = "trellis-demo";
+      }
+      const sim::SceneSpec spec = o->scene.empty() ? sim::loadPreset(o->preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR)) : sim::readSceneSpec(o->scene);
+      sim::SimulationOptions options;
+      options.views = o->views;
+      options.seed = o->seed;
+      options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
+      options.noise.enabled = !o->noNoise;
+      StderrProgress sink(!o->quiet && !o->json);
+      const auto start = std::chrono::steady_clock::now();
+      const sim::SimulatedSession session = sim::simulateSession(spec, options, core::Progress(sink, "simulate"));
+      sim::writeSimulatedSession(session, o->out, o->overwrite);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      for (const auto& w : session.warnings) {
+        printWarning(w);
+      }
+      int visible = 0;
+      for (const double f : session.visibleFractions) {
+        visible += f >= 0.25 ? 1 : 0;
+      }
+      if (o->json) {
+        printJsonLine({{"out", o->out},
+                       {"scene", spec.name},
+                       {"seed", o->seed},
+                       {"views", session.views.size()},
+                       {"apples", session.scene->apples.size()},
+                       {"apples_visible_25", visible},
+                       {"objects", session.scene->objects.size()},
+                       {"seconds", seconds}});
+      } else {
+        std::cout << "wrote " << o->out << ": " << session.views.size() << " views of '" << spec.name << "' (seed " << o->seed
+                  << "), " << session.scene->apples.size() << " apples (" << visible << " at least 25% visible), "
+                  << session.scene->objects.size() << " objects, in " << seconds << " s\n";
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace pomeseg::cli

@@ -1,0 +1,38 @@
+#include "engine/devices/simulated_camera.h"
+
+#include "engine/core/random.h"
+
+namespace pomeseg::devices {
+
+SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::shared_ptr<const sim::SimulatedArm> arm,
+                                 robot::CameraMount mount, sim::FkError fkError, std::uint64_t seed)
+    : sensor_(std::move(sensor)), arm_(std::move(arm)), mount_(mount), fkError_(fkError), seed_(seed) {}
+
+std::optional<RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop) {
+  if (stop.stop_requested()) {
+    return std::nullopt;
+  }
+  RgbdFrame frame;
+  frame.index = next_;
+  frame.stamp = arm_->time();
+  const robot::JointVector q = arm_->joints();
+  const core::Pose truth = robot::cameraPose(arm_->model(), q, mount_);
+  sim::RenderedFrame rendered = sensor_->render(truth, core::mix64(seed_ ^ (0x5A17ULL + static_cast<std::uint64_t>(next_))));
+  frame.color = std::move(rendered.color);
+  frame.depth = std::move(rendered.depth);
+  frame.labels = std::move(rendered.labels);
+  frame.intrinsics = sensor_->intrinsics();
+  frame.truePose = truth;
+  frame.reportedPose = sim::reportedPose(truth, fkError_, static_cast<std::uint64_t>(next_));
+  std::array<double, 7> joints{};
+  for (int k = 0; k < 7; ++k) {
+    joints[static_cast<std::size_t>(k)] = q[k];
+  }
+  frame.joints = joints;
+  ++next_;
+  return frame;
+}
+
+std::string SimulatedCamera::describe() const { return "simulated SR300 on the simulated Sawyer ('" + sensor_->scene()->name + "')"; }
+
+}  // namespace pomeseg::devices

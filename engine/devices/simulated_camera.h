@@ -1,0 +1,35 @@
+/// @brief SimulatedCamera: the simulated SR300 on the simulated Sawyer, as a CameraSource.
+#pragma once
+
+#include "engine/devices/camera_source.h"
+#include "engine/robot/kinematics.h"
+#include "engine/sim/simulated_arm.h"
+#include "engine/sim/sr300_simulator.h"
+
+#include <memory>
+
+namespace pomeseg::devices {
+
+/// Each grab() renders the scene from where the arm's camera is now; the reported pose carries
+/// the configured FK error. Never runs out.
+///
+/// Threading: as CameraSource; the arm may move concurrently (its joints are read once per grab).
+class SimulatedCamera final : public CameraSource {
+ public:
+  SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::shared_ptr<const sim::SimulatedArm> arm,
+                  robot::CameraMount mount = {}, sim::FkError fkError = {}, std::uint64_t seed = 1);
+
+  [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return sensor_->intrinsics(); }
+  [[nodiscard]] std::optional<RgbdFrame> grab(const std::stop_token& stop) override;
+  [[nodiscard]] std::string describe() const override;
+
+ private:
+  std::shared_ptr<const sim::Sr300Simulator> sensor_;
+  std::shared_ptr<const sim::SimulatedArm> arm_;
+  robot::CameraMount mount_;
+  sim::FkError fkError_;
+  std::uint64_t seed_;
+  int next_ = 0;
+};
+
+}  // namespace pomeseg::devices

@@ -1,0 +1,123 @@
+#include "engine/io/image_io.h"
+
+#include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+
+namespace pomeseg::io {
+namespace {
+
+void quietOpenCv() {
+  static std::once_flag once;
+  std::call_once(once, [] { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT); });
+}
+
+cv::Mat load(const std::filesystem::path& path) {
+  quietOpenCv();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw core::InputError(path.string(), "no such file");
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    throw core::InputError(path.string(), "is a directory, not an image");
+  }
+  if (std::filesystem::file_size(path, ec) == 0) {
+    throw core::InputError(path.string(), "empty file (0 bytes)");
+  }
+  cv::Mat image;
+  try {
+    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw core::InputError(path.string(), std::string("cannot decode image: ") + e.what());
+  }
+  if (image.empty()) {
+    throw core::InputError(path.string(), "not a readable image (truncated or not PNG/JPEG?)");
+  }
+  return image;
+}
+
+std::string describe(const cv::Mat& m) {
+  const int depth = m.depth();
+  const char* bits = depth == CV_8U ? "8-bit" : depth == CV_16U ? "16-bit" : depth == CV_32F ? "32-bit float" : "other-typed";
+  return std::string(bits) + " " + std::to_string(m.channels()) + "-channel";
+}
+
+void write(const std::filesystem::path& path, const cv::Mat& mat) {
+  quietOpenCv();
+  replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
+    std::vector<uchar> bytes;
+    if (!cv::imencode(".png", mat, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+      throw core::InputError(path.string(), "cannot encode PNG");
+    }
+    FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (f == nullptr) {
+      throw core::InputError(path.string(), "cannot create file");
+    }
+    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    const bool closed = std::fclose(f) == 0;
+    if (!ok || !closed) {
+      throw core::InputError(path.string(), "cannot write (disk full?)");
+    }
+  });
+}
+
+}  // namespace
+
+core::ImageRgb8 readColorImage(const std::filesystem::path& path) {
+  cv::Mat m = load(path);
+  if (m.depth() != CV_8U) {
+    throw core::InputError(path.string(), "colour images must be 8-bit per channel, this is a " + describe(m) + " image");
+  }
+  cv::Mat rgb;
+  switch (m.channels()) {
+    case 1: cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB); break;
+    case 3: cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB); break;
+    case 4: cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB); break;
+    default: throw core::InputError(path.string(), "unsupported colour image: " + describe(m));
+  }
+  core::ImageRgb8 image(rgb.cols, rgb.rows, 3);
+  for (int v = 0; v < rgb.rows; ++v) {
+    std::memcpy(&image.at(0, v), rgb.ptr(v), static_cast<std::size_t>(rgb.cols) * 3);
+  }
+  return image;
+}
+
+core::ImageU16 readU16Image(const std::filesystem::path& path) {
+  const cv::Mat m = load(path);
+  if (m.depth() != CV_16U || m.channels() != 1) {
+    throw core::InputError(path.string(), "expected a 16-bit single-channel image, this is a " + describe(m) + " image");
+  }
+  core::ImageU16 image(m.cols, m.rows, 1);
+  for (int v = 0; v < m.rows; ++v) {
+    std::memcpy(&image.at(0, v), m.ptr(v), static_cast<std::size_t>(m.cols) * 2);
+  }
+  return image;
+}
+
+void writeColorPng(const std::filesystem::path& path, const core::ImageRgb8& image) {
+  if (image.channels != 3 || image.data.size() != image.pixels() * 3) {
+    throw core::InputError(path.string(), "refusing to write an inconsistent RGB image");
+  }
+  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  write(path, bgr);
+}
+
+void writeU16Png(const std::filesystem::path& path, const core::ImageU16& image) {
+  if (image.channels != 1 || image.data.size() != image.pixels()) {
+    throw core::InputError(path.string(), "refusing to write an inconsistent 16-bit image");
+  }
+  const cv::Mat m(image.height, image.width, CV_16UC1, const_cast<std::uint16_t*>(image.data.data()));
+  write(path, m);
+}
+
+}  // namespace pomeseg::io

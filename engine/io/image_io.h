@@ -1,0 +1,23 @@
+/// @brief PNG reading and writing for colour (8-bit RGB) and 16-bit single-channel images (depth, labels).
+#pragma once
+
+#include "engine/core/image.h"
+
+#include <filesystem>
+
+namespace pomeseg::io {
+
+/// Reads an 8-bit colour image (grey and RGBA are converted to RGB). Throws core::InputError
+/// naming the file when it is missing, undecodable, or not 8-bit.
+[[nodiscard]] core::ImageRgb8 readColorImage(const std::filesystem::path& path);
+
+/// Reads a 16-bit single-channel PNG (depth in raw units, or instance labels). 8-bit or
+/// multi-channel images are rejected with a message that says so.
+[[nodiscard]] core::ImageU16 readU16Image(const std::filesystem::path& path);
+
+/// Writes RGB as an 8-bit PNG, atomically (temporary file + rename).
+void writeColorPng(const std::filesystem::path& path, const core::ImageRgb8& image);
+/// Writes a 16-bit single-channel PNG, atomically.
+void writeU16Png(const std::filesystem::path& path, const core::ImageU16& image);
+
+}  // namespace pomeseg::io

@@ -1,0 +1,29 @@
+/// @brief Back-projection of an RGB-D frame (depth + aligned colour + intrinsics) to a coloured point cloud.
+#pragma once
+
+#include "engine/core/image.h"
+#include "engine/core/intrinsics.h"
+#include "engine/core/point_cloud.h"
+#include "engine/core/pose.h"
+
+#include <limits>
+#include <optional>
+
+namespace pomeseg::perception {
+
+struct BackProjectionOptions {
+  double minDepth = 0.0;  ///< m; nearer pixels are skipped
+  double maxDepth = std::numeric_limits<double>::infinity();
+  int stride = 1;         ///< use every stride-th pixel in u and v
+};
+
+/// Pixels with depth 0 are skipped. Without `pose` the cloud is in the camera optical frame;
+/// with it, in the pose's frame (base). `color` (if given) must match the depth size; `labels`
+/// (if given) become the "label" field; `view` (if >= 0) becomes the "view" field.
+/// Throws core::InputError when sizes or intrinsics do not fit.
+[[nodiscard]] core::PointCloud backProject(const core::ImageU16& depth, const core::ImageRgb8* color,
+                                           const core::CameraIntrinsics& intrinsics, const std::optional<core::Pose>& pose = {},
+                                           const core::ImageU16* labels = nullptr, int view = -1,
+                                           const BackProjectionOptions& options = {});
+
+}  // namespace pomeseg::perception

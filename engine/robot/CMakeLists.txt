@@ -1,0 +1,3 @@
+pomeseg_engine_module(robot
+  SOURCES sawyer.cpp kinematics.cpp inverse_kinematics.cpp joint_trajectory.cpp
+  PUBLIC_DEPS pomeseg::core)

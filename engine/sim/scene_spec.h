@@ -1,0 +1,71 @@
+/// @brief SceneSpec: the JSON description of a simulated trellis scene (presets in datasets/scenes/).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pomeseg::sim {
+
+/// An apple placed by hand (e.g. the single-apple preset).
+struct AppleSpec {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.04;
+  std::string color = "red";  ///< red, bicolour, green
+};
+
+/// Parameters of the procedural trellis. Units: metres, base frame (x forward from the robot, z up).
+/// Every field has a default; a scene file overrides what it names. See datasets/scenes/README.md.
+struct SceneSpec {
+  std::string name = "custom";
+  std::string description;
+  // The trellis section: the wire plane at x = planeX, spanning y in centerY ± width/2 and
+  // z in bottomZ .. bottomZ + height.
+  bool trellis = true;
+  double planeX = 0.9;
+  double centerY = 0.0;
+  double width = 1.5;
+  double height = 1.5;
+  double bottomZ = -0.4;
+  int wires = 4;
+  bool posts = true;
+  int trees = 3;
+  // Apples on the canopy's camera side.
+  int appleCount = 25;
+  double clusterProbability = 0.35;  ///< chance that a fruiting spur carries a touching cluster
+  int clusterMin = 2;
+  int clusterMax = 5;
+  double radiusMin = 0.035;
+  double radiusMax = 0.045;
+  double ellipticity = 0.08;  ///< relative difference between the apple's axes
+  double redShare = 0.45;
+  double bicolourShare = 0.35;
+  double greenShare = 0.20;
+  // Leaves: thin oriented ellipses around branches.
+  int leafCount = 1200;
+  double leafLengthMin = 0.05;
+  double leafLengthMax = 0.09;
+  double leafAspectMin = 0.38;
+  double leafAspectMax = 0.55;
+  double leafSpread = 0.12;
+  // Background.
+  double groundZ = -0.92;
+  double wallX = 2.8;
+  std::vector<AppleSpec> extraApples;
+};
+
+/// Parses a scene file's JSON text. Throws core::InputError naming `source` and the bad field.
+[[nodiscard]] SceneSpec parseSceneSpec(const std::string& json, const std::string& source);
+/// Reads a scene file.
+[[nodiscard]] SceneSpec readSceneSpec(const std::filesystem::path& path);
+/// The JSON of a spec (round-trips through parseSceneSpec).
+[[nodiscard]] std::string sceneSpecToJson(const SceneSpec& spec);
+
+/// Names of the shipped presets: trellis-demo, trellis-dense, single-apple.
+[[nodiscard]] const std::vector<std::string>& presetNames();
+/// The preset file `name`.json in `datasetsDir`/scenes. Throws InputError for unknown names.
+[[nodiscard]] SceneSpec loadPreset(const std::string& name, const std::filesystem::path& datasetsDir);
+
+}  // namespace pomeseg::sim

@@ -1,0 +1,120 @@
+#include "engine/sim/session_simulation.h"
+
+#include "engine/core/error.h"
+#include "engine/core/random.h"
+#include "engine/io/atomic_file.h"
+#include "engine/session/session_writer.h"
+#include "engine/sim/trellis_generator.h"
+#include "engine/sim/visibility.h"
+
+#include <fstream>
+
+namespace pomeseg::sim {
+
+SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions& options, const core::Progress& progress,
+                                 const std::stop_token& stop) {
+  SimulatedSession result;
+  result.spec = spec;
+  result.options = options;
+  progress.report(0.0, "generating the scene");
+  auto scene = std::make_shared<const Scene>(generateScene(spec, options.seed));
+  result.scene = scene;
+  const Sr300Simulator camera(scene, options.intrinsics, options.noise);
+  core::throwIfStopRequested(stop);
+
+  progress.report(0.05, "planning scan views");
+  const robot::SawyerModel model;
+  SimulatedArm arm(model);
+  const std::vector<ScanView> plan = planScanViews(spec, options.pattern, options.views, model, options.mount, arm.joints(),
+                                                   result.warnings, stop);
+  double clock = 0.0;
+  std::vector<core::Pose> cameras;
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    core::throwIfStopRequested(stop);
+    progress.report(0.1 + 0.8 * static_cast<double>(i) / plan.size(), "view " + std::to_string(i + 1) + " of " + std::to_string(plan.size()));
+    SimulatedView view;
+    view.index = static_cast<int>(i);
+    const robot::JointTrajectory move = robot::straightLineTrajectory(model, arm.joints(), plan[i].joints, options.speedScale);
+    view.move = arm.execute(move, stop);
+    if (view.move.code == ExecutionCode::Preempted) {
+      throw core::Cancelled{};
+    }
+    if (!view.move.ok()) {
+      throw core::InputError("simulation", "the arm could not reach view " + std::to_string(i) + ": " + view.move.reason);
+    }
+    clock += view.move.duration + options.settleTime;
+    view.stamp = clock;
+    view.joints = arm.joints();
+    view.truePose = robot::cameraPose(model, view.joints, options.mount);
+    view.reportedPose = reportedPose(view.truePose, options.fkError, i);
+    view.frame = camera.render(view.truePose, core::mix64(options.seed ^ (0x5A17ULL + i)), options.threads);
+    cameras.push_back(view.truePose);
+    result.views.push_back(std::move(view));
+  }
+  progress.report(0.92, "computing apple visibility");
+  result.visibleFractions = appleVisibleFractions(camera.caster(), options.intrinsics, cameras, options.noise.minRange,
+                                                  options.noise.maxRange);
+  progress.report(1.0, "done");
+  return result;
+}
+
+void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::path& directory, bool overwrite) {
+  session::SessionWriter writer(directory, s.options.intrinsics, overwrite);
+  for (const SimulatedView& view : s.views) {
+    session::Frame frame;
+    frame.info.index = view.index;
+    frame.info.stamp = view.stamp;
+    std::array<double, 7> joints{};
+    for (int k = 0; k < 7; ++k) {
+      joints[static_cast<std::size_t>(k)] = view.joints[k];
+    }
+    frame.info.joints = joints;
+    frame.color = view.frame.color;
+    frame.depth = view.frame.depth;
+    frame.labels = view.frame.labels;
+    frame.reportedPose = view.reportedPose;
+    writer.add(frame);
+  }
+  writer.finish({{"source", "pomeseg simulator (Sawyer + SR300)"}, {"scene", s.spec.name}, {"seed", s.options.seed}});
+
+  session::SceneGroundTruth truth;
+  for (std::size_t i = 0; i < s.scene->apples.size(); ++i) {
+    const AppleTruth& a = s.scene->apples[i];
+    truth.apples.push_back({a.instanceId, a.center, a.radius, s.visibleFractions.empty() ? 0.0 : s.visibleFractions[i], a.cluster});
+  }
+  for (const SceneObject& o : s.scene->objects) {
+    truth.instances.push_back({o.instanceId, className(o.cls)});
+  }
+  for (const SimulatedView& view : s.views) {
+    truth.truePoses.push_back(view.truePose);
+  }
+  const SensorNoise& n = s.options.noise;
+  truth.metadata = {
+      {"scene", s.spec.name},
+      {"seed", s.options.seed},
+      {"fk_error", {{"translation_m", s.options.fkError.translation}, {"rotation_rad", s.options.fkError.rotation}}},
+      {"noise",
+       {{"enabled", n.enabled},
+        {"depth_sigma", "k * z^2"},
+        {"k_per_m", n.depthNoiseK},
+        {"range_m", {n.minRange, n.maxRange}},
+        {"edge_threshold_m", n.edgeThreshold},
+        {"flying_pixel_probability", n.flyingPixelProbability},
+        {"flying_reach_out_of_range_m", n.flyingReachOutOfRange},
+        {"edge_dropout_probability", n.edgeDropoutProbability},
+        {"grazing_dropout_deg", {n.grazingStartDeg, n.grazingEndDeg}},
+        {"dark_luminance", n.darkLuminance},
+        {"random_dropout", n.randomDropout},
+        {"color_sigma", n.colorSigma},
+        {"exposure_jitter", n.exposureJitter}}}};
+  session::writeSceneGroundTruth(directory, truth);
+  io::replaceFileAtomically(directory / "scene.json", [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp);
+    out << sceneSpecToJson(s.spec) << '\n';
+    if (!out) {
+      throw core::InputError((directory / "scene.json").string(), "cannot write");
+    }
+  });
+}
+
+}  // namespace pomeseg::sim

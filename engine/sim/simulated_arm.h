@@ -1,0 +1,90 @@
+/// @brief SimulatedArm: a Sawyer that executes joint trajectories with the Intera JTAS's semantics.
+#pragma once
+
+#include "engine/core/pose.h"
+#include "engine/robot/joint_trajectory.h"
+#include "engine/robot/sawyer.h"
+
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <stop_token>
+#include <string>
+
+namespace pomeseg::sim {
+
+/// Tolerances of the Intera joint trajectory action server (dynamic_reconfigure defaults) and
+/// the simulated joint servo.
+struct JtasOptions {
+  double controlRate = 100.0;             ///< Hz: interpolation and servo rate
+  double startTolerance = 0.2;            ///< rad: the first point must be this close to the state
+  double pathTolerance = 0.2;             ///< rad: largest allowed tracking error on any joint
+  double goalTime = 0.1;                  ///< s after the last point to come to rest
+  double stoppedVelocityTolerance = 0.25; ///< rad/s: "at rest"
+  double goalTolerance = -1.0;            ///< rad; negative disables the final position check (default)
+  double servoBandwidth = 30.0;           ///< rad/s: critically damped tracking of the interpolated command
+};
+
+enum class ExecutionCode { Succeeded, InvalidJoints, InvalidGoal, PathToleranceViolated, GoalToleranceViolated, Preempted };
+[[nodiscard]] const char* executionCodeName(ExecutionCode code);
+
+struct ExecutionResult {
+  ExecutionCode code = ExecutionCode::InvalidGoal;
+  std::string reason;          ///< empty on success
+  double duration = 0.0;       ///< simulated seconds spent moving
+  double maxPathError = 0.0;   ///< rad, largest tracking error seen
+  robot::JointVector finalJoints = robot::JointVector::Zero();
+  [[nodiscard]] bool ok() const { return code == ExecutionCode::Succeeded; }
+};
+
+/// Called at every control step with the simulated time and joints.
+using ArmStateCallback = std::function<void(double time, const robot::JointVector& joints)>;
+
+/// Threading: execute() runs on the calling thread (one trajectory at a time); joints(),
+/// velocities() and time() may be called from any thread while it runs.
+class SimulatedArm {
+ public:
+  explicit SimulatedArm(robot::SawyerModel model = {}, JtasOptions options = {},
+                        robot::JointVector initial = *robot::SawyerModel::namedPose("neutral"));
+
+  [[nodiscard]] robot::JointVector joints() const;
+  [[nodiscard]] robot::JointVector velocities() const;
+  [[nodiscard]] double time() const;
+  [[nodiscard]] const robot::SawyerModel& model() const { return model_; }
+  [[nodiscard]] const JtasOptions& options() const { return options_; }
+
+  /// Puts the arm at rest at q (set-up and tests). Throws core::InputError outside the limits.
+  void setJoints(const robot::JointVector& q);
+
+  /// Why the server would reject `trajectory` before moving (names, times, values, limits, start
+  /// state), or nullopt when it is acceptable.
+  [[nodiscard]] std::optional<std::pair<ExecutionCode, std::string>> validate(const robot::JointTrajectory& trajectory) const;
+
+  /// Executes like the JTAS: quintic interpolation through the points at the control rate, a
+  /// servo that tracks the command within the velocity and acceleration limits, abort when the
+  /// tracking error exceeds the path tolerance, success once at rest within goal_time after the
+  /// last point. A stop request decelerates to rest and ends with Preempted.
+  /// `realTimeFactor` > 0 paces the simulation against the wall clock (1 = real time).
+  ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop = {},
+                          const ArmStateCallback& onStep = {}, double realTimeFactor = 0.0);
+
+ private:
+  robot::SawyerModel model_;
+  JtasOptions options_;
+  mutable std::mutex mutex_;
+  robot::JointVector q_;
+  robot::JointVector v_ = robot::JointVector::Zero();
+  double time_ = 0.0;
+};
+
+/// Forward-kinematics error the arm's reported camera pose carries (calibration, flex): each view
+/// is perturbed by `translation` metres in a random direction and `rotation` radians about a
+/// random axis, drawn from (seed, view). Zero by default.
+struct FkError {
+  double translation = 0.0;
+  double rotation = 0.0;
+  std::uint64_t seed = 1;
+};
+[[nodiscard]] core::Pose reportedPose(const core::Pose& truePose, const FkError& error, std::uint64_t view);
+
+}  // namespace pomeseg::sim

@@ -1,0 +1,168 @@
+#include "engine/sim/sr300_simulator.h"
+
+#include "engine/core/random.h"
+#include "engine/sim/materials.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <thread>
+#include <vector>
+
+namespace pomeseg::sim {
+namespace {
+
+/// Per-pixel result of the geometry pass.
+struct Sample {
+  float z = 0.F;          ///< noise-free depth along the optical axis (m), 0 when no hit
+  float cosIncidence = 1.F;
+  float luminance = 1.F;
+  std::uint16_t label = 0;
+  std::array<float, 3> rgb{};  ///< shaded linear colour
+};
+
+float ramp(float x, float lo, float hi) { return std::clamp((x - lo) / (hi - lo), 0.F, 1.F); }
+
+template <typename Fn>
+void parallelRows(int height, int threads, Fn&& fn) {
+  const int workers = std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+  if (workers == 1) {
+    for (int v = 0; v < height; ++v) {
+      fn(v);
+    }
+    return;
+  }
+  std::vector<std::jthread> pool;
+  pool.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w) {
+    pool.emplace_back([&, w] {
+      for (int v = w; v < height; v += workers) {
+        fn(v);
+      }
+    });
+  }
+}
+
+}  // namespace
+
+std::uint8_t linearToSrgb8(float x) {
+  x = std::clamp(x, 0.F, 1.F);
+  const float s = x <= 0.0031308F ? 12.92F * x : 1.055F * std::pow(x, 1.F / 2.4F) - 0.055F;
+  return static_cast<std::uint8_t>(std::lround(s * 255.F));
+}
+
+Sr300Simulator::Sr300Simulator(std::shared_ptr<const Scene> scene, core::CameraIntrinsics intrinsics, SensorNoise noise)
+    : scene_(std::move(scene)), caster_(*scene_), intrinsics_(std::move(intrinsics)), noise_(noise) {}
+
+RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t frameSeed, int threads) const {
+  const int w = intrinsics_.width;
+  const int h = intrinsics_.height;
+  const Scene& scene = *scene_;
+  std::vector<Sample> samples(static_cast<std::size_t>(w) * h);
+  const Eigen::Matrix3f rotation = camera.linear().cast<float>();
+  const Eigen::Vector3f origin = camera.translation().cast<float>();
+  const Eigen::Vector3f sun = scene.sunDirection.normalized();
+  core::Rng frameRng(frameSeed);
+  const float exposure = noise_.enabled ? static_cast<float>(1.0 + frameRng.normal(0.0, noise_.exposureJitter)) : 1.F;
+
+  // Pass 1: geometry and shading, one ray per pixel centre.
+  parallelRows(h, threads, [&](int v) {
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector3f rayCam = intrinsics_.ray(u, v).cast<float>().normalized();
+      Ray ray;
+      ray.origin = origin;
+      ray.direction = rotation * rayCam;
+      Sample& s = samples[static_cast<std::size_t>(v) * w + u];
+      const auto hit = caster_.intersect(ray);
+      if (!hit) {
+        s.rgb = {scene.skyColor.x(), scene.skyColor.y(), scene.skyColor.z()};
+        s.luminance = luminance(scene.skyColor);
+        continue;
+      }
+      const SceneObject& object = scene.objects[hit->object];
+      const Eigen::Vector3f a = albedo(object.material, hit->point, hit->local, hit->normal);
+      const float diffuse = std::max(0.F, hit->normal.dot(sun));
+      const float headlight = std::max(0.F, -hit->normal.dot(ray.direction));
+      const Eigen::Vector3f lit = a * (0.38F + 0.55F * diffuse + 0.22F * headlight) * exposure;
+      s.rgb = {lit.x(), lit.y(), lit.z()};
+      s.z = hit->t * rayCam.z();
+      s.cosIncidence = headlight;
+      s.luminance = luminance(a);
+      s.label = object.instanceId;
+    }
+  });
+
+  RenderedFrame frame;
+  frame.color = core::ImageRgb8(w, h, 3);
+  frame.depth = core::ImageU16(w, h, 1);
+  frame.labels = core::ImageU16(w, h, 1);
+  frame.trueDepth = core::ImageF32(w, h, 1);
+  const double unit = intrinsics_.depthScale;
+  const auto depthAt = [&](int u, int v) { return samples[static_cast<std::size_t>(v) * w + u].z; };
+
+  // Pass 2: the sensor. Every pixel draws from its own stream, so threads cannot change results.
+  parallelRows(h, threads, [&](int v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const Sample& s = samples[i];
+      core::Rng rng = core::Rng::stream(frameSeed, i);
+      frame.labels.data[i] = s.label;
+      frame.trueDepth.data[i] = s.z;
+      for (int c = 0; c < 3; ++c) {
+        const double noisy = linearToSrgb8(s.rgb[static_cast<std::size_t>(c)]) + (noise_.enabled ? rng.normal(0.0, noise_.colorSigma) : 0.0);
+        frame.color.data[3 * i + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::clamp(std::lround(noisy), 0L, 255L));
+      }
+      if (s.z <= 0.F) {
+        continue;
+      }
+      double z = s.z;
+      if (noise_.enabled) {
+        // Edges: the largest jump to a 4-neighbour (a missing neighbour counts as far background).
+        float farther = s.z;
+        float jump = 0.F;
+        for (const auto& [du, dv] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+          if (u + du < 0 || v + dv < 0 || u + du >= w || v + dv >= h) {
+            continue;
+          }
+          const float nz = depthAt(u + du, v + dv);
+          // A neighbour with no return (nothing hit, or beyond the range) mixes only a little:
+          // the far pattern is too faint to pull the depth far.
+          const bool noReturn = nz <= 0.F || nz > static_cast<float>(noise_.maxRange);
+          const float d = noReturn ? 10.F : nz - s.z;
+          if (d > jump) {
+            jump = d;
+            farther = noReturn ? s.z + static_cast<float>(noise_.flyingReachOutOfRange) : nz;
+          }
+        }
+        if (jump > noise_.edgeThreshold) {
+          const double roll = rng.uniform();
+          if (roll < noise_.edgeDropoutProbability) {
+            continue;
+          }
+          if (roll < noise_.edgeDropoutProbability + noise_.flyingPixelProbability) {
+            z += rng.uniform(0.15, 0.85) * (farther - s.z);  // a mixed ("flying") pixel
+          }
+        }
+        const float incidence = std::acos(std::clamp(s.cosIncidence, 0.F, 1.F)) * 180.F / std::numbers::pi_v<float>;
+        if (rng.uniform() < ramp(incidence, static_cast<float>(noise_.grazingStartDeg), static_cast<float>(noise_.grazingEndDeg))) {
+          continue;
+        }
+        if (s.luminance < noise_.darkLuminance && rng.uniform() < 0.9 * (1.0 - s.luminance / noise_.darkLuminance)) {
+          continue;
+        }
+        if (rng.uniform() < noise_.randomDropout) {
+          continue;
+        }
+        z += rng.normal(0.0, noise_.depthNoiseK * z * z);
+      }
+      if (z < noise_.minRange || z > noise_.maxRange) {
+        continue;
+      }
+      frame.depth.data[i] = static_cast<std::uint16_t>(std::clamp(std::lround(z / unit), 1L, 65535L));
+    }
+  });
+  return frame;
+}
+
+}  // namespace pomeseg::sim

@@ -1,0 +1,68 @@
+/// @brief Sr300Simulator: renders aligned colour, depth (SR300 units) and instance labels with a sensor noise model.
+#pragma once
+
+#include "engine/core/image.h"
+#include "engine/core/intrinsics.h"
+#include "engine/core/pose.h"
+#include "engine/sim/ray_caster.h"
+#include "engine/sim/scene.h"
+
+#include <cstdint>
+#include <memory>
+
+namespace pomeseg::sim {
+
+/// The noise model. Defaults follow ../shared/reference/sr300.md and are documented in
+/// docs/simulator.md; `enabled = false` renders ideal data (tests, ground truth).
+struct SensorNoise {
+  bool enabled = true;
+  double depthNoiseK = 0.006;   ///< σ_z = k·z² (1/m): 0.54 mm at 0.3 m, 1.5 mm at 0.5 m, 6 mm at 1 m
+  double minRange = 0.2;        ///< m: nearer surfaces give no depth
+  double maxRange = 1.5;        ///< m: farther surfaces give no depth
+  double edgeThreshold = 0.02;  ///< m: depth jump to a 4-neighbour that makes a pixel an edge pixel
+  double flyingPixelProbability = 0.2;   ///< edge pixels whose depth mixes fore- and background
+  double edgeDropoutProbability = 0.25;  ///< edge pixels that lose their depth
+  double flyingReachOutOfRange = 0.08;   ///< m a flying pixel can trail towards out-of-range background
+  double grazingStartDeg = 70.0;         ///< incidence where dropouts start ...
+  double grazingEndDeg = 86.0;           ///< ... and where every pixel drops out
+  double darkLuminance = 0.03;           ///< albedo luminance below which depth starts to drop out
+  double randomDropout = 0.002;          ///< everywhere
+  double colorSigma = 2.5;               ///< 8-bit units, per channel
+  double exposureJitter = 0.03;          ///< relative, per frame
+};
+
+/// One rendered frame. `depth` is in raw units of `intrinsics.depthScale` (0 = no depth);
+/// `labels` holds instance ids (0 = no object hit); `trueDepth` is the noise-free z in metres
+/// (0 where no surface), kept for evaluation.
+struct RenderedFrame {
+  core::ImageRgb8 color;
+  core::ImageU16 depth;
+  core::ImageU16 labels;
+  core::ImageF32 trueDepth;
+};
+
+/// Threading: render() is const and may run concurrently; it uses `threads` worker threads itself
+/// (0 = all cores). Results do not depend on the thread count.
+class Sr300Simulator {
+ public:
+  Sr300Simulator(std::shared_ptr<const Scene> scene, core::CameraIntrinsics intrinsics, SensorNoise noise = {});
+
+  /// Renders from the camera optical frame `camera` (in base). `frameSeed` drives every random draw.
+  [[nodiscard]] RenderedFrame render(const core::Pose& camera, std::uint64_t frameSeed, int threads = 0) const;
+
+  [[nodiscard]] const core::CameraIntrinsics& intrinsics() const { return intrinsics_; }
+  [[nodiscard]] const SensorNoise& noise() const { return noise_; }
+  [[nodiscard]] const RayCaster& caster() const { return caster_; }
+  [[nodiscard]] const std::shared_ptr<const Scene>& scene() const { return scene_; }
+
+ private:
+  std::shared_ptr<const Scene> scene_;
+  RayCaster caster_;
+  core::CameraIntrinsics intrinsics_;
+  SensorNoise noise_;
+};
+
+/// linear 0..1 -> sRGB 8-bit.
+[[nodiscard]] std::uint8_t linearToSrgb8(float linear);
+
+}  // namespace pomeseg::sim
