@@ -1,4 +1,13 @@
-# @brief Benchmarks (Google Benchmark). Run them under xvfb-run -a when they render.
+# @brief Benchmarks (Google Benchmark). Run the GUI ones under xvfb-run -a.
+add_executable(pomeseg-bench-sim sim/render_bench.cpp)
+target_link_libraries(pomeseg-bench-sim PRIVATE pomeseg::sim benchmark::benchmark)
+target_compile_definitions(pomeseg-bench-sim PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
+pomeseg_target_defaults(pomeseg-bench-sim)
+if(POMESEG_BUILD_TESTS)
+  add_test(NAME bench_sim_smoke COMMAND pomeseg-bench-sim --benchmark_filter=BM_RenderTrellisDemo/2 --benchmark_min_time=0.01)
+  set_tests_properties(bench_sim_smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+endif()
+
 if(POMESEG_BUILD_GUI)
   set(CMAKE_AUTOMOC ON)
   add_executable(pomeseg-bench-view widgets/point_cloud_view_bench.cpp)

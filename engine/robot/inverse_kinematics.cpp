@@ -94,7 +94,9 @@ IkResult solveIk(const SawyerModel& model, const Eigen::Isometry3d& target, cons
     starts.push_back(q);
   }
   const JointVector reference = seeds.empty() ? *SawyerModel::namedPose("neutral") : seeds.front();
-  const JointVector preferred = 0.5 * (lo + hi);
+  // The redundancy keeps the arm near the caller's posture (small moves between views); with no
+  // seed, near neutral.
+  const JointVector preferred = reference.cwiseMax(lo).cwiseMin(hi);
 
   double bestDistance = std::numeric_limits<double>::infinity();
   double bestError = std::numeric_limits<double>::infinity();

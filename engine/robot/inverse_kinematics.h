@@ -21,7 +21,7 @@ struct IkOptions {
   std::uint64_t rngSeed = 1;
   double limitMargin = 0.02;           ///< rad kept from every joint limit
   double damping = 0.05;               ///< Levenberg-Marquardt damping (grows when a step fails)
-  /// Weight of the null-space pull toward the preferred posture (the redundancy of the 7th joint).
+  /// Weight of the null-space pull toward the first seed's posture (the 7th joint's redundancy).
   double nullSpaceGain = 0.1;
 };
 

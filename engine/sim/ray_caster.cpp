@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace pomeseg::sim {
@@ -86,13 +87,28 @@ float intersectDisc(const Shape& s, const Ray& ray) {
   return u * u + v * v <= 1.F ? t : -1.F;
 }
 
-bool slab(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Eigen::Vector3f& origin,
-          const Eigen::Vector3f& invDir, float tMax, float& tEnter) {
-  const Eigen::Vector3f t0 = (lo - origin).cwiseProduct(invDir);
-  const Eigen::Vector3f t1 = (hi - origin).cwiseProduct(invDir);
-  const float tNear = t0.cwiseMin(t1).maxCoeff();
-  const float tFar = t0.cwiseMax(t1).minCoeff();
-  tEnter = tNear;
+/// Ray data for box tests: origin, inverse direction and which box corner is "near" per axis.
+struct RayBoxData {
+  float o[3];
+  float inv[3];
+  int nearIsHi[3];
+};
+
+/// Slab test against [lo, hi]: true when the ray enters the box before tMax (enter returns the
+/// entry distance, negative when the origin is inside).
+[[gnu::always_inline]] inline bool slab(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const RayBoxData& r, float tMax,
+                                        float& enter) {
+  const float* l = lo.data();
+  const float* h = hi.data();
+  float tNear = -1e30F;
+  float tFar = 1e30F;
+  for (int k = 0; k < 3; ++k) {
+    const float nearPlane = r.nearIsHi[k] != 0 ? h[k] : l[k];
+    const float farPlane = r.nearIsHi[k] != 0 ? l[k] : h[k];
+    tNear = std::max(tNear, (nearPlane - r.o[k]) * r.inv[k]);
+    tFar = std::min(tFar, (farPlane - r.o[k]) * r.inv[k]);
+  }
+  enter = tNear;
   return tNear <= tFar && tFar >= 0.F && tNear <= tMax;
 }
 
@@ -176,11 +192,78 @@ std::uint32_t RayCaster::build(std::uint32_t begin, std::uint32_t end, std::vect
     nodes_[index].count = end - begin;
     return index;
   }
-  int axis = 0;
-  (cHi - cLo).maxCoeff(&axis);
-  const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) { return centre[a][axis] < centre[b][axis]; });
+  // Surface-area heuristic over 12 bins per axis; falls back to a median split on flat bins.
+  constexpr int kBins = 12;
+  const auto area = [](const Eigen::Vector3f& l, const Eigen::Vector3f& h) {
+    const Eigen::Vector3f e = (h - l).cwiseMax(0.F);
+    return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+  };
+  float bestCost = std::numeric_limits<float>::infinity();
+  int bestAxis = -1;
+  int bestSplit = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const float extent = cHi[axis] - cLo[axis];
+    if (extent <= 1e-9F) {
+      continue;
+    }
+    std::array<Eigen::Vector3f, kBins> binLo;
+    std::array<Eigen::Vector3f, kBins> binHi;
+    std::array<std::uint32_t, kBins> binCount{};
+    binLo.fill(Eigen::Vector3f::Constant(1e30F));
+    binHi.fill(Eigen::Vector3f::Constant(-1e30F));
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const std::uint32_t s = order_[i];
+      const int b = std::min(kBins - 1, static_cast<int>((centre[s][axis] - cLo[axis]) / extent * kBins));
+      binLo[static_cast<std::size_t>(b)] = binLo[static_cast<std::size_t>(b)].cwiseMin(lo[s]);
+      binHi[static_cast<std::size_t>(b)] = binHi[static_cast<std::size_t>(b)].cwiseMax(hi[s]);
+      ++binCount[static_cast<std::size_t>(b)];
+    }
+    std::array<float, kBins> rightArea{};
+    std::array<std::uint32_t, kBins> rightCount{};
+    Eigen::Vector3f accLo = Eigen::Vector3f::Constant(1e30F);
+    Eigen::Vector3f accHi = Eigen::Vector3f::Constant(-1e30F);
+    std::uint32_t acc = 0;
+    for (int b = kBins - 1; b > 0; --b) {
+      accLo = accLo.cwiseMin(binLo[static_cast<std::size_t>(b)]);
+      accHi = accHi.cwiseMax(binHi[static_cast<std::size_t>(b)]);
+      acc += binCount[static_cast<std::size_t>(b)];
+      rightArea[static_cast<std::size_t>(b)] = area(accLo, accHi);
+      rightCount[static_cast<std::size_t>(b)] = acc;
+    }
+    accLo = Eigen::Vector3f::Constant(1e30F);
+    accHi = Eigen::Vector3f::Constant(-1e30F);
+    acc = 0;
+    for (int b = 0; b < kBins - 1; ++b) {
+      accLo = accLo.cwiseMin(binLo[static_cast<std::size_t>(b)]);
+      accHi = accHi.cwiseMax(binHi[static_cast<std::size_t>(b)]);
+      acc += binCount[static_cast<std::size_t>(b)];
+      const std::uint32_t right = rightCount[static_cast<std::size_t>(b) + 1];
+      if (acc == 0 || right == 0) {
+        continue;
+      }
+      const float cost = area(accLo, accHi) * static_cast<float>(acc) + rightArea[static_cast<std::size_t>(b) + 1] * static_cast<float>(right);
+      if (cost < bestCost) {
+        bestCost = cost;
+        bestAxis = axis;
+        bestSplit = b;
+      }
+    }
+  }
+  std::uint32_t mid = begin + (end - begin) / 2;
+  if (bestAxis >= 0) {
+    const float extent = cHi[bestAxis] - cLo[bestAxis];
+    const auto split = std::partition(order_.begin() + begin, order_.begin() + end, [&](std::uint32_t s) {
+      return std::min(kBins - 1, static_cast<int>((centre[s][bestAxis] - cLo[bestAxis]) / extent * kBins)) <= bestSplit;
+    });
+    mid = static_cast<std::uint32_t>(split - order_.begin());
+  }
+  if (mid == begin || mid == end) {
+    int axis = 0;
+    (cHi - cLo).maxCoeff(&axis);
+    mid = begin + (end - begin) / 2;
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                     [&](std::uint32_t a, std::uint32_t b) { return centre[a][axis] < centre[b][axis]; });
+  }
   build(begin, mid, lo, hi, centre);  // left child is index + 1
   const std::uint32_t right = build(mid, end, lo, hi, centre);
   nodes_[index].first = right;
@@ -204,22 +287,31 @@ std::optional<Hit> RayCaster::intersect(const Ray& ray) const {
     }
   }
   if (!nodes_.empty()) {
-    Eigen::Vector3f direction = ray.direction;
+    RayBoxData box{};
     for (int k = 0; k < 3; ++k) {  // no exact zeros: keep the slab test free of 0 * inf
-      if (std::abs(direction[k]) < 1e-12F) {
-        direction[k] = 1e-12F;
-      }
+      const float d = std::abs(ray.direction[k]) < 1e-12F ? 1e-12F : ray.direction[k];
+      box.o[k] = ray.origin[k];
+      box.inv[k] = 1.F / d;
+      box.nearIsHi[k] = d < 0.F ? 1 : 0;
     }
-    const Eigen::Vector3f invDir = direction.cwiseInverse();
-    std::array<std::uint32_t, 64> stack{};
+    // Each stack entry is a node whose box the ray enters at `enter`; boxes are tested once, when
+    // pushed, and skipped when popped if a nearer hit has been found meanwhile.
+    struct Entry {
+      std::uint32_t node;
+      float enter;
+    };
+    std::array<Entry, 64> stack{};
     int top = 0;
-    stack[top++] = 0;
+    float rootEnter = 0.F;
+    if (slab(nodes_[0].lo, nodes_[0].hi, box, best, rootEnter)) {
+      stack[top++] = {0, rootEnter};
+    }
     while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
-      float tEnter = 0.F;
-      if (!slab(node.lo, node.hi, ray.origin, invDir, best, tEnter)) {
+      const Entry entry = stack[--top];
+      if (entry.enter > best) {
         continue;
       }
+      const Node& node = nodes_[entry.node];
       if (node.count > 0) {
         for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
           const float t = intersectShape(scene_.shapes[order_[i]], ray);
@@ -231,20 +323,24 @@ std::optional<Hit> RayCaster::intersect(const Ray& ray) const {
         }
         continue;
       }
-      const auto self = static_cast<std::uint32_t>(&node - nodes_.data());
-      const std::uint32_t left = self + 1;
+      const std::uint32_t left = entry.node + 1;
       const std::uint32_t right = node.first;
       float tl = 0.F;
       float tr = 0.F;
-      const bool hitLeft = slab(nodes_[left].lo, nodes_[left].hi, ray.origin, invDir, best, tl);
-      const bool hitRight = slab(nodes_[right].lo, nodes_[right].hi, ray.origin, invDir, best, tr);
-      if (hitLeft && hitRight) {  // visit the nearer child first
-        stack[top++] = tl < tr ? right : left;
-        stack[top++] = tl < tr ? left : right;
+      const bool hitLeft = slab(nodes_[left].lo, nodes_[left].hi, box, best, tl);
+      const bool hitRight = slab(nodes_[right].lo, nodes_[right].hi, box, best, tr);
+      if (hitLeft && hitRight) {  // the nearer child is popped first
+        if (tl < tr) {
+          stack[top++] = {right, tr};
+          stack[top++] = {left, tl};
+        } else {
+          stack[top++] = {left, tl};
+          stack[top++] = {right, tr};
+        }
       } else if (hitLeft) {
-        stack[top++] = left;
+        stack[top++] = {left, tl};
       } else if (hitRight) {
-        stack[top++] = right;
+        stack[top++] = {right, tr};
       }
     }
   }

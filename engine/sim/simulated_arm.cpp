@@ -92,6 +92,14 @@ std::optional<std::pair<ExecutionCode, std::string>> SimulatedArm::validate(cons
   if (t.points.empty()) {
     return std::pair{ExecutionCode::InvalidGoal, "the trajectory has no points"};
   }
+  // Positions in the goal follow its joint_names; limits are in right_j0..right_j6 order.
+  const auto canonical = [&](const JointVector& v) {
+    JointVector out;
+    for (int i = 0; i < kJoints; ++i) {
+      out[i] = v[std::find(t.jointNames.begin(), t.jointNames.end(), names[static_cast<std::size_t>(i)]) - t.jointNames.begin()];
+    }
+    return out;
+  };
   double previous = -1.0;
   for (std::size_t k = 0; k < t.points.size(); ++k) {
     const auto& p = t.points[k];
@@ -107,15 +115,14 @@ std::optional<std::pair<ExecutionCode, std::string>> SimulatedArm::validate(cons
     if (!p.positions.allFinite() || (p.velocities && !p.velocities->allFinite()) || (p.accelerations && !p.accelerations->allFinite())) {
       return std::pair{ExecutionCode::InvalidGoal, where + ": positions, velocities and accelerations must be finite"};
     }
-    if (const auto violation = model_.limitViolation(p.positions)) {
+    if (const auto violation = model_.limitViolation(canonical(p.positions))) {
       return std::pair{ExecutionCode::InvalidGoal, where + ": " + *violation};
     }
   }
   const JointVector current = joints();
-  const JointVector first = t.points.front().positions;
+  const JointVector first = canonical(t.points.front().positions);
   for (int i = 0; i < kJoints; ++i) {
-    const auto idx = static_cast<std::size_t>(std::find(t.jointNames.begin(), t.jointNames.end(), names[static_cast<std::size_t>(i)]) - t.jointNames.begin());
-    const double gap = std::abs(first[static_cast<Eigen::Index>(idx)] - current[i]);
+    const double gap = std::abs(first[i] - current[i]);
     if (gap > options_.startTolerance) {
       return std::pair{ExecutionCode::InvalidGoal, "the first point is " + std::to_string(gap) + " rad from the current state of " +
                                                        names[static_cast<std::size_t>(i)] + " (more than the " +

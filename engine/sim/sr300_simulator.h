@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace pomeseg::sim {
 
@@ -60,6 +61,7 @@ class Sr300Simulator {
   RayCaster caster_;
   core::CameraIntrinsics intrinsics_;
   SensorNoise noise_;
+  std::vector<Eigen::Vector3f> rays_;  ///< unit ray per pixel in the camera frame
 };
 
 /// linear 0..1 -> sRGB 8-bit.

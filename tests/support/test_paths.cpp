@@ -24,6 +24,8 @@ std::filesystem::path failureArtifacts() {
 
 std::filesystem::path testsSource() { return POMESEG_TESTS_SOURCE_DIR; }
 
+std::filesystem::path datasets() { return std::filesystem::path(POMESEG_TESTS_SOURCE_DIR).parent_path() / "datasets"; }
+
 TempDir::TempDir() {
   std::random_device device;
   const auto base = std::filesystem::temp_directory_path();

@@ -15,6 +15,9 @@ namespace pomeseg::test {
 /// Folder for failing images and other artefacts worth inspecting after a failed run.
 [[nodiscard]] std::filesystem::path failureArtifacts();
 
+/// The source tree's datasets/ folder (scene presets).
+[[nodiscard]] std::filesystem::path datasets();
+
 /// The source tree's tests/ folder (baselines live below it).
 [[nodiscard]] std::filesystem::path testsSource();
 

@@ -41,14 +41,38 @@ TEST(GuiScreenshot, RendersARealFileAndExits) {
   EXPECT_LT(covered, 0.9) << saveForInspection(image, "gui_screenshot_apple");
 }
 
-TEST(GuiScreenshot, DefaultsToTheBundledSample) {
+TEST(GuiScreenshot, DefaultsToTheSimulatedOrchard) {
   TempDir dir;
   const auto out = dir / "default.png";
-  const ProcessResult r = runGui({"--screenshot", out.string(), "--size", "400x300", "--color-mode", "height"});
+  const ProcessResult r = runGui({"--screenshot", out.string(), "--size", "400x300"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const QImage image(QString::fromStdString(out.string()));
   ASSERT_EQ(image.size(), QSize(400, 300));
-  EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.05);
+  // The canopy fills much of the view: mostly green leaves, with some red apples.
+  EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.25) << saveForInspection(image, "gui_default_demo");
+  int green = 0;
+  int red = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const QColor c = image.pixelColor(x, y);
+      green += c.green() > c.red() + 25 && c.green() > c.blue() + 25 ? 1 : 0;
+      red += c.red() > c.green() + 60 && c.red() > c.blue() + 60 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(green, 15000) << saveForInspection(image, "gui_default_demo");
+  EXPECT_GT(red, 300) << saveForInspection(image, "gui_default_demo");
+}
+
+TEST(GuiScreenshot, OtherPresetsAndSeeds) {
+  TempDir dir;
+  const auto out = dir / "single.png";
+  const ProcessResult r = runGui({"--demo", "--preset", "single-apple", "--views", "2", "--seed", "3", "--screenshot", out.string(),
+                                  "--size", "300x300"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const QImage image(QString::fromStdString(out.string()));
+  EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.1) << saveForInspection(image, "gui_single_apple");
+  expectGuiError(runGui({"--preset", "mars", "--screenshot", (dir / "x.png").string()}), {"--preset 'mars'"});
+  expectGuiError(runGui({"--views", "0", "--screenshot", (dir / "x.png").string()}), {"--views '0'"});
 }
 
 TEST(GuiScreenshot, BrokenFileFailsWithOneLine) {

@@ -1,0 +1,198 @@
+// Inconsistent sessions are rejected with a message naming the file.
+#include "engine/core/error.h"
+#include "engine/io/image_io.h"
+#include "engine/session/session_reader.h"
+#include "engine/session/session_writer.h"
+#include "tests/support/test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace pomeseg::session {
+namespace {
+
+/// A valid two-frame session at 64 x 48 to break in each test.
+class BrokenSession : public testing::Test {
+ protected:
+  void SetUp() override {
+    core::CameraIntrinsics k;
+    k.width = 64;
+    k.height = 48;
+    k.fx = k.fy = 50;
+    k.cx = 32;
+    k.cy = 24;
+    k.depthScale = 0.001;
+    SessionWriter writer(dir.path(), k);
+    for (int i = 0; i < 2; ++i) {
+      Frame f;
+      f.info.index = i;
+      f.info.stamp = 1.0 + i;
+      f.info.joints = std::array<double, 7>{0, -1, 0, 2, 0, 0.5, 3};
+      f.color = core::ImageRgb8(64, 48, 3, 100);
+      f.depth = core::ImageU16(64, 48, 1, 800);
+      f.labels = core::ImageU16(64, 48, 1, 0);
+      f.reportedPose = core::Pose::Identity();
+      writer.add(f);
+    }
+    writer.finish();
+    manifest = pomeseg::test::readFile(dir / "session.json");
+  }
+
+  void expectError(const std::string& file, const std::string& part, bool onRead = false) {
+    try {
+      const SessionReader reader(dir.path());
+      if (onRead) {
+        for (std::size_t i = 0; i < reader.size(); ++i) {
+          (void)reader.readFrame(i);
+        }
+      }
+      ADD_FAILURE() << "the broken session was accepted";
+    } catch (const core::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file), std::string::npos) << "does not name " << file << ": " << what;
+      EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
+    }
+  }
+  void replaceInManifest(const std::string& from, const std::string& to) {
+    const auto at = manifest.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    manifest.replace(at, from.size(), to);
+    pomeseg::test::writeFile(dir / "session.json", manifest);
+  }
+
+  pomeseg::test::TempDir dir;
+  std::string manifest;
+};
+
+TEST_F(BrokenSession, TheValidOneOpens) {
+  const SessionReader reader(dir.path());
+  EXPECT_EQ(reader.size(), 2U);
+  EXPECT_EQ(reader.readFrame(1).depth.at(3, 3), 800);
+  EXPECT_FALSE(reader.groundTruth().has_value());
+}
+
+TEST_F(BrokenSession, NoFolder) {
+  try {
+    const SessionReader reader(dir / "nope");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no such folder"), std::string::npos);
+  }
+}
+
+TEST_F(BrokenSession, MissingManifest) {
+  std::filesystem::remove(dir / "session.json");
+  expectError("session.json", "no such file");
+}
+
+TEST_F(BrokenSession, MalformedJson) {
+  pomeseg::test::writeFile(dir / "session.json", manifest.substr(0, manifest.size() / 2));
+  expectError("session.json", "not valid JSON");
+}
+
+TEST_F(BrokenSession, WrongFormatAndVersion) {
+  replaceInManifest("\"pomeseg-session\"", "\"rosbag\"");
+  expectError("session.json", "'format'");
+  replaceInManifest("\"rosbag\"", "\"pomeseg-session\"");
+  replaceInManifest("\"version\": 1", "\"version\": 2");
+  expectError("session.json", "'version'");
+}
+
+TEST_F(BrokenSession, BadIntrinsics) {
+  replaceInManifest("\"fx\": 50.0", "\"fx\": 0.0");
+  expectError("session.json", "fx must be a positive number");
+}
+
+TEST_F(BrokenSession, MissingImageFile) {
+  std::filesystem::remove(dir / "color" / "000001.png");
+  expectError("color/000001.png", "missing");
+}
+
+TEST_F(BrokenSession, PathOutsideTheSession) {
+  replaceInManifest("\"color/000001.png\"", "\"../../etc/passwd\"");
+  expectError("session.json", "leaves the session folder");
+}
+
+TEST_F(BrokenSession, WrongImageSize) {
+  io::writeU16Png(dir / "depth" / "000001.png", core::ImageU16(32, 24, 1, 5));
+  expectError("depth/000001.png", "32 x 24", true);
+}
+
+TEST_F(BrokenSession, EightBitDepth) {
+  io::writeColorPng(dir / "depth" / "000000.png", core::ImageRgb8(64, 48, 3, 1));
+  expectError("depth/000000.png", "16-bit single-channel", true);
+}
+
+TEST_F(BrokenSession, TruncatedPng) {
+  pomeseg::test::copyTruncated(dir / "color" / "000000.png", dir / "color" / "cut.png", 40);
+  std::filesystem::rename(dir / "color" / "cut.png", dir / "color" / "000000.png");
+  expectError("color/000000.png", "not a readable image", true);
+}
+
+TEST_F(BrokenSession, DecreasingStamps) {
+  replaceInManifest("\"stamp\": 2.0", "\"stamp\": 0.5");
+  expectError("session.json", "must increase");
+}
+
+TEST_F(BrokenSession, JointsOfTheWrongLength) {
+  replaceInManifest("[\n        0.0,", "[\n");
+  expectError("session.json", "joints must be 7");
+}
+
+TEST_F(BrokenSession, NoFrames) {
+  const auto begin = manifest.find("\"frames\": [");
+  const auto end = manifest.find(']', manifest.rfind("\"stamp\""));
+  manifest.replace(begin, end - begin + 1, "\"frames\": []");
+  pomeseg::test::writeFile(dir / "session.json", manifest);
+  expectError("session.json", "no frames");
+}
+
+TEST_F(BrokenSession, PosesWithTooFewNumbers) {
+  pomeseg::test::writeFile(dir / "poses.txt", "1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 1\n");
+  expectError("poses.txt", "line 2: expected 8 numbers");
+}
+
+TEST_F(BrokenSession, PosesWithABadQuaternion) {
+  pomeseg::test::writeFile(dir / "poses.txt", "1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 2\n");
+  expectError("poses.txt", "quaternion");
+}
+
+TEST_F(BrokenSession, PosesForTheWrongNumberOfFrames) {
+  pomeseg::test::writeFile(dir / "poses.txt", "1.0 0 0 0 0 0 0 1\n");
+  expectError("poses.txt", "1 poses for 2 frames");
+}
+
+TEST_F(BrokenSession, PoseStampsThatDoNotMatch) {
+  pomeseg::test::writeFile(dir / "poses.txt", "1.0 0 0 0 0 0 0 1\n7.0 0 0 0 0 0 0 1\n");
+  expectError("poses.txt", "does not match frame 1");
+}
+
+TEST_F(BrokenSession, NaNInPoses) {
+  pomeseg::test::writeFile(dir / "poses.txt", "1.0 0 0 0 0 0 0 1\n2.0 nan 0 0 0 0 0 1\n");
+  expectError("poses.txt", "line 2");
+}
+
+TEST_F(BrokenSession, BadGroundTruth) {
+  pomeseg::test::writeFile(dir / "scene_gt.json", R"({"apples": [{"id": 1, "center": [0, 0], "radius": 0.04}]})");
+  expectError("scene_gt.json", "apples[0]");
+  pomeseg::test::writeFile(dir / "scene_gt.json", R"({"apples": [{"id": 1, "center": [0, 0, 1], "radius": -1}]})");
+  expectError("scene_gt.json", "radius positive");
+}
+
+TEST(SessionWriterErrors, ImageSizesMustMatchTheCamera) {
+  pomeseg::test::TempDir dir;
+  SessionWriter writer(dir.path(), core::sr300Intrinsics());
+  Frame f;
+  f.color = core::ImageRgb8(320, 240, 3);
+  f.depth = core::ImageU16(640, 480, 1);
+  try {
+    writer.add(f);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("colour is 320 x 240"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pomeseg::session

@@ -1,0 +1,103 @@
+#include "engine/core/error.h"
+#include "engine/sim/scene_spec.h"
+#include "engine/sim/trellis_generator.h"
+#include "tests/support/test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace pomeseg::sim {
+namespace {
+
+TEST(TrellisGenerator, TheDemoSceneHasWhatThePaperDescribes) {
+  const SceneSpec spec = loadPreset("trellis-demo", test::datasets());
+  const Scene scene = generateScene(spec, 1);
+  EXPECT_EQ(scene.apples.size(), 25U);
+  EXPECT_EQ(scene.count(ObjectClass::Apple), 25U);
+  EXPECT_EQ(scene.count(ObjectClass::Post), 2U);
+  EXPECT_EQ(scene.count(ObjectClass::Wire), 4U);
+  EXPECT_GT(scene.count(ObjectClass::Leaf), 1000U);
+  EXPECT_GT(scene.count(ObjectClass::Branch), 20U);
+  EXPECT_EQ(scene.count(ObjectClass::Background), 2U);
+  // Apples are the first instances: label == id == 1..25, each with an apple object.
+  for (std::size_t i = 0; i < scene.apples.size(); ++i) {
+    const AppleTruth& a = scene.apples[i];
+    EXPECT_EQ(a.instanceId, i + 1);
+    ASSERT_NE(scene.objectByInstance(a.instanceId), nullptr);
+    EXPECT_EQ(scene.objectByInstance(a.instanceId)->cls, ObjectClass::Apple);
+    EXPECT_GE(a.radius, 0.035 * 0.95);
+    EXPECT_LE(a.radius, 0.045 * 1.05);
+    // Inside the 1.5 m x 1.5 m section, on the camera side of the wires.
+    EXPECT_LT(std::abs(a.center.y()), 0.75);
+    EXPECT_GT(a.center.z(), -0.55);
+    EXPECT_LT(a.center.z(), 1.1);
+    EXPECT_LT(a.center.x(), spec.planeX);
+  }
+  std::set<std::uint16_t> ids;
+  for (const auto& o : scene.objects) {
+    EXPECT_TRUE(ids.insert(o.instanceId).second) << "duplicate id " << o.instanceId;
+    EXPECT_NE(o.instanceId, 0);
+  }
+}
+
+TEST(TrellisGenerator, ApplesNeverInterpenetrateAndClustersTouch) {
+  const Scene scene = generateScene(loadPreset("trellis-dense", test::datasets()), 3);
+  int touching = 0;
+  for (std::size_t i = 0; i < scene.apples.size(); ++i) {
+    for (std::size_t j = i + 1; j < scene.apples.size(); ++j) {
+      const auto& a = scene.apples[i];
+      const auto& b = scene.apples[j];
+      const double gap = (a.center - b.center).norm() - a.radius - b.radius;
+      EXPECT_GT(gap, -0.006) << "apples " << a.instanceId << " and " << b.instanceId << " overlap";
+      if (a.cluster >= 0 && a.cluster == b.cluster && gap < 0.004) {
+        ++touching;
+      }
+    }
+  }
+  EXPECT_GE(touching, 10) << "trellis-dense should have many touching pairs";
+  std::set<int> clusters;
+  for (const auto& a : scene.apples) {
+    if (a.cluster >= 0) {
+      clusters.insert(a.cluster);
+    }
+  }
+  EXPECT_GE(clusters.size(), 5U);
+}
+
+TEST(TrellisGenerator, DeterministicForASeed) {
+  const SceneSpec spec = loadPreset("trellis-demo", test::datasets());
+  const Scene a = generateScene(spec, 7);
+  const Scene b = generateScene(spec, 7);
+  const Scene c = generateScene(spec, 8);
+  ASSERT_EQ(a.shapes.size(), b.shapes.size());
+  for (std::size_t i = 0; i < a.shapes.size(); ++i) {
+    ASSERT_EQ(a.shapes[i].a, b.shapes[i].a) << "shape " << i;
+    ASSERT_EQ(a.shapes[i].radii, b.shapes[i].radii) << "shape " << i;
+  }
+  EXPECT_NE(a.apples[0].center, c.apples[0].center);
+}
+
+TEST(TrellisGenerator, ImpossibleSpecsFailClearly) {
+  SceneSpec spec;
+  spec.width = 0.2;
+  spec.height = 0.2;
+  spec.appleCount = 500;
+  spec.leafCount = 0;
+  try {
+    (void)generateScene(spec, 1);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no room"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrellisGenerator, SingleApple) {
+  const Scene scene = generateScene(loadPreset("single-apple", test::datasets()), 1);
+  ASSERT_EQ(scene.apples.size(), 1U);
+  EXPECT_TRUE(scene.apples[0].center.isApprox(Eigen::Vector3d(0.82, 0.0, 0.35)));
+  EXPECT_EQ(scene.count(ObjectClass::Leaf), 0U);
+}
+
+}  // namespace
+}  // namespace pomeseg::sim
