@@ -14,6 +14,10 @@ using CommandAction = std::function<int()>;
 void addInfoCommand(CLI::App& app, CommandAction& action);
 /// Adds `simulate (--preset NAME | --scene FILE) --views N --seed S --out DIR`.
 void addSimulateCommand(CLI::App& app, CommandAction& action);
+/// Adds `scan`, `segment` and `config`.
+void addScanCommands(CLI::App& app, CommandAction& action);
+/// Adds `import-rgbd --color C --depth D --intrinsics K [--pose P] --out cloud.pcd`.
+void addImportCommand(CLI::App& app, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
 void addRobotCommand(CLI::App& app, CommandAction& action);
 

@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
 
   cli::CommandAction action;
   cli::addInfoCommand(app, action);
+  cli::addImportCommand(app, action);
   cli::addSimulateCommand(app, action);
+  cli::addScanCommands(app, action);
   cli::addRobotCommand(app, action);
 
   if (argc > 1 && argv[1][0] != '-') {

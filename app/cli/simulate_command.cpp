@@ -1,6 +1,7 @@
 // pomeseg-cli simulate: writes a simulated session (Sawyer + SR300 over a trellis scene).
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "engine/sim/session_simulation.h"
@@ -28,20 +29,6 @@ struct SimulateOptions {
   bool overwrite = false;
   bool json = false;
   bool quiet = false;
-};
-
-class StderrProgress final : public core::ProgressSink {
- public:
-  explicit StderrProgress(bool enabled) : enabled_(enabled) {}
-  void report(std::string_view /*stage*/, double fraction, std::string_view message) override {
-    if (enabled_) {
-      std::cerr << "\rpomeseg-cli: simulate " << static_cast<int>(std::lround(fraction * 100)) << "% " << message << "        "
-                << (fraction >= 1.0 ? "\n" : "") << std::flush;
-    }
-  }
-
- private:
-  bool enabled_;
 };
 
 }  // namespace
@@ -74,7 +61,7 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       options.seed = o->seed;
       options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
       options.noise.enabled = !o->noNoise;
-      StderrProgress sink(!o->quiet && !o->json);
+      StderrProgress sink("simulate", !o->quiet && !o->json);
       const auto start = std::chrono::steady_clock::now();
       const sim::SimulatedSession session = sim::simulateSession(spec, options, core::Progress(sink, "simulate"));
       sim::writeSimulatedSession(session, o->out, o->overwrite);

@@ -1,29 +1,15 @@
 /// @brief CameraSource: where RGB-D frames come from (simulated SR300, session playback, later real devices).
 #pragma once
 
-#include "engine/core/image.h"
-#include "engine/core/intrinsics.h"
-#include "engine/core/pose.h"
+#include "engine/core/rgbd_frame.h"
 
-#include <array>
 #include <optional>
 #include <stop_token>
 #include <string>
 
 namespace pomeseg::devices {
 
-/// One aligned RGB-D frame, with the arm's view of where the camera was.
-struct RgbdFrame {
-  int index = 0;
-  double stamp = 0.0;  ///< seconds
-  core::ImageRgb8 color;
-  core::ImageU16 depth;  ///< raw units; metres = raw * intrinsics.depthScale
-  core::CameraIntrinsics intrinsics;
-  std::optional<core::ImageU16> labels;         ///< ground-truth instance ids (simulation only)
-  std::optional<core::Pose> reportedPose;       ///< camera optical frame in base, from the arm's FK
-  std::optional<std::array<double, 7>> joints;  ///< the arm's joints when the frame was taken
-  std::optional<core::Pose> truePose;           ///< simulation only: the pose without FK error
-};
+using core::RgbdFrame;
 
 /// A source of frames.
 ///

@@ -50,11 +50,12 @@ std::string describe(const cv::Mat& m) {
   return std::string(bits) + " " + std::to_string(m.channels()) + "-channel";
 }
 
-void write(const std::filesystem::path& path, const cv::Mat& mat) {
+void write(const std::filesystem::path& path, const cv::Mat& mat, const char* extension = ".png") {
   quietOpenCv();
   replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
     std::vector<uchar> bytes;
-    if (!cv::imencode(".png", mat, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+    const std::vector<int> params = std::string(extension) == ".png" ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1} : std::vector<int>{};
+    if (!cv::imencode(extension, mat, bytes, params)) {
       throw core::InputError(path.string(), "cannot encode PNG");
     }
     FILE* f = std::fopen(tmp.c_str(), "wb");
@@ -100,6 +101,28 @@ core::ImageU16 readU16Image(const std::filesystem::path& path) {
     std::memcpy(&image.at(0, v), m.ptr(v), static_cast<std::size_t>(m.cols) * 2);
   }
   return image;
+}
+
+core::ImageF32 readF32Image(const std::filesystem::path& path) {
+  const cv::Mat m = load(path);
+  if (m.depth() != CV_32F || m.channels() != 1) {
+    throw core::InputError(path.string(), "expected a 32-bit float single-channel image (metres), this is a " + describe(m) + " image");
+  }
+  core::ImageF32 image(m.cols, m.rows, 1);
+  for (int v = 0; v < m.rows; ++v) {
+    std::memcpy(&image.at(0, v), m.ptr(v), static_cast<std::size_t>(m.cols) * 4);
+  }
+  return image;
+}
+
+bool isFloatImage(const std::filesystem::path& path) { return load(path).depth() == CV_32F; }
+
+void writeF32Tiff(const std::filesystem::path& path, const core::ImageF32& image) {
+  if (image.channels != 1 || image.data.size() != image.pixels()) {
+    throw core::InputError(path.string(), "refusing to write an inconsistent float image");
+  }
+  const cv::Mat m(image.height, image.width, CV_32FC1, const_cast<float*>(image.data.data()));
+  write(path, m, ".tiff");
 }
 
 void writeColorPng(const std::filesystem::path& path, const core::ImageRgb8& image) {

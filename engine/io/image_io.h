@@ -15,6 +15,15 @@ namespace pomeseg::io {
 /// multi-channel images are rejected with a message that says so.
 [[nodiscard]] core::ImageU16 readU16Image(const std::filesystem::path& path);
 
+/// Reads a 32-bit float single-channel image (TIFF, EXR or PFM): metric depth in metres.
+[[nodiscard]] core::ImageF32 readF32Image(const std::filesystem::path& path);
+
+/// True when the file is a 32-bit float image (so it holds metres, not raw depth units).
+[[nodiscard]] bool isFloatImage(const std::filesystem::path& path);
+
+/// Writes a 32-bit float single-channel TIFF, atomically (metric depth for tests and tools).
+void writeF32Tiff(const std::filesystem::path& path, const core::ImageF32& image);
+
 /// Writes RGB as an 8-bit PNG, atomically (temporary file + rename).
 void writeColorPng(const std::filesystem::path& path, const core::ImageRgb8& image);
 /// Writes a 16-bit single-channel PNG, atomically.

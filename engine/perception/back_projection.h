@@ -5,6 +5,7 @@
 #include "engine/core/intrinsics.h"
 #include "engine/core/point_cloud.h"
 #include "engine/core/pose.h"
+#include "engine/perception/pixel_rays.h"
 
 #include <limits>
 #include <optional>
@@ -25,5 +26,17 @@ struct BackProjectionOptions {
                                            const core::CameraIntrinsics& intrinsics, const std::optional<core::Pose>& pose = {},
                                            const core::ImageU16* labels = nullptr, int view = -1,
                                            const BackProjectionOptions& options = {});
+
+/// The same with precomputed rays (reuse them across the frames of one camera: distortion
+/// removal is computed once).
+[[nodiscard]] core::PointCloud backProject(const core::ImageU16& depth, const core::ImageRgb8* color, const PixelRays& rays,
+                                           const std::optional<core::Pose>& pose = {}, const core::ImageU16* labels = nullptr,
+                                           int view = -1, const BackProjectionOptions& options = {});
+
+/// Metric float depth (e.g. 32FC1 from ROS, or TIFF/EXR): metres, and 0, NaN or infinity mean
+/// "no depth". depth_scale is not used.
+[[nodiscard]] core::PointCloud backProject(const core::ImageF32& depth, const core::ImageRgb8* color, const PixelRays& rays,
+                                           const std::optional<core::Pose>& pose = {}, const core::ImageU16* labels = nullptr,
+                                           int view = -1, const BackProjectionOptions& options = {});
 
 }  // namespace pomeseg::perception

@@ -1,6 +1,9 @@
 #include "engine/perception/voxel_map.h"
 
 #include "engine/core/error.h"
+#include "engine/core/random.h"
+
+#include <algorithm>
 
 #include <cmath>
 
@@ -8,7 +11,9 @@ namespace pomeseg::perception {
 namespace {
 
 std::uint64_t key(const Eigen::Vector3f& p, double inv) {
-  const auto cell = [&](float x) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv)) + (1LL << 20)) & 0x1FFFFFULL; };
+  const auto cell = [&](float x) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv)) + (1LL << 20)) & 0x1FFFFFULL;
+  };
   return cell(p.x()) | (cell(p.y()) << 21U) | (cell(p.z()) << 42U);
 }
 
@@ -21,11 +26,53 @@ VoxelMap::VoxelMap(double voxelSize, std::vector<std::string> categoricalFields)
   }
 }
 
+std::uint32_t VoxelMap::findOrInsert(std::uint64_t k) {
+  constexpr std::uint64_t kEmpty = ~0ULL;  // never a key: keys use 63 bits
+  if ((voxels_.size() + 1) * 2 > keys_.size()) {
+    std::vector<std::uint64_t> oldKeys = std::move(keys_);
+    std::vector<std::uint32_t> oldSlots = std::move(slots_);
+    const std::size_t capacity = std::max<std::size_t>(1024, oldKeys.size() * 2);
+    keys_.assign(capacity, kEmpty);
+    slots_.assign(capacity, 0);
+    for (std::size_t i = 0; i < oldKeys.size(); ++i) {
+      if (oldKeys[i] != kEmpty) {
+        std::size_t h = static_cast<std::size_t>(core::mix64(oldKeys[i])) & (capacity - 1);
+        while (keys_[h] != kEmpty) {
+          h = (h + 1) & (capacity - 1);
+        }
+        keys_[h] = oldKeys[i];
+        slots_[h] = oldSlots[i];
+      }
+    }
+  }
+  const std::size_t mask = keys_.size() - 1;
+  std::size_t h = static_cast<std::size_t>(core::mix64(k)) & mask;
+  while (keys_[h] != kEmpty) {
+    if (keys_[h] == k) {
+      return slots_[h];
+    }
+    h = (h + 1) & mask;
+  }
+  keys_[h] = k;
+  slots_[h] = static_cast<std::uint32_t>(voxels_.size());
+  voxels_.emplace_back();
+  votes_.resize(votes_.size() + kept_.size() * kCandidates);
+  return slots_[h];
+}
+
+void VoxelMap::clear() {
+  keys_.clear();
+  slots_.clear();
+  voxels_.clear();
+  votes_.clear();
+}
+
 void VoxelMap::add(const core::PointCloud& cloud) {
   if (!initialised_ && !cloud.empty()) {
-    hasColor_ = cloud.hasColors();
     for (const auto& name : fields_) {
-      fieldPresent_.push_back(cloud.field(name) != nullptr);
+      if (cloud.field(name) != nullptr) {
+        kept_.push_back(name);
+      }
     }
     initialised_ = true;
   }
@@ -33,31 +80,52 @@ void VoxelMap::add(const core::PointCloud& cloud) {
     return;
   }
   std::vector<const core::ScalarField*> sources;
-  for (std::size_t f = 0; f < fields_.size(); ++f) {
-    sources.push_back(fieldPresent_[f] ? cloud.field(fields_[f]) : nullptr);
+  for (const auto& name : kept_) {
+    sources.push_back(cloud.field(name));
   }
+  const std::size_t perVoxel = kept_.size() * kCandidates;
   const double inv = 1.0 / voxelSize_;
+  voxels_.reserve(voxels_.size() + cloud.size() / 3);
+  votes_.reserve(votes_.capacity() / std::max<std::size_t>(1, perVoxel) < voxels_.capacity() ? voxels_.capacity() * perVoxel : votes_.capacity());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) {
       continue;
     }
-    const std::uint64_t k = key(p, inv);
-    auto [it, inserted] = voxels_.try_emplace(k);
-    Voxel& v = it->second;
-    if (inserted) {
-      order_.push_back(k);
-      v.votes.resize(fields_.size());
-    }
+    const std::uint32_t slot = findOrInsert(key(p, inv));
+    Voxel& v = voxels_[slot];
     v.sum += p.cast<double>();
-    if (hasColor_ && cloud.hasColors()) {
-      const auto& c = cloud.colors[i];
-      v.colorSum += Eigen::Vector3d(c.r, c.g, c.b);
-    }
     ++v.count;
+    if (cloud.hasColors()) {
+      const auto& c = cloud.colors[i];
+      v.colorSum += Eigen::Vector3f(c.r, c.g, c.b);
+      ++v.colorCount;
+      anyColor_ = true;
+    }
     for (std::size_t f = 0; f < sources.size(); ++f) {
-      if (sources[f] != nullptr) {
-        ++v.votes[f][static_cast<std::int64_t>(std::lround(sources[f]->values[i]))];
+      if (sources[f] == nullptr) {
+        continue;
+      }
+      const auto value = static_cast<std::int64_t>(std::lround(sources[f]->values[i]));
+      Vote* votes = &votes_[slot * perVoxel + f * kCandidates];
+      Vote* empty = nullptr;
+      bool counted = false;
+      for (int c = 0; c < kCandidates && !counted; ++c) {
+        if (votes[c].count > 0 && votes[c].value == value) {
+          ++votes[c].count;
+          counted = true;
+        } else if (votes[c].count == 0 && empty == nullptr) {
+          empty = &votes[c];
+        }
+      }
+      if (!counted) {
+        if (empty != nullptr) {
+          *empty = {value, 1};
+        } else {  // Misra–Gries: every candidate loses one vote
+          for (int c = 0; c < kCandidates; ++c) {
+            --votes[c].count;
+          }
+        }
       }
     }
   }
@@ -66,36 +134,33 @@ void VoxelMap::add(const core::PointCloud& cloud) {
 core::PointCloud VoxelMap::toCloud() const {
   core::PointCloud out;
   out.points.reserve(voxels_.size());
-  if (hasColor_) {
+  if (anyColor_) {
     out.colors.reserve(voxels_.size());
   }
-  for (std::size_t f = 0; f < fields_.size(); ++f) {
-    if (fieldPresent_.size() > f && fieldPresent_[f]) {
-      out.fields.push_back({fields_[f], {}});
-    }
+  for (const auto& name : kept_) {
+    out.fields.push_back({name, {}});
+    out.fields.back().values.reserve(voxels_.size());
   }
-  for (const std::uint64_t k : order_) {
-    const Voxel& v = voxels_.at(k);
+  const std::size_t perVoxel = kept_.size() * kCandidates;
+  for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
+    const Voxel& v = voxels_[slot];
     out.points.push_back((v.sum / v.count).cast<float>());
-    if (hasColor_) {
-      const Eigen::Vector3d c = v.colorSum / v.count;
+    if (anyColor_) {
+      const Eigen::Vector3f c = v.colorCount > 0 ? Eigen::Vector3f(v.colorSum / static_cast<float>(v.colorCount)) : Eigen::Vector3f::Constant(128.F);
       out.colors.push_back({static_cast<std::uint8_t>(std::lround(c.x())), static_cast<std::uint8_t>(std::lround(c.y())),
                             static_cast<std::uint8_t>(std::lround(c.z()))});
     }
-    std::size_t outField = 0;
-    for (std::size_t f = 0; f < fields_.size(); ++f) {
-      if (fieldPresent_.size() <= f || !fieldPresent_[f]) {
-        continue;
-      }
+    for (std::size_t f = 0; f < kept_.size(); ++f) {
+      const Vote* votes = &votes_[slot * perVoxel + f * kCandidates];
       std::int64_t best = 0;
       std::uint32_t bestCount = 0;
-      for (const auto& [value, count] : v.votes[f]) {
-        if (count > bestCount || (count == bestCount && value < best)) {
-          best = value;
-          bestCount = count;
+      for (int c = 0; c < kCandidates; ++c) {
+        if (votes[c].count > bestCount || (votes[c].count == bestCount && bestCount > 0 && votes[c].value < best)) {
+          best = votes[c].value;
+          bestCount = votes[c].count;
         }
       }
-      out.fields[outField++].values.push_back(static_cast<float>(best));
+      out.fields[f].values.push_back(static_cast<float>(best));
     }
   }
   out.width = static_cast<std::uint32_t>(out.points.size());

@@ -3,16 +3,18 @@
 
 #include "engine/core/point_cloud.h"
 
+#include <array>
 #include <cstdint>
-#include <unordered_map>
+#include <string>
 #include <vector>
 
 namespace pomeseg::perception {
 
-/// Each occupied voxel keeps the centroid and mean colour of its points, and the most frequent
-/// value of each integer-valued field ("label", "view"): averaging instance ids would invent
-/// instances. Fields of later clouds that the map does not have yet are ignored (and vice versa
-/// they read as 0).
+/// Each occupied voxel keeps the centroid and mean colour of its points (grey where no point had
+/// a colour; the output has colour when any input had), and the most frequent value of each
+/// integer-valued field ("label", "view"): averaging instance ids would invent instances. The
+/// majority is tracked with four candidates per voxel (Misra–Gries), exact whenever a voxel holds
+/// at most four distinct values. Fields the first cloud lacks are not kept.
 ///
 /// Threading: one writer at a time; toCloud() copies.
 class VoxelMap {
@@ -23,22 +25,32 @@ class VoxelMap {
   [[nodiscard]] core::PointCloud toCloud() const;
   [[nodiscard]] std::size_t voxelCount() const { return voxels_.size(); }
   [[nodiscard]] double voxelSize() const { return voxelSize_; }
-  void clear() { voxels_.clear(); }
+  void clear();
 
  private:
+  static constexpr int kCandidates = 4;
+  struct Vote {
+    std::int64_t value = 0;
+    std::uint32_t count = 0;
+  };
   struct Voxel {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Vector3d colorSum = Eigen::Vector3d::Zero();
+    Eigen::Vector3f colorSum = Eigen::Vector3f::Zero();
     std::uint32_t count = 0;
-    std::vector<std::unordered_map<std::int64_t, std::uint32_t>> votes;  ///< per categorical field
+    std::uint32_t colorCount = 0;
   };
   double voxelSize_;
   std::vector<std::string> fields_;
-  bool hasColor_ = false;
+  std::vector<std::string> kept_;        ///< fields present in the first cloud
   bool initialised_ = false;
-  std::vector<bool> fieldPresent_;
-  std::unordered_map<std::uint64_t, Voxel> voxels_;
-  std::vector<std::uint64_t> order_;  ///< voxels in order of first appearance (deterministic output)
+  bool anyColor_ = false;
+  /// Open addressing (linear probing, power-of-two capacity, at most half full): voxel key ->
+  /// slot. Several times faster than std::unordered_map here (no node per voxel).
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> slots_;
+  std::uint32_t findOrInsert(std::uint64_t key);
+  std::vector<Voxel> voxels_;                                ///< in order of first appearance
+  std::vector<Vote> votes_;                                  ///< slot * kept * kCandidates
 };
 
 /// One-shot voxel down-sampling of a cloud (the map of a single cloud).
