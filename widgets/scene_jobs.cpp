@@ -2,8 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/cloud_reader.h"
-#include "engine/perception/back_projection.h"
-#include "engine/perception/voxel_map.h"
+#include "engine/perception/scan_pipeline.h"
 #include "engine/sim/session_simulation.h"
 
 #include <QFileInfo>
@@ -74,18 +73,28 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
     sim::SimulationOptions simOptions;
     simOptions.views = options.views;
     simOptions.seed = options.seed;
-    const sim::SimulatedSession session = simulateSession(spec, simOptions, progress.subStage("simulating", 0.0, 0.85), stop);
-    perception::VoxelMap map(options.voxelSize);
+    const sim::SimulatedSession session = simulateSession(spec, simOptions, progress.subStage("simulating", 0.0, 0.5), stop);
+    perception::PipelineConfig config = perception::defaultPipelineConfig();
+    config.mapVoxel = options.voxelSize;
+    config.supervoxelsEnabled = false;  // the view shows the registered map; segmentation runs elsewhere
+    perception::ScanPipeline pipeline(config);
     std::size_t raw = 0;
     for (const sim::SimulatedView& view : session.views) {
       core::throwIfStopRequested(stop);
-      const core::PointCloud cloud = perception::backProject(view.frame.depth, &view.frame.color, simOptions.intrinsics,
-                                                             view.reportedPose, &view.frame.labels, view.index);
-      raw += cloud.size();
-      map.add(cloud);
+      progress.report(0.5 + 0.4 * view.index / static_cast<double>(session.views.size()), "registering view " + std::to_string(view.index + 1));
+      core::RgbdFrame frame;
+      frame.index = view.index;
+      frame.stamp = view.stamp;
+      frame.color = view.frame.color;
+      frame.depth = view.frame.depth;
+      frame.labels = view.frame.labels;
+      frame.intrinsics = simOptions.intrinsics;
+      frame.reportedPose = view.reportedPose;
+      frame.truePose = view.truePose;
+      raw += pipeline.addView(frame, stop).rawPoints;
     }
-    progress.report(0.95, "merging views");
-    auto cloud = std::make_shared<core::PointCloud>(map.toCloud());
+    const perception::PipelineResult result = pipeline.finish(progress.subStage("merging", 0.9, 1.0), stop);
+    auto cloud = std::make_shared<core::PointCloud>(result.mapFull);
     int visible = 0;
     for (const double f : session.visibleFractions) {
       visible += f >= 0.25 ? 1 : 0;
@@ -98,9 +107,14 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
     scene.info.append({QObject::tr("Depth points"), formatCount(raw)});
     scene.info.append({QObject::tr("Map points"), QObject::tr("%1 (%2 mm voxels)").arg(formatCount(cloud->size())).arg(options.voxelSize * 1000.0)});
     scene.info.append({QObject::tr("Fields"), QStringLiteral("x y z rgb label view")});
-    scene.info.append({QObject::tr("Placement"), QObject::tr("arm-reported poses (FK error %1 mm / %2°)")
-                                                      .arg(simOptions.fkError.translation * 1000.0)
-                                                      .arg(simOptions.fkError.rotation * 180.0 / 3.14159265358979)});
+    scene.info.append({QObject::tr("Registration"), QObject::tr("%1 of %2 views refined by ICP").arg(result.summary.accepted).arg(result.summary.views > 0 ? result.summary.views - 1 : 0)});
+    scene.info.append({QObject::tr("Pose error"), QObject::tr("arm %1 mm → %2 mm (%3 mm relative)")
+                                                     .arg(result.summary.medianPrior.translation * 1000.0, 0, 'f', 1)
+                                                     .arg(result.summary.medianFinal.translation * 1000.0, 0, 'f', 1)
+                                                     .arg(result.summary.medianAligned.translation * 1000.0, 0, 'f', 1)});
+    for (const auto& w : result.warnings) {
+      scene.warnings << QString::fromStdString(w);
+    }
     addBounds(scene, *cloud);
     for (const auto& w : session.warnings) {
       scene.warnings << QString::fromStdString(w);

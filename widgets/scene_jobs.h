@@ -37,8 +37,9 @@ struct DemoOptions {
   double voxelSize = 0.003;  ///< m, for the merged map
 };
 
-/// Simulates a scan of a preset and merges the views (placed by the arm's reported poses, so the
-/// FK error shows) into a voxel map with per-point "label" and "view" fields. Worker thread.
+/// Simulates a scan of a preset and runs the perception pipeline over it (views placed by the
+/// arm's reported poses, refined by ICP, outliers removed): the registered map, with per-point
+/// "label" and "view" fields. Worker thread.
 [[nodiscard]] LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path& datasets,
                                        const core::Progress& progress, const std::stop_token& stop);
 

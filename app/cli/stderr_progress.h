@@ -23,6 +23,9 @@ class StderrProgress final : public core::ProgressSink {
   StderrProgress& operator=(const StderrProgress&) = delete;
 
   void report(std::string_view /*stage*/, double fraction, std::string_view message) override {
+    write(fraction, message);
+  }
+  void write(double fraction, std::string_view message) {
     if (!enabled_) {
       return;
     }

@@ -44,21 +44,18 @@ const std::vector<std::string>& colorFilterPresetNames() {
 }
 
 std::optional<ColorFilterOptions> colorFilterPreset(const std::string& name) {
-  const Eigen::Vector3f red(0.0F, 0.72F, 0.7F);
-  const Eigen::Vector3f darkRed(0.98F, 0.8F, 0.45F);
-  const Eigen::Vector3f yellow(0.14F, 0.65F, 0.75F);
-  const Eigen::Vector3f appleGreen(0.2F, 0.55F, 0.72F);
+  const ColorModel red{{0.0F, 0.6F, 0.45F}, 0.07F};      // hue wraps: 0.93..0.07
+  const ColorModel yellow{{0.13F, 0.6F, 0.6F}, 0.05F};   // the yellow side of bicolour apples
+  const ColorModel green{{0.2F, 0.55F, 0.7F}, 0.035F};   // apple green; leaf green starts at ~0.25
   ColorFilterOptions o;
   if (name == "red") {
-    o.models = {red, darkRed};
+    o.models = {red};
   } else if (name == "green") {
-    o.models = {appleGreen};
-    o.threshold = 0.12F;
+    o.models = {green};
   } else if (name == "bicolour") {
-    o.models = {red, darkRed, yellow};
+    o.models = {red, yellow};
   } else if (name == "apples") {
-    o.models = {red, darkRed, yellow, appleGreen};
-    o.threshold = 0.14F;
+    o.models = {red, yellow, green};
   } else {
     return std::nullopt;
   }
@@ -76,8 +73,11 @@ std::vector<std::size_t> colorFilterIndices(const core::PointCloud& cloud, const
   }
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f hsv = rgbToHsv(cloud.colors[i]);
+    if (hsv.y() < options.minSaturation) {
+      continue;
+    }
     for (const auto& model : options.models) {
-      if (hsvDistance(hsv, model, options.weights) <= options.threshold) {
+      if (hsvDistance(hsv, model.hsv, options.weights) <= model.tolerance * options.toleranceScale) {
         kept.push_back(i);
         break;
       }

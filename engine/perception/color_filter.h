@@ -17,16 +17,27 @@ namespace pomeseg::perception {
 /// Weighted Euclidean distance in HSV; the hue difference is taken around the circle (≤ 0.5).
 [[nodiscard]] float hsvDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& weights);
 
-struct ColorFilterOptions {
-  bool enabled = true;
-  /// Model colours (HSV); a point is kept when it is within `threshold` of any of them.
-  std::vector<Eigen::Vector3f> models;
-  float threshold = 0.2F;
-  Eigen::Vector3f weights{1.F, 0.5F, 0.5F};  ///< H, S, V: hue matters most; shading changes V
+/// A model colour and how far (weighted HSV distance) a point may be from it.
+struct ColorModel {
+  Eigen::Vector3f hsv = Eigen::Vector3f::Zero();
+  float tolerance = 0.05F;
 };
 
-/// Presets: "red" (red apples), "green" (green / yellow-green apples, not leaf green),
-/// "bicolour" (red and yellow), "apples" (all of them). nullopt for unknown names.
+struct ColorFilterOptions {
+  bool enabled = true;
+  /// A point is kept when it is within tolerance × toleranceScale of any model.
+  std::vector<ColorModel> models;
+  float toleranceScale = 1.F;  ///< the user's threshold knob: > 1 keeps more, < 1 fewer
+  /// H, S, V weights of the distance. Hue separates fruit from leaves; brightness changes with
+  /// light and shading (a real apple in ../shared/realdata has V ≈ 0.2, simulated ones 0.5–0.8),
+  /// so it barely counts.
+  Eigen::Vector3f weights{1.F, 0.05F, 0.01F};
+  float minSaturation = 0.15F;  ///< greys (wires, posts, specular spots) never pass
+};
+
+/// Presets, calibrated on the real apple of ../shared/realdata and on simulated apples, leaves and
+/// branches (docs/perception.md): "red" (red apples), "green" (yellow-green apples, short of leaf
+/// green), "bicolour" (red and yellow), "apples" (all three). nullopt for unknown names.
 [[nodiscard]] std::optional<ColorFilterOptions> colorFilterPreset(const std::string& name);
 [[nodiscard]] const std::vector<std::string>& colorFilterPresetNames();
 

@@ -79,7 +79,7 @@ class Fields {
       }
     }
   }
-  [[nodiscard]] std::string sub(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  [[nodiscard]] bool has(const char* key) const { return object_.contains(key); }
 
  private:
   const json& object_;
@@ -161,31 +161,47 @@ PipelineConfig pipelineConfigFromJson(const json& root, const std::string& sourc
       if (!p) {
         f.fail("preset", "'" + preset + "' is not a preset (red, green, bicolour, apples, or \"\" for custom models)");
       }
-      const bool enabled = c.color.enabled;
-      c.color = *p;
-      c.color.enabled = enabled;
+      c.color.models = p->models;
     }
-    c.colorPreset = preset;
-    double threshold = c.color.threshold;
-    f.number("threshold", threshold, 0.0, 2.0);
-    c.color.threshold = static_cast<float>(threshold);
+    c.colorPreset = f.has("preset") ? preset : (f.has("models") ? std::string() : c.colorPreset);
+    double scale = c.color.toleranceScale;
+    f.number("tolerance_scale", scale, 0.0, 20.0);
+    c.color.toleranceScale = static_cast<float>(scale);
+    double minSaturation = c.color.minSaturation;
+    f.number("min_saturation", minSaturation, 0.0, 1.0);
+    c.color.minSaturation = static_cast<float>(minSaturation);
     if (const json* models = f.child("models")) {
+      const auto bad = [&] { f.fail("models", "must be an array of [h, s, v, tolerance], h s v within [0, 1], tolerance within (0, 2]"); };
       if (!models->is_array() || models->empty()) {
-        f.fail("models", "must be an array of [h, s, v] colours, each within [0, 1]");
+        bad();
       }
       c.color.models.clear();
       for (const auto& m : *models) {
-        if (!m.is_array() || m.size() != 3) {
-          f.fail("models", "must be an array of [h, s, v] colours, each within [0, 1]");
+        if (!m.is_array() || m.size() != 4) {
+          bad();
         }
-        Eigen::Vector3f hsv;
-        for (int k = 0; k < 3; ++k) {
-          if (!m[k].is_number() || m[k].get<double>() < 0.0 || m[k].get<double>() > 1.0) {
-            f.fail("models", "must be an array of [h, s, v] colours, each within [0, 1]");
+        ColorModel model;
+        for (int k = 0; k < 4; ++k) {
+          if (!m[k].is_number()) {
+            bad();
           }
-          hsv[k] = m[k].get<float>();
         }
-        c.color.models.push_back(hsv);
+        for (int k = 0; k < 3; ++k) {
+          const double v = m[k].get<double>();
+          if (v < 0.0 || v > 1.0) {
+            bad();
+          }
+          model.hsv[k] = static_cast<float>(v);
+        }
+        const double tolerance = m[3].get<double>();
+        if (!(tolerance > 0.0) || tolerance > 2.0) {
+          bad();
+        }
+        model.tolerance = static_cast<float>(tolerance);
+        c.color.models.push_back(model);
+      }
+      if (f.has("preset") && !c.colorPreset.empty()) {
+        f.fail("models", "give either a preset or models, not both");
       }
       c.colorPreset.clear();
     }
@@ -239,9 +255,17 @@ PipelineConfig readPipelineConfig(const std::string& path) {
 }
 
 json pipelineConfigToJson(const PipelineConfig& c) {
-  json models = json::array();
-  for (const auto& m : c.color.models) {
-    models.push_back({m.x(), m.y(), m.z()});
+  json color = {{"enabled", c.color.enabled},
+                {"preset", c.colorPreset},
+                {"tolerance_scale", c.color.toleranceScale},
+                {"min_saturation", c.color.minSaturation},
+                {"weights", {c.color.weights.x(), c.color.weights.y(), c.color.weights.z()}}};
+  if (c.colorPreset.empty()) {  // custom models; a preset names its own
+    json models = json::array();
+    for (const auto& m : c.color.models) {
+      models.push_back({m.hsv.x(), m.hsv.y(), m.hsv.z(), m.tolerance});
+    }
+    color["models"] = models;
   }
   const auto& r = c.registration;
   const auto& s = c.supervoxels;
@@ -253,9 +277,7 @@ json pipelineConfigToJson(const PipelineConfig& c) {
             {"max_rms_residual", r.maxRmsResidual}, {"min_inlier_ratio", r.minInlierRatio},
             {"max_correction_m", r.maxCorrectionTranslation}, {"max_correction_deg", r.maxCorrectionRotation * 180.0 / std::numbers::pi}}},
           {"map", {{"voxel", c.mapVoxel}}},
-          {"color_filter",
-           {{"enabled", c.color.enabled}, {"preset", c.colorPreset}, {"threshold", c.color.threshold}, {"models", models},
-            {"weights", {c.color.weights.x(), c.color.weights.y(), c.color.weights.z()}}}},
+          {"color_filter", color},
           {"supervoxels",
            {{"enabled", c.supervoxelsEnabled}, {"voxel_resolution", s.voxelResolution}, {"seed_resolution", s.seedResolution},
             {"color_importance", s.colorImportance}, {"spatial_importance", s.spatialImportance},

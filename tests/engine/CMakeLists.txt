@@ -11,5 +11,8 @@ pomeseg_add_test(engine_sim_tests
   LIBS pomeseg::sim pomeseg::perception LABELS engine)
 pomeseg_add_test(engine_session_tests SOURCES session/session_test.cpp session/session_errors_test.cpp
   LIBS pomeseg::session pomeseg::sim pomeseg::devices pomeseg::io LABELS engine)
-pomeseg_add_test(engine_perception_tests SOURCES perception/back_projection_test.cpp perception/voxel_map_test.cpp
-  LIBS pomeseg::perception LABELS engine)
+pomeseg_add_test(engine_perception_tests
+  SOURCES perception/back_projection_test.cpp perception/back_projection_real_test.cpp perception/voxel_map_test.cpp
+          perception/filters_test.cpp perception/registration_test.cpp perception/supervoxels_test.cpp
+          perception/scan_pipeline_test.cpp
+  LIBS pomeseg::perception pomeseg::sim pomeseg::io pcl_common pcl_filters LABELS engine)
