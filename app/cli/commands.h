@@ -18,6 +18,8 @@ void addSimulateCommand(CLI::App& app, CommandAction& action);
 void addScanCommands(CLI::App& app, CommandAction& action);
 /// Adds `import-rgbd --color C --depth D --intrinsics K [--pose P] --out cloud.pcd`.
 void addImportCommand(CLI::App& app, CommandAction& action);
+/// Adds `evaluate --pred apples.json --gt scene_gt.json`.
+void addEvaluateCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench pipeline` (later: gibbs, planners).
 void addBenchCommand(CLI::App& app, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   cli::addImportCommand(app, action);
   cli::addSimulateCommand(app, action);
   cli::addScanCommands(app, action);
+  cli::addEvaluateCommand(app, action);
   cli::addBenchCommand(app, action);
   cli::addRobotCommand(app, action);
 

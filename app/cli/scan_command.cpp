@@ -8,7 +8,11 @@
 #include "engine/io/data_paths.h"
 #include "engine/perception/run_output.h"
 #include "engine/perception/scan_pipeline.h"
+#include "engine/segmentation/segmentation.h"
 #include "engine/sim/session_simulation.h"
+
+#include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -31,20 +35,83 @@ struct ScanOptions {
   std::string saveSession;
   double fkErrorMm = 3.0;
   double fkErrorDeg = 0.3;
+  std::string method;
+  std::vector<double> viewpoint;
+  int sweeps = 0;
+  int chains = 0;
   bool json = false;
   bool quiet = false;
-  bool printConfig = false;
 };
 
-perception::PipelineConfig loadConfig(const ScanOptions& o) {
-  return o.config.empty() ? perception::defaultPipelineConfig() : perception::readPipelineConfig(o.config);
+struct Configs {
+  perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
+  segmentation::SegmentationConfig segmentation;
+};
+
+/// The config file holds the perception settings and a "segmentation" object; command-line
+/// options override the file.
+Configs loadConfig(const ScanOptions& o) {
+  Configs c;
+  if (!o.config.empty()) {
+    std::ifstream in(o.config, std::ios::binary);
+    if (!in) {
+      throw core::InputError(o.config, std::filesystem::exists(o.config) ? "cannot open configuration file" : "no such file");
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    nlohmann::json root;
+    try {
+      root = nlohmann::json::parse(text.str());
+    } catch (const nlohmann::json::parse_error& e) {
+      throw core::InputError(o.config, std::string("not valid JSON: ") + e.what());
+    }
+    if (!root.is_object()) {
+      throw core::InputError(o.config, "a configuration must be a JSON object");
+    }
+    if (const auto it = root.find("segmentation"); it != root.end()) {
+      c.segmentation = segmentation::segmentationConfigFromJson(*it, o.config);
+      root.erase("segmentation");
+    }
+    c.pipeline = perception::pipelineConfigFromJson(root, o.config);
+  }
+  if (!o.method.empty()) {
+    c.segmentation.method = o.method;
+  }
+  c.segmentation.sampler.seed = o.seed;
+  if (o.sweeps > 0) {
+    c.segmentation.sampler.sweeps = o.sweeps;
+    c.segmentation.sampler.burnIn = std::min(c.segmentation.sampler.burnIn, o.sweeps / 3);
+  }
+  if (o.chains > 0) {
+    c.segmentation.sampler.chains = o.chains;
+  }
+  return c;
 }
 
-void printSummary(const ScanOptions& o, const perception::PipelineResult& r) {
+void addSegmentationOptions(CLI::App* cmd, ScanOptions& o) {
+  cmd->add_option("--method", o.method, "dp-gpis (the paper's sampler, default) or baseline (Nguyen et al.)")
+      ->check(CLI::IsMember({"dp-gpis", "baseline"}));
+  cmd->add_option("--sweeps", o.sweeps, "Gibbs sweeps per chain (overrides the config)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--chains", o.chains, "Gibbs chains (overrides the config)")->check(CLI::Range(1, 64));
+}
+
+/// Runs segmentation on the pipeline's parts and writes apples.json, segmentation.json, surfaces/.
+segmentation::SegmentationResult segmentAndWrite(const ScanOptions& o, const Configs& c, const perception::PipelineResult& r,
+                                                 const Eigen::Vector3d& viewpoint, const core::Progress& progress) {
+  segmentation::SegmentationResult seg = segmentation::segmentParts(r.parts, r.map, viewpoint, c.segmentation, progress);
+  segmentation::writeSegmentation(o.out, seg, perception::segmentationJson(r.parts));
+  return seg;
+}
+
+void printSummary(const ScanOptions& o, const perception::PipelineResult& r, const segmentation::SegmentationResult& seg) {
   const auto& s = r.summary;
   if (o.json) {
     nlohmann::json report = r.report();
     printJsonLine({{"out", o.out},
+                   {"method", seg.method},
+                   {"apples", seg.apples.size()},
+                   {"segmentation_seconds", seg.seconds},
+                   {"seconds_per_sweep", seg.run.secondsPerSweep},
                    {"views_used", s.views},
                    {"registration_accepted", s.accepted},
                    {"map_points", r.mapFull.size()},
@@ -56,6 +123,15 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r) {
                    {"supervoxels_ms", r.supervoxelMs},
                    {"warnings", r.warnings}});
     return;
+  }
+  std::cout << seg.apples.size() << " apples (" << seg.method << ", " << seg.seconds << " s)";
+  if (seg.method == "dp-gpis" && seg.run.sweepsDone > 0) {
+    std::cout << ": " << seg.run.sweepsDone << " sweeps x " << seg.config.sampler.chains << " chains, "
+              << seg.run.secondsPerSweep * 1000 << " ms per sweep";
+  }
+  std::cout << '\n';
+  for (const auto& w : seg.warnings) {
+    printWarning(w);
   }
   std::cout << "wrote " << o.out << ": " << r.mapFull.size() << " map points (" << r.map.size() << " after the colour filter), "
             << r.parts.parts.size() << " parts; " << s.views << " views, " << s.accepted << " refined by ICP";
@@ -85,14 +161,15 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   scan->add_option("--save-session", o->saveSession, "Also write the simulated session to this folder");
   scan->add_option("--out", o->out, "Run folder to write")->required();
   scan->add_option("--config", o->config, "Pipeline configuration (JSON; see docs/perception.md)");
+  addSegmentationOptions(scan, *o);
   scan->add_flag("--json", o->json, "Print one JSON summary object");
   scan->add_flag("--quiet", o->quiet, "No progress on stderr");
   scan->callback([o, &action] {
     action = [o] {
-      const perception::PipelineConfig config = loadConfig(*o);
+      const Configs config = loadConfig(*o);
       StderrProgress sink("scan", !o->quiet && !o->json);
       const core::Progress progress(sink, "scan");
-      perception::ScanPipeline pipeline(config);
+      perception::ScanPipeline pipeline(config.pipeline);
       nlohmann::json input;
       if (!o->session.empty()) {
         devices::SessionCamera camera(o->session);
@@ -100,7 +177,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         std::size_t i = 0;
         while (auto frame = camera.grab({})) {
           ++i;
-          progress.report(0.9 * static_cast<double>(i - 1) / camera.reader().size(), "view " + std::to_string(i));
+          progress.report(0.5 * static_cast<double>(i - 1) / camera.reader().size(), "view " + std::to_string(i));
           (void)pipeline.addView(*frame);
         }
       } else {
@@ -110,13 +187,13 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         options.views = o->views;
         options.seed = o->seed;
         options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
-        const sim::SimulatedSession simulated = sim::simulateSession(spec, options, progress.subStage("simulate", 0.0, 0.4));
+        const sim::SimulatedSession simulated = sim::simulateSession(spec, options, progress.subStage("simulate", 0.0, 0.2));
         if (!o->saveSession.empty()) {
           sim::writeSimulatedSession(simulated, o->saveSession);
         }
         input = {{"preset", name}, {"views", o->views}, {"seed", o->seed}, {"fk_error_mm", o->fkErrorMm}, {"fk_error_deg", o->fkErrorDeg}};
         for (const auto& view : simulated.views) {
-          progress.report(0.4 + 0.5 * view.index / static_cast<double>(simulated.views.size()), "view " + std::to_string(view.index + 1));
+          progress.report(0.2 + 0.3 * view.index / static_cast<double>(simulated.views.size()), "view " + std::to_string(view.index + 1));
           core::RgbdFrame frame;
           frame.index = view.index;
           frame.stamp = view.stamp;
@@ -129,9 +206,19 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
           (void)pipeline.addView(frame);
         }
       }
-      const perception::PipelineResult result = pipeline.finish(progress.subStage("map", 0.9, 1.0));
+      const perception::PipelineResult result = pipeline.finish(progress.subStage("map", 0.5, 0.55));
       perception::writeRunFolder(o->out, result, input);
-      printSummary(*o, result);
+      Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();
+      int used = 0;
+      for (const auto& v : result.views) {
+        if (v.used) {
+          viewpoint += v.finalPose.translation();
+          ++used;
+        }
+      }
+      viewpoint /= std::max(1, used);
+      const auto seg = segmentAndWrite(*o, config, result, viewpoint, progress.subStage("segment", 0.55, 1.0));
+      printSummary(*o, result, seg);
       return 0;
     };
   });
@@ -140,20 +227,26 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   segment->add_option("--cloud", o->cloud, "Point cloud file (.pcd or .ply), with or without colour")->required();
   segment->add_option("--out", o->out, "Run folder to write")->required();
   segment->add_option("--config", o->config, "Pipeline configuration (JSON)");
-  segment->add_option("--seed", o->seed, "Seed (for the stages that sample)")->capture_default_str();
+  segment->add_option("--seed", o->seed, "Seed of the Gibbs sampler")->capture_default_str();
+  segment->add_option("--viewpoint", o->viewpoint, "Where the sensor was (x y z), to orient normals; default the origin")->expected(3);
+  addSegmentationOptions(segment, *o);
   segment->add_flag("--json", o->json, "Print one JSON summary object");
   segment->add_flag("--quiet", o->quiet, "No progress on stderr");
   segment->callback([o, &action] {
     action = [o] {
-      const perception::PipelineConfig config = loadConfig(*o);
+      const Configs config = loadConfig(*o);
       const io::LoadedCloud loaded = io::readCloud(o->cloud);
       StderrProgress sink("segment", !o->quiet && !o->json);
-      perception::PipelineResult result = perception::processCloud(loaded.cloud, config, core::Progress(sink, "segment"));
+      const core::Progress progress(sink, "segment");
+      perception::PipelineResult result = perception::processCloud(loaded.cloud, config.pipeline, progress.subStage("map", 0.0, 0.2));
       for (const auto& w : loaded.warnings) {
         result.warnings.push_back(o->cloud + ": " + w);
       }
       perception::writeRunFolder(o->out, result, {{"cloud", o->cloud}, {"points", loaded.info.points}});
-      printSummary(*o, result);
+      const Eigen::Vector3d viewpoint = o->viewpoint.size() == 3 ? Eigen::Vector3d(o->viewpoint[0], o->viewpoint[1], o->viewpoint[2])
+                                                                  : Eigen::Vector3d::Zero();
+      const auto seg = segmentAndWrite(*o, config, result, viewpoint, progress.subStage("segment", 0.2, 1.0));
+      printSummary(*o, result, seg);
       return 0;
     };
   });
@@ -161,7 +254,9 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   CLI::App* config = app.add_subcommand("config", "Print the default pipeline configuration (JSON) to start a --config file from");
   config->callback([&action] {
     action = [] {
-      std::cout << perception::pipelineConfigToJson(perception::defaultPipelineConfig()).dump(2) << '\n';
+      nlohmann::json all = perception::pipelineConfigToJson(perception::defaultPipelineConfig());
+      all["segmentation"] = segmentation::segmentationConfigToJson({});
+      std::cout << all.dump(2) << '\n';
       return 0;
     };
   });

@@ -1,0 +1,4 @@
+pomeseg_engine_module(eval
+  SOURCES detection_metrics.cpp part_metrics.cpp
+  PUBLIC_DEPS pomeseg::core
+  PRIVATE_DEPS pomeseg::io nlohmann_json::nlohmann_json)

@@ -1,0 +1,174 @@
+#include "engine/eval/detection_metrics.h"
+
+#include "engine/core/error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+namespace pomeseg::eval {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) {
+    return 0.0;
+  }
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+nlohmann::json readJson(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw core::InputError(path.string(), std::filesystem::exists(path) ? "cannot open file" : "no such file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw core::InputError(path.string(), std::string("not valid JSON: ") + e.what());
+  }
+}
+
+Eigen::Vector3d point(const nlohmann::json& j, const std::filesystem::path& path, const std::string& where) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number()) {
+    throw core::InputError(path.string(), where + " must be [x, y, z]");
+  }
+  Eigen::Vector3d p(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  if (!p.allFinite()) {
+    throw core::InputError(path.string(), where + " must be finite");
+  }
+  return p;
+}
+
+}  // namespace
+
+DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted, const std::vector<TrueApple>& truth, double minVisible,
+                                    double matchFraction) {
+  DetectionMetrics m;
+  m.predictions = predicted.size();
+  m.truths = truth.size();
+  for (const auto& t : truth) {
+    m.visibleTruths += t.visibleFraction >= minVisible ? 1 : 0;
+  }
+  struct Candidate {
+    double distance;
+    std::size_t p;
+    std::size_t t;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t p = 0; p < predicted.size(); ++p) {
+    for (std::size_t t = 0; t < truth.size(); ++t) {
+      const double d = (predicted[p].centre - truth[t].centre).norm();
+      if (d <= matchFraction * truth[t].radius) {
+        candidates.push_back({d, p, t});
+      }
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.distance < b.distance || (a.distance == b.distance && (a.p < b.p || (a.p == b.p && a.t < b.t)));
+  });
+  std::vector<bool> usedP(predicted.size(), false);
+  std::vector<bool> usedT(truth.size(), false);
+  std::vector<double> centre;
+  std::vector<double> radius;
+  for (const auto& c : candidates) {
+    if (usedP[c.p] || usedT[c.t]) {
+      continue;
+    }
+    usedP[c.p] = usedT[c.t] = true;
+    m.matches.push_back({predicted[c.p].id, truth[c.t].id, c.distance, std::abs(predicted[c.p].radius - truth[c.t].radius)});
+    centre.push_back(c.distance);
+    radius.push_back(std::abs(predicted[c.p].radius - truth[c.t].radius));
+    ++m.matchedPredictions;
+    m.matchedVisible += truth[c.t].visibleFraction >= minVisible ? 1 : 0;
+  }
+  m.precision = m.predictions > 0 ? static_cast<double>(m.matchedPredictions) / static_cast<double>(m.predictions) : 0.0;
+  m.recall = m.visibleTruths > 0 ? static_cast<double>(m.matchedVisible) / static_cast<double>(m.visibleTruths) : 0.0;
+  m.f1 = m.precision + m.recall > 0.0 ? 2.0 * m.precision * m.recall / (m.precision + m.recall) : 0.0;
+  m.medianCentreError = median(centre);
+  m.medianRadiusError = median(radius);
+  return m;
+}
+
+double auroc(const std::vector<double>& scores, const std::vector<bool>& positive) {
+  std::vector<std::size_t> order(scores.size());
+  std::iota(order.begin(), order.end(), 0U);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a] < scores[b]; });
+  double rankSum = 0.0;
+  std::size_t positives = 0;
+  for (std::size_t i = 0; i < order.size();) {  // average ranks over ties
+    std::size_t j = i;
+    while (j < order.size() && scores[order[j]] == scores[order[i]]) {
+      ++j;
+    }
+    const double rank = 0.5 * static_cast<double>(i + j - 1) + 1.0;
+    for (std::size_t k = i; k < j; ++k) {
+      if (positive[order[k]]) {
+        rankSum += rank;
+        ++positives;
+      }
+    }
+    i = j;
+  }
+  const std::size_t negatives = scores.size() - positives;
+  if (positives == 0 || negatives == 0) {
+    return NAN;
+  }
+  return (rankSum - static_cast<double>(positives) * (static_cast<double>(positives) + 1.0) / 2.0) /
+         (static_cast<double>(positives) * static_cast<double>(negatives));
+}
+
+std::vector<PredictedApple> readApples(const std::filesystem::path& path) {
+  const nlohmann::json j = readJson(path);
+  if (!j.is_object() || !j.contains("apples") || !j["apples"].is_array()) {
+    throw core::InputError(path.string(), "field 'apples' must be an array");
+  }
+  if (j.contains("frame") && j["frame"] != "base") {
+    throw core::InputError(path.string(), "field 'frame' is " + j["frame"].dump() + ": evaluation needs apples in base");
+  }
+  std::vector<PredictedApple> out;
+  for (std::size_t i = 0; i < j["apples"].size(); ++i) {
+    const auto& a = j["apples"][i];
+    const std::string where = "apples[" + std::to_string(i) + "]";
+    if (!a.is_object() || !a.contains("center") || !a.contains("radius") || !a["radius"].is_number()) {
+      throw core::InputError(path.string(), where + " needs center and radius");
+    }
+    PredictedApple p;
+    p.id = a.value("id", static_cast<int>(i));
+    p.centre = point(a["center"], path, where + ".center");
+    p.radius = a["radius"].get<double>();
+    p.probability = a.value("probability", 1.0);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<TrueApple> readTrueApples(const std::filesystem::path& path) {
+  const nlohmann::json j = readJson(path);
+  if (!j.is_object() || !j.contains("apples") || !j["apples"].is_array()) {
+    throw core::InputError(path.string(), "field 'apples' must be an array");
+  }
+  std::vector<TrueApple> out;
+  for (std::size_t i = 0; i < j["apples"].size(); ++i) {
+    const auto& a = j["apples"][i];
+    const std::string where = "apples[" + std::to_string(i) + "]";
+    if (!a.is_object() || !a.contains("center") || !a.contains("radius") || !a["radius"].is_number()) {
+      throw core::InputError(path.string(), where + " needs center and radius");
+    }
+    TrueApple t;
+    t.id = a.value("id", static_cast<int>(i));
+    t.centre = point(a["center"], path, where + ".center");
+    t.radius = a["radius"].get<double>();
+    t.visibleFraction = a.value("visible_fraction", 1.0);
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace pomeseg::eval

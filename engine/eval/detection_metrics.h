@@ -1,0 +1,62 @@
+/// @brief Apple detection metrics: one-to-one matching, precision / recall / F1, centre and radius errors, AUROC.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pomeseg::eval {
+
+struct PredictedApple {
+  int id = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double probability = 1.0;
+};
+
+struct TrueApple {
+  int id = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double visibleFraction = 1.0;
+};
+
+struct Match {
+  int predicted = 0;  ///< ids
+  int truth = 0;
+  double centreError = 0.0;  ///< m
+  double radiusError = 0.0;  ///< m, |predicted − true|
+};
+
+struct DetectionMetrics {
+  std::size_t predictions = 0;
+  std::size_t truths = 0;        ///< all true apples
+  std::size_t visibleTruths = 0; ///< with visible_fraction ≥ the threshold (what recall counts)
+  std::size_t matchedPredictions = 0;
+  std::size_t matchedVisible = 0;
+  double precision = 0.0;
+  double recall = 0.0;
+  double f1 = 0.0;
+  double medianCentreError = 0.0;  ///< m, over matches
+  double medianRadiusError = 0.0;  ///< m
+  std::vector<Match> matches;
+};
+
+/// A prediction matches a true apple when their centres are within `matchFraction` of the true
+/// radius; matching is one-to-one, closest pairs first. Precision counts predictions matched to
+/// any true apple; recall counts true apples with visible_fraction ≥ `minVisible` that are matched.
+[[nodiscard]] DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted, const std::vector<TrueApple>& truth,
+                                                  double minVisible = 0.25, double matchFraction = 0.5);
+
+/// Area under the ROC curve of `scores` for telling positives (true) from negatives (false);
+/// ties count half. NaN when either class is empty.
+[[nodiscard]] double auroc(const std::vector<double>& scores, const std::vector<bool>& positive);
+
+/// Reads apples.json (throws core::InputError naming the file and field).
+[[nodiscard]] std::vector<PredictedApple> readApples(const std::filesystem::path& path);
+/// Reads the apples of scene_gt.json.
+[[nodiscard]] std::vector<TrueApple> readTrueApples(const std::filesystem::path& path);
+
+}  // namespace pomeseg::eval

@@ -1,0 +1,70 @@
+/// @brief GpisComponent: one fruit hypothesis — a sphere-prior GP over the observations of its parts.
+#pragma once
+
+#include "engine/segmentation/gpis_model.h"
+#include "engine/segmentation/incremental_cholesky.h"
+#include "engine/segmentation/part_observation_set.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace pomeseg::segmentation {
+
+/// Holds the factor of C = K(X, X) + σ_n² I over its observations X and α = L⁻¹ r, r = −m(X) (the
+/// targets are 0 on the skin). Scoring a part appends its block on trial (O(n² m)); adding
+/// commits it; removing updates the factor by rank-one updates (O(n² m)); a new sphere needs
+/// only α again (O(n²)): the covariance does not depend on the sphere.
+///
+/// Threading: not thread-safe; owned by one sampler chain.
+class GpisComponent {
+ public:
+  GpisComponent(const GpisModel& model, const PartObservationSet& observations);
+
+  /// log p(Y_s | D_k): the part's predictive likelihood under this component.
+  [[nodiscard]] double predictiveLogLikelihood(std::uint32_t part) const;
+  /// log p(Y_s) under the prior GP of this component's sphere (no data): the cheap term for parts
+  /// beyond the kernel's reach of every observation.
+  [[nodiscard]] double priorLogLikelihood(std::uint32_t part) const;
+
+  void add(std::uint32_t part);
+  void remove(std::uint32_t part);
+  /// Re-estimates the sphere (MAP with the radius prior) and refreshes α.
+  void refitSphere();
+  void setSphere(const Sphere& sphere);
+
+  /// log p(D_k) (marginal likelihood of all its observations).
+  [[nodiscard]] double marginalLogLikelihood() const;
+
+  [[nodiscard]] const std::vector<std::uint32_t>& parts() const { return parts_; }
+  [[nodiscard]] std::size_t partCount() const { return parts_.size(); }
+  [[nodiscard]] bool empty() const { return parts_.empty(); }
+  [[nodiscard]] const Sphere& sphere() const { return sphere_; }
+  [[nodiscard]] Eigen::Index observationCount() const { return chol_.size(); }
+  /// Whether any observation lies within the kernel's reach of the part.
+  [[nodiscard]] bool withinReach(std::uint32_t part) const;
+  /// All observation points (for surfaces and tests).
+  [[nodiscard]] std::vector<Eigen::Vector3d> points() const;
+  /// α = L⁻¹ r for the current sphere.
+  [[nodiscard]] const Eigen::VectorXd& alpha() const { return alpha_; }
+  [[nodiscard]] const IncrementalCholesky& factor() const { return chol_; }
+
+ private:
+  void refreshAlpha();
+  [[nodiscard]] Eigen::VectorXd residuals(const std::vector<Eigen::Vector3d>& x) const;
+
+  const GpisModel* model_;
+  const PartObservationSet* observations_;
+  std::vector<std::uint32_t> parts_;
+  std::vector<Eigen::Index> starts_;  ///< first observation row of each part (parallel to parts_)
+  std::vector<Eigen::Vector3d> x_;
+  IncrementalCholesky chol_;
+  Eigen::VectorXd alpha_;
+  Sphere sphere_;
+  Eigen::Vector3d normalSum_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1e30);  ///< observation bounds (for reach tests)
+  Eigen::Vector3d hi_ = Eigen::Vector3d::Constant(-1e30);
+};
+
+}  // namespace pomeseg::segmentation

@@ -1,0 +1,44 @@
+#include "engine/segmentation/part_observations.h"
+
+#include <limits>
+
+namespace pomeseg::segmentation {
+
+std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts, const Eigen::Vector3d& viewpoint, int perPart) {
+  std::vector<PartObservation> out;
+  out.reserve(parts.parts.size());
+  for (const auto& p : parts.parts) {
+    PartObservation o;
+    o.part = p.id;
+    o.centroid = p.centroid.cast<double>();
+    o.memberPoints = p.points.size();
+    Eigen::Vector3d n = p.normal.cast<double>();
+    if (!n.allFinite() || n.norm() < 1e-9) {
+      n = (viewpoint - o.centroid).normalized();
+    }
+    o.normal = n.dot(viewpoint - o.centroid) >= 0.0 ? n.normalized() : Eigen::Vector3d(-n.normalized());
+    o.points.push_back(o.centroid);
+    // Farthest-point sampling over the voxel centroids.
+    std::vector<double> nearest(p.voxels.size(), std::numeric_limits<double>::infinity());
+    for (int k = 1; k < perPart && static_cast<std::size_t>(k) <= p.voxels.size(); ++k) {
+      const Eigen::Vector3d& last = o.points.back();
+      std::size_t best = 0;
+      double bestDistance = -1.0;
+      for (std::size_t v = 0; v < p.voxels.size(); ++v) {
+        nearest[v] = std::min(nearest[v], (p.voxels[v].cast<double>() - last).squaredNorm());
+        if (nearest[v] > bestDistance) {
+          bestDistance = nearest[v];
+          best = v;
+        }
+      }
+      if (bestDistance < 1e-10) {
+        break;
+      }
+      o.points.push_back(p.voxels[best].cast<double>());
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+}  // namespace pomeseg::segmentation

@@ -1,0 +1,46 @@
+/// @brief Summaries of the sampler's posterior: co-association, point estimate, objects, entropy, apple statistics.
+#pragma once
+
+#include "engine/segmentation/sampler.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <tuple>
+#include <vector>
+
+namespace pomeseg::segmentation {
+
+struct ObjectEstimate {
+  int id = 0;
+  std::vector<std::uint32_t> parts;  ///< in the point estimate
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();     ///< mean over the samples where the object exists
+  Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();  ///< per axis
+  double radius = 0.0;
+  double radiusStd = 0.0;
+  double radiusLow = 0.0;   ///< 5th percentile (90% credible interval)
+  double radiusHigh = 0.0;  ///< 95th percentile
+  double probability = 0.0; ///< share of samples in which this object exists (≥ minParts, most of its parts)
+};
+
+struct Posterior {
+  std::size_t samples = 0;
+  int chosenSample = -1;        ///< index into the samples of the point estimate
+  double expectedLoss = 0.0;    ///< its posterior expected Binder loss (up to a constant)
+  std::vector<std::int32_t> cluster;      ///< per part: its cluster in the point estimate (all sizes), or −1 (background)
+  std::vector<std::int32_t> object;       ///< per part: object id (clusters with ≥ minParts), or −1
+  std::vector<double> entropy;            ///< per part, bits, over {point-estimate clusters, other fruit, background}
+  std::vector<double> backgroundProbability;  ///< per part
+  std::vector<ObjectEstimate> objects;
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, float>> coassociation;  ///< (i < j, P) for P ≥ 0.01
+};
+
+/// The point estimate is the sampled partition that minimises the posterior expected Binder
+/// loss Σ_{i<j} (δ_ij − P_ij)² (Dahl 2006; background parts count as singletons). Objects are its
+/// clusters with at least `minParts` parts. Statistics of each object come from the samples'
+/// components that hold most of its parts (so label switching between samples does not matter),
+/// and each part's entropy is over which point-estimate cluster (or other fruit, or background)
+/// the samples put it in — again label-switching free.
+[[nodiscard]] Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts);
+
+}  // namespace pomeseg::segmentation

@@ -1,0 +1,379 @@
+#include "engine/segmentation/sampler.h"
+
+#include "engine/core/random.h"
+#include "engine/segmentation/gpis_component.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <thread>
+#include <unordered_map>
+
+namespace pomeseg::segmentation {
+namespace {
+
+const double kHalfLog2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
+
+double logSumExp(const std::vector<double>& v) {
+  const double m = *std::max_element(v.begin(), v.end());
+  if (!std::isfinite(m)) {
+    return m;
+  }
+  double s = 0.0;
+  for (const double x : v) {
+    s += std::exp(x - m);
+  }
+  return m + std::log(s);
+}
+
+}  // namespace
+
+double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t part, const Sphere& sphere) {
+  const auto& obs = parts[part];
+  Eigen::VectorXd e(static_cast<Eigen::Index>(obs.points.size()));
+  for (std::size_t i = 0; i < obs.points.size(); ++i) {
+    e[static_cast<Eigen::Index>(i)] = -sphere.signedDistance(obs.points[i]);
+  }
+  parts.ownFactor(part).triangularView<Eigen::Lower>().solveInPlace(e);
+  return -0.5 * e.squaredNorm() - parts.ownHalfLogDet(part) - static_cast<double>(e.size()) * kHalfLog2Pi;
+}
+
+struct GibbsChain::Impl {
+  const PartObservationSet& parts;
+  const SamplerConfig& config;
+  core::Rng rng;
+  std::vector<std::unique_ptr<GpisComponent>> slots;  ///< null = free
+  std::vector<std::size_t> freeSlots;
+  std::vector<std::int32_t> assign;                  ///< slot or −1
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;  ///< cell of sphere centre -> slots
+  std::vector<std::uint64_t> cellOf;                 ///< per slot
+  double cell = 0.12;
+  double bgPerObservation = 0.0;
+  std::vector<double> newRadiusLogPrior;
+
+  Impl(const PartObservationSet& p, const SamplerConfig& c, std::uint64_t seed) : parts(p), config(c), rng(seed) {
+    assign.assign(parts.size(), -1);
+    const double s = std::hypot(config.model.signalSigma, config.model.noiseSigma);
+    const double k = config.backgroundSigmaFactor;
+    bgPerObservation = -0.5 * k * k - std::log(s) - kHalfLog2Pi;
+    cell = config.model.maxRadius + config.candidateCutoff + 0.02;
+    double total = 0.0;
+    for (const double r : config.newFruitRadii) {
+      const double z = (r - config.model.radiusPrior) / config.model.radiusPriorSigma;
+      newRadiusLogPrior.push_back(-0.5 * z * z);
+      total += std::exp(-0.5 * z * z);
+    }
+    for (double& v : newRadiusLogPrior) {
+      v -= std::log(total);
+    }
+  }
+
+  [[nodiscard]] std::uint64_t cellKey(const Eigen::Vector3d& p) const {
+    const auto c = [&](double x) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + (1LL << 20)) & 0x1FFFFFULL; };
+    return c(p.x()) | (c(p.y()) << 21U) | (c(p.z()) << 42U);
+  }
+  void indexSlot(std::size_t slot) {
+    if (cellOf.size() <= slot) {
+      cellOf.resize(slot + 1, ~0ULL);
+    }
+    const std::uint64_t key = cellKey(slots[slot]->sphere().centre);
+    cellOf[slot] = key;
+    grid[key].push_back(slot);
+  }
+  void unindexSlot(std::size_t slot) {
+    auto& bucket = grid[cellOf[slot]];
+    bucket.erase(std::remove(bucket.begin(), bucket.end(), slot), bucket.end());
+    cellOf[slot] = ~0ULL;
+  }
+  void rebuildIndex() {
+    grid.clear();
+    for (std::size_t s = 0; s < slots.size(); ++s) {
+      if (slots[s]) {
+        indexSlot(s);
+      }
+    }
+  }
+  /// Components whose sphere surface is within the cutoff of the part's centroid.
+  void candidates(std::uint32_t part, std::vector<std::size_t>& out) const {
+    out.clear();
+    const Eigen::Vector3d& c = parts[part].centroid;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(cellKey(c + Eigen::Vector3d(dx, dy, dz) * cell));
+          if (it == grid.end()) {
+            continue;
+          }
+          for (const std::size_t slot : it->second) {
+            if (std::abs(slots[slot]->sphere().signedDistance(c)) <= config.candidateCutoff) {
+              out.push_back(slot);
+            }
+          }
+        }
+      }
+    }
+    std::sort(out.begin(), out.end());  // deterministic order whatever the hash map's
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+  [[nodiscard]] double backgroundLogLikelihood(std::uint32_t part) const {
+    return bgPerObservation * static_cast<double>(parts[part].points.size());
+  }
+  std::size_t newSlot() {
+    if (!freeSlots.empty()) {
+      const std::size_t s = freeSlots.back();
+      freeSlots.pop_back();
+      slots[s] = std::make_unique<GpisComponent>(config.model, parts);
+      return s;
+    }
+    slots.push_back(std::make_unique<GpisComponent>(config.model, parts));
+    return slots.size() - 1;
+  }
+};
+
+GibbsChain::GibbsChain(const PartObservationSet& parts, const SamplerConfig& config, std::uint64_t seed)
+    : impl_(std::make_unique<Impl>(parts, config, seed)) {
+  backgroundCount_ = static_cast<int>(parts.size());  // start with everything in the background
+}
+
+GibbsChain::~GibbsChain() = default;
+
+bool GibbsChain::sweep(const std::stop_token& stop) {
+  Impl& s = *impl_;
+  const std::size_t n = s.parts.size();
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    order[i] = static_cast<std::uint32_t>(i);
+  }
+  for (std::size_t i = n; i > 1; --i) {  // Fisher–Yates with the chain's own generator
+    std::swap(order[i - 1], order[static_cast<std::size_t>(s.rng.integer(0, static_cast<std::int64_t>(i) - 1))]);
+  }
+  std::vector<std::size_t> candidates;
+  std::vector<double> logWeights;
+  std::vector<Sphere> newSpheres;
+  for (const std::uint32_t part : order) {
+    if (stop.stop_requested()) {
+      return false;
+    }
+    // Take the part out of its component.
+    const std::int32_t current = s.assign[part];
+    if (current < 0) {
+      --backgroundCount_;
+    } else {
+      const auto slot = static_cast<std::size_t>(current);
+      s.slots[slot]->remove(part);
+      if (s.slots[slot]->empty()) {
+        s.unindexSlot(slot);
+        s.slots[slot].reset();
+        s.freeSlots.push_back(slot);
+      }
+    }
+    // Score: every nearby fruit (weighted by its size), a new fruit (α), the background (n_bg + β).
+    s.candidates(part, candidates);
+    logWeights.clear();
+    for (const std::size_t slot : candidates) {
+      logWeights.push_back(std::log(static_cast<double>(s.slots[slot]->partCount())) + s.slots[slot]->predictiveLogLikelihood(part));
+    }
+    const auto& obs = s.parts[part];
+    std::vector<double> radiusTerms;
+    newSpheres.clear();
+    double bestNew = -INFINITY;
+    std::size_t bestRadius = 0;
+    for (std::size_t r = 0; r < s.config.newFruitRadii.size(); ++r) {
+      const double radius = s.config.newFruitRadii[r];
+      const Sphere sphere{obs.centroid - radius * obs.normal, radius};
+      const double ll = s.newRadiusLogPrior[r] + priorPartLogLikelihood(s.parts, part, sphere);
+      radiusTerms.push_back(ll);
+      newSpheres.push_back(sphere);
+      if (ll > bestNew) {
+        bestNew = ll;
+        bestRadius = r;
+      }
+    }
+    logWeights.push_back(std::log(s.config.concentration) + logSumExp(radiusTerms));
+    logWeights.push_back(std::log(backgroundCount_ + s.config.backgroundWeight) + s.backgroundLogLikelihood(part));
+    // Normalise in log space and draw.
+    const double norm = logSumExp(logWeights);
+    double u = s.rng.uniform();
+    std::size_t choice = logWeights.size() - 1;
+    for (std::size_t k = 0; k < logWeights.size(); ++k) {
+      u -= std::exp(logWeights[k] - norm);
+      if (u <= 0.0) {
+        choice = k;
+        break;
+      }
+    }
+    if (choice < candidates.size()) {
+      const std::size_t slot = candidates[choice];
+      s.slots[slot]->add(part);
+      s.assign[part] = static_cast<std::int32_t>(slot);
+    } else if (choice == candidates.size()) {
+      const std::size_t slot = s.newSlot();
+      s.slots[slot]->add(part);
+      s.slots[slot]->setSphere(newSpheres[bestRadius]);
+      s.indexSlot(slot);
+      s.assign[part] = static_cast<std::int32_t>(slot);
+    } else {
+      s.assign[part] = -1;
+      ++backgroundCount_;
+    }
+  }
+  // Re-estimate every sphere with the radius prior, then re-index.
+  for (auto& c : s.slots) {
+    if (c) {
+      c->refitSphere();
+    }
+  }
+  s.rebuildIndex();
+  return true;
+}
+
+int GibbsChain::componentCount() const {
+  return static_cast<int>(std::count_if(impl_->slots.begin(), impl_->slots.end(), [](const auto& c) { return c != nullptr; }));
+}
+
+double GibbsChain::logJoint() const {
+  const Impl& s = *impl_;
+  const double alpha = s.config.concentration;
+  const double beta = s.config.backgroundWeight;
+  double lp = 0.0;
+  int k = 0;
+  for (const auto& c : s.slots) {
+    if (!c) {
+      continue;
+    }
+    ++k;
+    lp += std::log(alpha) + std::lgamma(static_cast<double>(c->partCount()));  // CRP prior
+    lp += c->marginalLogLikelihood();
+    const double z = (c->sphere().radius - s.config.model.radiusPrior) / s.config.model.radiusPriorSigma;
+    lp += -0.5 * z * z;
+  }
+  lp += std::lgamma(backgroundCount_ + beta) - std::lgamma(beta);
+  for (std::size_t i = 0; i < s.parts.size(); ++i) {
+    if (s.assign[i] < 0) {
+      lp += s.backgroundLogLikelihood(static_cast<std::uint32_t>(i));
+    }
+  }
+  const double n = static_cast<double>(s.parts.size());
+  lp -= std::lgamma(n + alpha + beta) - std::lgamma(alpha + beta);
+  (void)k;
+  return lp;
+}
+
+Sample GibbsChain::sample(int chain, int sweepIndex) const {
+  const Impl& s = *impl_;
+  Sample out;
+  out.chain = chain;
+  out.sweep = sweepIndex;
+  out.logJoint = logJoint();
+  out.assignment.assign(s.parts.size(), -1);
+  std::map<std::int32_t, std::int32_t> label;  // slot -> label in order of first appearance by part
+  for (std::size_t i = 0; i < s.parts.size(); ++i) {
+    const std::int32_t slot = s.assign[i];
+    if (slot < 0) {
+      continue;
+    }
+    auto [it, inserted] = label.try_emplace(slot, static_cast<std::int32_t>(out.spheres.size()));
+    if (inserted) {
+      out.spheres.push_back(s.slots[static_cast<std::size_t>(slot)]->sphere());
+      out.sizes.push_back(0);
+    }
+    out.assignment[i] = it->second;
+    ++out.sizes[static_cast<std::size_t>(it->second)];
+  }
+  out.components = static_cast<int>(out.spheres.size());
+  return out;
+}
+
+bool GibbsChain::consistent() const {
+  const Impl& s = *impl_;
+  std::vector<std::size_t> counts(s.slots.size(), 0);
+  int bg = 0;
+  for (const std::int32_t a : s.assign) {
+    if (a < 0) {
+      ++bg;
+    } else if (static_cast<std::size_t>(a) >= s.slots.size() || !s.slots[static_cast<std::size_t>(a)]) {
+      return false;
+    } else {
+      ++counts[static_cast<std::size_t>(a)];
+    }
+  }
+  for (std::size_t k = 0; k < s.slots.size(); ++k) {
+    if (s.slots[k] && (s.slots[k]->empty() || s.slots[k]->partCount() != counts[k])) {
+      return false;
+    }
+  }
+  return bg == backgroundCount_;
+}
+
+SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config, const SampleSink& sink, const std::stop_token& stop) {
+  const auto start = std::chrono::steady_clock::now();
+  SamplerRun run;
+  const int chains = std::max(1, config.chains);
+  run.logJointTrace.resize(static_cast<std::size_t>(chains));
+  run.componentTrace.resize(static_cast<std::size_t>(chains));
+  std::vector<std::vector<Sample>> kept(static_cast<std::size_t>(chains));
+  std::vector<int> done(static_cast<std::size_t>(chains), 0);
+  std::vector<double> sweepSeconds(static_cast<std::size_t>(chains), 0.0);
+  const auto runChain = [&](int c) {
+    GibbsChain chain(parts, config, core::mix64(config.seed * 1000003ULL + static_cast<std::uint64_t>(c)));
+    const auto chainStart = std::chrono::steady_clock::now();
+    for (int sweep = 0; sweep < config.sweeps; ++sweep) {
+      if (!chain.sweep(stop)) {
+        break;
+      }
+      done[static_cast<std::size_t>(c)] = sweep + 1;
+      Sample sample = chain.sample(c, sweep);
+      run.logJointTrace[static_cast<std::size_t>(c)].push_back(sample.logJoint);
+      run.componentTrace[static_cast<std::size_t>(c)].push_back(sample.components);
+      if (sink) {
+        sink(sample);
+      }
+      if (sweep >= config.burnIn && (sweep - config.burnIn) % std::max(1, config.thin) == 0) {
+        kept[static_cast<std::size_t>(c)].push_back(std::move(sample));
+      }
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - chainStart).count();
+    sweepSeconds[static_cast<std::size_t>(c)] = done[static_cast<std::size_t>(c)] > 0 ? elapsed / done[static_cast<std::size_t>(c)] : 0.0;
+  };
+  const int workers = std::min(chains, config.threads > 0 ? config.threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency())));
+  {
+    std::vector<std::jthread> pool;
+    std::mutex next;
+    int nextChain = 0;
+    for (int w = 0; w < workers; ++w) {
+      pool.emplace_back([&] {
+        while (true) {
+          int c = 0;
+          {
+            const std::lock_guard lock(next);
+            if (nextChain >= chains) {
+              return;
+            }
+            c = nextChain++;
+          }
+          runChain(c);
+        }
+      });
+    }
+  }
+  for (auto& k : kept) {
+    for (auto& s : k) {
+      run.samples.push_back(std::move(s));
+    }
+  }
+  run.sweepsDone = *std::min_element(done.begin(), done.end());
+  run.stopped = stop.stop_requested() || run.sweepsDone < config.sweeps;
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double total = 0.0;
+  for (const double s : sweepSeconds) {
+    total += s;
+  }
+  run.secondsPerSweep = total / chains;
+  return run;
+}
+
+}  // namespace pomeseg::segmentation

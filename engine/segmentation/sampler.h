@@ -1,0 +1,90 @@
+/// @brief The collapsed Gibbs sampler of the Dirichlet-process mixture of GPIS (paper Eqs. 1–2).
+#pragma once
+
+#include "engine/segmentation/gpis_model.h"
+#include "engine/segmentation/part_observation_set.h"
+
+#include <cstdint>
+#include <functional>
+#include <stop_token>
+#include <vector>
+
+namespace pomeseg::segmentation {
+
+struct SamplerConfig {
+  GpisModel model;
+  double concentration = 0.5;      ///< α of the Chinese restaurant process (weight of a new fruit)
+  double backgroundWeight = 1.0;   ///< β: pseudo-count of the background (noise) component
+  /// The background's density per observation is N(κ s; 0, s), s² = σ_f² + σ_n²: a part whose
+  /// points sit further than about κ s from every sphere is likelier noise than fruit.
+  double backgroundSigmaFactor = 2.5;
+  int sweeps = 120;
+  int burnIn = 40;  ///< sweeps discarded before samples are kept
+  int thin = 1;     ///< keep every thin-th sweep after burn-in
+  int chains = 2;
+  int threads = 0;  ///< chains run in parallel on up to this many threads (0 = all cores)
+  std::uint64_t seed = 1;
+  /// Components whose sphere is further than this beyond its surface from a part are not scored
+  /// for it: their weight is below e⁻⁷⁰ of the alternatives (exact to double precision).
+  double candidateCutoff = 0.03;
+  std::vector<double> newFruitRadii{0.033, 0.038, 0.043, 0.048};  ///< a new fruit's prior radius, averaged
+};
+
+/// One state of a chain. `assignment[i]` is the component label of part i (0, 1, … in order of
+/// first appearance), or −1 for background; `spheres[label]` is that component's sphere.
+struct Sample {
+  int chain = 0;
+  int sweep = 0;
+  int components = 0;
+  double logJoint = 0.0;
+  std::vector<std::int32_t> assignment;
+  std::vector<Sphere> spheres;
+  std::vector<std::int32_t> sizes;  ///< parts per label
+};
+
+/// Called for every sweep of every chain, from the chain's thread: must be thread-safe and quick.
+using SampleSink = std::function<void(const Sample&)>;
+
+struct SamplerRun {
+  std::vector<Sample> samples;                     ///< kept samples of all chains (after burn-in, thinned)
+  std::vector<std::vector<double>> logJointTrace;  ///< per chain, per sweep
+  std::vector<std::vector<int>> componentTrace;    ///< per chain, per sweep
+  int sweepsDone = 0;                              ///< per chain (fewer than config.sweeps when stopped)
+  double seconds = 0.0;
+  double secondsPerSweep = 0.0;  ///< mean over chains
+  bool stopped = false;
+};
+
+/// Runs the chains. A stop request ends every chain within the current sweep; the samples kept
+/// so far are returned (stopped = true). Same config and seed give the same samples, whatever
+/// the thread count.
+[[nodiscard]] SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config, const SampleSink& sink = {},
+                                    const std::stop_token& stop = {});
+
+/// One chain, exposed for tests and benchmarks.
+class GibbsChain {
+ public:
+  GibbsChain(const PartObservationSet& parts, const SamplerConfig& config, std::uint64_t seed);
+  ~GibbsChain();
+  GibbsChain(const GibbsChain&) = delete;
+  GibbsChain& operator=(const GibbsChain&) = delete;
+
+  /// One sweep over all parts in random order; false if stopped midway.
+  bool sweep(const std::stop_token& stop = {});
+  [[nodiscard]] Sample sample(int chain, int sweepIndex) const;
+  [[nodiscard]] double logJoint() const;
+  [[nodiscard]] int componentCount() const;
+  [[nodiscard]] int backgroundCount() const { return backgroundCount_; }
+  /// Consistency check for tests: sizes match assignments, no empty components.
+  [[nodiscard]] bool consistent() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int backgroundCount_ = 0;
+};
+
+/// log p(Y_s) of part s under the prior GP with sphere `sphere` (no other data).
+[[nodiscard]] double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t part, const Sphere& sphere);
+
+}  // namespace pomeseg::segmentation

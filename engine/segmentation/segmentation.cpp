@@ -1,0 +1,299 @@
+#include "engine/segmentation/segmentation.h"
+
+#include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <atomic>
+#include <set>
+
+namespace pomeseg::segmentation {
+namespace {
+
+void writeJson(const std::filesystem::path& path, const nlohmann::json& j) {
+  io::replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << j.dump(2) << '\n';
+    out.close();
+    if (!out) {
+      throw core::InputError(path.string(), "cannot write (disk full?)");
+    }
+  });
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
+  const auto& s = c.sampler;
+  const auto& m = s.model;
+  const auto& b = c.baseline;
+  return {{"method", c.method},
+          {"observations_per_part", c.observationsPerPart},
+          {"min_parts_per_object", c.minPartsPerObject},
+          {"min_probability", c.minProbability},
+          {"surfaces", c.surfaces},
+          {"concentration", s.concentration},
+          {"background_weight", s.backgroundWeight},
+          {"background_sigma_factor", s.backgroundSigmaFactor},
+          {"sweeps", s.sweeps},
+          {"burn_in", s.burnIn},
+          {"thin", s.thin},
+          {"chains", s.chains},
+          {"seed", s.seed},
+          {"candidate_cutoff_m", s.candidateCutoff},
+          {"length_scale_m", m.lengthScale},
+          {"signal_sigma_m", m.signalSigma},
+          {"noise_sigma_m", m.noiseSigma},
+          {"radius_prior_m", m.radiusPrior},
+          {"radius_prior_sigma_m", m.radiusPriorSigma},
+          {"baseline",
+           {{"cluster_tolerance_m", b.clusterTolerance}, {"min_cluster_points", b.minClusterPoints}, {"inlier_distance_m", b.inlierDistance},
+            {"min_radius_m", b.minRadius}, {"max_radius_m", b.maxRadius}, {"min_sphere_points", b.minSpherePoints}}}};
+}
+
+SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std::string& source) {
+  SegmentationConfig c;
+  if (!j.is_object()) {
+    throw core::InputError(source, "field 'segmentation' must be an object");
+  }
+  const auto fail = [&](const std::string& key, const std::string& why) {
+    throw core::InputError(source, "field 'segmentation." + key + "' " + why);
+  };
+  const auto number = [&](const nlohmann::json& o, const std::string& key, double lo, double hi, double& out) {
+    if (const auto it = o.find(key); it != o.end()) {
+      if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < lo || it->get<double>() > hi) {
+        fail(key, "must be a number within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      }
+      out = it->get<double>();
+    }
+  };
+  const auto integer = [&](const nlohmann::json& o, const std::string& key, int lo, int hi, int& out) {
+    double v = out;
+    number(o, key, lo, hi, v);
+    if (v != std::floor(v)) {
+      fail(key, "must be a whole number");
+    }
+    out = static_cast<int>(v);
+  };
+  static const std::set<std::string> known = {"method", "observations_per_part", "min_parts_per_object", "min_probability", "surfaces",
+                                              "concentration", "background_weight", "background_sigma_factor", "sweeps", "burn_in",
+                                              "thin", "chains", "seed", "candidate_cutoff_m", "length_scale_m", "signal_sigma_m",
+                                              "noise_sigma_m", "radius_prior_m", "radius_prior_sigma_m", "baseline"};
+  for (const auto& [key, value] : j.items()) {
+    if (known.count(key) == 0) {
+      fail(key, "is not a known setting");
+    }
+  }
+  if (const auto it = j.find("method"); it != j.end()) {
+    if (!it->is_string() || (it->get<std::string>() != "dp-gpis" && it->get<std::string>() != "baseline")) {
+      fail("method", "must be \"dp-gpis\" or \"baseline\"");
+    }
+    c.method = it->get<std::string>();
+  }
+  integer(j, "observations_per_part", 1, 32, c.observationsPerPart);
+  integer(j, "min_parts_per_object", 1, 1000, c.minPartsPerObject);
+  number(j, "min_probability", 0.0, 1.0, c.minProbability);
+  if (const auto it = j.find("surfaces"); it != j.end()) {
+    if (!it->is_boolean()) {
+      fail("surfaces", "must be true or false");
+    }
+    c.surfaces = it->get<bool>();
+  }
+  auto& s = c.sampler;
+  number(j, "concentration", 1e-6, 1e6, s.concentration);
+  number(j, "background_weight", 1e-6, 1e6, s.backgroundWeight);
+  number(j, "background_sigma_factor", 0.1, 20.0, s.backgroundSigmaFactor);
+  integer(j, "sweeps", 1, 100000, s.sweeps);
+  integer(j, "burn_in", 0, 100000, s.burnIn);
+  integer(j, "thin", 1, 1000, s.thin);
+  integer(j, "chains", 1, 64, s.chains);
+  double seed = static_cast<double>(s.seed);
+  number(j, "seed", 0, 9e15, seed);
+  s.seed = static_cast<std::uint64_t>(seed);
+  number(j, "candidate_cutoff_m", 0.001, 1.0, s.candidateCutoff);
+  number(j, "length_scale_m", 1e-4, 1.0, s.model.lengthScale);
+  number(j, "signal_sigma_m", 1e-5, 1.0, s.model.signalSigma);
+  number(j, "noise_sigma_m", 1e-5, 1.0, s.model.noiseSigma);
+  number(j, "radius_prior_m", 0.005, 0.5, s.model.radiusPrior);
+  number(j, "radius_prior_sigma_m", 1e-4, 0.5, s.model.radiusPriorSigma);
+  if (s.burnIn >= s.sweeps) {
+    fail("burn_in", "must be smaller than sweeps");
+  }
+  if (const auto it = j.find("baseline"); it != j.end()) {
+    auto& b = c.baseline;
+    number(*it, "cluster_tolerance_m", 1e-4, 1.0, b.clusterTolerance);
+    integer(*it, "min_cluster_points", 3, 1000000, b.minClusterPoints);
+    number(*it, "inlier_distance_m", 1e-4, 0.1, b.inlierDistance);
+    number(*it, "min_radius_m", 0.001, 0.5, b.minRadius);
+    number(*it, "max_radius_m", 0.001, 0.5, b.maxRadius);
+    integer(*it, "min_sphere_points", 4, 1000000, b.minSpherePoints);
+  }
+  return c;
+}
+
+SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const Eigen::Vector3d& viewpoint,
+                                const SegmentationConfig& config, const core::Progress& progress, const std::stop_token& stop,
+                                const SampleSink& sink) {
+  const auto start = std::chrono::steady_clock::now();
+  SegmentationResult result;
+  result.method = config.method;
+  result.config = config;
+  result.observations = observationsFromParts(parts, viewpoint, config.observationsPerPart);
+  if (config.method == "baseline") {
+    progress.report(0.0, "baseline: clusters and RANSAC spheres");
+    const auto spheres = baselineSpheres(map, config.baseline);
+    for (const auto& b : spheres) {
+      AppleEstimate a;
+      a.id = static_cast<int>(result.apples.size());
+      a.centre = b.sphere.centre;
+      a.radius = a.radiusLow = a.radiusHigh = b.sphere.radius;
+      for (const auto& o : result.observations) {
+        if (std::abs(b.sphere.signedDistance(o.centroid)) < 2.0 * config.baseline.inlierDistance) {
+          a.partIds.push_back(o.part);
+        }
+      }
+      a.parts = static_cast<int>(a.partIds.size());
+      result.apples.push_back(std::move(a));
+    }
+    progress.report(1.0, "done");
+  } else {
+    if (result.observations.empty()) {
+      result.warnings.push_back("no parts to segment: no apples");
+    } else {
+      progress.report(0.0, "Gibbs sampling");
+      const PartObservationSet set(result.observations, config.sampler.model);
+      std::atomic<int> sweeps{0};
+      const int total = config.sampler.sweeps * std::max(1, config.sampler.chains);
+      const SampleSink relay = [&](const Sample& s) {
+        const int done = ++sweeps;
+        progress.report(0.9 * done / total, "sweep " + std::to_string(s.sweep + 1) + " of " + std::to_string(config.sampler.sweeps) +
+                                                ", chain " + std::to_string(s.chain + 1) + ": " + std::to_string(s.components) + " fruit");
+        if (sink) {
+          sink(s);
+        }
+      };
+      result.run = runSampler(set, config.sampler, relay, stop);
+      core::throwIfStopRequested(stop);
+      if (result.run.samples.empty()) {
+        result.warnings.push_back("the sampler kept no samples (fewer sweeps than the burn-in?)");
+      }
+      progress.report(0.9, "summarising the posterior");
+      result.posterior = summarise(result.run.samples, set.size(), config.minPartsPerObject);
+      for (const ObjectEstimate& o : result.posterior.objects) {
+        if (o.probability < config.minProbability) {
+          continue;  // not reported as an apple; its parts keep their association (cluster, object)
+        }
+        AppleEstimate a;
+        a.id = o.id;
+        a.centre = o.centre;
+        a.centreStd = o.centreStd;
+        a.radius = o.radius;
+        a.radiusLow = o.radiusLow;
+        a.radiusHigh = o.radiusHigh;
+        a.probability = o.probability;
+        for (const std::uint32_t p : o.parts) {
+          a.partIds.push_back(result.observations[p].part);
+        }
+        a.parts = static_cast<int>(a.partIds.size());
+        if (config.surfaces) {
+          std::vector<Eigen::Vector3d> points;
+          for (const std::uint32_t p : o.parts) {
+            for (const auto& x : result.observations[p].points) {
+              points.push_back(x);
+            }
+          }
+          result.surfaces.push_back(reconstructSurface(points, Sphere{o.centre, o.radius}, config.sampler.model));
+        }
+        result.apples.push_back(std::move(a));
+      }
+      if (result.apples.empty()) {
+        result.warnings.push_back("no part group reached " + std::to_string(config.minPartsPerObject) +
+                                  " parts with enough probability: no apples (everything looks like background)");
+      }
+      progress.report(1.0, "done");
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+nlohmann::json applesJson(const SegmentationResult& r) {
+  nlohmann::json apples = nlohmann::json::array();
+  for (const auto& a : r.apples) {
+    apples.push_back({{"id", a.id},
+                      {"center", vec(a.centre)},
+                      {"center_std", vec(a.centreStd)},
+                      {"radius", a.radius},
+                      {"radius_ci", {a.radiusLow, a.radiusHigh}},
+                      {"n_parts", a.parts},
+                      {"probability", a.probability}});
+  }
+  return {{"format", "pomeseg-apples"}, {"version", 1}, {"frame", "base"}, {"units", "m"}, {"method", r.method}, {"apples", apples}};
+}
+
+void writeSegmentation(const std::filesystem::path& directory, const SegmentationResult& r, nlohmann::json segmentation) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  writeJson(directory / "apples.json", applesJson(r));
+  segmentation["method"] = r.method;
+  segmentation["config"] = segmentationConfigToJson(r.config);
+  if (r.method == "dp-gpis" && !r.observations.empty()) {
+    auto& parts = segmentation["parts"];
+    for (std::size_t i = 0; i < r.observations.size() && i < parts.size(); ++i) {
+      parts[i]["entropy"] = i < r.posterior.entropy.size() ? r.posterior.entropy[i] : 0.0;
+      parts[i]["cluster"] = i < r.posterior.cluster.size() ? r.posterior.cluster[i] : -1;
+      parts[i]["object"] = i < r.posterior.object.size() ? r.posterior.object[i] : -1;
+      parts[i]["background_probability"] = i < r.posterior.backgroundProbability.size() ? r.posterior.backgroundProbability[i] : 1.0;
+      parts[i]["normal"] = vec(r.observations[i].normal);
+    }
+    nlohmann::json traces = nlohmann::json::array();
+    for (std::size_t c = 0; c < r.run.logJointTrace.size(); ++c) {
+      traces.push_back({{"chain", c}, {"log_joint", r.run.logJointTrace[c]}, {"components", r.run.componentTrace[c]}});
+    }
+    segmentation["samples"] = {{"chains", r.config.sampler.chains},
+                               {"sweeps", r.run.sweepsDone},
+                               {"burn_in", r.config.sampler.burnIn},
+                               {"kept", r.run.samples.size()},
+                               {"seconds", r.run.seconds},
+                               {"seconds_per_sweep", r.run.secondsPerSweep},
+                               {"stopped", r.run.stopped},
+                               {"point_estimate", {{"sample", r.posterior.chosenSample}, {"loss", "binder (Dahl 2006)"}}},
+                               {"traces", traces}};
+    nlohmann::json co = nlohmann::json::array();
+    for (const auto& [a, b, p] : r.posterior.coassociation) {
+      co.push_back({a, b, p});
+    }
+    segmentation["coassociation"] = co;
+  }
+  if (r.method == "dp-gpis") {  // which reported apple each part is in (-1: none)
+    auto& parts = segmentation["parts"];
+    for (auto& p : parts) {
+      p["apple"] = -1;
+    }
+    for (const auto& a : r.apples) {
+      for (const std::uint32_t id : a.partIds) {
+        if (id < parts.size()) {
+          parts[id]["apple"] = a.id;
+        }
+      }
+    }
+  }
+  nlohmann::json objects = nlohmann::json::array();
+  for (const auto& a : r.apples) {
+    objects.push_back({{"id", a.id}, {"parts", a.partIds}, {"probability", a.probability}, {"center", vec(a.centre)}, {"radius", a.radius}});
+  }
+  segmentation["objects"] = objects;
+  writeJson(directory / "segmentation.json", segmentation);
+  if (!r.surfaces.empty()) {
+    std::filesystem::create_directories(directory / "surfaces", ec);
+    for (std::size_t i = 0; i < r.surfaces.size() && i < r.apples.size(); ++i) {
+      writeSurfacePly(directory / "surfaces" / (std::to_string(r.apples[i].id) + ".ply"), r.surfaces[i]);
+    }
+  }
+}
+
+}  // namespace pomeseg::segmentation

@@ -1,0 +1,75 @@
+/// @brief segmentParts: from supervoxel parts to apples — the DP-GPIS sampler (or the baseline) and its outputs.
+#pragma once
+
+#include "engine/core/point_cloud.h"
+#include "engine/core/progress.h"
+#include "engine/perception/supervoxels.h"
+#include "engine/segmentation/baseline.h"
+#include "engine/segmentation/posterior.h"
+#include "engine/segmentation/sampler.h"
+#include "engine/segmentation/surface.h"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pomeseg::segmentation {
+
+struct SegmentationConfig {
+  std::string method = "dp-gpis";  ///< or "baseline"
+  SamplerConfig sampler;
+  int observationsPerPart = 4;
+  int minPartsPerObject = 3;       ///< objects need at least this many parts (the paper's minimum)
+  /// Objects less probable than this are not reported (their parts count as background). 0.85: on
+  /// simulated scans, true apples reach ≥ 0.96 unless barely visible, false ones 0.5–0.8.
+  double minProbability = 0.85;
+  bool surfaces = true;
+  BaselineOptions baseline;
+};
+
+[[nodiscard]] nlohmann::json segmentationConfigToJson(const SegmentationConfig& config);
+/// Reads the "segmentation" object of a pipeline config; unknown keys are errors (InputError).
+[[nodiscard]] SegmentationConfig segmentationConfigFromJson(const nlohmann::json& json, const std::string& source);
+
+/// One apple, whatever the method.
+struct AppleEstimate {
+  int id = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double radiusLow = 0.0;
+  double radiusHigh = 0.0;
+  int parts = 0;
+  double probability = 1.0;
+  std::vector<std::uint32_t> partIds;
+};
+
+struct SegmentationResult {
+  std::string method;
+  SegmentationConfig config;
+  std::vector<PartObservation> observations;
+  SamplerRun run;        ///< dp-gpis only
+  Posterior posterior;   ///< dp-gpis only
+  std::vector<AppleEstimate> apples;
+  std::vector<SurfaceMesh> surfaces;  ///< parallel to apples (dp-gpis, when enabled)
+  double seconds = 0.0;
+  std::vector<std::string> warnings;
+};
+
+/// `map` is the filtered map the parts were made from (the baseline works on its points);
+/// `viewpoint` is where the sensor was (mean camera position), to orient part normals outwards.
+/// No parts, one part, or everything in the background are valid inputs with a clear result.
+[[nodiscard]] SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const Eigen::Vector3d& viewpoint,
+                                              const SegmentationConfig& config, const core::Progress& progress = {},
+                                              const std::stop_token& stop = {}, const SampleSink& sink = {});
+
+/// Writes apples.json, adds objects / per-part entropy / samples to `segmentation` (the parts
+/// JSON of the perception stage) and writes it as segmentation.json, and surfaces/<id>.ply.
+void writeSegmentation(const std::filesystem::path& directory, const SegmentationResult& result, nlohmann::json segmentation);
+
+/// apples.json of a result (frame "base", units "m").
+[[nodiscard]] nlohmann::json applesJson(const SegmentationResult& result);
+
+}  // namespace pomeseg::segmentation
