@@ -231,6 +231,7 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
   pipeline->add_flag("!--no-grid", o->grid, "Skip the voxel x seed grid");
   pipeline->add_flag("--json", o->json, "One JSON object per result line");
   pipeline->callback([o, &action] { action = [o] { return runPipelineBench(*o); }; });
+  addBenchGibbsCommand(*bench, action);
 }
 
 }  // namespace pomeseg::cli

@@ -22,6 +22,8 @@ void addImportCommand(CLI::App& app, CommandAction& action);
 void addEvaluateCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench pipeline` (later: gibbs, planners).
 void addBenchCommand(CLI::App& app, CommandAction& action);
+/// Adds `bench gibbs` under the bench command.
+void addBenchGibbsCommand(CLI::App& bench, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
 void addRobotCommand(CLI::App& app, CommandAction& action);
 

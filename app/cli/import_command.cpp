@@ -41,7 +41,7 @@ core::CameraIntrinsics readIntrinsics(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw core::InputError(path, std::string("not valid JSON: ") + e.what());
   }
   return session::intrinsicsFromJson(j, path);

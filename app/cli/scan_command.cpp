@@ -62,7 +62,7 @@ Configs loadConfig(const ScanOptions& o) {
     nlohmann::json root;
     try {
       root = nlohmann::json::parse(text.str());
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
       throw core::InputError(o.config, std::string("not valid JSON: ") + e.what());
     }
     if (!root.is_object()) {

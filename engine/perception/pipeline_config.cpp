@@ -248,7 +248,7 @@ PipelineConfig readPipelineConfig(const std::string& path) {
   json root;
   try {
     root = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw core::InputError(path, std::string("not valid JSON: ") + e.what());
   }
   return pipelineConfigFromJson(root, path);

@@ -1,5 +1,8 @@
 #include "engine/segmentation/gpis_component.h"
 
+#include <Eigen/Cholesky>
+
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,8 +13,36 @@ const double kHalfLog2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
 
 }  // namespace
 
-GpisComponent::GpisComponent(const GpisModel& model, const PartObservationSet& observations)
-    : model_(&model), observations_(&observations) {}
+GpisComponent::GpisComponent(const GpisModel& model, const PartObservationSet& observations, bool naiveReference)
+    : model_(&model), observations_(&observations), naive_(naiveReference) {}
+
+void GpisComponent::setNaiveReference(bool naive) { naive_ = naive; }
+
+void GpisComponent::refactorFromScratch() {
+  chol_.clear();
+  if (!x_.empty()) {
+    Eigen::MatrixXd c = model_->covarianceWithNoise(x_);
+    if (!chol_.append(Eigen::MatrixXd(0, c.rows()), c)) {
+      c.diagonal().array() += 1e-9;
+      chol_.append(Eigen::MatrixXd(0, c.rows()), c);
+    }
+  }
+}
+
+double GpisComponent::denseMarginalLogLikelihood(const std::vector<Eigen::Vector3d>& x) const {
+  if (x.empty()) {
+    return 0.0;
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(model_->covarianceWithNoise(x));
+  Eigen::VectorXd e = residuals(x);
+  llt.matrixL().solveInPlace(e);
+  const Eigen::MatrixXd& l = llt.matrixLLT();
+  double halfLogDet = 0.0;
+  for (Eigen::Index i = 0; i < l.rows(); ++i) {
+    halfLogDet += std::log(l(i, i));
+  }
+  return -0.5 * e.squaredNorm() - halfLogDet - static_cast<double>(e.size()) * kHalfLog2Pi;
+}
 
 Eigen::VectorXd GpisComponent::residuals(const std::vector<Eigen::Vector3d>& x) const {
   Eigen::VectorXd r(static_cast<Eigen::Index>(x.size()));
@@ -47,6 +78,12 @@ double GpisComponent::priorLogLikelihood(std::uint32_t part) const {
 }
 
 double GpisComponent::predictiveLogLikelihood(std::uint32_t part) const {
+  if (naive_) {
+    std::vector<Eigen::Vector3d> joint = x_;
+    const auto& own = (*observations_)[part].points;
+    joint.insert(joint.end(), own.begin(), own.end());
+    return denseMarginalLogLikelihood(joint) - denseMarginalLogLikelihood(x_);
+  }
   if (!withinReach(part)) {
     return priorLogLikelihood(part);  // K(X, X_s) vanishes to double precision
   }
@@ -68,12 +105,14 @@ double GpisComponent::predictiveLogLikelihood(std::uint32_t part) const {
 
 void GpisComponent::add(std::uint32_t part) {
   const auto& obs = (*observations_)[part];
-  const Eigen::MatrixXd cross = model_->covariance(x_, obs.points);
-  if (!chol_.append(cross, observations_->ownCovariance(part))) {
-    // Numerically coincident observations: add a little jitter to the part's own block.
-    Eigen::MatrixXd own = observations_->ownCovariance(part);
-    own.diagonal().array() += 1e-9;
-    chol_.append(cross, own);
+  if (!naive_) {
+    const Eigen::MatrixXd cross = model_->covariance(x_, obs.points);
+    if (!chol_.append(cross, observations_->ownCovariance(part))) {
+      // Numerically coincident observations: add a little jitter to the part's own block.
+      Eigen::MatrixXd own = observations_->ownCovariance(part);
+      own.diagonal().array() += 1e-9;
+      chol_.append(cross, own);
+    }
   }
   parts_.push_back(part);
   starts_.push_back(static_cast<Eigen::Index>(x_.size()));
@@ -83,6 +122,9 @@ void GpisComponent::add(std::uint32_t part) {
     hi_ = hi_.cwiseMax(p);
   }
   normalSum_ += obs.normal;
+  if (naive_) {
+    refactorFromScratch();
+  }
   if (parts_.size() == 1) {
     // A new component: the sphere tangent to the part, of the prior radius.
     sphere_.radius = model_->radiusPrior;
@@ -99,8 +141,12 @@ void GpisComponent::remove(std::uint32_t part) {
   const auto index = static_cast<std::size_t>(it - parts_.begin());
   const Eigen::Index start = starts_[index];
   const auto count = static_cast<Eigen::Index>((*observations_)[part].points.size());
-  chol_.remove(start, count);
   x_.erase(x_.begin() + start, x_.begin() + start + count);
+  if (naive_) {
+    refactorFromScratch();
+  } else {
+    chol_.remove(start, count);
+  }
   parts_.erase(it);
   starts_.erase(starts_.begin() + static_cast<std::ptrdiff_t>(index));
   for (std::size_t k = index; k < starts_.size(); ++k) {

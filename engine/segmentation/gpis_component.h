@@ -17,10 +17,17 @@ namespace pomeseg::segmentation {
 /// commits it; removing updates the factor by rank-one updates (O(n² m)); a new sphere needs
 /// only α again (O(n²)): the covariance does not depend on the sphere.
 ///
+/// In *naive reference* mode (benchmarks and tests only) every score, add and remove refactors
+/// the covariance from scratch, as a textbook implementation would; results are the same to
+/// rounding.
+///
 /// Threading: not thread-safe; owned by one sampler chain.
 class GpisComponent {
  public:
-  GpisComponent(const GpisModel& model, const PartObservationSet& observations);
+  GpisComponent(const GpisModel& model, const PartObservationSet& observations, bool naiveReference = false);
+
+  void setNaiveReference(bool naive);
+  [[nodiscard]] bool naiveReference() const { return naive_; }
 
   /// log p(Y_s | D_k): the part's predictive likelihood under this component.
   [[nodiscard]] double predictiveLogLikelihood(std::uint32_t part) const;
@@ -52,6 +59,9 @@ class GpisComponent {
 
  private:
   void refreshAlpha();
+  void refactorFromScratch();
+  /// log N(0 − m(X); 0, K(X, X) + σ_n² I), factored densely.
+  [[nodiscard]] double denseMarginalLogLikelihood(const std::vector<Eigen::Vector3d>& x) const;
   [[nodiscard]] Eigen::VectorXd residuals(const std::vector<Eigen::Vector3d>& x) const;
 
   const GpisModel* model_;
@@ -65,6 +75,7 @@ class GpisComponent {
   Eigen::Vector3d normalSum_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1e30);  ///< observation bounds (for reach tests)
   Eigen::Vector3d hi_ = Eigen::Vector3d::Constant(-1e30);
+  bool naive_ = false;
 };
 
 }  // namespace pomeseg::segmentation

@@ -111,8 +111,8 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     post.objects.push_back(std::move(o));
   }
 
-  // Per sample: which point-estimate cluster each label stands for (the one holding most of the
-  // label's parts, if that is at least half of them); per object: the label holding most of its
+  // Per sample: which point-estimate cluster each label stands for (the one holding more than
+  // half of the label's parts; a label merging two clusters evenly stands for neither); per object: the label holding most of its
   // parts.
   const int objects = static_cast<int>(post.objects.size());
   const int clusters = static_cast<int>(chosenGroups.size());
@@ -136,7 +136,7 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
           bestCount = n;
         }
       }
-      if (bestCluster >= 0 && 2 * bestCount >= static_cast<int>(g[l].size())) {
+      if (bestCluster >= 0 && 2 * bestCount > static_cast<int>(g[l].size())) {
         labelCluster[l] = bestCluster;
       }
     }
@@ -207,7 +207,7 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     const double denom = std::max<double>(1.0, static_cast<double>(spheres.size()) - 1.0);
     est.centre = mean;
     est.centreStd = (var / denom).cwiseSqrt();
-    est.radius = rMean;
+    est.radius = percentile(radii, 0.5);  // the posterior median: inside its credible interval, robust to rare outliers
     est.radiusStd = std::sqrt(rVar / denom);
     est.radiusLow = percentile(radii, 0.05);
     est.radiusHigh = percentile(radii, 0.95);

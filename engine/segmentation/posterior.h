@@ -16,7 +16,7 @@ struct ObjectEstimate {
   std::vector<std::uint32_t> parts;  ///< in the point estimate
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();     ///< mean over the samples where the object exists
   Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();  ///< per axis
-  double radius = 0.0;
+  double radius = 0.0;      ///< posterior median over those samples
   double radiusStd = 0.0;
   double radiusLow = 0.0;   ///< 5th percentile (90% credible interval)
   double radiusHigh = 0.0;  ///< 95th percentile

@@ -54,6 +54,7 @@ struct GibbsChain::Impl {
   double cell = 0.12;
   double bgPerObservation = 0.0;
   std::vector<double> newRadiusLogPrior;
+  bool naive = false;
 
   Impl(const PartObservationSet& p, const SamplerConfig& c, std::uint64_t seed) : parts(p), config(c), rng(seed) {
     assign.assign(parts.size(), -1);
@@ -100,6 +101,14 @@ struct GibbsChain::Impl {
   /// Components whose sphere surface is within the cutoff of the part's centroid.
   void candidates(std::uint32_t part, std::vector<std::size_t>& out) const {
     out.clear();
+    if (naive) {
+      for (std::size_t slot = 0; slot < slots.size(); ++slot) {
+        if (slots[slot]) {
+          out.push_back(slot);
+        }
+      }
+      return;
+    }
     const Eigen::Vector3d& c = parts[part].centroid;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
@@ -126,10 +135,10 @@ struct GibbsChain::Impl {
     if (!freeSlots.empty()) {
       const std::size_t s = freeSlots.back();
       freeSlots.pop_back();
-      slots[s] = std::make_unique<GpisComponent>(config.model, parts);
+      slots[s] = std::make_unique<GpisComponent>(config.model, parts, naive);
       return s;
     }
-    slots.push_back(std::make_unique<GpisComponent>(config.model, parts));
+    slots.push_back(std::make_unique<GpisComponent>(config.model, parts, naive));
     return slots.size() - 1;
   }
 };
@@ -140,6 +149,15 @@ GibbsChain::GibbsChain(const PartObservationSet& parts, const SamplerConfig& con
 }
 
 GibbsChain::~GibbsChain() = default;
+
+void GibbsChain::setNaiveReference(bool naive) {
+  impl_->naive = naive;
+  for (auto& c : impl_->slots) {
+    if (c) {
+      c->setNaiveReference(naive);
+    }
+  }
+}
 
 bool GibbsChain::sweep(const std::stop_token& stop) {
   Impl& s = *impl_;

@@ -75,6 +75,9 @@ class GibbsChain {
   [[nodiscard]] double logJoint() const;
   [[nodiscard]] int componentCount() const;
   [[nodiscard]] int backgroundCount() const { return backgroundCount_; }
+  /// Benchmarks and tests: score every component by refactoring its covariance from scratch (the
+  /// textbook sampler), instead of trial block appends against the nearby components only.
+  void setNaiveReference(bool naive);
   /// Consistency check for tests: sizes match assignments, no empty components.
   [[nodiscard]] bool consistent() const;
 

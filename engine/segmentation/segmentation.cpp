@@ -35,6 +35,8 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"observations_per_part", c.observationsPerPart},
           {"min_parts_per_object", c.minPartsPerObject},
           {"min_probability", c.minProbability},
+          {"min_reported_radius_m", c.minReportedRadius},
+          {"max_reported_radius_m", c.maxReportedRadius},
           {"surfaces", c.surfaces},
           {"concentration", s.concentration},
           {"background_weight", s.backgroundWeight},
@@ -80,6 +82,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
     out = static_cast<int>(v);
   };
   static const std::set<std::string> known = {"method", "observations_per_part", "min_parts_per_object", "min_probability", "surfaces",
+                                              "min_reported_radius_m", "max_reported_radius_m",
                                               "concentration", "background_weight", "background_sigma_factor", "sweeps", "burn_in",
                                               "thin", "chains", "seed", "candidate_cutoff_m", "length_scale_m", "signal_sigma_m",
                                               "noise_sigma_m", "radius_prior_m", "radius_prior_sigma_m", "baseline"};
@@ -97,6 +100,11 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   integer(j, "observations_per_part", 1, 32, c.observationsPerPart);
   integer(j, "min_parts_per_object", 1, 1000, c.minPartsPerObject);
   number(j, "min_probability", 0.0, 1.0, c.minProbability);
+  number(j, "min_reported_radius_m", 0.0, 1.0, c.minReportedRadius);
+  number(j, "max_reported_radius_m", 0.0, 1.0, c.maxReportedRadius);
+  if (c.minReportedRadius > c.maxReportedRadius) {
+    fail("min_reported_radius_m", "must not exceed max_reported_radius_m");
+  }
   if (const auto it = j.find("surfaces"); it != j.end()) {
     if (!it->is_boolean()) {
       fail("surfaces", "must be true or false");
@@ -184,7 +192,7 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
       progress.report(0.9, "summarising the posterior");
       result.posterior = summarise(result.run.samples, set.size(), config.minPartsPerObject);
       for (const ObjectEstimate& o : result.posterior.objects) {
-        if (o.probability < config.minProbability) {
+        if (o.probability < config.minProbability || o.radius < config.minReportedRadius || o.radius > config.maxReportedRadius) {
           continue;  // not reported as an apple; its parts keep their association (cluster, object)
         }
         AppleEstimate a;

@@ -25,6 +25,10 @@ struct SegmentationConfig {
   /// Objects less probable than this are not reported (their parts count as background). 0.85: on
   /// simulated scans, true apples reach ≥ 0.96 unless barely visible, false ones 0.5–0.8.
   double minProbability = 0.85;
+  /// Objects whose posterior mean radius is outside this range are not reported as apples (m):
+  /// piles of leaves can look like one large sphere; apples are 35–45 mm (the paper's cultivars).
+  double minReportedRadius = 0.025;
+  double maxReportedRadius = 0.06;
   bool surfaces = true;
   BaselineOptions baseline;
 };

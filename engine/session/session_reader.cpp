@@ -25,7 +25,7 @@ nlohmann::json readJson(const std::filesystem::path& path) {
   text << in.rdbuf();
   try {
     return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw core::InputError(path.string(), std::string("not valid JSON: ") + e.what());
   }
 }

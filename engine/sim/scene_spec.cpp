@@ -102,7 +102,7 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw core::InputError(source, std::string("not valid JSON: ") + e.what());
   }
   if (!root.is_object()) {

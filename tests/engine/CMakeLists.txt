@@ -16,3 +16,8 @@ pomeseg_add_test(engine_perception_tests
           perception/filters_test.cpp perception/registration_test.cpp perception/supervoxels_test.cpp
           perception/scan_pipeline_test.cpp
   LIBS pomeseg::perception pomeseg::sim pomeseg::io pcl_common pcl_filters LABELS engine)
+pomeseg_add_test(engine_segmentation_tests
+  SOURCES segmentation/incremental_cholesky_test.cpp segmentation/gpis_likelihood_test.cpp segmentation/sampler_test.cpp
+          segmentation/posterior_test.cpp segmentation/segmentation_test.cpp segmentation/surface_test.cpp
+  LIBS pomeseg::segmentation pomeseg::eval nlohmann_json::nlohmann_json LABELS engine)
+pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp LIBS pomeseg::eval LABELS engine)

@@ -146,9 +146,10 @@ TEST(CliSegment, OneRealCloud) {
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_GT(summary["filtered_points"].get<int>(), 1500) << "the red apple passes the colour filter";
   EXPECT_GT(summary["parts"].get<int>(), 5);
-  // A cloud without colour: nothing for the colour filter to judge, everything is kept.
+  // A cloud without colour: nothing for the colour filter to judge, everything is kept (a whole
+  // room: ~15k parts, so only a few sweeps here).
   const ProcessResult grey = runCli({"segment", "--cloud", realData("pcl-data/tutorials/pairwise/capture0001.pcd").string(), "--out",
-                                     (dir / "grey").string(), "--json"});
+                                     (dir / "grey").string(), "--sweeps", "6", "--chains", "1", "--json"});
   ASSERT_EQ(grey.exitCode, 0) << grey.err;
   const auto g = nlohmann::json::parse(grey.out);
   EXPECT_EQ(g["filtered_points"], g["map_points"]);

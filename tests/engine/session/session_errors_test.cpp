@@ -91,6 +91,13 @@ TEST_F(BrokenSession, MalformedJson) {
   expectError("session.json", "not valid JSON");
 }
 
+TEST_F(BrokenSession, NumberTooLargeForJson) {
+  const auto at = manifest.find("\"stamp\": ");
+  ASSERT_NE(at, std::string::npos) << manifest;
+  pomeseg::test::writeFile(dir / "session.json", manifest.substr(0, at) + "\"stamp\": 1e999, " + manifest.substr(at));
+  expectError("session.json", "not valid JSON");
+}
+
 TEST_F(BrokenSession, WrongFormatAndVersion) {
   replaceInManifest("\"pomeseg-session\"", "\"rosbag\"");
   expectError("session.json", "'format'");

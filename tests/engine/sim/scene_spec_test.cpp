@@ -67,6 +67,7 @@ TEST(SceneSpec, DefaultsFillMissingFields) {
 
 TEST(SceneSpec, BadInputNamesTheField) {
   expectSpecError("{not json", "not valid JSON");
+  expectSpecError(R"({"apples": {"count": 1e999}})", "not valid JSON");  // a number JSON cannot hold
   expectSpecError("[1, 2]", "must be a JSON object");
   expectSpecError(R"({"format": "ply"})", "'format'");
   expectSpecError(R"({"version": 7})", "'version'");

@@ -1,0 +1,137 @@
+// pomeseg-cli scan/segment with segmentation, evaluate, and bench gibbs.
+#include "tests/app/cli/cli_test_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace pomeseg::test {
+namespace {
+
+/// One simulated 3-view scan of trellis-demo, shared by the tests of this file.
+class CliSegmentedScan : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = std::make_unique<TempDir>();
+    const ProcessResult r = runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "2", "--sweeps", "60", "--out",
+                                    (*dir_ / "run").string(), "--save-session", (*dir_ / "session").string(), "--json", "--quiet"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    summary_ = nlohmann::json::parse(r.out);
+  }
+  static void TearDownTestSuite() { dir_.reset(); }
+  static std::filesystem::path run() { return *dir_ / "run"; }
+  static std::filesystem::path groundTruth() { return *dir_ / "session" / "scene_gt.json"; }
+  static inline std::unique_ptr<TempDir> dir_;
+  static inline nlohmann::json summary_;
+};
+
+TEST_F(CliSegmentedScan, WritesApplesSegmentationAndSurfaces) {
+  EXPECT_EQ(summary_["method"], "dp-gpis");
+  EXPECT_GE(summary_["apples"].get<int>(), 5);
+  const auto apples = nlohmann::json::parse(readFile(run() / "apples.json"));
+  EXPECT_EQ(apples["frame"], "base");
+  EXPECT_EQ(apples["units"], "m");
+  ASSERT_EQ(apples["apples"].size(), summary_["apples"].get<std::size_t>());
+  for (const auto& a : apples["apples"]) {
+    for (const char* key : {"id", "center", "center_std", "radius", "radius_ci", "n_parts", "probability"}) {
+      EXPECT_TRUE(a.contains(key)) << key;
+    }
+    EXPECT_GE(a["n_parts"].get<int>(), 3);
+    EXPECT_LE(a["radius_ci"][0].get<double>(), a["radius"].get<double>());
+    EXPECT_GE(a["radius_ci"][1].get<double>(), a["radius"].get<double>());
+    EXPECT_TRUE(std::filesystem::exists(run() / "surfaces" / (std::to_string(a["id"].get<int>()) + ".ply")));
+  }
+  const auto seg = nlohmann::json::parse(readFile(run() / "segmentation.json"));
+  EXPECT_EQ(seg["samples"]["sweeps"], 60);
+  for (const auto& p : seg["parts"]) {
+    ASSERT_TRUE(p.contains("entropy"));
+    EXPECT_GE(p["entropy"].get<double>(), 0.0);
+  }
+}
+
+TEST_F(CliSegmentedScan, EvaluateReportsDetectionAndEntropyMetrics) {
+  const ProcessResult r = runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", groundTruth().string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto m = nlohmann::json::parse(r.out);
+  for (const char* key : {"precision", "recall", "f1", "median_center_error_mm", "median_radius_error_mm", "entropy_auroc", "wrong_parts"}) {
+    EXPECT_TRUE(m.contains(key)) << key;
+  }
+  EXPECT_GE(m["precision"].get<double>(), 0.9);
+  EXPECT_LE(m["median_center_error_mm"].get<double>(), 5.0);
+  EXPECT_LE(m["median_radius_error_mm"].get<double>(), 3.0);
+  const ProcessResult human = runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", groundTruth().string()});
+  ASSERT_EQ(human.exitCode, 0) << human.err;
+  EXPECT_NE(human.out.find("F1"), std::string::npos);
+}
+
+TEST_F(CliSegmentedScan, BaselineOnTheSameSession) {
+  const ProcessResult r = runCli({"scan", "--session", (*dir_ / "session").string(), "--method", "baseline", "--out",
+                                  (*dir_ / "baseline").string(), "--json", "--quiet"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["method"], "baseline");
+  const auto apples = nlohmann::json::parse(readFile(*dir_ / "baseline" / "apples.json"));
+  EXPECT_EQ(apples["method"], "baseline");
+  EXPECT_FALSE(apples["apples"].empty());
+  const ProcessResult m = runCli({"evaluate", "--pred", (*dir_ / "baseline" / "apples.json").string(), "--gt", groundTruth().string(), "--json"});
+  ASSERT_EQ(m.exitCode, 0) << m.err;
+  EXPECT_GT(nlohmann::json::parse(m.out)["f1"].get<double>(), 0.3);
+}
+
+TEST_F(CliSegmentedScan, EvaluateBadInput) {
+  const TempDir dir;
+  expectCliError({"evaluate", "--pred", (dir / "none.json").string(), "--gt", groundTruth().string()}, {"none.json", "no such file"});
+  writeFile(dir / "bad.json", R"({"apples": [{"id": 1, "center": [0, 0], "radius": 0.04}]})");
+  expectCliError({"evaluate", "--pred", (dir / "bad.json").string(), "--gt", groundTruth().string()}, {"bad.json", "[x, y, z]"});
+  writeFile(dir / "trunc.json", readFile(run() / "apples.json").substr(0, 40));
+  expectCliError({"evaluate", "--pred", (dir / "trunc.json").string(), "--gt", groundTruth().string()}, {"trunc.json", "not valid JSON"});
+  expectCliError({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", (dir / "trunc.json").string()}, {"trunc.json"});
+  expectCliError({"evaluate", "--pred", (run() / "apples.json").string()}, {"--gt"});
+}
+
+TEST(CliSegmentMethod, UnknownMethodAndSweepsAreRejected) {
+  const TempDir dir;
+  expectCliError({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--method", "kmeans", "--out", (dir / "r").string()},
+                 {"--method"});
+  expectCliError({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--sweeps", "0", "--out", (dir / "r").string()}, {"--sweeps"});
+}
+
+TEST(CliSegmentMethod, TheRealAppleIsOneApple) {
+  const TempDir dir;
+  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--out", (dir / "run").string(), "--json",
+                                  "--quiet"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto apples = nlohmann::json::parse(readFile(dir / "run" / "apples.json"));
+  ASSERT_EQ(apples["apples"].size(), 1U) << apples.dump();
+  const double radius = apples["apples"][0]["radius"].get<double>();
+  EXPECT_GT(radius, 0.025);
+  EXPECT_LT(radius, 0.06);
+}
+
+TEST(CliBenchGibbs, JsonLinesWithBothSamplers) {
+  const ProcessResult r = runCli({"bench", "gibbs", "--parts", "100", "200", "--warmup", "3", "--sweeps", "2", "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  std::istringstream lines(r.out);
+  int sweeps = 0;
+  bool summary = false;
+  for (std::string line; std::getline(lines, line);) {
+    const auto j = nlohmann::json::parse(line);
+    if (j["type"] == "gibbs_sweep") {
+      ++sweeps;
+      EXPECT_GT(j["sampler_ms_per_sweep"].get<double>(), 0.0);
+      EXPECT_GT(j["naive_ms_per_sweep"].get<double>(), 0.0);
+      EXPECT_GT(j["apple_part_accuracy"].get<double>(), 0.5);
+    } else if (j["type"] == "gibbs_summary") {
+      summary = true;
+      EXPECT_TRUE(j.contains("sampler_exponent"));
+    }
+  }
+  EXPECT_EQ(sweeps, 2);
+  EXPECT_TRUE(summary);
+}
+
+}  // namespace
+}  // namespace pomeseg::test

@@ -1,0 +1,111 @@
+// Detection metrics on hand-made cases, AUROC, and the readers' handling of bad files.
+#include "engine/core/error.h"
+#include "engine/eval/detection_metrics.h"
+#include "tests/support/test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pomeseg::eval {
+namespace {
+
+TrueApple truth(int id, double x, double visible = 1.0) { return TrueApple{id, Eigen::Vector3d(x, 0, 0.5), 0.04, visible}; }
+PredictedApple predicted(int id, double x, double radius = 0.041) { return PredictedApple{id, Eigen::Vector3d(x, 0, 0.5), radius, 1.0}; }
+
+TEST(DetectionMetrics, PerfectDetections) {
+  const auto m = evaluateDetections({predicted(0, 0.0), predicted(1, 0.2)}, {truth(10, 0.001), truth(11, 0.2)});
+  EXPECT_DOUBLE_EQ(m.precision, 1.0);
+  EXPECT_DOUBLE_EQ(m.recall, 1.0);
+  EXPECT_DOUBLE_EQ(m.f1, 1.0);
+  ASSERT_EQ(m.matches.size(), 2U);
+  EXPECT_NEAR(m.medianCentreError, 0.0005, 1e-12);
+  EXPECT_NEAR(m.medianRadiusError, 0.001, 1e-12);
+}
+
+TEST(DetectionMetrics, FalsePositiveAndMissedApple) {
+  // One match, one prediction 3 cm off (beyond half the 4 cm radius), one apple missed.
+  const auto m = evaluateDetections({predicted(0, 0.0), predicted(1, 0.23)}, {truth(10, 0.0), truth(11, 0.2), truth(12, 0.4)});
+  EXPECT_DOUBLE_EQ(m.precision, 0.5);
+  EXPECT_DOUBLE_EQ(m.recall, 1.0 / 3.0);
+  EXPECT_NEAR(m.f1, 2.0 * 0.5 * (1.0 / 3.0) / (0.5 + 1.0 / 3.0), 1e-12);
+}
+
+TEST(DetectionMetrics, MatchingIsOneToOneClosestFirst) {
+  // Two predictions on one apple: one matches, the other is a false positive.
+  const auto m = evaluateDetections({predicted(0, 0.005), predicted(1, 0.001)}, {truth(10, 0.0)});
+  ASSERT_EQ(m.matches.size(), 1U);
+  EXPECT_EQ(m.matches[0].predicted, 1);
+  EXPECT_DOUBLE_EQ(m.precision, 0.5);
+  EXPECT_DOUBLE_EQ(m.recall, 1.0);
+}
+
+TEST(DetectionMetrics, RecallCountsOnlyVisibleApplesButHiddenMatchesAreNotFalsePositives) {
+  const auto m = evaluateDetections({predicted(0, 0.0), predicted(1, 0.2)}, {truth(10, 0.0), truth(11, 0.2, 0.1), truth(12, 0.4, 0.05)});
+  EXPECT_EQ(m.visibleTruths, 1U);
+  EXPECT_DOUBLE_EQ(m.recall, 1.0);
+  EXPECT_DOUBLE_EQ(m.precision, 1.0);  // the barely visible apple found is still a correct detection
+}
+
+TEST(DetectionMetrics, EmptyInputs) {
+  const auto none = evaluateDetections({}, {});
+  EXPECT_DOUBLE_EQ(none.precision, 0.0);
+  EXPECT_DOUBLE_EQ(none.recall, 0.0);
+  EXPECT_DOUBLE_EQ(none.f1, 0.0);
+  const auto missed = evaluateDetections({}, {truth(1, 0.0)});
+  EXPECT_DOUBLE_EQ(missed.recall, 0.0);
+  EXPECT_EQ(missed.truths, 1U);
+}
+
+TEST(Auroc, KnownValuesTiesAndEmptyClasses) {
+  EXPECT_DOUBLE_EQ(auroc({0.9, 0.8, 0.1, 0.2}, {true, true, false, false}), 1.0);
+  EXPECT_DOUBLE_EQ(auroc({0.1, 0.2, 0.9, 0.8}, {true, true, false, false}), 0.0);
+  EXPECT_DOUBLE_EQ(auroc({0.5, 0.5}, {true, false}), 0.5);
+  EXPECT_DOUBLE_EQ(auroc({0.9, 0.3, 0.5, 0.1}, {true, true, false, false}), 0.75);
+  EXPECT_TRUE(std::isnan(auroc({0.1, 0.2}, {true, true})));
+  EXPECT_TRUE(std::isnan(auroc({}, {})));
+}
+
+TEST(ReadApples, ReadsTheRunFormat) {
+  const test::TempDir dir;
+  test::writeFile(dir / "apples.json", R"({"frame":"base","units":"m","apples":[
+    {"id":3,"center":[0.1,0.2,0.3],"center_std":[0,0,0],"radius":0.04,"radius_ci":[0.039,0.041],"n_parts":5,"probability":0.97}]})");
+  const auto apples = readApples(dir / "apples.json");
+  ASSERT_EQ(apples.size(), 1U);
+  EXPECT_EQ(apples[0].id, 3);
+  EXPECT_DOUBLE_EQ(apples[0].centre.y(), 0.2);
+  EXPECT_DOUBLE_EQ(apples[0].probability, 0.97);
+}
+
+void expectInputError(const std::filesystem::path& file, const std::string& bytes, const std::string& part, bool truth = false) {
+  test::writeFile(file, bytes);
+  try {
+    if (truth) {
+      (void)readTrueApples(file);
+    } else {
+      (void)readApples(file);
+    }
+    ADD_FAILURE() << "no error for: " << bytes;
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReadApples, BadFilesGiveClearErrors) {
+  const test::TempDir dir;
+  EXPECT_THROW((void)readApples(dir / "none.json"), core::InputError);
+  expectInputError(dir / "a.json", "", "not valid JSON");
+  expectInputError(dir / "a.json", R"({"apples":[{"id":1,"center":[0,0,0],"radius":0.04}])", "not valid JSON");  // truncated
+  expectInputError(dir / "a.json", R"({"apples":{}})", "'apples' must be an array");
+  expectInputError(dir / "a.json", R"({"apples":[{"id":1,"radius":0.04}]})", "center");
+  expectInputError(dir / "a.json", R"({"apples":[{"id":1,"center":[0,0],"radius":0.04}]})", "[x, y, z]");
+  expectInputError(dir / "a.json", R"({"apples":[{"id":1,"center":[0,0,1e999],"radius":0.04}]})", "number overflow");
+  expectInputError(dir / "a.json", R"({"frame":"camera","apples":[]})", "base");
+  expectInputError(dir / "gt.json", R"({"apples":[{"id":1}]})", "center", true);
+  test::writeFile(dir / "empty.json", R"({"frame":"base","apples":[]})");
+  EXPECT_TRUE(readApples(dir / "empty.json").empty());
+}
+
+}  // namespace
+}  // namespace pomeseg::eval

@@ -1,0 +1,229 @@
+// segmentParts end to end on synthetic supervoxels: two touching apples among leaves, the
+// baseline, degenerate inputs, the stop token, configuration and the run-folder outputs.
+#include "engine/core/error.h"
+#include "engine/core/progress.h"
+#include "engine/eval/detection_metrics.h"
+#include "engine/segmentation/segmentation.h"
+#include "engine/segmentation/synthetic_parts.h"
+#include "tests/support/test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <set>
+
+namespace pomeseg::segmentation {
+namespace {
+
+/// Two apples 90 mm apart (radii 35–45 mm: touching or nearly) with leaf patches around them.
+SyntheticField twoApples(int voxelsPerPart = 12) {
+  SyntheticFieldOptions options;
+  options.parts = 40;
+  options.voxelsPerPart = voxelsPerPart;
+  options.leafShare = 0.25;
+  options.appleSpacing = 0.09;
+  options.seed = 5;
+  return makeSyntheticField(options);
+}
+
+SegmentationConfig quickConfig() {
+  SegmentationConfig c;
+  c.sampler.sweeps = 60;
+  c.sampler.burnIn = 20;
+  c.sampler.chains = 2;
+  return c;
+}
+
+const AppleEstimate* nearest(const std::vector<AppleEstimate>& apples, const Sphere& truth) {
+  const AppleEstimate* best = nullptr;
+  for (const auto& a : apples) {
+    if (best == nullptr || (a.centre - truth.centre).norm() < (best->centre - truth.centre).norm()) {
+      best = &a;
+    }
+  }
+  return best;
+}
+
+TEST(SegmentParts, TwoTouchingApplesAreSegmentedCorrectly) {
+  const SyntheticField field = twoApples();
+  ASSERT_EQ(field.apples.size(), 2U);
+  const SegmentationResult r = segmentParts(field.parts, field.map, field.viewpoint, quickConfig());
+  ASSERT_EQ(r.apples.size(), 2U) << (r.warnings.empty() ? "" : r.warnings.front());
+  std::set<int> used;
+  for (std::size_t t = 0; t < field.apples.size(); ++t) {
+    const AppleEstimate* a = nearest(r.apples, field.apples[t]);
+    ASSERT_NE(a, nullptr);
+    EXPECT_TRUE(used.insert(a->id).second) << "both apples matched one estimate";
+    EXPECT_LT((a->centre - field.apples[t].centre).norm(), 0.005) << "apple " << t;
+    EXPECT_NEAR(a->radius, field.apples[t].radius, 0.003) << "apple " << t;
+    EXPECT_LE(a->radiusLow, a->radius);
+    EXPECT_GE(a->radiusHigh, a->radius);
+    EXPECT_GE(a->probability, 0.85);
+    // Its parts are this apple's parts: all of them belong to it, and most of the apple is there.
+    int truthParts = 0;
+    for (const auto apple : field.partApple) {
+      truthParts += apple == static_cast<std::int32_t>(t) ? 1 : 0;
+    }
+    for (const auto p : a->partIds) {
+      EXPECT_EQ(field.partApple[p], static_cast<std::int32_t>(t)) << "part " << p << " of apple " << t;
+    }
+    EXPECT_GE(static_cast<int>(a->partIds.size()), truthParts * 8 / 10);
+  }
+  // Entropy and background probability are defined for every part.
+  ASSERT_EQ(r.posterior.entropy.size(), field.parts.parts.size());
+  for (std::size_t i = 0; i < r.posterior.entropy.size(); ++i) {
+    EXPECT_GE(r.posterior.entropy[i], 0.0);
+    EXPECT_LE(r.posterior.entropy[i], std::log2(static_cast<double>(r.posterior.objects.size()) + 2.0) + 1e-9);
+  }
+  ASSERT_EQ(r.surfaces.size(), 2U);
+  EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST(SegmentParts, BaselineFindsTheSameTwoApplesOnTheRedPoints) {
+  const SyntheticField field = twoApples(60);  // the baseline clusters points: a map as dense as a real one
+  core::PointCloud red;
+  for (std::size_t i = 0; i < field.map.size(); ++i) {
+    if (field.map.colors[i].r > 150) {
+      red.points.push_back(field.map.points[i]);
+      red.colors.push_back(field.map.colors[i]);
+    }
+  }
+  red.width = static_cast<std::uint32_t>(red.size());
+  SegmentationConfig config = quickConfig();
+  config.method = "baseline";
+  const SegmentationResult r = segmentParts(field.parts, red, field.viewpoint, config);
+  EXPECT_EQ(r.method, "baseline");
+  ASSERT_EQ(r.apples.size(), 2U);
+  for (const auto& truth : field.apples) {
+    const AppleEstimate* a = nearest(r.apples, truth);
+    EXPECT_LT((a->centre - truth.centre).norm(), 0.006);
+    EXPECT_NEAR(a->radius, truth.radius, 0.004);
+  }
+}
+
+TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {
+  const SegmentationResult r = segmentParts(perception::PartSet{}, core::PointCloud{}, Eigen::Vector3d::Zero(), quickConfig());
+  EXPECT_TRUE(r.apples.empty());
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("no parts"), std::string::npos);
+  const test::TempDir dir;
+  writeSegmentation(dir.path(), r, nlohmann::json{{"parts", nlohmann::json::array()}});
+  const auto apples = eval::readApples(dir / "apples.json");
+  EXPECT_TRUE(apples.empty());
+}
+
+TEST(SegmentParts, OnePartIsNotAnApple) {
+  SyntheticField field = twoApples();
+  field.parts.parts.resize(1);
+  const SegmentationResult r = segmentParts(field.parts, field.map, field.viewpoint, quickConfig());
+  EXPECT_TRUE(r.apples.empty());
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("no apples"), std::string::npos);
+  ASSERT_EQ(r.posterior.entropy.size(), 1U);
+  EXPECT_EQ(r.posterior.object[0], -1);
+}
+
+TEST(SegmentParts, OnlyLeavesGiveNoApples) {
+  for (const std::uint64_t seed : {1U, 2U, 3U, 4U}) {
+    SyntheticFieldOptions options;
+    options.parts = 40;
+    options.leafShare = 1.0;
+    options.seed = seed;
+    const SyntheticField leaves = makeSyntheticField(options);
+    ASSERT_TRUE(leaves.apples.empty());
+    const SegmentationResult r = segmentParts(leaves.parts, leaves.map, leaves.viewpoint, quickConfig());
+    EXPECT_TRUE(r.apples.empty()) << r.apples.size() << " apples among leaves, seed " << seed;
+    ASSERT_FALSE(r.warnings.empty());
+    EXPECT_NE(r.warnings.front().find("no apples"), std::string::npos);
+  }
+}
+
+TEST(SegmentParts, StopRequestCancelsWithinASweep) {
+  const SyntheticField field = twoApples();
+  SegmentationConfig config = quickConfig();
+  config.sampler.sweeps = 100000;
+  std::stop_source stop;
+  int samples = 0;
+  EXPECT_THROW((void)segmentParts(field.parts, field.map, field.viewpoint, config, {}, stop.get_token(),
+                                  [&](const Sample&) {
+                                    if (++samples == 5) {
+                                      stop.request_stop();
+                                    }
+                                  }),
+               core::Cancelled);
+  EXPECT_LT(samples, 10);
+}
+
+TEST(SegmentParts, ProgressIsMonotoneAndEndsAtOne) {
+  struct Recorder final : core::ProgressSink {
+    std::vector<double> fractions;
+    std::mutex m;
+    void report(std::string_view, double f, std::string_view) override {
+      const std::lock_guard lock(m);
+      fractions.push_back(f);
+    }
+  } recorder;
+  const SyntheticField field = twoApples();
+  SegmentationConfig config = quickConfig();
+  config.sampler.threads = 1;  // one chain at a time: the relayed fraction is monotone
+  (void)segmentParts(field.parts, field.map, field.viewpoint, config, core::Progress(recorder, "segment"));
+  ASSERT_GT(recorder.fractions.size(), 10U);
+  EXPECT_TRUE(std::is_sorted(recorder.fractions.begin(), recorder.fractions.end()));
+  EXPECT_DOUBLE_EQ(recorder.fractions.back(), 1.0);
+}
+
+TEST(SegmentParts, WritesTheRunFolderFiles) {
+  const SyntheticField field = twoApples();
+  const SegmentationResult r = segmentParts(field.parts, field.map, field.viewpoint, quickConfig());
+  nlohmann::json parts = nlohmann::json::array();
+  for (const auto& p : field.parts.parts) {
+    parts.push_back({{"id", p.id}});
+  }
+  const test::TempDir dir;
+  writeSegmentation(dir.path(), r, nlohmann::json{{"parts", parts}});
+  const auto apples = eval::readApples(dir / "apples.json");
+  ASSERT_EQ(apples.size(), r.apples.size());
+  std::ifstream in(dir / "segmentation.json");
+  const auto seg = nlohmann::json::parse(in);
+  EXPECT_EQ(seg.at("method"), "dp-gpis");
+  ASSERT_EQ(seg.at("parts").size(), field.parts.parts.size());
+  for (const auto& p : seg.at("parts")) {
+    EXPECT_TRUE(p.contains("entropy"));
+    EXPECT_TRUE(p.contains("cluster"));
+    EXPECT_TRUE(p.contains("apple"));
+    EXPECT_TRUE(p.contains("background_probability"));
+  }
+  EXPECT_EQ(seg.at("samples").at("traces").size(), 2U);
+  EXPECT_EQ(seg.at("objects").size(), r.apples.size());
+  EXPECT_FALSE(seg.at("coassociation").empty());
+  for (const auto& a : r.apples) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "surfaces" / (std::to_string(a.id) + ".ply")));
+  }
+}
+
+TEST(SegmentationConfig, RoundTripsAndRejectsBadSettings) {
+  SegmentationConfig c;
+  c.sampler.sweeps = 77;
+  c.method = "baseline";
+  c.minPartsPerObject = 4;
+  const SegmentationConfig back = segmentationConfigFromJson(segmentationConfigToJson(c), "test");
+  EXPECT_EQ(back.sampler.sweeps, 77);
+  EXPECT_EQ(back.method, "baseline");
+  EXPECT_EQ(back.minPartsPerObject, 4);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"sweepz", 3}}, "cfg.json"), core::InputError);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"method", "kmeans"}}, "cfg.json"), core::InputError);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"sweeps", -1}}, "cfg.json"), core::InputError);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"concentration", "a lot"}}, "cfg.json"), core::InputError);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json::array(), "cfg.json"), core::InputError);
+  try {
+    (void)segmentationConfigFromJson(nlohmann::json{{"sweepz", 3}}, "cfg.json");
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweepz"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cfg.json"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace pomeseg::segmentation
