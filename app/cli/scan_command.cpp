@@ -97,8 +97,8 @@ void addSegmentationOptions(CLI::App* cmd, ScanOptions& o) {
 
 /// Runs segmentation on the pipeline's parts and writes apples.json, segmentation.json, surfaces/.
 segmentation::SegmentationResult segmentAndWrite(const ScanOptions& o, const Configs& c, const perception::PipelineResult& r,
-                                                 const Eigen::Vector3d& viewpoint, const core::Progress& progress) {
-  segmentation::SegmentationResult seg = segmentation::segmentParts(r.parts, r.map, viewpoint, c.segmentation, progress);
+                                                 const segmentation::SensorViewpoints& viewpoints, const core::Progress& progress) {
+  segmentation::SegmentationResult seg = segmentation::segmentParts(r.parts, r.map, viewpoints, c.segmentation, progress);
   segmentation::writeSegmentation(o.out, seg, perception::segmentationJson(r.parts));
   return seg;
 }
@@ -208,16 +208,18 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       }
       const perception::PipelineResult result = pipeline.finish(progress.subStage("map", 0.5, 0.55));
       perception::writeRunFolder(o->out, result, input);
-      Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();
+      // Each part's normal is oriented towards the cameras that saw it (the map's "view" field).
+      segmentation::SensorViewpoints viewpoints;
       int used = 0;
       for (const auto& v : result.views) {
         if (v.used) {
-          viewpoint += v.finalPose.translation();
+          viewpoints.cameraCentres[v.index] = v.finalPose.translation();
+          viewpoints.fallback += v.finalPose.translation();
           ++used;
         }
       }
-      viewpoint /= std::max(1, used);
-      const auto seg = segmentAndWrite(*o, config, result, viewpoint, progress.subStage("segment", 0.55, 1.0));
+      viewpoints.fallback /= std::max(1, used);
+      const auto seg = segmentAndWrite(*o, config, result, viewpoints, progress.subStage("segment", 0.55, 1.0));
       printSummary(*o, result, seg);
       return 0;
     };
@@ -245,7 +247,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       perception::writeRunFolder(o->out, result, {{"cloud", o->cloud}, {"points", loaded.info.points}});
       const Eigen::Vector3d viewpoint = o->viewpoint.size() == 3 ? Eigen::Vector3d(o->viewpoint[0], o->viewpoint[1], o->viewpoint[2])
                                                                   : Eigen::Vector3d::Zero();
-      const auto seg = segmentAndWrite(*o, config, result, viewpoint, progress.subStage("segment", 0.2, 1.0));
+      const auto seg = segmentAndWrite(*o, config, result, segmentation::SensorViewpoints{viewpoint, {}}, progress.subStage("segment", 0.2, 1.0));
       printSummary(*o, result, seg);
       return 0;
     };

@@ -143,14 +143,14 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   return c;
 }
 
-SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const Eigen::Vector3d& viewpoint,
+SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const SensorViewpoints& viewpoints,
                                 const SegmentationConfig& config, const core::Progress& progress, const std::stop_token& stop,
                                 const SampleSink& sink) {
   const auto start = std::chrono::steady_clock::now();
   SegmentationResult result;
   result.method = config.method;
   result.config = config;
-  result.observations = observationsFromParts(parts, viewpoint, config.observationsPerPart);
+  result.observations = observationsFromParts(parts, partViewpoints(parts, map, viewpoints), config.observationsPerPart);
   if (config.method == "baseline") {
     progress.report(0.0, "baseline: clusters and RANSAC spheres");
     const auto spheres = baselineSpheres(map, config.baseline);

@@ -5,6 +5,7 @@
 #include "engine/core/progress.h"
 #include "engine/perception/supervoxels.h"
 #include "engine/segmentation/baseline.h"
+#include "engine/segmentation/part_observations.h"
 #include "engine/segmentation/posterior.h"
 #include "engine/segmentation/sampler.h"
 #include "engine/segmentation/surface.h"
@@ -63,9 +64,9 @@ struct SegmentationResult {
 };
 
 /// `map` is the filtered map the parts were made from (the baseline works on its points);
-/// `viewpoint` is where the sensor was (mean camera position), to orient part normals outwards.
+/// `viewpoints` says where the sensor was for each view, to orient part normals outwards.
 /// No parts, one part, or everything in the background are valid inputs with a clear result.
-[[nodiscard]] SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const Eigen::Vector3d& viewpoint,
+[[nodiscard]] SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const SensorViewpoints& viewpoints,
                                               const SegmentationConfig& config, const core::Progress& progress = {},
                                               const std::stop_token& stop = {}, const SampleSink& sink = {});
 

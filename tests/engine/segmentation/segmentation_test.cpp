@@ -49,7 +49,7 @@ const AppleEstimate* nearest(const std::vector<AppleEstimate>& apples, const Sph
 TEST(SegmentParts, TwoTouchingApplesAreSegmentedCorrectly) {
   const SyntheticField field = twoApples();
   ASSERT_EQ(field.apples.size(), 2U);
-  const SegmentationResult r = segmentParts(field.parts, field.map, field.viewpoint, quickConfig());
+  const SegmentationResult r = segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
   ASSERT_EQ(r.apples.size(), 2U) << (r.warnings.empty() ? "" : r.warnings.front());
   std::set<int> used;
   for (std::size_t t = 0; t < field.apples.size(); ++t) {
@@ -93,7 +93,7 @@ TEST(SegmentParts, BaselineFindsTheSameTwoApplesOnTheRedPoints) {
   red.width = static_cast<std::uint32_t>(red.size());
   SegmentationConfig config = quickConfig();
   config.method = "baseline";
-  const SegmentationResult r = segmentParts(field.parts, red, field.viewpoint, config);
+  const SegmentationResult r = segmentParts(field.parts, red, SensorViewpoints{field.viewpoint, {}}, config);
   EXPECT_EQ(r.method, "baseline");
   ASSERT_EQ(r.apples.size(), 2U);
   for (const auto& truth : field.apples) {
@@ -104,7 +104,7 @@ TEST(SegmentParts, BaselineFindsTheSameTwoApplesOnTheRedPoints) {
 }
 
 TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {
-  const SegmentationResult r = segmentParts(perception::PartSet{}, core::PointCloud{}, Eigen::Vector3d::Zero(), quickConfig());
+  const SegmentationResult r = segmentParts(perception::PartSet{}, core::PointCloud{}, SensorViewpoints{}, quickConfig());
   EXPECT_TRUE(r.apples.empty());
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings.front().find("no parts"), std::string::npos);
@@ -117,7 +117,7 @@ TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {
 TEST(SegmentParts, OnePartIsNotAnApple) {
   SyntheticField field = twoApples();
   field.parts.parts.resize(1);
-  const SegmentationResult r = segmentParts(field.parts, field.map, field.viewpoint, quickConfig());
+  const SegmentationResult r = segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
   EXPECT_TRUE(r.apples.empty());
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings.front().find("no apples"), std::string::npos);
@@ -133,7 +133,7 @@ TEST(SegmentParts, OnlyLeavesGiveNoApples) {
     options.seed = seed;
     const SyntheticField leaves = makeSyntheticField(options);
     ASSERT_TRUE(leaves.apples.empty());
-    const SegmentationResult r = segmentParts(leaves.parts, leaves.map, leaves.viewpoint, quickConfig());
+    const SegmentationResult r = segmentParts(leaves.parts, leaves.map, SensorViewpoints{leaves.viewpoint, {}}, quickConfig());
     EXPECT_TRUE(r.apples.empty()) << r.apples.size() << " apples among leaves, seed " << seed;
     ASSERT_FALSE(r.warnings.empty());
     EXPECT_NE(r.warnings.front().find("no apples"), std::string::npos);
@@ -146,7 +146,7 @@ TEST(SegmentParts, StopRequestCancelsWithinASweep) {
   config.sampler.sweeps = 100000;
   std::stop_source stop;
   int samples = 0;
-  EXPECT_THROW((void)segmentParts(field.parts, field.map, field.viewpoint, config, {}, stop.get_token(),
+  EXPECT_THROW((void)segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, config, {}, stop.get_token(),
                                   [&](const Sample&) {
                                     if (++samples == 5) {
                                       stop.request_stop();
@@ -168,7 +168,7 @@ TEST(SegmentParts, ProgressIsMonotoneAndEndsAtOne) {
   const SyntheticField field = twoApples();
   SegmentationConfig config = quickConfig();
   config.sampler.threads = 1;  // one chain at a time: the relayed fraction is monotone
-  (void)segmentParts(field.parts, field.map, field.viewpoint, config, core::Progress(recorder, "segment"));
+  (void)segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, config, core::Progress(recorder, "segment"));
   ASSERT_GT(recorder.fractions.size(), 10U);
   EXPECT_TRUE(std::is_sorted(recorder.fractions.begin(), recorder.fractions.end()));
   EXPECT_DOUBLE_EQ(recorder.fractions.back(), 1.0);
@@ -176,7 +176,7 @@ TEST(SegmentParts, ProgressIsMonotoneAndEndsAtOne) {
 
 TEST(SegmentParts, WritesTheRunFolderFiles) {
   const SyntheticField field = twoApples();
-  const SegmentationResult r = segmentParts(field.parts, field.map, field.viewpoint, quickConfig());
+  const SegmentationResult r = segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
   nlohmann::json parts = nlohmann::json::array();
   for (const auto& p : field.parts.parts) {
     parts.push_back({{"id", p.id}});
@@ -223,6 +223,52 @@ TEST(SegmentationConfig, RoundTripsAndRejectsBadSettings) {
     EXPECT_NE(std::string(e.what()).find("sweepz"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("cfg.json"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace pomeseg::segmentation
+
+namespace pomeseg::segmentation {
+namespace {
+
+TEST(PartViewpoints, NormalsFaceTheCameraThatSawThePart) {
+  // Two parts with the same unoriented normal (+x), one seen from a camera at +x (view 3), the
+  // other from a camera at −x (view 7): the normals must point to their own cameras.
+  perception::PartSet parts;
+  core::PointCloud map;
+  std::vector<float> views;
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    perception::Part part;
+    part.id = i;
+    part.centroid = Eigen::Vector3f(0.0F, 0.1F * static_cast<float>(i), 0.5F);
+    part.normal = Eigen::Vector3f::UnitX();
+    for (int k = 0; k < 3; ++k) {
+      part.points.push_back(static_cast<std::uint32_t>(map.points.size()));
+      map.points.push_back(part.centroid);
+      views.push_back(i == 0 ? 3.0F : 7.0F);
+    }
+    parts.parts.push_back(part);
+  }
+  map.fields.push_back({"view", views});
+  SensorViewpoints viewpoints;
+  viewpoints.fallback = Eigen::Vector3d(0, 0, -1);
+  viewpoints.cameraCentres = {{3, Eigen::Vector3d(1, 0, 0.5)}, {7, Eigen::Vector3d(-1, 0.1, 0.5)}};
+  const auto where = partViewpoints(parts, map, viewpoints);
+  ASSERT_EQ(where.size(), 2U);
+  EXPECT_EQ(where[0], Eigen::Vector3d(1, 0, 0.5));
+  EXPECT_TRUE(where[1].isApprox(Eigen::Vector3d(-1, 0.1, 0.5), 1e-12));
+  const auto observations = observationsFromParts(parts, where);
+  EXPECT_GT(observations[0].normal.x(), 0.99);
+  EXPECT_LT(observations[1].normal.x(), -0.99);
+  // Without a view field (one cloud) every part uses the fallback.
+  map.fields.clear();
+  const auto fallback = partViewpoints(parts, map, viewpoints);
+  EXPECT_EQ(fallback[0], viewpoints.fallback);
+  EXPECT_EQ(fallback[1], viewpoints.fallback);
+  // Unknown view numbers fall back too; an empty viewpoint list does not crash.
+  map.fields.push_back({"view", std::vector<float>(6, 42.0F)});
+  EXPECT_EQ(partViewpoints(parts, map, viewpoints)[0], viewpoints.fallback);
+  EXPECT_EQ(observationsFromParts(parts, std::vector<Eigen::Vector3d>{}).size(), 2U);
 }
 
 }  // namespace
