@@ -109,35 +109,57 @@ int runPipelineBench(const BenchOptions& o) {
     alignedR.push_back(r.summary.medianAligned.rotation);
     supervoxels.push_back(r.supervoxelMs);
     emit(o.json,
-         {{"type", "session"}, {"seed", s}, {"views", r.summary.views}, {"accepted", r.summary.accepted},
-          {"median_error_final_mm", r.summary.medianFinal.translation * 1000}, {"median_error_final_deg", r.summary.medianFinal.rotation / kDeg},
+         {{"type", "session"},
+          {"seed", s},
+          {"views", r.summary.views},
+          {"accepted", r.summary.accepted},
+          {"median_error_final_mm", r.summary.medianFinal.translation * 1000},
+          {"median_error_final_deg", r.summary.medianFinal.rotation / kDeg},
           {"median_error_aligned_mm", r.summary.medianAligned.translation * 1000},
-          {"median_error_aligned_deg", r.summary.medianAligned.rotation / kDeg}, {"map_points", r.mapFull.size()},
-          {"filtered_points", r.map.size()}, {"parts", r.parts.parts.size()}, {"supervoxels_ms", r.supervoxelMs}},
-         fmt("session %.0f: error %.2f mm %.3f deg, aligned %.2f mm %.3f deg", s, r.summary.medianFinal.translation * 1000,
-             r.summary.medianFinal.rotation / kDeg, r.summary.medianAligned.translation * 1000, r.summary.medianAligned.rotation / kDeg));
+          {"median_error_aligned_deg", r.summary.medianAligned.rotation / kDeg},
+          {"map_points", r.mapFull.size()},
+          {"filtered_points", r.map.size()},
+          {"parts", r.parts.parts.size()},
+          {"supervoxels_ms", r.supervoxelMs}},
+         fmt("session %.0f: error %.2f mm %.3f deg, aligned %.2f mm %.3f deg", s,
+             r.summary.medianFinal.translation * 1000, r.summary.medianFinal.rotation / kDeg,
+             r.summary.medianAligned.translation * 1000, r.summary.medianAligned.rotation / kDeg));
     if (s == 1) {
       gridMap = r.map;
     }
   }
   emit(o.json,
-       {{"type", "registration"}, {"preset", o.preset}, {"sessions", o.sessions}, {"views_per_session", o.views},
-        {"fk_error_mm", o.fkErrorMm}, {"fk_error_deg", o.fkErrorDeg}, {"views_registered", views}, {"views_accepted", accepted},
-        {"median_prior_mm", median(priorT) * 1000}, {"median_prior_deg", median(priorR) / kDeg},
-        {"median_final_mm", median(finalT) * 1000}, {"median_final_deg", median(finalR) / kDeg},
-        {"median_aligned_mm", median(alignedT) * 1000}, {"median_aligned_deg", median(alignedR) / kDeg}},
-       fmt("registration: %.0f of %.0f views refined; median error %.2f mm / %.3f deg absolute, ", static_cast<double>(accepted),
-           static_cast<double>(views), median(finalT) * 1000, median(finalR) / kDeg) +
+       {{"type", "registration"},
+        {"preset", o.preset},
+        {"sessions", o.sessions},
+        {"views_per_session", o.views},
+        {"fk_error_mm", o.fkErrorMm},
+        {"fk_error_deg", o.fkErrorDeg},
+        {"views_registered", views},
+        {"views_accepted", accepted},
+        {"median_prior_mm", median(priorT) * 1000},
+        {"median_prior_deg", median(priorR) / kDeg},
+        {"median_final_mm", median(finalT) * 1000},
+        {"median_final_deg", median(finalR) / kDeg},
+        {"median_aligned_mm", median(alignedT) * 1000},
+        {"median_aligned_deg", median(alignedR) / kDeg}},
+       fmt("registration: %.0f of %.0f views refined; median error %.2f mm / %.3f deg absolute, ",
+           static_cast<double>(accepted), static_cast<double>(views), median(finalT) * 1000, median(finalR) / kDeg) +
            fmt("%.2f mm / %.3f deg after aligning the trajectory (arm: %.1f mm / %.2f deg)", median(alignedT) * 1000,
                median(alignedR) / kDeg, median(priorT) * 1000, median(priorR) / kDeg));
   emit(o.json,
-       {{"type", "timing"}, {"image", "640x480"}, {"per_view_ms_median", median(perView)},
+       {{"type", "timing"},
+        {"image", "640x480"},
+        {"per_view_ms_median", median(perView)},
         {"per_view_ms_max", perView.empty() ? 0.0 : *std::max_element(perView.begin(), perView.end())},
-        {"back_projection_ms", median(backProjection)}, {"filters_ms", median(filters)}, {"registration_ms", median(registration)},
-        {"map_ms", median(map)}, {"supervoxels_ms_median", median(supervoxels)},
+        {"back_projection_ms", median(backProjection)},
+        {"filters_ms", median(filters)},
+        {"registration_ms", median(registration)},
+        {"map_ms", median(map)},
+        {"supervoxels_ms_median", median(supervoxels)},
         {"supervoxels_ms_max", supervoxels.empty() ? 0.0 : *std::max_element(supervoxels.begin(), supervoxels.end())}},
-       fmt("time per view: %.0f ms median (back-projection %.1f, filters %.0f, registration %.0f, map %.0f); ", median(perView),
-           median(backProjection), median(filters), median(registration), median(map)) +
+       fmt("time per view: %.0f ms median (back-projection %.1f, filters %.0f, registration %.0f, map %.0f); ",
+           median(perView), median(backProjection), median(filters), median(registration), median(map)) +
            fmt("supervoxels on a %.0f-view map: %.0f ms median", o.views, median(supervoxels)));
 
   // Real captures: no arm prior.
@@ -154,13 +176,20 @@ int runPipelineBench(const BenchOptions& o) {
       const perception::RegistrationTarget target(io::readCloud(a).cloud, ro);
       const auto r = perception::registerView(io::readCloud(b).cloud, core::Pose::Identity(), target, ro);
       emit(o.json,
-           {{"type", "real_registration"}, {"pair", name}, {"converged", r.converged}, {"accepted", r.accepted},
-            {"rms_residual_mm", r.rmsResidual * 1000}, {"inlier_ratio", r.inlierRatio}, {"motion_mm", r.correctionTranslation * 1000},
+           {{"type", "real_registration"},
+            {"pair", name},
+            {"converged", r.converged},
+            {"accepted", r.accepted},
+            {"rms_residual_mm", r.rmsResidual * 1000},
+            {"inlier_ratio", r.inlierRatio},
+            {"motion_mm", r.correctionTranslation * 1000},
             {"motion_deg", r.correctionRotation / kDeg}},
-           name + fmt(": converged %.0f, residual %.2f mm, %.0f%% inliers, motion %.1f mm / %.2f deg", r.converged ? 1 : 0,
-                      r.rmsResidual * 1000, r.inlierRatio * 100, r.correctionTranslation * 1000, r.correctionRotation / kDeg));
+           name + fmt(": converged %.0f, residual %.2f mm, %.0f%% inliers, motion %.1f mm / %.2f deg",
+                      r.converged ? 1 : 0, r.rmsResidual * 1000, r.inlierRatio * 100, r.correctionTranslation * 1000,
+                      r.correctionRotation / kDeg));
     };
-    pair(real / "pcl-data/tutorials/pairwise/capture0001.pcd", real / "pcl-data/tutorials/pairwise/capture0002.pcd", "pairwise 1-2");
+    pair(real / "pcl-data/tutorials/pairwise/capture0001.pcd", real / "pcl-data/tutorials/pairwise/capture0002.pcd",
+         "pairwise 1-2");
     std::vector<std::filesystem::path> frames;
     for (const auto& e : std::filesystem::directory_iterator(real / "pcl-test/test/grabber_sequences/pcd")) {
       frames.push_back(e.path());
@@ -201,8 +230,12 @@ int runPipelineBench(const BenchOptions& o) {
         const perception::PartSet parts = perception::extractSupervoxels(gridMap, svo);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         if (o.json) {
-          printJsonLine({{"type", "parts_grid"}, {"voxel_resolution_m", voxel}, {"seed_resolution_m", seed}, {"parts", parts.parts.size()},
-                         {"ms", ms}, {"points", gridMap.size()}});
+          printJsonLine({{"type", "parts_grid"},
+                         {"voxel_resolution_m", voxel},
+                         {"seed_resolution_m", seed},
+                         {"parts", parts.parts.size()},
+                         {"ms", ms},
+                         {"points", gridMap.size()}});
         } else {
           std::printf(" %6zu", parts.parts.size());
         }
@@ -221,13 +254,19 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<BenchOptions>();
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that reproduce the documented figures");
   bench->require_subcommand(1);
-  CLI::App* pipeline = bench->add_subcommand("pipeline", "Registration accuracy and timing of the perception pipeline, and Fig. 5(a)");
+  CLI::App* pipeline =
+      bench->add_subcommand("pipeline", "Registration accuracy and timing of the perception pipeline, and Fig. 5(a)");
   pipeline->add_option("--preset", o->preset, "Scene preset")->capture_default_str();
-  pipeline->add_option("--sessions", o->sessions, "Simulated sessions (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 100));
+  pipeline->add_option("--sessions", o->sessions, "Simulated sessions (seeds 1..N)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   pipeline->add_option("--views", o->views, "Views per session")->capture_default_str()->check(CLI::Range(2, 50));
-  pipeline->add_option("--fk-error-mm", o->fkErrorMm, "Simulated FK position error per view (mm)")->capture_default_str();
-  pipeline->add_option("--fk-error-deg", o->fkErrorDeg, "Simulated FK orientation error per view (deg)")->capture_default_str();
-  pipeline->add_option("--realdata", o->realdata, "Folder of the real captures (skipped when missing)")->capture_default_str();
+  pipeline->add_option("--fk-error-mm", o->fkErrorMm, "Simulated FK position error per view (mm)")
+      ->capture_default_str();
+  pipeline->add_option("--fk-error-deg", o->fkErrorDeg, "Simulated FK orientation error per view (deg)")
+      ->capture_default_str();
+  pipeline->add_option("--realdata", o->realdata, "Folder of the real captures (skipped when missing)")
+      ->capture_default_str();
   pipeline->add_flag("!--no-grid", o->grid, "Skip the voxel x seed grid");
   pipeline->add_flag("--json", o->json, "One JSON object per result line");
   pipeline->callback([o, &action] { action = [o] { return runPipelineBench(*o); }; });

@@ -55,7 +55,8 @@ double timeSweeps(segmentation::GibbsChain& chain, int sweeps) {
   for (int s = 0; s < sweeps; ++s) {
     chain.sweep();
   }
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / std::max(1, sweeps);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
+         std::max(1, sweeps);
 }
 
 /// Share of apple parts that sit in their apple's main component (the one holding most of that
@@ -74,7 +75,9 @@ double appleAccuracy(const segmentation::Sample& sample, const std::vector<std::
   }
   int inMain = 0;
   for (const auto& [apple, labels] : votes) {
-    inMain += std::max_element(labels.begin(), labels.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->second;
+    inMain += std::max_element(labels.begin(), labels.end(), [](const auto& a, const auto& b) {
+                return a.second < b.second;
+              })->second;
   }
   return appleParts > 0 ? static_cast<double>(inMain) / appleParts : 0.0;
 }
@@ -87,14 +90,16 @@ int runGibbsBench(const GibbsBenchOptions& o) {
   std::vector<double> naiveSizes;
   double speedupAt1000 = std::nan("");
   if (!o.json) {
-    std::printf("%7s %6s %6s %8s %14s %12s %9s\n", "parts", "apples", "comps", "apple ok", "sampler ms", "naive ms", "speedup");
+    std::printf("%7s %6s %6s %8s %14s %12s %9s\n", "parts", "apples", "comps", "apple ok", "sampler ms", "naive ms",
+                "speedup");
   }
   for (const int n : o.parts) {
     segmentation::SyntheticFieldOptions fieldOptions;
     fieldOptions.parts = n;
     fieldOptions.seed = o.seed;
     const auto field = segmentation::makeSyntheticField(fieldOptions);
-    const segmentation::PartObservationSet observations(segmentation::observationsFromParts(field.parts, field.viewpoint), config.model);
+    const segmentation::PartObservationSet observations(
+        segmentation::observationsFromParts(field.parts, field.viewpoint), config.model);
     segmentation::GibbsChain chain(observations, config, o.seed);
     for (int s = 0; s < o.warmupSweeps; ++s) {
       chain.sweep();
@@ -116,10 +121,14 @@ int runGibbsBench(const GibbsBenchOptions& o) {
       speedupAt1000 = speedup;
     }
     if (o.json) {
-      nlohmann::json line{{"type", "gibbs_sweep"},        {"parts", n},
-                          {"apples", field.apples.size()}, {"components", state.components},
-                          {"background_parts", chain.backgroundCount()}, {"apple_part_accuracy", accuracy},
-                          {"sampler_ms_per_sweep", samplerMs}, {"timed_sweeps", o.timedSweeps}};
+      nlohmann::json line{{"type", "gibbs_sweep"},
+                          {"parts", n},
+                          {"apples", field.apples.size()},
+                          {"components", state.components},
+                          {"background_parts", chain.backgroundCount()},
+                          {"apple_part_accuracy", accuracy},
+                          {"sampler_ms_per_sweep", samplerMs},
+                          {"timed_sweeps", o.timedSweeps}};
       if (std::isfinite(naiveMs)) {
         line["naive_ms_per_sweep"] = naiveMs;
         line["naive_sweeps"] = o.naiveSweeps;
@@ -127,8 +136,8 @@ int runGibbsBench(const GibbsBenchOptions& o) {
       }
       printJsonLine(line);
     } else {
-      std::printf("%7d %6zu %6d %7.0f%% %14.2f %12.1f %8.0fx\n", n, field.apples.size(), state.components, 100.0 * accuracy, samplerMs, naiveMs,
-                  speedup);
+      std::printf("%7d %6zu %6d %7.0f%% %14.2f %12.1f %8.0fx\n", n, field.apples.size(), state.components,
+                  100.0 * accuracy, samplerMs, naiveMs, speedup);
     }
   }
   const double exponent = fittedExponent(sizes, incremental);
@@ -143,7 +152,8 @@ int runGibbsBench(const GibbsBenchOptions& o) {
     }
     printJsonLine(summary);
   } else {
-    std::printf("fitted exponent (time ~ parts^e): sampler %.2f, naive %.2f; speedup at 1000 parts %.0fx\n", exponent, naiveExponent, speedupAt1000);
+    std::printf("fitted exponent (time ~ parts^e): sampler %.2f, naive %.2f; speedup at 1000 parts %.0fx\n", exponent,
+                naiveExponent, speedupAt1000);
   }
   return 0;
 }
@@ -152,12 +162,22 @@ int runGibbsBench(const GibbsBenchOptions& o) {
 
 void addBenchGibbsCommand(CLI::App& bench, CommandAction& action) {
   auto o = std::make_shared<GibbsBenchOptions>();
-  CLI::App* gibbs = bench.add_subcommand("gibbs", "Time per Gibbs sweep vs part count: the incremental sampler and a naive reference, same run");
-  gibbs->add_option("--parts", o->parts, "Part counts (synthetic field of fixed density)")->capture_default_str()->check(CLI::Range(10, 100000));
-  gibbs->add_option("--warmup", o->warmupSweeps, "Sweeps before timing (to reach a typical state)")->capture_default_str()->check(CLI::Range(0, 1000));
-  gibbs->add_option("--sweeps", o->timedSweeps, "Timed sweeps of the sampler")->capture_default_str()->check(CLI::Range(1, 1000));
-  gibbs->add_option("--naive-sweeps", o->naiveSweeps, "Timed sweeps of the naive reference (0: skip it)")->capture_default_str()->check(CLI::Range(0, 100));
-  gibbs->add_option("--naive-max-parts", o->naiveMaxParts, "Skip the naive reference above this many parts")->capture_default_str();
+  CLI::App* gibbs = bench.add_subcommand(
+      "gibbs", "Time per Gibbs sweep vs part count: the incremental sampler and a naive reference, same run");
+  gibbs->add_option("--parts", o->parts, "Part counts (synthetic field of fixed density)")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 100000));
+  gibbs->add_option("--warmup", o->warmupSweeps, "Sweeps before timing (to reach a typical state)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  gibbs->add_option("--sweeps", o->timedSweeps, "Timed sweeps of the sampler")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  gibbs->add_option("--naive-sweeps", o->naiveSweeps, "Timed sweeps of the naive reference (0: skip it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
+  gibbs->add_option("--naive-max-parts", o->naiveMaxParts, "Skip the naive reference above this many parts")
+      ->capture_default_str();
   gibbs->add_option("--seed", o->seed, "Seed of the synthetic field and the chain")->capture_default_str();
   gibbs->add_flag("--json", o->json, "One JSON object per result line");
   gibbs->callback([o, &action] { action = [o] { return runGibbsBench(*o); }; });

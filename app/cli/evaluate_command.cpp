@@ -28,13 +28,19 @@ struct EvaluateOptions {
 
 void addEvaluateCommand(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<EvaluateOptions>();
-  CLI::App* cmd = app.add_subcommand("evaluate", "Precision, recall, F1 and errors of apples.json against scene_gt.json");
+  CLI::App* cmd =
+      app.add_subcommand("evaluate", "Precision, recall, F1 and errors of apples.json against scene_gt.json");
   cmd->add_option("--pred", o->pred, "Predicted apples (RUN/apples.json)")->required();
   cmd->add_option("--gt", o->gt, "Ground truth (SESSION/scene_gt.json)")->required();
-  cmd->add_option("--min-visible", o->minVisible, "Recall counts apples at least this visible")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--min-visible", o->minVisible, "Recall counts apples at least this visible")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--match-fraction", o->matchFraction, "A match: centres within this fraction of the true radius")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
-  cmd->add_option("--min-probability", o->minProbability, "Ignore predictions less probable than this")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--min-probability", o->minProbability, "Ignore predictions less probable than this")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--json", o->json, "Print one JSON object");
   cmd->callback([o, &action] {
     action = [o] {
@@ -52,9 +58,15 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
         parts = eval::evaluatePartAssociations(run, o->gt);
       }
       if (o->json) {
-        nlohmann::json j = {{"predictions", m.predictions}, {"truths", m.truths}, {"visible_truths", m.visibleTruths},
-                            {"matched", m.matchedPredictions}, {"precision", m.precision}, {"recall", m.recall}, {"f1", m.f1},
-                            {"median_center_error_mm", m.medianCentreError * 1000}, {"median_radius_error_mm", m.medianRadiusError * 1000}};
+        nlohmann::json j = {{"predictions", m.predictions},
+                            {"truths", m.truths},
+                            {"visible_truths", m.visibleTruths},
+                            {"matched", m.matchedPredictions},
+                            {"precision", m.precision},
+                            {"recall", m.recall},
+                            {"f1", m.f1},
+                            {"median_center_error_mm", m.medianCentreError * 1000},
+                            {"median_radius_error_mm", m.medianRadiusError * 1000}};
         if (parts) {
           j["parts"] = parts->parts;
           j["wrong_parts"] = parts->wrong;
@@ -64,12 +76,14 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
         }
         printJsonLine(j);
       } else {
-        std::printf("precision %.3f, recall %.3f, F1 %.3f (%zu predictions, %zu of %zu visible apples found)\n", m.precision, m.recall, m.f1,
-                    m.predictions, m.matchedVisible, m.visibleTruths);
-        std::printf("median centre error %.2f mm, median radius error %.2f mm\n", m.medianCentreError * 1000, m.medianRadiusError * 1000);
+        std::printf("precision %.3f, recall %.3f, F1 %.3f (%zu predictions, %zu of %zu visible apples found)\n",
+                    m.precision, m.recall, m.f1, m.predictions, m.matchedVisible, m.visibleTruths);
+        std::printf("median centre error %.2f mm, median radius error %.2f mm\n", m.medianCentreError * 1000,
+                    m.medianRadiusError * 1000);
         if (parts) {
-          std::printf("parts: %zu, wrongly associated %zu; entropy AUROC %.3f (mean entropy %.3f wrong vs %.3f correct)\n", parts->parts,
-                      parts->wrong, parts->auroc, parts->meanEntropyWrong, parts->meanEntropyCorrect);
+          std::printf(
+              "parts: %zu, wrongly associated %zu; entropy AUROC %.3f (mean entropy %.3f wrong vs %.3f correct)\n",
+              parts->parts, parts->wrong, parts->auroc, parts->meanEntropyWrong, parts->meanEntropyCorrect);
         }
       }
       return 0;

@@ -4,6 +4,7 @@
 #include "engine/core/error.h"
 #include "engine/io/cloud_writer.h"
 #include "engine/io/image_io.h"
+#include "engine/io/json_file.h"
 #include "engine/perception/back_projection.h"
 #include "engine/session/session.h"
 
@@ -32,29 +33,23 @@ struct ImportOptions {
 };
 
 core::CameraIntrinsics readIntrinsics(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw core::InputError(path, "cannot open intrinsics file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(path, std::string("not valid JSON: ") + e.what());
-  }
-  return session::intrinsicsFromJson(j, path);
+  return session::intrinsicsFromJson(io::readJsonFile(path), path);
 }
 
 }  // namespace
 
 void addImportCommand(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<ImportOptions>();
-  CLI::App* cmd = app.add_subcommand("import-rgbd", "Back-project one RGB-D frame (any camera, given intrinsics.json) to a PCD/PLY cloud");
-  cmd->add_option("--color", o->color, "Colour image aligned to the depth (8-bit PNG/JPEG); without it the cloud has no colour");
-  cmd->add_option("--depth", o->depth, "Depth image: 16-bit PNG in depth_scale units, or 32-bit float TIFF/EXR/PFM in metres")->required();
-  cmd->add_option("--intrinsics", o->intrinsics, "intrinsics.json: width, height, fx, fy, cx, cy, depth_scale [, distortion]")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "import-rgbd", "Back-project one RGB-D frame (any camera, given intrinsics.json) to a PCD/PLY cloud");
+  cmd->add_option("--color", o->color,
+                  "Colour image aligned to the depth (8-bit PNG/JPEG); without it the cloud has no colour");
+  cmd->add_option("--depth", o->depth,
+                  "Depth image: 16-bit PNG in depth_scale units, or 32-bit float TIFF/EXR/PFM in metres")
+      ->required();
+  cmd->add_option("--intrinsics", o->intrinsics,
+                  "intrinsics.json: width, height, fx, fy, cx, cy, depth_scale [, distortion]")
+      ->required();
   cmd->add_option("--pose", o->pose, "Camera pose in base \"tx ty tz qx qy qz qw\" (default: camera frame)");
   cmd->add_option("--labels", o->labels, "16-bit instance label image (becomes the 'label' field)");
   cmd->add_option("--min-depth", o->minDepth, "Drop nearer points (m)");
@@ -69,7 +64,9 @@ void addImportCommand(CLI::App& app, CommandAction& action) {
       if (!o->pose.empty()) {
         pose = core::parseTum(o->pose);
         if (!pose) {
-          throw core::InputError("--pose", "expected 7 finite numbers \"tx ty tz qx qy qz qw\" with a unit quaternion, got '" + o->pose + "'");
+          throw core::InputError(
+              "--pose",
+              "expected 7 finite numbers \"tx ty tz qx qy qz qw\" with a unit quaternion, got '" + o->pose + "'");
         }
       }
       std::optional<core::ImageRgb8> color;
@@ -86,8 +83,9 @@ void addImportCommand(CLI::App& app, CommandAction& action) {
       options.maxDepth = o->maxDepth;
       const auto sizeCheck = [&](auto& image, const std::string& file) {
         if (image.width != k.width || image.height != k.height) {
-          throw core::InputError(file, std::to_string(image.width) + " x " + std::to_string(image.height) + " pixels, " + o->intrinsics +
-                                           " says " + std::to_string(k.width) + " x " + std::to_string(k.height));
+          throw core::InputError(file, std::to_string(image.width) + " x " + std::to_string(image.height) +
+                                           " pixels, " + o->intrinsics + " says " + std::to_string(k.width) + " x " +
+                                           std::to_string(k.height));
         }
       };
       core::PointCloud cloud;
@@ -99,7 +97,8 @@ void addImportCommand(CLI::App& app, CommandAction& action) {
         if (color) {
           sizeCheck(*color, o->color);
         }
-        cloud = perception::backProject(depth, color ? &*color : nullptr, rays, pose, labels ? &*labels : nullptr, -1, options);
+        cloud = perception::backProject(depth, color ? &*color : nullptr, rays, pose, labels ? &*labels : nullptr, -1,
+                                        options);
       } else {
         const core::ImageU16 depth = io::readU16Image(o->depth);
         sizeCheck(depth, o->depth);
@@ -107,14 +106,18 @@ void addImportCommand(CLI::App& app, CommandAction& action) {
         if (color) {
           sizeCheck(*color, o->color);
         }
-        cloud = perception::backProject(depth, color ? &*color : nullptr, rays, pose, labels ? &*labels : nullptr, -1, options);
+        cloud = perception::backProject(depth, color ? &*color : nullptr, rays, pose, labels ? &*labels : nullptr, -1,
+                                        options);
       }
       if (cloud.empty()) {
         printWarning(o->depth + ": no pixel has a valid depth in range; writing an empty cloud");
       }
       io::writeCloud(o->out, cloud, o->ascii ? io::CloudEncoding::Ascii : io::CloudEncoding::Binary);
       if (o->json) {
-        printJsonLine({{"out", o->out}, {"points", cloud.size()}, {"pixels", pixels}, {"has_color", cloud.hasColors()},
+        printJsonLine({{"out", o->out},
+                       {"points", cloud.size()},
+                       {"pixels", pixels},
+                       {"has_color", cloud.hasColors()},
                        {"frame", pose ? "base" : "camera"}});
       } else {
         std::cout << "wrote " << o->out << ": " << cloud.size() << " points from " << pixels << " pixels ("

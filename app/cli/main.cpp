@@ -11,9 +11,10 @@
 
 int main(int argc, char** argv) {
   using namespace pomeseg;
-  CLI::App app{"pomeseg-cli: multi-view probabilistic segmentation of pome fruit, without a window.\n"
-               "Lengths are metres, angles radians, times seconds. See README.md for the file formats.",
-               "pomeseg-cli"};
+  CLI::App app{
+      "pomeseg-cli: multi-view probabilistic segmentation of pome fruit, without a window.\n"
+      "Lengths are metres, angles radians, times seconds. See README.md for the file formats.",
+      "pomeseg-cli"};
   app.set_version_flag("--version", std::string("pomeseg-cli ") + POMESEG_VERSION);
   app.require_subcommand(1);
   app.failure_message([](const CLI::App* /*app*/, const CLI::Error& e) {

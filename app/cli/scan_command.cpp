@@ -6,20 +6,20 @@
 #include "engine/devices/session_camera.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/data_paths.h"
+#include "engine/io/json_file.h"
 #include "engine/perception/run_output.h"
 #include "engine/perception/scan_pipeline.h"
 #include "engine/segmentation/segmentation.h"
 #include "engine/sim/session_simulation.h"
 
-#include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 
 namespace pomeseg::cli {
 namespace {
@@ -53,18 +53,7 @@ struct Configs {
 Configs loadConfig(const ScanOptions& o) {
   Configs c;
   if (!o.config.empty()) {
-    std::ifstream in(o.config, std::ios::binary);
-    if (!in) {
-      throw core::InputError(o.config, std::filesystem::exists(o.config) ? "cannot open configuration file" : "no such file");
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    nlohmann::json root;
-    try {
-      root = nlohmann::json::parse(text.str());
-    } catch (const nlohmann::json::exception& e) {
-      throw core::InputError(o.config, std::string("not valid JSON: ") + e.what());
-    }
+    nlohmann::json root = io::readJsonFile(o.config);
     if (!root.is_object()) {
       throw core::InputError(o.config, "a configuration must be a JSON object");
     }
@@ -96,32 +85,37 @@ void addSegmentationOptions(CLI::App* cmd, ScanOptions& o) {
 }
 
 /// Runs segmentation on the pipeline's parts and writes apples.json, segmentation.json, surfaces/.
-segmentation::SegmentationResult segmentAndWrite(const ScanOptions& o, const Configs& c, const perception::PipelineResult& r,
-                                                 const segmentation::SensorViewpoints& viewpoints, const core::Progress& progress) {
-  segmentation::SegmentationResult seg = segmentation::segmentParts(r.parts, r.map, viewpoints, c.segmentation, progress);
+segmentation::SegmentationResult segmentAndWrite(const ScanOptions& o, const Configs& c,
+                                                 const perception::PipelineResult& r,
+                                                 const segmentation::SensorViewpoints& viewpoints,
+                                                 const core::Progress& progress) {
+  segmentation::SegmentationResult seg =
+      segmentation::segmentParts(r.parts, r.map, viewpoints, c.segmentation, progress);
   segmentation::writeSegmentation(o.out, seg, perception::segmentationJson(r.parts));
   return seg;
 }
 
-void printSummary(const ScanOptions& o, const perception::PipelineResult& r, const segmentation::SegmentationResult& seg) {
+void printSummary(const ScanOptions& o, const perception::PipelineResult& r,
+                  const segmentation::SegmentationResult& seg) {
   const auto& s = r.summary;
   if (o.json) {
     nlohmann::json report = r.report();
-    printJsonLine({{"out", o.out},
-                   {"method", seg.method},
-                   {"apples", seg.apples.size()},
-                   {"segmentation_seconds", seg.seconds},
-                   {"seconds_per_sweep", seg.run.secondsPerSweep},
-                   {"views_used", s.views},
-                   {"registration_accepted", s.accepted},
-                   {"map_points", r.mapFull.size()},
-                   {"filtered_points", r.map.size()},
-                   {"parts", r.parts.parts.size()},
-                   {"median_error_final_mm", report["registration_summary"]["median_error_final"]["translation_mm"]},
-                   {"median_error_aligned_mm", report["registration_summary"]["median_error_aligned"]["translation_mm"]},
-                   {"per_view_ms", report["timings_ms"]["per_view_median"]},
-                   {"supervoxels_ms", r.supervoxelMs},
-                   {"warnings", r.warnings}});
+    printJsonLine(
+        {{"out", o.out},
+         {"method", seg.method},
+         {"apples", seg.apples.size()},
+         {"segmentation_seconds", seg.seconds},
+         {"seconds_per_sweep", seg.run.secondsPerSweep},
+         {"views_used", s.views},
+         {"registration_accepted", s.accepted},
+         {"map_points", r.mapFull.size()},
+         {"filtered_points", r.map.size()},
+         {"parts", r.parts.parts.size()},
+         {"median_error_final_mm", report["registration_summary"]["median_error_final"]["translation_mm"]},
+         {"median_error_aligned_mm", report["registration_summary"]["median_error_aligned"]["translation_mm"]},
+         {"per_view_ms", report["timings_ms"]["per_view_median"]},
+         {"supervoxels_ms", r.supervoxelMs},
+         {"warnings", r.warnings}});
     return;
   }
   std::cout << seg.apples.size() << " apples (" << seg.method << ", " << seg.seconds << " s)";
@@ -133,11 +127,12 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r, con
   for (const auto& w : seg.warnings) {
     printWarning(w);
   }
-  std::cout << "wrote " << o.out << ": " << r.mapFull.size() << " map points (" << r.map.size() << " after the colour filter), "
-            << r.parts.parts.size() << " parts; " << s.views << " views, " << s.accepted << " refined by ICP";
+  std::cout << "wrote " << o.out << ": " << r.mapFull.size() << " map points (" << r.map.size()
+            << " after the colour filter), " << r.parts.parts.size() << " parts; " << s.views << " views, "
+            << s.accepted << " refined by ICP";
   if (s.evaluated > 0) {
-    std::cout << "; median pose error " << s.medianPrior.translation * 1000 << " mm -> " << s.medianFinal.translation * 1000
-              << " mm (aligned " << s.medianAligned.translation * 1000 << " mm, "
+    std::cout << "; median pose error " << s.medianPrior.translation * 1000 << " mm -> "
+              << s.medianFinal.translation * 1000 << " mm (aligned " << s.medianAligned.translation * 1000 << " mm, "
               << s.medianAligned.rotation * 180 / std::numbers::pi << " deg)";
   }
   std::cout << '\n';
@@ -150,14 +145,22 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r, con
 
 void addScanCommands(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<ScanOptions>();
-  CLI::App* scan = app.add_subcommand("scan", "Register, filter and over-segment a recorded or simulated scan into a run folder");
-  auto* preset = scan->add_option("--preset", o->preset, "Simulate a scan of a scene preset (trellis-demo, trellis-dense, single-apple)");
+  CLI::App* scan =
+      app.add_subcommand("scan", "Register, filter and over-segment a recorded or simulated scan into a run folder");
+  auto* preset = scan->add_option("--preset", o->preset,
+                                  "Simulate a scan of a scene preset (trellis-demo, trellis-dense, single-apple)");
   auto* session = scan->add_option("--session", o->session, "A session folder (recorded or simulated)");
   preset->excludes(session);
-  scan->add_option("--views", o->views, "Views to simulate (with --preset)")->capture_default_str()->check(CLI::Range(1, 200));
+  scan->add_option("--views", o->views, "Views to simulate (with --preset)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 200));
   scan->add_option("--seed", o->seed, "Seed of the simulated scan")->capture_default_str();
-  scan->add_option("--fk-error-mm", o->fkErrorMm, "Simulated FK position error per view (mm)")->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  scan->add_option("--fk-error-deg", o->fkErrorDeg, "Simulated FK orientation error per view (deg)")->capture_default_str()->check(CLI::Range(0.0, 20.0));
+  scan->add_option("--fk-error-mm", o->fkErrorMm, "Simulated FK position error per view (mm)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  scan->add_option("--fk-error-deg", o->fkErrorDeg, "Simulated FK orientation error per view (deg)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 20.0));
   scan->add_option("--save-session", o->saveSession, "Also write the simulated session to this folder");
   scan->add_option("--out", o->out, "Run folder to write")->required();
   scan->add_option("--config", o->config, "Pipeline configuration (JSON; see docs/perception.md)");
@@ -187,13 +190,19 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         options.views = o->views;
         options.seed = o->seed;
         options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
-        const sim::SimulatedSession simulated = sim::simulateSession(spec, options, progress.subStage("simulate", 0.0, 0.2));
+        const sim::SimulatedSession simulated =
+            sim::simulateSession(spec, options, progress.subStage("simulate", 0.0, 0.2));
         if (!o->saveSession.empty()) {
           sim::writeSimulatedSession(simulated, o->saveSession);
         }
-        input = {{"preset", name}, {"views", o->views}, {"seed", o->seed}, {"fk_error_mm", o->fkErrorMm}, {"fk_error_deg", o->fkErrorDeg}};
+        input = {{"preset", name},
+                 {"views", o->views},
+                 {"seed", o->seed},
+                 {"fk_error_mm", o->fkErrorMm},
+                 {"fk_error_deg", o->fkErrorDeg}};
         for (const auto& view : simulated.views) {
-          progress.report(0.2 + 0.3 * view.index / static_cast<double>(simulated.views.size()), "view " + std::to_string(view.index + 1));
+          progress.report(0.2 + 0.3 * view.index / static_cast<double>(simulated.views.size()),
+                          "view " + std::to_string(view.index + 1));
           core::RgbdFrame frame;
           frame.index = view.index;
           frame.stamp = view.stamp;
@@ -225,12 +234,15 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
     };
   });
 
-  CLI::App* segment = app.add_subcommand("segment", "Filter and over-segment one point cloud (PCD/PLY) into a run folder");
+  CLI::App* segment =
+      app.add_subcommand("segment", "Filter and over-segment one point cloud (PCD/PLY) into a run folder");
   segment->add_option("--cloud", o->cloud, "Point cloud file (.pcd or .ply), with or without colour")->required();
   segment->add_option("--out", o->out, "Run folder to write")->required();
   segment->add_option("--config", o->config, "Pipeline configuration (JSON)");
   segment->add_option("--seed", o->seed, "Seed of the Gibbs sampler")->capture_default_str();
-  segment->add_option("--viewpoint", o->viewpoint, "Where the sensor was (x y z), to orient normals; default the origin")->expected(3);
+  segment
+      ->add_option("--viewpoint", o->viewpoint, "Where the sensor was (x y z), to orient normals; default the origin")
+      ->expected(3);
   addSegmentationOptions(segment, *o);
   segment->add_flag("--json", o->json, "Print one JSON summary object");
   segment->add_flag("--quiet", o->quiet, "No progress on stderr");
@@ -240,20 +252,24 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       const io::LoadedCloud loaded = io::readCloud(o->cloud);
       StderrProgress sink("segment", !o->quiet && !o->json);
       const core::Progress progress(sink, "segment");
-      perception::PipelineResult result = perception::processCloud(loaded.cloud, config.pipeline, progress.subStage("map", 0.0, 0.2));
+      perception::PipelineResult result =
+          perception::processCloud(loaded.cloud, config.pipeline, progress.subStage("map", 0.0, 0.2));
       for (const auto& w : loaded.warnings) {
         result.warnings.push_back(o->cloud + ": " + w);
       }
       perception::writeRunFolder(o->out, result, {{"cloud", o->cloud}, {"points", loaded.info.points}});
-      const Eigen::Vector3d viewpoint = o->viewpoint.size() == 3 ? Eigen::Vector3d(o->viewpoint[0], o->viewpoint[1], o->viewpoint[2])
-                                                                  : Eigen::Vector3d::Zero();
-      const auto seg = segmentAndWrite(*o, config, result, segmentation::SensorViewpoints{viewpoint, {}}, progress.subStage("segment", 0.2, 1.0));
+      const Eigen::Vector3d viewpoint = o->viewpoint.size() == 3
+                                            ? Eigen::Vector3d(o->viewpoint[0], o->viewpoint[1], o->viewpoint[2])
+                                            : Eigen::Vector3d::Zero();
+      const auto seg = segmentAndWrite(*o, config, result, segmentation::SensorViewpoints{viewpoint, {}},
+                                       progress.subStage("segment", 0.2, 1.0));
       printSummary(*o, result, seg);
       return 0;
     };
   });
 
-  CLI::App* config = app.add_subcommand("config", "Print the default pipeline configuration (JSON) to start a --config file from");
+  CLI::App* config =
+      app.add_subcommand("config", "Print the default pipeline configuration (JSON) to start a --config file from");
   config->callback([&action] {
     action = [] {
       nlohmann::json all = perception::pipelineConfigToJson(perception::defaultPipelineConfig());

@@ -9,9 +9,8 @@
 #include "engine/segmentation/sampler.h"
 #include "engine/segmentation/synthetic_parts.h"
 
-#include <benchmark/benchmark.h>
-
 #include <Eigen/Cholesky>
+#include <benchmark/benchmark.h>
 
 #include <memory>
 
@@ -33,7 +32,8 @@ struct ComponentFixture {
     options.partSpacing = 0.012;  // dense parts, so one apple has enough of them
     field = makeSyntheticField(options);
     observations = std::make_unique<PartObservationSet>(observationsFromParts(field.parts, field.viewpoint), model);
-    for (std::uint32_t i = 0; i < field.partApple.size() && static_cast<int>(appleParts.size()) <= partsInComponent; ++i) {
+    for (std::uint32_t i = 0; i < field.partApple.size() && static_cast<int>(appleParts.size()) <= partsInComponent;
+         ++i) {
       if (field.partApple[i] == 0) {
         appleParts.push_back(i);
       }
@@ -57,8 +57,12 @@ void scorePart(benchmark::State& state, bool naive) {
   }
   state.counters["observations"] = static_cast<double>(c.observationCount());
 }
-void BM_ScorePartIncremental(benchmark::State& s) { scorePart(s, false); }
-void BM_ScorePartNaive(benchmark::State& s) { scorePart(s, true); }
+void BM_ScorePartIncremental(benchmark::State& s) {
+  scorePart(s, false);
+}
+void BM_ScorePartNaive(benchmark::State& s) {
+  scorePart(s, true);
+}
 BENCHMARK(BM_ScorePartIncremental)->Arg(4)->Arg(12)->Arg(24);
 BENCHMARK(BM_ScorePartNaive)->Arg(4)->Arg(12)->Arg(24);
 
@@ -72,8 +76,12 @@ void removeAndAdd(benchmark::State& state, bool naive) {
   }
   state.counters["observations"] = static_cast<double>(c.observationCount());
 }
-void BM_RemoveAddIncremental(benchmark::State& s) { removeAndAdd(s, false); }
-void BM_RemoveAddNaive(benchmark::State& s) { removeAndAdd(s, true); }
+void BM_RemoveAddIncremental(benchmark::State& s) {
+  removeAndAdd(s, false);
+}
+void BM_RemoveAddNaive(benchmark::State& s) {
+  removeAndAdd(s, true);
+}
 BENCHMARK(BM_RemoveAddIncremental)->Arg(4)->Arg(12)->Arg(24);
 BENCHMARK(BM_RemoveAddNaive)->Arg(4)->Arg(12)->Arg(24);
 
@@ -125,7 +133,8 @@ void BM_Sweep(benchmark::State& state) {
   for (auto _ : state) {
     chain.sweep();
   }
-  state.counters["parts_per_second"] = benchmark::Counter(static_cast<double>(state.iterations() * state.range(0)), benchmark::Counter::kIsRate);
+  state.counters["parts_per_second"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * state.range(0)), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Sweep)->Arg(250)->Arg(1000)->Arg(4000)->Unit(benchmark::kMillisecond);
 

@@ -1,6 +1,7 @@
 #include "engine/eval/detection_metrics.h"
 
 #include "engine/core/error.h"
+#include "engine/io/json_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -22,17 +23,7 @@ double median(std::vector<double> v) {
 }
 
 nlohmann::json readJson(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw core::InputError(path.string(), std::filesystem::exists(path) ? "cannot open file" : "no such file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(path.string(), std::string("not valid JSON: ") + e.what());
-  }
+  return io::readJsonFile(path);
 }
 
 Eigen::Vector3d point(const nlohmann::json& j, const std::filesystem::path& path, const std::string& where) {
@@ -48,8 +39,8 @@ Eigen::Vector3d point(const nlohmann::json& j, const std::filesystem::path& path
 
 }  // namespace
 
-DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted, const std::vector<TrueApple>& truth, double minVisible,
-                                    double matchFraction) {
+DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted, const std::vector<TrueApple>& truth,
+                                    double minVisible, double matchFraction) {
   DetectionMetrics m;
   m.predictions = predicted.size();
   m.truths = truth.size();
@@ -82,13 +73,15 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
       continue;
     }
     usedP[c.p] = usedT[c.t] = true;
-    m.matches.push_back({predicted[c.p].id, truth[c.t].id, c.distance, std::abs(predicted[c.p].radius - truth[c.t].radius)});
+    m.matches.push_back(
+        {predicted[c.p].id, truth[c.t].id, c.distance, std::abs(predicted[c.p].radius - truth[c.t].radius)});
     centre.push_back(c.distance);
     radius.push_back(std::abs(predicted[c.p].radius - truth[c.t].radius));
     ++m.matchedPredictions;
     m.matchedVisible += truth[c.t].visibleFraction >= minVisible ? 1 : 0;
   }
-  m.precision = m.predictions > 0 ? static_cast<double>(m.matchedPredictions) / static_cast<double>(m.predictions) : 0.0;
+  m.precision =
+      m.predictions > 0 ? static_cast<double>(m.matchedPredictions) / static_cast<double>(m.predictions) : 0.0;
   m.recall = m.visibleTruths > 0 ? static_cast<double>(m.matchedVisible) / static_cast<double>(m.visibleTruths) : 0.0;
   m.f1 = m.precision + m.recall > 0.0 ? 2.0 * m.precision * m.recall / (m.precision + m.recall) : 0.0;
   m.medianCentreError = median(centre);
@@ -130,7 +123,8 @@ std::vector<PredictedApple> readApples(const std::filesystem::path& path) {
     throw core::InputError(path.string(), "field 'apples' must be an array");
   }
   if (j.contains("frame") && j["frame"] != "base") {
-    throw core::InputError(path.string(), "field 'frame' is " + j["frame"].dump() + ": evaluation needs apples in base");
+    throw core::InputError(path.string(),
+                           "field 'frame' is " + j["frame"].dump() + ": evaluation needs apples in base");
   }
   std::vector<PredictedApple> out;
   for (std::size_t i = 0; i < j["apples"].size(); ++i) {

@@ -32,8 +32,8 @@ struct Match {
 
 struct DetectionMetrics {
   std::size_t predictions = 0;
-  std::size_t truths = 0;        ///< all true apples
-  std::size_t visibleTruths = 0; ///< with visible_fraction ≥ the threshold (what recall counts)
+  std::size_t truths = 0;         ///< all true apples
+  std::size_t visibleTruths = 0;  ///< with visible_fraction ≥ the threshold (what recall counts)
   std::size_t matchedPredictions = 0;
   std::size_t matchedVisible = 0;
   double precision = 0.0;
@@ -47,8 +47,9 @@ struct DetectionMetrics {
 /// A prediction matches a true apple when their centres are within `matchFraction` of the true
 /// radius; matching is one-to-one, closest pairs first. Precision counts predictions matched to
 /// any true apple; recall counts true apples with visible_fraction ≥ `minVisible` that are matched.
-[[nodiscard]] DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted, const std::vector<TrueApple>& truth,
-                                                  double minVisible = 0.25, double matchFraction = 0.5);
+[[nodiscard]] DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted,
+                                                  const std::vector<TrueApple>& truth, double minVisible = 0.25,
+                                                  double matchFraction = 0.5);
 
 /// Area under the ROC curve of `scores` for telling positives (true) from negatives (false);
 /// ties count half. NaN when either class is empty.

@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/eval/detection_metrics.h"
 #include "engine/io/cloud_reader.h"
+#include "engine/io/json_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -16,17 +17,7 @@ namespace pomeseg::eval {
 namespace {
 
 nlohmann::json readJson(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw core::InputError(path.string(), std::filesystem::exists(path) ? "cannot open file" : "no such file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(path.string(), std::string("not valid JSON: ") + e.what());
-  }
+  return io::readJsonFile(path);
 }
 
 int majority(const std::map<int, std::size_t>& votes) {
@@ -43,10 +34,12 @@ int majority(const std::map<int, std::size_t>& votes) {
 
 }  // namespace
 
-std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesystem::path& run, const std::filesystem::path& sceneGt) {
+std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesystem::path& run,
+                                                               const std::filesystem::path& sceneGt) {
   const nlohmann::json seg = readJson(run / "segmentation.json");
   const nlohmann::json gt = readJson(sceneGt);
-  if (!seg.contains("parts") || !seg["parts"].is_array() || seg["parts"].empty() || !seg["parts"][0].contains("entropy")) {
+  if (!seg.contains("parts") || !seg["parts"].is_array() || seg["parts"].empty() ||
+      !seg["parts"][0].contains("entropy")) {
     return std::nullopt;
   }
   std::set<int> appleIds;

@@ -8,8 +8,8 @@ namespace pomeseg::eval {
 
 struct PartAssociationMetrics {
   std::size_t parts = 0;
-  std::size_t wrong = 0;       ///< parts wrongly associated in the point estimate
-  double auroc = 0.0;          ///< entropy telling wrong from correct parts (NaN if a class is empty)
+  std::size_t wrong = 0;  ///< parts wrongly associated in the point estimate
+  double auroc = 0.0;     ///< entropy telling wrong from correct parts (NaN if a class is empty)
   double meanEntropyWrong = 0.0;
   double meanEntropyCorrect = 0.0;
 };
@@ -17,9 +17,9 @@ struct PartAssociationMetrics {
 /// A part's true instance is the majority ground-truth label of its points (map.pcd's "label"
 /// and "part" fields); a point-estimate cluster's is the majority over its parts. A part is
 /// wrongly associated when it belongs to an apple but its cluster is another apple's (or it is in
-/// the background), or when it is not an apple but was put in a fruit cluster. nullopt when the run has no ground truth (no labels
-/// or no entropy). Throws core::InputError for unreadable files.
-[[nodiscard]] std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesystem::path& runDirectory,
-                                                                             const std::filesystem::path& sceneGroundTruth);
+/// the background), or when it is not an apple but was put in a fruit cluster. nullopt when the run has no ground truth
+/// (no labels or no entropy). Throws core::InputError for unreadable files.
+[[nodiscard]] std::optional<PartAssociationMetrics> evaluatePartAssociations(
+    const std::filesystem::path& runDirectory, const std::filesystem::path& sceneGroundTruth);
 
 }  // namespace pomeseg::eval

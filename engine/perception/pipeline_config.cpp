@@ -1,6 +1,7 @@
 #include "engine/perception/pipeline_config.h"
 
 #include "engine/core/error.h"
+#include "engine/io/json_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -15,7 +16,8 @@ using nlohmann::json;
 
 class Fields {
  public:
-  Fields(const json& object, std::string path, const std::string& source) : object_(object), path_(std::move(path)), source_(source) {
+  Fields(const json& object, std::string path, const std::string& source)
+      : object_(object), path_(std::move(path)), source_(source) {
     if (!object_.is_object()) {
       fail("", "must be an object");
     }
@@ -25,13 +27,15 @@ class Fields {
   Fields& operator=(const Fields&) = delete;
 
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw core::InputError(source_, "field '" + (key.empty() ? path_ : path_ + (path_.empty() ? "" : ".") + key) + "' " + reason);
+    throw core::InputError(
+        source_, "field '" + (key.empty() ? path_ : path_ + (path_.empty() ? "" : ".") + key) + "' " + reason);
   }
   void number(const char* key, double& out, double lo, double hi) {
     seen_.insert(key);
     if (const auto it = object_.find(key); it != object_.end()) {
       if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < lo || it->get<double>() > hi) {
-        fail(key, "must be a number within [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + it->dump());
+        fail(key,
+             "must be a number within [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + it->dump());
       }
       out = it->get<double>();
     }
@@ -171,7 +175,9 @@ PipelineConfig pipelineConfigFromJson(const json& root, const std::string& sourc
     f.number("min_saturation", minSaturation, 0.0, 1.0);
     c.color.minSaturation = static_cast<float>(minSaturation);
     if (const json* models = f.child("models")) {
-      const auto bad = [&] { f.fail("models", "must be an array of [h, s, v, tolerance], h s v within [0, 1], tolerance within (0, 2]"); };
+      const auto bad = [&] {
+        f.fail("models", "must be an array of [h, s, v, tolerance], h s v within [0, 1], tolerance within (0, 2]");
+      };
       if (!models->is_array() || models->empty()) {
         bad();
       }
@@ -239,19 +245,7 @@ PipelineConfig pipelineConfigFromJson(const json& root, const std::string& sourc
 }
 
 PipelineConfig readPipelineConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw core::InputError(path, "cannot open configuration file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  json root;
-  try {
-    root = json::parse(text.str());
-  } catch (const json::exception& e) {
-    throw core::InputError(path, std::string("not valid JSON: ") + e.what());
-  }
-  return pipelineConfigFromJson(root, path);
+  return pipelineConfigFromJson(io::readJsonFile(path), path);
 }
 
 json pipelineConfigToJson(const PipelineConfig& c) {
@@ -269,19 +263,38 @@ json pipelineConfigToJson(const PipelineConfig& c) {
   }
   const auto& r = c.registration;
   const auto& s = c.supervoxels;
-  return {{"view", {{"range_enabled", c.rangeEnabled}, {"range_min", c.rangeMin}, {"range_max", c.rangeMax}, {"voxel", c.viewVoxel}}},
-          {"outliers", {{"enabled", c.outliers.enabled}, {"neighbours", c.outliers.neighbours}, {"stddev_factor", c.outliers.stddevFactor}}},
+  return {{"view",
+           {{"range_enabled", c.rangeEnabled},
+            {"range_min", c.rangeMin},
+            {"range_max", c.rangeMax},
+            {"voxel", c.viewVoxel}}},
+          {"outliers",
+           {{"enabled", c.outliers.enabled},
+            {"neighbours", c.outliers.neighbours},
+            {"stddev_factor", c.outliers.stddevFactor}}},
           {"registration",
-           {{"enabled", r.enabled}, {"anchor_to_arm", c.anchorToArm}, {"voxel", r.voxel}, {"max_source_points", r.maxSourcePoints},
-            {"distances", r.distances}, {"iterations_per_stage", r.iterationsPerStage}, {"normal_neighbours", r.normalNeighbours},
-            {"max_rms_residual", r.maxRmsResidual}, {"min_inlier_ratio", r.minInlierRatio},
-            {"max_correction_m", r.maxCorrectionTranslation}, {"max_correction_deg", r.maxCorrectionRotation * 180.0 / std::numbers::pi}}},
+           {{"enabled", r.enabled},
+            {"anchor_to_arm", c.anchorToArm},
+            {"voxel", r.voxel},
+            {"max_source_points", r.maxSourcePoints},
+            {"distances", r.distances},
+            {"iterations_per_stage", r.iterationsPerStage},
+            {"normal_neighbours", r.normalNeighbours},
+            {"max_rms_residual", r.maxRmsResidual},
+            {"min_inlier_ratio", r.minInlierRatio},
+            {"max_correction_m", r.maxCorrectionTranslation},
+            {"max_correction_deg", r.maxCorrectionRotation * 180.0 / std::numbers::pi}}},
           {"map", {{"voxel", c.mapVoxel}}},
           {"color_filter", color},
           {"supervoxels",
-           {{"enabled", c.supervoxelsEnabled}, {"voxel_resolution", s.voxelResolution}, {"seed_resolution", s.seedResolution},
-            {"color_importance", s.colorImportance}, {"spatial_importance", s.spatialImportance},
-            {"normal_importance", s.normalImportance}, {"refine_iterations", s.refineIterations}, {"min_points", s.minPoints}}}};
+           {{"enabled", c.supervoxelsEnabled},
+            {"voxel_resolution", s.voxelResolution},
+            {"seed_resolution", s.seedResolution},
+            {"color_importance", s.colorImportance},
+            {"spatial_importance", s.spatialImportance},
+            {"normal_importance", s.normalImportance},
+            {"refine_iterations", s.refineIterations},
+            {"min_points", s.minPoints}}}};
 }
 
 }  // namespace pomeseg::perception

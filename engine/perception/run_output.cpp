@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/cloud_writer.h"
+#include "engine/io/json_file.h"
 
 #include <fstream>
 
@@ -10,14 +11,7 @@ namespace pomeseg::perception {
 namespace {
 
 void writeJson(const std::filesystem::path& path, const nlohmann::json& j) {
-  io::replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << j.dump(2) << '\n';
-    out.close();
-    if (!out) {
-      throw core::InputError(path.string(), "cannot write (disk full?)");
-    }
-  });
+  io::writeJsonFile(path, j);
 }
 
 }  // namespace
@@ -40,7 +34,8 @@ nlohmann::json segmentationJson(const PartSet& set) {
           {"version", 1},
           {"frame", "base"},
           {"units", "m"},
-          {"supervoxels", {{"voxel_resolution", set.options.voxelResolution}, {"seed_resolution", set.options.seedResolution}}},
+          {"supervoxels",
+           {{"voxel_resolution", set.options.voxelResolution}, {"seed_resolution", set.options.seedResolution}}},
           {"parts", parts},
           {"adjacency", adjacency},
           {"method", nullptr},
@@ -52,7 +47,8 @@ void writeRunFolder(const std::filesystem::path& directory, const PipelineResult
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec || !std::filesystem::is_directory(directory)) {
-    throw core::InputError(directory.string(), "cannot create the run folder: " + (ec ? ec.message() : std::string("not a folder")));
+    throw core::InputError(directory.string(),
+                           "cannot create the run folder: " + (ec ? ec.message() : std::string("not a folder")));
   }
   io::writeCloud(directory / "map.pcd", result.map);
   io::writeCloud(directory / "map_full.pcd", result.mapFull);

@@ -37,7 +37,9 @@ std::vector<BaselineSphere> baselineSpheres(const core::PointCloud& map, const B
     for (const int i : clusters[c].indices) {
       remaining->push_back((*cloud)[static_cast<std::size_t>(i)]);
     }
-    for (int s = 0; s < options.maxSpheresPerCluster && remaining->size() >= static_cast<std::size_t>(options.minSpherePoints); ++s) {
+    for (int s = 0;
+         s < options.maxSpheresPerCluster && remaining->size() >= static_cast<std::size_t>(options.minSpherePoints);
+         ++s) {
       pcl::SACSegmentation<pcl::PointXYZ> sac;
       sac.setModelType(pcl::SACMODEL_SPHERE);
       sac.setMethodType(pcl::SAC_RANSAC);
@@ -48,7 +50,8 @@ std::vector<BaselineSphere> baselineSpheres(const core::PointCloud& map, const B
       pcl::PointIndices inliers;
       pcl::ModelCoefficients coefficients;
       sac.segment(inliers, coefficients);
-      if (inliers.indices.size() < static_cast<std::size_t>(options.minSpherePoints) || coefficients.values.size() < 4) {
+      if (inliers.indices.size() < static_cast<std::size_t>(options.minSpherePoints) ||
+          coefficients.values.size() < 4) {
         break;
       }
       BaselineSphere b;

@@ -16,7 +16,9 @@ const double kHalfLog2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
 GpisComponent::GpisComponent(const GpisModel& model, const PartObservationSet& observations, bool naiveReference)
     : model_(&model), observations_(&observations), naive_(naiveReference) {}
 
-void GpisComponent::setNaiveReference(bool naive) { naive_ = naive; }
+void GpisComponent::setNaiveReference(bool naive) {
+  naive_ = naive;
+}
 
 void GpisComponent::refactorFromScratch() {
   chol_.clear();
@@ -186,6 +188,8 @@ double GpisComponent::marginalLogLikelihood() const {
   return -0.5 * alpha_.squaredNorm() - chol_.halfLogDet() - static_cast<double>(x_.size()) * kHalfLog2Pi;
 }
 
-std::vector<Eigen::Vector3d> GpisComponent::points() const { return x_; }
+std::vector<Eigen::Vector3d> GpisComponent::points() const {
+  return x_;
+}
 
 }  // namespace pomeseg::segmentation

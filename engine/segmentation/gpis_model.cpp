@@ -11,7 +11,8 @@ double GpisModel::kernel(const Eigen::Vector3d& a, const Eigen::Vector3d& b) con
   return signalSigma * signalSigma * std::exp(-(a - b).squaredNorm() / (2.0 * lengthScale * lengthScale));
 }
 
-Eigen::MatrixXd GpisModel::covariance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) const {
+Eigen::MatrixXd GpisModel::covariance(const std::vector<Eigen::Vector3d>& a,
+                                      const std::vector<Eigen::Vector3d>& b) const {
   Eigen::MatrixXd k(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
   const double s2 = signalSigma * signalSigma;
   const double inv = -1.0 / (2.0 * lengthScale * lengthScale);
@@ -29,9 +30,12 @@ Eigen::MatrixXd GpisModel::covarianceWithNoise(const std::vector<Eigen::Vector3d
   return k;
 }
 
-double GpisModel::kernelReach() const { return lengthScale * std::sqrt(2.0 * std::log(1e12)); }
+double GpisModel::kernelReach() const {
+  return lengthScale * std::sqrt(2.0 * std::log(1e12));
+}
 
-Sphere fitSphere(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& meanNormal, const GpisModel& model, const Sphere& start) {
+Sphere fitSphere(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& meanNormal, const GpisModel& model,
+                 const Sphere& start) {
   if (points.empty()) {
     return start;
   }
@@ -40,7 +44,8 @@ Sphere fitSphere(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector
     mean += p;
   }
   mean /= static_cast<double>(points.size());
-  const Eigen::Vector3d n = meanNormal.norm() > 1e-9 ? Eigen::Vector3d(meanNormal.normalized()) : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d n =
+      meanNormal.norm() > 1e-9 ? Eigen::Vector3d(meanNormal.normalized()) : Eigen::Vector3d::UnitZ();
   Sphere s = start;
   const double wn = 1.0 / (model.noiseSigma * model.noiseSigma);
   const double wr = 1.0 / (model.radiusPriorSigma * model.radiusPriorSigma);

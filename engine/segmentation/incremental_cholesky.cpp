@@ -17,8 +17,8 @@ void IncrementalCholesky::reserve(Eigen::Index capacity) {
   l_.swap(bigger);
 }
 
-bool trialAppend(const IncrementalCholesky& chol, const Eigen::MatrixXd& cross, const Eigen::MatrixXd& own, Eigen::MatrixXd& l21,
-                 Eigen::MatrixXd& l22) {
+bool trialAppend(const IncrementalCholesky& chol, const Eigen::MatrixXd& cross, const Eigen::MatrixXd& own,
+                 Eigen::MatrixXd& l21, Eigen::MatrixXd& l22) {
   const Eigen::Index n = chol.size();
   Eigen::MatrixXd schur = own;
   if (n > 0) {
@@ -71,7 +71,8 @@ void IncrementalCholesky::remove(Eigen::Index start, Eigen::Index count) {
         const double sine = x[k] / lkk;
         l33(k, k) = r;
         if (k + 1 < trailing) {
-          l33.col(k).tail(trailing - k - 1) = (l33.col(k).tail(trailing - k - 1) + sine * x.tail(trailing - k - 1)) / cosine;
+          l33.col(k).tail(trailing - k - 1) =
+              (l33.col(k).tail(trailing - k - 1) + sine * x.tail(trailing - k - 1)) / cosine;
           x.tail(trailing - k - 1) = cosine * x.tail(trailing - k - 1) - sine * l33.col(k).tail(trailing - k - 1);
         }
       }

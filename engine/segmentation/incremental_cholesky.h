@@ -46,7 +46,7 @@ class IncrementalCholesky {
 
 /// A trial block against an existing factor, without committing: L21 = (L⁻¹ C(A,B))ᵀ and
 /// L22 = chol(C(B,B) − L21 L21ᵀ). Returns false when the Schur complement is not positive definite.
-bool trialAppend(const IncrementalCholesky& chol, const Eigen::MatrixXd& cross, const Eigen::MatrixXd& own, Eigen::MatrixXd& l21,
-                 Eigen::MatrixXd& l22);
+bool trialAppend(const IncrementalCholesky& chol, const Eigen::MatrixXd& cross, const Eigen::MatrixXd& own,
+                 Eigen::MatrixXd& l21, Eigen::MatrixXd& l22);
 
 }  // namespace pomeseg::segmentation

@@ -6,7 +6,8 @@
 
 namespace pomeseg::segmentation {
 
-PartObservationSet::PartObservationSet(std::vector<PartObservation> parts, const GpisModel& model) : parts_(std::move(parts)) {
+PartObservationSet::PartObservationSet(std::vector<PartObservation> parts, const GpisModel& model)
+    : parts_(std::move(parts)) {
   own_.reserve(parts_.size());
   ownL_.reserve(parts_.size());
   for (const auto& p : parts_) {

@@ -5,7 +5,8 @@
 
 namespace pomeseg::segmentation {
 
-std::vector<Eigen::Vector3d> partViewpoints(const perception::PartSet& parts, const core::PointCloud& map, const SensorViewpoints& viewpoints) {
+std::vector<Eigen::Vector3d> partViewpoints(const perception::PartSet& parts, const core::PointCloud& map,
+                                            const SensorViewpoints& viewpoints) {
   std::vector<Eigen::Vector3d> out(parts.parts.size(), viewpoints.fallback);
   const core::ScalarField* view = map.field("view");
   if (view == nullptr || viewpoints.cameraCentres.empty()) {
@@ -31,17 +32,20 @@ std::vector<Eigen::Vector3d> partViewpoints(const perception::PartSet& parts, co
   return out;
 }
 
-std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts, const Eigen::Vector3d& viewpoint, int perPart) {
+std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts, const Eigen::Vector3d& viewpoint,
+                                                   int perPart) {
   return observationsFromParts(parts, std::vector<Eigen::Vector3d>(parts.parts.size(), viewpoint), perPart);
 }
 
-std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts, const std::vector<Eigen::Vector3d>& viewpoints, int perPart) {
+std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts,
+                                                   const std::vector<Eigen::Vector3d>& viewpoints, int perPart) {
   std::vector<PartObservation> out;
   out.reserve(parts.parts.size());
   for (std::size_t index = 0; index < parts.parts.size(); ++index) {
     const auto& p = parts.parts[index];
     const Eigen::Vector3d viewpoint =
-        index < viewpoints.size() ? viewpoints[index] : (viewpoints.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(viewpoints.back()));
+        index < viewpoints.size() ? viewpoints[index]
+                                  : (viewpoints.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(viewpoints.back()));
     PartObservation o;
     o.part = p.id;
     o.centroid = p.centroid.cast<double>();

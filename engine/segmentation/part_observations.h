@@ -37,10 +37,11 @@ struct SensorViewpoints {
                                                           const SensorViewpoints& viewpoints);
 
 /// `viewpoints[i]`: where part i was seen from (see partViewpoints).
-[[nodiscard]] std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts, const std::vector<Eigen::Vector3d>& viewpoints,
-                                                                int perPart = 4);
+[[nodiscard]] std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts,
+                                                                 const std::vector<Eigen::Vector3d>& viewpoints,
+                                                                 int perPart = 4);
 /// Every part seen from one place.
-[[nodiscard]] std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts, const Eigen::Vector3d& viewpoint,
-                                                                int perPart = 4);
+[[nodiscard]] std::vector<PartObservation> observationsFromParts(const perception::PartSet& parts,
+                                                                 const Eigen::Vector3d& viewpoint, int perPart = 4);
 
 }  // namespace pomeseg::segmentation

@@ -67,7 +67,8 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
   for (const auto& [key, count] : together) {
     const double p = count * inv;
     if (p >= 0.01) {
-      post.coassociation.emplace_back(static_cast<std::uint32_t>(key >> 32U), static_cast<std::uint32_t>(key & 0xFFFFFFFFULL), static_cast<float>(p));
+      post.coassociation.emplace_back(static_cast<std::uint32_t>(key >> 32U),
+                                      static_cast<std::uint32_t>(key & 0xFFFFFFFFULL), static_cast<float>(p));
     }
   }
   std::sort(post.coassociation.begin(), post.coassociation.end());
@@ -112,11 +113,12 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
   }
 
   // Per sample: which point-estimate cluster each label stands for (the one holding more than
-  // half of the label's parts; a label merging two clusters evenly stands for neither); per object: the label holding most of its
-  // parts.
+  // half of the label's parts; a label merging two clusters evenly stands for neither); per object: the label holding
+  // most of its parts.
   const int objects = static_cast<int>(post.objects.size());
   const int clusters = static_cast<int>(chosenGroups.size());
-  std::vector<std::vector<double>> counts(parts, std::vector<double>(static_cast<std::size_t>(clusters + 2), 0.0));  // clusters, other, bg
+  std::vector<std::vector<double>> counts(
+      parts, std::vector<double>(static_cast<std::size_t>(clusters + 2), 0.0));  // clusters, other, bg
   std::vector<std::vector<Sphere>> matched(static_cast<std::size_t>(objects));
   for (const Sample& s : samples) {
     const auto g = groups(s);
@@ -163,7 +165,10 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     }
     for (std::size_t i = 0; i < parts; ++i) {
       const std::int32_t l = s.assignment[i];
-      const int bucket = l < 0 ? clusters + 1 : (labelCluster[static_cast<std::size_t>(l)] >= 0 ? labelCluster[static_cast<std::size_t>(l)] : clusters);
+      const int bucket =
+          l < 0
+              ? clusters + 1
+              : (labelCluster[static_cast<std::size_t>(l)] >= 0 ? labelCluster[static_cast<std::size_t>(l)] : clusters);
       counts[i][static_cast<std::size_t>(bucket)] += inv;
     }
   }

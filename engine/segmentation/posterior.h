@@ -13,23 +13,23 @@ namespace pomeseg::segmentation {
 
 struct ObjectEstimate {
   int id = 0;
-  std::vector<std::uint32_t> parts;  ///< in the point estimate
+  std::vector<std::uint32_t> parts;                     ///< in the point estimate
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();     ///< mean over the samples where the object exists
   Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();  ///< per axis
-  double radius = 0.0;      ///< posterior median over those samples
+  double radius = 0.0;                                  ///< posterior median over those samples
   double radiusStd = 0.0;
-  double radiusLow = 0.0;   ///< 5th percentile (90% credible interval)
-  double radiusHigh = 0.0;  ///< 95th percentile
-  double probability = 0.0; ///< share of samples in which this object exists (≥ minParts, most of its parts)
+  double radiusLow = 0.0;    ///< 5th percentile (90% credible interval)
+  double radiusHigh = 0.0;   ///< 95th percentile
+  double probability = 0.0;  ///< share of samples in which this object exists (≥ minParts, most of its parts)
 };
 
 struct Posterior {
   std::size_t samples = 0;
-  int chosenSample = -1;        ///< index into the samples of the point estimate
-  double expectedLoss = 0.0;    ///< its posterior expected Binder loss (up to a constant)
-  std::vector<std::int32_t> cluster;      ///< per part: its cluster in the point estimate (all sizes), or −1 (background)
-  std::vector<std::int32_t> object;       ///< per part: object id (clusters with ≥ minParts), or −1
-  std::vector<double> entropy;            ///< per part, bits, over {point-estimate clusters, other fruit, background}
+  int chosenSample = -1;              ///< index into the samples of the point estimate
+  double expectedLoss = 0.0;          ///< its posterior expected Binder loss (up to a constant)
+  std::vector<std::int32_t> cluster;  ///< per part: its cluster in the point estimate (all sizes), or −1 (background)
+  std::vector<std::int32_t> object;   ///< per part: object id (clusters with ≥ minParts), or −1
+  std::vector<double> entropy;        ///< per part, bits, over {point-estimate clusters, other fruit, background}
   std::vector<double> backgroundProbability;  ///< per part
   std::vector<ObjectEstimate> objects;
   std::vector<std::tuple<std::uint32_t, std::uint32_t, float>> coassociation;  ///< (i < j, P) for P ≥ 0.01

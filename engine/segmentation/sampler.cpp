@@ -48,9 +48,9 @@ struct GibbsChain::Impl {
   core::Rng rng;
   std::vector<std::unique_ptr<GpisComponent>> slots;  ///< null = free
   std::vector<std::size_t> freeSlots;
-  std::vector<std::int32_t> assign;                  ///< slot or −1
+  std::vector<std::int32_t> assign;                                  ///< slot or −1
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;  ///< cell of sphere centre -> slots
-  std::vector<std::uint64_t> cellOf;                 ///< per slot
+  std::vector<std::uint64_t> cellOf;                                 ///< per slot
   double cell = 0.12;
   double bgPerObservation = 0.0;
   std::vector<double> newRadiusLogPrior;
@@ -74,7 +74,9 @@ struct GibbsChain::Impl {
   }
 
   [[nodiscard]] std::uint64_t cellKey(const Eigen::Vector3d& p) const {
-    const auto c = [&](double x) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + (1LL << 20)) & 0x1FFFFFULL; };
+    const auto c = [&](double x) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + (1LL << 20)) & 0x1FFFFFULL;
+    };
     return c(p.x()) | (c(p.y()) << 21U) | (c(p.z()) << 42U);
   }
   void indexSlot(std::size_t slot) {
@@ -193,7 +195,8 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
     s.candidates(part, candidates);
     logWeights.clear();
     for (const std::size_t slot : candidates) {
-      logWeights.push_back(std::log(static_cast<double>(s.slots[slot]->partCount())) + s.slots[slot]->predictiveLogLikelihood(part));
+      logWeights.push_back(std::log(static_cast<double>(s.slots[slot]->partCount())) +
+                           s.slots[slot]->predictiveLogLikelihood(part));
     }
     const auto& obs = s.parts[part];
     std::vector<double> radiusTerms;
@@ -250,7 +253,8 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
 }
 
 int GibbsChain::componentCount() const {
-  return static_cast<int>(std::count_if(impl_->slots.begin(), impl_->slots.end(), [](const auto& c) { return c != nullptr; }));
+  return static_cast<int>(
+      std::count_if(impl_->slots.begin(), impl_->slots.end(), [](const auto& c) { return c != nullptr; }));
 }
 
 double GibbsChain::logJoint() const {
@@ -327,7 +331,8 @@ bool GibbsChain::consistent() const {
   return bg == backgroundCount_;
 }
 
-SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config, const SampleSink& sink, const std::stop_token& stop) {
+SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config, const SampleSink& sink,
+                      const std::stop_token& stop) {
   const auto start = std::chrono::steady_clock::now();
   SamplerRun run;
   const int chains = std::max(1, config.chains);
@@ -355,9 +360,12 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
       }
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - chainStart).count();
-    sweepSeconds[static_cast<std::size_t>(c)] = done[static_cast<std::size_t>(c)] > 0 ? elapsed / done[static_cast<std::size_t>(c)] : 0.0;
+    sweepSeconds[static_cast<std::size_t>(c)] =
+        done[static_cast<std::size_t>(c)] > 0 ? elapsed / done[static_cast<std::size_t>(c)] : 0.0;
   };
-  const int workers = std::min(chains, config.threads > 0 ? config.threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency())));
+  const int workers =
+      std::min(chains, config.threads > 0 ? config.threads
+                                          : static_cast<int>(std::max(1U, std::thread::hardware_concurrency())));
   {
     std::vector<std::jthread> pool;
     std::mutex next;

@@ -13,8 +13,8 @@ namespace pomeseg::segmentation {
 
 struct SamplerConfig {
   GpisModel model;
-  double concentration = 0.5;      ///< α of the Chinese restaurant process (weight of a new fruit)
-  double backgroundWeight = 1.0;   ///< β: pseudo-count of the background (noise) component
+  double concentration = 0.5;     ///< α of the Chinese restaurant process (weight of a new fruit)
+  double backgroundWeight = 1.0;  ///< β: pseudo-count of the background (noise) component
   /// The background's density per observation is N(κ s; 0, s), s² = σ_f² + σ_n²: a part whose
   /// points sit further than about κ s from every sphere is likelier noise than fruit.
   double backgroundSigmaFactor = 2.5;
@@ -58,8 +58,8 @@ struct SamplerRun {
 /// Runs the chains. A stop request ends every chain within the current sweep; the samples kept
 /// so far are returned (stopped = true). Same config and seed give the same samples, whatever
 /// the thread count.
-[[nodiscard]] SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config, const SampleSink& sink = {},
-                                    const std::stop_token& stop = {});
+[[nodiscard]] SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config,
+                                    const SampleSink& sink = {}, const std::stop_token& stop = {});
 
 /// One chain, exposed for tests and benchmarks.
 class GibbsChain {

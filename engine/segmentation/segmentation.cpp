@@ -2,28 +2,24 @@
 
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/json_file.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <atomic>
 #include <set>
 
 namespace pomeseg::segmentation {
 namespace {
 
 void writeJson(const std::filesystem::path& path, const nlohmann::json& j) {
-  io::replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << j.dump(2) << '\n';
-    out.close();
-    if (!out) {
-      throw core::InputError(path.string(), "cannot write (disk full?)");
-    }
-  });
+  io::writeJsonFile(path, j);
 }
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 }  // namespace
 
@@ -53,8 +49,12 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"radius_prior_m", m.radiusPrior},
           {"radius_prior_sigma_m", m.radiusPriorSigma},
           {"baseline",
-           {{"cluster_tolerance_m", b.clusterTolerance}, {"min_cluster_points", b.minClusterPoints}, {"inlier_distance_m", b.inlierDistance},
-            {"min_radius_m", b.minRadius}, {"max_radius_m", b.maxRadius}, {"min_sphere_points", b.minSpherePoints}}}};
+           {{"cluster_tolerance_m", b.clusterTolerance},
+            {"min_cluster_points", b.minClusterPoints},
+            {"inlier_distance_m", b.inlierDistance},
+            {"min_radius_m", b.minRadius},
+            {"max_radius_m", b.maxRadius},
+            {"min_sphere_points", b.minSpherePoints}}}};
 }
 
 SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std::string& source) {
@@ -81,11 +81,28 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
     }
     out = static_cast<int>(v);
   };
-  static const std::set<std::string> known = {"method", "observations_per_part", "min_parts_per_object", "min_probability", "surfaces",
-                                              "min_reported_radius_m", "max_reported_radius_m",
-                                              "concentration", "background_weight", "background_sigma_factor", "sweeps", "burn_in",
-                                              "thin", "chains", "seed", "candidate_cutoff_m", "length_scale_m", "signal_sigma_m",
-                                              "noise_sigma_m", "radius_prior_m", "radius_prior_sigma_m", "baseline"};
+  static const std::set<std::string> known = {"method",
+                                              "observations_per_part",
+                                              "min_parts_per_object",
+                                              "min_probability",
+                                              "surfaces",
+                                              "min_reported_radius_m",
+                                              "max_reported_radius_m",
+                                              "concentration",
+                                              "background_weight",
+                                              "background_sigma_factor",
+                                              "sweeps",
+                                              "burn_in",
+                                              "thin",
+                                              "chains",
+                                              "seed",
+                                              "candidate_cutoff_m",
+                                              "length_scale_m",
+                                              "signal_sigma_m",
+                                              "noise_sigma_m",
+                                              "radius_prior_m",
+                                              "radius_prior_sigma_m",
+                                              "baseline"};
   for (const auto& [key, value] : j.items()) {
     if (known.count(key) == 0) {
       fail(key, "is not a known setting");
@@ -143,14 +160,15 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   return c;
 }
 
-SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const SensorViewpoints& viewpoints,
-                                const SegmentationConfig& config, const core::Progress& progress, const std::stop_token& stop,
-                                const SampleSink& sink) {
+SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map,
+                                const SensorViewpoints& viewpoints, const SegmentationConfig& config,
+                                const core::Progress& progress, const std::stop_token& stop, const SampleSink& sink) {
   const auto start = std::chrono::steady_clock::now();
   SegmentationResult result;
   result.method = config.method;
   result.config = config;
-  result.observations = observationsFromParts(parts, partViewpoints(parts, map, viewpoints), config.observationsPerPart);
+  result.observations =
+      observationsFromParts(parts, partViewpoints(parts, map, viewpoints), config.observationsPerPart);
   if (config.method == "baseline") {
     progress.report(0.0, "baseline: clusters and RANSAC spheres");
     const auto spheres = baselineSpheres(map, config.baseline);
@@ -178,8 +196,9 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
       const int total = config.sampler.sweeps * std::max(1, config.sampler.chains);
       const SampleSink relay = [&](const Sample& s) {
         const int done = ++sweeps;
-        progress.report(0.9 * done / total, "sweep " + std::to_string(s.sweep + 1) + " of " + std::to_string(config.sampler.sweeps) +
-                                                ", chain " + std::to_string(s.chain + 1) + ": " + std::to_string(s.components) + " fruit");
+        progress.report(0.9 * done / total,
+                        "sweep " + std::to_string(s.sweep + 1) + " of " + std::to_string(config.sampler.sweeps) +
+                            ", chain " + std::to_string(s.chain + 1) + ": " + std::to_string(s.components) + " fruit");
         if (sink) {
           sink(s);
         }
@@ -192,7 +211,8 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
       progress.report(0.9, "summarising the posterior");
       result.posterior = summarise(result.run.samples, set.size(), config.minPartsPerObject);
       for (const ObjectEstimate& o : result.posterior.objects) {
-        if (o.probability < config.minProbability || o.radius < config.minReportedRadius || o.radius > config.maxReportedRadius) {
+        if (o.probability < config.minProbability || o.radius < config.minReportedRadius ||
+            o.radius > config.maxReportedRadius) {
           continue;  // not reported as an apple; its parts keep their association (cluster, object)
         }
         AppleEstimate a;
@@ -240,10 +260,12 @@ nlohmann::json applesJson(const SegmentationResult& r) {
                       {"n_parts", a.parts},
                       {"probability", a.probability}});
   }
-  return {{"format", "pomeseg-apples"}, {"version", 1}, {"frame", "base"}, {"units", "m"}, {"method", r.method}, {"apples", apples}};
+  return {{"format", "pomeseg-apples"}, {"version", 1},    {"frame", "base"}, {"units", "m"},
+          {"method", r.method},         {"apples", apples}};
 }
 
-void writeSegmentation(const std::filesystem::path& directory, const SegmentationResult& r, nlohmann::json segmentation) {
+void writeSegmentation(const std::filesystem::path& directory, const SegmentationResult& r,
+                       nlohmann::json segmentation) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   writeJson(directory / "apples.json", applesJson(r));
@@ -255,22 +277,24 @@ void writeSegmentation(const std::filesystem::path& directory, const Segmentatio
       parts[i]["entropy"] = i < r.posterior.entropy.size() ? r.posterior.entropy[i] : 0.0;
       parts[i]["cluster"] = i < r.posterior.cluster.size() ? r.posterior.cluster[i] : -1;
       parts[i]["object"] = i < r.posterior.object.size() ? r.posterior.object[i] : -1;
-      parts[i]["background_probability"] = i < r.posterior.backgroundProbability.size() ? r.posterior.backgroundProbability[i] : 1.0;
+      parts[i]["background_probability"] =
+          i < r.posterior.backgroundProbability.size() ? r.posterior.backgroundProbability[i] : 1.0;
       parts[i]["normal"] = vec(r.observations[i].normal);
     }
     nlohmann::json traces = nlohmann::json::array();
     for (std::size_t c = 0; c < r.run.logJointTrace.size(); ++c) {
       traces.push_back({{"chain", c}, {"log_joint", r.run.logJointTrace[c]}, {"components", r.run.componentTrace[c]}});
     }
-    segmentation["samples"] = {{"chains", r.config.sampler.chains},
-                               {"sweeps", r.run.sweepsDone},
-                               {"burn_in", r.config.sampler.burnIn},
-                               {"kept", r.run.samples.size()},
-                               {"seconds", r.run.seconds},
-                               {"seconds_per_sweep", r.run.secondsPerSweep},
-                               {"stopped", r.run.stopped},
-                               {"point_estimate", {{"sample", r.posterior.chosenSample}, {"loss", "binder (Dahl 2006)"}}},
-                               {"traces", traces}};
+    segmentation["samples"] = {
+        {"chains", r.config.sampler.chains},
+        {"sweeps", r.run.sweepsDone},
+        {"burn_in", r.config.sampler.burnIn},
+        {"kept", r.run.samples.size()},
+        {"seconds", r.run.seconds},
+        {"seconds_per_sweep", r.run.secondsPerSweep},
+        {"stopped", r.run.stopped},
+        {"point_estimate", {{"sample", r.posterior.chosenSample}, {"loss", "binder (Dahl 2006)"}}},
+        {"traces", traces}};
     nlohmann::json co = nlohmann::json::array();
     for (const auto& [a, b, p] : r.posterior.coassociation) {
       co.push_back({a, b, p});
@@ -292,7 +316,11 @@ void writeSegmentation(const std::filesystem::path& directory, const Segmentatio
   }
   nlohmann::json objects = nlohmann::json::array();
   for (const auto& a : r.apples) {
-    objects.push_back({{"id", a.id}, {"parts", a.partIds}, {"probability", a.probability}, {"center", vec(a.centre)}, {"radius", a.radius}});
+    objects.push_back({{"id", a.id},
+                       {"parts", a.partIds},
+                       {"probability", a.probability},
+                       {"center", vec(a.centre)},
+                       {"radius", a.radius}});
   }
   segmentation["objects"] = objects;
   writeJson(directory / "segmentation.json", segmentation);

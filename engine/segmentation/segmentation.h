@@ -22,7 +22,7 @@ struct SegmentationConfig {
   std::string method = "dp-gpis";  ///< or "baseline"
   SamplerConfig sampler;
   int observationsPerPart = 4;
-  int minPartsPerObject = 3;       ///< objects need at least this many parts (the paper's minimum)
+  int minPartsPerObject = 3;  ///< objects need at least this many parts (the paper's minimum)
   /// Objects less probable than this are not reported (their parts count as background). 0.85: on
   /// simulated scans, true apples reach ≥ 0.96 unless barely visible, false ones 0.5–0.8.
   double minProbability = 0.85;
@@ -55,8 +55,8 @@ struct SegmentationResult {
   std::string method;
   SegmentationConfig config;
   std::vector<PartObservation> observations;
-  SamplerRun run;        ///< dp-gpis only
-  Posterior posterior;   ///< dp-gpis only
+  SamplerRun run;       ///< dp-gpis only
+  Posterior posterior;  ///< dp-gpis only
   std::vector<AppleEstimate> apples;
   std::vector<SurfaceMesh> surfaces;  ///< parallel to apples (dp-gpis, when enabled)
   double seconds = 0.0;
@@ -66,13 +66,15 @@ struct SegmentationResult {
 /// `map` is the filtered map the parts were made from (the baseline works on its points);
 /// `viewpoints` says where the sensor was for each view, to orient part normals outwards.
 /// No parts, one part, or everything in the background are valid inputs with a clear result.
-[[nodiscard]] SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map, const SensorViewpoints& viewpoints,
-                                              const SegmentationConfig& config, const core::Progress& progress = {},
-                                              const std::stop_token& stop = {}, const SampleSink& sink = {});
+[[nodiscard]] SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map,
+                                              const SensorViewpoints& viewpoints, const SegmentationConfig& config,
+                                              const core::Progress& progress = {}, const std::stop_token& stop = {},
+                                              const SampleSink& sink = {});
 
 /// Writes apples.json, adds objects / per-part entropy / samples to `segmentation` (the parts
 /// JSON of the perception stage) and writes it as segmentation.json, and surfaces/<id>.ply.
-void writeSegmentation(const std::filesystem::path& directory, const SegmentationResult& result, nlohmann::json segmentation);
+void writeSegmentation(const std::filesystem::path& directory, const SegmentationResult& result,
+                       nlohmann::json segmentation);
 
 /// apples.json of a result (frame "base", units "m").
 [[nodiscard]] nlohmann::json applesJson(const SegmentationResult& result);

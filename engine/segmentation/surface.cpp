@@ -15,13 +15,14 @@ namespace {
 
 void icosphere(int subdivisions, std::vector<Eigen::Vector3d>& v, std::vector<std::array<std::uint32_t, 3>>& f) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-       {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+       {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : v) {
     p.normalize();
   }
-  f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-       {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  f = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+       {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
     const auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
@@ -51,8 +52,8 @@ void icosphere(int subdivisions, std::vector<Eigen::Vector3d>& v, std::vector<st
 
 }  // namespace
 
-SurfaceMesh reconstructSurface(const std::vector<Eigen::Vector3d>& observations, const Sphere& sphere, const GpisModel& model,
-                               int subdivisions) {
+SurfaceMesh reconstructSurface(const std::vector<Eigen::Vector3d>& observations, const Sphere& sphere,
+                               const GpisModel& model, int subdivisions) {
   std::vector<Eigen::Vector3d> directions;
   std::vector<std::array<std::uint32_t, 3>> faces;
   icosphere(subdivisions, directions, faces);
@@ -74,7 +75,9 @@ SurfaceMesh reconstructSurface(const std::vector<Eigen::Vector3d>& observations,
     }
     return k;
   };
-  const auto mean = [&](const Eigen::Vector3d& x) { return sphere.signedDistance(x) + (n > 0 ? kvec(x).dot(weights) : 0.0); };
+  const auto mean = [&](const Eigen::Vector3d& x) {
+    return sphere.signedDistance(x) + (n > 0 ? kvec(x).dot(weights) : 0.0);
+  };
   SurfaceMesh mesh;
   mesh.faces = faces;
   for (const auto& d : directions) {
@@ -103,12 +106,16 @@ SurfaceMesh reconstructSurface(const std::vector<Eigen::Vector3d>& observations,
 void writeSurfacePly(const std::filesystem::path& path, const SurfaceMesh& mesh) {
   io::replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
-    out << "ply\nformat binary_little_endian 1.0\ncomment pomeseg GPIS surface: posterior mean zero level set, base frame, metres\n"
-        << "element vertex " << mesh.vertices.size() << "\nproperty float x\nproperty float y\nproperty float z\nproperty float std\n"
+    out << "ply\nformat binary_little_endian 1.0\ncomment pomeseg GPIS surface: posterior mean zero level set, base "
+           "frame, metres\n"
+        << "element vertex " << mesh.vertices.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nproperty float std\n"
         << "element face " << mesh.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-      out.write(reinterpret_cast<const char*>(mesh.vertices[i].data()), 12);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-      out.write(reinterpret_cast<const char*>(&mesh.stddev[i]), 4);          // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+      out.write(reinterpret_cast<const char*>(mesh.vertices[i].data()),
+                12);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+      out.write(reinterpret_cast<const char*>(&mesh.stddev[i]),
+                4);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
     }
     for (const auto& f : mesh.faces) {
       const unsigned char three = 3;

@@ -71,7 +71,8 @@ SyntheticField makeSyntheticField(const SyntheticFieldOptions& options) {
       for (int k = 0; k < options.voxelsPerPart; ++k) {
         const double s = 0.5 * options.partSpacing * (unit(rng) - 0.5) * 2.0;
         const double t = 0.5 * options.partSpacing * (unit(rng) - 0.5) * 2.0;
-        const Eigen::Vector3d onSphere = apple.centre + apple.radius * (d + (s * u + t * v) / apple.radius).normalized();
+        const Eigen::Vector3d onSphere =
+            apple.centre + apple.radius * (d + (s * u + t * v) / apple.radius).normalized();
         const Eigen::Vector3d n = (onSphere - apple.centre).normalized();
         part.points.push_back(onSphere + options.surfaceNoise * gauss(rng) * n);
       }

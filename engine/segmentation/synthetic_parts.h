@@ -13,13 +13,13 @@
 namespace pomeseg::segmentation {
 
 struct SyntheticFieldOptions {
-  int parts = 500;                ///< total parts (apples' and leaves')
-  double leafShare = 0.3;         ///< share of parts that are leaf patches (background)
-  double appleSpacing = 0.12;     ///< m between apple centres on a square grid (fixed density)
-  double partSpacing = 0.022;     ///< m between part centres on an apple (≈ the VCCS seed)
+  int parts = 500;             ///< total parts (apples' and leaves')
+  double leafShare = 0.3;      ///< share of parts that are leaf patches (background)
+  double appleSpacing = 0.12;  ///< m between apple centres on a square grid (fixed density)
+  double partSpacing = 0.022;  ///< m between part centres on an apple (≈ the VCCS seed)
   int voxelsPerPart = 12;
-  double surfaceNoise = 0.0015;   ///< m, along the normal
-  double viewDistance = 0.45;     ///< m: the viewpoint sits at +z this far above the apples
+  double surfaceNoise = 0.0015;  ///< m, along the normal
+  double viewDistance = 0.45;    ///< m: the viewpoint sits at +z this far above the apples
   std::uint64_t seed = 7;
 };
 

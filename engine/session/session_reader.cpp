@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/image_io.h"
+#include "engine/io/json_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -13,26 +14,12 @@ namespace {
 constexpr std::uintmax_t kMaxJsonBytes = 64U << 20U;
 
 nlohmann::json readJson(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    throw core::InputError(path.string(), "no such file");
-  }
-  if (std::filesystem::file_size(path, ec) > kMaxJsonBytes) {
-    throw core::InputError(path.string(), "larger than 64 MiB: not a session file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(path.string(), std::string("not valid JSON: ") + e.what());
-  }
+  return io::readJsonFile(path, kMaxJsonBytes);
 }
 
 /// A relative path inside the session (no absolute paths, no "..").
-std::string relativeFile(const nlohmann::json& j, const char* key, const std::string& where, const std::filesystem::path& source,
-                         bool required) {
+std::string relativeFile(const nlohmann::json& j, const char* key, const std::string& where,
+                         const std::filesystem::path& source, bool required) {
   const auto it = j.find(key);
   if (it == j.end() || it->is_null()) {
     if (required) {
@@ -50,7 +37,8 @@ std::string relativeFile(const nlohmann::json& j, const char* key, const std::st
     }
   }
   if (p.is_absolute()) {
-    throw core::InputError(source.string(), where + "." + key + " '" + p.string() + "' must be relative to the session folder");
+    throw core::InputError(source.string(),
+                           where + "." + key + " '" + p.string() + "' must be relative to the session folder");
   }
   return p.string();
 }
@@ -60,7 +48,8 @@ std::string relativeFile(const nlohmann::json& j, const char* key, const std::st
 SessionReader::SessionReader(std::filesystem::path directory) : directory_(std::move(directory)) {
   std::error_code ec;
   if (!std::filesystem::is_directory(directory_, ec)) {
-    throw core::InputError(directory_.string(), std::filesystem::exists(directory_, ec) ? "is not a folder" : "no such folder");
+    throw core::InputError(directory_.string(),
+                           std::filesystem::exists(directory_, ec) ? "is not a folder" : "no such folder");
   }
   readManifest();
   readPoses();
@@ -77,7 +66,8 @@ void SessionReader::readManifest() {
   if (manifest_.value("format", std::string()) != kFormat) {
     throw core::InputError(source, "field 'format' must be \"pomeseg-session\"");
   }
-  if (!manifest_.contains("version") || !manifest_["version"].is_number_integer() || manifest_["version"].get<int>() != kVersion) {
+  if (!manifest_.contains("version") || !manifest_["version"].is_number_integer() ||
+      manifest_["version"].get<int>() != kVersion) {
     throw core::InputError(source, "field 'version' must be 1 (this build reads version 1 sessions)");
   }
   if (!manifest_.contains("camera")) {
@@ -156,26 +146,30 @@ void SessionReader::readPoses() {
     }
     std::string rest;
     if (!ok || (words >> rest)) {
-      throw core::InputError(path.string(), "line " + std::to_string(number) + ": expected 8 numbers (stamp tx ty tz qx qy qz qw)");
+      throw core::InputError(path.string(),
+                             "line " + std::to_string(number) + ": expected 8 numbers (stamp tx ty tz qx qy qz qw)");
     }
     const auto pose = core::fromTum(values);
     if (!pose) {
-      throw core::InputError(path.string(), "line " + std::to_string(number) +
-                                                ": not a valid pose (non-finite value, or the quaternion is not unit length)");
+      throw core::InputError(path.string(),
+                             "line " + std::to_string(number) +
+                                 ": not a valid pose (non-finite value, or the quaternion is not unit length)");
     }
     const std::size_t k = poses_.size();
     if (k >= frames_.size()) {
-      throw core::InputError(path.string(), "more poses than the " + std::to_string(frames_.size()) + " frames of session.json");
+      throw core::InputError(path.string(),
+                             "more poses than the " + std::to_string(frames_.size()) + " frames of session.json");
     }
     if (std::abs(stamp - frames_[k].stamp) > 1e-3) {
       throw core::InputError(path.string(), "line " + std::to_string(number) + ": stamp " + std::to_string(stamp) +
-                                                " does not match frame " + std::to_string(frames_[k].index) + " (stamp " +
-                                                std::to_string(frames_[k].stamp) + ")");
+                                                " does not match frame " + std::to_string(frames_[k].index) +
+                                                " (stamp " + std::to_string(frames_[k].stamp) + ")");
     }
     poses_.push_back(*pose);
   }
   if (poses_.size() != frames_.size()) {
-    throw core::InputError(path.string(), std::to_string(poses_.size()) + " poses for " + std::to_string(frames_.size()) + " frames");
+    throw core::InputError(path.string(),
+                           std::to_string(poses_.size()) + " poses for " + std::to_string(frames_.size()) + " frames");
   }
 }
 
@@ -193,8 +187,8 @@ void SessionReader::readGroundTruth() {
   for (std::size_t i = 0; i < j["apples"].size(); ++i) {
     const auto& a = j["apples"][i];
     const std::string where = "apples[" + std::to_string(i) + "]";
-    if (!a.is_object() || !a.contains("id") || !a["id"].is_number_integer() || !a.contains("center") || !a["center"].is_array() ||
-        a["center"].size() != 3 || !a.contains("radius") || !a["radius"].is_number()) {
+    if (!a.is_object() || !a.contains("id") || !a["id"].is_number_integer() || !a.contains("center") ||
+        !a["center"].is_array() || a["center"].size() != 3 || !a.contains("radius") || !a["radius"].is_number()) {
       throw core::InputError(source, where + " needs id, center [x, y, z] and radius");
     }
     AppleGroundTruth apple;
@@ -208,14 +202,17 @@ void SessionReader::readGroundTruth() {
     apple.radius = a["radius"].get<double>();
     apple.visibleFraction = a.value("visible_fraction", 1.0);
     apple.cluster = a.value("cluster", -1);
-    if (!apple.center.allFinite() || !(apple.radius > 0.0) || !(apple.visibleFraction >= 0.0 && apple.visibleFraction <= 1.0)) {
-      throw core::InputError(source, where + ": centre must be finite, radius positive, visible_fraction within [0, 1]");
+    if (!apple.center.allFinite() || !(apple.radius > 0.0) ||
+        !(apple.visibleFraction >= 0.0 && apple.visibleFraction <= 1.0)) {
+      throw core::InputError(source,
+                             where + ": centre must be finite, radius positive, visible_fraction within [0, 1]");
     }
     truth.apples.push_back(apple);
   }
   if (const auto it = j.find("instances"); it != j.end() && it->is_array()) {
     for (const auto& inst : *it) {
-      if (inst.is_object() && inst.contains("id") && inst["id"].is_number_integer() && inst.contains("class") && inst["class"].is_string()) {
+      if (inst.is_object() && inst.contains("id") && inst["id"].is_number_integer() && inst.contains("class") &&
+          inst["class"].is_string()) {
         truth.instances.push_back({inst["id"].get<int>(), inst["class"].get<std::string>()});
       }
     }
@@ -253,9 +250,10 @@ Frame SessionReader::readFrame(std::size_t i) const {
   frame.info = frames_[i];
   const auto checkSize = [&](const auto& image, const std::string& file) {
     if (image.width != camera_.width || image.height != camera_.height) {
-      throw core::InputError((directory_ / file).string(), std::to_string(image.width) + " x " + std::to_string(image.height) +
-                                                               " pixels, session.json's camera is " + std::to_string(camera_.width) +
-                                                               " x " + std::to_string(camera_.height));
+      throw core::InputError((directory_ / file).string(),
+                             std::to_string(image.width) + " x " + std::to_string(image.height) +
+                                 " pixels, session.json's camera is " + std::to_string(camera_.width) + " x " +
+                                 std::to_string(camera_.height));
     }
   };
   frame.color = io::readColorImage(directory_ / frame.info.color);

@@ -1,6 +1,7 @@
 #include "engine/sim/scene_spec.h"
 
 #include "engine/core/error.h"
+#include "engine/io/json_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -109,18 +110,20 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
     throw core::InputError(source, "a scene file must be a JSON object");
   }
   const Reader r(root, source);
-  if (const auto it = root.find("format"); it != root.end() && (!it->is_string() || it->get<std::string>() != "pomeseg-scene")) {
+  if (const auto it = root.find("format");
+      it != root.end() && (!it->is_string() || it->get<std::string>() != "pomeseg-scene")) {
     r.fail("format", "must be \"pomeseg-scene\"");
   }
   if (const auto it = root.find("version"); it != root.end() && (!it->is_number_integer() || it->get<int>() != 1)) {
     r.fail("version", "must be 1 (this build reads version 1 scene files)");
   }
-  static const std::vector<std::string> known = {"format", "version", "name", "description", "trellis", "apples",
-                                                 "leaves", "background", "extra_apples"};
+  static const std::vector<std::string> known = {"format", "version", "name",       "description", "trellis",
+                                                 "apples", "leaves",  "background", "extra_apples"};
   for (const auto& [key, value] : root.items()) {
     if (std::find(known.begin(), known.end(), key) == known.end()) {
-      r.fail(key, "unknown field (expected one of format, version, name, description, trellis, apples, leaves, "
-                  "background, extra_apples)");
+      r.fail(key,
+             "unknown field (expected one of format, version, name, description, trellis, apples, leaves, "
+             "background, extra_apples)");
     }
   }
   SceneSpec s;
@@ -161,7 +164,10 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
     }
     s.redShare = s.bicolourShare = s.greenShare = 0.0;
     for (const auto& [key, value] : colors->items()) {
-      double* share = key == "red" ? &s.redShare : key == "bicolour" ? &s.bicolourShare : key == "green" ? &s.greenShare : nullptr;
+      double* share = key == "red"        ? &s.redShare
+                      : key == "bicolour" ? &s.bicolourShare
+                      : key == "green"    ? &s.greenShare
+                                          : nullptr;
       if (share == nullptr) {
         r.fail("apples.colors." + key, "unknown colour (red, bicolour, green)");
       }
@@ -216,16 +222,7 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
 }
 
 SceneSpec readSceneSpec(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw core::InputError(path.string(), std::filesystem::exists(path) ? "cannot open file" : "no such file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().size() > (8U << 20U)) {
-    throw core::InputError(path.string(), "larger than 8 MiB: not a scene file");
-  }
-  return parseSceneSpec(text.str(), path.string());
+  return parseSceneSpec(io::readTextFile(path, 8U << 20U), path.string());
 }
 
 std::string sceneSpecToJson(const SceneSpec& s) {
@@ -233,23 +230,34 @@ std::string sceneSpecToJson(const SceneSpec& s) {
   for (const auto& a : s.extraApples) {
     extra.push_back({{"center", {a.center.x(), a.center.y(), a.center.z()}}, {"radius", a.radius}, {"color", a.color}});
   }
-  const json root = {
-      {"format", "pomeseg-scene"},
-      {"version", 1},
-      {"name", s.name},
-      {"description", s.description},
-      {"trellis",
-       {{"enabled", s.trellis}, {"plane_x", s.planeX}, {"center_y", s.centerY}, {"width", s.width}, {"height", s.height},
-        {"bottom_z", s.bottomZ}, {"wires", s.wires}, {"posts", s.posts}, {"trees", s.trees}}},
-      {"apples",
-       {{"count", s.appleCount}, {"cluster_probability", s.clusterProbability}, {"cluster_size", {s.clusterMin, s.clusterMax}},
-        {"radius", {s.radiusMin, s.radiusMax}}, {"ellipticity", s.ellipticity},
-        {"colors", {{"red", s.redShare}, {"bicolour", s.bicolourShare}, {"green", s.greenShare}}}}},
-      {"leaves",
-       {{"count", s.leafCount}, {"length", {s.leafLengthMin, s.leafLengthMax}}, {"aspect", {s.leafAspectMin, s.leafAspectMax}},
-        {"spread", s.leafSpread}}},
-      {"background", {{"ground_z", s.groundZ}, {"wall_x", s.wallX}}},
-      {"extra_apples", extra}};
+  const json root = {{"format", "pomeseg-scene"},
+                     {"version", 1},
+                     {"name", s.name},
+                     {"description", s.description},
+                     {"trellis",
+                      {{"enabled", s.trellis},
+                       {"plane_x", s.planeX},
+                       {"center_y", s.centerY},
+                       {"width", s.width},
+                       {"height", s.height},
+                       {"bottom_z", s.bottomZ},
+                       {"wires", s.wires},
+                       {"posts", s.posts},
+                       {"trees", s.trees}}},
+                     {"apples",
+                      {{"count", s.appleCount},
+                       {"cluster_probability", s.clusterProbability},
+                       {"cluster_size", {s.clusterMin, s.clusterMax}},
+                       {"radius", {s.radiusMin, s.radiusMax}},
+                       {"ellipticity", s.ellipticity},
+                       {"colors", {{"red", s.redShare}, {"bicolour", s.bicolourShare}, {"green", s.greenShare}}}}},
+                     {"leaves",
+                      {{"count", s.leafCount},
+                       {"length", {s.leafLengthMin, s.leafLengthMax}},
+                       {"aspect", {s.leafAspectMin, s.leafAspectMax}},
+                       {"spread", s.leafSpread}}},
+                     {"background", {{"ground_z", s.groundZ}, {"wall_x", s.wallX}}},
+                     {"extra_apples", extra}};
   return root.dump(2);
 }
 

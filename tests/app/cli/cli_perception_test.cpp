@@ -3,12 +3,11 @@
 #include "engine/io/image_io.h"
 #include "tests/app/cli/cli_test_helpers.h"
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <set>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 namespace pomeseg::test {
 namespace {
@@ -40,15 +39,17 @@ FrameFiles writeRealFrame(const TempDir& dir) {
   }
   io::writeU16Png(files.depth, depth);
   io::writeColorPng(files.color, color);
-  writeFile(files.intrinsics, R"({"width": 640, "height": 480, "fx": 525, "fy": 525, "cx": 319.5, "cy": 239.5, "depth_scale": 0.001})");
+  writeFile(files.intrinsics,
+            R"({"width": 640, "height": 480, "fx": 525, "fy": 525, "cx": 319.5, "cy": 239.5, "depth_scale": 0.001})");
   return files;
 }
 
 TEST(CliImportRgbd, BackProjectsARealFrame) {
   TempDir dir;
   const FrameFiles f = writeRealFrame(dir);
-  const ProcessResult r = runCli({"import-rgbd", "--color", f.color.string(), "--depth", f.depth.string(), "--intrinsics",
-                                  f.intrinsics.string(), "--out", (dir / "cloud.pcd").string(), "--json"});
+  const ProcessResult r =
+      runCli({"import-rgbd", "--color", f.color.string(), "--depth", f.depth.string(), "--intrinsics",
+              f.intrinsics.string(), "--out", (dir / "cloud.pcd").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["points"], f.finitePoints);
@@ -70,8 +71,9 @@ TEST(CliImportRgbd, PoseMovesTheCloudAndFloatDepthWorks) {
     }
   }
   io::writeF32Tiff(dir / "d.tiff", metres);
-  const ProcessResult r = runCli({"import-rgbd", "--depth", (dir / "d.tiff").string(), "--intrinsics", f.intrinsics.string(), "--pose",
-                                  "1 2 3 0 0 0 1", "--out", (dir / "moved.ply").string(), "--json"});
+  const ProcessResult r =
+      runCli({"import-rgbd", "--depth", (dir / "d.tiff").string(), "--intrinsics", f.intrinsics.string(), "--pose",
+              "1 2 3 0 0 0 1", "--out", (dir / "moved.ply").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["frame"], "base");
   const io::LoadedCloud cloud = io::readCloud(dir / "moved.ply");
@@ -84,22 +86,29 @@ TEST(CliImportRgbd, BadInput) {
   TempDir dir;
   const FrameFiles f = writeRealFrame(dir);
   const auto args = [&](const std::string& intrinsics, const std::string& depth, const std::string& color) {
-    std::vector<std::string> a = {"import-rgbd", "--depth", depth, "--intrinsics", intrinsics, "--out", (dir / "x.pcd").string()};
+    std::vector<std::string> a = {"import-rgbd",           "--depth", depth, "--intrinsics", intrinsics, "--out",
+                                  (dir / "x.pcd").string()};
     if (!color.empty()) {
       a.insert(a.end(), {"--color", color});
     }
     return a;
   };
-  writeFile(dir / "zero.json", R"({"width": 640, "height": 480, "fx": 0, "fy": 525, "cx": 319.5, "cy": 239.5, "depth_scale": 0.001})");
-  expectCliError(args((dir / "zero.json").string(), f.depth.string(), ""), {"zero.json", "fx must be a positive number"});
-  writeFile(dir / "neg.json", R"({"width": -640, "height": 480, "fx": 1, "fy": 525, "cx": 319.5, "cy": 239.5, "depth_scale": 0.001})");
+  writeFile(dir / "zero.json",
+            R"({"width": 640, "height": 480, "fx": 0, "fy": 525, "cx": 319.5, "cy": 239.5, "depth_scale": 0.001})");
+  expectCliError(args((dir / "zero.json").string(), f.depth.string(), ""),
+                 {"zero.json", "fx must be a positive number"});
+  writeFile(dir / "neg.json",
+            R"({"width": -640, "height": 480, "fx": 1, "fy": 525, "cx": 319.5, "cy": 239.5, "depth_scale": 0.001})");
   expectCliError(args((dir / "neg.json").string(), f.depth.string(), ""), {"neg.json", "width"});
-  writeFile(dir / "small.json", R"({"width": 320, "height": 240, "fx": 262, "fy": 262, "cx": 160, "cy": 120, "depth_scale": 0.001})");
+  writeFile(dir / "small.json",
+            R"({"width": 320, "height": 240, "fx": 262, "fy": 262, "cx": 160, "cy": 120, "depth_scale": 0.001})");
   expectCliError(args((dir / "small.json").string(), f.depth.string(), ""), {"d.png", "640 x 480"});
   expectCliError(args(f.intrinsics.string(), (dir / "none.png").string(), ""), {"none.png", "no such file"});
   expectCliError(args(f.intrinsics.string(), f.color.string(), ""), {"c.png", "16-bit"});
-  expectCliError(args(f.intrinsics.string(), f.depth.string(), (dir / "nocolour.png").string()), {"nocolour.png", "no such file"});
-  expectCliError({"import-rgbd", "--depth", f.depth.string(), "--intrinsics", f.intrinsics.string(), "--pose", "1 2", "--out", "x.pcd"},
+  expectCliError(args(f.intrinsics.string(), f.depth.string(), (dir / "nocolour.png").string()),
+                 {"nocolour.png", "no such file"});
+  expectCliError({"import-rgbd", "--depth", f.depth.string(), "--intrinsics", f.intrinsics.string(), "--pose", "1 2",
+                  "--out", "x.pcd"},
                  {"--pose"});
   // All-zero depth: a warning and an empty but valid cloud.
   io::writeU16Png(dir / "zeros.png", core::ImageU16(640, 480, 1, 0));
@@ -111,8 +120,8 @@ TEST(CliImportRgbd, BadInput) {
 
 TEST(CliScan, SimulatedPresetToARunFolder) {
   TempDir dir;
-  const ProcessResult r = runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "2", "--out", (dir / "run").string(),
-                                  "--save-session", (dir / "session").string(), "--json"});
+  const ProcessResult r = runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "2", "--out",
+                                  (dir / "run").string(), "--save-session", (dir / "session").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["views_used"], 3);
@@ -122,7 +131,8 @@ TEST(CliScan, SimulatedPresetToARunFolder) {
     EXPECT_TRUE(std::filesystem::exists(dir / "run" / f)) << f;
   }
   // The saved session replays through scan --session to the same map.
-  const ProcessResult again = runCli({"scan", "--session", (dir / "session").string(), "--out", (dir / "run2").string(), "--json"});
+  const ProcessResult again =
+      runCli({"scan", "--session", (dir / "session").string(), "--out", (dir / "run2").string(), "--json"});
   ASSERT_EQ(again.exitCode, 0) << again.err;
   EXPECT_EQ(nlohmann::json::parse(again.out)["map_points"], summary["map_points"]);
   const auto report = nlohmann::json::parse(readFile(dir / "run2" / "report.json"));
@@ -132,28 +142,33 @@ TEST(CliScan, SimulatedPresetToARunFolder) {
 
 TEST(CliScan, BadInput) {
   TempDir dir;
-  expectCliError({"scan", "--session", (dir / "none").string(), "--out", (dir / "run").string()}, {"none", "no such folder"});
+  expectCliError({"scan", "--session", (dir / "none").string(), "--out", (dir / "run").string()},
+                 {"none", "no such folder"});
   writeFile(dir / "bad.json", R"({"registration": {"voxl": 0.01}})");
-  expectCliError({"scan", "--preset", "single-apple", "--views", "1", "--config", (dir / "bad.json").string(), "--out", (dir / "run").string()},
+  expectCliError({"scan", "--preset", "single-apple", "--views", "1", "--config", (dir / "bad.json").string(), "--out",
+                  (dir / "run").string()},
                  {"bad.json", "registration.voxl"});
   expectCliError({"scan", "--out", (dir / "run").string(), "--preset", "nope"}, {"unknown preset 'nope'"});
 }
 
 TEST(CliSegment, OneRealCloud) {
   TempDir dir;
-  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--out", (dir / "run").string(), "--json"});
+  const ProcessResult r = runCli(
+      {"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--out", (dir / "run").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_GT(summary["filtered_points"].get<int>(), 1500) << "the red apple passes the colour filter";
   EXPECT_GT(summary["parts"].get<int>(), 5);
   // A cloud without colour: nothing for the colour filter to judge, everything is kept (a whole
   // room: ~15k parts, so only a few sweeps here).
-  const ProcessResult grey = runCli({"segment", "--cloud", realData("pcl-data/tutorials/pairwise/capture0001.pcd").string(), "--out",
-                                     (dir / "grey").string(), "--sweeps", "6", "--chains", "1", "--json"});
+  const ProcessResult grey =
+      runCli({"segment", "--cloud", realData("pcl-data/tutorials/pairwise/capture0001.pcd").string(), "--out",
+              (dir / "grey").string(), "--sweeps", "6", "--chains", "1", "--json"});
   ASSERT_EQ(grey.exitCode, 0) << grey.err;
   const auto g = nlohmann::json::parse(grey.out);
   EXPECT_EQ(g["filtered_points"], g["map_points"]);
-  expectCliError({"segment", "--cloud", (dir / "none.pcd").string(), "--out", (dir / "x").string()}, {"none.pcd", "no such file"});
+  expectCliError({"segment", "--cloud", (dir / "none.pcd").string(), "--out", (dir / "x").string()},
+                 {"none.pcd", "no such file"});
 }
 
 TEST(CliConfig, PrintsAConfigThatScanAccepts) {
@@ -161,8 +176,8 @@ TEST(CliConfig, PrintsAConfigThatScanAccepts) {
   const ProcessResult printed = runCli({"config"});
   ASSERT_EQ(printed.exitCode, 0);
   writeFile(dir / "config.json", printed.out);
-  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--config", (dir / "config.json").string(),
-                                  "--out", (dir / "run").string(), "--quiet"});
+  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--config",
+                                  (dir / "config.json").string(), "--out", (dir / "run").string(), "--quiet"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
 }
 

@@ -2,7 +2,6 @@
 #include "tests/app/cli/cli_test_helpers.h"
 
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -17,8 +16,9 @@ class CliSegmentedScan : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = std::make_unique<TempDir>();
-    const ProcessResult r = runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "2", "--sweeps", "60", "--out",
-                                    (*dir_ / "run").string(), "--save-session", (*dir_ / "session").string(), "--json", "--quiet"});
+    const ProcessResult r =
+        runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "2", "--sweeps", "60", "--out",
+                (*dir_ / "run").string(), "--save-session", (*dir_ / "session").string(), "--json", "--quiet"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     summary_ = nlohmann::json::parse(r.out);
   }
@@ -54,16 +54,19 @@ TEST_F(CliSegmentedScan, WritesApplesSegmentationAndSurfaces) {
 }
 
 TEST_F(CliSegmentedScan, EvaluateReportsDetectionAndEntropyMetrics) {
-  const ProcessResult r = runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", groundTruth().string(), "--json"});
+  const ProcessResult r =
+      runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", groundTruth().string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto m = nlohmann::json::parse(r.out);
-  for (const char* key : {"precision", "recall", "f1", "median_center_error_mm", "median_radius_error_mm", "entropy_auroc", "wrong_parts"}) {
+  for (const char* key : {"precision", "recall", "f1", "median_center_error_mm", "median_radius_error_mm",
+                          "entropy_auroc", "wrong_parts"}) {
     EXPECT_TRUE(m.contains(key)) << key;
   }
   EXPECT_GE(m["precision"].get<double>(), 0.9);
   EXPECT_LE(m["median_center_error_mm"].get<double>(), 5.0);
   EXPECT_LE(m["median_radius_error_mm"].get<double>(), 3.0);
-  const ProcessResult human = runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", groundTruth().string()});
+  const ProcessResult human =
+      runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", groundTruth().string()});
   ASSERT_EQ(human.exitCode, 0) << human.err;
   EXPECT_NE(human.out.find("F1"), std::string::npos);
 }
@@ -76,33 +79,41 @@ TEST_F(CliSegmentedScan, BaselineOnTheSameSession) {
   const auto apples = nlohmann::json::parse(readFile(*dir_ / "baseline" / "apples.json"));
   EXPECT_EQ(apples["method"], "baseline");
   EXPECT_FALSE(apples["apples"].empty());
-  const ProcessResult m = runCli({"evaluate", "--pred", (*dir_ / "baseline" / "apples.json").string(), "--gt", groundTruth().string(), "--json"});
+  const ProcessResult m = runCli(
+      {"evaluate", "--pred", (*dir_ / "baseline" / "apples.json").string(), "--gt", groundTruth().string(), "--json"});
   ASSERT_EQ(m.exitCode, 0) << m.err;
   EXPECT_GT(nlohmann::json::parse(m.out)["f1"].get<double>(), 0.3);
 }
 
 TEST_F(CliSegmentedScan, EvaluateBadInput) {
   const TempDir dir;
-  expectCliError({"evaluate", "--pred", (dir / "none.json").string(), "--gt", groundTruth().string()}, {"none.json", "no such file"});
+  expectCliError({"evaluate", "--pred", (dir / "none.json").string(), "--gt", groundTruth().string()},
+                 {"none.json", "no such file"});
   writeFile(dir / "bad.json", R"({"apples": [{"id": 1, "center": [0, 0], "radius": 0.04}]})");
-  expectCliError({"evaluate", "--pred", (dir / "bad.json").string(), "--gt", groundTruth().string()}, {"bad.json", "[x, y, z]"});
+  expectCliError({"evaluate", "--pred", (dir / "bad.json").string(), "--gt", groundTruth().string()},
+                 {"bad.json", "[x, y, z]"});
   writeFile(dir / "trunc.json", readFile(run() / "apples.json").substr(0, 40));
-  expectCliError({"evaluate", "--pred", (dir / "trunc.json").string(), "--gt", groundTruth().string()}, {"trunc.json", "not valid JSON"});
-  expectCliError({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", (dir / "trunc.json").string()}, {"trunc.json"});
+  expectCliError({"evaluate", "--pred", (dir / "trunc.json").string(), "--gt", groundTruth().string()},
+                 {"trunc.json", "not valid JSON"});
+  expectCliError({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", (dir / "trunc.json").string()},
+                 {"trunc.json"});
   expectCliError({"evaluate", "--pred", (run() / "apples.json").string()}, {"--gt"});
 }
 
 TEST(CliSegmentMethod, UnknownMethodAndSweepsAreRejected) {
   const TempDir dir;
-  expectCliError({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--method", "kmeans", "--out", (dir / "r").string()},
+  expectCliError({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--method", "kmeans", "--out",
+                  (dir / "r").string()},
                  {"--method"});
-  expectCliError({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--sweeps", "0", "--out", (dir / "r").string()}, {"--sweeps"});
+  expectCliError(
+      {"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--sweeps", "0", "--out", (dir / "r").string()},
+      {"--sweeps"});
 }
 
 TEST(CliSegmentMethod, TheRealAppleIsOneApple) {
   const TempDir dir;
-  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--out", (dir / "run").string(), "--json",
-                                  "--quiet"});
+  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--out",
+                                  (dir / "run").string(), "--json", "--quiet"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto apples = nlohmann::json::parse(readFile(dir / "run" / "apples.json"));
   ASSERT_EQ(apples["apples"].size(), 1U) << apples.dump();
@@ -112,7 +123,8 @@ TEST(CliSegmentMethod, TheRealAppleIsOneApple) {
 }
 
 TEST(CliBenchGibbs, JsonLinesWithBothSamplers) {
-  const ProcessResult r = runCli({"bench", "gibbs", "--parts", "100", "200", "--warmup", "3", "--sweeps", "2", "--json"});
+  const ProcessResult r =
+      runCli({"bench", "gibbs", "--parts", "100", "200", "--warmup", "3", "--sweeps", "2", "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   std::istringstream lines(r.out);
   int sweeps = 0;

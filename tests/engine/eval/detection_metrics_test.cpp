@@ -1,6 +1,7 @@
 // Detection metrics on hand-made cases, AUROC, and the readers' handling of bad files.
-#include "engine/core/error.h"
 #include "engine/eval/detection_metrics.h"
+
+#include "engine/core/error.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -10,8 +11,12 @@
 namespace pomeseg::eval {
 namespace {
 
-TrueApple truth(int id, double x, double visible = 1.0) { return TrueApple{id, Eigen::Vector3d(x, 0, 0.5), 0.04, visible}; }
-PredictedApple predicted(int id, double x, double radius = 0.041) { return PredictedApple{id, Eigen::Vector3d(x, 0, 0.5), radius, 1.0}; }
+TrueApple truth(int id, double x, double visible = 1.0) {
+  return TrueApple{id, Eigen::Vector3d(x, 0, 0.5), 0.04, visible};
+}
+PredictedApple predicted(int id, double x, double radius = 0.041) {
+  return PredictedApple{id, Eigen::Vector3d(x, 0, 0.5), radius, 1.0};
+}
 
 TEST(DetectionMetrics, PerfectDetections) {
   const auto m = evaluateDetections({predicted(0, 0.0), predicted(1, 0.2)}, {truth(10, 0.001), truth(11, 0.2)});
@@ -25,7 +30,8 @@ TEST(DetectionMetrics, PerfectDetections) {
 
 TEST(DetectionMetrics, FalsePositiveAndMissedApple) {
   // One match, one prediction 3 cm off (beyond half the 4 cm radius), one apple missed.
-  const auto m = evaluateDetections({predicted(0, 0.0), predicted(1, 0.23)}, {truth(10, 0.0), truth(11, 0.2), truth(12, 0.4)});
+  const auto m =
+      evaluateDetections({predicted(0, 0.0), predicted(1, 0.23)}, {truth(10, 0.0), truth(11, 0.2), truth(12, 0.4)});
   EXPECT_DOUBLE_EQ(m.precision, 0.5);
   EXPECT_DOUBLE_EQ(m.recall, 1.0 / 3.0);
   EXPECT_NEAR(m.f1, 2.0 * 0.5 * (1.0 / 3.0) / (0.5 + 1.0 / 3.0), 1e-12);
@@ -41,7 +47,8 @@ TEST(DetectionMetrics, MatchingIsOneToOneClosestFirst) {
 }
 
 TEST(DetectionMetrics, RecallCountsOnlyVisibleApplesButHiddenMatchesAreNotFalsePositives) {
-  const auto m = evaluateDetections({predicted(0, 0.0), predicted(1, 0.2)}, {truth(10, 0.0), truth(11, 0.2, 0.1), truth(12, 0.4, 0.05)});
+  const auto m = evaluateDetections({predicted(0, 0.0), predicted(1, 0.2)},
+                                    {truth(10, 0.0), truth(11, 0.2, 0.1), truth(12, 0.4, 0.05)});
   EXPECT_EQ(m.visibleTruths, 1U);
   EXPECT_DOUBLE_EQ(m.recall, 1.0);
   EXPECT_DOUBLE_EQ(m.precision, 1.0);  // the barely visible apple found is still a correct detection
@@ -77,7 +84,8 @@ TEST(ReadApples, ReadsTheRunFormat) {
   EXPECT_DOUBLE_EQ(apples[0].probability, 0.97);
 }
 
-void expectInputError(const std::filesystem::path& file, const std::string& bytes, const std::string& part, bool truth = false) {
+void expectInputError(const std::filesystem::path& file, const std::string& bytes, const std::string& part,
+                      bool truth = false) {
   test::writeFile(file, bytes);
   try {
     if (truth) {
@@ -96,7 +104,8 @@ TEST(ReadApples, BadFilesGiveClearErrors) {
   const test::TempDir dir;
   EXPECT_THROW((void)readApples(dir / "none.json"), core::InputError);
   expectInputError(dir / "a.json", "", "not valid JSON");
-  expectInputError(dir / "a.json", R"({"apples":[{"id":1,"center":[0,0,0],"radius":0.04}])", "not valid JSON");  // truncated
+  expectInputError(dir / "a.json", R"({"apples":[{"id":1,"center":[0,0,0],"radius":0.04}])",
+                   "not valid JSON");  // truncated
   expectInputError(dir / "a.json", R"({"apples":{}})", "'apples' must be an array");
   expectInputError(dir / "a.json", R"({"apples":[{"id":1,"radius":0.04}]})", "center");
   expectInputError(dir / "a.json", R"({"apples":[{"id":1,"center":[0,0],"radius":0.04}]})", "[x, y, z]");

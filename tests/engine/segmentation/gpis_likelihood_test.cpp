@@ -3,10 +3,9 @@
 #include "engine/segmentation/gpis_component.h"
 #include "engine/segmentation/part_observation_set.h"
 
-#include <gtest/gtest.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
@@ -49,10 +48,12 @@ double denseLogMarginal(const GpisModel& model, const Sphere& sphere, const std:
     c(i, i) += model.noiseSigma * model.noiseSigma;
   }
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(c);
-  return -0.5 * r.dot(lu.solve(r)) - 0.5 * std::log(lu.determinant()) - 0.5 * static_cast<double>(n) * std::log(2.0 * std::numbers::pi);
+  return -0.5 * r.dot(lu.solve(r)) - 0.5 * std::log(lu.determinant()) -
+         0.5 * static_cast<double>(n) * std::log(2.0 * std::numbers::pi);
 }
 
-std::vector<Eigen::Vector3d> pointsOf(const std::vector<PartObservation>& parts, const std::vector<std::uint32_t>& ids) {
+std::vector<Eigen::Vector3d> pointsOf(const std::vector<PartObservation>& parts,
+                                      const std::vector<std::uint32_t>& ids) {
   std::vector<Eigen::Vector3d> x;
   for (const auto id : ids) {
     x.insert(x.end(), parts[id].points.begin(), parts[id].points.end());
@@ -91,12 +92,12 @@ TEST_F(GpisLikelihood, PredictiveIsTheRatioOfDenseMarginals) {
     c.add(p);
   }
   c.setSphere(truth);
-  const double expected =
-      denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5, 6})) - denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5}));
+  const double expected = denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5, 6})) -
+                          denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5}));
   EXPECT_NEAR(c.predictiveLogLikelihood(6), expected, 1e-7);
   // A part out of the kernel's reach: its predictive is its prior likelihood, exactly the dense ratio too.
-  const double farExpected =
-      denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5, 8})) - denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5}));
+  const double farExpected = denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5, 8})) -
+                             denseLogMarginal(model, truth, pointsOf(raw, {0, 1, 2, 3, 4, 5}));
   EXPECT_FALSE(c.withinReach(8));
   EXPECT_NEAR(c.predictiveLogLikelihood(8), farExpected, 1e-7);
   EXPECT_NEAR(c.priorLogLikelihood(8), denseLogMarginal(model, truth, raw[8].points), 1e-9);
@@ -113,8 +114,8 @@ TEST_F(GpisLikelihood, RemovingAPartMatchesADenseRefitOfTheRest) {
   EXPECT_EQ(c.partCount(), 5U);
   EXPECT_EQ(c.observationCount(), 20);
   EXPECT_NEAR(c.marginalLogLikelihood(), denseLogMarginal(model, truth, pointsOf(raw, {1, 3, 4, 5, 6})), 1e-7);
-  const double expected =
-      denseLogMarginal(model, truth, pointsOf(raw, {1, 3, 4, 5, 6, 2})) - denseLogMarginal(model, truth, pointsOf(raw, {1, 3, 4, 5, 6}));
+  const double expected = denseLogMarginal(model, truth, pointsOf(raw, {1, 3, 4, 5, 6, 2})) -
+                          denseLogMarginal(model, truth, pointsOf(raw, {1, 3, 4, 5, 6}));
   EXPECT_NEAR(c.predictiveLogLikelihood(2), expected, 1e-7);
 }
 
@@ -190,7 +191,8 @@ TEST(GpisModelKernel, IsSquaredExponentialAndVanishesBeyondItsReach) {
   EXPECT_DOUBLE_EQ(model.kernel(a, a), model.signalSigma * model.signalSigma);
   const Eigen::Vector3d b(model.lengthScale, 0, 0);
   EXPECT_NEAR(model.kernel(a, b), model.signalSigma * model.signalSigma * std::exp(-0.5), 1e-15);
-  EXPECT_LT(model.kernel(a, Eigen::Vector3d(model.kernelReach(), 0, 0)), 1e-12 * model.signalSigma * model.signalSigma * 1.0001);
+  EXPECT_LT(model.kernel(a, Eigen::Vector3d(model.kernelReach(), 0, 0)),
+            1e-12 * model.signalSigma * model.signalSigma * 1.0001);
 }
 
 }  // namespace

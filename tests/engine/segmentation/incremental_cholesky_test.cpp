@@ -1,10 +1,9 @@
 // IncrementalCholesky against Eigen's dense LLT of the same matrix: appends, trials, removals.
 #include "engine/segmentation/incremental_cholesky.h"
 
-#include <gtest/gtest.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <gtest/gtest.h>
 
 #include <random>
 
@@ -21,7 +20,9 @@ Eigen::MatrixXd randomSpd(Eigen::Index n, unsigned seed) {
   return a * a.transpose() / static_cast<double>(n) + 0.1 * Eigen::MatrixXd::Identity(n, n);
 }
 
-Eigen::MatrixXd denseFactor(const Eigen::MatrixXd& c) { return Eigen::LLT<Eigen::MatrixXd>(c).matrixL(); }
+Eigen::MatrixXd denseFactor(const Eigen::MatrixXd& c) {
+  return Eigen::LLT<Eigen::MatrixXd>(c).matrixL();
+}
 
 /// Appends c in blocks of `block` rows, the way components grow part by part.
 IncrementalCholesky grown(const Eigen::MatrixXd& c, Eigen::Index block) {
@@ -78,7 +79,8 @@ TEST(IncrementalCholesky, RemovingAnyBlockMatchesTheDenseFactorOfWhatIsLeft) {
     chol.remove(start, 4);
     const Eigen::MatrixXd rest = withoutBlock(c, start, 4);
     ASSERT_EQ(chol.size(), 28);
-    EXPECT_LT((Eigen::MatrixXd(chol.factor()) - denseFactor(rest)).cwiseAbs().maxCoeff(), 1e-10) << "block at " << start;
+    EXPECT_LT((Eigen::MatrixXd(chol.factor()) - denseFactor(rest)).cwiseAbs().maxCoeff(), 1e-10)
+        << "block at " << start;
   }
 }
 
@@ -108,7 +110,8 @@ TEST(IncrementalCholesky, ManyRemovalsAndAppendsStayAccurate) {
   Eigen::MatrixXd permuted(48, 48);
   for (std::size_t i = 0; i < order.size(); ++i) {
     for (std::size_t j = 0; j < order.size(); ++j) {
-      permuted.block(static_cast<Eigen::Index>(i) * 4, static_cast<Eigen::Index>(j) * 4, 4, 4) = c.block(order[i] * 4, order[j] * 4, 4, 4);
+      permuted.block(static_cast<Eigen::Index>(i) * 4, static_cast<Eigen::Index>(j) * 4, 4, 4) =
+          c.block(order[i] * 4, order[j] * 4, 4, 4);
     }
   }
   EXPECT_LT((Eigen::MatrixXd(chol.factor()) - denseFactor(permuted)).cwiseAbs().maxCoeff(), 1e-9);
@@ -119,7 +122,8 @@ TEST(IncrementalCholesky, RejectsABlockThatIsNotPositiveDefinite) {
   IncrementalCholesky chol = grown(c, 4);
   const Eigen::MatrixXd before = chol.factor();
   // A block identical to the first one (zero noise): the Schur complement is singular.
-  EXPECT_FALSE(chol.append(c.topLeftCorner(8, 4), c.topLeftCorner(4, 4) - c.topLeftCorner(4, 4) - Eigen::MatrixXd::Identity(4, 4)));
+  EXPECT_FALSE(chol.append(c.topLeftCorner(8, 4),
+                           c.topLeftCorner(4, 4) - c.topLeftCorner(4, 4) - Eigen::MatrixXd::Identity(4, 4)));
   EXPECT_EQ(chol.size(), 8);
   EXPECT_EQ(Eigen::MatrixXd(chol.factor()), before);
 }

@@ -1,8 +1,9 @@
 // The collapsed Gibbs sampler: invariants, determinism (whatever the threads), the live sink,
 // the stop token, and agreement with the naive reference.
+#include "engine/segmentation/sampler.h"
+
 #include "engine/segmentation/part_observation_set.h"
 #include "engine/segmentation/part_observations.h"
-#include "engine/segmentation/sampler.h"
 #include "engine/segmentation/synthetic_parts.h"
 
 #include <gtest/gtest.h>
@@ -24,7 +25,8 @@ struct Field {
     options.parts = parts;
     options.seed = seed;
     field = makeSyntheticField(options);
-    observations = std::make_unique<PartObservationSet>(observationsFromParts(field.parts, field.viewpoint), config.model);
+    observations =
+        std::make_unique<PartObservationSet>(observationsFromParts(field.parts, field.viewpoint), config.model);
   }
 };
 
@@ -72,7 +74,8 @@ TEST(GibbsChain, FindsTheApplesOfASyntheticField) {
         ++labels[s.assignment[i]];
       }
     }
-    const auto main = std::max_element(labels.begin(), labels.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+    const auto main = std::max_element(labels.begin(), labels.end(),
+                                       [](const auto& x, const auto& y) { return x.second < y.second; });
     ASSERT_NE(main->first, -1) << "apple " << a << " went to the background";
     EXPECT_GE(main->second, parts * 8 / 10) << "apple " << a;
     for (std::size_t i = 0; i < s.assignment.size(); ++i) {

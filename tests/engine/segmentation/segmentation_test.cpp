@@ -1,14 +1,14 @@
 // segmentParts end to end on synthetic supervoxels: two touching apples among leaves, the
 // baseline, degenerate inputs, the stop token, configuration and the run-folder outputs.
+#include "engine/segmentation/segmentation.h"
+
 #include "engine/core/error.h"
 #include "engine/core/progress.h"
 #include "engine/eval/detection_metrics.h"
-#include "engine/segmentation/segmentation.h"
 #include "engine/segmentation/synthetic_parts.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -49,7 +49,8 @@ const AppleEstimate* nearest(const std::vector<AppleEstimate>& apples, const Sph
 TEST(SegmentParts, TwoTouchingApplesAreSegmentedCorrectly) {
   const SyntheticField field = twoApples();
   ASSERT_EQ(field.apples.size(), 2U);
-  const SegmentationResult r = segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
+  const SegmentationResult r =
+      segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
   ASSERT_EQ(r.apples.size(), 2U) << (r.warnings.empty() ? "" : r.warnings.front());
   std::set<int> used;
   for (std::size_t t = 0; t < field.apples.size(); ++t) {
@@ -104,7 +105,8 @@ TEST(SegmentParts, BaselineFindsTheSameTwoApplesOnTheRedPoints) {
 }
 
 TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {
-  const SegmentationResult r = segmentParts(perception::PartSet{}, core::PointCloud{}, SensorViewpoints{}, quickConfig());
+  const SegmentationResult r =
+      segmentParts(perception::PartSet{}, core::PointCloud{}, SensorViewpoints{}, quickConfig());
   EXPECT_TRUE(r.apples.empty());
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings.front().find("no parts"), std::string::npos);
@@ -117,7 +119,8 @@ TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {
 TEST(SegmentParts, OnePartIsNotAnApple) {
   SyntheticField field = twoApples();
   field.parts.parts.resize(1);
-  const SegmentationResult r = segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
+  const SegmentationResult r =
+      segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
   EXPECT_TRUE(r.apples.empty());
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings.front().find("no apples"), std::string::npos);
@@ -133,7 +136,8 @@ TEST(SegmentParts, OnlyLeavesGiveNoApples) {
     options.seed = seed;
     const SyntheticField leaves = makeSyntheticField(options);
     ASSERT_TRUE(leaves.apples.empty());
-    const SegmentationResult r = segmentParts(leaves.parts, leaves.map, SensorViewpoints{leaves.viewpoint, {}}, quickConfig());
+    const SegmentationResult r =
+        segmentParts(leaves.parts, leaves.map, SensorViewpoints{leaves.viewpoint, {}}, quickConfig());
     EXPECT_TRUE(r.apples.empty()) << r.apples.size() << " apples among leaves, seed " << seed;
     ASSERT_FALSE(r.warnings.empty());
     EXPECT_NE(r.warnings.front().find("no apples"), std::string::npos);
@@ -146,13 +150,14 @@ TEST(SegmentParts, StopRequestCancelsWithinASweep) {
   config.sampler.sweeps = 100000;
   std::stop_source stop;
   int samples = 0;
-  EXPECT_THROW((void)segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, config, {}, stop.get_token(),
-                                  [&](const Sample&) {
-                                    if (++samples == 5) {
-                                      stop.request_stop();
-                                    }
-                                  }),
-               core::Cancelled);
+  EXPECT_THROW(
+      (void)segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, config, {}, stop.get_token(),
+                         [&](const Sample&) {
+                           if (++samples == 5) {
+                             stop.request_stop();
+                           }
+                         }),
+      core::Cancelled);
   EXPECT_LT(samples, 10);
 }
 
@@ -168,7 +173,8 @@ TEST(SegmentParts, ProgressIsMonotoneAndEndsAtOne) {
   const SyntheticField field = twoApples();
   SegmentationConfig config = quickConfig();
   config.sampler.threads = 1;  // one chain at a time: the relayed fraction is monotone
-  (void)segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, config, core::Progress(recorder, "segment"));
+  (void)segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, config,
+                     core::Progress(recorder, "segment"));
   ASSERT_GT(recorder.fractions.size(), 10U);
   EXPECT_TRUE(std::is_sorted(recorder.fractions.begin(), recorder.fractions.end()));
   EXPECT_DOUBLE_EQ(recorder.fractions.back(), 1.0);
@@ -176,7 +182,8 @@ TEST(SegmentParts, ProgressIsMonotoneAndEndsAtOne) {
 
 TEST(SegmentParts, WritesTheRunFolderFiles) {
   const SyntheticField field = twoApples();
-  const SegmentationResult r = segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
+  const SegmentationResult r =
+      segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, quickConfig());
   nlohmann::json parts = nlohmann::json::array();
   for (const auto& p : field.parts.parts) {
     parts.push_back({{"id", p.id}});
@@ -215,7 +222,8 @@ TEST(SegmentationConfig, RoundTripsAndRejectsBadSettings) {
   EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"sweepz", 3}}, "cfg.json"), core::InputError);
   EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"method", "kmeans"}}, "cfg.json"), core::InputError);
   EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"sweeps", -1}}, "cfg.json"), core::InputError);
-  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"concentration", "a lot"}}, "cfg.json"), core::InputError);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"concentration", "a lot"}}, "cfg.json"),
+               core::InputError);
   EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json::array(), "cfg.json"), core::InputError);
   try {
     (void)segmentationConfigFromJson(nlohmann::json{{"sweepz", 3}}, "cfg.json");

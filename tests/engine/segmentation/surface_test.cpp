@@ -1,6 +1,7 @@
 // GP surface reconstruction: a closed mesh at the skin, uncertain where nothing was seen, and its PLY file.
-#include "engine/core/error.h"
 #include "engine/segmentation/surface.h"
+
+#include "engine/core/error.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
-#include "engine/core/error.h"
 #include "engine/sim/scene_spec.h"
+
+#include "engine/core/error.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>

@@ -1,0 +1,30 @@
+/// @brief Small JSON and text files: read with a size cap and clear errors, written atomically.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace pomeseg::io {
+
+constexpr std::uintmax_t kMaxJsonFileBytes = 64U << 20U;
+
+/// The whole file as bytes. Throws core::InputError naming the file: "no such file", "cannot
+/// open file", or "larger than N MiB" (checked before reading, so a huge file costs nothing).
+[[nodiscard]] std::string readTextFile(const std::filesystem::path& path, std::uintmax_t maxBytes = kMaxJsonFileBytes);
+
+/// readTextFile, then JSON parsing; any JSON error (syntax, a number too large for a double,
+/// truncation) becomes core::InputError "not valid JSON: …".
+[[nodiscard]] nlohmann::json readJsonFile(const std::filesystem::path& path,
+                                          std::uintmax_t maxBytes = kMaxJsonFileBytes);
+
+/// Parses `text` from `source` with the same error as readJsonFile.
+[[nodiscard]] nlohmann::json parseJson(const std::string& text, const std::string& source);
+
+/// Writes `json` (indented) to a temporary file renamed over `path`; throws core::InputError
+/// when the folder is missing or the disk is full.
+void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json);
+
+}  // namespace pomeseg::io
