@@ -40,6 +40,16 @@ endforeach()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
+# Planning: FCL (collision checking; its config pulls octomap and libccd) and OMPL (RRT-Connect).
+find_package(fcl 0.7 REQUIRED)
+find_package(ompl 1.5 REQUIRED)
+if(NOT TARGET pomeseg_ompl)
+  add_library(pomeseg_ompl INTERFACE)
+  target_include_directories(pomeseg_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(pomeseg_ompl INTERFACE ${OMPL_LIBRARIES})
+  add_library(pomeseg::ompl ALIAS pomeseg_ompl)
+endif()
+
 if(POMESEG_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
 endif()

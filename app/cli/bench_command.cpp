@@ -271,6 +271,7 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
   pipeline->add_flag("--json", o->json, "One JSON object per result line");
   pipeline->callback([o, &action] { action = [o] { return runPipelineBench(*o); }; });
   addBenchGibbsCommand(*bench, action);
+  addBenchPlannersCommand(*bench, action);
 }
 
 }  // namespace pomeseg::cli
