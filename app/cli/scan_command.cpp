@@ -10,7 +10,16 @@
 #include "engine/perception/run_output.h"
 #include "engine/perception/scan_pipeline.h"
 #include "engine/segmentation/segmentation.h"
+#include "engine/devices/armd_client.h"
+#include "engine/devices/motion_service.h"
+#include "engine/devices/simulated_camera.h"
+#include "engine/planning/planner.h"
+#include "engine/planning/viewpoint_planner.h"
+#include "engine/scan/active_scan.h"
+#include "engine/sim/planning_scene_builder.h"
 #include "engine/sim/session_simulation.h"
+#include "engine/sim/trellis_generator.h"
+#include "engine/sim/visibility.h"
 
 #include <nlohmann/json.hpp>
 
@@ -37,6 +46,10 @@ struct ScanOptions {
   double fkErrorDeg = 0.3;
   std::string method;
   std::vector<double> viewpoint;
+  std::string selection = "farthest";
+  std::string planner = "ranked+rrt";
+  std::string armd;
+  std::string tokenFile;
   int sweeps = 0;
   int chains = 0;
   bool json = false;
@@ -141,6 +154,87 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r,
   }
 }
 
+/// A simulated scan driven by the arm: next-view selection, planning and execution, in process
+/// or through pomeseg-armd. Returns the run's "input" record.
+nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeline, const core::Progress& progress) {
+  const std::string name = o.preset.empty() ? "trellis-demo" : o.preset;
+  const sim::SceneSpec spec = sim::loadPreset(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+  sim::SimulationOptions simulation;
+  simulation.views = o.views;
+  simulation.seed = o.seed;
+  simulation.fkError = {o.fkErrorMm / 1000.0, o.fkErrorDeg * std::numbers::pi / 180.0, o.seed};
+  auto scene = std::make_shared<const sim::Scene>(sim::generateScene(spec, o.seed));
+  auto sensor = std::make_shared<const sim::Sr300Simulator>(scene, simulation.intrinsics, simulation.noise);
+  std::unique_ptr<devices::ArmController> arm;
+  if (o.armd.empty()) {
+    auto simulated = std::make_shared<sim::SimulatedArm>();
+    arm = std::make_unique<devices::MotionService>(std::make_shared<devices::SimulatedArmBackend>(simulated),
+                                                   sim::planningSceneOf(*scene, {.trueCanopy = false}));
+  } else {
+    arm = std::make_unique<devices::ArmdClient>(devices::ArmdEndpoint::parse(o.armd, "--armd"),
+                                                o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile));
+  }
+  devices::ArmController& controller = *arm;
+  devices::SimulatedCamera camera(sensor, [&controller] { return controller.state().joints; }, robot::SawyerModel{},
+                                  simulation.mount, simulation.fkError, o.seed);
+  scan::ActiveScanOptions options;
+  options.views = o.views;
+  options.selection = *planning::viewSelectionFromName(o.selection);
+  options.planner = o.planner;
+  options.sphere.seed = o.seed;
+  options.pipeline = pipeline.config();
+  options.keepFrames = !o.saveSession.empty();
+  scan::ActiveScanResult active = scan::runActiveScan(camera, controller, options, progress);
+  pipeline = std::move(active.pipeline);
+  nlohmann::json moves = nlohmann::json::array();
+  for (const auto& v : active.views) {
+    if (v.index == 0) {
+      continue;
+    }
+    moves.push_back({{"view", v.index},
+                     {"planner", v.move.planner},
+                     {"plan_ms", v.move.planMs},
+                     {"trajectory_s", v.move.trajectoryDuration},
+                     {"attempts", v.attempts},
+                     {"candidates", v.candidates},
+                     {"reachable", v.reachable}});
+  }
+  for (const auto& w : active.warnings) {
+    printWarning(w);
+  }
+  if (!o.saveSession.empty()) {
+    sim::SimulatedSession session;
+    session.spec = spec;
+    session.options = simulation;
+    session.scene = scene;
+    std::vector<core::Pose> cameras;
+    for (auto& f : active.frames) {
+      sim::SimulatedView view;
+      view.index = f.index;
+      view.stamp = f.stamp;
+      view.frame.color = f.color;
+      view.frame.depth = f.depth;
+      view.frame.labels = f.labels.value_or(core::ImageU16{});
+      if (f.joints) {
+        for (int k = 0; k < 7; ++k) {
+          view.joints[k] = (*f.joints)[static_cast<std::size_t>(k)];
+        }
+      }
+      view.truePose = f.truePose.value_or(core::Pose::Identity());
+      view.reportedPose = f.reportedPose.value_or(view.truePose);
+      cameras.push_back(view.truePose);
+      session.views.push_back(std::move(view));
+    }
+    session.visibleFractions = sim::appleVisibleFractions(sensor->caster(), simulation.intrinsics, cameras,
+                                                          simulation.noise.minRange, simulation.noise.maxRange);
+    sim::writeSimulatedSession(session, o.saveSession);
+  }
+  return {{"preset", name},       {"views", o.views},       {"views_captured", active.views.size()},
+          {"seed", o.seed},       {"selection", o.selection}, {"planner", o.planner},
+          {"armd", o.armd},       {"arm", controller.describe()}, {"moves", moves},
+          {"fk_error_mm", o.fkErrorMm}, {"fk_error_deg", o.fkErrorDeg}, {"warnings", active.warnings}};
+}
+
 }  // namespace
 
 void addScanCommands(CLI::App& app, CommandAction& action) {
@@ -162,6 +256,16 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 20.0));
   scan->add_option("--save-session", o->saveSession, "Also write the simulated session to this folder");
+  scan->add_option("--selection", o->selection,
+                   "Next-view rule of a simulated scan: farthest (the paper), information (entropy and unseen apple "
+                   "surface), or pattern (a precomputed grid of poses, no planning)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"farthest", "information", "pattern"}));
+  scan->add_option("--planner", o->planner, "Arm planner for the moves between views")
+      ->capture_default_str()
+      ->check(CLI::IsMember(planning::plannerNames()));
+  scan->add_option("--armd", o->armd, "Drive the arm through pomeseg-armd at HOST:PORT (default: in process)");
+  scan->add_option("--token-file", o->tokenFile, "File holding pomeseg-armd's shared secret");
   scan->add_option("--out", o->out, "Run folder to write")->required();
   scan->add_option("--config", o->config, "Pipeline configuration (JSON; see docs/perception.md)");
   addSegmentationOptions(scan, *o);
@@ -183,6 +287,8 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
           progress.report(0.5 * static_cast<double>(i - 1) / camera.reader().size(), "view " + std::to_string(i));
           (void)pipeline.addView(*frame);
         }
+      } else if (o->selection != "pattern" || !o->armd.empty()) {
+        input = activeScan(*o, pipeline, progress.subStage("active scan", 0.0, 0.5));
       } else {
         const std::string name = o->preset.empty() ? "trellis-demo" : o->preset;
         const sim::SceneSpec spec = sim::loadPreset(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));

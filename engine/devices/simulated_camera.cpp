@@ -6,7 +6,23 @@ namespace pomeseg::devices {
 
 SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::shared_ptr<const sim::SimulatedArm> arm,
                                  robot::CameraMount mount, sim::FkError fkError, std::uint64_t seed)
-    : sensor_(std::move(sensor)), arm_(std::move(arm)), mount_(mount), fkError_(fkError), seed_(seed) {}
+    : sensor_(std::move(sensor)),
+      joints_([arm] { return arm->joints(); }),
+      time_([arm] { return arm->time(); }),
+      model_(arm->model()),
+      mount_(mount),
+      fkError_(fkError),
+      seed_(seed) {}
+
+SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::function<robot::JointVector()> joints,
+                                 robot::SawyerModel model, robot::CameraMount mount, sim::FkError fkError, std::uint64_t seed)
+    : sensor_(std::move(sensor)),
+      joints_(std::move(joints)),
+      time_([] { return 0.0; }),
+      model_(std::move(model)),
+      mount_(mount),
+      fkError_(fkError),
+      seed_(seed) {}
 
 std::optional<RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop) {
   if (stop.stop_requested()) {
@@ -14,9 +30,9 @@ std::optional<RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop) {
   }
   RgbdFrame frame;
   frame.index = next_;
-  frame.stamp = arm_->time();
-  const robot::JointVector q = arm_->joints();
-  const core::Pose truth = robot::cameraPose(arm_->model(), q, mount_);
+  const robot::JointVector q = joints_();
+  frame.stamp = time_();
+  const core::Pose truth = robot::cameraPose(model_, q, mount_);
   sim::RenderedFrame rendered = sensor_->render(truth, core::mix64(seed_ ^ (0x5A17ULL + static_cast<std::uint64_t>(next_))));
   frame.color = std::move(rendered.color);
   frame.depth = std::move(rendered.depth);

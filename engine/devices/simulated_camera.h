@@ -6,6 +6,7 @@
 #include "engine/sim/simulated_arm.h"
 #include "engine/sim/sr300_simulator.h"
 
+#include <functional>
 #include <memory>
 
 namespace pomeseg::devices {
@@ -18,6 +19,10 @@ class SimulatedCamera final : public CameraSource {
  public:
   SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::shared_ptr<const sim::SimulatedArm> arm,
                   robot::CameraMount mount = {}, sim::FkError fkError = {}, std::uint64_t seed = 1);
+  /// Where the joints come from when the arm is elsewhere (e.g. behind pomeseg-armd): `joints`
+  /// is called once per grab and may throw core::InputError (lost connection).
+  SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::function<robot::JointVector()> joints,
+                  robot::SawyerModel model = {}, robot::CameraMount mount = {}, sim::FkError fkError = {}, std::uint64_t seed = 1);
 
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return sensor_->intrinsics(); }
   [[nodiscard]] std::optional<RgbdFrame> grab(const std::stop_token& stop) override;
@@ -25,7 +30,9 @@ class SimulatedCamera final : public CameraSource {
 
  private:
   std::shared_ptr<const sim::Sr300Simulator> sensor_;
-  std::shared_ptr<const sim::SimulatedArm> arm_;
+  std::function<robot::JointVector()> joints_;
+  std::function<double()> time_;
+  robot::SawyerModel model_;
   robot::CameraMount mount_;
   sim::FkError fkError_;
   std::uint64_t seed_;

@@ -84,6 +84,7 @@ class ScanPipeline {
   /// A copy of the registered map so far.
   [[nodiscard]] core::PointCloud snapshotMap() const { return map_.toCloud(); }
   [[nodiscard]] const std::vector<ViewReport>& views() const { return views_; }
+  [[nodiscard]] const PipelineConfig& config() const { return config_; }
 
  private:
   PipelineConfig config_;

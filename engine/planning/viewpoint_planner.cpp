@@ -1,5 +1,6 @@
 #include "engine/planning/viewpoint_planner.h"
 
+#include "engine/planning/collision_free_ik.h"
 #include "engine/robot/inverse_kinematics.h"
 
 #include <pcl/ModelCoefficients.h>
@@ -123,15 +124,18 @@ std::vector<ViewCandidate> viewCandidates(const TrellisPlane& plane, const ViewS
       const Eigen::Vector3d axis = (centre - eye).normalized();
       const double along = axis.dot(-normal);
       v.distance = along > 1e-6 ? (eye - middle).dot(normal) / along : std::numeric_limits<double>::infinity();
-      robot::IkOptions ik;
-      ik.rngSeed = options.seed * 1000 + out.size();
-      ik.randomSeeds = 6;
-      const robot::IkResult solution = robot::solveIk(model, v.camera, mount.handToCamera, {seed}, ik, stop);
+      // The roll about the optical axis is free: upright first, then upside down.
+      robot::IkResult solution;
+      for (const double roll : {0.0, std::numbers::pi}) {
+        const core::Pose rolled = v.camera * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ());
+        solution = collisionFreeIk(model, rolled, mount.handToCamera, checker, {seed}, 3, options.seed * 1000 + out.size(), stop);
+        if (solution.success) {
+          v.camera = rolled;
+          break;
+        }
+      }
       if (!solution.success) {
-        v.why = "no IK solution (" + solution.reason + ")";
-      } else if (const CollisionReport report = checker.check(solution.q); report.collision) {
-        v.joints = solution.q;
-        v.why = "in collision: " + report.what;
+        v.why = solution.reason;
       } else {
         v.joints = solution.q;
         v.reachable = true;

@@ -21,3 +21,7 @@ pomeseg_add_test(engine_segmentation_tests
           segmentation/posterior_test.cpp segmentation/segmentation_test.cpp segmentation/surface_test.cpp
   LIBS pomeseg::segmentation pomeseg::eval nlohmann_json::nlohmann_json LABELS engine)
 pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp LIBS pomeseg::eval LABELS engine)
+pomeseg_add_test(engine_planning_tests
+  SOURCES planning/collision_test.cpp
+  LIBS pomeseg::planning pomeseg::sim pomeseg::io LABELS engine)
+target_compile_definitions(engine_planning_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")

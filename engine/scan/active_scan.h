@@ -1,0 +1,86 @@
+/// @brief runActiveScan: the paper's scan loop — snapshot, trellis plane, next view, plan and move the arm, capture, repeat.
+#pragma once
+
+#include "engine/core/progress.h"
+#include "engine/core/rgbd_frame.h"
+#include "engine/devices/arm_controller.h"
+#include "engine/devices/camera_source.h"
+#include "engine/perception/scan_pipeline.h"
+#include "engine/planning/viewpoint_planner.h"
+#include "engine/segmentation/segmentation.h"
+
+#include <functional>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+namespace pomeseg::scan {
+
+struct ActiveScanOptions {
+  int views = 5;                          ///< frames to capture, the first at `startView`
+  /// Where the first snapshot is taken (the camera facing the row, before anything is known of
+  /// it); nullopt: where the arm is. Default: 0.42 m forward, 0.3 m up, looking along +x.
+  std::optional<core::Pose> startView =
+      core::lookAt(Eigen::Vector3d(0.42, 0.0, 0.3), Eigen::Vector3d(1.2, 0.0, 0.3), Eigen::Vector3d::UnitZ());
+  planning::ViewSelection selection = planning::ViewSelection::Farthest;
+  planning::ViewSphereOptions sphere;
+  planning::PlaneFitOptions plane;
+  std::string planner = "ranked+rrt";
+  double planTimeout = 2.0;               ///< s per move
+  double speedScale = 0.5;
+  int attemptsPerView = 4;                ///< candidates tried (best first) before a view is given up
+  double canopyVoxel = 0.03;              ///< m: the map's points become planning obstacles at this size
+  perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
+  /// Information mode: the quick segmentation between views that scores candidates.
+  segmentation::SegmentationConfig interim = [] {
+    segmentation::SegmentationConfig c;
+    c.sampler.chains = 1;
+    c.sampler.sweeps = 40;
+    c.sampler.burnIn = 15;
+    c.surfaces = false;
+    return c;
+  }();
+  bool keepFrames = false;                ///< keep the captured frames in the result (experiments)
+};
+
+/// One captured view and how the arm got there.
+struct ActiveView {
+  int index = 0;
+  core::Pose camera = core::Pose::Identity();  ///< where the arm says the camera is (FK)
+  devices::MoveResult move;                    ///< empty stage for the first (no move)
+  int candidates = 0;
+  int reachable = 0;
+  int attempts = 0;                            ///< candidates tried for this view
+  double score = 0.0;                          ///< of the chosen candidate
+  double selectionMs = 0.0;
+};
+
+struct ActiveScanResult {
+  std::vector<ActiveView> views;
+  std::optional<planning::TrellisPlane> plane;
+  perception::ScanPipeline pipeline;           ///< every view added; call finish()
+  std::vector<core::RgbdFrame> frames;         ///< with keepFrames
+  std::vector<std::string> warnings;
+};
+
+/// Called after each captured view (index, result so far) — GUI updates, experiments.
+using ViewCallback = std::function<void(const ActiveView&)>;
+
+/// Captures `views` frames: the first where the arm is, then for each next view: refresh the
+/// planning obstacles from the map (ArmController::setCanopy), generate candidates on the
+/// viewing sphere of the trellis plane fitted to the first snapshot, pick one (farthest from
+/// past poses, or most information), move there (trying the next best when a move fails), and
+/// capture. A view that no candidate reaches ends the scan early with a warning. Throws
+/// core::Cancelled on a stop request (the arm is stopped) and core::InputError when the arm or
+/// camera is lost, with the reason.
+[[nodiscard]] ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmController& arm,
+                                             const ActiveScanOptions& options, const core::Progress& progress = {},
+                                             const std::stop_token& stop = {}, const ViewCallback& onView = {});
+
+/// Points worth seeing next, from a segmentation of the map so far: each part's voxels weighted
+/// by its association entropy, and the unseen side of each apple (sphere samples with no map
+/// point near them) weighted by the apple's probability.
+[[nodiscard]] std::vector<planning::InterestPoint> interestPoints(const perception::PipelineResult& map,
+                                                                  const segmentation::SegmentationResult& segmentation);
+
+}  // namespace pomeseg::scan
