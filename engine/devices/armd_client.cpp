@@ -41,7 +41,7 @@ nlohmann::json ArmdClient::call(ArmdRequest request, std::chrono::milliseconds t
   request.token = token_;
   request.id = nextId_++;
   if (!socket_.valid()) {
-    socket_ = TcpSocket::connect(endpoint_.host, endpoint_.port, options_.connectTimeout);
+    socket_ = connectTo();
   }
   nlohmann::json reply = exchange(socket_, armdRequestJson(request), timeout);
   if (reply.contains("id") && (!reply["id"].is_number_integer() || reply["id"].get<std::int64_t>() != *request.id)) {
@@ -84,8 +84,16 @@ MoveResult ArmdClient::move(const MoveRequest& request, const std::stop_token& s
   }
 }
 
+TcpSocket ArmdClient::connectTo() const {
+  try {
+    return TcpSocket::connect(endpoint_.host, endpoint_.port, options_.connectTimeout);
+  } catch (const core::InputError& e) {
+    throw core::InputError("pomeseg-armd at " + endpoint_.text(), e.reason() + " (is pomeseg-armd running?)");
+  }
+}
+
 void ArmdClient::stop() {
-  TcpSocket socket = TcpSocket::connect(endpoint_.host, endpoint_.port, options_.connectTimeout);
+  TcpSocket socket = connectTo();
   ArmdRequest r;
   r.command = ArmdCommand::Stop;
   r.token = token_;

@@ -32,6 +32,7 @@ class ArmdClient final : public ArmController {
  private:
   /// Sends a request and returns the reply object; throws core::InputError on a lost connection.
   nlohmann::json call(ArmdRequest request, std::chrono::milliseconds timeout);
+  [[nodiscard]] TcpSocket connectTo() const;
   nlohmann::json exchange(TcpSocket& socket, const nlohmann::json& request, std::chrono::milliseconds timeout) const;
 
   ArmdEndpoint endpoint_;

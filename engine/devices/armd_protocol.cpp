@@ -106,6 +106,9 @@ const char* armdCommandName(ArmdCommand command) {
 }
 
 ArmdRequest parseArmdRequest(std::string_view text) {
+  if (text.find('\0') != std::string_view::npos) {
+    throw ProtocolError("a request must not contain NUL bytes");
+  }
   json j;
   try {
     j = json::parse(text.begin(), text.end());

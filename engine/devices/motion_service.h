@@ -34,7 +34,7 @@ class MotionService final : public ArmController {
   [[nodiscard]] MoveResult move(const MoveRequest& request, const std::stop_token& stop = {}) override;
   void stop() override;
   void setCanopy(const std::vector<Eigen::Vector3f>& centres, double voxel) override;
-  [[nodiscard]] std::string describe() const override { return backend_->describe() + " (in process)"; }
+  [[nodiscard]] std::string describe() const override { return backend_->describe(); }
 
   [[nodiscard]] std::shared_ptr<const planning::PlanningContext> context() const;
   [[nodiscard]] const MotionOptions& options() const { return options_; }

@@ -37,11 +37,6 @@ std::string pathProblem(const CollisionChecker& checker, const std::vector<robot
   return report.collision ? report.what : std::string();
 }
 
-const std::vector<std::string>& plannerNames() {
-  static const std::vector<std::string> names{"trajopt", "gpmp2", "chomp", "rrtconnect", "ranked", "ranked+rrt"};
-  return names;
-}
-
 std::unique_ptr<Planner> makePlanner(const std::string& name, const PlanningContext& context) {
   if (name == "trajopt") {
     return std::make_unique<TrajOptPlanner>(context);

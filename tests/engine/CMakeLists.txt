@@ -25,3 +25,6 @@ pomeseg_add_test(engine_planning_tests
   SOURCES planning/collision_test.cpp
   LIBS pomeseg::planning pomeseg::sim pomeseg::io LABELS engine)
 target_compile_definitions(engine_planning_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
+pomeseg_add_test(engine_devices_tests
+  SOURCES devices/armd_protocol_test.cpp devices/armd_server_test.cpp
+  LIBS pomeseg::devices pomeseg::planning pomeseg::sim LABELS engine)
