@@ -197,8 +197,18 @@ double visibleInterest(const core::Pose& camera, const SelectionInput& input) {
       int u = 0;
       int v = 0;
       if (pixel(pc, u, v)) {
-        float& d = depth[static_cast<std::size_t>(v) * w + u];
-        d = std::min(d, static_cast<float>(pc.z()));
+        // Splat the point's footprint so that a sparse map still occludes what lies behind it.
+        const int r = static_cast<int>(std::ceil(0.5 * input.occluderSize * k.fx / pc.z() / kScale - 0.5));
+        for (int dv = -r; dv <= r; ++dv) {
+          for (int du = -r; du <= r; ++du) {
+            const int uu = u + du;
+            const int vv = v + dv;
+            if (uu >= 0 && vv >= 0 && uu < w && vv < h) {
+              float& d = depth[static_cast<std::size_t>(vv) * w + uu];
+              d = std::min(d, static_cast<float>(pc.z()));
+            }
+          }
+        }
       }
     }
   }

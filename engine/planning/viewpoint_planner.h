@@ -84,6 +84,7 @@ struct SelectionInput {
   double minRange = 0.2;
   double maxRange = 1.5;
   double explorationWeight = 0.1;  ///< information mode: share of the score from distance to history
+  double occluderSize = 0.012;     ///< m: each map point hides a square this wide (the map's spacing)
 };
 
 /// Index of the chosen reachable candidate (scores filled in), or nullopt when none is reachable.

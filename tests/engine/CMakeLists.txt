@@ -22,8 +22,8 @@ pomeseg_add_test(engine_segmentation_tests
   LIBS pomeseg::segmentation pomeseg::eval nlohmann_json::nlohmann_json LABELS engine)
 pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp LIBS pomeseg::eval LABELS engine)
 pomeseg_add_test(engine_planning_tests
-  SOURCES planning/collision_test.cpp
-  LIBS pomeseg::planning pomeseg::sim pomeseg::io LABELS engine)
+  SOURCES planning/collision_test.cpp planning/planners_test.cpp planning/time_parameterization_test.cpp planning/viewpoint_test.cpp
+  LIBS pomeseg::planning pomeseg::sim pomeseg::io pomeseg::perception LABELS engine)
 target_compile_definitions(engine_planning_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 pomeseg_add_test(engine_devices_tests
   SOURCES devices/armd_protocol_test.cpp devices/armd_server_test.cpp
