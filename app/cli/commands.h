@@ -25,6 +25,7 @@ void addBenchCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench gibbs` under the bench command.
 void addBenchGibbsCommand(CLI::App& bench, CommandAction& action);
 void addBenchPlannersCommand(CLI::App& bench, CommandAction& action);
+void addBenchViewsCommand(CLI::App& bench, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
 void addRobotCommand(CLI::App& app, CommandAction& action);
 

@@ -1,6 +1,7 @@
 // pomeseg-cli scan / segment: the perception pipeline over a session (or a simulated scan), or one cloud.
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/simulated_world.h"
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
 #include "engine/devices/session_camera.h"
@@ -158,25 +159,13 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r,
 /// or through pomeseg-armd. Returns the run's "input" record.
 nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeline, const core::Progress& progress) {
   const std::string name = o.preset.empty() ? "trellis-demo" : o.preset;
-  const sim::SceneSpec spec = sim::loadPreset(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
-  sim::SimulationOptions simulation;
-  simulation.views = o.views;
-  simulation.seed = o.seed;
-  simulation.fkError = {o.fkErrorMm / 1000.0, o.fkErrorDeg * std::numbers::pi / 180.0, o.seed};
-  auto scene = std::make_shared<const sim::Scene>(sim::generateScene(spec, o.seed));
-  auto sensor = std::make_shared<const sim::Sr300Simulator>(scene, simulation.intrinsics, simulation.noise);
-  std::unique_ptr<devices::ArmController> arm;
-  if (o.armd.empty()) {
-    auto simulated = std::make_shared<sim::SimulatedArm>();
-    arm = std::make_unique<devices::MotionService>(std::make_shared<devices::SimulatedArmBackend>(simulated),
-                                                   sim::planningSceneOf(*scene, {.trueCanopy = false}));
-  } else {
-    arm = std::make_unique<devices::ArmdClient>(devices::ArmdEndpoint::parse(o.armd, "--armd"),
-                                                o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile));
-  }
-  devices::ArmController& controller = *arm;
-  devices::SimulatedCamera camera(sensor, [&controller] { return controller.state().joints; }, robot::SawyerModel{},
-                                  simulation.mount, simulation.fkError, o.seed);
+  SimulatedWorld world = makeSimulatedWorld(name, o.seed, o.fkErrorMm, o.fkErrorDeg, o.armd,
+                                            o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile));
+  const sim::SceneSpec& spec = world.spec;
+  const sim::SimulationOptions& simulation = world.simulation;
+  const auto& scene = world.scene;
+  const auto& sensor = world.sensor;
+  devices::ArmController& controller = *world.arm;
   scan::ActiveScanOptions options;
   options.views = o.views;
   options.selection = *planning::viewSelectionFromName(o.selection);
@@ -184,7 +173,7 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
   options.sphere.seed = o.seed;
   options.pipeline = pipeline.config();
   options.keepFrames = !o.saveSession.empty();
-  scan::ActiveScanResult active = scan::runActiveScan(camera, controller, options, progress);
+  scan::ActiveScanResult active = scan::runActiveScan(*world.camera, controller, options, progress);
   pipeline = std::move(active.pipeline);
   nlohmann::json moves = nlohmann::json::array();
   for (const auto& v : active.views) {
