@@ -53,6 +53,45 @@ std::vector<planning::InterestPoint> interestPoints(const perception::PipelineRe
   return out;
 }
 
+std::vector<planning::InterestPoint> frontierPoints(const planning::TrellisPlane& plane, const core::PointCloud& map,
+                                                   const std::vector<core::Pose>& history, const core::CameraIntrinsics& intrinsics,
+                                                   double spacing, double margin, float weight) {
+  const auto seenBefore = [&](const Eigen::Vector3d& p) {
+    for (const auto& camera : history) {
+      const Eigen::Vector3d pc = camera.inverse() * p;
+      if (pc.z() < 0.2 || pc.z() > 1.5) {
+        continue;
+      }
+      const Eigen::Vector2d px = intrinsics.project(pc);
+      if (px.x() >= 0 && px.y() >= 0 && px.x() < intrinsics.width && px.y() < intrinsics.height) {
+        return true;
+      }
+    }
+    return false;
+  };
+  std::vector<planning::InterestPoint> out;
+  const perception::PointSearch search(map.points);
+  const Eigen::Vector3d normal = plane.normal.normalized();
+  const Eigen::Vector3d along = Eigen::Vector3d::UnitZ().cross(normal).normalized();
+  const double a0 = std::min(plane.extentAlong.x(), plane.extentAlong.y()) - margin;
+  const double a1 = std::max(plane.extentAlong.x(), plane.extentAlong.y()) + margin;
+  const double z0 = std::min(plane.extentZ.x(), plane.extentZ.y()) - margin;
+  const double z1 = std::max(plane.extentZ.x(), plane.extentZ.y()) + margin;
+  const auto limit = static_cast<float>(spacing * spacing);
+  for (double a = a0; a <= a1; a += spacing) {
+    for (double z = z0; z <= z1; z += spacing) {
+      Eigen::Vector3d p = plane.point + a * along;
+      p.z() = z;
+      std::uint32_t nearest = 0;
+      float squared = 0.0F;
+      if ((!search.nearest(p.cast<float>(), nearest, squared) || squared > limit) && !seenBefore(p)) {
+        out.push_back({p.cast<float>(), normal.cast<float>(), weight});
+      }
+    }
+  }
+  return out;
+}
+
 ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmController& arm, const ActiveScanOptions& options,
                                const core::Progress& progress, const std::stop_token& stop, const ViewCallback& onView) {
   if (options.views < 1 || options.views > 200) {
@@ -144,6 +183,8 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       const segmentation::SegmentationResult seg =
           segmentation::segmentParts(interim.parts, interim.map, viewpoints, options.interim, {}, stop);
       input.interest = interestPoints(interim, seg);
+      const auto frontier = frontierPoints(*result.plane, snapshot, history, camera.intrinsics());
+      input.interest.insert(input.interest.end(), frontier.begin(), frontier.end());
       input.map = &snapshot;
     }
     ActiveView view;

@@ -77,6 +77,14 @@ using ViewCallback = std::function<void(const ActiveView&)>;
                                              const ActiveScanOptions& options, const core::Progress& progress = {},
                                              const std::stop_token& stop = {}, const ViewCallback& onView = {});
 
+/// The unexplored canopy: a grid of `spacing` over the trellis plane's extent (widened by
+/// `margin`), keeping the samples that no past camera had in its frustum (0.2–1.5 m) and with no
+/// map point within `spacing`; each worth `weight`.
+[[nodiscard]] std::vector<planning::InterestPoint> frontierPoints(const planning::TrellisPlane& plane, const core::PointCloud& map,
+                                                                  const std::vector<core::Pose>& history,
+                                                                  const core::CameraIntrinsics& intrinsics, double spacing = 0.05,
+                                                                  double margin = 0.3, float weight = 0.5F);
+
 /// Points worth seeing next, from a segmentation of the map so far: each part's voxels weighted
 /// by its association entropy, and the unseen side of each apple (sphere samples with no map
 /// point near them) weighted by the apple's probability.
