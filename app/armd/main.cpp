@@ -23,15 +23,18 @@ std::stop_source& shutdownSource() {
   return source;
 }
 
-extern "C" void onSignal(int /*signal*/) { shutdownSource().request_stop(); }
+extern "C" void onSignal(int /*signal*/) {
+  shutdownSource().request_stop();
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace pomeseg;
-  CLI::App app{"pomeseg-armd: the arm controller server. Length-prefixed JSON over TCP (see docs/planning.md):\n"
-               "get_state, move (plan and execute to a camera pose or joints), stop, set_canopy, ping.",
-               "pomeseg-armd"};
+  CLI::App app{
+      "pomeseg-armd: the arm controller server. Length-prefixed JSON over TCP (see docs/planning.md):\n"
+      "get_state, move (plan and execute to a camera pose or joints), stop, set_canopy, ping.",
+      "pomeseg-armd"};
   app.set_version_flag("--version", std::string("pomeseg-armd ") + POMESEG_VERSION);
   std::string listen = "127.0.0.1:" + std::to_string(devices::kArmdDefaultPort);
   std::string tokenFile;
@@ -44,23 +47,36 @@ int main(int argc, char** argv) {
   double messageTimeout = 5.0;
   std::size_t maxMessage = devices::kArmdDefaultMaxMessage;
   bool quiet = false;
-  app.add_option("--listen", listen, "HOST:PORT to listen on (port 0: any free port, printed at start)")->capture_default_str();
+  app.add_option("--listen", listen, "HOST:PORT to listen on (port 0: any free port, printed at start)")
+      ->capture_default_str();
   app.add_option("--token-file", tokenFile, "Require this shared secret (the file's first line) in every request");
-  app.add_option("--backend", backend, "The arm: simulated (the simulated Sawyer)")->capture_default_str()->check(CLI::IsMember({"simulated"}));
-  app.add_option("--preset", preset, "Simulated backend: the scene whose trellis (posts, wires), floor and wall are obstacles")
+  app.add_option("--backend", backend, "The arm: simulated (the simulated Sawyer)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"simulated"}));
+  app.add_option("--preset", preset,
+                 "Simulated backend: the scene whose trellis (posts, wires), floor and wall are obstacles")
       ->capture_default_str();
   app.add_option("--seed", seed, "Simulated backend: the scene's seed")->capture_default_str();
-  app.add_option("--real-time", realTime, "Simulated backend: pace motion at this factor of real time (0: as fast as possible)")
+  app.add_option("--real-time", realTime,
+                 "Simulated backend: pace motion at this factor of real time (0: as fast as possible)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
-  app.add_option("--max-clients", maxClients, "Concurrent connections")->capture_default_str()->check(CLI::Range(1, 1024));
-  app.add_option("--idle-timeout", idleTimeout, "Close connections silent this long (s)")->capture_default_str()->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--max-clients", maxClients, "Concurrent connections")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--idle-timeout", idleTimeout, "Close connections silent this long (s)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 86400.0));
   app.add_option("--message-timeout", messageTimeout, "A started message must complete within this (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.05, 600.0));
-  app.add_option("--max-message", maxMessage, "Largest message (bytes)")->capture_default_str()->check(CLI::Range(1024, 1 << 30));
+  app.add_option("--max-message", maxMessage, "Largest message (bytes)")
+      ->capture_default_str()
+      ->check(CLI::Range(1024, 1 << 30));
   app.add_flag("--quiet", quiet, "No log lines on stderr");
-  app.failure_message([](const CLI::App* /*app*/, const CLI::Error& e) { return std::string("pomeseg-armd: ") + e.what() + " (see --help)\n"; });
+  app.failure_message([](const CLI::App* /*app*/, const CLI::Error& e) {
+    return std::string("pomeseg-armd: ") + e.what() + " (see --help)\n";
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,8 +97,9 @@ int main(int argc, char** argv) {
     const sim::SceneSpec spec = sim::loadPreset(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
     const sim::Scene scene = sim::generateScene(spec, seed);
     auto arm = std::make_shared<sim::SimulatedArm>();
-    auto controller = std::make_shared<devices::MotionService>(std::make_shared<devices::SimulatedArmBackend>(arm, realTime),
-                                                               sim::planningSceneOf(scene, {.trueCanopy = false}));
+    auto controller =
+        std::make_shared<devices::MotionService>(std::make_shared<devices::SimulatedArmBackend>(arm, realTime),
+                                                 sim::planningSceneOf(scene, {.trueCanopy = false}));
     devices::ArmdServer server(controller, options);
     if (!quiet) {
       server.setLog([](const std::string& line) { std::cerr << "pomeseg-armd: " << line << '\n'; });
@@ -90,13 +107,14 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::signal(SIGPIPE, SIG_IGN);
-    std::cout << "pomeseg-armd listening on " << endpoint.host << ":" << server.port() << " (" << controller->describe() << ", scene '"
-              << preset << "' seed " << seed << (options.token.empty() ? "" : ", token required") << ")" << std::endl;
+    std::cout << "pomeseg-armd listening on " << endpoint.host << ":" << server.port() << " (" << controller->describe()
+              << ", scene '" << preset << "' seed " << seed << (options.token.empty() ? "" : ", token required") << ")"
+              << std::endl;
     server.serve(shutdownSource().get_token());
     const devices::ArmdServerStats stats = server.stats();
     if (!quiet) {
-      std::cerr << "pomeseg-armd: stopped after " << stats.connections << " connections, " << stats.requests << " requests, "
-                << stats.rejected << " rejected, " << stats.dropped << " dropped\n";
+      std::cerr << "pomeseg-armd: stopped after " << stats.connections << " connections, " << stats.requests
+                << " requests, " << stats.rejected << " rejected, " << stats.dropped << " dropped\n";
     }
     return 0;
   } catch (const core::InputError& e) {

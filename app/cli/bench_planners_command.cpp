@@ -16,8 +16,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
-#include <memory>
 #include <map>
+#include <memory>
 #include <random>
 
 namespace pomeseg::cli {
@@ -67,7 +67,8 @@ int runPlannerBench(const PlannerBenchOptions& o) {
   sphere.candidates = std::max(60, 3 * o.targets);
   sphere.seed = o.seed;
   const robot::JointVector neutral = *robot::SawyerModel::namedPose("neutral");
-  const auto candidates = planning::viewCandidates(plane, sphere, body->model(), body->mount(), *context.checker, neutral);
+  const auto candidates =
+      planning::viewCandidates(plane, sphere, body->model(), body->mount(), *context.checker, neutral);
   std::vector<const planning::ViewCandidate*> reachable;
   for (const auto& c : candidates) {
     if (c.reachable) {
@@ -112,9 +113,11 @@ int runPlannerBench(const PlannerBenchOptions& o) {
                    {"canopy_voxels", planningScene.canopy.size()},
                    {"timeout_s", o.timeout}});
   } else {
-    std::printf("%s seed %llu: %d targets from %zu reachable of %zu candidates; the straight joint line is already valid for %zu\n",
-                o.preset.c_str(), static_cast<unsigned long long>(o.seed), o.targets, reachable.size(), candidates.size(),
-                straightValid);
+    std::printf(
+        "%s seed %llu: %d targets from %zu reachable of %zu candidates; the straight joint line is already valid for "
+        "%zu\n",
+        o.preset.c_str(), static_cast<unsigned long long>(o.seed), o.targets, reachable.size(), candidates.size(),
+        straightValid);
     std::printf("%-11s %9s %9s %9s %8s  %s\n", "planner", "mean s", "median s", "max s", "success", "traj. s (median)");
   }
   for (std::size_t p = 0; p < o.planners.size(); ++p) {
@@ -145,23 +148,25 @@ int runPlannerBench(const PlannerBenchOptions& o) {
     }
     const double rate = static_cast<double>(successes) / static_cast<double>(requests.size());
     if (o.json) {
-      printJsonLine({{"type", "planner"},
-                     {"planner", o.planners[p]},
-                     {"targets", requests.size()},
-                     {"successes", successes},
-                     {"success_rate", rate},
-                     {"mean_s", meanOf(times)},
-                     {"median_s", medianOf(times)},
-                     {"max_s", *std::max_element(times.begin(), times.end())},
-                     {"trajectory_median_s", medianOf(durations)},
-                     {"hard_targets", hardTimes.size()},
-                     {"hard_success_rate", hardTimes.empty() ? 1.0 : static_cast<double>(hardSuccesses) / hardTimes.size()},
-                     {"hard_mean_s", meanOf(hardTimes)},
-                     {"winners", winners},
-                     {"failures", failures}});
+      printJsonLine(
+          {{"type", "planner"},
+           {"planner", o.planners[p]},
+           {"targets", requests.size()},
+           {"successes", successes},
+           {"success_rate", rate},
+           {"mean_s", meanOf(times)},
+           {"median_s", medianOf(times)},
+           {"max_s", *std::max_element(times.begin(), times.end())},
+           {"trajectory_median_s", medianOf(durations)},
+           {"hard_targets", hardTimes.size()},
+           {"hard_success_rate", hardTimes.empty() ? 1.0 : static_cast<double>(hardSuccesses) / hardTimes.size()},
+           {"hard_mean_s", meanOf(hardTimes)},
+           {"winners", winners},
+           {"failures", failures}});
     } else {
-      std::printf("%-11s %9.3f %9.3f %9.3f %7.1f%%  %.2f    hard targets: %5.1f%% in %.3f s mean\n", o.planners[p].c_str(),
-                  meanOf(times), medianOf(times), *std::max_element(times.begin(), times.end()), 100.0 * rate, medianOf(durations),
+      std::printf("%-11s %9.3f %9.3f %9.3f %7.1f%%  %.2f    hard targets: %5.1f%% in %.3f s mean\n",
+                  o.planners[p].c_str(), meanOf(times), medianOf(times), *std::max_element(times.begin(), times.end()),
+                  100.0 * rate, medianOf(durations),
                   hardTimes.empty() ? 100.0 : 100.0 * hardSuccesses / hardTimes.size(), meanOf(hardTimes));
       for (const auto& f : failures) {
         std::printf("            %s\n", f.c_str());
@@ -181,7 +186,9 @@ void addBenchPlannersCommand(CLI::App& bench, CommandAction& action) {
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--seed", o->seed, "Seed of the scene and the targets")->capture_default_str();
   cmd->add_option("--preset", o->preset, "Scene preset")->capture_default_str();
-  cmd->add_option("--timeout", o->timeout, "Computation budget per plan (s)")->capture_default_str()->check(CLI::Range(0.01, 600.0));
+  cmd->add_option("--timeout", o->timeout, "Computation budget per plan (s)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 600.0));
   cmd->add_option("--planners", o->planners, "Planners to compare")
       ->capture_default_str()
       ->check(CLI::IsMember(planning::plannerNames()));

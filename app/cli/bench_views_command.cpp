@@ -105,10 +105,15 @@ int runViewBench(const ViewBenchOptions& o) {
         for (std::size_t k = 0; k < found.size(); ++k) {
           mean.push_back(runs[k] > 0 ? found[k] / runs[k] : 0.0);
         }
-        printJsonLine({{"type", "summary"}, {"preset", preset}, {"selection", selection}, {"seeds", o.seeds}, {"apples", truths},
+        printJsonLine({{"type", "summary"},
+                       {"preset", preset},
+                       {"selection", selection},
+                       {"seeds", o.seeds},
+                       {"apples", truths},
                        {"mean_apples_found_by_views", mean}});
       } else {
-        std::printf("%-13s %-12s apples found (of %zu) after 1..%d views:", preset.c_str(), selection.c_str(), truths, o.views);
+        std::printf("%-13s %-12s apples found (of %zu) after 1..%d views:", preset.c_str(), selection.c_str(), truths,
+                    o.views);
         for (std::size_t k = 0; k < found.size(); ++k) {
           std::printf(" %5.1f", runs[k] > 0 ? found[k] / runs[k] : 0.0);
         }
@@ -123,14 +128,19 @@ int runViewBench(const ViewBenchOptions& o) {
 
 void addBenchViewsCommand(CLI::App& bench, CommandAction& action) {
   auto o = std::make_shared<ViewBenchOptions>();
-  CLI::App* cmd = bench.add_subcommand("views", "Apples found vs number of views for each next-view rule (active scans)");
+  CLI::App* cmd =
+      bench.add_subcommand("views", "Apples found vs number of views for each next-view rule (active scans)");
   cmd->add_option("--presets", o->presets, "Scene presets")->capture_default_str();
   cmd->add_option("--selections", o->selections, "Next-view rules")
       ->capture_default_str()
       ->check(CLI::IsMember({"farthest", "information"}));
   cmd->add_option("--views", o->views, "Views per scan")->capture_default_str()->check(CLI::Range(1, 20));
-  cmd->add_option("--seeds", o->seeds, "Scenes (seeds 1..N) per preset and rule")->capture_default_str()->check(CLI::Range(1, 100));
-  cmd->add_option("--sweeps", o->sweeps, "Gibbs sweeps of each segmentation")->capture_default_str()->check(CLI::Range(10, 10000));
+  cmd->add_option("--seeds", o->seeds, "Scenes (seeds 1..N) per preset and rule")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--sweeps", o->sweeps, "Gibbs sweeps of each segmentation")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 10000));
   cmd->add_flag("--json", o->json, "One JSON object per result line");
   cmd->callback([o, &action] { action = [o] { return runViewBench(*o); }; });
 }

@@ -4,19 +4,19 @@
 #include "app/cli/simulated_world.h"
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
+#include "engine/devices/armd_client.h"
+#include "engine/devices/motion_service.h"
 #include "engine/devices/session_camera.h"
+#include "engine/devices/simulated_camera.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/data_paths.h"
 #include "engine/io/json_file.h"
 #include "engine/perception/run_output.h"
 #include "engine/perception/scan_pipeline.h"
-#include "engine/segmentation/segmentation.h"
-#include "engine/devices/armd_client.h"
-#include "engine/devices/motion_service.h"
-#include "engine/devices/simulated_camera.h"
 #include "engine/planning/planner.h"
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/scan/active_scan.h"
+#include "engine/segmentation/segmentation.h"
 #include "engine/sim/planning_scene_builder.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/trellis_generator.h"
@@ -218,10 +218,18 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
                                                           simulation.noise.minRange, simulation.noise.maxRange);
     sim::writeSimulatedSession(session, o.saveSession);
   }
-  return {{"preset", name},       {"views", o.views},       {"views_captured", active.views.size()},
-          {"seed", o.seed},       {"selection", o.selection}, {"planner", o.planner},
-          {"armd", o.armd},       {"arm", controller.describe()}, {"moves", moves},
-          {"fk_error_mm", o.fkErrorMm}, {"fk_error_deg", o.fkErrorDeg}, {"warnings", active.warnings}};
+  return {{"preset", name},
+          {"views", o.views},
+          {"views_captured", active.views.size()},
+          {"seed", o.seed},
+          {"selection", o.selection},
+          {"planner", o.planner},
+          {"armd", o.armd},
+          {"arm", controller.describe()},
+          {"moves", moves},
+          {"fk_error_mm", o.fkErrorMm},
+          {"fk_error_deg", o.fkErrorDeg},
+          {"warnings", active.warnings}};
 }
 
 }  // namespace

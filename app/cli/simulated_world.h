@@ -1,4 +1,5 @@
-/// @brief SimulatedWorld: the orchard, SR300 and Sawyer of a preset for the CLI's active scans (in process or through pomeseg-armd).
+/// @brief SimulatedWorld: the orchard, SR300 and Sawyer of a preset for the CLI's active scans (in process or through
+/// pomeseg-armd).
 #pragma once
 
 #include "engine/devices/arm_backend.h"
@@ -30,8 +31,9 @@ struct SimulatedWorld {
 
 /// The preset's scene for `seed`, the simulated SR300 with the given FK error, and the arm: the
 /// in-process motion service on a simulated Sawyer, or an armd client when `armd` is set.
-inline SimulatedWorld makeSimulatedWorld(const std::string& preset, std::uint64_t seed, double fkErrorMm, double fkErrorDeg,
-                                         const std::string& armd = {}, const std::string& token = {}) {
+inline SimulatedWorld makeSimulatedWorld(const std::string& preset, std::uint64_t seed, double fkErrorMm,
+                                         double fkErrorDeg, const std::string& armd = {},
+                                         const std::string& token = {}) {
   SimulatedWorld w;
   w.spec = sim::loadPreset(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   w.simulation.seed = seed;
@@ -39,14 +41,16 @@ inline SimulatedWorld makeSimulatedWorld(const std::string& preset, std::uint64_
   w.scene = std::make_shared<const sim::Scene>(sim::generateScene(w.spec, seed));
   w.sensor = std::make_shared<const sim::Sr300Simulator>(w.scene, w.simulation.intrinsics, w.simulation.noise);
   if (armd.empty()) {
-    w.arm = std::make_unique<devices::MotionService>(std::make_shared<devices::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>()),
-                                                     sim::planningSceneOf(*w.scene, {.trueCanopy = false}));
+    w.arm = std::make_unique<devices::MotionService>(
+        std::make_shared<devices::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>()),
+        sim::planningSceneOf(*w.scene, {.trueCanopy = false}));
   } else {
     w.arm = std::make_unique<devices::ArmdClient>(devices::ArmdEndpoint::parse(armd, "--armd"), token);
   }
   devices::ArmController* controller = w.arm.get();
   w.camera = std::make_unique<devices::SimulatedCamera>(
-      w.sensor, [controller] { return controller->state().joints; }, robot::SawyerModel{}, w.simulation.mount, w.simulation.fkError, seed);
+      w.sensor, [controller] { return controller->state().joints; }, robot::SawyerModel{}, w.simulation.mount,
+      w.simulation.fkError, seed);
   return w;
 }
 

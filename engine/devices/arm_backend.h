@@ -21,7 +21,8 @@ class ArmBackend {
   /// Why the trajectory would be rejected before moving, or nullopt.
   [[nodiscard]] virtual std::optional<std::string> validate(const robot::JointTrajectory& trajectory) const = 0;
   /// Executes to the end, a stop request (decelerate, then "preempted") or a failure.
-  [[nodiscard]] virtual sim::ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) = 0;
+  [[nodiscard]] virtual sim::ExecutionResult execute(const robot::JointTrajectory& trajectory,
+                                                     const std::stop_token& stop) = 0;
   [[nodiscard]] virtual std::string describe() const = 0;
 };
 
@@ -39,7 +40,8 @@ class SimulatedArmBackend final : public ArmBackend {
     }
     return std::nullopt;
   }
-  [[nodiscard]] sim::ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) override {
+  [[nodiscard]] sim::ExecutionResult execute(const robot::JointTrajectory& trajectory,
+                                             const std::stop_token& stop) override {
     return arm_->execute(trajectory, stop, {}, realTimeFactor_);
   }
   [[nodiscard]] std::string describe() const override { return "simulated Sawyer"; }

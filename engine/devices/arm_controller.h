@@ -1,4 +1,5 @@
-/// @brief ArmController: what the scan asks of the arm (state, move the camera to a pose, stop), in process or through pomeseg-armd.
+/// @brief ArmController: what the scan asks of the arm (state, move the camera to a pose, stop), in process or through
+/// pomeseg-armd.
 #pragma once
 
 #include "engine/core/pose.h"
@@ -18,29 +19,29 @@ struct ArmState {
   robot::JointVector joints = robot::JointVector::Zero();
   core::Pose camera = core::Pose::Identity();  ///< camera optical frame in base, by forward kinematics
   bool moving = false;
-  std::string backend;                         ///< e.g. "simulated Sawyer"
+  std::string backend;  ///< e.g. "simulated Sawyer"
 };
 
 struct MoveRequest {
-  std::optional<core::Pose> camera;            ///< target camera pose, or
-  std::optional<robot::JointVector> joints;    ///< target joints (exactly one of the two)
+  std::optional<core::Pose> camera;          ///< target camera pose, or
+  std::optional<robot::JointVector> joints;  ///< target joints (exactly one of the two)
   std::string planner = "ranked+rrt";
-  double timeout = 2.0;                        ///< s of planning
-  double speedScale = 0.5;                     ///< of the velocity and acceleration limits (0, 1]
+  double timeout = 2.0;     ///< s of planning
+  double speedScale = 0.5;  ///< of the velocity and acceleration limits (0, 1]
 };
 
 /// Where a move ended: "request", "ik", "plan", "validate", "execute" or "done".
 struct MoveResult {
   bool success = false;
   std::string stage;
-  std::string reason;                          ///< empty on success
-  std::string planner;                         ///< the planner whose path was executed
+  std::string reason;   ///< empty on success
+  std::string planner;  ///< the planner whose path was executed
   std::vector<planning::PlannerAttempt> attempts;
   double ikMs = 0.0;
   double planMs = 0.0;
-  double timingMs = 0.0;                       ///< time parameterisation and validation
-  double executeSeconds = 0.0;                 ///< wall time of the execution
-  double trajectoryDuration = 0.0;             ///< s of motion
+  double timingMs = 0.0;            ///< time parameterisation and validation
+  double executeSeconds = 0.0;      ///< wall time of the execution
+  double trajectoryDuration = 0.0;  ///< s of motion
   std::size_t trajectoryPoints = 0;
   robot::JointVector finalJoints = robot::JointVector::Zero();
 };

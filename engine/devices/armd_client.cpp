@@ -9,7 +9,8 @@ namespace pomeseg::devices {
 ArmdClient::ArmdClient(ArmdEndpoint endpoint, std::string token, ArmdClientOptions options)
     : endpoint_(std::move(endpoint)), token_(std::move(token)), options_(options) {}
 
-nlohmann::json ArmdClient::exchange(TcpSocket& socket, const nlohmann::json& request, std::chrono::milliseconds timeout) const {
+nlohmann::json ArmdClient::exchange(TcpSocket& socket, const nlohmann::json& request,
+                                    std::chrono::milliseconds timeout) const {
   const std::string subject = "pomeseg-armd at " + endpoint_.text();
   if (!writeArmdMessage(socket, request.dump(), options_.replyTimeout)) {
     socket.close();
@@ -19,8 +20,9 @@ nlohmann::json ArmdClient::exchange(TcpSocket& socket, const nlohmann::json& req
   const FrameStatus status = readArmdMessage(socket, text, kArmdDefaultMaxMessage, timeout, timeout);
   if (status != FrameStatus::Ok) {
     socket.close();
-    throw core::InputError(subject, status == FrameStatus::IdleTimeout ? "no reply within " + std::to_string(timeout.count()) + " ms"
-                                                                       : "lost the connection (the server closed it or died)");
+    throw core::InputError(subject, status == FrameStatus::IdleTimeout
+                                        ? "no reply within " + std::to_string(timeout.count()) + " ms"
+                                        : "lost the connection (the server closed it or died)");
   }
   nlohmann::json reply;
   try {
@@ -56,7 +58,8 @@ ArmState ArmdClient::state() {
   r.command = ArmdCommand::GetState;
   const nlohmann::json reply = call(r, options_.replyTimeout);
   if (!reply["ok"].get<bool>()) {
-    throw core::InputError("pomeseg-armd at " + endpoint_.text(), reply.value("error", std::string("get_state failed")));
+    throw core::InputError("pomeseg-armd at " + endpoint_.text(),
+                           reply.value("error", std::string("get_state failed")));
   }
   try {
     return armStateFromJson(reply.at("state"));
@@ -107,7 +110,8 @@ void ArmdClient::setCanopy(const std::vector<Eigen::Vector3f>& centres, double v
   r.voxel = voxel;
   const nlohmann::json reply = call(r, options_.replyTimeout);
   if (!reply["ok"].get<bool>()) {
-    throw core::InputError("pomeseg-armd at " + endpoint_.text(), reply.value("error", std::string("set_canopy failed")));
+    throw core::InputError("pomeseg-armd at " + endpoint_.text(),
+                           reply.value("error", std::string("set_canopy failed")));
   }
 }
 

@@ -1,4 +1,5 @@
-/// @brief ArmdClient: the engine's ArmController speaking pomeseg-armd's protocol (reconnects on the next call after a lost connection).
+/// @brief ArmdClient: the engine's ArmController speaking pomeseg-armd's protocol (reconnects on the next call after a
+/// lost connection).
 #pragma once
 
 #include "engine/devices/arm_controller.h"
@@ -11,8 +12,8 @@ namespace pomeseg::devices {
 
 struct ArmdClientOptions {
   std::chrono::milliseconds connectTimeout{2000};
-  std::chrono::milliseconds replyTimeout{10000};      ///< state, stop, set_canopy
-  std::chrono::milliseconds moveReplyTimeout{300000}; ///< a move plans and executes before it answers
+  std::chrono::milliseconds replyTimeout{10000};       ///< state, stop, set_canopy
+  std::chrono::milliseconds moveReplyTimeout{300000};  ///< a move plans and executes before it answers
 };
 
 /// Threading: as ArmController. Requests share one connection under a mutex; stop() uses its own

@@ -23,7 +23,8 @@ double number(const json& j, const std::string& field, double lo, double hi) {
     throw ProtocolError("'" + field + "' must be finite");
   }
   if (v < lo || v > hi) {
-    throw ProtocolError("'" + field + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    throw ProtocolError("'" + field + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                        std::to_string(v));
   }
   return v;
 }
@@ -60,7 +61,8 @@ core::Pose poseFromJson(const json& j, const std::string& field) {
   const auto q = numbers<4>(j["orientation"], field + ".orientation", -1.001, 1.001);
   Eigen::Quaterniond quaternion(q[3], q[0], q[1], q[2]);
   if (std::abs(quaternion.norm() - 1.0) > 1e-3) {
-    throw ProtocolError("'" + field + ".orientation' must be a unit quaternion (norm " + std::to_string(quaternion.norm()) + ")");
+    throw ProtocolError("'" + field + ".orientation' must be a unit quaternion (norm " +
+                        std::to_string(quaternion.norm()) + ")");
   }
   quaternion.normalize();
   core::Pose pose = core::Pose::Identity();
@@ -96,11 +98,16 @@ robot::JointVector jointsFromJson(const json& j, const std::string& field) {
 
 const char* armdCommandName(ArmdCommand command) {
   switch (command) {
-    case ArmdCommand::Ping: return "ping";
-    case ArmdCommand::GetState: return "get_state";
-    case ArmdCommand::Move: return "move";
-    case ArmdCommand::Stop: return "stop";
-    case ArmdCommand::SetCanopy: return "set_canopy";
+    case ArmdCommand::Ping:
+      return "ping";
+    case ArmdCommand::GetState:
+      return "get_state";
+    case ArmdCommand::Move:
+      return "move";
+    case ArmdCommand::Stop:
+      return "stop";
+    case ArmdCommand::SetCanopy:
+      return "set_canopy";
   }
   return "?";
 }
@@ -232,7 +239,8 @@ json armdRequestJson(const ArmdRequest& r) {
 }
 
 json armStateJson(const ArmState& s) {
-  return {{"joints", jointsJson(s.joints)}, {"camera", poseJson(s.camera)}, {"moving", s.moving}, {"backend", s.backend}};
+  return {
+      {"joints", jointsJson(s.joints)}, {"camera", poseJson(s.camera)}, {"moving", s.moving}, {"backend", s.backend}};
 }
 
 ArmState armStateFromJson(const json& j) {
@@ -251,13 +259,18 @@ ArmState armStateFromJson(const json& j) {
 json moveResultJson(const MoveResult& r) {
   json attempts = json::array();
   for (const auto& a : r.attempts) {
-    attempts.push_back({{"planner", a.planner}, {"success", a.success}, {"cancelled", a.cancelled}, {"seconds", a.seconds}, {"reason", a.reason}});
+    attempts.push_back({{"planner", a.planner},
+                        {"success", a.success},
+                        {"cancelled", a.cancelled},
+                        {"seconds", a.seconds},
+                        {"reason", a.reason}});
   }
   return {{"stage", r.stage},
           {"reason", r.reason},
           {"planner", r.planner},
           {"attempts", attempts},
-          {"timings", {{"ik_ms", r.ikMs}, {"plan_ms", r.planMs}, {"timing_ms", r.timingMs}, {"execute_s", r.executeSeconds}}},
+          {"timings",
+           {{"ik_ms", r.ikMs}, {"plan_ms", r.planMs}, {"timing_ms", r.timingMs}, {"execute_s", r.executeSeconds}}},
           {"trajectory_s", r.trajectoryDuration},
           {"trajectory_points", r.trajectoryPoints},
           {"final_joints", jointsJson(r.finalJoints)}};
@@ -272,8 +285,9 @@ MoveResult moveResultFromJson(const json& j) {
     r.planner = j.value("planner", std::string());
     if (j.contains("attempts")) {
       for (const auto& a : j["attempts"]) {
-        r.attempts.push_back({a.at("planner").get<std::string>(), a.at("success").get<bool>(), a.at("cancelled").get<bool>(),
-                              a.at("seconds").get<double>(), a.at("reason").get<std::string>()});
+        r.attempts.push_back({a.at("planner").get<std::string>(), a.at("success").get<bool>(),
+                              a.at("cancelled").get<bool>(), a.at("seconds").get<double>(),
+                              a.at("reason").get<std::string>()});
       }
     }
     if (j.contains("timings")) {
@@ -294,8 +308,8 @@ MoveResult moveResultFromJson(const json& j) {
   }
 }
 
-FrameStatus readArmdMessage(const TcpSocket& socket, std::string& out, std::size_t maxBytes, std::chrono::milliseconds idle,
-                            std::chrono::milliseconds messageTimeout) {
+FrameStatus readArmdMessage(const TcpSocket& socket, std::string& out, std::size_t maxBytes,
+                            std::chrono::milliseconds idle, std::chrono::milliseconds messageTimeout) {
   const IoStatus ready = socket.waitReadable(idle);
   if (ready == IoStatus::Timeout) {
     return FrameStatus::IdleTimeout;
@@ -315,7 +329,8 @@ FrameStatus readArmdMessage(const TcpSocket& socket, std::string& out, std::size
   if (s != IoStatus::Ok) {
     return FrameStatus::Error;
   }
-  const std::uint32_t length = (static_cast<std::uint32_t>(header[0]) << 24U) | (static_cast<std::uint32_t>(header[1]) << 16U) |
+  const std::uint32_t length = (static_cast<std::uint32_t>(header[0]) << 24U) |
+                               (static_cast<std::uint32_t>(header[1]) << 16U) |
                                (static_cast<std::uint32_t>(header[2]) << 8U) | static_cast<std::uint32_t>(header[3]);
   if (length > maxBytes) {
     return FrameStatus::TooLarge;
@@ -330,8 +345,8 @@ FrameStatus readArmdMessage(const TcpSocket& socket, std::string& out, std::size
 
 bool writeArmdMessage(const TcpSocket& socket, const std::string& json, std::chrono::milliseconds timeout) {
   const auto length = static_cast<std::uint32_t>(json.size());
-  const std::array<char, 4> header{static_cast<char>(length >> 24U), static_cast<char>(length >> 16U), static_cast<char>(length >> 8U),
-                                   static_cast<char>(length)};
+  const std::array<char, 4> header{static_cast<char>(length >> 24U), static_cast<char>(length >> 16U),
+                                   static_cast<char>(length >> 8U), static_cast<char>(length)};
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   return socket.writeAll(header.data(), header.size(), deadline) == IoStatus::Ok &&
          socket.writeAll(json.data(), json.size(), deadline) == IoStatus::Ok;
@@ -347,7 +362,8 @@ ArmdEndpoint ArmdEndpoint::parse(const std::string& text, const std::string& sub
     e.host = text.substr(0, colon);
   }
   const std::string port = text.substr(colon + 1);
-  if (port.empty() || port.size() > 5 || !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+  if (port.empty() || port.size() > 5 ||
+      !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     throw core::InputError(subject, "the port must be a number 0..65535, got '" + port + "'");
   }
   e.port = std::stoi(port);

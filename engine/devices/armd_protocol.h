@@ -1,4 +1,5 @@
-/// @brief The pomeseg-armd protocol: 4-byte big-endian length + JSON object per message; request parsing with full validation, reply encoding.
+/// @brief The pomeseg-armd protocol: 4-byte big-endian length + JSON object per message; request parsing with full
+/// validation, reply encoding.
 #pragma once
 
 #include "engine/devices/arm_controller.h"
@@ -31,7 +32,7 @@ struct ArmdRequest {
   ArmdCommand command = ArmdCommand::Ping;
   std::optional<std::int64_t> id;  ///< echoed in the reply
   std::string token;
-  MoveRequest move;                ///< Move
+  MoveRequest move;                     ///< Move
   std::vector<Eigen::Vector3f> canopy;  ///< SetCanopy
   double voxel = 0.03;
 };
@@ -53,7 +54,8 @@ struct ArmdRequest {
 enum class FrameStatus { Ok, Closed, IdleTimeout, Truncated, TooLarge, Error };
 [[nodiscard]] FrameStatus readArmdMessage(const TcpSocket& socket, std::string& out, std::size_t maxBytes,
                                           std::chrono::milliseconds idle, std::chrono::milliseconds messageTimeout);
-[[nodiscard]] bool writeArmdMessage(const TcpSocket& socket, const std::string& json, std::chrono::milliseconds timeout);
+[[nodiscard]] bool writeArmdMessage(const TcpSocket& socket, const std::string& json,
+                                    std::chrono::milliseconds timeout);
 
 /// HOST:PORT of an armd.
 struct ArmdEndpoint {

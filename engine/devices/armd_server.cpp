@@ -11,7 +11,8 @@ namespace {
 bool sameToken(const std::string& a, const std::string& b) {
   unsigned char diff = a.size() == b.size() ? 0 : 1;
   for (std::size_t i = 0; i < b.size(); ++i) {
-    diff |= static_cast<unsigned char>(static_cast<unsigned char>(i < a.size() ? a[i] : 0) ^ static_cast<unsigned char>(b[i]));
+    diff |= static_cast<unsigned char>(static_cast<unsigned char>(i < a.size() ? a[i] : 0) ^
+                                       static_cast<unsigned char>(b[i]));
   }
   return diff == 0;
 }
@@ -71,7 +72,8 @@ void ArmdServer::serve(const std::stop_token& stop) {
     ++stats_.connections;
     if (active_ >= options_.maxClients) {
       ++stats_.dropped;
-      (void)writeArmdMessage(client, errorReply("error", std::nullopt, "too many clients").dump(), std::chrono::milliseconds(500));
+      (void)writeArmdMessage(client, errorReply("error", std::nullopt, "too many clients").dump(),
+                             std::chrono::milliseconds(500));
       log("refused a client: too many clients");
       continue;
     }
@@ -121,7 +123,8 @@ nlohmann::json ArmdServer::handle(std::string_view text, bool& closeConnection) 
         const auto start = std::chrono::steady_clock::now();
         arm_->setCanopy(request.canopy, request.voxel);
         reply["voxels"] = request.canopy.size();
-        reply["timings"] = {{"scene_ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()}};
+        reply["timings"] = {
+            {"scene_ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()}};
         break;
       }
       case ArmdCommand::Move: {
@@ -152,7 +155,8 @@ void ArmdServer::serveClient(TcpSocket socket, const std::stop_token& stop) {
   const auto tick = std::chrono::milliseconds(200);
   auto idleSince = std::chrono::steady_clock::now();
   while (!stopping_ && !stop.stop_requested()) {
-    const FrameStatus status = readArmdMessage(socket, message, options_.maxMessageBytes, tick, options_.messageTimeout);
+    const FrameStatus status =
+        readArmdMessage(socket, message, options_.maxMessageBytes, tick, options_.messageTimeout);
     if (status == FrameStatus::IdleTimeout) {
       if (std::chrono::steady_clock::now() - idleSince > options_.idleTimeout) {
         log("closed an idle connection");
@@ -166,10 +170,11 @@ void ArmdServer::serveClient(TcpSocket socket, const std::stop_token& stop) {
       return;
     }
     if (status != FrameStatus::Ok) {
-      const std::string reason = status == FrameStatus::TooLarge ? "message larger than " + std::to_string(options_.maxMessageBytes) + " bytes"
-                                 : status == FrameStatus::Truncated ? "message not completed within " +
-                                                                          std::to_string(options_.messageTimeout.count()) + " ms"
-                                                                    : "connection error";
+      const std::string reason =
+          status == FrameStatus::TooLarge ? "message larger than " + std::to_string(options_.maxMessageBytes) + " bytes"
+          : status == FrameStatus::Truncated
+              ? "message not completed within " + std::to_string(options_.messageTimeout.count()) + " ms"
+              : "connection error";
       (void)writeArmdMessage(socket, errorReply("error", std::nullopt, reason).dump(), options_.writeTimeout);
       log("dropped a client: " + reason);
       const std::lock_guard lock(mutex_);

@@ -1,4 +1,5 @@
-/// @brief ArmdServer: pomeseg-armd's TCP front end — one thread per client, strict validation, size caps, timeouts, optional token.
+/// @brief ArmdServer: pomeseg-armd's TCP front end — one thread per client, strict validation, size caps, timeouts,
+/// optional token.
 #pragma once
 
 #include "engine/devices/arm_controller.h"

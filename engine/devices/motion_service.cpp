@@ -23,10 +23,12 @@ MoveResult failure(std::string stage, std::string reason, MoveResult result = {}
 
 }  // namespace
 
-MotionService::MotionService(std::shared_ptr<ArmBackend> backend, planning::PlanningScene fixedScene, MotionOptions options)
+MotionService::MotionService(std::shared_ptr<ArmBackend> backend, planning::PlanningScene fixedScene,
+                             MotionOptions options)
     : backend_(std::move(backend)), fixedScene_(std::move(fixedScene)), options_(std::move(options)) {
   body_ = std::make_shared<const planning::RobotBody>(backend_->model(), options_.mount);
-  context_ = std::make_shared<const planning::PlanningContext>(planning::makePlanningContext(fixedScene_, body_, options_.padding));
+  context_ = std::make_shared<const planning::PlanningContext>(
+      planning::makePlanningContext(fixedScene_, body_, options_.padding));
 }
 
 std::shared_ptr<const planning::PlanningContext> MotionService::context() const {
@@ -64,7 +66,8 @@ void MotionService::setCanopy(const std::vector<Eigen::Vector3f>& centres, doubl
     }
     scene.canopy.push_back(c);
   }
-  auto context = std::make_shared<const planning::PlanningContext>(planning::makePlanningContext(scene, body_, options_.padding));
+  auto context =
+      std::make_shared<const planning::PlanningContext>(planning::makePlanningContext(scene, body_, options_.padding));
   const std::lock_guard lock(contextMutex_);
   context_ = std::move(context);
 }
@@ -119,8 +122,8 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
     if (!request.camera->matrix().allFinite()) {
       return failure("request", "the camera pose must be finite");
     }
-    const robot::IkResult ik = planning::collisionFreeIk(model, *request.camera, options_.mount.handToCamera, *context->checker,
-                                                         {start}, 6, 1, combined.get_token());
+    const robot::IkResult ik = planning::collisionFreeIk(model, *request.camera, options_.mount.handToCamera,
+                                                         *context->checker, {start}, 6, 1, combined.get_token());
     result.ikMs = msSince(ikStart);
     if (!ik.success) {
       return failure("ik", "no inverse kinematics solution for the camera pose: " + ik.reason, result);
@@ -191,8 +194,10 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
   result.executeSeconds = msSince(executeStart) / 1000.0;
   result.finalJoints = executed.finalJoints;
   if (!executed.ok()) {
-    return failure("execute", std::string(sim::executionCodeName(executed.code)) + (executed.reason.empty() ? "" : ": " + executed.reason),
-                   result);
+    return failure(
+        "execute",
+        std::string(sim::executionCodeName(executed.code)) + (executed.reason.empty() ? "" : ": " + executed.reason),
+        result);
   }
   result.success = true;
   result.stage = "done";

@@ -1,4 +1,5 @@
-/// @brief MotionService: the in-process arm controller — IK, the chosen planner, time parameterisation, validation, execution on a backend.
+/// @brief MotionService: the in-process arm controller — IK, the chosen planner, time parameterisation, validation,
+/// execution on a backend.
 #pragma once
 
 #include "engine/devices/arm_backend.h"
@@ -15,9 +16,9 @@ namespace pomeseg::devices {
 
 struct MotionOptions {
   robot::CameraMount mount;
-  double padding = 0.01;                       ///< m, of the collision model
+  double padding = 0.01;  ///< m, of the collision model
   planning::TimeParameterizationOptions timing;
-  double maxTimeout = 60.0;                    ///< s: longer planning requests are refused
+  double maxTimeout = 60.0;  ///< s: longer planning requests are refused
 };
 
 /// Never executes a trajectory that fails validation: every sampled point within the joint

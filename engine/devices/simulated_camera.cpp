@@ -4,8 +4,9 @@
 
 namespace pomeseg::devices {
 
-SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::shared_ptr<const sim::SimulatedArm> arm,
-                                 robot::CameraMount mount, sim::FkError fkError, std::uint64_t seed)
+SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor,
+                                 std::shared_ptr<const sim::SimulatedArm> arm, robot::CameraMount mount,
+                                 sim::FkError fkError, std::uint64_t seed)
     : sensor_(std::move(sensor)),
       joints_([arm] { return arm->joints(); }),
       time_([arm] { return arm->time(); }),
@@ -14,8 +15,9 @@ SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sens
       fkError_(fkError),
       seed_(seed) {}
 
-SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::function<robot::JointVector()> joints,
-                                 robot::SawyerModel model, robot::CameraMount mount, sim::FkError fkError, std::uint64_t seed)
+SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor,
+                                 std::function<robot::JointVector()> joints, robot::SawyerModel model,
+                                 robot::CameraMount mount, sim::FkError fkError, std::uint64_t seed)
     : sensor_(std::move(sensor)),
       joints_(std::move(joints)),
       time_([] { return 0.0; }),
@@ -33,7 +35,8 @@ std::optional<RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop) {
   const robot::JointVector q = joints_();
   frame.stamp = time_();
   const core::Pose truth = robot::cameraPose(model_, q, mount_);
-  sim::RenderedFrame rendered = sensor_->render(truth, core::mix64(seed_ ^ (0x5A17ULL + static_cast<std::uint64_t>(next_))));
+  sim::RenderedFrame rendered =
+      sensor_->render(truth, core::mix64(seed_ ^ (0x5A17ULL + static_cast<std::uint64_t>(next_))));
   frame.color = std::move(rendered.color);
   frame.depth = std::move(rendered.depth);
   frame.labels = std::move(rendered.labels);
@@ -49,6 +52,8 @@ std::optional<RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop) {
   return frame;
 }
 
-std::string SimulatedCamera::describe() const { return "simulated SR300 on the simulated Sawyer ('" + sensor_->scene()->name + "')"; }
+std::string SimulatedCamera::describe() const {
+  return "simulated SR300 on the simulated Sawyer ('" + sensor_->scene()->name + "')";
+}
 
 }  // namespace pomeseg::devices

@@ -22,7 +22,8 @@ class SimulatedCamera final : public CameraSource {
   /// Where the joints come from when the arm is elsewhere (e.g. behind pomeseg-armd): `joints`
   /// is called once per grab and may throw core::InputError (lost connection).
   SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::function<robot::JointVector()> joints,
-                  robot::SawyerModel model = {}, robot::CameraMount mount = {}, sim::FkError fkError = {}, std::uint64_t seed = 1);
+                  robot::SawyerModel model = {}, robot::CameraMount mount = {}, sim::FkError fkError = {},
+                  std::uint64_t seed = 1);
 
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return sensor_->intrinsics(); }
   [[nodiscard]] std::optional<RgbdFrame> grab(const std::stop_token& stop) override;

@@ -1,4 +1,5 @@
-/// @brief TcpSocket: a small RAII wrapper of POSIX TCP sockets with deadlines (connect, listen, accept, exact reads and writes).
+/// @brief TcpSocket: a small RAII wrapper of POSIX TCP sockets with deadlines (connect, listen, accept, exact reads and
+/// writes).
 #pragma once
 
 #include <chrono>
@@ -32,7 +33,8 @@ class TcpSocket {
   [[nodiscard]] IoStatus readExact(char* data, std::size_t size, std::chrono::steady_clock::time_point deadline) const;
   /// Waits until data is readable (or the peer closed) up to `timeout`.
   [[nodiscard]] IoStatus waitReadable(std::chrono::milliseconds timeout) const;
-  [[nodiscard]] IoStatus writeAll(const char* data, std::size_t size, std::chrono::steady_clock::time_point deadline) const;
+  [[nodiscard]] IoStatus writeAll(const char* data, std::size_t size,
+                                  std::chrono::steady_clock::time_point deadline) const;
 
   [[nodiscard]] bool valid() const { return fd_ >= 0; }
   [[nodiscard]] int localPort() const;

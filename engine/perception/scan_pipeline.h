@@ -44,7 +44,7 @@ struct ViewReport {
 struct RegistrationSummary {
   std::size_t views = 0;
   std::size_t accepted = 0;
-  std::size_t evaluated = 0;  ///< views with a true pose
+  std::size_t evaluated = 0;           ///< views with a true pose
   core::PoseDifference medianPrior;    ///< arm pose vs truth
   core::PoseDifference medianFinal;    ///< pipeline pose vs truth
   core::PoseDifference medianAligned;  ///< after the best rigid alignment of the whole trajectory to the truth

@@ -32,7 +32,9 @@ ChompPlanner::ChompPlanner(PlanningContext context, ChompOptions options)
 
 PlanResult ChompPlanner::plan(const PlanRequest& request, const std::stop_token& stop) {
   const auto started = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   PlanResult result;
   result.planner = name();
   const int n = options_.waypoints;
@@ -97,8 +99,8 @@ PlanResult ChompPlanner::plan(const PlanRequest& request, const std::stop_token&
         if (value <= 0.0) {
           continue;
         }
-        const Eigen::Vector3d velocity =
-            0.5 * (clearances[static_cast<std::size_t>(i) + 1][s].centre - clearances[static_cast<std::size_t>(i) - 1][s].centre);
+        const Eigen::Vector3d velocity = 0.5 * (clearances[static_cast<std::size_t>(i) + 1][s].centre -
+                                                clearances[static_cast<std::size_t>(i) - 1][s].centre);
         const Eigen::Vector3d acceleration = clearances[static_cast<std::size_t>(i) + 1][s].centre - 2.0 * c.centre +
                                              clearances[static_cast<std::size_t>(i) - 1][s].centre;
         const double speed = std::max(velocity.norm(), 1e-3);
@@ -149,8 +151,9 @@ PlanResult ChompPlanner::plan(const PlanRequest& request, const std::stop_token&
         int worst = -1;
         double violation = 0.0;
         for (int i = 0; i < n; ++i) {
-          const double v = xi(i, j) < lower[j] + 1e-3 ? xi(i, j) - (lower[j] + 1e-3)
-                                                      : (xi(i, j) > upper[j] - 1e-3 ? xi(i, j) - (upper[j] - 1e-3) : 0.0);
+          const double v = xi(i, j) < lower[j] + 1e-3
+                               ? xi(i, j) - (lower[j] + 1e-3)
+                               : (xi(i, j) > upper[j] - 1e-3 ? xi(i, j) - (upper[j] - 1e-3) : 0.0);
           if (std::abs(v) > std::abs(violation)) {
             violation = v;
             worst = i;

@@ -6,7 +6,7 @@
 namespace pomeseg::planning {
 
 struct ChompOptions {
-  int waypoints = 30;             ///< free waypoints between start and goal
+  int waypoints = 30;  ///< free waypoints between start and goal
   int maxIterations = 200;
   int iterationsAfterCollisionFree = 5;
   double smoothnessWeight = 0.1;  ///< pull towards the smoothest (straight) trajectory per iteration

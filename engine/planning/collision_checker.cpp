@@ -26,7 +26,8 @@ std::shared_ptr<fcl::CollisionGeometryd> geometryOf(const robot::CollisionShape&
 }
 
 const char* linkName(int link) {
-  static const char* names[] = {"base", "right_l0", "right_l1", "right_l2", "right_l3", "right_l4", "right_l5", "right_l6", "right_hand"};
+  static const char* names[] = {"base",     "right_l0", "right_l1", "right_l2",  "right_l3",
+                                "right_l4", "right_l5", "right_l6", "right_hand"};
   return link >= 0 && link < kBodyLinks ? names[link] : "?";
 }
 
@@ -97,15 +98,22 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const RobotBody> body, const 
 CollisionChecker::~CollisionChecker() = default;
 
 CollisionChecker::CollisionChecker(const CollisionChecker& other)
-    : body_(other.body_), environment_(other.environment_), robot_(std::make_unique<RobotObjects>()), padding_(other.padding_) {
+    : body_(other.body_),
+      environment_(other.environment_),
+      robot_(std::make_unique<RobotObjects>()),
+      padding_(other.padding_) {
   for (const auto& s : body_->shapes()) {
     robot_->objects.push_back(std::make_unique<CollisionObject>(geometryOf(s.shape, padding_)));
   }
 }
 
-std::size_t CollisionChecker::environmentObjects() const { return environment_->objects.size(); }
+std::size_t CollisionChecker::environmentObjects() const {
+  return environment_->objects.size();
+}
 
-bool CollisionChecker::inCollision(const robot::JointVector& q) const { return check(q).collision; }
+bool CollisionChecker::inCollision(const robot::JointVector& q) const {
+  return check(q).collision;
+}
 
 CollisionReport CollisionChecker::check(const robot::JointVector& q) const {
   const auto poses = body_->linkPoses(q);
@@ -143,7 +151,8 @@ CollisionReport CollisionChecker::check(const robot::JointVector& q) const {
   return {};
 }
 
-CollisionReport CollisionChecker::checkSegment(const robot::JointVector& a, const robot::JointVector& b, double resolution) const {
+CollisionReport CollisionChecker::checkSegment(const robot::JointVector& a, const robot::JointVector& b,
+                                               double resolution) const {
   const double span = (b - a).cwiseAbs().maxCoeff();
   const int steps = std::max(1, static_cast<int>(std::ceil(span / std::max(resolution, 1e-6))));
   for (int k = 0; k <= steps; ++k) {

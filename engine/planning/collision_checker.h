@@ -33,7 +33,8 @@ class CollisionChecker {
   [[nodiscard]] CollisionReport check(const robot::JointVector& q) const;
   /// Joint limits and collisions along the straight joint-space segment a → b, checked every
   /// `resolution` rad of the largest joint motion.
-  [[nodiscard]] CollisionReport checkSegment(const robot::JointVector& a, const robot::JointVector& b, double resolution = 0.01) const;
+  [[nodiscard]] CollisionReport checkSegment(const robot::JointVector& a, const robot::JointVector& b,
+                                             double resolution = 0.01) const;
   /// A whole path (limits at every waypoint, collisions densely between them).
   [[nodiscard]] CollisionReport checkPath(const std::vector<robot::JointVector>& path, double resolution = 0.01) const;
 

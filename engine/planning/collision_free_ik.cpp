@@ -2,9 +2,10 @@
 
 namespace pomeseg::planning {
 
-robot::IkResult collisionFreeIk(const robot::SawyerModel& model, const Eigen::Isometry3d& target, const Eigen::Isometry3d& handToTool,
-                                const CollisionChecker& checker, const std::vector<robot::JointVector>& seeds, int attempts,
-                                std::uint64_t rngSeed, const std::stop_token& stop) {
+robot::IkResult collisionFreeIk(const robot::SawyerModel& model, const Eigen::Isometry3d& target,
+                                const Eigen::Isometry3d& handToTool, const CollisionChecker& checker,
+                                const std::vector<robot::JointVector>& seeds, int attempts, std::uint64_t rngSeed,
+                                const std::stop_token& stop) {
   robot::IkResult last;
   std::vector<robot::JointVector> tried = seeds;
   for (int attempt = 0; attempt < attempts && !stop.stop_requested(); ++attempt) {

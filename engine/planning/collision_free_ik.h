@@ -1,4 +1,5 @@
-/// @brief collisionFreeIk: inverse kinematics for a camera pose whose posture is also collision-free (retries other seeds).
+/// @brief collisionFreeIk: inverse kinematics for a camera pose whose posture is also collision-free (retries other
+/// seeds).
 #pragma once
 
 #include "engine/planning/collision_checker.h"

@@ -55,7 +55,8 @@ DistanceField::DistanceField(const PlanningScene& scene, DistanceFieldOptions op
   const std::size_t total = static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z();
   const auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * dims_.y() + j) * dims_.x() + i; };
   const auto centre = [&](int i, int j, int k) {
-    return Eigen::Vector3d(options_.min.x() + (i + 0.5) * h, options_.min.y() + (j + 0.5) * h, options_.min.z() + (k + 0.5) * h);
+    return Eigen::Vector3d(options_.min.x() + (i + 0.5) * h, options_.min.y() + (j + 0.5) * h,
+                           options_.min.z() + (k + 0.5) * h);
   };
 
   // Canopy voxels: squared distance transform of an occupancy grid, in cells.
@@ -63,7 +64,8 @@ DistanceField::DistanceField(const PlanningScene& scene, DistanceFieldOptions op
   bool anyCanopy = false;
   for (const auto& v : scene.canopy) {
     const Eigen::Vector3d c = ((v.cast<double>() - options_.min) / h);
-    const Eigen::Vector3i cellIndex(static_cast<int>(std::floor(c.x())), static_cast<int>(std::floor(c.y())), static_cast<int>(std::floor(c.z())));
+    const Eigen::Vector3i cellIndex(static_cast<int>(std::floor(c.x())), static_cast<int>(std::floor(c.y())),
+                                    static_cast<int>(std::floor(c.z())));
     if ((cellIndex.array() < 0).any() || (cellIndex.array() >= dims_.array()).any()) {
       continue;
     }
@@ -152,10 +154,10 @@ double DistanceField::distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradie
   const double c1 = c01 + fy * (c11 - c01);
   const double value = c0 + fz * (c1 - c0);
   if (gradient != nullptr) {
-    const double dx = (1 - fy) * (1 - fz) * (c100 - c000) + fy * (1 - fz) * (c110 - c010) + (1 - fy) * fz * (c101 - c001) +
-                      fy * fz * (c111 - c011);
-    const double dy = (1 - fx) * (1 - fz) * (c010 - c000) + fx * (1 - fz) * (c110 - c100) + (1 - fx) * fz * (c011 - c001) +
-                      fx * fz * (c111 - c101);
+    const double dx = (1 - fy) * (1 - fz) * (c100 - c000) + fy * (1 - fz) * (c110 - c010) +
+                      (1 - fy) * fz * (c101 - c001) + fy * fz * (c111 - c011);
+    const double dy = (1 - fx) * (1 - fz) * (c010 - c000) + fx * (1 - fz) * (c110 - c100) +
+                      (1 - fx) * fz * (c011 - c001) + fx * fz * (c111 - c101);
     const double dz = c1 - c0;
     *gradient = Eigen::Vector3d(dx, dy, dz) / h;
     if (outside > 0.0) {

@@ -12,8 +12,8 @@ namespace pomeseg::planning {
 struct DistanceFieldOptions {
   Eigen::Vector3d min{-0.6, -1.2, -0.95};  ///< m, in base: the arm's reach and some margin
   Eigen::Vector3d max{1.5, 1.2, 1.4};
-  double resolution = 0.025;               ///< m per cell
-  double maxDistance = 0.5;                ///< distances are clamped here (beyond, nothing matters)
+  double resolution = 0.025;  ///< m per cell
+  double maxDistance = 0.5;   ///< distances are clamped here (beyond, nothing matters)
 };
 
 /// Distance to the nearest obstacle (primitives exactly, canopy voxels by a Euclidean distance

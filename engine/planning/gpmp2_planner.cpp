@@ -43,7 +43,9 @@ Gpmp2Planner::Gpmp2Planner(PlanningContext context, Gpmp2Options options)
 
 PlanResult Gpmp2Planner::plan(const PlanRequest& request, const std::stop_token& stop) {
   const auto started = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   PlanResult result;
   result.planner = name();
   const int intervals = std::max(2, options_.supportIntervals);
@@ -75,7 +77,8 @@ PlanResult Gpmp2Planner::plan(const PlanRequest& request, const std::stop_token&
   const robot::JointVector averageVelocity = (request.goal - request.start) / options_.totalTime;
   Eigen::VectorXd x(n);
   for (int i = 1; i <= free; ++i) {
-    x.segment<kS>(static_cast<Eigen::Index>(i - 1) * kS) << request.start + (request.goal - request.start) * i / intervals,
+    x.segment<kS>(static_cast<Eigen::Index>(i - 1) * kS)
+        << request.start + (request.goal - request.start) * i / intervals,
         averageVelocity;
   }
   const auto state = [&](const Eigen::VectorXd& v, int i) -> State {
@@ -136,9 +139,10 @@ PlanResult Gpmp2Planner::plan(const PlanRequest& request, const std::stop_token&
         addRow((options_.epsilon - c.distance) / options_.obstacleSigma, row);
       }
     };
-    const Eigen::Matrix<double, kJ, kS> select = (Eigen::Matrix<double, kJ, kS>() << Eigen::Matrix<double, kJ, kJ>::Identity(),
-                                                  Eigen::Matrix<double, kJ, kJ>::Zero())
-                                                     .finished();
+    const Eigen::Matrix<double, kJ, kS> select =
+        (Eigen::Matrix<double, kJ, kS>() << Eigen::Matrix<double, kJ, kJ>::Identity(),
+         Eigen::Matrix<double, kJ, kJ>::Zero())
+            .finished();
     for (int i = 0; i < intervals; ++i) {
       if (i >= 1) {
         const State s = state(v, i);

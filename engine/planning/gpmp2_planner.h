@@ -1,4 +1,5 @@
-/// @brief Gpmp2Planner: Gaussian-process motion planning (Mukadam et al.): constant-velocity GP prior and obstacle hinge factors, solved by Levenberg–Marquardt.
+/// @brief Gpmp2Planner: Gaussian-process motion planning (Mukadam et al.): constant-velocity GP prior and obstacle
+/// hinge factors, solved by Levenberg–Marquardt.
 #pragma once
 
 #include "engine/planning/planner.h"
@@ -11,8 +12,8 @@ struct Gpmp2Options {
   int interpolation = 4;      ///< obstacle checks between support states (obs_check_inter)
   double epsilon = 0.1;       ///< m: hinge starts this far from obstacles
   double obstacleSigma = 0.02;
-  double qc = 1.0;            ///< the prior's power spectral density (Qc = qc·I)
-  double limitSigma = 0.01;   ///< joint-limit hinge factors
+  double qc = 1.0;           ///< the prior's power spectral density (Qc = qc·I)
+  double limitSigma = 0.01;  ///< joint-limit hinge factors
   int maxIterations = 50;
   double relativeThreshold = 1e-3;
 };

@@ -1,4 +1,5 @@
-/// @brief solveHingeQp: ADMM for a convex quadratic plus weighted hinge penalties inside a box (TrajOpt's convex subproblem).
+/// @brief solveHingeQp: ADMM for a convex quadratic plus weighted hinge penalties inside a box (TrajOpt's convex
+/// subproblem).
 #pragma once
 
 #include <Eigen/Core>
@@ -33,6 +34,7 @@ struct HingeQpSolution {
 /// ADMM with the splitting z₁ = Gx (hinge prox in closed form) and z₂ = x (box projection);
 /// the x-update's matrix P + ρ(GᵀG + I) is factorised once. Starts from `x0`.
 /// Threading: pure function.
-[[nodiscard]] HingeQpSolution solveHingeQp(const HingeQp& problem, const Eigen::VectorXd& x0, const HingeQpOptions& options = {});
+[[nodiscard]] HingeQpSolution solveHingeQp(const HingeQp& problem, const Eigen::VectorXd& x0,
+                                           const HingeQpOptions& options = {});
 
 }  // namespace pomeseg::planning

@@ -77,7 +77,8 @@ double ObstacleCost::minClearance(const robot::JointVector& q) {
   return best;
 }
 
-std::vector<robot::JointVector> straightLine(const robot::JointVector& start, const robot::JointVector& goal, int points) {
+std::vector<robot::JointVector> straightLine(const robot::JointVector& start, const robot::JointVector& goal,
+                                             int points) {
   std::vector<robot::JointVector> path;
   path.reserve(static_cast<std::size_t>(points));
   for (int i = 0; i < points; ++i) {

@@ -1,4 +1,5 @@
-/// @brief ObstacleCost: the body spheres' clearance in the distance field, with joint-space Jacobians, shared by the optimisers.
+/// @brief ObstacleCost: the body spheres' clearance in the distance field, with joint-space Jacobians, shared by the
+/// optimisers.
 #pragma once
 
 #include "engine/planning/distance_field.h"
@@ -45,6 +46,7 @@ class ObstacleCost {
 };
 
 /// The straight joint-space line start → goal with `points` waypoints (both ends included).
-[[nodiscard]] std::vector<robot::JointVector> straightLine(const robot::JointVector& start, const robot::JointVector& goal, int points);
+[[nodiscard]] std::vector<robot::JointVector> straightLine(const robot::JointVector& start,
+                                                           const robot::JointVector& goal, int points);
 
 }  // namespace pomeseg::planning

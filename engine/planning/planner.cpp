@@ -30,7 +30,8 @@ std::string pathProblem(const CollisionChecker& checker, const std::vector<robot
       return "the path has a non-finite joint value";
     }
   }
-  if ((path.front() - request.start).cwiseAbs().maxCoeff() > 1e-6 || (path.back() - request.goal).cwiseAbs().maxCoeff() > 1e-6) {
+  if ((path.front() - request.start).cwiseAbs().maxCoeff() > 1e-6 ||
+      (path.back() - request.goal).cwiseAbs().maxCoeff() > 1e-6) {
     return "the path does not join the start and the goal";
   }
   const CollisionReport report = checker.checkPath(path, resolution);

@@ -1,4 +1,5 @@
-/// @brief Planner: the common interface of the arm's path planners (optimisers, RRT-Connect, Ranked) and their value types.
+/// @brief Planner: the common interface of the arm's path planners (optimisers, RRT-Connect, Ranked) and their value
+/// types.
 #pragma once
 
 #include "engine/planning/collision_checker.h"

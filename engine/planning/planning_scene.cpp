@@ -62,11 +62,13 @@ void PlanningScene::addCanopy(const core::PointCloud& map, double voxel, double 
   canopyVoxel = voxel;
   std::unordered_set<std::uint64_t> seen;
   const auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-    return (static_cast<std::uint64_t>(x + (1 << 20)) & 0x1FFFFFULL) | ((static_cast<std::uint64_t>(y + (1 << 20)) & 0x1FFFFFULL) << 21U) |
+    return (static_cast<std::uint64_t>(x + (1 << 20)) & 0x1FFFFFULL) |
+           ((static_cast<std::uint64_t>(y + (1 << 20)) & 0x1FFFFFULL) << 21U) |
            ((static_cast<std::uint64_t>(z + (1 << 20)) & 0x1FFFFFULL) << 42U);
   };
   for (const auto& v : canopy) {
-    seen.insert(key(std::llround(v.x() / voxel - 0.5), std::llround(v.y() / voxel - 0.5), std::llround(v.z() / voxel - 0.5)));
+    seen.insert(
+        key(std::llround(v.x() / voxel - 0.5), std::llround(v.y() / voxel - 0.5), std::llround(v.z() / voxel - 0.5)));
   }
   for (const auto& p : map.points) {
     if (!p.allFinite() || std::hypot(p.x(), p.y()) < keepOut) {
@@ -76,7 +78,8 @@ void PlanningScene::addCanopy(const core::PointCloud& map, double voxel, double 
     const auto iy = static_cast<std::int64_t>(std::floor(p.y() / voxel));
     const auto iz = static_cast<std::int64_t>(std::floor(p.z() / voxel));
     if (seen.insert(key(ix, iy, iz)).second) {
-      canopy.emplace_back(static_cast<float>((ix + 0.5) * voxel), static_cast<float>((iy + 0.5) * voxel), static_cast<float>((iz + 0.5) * voxel));
+      canopy.emplace_back(static_cast<float>((ix + 0.5) * voxel), static_cast<float>((iy + 0.5) * voxel),
+                          static_cast<float>((iz + 0.5) * voxel));
     }
   }
 }

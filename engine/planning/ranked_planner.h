@@ -1,4 +1,5 @@
-/// @brief RankedPlanner: TrajOpt, GPMP2 and CHOMP in parallel, first valid result wins; RRT-Connect only if all three fail.
+/// @brief RankedPlanner: TrajOpt, GPMP2 and CHOMP in parallel, first valid result wins; RRT-Connect only if all three
+/// fail.
 #pragma once
 
 #include "engine/planning/planner.h"

@@ -29,8 +29,8 @@ struct BodySphere {
 
 /// Where the SR300 module and its bracket sit: a box in the camera's optical frame.
 struct CameraBody {
-  Eigen::Vector3d size{0.14, 0.04, 0.05};  ///< x along the module, y, z along the optical axis
-  Eigen::Vector3d offset{0.0, 0.0, -0.02}; ///< box centre in the optical frame (behind the lens)
+  Eigen::Vector3d size{0.14, 0.04, 0.05};   ///< x along the module, y, z along the optical axis
+  Eigen::Vector3d offset{0.0, 0.0, -0.02};  ///< box centre in the optical frame (behind the lens)
 };
 
 /// Threading: immutable after construction; share freely.

@@ -64,9 +64,8 @@ PlanResult RrtConnectPlanner::plan(const PlanRequest& request, const std::stop_t
   }
   setup.setStartAndGoalStates(start, goal);
   const auto deadline = started + std::chrono::duration<double>(request.timeout);
-  const ompl::base::PlannerTerminationCondition condition([&] {
-    return stop.stop_requested() || std::chrono::steady_clock::now() >= deadline;
-  });
+  const ompl::base::PlannerTerminationCondition condition(
+      [&] { return stop.stop_requested() || std::chrono::steady_clock::now() >= deadline; });
   const ompl::base::PlannerStatus status = setup.solve(condition);
   if (status == ompl::base::PlannerStatus::EXACT_SOLUTION) {
     if (options_.simplify) {

@@ -6,10 +6,10 @@
 namespace pomeseg::planning {
 
 struct RrtConnectOptions {
-  double range = 0.0;               ///< rad; 0 = OMPL's default (0.2 × the space's extent)
-  double checkResolution = 0.01;    ///< rad between state checks along a motion
+  double range = 0.0;             ///< rad; 0 = OMPL's default (0.2 × the space's extent)
+  double checkResolution = 0.01;  ///< rad between state checks along a motion
   bool simplify = true;
-  std::uint64_t seed = 0;           ///< 0: OMPL's own seeding
+  std::uint64_t seed = 0;  ///< 0: OMPL's own seeding
 };
 
 /// Threading: see Planner.

@@ -1,4 +1,5 @@
-/// @brief timeParameterize: time-optimal timing of a joint path within velocity and acceleration limits (phase-plane integration, as MoveIt's TOTG).
+/// @brief timeParameterize: time-optimal timing of a joint path within velocity and acceleration limits (phase-plane
+/// integration, as MoveIt's TOTG).
 #pragma once
 
 #include "engine/robot/joint_trajectory.h"
@@ -23,7 +24,8 @@ struct TimeParameterizationOptions {
 /// is the last waypoint, at rest. Throws core::InputError for an empty or non-finite path.
 ///
 /// Threading: pure function.
-[[nodiscard]] robot::JointTrajectory timeParameterize(const robot::SawyerModel& model, const std::vector<robot::JointVector>& path,
+[[nodiscard]] robot::JointTrajectory timeParameterize(const robot::SawyerModel& model,
+                                                      const std::vector<robot::JointVector>& path,
                                                       const TimeParameterizationOptions& options = {});
 
 /// Largest |velocity| / limit and |acceleration| / limit over a trajectory's points (for tests and reports).

@@ -14,8 +14,8 @@ constexpr int kJ = robot::kJoints;
 
 /// One linearised collision term: a point on the trajectory (a waypoint, or the midpoint of two).
 struct CollisionTerm {
-  int first = 0;   ///< free waypoint index (−1: fixed end)
-  int second = -1; ///< for midpoints: the other waypoint (−1: none)
+  int first = 0;    ///< free waypoint index (−1: fixed end)
+  int second = -1;  ///< for midpoints: the other waypoint (−1: none)
   double distance = 0.0;
   Eigen::Matrix<double, 1, kJ> gradient;
 };
@@ -27,7 +27,9 @@ TrajOptPlanner::TrajOptPlanner(PlanningContext context, TrajOptOptions options)
 
 PlanResult TrajOptPlanner::plan(const PlanRequest& request, const std::stop_token& stop) {
   const auto started = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   PlanResult result;
   result.planner = name();
   const int steps = std::max(3, options_.steps);

@@ -1,4 +1,5 @@
-/// @brief TrajOptPlanner: sequential convex optimisation with a trust region and hinge collision penalties (Schulman et al.).
+/// @brief TrajOptPlanner: sequential convex optimisation with a trust region and hinge collision penalties (Schulman et
+/// al.).
 #pragma once
 
 #include "engine/planning/planner.h"
@@ -6,14 +7,14 @@
 namespace pomeseg::planning {
 
 struct TrajOptOptions {
-  int steps = 20;                  ///< waypoints including both ends
+  int steps = 20;  ///< waypoints including both ends
   double collisionCoefficient = 20.0;
-  double safeDistance = 0.05;      ///< m: d_safe of the hinge |d_safe − sd|⁺
-  double linearisationMargin = 0.08; ///< m beyond d_safe within which a sphere's distance is linearised
-  double initialTrustRegion = 0.1; ///< rad
-  double initialPenalty = 10.0;    ///< μ₀
+  double safeDistance = 0.05;         ///< m: d_safe of the hinge |d_safe − sd|⁺
+  double linearisationMargin = 0.08;  ///< m beyond d_safe within which a sphere's distance is linearised
+  double initialTrustRegion = 0.1;    ///< rad
+  double initialPenalty = 10.0;       ///< μ₀
   int penaltyIncreases = 5;
-  int maxIterations = 50;          ///< per penalty round
+  int maxIterations = 50;  ///< per penalty round
   double improveRatioThreshold = 0.25;
   double minTrustRegion = 1e-4;
   double minApproxImprovement = 1e-4;

@@ -92,19 +92,22 @@ std::optional<TrellisPlane> fitTrellisPlane(const core::PointCloud& cloud, const
   return plane;
 }
 
-std::vector<ViewCandidate> viewCandidates(const TrellisPlane& plane, const ViewSphereOptions& options, const robot::SawyerModel& model,
-                                          const robot::CameraMount& mount, const CollisionChecker& checker,
-                                          const robot::JointVector& seed, const std::stop_token& stop) {
+std::vector<ViewCandidate> viewCandidates(const TrellisPlane& plane, const ViewSphereOptions& options,
+                                          const robot::SawyerModel& model, const robot::CameraMount& mount,
+                                          const CollisionChecker& checker, const robot::JointVector& seed,
+                                          const std::stop_token& stop) {
   const Eigen::Vector3d normal = plane.normal.normalized();
   // The middle of the patch on the canopy plane, at the requested height.
-  const double z = std::clamp(options.centreZ, std::min(plane.extentZ.x(), plane.extentZ.y()), std::max(plane.extentZ.x(), plane.extentZ.y()));
+  const double z = std::clamp(options.centreZ, std::min(plane.extentZ.x(), plane.extentZ.y()),
+                              std::max(plane.extentZ.x(), plane.extentZ.y()));
   Eigen::Vector3d middle = plane.point;
   middle.z() = z;
   const Eigen::Vector3d centre = middle - normal * (options.radius - options.standoff);
   std::mt19937_64 rng(options.seed);
   std::uniform_real_distribution<double> jitter(-0.5, 0.5);
   const int count = std::max(1, options.candidates);
-  const int cols = std::max(1, static_cast<int>(std::round(std::sqrt(count * options.azimuthDeg / std::max(1.0, options.elevationDeg)))));
+  const int cols = std::max(
+      1, static_cast<int>(std::round(std::sqrt(count * options.azimuthDeg / std::max(1.0, options.elevationDeg)))));
   const int rows = std::max(1, (count + cols - 1) / cols);
   std::vector<ViewCandidate> out;
   const double heading = std::atan2(normal.y(), normal.x());
@@ -117,7 +120,8 @@ std::vector<ViewCandidate> viewCandidates(const TrellisPlane& plane, const ViewS
       const double fe = rows == 1 ? 0.0 : -1.0 + 2.0 * (r + 0.5 + 0.8 * jitter(rng)) / rows;
       const double azimuth = heading + fa * options.azimuthDeg * kDeg;
       const double elevation = fe * options.elevationDeg * kDeg;
-      const Eigen::Vector3d direction(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      const Eigen::Vector3d direction(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                                      std::sin(elevation));
       ViewCandidate v;
       const Eigen::Vector3d eye = centre + options.radius * direction;
       v.camera = core::lookAt(eye, centre, Eigen::Vector3d::UnitZ());
@@ -128,7 +132,8 @@ std::vector<ViewCandidate> viewCandidates(const TrellisPlane& plane, const ViewS
       robot::IkResult solution;
       for (const double roll : {0.0, std::numbers::pi}) {
         const core::Pose rolled = v.camera * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ());
-        solution = collisionFreeIk(model, rolled, mount.handToCamera, checker, {seed}, 3, options.seed * 1000 + out.size(), stop);
+        solution = collisionFreeIk(model, rolled, mount.handToCamera, checker, {seed}, 3,
+                                   options.seed * 1000 + out.size(), stop);
         if (solution.success) {
           v.camera = rolled;
           break;
@@ -156,7 +161,9 @@ std::optional<ViewSelection> viewSelectionFromName(const std::string& name) {
   return std::nullopt;
 }
 
-const char* viewSelectionName(ViewSelection mode) { return mode == ViewSelection::Farthest ? "farthest" : "information"; }
+const char* viewSelectionName(ViewSelection mode) {
+  return mode == ViewSelection::Farthest ? "farthest" : "information";
+}
 
 double poseDistance(const core::Pose& a, const core::Pose& b) {
   const double translation = (a.translation() - b.translation()).norm();
@@ -234,7 +241,8 @@ double visibleInterest(const core::Pose& camera, const SelectionInput& input) {
 
 }  // namespace
 
-std::optional<std::size_t> selectView(std::vector<ViewCandidate>& candidates, ViewSelection mode, const SelectionInput& input) {
+std::optional<std::size_t> selectView(std::vector<ViewCandidate>& candidates, ViewSelection mode,
+                                      const SelectionInput& input) {
   std::optional<std::size_t> best;
   std::vector<double> far(candidates.size(), 0.0);
   double farMax = 1e-9;
@@ -260,8 +268,9 @@ std::optional<std::size_t> selectView(std::vector<ViewCandidate>& candidates, Vi
       c.score = 0.0;
       continue;
     }
-    c.score = mode == ViewSelection::Farthest ? far[i]
-                                              : (1.0 - input.explorationWeight) * info[i] / infoMax + input.explorationWeight * far[i] / farMax;
+    c.score = mode == ViewSelection::Farthest
+                  ? far[i]
+                  : (1.0 - input.explorationWeight) * info[i] / infoMax + input.explorationWeight * far[i] / farMax;
     if (!best || c.score > candidates[*best].score) {
       best = i;
     }

@@ -1,4 +1,5 @@
-/// @brief Next-best-view selection: the trellis plane by RANSAC, candidate camera poses on a sphere patch, and the farthest / information selection rules.
+/// @brief Next-best-view selection: the trellis plane by RANSAC, candidate camera poses on a sphere patch, and the
+/// farthest / information selection rules.
 #pragma once
 
 #include "engine/core/intrinsics.h"
@@ -16,12 +17,12 @@ namespace pomeseg::planning {
 
 /// The trellis (canopy) plane fitted to a snapshot: a vertical plane facing the robot.
 struct TrellisPlane {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< centroid of the inliers
-  Eigen::Vector3d normal = -Eigen::Vector3d::UnitX(); ///< unit, horizontal, towards the robot
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();     ///< centroid of the inliers
+  Eigen::Vector3d normal = -Eigen::Vector3d::UnitX();  ///< unit, horizontal, towards the robot
   double vineAngleDeg = 0.0;  ///< the row's direction relative to the arm's y axis (0: square to the arm)
   std::size_t inliers = 0;
-  Eigen::Vector2d extentZ{0.0, 0.0};  ///< inlier heights (5th, 95th percentile)
-  Eigen::Vector2d extentAlong{0.0, 0.0}; ///< inlier positions along the row (5th, 95th percentile)
+  Eigen::Vector2d extentZ{0.0, 0.0};      ///< inlier heights (5th, 95th percentile)
+  Eigen::Vector2d extentAlong{0.0, 0.0};  ///< inlier positions along the row (5th, 95th percentile)
 };
 
 struct PlaneFitOptions {
@@ -33,17 +34,18 @@ struct PlaneFitOptions {
 
 /// RANSAC (PCL, plane parallel to z) on the points of a snapshot; nullopt when no vertical plane
 /// with enough inliers exists (nothing in front of the camera, a floor-only view).
-[[nodiscard]] std::optional<TrellisPlane> fitTrellisPlane(const core::PointCloud& cloud, const PlaneFitOptions& options = {});
+[[nodiscard]] std::optional<TrellisPlane> fitTrellisPlane(const core::PointCloud& cloud,
+                                                          const PlaneFitOptions& options = {});
 
 /// Where candidates lie: a sphere patch around a centre behind the trellis; at the patch's
 /// middle the camera is `standoff` in front of the canopy, looking at the centre.
 struct ViewSphereOptions {
-  double standoff = 0.45;       ///< m to the canopy plane (SR300: 0.2–1.5 m)
-  double radius = 1.1;          ///< m
-  double azimuthDeg = 30.0;     ///< half-range about the plane normal
-  double elevationDeg = 25.0;   ///< half-range
-  double centreZ = 0.35;        ///< m: height of the patch's middle (clamped into the canopy's extent)
-  int candidates = 60;          ///< poses sampled on the patch
+  double standoff = 0.45;      ///< m to the canopy plane (SR300: 0.2–1.5 m)
+  double radius = 1.1;         ///< m
+  double azimuthDeg = 30.0;    ///< half-range about the plane normal
+  double elevationDeg = 25.0;  ///< half-range
+  double centreZ = 0.35;       ///< m: height of the patch's middle (clamped into the canopy's extent)
+  int candidates = 60;         ///< poses sampled on the patch
   std::uint64_t seed = 1;
 };
 
@@ -60,7 +62,8 @@ struct ViewCandidate {
 /// `seed` (joint limits) and the collision checker. Threading: pure apart from `checker`, which
 /// must not be used concurrently.
 [[nodiscard]] std::vector<ViewCandidate> viewCandidates(const TrellisPlane& plane, const ViewSphereOptions& options,
-                                                        const robot::SawyerModel& model, const robot::CameraMount& mount,
+                                                        const robot::SawyerModel& model,
+                                                        const robot::CameraMount& mount,
                                                         const CollisionChecker& checker, const robot::JointVector& seed,
                                                         const std::stop_token& stop = {});
 
@@ -77,9 +80,9 @@ enum class ViewSelection { Farthest, Information };
 [[nodiscard]] const char* viewSelectionName(ViewSelection mode);
 
 struct SelectionInput {
-  std::vector<core::Pose> history;          ///< past camera poses
-  const core::PointCloud* map = nullptr;    ///< occluders (information mode)
-  std::vector<InterestPoint> interest;      ///< information mode
+  std::vector<core::Pose> history;        ///< past camera poses
+  const core::PointCloud* map = nullptr;  ///< occluders (information mode)
+  std::vector<InterestPoint> interest;    ///< information mode
   core::CameraIntrinsics intrinsics = core::sr300Intrinsics();
   double minRange = 0.2;
   double maxRange = 1.5;

@@ -28,7 +28,8 @@ std::vector<planning::InterestPoint> interestPoints(const perception::PipelineRe
     if (entropy[i] <= 1e-3) {
       continue;
     }
-    const float weight = static_cast<float>(entropy[i]) / static_cast<float>(std::max<std::size_t>(1, part.voxels.size()));
+    const float weight =
+        static_cast<float>(entropy[i]) / static_cast<float>(std::max<std::size_t>(1, part.voxels.size()));
     for (const auto& v : part.voxels) {
       out.push_back({v, Eigen::Vector3f::Zero(), weight * 10.0F});
     }
@@ -54,8 +55,9 @@ std::vector<planning::InterestPoint> interestPoints(const perception::PipelineRe
 }
 
 std::vector<planning::InterestPoint> frontierPoints(const planning::TrellisPlane& plane, const core::PointCloud& map,
-                                                   const std::vector<core::Pose>& history, const core::CameraIntrinsics& intrinsics,
-                                                   double spacing, double margin, float weight) {
+                                                    const std::vector<core::Pose>& history,
+                                                    const core::CameraIntrinsics& intrinsics, double spacing,
+                                                    double margin, float weight) {
   const auto seenBefore = [&](const Eigen::Vector3d& p) {
     for (const auto& camera : history) {
       const Eigen::Vector3d pc = camera.inverse() * p;
@@ -92,8 +94,9 @@ std::vector<planning::InterestPoint> frontierPoints(const planning::TrellisPlane
   return out;
 }
 
-ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmController& arm, const ActiveScanOptions& options,
-                               const core::Progress& progress, const std::stop_token& stop, const ViewCallback& onView) {
+ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmController& arm,
+                               const ActiveScanOptions& options, const core::Progress& progress,
+                               const std::stop_token& stop, const ViewCallback& onView) {
   if (options.views < 1 || options.views > 200) {
     throw core::InputError("views", "must be 1..200, got " + std::to_string(options.views));
   }
@@ -140,7 +143,8 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       }
     }
     if (!first.move.success) {
-      throw core::InputError("start view", "the arm cannot reach the start view: " + first.move.stage + ": " + first.move.reason);
+      throw core::InputError("start view",
+                             "the arm cannot reach the start view: " + first.move.stage + ": " + first.move.reason);
     }
   }
   progress.report(0.02, "view 1");
@@ -190,7 +194,8 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
     ActiveView view;
     view.index = index;
     view.candidates = static_cast<int>(candidates.size());
-    view.reachable = static_cast<int>(std::count_if(candidates.begin(), candidates.end(), [](const auto& c) { return c.reachable; }));
+    view.reachable = static_cast<int>(
+        std::count_if(candidates.begin(), candidates.end(), [](const auto& c) { return c.reachable; }));
     bool moved = false;
     for (int attempt = 0; attempt < options.attemptsPerView && !moved; ++attempt) {
       const std::optional<std::size_t> pick = planning::selectView(candidates, options.selection, input);
@@ -211,14 +216,15 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       if (view.move.success) {
         moved = true;
       } else {
-        result.warnings.push_back("view " + std::to_string(index + 1) + ": candidate " + std::to_string(*pick) + " failed at " +
-                                  view.move.stage + ": " + view.move.reason);
+        result.warnings.push_back("view " + std::to_string(index + 1) + ": candidate " + std::to_string(*pick) +
+                                  " failed at " + view.move.stage + ": " + view.move.reason);
         candidates[*pick].reachable = false;
         candidates[*pick].why = view.move.reason;
       }
     }
     if (!moved) {
-      result.warnings.push_back("view " + std::to_string(index + 1) + ": no candidate could be reached; the scan ends with " +
+      result.warnings.push_back("view " + std::to_string(index + 1) +
+                                ": no candidate could be reached; the scan ends with " +
                                 std::to_string(result.views.size()) + " views");
       break;
     }

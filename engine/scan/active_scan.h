@@ -1,4 +1,5 @@
-/// @brief runActiveScan: the paper's scan loop — snapshot, trellis plane, next view, plan and move the arm, capture, repeat.
+/// @brief runActiveScan: the paper's scan loop — snapshot, trellis plane, next view, plan and move the arm, capture,
+/// repeat.
 #pragma once
 
 #include "engine/core/progress.h"
@@ -17,7 +18,7 @@
 namespace pomeseg::scan {
 
 struct ActiveScanOptions {
-  int views = 5;                          ///< frames to capture, the first at `startView`
+  int views = 5;  ///< frames to capture, the first at `startView`
   /// Where the first snapshot is taken (the camera facing the row, before anything is known of
   /// it); nullopt: where the arm is. Default: 0.42 m forward, 0.3 m up, looking along +x.
   std::optional<core::Pose> startView =
@@ -26,10 +27,10 @@ struct ActiveScanOptions {
   planning::ViewSphereOptions sphere;
   planning::PlaneFitOptions plane;
   std::string planner = "ranked+rrt";
-  double planTimeout = 2.0;               ///< s per move
+  double planTimeout = 2.0;  ///< s per move
   double speedScale = 0.5;
-  int attemptsPerView = 4;                ///< candidates tried (best first) before a view is given up
-  double canopyVoxel = 0.03;              ///< m: the map's points become planning obstacles at this size
+  int attemptsPerView = 4;    ///< candidates tried (best first) before a view is given up
+  double canopyVoxel = 0.03;  ///< m: the map's points become planning obstacles at this size
   perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
   /// Information mode: the quick segmentation between views that scores candidates.
   segmentation::SegmentationConfig interim = [] {
@@ -40,7 +41,7 @@ struct ActiveScanOptions {
     c.surfaces = false;
     return c;
   }();
-  bool keepFrames = false;                ///< keep the captured frames in the result (experiments)
+  bool keepFrames = false;  ///< keep the captured frames in the result (experiments)
 };
 
 /// One captured view and how the arm got there.
@@ -50,16 +51,16 @@ struct ActiveView {
   devices::MoveResult move;                    ///< empty stage for the first (no move)
   int candidates = 0;
   int reachable = 0;
-  int attempts = 0;                            ///< candidates tried for this view
-  double score = 0.0;                          ///< of the chosen candidate
+  int attempts = 0;    ///< candidates tried for this view
+  double score = 0.0;  ///< of the chosen candidate
   double selectionMs = 0.0;
 };
 
 struct ActiveScanResult {
   std::vector<ActiveView> views;
   std::optional<planning::TrellisPlane> plane;
-  perception::ScanPipeline pipeline;           ///< every view added; call finish()
-  std::vector<core::RgbdFrame> frames;         ///< with keepFrames
+  perception::ScanPipeline pipeline;    ///< every view added; call finish()
+  std::vector<core::RgbdFrame> frames;  ///< with keepFrames
   std::vector<std::string> warnings;
 };
 
@@ -80,10 +81,9 @@ using ViewCallback = std::function<void(const ActiveView&)>;
 /// The unexplored canopy: a grid of `spacing` over the trellis plane's extent (widened by
 /// `margin`), keeping the samples that no past camera had in its frustum (0.2–1.5 m) and with no
 /// map point within `spacing`; each worth `weight`.
-[[nodiscard]] std::vector<planning::InterestPoint> frontierPoints(const planning::TrellisPlane& plane, const core::PointCloud& map,
-                                                                  const std::vector<core::Pose>& history,
-                                                                  const core::CameraIntrinsics& intrinsics, double spacing = 0.05,
-                                                                  double margin = 0.3, float weight = 0.5F);
+[[nodiscard]] std::vector<planning::InterestPoint> frontierPoints(
+    const planning::TrellisPlane& plane, const core::PointCloud& map, const std::vector<core::Pose>& history,
+    const core::CameraIntrinsics& intrinsics, double spacing = 0.05, double margin = 0.3, float weight = 0.5F);
 
 /// Points worth seeing next, from a segmentation of the map so far: each part's voxels weighted
 /// by its association entropy, and the unseen side of each apple (sphere samples with no map

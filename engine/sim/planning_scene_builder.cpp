@@ -15,10 +15,12 @@ void sampleShape(const Shape& s, double spacing, core::PointCloud& out) {
       const int rings = std::max(4, static_cast<int>(std::ceil(std::numbers::pi * r / spacing)));
       for (int i = 0; i <= rings; ++i) {
         const double theta = std::numbers::pi * i / rings;
-        const int around = std::max(1, static_cast<int>(std::ceil(2 * std::numbers::pi * r * std::sin(theta) / spacing)));
+        const int around =
+            std::max(1, static_cast<int>(std::ceil(2 * std::numbers::pi * r * std::sin(theta) / spacing)));
         for (int k = 0; k < around; ++k) {
           const double phi = 2 * std::numbers::pi * k / around;
-          const Eigen::Vector3f unit(static_cast<float>(std::sin(theta) * std::cos(phi)), static_cast<float>(std::sin(theta) * std::sin(phi)),
+          const Eigen::Vector3f unit(static_cast<float>(std::sin(theta) * std::cos(phi)),
+                                     static_cast<float>(std::sin(theta) * std::sin(phi)),
                                      static_cast<float>(std::cos(theta)));
           add(s.a + s.axes * unit.cwiseProduct(s.radii));
         }
@@ -78,8 +80,10 @@ planning::PlanningScene planningSceneOf(const Scene& scene, const PlanningSceneO
   for (const auto& shape : scene.shapes) {
     const ObjectClass cls = scene.objects[shape.object].cls;
     if ((cls == ObjectClass::Post || cls == ObjectClass::Wire) && shape.kind == ShapeKind::Capsule) {
-      out.obstacles.push_back(planning::Obstacle::capsule(shape.a.cast<double>(), shape.b.cast<double>(), shape.radius));
-    } else if (options.trueCanopy && (cls == ObjectClass::Leaf || cls == ObjectClass::Branch || cls == ObjectClass::Apple)) {
+      out.obstacles.push_back(
+          planning::Obstacle::capsule(shape.a.cast<double>(), shape.b.cast<double>(), shape.radius));
+    } else if (options.trueCanopy &&
+               (cls == ObjectClass::Leaf || cls == ObjectClass::Branch || cls == ObjectClass::Apple)) {
       sampleShape(shape, options.sampleSpacing, canopy);
     }
   }

@@ -1,4 +1,5 @@
-/// @brief planningSceneOf: the planner's obstacles for a simulated orchard (trellis structure, floor, wall, and optionally the true canopy).
+/// @brief planningSceneOf: the planner's obstacles for a simulated orchard (trellis structure, floor, wall, and
+/// optionally the true canopy).
 #pragma once
 
 #include "engine/planning/planning_scene.h"

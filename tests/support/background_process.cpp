@@ -1,12 +1,11 @@
 #include "tests/support/background_process.h"
 
+#include <cstring>
 #include <poll.h>
 #include <signal.h>
+#include <stdexcept>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <cstring>
-#include <stdexcept>
 
 namespace pomeseg::test {
 
@@ -51,7 +50,8 @@ std::optional<std::string> BackgroundProcess::readLine(std::chrono::milliseconds
       buffer_.erase(0, newline + 1);
       return line;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) {
       return std::nullopt;
     }

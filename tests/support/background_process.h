@@ -1,4 +1,5 @@
-/// @brief BackgroundProcess: a child program running beside a test (a server), with line reads from its stdout and kill.
+/// @brief BackgroundProcess: a child program running beside a test (a server), with line reads from its stdout and
+/// kill.
 #pragma once
 
 #include <chrono>

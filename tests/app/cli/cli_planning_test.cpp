@@ -42,7 +42,8 @@ struct Armd {
 };
 
 TEST(CliBenchPlanners, ReportsEveryPlannerAsJson) {
-  const ProcessResult r = runCli({"bench", "planners", "--targets", "6", "--seed", "2", "--planners", "chomp", "ranked+rrt", "--json"});
+  const ProcessResult r =
+      runCli({"bench", "planners", "--targets", "6", "--seed", "2", "--planners", "chomp", "ranked+rrt", "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto lines = jsonLines(r.out);
   ASSERT_EQ(lines.size(), 3U) << r.out;
@@ -66,8 +67,9 @@ TEST(CliBenchPlanners, RefusesAnUnknownPlanner) {
 
 TEST(CliActiveScan, InformationSelectionScansAndRecordsItsMoves) {
   const TempDir dir;
-  const ProcessResult r = runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "3", "--selection", "information",
-                                  "--sweeps", "40", "--out", (dir.path() / "run").string(), "--json", "--quiet"});
+  const ProcessResult r =
+      runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "3", "--selection", "information",
+              "--sweeps", "40", "--out", (dir.path() / "run").string(), "--json", "--quiet"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto summary = jsonLines(r.out).at(0);
   EXPECT_EQ(summary["views_used"].get<int>(), 3);
@@ -86,8 +88,9 @@ TEST(CliArmd, ScanDrivesTheArmThroughArmdAndFailsCleanlyWhenItDies) {
   {
     Armd armd;
     const TempDir dir;
-    const ProcessResult r = runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30", "--armd",
-                                    "127.0.0.1:" + std::to_string(armd.port), "--out", (dir.path() / "run").string(), "--quiet"});
+    const ProcessResult r =
+        runCli({"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30", "--armd",
+                "127.0.0.1:" + std::to_string(armd.port), "--out", (dir.path() / "run").string(), "--quiet"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const nlohmann::json report = nlohmann::json::parse(readFile(dir.path() / "run" / "report.json"));
     EXPECT_NE(report["input"]["arm"].get<std::string>().find("pomeseg-armd at 127.0.0.1:"), std::string::npos);
@@ -98,8 +101,8 @@ TEST(CliArmd, ScanDrivesTheArmThroughArmdAndFailsCleanlyWhenItDies) {
   const TempDir dir;
   ProcessResult scan;
   std::jthread runner([&] {
-    scan = runCli({"scan", "--preset", "trellis-demo", "--views", "6", "--armd", "127.0.0.1:" + std::to_string(port), "--out",
-                   (dir.path() / "run").string(), "--quiet"});
+    scan = runCli({"scan", "--preset", "trellis-demo", "--views", "6", "--armd", "127.0.0.1:" + std::to_string(port),
+                   "--out", (dir.path() / "run").string(), "--quiet"});
   });
   std::this_thread::sleep_for(std::chrono::seconds(3));
   armd.process->kill(SIGKILL);
@@ -113,15 +116,18 @@ TEST(CliArmd, ScanDrivesTheArmThroughArmdAndFailsCleanlyWhenItDies) {
   // A new armd on the same port: the next scan connects and completes.
   Armd again({}, "127.0.0.1:" + std::to_string(port));
   ASSERT_EQ(again.port, port);
-  const ProcessResult retry = runCli({"scan", "--preset", "trellis-demo", "--views", "2", "--sweeps", "30", "--armd",
-                                      "127.0.0.1:" + std::to_string(port), "--out", (dir.path() / "run").string(), "--quiet"});
+  const ProcessResult retry =
+      runCli({"scan", "--preset", "trellis-demo", "--views", "2", "--sweeps", "30", "--armd",
+              "127.0.0.1:" + std::to_string(port), "--out", (dir.path() / "run").string(), "--quiet"});
   EXPECT_EQ(retry.exitCode, 0) << retry.err;
 }
 
 TEST(CliArmd, NoServerIsOneClearError) {
-  expectCliError({"scan", "--preset", "trellis-demo", "--views", "2", "--armd", "127.0.0.1:1", "--out", "/tmp/pomeseg-never", "--quiet"},
+  expectCliError({"scan", "--preset", "trellis-demo", "--views", "2", "--armd", "127.0.0.1:1", "--out",
+                  "/tmp/pomeseg-never", "--quiet"},
                  {"pomeseg-armd at 127.0.0.1:1", "cannot connect"});
-  expectCliError({"scan", "--preset", "trellis-demo", "--armd", "nonsense", "--out", "/tmp/pomeseg-never", "--quiet"}, {"--armd", "HOST:PORT"});
+  expectCliError({"scan", "--preset", "trellis-demo", "--armd", "nonsense", "--out", "/tmp/pomeseg-never", "--quiet"},
+                 {"--armd", "HOST:PORT"});
 }
 
 TEST(CliArmd, ArmdRefusesBadOptions) {

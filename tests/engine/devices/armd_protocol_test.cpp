@@ -1,5 +1,6 @@
-#include "engine/core/error.h"
 #include "engine/devices/armd_protocol.h"
+
+#include "engine/core/error.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -27,7 +28,8 @@ TEST(ArmdProtocol, ParsesEveryCommand) {
   const ArmdRequest joints = parseArmdRequest(R"({"type":"move","joints":[0,-1.18,0,2.18,0,0.57,3.3161]})");
   ASSERT_TRUE(joints.move.joints.has_value());
   EXPECT_DOUBLE_EQ((*joints.move.joints)[6], 3.3161);
-  const ArmdRequest canopy = parseArmdRequest(R"({"type":"set_canopy","voxel":0.03,"centres":[[0.8,0,0.1],[0.8,0.03,0.1]]})");
+  const ArmdRequest canopy =
+      parseArmdRequest(R"({"type":"set_canopy","voxel":0.03,"centres":[[0.8,0,0.1],[0.8,0.03,0.1]]})");
   ASSERT_EQ(canopy.canopy.size(), 2U);
   EXPECT_FLOAT_EQ(canopy.canopy[1].y(), 0.03F);
 }

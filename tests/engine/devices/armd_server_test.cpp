@@ -1,7 +1,8 @@
+#include "engine/devices/armd_server.h"
+
 #include "engine/core/error.h"
 #include "engine/devices/arm_backend.h"
 #include "engine/devices/armd_client.h"
-#include "engine/devices/armd_server.h"
 #include "engine/devices/motion_service.h"
 #include "engine/planning/planning_scene.h"
 
@@ -22,7 +23,8 @@ const robot::JointVector kNeutral = *robot::SawyerModel::namedPose("neutral");
 struct RunningServer {
   explicit RunningServer(ArmdServerOptions options = {}, double realTime = 0.0) {
     arm = std::make_shared<sim::SimulatedArm>();
-    controller = std::make_shared<MotionService>(std::make_shared<SimulatedArmBackend>(arm, realTime), planning::PlanningScene{});
+    controller = std::make_shared<MotionService>(std::make_shared<SimulatedArmBackend>(arm, realTime),
+                                                 planning::PlanningScene{});
     options.port = 0;
     server = std::make_unique<ArmdServer>(controller, options);
     thread = std::jthread([this](const std::stop_token& st) { server->serve(st); });
@@ -49,7 +51,8 @@ std::string rawExchange(const ArmdEndpoint& e, const std::string& bytes, std::ch
 
 std::string framed(const std::string& json) {
   const auto n = static_cast<std::uint32_t>(json.size());
-  std::string out{static_cast<char>(n >> 24U), static_cast<char>(n >> 16U), static_cast<char>(n >> 8U), static_cast<char>(n)};
+  std::string out{static_cast<char>(n >> 24U), static_cast<char>(n >> 16U), static_cast<char>(n >> 8U),
+                  static_cast<char>(n)};
   return out + json;
 }
 
@@ -246,7 +249,8 @@ TEST(ArmdClient, ReportsALostServerAndReconnectsToANewOne) {
   ArmdServerOptions options;
   options.port = endpoint.port;
   auto arm = std::make_shared<sim::SimulatedArm>();
-  auto controller = std::make_shared<MotionService>(std::make_shared<SimulatedArmBackend>(arm), planning::PlanningScene{});
+  auto controller =
+      std::make_shared<MotionService>(std::make_shared<SimulatedArmBackend>(arm), planning::PlanningScene{});
   options.port = endpoint.port;
   ArmdServer again(controller, options);
   std::jthread serving([&](const std::stop_token& st) { again.serve(st); });

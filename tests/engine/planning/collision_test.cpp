@@ -88,7 +88,8 @@ TEST(ObstacleCost, JacobianMatchesFiniteDifferences) {
     const auto shifted = cost.evaluate(qp, false);
     for (std::size_t s = 0; s < clearances.size(); s += 5) {
       const double numeric = (shifted[s].distance - clearances[s].distance) / 1e-5;
-      EXPECT_NEAR(numeric, clearances[s].gradient[j], 0.05 + 0.05 * std::abs(numeric)) << "joint " << j << " sphere " << s;
+      EXPECT_NEAR(numeric, clearances[s].gradient[j], 0.05 + 0.05 * std::abs(numeric))
+          << "joint " << j << " sphere " << s;
     }
   }
 }
@@ -102,7 +103,8 @@ TEST(CollisionFreeIk, FindsAPostureThatIsFreeOrSaysWhy) {
   ASSERT_TRUE(ik.success) << ik.reason;
   EXPECT_FALSE(demo.context.checker->inCollision(ik.q));
   const core::Pose inside = core::lookAt({0.9, 0.0, 0.0}, {1.5, 0.0, 0.0}, Eigen::Vector3d::UnitZ());
-  const robot::IkResult blocked = collisionFreeIk(model, inside, mount.handToCamera, *demo.context.checker, {kNeutral}, 3);
+  const robot::IkResult blocked =
+      collisionFreeIk(model, inside, mount.handToCamera, *demo.context.checker, {kNeutral}, 3);
   EXPECT_FALSE(blocked.success);
   EXPECT_FALSE(blocked.reason.empty());
 }

@@ -25,7 +25,8 @@ const std::vector<PlanRequest>& hardRequests() {
     ViewSphereOptions sphere;
     sphere.candidates = 80;
     sphere.seed = 5;
-    const auto candidates = viewCandidates(plane, sphere, demo.body->model(), demo.body->mount(), *demo.context.checker, kNeutral);
+    const auto candidates =
+        viewCandidates(plane, sphere, demo.body->model(), demo.body->mount(), *demo.context.checker, kNeutral);
     std::vector<PlanRequest> out;
     for (std::size_t a = 0; a < candidates.size() && out.size() < 4; ++a) {
       for (std::size_t b = a + 1; b < candidates.size() && out.size() < 4; ++b) {

@@ -1,5 +1,6 @@
-#include "engine/core/error.h"
 #include "engine/planning/time_parameterization.h"
+
+#include "engine/core/error.h"
 #include "engine/sim/simulated_arm.h"
 
 #include <gtest/gtest.h>

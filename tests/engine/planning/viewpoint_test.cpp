@@ -19,7 +19,8 @@ core::PointCloud snapshotOfTheRow(double yawDeg) {
   const sim::Sr300Simulator sensor(scene, core::sr300Intrinsics());
   const double yaw = yawDeg * std::numbers::pi / 180.0;
   const Eigen::Vector3d eye(0.42, 0.0, 0.3);
-  const core::Pose camera = core::lookAt(eye, eye + Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0), Eigen::Vector3d::UnitZ());
+  const core::Pose camera =
+      core::lookAt(eye, eye + Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0), Eigen::Vector3d::UnitZ());
   const sim::RenderedFrame frame = sensor.render(camera, 7);
   return perception::backProject(frame.depth, &frame.color, core::sr300Intrinsics(), camera);
 }
@@ -27,7 +28,8 @@ core::PointCloud snapshotOfTheRow(double yawDeg) {
 TEST(TrellisPlane, RansacFindsTheRowFacingTheRobot) {
   const auto plane = fitTrellisPlane(snapshotOfTheRow(0.0));
   ASSERT_TRUE(plane.has_value());
-  EXPECT_GT(plane->normal.dot(-Eigen::Vector3d::UnitX()), std::cos(8.0 * std::numbers::pi / 180.0)) << plane->normal.transpose();
+  EXPECT_GT(plane->normal.dot(-Eigen::Vector3d::UnitX()), std::cos(8.0 * std::numbers::pi / 180.0))
+      << plane->normal.transpose();
   EXPECT_NEAR(plane->point.x(), 0.85, 0.1);
   EXPECT_NEAR(plane->vineAngleDeg, 0.0, 8.0);
   EXPECT_GT(plane->inliers, 1000U);
@@ -52,9 +54,11 @@ TEST(ViewCandidates, LieOnTheSphereFacingTheRowAndAreMostlyReachable) {
   plane.extentZ = {-0.4, 1.1};
   ViewSphereOptions options;
   options.candidates = 40;
-  const auto candidates = viewCandidates(plane, options, demo.body->model(), demo.body->mount(), *demo.context.checker, kNeutral);
+  const auto candidates =
+      viewCandidates(plane, options, demo.body->model(), demo.body->mount(), *demo.context.checker, kNeutral);
   ASSERT_EQ(candidates.size(), 40U);
-  const Eigen::Vector3d centre = Eigen::Vector3d(0.82, 0.0, 0.35) + Eigen::Vector3d::UnitX() * (options.radius - options.standoff);
+  const Eigen::Vector3d centre =
+      Eigen::Vector3d(0.82, 0.0, 0.35) + Eigen::Vector3d::UnitX() * (options.radius - options.standoff);
   int reachable = 0;
   for (const auto& c : candidates) {
     EXPECT_NEAR((c.camera.translation() - centre).norm(), options.radius, 1e-9);
@@ -81,7 +85,8 @@ ViewCandidate candidateAt(const Eigen::Vector3d& eye) {
 }
 
 TEST(SelectView, FarthestPicksThePoseFarthestFromThePast) {
-  std::vector<ViewCandidate> c{candidateAt({0.4, 0.0, 0.3}), candidateAt({0.4, 0.3, 0.3}), candidateAt({0.4, -0.1, 0.3})};
+  std::vector<ViewCandidate> c{candidateAt({0.4, 0.0, 0.3}), candidateAt({0.4, 0.3, 0.3}),
+                               candidateAt({0.4, -0.1, 0.3})};
   SelectionInput input;
   input.history = {c[0].camera};
   EXPECT_EQ(selectView(c, ViewSelection::Farthest, input), 1U);
