@@ -233,14 +233,7 @@ PlanResult Gpmp2Planner::plan(const PlanRequest& request, const std::stop_token&
   }
   std::vector<robot::JointVector> path = densePath(x);
   if (!result.cancelled) {
-    const std::string problem = pathProblem(checker_, path, request, context_.validationResolution);
-    if (problem.empty()) {
-      result.success = true;
-      result.path = std::move(path);
-      result.reason.clear();
-    } else {
-      result.reason = result.reason.empty() ? problem : result.reason + "; " + problem;
-    }
+    acceptIfValid(result, std::move(path), checker_, request, context_.validationResolution);
   }
   result.seconds = elapsed();
   return result;

@@ -38,6 +38,18 @@ std::string pathProblem(const CollisionChecker& checker, const std::vector<robot
   return report.collision ? report.what : std::string();
 }
 
+void acceptIfValid(PlanResult& result, std::vector<robot::JointVector> path, const CollisionChecker& checker,
+                   const PlanRequest& request, double resolution) {
+  const std::string problem = pathProblem(checker, path, request, resolution);
+  if (problem.empty()) {
+    result.success = true;
+    result.path = std::move(path);
+    result.reason.clear();
+  } else {
+    result.reason = result.reason.empty() ? problem : result.reason + "; " + problem;
+  }
+}
+
 std::unique_ptr<Planner> makePlanner(const std::string& name, const PlanningContext& context) {
   if (name == "trajopt") {
     return std::make_unique<TrajOptPlanner>(context);

@@ -60,6 +60,11 @@ struct PlanningContext {
 [[nodiscard]] std::string pathProblem(const CollisionChecker& checker, const std::vector<robot::JointVector>& path,
                                       const PlanRequest& request, double resolution);
 
+/// Validates an optimiser's final `path`: on success it becomes the result's path (and any earlier
+/// reason, e.g. a timeout, is dropped); otherwise the problem is appended to the reason.
+void acceptIfValid(PlanResult& result, std::vector<robot::JointVector> path, const CollisionChecker& checker,
+                   const PlanRequest& request, double resolution);
+
 /// Threading: one plan() at a time per instance; distinct instances may plan concurrently.
 class Planner {
  public:

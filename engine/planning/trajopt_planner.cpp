@@ -191,16 +191,7 @@ PlanResult TrajOptPlanner::plan(const PlanRequest& request, const std::stop_toke
     path.push_back(waypoint(x, i));
   }
   if (!result.cancelled) {
-    const std::string problem = pathProblem(checker_, path, request, context_.validationResolution);
-    if (problem.empty()) {
-      result.success = true;
-      result.path = std::move(path);
-      result.reason.clear();
-    } else if (result.reason.empty()) {
-      result.reason = problem;
-    } else {
-      result.reason += "; " + problem;
-    }
+    acceptIfValid(result, std::move(path), checker_, request, context_.validationResolution);
   }
   result.seconds = elapsed();
   return result;
