@@ -1,0 +1,42 @@
+/// @brief SimulatedRig: the simulated orchard, SR300 and Sawyer of a preset, wired for an active scan (arm in process or through pomeseg-armd).
+#pragma once
+
+#include "engine/devices/arm_controller.h"
+#include "engine/devices/simulated_camera.h"
+#include "engine/sim/scene.h"
+#include "engine/sim/scene_spec.h"
+#include "engine/sim/session_simulation.h"
+#include "engine/sim/sr300_simulator.h"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace pomeseg::scan {
+
+/// Threading: built and used by one thread (the scan's worker).
+struct SimulatedRig {
+  sim::SceneSpec spec;
+  sim::SimulationOptions simulation;
+  std::shared_ptr<const sim::Scene> scene;
+  std::shared_ptr<const sim::Sr300Simulator> sensor;
+  std::unique_ptr<devices::ArmController> arm;
+  std::unique_ptr<devices::SimulatedCamera> camera;
+};
+
+struct RigOptions {
+  std::string preset = "trellis-demo";
+  std::uint64_t seed = 1;
+  double fkErrorMm = 3.0;
+  double fkErrorDeg = 0.3;
+  std::string armd;   ///< HOST:PORT of pomeseg-armd; empty: the motion service in process
+  std::string token;  ///< armd's shared secret
+};
+
+/// The preset's scene for `seed` (from `datasets`/scenes), the simulated SR300 with the FK error,
+/// and the arm: the in-process motion service over a simulated Sawyer (the trellis posts, wires,
+/// floor and wall as fixed obstacles), or an armd client. The camera renders where the arm
+/// controller says the arm is. Throws core::InputError (unknown preset, bad address).
+[[nodiscard]] SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::path& datasets);
+
+}  // namespace pomeseg::scan
