@@ -1,5 +1,7 @@
 #include "widgets/main_window.h"
 
+#include "widgets/scan_supervisor.h"
+
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "widgets/point_cloud_view.h"
@@ -110,6 +112,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_
 }
 
 MainWindow::~MainWindow() {
+  scan_->stop();
   jobStop_.request_stop();
   loader_.waitForFinished();
 }
@@ -245,6 +248,14 @@ void MainWindow::createDocks() {
 
   viewMenu_->addAction(infoDock_->toggleViewAction());
   viewMenu_->addAction(logDock_->toggleViewAction());
+
+  scan_ = new ScanSupervisor(this, view_, datasets_.toStdString(), viewMenu_);
+  connect(scan_, &ScanSupervisor::logLine, this, &MainWindow::log);
+  auto* stopScan = new QAction(tr("Stop the scan and the arm"), this);
+  stopScan->setShortcut(Qt::Key_Escape);
+  stopScan->setShortcutContext(Qt::ApplicationShortcut);
+  connect(stopScan, &QAction::triggered, scan_, &ScanSupervisor::stop);
+  addAction(stopScan);
 }
 
 void MainWindow::restoreSettings() {
@@ -281,6 +292,7 @@ void MainWindow::saveSettings() const {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  scan_->stop();
   jobStop_.request_stop();
   if (!batch_) {
     saveSettings();
@@ -457,6 +469,7 @@ void MainWindow::showShortcuts() {
          "<tr><td><b>Page Up / Down</b></td><td>zoom in / out</td></tr>"
          "<tr><td><b>A</b></td><td>orientation axes</td></tr>"
          "<tr><td><b>Ctrl+O</b>, <b>Ctrl+Shift+S</b>, <b>Ctrl+Q</b></td><td>open, screenshot, quit</td></tr>"
+         "<tr><td><b>Esc</b></td><td>stop the scan and the arm (from anywhere in the window)</td></tr>"
          "</table>"));
 }
 

@@ -26,6 +26,7 @@ class QTreeWidget;
 namespace pomeseg::widgets {
 
 class PointCloudView;
+class ScanSupervisor;
 struct PickedPoint;
 
 /// The application window. Files load, and scans are simulated, on a worker thread (QtConcurrent);
@@ -44,6 +45,8 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   [[nodiscard]] PointCloudView* view() const { return view_; }
+  /// The scan docks (control, camera, sampler, apples, planners) and their session.
+  [[nodiscard]] ScanSupervisor* scan() const { return scan_; }
 
   /// Starts loading `path` in the background; loadFinished() or loadFailed() follows.
   void openFile(const QString& path);
@@ -96,6 +99,7 @@ class MainWindow : public QMainWindow {
   void reportError(const QString& title, const QString& message);
 
   PointCloudView* view_ = nullptr;
+  ScanSupervisor* scan_ = nullptr;
   QDockWidget* infoDock_ = nullptr;
   QDockWidget* logDock_ = nullptr;
   QTreeWidget* info_ = nullptr;

@@ -137,6 +137,11 @@ void PointCloudView::setCloud(std::shared_ptr<const core::PointCloud> cloud, UpA
   resetCamera();
 }
 
+void PointCloudView::updateCloud(std::shared_ptr<const core::PointCloud> cloud) {
+  layer_->setCloud(std::move(cloud));
+  requestRender();
+}
+
 std::shared_ptr<const core::PointCloud> PointCloudView::cloud() const { return layer_->cloud(); }
 
 std::size_t PointCloudView::shownPoints() const { return layer_->shownPoints(); }

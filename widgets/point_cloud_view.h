@@ -61,6 +61,8 @@ class PointCloudView : public QWidget {
 
   /// Shows `cloud` (nullptr clears) and resets the camera for `up`.
   void setCloud(std::shared_ptr<const core::PointCloud> cloud, UpAxis up = UpAxis::PlusZ);
+  /// Replaces the shown cloud and keeps the camera where it is (live updates during a scan).
+  void updateCloud(std::shared_ptr<const core::PointCloud> cloud);
   [[nodiscard]] std::shared_ptr<const core::PointCloud> cloud() const;
   [[nodiscard]] std::size_t shownPoints() const;
 

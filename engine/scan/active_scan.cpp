@@ -123,7 +123,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
     }
     result.views.push_back(view);
     if (onView) {
-      onView(result.views.back());
+      onView(result.views.back(), result.pipeline);
     }
   };
   ActiveView first;

@@ -64,8 +64,8 @@ struct ActiveScanResult {
   std::vector<std::string> warnings;
 };
 
-/// Called after each captured view (index, result so far) — GUI updates, experiments.
-using ViewCallback = std::function<void(const ActiveView&)>;
+/// Called after each captured view with the pipeline so far (its map) — GUI updates, experiments.
+using ViewCallback = std::function<void(const ActiveView&, const perception::ScanPipeline& pipeline)>;
 
 /// Captures `views` frames: the first where the arm is, then for each next view: refresh the
 /// planning obstacles from the map (ArmController::setCanopy), generate candidates on the

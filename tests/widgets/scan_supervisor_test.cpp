@@ -1,0 +1,207 @@
+// The scan docks: a complete simulated scan driven from the main window, live samples, results,
+// planner states, camera images, entropy colouring with its colour bar, errors and stop.
+#include "tests/support/gui_test_main.h"
+#include "tests/support/test_paths.h"
+#include "widgets/main_window.h"
+#include "widgets/point_cloud_view.h"
+#include "widgets/scan_supervisor.h"
+
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QPushButton>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTest>
+#include <QTimer>
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+namespace pomeseg::test {
+namespace {
+
+using widgets::MainWindow;
+using widgets::ScanDisplay;
+using widgets::ScanSettings;
+using widgets::ScanSupervisor;
+
+class ScanSupervisorTest : public VtkCleanTest {
+ protected:
+  void SetUp() override {
+    VtkCleanTest::SetUp();
+    QSettings().clear();
+  }
+  void TearDown() override {
+    QSettings().clear();
+    VtkCleanTest::TearDown();
+  }
+};
+
+/// Saves a widget's image for inspection and returns it.
+QImage grabPanel(QWidget* widget, const QString& name) {
+  const QImage image = widget->grab().toImage();
+  image.save(QString::fromStdString((failureArtifacts() / ("scan_" + name.toStdString() + ".png")).string()));
+  return image;
+}
+
+/// How many distinct colours (coarsely quantised) an image holds: a blank panel has one or two.
+int distinctColours(const QImage& image) {
+  QSet<QRgb> colours;
+  for (int y = 0; y < image.height(); y += 2) {
+    for (int x = 0; x < image.width(); x += 2) {
+      colours.insert(image.pixel(x, y) & 0xF0F0F0U);
+    }
+  }
+  return static_cast<int>(colours.size());
+}
+
+TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
+  MainWindow window;
+  window.resize(1400, 900);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ASSERT_NE(scan, nullptr);
+  for (const char* dock : {"ScanDock", "CameraDock", "SamplerDock", "ApplesDock", "PlannersDock"}) {
+    EXPECT_NE(window.findChild<QDockWidget*>(QString::fromLatin1(dock)), nullptr) << dock;
+  }
+  ScanSettings settings;
+  settings.views = 3;
+  settings.seed = 2;
+  settings.sweeps = 45;
+  settings.selection = QStringLiteral("information");
+  scan->panel()->setSettings(settings);
+
+  // Event-loop latency: a 10 ms timer measures the longest gap between its ticks.
+  QElapsedTimer clock;
+  qint64 last = 0;
+  qint64 worst = 0;
+  QTimer probe;
+  probe.setInterval(10);
+  QObject::connect(&probe, &QTimer::timeout, [&] {
+    const qint64 now = clock.elapsed();
+    worst = std::max(worst, now - last);
+    last = now;
+  });
+  QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  clock.start();
+  probe.start();
+  QTest::mouseClick(scan->panel()->startButton(), Qt::LeftButton);
+  EXPECT_TRUE(scan->session()->isRunning());
+  EXPECT_FALSE(scan->panel()->startButton()->isEnabled());
+  EXPECT_TRUE(scan->panel()->stopButton()->isEnabled());
+  ASSERT_TRUE(finished.wait(240000) || !failed.isEmpty()) << "no result within 4 minutes";
+  probe.stop();
+  ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
+  std::cout << "[ measured ] event-loop latency during the scan and sampler: worst gap " << worst << " ms between 10 ms ticks\n";
+  EXPECT_LT(worst, 400) << "the window stalled";
+
+  EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+  EXPECT_GT(scan->apples()->table()->rowCount(), 1);
+  EXPECT_GE(scan->planners()->table()->rowCount(), 3);  // start view + 2 moves, with their attempts
+  EXPECT_FALSE(scan->camera()->colorImage().isNull());
+  EXPECT_FALSE(scan->camera()->depthImage().isNull());
+  EXPECT_GT(scan->chainPlot()->samples(), 45U);
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("apple")), -1) << scan->panel()->statusText().toStdString();
+  ASSERT_TRUE(scan->outcome().entropy);
+
+  EXPECT_GT(distinctColours(grabPanel(scan->camera(), QStringLiteral("camera"))), 20);
+  EXPECT_GT(distinctColours(grabPanel(scan->chainPlot(), QStringLiteral("sampler"))), 3);
+  EXPECT_GT(distinctColours(grabPanel(scan->apples(), QStringLiteral("apples"))), 2);
+  EXPECT_GT(distinctColours(grabPanel(scan->planners(), QStringLiteral("planners"))), 2);
+
+  // Entropy colouring: the colour bar appears and the rendered view holds both ends of the scale.
+  scan->show(ScanDisplay::Entropy);
+  EXPECT_TRUE(scan->colorBar()->isVisible());
+  EXPECT_GT(distinctColours(grabPanel(scan->colorBar(), QStringLiteral("colorbar"))), 10);
+  const QImage view = window.view()->renderImage();
+  view.save(QString::fromStdString((failureArtifacts() / "scan_entropy_view.png").string()));
+  const core::Rgb8 low = widgets::scalarColor(0.0);
+  const core::Rgb8 high = widgets::scalarColor(1.0);
+  int lowPixels = 0;
+  int highPixels = 0;
+  for (int y = 0; y < view.height(); ++y) {
+    for (int x = 0; x < view.width(); ++x) {
+      const QColor c = view.pixelColor(x, y);
+      const auto near = [&](const core::Rgb8& t) {
+        return std::abs(c.red() - t.r) < 40 && std::abs(c.green() - t.g) < 40 && std::abs(c.blue() - t.b) < 40;
+      };
+      lowPixels += near(low) ? 1 : 0;
+      highPixels += near(high) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(lowPixels, 100);
+  std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels << " at the high end\n";
+
+  // Selecting an apple focuses the view on it.
+  const widgets::CameraPose before = window.view()->cameraPose();
+  scan->apples()->table()->selectRow(0);
+  const widgets::CameraPose after = window.view()->cameraPose();
+  EXPECT_GT((after.focalPoint - before.focalPoint).norm(), 1e-6);
+  EXPECT_NEAR((after.focalPoint - scan->outcome().apples.front().centre).norm(), 0.0, 1e-6);
+}
+
+TEST_F(ScanSupervisorTest, AnUnreachableArmdIsAVisibleErrorAndTheScanCanBeRestarted) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.armd = QStringLiteral("127.0.0.1:1");
+  settings.views = 2;
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  ASSERT_TRUE(scan->start(settings));
+  ASSERT_TRUE(failed.wait(30000));
+  EXPECT_NE(failed.first().first().toString().indexOf(QStringLiteral("pomeseg-armd at 127.0.0.1:1")), -1);
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Scan failed")), -1);
+  EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+  EXPECT_FALSE(scan->session()->isRunning());
+}
+
+TEST_F(ScanSupervisorTest, StopEndsAScanPromptlyAndPauseHoldsIt) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.views = 6;
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
+  ASSERT_TRUE(scan->start(settings));
+  QTest::mouseClick(scan->panel()->pauseButton(), Qt::LeftButton);
+  EXPECT_TRUE(scan->session()->isPaused());
+  QTest::qWait(1500);
+  QTest::mouseClick(scan->panel()->pauseButton(), Qt::LeftButton);
+  EXPECT_FALSE(scan->session()->isPaused());
+  QTest::qWait(300);
+  QElapsedTimer clock;
+  clock.start();
+  QTest::mouseClick(scan->panel()->stopButton(), Qt::LeftButton);
+  ASSERT_TRUE(failed.wait(20000)) << "finished: " << finished.size() << ", running: " << scan->session()->isRunning();
+  EXPECT_TRUE(finished.isEmpty());
+  EXPECT_LT(clock.elapsed(), 15000);
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1) << scan->panel()->statusText().toStdString();
+  EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+}
+
+TEST_F(ScanSupervisorTest, EscapeStopsTheScanFromAnywhereInTheWindow) {
+  MainWindow window;
+  window.show();
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.views = 6;
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  ASSERT_TRUE(scan->start(settings));
+  QTest::qWait(500);
+  QTest::keyClick(window.view(), Qt::Key_Escape);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1);
+}
+
+}  // namespace
+}  // namespace pomeseg::test

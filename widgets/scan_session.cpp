@@ -1,0 +1,318 @@
+#include "widgets/scan_session.h"
+
+#include "engine/core/error.h"
+#include "engine/core/progress.h"
+#include "engine/perception/scan_pipeline.h"
+#include "engine/planning/viewpoint_planner.h"
+#include "engine/scan/active_scan.h"
+#include "engine/scan/simulated_rig.h"
+
+#include <QMetaObject>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace pomeseg::widgets {
+namespace {
+
+/// Forwards engine progress to the GUI thread, at most every 50 ms (and every stage change).
+class PostingProgress final : public core::ProgressSink {
+ public:
+  explicit PostingProgress(ScanSession* session) : session_(session) {}
+  void report(std::string_view stage, double fraction, std::string_view message) override {
+    const auto now = std::chrono::steady_clock::now();
+    const std::lock_guard lock(mutex_);
+    if (stage == lastStage_ && now - last_ < std::chrono::milliseconds(50)) {
+      return;
+    }
+    last_ = now;
+    lastStage_ = std::string(stage);
+    const QString s = QString::fromUtf8(stage.data(), static_cast<int>(stage.size()));
+    const QString m = QString::fromUtf8(message.data(), static_cast<int>(message.size()));
+    QMetaObject::invokeMethod(session_, [session = session_, s, fraction, m] { emit session->stageChanged(s, fraction, m); },
+                              Qt::QueuedConnection);
+  }
+
+ private:
+  ScanSession* session_;
+  std::mutex mutex_;
+  std::string lastStage_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+QImage colorImage(const core::ImageRgb8& image) {
+  if (image.empty() || image.channels != 3) {
+    return {};
+  }
+  QImage out(image.width, image.height, QImage::Format_RGB888);
+  for (int v = 0; v < image.height; ++v) {
+    std::copy_n(&image.data[image.index(0, v)], static_cast<std::size_t>(image.width) * 3, out.scanLine(v));
+  }
+  return out;
+}
+
+/// A copy of `map` coloured per point by `colorOf(part)` (points outside parts are dark grey).
+template <typename ColorOf>
+std::shared_ptr<const core::PointCloud> colouredByPart(const core::PointCloud& map, const std::vector<std::int32_t>& pointPart,
+                                                       ColorOf colorOf) {
+  auto out = std::make_shared<core::PointCloud>();
+  out->points = map.points;
+  out->colors.resize(map.points.size(), core::Rgb8{70, 70, 70});
+  for (std::size_t i = 0; i < map.points.size() && i < pointPart.size(); ++i) {
+    if (pointPart[i] >= 0) {
+      out->colors[i] = colorOf(static_cast<std::size_t>(pointPart[i]));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+core::Rgb8 objectColor(int label) {
+  static constexpr std::array<core::Rgb8, 12> palette{{{230, 25, 75},
+                                                       {60, 180, 75},
+                                                       {255, 225, 25},
+                                                       {0, 130, 200},
+                                                       {245, 130, 48},
+                                                       {145, 30, 180},
+                                                       {70, 240, 240},
+                                                       {240, 50, 230},
+                                                       {210, 245, 60},
+                                                       {250, 190, 212},
+                                                       {0, 128, 128},
+                                                       {170, 110, 40}}};
+  if (label < 0) {
+    return {150, 150, 150};
+  }
+  return palette[static_cast<std::size_t>(label) % palette.size()];
+}
+
+core::Rgb8 scalarColor(double t) {
+  // A compact approximation of viridis: dark blue, teal, green, yellow.
+  static constexpr std::array<std::array<double, 3>, 5> stops{{{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (stops.size() - 1);
+  const auto k = std::min<std::size_t>(static_cast<std::size_t>(t), stops.size() - 2);
+  const double f = t - static_cast<double>(k);
+  const auto mix = [&](int c) { return static_cast<std::uint8_t>(std::lround(stops[k][c] + f * (stops[k + 1][c] - stops[k][c]))); };
+  return {mix(0), mix(1), mix(2)};
+}
+
+QImage depthImage(const core::ImageU16& depth, double depthScale, double maxRange) {
+  if (depth.empty()) {
+    return {};
+  }
+  QImage out(depth.width, depth.height, QImage::Format_RGB888);
+  for (int v = 0; v < depth.height; ++v) {
+    uchar* line = out.scanLine(v);
+    for (int u = 0; u < depth.width; ++u) {
+      const std::uint16_t raw = depth.at(u, v);
+      core::Rgb8 c{0, 0, 0};
+      if (raw != 0) {
+        c = scalarColor(1.0 - std::min(1.0, raw * depthScale / maxRange));
+      }
+      line[3 * u] = c.r;
+      line[3 * u + 1] = c.g;
+      line[3 * u + 2] = c.b;
+    }
+  }
+  return out;
+}
+
+ScanSession::ScanSession(std::filesystem::path datasets, QObject* parent) : QObject(parent), datasets_(std::move(datasets)) {}
+
+ScanSession::~ScanSession() { stop(); }
+
+template <typename F>
+void ScanSession::post(F&& f) {
+  QMetaObject::invokeMethod(this, std::forward<F>(f), Qt::QueuedConnection);
+}
+
+bool ScanSession::start(const ScanSettings& settings) {
+  if (running_) {
+    return false;
+  }
+  if (worker_.joinable()) {
+    worker_.join();
+  }
+  running_ = true;
+  {
+    const std::lock_guard lock(pauseMutex_);
+    paused_ = false;
+  }
+  worker_ = std::jthread([this, settings](const std::stop_token& stop) { run(settings, stop); });
+  return true;
+}
+
+void ScanSession::setPaused(bool paused) {
+  {
+    const std::lock_guard lock(pauseMutex_);
+    paused_ = paused;
+  }
+  pauseChanged_.notify_all();
+}
+
+bool ScanSession::isPaused() const {
+  const std::lock_guard lock(pauseMutex_);
+  return paused_;
+}
+
+void ScanSession::stop() {
+  if (worker_.joinable()) {
+    worker_.request_stop();
+    pauseChanged_.notify_all();
+  }
+}
+
+void ScanSession::waitWhilePaused(const std::stop_token& stop) {
+  std::unique_lock lock(pauseMutex_);
+  pauseChanged_.wait(lock, stop, [this] { return !paused_; });
+}
+
+void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop) {
+  PostingProgress sink(this);
+  const core::Progress progress(sink, "scan");
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    scan::RigOptions rigOptions;
+    rigOptions.preset = settings.preset.toStdString();
+    rigOptions.seed = settings.seed;
+    rigOptions.armd = settings.armd.toStdString();
+    rigOptions.token = settings.token.toStdString();
+    scan::SimulatedRig rig = scan::makeSimulatedRig(rigOptions, datasets_);
+    const std::stop_callback halt(stop, [arm = rig.arm.get()] {
+      try {
+        arm->stop();
+      } catch (const core::InputError&) {
+      }
+    });
+    scan::ActiveScanOptions options;
+    options.views = settings.views;
+    options.selection = planning::viewSelectionFromName(settings.selection.toStdString()).value_or(planning::ViewSelection::Farthest);
+    options.planner = settings.planner.toStdString();
+    options.sphere.seed = settings.seed;
+    options.keepFrames = true;
+    const double depthScale = rig.sensor->intrinsics().depthScale;
+    // The camera's frames are kept (as images) for the view update that follows each capture.
+    class ObservedCamera final : public devices::CameraSource {
+     public:
+      ObservedCamera(devices::CameraSource& inner, double depthScale) : inner_(inner), depthScale_(depthScale) {}
+      [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return inner_.intrinsics(); }
+      [[nodiscard]] std::optional<core::RgbdFrame> grab(const std::stop_token& s) override {
+        auto frame = inner_.grab(s);
+        if (frame) {
+          lastColor = colorImage(frame->color);
+          lastDepth = depthImage(frame->depth, depthScale_);
+        }
+        return frame;
+      }
+      [[nodiscard]] std::string describe() const override { return inner_.describe(); }
+      QImage lastColor;
+      QImage lastDepth;
+
+     private:
+      devices::CameraSource& inner_;
+      double depthScale_;
+    };
+    ObservedCamera camera(*rig.camera, depthScale);
+    scan::ActiveScanResult active = scan::runActiveScan(
+        camera, *rig.arm, options, progress.subStage("scan", 0.0, 0.6), stop,
+        [&](const scan::ActiveView& view, const perception::ScanPipeline& pipeline) {
+          ViewUpdate update;
+          update.index = view.index;
+          update.move = view.move;
+          update.candidates = view.candidates;
+          update.reachable = view.reachable;
+          update.color = camera.lastColor;
+          update.depth = camera.lastDepth;
+          update.map = std::make_shared<const core::PointCloud>(pipeline.snapshotMap());
+          post([this, update] { emit viewCaptured(update); });
+          waitWhilePaused(stop);
+          core::throwIfStopRequested(stop);
+        });
+    waitWhilePaused(stop);
+    const perception::PipelineResult r = active.pipeline.finish(progress.subStage("map", 0.6, 0.65), stop);
+    {
+      auto map = std::make_shared<const core::PointCloud>(r.map);
+      ViewUpdate mapOnly;
+      mapOnly.index = -1;
+      mapOnly.map = map;
+      post([this, mapOnly] { emit viewCaptured(mapOnly); });
+    }
+    segmentation::SegmentationConfig config;
+    config.sampler.sweeps = settings.sweeps;
+    config.sampler.burnIn = std::min(config.sampler.burnIn, settings.sweeps / 3);
+    config.sampler.chains = settings.chains;
+    config.sampler.concentration = settings.alpha;
+    config.sampler.seed = settings.seed;
+    config.minPartsPerObject = settings.minPartsPerObject;
+    segmentation::SensorViewpoints viewpoints;
+    for (const auto& v : r.views) {
+      viewpoints.cameraCentres[v.index] = v.finalPose.translation();
+      viewpoints.fallback += v.finalPose.translation() / static_cast<double>(std::max<std::size_t>(1, r.views.size()));
+    }
+    const auto& pointPart = r.parts.pointPart;
+    const segmentation::SampleSink sampleSink = [&](const segmentation::Sample& s) {
+      SweepUpdate u;
+      u.chain = s.chain;
+      u.sweep = s.sweep;
+      u.logJoint = s.logJoint;
+      u.components = s.components;
+      if (s.chain == 0 && s.sweep % 4 == 0) {
+        u.sampleCloud = colouredByPart(r.map, pointPart, [&](std::size_t part) {
+          return objectColor(part < s.assignment.size() ? s.assignment[part] : -1);
+        });
+      }
+      post([this, u] { emit sweepDone(u); });
+    };
+    const segmentation::SegmentationResult seg =
+        segmentation::segmentParts(r.parts, r.map, viewpoints, config, progress.subStage("segment", 0.65, 1.0), stop, sampleSink);
+    ScanOutcome outcome;
+    outcome.map = std::make_shared<const core::PointCloud>(r.map);
+    const auto& object = seg.posterior.object;
+    outcome.objects = colouredByPart(r.map, pointPart, [&](std::size_t part) {
+      return objectColor(part < object.size() ? object[part] : -1);
+    });
+    const auto& entropy = seg.posterior.entropy;
+    double top = 0.0;
+    for (const double e : entropy) {
+      top = std::max(top, e);
+    }
+    outcome.entropyMax = std::max(0.5, std::ceil(top * 4.0) / 4.0);
+    outcome.entropy = colouredByPart(r.map, pointPart, [&](std::size_t part) {
+      return scalarColor(part < entropy.size() ? entropy[part] / outcome.entropyMax : 0.0);
+    });
+    outcome.apples = seg.apples;
+    for (const auto& w : active.warnings) {
+      outcome.warnings << QString::fromStdString(w);
+    }
+    for (const auto& w : seg.warnings) {
+      outcome.warnings << QString::fromStdString(w);
+    }
+    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    post([this, outcome] {
+      running_ = false;
+      emit finished(outcome);
+    });
+  } catch (const core::Cancelled&) {
+    post([this] {
+      running_ = false;
+      emit stopped();
+    });
+  } catch (const core::InputError& e) {
+    const QString message = QString::fromStdString(e.what());
+    post([this, message] {
+      running_ = false;
+      emit failed(message);
+    });
+  } catch (const std::exception& e) {
+    const QString message = QStringLiteral("internal error: ") + QString::fromStdString(e.what());
+    post([this, message] {
+      running_ = false;
+      emit failed(message);
+    });
+  }
+}
+
+}  // namespace pomeseg::widgets

@@ -1,0 +1,115 @@
+/// @brief ScanSession: runs an active scan and its segmentation on a worker thread and reports views, moves, sweeps and results to the GUI thread.
+#pragma once
+
+#include "engine/core/image.h"
+#include "engine/core/point_cloud.h"
+#include "engine/devices/arm_controller.h"
+#include "engine/segmentation/segmentation.h"
+
+#include <QImage>
+#include <QObject>
+#include <QString>
+#include <QStringList>
+
+#include <condition_variable>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace pomeseg::widgets {
+
+/// Everything the Scan panel sets.
+struct ScanSettings {
+  QString preset = QStringLiteral("trellis-demo");
+  std::uint64_t seed = 1;
+  int views = 5;
+  QString selection = QStringLiteral("farthest");  ///< or "information"
+  QString planner = QStringLiteral("ranked+rrt");
+  QString armd;   ///< HOST:PORT; empty: the simulated arm in process
+  QString token;
+  int sweeps = 120;
+  int chains = 2;
+  double alpha = 0.5;
+  int minPartsPerObject = 3;
+};
+
+/// One captured view, ready to show.
+struct ViewUpdate {
+  int index = 0;
+  QImage color;
+  QImage depth;  ///< false colour, near = warm
+  std::shared_ptr<const core::PointCloud> map;  ///< the registered map so far (colour)
+  devices::MoveResult move;                     ///< empty stage for the first view
+  int candidates = 0;
+  int reachable = 0;
+};
+
+/// One Gibbs sweep of one chain (chain 0's also carry the parts coloured by the sample, every few sweeps).
+struct SweepUpdate {
+  int chain = 0;
+  int sweep = 0;
+  double logJoint = 0.0;
+  int components = 0;
+  std::shared_ptr<const core::PointCloud> sampleCloud;
+};
+
+struct ScanOutcome {
+  std::shared_ptr<const core::PointCloud> map;        ///< filtered map, colour
+  std::shared_ptr<const core::PointCloud> objects;    ///< coloured by point-estimate object
+  std::shared_ptr<const core::PointCloud> entropy;    ///< coloured by part entropy (see entropyRange)
+  double entropyMax = 1.0;                            ///< bits at the top of the entropy colour scale
+  std::vector<segmentation::AppleEstimate> apples;
+  double seconds = 0.0;
+  QStringList warnings;
+};
+
+/// Threading: lives on the GUI thread; start() runs the work on a std::jthread, and every signal
+/// is emitted on the GUI thread (results are posted with queued calls). pause() holds the scan
+/// before its next view or the segmentation; stop() ends it (the arm is stopped) and failed() /
+/// stopped() follows. Destroying the session stops and joins the worker.
+class ScanSession : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit ScanSession(std::filesystem::path datasets, QObject* parent = nullptr);
+  ~ScanSession() override;
+
+  /// Starts a scan; false (and nothing happens) when one is already running.
+  bool start(const ScanSettings& settings);
+  void setPaused(bool paused);
+  void stop();
+  [[nodiscard]] bool isRunning() const { return running_; }
+  [[nodiscard]] bool isPaused() const;
+
+ signals:
+  void stageChanged(const QString& stage, double fraction, const QString& message);
+  void viewCaptured(const pomeseg::widgets::ViewUpdate& view);
+  void sweepDone(const pomeseg::widgets::SweepUpdate& sweep);
+  void finished(const pomeseg::widgets::ScanOutcome& outcome);
+  void failed(const QString& message);
+  void stopped();
+
+ private:
+  void run(const ScanSettings& settings, const std::stop_token& stop);
+  void waitWhilePaused(const std::stop_token& stop);
+  template <typename F>
+  void post(F&& f);
+
+  std::filesystem::path datasets_;
+  std::jthread worker_;
+  bool running_ = false;
+  mutable std::mutex pauseMutex_;
+  std::condition_variable_any pauseChanged_;
+  bool paused_ = false;
+};
+
+/// The colour of object `label` (0, 1, …) in sample and object colourings; background is grey.
+[[nodiscard]] core::Rgb8 objectColor(int label);
+/// A perceptual colour map (dark blue → yellow) at t in [0, 1].
+[[nodiscard]] core::Rgb8 scalarColor(double t);
+/// False-colour depth image (0 = no depth: black).
+[[nodiscard]] QImage depthImage(const core::ImageU16& depth, double depthScale, double maxRange = 1.5);
+
+}  // namespace pomeseg::widgets

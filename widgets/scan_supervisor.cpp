@@ -1,0 +1,177 @@
+#include "widgets/scan_supervisor.h"
+
+#include "widgets/point_cloud_view.h"
+
+#include <QDockWidget>
+#include <QMainWindow>
+#include <QMenu>
+#include <QStatusBar>
+#include <QVBoxLayout>
+
+namespace pomeseg::widgets {
+
+ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const std::filesystem::path& datasets, QMenu* viewMenu)
+    : QObject(window), window_(window), view_(view), viewMenu_(viewMenu) {
+  session_ = new ScanSession(datasets, this);
+  auto* control = new QWidget(window);
+  auto* layout = new QVBoxLayout(control);
+  panel_ = new ScanPanel(control);
+  panel_->setObjectName(QStringLiteral("ScanPanel"));
+  colorBar_ = new ColorBar(control);
+  colorBar_->setObjectName(QStringLiteral("ColorBar"));
+  colorBar_->hide();
+  layout->addWidget(panel_);
+  layout->addWidget(colorBar_);
+  planners_ = new PlannerTable(window);
+  planners_->setObjectName(QStringLiteral("PlannerTable"));
+  apples_ = new ApplesTable(window);
+  apples_->setObjectName(QStringLiteral("ApplesTable"));
+  camera_ = new CameraPanel(window);
+  camera_->setObjectName(QStringLiteral("CameraPanel"));
+  chainPlot_ = new ChainPlot(window);
+  chainPlot_->setObjectName(QStringLiteral("ChainPlot"));
+  addDock(tr("Scan"), QStringLiteral("ScanDock"), control, Qt::LeftDockWidgetArea);
+  addDock(tr("Camera"), QStringLiteral("CameraDock"), camera_, Qt::LeftDockWidgetArea);
+  addDock(tr("Sampler"), QStringLiteral("SamplerDock"), chainPlot_, Qt::RightDockWidgetArea);
+  addDock(tr("Apples"), QStringLiteral("ApplesDock"), apples_, Qt::RightDockWidgetArea);
+  addDock(tr("Planners"), QStringLiteral("PlannersDock"), planners_, Qt::BottomDockWidgetArea);
+
+  connect(panel_, &ScanPanel::startRequested, this, [this](const ScanSettings& s) { (void)start(s); });
+  connect(panel_, &ScanPanel::pauseToggled, session_, &ScanSession::setPaused);
+  connect(panel_, &ScanPanel::stopRequested, this, &ScanSupervisor::stop);
+  connect(panel_, &ScanPanel::displayChanged, this, &ScanSupervisor::show);
+  connect(apples_, &ApplesTable::appleSelected, this, [this](const Eigen::Vector3d& centre, double radius) {
+    CameraPose pose;
+    pose.focalPoint = centre;
+    pose.position = centre + Eigen::Vector3d(-1.0, 0.0, 0.25).normalized() * std::max(0.15, 6.0 * radius);
+    pose.viewUp = Eigen::Vector3d::UnitZ();
+    view_->setCameraPose(pose);
+  });
+  connect(session_, &ScanSession::stageChanged, panel_, &ScanPanel::setStage);
+  connect(session_, &ScanSession::viewCaptured, this, &ScanSupervisor::onView);
+  connect(session_, &ScanSession::sweepDone, this, &ScanSupervisor::onSweep);
+  connect(session_, &ScanSession::finished, this, &ScanSupervisor::onFinished);
+  connect(session_, &ScanSession::failed, this, [this](const QString& message) {
+    panel_->setRunning(false);
+    panel_->setStatus(tr("Scan failed: %1. Check the arm connection and start again.").arg(message), true);
+    window_->statusBar()->showMessage(tr("Scan failed: %1").arg(message), 15000);
+    emit logLine(tr("Scan failed: %1").arg(message));
+    emit scanFailed(message);
+  });
+  connect(session_, &ScanSession::stopped, this, [this] {
+    panel_->setRunning(false);
+    panel_->setStatus(tr("Stopped; the arm was halted. Start again to rescan."));
+    emit logLine(tr("Scan stopped"));
+    emit scanFailed(tr("stopped"));
+  });
+}
+
+QDockWidget* ScanSupervisor::addDock(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, window_);
+  dock->setObjectName(name);
+  dock->setWidget(widget);
+  window_->addDockWidget(area, dock);
+  if (viewMenu_ != nullptr) {
+    viewMenu_->addAction(dock->toggleViewAction());
+  }
+  docks_ << dock;
+  return dock;
+}
+
+bool ScanSupervisor::start(const ScanSettings& settings) {
+  if (!session_->start(settings)) {
+    return false;
+  }
+  panel_->setSettings(settings);
+  panel_->setRunning(true);
+  planners_->clear();
+  chainPlot_->clear();
+  apples_->setApples({});
+  outcome_ = {};
+  sample_.reset();
+  shownOnce_ = false;
+  emit logLine(tr("Scan started: %1, %2 views, %3 next view, planner %4, arm %5")
+                   .arg(settings.preset)
+                   .arg(settings.views)
+                   .arg(settings.selection, settings.planner, settings.armd.isEmpty() ? tr("simulated (in process)") : settings.armd));
+  return true;
+}
+
+void ScanSupervisor::stop() { session_->stop(); }
+
+void ScanSupervisor::onView(const ViewUpdate& v) {
+  if (!v.color.isNull()) {
+    camera_->setImages(v.color, v.depth);
+  }
+  planners_->addMove(v);
+  if (v.index >= 0) {
+    emit logLine(v.index == 0 ? tr("View 1 captured at the start view")
+                              : tr("View %1 captured (%2, %3 s planning, %4 s motion)")
+                                    .arg(v.index + 1)
+                                    .arg(QString::fromStdString(v.move.planner))
+                                    .arg(v.move.planMs / 1000.0, 0, 'f', 3)
+                                    .arg(v.move.trajectoryDuration, 0, 'f', 2));
+  }
+  if (v.map) {
+    map_ = v.map;
+    if (panel_->display() == ScanDisplay::Map || !outcome_.map) {
+      if (shownOnce_) {
+        view_->updateCloud(map_);
+      } else {
+        view_->setCloud(map_);
+        shownOnce_ = true;
+      }
+    }
+  }
+}
+
+void ScanSupervisor::onSweep(const SweepUpdate& s) {
+  chainPlot_->addSweep(s);
+  if (s.sampleCloud) {
+    sample_ = s.sampleCloud;
+    // Recolour the parts by the live sample, at most 4 times a second.
+    if (panel_->display() == ScanDisplay::Sample && (!sampleShown_.isValid() || sampleShown_.elapsed() > 250)) {
+      view_->updateCloud(sample_);
+      sampleShown_.start();
+    }
+  }
+}
+
+void ScanSupervisor::onFinished(const ScanOutcome& outcome) {
+  outcome_ = outcome;
+  panel_->setRunning(false);
+  apples_->setApples(outcome.apples);
+  panel_->setStatus(tr("%n apple(s) found in %1 s", nullptr, static_cast<int>(outcome.apples.size())).arg(outcome.seconds, 0, 'f', 1));
+  for (const auto& w : outcome.warnings) {
+    emit logLine(tr("Warning: %1").arg(w));
+  }
+  emit logLine(tr("Scan finished: %n apple(s)", nullptr, static_cast<int>(outcome.apples.size())));
+  show(panel_->display());
+  emit scanFinished();
+}
+
+void ScanSupervisor::show(ScanDisplay display) {
+  colorBar_->setVisible(display == ScanDisplay::Entropy && outcome_.entropy);
+  std::shared_ptr<const core::PointCloud> cloud;
+  switch (display) {
+    case ScanDisplay::Map:
+      cloud = outcome_.map ? outcome_.map : map_;
+      break;
+    case ScanDisplay::Sample:
+      cloud = sample_;
+      break;
+    case ScanDisplay::Objects:
+      cloud = outcome_.objects;
+      break;
+    case ScanDisplay::Entropy:
+      cloud = outcome_.entropy;
+      colorBar_->setRange(tr("association entropy (bits)"), 0.0, outcome_.entropyMax);
+      break;
+  }
+  if (cloud) {
+    view_->setColorMode(ColorMode::Rgb);
+    view_->updateCloud(cloud);
+  }
+}
+
+}  // namespace pomeseg::widgets
