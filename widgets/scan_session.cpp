@@ -279,7 +279,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     for (const double e : entropy) {
       top = std::max(top, e);
     }
-    outcome.entropyMax = std::max(0.5, std::ceil(top * 4.0) / 4.0);
+    outcome.entropyMax = std::max(0.05, std::ceil(top * 100.0) / 100.0);  // the scale ends at the largest entropy
     outcome.entropy = colouredByPart(r.map, pointPart, [&](std::size_t part) {
       return scalarColor(part < entropy.size() ? entropy[part] / outcome.entropyMax : 0.0);
     });

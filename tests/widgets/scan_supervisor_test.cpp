@@ -68,6 +68,7 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
     EXPECT_NE(window.findChild<QDockWidget*>(QString::fromLatin1(dock)), nullptr) << dock;
   }
   ScanSettings settings;
+  settings.preset = QStringLiteral("trellis-dense");
   settings.views = 3;
   settings.seed = 2;
   settings.sweeps = 45;
@@ -78,11 +79,17 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   QElapsedTimer clock;
   qint64 last = 0;
   qint64 worst = 0;
+  qint64 worstSampling = 0;
+  bool sampling = false;
+  QObject::connect(scan->session(), &widgets::ScanSession::sweepDone, [&] { sampling = true; });
   QTimer probe;
   probe.setInterval(10);
   QObject::connect(&probe, &QTimer::timeout, [&] {
     const qint64 now = clock.elapsed();
     worst = std::max(worst, now - last);
+    if (sampling) {
+      worstSampling = std::max(worstSampling, now - last);
+    }
     last = now;
   });
   QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
@@ -96,8 +103,10 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   ASSERT_TRUE(finished.wait(240000) || !failed.isEmpty()) << "no result within 4 minutes";
   probe.stop();
   ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
-  std::cout << "[ measured ] event-loop latency during the scan and sampler: worst gap " << worst << " ms between 10 ms ticks\n";
-  EXPECT_LT(worst, 400) << "the window stalled";
+  std::cout << "[ measured ] event-loop latency: worst gap " << worst << " ms between 10 ms ticks over the whole scan, "
+            << worstSampling << " ms while the sampler ran\n";
+  EXPECT_LT(worst, 600) << "the window stalled";
+  EXPECT_LT(worstSampling, 250) << "the window stalled while the sampler ran";
 
   EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
   EXPECT_GT(scan->apples()->table()->rowCount(), 1);
@@ -120,21 +129,26 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   const QImage view = window.view()->renderImage();
   view.save(QString::fromStdString((failureArtifacts() / "scan_entropy_view.png").string()));
   const core::Rgb8 low = widgets::scalarColor(0.0);
-  const core::Rgb8 high = widgets::scalarColor(1.0);
   int lowPixels = 0;
   int highPixels = 0;
   for (int y = 0; y < view.height(); ++y) {
     for (int x = 0; x < view.width(); ++x) {
       const QColor c = view.pixelColor(x, y);
       const auto near = [&](const core::Rgb8& t) {
-        return std::abs(c.red() - t.r) < 40 && std::abs(c.green() - t.g) < 40 && std::abs(c.blue() - t.b) < 40;
+        return std::abs(c.red() - t.r) < 25 && std::abs(c.green() - t.g) < 25 && std::abs(c.blue() - t.b) < 25;
       };
       lowPixels += near(low) ? 1 : 0;
-      highPixels += near(high) ? 1 : 0;
+      // The upper fifth of the scale (t ≥ 0.8).
+      bool upper = false;
+      for (double t = 0.8; t <= 1.0001 && !upper; t += 0.04) {
+        upper = near(widgets::scalarColor(t));
+      }
+      highPixels += upper ? 1 : 0;
     }
   }
   EXPECT_GT(lowPixels, 100);
-  std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels << " at the high end\n";
+  EXPECT_GT(highPixels, 20) << "the most uncertain parts are drawn at the top of the scale";
+  std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels << " in the top fifth\n";
 
   // Selecting an apple focuses the view on it.
   const widgets::CameraPose before = window.view()->cameraPose();
