@@ -125,7 +125,6 @@ void MainWindow::createActions() {
 
   stopAction_ = new QAction(tr("S&top Loading"), this);
   stopAction_->setShortcut(QKeySequence(Qt::Key_Escape));
-  stopAction_->setEnabled(false);
   connect(stopAction_, &QAction::triggered, this, &MainWindow::stopJob);
 
   screenshotAction_ = new QAction(tr("Save &Screenshot…"), this);
@@ -251,11 +250,9 @@ void MainWindow::createDocks() {
 
   scan_ = new ScanSupervisor(this, view_, datasets_.toStdString(), viewMenu_);
   connect(scan_, &ScanSupervisor::logLine, this, &MainWindow::log);
-  auto* stopScan = new QAction(tr("Stop the scan and the arm"), this);
-  stopScan->setShortcut(Qt::Key_Escape);
-  stopScan->setShortcutContext(Qt::ApplicationShortcut);
-  connect(stopScan, &QAction::triggered, scan_, &ScanSupervisor::stop);
-  addAction(stopScan);
+  // Esc (File > Stop) stops a load and a scan alike: it is always enabled.
+  stopAction_->setText(tr("S&top (load, scan and arm)"));
+  stopAction_->setEnabled(true);
 }
 
 void MainWindow::restoreSettings() {
@@ -322,6 +319,7 @@ void MainWindow::openDemo(const DemoOptions& options) {
 }
 
 void MainWindow::stopJob() {
+  scan_->stop();
   if (isLoading()) {
     jobStop_.request_stop();
     log(tr("Stopping %1…").arg(loadingFile_));
@@ -351,7 +349,6 @@ bool MainWindow::isLoading() const { return loader_.isRunning(); }
 void MainWindow::onLoaded() {
   openAction_->setEnabled(true);
   demoMenu_->setEnabled(true);
-  stopAction_->setEnabled(false);
   progress_->hide();
   const LoadedScene scene = loader_.result();
   loadingFile_.clear();

@@ -5,6 +5,7 @@
 #include <QDockWidget>
 #include <QMainWindow>
 #include <QMenu>
+#include <QScrollArea>
 #include <QStatusBar>
 #include <QVBoxLayout>
 
@@ -30,7 +31,12 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   camera_->setObjectName(QStringLiteral("CameraPanel"));
   chainPlot_ = new ChainPlot(window);
   chainPlot_->setObjectName(QStringLiteral("ChainPlot"));
-  addDock(tr("Scan"), QStringLiteral("ScanDock"), control, Qt::LeftDockWidgetArea);
+  // The controls scroll, so that the window can be small.
+  auto* scroll = new QScrollArea(window);
+  scroll->setWidget(control);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  addDock(tr("Scan"), QStringLiteral("ScanDock"), scroll, Qt::LeftDockWidgetArea);
   addDock(tr("Camera"), QStringLiteral("CameraDock"), camera_, Qt::LeftDockWidgetArea);
   addDock(tr("Sampler"), QStringLiteral("SamplerDock"), chainPlot_, Qt::RightDockWidgetArea);
   addDock(tr("Apples"), QStringLiteral("ApplesDock"), apples_, Qt::RightDockWidgetArea);
