@@ -276,6 +276,7 @@ void MainWindow::restoreSettings() {
   }
   setPointSize(settings.value(QStringLiteral("view/pointSize"), defaults.pointSize).toDouble());
   axesAction_->setChecked(settings.value(QStringLiteral("view/orientationAxes"), true).toBool());
+  scan_->restoreSettings();
   rebuildRecentMenu();
 }
 
@@ -286,6 +287,7 @@ void MainWindow::saveSettings() const {
   settings.setValue(QStringLiteral("view/colorMode"), colorModeName(view_->colorMode()));
   settings.setValue(QStringLiteral("view/pointSize"), view_->pointSize());
   settings.setValue(QStringLiteral("view/orientationAxes"), axesAction_->isChecked());
+  scan_->saveSettings();
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -6,6 +6,7 @@
 #include <QMainWindow>
 #include <QMenu>
 #include <QScrollArea>
+#include <QSettings>
 #include <QStatusBar>
 #include <QVBoxLayout>
 
@@ -104,6 +105,37 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
 }
 
 void ScanSupervisor::stop() { session_->stop(); }
+
+void ScanSupervisor::saveSettings() const {
+  const ScanSettings s = panel_->settings();
+  QSettings settings;
+  settings.setValue(QStringLiteral("scan/preset"), s.preset);
+  settings.setValue(QStringLiteral("scan/seed"), static_cast<qulonglong>(s.seed));
+  settings.setValue(QStringLiteral("scan/views"), s.views);
+  settings.setValue(QStringLiteral("scan/selection"), s.selection);
+  settings.setValue(QStringLiteral("scan/planner"), s.planner);
+  settings.setValue(QStringLiteral("scan/armd"), s.armd);
+  settings.setValue(QStringLiteral("scan/sweeps"), s.sweeps);
+  settings.setValue(QStringLiteral("scan/chains"), s.chains);
+  settings.setValue(QStringLiteral("scan/alpha"), s.alpha);
+  settings.setValue(QStringLiteral("scan/minParts"), s.minPartsPerObject);
+}
+
+void ScanSupervisor::restoreSettings() {
+  const QSettings settings;
+  ScanSettings s;
+  s.preset = settings.value(QStringLiteral("scan/preset"), s.preset).toString();
+  s.seed = settings.value(QStringLiteral("scan/seed"), static_cast<qulonglong>(s.seed)).toULongLong();
+  s.views = settings.value(QStringLiteral("scan/views"), s.views).toInt();
+  s.selection = settings.value(QStringLiteral("scan/selection"), s.selection).toString();
+  s.planner = settings.value(QStringLiteral("scan/planner"), s.planner).toString();
+  s.armd = settings.value(QStringLiteral("scan/armd"), s.armd).toString();
+  s.sweeps = settings.value(QStringLiteral("scan/sweeps"), s.sweeps).toInt();
+  s.chains = settings.value(QStringLiteral("scan/chains"), s.chains).toInt();
+  s.alpha = settings.value(QStringLiteral("scan/alpha"), s.alpha).toDouble();
+  s.minPartsPerObject = settings.value(QStringLiteral("scan/minParts"), s.minPartsPerObject).toInt();
+  panel_->setSettings(s);  // out-of-range values are clamped by the spin boxes, unknown names ignored
+}
 
 void ScanSupervisor::onView(const ViewUpdate& v) {
   if (!v.color.isNull()) {

@@ -41,6 +41,9 @@ class ScanSupervisor : public QObject {
   bool start(const ScanSettings& settings);
   void stop();
   void show(ScanDisplay display);
+  /// The Scan panel's settings in QSettings ("scan/…"), written on close and read at start.
+  void saveSettings() const;
+  void restoreSettings();
 
  signals:
   void logLine(const QString& line);

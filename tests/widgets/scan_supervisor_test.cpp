@@ -217,5 +217,30 @@ TEST_F(ScanSupervisorTest, EscapeStopsTheScanFromAnywhereInTheWindow) {
   EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1);
 }
 
+TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
+  {
+    MainWindow window;
+    ScanSettings s;
+    s.preset = QStringLiteral("trellis-dense");
+    s.views = 7;
+    s.selection = QStringLiteral("information");
+    s.planner = QStringLiteral("chomp");
+    s.armd = QStringLiteral("127.0.0.1:5000");
+    s.sweeps = 300;
+    s.alpha = 1.25;
+    window.scan()->panel()->setSettings(s);
+    window.saveSettings();
+  }
+  MainWindow again;
+  const ScanSettings back = again.scan()->panel()->settings();
+  EXPECT_EQ(back.preset, QStringLiteral("trellis-dense"));
+  EXPECT_EQ(back.views, 7);
+  EXPECT_EQ(back.selection, QStringLiteral("information"));
+  EXPECT_EQ(back.planner, QStringLiteral("chomp"));
+  EXPECT_EQ(back.armd, QStringLiteral("127.0.0.1:5000"));
+  EXPECT_EQ(back.sweeps, 300);
+  EXPECT_DOUBLE_EQ(back.alpha, 1.25);
+}
+
 }  // namespace
 }  // namespace pomeseg::test
