@@ -1,5 +1,7 @@
 #include "widgets/point_cloud_view.h"
 
+#include "widgets/scene_overlay.h"
+
 #include "widgets/offscreen_render_surface.h"
 #include "widgets/point_cloud_layer.h"
 
@@ -88,6 +90,7 @@ PointCloudView::PointCloudView(QWidget* parent)
   vtk_->axesWidget->InteractiveOff();
 
   layer_ = std::make_unique<PointCloudLayer>(renderer_);
+  overlay_ = std::make_unique<OverlayLayer>(renderer_);
   layer_->setPointSize(pointSize_);
 
   // The picked-point marker: one large yellow point drawn over the cloud.
@@ -107,6 +110,7 @@ PointCloudView::PointCloudView(QWidget* parent)
 PointCloudView::~PointCloudView() {
   vtk_->axesWidget->SetEnabled(0);
   vtk_->interactor->RemoveObserver(vtk_->renderRequested);
+  overlay_.reset();
   layer_.reset();
   vtk_.reset();
   surface_.reset();
@@ -141,6 +145,13 @@ void PointCloudView::updateCloud(std::shared_ptr<const core::PointCloud> cloud) 
   layer_->setCloud(std::move(cloud));
   requestRender();
 }
+
+void PointCloudView::setOverlay(const SceneOverlay& overlay) {
+  overlay_->set(overlay);
+  requestRender();
+}
+
+const SceneOverlay& PointCloudView::overlay() const { return overlay_->current(); }
 
 std::shared_ptr<const core::PointCloud> PointCloudView::cloud() const { return layer_->cloud(); }
 

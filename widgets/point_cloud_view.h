@@ -23,7 +23,9 @@ class vtkCallbackCommand;
 namespace pomeseg::widgets {
 
 class OffscreenRenderSurface;
+class OverlayLayer;
 class PointCloudLayer;
+struct SceneOverlay;
 
 /// A point picked in the view: the cloud's point nearest to the visible surface under the cursor.
 struct PickedPoint {
@@ -63,6 +65,9 @@ class PointCloudView : public QWidget {
   void setCloud(std::shared_ptr<const core::PointCloud> cloud, UpAxis up = UpAxis::PlusZ);
   /// Replaces the shown cloud and keeps the camera where it is (live updates during a scan).
   void updateCloud(std::shared_ptr<const core::PointCloud> cloud);
+  /// Geometry drawn over the cloud (frustums, candidates, the arm, a trajectory, apple surfaces).
+  void setOverlay(const SceneOverlay& overlay);
+  [[nodiscard]] const SceneOverlay& overlay() const;
   [[nodiscard]] std::shared_ptr<const core::PointCloud> cloud() const;
   [[nodiscard]] std::size_t shownPoints() const;
 
@@ -131,6 +136,7 @@ class PointCloudView : public QWidget {
   std::unique_ptr<OffscreenRenderSurface> surface_;
   vtkRenderer* renderer_ = nullptr;  // owned by surface_'s window (smart pointer inside)
   std::unique_ptr<PointCloudLayer> layer_;
+  std::unique_ptr<OverlayLayer> overlay_;
   struct VtkParts;
   std::unique_ptr<VtkParts> vtk_;
 

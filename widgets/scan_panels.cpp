@@ -59,8 +59,8 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   selection_ = new QComboBox(this);
   selection_->addItems({QStringLiteral("farthest"), QStringLiteral("information")});
   planner_ = new QComboBox(this);
-  planner_->addItems({QStringLiteral("ranked+rrt"), QStringLiteral("ranked"), QStringLiteral("trajopt"), QStringLiteral("gpmp2"),
-                      QStringLiteral("chomp"), QStringLiteral("rrtconnect")});
+  planner_->addItems({QStringLiteral("ranked+rrt"), QStringLiteral("ranked"), QStringLiteral("trajopt"),
+                      QStringLiteral("gpmp2"), QStringLiteral("chomp"), QStringLiteral("rrtconnect")});
   sweeps_ = new QSpinBox(this);
   sweeps_->setRange(10, 100000);
   sweeps_->setValue(120);
@@ -75,8 +75,10 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   minParts_->setRange(1, 100);
   minParts_->setValue(3);
   display_ = new QComboBox(this);
-  display_->addItems({tr("Map (RGB)"), tr("Current sample"), tr("Objects (point estimate)"), tr("Association entropy")});
-  connect(display_, &QComboBox::currentIndexChanged, this, [this](int i) { emit displayChanged(static_cast<ScanDisplay>(i)); });
+  display_->addItems(
+      {tr("Map (RGB)"), tr("Current sample"), tr("Objects (point estimate)"), tr("Association entropy")});
+  connect(display_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { emit displayChanged(static_cast<ScanDisplay>(i)); });
   form->addRow(tr("Arm"), source_);
   form->addRow(tr("armd address"), address_);
   form->addRow(tr("Scene"), preset_);
@@ -114,7 +116,8 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   layout->addStretch(1);
   clock_ = new QTimer(this);
   clock_->setInterval(200);
-  connect(clock_, &QTimer::timeout, this, [this] { elapsed_->setText(tr("Elapsed %1 s").arg(timer_.elapsed() / 1000.0, 0, 'f', 1)); });
+  connect(clock_, &QTimer::timeout, this,
+          [this] { elapsed_->setText(tr("Elapsed %1 s").arg(timer_.elapsed() / 1000.0, 0, 'f', 1)); });
   connect(start_, &QPushButton::clicked, this, [this] { emit startRequested(settings()); });
   connect(pause_, &QPushButton::toggled, this, [this](bool on) {
     pause_->setText(on ? tr("Resume") : tr("Pause"));
@@ -168,7 +171,8 @@ void ScanPanel::setRunning(bool running) {
     progress_->setValue(0);
     setStatus({});
   }
-  for (QWidget* w : std::initializer_list<QWidget*>{source_, preset_, seed_, views_, selection_, planner_, sweeps_, chains_, alpha_, minParts_}) {
+  for (QWidget* w : std::initializer_list<QWidget*>{source_, preset_, seed_, views_, selection_, planner_, sweeps_,
+                                                    chains_, alpha_, minParts_}) {
     w->setEnabled(!running);
   }
   address_->setEnabled(!running && source_->currentIndex() == 1);
@@ -186,9 +190,13 @@ void ScanPanel::setStatus(const QString& status, bool error) {
   status_->setStyleSheet(error ? QStringLiteral("color: #c0392b; font-weight: bold;") : QString());
 }
 
-QString ScanPanel::statusText() const { return status_->text(); }
+QString ScanPanel::statusText() const {
+  return status_->text();
+}
 
-ScanDisplay ScanPanel::display() const { return static_cast<ScanDisplay>(display_->currentIndex()); }
+ScanDisplay ScanPanel::display() const {
+  return static_cast<ScanDisplay>(display_->currentIndex());
+}
 
 PlannerTable::PlannerTable(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
@@ -197,7 +205,9 @@ PlannerTable::PlannerTable(QWidget* parent) : QWidget(parent) {
   layout->addWidget(table_);
 }
 
-void PlannerTable::clear() { table_->setRowCount(0); }
+void PlannerTable::clear() {
+  table_->setRowCount(0);
+}
 
 void PlannerTable::addMove(const ViewUpdate& view) {
   if (view.move.stage.empty()) {
@@ -206,10 +216,15 @@ void PlannerTable::addMove(const ViewUpdate& view) {
   const QString index = view.index >= 0 ? QString::number(view.index + 1) : tr("start");
   for (const auto& a : view.move.attempts) {
     const bool won = view.move.success && a.success && a.planner == view.move.planner;
-    const QString state = won ? tr("won") : a.cancelled ? tr("cancelled") : a.success ? tr("valid (late)") : tr("failed");
+    const QString state = won           ? tr("won")
+                          : a.cancelled ? tr("cancelled")
+                          : a.success   ? tr("valid (late)")
+                                        : tr("failed");
     const int row = table_->rowCount();
     table_->insertRow(row);
-    setRow(table_, row, {index, QString::fromStdString(a.planner), state, QString::number(a.seconds, 'f', 3), QString::fromStdString(a.reason)});
+    setRow(table_, row,
+           {index, QString::fromStdString(a.planner), state, QString::number(a.seconds, 'f', 3),
+            QString::fromStdString(a.reason)});
     if (!a.success && !a.cancelled) {
       table_->item(row, 2)->setForeground(QColor(192, 57, 43));
     }
@@ -230,7 +245,9 @@ void PlannerTable::addMove(const ViewUpdate& view) {
 ApplesTable::ApplesTable(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  table_ = makeTable({tr("Apple"), tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("Radius (mm)"), tr("90 % interval"), tr("P"), tr("Parts")}, this);
+  table_ = makeTable({tr("Apple"), tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("Radius (mm)"), tr("90 % interval"),
+                      tr("P"), tr("Parts")},
+                     this);
   layout->addWidget(table_);
   connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) {
     if (row >= 0 && static_cast<std::size_t>(row) < apples_.size()) {
@@ -253,7 +270,9 @@ void ApplesTable::setApples(const std::vector<segmentation::AppleEstimate>& appl
   }
 }
 
-CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) { setMinimumSize(200, 80); }
+CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(200, 80);
+}
 
 void CameraPanel::setImages(const QImage& color, const QImage& depth) {
   color_ = color;
@@ -282,7 +301,9 @@ void CameraPanel::paintEvent(QPaintEvent* /*event*/) {
   draw(depth_, QRect(half, 0, width() - half, height()), tr("depth (near = yellow)"));
 }
 
-ChainPlot::ChainPlot(QWidget* parent) : QWidget(parent) { setMinimumSize(220, 160); }
+ChainPlot::ChainPlot(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(220, 160);
+}
 
 void ChainPlot::clear() {
   chains_.clear();
@@ -361,7 +382,9 @@ void ChainPlot::paintEvent(QPaintEvent* /*event*/) {
   }
 }
 
-ColorBar::ColorBar(QWidget* parent) : QWidget(parent) { setMinimumHeight(34); }
+ColorBar::ColorBar(QWidget* parent) : QWidget(parent) {
+  setMinimumHeight(34);
+}
 
 void ColorBar::setRange(const QString& title, double low, double high) {
   title_ = title;
@@ -380,8 +403,10 @@ void ColorBar::paintEvent(QPaintEvent* /*event*/) {
     painter.drawLine(bar.left() + x, bar.top(), bar.left() + x, bar.bottom());
   }
   painter.setPen(palette().windowText().color());
-  painter.drawText(QRect(0, bar.top(), 56, bar.height()), Qt::AlignRight | Qt::AlignVCenter, QString::number(low_, 'g', 3));
-  painter.drawText(QRect(bar.right() + 4, bar.top(), 56, bar.height()), Qt::AlignLeft | Qt::AlignVCenter, QString::number(high_, 'g', 3));
+  painter.drawText(QRect(0, bar.top(), 56, bar.height()), Qt::AlignRight | Qt::AlignVCenter,
+                   QString::number(low_, 'g', 3));
+  painter.drawText(QRect(bar.right() + 4, bar.top(), 56, bar.height()), Qt::AlignLeft | Qt::AlignVCenter,
+                   QString::number(high_, 'g', 3));
   painter.drawText(QRect(0, bar.bottom() + 1, width(), 16), Qt::AlignCenter, title_);
 }
 

@@ -1,4 +1,5 @@
-/// @brief The scan supervision panels: scan control, planners per move, apples, camera images, the Gibbs chain plot and a colour bar.
+/// @brief The scan supervision panels: scan control, planners per move, apples, camera images, the Gibbs chain plot and
+/// a colour bar.
 #pragma once
 
 #include "widgets/scan_session.h"

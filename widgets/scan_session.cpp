@@ -4,6 +4,7 @@
 #include "engine/core/progress.h"
 #include "engine/perception/scan_pipeline.h"
 #include "engine/planning/viewpoint_planner.h"
+#include "engine/robot/kinematics.h"
 #include "engine/scan/active_scan.h"
 #include "engine/scan/simulated_rig.h"
 
@@ -31,8 +32,9 @@ class PostingProgress final : public core::ProgressSink {
     lastStage_ = std::string(stage);
     const QString s = QString::fromUtf8(stage.data(), static_cast<int>(stage.size()));
     const QString m = QString::fromUtf8(message.data(), static_cast<int>(message.size()));
-    QMetaObject::invokeMethod(session_, [session = session_, s, fraction, m] { emit session->stageChanged(s, fraction, m); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        session_, [session = session_, s, fraction, m] { emit session->stageChanged(s, fraction, m); },
+        Qt::QueuedConnection);
   }
 
  private:
@@ -55,8 +57,8 @@ QImage colorImage(const core::ImageRgb8& image) {
 
 /// A copy of `map` coloured per point by `colorOf(part)` (points outside parts are dark grey).
 template <typename ColorOf>
-std::shared_ptr<const core::PointCloud> colouredByPart(const core::PointCloud& map, const std::vector<std::int32_t>& pointPart,
-                                                       ColorOf colorOf) {
+std::shared_ptr<const core::PointCloud> colouredByPart(const core::PointCloud& map,
+                                                       const std::vector<std::int32_t>& pointPart, ColorOf colorOf) {
   auto out = std::make_shared<core::PointCloud>();
   out->points = map.points;
   out->colors.resize(map.points.size(), core::Rgb8{70, 70, 70});
@@ -66,6 +68,31 @@ std::shared_ptr<const core::PointCloud> colouredByPart(const core::PointCloud& m
     }
   }
   return out;
+}
+
+/// Camera frustums of the past views, the arm at `joints`, the camera's path along `path`.
+SceneOverlay armOverlay(const std::vector<core::Pose>& cameras, const robot::JointVector& joints,
+                        const std::vector<robot::JointVector>& path) {
+  SceneOverlay o;
+  for (const auto& c : cameras) {
+    addFrustum(o, c, {235, 235, 235});
+  }
+  const robot::SawyerModel model;
+  const robot::ChainFrames frames = robot::forwardKinematics(model, joints);
+  Eigen::Vector3f previous = Eigen::Vector3f::Zero();
+  for (const auto& link : frames.links) {
+    const Eigen::Vector3f p = link.translation().cast<float>();
+    o.thickLines.push_back({previous, p, {120, 130, 145}});
+    previous = p;
+  }
+  o.thickLines.push_back({previous, frames.hand.translation().cast<float>(), {120, 130, 145}});
+  const robot::CameraMount mount;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    o.lines.push_back({robot::cameraPose(model, path[i - 1], mount).translation().cast<float>(),
+                       robot::cameraPose(model, path[i], mount).translation().cast<float>(),
+                       {0, 200, 230}});
+  }
+  return o;
 }
 
 }  // namespace
@@ -91,11 +118,14 @@ core::Rgb8 objectColor(int label) {
 
 core::Rgb8 scalarColor(double t) {
   // A compact approximation of viridis: dark blue, teal, green, yellow.
-  static constexpr std::array<std::array<double, 3>, 5> stops{{{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+  static constexpr std::array<std::array<double, 3>, 5> stops{
+      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (stops.size() - 1);
   const auto k = std::min<std::size_t>(static_cast<std::size_t>(t), stops.size() - 2);
   const double f = t - static_cast<double>(k);
-  const auto mix = [&](int c) { return static_cast<std::uint8_t>(std::lround(stops[k][c] + f * (stops[k + 1][c] - stops[k][c]))); };
+  const auto mix = [&](int c) {
+    return static_cast<std::uint8_t>(std::lround(stops[k][c] + f * (stops[k + 1][c] - stops[k][c])));
+  };
   return {mix(0), mix(1), mix(2)};
 }
 
@@ -120,9 +150,12 @@ QImage depthImage(const core::ImageU16& depth, double depthScale, double maxRang
   return out;
 }
 
-ScanSession::ScanSession(std::filesystem::path datasets, QObject* parent) : QObject(parent), datasets_(std::move(datasets)) {}
+ScanSession::ScanSession(std::filesystem::path datasets, QObject* parent)
+    : QObject(parent), datasets_(std::move(datasets)) {}
 
-ScanSession::~ScanSession() { stop(); }
+ScanSession::~ScanSession() {
+  stop();
+}
 
 template <typename F>
 void ScanSession::post(F&& f) {
@@ -189,7 +222,8 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     });
     scan::ActiveScanOptions options;
     options.views = settings.views;
-    options.selection = planning::viewSelectionFromName(settings.selection.toStdString()).value_or(planning::ViewSelection::Farthest);
+    options.selection =
+        planning::viewSelectionFromName(settings.selection.toStdString()).value_or(planning::ViewSelection::Farthest);
     options.planner = settings.planner.toStdString();
     options.sphere.seed = settings.seed;
     options.keepFrames = true;
@@ -216,6 +250,8 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       double depthScale_;
     };
     ObservedCamera camera(*rig.camera, depthScale);
+    std::vector<core::Pose> cameras;
+    robot::JointVector lastJoints = *robot::SawyerModel::namedPose("neutral");
     scan::ActiveScanResult active = scan::runActiveScan(
         camera, *rig.arm, options, progress.subStage("scan", 0.0, 0.6), stop,
         [&](const scan::ActiveView& view, const perception::ScanPipeline& pipeline) {
@@ -227,6 +263,19 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
           update.color = camera.lastColor;
           update.depth = camera.lastDepth;
           update.map = std::make_shared<const core::PointCloud>(pipeline.snapshotMap());
+          cameras.push_back(view.camera);
+          if (view.move.success) {
+            lastJoints = view.move.finalJoints;
+          }
+          update.overlay = armOverlay(cameras, lastJoints, view.move.path);
+          for (std::size_t c = 0; c < view.candidateList.size(); ++c) {
+            const auto& candidate = view.candidateList[c];
+            update.overlay.markers.push_back({candidate.camera.translation().cast<float>(),
+                                              candidate.reachable ? core::Rgb8{60, 200, 90} : core::Rgb8{220, 60, 50}});
+            if (static_cast<int>(c) == view.chosen) {
+              addFrustum(update.overlay, candidate.camera, {255, 210, 0}, 0.16);
+            }
+          }
           post([this, update] { emit viewCaptured(update); });
           waitWhilePaused(stop);
           core::throwIfStopRequested(stop);
@@ -266,14 +315,13 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       }
       post([this, u] { emit sweepDone(u); });
     };
-    const segmentation::SegmentationResult seg =
-        segmentation::segmentParts(r.parts, r.map, viewpoints, config, progress.subStage("segment", 0.65, 1.0), stop, sampleSink);
+    const segmentation::SegmentationResult seg = segmentation::segmentParts(
+        r.parts, r.map, viewpoints, config, progress.subStage("segment", 0.65, 1.0), stop, sampleSink);
     ScanOutcome outcome;
     outcome.map = std::make_shared<const core::PointCloud>(r.map);
     const auto& object = seg.posterior.object;
-    outcome.objects = colouredByPart(r.map, pointPart, [&](std::size_t part) {
-      return objectColor(part < object.size() ? object[part] : -1);
-    });
+    outcome.objects = colouredByPart(
+        r.map, pointPart, [&](std::size_t part) { return objectColor(part < object.size() ? object[part] : -1); });
     const auto& entropy = seg.posterior.entropy;
     double top = 0.0;
     for (const double e : entropy) {
@@ -284,6 +332,16 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       return scalarColor(part < entropy.size() ? entropy[part] / outcome.entropyMax : 0.0);
     });
     outcome.apples = seg.apples;
+    outcome.overlay = armOverlay(cameras, lastJoints, {});
+    for (const auto& surface : seg.surfaces) {
+      SceneOverlay::Mesh mesh;
+      mesh.vertices = surface.vertices;
+      mesh.faces = surface.faces;
+      for (const float sd : surface.stddev) {
+        mesh.colors.push_back(scalarColor(sd / outcome.surfaceStdMax));
+      }
+      outcome.overlay.meshes.push_back(std::move(mesh));
+    }
     for (const auto& w : active.warnings) {
       outcome.warnings << QString::fromStdString(w);
     }

@@ -1,10 +1,12 @@
-/// @brief ScanSession: runs an active scan and its segmentation on a worker thread and reports views, moves, sweeps and results to the GUI thread.
+/// @brief ScanSession: runs an active scan and its segmentation on a worker thread and reports views, moves, sweeps and
+/// results to the GUI thread.
 #pragma once
 
 #include "engine/core/image.h"
 #include "engine/core/point_cloud.h"
 #include "engine/devices/arm_controller.h"
 #include "engine/segmentation/segmentation.h"
+#include "widgets/scene_overlay.h"
 
 #include <QImage>
 #include <QObject>
@@ -27,7 +29,7 @@ struct ScanSettings {
   int views = 5;
   QString selection = QStringLiteral("farthest");  ///< or "information"
   QString planner = QStringLiteral("ranked+rrt");
-  QString armd;   ///< HOST:PORT; empty: the simulated arm in process
+  QString armd;  ///< HOST:PORT; empty: the simulated arm in process
   QString token;
   int sweeps = 120;
   int chains = 2;
@@ -39,11 +41,12 @@ struct ScanSettings {
 struct ViewUpdate {
   int index = 0;
   QImage color;
-  QImage depth;  ///< false colour, near = warm
+  QImage depth;                                 ///< false colour, near = warm
   std::shared_ptr<const core::PointCloud> map;  ///< the registered map so far (colour)
   devices::MoveResult move;                     ///< empty stage for the first view
   int candidates = 0;
   int reachable = 0;
+  SceneOverlay overlay;  ///< past frustums, this view's candidates and chosen pose, the arm, the trajectory
 };
 
 /// One Gibbs sweep of one chain (chain 0's also carry the parts coloured by the sample, every few sweeps).
@@ -56,11 +59,13 @@ struct SweepUpdate {
 };
 
 struct ScanOutcome {
-  std::shared_ptr<const core::PointCloud> map;        ///< filtered map, colour
-  std::shared_ptr<const core::PointCloud> objects;    ///< coloured by point-estimate object
-  std::shared_ptr<const core::PointCloud> entropy;    ///< coloured by part entropy (see entropyRange)
-  double entropyMax = 1.0;                            ///< bits at the top of the entropy colour scale
+  std::shared_ptr<const core::PointCloud> map;      ///< filtered map, colour
+  std::shared_ptr<const core::PointCloud> objects;  ///< coloured by point-estimate object
+  std::shared_ptr<const core::PointCloud> entropy;  ///< coloured by part entropy (see entropyRange)
+  double entropyMax = 1.0;                          ///< bits at the top of the entropy colour scale
   std::vector<segmentation::AppleEstimate> apples;
+  SceneOverlay overlay;         ///< frustums, the arm, and each apple's surface coloured by its uncertainty
+  double surfaceStdMax = 0.02;  ///< m at the top of the surfaces' colour scale
   double seconds = 0.0;
   QStringList warnings;
 };

@@ -12,7 +12,8 @@
 
 namespace pomeseg::widgets {
 
-ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const std::filesystem::path& datasets, QMenu* viewMenu)
+ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const std::filesystem::path& datasets,
+                               QMenu* viewMenu)
     : QObject(window), window_(window), view_(view), viewMenu_(viewMenu) {
   session_ = new ScanSession(datasets, this);
   auto* control = new QWidget(window);
@@ -73,7 +74,8 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   });
 }
 
-QDockWidget* ScanSupervisor::addDock(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area) {
+QDockWidget* ScanSupervisor::addDock(const QString& title, const QString& name, QWidget* widget,
+                                     Qt::DockWidgetArea area) {
   auto* dock = new QDockWidget(title, window_);
   dock->setObjectName(name);
   dock->setWidget(widget);
@@ -100,11 +102,14 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   emit logLine(tr("Scan started: %1, %2 views, %3 next view, planner %4, arm %5")
                    .arg(settings.preset)
                    .arg(settings.views)
-                   .arg(settings.selection, settings.planner, settings.armd.isEmpty() ? tr("simulated (in process)") : settings.armd));
+                   .arg(settings.selection, settings.planner,
+                        settings.armd.isEmpty() ? tr("simulated (in process)") : settings.armd));
   return true;
 }
 
-void ScanSupervisor::stop() { session_->stop(); }
+void ScanSupervisor::stop() {
+  session_->stop();
+}
 
 void ScanSupervisor::saveSettings() const {
   const ScanSettings s = panel_->settings();
@@ -150,6 +155,9 @@ void ScanSupervisor::onView(const ViewUpdate& v) {
                                     .arg(v.move.planMs / 1000.0, 0, 'f', 3)
                                     .arg(v.move.trajectoryDuration, 0, 'f', 2));
   }
+  if (!v.overlay.empty()) {
+    view_->setOverlay(v.overlay);
+  }
   if (v.map) {
     map_ = v.map;
     if (panel_->display() == ScanDisplay::Map || !outcome_.map) {
@@ -179,7 +187,9 @@ void ScanSupervisor::onFinished(const ScanOutcome& outcome) {
   outcome_ = outcome;
   panel_->setRunning(false);
   apples_->setApples(outcome.apples);
-  panel_->setStatus(tr("%n apple(s) found in %1 s", nullptr, static_cast<int>(outcome.apples.size())).arg(outcome.seconds, 0, 'f', 1));
+  view_->setOverlay(outcome.overlay);
+  panel_->setStatus(tr("%n apple(s) found in %1 s", nullptr, static_cast<int>(outcome.apples.size()))
+                        .arg(outcome.seconds, 0, 'f', 1));
   for (const auto& w : outcome.warnings) {
     emit logLine(tr("Warning: %1").arg(w));
   }

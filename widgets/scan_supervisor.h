@@ -1,4 +1,5 @@
-/// @brief ScanSupervisor: wires a ScanSession to the scan docks (control, planners, apples, camera, sampler) and the 3D view.
+/// @brief ScanSupervisor: wires a ScanSession to the scan docks (control, planners, apples, camera, sampler) and the 3D
+/// view.
 #pragma once
 
 #include "widgets/scan_panels.h"

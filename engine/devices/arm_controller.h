@@ -44,6 +44,7 @@ struct MoveResult {
   double trajectoryDuration = 0.0;  ///< s of motion
   std::size_t trajectoryPoints = 0;
   robot::JointVector finalJoints = robot::JointVector::Zero();
+  std::vector<robot::JointVector> path;  ///< the planned joint path (for previews)
 };
 
 /// Threading: state() and stop() may be called from any thread at any time, also while move()

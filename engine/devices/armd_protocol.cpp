@@ -265,7 +265,12 @@ json moveResultJson(const MoveResult& r) {
                         {"seconds", a.seconds},
                         {"reason", a.reason}});
   }
+  json path = json::array();
+  for (std::size_t i = 0; i < r.path.size() && i < 2000; ++i) {
+    path.push_back(jointsJson(r.path[i]));
+  }
   return {{"stage", r.stage},
+          {"path", std::move(path)},
           {"reason", r.reason},
           {"planner", r.planner},
           {"attempts", attempts},
@@ -299,6 +304,11 @@ MoveResult moveResultFromJson(const json& j) {
     }
     r.trajectoryDuration = j.value("trajectory_s", 0.0);
     r.trajectoryPoints = j.value("trajectory_points", std::size_t{0});
+    if (j.contains("path") && j["path"].is_array()) {
+      for (const auto& q : j["path"]) {
+        r.path.push_back(jointsFromJson(q, "path"));
+      }
+    }
     if (j.contains("final_joints")) {
       r.finalJoints = jointsFromJson(j["final_joints"], "final_joints");
     }

@@ -148,6 +148,7 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
   result.planMs = msSince(planStart);
   result.attempts = planned.attempts;
   result.planner = planned.planner;
+  result.path = planned.path;
   if (!planned.success) {
     return failure("plan", planned.cancelled ? "stopped while planning" : planned.reason, result);
   }

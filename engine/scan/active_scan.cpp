@@ -215,6 +215,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       core::throwIfStopRequested(stop);
       if (view.move.success) {
         moved = true;
+        view.chosen = static_cast<int>(*pick);
       } else {
         result.warnings.push_back("view " + std::to_string(index + 1) + ": candidate " + std::to_string(*pick) +
                                   " failed at " + view.move.stage + ": " + view.move.reason);
@@ -229,6 +230,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       break;
     }
     progress.report(base + 0.8 / options.views, "capturing view " + std::to_string(index + 1));
+    view.candidateList = std::move(candidates);
     capture(view);
   }
   progress.report(1.0, "captured " + std::to_string(result.views.size()) + " views");

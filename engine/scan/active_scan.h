@@ -54,6 +54,8 @@ struct ActiveView {
   int attempts = 0;    ///< candidates tried for this view
   double score = 0.0;  ///< of the chosen candidate
   double selectionMs = 0.0;
+  std::vector<planning::ViewCandidate> candidateList;  ///< as scored (unreachable ones say why)
+  int chosen = -1;                                     ///< index of the candidate moved to
 };
 
 struct ActiveScanResult {

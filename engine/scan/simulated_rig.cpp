@@ -22,7 +22,8 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
         std::make_shared<devices::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>()),
         sim::planningSceneOf(*rig.scene, {.trueCanopy = false}));
   } else {
-    rig.arm = std::make_unique<devices::ArmdClient>(devices::ArmdEndpoint::parse(options.armd, "--armd"), options.token);
+    rig.arm =
+        std::make_unique<devices::ArmdClient>(devices::ArmdEndpoint::parse(options.armd, "--armd"), options.token);
   }
   devices::ArmController* controller = rig.arm.get();
   rig.camera = std::make_unique<devices::SimulatedCamera>(

@@ -1,4 +1,5 @@
-/// @brief SimulatedRig: the simulated orchard, SR300 and Sawyer of a preset, wired for an active scan (arm in process or through pomeseg-armd).
+/// @brief SimulatedRig: the simulated orchard, SR300 and Sawyer of a preset, wired for an active scan (arm in process
+/// or through pomeseg-armd).
 #pragma once
 
 #include "engine/devices/arm_controller.h"

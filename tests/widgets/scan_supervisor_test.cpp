@@ -1,10 +1,11 @@
 // The scan docks: a complete simulated scan driven from the main window, live samples, results,
 // planner states, camera images, entropy colouring with its colour bar, errors and stop.
+#include "widgets/scan_supervisor.h"
+
 #include "tests/support/gui_test_main.h"
 #include "tests/support/test_paths.h"
 #include "widgets/main_window.h"
 #include "widgets/point_cloud_view.h"
-#include "widgets/scan_supervisor.h"
 
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -94,6 +95,14 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   });
   QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
   QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  std::size_t candidateMarkers = 0;
+  std::size_t trajectoryLines = 0;
+  QObject::connect(scan->session(), &widgets::ScanSession::viewCaptured, [&](const widgets::ViewUpdate& v) {
+    if (v.index >= 1) {
+      candidateMarkers = std::max(candidateMarkers, v.overlay.markers.size());
+      trajectoryLines = std::max(trajectoryLines, v.overlay.lines.size());
+    }
+  });
   clock.start();
   probe.start();
   QTest::mouseClick(scan->panel()->startButton(), Qt::LeftButton);
@@ -114,15 +123,26 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   EXPECT_FALSE(scan->camera()->colorImage().isNull());
   EXPECT_FALSE(scan->camera()->depthImage().isNull());
   EXPECT_GT(scan->chainPlot()->samples(), 45U);
-  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("apple")), -1) << scan->panel()->statusText().toStdString();
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("apple")), -1)
+      << scan->panel()->statusText().toStdString();
   ASSERT_TRUE(scan->outcome().entropy);
+  // The 3D view's overlay: candidates while scanning; frustums, the arm and apple surfaces at the end.
+  EXPECT_GT(candidateMarkers, 10U);
+  EXPECT_GT(trajectoryLines, 3U * 8U);  // three frustums and more: the chosen pose and the trajectory
+  const widgets::SceneOverlay& overlay = window.view()->overlay();
+  EXPECT_EQ(overlay.lines.size(), 3U * 8U);  // one frustum per view
+  EXPECT_EQ(overlay.thickLines.size(), 8U);  // the arm's links
+  EXPECT_EQ(overlay.meshes.size(), scan->outcome().apples.size());
+  window.view()->renderImage().save(QString::fromStdString((failureArtifacts() / "scan_view_overlay.png").string()));
 
   EXPECT_GT(distinctColours(grabPanel(scan->camera(), QStringLiteral("camera"))), 20);
   EXPECT_GT(distinctColours(grabPanel(scan->chainPlot(), QStringLiteral("sampler"))), 3);
   EXPECT_GT(distinctColours(grabPanel(scan->apples(), QStringLiteral("apples"))), 2);
   EXPECT_GT(distinctColours(grabPanel(scan->planners(), QStringLiteral("planners"))), 2);
 
-  // Entropy colouring: the colour bar appears and the rendered view holds both ends of the scale.
+  // Entropy colouring: the colour bar appears and the rendered view holds both ends of the scale
+  // (counted on the parts alone: the apple surfaces would cover them).
+  window.view()->setOverlay({});
   scan->show(ScanDisplay::Entropy);
   EXPECT_TRUE(scan->colorBar()->isVisible());
   EXPECT_GT(distinctColours(grabPanel(scan->colorBar(), QStringLiteral("colorbar"))), 10);
@@ -148,7 +168,8 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   }
   EXPECT_GT(lowPixels, 100);
   EXPECT_GT(highPixels, 20) << "the most uncertain parts are drawn at the top of the scale";
-  std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels << " in the top fifth\n";
+  std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels
+            << " in the top fifth\n";
 
   // Selecting an apple focuses the view on it.
   const widgets::CameraPose before = window.view()->cameraPose();
@@ -197,7 +218,8 @@ TEST_F(ScanSupervisorTest, StopEndsAScanPromptlyAndPauseHoldsIt) {
   ASSERT_TRUE(failed.wait(20000)) << "finished: " << finished.size() << ", running: " << scan->session()->isRunning();
   EXPECT_TRUE(finished.isEmpty());
   EXPECT_LT(clock.elapsed(), 15000);
-  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1) << scan->panel()->statusText().toStdString();
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1)
+      << scan->panel()->statusText().toStdString();
   EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
 }
 
