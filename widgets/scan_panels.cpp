@@ -102,6 +102,10 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(pause_);
   buttons->addWidget(stop_);
   layout->addLayout(buttons);
+  pipeline_ = new QPushButton(tr("Pipeline settings…"), this);
+  pipeline_->setToolTip(tr("Every perception and segmentation parameter"));
+  connect(pipeline_, &QPushButton::clicked, this, &ScanPanel::pipelineSettingsRequested);
+  layout->addWidget(pipeline_);
   stage_ = new QLabel(tr("Ready to scan"), this);
   stage_->setWordWrap(true);
   progress_ = new QProgressBar(this);
@@ -139,6 +143,7 @@ ScanSettings ScanPanel::settings() const {
   s.chains = chains_->value();
   s.alpha = alpha_->value();
   s.minPartsPerObject = minParts_->value();
+  s.pipelineJson = pipelineJson_;
   return s;
 }
 
@@ -156,6 +161,7 @@ void ScanPanel::setSettings(const ScanSettings& s) {
   chains_->setValue(s.chains);
   alpha_->setValue(s.alpha);
   minParts_->setValue(s.minPartsPerObject);
+  pipelineJson_ = s.pipelineJson;
 }
 
 void ScanPanel::setRunning(bool running) {
@@ -171,7 +177,7 @@ void ScanPanel::setRunning(bool running) {
     progress_->setValue(0);
     setStatus({});
   }
-  for (QWidget* w : std::initializer_list<QWidget*>{source_, preset_, seed_, views_, selection_, planner_, sweeps_,
+  for (QWidget* w : std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_, sweeps_,
                                                     chains_, alpha_, minParts_}) {
     w->setEnabled(!running);
   }

@@ -45,11 +45,14 @@ class ScanPanel : public QWidget {
   [[nodiscard]] QPushButton* pauseButton() const { return pause_; }
   [[nodiscard]] QPushButton* stopButton() const { return stop_; }
   [[nodiscard]] QString statusText() const;
+  /// The pipeline settings document the next scan uses (empty: the defaults).
+  void setPipelineJson(const QString& json) { pipelineJson_ = json; }
 
  signals:
   void startRequested(const pomeseg::widgets::ScanSettings& settings);
   void pauseToggled(bool paused);
   void stopRequested();
+  void pipelineSettingsRequested();
   void displayChanged(pomeseg::widgets::ScanDisplay display);
 
  private:
@@ -68,6 +71,8 @@ class ScanPanel : public QWidget {
   QPushButton* start_ = nullptr;
   QPushButton* pause_ = nullptr;
   QPushButton* stop_ = nullptr;
+  QPushButton* pipeline_ = nullptr;
+  QString pipelineJson_;
   QLabel* stage_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* elapsed_ = nullptr;

@@ -1,5 +1,7 @@
 #include "widgets/scan_session.h"
 
+#include "widgets/pipeline_settings.h"
+
 #include "engine/core/error.h"
 #include "engine/core/progress.h"
 #include "engine/perception/scan_pipeline.h"
@@ -208,6 +210,15 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
   const core::Progress progress(sink, "scan");
   const auto started = std::chrono::steady_clock::now();
   try {
+    PipelineSettings pipelineSettings;
+    if (!settings.pipelineJson.isEmpty()) {
+      QString error;
+      const auto parsed = parsePipelineSettings(settings.pipelineJson, error);
+      if (!parsed) {
+        throw core::InputError("pipeline settings", error.toStdString());
+      }
+      pipelineSettings = *parsed;
+    }
     scan::RigOptions rigOptions;
     rigOptions.preset = settings.preset.toStdString();
     rigOptions.seed = settings.seed;
@@ -227,6 +238,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     options.planner = settings.planner.toStdString();
     options.sphere.seed = settings.seed;
     options.keepFrames = true;
+    options.pipeline = pipelineSettings.pipeline;
     const double depthScale = rig.sensor->intrinsics().depthScale;
     // The camera's frames are kept (as images) for the view update that follows each capture.
     class ObservedCamera final : public devices::CameraSource {
@@ -289,7 +301,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       mapOnly.map = map;
       post([this, mapOnly] { emit viewCaptured(mapOnly); });
     }
-    segmentation::SegmentationConfig config;
+    segmentation::SegmentationConfig config = pipelineSettings.segmentation;
     config.sampler.sweeps = settings.sweeps;
     config.sampler.burnIn = std::min(config.sampler.burnIn, settings.sweeps / 3);
     config.sampler.chains = settings.chains;

@@ -35,6 +35,7 @@ struct ScanSettings {
   int chains = 2;
   double alpha = 0.5;
   int minPartsPerObject = 3;
+  QString pipelineJson;  ///< every pipeline parameter (see PipelineSettings); empty: the defaults
 };
 
 /// One captured view, ready to show.

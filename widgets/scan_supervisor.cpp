@@ -1,5 +1,6 @@
 #include "widgets/scan_supervisor.h"
 
+#include "widgets/pipeline_settings.h"
 #include "widgets/point_cloud_view.h"
 
 #include <QDockWidget>
@@ -23,8 +24,12 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   colorBar_ = new ColorBar(control);
   colorBar_->setObjectName(QStringLiteral("ColorBar"));
   colorBar_->hide();
+  surfaceBar_ = new ColorBar(control);
+  surfaceBar_->setObjectName(QStringLiteral("SurfaceColorBar"));
+  surfaceBar_->hide();
   layout->addWidget(panel_);
   layout->addWidget(colorBar_);
+  layout->addWidget(surfaceBar_);
   planners_ = new PlannerTable(window);
   planners_->setObjectName(QStringLiteral("PlannerTable"));
   apples_ = new ApplesTable(window);
@@ -48,6 +53,13 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   connect(panel_, &ScanPanel::pauseToggled, session_, &ScanSession::setPaused);
   connect(panel_, &ScanPanel::stopRequested, this, &ScanSupervisor::stop);
   connect(panel_, &ScanPanel::displayChanged, this, &ScanSupervisor::show);
+  connect(panel_, &ScanPanel::pipelineSettingsRequested, this, [this] {
+    PipelineSettingsDialog dialog(panel_->settings().pipelineJson, window_);
+    if (dialog.exec() == QDialog::Accepted) {
+      panel_->setPipelineJson(dialog.json());
+      emit logLine(tr("Pipeline settings changed; the next scan uses them"));
+    }
+  });
   connect(apples_, &ApplesTable::appleSelected, this, [this](const Eigen::Vector3d& centre, double radius) {
     CameraPose pose;
     pose.focalPoint = centre;
@@ -97,6 +109,8 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   chainPlot_->clear();
   apples_->setApples({});
   outcome_ = {};
+  surfaceBar_->hide();
+  colorBar_->hide();
   sample_.reset();
   shownOnce_ = false;
   emit logLine(tr("Scan started: %1, %2 views, %3 next view, planner %4, arm %5")
@@ -124,6 +138,7 @@ void ScanSupervisor::saveSettings() const {
   settings.setValue(QStringLiteral("scan/chains"), s.chains);
   settings.setValue(QStringLiteral("scan/alpha"), s.alpha);
   settings.setValue(QStringLiteral("scan/minParts"), s.minPartsPerObject);
+  settings.setValue(QStringLiteral("scan/pipeline"), s.pipelineJson);
 }
 
 void ScanSupervisor::restoreSettings() {
@@ -139,6 +154,11 @@ void ScanSupervisor::restoreSettings() {
   s.chains = settings.value(QStringLiteral("scan/chains"), s.chains).toInt();
   s.alpha = settings.value(QStringLiteral("scan/alpha"), s.alpha).toDouble();
   s.minPartsPerObject = settings.value(QStringLiteral("scan/minParts"), s.minPartsPerObject).toInt();
+  s.pipelineJson = settings.value(QStringLiteral("scan/pipeline")).toString();
+  if (QString error; !s.pipelineJson.isEmpty() && !parsePipelineSettings(s.pipelineJson, error)) {
+    emit logLine(tr("Saved pipeline settings ignored: %1").arg(error));
+    s.pipelineJson.clear();
+  }
   panel_->setSettings(s);  // out-of-range values are clamped by the spin boxes, unknown names ignored
 }
 
@@ -188,6 +208,8 @@ void ScanSupervisor::onFinished(const ScanOutcome& outcome) {
   panel_->setRunning(false);
   apples_->setApples(outcome.apples);
   view_->setOverlay(outcome.overlay);
+  surfaceBar_->setRange(tr("apple surface std (mm)"), 0.0, outcome.surfaceStdMax * 1000.0);
+  surfaceBar_->setVisible(!outcome.overlay.meshes.empty());
   panel_->setStatus(tr("%n apple(s) found in %1 s", nullptr, static_cast<int>(outcome.apples.size()))
                         .arg(outcome.seconds, 0, 'f', 1));
   for (const auto& w : outcome.warnings) {

@@ -35,6 +35,7 @@ class ScanSupervisor : public QObject {
   [[nodiscard]] CameraPanel* camera() const { return camera_; }
   [[nodiscard]] ChainPlot* chainPlot() const { return chainPlot_; }
   [[nodiscard]] ColorBar* colorBar() const { return colorBar_; }
+  [[nodiscard]] ColorBar* surfaceColorBar() const { return surfaceBar_; }
   [[nodiscard]] const ScanOutcome& outcome() const { return outcome_; }
   [[nodiscard]] QList<QDockWidget*> docks() const { return docks_; }
 
@@ -67,6 +68,7 @@ class ScanSupervisor : public QObject {
   CameraPanel* camera_;
   ChainPlot* chainPlot_;
   ColorBar* colorBar_;
+  ColorBar* surfaceBar_;
   QList<QDockWidget*> docks_;
   std::shared_ptr<const core::PointCloud> map_;
   std::shared_ptr<const core::PointCloud> sample_;

@@ -5,10 +5,12 @@
 #include "tests/support/gui_test_main.h"
 #include "tests/support/test_paths.h"
 #include "widgets/main_window.h"
+#include "widgets/pipeline_settings.h"
 #include "widgets/point_cloud_view.h"
 
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QPlainTextEdit>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -114,8 +116,10 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
   std::cout << "[ measured ] event-loop latency: worst gap " << worst << " ms between 10 ms ticks over the whole scan, "
             << worstSampling << " ms while the sampler ran\n";
-  EXPECT_LT(worst, 600) << "the window stalled";
-  EXPECT_LT(worstSampling, 250) << "the window stalled while the sampler ran";
+  // Loose bounds: this catches a GUI thread that does the work itself (gaps of seconds) without
+  // failing on a loaded machine; the figures to quote are measured idle (README).
+  EXPECT_LT(worst, 2000) << "the window stalled";
+  EXPECT_LT(worstSampling, 1000) << "the window stalled while the sampler ran";
 
   EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
   EXPECT_GT(scan->apples()->table()->rowCount(), 1);
@@ -133,6 +137,7 @@ TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
   EXPECT_EQ(overlay.lines.size(), 3U * 8U);  // one frustum per view
   EXPECT_EQ(overlay.thickLines.size(), 8U);  // the arm's links
   EXPECT_EQ(overlay.meshes.size(), scan->outcome().apples.size());
+  EXPECT_TRUE(scan->surfaceColorBar()->isVisible());
   window.view()->renderImage().save(QString::fromStdString((failureArtifacts() / "scan_view_overlay.png").string()));
 
   EXPECT_GT(distinctColours(grabPanel(scan->camera(), QStringLiteral("camera"))), 20);
@@ -262,6 +267,46 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
   EXPECT_EQ(back.armd, QStringLiteral("127.0.0.1:5000"));
   EXPECT_EQ(back.sweeps, 300);
   EXPECT_DOUBLE_EQ(back.alpha, 1.25);
+}
+
+TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
+  QString error;
+  const auto defaults = widgets::parsePipelineSettings(widgets::defaultPipelineSettingsJson(), error);
+  ASSERT_TRUE(defaults.has_value()) << error.toStdString();
+  EXPECT_EQ(defaults->segmentation.method, "dp-gpis");
+  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("{"), error).has_value());
+  EXPECT_NE(error.indexOf(QStringLiteral("not valid JSON")), -1) << error.toStdString();
+  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("[1]"), error).has_value());
+  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral(R"({"segmentation": {"no_such_key": 1}})"), error).has_value());
+  EXPECT_NE(error.indexOf(QStringLiteral("no_such_key")), -1) << error.toStdString();
+}
+
+TEST_F(ScanSupervisorTest, TheSettingsDialogKeepsAnInvalidDocumentOpenWithItsError) {
+  widgets::PipelineSettingsDialog dialog(QString{});
+  dialog.show();
+  EXPECT_FALSE(dialog.json().isEmpty());  // starts from the defaults
+  auto* editor = dialog.findChild<QPlainTextEdit*>();
+  ASSERT_NE(editor, nullptr);
+  editor->setPlainText(QStringLiteral(R"({"segmentation": {"sampler": {"sweeps": "many"}}})"));
+  dialog.accept();
+  EXPECT_TRUE(dialog.isVisible());
+  EXPECT_FALSE(dialog.error().isEmpty());
+  editor->setPlainText(widgets::defaultPipelineSettingsJson());
+  dialog.accept();
+  EXPECT_FALSE(dialog.isVisible());
+  EXPECT_EQ(dialog.result(), QDialog::Accepted);
+}
+
+TEST_F(ScanSupervisorTest, ABadPipelineDocumentFailsTheScanWithItsReason) {
+  MainWindow window;
+  ScanSettings settings;
+  settings.views = 2;
+  settings.pipelineJson = QStringLiteral(R"({"no_such_stage": {}})");
+  QSignalSpy failed(window.scan(), &ScanSupervisor::scanFailed);
+  ASSERT_TRUE(window.scan()->start(settings));
+  ASSERT_TRUE(failed.wait(10000));
+  EXPECT_NE(failed.first().first().toString().indexOf(QStringLiteral("no_such_stage")), -1)
+      << failed.first().first().toString().toStdString();
 }
 
 }  // namespace

@@ -1,0 +1,42 @@
+/// @brief Pipeline settings: every perception and segmentation parameter as one JSON document (as `pomeseg-cli config`), validated, and its editor dialog.
+#pragma once
+
+#include "engine/perception/pipeline_config.h"
+#include "engine/segmentation/segmentation.h"
+
+#include <QDialog>
+#include <QString>
+
+class QLabel;
+class QPlainTextEdit;
+
+namespace pomeseg::widgets {
+
+struct PipelineSettings {
+  perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
+  segmentation::SegmentationConfig segmentation;
+};
+
+/// The defaults as the JSON the editor starts from (2-space indented).
+[[nodiscard]] QString defaultPipelineSettingsJson();
+/// Parses the document: the perception settings plus a "segmentation" object; unknown keys and
+/// bad values are errors. Returns the settings, or sets `error` (one line naming the field).
+[[nodiscard]] std::optional<PipelineSettings> parsePipelineSettings(const QString& json, QString& error);
+
+/// A JSON editor with validation; accepted only when the document parses.
+/// Threading: GUI thread only.
+class PipelineSettingsDialog : public QDialog {
+  Q_OBJECT
+
+ public:
+  explicit PipelineSettingsDialog(const QString& json, QWidget* parent = nullptr);
+  [[nodiscard]] QString json() const;
+  [[nodiscard]] QString error() const;
+  void accept() override;
+
+ private:
+  QPlainTextEdit* editor_ = nullptr;
+  QLabel* error_ = nullptr;
+};
+
+}  // namespace pomeseg::widgets
