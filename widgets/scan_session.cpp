@@ -308,11 +308,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     config.sampler.concentration = settings.alpha;
     config.sampler.seed = settings.seed;
     config.minPartsPerObject = settings.minPartsPerObject;
-    segmentation::SensorViewpoints viewpoints;
-    for (const auto& v : r.views) {
-      viewpoints.cameraCentres[v.index] = v.finalPose.translation();
-      viewpoints.fallback += v.finalPose.translation() / static_cast<double>(std::max<std::size_t>(1, r.views.size()));
-    }
+    const segmentation::SensorViewpoints viewpoints = scan::sensorViewpoints(r);
     const auto& pointPart = r.parts.pointPart;
     const segmentation::SampleSink sampleSink = [&](const segmentation::Sample& s) {
       SweepUpdate u;

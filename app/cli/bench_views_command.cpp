@@ -45,11 +45,7 @@ std::vector<eval::DetectionMetrics> applesPerViewCount(const scan::ActiveScanRes
       (void)pipeline.addView(active.frames[i]);
     }
     const perception::PipelineResult r = pipeline.finish();
-    segmentation::SensorViewpoints viewpoints;
-    for (const auto& v : r.views) {
-      viewpoints.cameraCentres[v.index] = v.finalPose.translation();
-      viewpoints.fallback += v.finalPose.translation() / static_cast<double>(r.views.size());
-    }
+    const segmentation::SensorViewpoints viewpoints = scan::sensorViewpoints(r);
     const segmentation::SegmentationResult seg = segmentation::segmentParts(r.parts, r.map, viewpoints, config);
     std::vector<eval::PredictedApple> predicted;
     for (const auto& a : seg.apples) {

@@ -321,16 +321,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       const perception::PipelineResult result = pipeline.finish(progress.subStage("map", 0.5, 0.55));
       perception::writeRunFolder(o->out, result, input);
       // Each part's normal is oriented towards the cameras that saw it (the map's "view" field).
-      segmentation::SensorViewpoints viewpoints;
-      int used = 0;
-      for (const auto& v : result.views) {
-        if (v.used) {
-          viewpoints.cameraCentres[v.index] = v.finalPose.translation();
-          viewpoints.fallback += v.finalPose.translation();
-          ++used;
-        }
-      }
-      viewpoints.fallback /= std::max(1, used);
+      const segmentation::SensorViewpoints viewpoints = scan::sensorViewpoints(result);
       const auto seg = segmentAndWrite(*o, config, result, viewpoints, progress.subStage("segment", 0.55, 1.0));
       printSummary(*o, result, seg);
       return 0;

@@ -54,6 +54,20 @@ std::vector<planning::InterestPoint> interestPoints(const perception::PipelineRe
   return out;
 }
 
+segmentation::SensorViewpoints sensorViewpoints(const perception::PipelineResult& result) {
+  segmentation::SensorViewpoints viewpoints;
+  int used = 0;
+  for (const auto& v : result.views) {
+    if (v.used) {
+      viewpoints.cameraCentres[v.index] = v.finalPose.translation();
+      viewpoints.fallback += v.finalPose.translation();
+      ++used;
+    }
+  }
+  viewpoints.fallback /= std::max(1, used);
+  return viewpoints;
+}
+
 std::vector<planning::InterestPoint> frontierPoints(const planning::TrellisPlane& plane, const core::PointCloud& map,
                                                     const std::vector<core::Pose>& history,
                                                     const core::CameraIntrinsics& intrinsics, double spacing,

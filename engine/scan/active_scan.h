@@ -80,6 +80,10 @@ using ViewCallback = std::function<void(const ActiveView&, const perception::Sca
                                              const ActiveScanOptions& options, const core::Progress& progress = {},
                                              const std::stop_token& stop = {}, const ViewCallback& onView = {});
 
+/// Where the sensor was for each used view of a finished map (camera centres by view index, the
+/// mean as the fallback): what segmentation orients part normals by.
+[[nodiscard]] segmentation::SensorViewpoints sensorViewpoints(const perception::PipelineResult& result);
+
 /// The unexplored canopy: a grid of `spacing` over the trellis plane's extent (widened by
 /// `margin`), keeping the samples that no past camera had in its frustum (0.2–1.5 m) and with no
 /// map point within `spacing`; each worth `weight`.
