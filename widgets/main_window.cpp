@@ -1,10 +1,10 @@
 #include "widgets/main_window.h"
 
-#include "widgets/scan_supervisor.h"
-
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "widgets/point_cloud_view.h"
+#include "widgets/scan_panels.h"
+#include "widgets/scan_supervisor.h"
 #include "widgets/view_defaults.h"
 
 #include <QAction>
@@ -32,14 +32,18 @@
 #include <cstdio>
 
 // The resource bundle lives in this static library: make sure the linker keeps and registers it.
-static void initPomesegResources() { Q_INIT_RESOURCE(pomeseg); }
+static void initPomesegResources() {
+  Q_INIT_RESOURCE(pomeseg);
+}
 
 namespace pomeseg::widgets {
 namespace {
 
 constexpr int kMaxRecentFiles = 8;
 
-QString formatCount(std::uint64_t n) { return QLocale().toString(static_cast<qulonglong>(n)); }
+QString formatCount(std::uint64_t n) {
+  return QLocale().toString(static_cast<qulonglong>(n));
+}
 
 QString formatVector(const Eigen::Vector3f& v) {
   return QStringLiteral("%1, %2, %3").arg(v.x(), 0, 'f', 4).arg(v.y(), 0, 'f', 4).arg(v.z(), 0, 'f', 4);
@@ -60,7 +64,8 @@ class MainWindow::ProgressRelay final : public core::ProgressSink {
     const int percent = static_cast<int>(fraction * 100.0);
     const QString text = QString::fromUtf8(message.data(), static_cast<qsizetype>(message.size()));
     QMetaObject::invokeMethod(
-        window_, [w = window_, percent, text] {
+        window_,
+        [w = window_, percent, text] {
           if (w->isLoading()) {
             w->progress_->setValue(percent);
             w->progress_->setFormat(text.isEmpty() ? QStringLiteral("%p%") : text + QStringLiteral("  %p%"));
@@ -95,6 +100,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_
   progress_->setTextVisible(true);
   progress_->hide();
   statusBar()->addPermanentWidget(progress_);
+  heightBar_ = new ColorBar(this);
+  heightBar_->setObjectName(QStringLiteral("HeightColorBar"));
+  heightBar_->setMinimumWidth(260);
+  heightBar_->hide();
+  statusBar()->addPermanentWidget(heightBar_);
   datasets_ = QString::fromStdString(io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR).string());
 
   createActions();
@@ -105,6 +115,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_
   connect(view_, &PointCloudView::pointPicked, this, &MainWindow::showPicked);
   connect(view_, &PointCloudView::pickMissed, this, [this] { statusPick_->setText(tr("Nothing under the cursor")); });
   connect(view_, &PointCloudView::frameRendered, this, [this](double ms, bool low) {
+    const auto range = view_->heightRange();
+    if (range) {
+      heightBar_->setRange(tr("height (m)"), range->first, range->second);
+    }
+    heightBar_->setVisible(range.has_value());
     statusFrame_->setText(low ? tr("Frame %1 ms (moving: reduced detail)").arg(ms, 0, 'f', 0)
                               : tr("Frame %1 ms").arg(ms, 0, 'f', 0));
   });
@@ -159,8 +174,9 @@ void MainWindow::createActions() {
   connect(axesAction_, &QAction::toggled, view_, &PointCloudView::setOrientationAxesVisible);
 
   colorGroup_ = new QActionGroup(this);
-  const std::pair<ColorMode, QString> colors[] = {
-      {ColorMode::Rgb, tr("Colour by &RGB")}, {ColorMode::Height, tr("Colour by &Height")}, {ColorMode::Uniform, tr("&Uniform Colour")}};
+  const std::pair<ColorMode, QString> colors[] = {{ColorMode::Rgb, tr("Colour by &RGB")},
+                                                  {ColorMode::Height, tr("Colour by &Height")},
+                                                  {ColorMode::Uniform, tr("&Uniform Colour")}};
   for (int i = 0; i < 3; ++i) {
     auto* action = new QAction(colors[i].second, colorGroup_);
     action->setCheckable(true);
@@ -188,7 +204,8 @@ void MainWindow::createMenus() {
   file->addAction(openAction_);
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   demoMenu_ = file->addMenu(tr("Simulated &Orchard"));
-  for (const QString& preset : {QStringLiteral("trellis-demo"), QStringLiteral("trellis-dense"), QStringLiteral("single-apple")}) {
+  for (const QString& preset :
+       {QStringLiteral("trellis-demo"), QStringLiteral("trellis-dense"), QStringLiteral("single-apple")}) {
     demoMenu_->addAction(preset, this, [this, preset] {
       DemoOptions options;
       options.preset = preset;
@@ -271,7 +288,8 @@ void MainWindow::restoreSettings() {
     resizeDocks({infoDock_}, {300}, Qt::Horizontal);  // first start: a slim log, a readable info panel
     resizeDocks({logDock_}, {140}, Qt::Vertical);
   }
-  if (const auto mode = colorModeFromName(settings.value(QStringLiteral("view/colorMode"), colorModeName(defaults.colorMode)).toString())) {
+  if (const auto mode = colorModeFromName(
+          settings.value(QStringLiteral("view/colorMode"), colorModeName(defaults.colorMode)).toString())) {
     setColorMode(*mode);
   }
   setPointSize(settings.value(QStringLiteral("view/pointSize"), defaults.pointSize).toDouble());
@@ -306,7 +324,9 @@ void MainWindow::setColorMode(ColorMode mode) {
   }
 }
 
-void MainWindow::setPointSize(double size) { view_->setPointSize(size); }
+void MainWindow::setPointSize(double size) {
+  view_->setPointSize(size);
+}
 
 void MainWindow::openFile(const QString& path) {
   startJob(tr("Loading %1").arg(QFileInfo(path).fileName()),
@@ -315,9 +335,10 @@ void MainWindow::openFile(const QString& path) {
 
 void MainWindow::openDemo(const DemoOptions& options) {
   const std::filesystem::path datasets = datasets_.toStdString();
-  startJob(tr("Simulating a scan of %1").arg(options.preset), [options, datasets](const std::stop_token& stop, core::ProgressSink& sink) {
-    return simulateDemo(options, datasets, core::Progress(sink, "demo"), stop);
-  });
+  startJob(tr("Simulating a scan of %1").arg(options.preset),
+           [options, datasets](const std::stop_token& stop, core::ProgressSink& sink) {
+             return simulateDemo(options, datasets, core::Progress(sink, "demo"), stop);
+           });
 }
 
 void MainWindow::stopJob() {
@@ -328,7 +349,8 @@ void MainWindow::stopJob() {
   }
 }
 
-void MainWindow::startJob(const QString& what, std::function<LoadedScene(const std::stop_token&, core::ProgressSink&)> job) {
+void MainWindow::startJob(const QString& what,
+                          std::function<LoadedScene(const std::stop_token&, core::ProgressSink&)> job) {
   if (isLoading()) {
     reportError(tr("Busy"), tr("%1 is still running; stop it (Esc) or wait until it is shown.").arg(loadingFile_));
     return;
@@ -343,10 +365,13 @@ void MainWindow::startJob(const QString& what, std::function<LoadedScene(const s
   progress_->show();
   statusPoints_->setText(what + QStringLiteral("…"));
   log(what);
-  loader_.setFuture(QtConcurrent::run([job = std::move(job), stop = jobStop_.get_token(), sink = relay_.get()] { return job(stop, *sink); }));
+  loader_.setFuture(QtConcurrent::run(
+      [job = std::move(job), stop = jobStop_.get_token(), sink = relay_.get()] { return job(stop, *sink); }));
 }
 
-bool MainWindow::isLoading() const { return loader_.isRunning(); }
+bool MainWindow::isLoading() const {
+  return loader_.isRunning();
+}
 
 void MainWindow::onLoaded() {
   openAction_->setEnabled(true);
@@ -355,7 +380,8 @@ void MainWindow::onLoaded() {
   const LoadedScene scene = loader_.result();
   loadingFile_.clear();
   if (!scene.cloud) {
-    statusPoints_->setText(currentFile_.isEmpty() ? tr("No cloud") : tr("%1 points").arg(formatCount(view_->shownPoints())));
+    statusPoints_->setText(currentFile_.isEmpty() ? tr("No cloud")
+                                                  : tr("%1 points").arg(formatCount(view_->shownPoints())));
     reportError(tr("Cannot open"), scene.error);
     emit loadFailed(scene.source, scene.error);
     return;
@@ -438,9 +464,8 @@ QString MainWindow::saveScreenshot(const QString& path) {
 void MainWindow::chooseScreenshotFile() {
   const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
   const QString dir = QSettings().value(QStringLiteral("files/lastDirectory")).toString();
-  const QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"),
-                                                    dir + QStringLiteral("/pomeseg-%1.png").arg(stamp),
-                                                    tr("Images (*.png *.jpg)"));
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Save Screenshot"), dir + QStringLiteral("/pomeseg-%1.png").arg(stamp), tr("Images (*.png *.jpg)"));
   if (path.isEmpty()) {
     return;
   }

@@ -25,6 +25,7 @@ class QTreeWidget;
 
 namespace pomeseg::widgets {
 
+class ColorBar;
 class PointCloudView;
 class ScanSupervisor;
 struct PickedPoint;
@@ -47,6 +48,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] PointCloudView* view() const { return view_; }
   /// The scan docks (control, camera, sampler, apples, planners) and their session.
   [[nodiscard]] ScanSupervisor* scan() const { return scan_; }
+  [[nodiscard]] ColorBar* heightColorBar() const { return heightBar_; }
 
   /// Starts loading `path` in the background; loadFinished() or loadFailed() follows.
   void openFile(const QString& path);
@@ -108,6 +110,7 @@ class MainWindow : public QMainWindow {
   QLabel* statusFrame_ = nullptr;
   QLabel* statusPick_ = nullptr;
   QProgressBar* progress_ = nullptr;
+  ColorBar* heightBar_ = nullptr;  ///< in the status bar while points are coloured by height
 
   QAction* openAction_ = nullptr;
   QAction* stopAction_ = nullptr;

@@ -1,9 +1,8 @@
 #include "widgets/point_cloud_view.h"
 
-#include "widgets/scene_overlay.h"
-
 #include "widgets/offscreen_render_surface.h"
 #include "widgets/point_cloud_layer.h"
+#include "widgets/scene_overlay.h"
 
 #include <QKeyEvent>
 #include <QMouseEvent>
@@ -12,17 +11,17 @@
 
 #include <vtkActor.h>
 #include <vtkAxesActor.h>
-#include <vtkCellArray.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkOrientationMarkerWidget.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 
@@ -35,7 +34,9 @@ namespace {
 constexpr int kDragThresholdPixels = 3;
 constexpr int kWheelSettleMs = 250;
 
-Eigen::Vector3d toEigen(const double* v) { return {v[0], v[1], v[2]}; }
+Eigen::Vector3d toEigen(const double* v) {
+  return {v[0], v[1], v[2]};
+}
 
 }  // namespace
 
@@ -131,7 +132,9 @@ void PointCloudView::setPickMarker(const std::optional<Eigen::Vector3f>& positio
   requestRender();
 }
 
-bool PointCloudView::pickMarkerVisible() const { return vtk_->markerActor->GetVisibility() != 0; }
+bool PointCloudView::pickMarkerVisible() const {
+  return vtk_->markerActor->GetVisibility() != 0;
+}
 
 void PointCloudView::setCloud(std::shared_ptr<const core::PointCloud> cloud, UpAxis up) {
   setPickMarker(std::nullopt);
@@ -151,20 +154,39 @@ void PointCloudView::setOverlay(const SceneOverlay& overlay) {
   requestRender();
 }
 
-const SceneOverlay& PointCloudView::overlay() const { return overlay_->current(); }
+const SceneOverlay& PointCloudView::overlay() const {
+  return overlay_->current();
+}
 
-std::shared_ptr<const core::PointCloud> PointCloudView::cloud() const { return layer_->cloud(); }
+std::shared_ptr<const core::PointCloud> PointCloudView::cloud() const {
+  return layer_->cloud();
+}
 
-std::size_t PointCloudView::shownPoints() const { return layer_->shownPoints(); }
+std::size_t PointCloudView::shownPoints() const {
+  return layer_->shownPoints();
+}
 
 void PointCloudView::setColorMode(ColorMode mode) {
   layer_->setColorMode(mode);
   requestRender();
 }
 
-ColorMode PointCloudView::colorMode() const { return layer_->colorMode(); }
+ColorMode PointCloudView::colorMode() const {
+  return layer_->colorMode();
+}
 
-ColorMode PointCloudView::effectiveColorMode() const { return layer_->effectiveColorMode(); }
+ColorMode PointCloudView::effectiveColorMode() const {
+  return layer_->effectiveColorMode();
+}
+
+std::optional<std::pair<double, double>> PointCloudView::heightRange() const {
+  const core::Bounds b = layer_->bounds();
+  if (effectiveColorMode() != ColorMode::Height || b.empty() || !layer_->cloud()) {
+    return std::nullopt;
+  }
+  return upAxis_ == UpAxis::PlusZ ? std::make_pair(static_cast<double>(b.min.z()), static_cast<double>(b.max.z()))
+                                  : std::make_pair(static_cast<double>(-b.max.y()), static_cast<double>(-b.min.y()));
+}
 
 void PointCloudView::setUniformColor(const QColor& color) {
   layer_->setUniformColor(color);
@@ -199,9 +221,13 @@ void PointCloudView::setOrientationAxesVisible(bool visible) {
   requestRender();
 }
 
-void PointCloudView::setLevelOfDetailBudget(std::size_t points) { layer_->setLodBudget(points); }
+void PointCloudView::setLevelOfDetailBudget(std::size_t points) {
+  layer_->setLodBudget(points);
+}
 
-std::size_t PointCloudView::levelOfDetailBudget() const { return layer_->lodBudget(); }
+std::size_t PointCloudView::levelOfDetailBudget() const {
+  return layer_->lodBudget();
+}
 
 void PointCloudView::resetCamera() {
   vtkCamera* camera = renderer_->GetActiveCamera();
@@ -209,9 +235,10 @@ void PointCloudView::resetCamera() {
   const Eigen::Vector3d centre = b.empty() ? Eigen::Vector3d::Zero().eval() : b.center().cast<double>().eval();
   // Base frame: from behind the robot towards the scene (+x, the arm's forward), slightly from
   // above; camera frame: along +z, as the sensor saw it.
-  const Eigen::Vector3d direction = upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(1.0, 0.0, -0.3).normalized()
-                                                             : Eigen::Vector3d(0.0, 0.0, 1.0);
-  const Eigen::Vector3d up = upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 0.0, 1.0) : Eigen::Vector3d(0.0, -1.0, 0.0);
+  const Eigen::Vector3d direction =
+      upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(1.0, 0.0, -0.3).normalized() : Eigen::Vector3d(0.0, 0.0, 1.0);
+  const Eigen::Vector3d up =
+      upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 0.0, 1.0) : Eigen::Vector3d(0.0, -1.0, 0.0);
   camera->SetFocalPoint(centre.data());
   const Eigen::Vector3d position = centre - direction;
   camera->SetPosition(position.data());
@@ -239,7 +266,8 @@ void PointCloudView::fitBoxInView(const core::Bounds& box) {
   for (int iteration = 0; iteration < 4; ++iteration) {
     double extent = 0.0;
     for (int corner = 0; corner < 8; ++corner) {
-      renderer_->SetWorldPoint((corner & 1) != 0 ? box.max.x() : box.min.x(), (corner & 2) != 0 ? box.max.y() : box.min.y(),
+      renderer_->SetWorldPoint((corner & 1) != 0 ? box.max.x() : box.min.x(),
+                               (corner & 2) != 0 ? box.max.y() : box.min.y(),
                                (corner & 4) != 0 ? box.max.z() : box.min.z(), 1.0);
       renderer_->WorldToView();
       const double* v = renderer_->GetViewPoint();
@@ -299,7 +327,9 @@ void PointCloudView::requestRender() {
   update();
 }
 
-bool PointCloudView::wantLowDetail() const { return dragging_ || wheelSettle_.isActive(); }
+bool PointCloudView::wantLowDetail() const {
+  return dragging_ || wheelSettle_.isActive();
+}
 
 void PointCloudView::renderFrame(bool lowDetail) {
   QElapsedTimer timer;
@@ -363,10 +393,18 @@ void PointCloudView::mousePressEvent(QMouseEvent* event) {
   pressPosition_ = event->position();
   dragging_ = false;
   switch (event->button()) {
-    case Qt::LeftButton: forwardMouse(event, vtkCommand::LeftButtonPressEvent); break;
-    case Qt::MiddleButton: forwardMouse(event, vtkCommand::MiddleButtonPressEvent); break;
-    case Qt::RightButton: forwardMouse(event, vtkCommand::RightButtonPressEvent); break;
-    default: pressedButton_ = Qt::NoButton; break;
+    case Qt::LeftButton:
+      forwardMouse(event, vtkCommand::LeftButtonPressEvent);
+      break;
+    case Qt::MiddleButton:
+      forwardMouse(event, vtkCommand::MiddleButtonPressEvent);
+      break;
+    case Qt::RightButton:
+      forwardMouse(event, vtkCommand::RightButtonPressEvent);
+      break;
+    default:
+      pressedButton_ = Qt::NoButton;
+      break;
   }
   event->accept();
 }
@@ -387,10 +425,17 @@ void PointCloudView::mouseReleaseEvent(QMouseEvent* event) {
     return;
   }
   switch (event->button()) {
-    case Qt::LeftButton: forwardMouse(event, vtkCommand::LeftButtonReleaseEvent); break;
-    case Qt::MiddleButton: forwardMouse(event, vtkCommand::MiddleButtonReleaseEvent); break;
-    case Qt::RightButton: forwardMouse(event, vtkCommand::RightButtonReleaseEvent); break;
-    default: break;
+    case Qt::LeftButton:
+      forwardMouse(event, vtkCommand::LeftButtonReleaseEvent);
+      break;
+    case Qt::MiddleButton:
+      forwardMouse(event, vtkCommand::MiddleButtonReleaseEvent);
+      break;
+    case Qt::RightButton:
+      forwardMouse(event, vtkCommand::RightButtonReleaseEvent);
+      break;
+    default:
+      break;
   }
   const bool wasClick = !dragging_ && event->button() == Qt::LeftButton;
   pressedButton_ = Qt::NoButton;
@@ -443,8 +488,8 @@ void PointCloudView::wheelEvent(QWheelEvent* event) {
   vtk_->interactor->SetSize(pixels.width(), pixels.height());
   vtk_->interactor->SetEventInformationFlipY(p.x(), p.y(), 0, 0);
   for (int i = 0; i < std::abs(direction); ++i) {
-    vtk_->interactor->InvokeEvent(direction > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent,
-                                  nullptr);
+    vtk_->interactor->InvokeEvent(
+        direction > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent, nullptr);
   }
   event->accept();
 }
@@ -452,17 +497,37 @@ void PointCloudView::wheelEvent(QWheelEvent* event) {
 void PointCloudView::keyPressEvent(QKeyEvent* event) {
   constexpr double kStepDegrees = 10.0;
   switch (event->key()) {
-    case Qt::Key_R: resetCamera(); break;
+    case Qt::Key_R:
+      resetCamera();
+      break;
     case Qt::Key_Plus:
-    case Qt::Key_Equal: setPointSize(pointSize_ + 1.0); break;
-    case Qt::Key_Minus: setPointSize(pointSize_ - 1.0); break;
-    case Qt::Key_Left: rotateCamera(-kStepDegrees, 0.0); break;
-    case Qt::Key_Right: rotateCamera(kStepDegrees, 0.0); break;
-    case Qt::Key_Up: rotateCamera(0.0, kStepDegrees); break;
-    case Qt::Key_Down: rotateCamera(0.0, -kStepDegrees); break;
-    case Qt::Key_PageUp: zoomCamera(1.25); break;
-    case Qt::Key_PageDown: zoomCamera(0.8); break;
-    default: QWidget::keyPressEvent(event); return;
+    case Qt::Key_Equal:
+      setPointSize(pointSize_ + 1.0);
+      break;
+    case Qt::Key_Minus:
+      setPointSize(pointSize_ - 1.0);
+      break;
+    case Qt::Key_Left:
+      rotateCamera(-kStepDegrees, 0.0);
+      break;
+    case Qt::Key_Right:
+      rotateCamera(kStepDegrees, 0.0);
+      break;
+    case Qt::Key_Up:
+      rotateCamera(0.0, kStepDegrees);
+      break;
+    case Qt::Key_Down:
+      rotateCamera(0.0, -kStepDegrees);
+      break;
+    case Qt::Key_PageUp:
+      zoomCamera(1.25);
+      break;
+    case Qt::Key_PageDown:
+      zoomCamera(0.8);
+      break;
+    default:
+      QWidget::keyPressEvent(event);
+      return;
   }
   event->accept();
 }
@@ -517,8 +582,8 @@ std::optional<PickedPoint> PointCloudView::pickAt(QPoint widgetPosition) {
   // Tolerance: the world size of a few pixels at the hit's distance.
   vtkCamera* camera = renderer_->GetActiveCamera();
   const double distance = (world - toEigen(camera->GetPosition())).norm();
-  const double pixelWorld = 2.0 * distance * std::tan(camera->GetViewAngle() * M_PI / 360.0) /
-                            std::max(1, renderPixelSize().height());
+  const double pixelWorld =
+      2.0 * distance * std::tan(camera->GetViewAngle() * M_PI / 360.0) / std::max(1, renderPixelSize().height());
   const auto index = layer_->nearestPoint(world, pixelWorld * (sizePixels + 3.0));
   if (!index) {
     return std::nullopt;

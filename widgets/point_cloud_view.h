@@ -74,6 +74,8 @@ class PointCloudView : public QWidget {
   void setColorMode(ColorMode mode);
   [[nodiscard]] ColorMode colorMode() const;
   [[nodiscard]] ColorMode effectiveColorMode() const;
+  /// The height colouring's range (m, along the up axis) when points are coloured by height.
+  [[nodiscard]] std::optional<std::pair<double, double>> heightRange() const;
   void setUniformColor(const QColor& color);
   void setUpAxis(UpAxis up);
   [[nodiscard]] UpAxis upAxis() const { return upAxis_; }

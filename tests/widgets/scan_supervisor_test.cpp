@@ -269,6 +269,30 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
   EXPECT_DOUBLE_EQ(back.alpha, 1.25);
 }
 
+TEST_F(ScanSupervisorTest, TheHeightColouringHasAColourBarWithTheCloudsRange) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  auto cloud = std::make_shared<core::PointCloud>();
+  for (int i = 0; i <= 100; ++i) {
+    cloud->points.emplace_back(0.01F * i, 0.0F, -0.2F + 0.01F * i);
+  }
+  window.view()->setCloud(cloud);
+  window.setColorMode(widgets::ColorMode::Height);
+  (void)window.view()->renderImage();
+  QTest::qWait(100);
+  const auto range = window.view()->heightRange();
+  ASSERT_TRUE(range.has_value());
+  EXPECT_NEAR(range->first, -0.2, 1e-5);
+  EXPECT_NEAR(range->second, 0.8, 1e-5);
+  EXPECT_TRUE(window.heightColorBar()->isVisible());
+  window.setColorMode(widgets::ColorMode::Uniform);
+  (void)window.view()->renderImage();
+  QTest::qWait(100);
+  EXPECT_FALSE(window.view()->heightRange().has_value());
+  EXPECT_FALSE(window.heightColorBar()->isVisible());
+}
+
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
   QString error;
   const auto defaults = widgets::parsePipelineSettings(widgets::defaultPipelineSettingsJson(), error);
@@ -277,7 +301,8 @@ TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
   EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("{"), error).has_value());
   EXPECT_NE(error.indexOf(QStringLiteral("not valid JSON")), -1) << error.toStdString();
   EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("[1]"), error).has_value());
-  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral(R"({"segmentation": {"no_such_key": 1}})"), error).has_value());
+  EXPECT_FALSE(
+      widgets::parsePipelineSettings(QStringLiteral(R"({"segmentation": {"no_such_key": 1}})"), error).has_value());
   EXPECT_NE(error.indexOf(QStringLiteral("no_such_key")), -1) << error.toStdString();
 }
 
