@@ -82,16 +82,7 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
     for (const sim::SimulatedView& view : session.views) {
       core::throwIfStopRequested(stop);
       progress.report(0.5 + 0.4 * view.index / static_cast<double>(session.views.size()), "registering view " + std::to_string(view.index + 1));
-      core::RgbdFrame frame;
-      frame.index = view.index;
-      frame.stamp = view.stamp;
-      frame.color = view.frame.color;
-      frame.depth = view.frame.depth;
-      frame.labels = view.frame.labels;
-      frame.intrinsics = simOptions.intrinsics;
-      frame.reportedPose = view.reportedPose;
-      frame.truePose = view.truePose;
-      raw += pipeline.addView(frame, stop).rawPoints;
+      raw += pipeline.addView(sim::frameOf(view, simOptions.intrinsics), stop).rawPoints;
     }
     const perception::PipelineResult result = pipeline.finish(progress.subStage("merging", 0.9, 1.0), stop);
     auto cloud = std::make_shared<core::PointCloud>(result.mapFull);

@@ -57,19 +57,6 @@ std::string fmt(const char* format, double a, double b = 0, double c = 0, double
   return buffer;
 }
 
-core::RgbdFrame frameOf(const sim::SimulatedView& view, const core::CameraIntrinsics& k) {
-  core::RgbdFrame f;
-  f.index = view.index;
-  f.stamp = view.stamp;
-  f.color = view.frame.color;
-  f.depth = view.frame.depth;
-  f.labels = view.frame.labels;
-  f.intrinsics = k;
-  f.reportedPose = view.reportedPose;
-  f.truePose = view.truePose;
-  return f;
-}
-
 int runPipelineBench(const BenchOptions& o) {
   const sim::SceneSpec spec = sim::loadPreset(o.preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   StderrProgress sink("bench pipeline", !o.json);
@@ -87,7 +74,7 @@ int runPipelineBench(const BenchOptions& o) {
     const sim::SimulatedSession session = sim::simulateSession(spec, options);
     perception::ScanPipeline pipeline;
     for (const auto& v : session.views) {
-      (void)pipeline.addView(frameOf(v, options.intrinsics));
+      (void)pipeline.addView(sim::frameOf(v, options.intrinsics));
     }
     const perception::PipelineResult r = pipeline.finish();
     views += r.summary.views - 1;  // the first view has nothing to register to

@@ -306,16 +306,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         for (const auto& view : simulated.views) {
           progress.report(0.2 + 0.3 * view.index / static_cast<double>(simulated.views.size()),
                           "view " + std::to_string(view.index + 1));
-          core::RgbdFrame frame;
-          frame.index = view.index;
-          frame.stamp = view.stamp;
-          frame.color = view.frame.color;
-          frame.depth = view.frame.depth;
-          frame.labels = view.frame.labels;
-          frame.intrinsics = options.intrinsics;
-          frame.reportedPose = view.reportedPose;
-          frame.truePose = view.truePose;
-          (void)pipeline.addView(frame);
+          (void)pipeline.addView(sim::frameOf(view, options.intrinsics));
         }
       }
       const perception::PipelineResult result = pipeline.finish(progress.subStage("map", 0.5, 0.55));

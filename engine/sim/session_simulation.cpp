@@ -58,6 +58,19 @@ SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions&
   return result;
 }
 
+core::RgbdFrame frameOf(const SimulatedView& view, const core::CameraIntrinsics& intrinsics) {
+  core::RgbdFrame f;
+  f.index = view.index;
+  f.stamp = view.stamp;
+  f.color = view.frame.color;
+  f.depth = view.frame.depth;
+  f.labels = view.frame.labels;
+  f.intrinsics = intrinsics;
+  f.reportedPose = view.reportedPose;
+  f.truePose = view.truePose;
+  return f;
+}
+
 void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::path& directory, bool overwrite) {
   session::SessionWriter writer(directory, s.options.intrinsics, overwrite);
   for (const SimulatedView& view : s.views) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "engine/core/progress.h"
+#include "engine/core/rgbd_frame.h"
 #include "engine/robot/kinematics.h"
 #include "engine/sim/scan_poses.h"
 #include "engine/sim/scene.h"
@@ -53,6 +54,9 @@ struct SimulatedSession {
 /// renders a frame there. Reports progress per view; a stop request ends it with core::Cancelled.
 [[nodiscard]] SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions& options,
                                                const core::Progress& progress = {}, const std::stop_token& stop = {});
+
+/// One simulated view as the frame a camera source would give (images, intrinsics, reported and true pose).
+[[nodiscard]] core::RgbdFrame frameOf(const SimulatedView& view, const core::CameraIntrinsics& intrinsics);
 
 /// Writes the session folder of ../shared/reference/interfaces.md: session.json, color/, depth/,
 /// labels/, poses.txt (reported, with FK error), scene_gt.json (apples with visible_fraction,
