@@ -12,6 +12,11 @@
 
 #include <QMetaObject>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <unistd.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -95,6 +100,14 @@ SceneOverlay armOverlay(const std::vector<core::Pose>& cameras, const robot::Joi
                        {0, 200, 230}});
   }
   return o;
+}
+
+/// The engine yields to the GUI thread (and the renderer's threads): on Linux a thread's nice
+/// value is its own, and the threads it starts inherit it.
+void lowerThisThreadsPriority() {
+#ifdef __linux__
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10);
+#endif
 }
 
 }  // namespace
@@ -206,6 +219,7 @@ void ScanSession::waitWhilePaused(const std::stop_token& stop) {
 }
 
 void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop) {
+  lowerThisThreadsPriority();
   PostingProgress sink(this);
   const core::Progress progress(sink, "scan");
   const auto started = std::chrono::steady_clock::now();

@@ -88,8 +88,19 @@ void BM_SetCloud(benchmark::State& state) {
   }
 }
 
+/// A scan's map handed over again (as after each view): new data in the same view, then one frame.
+void BM_UpdateCloudAndFrame(benchmark::State& state) {
+  const auto view = makeView(static_cast<std::size_t>(state.range(0)));
+  const auto cloud = scanLikeCloud(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    view->updateCloud(cloud);
+    benchmark::DoNotOptimize(view->renderImage());
+  }
+}
+
 BENCHMARK(BM_FrameFullDetail)->Arg(0)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FrameWhileMoving)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_UpdateCloudAndFrame)->Arg(100'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SetCloud)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
