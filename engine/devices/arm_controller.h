@@ -24,13 +24,19 @@ struct ArmState {
 
 struct MoveRequest {
   std::optional<core::Pose> camera;          ///< target camera pose, or
-  std::optional<robot::JointVector> joints;  ///< target joints (exactly one of the two)
+  std::optional<robot::JointVector> joints;  ///< target joints, or
+  /// a joint path to follow (from a preview: it must start at the arm's joints; exactly one of
+  /// the three). It is validated like a planned one, never executed unchecked.
+  std::vector<robot::JointVector> path;
+  /// false: plan, time and validate only, and return the path (stage "planned") — the preview.
+  bool execute = true;
   std::string planner = "ranked+rrt";
   double timeout = 2.0;     ///< s of planning
   double speedScale = 0.5;  ///< of the velocity and acceleration limits (0, 1]
 };
 
-/// Where a move ended: "request", "ik", "plan", "validate", "execute" or "done".
+/// Where a move ended: "request", "ik", "plan", "validate", "execute", "done", or "planned" (a
+/// successful move with execute = false).
 struct MoveResult {
   bool success = false;
   std::string stage;

@@ -139,7 +139,7 @@ ArmdRequest parseArmdRequest(std::string_view text) {
     r.command = ArmdCommand::Stop;
   } else if (type == "move") {
     r.command = ArmdCommand::Move;
-    allowed.insert({"camera", "joints", "planner", "timeout", "speed_scale"});
+    allowed.insert({"camera", "joints", "path", "execute", "planner", "timeout", "speed_scale"});
   } else if (type == "set_canopy") {
     r.command = ArmdCommand::SetCanopy;
     allowed.insert({"voxel", "centres"});
@@ -162,13 +162,29 @@ ArmdRequest parseArmdRequest(std::string_view text) {
   if (r.command == ArmdCommand::Move) {
     const bool camera = j.contains("camera");
     const bool joints = j.contains("joints");
-    if (camera == joints) {
-      throw ProtocolError("a move needs exactly one of 'camera' and 'joints'");
+    const bool path = j.contains("path");
+    if ((camera ? 1 : 0) + (joints ? 1 : 0) + (path ? 1 : 0) != 1) {
+      throw ProtocolError("a move needs exactly one of 'camera', 'joints' and 'path'");
     }
     if (camera) {
       r.move.camera = poseFromJson(j["camera"], "camera");
-    } else {
+    } else if (joints) {
       r.move.joints = jointsFromJson(j["joints"], "joints");
+    } else {
+      const json& waypoints = j["path"];
+      if (!waypoints.is_array() || waypoints.size() < 2 || waypoints.size() > kArmdMaxPathPoints) {
+        throw ProtocolError("'path' must be an array of 2.." + std::to_string(kArmdMaxPathPoints) +
+                            " joint vectors");
+      }
+      for (std::size_t i = 0; i < waypoints.size(); ++i) {
+        r.move.path.push_back(jointsFromJson(waypoints[i], "path[" + std::to_string(i) + "]"));
+      }
+    }
+    if (j.contains("execute")) {
+      if (!j["execute"].is_boolean()) {
+        throw ProtocolError("'execute' must be true or false");
+      }
+      r.move.execute = j["execute"].get<bool>();
     }
     if (j.contains("planner")) {
       if (!j["planner"].is_string()) {
@@ -223,6 +239,16 @@ json armdRequestJson(const ArmdRequest& r) {
     if (r.move.joints) {
       j["joints"] = jointsJson(*r.move.joints);
     }
+    if (!r.move.path.empty()) {
+      json path = json::array();
+      for (const auto& q : r.move.path) {
+        path.push_back(jointsJson(q));
+      }
+      j["path"] = std::move(path);
+    }
+    if (!r.move.execute) {
+      j["execute"] = false;
+    }
     j["planner"] = r.move.planner;
     j["timeout"] = r.move.timeout;
     j["speed_scale"] = r.move.speedScale;
@@ -266,7 +292,7 @@ json moveResultJson(const MoveResult& r) {
                         {"reason", a.reason}});
   }
   json path = json::array();
-  for (std::size_t i = 0; i < r.path.size() && i < 2000; ++i) {
+  for (std::size_t i = 0; i < r.path.size() && i < kArmdMaxPathPoints; ++i) {
     path.push_back(jointsJson(r.path[i]));
   }
   return {{"stage", r.stage},

@@ -18,6 +18,7 @@ namespace pomeseg::devices {
 
 constexpr std::size_t kArmdDefaultMaxMessage = 8U << 20U;  ///< bytes of one message's JSON
 constexpr int kArmdDefaultPort = 47800;
+constexpr std::size_t kArmdMaxPathPoints = 2000;  ///< waypoints of a path in a move request or reply
 
 /// A request the server must refuse; what() is the reason sent back.
 class ProtocolError : public std::runtime_error {

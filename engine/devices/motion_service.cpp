@@ -10,6 +10,8 @@
 namespace pomeseg::devices {
 namespace {
 
+constexpr double kPathStartTolerance = 1e-3;  ///< rad: a given path's first waypoint vs the arm's joints
+
 double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -19,6 +21,26 @@ MoveResult failure(std::string stage, std::string reason, MoveResult result = {}
   result.stage = std::move(stage);
   result.reason = std::move(reason);
   return result;
+}
+
+/// Why a given path cannot be followed from `start`, or nullopt.
+std::optional<std::string> pathProblem(const robot::SawyerModel& model, const std::vector<robot::JointVector>& path,
+                                       const robot::JointVector& start) {
+  if (path.size() < 2) {
+    return "a joint path needs at least two waypoints";
+  }
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (!path[i].allFinite()) {
+      return "path waypoint " + std::to_string(i) + " is not finite";
+    }
+    if (const auto v = model.limitViolation(path[i])) {
+      return "path waypoint " + std::to_string(i) + ": " + *v;
+    }
+  }
+  if ((path.front() - start).cwiseAbs().maxCoeff() > kPathStartTolerance) {
+    return "the path does not start at the arm's joints (it moved since the preview?)";
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -77,8 +99,9 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
   if (!moveLock.owns_lock()) {
     return failure("request", "busy: another move is running");
   }
-  if (request.camera.has_value() == request.joints.has_value()) {
-    return failure("request", "give exactly one of a camera pose and joint targets");
+  const int targets = (request.camera ? 1 : 0) + (request.joints ? 1 : 0) + (request.path.empty() ? 0 : 1);
+  if (targets != 1) {
+    return failure("request", "give exactly one of a camera pose, joint targets and a joint path");
   }
   if (!(request.timeout > 0.0) || request.timeout > options_.maxTimeout) {
     return failure("request", "timeout must be in (0, " + std::to_string(options_.maxTimeout) + "] s");
@@ -108,6 +131,14 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
   const robot::SawyerModel& model = backend_->model();
   MoveResult result;
   const robot::JointVector start = backend_->joints();
+  if (!request.path.empty()) {
+    if (const auto problem = pathProblem(model, request.path, start)) {
+      return failure("request", *problem);
+    }
+    result.planner = "given path";
+    result.path = request.path;
+    return timeValidateAndExecute(request, *context, std::move(result), combined.get_token());
+  }
   robot::JointVector goal;
   const auto ikStart = std::chrono::steady_clock::now();
   if (request.joints) {
@@ -152,6 +183,12 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
   if (!planned.success) {
     return failure("plan", planned.cancelled ? "stopped while planning" : planned.reason, result);
   }
+  return timeValidateAndExecute(request, *context, std::move(result), combined.get_token());
+}
+
+MoveResult MotionService::timeValidateAndExecute(const MoveRequest& request, const planning::PlanningContext& context,
+                                                 MoveResult result, const std::stop_token& stop) {
+  const robot::SawyerModel& model = backend_->model();
   const auto timingStart = std::chrono::steady_clock::now();
   planning::TimeParameterizationOptions timing = options_.timing;
   timing.velocityScale = request.speedScale;
@@ -161,12 +198,12 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
   // Blends cut corners: if the timed path leaves the validated corridor, blend tighter.
   for (const double deviation : {timing.maxDeviation, 0.25 * timing.maxDeviation, 0.02 * timing.maxDeviation}) {
     timing.maxDeviation = deviation;
-    trajectory = planning::timeParameterize(model, planned.path, timing);
+    trajectory = planning::timeParameterize(model, result.path, timing);
     std::vector<robot::JointVector> positions;
     for (const auto& p : trajectory.points) {
       positions.push_back(p.positions);
     }
-    const planning::CollisionReport r = context->checker->checkPath(positions, context->validationResolution);
+    const planning::CollisionReport r = context.checker->checkPath(positions, context.validationResolution);
     invalid = r.collision ? "the timed trajectory is in collision: " + r.what : std::string();
     if (invalid.empty()) {
       const planning::LimitUsage usage = planning::limitUsage(model, trajectory);
@@ -190,8 +227,17 @@ MoveResult MotionService::move(const MoveRequest& request, const std::stop_token
   if (!invalid.empty()) {
     return failure("validate", invalid, result);
   }
+  if (!request.execute) {
+    result.success = true;
+    result.stage = "planned";
+    result.finalJoints = result.path.back();
+    return result;
+  }
+  if (stop.stop_requested()) {
+    return failure("execute", "stopped before the motion", result);
+  }
   const auto executeStart = std::chrono::steady_clock::now();
-  const sim::ExecutionResult executed = backend_->execute(trajectory, combined.get_token());
+  const sim::ExecutionResult executed = backend_->execute(trajectory, stop);
   result.executeSeconds = msSince(executeStart) / 1000.0;
   result.finalJoints = executed.finalJoints;
   if (!executed.ok()) {

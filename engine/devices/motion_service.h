@@ -41,6 +41,10 @@ class MotionService final : public ArmController {
   [[nodiscard]] const MotionOptions& options() const { return options_; }
 
  private:
+  /// Times result.path, validates it, and executes it unless request.execute is false.
+  MoveResult timeValidateAndExecute(const MoveRequest& request, const planning::PlanningContext& context,
+                                    MoveResult result, const std::stop_token& stop);
+
   std::shared_ptr<ArmBackend> backend_;
   planning::PlanningScene fixedScene_;
   MotionOptions options_;

@@ -108,6 +108,44 @@ std::vector<planning::InterestPoint> frontierPoints(const planning::TrellisPlane
   return out;
 }
 
+namespace {
+
+/// One move of the scan: planned and executed in one request, or previewed first.
+devices::MoveResult moveArm(devices::ArmController& arm, devices::MoveRequest request, const ActiveScanOptions& options,
+                            int view, const core::Pose& target, const std::stop_token& stop) {
+  if (!options.preview) {
+    return arm.move(request, stop);
+  }
+  request.execute = false;
+  devices::MoveResult planned = arm.move(request, stop);
+  core::throwIfStopRequested(stop);
+  if (!planned.success) {
+    return planned;
+  }
+  const PreviewDecision decision = options.preview(MovePreview{view, target, &planned, request.speedScale});
+  core::throwIfStopRequested(stop);
+  if (decision == PreviewDecision::Skip) {
+    planned.success = false;
+    planned.stage = "preview";
+    planned.reason = "skipped by the operator";
+    return planned;
+  }
+  devices::MoveRequest follow;
+  follow.path = planned.path;
+  follow.planner = request.planner;
+  follow.timeout = request.timeout;
+  follow.speedScale = request.speedScale;
+  devices::MoveResult executed = arm.move(follow, stop);
+  // What planned the path is the preview's: keep its planner, attempts and timings.
+  executed.planner = planned.planner;
+  executed.attempts = std::move(planned.attempts);
+  executed.ikMs = planned.ikMs;
+  executed.planMs = planned.planMs;
+  return executed;
+}
+
+}  // namespace
+
 ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmController& arm,
                                const ActiveScanOptions& options, const core::Progress& progress,
                                const std::stop_token& stop, const ViewCallback& onView) {
@@ -150,7 +188,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       request.planner = options.planner;
       request.timeout = options.planTimeout;
       request.speedScale = options.speedScale;
-      first.move = arm.move(request, stop);
+      first.move = moveArm(arm, request, options, 0, *request.camera, stop);
       core::throwIfStopRequested(stop);
       if (first.move.success || first.move.stage != "ik") {
         break;
@@ -225,7 +263,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       request.planner = options.planner;
       request.timeout = options.planTimeout;
       request.speedScale = options.speedScale;
-      view.move = arm.move(request, stop);
+      view.move = moveArm(arm, request, options, index, candidates[*pick].camera, stop);
       core::throwIfStopRequested(stop);
       if (view.move.success) {
         moved = true;

@@ -17,6 +17,22 @@
 
 namespace pomeseg::scan {
 
+/// A planned, validated move shown before it is executed.
+struct MovePreview {
+  int view = 0;                                ///< index of the view it moves to
+  core::Pose target = core::Pose::Identity();  ///< the camera pose of the view
+  const devices::MoveResult* planned = nullptr;  ///< stage "planned": planner, attempts, path
+  double speedScale = 0.5;
+};
+
+enum class PreviewDecision {
+  Execute,  ///< follow the previewed path
+  Skip,     ///< reject this candidate; the next best is tried
+};
+
+/// Decides on a preview; may block (the operator) and throws core::Cancelled on a stop request.
+using PreviewCallback = std::function<PreviewDecision(const MovePreview&)>;
+
 struct ActiveScanOptions {
   int views = 5;  ///< frames to capture, the first at `startView`
   /// Where the first snapshot is taken (the camera facing the row, before anything is known of
@@ -42,6 +58,9 @@ struct ActiveScanOptions {
     return c;
   }();
   bool keepFrames = false;  ///< keep the captured frames in the result (experiments)
+  /// Set: every move is planned first (execute = false), shown, and executed as previewed
+  /// (the path is validated again) or skipped. Empty: plan and execute in one request.
+  PreviewCallback preview;
 };
 
 /// One captured view and how the arm got there.

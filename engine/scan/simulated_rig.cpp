@@ -1,5 +1,6 @@
 #include "engine/scan/simulated_rig.h"
 
+#include "engine/core/error.h"
 #include "engine/devices/arm_backend.h"
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
@@ -17,13 +18,27 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   rig.simulation.fkError = {options.fkErrorMm / 1000.0, options.fkErrorDeg * std::numbers::pi / 180.0, options.seed};
   rig.scene = std::make_shared<const sim::Scene>(sim::generateScene(rig.spec, options.seed));
   rig.sensor = std::make_shared<const sim::Sr300Simulator>(rig.scene, rig.simulation.intrinsics, rig.simulation.noise);
+  if (!(options.realTimeFactor >= 0.0) || options.realTimeFactor > 100.0) {
+    throw core::InputError("real-time factor", "must be 0 (as fast as possible) to 100");
+  }
   if (options.armd.empty()) {
+    auto arm = std::make_shared<sim::SimulatedArm>();
     rig.arm = std::make_unique<devices::MotionService>(
-        std::make_shared<devices::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>()),
+        std::make_shared<devices::SimulatedArmBackend>(arm, options.realTimeFactor),
         sim::planningSceneOf(*rig.scene, {.trueCanopy = false}));
+    rig.liveJoints = [arm]() -> std::optional<robot::JointVector> { return arm->joints(); };
   } else {
-    rig.arm =
-        std::make_unique<devices::ArmdClient>(devices::ArmdEndpoint::parse(options.armd, "--armd"), options.token);
+    const devices::ArmdEndpoint endpoint = devices::ArmdEndpoint::parse(options.armd, "--armd");
+    rig.arm = std::make_unique<devices::ArmdClient>(endpoint, options.token);
+    // A move holds the first connection until it ends: the joints are read on their own.
+    auto monitor = std::make_shared<devices::ArmdClient>(endpoint, options.token);
+    rig.liveJoints = [monitor]() -> std::optional<robot::JointVector> {
+      try {
+        return monitor->state().joints;
+      } catch (const core::InputError&) {
+        return std::nullopt;
+      }
+    };
   }
   devices::ArmController* controller = rig.arm.get();
   rig.camera = std::make_unique<devices::SimulatedCamera>(

@@ -10,6 +10,8 @@
 #include "engine/sim/sr300_simulator.h"
 
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 
@@ -23,6 +25,9 @@ struct SimulatedRig {
   std::shared_ptr<const sim::Sr300Simulator> sensor;
   std::unique_ptr<devices::ArmController> arm;
   std::unique_ptr<devices::SimulatedCamera> camera;
+  /// The arm's joints now, from any thread, also while a move runs on another (in process: the
+  /// simulated Sawyer; armd: a second connection); nullopt when the arm cannot be reached.
+  std::function<std::optional<robot::JointVector>()> liveJoints;
 };
 
 struct RigOptions {
@@ -32,6 +37,7 @@ struct RigOptions {
   double fkErrorDeg = 0.3;
   std::string armd;   ///< HOST:PORT of pomeseg-armd; empty: the motion service in process
   std::string token;  ///< armd's shared secret
+  double realTimeFactor = 0.0;  ///< the in-process simulated arm: 0 as fast as possible, 1 real time
 };
 
 /// The preset's scene for `seed` (from `datasets`/scenes), the simulated SR300 with the FK error,

@@ -28,3 +28,5 @@ target_compile_definitions(engine_planning_tests PRIVATE POMESEG_SOURCE_DATASETS
 pomeseg_add_test(engine_devices_tests
   SOURCES devices/armd_protocol_test.cpp devices/armd_server_test.cpp
   LIBS pomeseg::devices pomeseg::planning pomeseg::sim LABELS engine)
+pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp LIBS pomeseg::scan pomeseg::io LABELS engine)
+target_compile_definitions(engine_scan_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")

@@ -49,6 +49,19 @@ TEST(ArmdProtocol, RequestJsonRoundTrips) {
   ASSERT_TRUE(back.move.camera.has_value());
   EXPECT_TRUE(back.move.camera->isApprox(*r.move.camera, 1e-9));
 
+  // A previewed path to follow, and a plan-only request.
+  ArmdRequest follow;
+  follow.command = ArmdCommand::Move;
+  follow.move.path = {robot::JointVector::Zero(), robot::JointVector::Constant(0.1), robot::JointVector::Constant(0.2)};
+  const ArmdRequest followBack = parseArmdRequest(armdRequestJson(follow).dump());
+  ASSERT_EQ(followBack.move.path.size(), 3U);
+  EXPECT_TRUE(followBack.move.path[2].isApprox(follow.move.path[2]));
+  EXPECT_TRUE(followBack.move.execute);
+  EXPECT_FALSE(followBack.move.joints || followBack.move.camera);
+  ArmdRequest planOnly = r;
+  planOnly.move.execute = false;
+  EXPECT_FALSE(parseArmdRequest(armdRequestJson(planOnly).dump()).move.execute);
+
   ArmState s;
   s.joints << 0.1, -1.0, 0.2, 2.0, -0.3, 0.5, 3.0;
   s.camera = *r.move.camera;
@@ -115,6 +128,14 @@ const std::vector<std::string>& hostileCorpus() {
       R"({"type":"move","joints":[0,0,0,0,0,0,0],"timeout":"1"})",
       R"({"type":"move","joints":[0,0,0,0,0,0,0],"speed_scale":2})",
       R"({"type":"move","joints":[0,0,0,0,0,0,0],"speed_scale":0})",
+      R"({"type":"move","path":[]})",
+      R"({"type":"move","path":[[0,0,0,0,0,0,0]]})",
+      R"({"type":"move","path":[[0,0,0,0,0,0,0],[0,0,0,0,0,0]]})",
+      R"({"type":"move","path":[[0,0,0,0,0,0,0],[0,0,0,0,0,0,NaN]]})",
+      R"({"type":"move","path":"there"})",
+      R"({"type":"move","path":[[0,0,0,0,0,0,0],[0,0,0,0,0,0,0]],"joints":[0,0,0,0,0,0,0]})",
+      R"({"type":"move","joints":[0,0,0,0,0,0,0],"execute":"no"})",
+      R"({"type":"move","joints":[0,0,0,0,0,0,0],"execute":0})",
       R"({"type":"set_canopy"})",
       R"({"type":"set_canopy","voxel":0.03})",
       R"({"type":"set_canopy","voxel":0,"centres":[]})",
@@ -137,6 +158,15 @@ TEST(ArmdProtocol, RefusesEveryHostileRequestWithAReason) {
       EXPECT_GT(std::string(e.what()).size(), 5U) << text.substr(0, 120);
     }
   }
+}
+
+TEST(ArmdProtocol, RefusesAPathLongerThanTheCap) {
+  std::string text = R"({"type":"move","path":[)";
+  for (std::size_t i = 0; i <= kArmdMaxPathPoints; ++i) {
+    text += std::string(i == 0 ? "" : ",") + "[0,0,0,0,0,0,0]";
+  }
+  text += "]}";
+  EXPECT_THROW((void)parseArmdRequest(text), ProtocolError);
 }
 
 TEST(ArmdProtocol, RefusesAHugeCanopy) {

@@ -102,6 +102,50 @@ TEST(ArmdServer, RoundTripStateMoveAndCanopy) {
   EXPECT_TRUE(client.state().joints.isApprox(before, 1e-12));
 }
 
+TEST(ArmdServer, PreviewsAMoveWithoutMovingThenFollowsThePreviewedPath) {
+  RunningServer running;
+  ArmdClient client(running.endpoint());
+  robot::JointVector target = kNeutral;
+  target[0] -= 0.4;
+  target[3] += 0.3;
+  MoveRequest preview;
+  preview.joints = target;
+  preview.execute = false;
+  const MoveResult planned = client.move(preview);
+  ASSERT_TRUE(planned.success) << planned.stage << ": " << planned.reason;
+  EXPECT_EQ(planned.stage, "planned");
+  ASSERT_GE(planned.path.size(), 2U);
+  EXPECT_LT((planned.path.back() - target).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_GT(planned.trajectoryDuration, 0.1);
+  EXPECT_TRUE(running.arm->joints().isApprox(kNeutral, 1e-12)) << "a preview must not move the arm";
+
+  MoveRequest follow;
+  follow.path = planned.path;
+  const MoveResult moved = client.move(follow);
+  ASSERT_TRUE(moved.success) << moved.stage << ": " << moved.reason;
+  EXPECT_EQ(moved.stage, "done");
+  EXPECT_EQ(moved.planner, "given path");
+  EXPECT_LT((running.arm->joints() - target).cwiseAbs().maxCoeff(), 0.01);
+
+  // The same path again no longer starts at the arm: refused, the arm stays.
+  const MoveResult replay = client.move(follow);
+  EXPECT_FALSE(replay.success);
+  EXPECT_EQ(replay.stage, "request");
+  EXPECT_NE(replay.reason.find("does not start at the arm"), std::string::npos) << replay.reason;
+
+  // A given path through an obstacle is refused by validation, never executed.
+  const robot::JointVector here = running.arm->joints();
+  robot::JointVector intoTheFloor = here;
+  intoTheFloor[1] = 1.6;  // shoulder down: the hand goes through the floor
+  intoTheFloor[3] = 0.0;
+  MoveRequest bad;
+  bad.path = {here, intoTheFloor};
+  const MoveResult refused = client.move(bad);
+  EXPECT_FALSE(refused.success);
+  EXPECT_EQ(refused.stage, "validate") << refused.reason;
+  EXPECT_TRUE(running.arm->joints().isApprox(here, 1e-9));
+}
+
 TEST(ArmdServer, StaysUpThroughTheHostileCorpusAndServesTheNextClient) {
   ArmdServerOptions options;
   options.maxMessageBytes = 1 << 16;
