@@ -494,6 +494,8 @@ void MainWindow::showShortcuts() {
          "<tr><td><b>A</b></td><td>orientation axes</td></tr>"
          "<tr><td><b>Ctrl+O</b>, <b>Ctrl+Shift+S</b>, <b>Ctrl+Q</b></td><td>open, screenshot, quit</td></tr>"
          "<tr><td><b>Esc</b></td><td>stop the scan and the arm (from anywhere in the window)</td></tr>"
+         "<tr><td><b>Ctrl+N</b></td><td>next view: capture one more view, then pause</td></tr>"
+         "<tr><td><b>Ctrl+Return</b> / <b>Ctrl+K</b></td><td>execute / skip the previewed move</td></tr>"
          "</table>"));
 }
 

@@ -92,6 +92,7 @@ PointCloudView::PointCloudView(QWidget* parent)
 
   layer_ = std::make_unique<PointCloudLayer>(renderer_);
   overlay_ = std::make_unique<OverlayLayer>(renderer_);
+  armOverlay_ = std::make_unique<OverlayLayer>(renderer_);
   layer_->setPointSize(pointSize_);
 
   // The picked-point marker: one large yellow point drawn over the cloud.
@@ -112,6 +113,7 @@ PointCloudView::~PointCloudView() {
   vtk_->axesWidget->SetEnabled(0);
   vtk_->interactor->RemoveObserver(vtk_->renderRequested);
   overlay_.reset();
+  armOverlay_.reset();
   layer_.reset();
   vtk_.reset();
   surface_.reset();
@@ -156,6 +158,15 @@ void PointCloudView::setOverlay(const SceneOverlay& overlay) {
 
 const SceneOverlay& PointCloudView::overlay() const {
   return overlay_->current();
+}
+
+void PointCloudView::setArmOverlay(const SceneOverlay& overlay) {
+  armOverlay_->set(overlay);
+  requestRender();
+}
+
+const SceneOverlay& PointCloudView::armOverlay() const {
+  return armOverlay_->current();
 }
 
 std::shared_ptr<const core::PointCloud> PointCloudView::cloud() const {

@@ -68,6 +68,10 @@ class PointCloudView : public QWidget {
   /// Geometry drawn over the cloud (frustums, candidates, the arm, a trajectory, apple surfaces).
   void setOverlay(const SceneOverlay& overlay);
   [[nodiscard]] const SceneOverlay& overlay() const;
+  /// A second, small overlay that changes many times a second (the moving arm, a preview's ghost
+  /// and its path) without rebuilding the main one.
+  void setArmOverlay(const SceneOverlay& overlay);
+  [[nodiscard]] const SceneOverlay& armOverlay() const;
   [[nodiscard]] std::shared_ptr<const core::PointCloud> cloud() const;
   [[nodiscard]] std::size_t shownPoints() const;
 
@@ -139,6 +143,7 @@ class PointCloudView : public QWidget {
   vtkRenderer* renderer_ = nullptr;  // owned by surface_'s window (smart pointer inside)
   std::unique_ptr<PointCloudLayer> layer_;
   std::unique_ptr<OverlayLayer> overlay_;
+  std::unique_ptr<OverlayLayer> armOverlay_;
   struct VtkParts;
   std::unique_ptr<VtkParts> vtk_;
 

@@ -1,5 +1,6 @@
 #include "widgets/scan_panels.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -92,16 +93,49 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Min parts / apple"), minParts_);
   form->addRow(tr("Show"), display_);
   layout->addLayout(form);
+  previewMoves_ = new QCheckBox(tr("Preview moves"), this);
+  previewMoves_->setToolTip(tr("Shows each planned move (a ghost arm along the path) before the arm follows it"));
+  previewMoves_->setChecked(true);
+  confirmMoves_ = new QCheckBox(tr("Confirm each move"), this);
+  confirmMoves_->setToolTip(tr("Waits for Execute or Skip after the preview instead of moving at its end"));
+  realTimeArm_ = new QCheckBox(tr("Real-time arm"), this);
+  realTimeArm_->setToolTip(tr("The simulated arm moves at its real speed (off: as fast as the computer can)"));
+  realTimeArm_->setChecked(true);
+  connect(previewMoves_, &QCheckBox::toggled, confirmMoves_, &QWidget::setEnabled);
+  layout->addWidget(previewMoves_);
+  layout->addWidget(confirmMoves_);
+  layout->addWidget(realTimeArm_);
   auto* buttons = new QHBoxLayout;
   start_ = new QPushButton(tr("Start scan"), this);
   pause_ = new QPushButton(tr("Pause"), this);
   pause_->setCheckable(true);
   stop_ = new QPushButton(tr("Stop"), this);
   stop_->setToolTip(tr("Stops the scan and the arm (Esc)"));
+  next_ = new QPushButton(tr("Next view"), this);
+  next_->setToolTip(tr("Captures one more view, then pauses (starts a scan when none runs) — Ctrl+N"));
+  next_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
   buttons->addWidget(start_);
+  buttons->addWidget(next_);
   buttons->addWidget(pause_);
   buttons->addWidget(stop_);
   layout->addLayout(buttons);
+  preview_ = new QLabel(this);
+  preview_->setWordWrap(true);
+  preview_->hide();
+  auto* previewButtons = new QHBoxLayout;
+  execute_ = new QPushButton(tr("Execute move"), this);
+  execute_->setToolTip(tr("Moves the arm along the previewed path — Ctrl+Return"));
+  execute_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Return));
+  skip_ = new QPushButton(tr("Skip"), this);
+  skip_->setToolTip(tr("Rejects this move; the next best viewpoint is planned — Ctrl+K"));
+  skip_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
+  previewButtons->addWidget(execute_);
+  previewButtons->addWidget(skip_);
+  layout->addWidget(preview_);
+  layout->addLayout(previewButtons);
+  connect(execute_, &QPushButton::clicked, this, [this] { emit previewDecided(true); });
+  connect(skip_, &QPushButton::clicked, this, [this] { emit previewDecided(false); });
+  connect(next_, &QPushButton::clicked, this, [this] { emit nextViewRequested(settings()); });
   pipeline_ = new QPushButton(tr("Pipeline settings…"), this);
   pipeline_->setToolTip(tr("Every perception and segmentation parameter"));
   connect(pipeline_, &QPushButton::clicked, this, &ScanPanel::pipelineSettingsRequested);
@@ -125,7 +159,9 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   connect(start_, &QPushButton::clicked, this, [this] { emit startRequested(settings()); });
   connect(pause_, &QPushButton::toggled, this, [this](bool on) {
     pause_->setText(on ? tr("Resume") : tr("Pause"));
-    emit pauseToggled(on);
+    if (!syncingPause_) {
+      emit pauseToggled(on);
+    }
   });
   connect(stop_, &QPushButton::clicked, this, &ScanPanel::stopRequested);
   setRunning(false);
@@ -144,7 +180,24 @@ ScanSettings ScanPanel::settings() const {
   s.alpha = alpha_->value();
   s.minPartsPerObject = minParts_->value();
   s.pipelineJson = pipelineJson_;
+  s.previewMoves = previewMoves_->isChecked();
+  s.confirmMoves = confirmMoves_->isChecked();
+  s.realTimeArm = realTimeArm_->isChecked();
   return s;
+}
+
+void ScanPanel::setPaused(bool paused) {
+  syncingPause_ = true;
+  pause_->setChecked(paused);
+  syncingPause_ = false;
+}
+
+void ScanPanel::setPreview(const QString& text, bool waitingForOperator) {
+  preview_->setText(text);
+  preview_->setVisible(!text.isEmpty());
+  execute_->setEnabled(!text.isEmpty());
+  skip_->setEnabled(!text.isEmpty());
+  execute_->setDefault(waitingForOperator);
 }
 
 void ScanPanel::setSettings(const ScanSettings& s) {
@@ -162,6 +215,10 @@ void ScanPanel::setSettings(const ScanSettings& s) {
   alpha_->setValue(s.alpha);
   minParts_->setValue(s.minPartsPerObject);
   pipelineJson_ = s.pipelineJson;
+  previewMoves_->setChecked(s.previewMoves);
+  confirmMoves_->setChecked(s.confirmMoves);
+  confirmMoves_->setEnabled(s.previewMoves);
+  realTimeArm_->setChecked(s.realTimeArm);
 }
 
 void ScanPanel::setRunning(bool running) {
@@ -169,7 +226,8 @@ void ScanPanel::setRunning(bool running) {
   pause_->setEnabled(running);
   stop_->setEnabled(running);
   if (!running) {
-    pause_->setChecked(false);
+    setPaused(false);
+    setPreview({});
     clock_->stop();
   } else {
     timer_.start();
@@ -178,7 +236,7 @@ void ScanPanel::setRunning(bool running) {
     setStatus({});
   }
   for (QWidget* w : std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_, sweeps_,
-                                                    chains_, alpha_, minParts_}) {
+                                                    chains_, alpha_, minParts_, previewMoves_, realTimeArm_}) {
     w->setEnabled(!running);
   }
   address_->setEnabled(!running && source_->currentIndex() == 1);
@@ -198,6 +256,10 @@ void ScanPanel::setStatus(const QString& status, bool error) {
 
 QString ScanPanel::statusText() const {
   return status_->text();
+}
+
+QString ScanPanel::previewText() const {
+  return preview_->isVisible() || !preview_->text().isEmpty() ? preview_->text() : QString();
 }
 
 ScanDisplay ScanPanel::display() const {

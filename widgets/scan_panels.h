@@ -44,6 +44,14 @@ class ScanPanel : public QWidget {
   [[nodiscard]] QPushButton* startButton() const { return start_; }
   [[nodiscard]] QPushButton* pauseButton() const { return pause_; }
   [[nodiscard]] QPushButton* stopButton() const { return stop_; }
+  [[nodiscard]] QPushButton* nextViewButton() const { return next_; }
+  [[nodiscard]] QPushButton* executeButton() const { return execute_; }
+  [[nodiscard]] QPushButton* skipButton() const { return skip_; }
+  /// Shows the Pause button's state without asking the session again (it paused itself).
+  void setPaused(bool paused);
+  /// The waiting move's description with Execute / Skip enabled; empty hides it.
+  void setPreview(const QString& text, bool waitingForOperator = false);
+  [[nodiscard]] QString previewText() const;
   [[nodiscard]] QString statusText() const;
   /// The pipeline settings document the next scan uses (empty: the defaults).
   void setPipelineJson(const QString& json) { pipelineJson_ = json; }
@@ -52,6 +60,8 @@ class ScanPanel : public QWidget {
   void startRequested(const pomeseg::widgets::ScanSettings& settings);
   void pauseToggled(bool paused);
   void stopRequested();
+  void nextViewRequested(const pomeseg::widgets::ScanSettings& settings);
+  void previewDecided(bool execute);
   void pipelineSettingsRequested();
   void displayChanged(pomeseg::widgets::ScanDisplay display);
 
@@ -71,6 +81,14 @@ class ScanPanel : public QWidget {
   QPushButton* start_ = nullptr;
   QPushButton* pause_ = nullptr;
   QPushButton* stop_ = nullptr;
+  QPushButton* next_ = nullptr;
+  QPushButton* execute_ = nullptr;
+  QPushButton* skip_ = nullptr;
+  QCheckBox* previewMoves_ = nullptr;
+  QCheckBox* confirmMoves_ = nullptr;
+  QCheckBox* realTimeArm_ = nullptr;
+  QLabel* preview_ = nullptr;
+  bool syncingPause_ = false;
   QPushButton* pipeline_ = nullptr;
   QString pipelineJson_;
   QLabel* stage_ = nullptr;

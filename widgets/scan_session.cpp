@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "engine/core/progress.h"
 #include "engine/perception/scan_pipeline.h"
+#include "engine/planning/time_parameterization.h"
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/robot/kinematics.h"
 #include "engine/scan/active_scan.h"
@@ -77,22 +78,14 @@ std::shared_ptr<const core::PointCloud> colouredByPart(const core::PointCloud& m
   return out;
 }
 
-/// Camera frustums of the past views, the arm at `joints`, the camera's path along `path`.
-SceneOverlay armOverlay(const std::vector<core::Pose>& cameras, const robot::JointVector& joints,
-                        const std::vector<robot::JointVector>& path) {
+/// Camera frustums of the past views and the camera's path along `path` (the arm itself is drawn
+/// live, in the view's arm overlay).
+SceneOverlay viewsOverlay(const std::vector<core::Pose>& cameras, const std::vector<robot::JointVector>& path) {
   SceneOverlay o;
   for (const auto& c : cameras) {
     addFrustum(o, c, {235, 235, 235});
   }
   const robot::SawyerModel model;
-  const robot::ChainFrames frames = robot::forwardKinematics(model, joints);
-  Eigen::Vector3f previous = Eigen::Vector3f::Zero();
-  for (const auto& link : frames.links) {
-    const Eigen::Vector3f p = link.translation().cast<float>();
-    o.thickLines.push_back({previous, p, {120, 130, 145}});
-    previous = p;
-  }
-  o.thickLines.push_back({previous, frames.hand.translation().cast<float>(), {120, 130, 145}});
   const robot::CameraMount mount;
   for (std::size_t i = 1; i < path.size(); ++i) {
     o.lines.push_back({robot::cameraPose(model, path[i - 1], mount).translation().cast<float>(),
@@ -111,6 +104,37 @@ void lowerThisThreadsPriority() {
 }
 
 }  // namespace
+
+SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color) {
+  SceneOverlay o;
+  const robot::SawyerModel model;
+  const robot::ChainFrames frames = robot::forwardKinematics(model, joints);
+  Eigen::Vector3f previous = Eigen::Vector3f::Zero();
+  for (const auto& link : frames.links) {
+    const Eigen::Vector3f p = link.translation().cast<float>();
+    o.thickLines.push_back({previous, p, color});
+    previous = p;
+  }
+  o.thickLines.push_back({previous, frames.hand.translation().cast<float>(), color});
+  return o;
+}
+
+robot::JointVector MovePreviewUpdate::jointsAt(double t) const {
+  if (positions.empty()) {
+    return path.empty() ? robot::JointVector::Zero() : path.front();
+  }
+  const auto after = std::upper_bound(times.begin(), times.end(), t);
+  if (after == times.begin()) {
+    return positions.front();
+  }
+  if (after == times.end()) {
+    return positions.back();
+  }
+  const auto k = static_cast<std::size_t>(after - times.begin());
+  const double span = times[k] - times[k - 1];
+  const double f = span > 0.0 ? (t - times[k - 1]) / span : 1.0;
+  return positions[k - 1] + f * (positions[k] - positions[k - 1]);
+}
 
 core::Rgb8 objectColor(int label) {
   static constexpr std::array<core::Rgb8, 12> palette{{{230, 25, 75},
@@ -206,6 +230,27 @@ bool ScanSession::isPaused() const {
   return paused_;
 }
 
+void ScanSession::nextView() {
+  {
+    const std::lock_guard lock(pauseMutex_);
+    stepping_ = true;
+    paused_ = false;
+  }
+  pauseChanged_.notify_all();
+  emit pausedChanged(false);
+}
+
+void ScanSession::decidePreview(bool execute) {
+  {
+    const std::lock_guard lock(pauseMutex_);
+    if (!previewWaiting_) {
+      return;
+    }
+    decision_ = execute;
+  }
+  pauseChanged_.notify_all();
+}
+
 void ScanSession::stop() {
   if (worker_.joinable()) {
     worker_.request_stop();
@@ -216,6 +261,27 @@ void ScanSession::stop() {
 void ScanSession::waitWhilePaused(const std::stop_token& stop) {
   std::unique_lock lock(pauseMutex_);
   pauseChanged_.wait(lock, stop, [this] { return !paused_; });
+}
+
+void ScanSession::pauseIfStepping() {
+  {
+    const std::lock_guard lock(pauseMutex_);
+    if (!stepping_) {
+      return;
+    }
+    stepping_ = false;
+    paused_ = true;
+  }
+  post([this] { emit pausedChanged(true); });
+}
+
+bool ScanSession::waitForDecision(const std::stop_token& stop) {
+  std::unique_lock lock(pauseMutex_);
+  pauseChanged_.wait(lock, stop, [this] { return decision_.has_value(); });
+  const bool execute = decision_.value_or(false);
+  decision_.reset();
+  previewWaiting_ = false;
+  return execute;
 }
 
 void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop) {
@@ -238,7 +304,21 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     rigOptions.seed = settings.seed;
     rigOptions.armd = settings.armd.toStdString();
     rigOptions.token = settings.token.toStdString();
+    rigOptions.realTimeFactor = settings.realTimeArm ? 1.0 : 0.0;
     scan::SimulatedRig rig = scan::makeSimulatedRig(rigOptions, datasets_);
+    // The arm's joints reach the view while it moves (also through armd, on a second connection).
+    std::jthread armMonitor([this, live = rig.liveJoints](const std::stop_token& monitorStop) {
+      lowerThisThreadsPriority();
+      std::optional<robot::JointVector> last;
+      while (!monitorStop.stop_requested()) {
+        const std::optional<robot::JointVector> q = live ? live() : std::nullopt;
+        if (q && (!last || (*q - *last).cwiseAbs().maxCoeff() > 1e-4)) {
+          last = q;
+          post([this, joints = *q] { emit armMoved(joints); });
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(40));
+      }
+    });
     const std::stop_callback halt(stop, [arm = rig.arm.get()] {
       try {
         arm->stop();
@@ -253,6 +333,33 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     options.sphere.seed = settings.seed;
     options.keepFrames = true;
     options.pipeline = pipelineSettings.pipeline;
+    if (settings.previewMoves) {
+      options.preview = [this, &stop](const scan::MovePreview& preview) {
+        MovePreviewUpdate update;
+        update.view = preview.view;
+        update.path = preview.planned->path;
+        update.planner = QString::fromStdString(preview.planned->planner);
+        update.planMs = preview.planned->planMs;
+        update.target = preview.target;
+        planning::TimeParameterizationOptions timing;
+        timing.velocityScale = preview.speedScale;
+        timing.accelerationScale = preview.speedScale;
+        const robot::JointTrajectory trajectory = planning::timeParameterize(robot::SawyerModel{}, update.path, timing);
+        for (const auto& point : trajectory.points) {
+          update.times.push_back(point.time);
+          update.positions.push_back(point.positions);
+        }
+        {
+          const std::lock_guard lock(pauseMutex_);
+          previewWaiting_ = true;
+          decision_.reset();
+        }
+        post([this, update] { emit previewReady(update); });
+        const bool execute = waitForDecision(stop);
+        core::throwIfStopRequested(stop);
+        return execute ? scan::PreviewDecision::Execute : scan::PreviewDecision::Skip;
+      };
+    }
     const double depthScale = rig.sensor->intrinsics().depthScale;
     // The camera's frames are kept (as images) for the view update that follows each capture.
     class ObservedCamera final : public devices::CameraSource {
@@ -277,7 +384,6 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     };
     ObservedCamera camera(*rig.camera, depthScale);
     std::vector<core::Pose> cameras;
-    robot::JointVector lastJoints = *robot::SawyerModel::namedPose("neutral");
     scan::ActiveScanResult active = scan::runActiveScan(
         camera, *rig.arm, options, progress.subStage("scan", 0.0, 0.6), stop,
         [&](const scan::ActiveView& view, const perception::ScanPipeline& pipeline) {
@@ -290,10 +396,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
           update.depth = camera.lastDepth;
           update.map = std::make_shared<const core::PointCloud>(pipeline.snapshotMap());
           cameras.push_back(view.camera);
-          if (view.move.success) {
-            lastJoints = view.move.finalJoints;
-          }
-          update.overlay = armOverlay(cameras, lastJoints, view.move.path);
+          update.overlay = viewsOverlay(cameras, view.move.path);
           for (std::size_t c = 0; c < view.candidateList.size(); ++c) {
             const auto& candidate = view.candidateList[c];
             update.overlay.markers.push_back({candidate.camera.translation().cast<float>(),
@@ -303,9 +406,11 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
             }
           }
           post([this, update] { emit viewCaptured(update); });
+          pauseIfStepping();
           waitWhilePaused(stop);
           core::throwIfStopRequested(stop);
         });
+    armMonitor.request_stop();
     waitWhilePaused(stop);
     const perception::PipelineResult r = active.pipeline.finish(progress.subStage("map", 0.6, 0.65), stop);
     {
@@ -354,7 +459,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       return scalarColor(part < entropy.size() ? entropy[part] / outcome.entropyMax : 0.0);
     });
     outcome.apples = seg.apples;
-    outcome.overlay = armOverlay(cameras, lastJoints, {});
+    outcome.overlay = viewsOverlay(cameras, {});
     for (const auto& surface : seg.surfaces) {
       SceneOverlay::Mesh mesh;
       mesh.vertices = surface.vertices;

@@ -5,6 +5,7 @@
 #include "engine/core/image.h"
 #include "engine/core/point_cloud.h"
 #include "engine/devices/arm_controller.h"
+#include "engine/robot/sawyer.h"
 #include "engine/segmentation/segmentation.h"
 #include "widgets/scene_overlay.h"
 
@@ -17,6 +18,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -36,6 +38,23 @@ struct ScanSettings {
   double alpha = 0.5;
   int minPartsPerObject = 3;
   QString pipelineJson;  ///< every pipeline parameter (see PipelineSettings); empty: the defaults
+  bool previewMoves = true;   ///< show each planned move (the arm animated along it) before executing it
+  bool confirmMoves = false;  ///< with previews: wait for Execute / Skip instead of executing after one playthrough
+  bool realTimeArm = true;    ///< the simulated arm moves in real time (false: as fast as it can)
+};
+
+/// A planned move, before it is executed: the path timed as the arm will follow it.
+struct MovePreviewUpdate {
+  int view = 0;  ///< index of the view it moves to
+  std::vector<robot::JointVector> path;
+  std::vector<double> times;                  ///< s from the start, per joint sample
+  std::vector<robot::JointVector> positions;  ///< the timed trajectory's samples
+  QString planner;
+  double planMs = 0.0;
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();  ///< the view's camera pose
+  [[nodiscard]] double duration() const { return times.empty() ? 0.0 : times.back(); }
+  /// Joints at `t` s (clamped to the trajectory), linearly between samples.
+  [[nodiscard]] robot::JointVector jointsAt(double t) const;
 };
 
 /// One captured view, ready to show.
@@ -85,12 +104,22 @@ class ScanSession : public QObject {
   /// Starts a scan; false (and nothing happens) when one is already running.
   bool start(const ScanSettings& settings);
   void setPaused(bool paused);
+  /// Runs until the next view is captured, then pauses (starting paused-stepping when idle is the
+  /// supervisor's business: start() then nextView()).
+  void nextView();
+  /// Answers the preview the worker waits on (ignored when none waits).
+  void decidePreview(bool execute);
   void stop();
   [[nodiscard]] bool isRunning() const { return running_; }
   [[nodiscard]] bool isPaused() const;
 
  signals:
   void stageChanged(const QString& stage, double fraction, const QString& message);
+  void pausedChanged(bool paused);
+  /// A planned move waits: executed on decidePreview(true), skipped on decidePreview(false).
+  void previewReady(const pomeseg::widgets::MovePreviewUpdate& preview);
+  /// The arm's joints while it moves (about 25 times a second during the scan's moves).
+  void armMoved(const pomeseg::robot::JointVector& joints);
   void viewCaptured(const pomeseg::widgets::ViewUpdate& view);
   void sweepDone(const pomeseg::widgets::SweepUpdate& sweep);
   void finished(const pomeseg::widgets::ScanOutcome& outcome);
@@ -100,6 +129,9 @@ class ScanSession : public QObject {
  private:
   void run(const ScanSettings& settings, const std::stop_token& stop);
   void waitWhilePaused(const std::stop_token& stop);
+  /// After a view: pause here if nextView() asked for one view.
+  void pauseIfStepping();
+  [[nodiscard]] bool waitForDecision(const std::stop_token& stop);
   template <typename F>
   void post(F&& f);
 
@@ -109,7 +141,13 @@ class ScanSession : public QObject {
   mutable std::mutex pauseMutex_;
   std::condition_variable_any pauseChanged_;
   bool paused_ = false;
+  bool stepping_ = false;
+  bool previewWaiting_ = false;
+  std::optional<bool> decision_;  ///< the operator's answer to the waiting preview
 };
+
+/// The arm's links as thick lines at `joints` (the live arm grey, a preview's ghost in its colour).
+[[nodiscard]] SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color = {120, 130, 145});
 
 /// The colour of object `label` (0, 1, …) in sample and object colourings; background is grey.
 [[nodiscard]] core::Rgb8 objectColor(int label);

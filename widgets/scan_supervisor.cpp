@@ -3,13 +3,18 @@
 #include "widgets/pipeline_settings.h"
 #include "widgets/point_cloud_view.h"
 
+#include "engine/robot/kinematics.h"
+
 #include <QDockWidget>
 #include <QMainWindow>
 #include <QMenu>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 #include <QVBoxLayout>
+
+#include <cmath>
 
 namespace pomeseg::widgets {
 
@@ -52,6 +57,32 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   connect(panel_, &ScanPanel::startRequested, this, [this](const ScanSettings& s) { (void)start(s); });
   connect(panel_, &ScanPanel::pauseToggled, session_, &ScanSession::setPaused);
   connect(panel_, &ScanPanel::stopRequested, this, &ScanSupervisor::stop);
+  connect(panel_, &ScanPanel::nextViewRequested, this, &ScanSupervisor::nextView);
+  connect(panel_, &ScanPanel::previewDecided, this, &ScanSupervisor::decidePreview);
+  connect(session_, &ScanSession::pausedChanged, panel_, &ScanPanel::setPaused);
+  connect(session_, &ScanSession::previewReady, this, &ScanSupervisor::onPreview);
+  connect(session_, &ScanSession::armMoved, this, [this](const robot::JointVector& joints) {
+    liveJoints_ = joints;
+    if (!previewTimer_->isActive()) {
+      drawArm();  // while previewing, the animation tick draws
+    }
+  });
+  previewTimer_ = new QTimer(this);
+  previewTimer_->setInterval(33);
+  connect(previewTimer_, &QTimer::timeout, this, [this] {
+    if (!preview_) {
+      previewTimer_->stop();
+      return;
+    }
+    // One playthrough in real time; then the move executes, unless the operator is to confirm it
+    // (the preview loops until Execute or Skip).
+    const double t = static_cast<double>(previewClock_.elapsed()) / 1000.0;
+    if (!previewWaitsForOperator_ && t > preview_->duration() + 0.25) {
+      decidePreview(true);
+      return;
+    }
+    drawArm();
+  });
   connect(panel_, &ScanPanel::displayChanged, this, &ScanSupervisor::show);
   connect(panel_, &ScanPanel::pipelineSettingsRequested, this, [this] {
     PipelineSettingsDialog dialog(panel_->settings().pipelineJson, window_);
@@ -72,6 +103,7 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   connect(session_, &ScanSession::sweepDone, this, &ScanSupervisor::onSweep);
   connect(session_, &ScanSession::finished, this, &ScanSupervisor::onFinished);
   connect(session_, &ScanSession::failed, this, [this](const QString& message) {
+    endPreview();
     panel_->setRunning(false);
     panel_->setStatus(tr("Scan failed: %1. Check the arm connection and start again.").arg(message), true);
     window_->statusBar()->showMessage(tr("Scan failed: %1").arg(message), 15000);
@@ -79,6 +111,7 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
     emit scanFailed(message);
   });
   connect(session_, &ScanSession::stopped, this, [this] {
+    endPreview();
     panel_->setRunning(false);
     panel_->setStatus(tr("Stopped; the arm was halted. Start again to rescan."));
     emit logLine(tr("Scan stopped"));
@@ -109,6 +142,7 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   chainPlot_->clear();
   apples_->setApples({});
   outcome_ = {};
+  endPreview();
   surfaceBar_->hide();
   colorBar_->hide();
   sample_.reset();
@@ -125,6 +159,72 @@ void ScanSupervisor::stop() {
   session_->stop();
 }
 
+void ScanSupervisor::nextView(const ScanSettings& settings) {
+  if (!session_->isRunning() && !start(settings)) {
+    return;
+  }
+  session_->nextView();
+  emit logLine(tr("Next view: the scan pauses after the next capture"));
+}
+
+void ScanSupervisor::onPreview(const MovePreviewUpdate& preview) {
+  preview_ = preview;
+  previewWaitsForOperator_ = panel_->settings().confirmMoves;
+  const QString what = tr("Move to view %1: %2, planned in %3 s, %4 s of motion.")
+                           .arg(preview.view + 1)
+                           .arg(preview.planner)
+                           .arg(preview.planMs / 1000.0, 0, 'f', 2)
+                           .arg(preview.duration(), 0, 'f', 1);
+  panel_->setPreview(what + (previewWaitsForOperator_ ? tr(" Execute (Ctrl+Return) or Skip (Ctrl+K)?")
+                                                      : tr(" Previewing; Skip or Stop (Esc) to interrupt.")),
+                     previewWaitsForOperator_);
+  previewClock_.start();
+  previewTimer_->start();
+  drawArm();
+}
+
+void ScanSupervisor::decidePreview(bool execute) {
+  if (!preview_) {
+    return;
+  }
+  emit logLine(execute ? tr("Move to view %1 executed").arg(preview_->view + 1)
+                       : tr("Move to view %1 skipped; the next best viewpoint is planned").arg(preview_->view + 1));
+  endPreview();
+  session_->decidePreview(execute);
+}
+
+void ScanSupervisor::endPreview() {
+  preview_.reset();
+  previewTimer_->stop();
+  panel_->setPreview({});
+  drawArm();
+}
+
+void ScanSupervisor::drawArm() {
+  SceneOverlay overlay;
+  if (liveJoints_) {
+    overlay = armLinks(*liveJoints_);
+  }
+  if (preview_) {
+    const double duration = preview_->duration();
+    double t = static_cast<double>(previewClock_.elapsed()) / 1000.0;
+    if (previewWaitsForOperator_ && duration > 0.0) {
+      t = std::fmod(t, duration + 0.5);  // loops, with a short rest at the goal
+    }
+    constexpr core::Rgb8 kGhost{0, 200, 230};
+    const SceneOverlay ghost = armLinks(preview_->jointsAt(t), kGhost);
+    overlay.thickLines.insert(overlay.thickLines.end(), ghost.thickLines.begin(), ghost.thickLines.end());
+    const robot::SawyerModel model;
+    const robot::CameraMount mount;
+    for (std::size_t i = 1; i < preview_->path.size(); ++i) {
+      overlay.lines.push_back({robot::cameraPose(model, preview_->path[i - 1], mount).translation().cast<float>(),
+                               robot::cameraPose(model, preview_->path[i], mount).translation().cast<float>(), kGhost});
+    }
+    addFrustum(overlay, preview_->target, {255, 210, 0}, 0.16);
+  }
+  view_->setArmOverlay(overlay);
+}
+
 void ScanSupervisor::saveSettings() const {
   const ScanSettings s = panel_->settings();
   QSettings settings;
@@ -139,6 +239,9 @@ void ScanSupervisor::saveSettings() const {
   settings.setValue(QStringLiteral("scan/alpha"), s.alpha);
   settings.setValue(QStringLiteral("scan/minParts"), s.minPartsPerObject);
   settings.setValue(QStringLiteral("scan/pipeline"), s.pipelineJson);
+  settings.setValue(QStringLiteral("scan/previewMoves"), s.previewMoves);
+  settings.setValue(QStringLiteral("scan/confirmMoves"), s.confirmMoves);
+  settings.setValue(QStringLiteral("scan/realTimeArm"), s.realTimeArm);
 }
 
 void ScanSupervisor::restoreSettings() {
@@ -155,6 +258,9 @@ void ScanSupervisor::restoreSettings() {
   s.alpha = settings.value(QStringLiteral("scan/alpha"), s.alpha).toDouble();
   s.minPartsPerObject = settings.value(QStringLiteral("scan/minParts"), s.minPartsPerObject).toInt();
   s.pipelineJson = settings.value(QStringLiteral("scan/pipeline")).toString();
+  s.previewMoves = settings.value(QStringLiteral("scan/previewMoves"), s.previewMoves).toBool();
+  s.confirmMoves = settings.value(QStringLiteral("scan/confirmMoves"), s.confirmMoves).toBool();
+  s.realTimeArm = settings.value(QStringLiteral("scan/realTimeArm"), s.realTimeArm).toBool();
   if (QString error; !s.pipelineJson.isEmpty() && !parsePipelineSettings(s.pipelineJson, error)) {
     emit logLine(tr("Saved pipeline settings ignored: %1").arg(error));
     s.pipelineJson.clear();

@@ -9,10 +9,12 @@
 #include <QObject>
 
 #include <memory>
+#include <optional>
 
 class QDockWidget;
 class QMainWindow;
 class QMenu;
+class QTimer;
 
 namespace pomeseg::widgets {
 
@@ -41,6 +43,10 @@ class ScanSupervisor : public QObject {
 
   /// As the Start button: false when a scan is already running.
   bool start(const ScanSettings& settings);
+  /// As the Next view button: one more view, then pause (starts a scan in this mode when idle).
+  void nextView(const ScanSettings& settings);
+  /// The move being previewed (nullopt when none).
+  [[nodiscard]] const std::optional<MovePreviewUpdate>& preview() const { return preview_; }
   void stop();
   void show(ScanDisplay display);
   /// The Scan panel's settings in QSettings ("scan/…"), written on close and read at start.
@@ -57,6 +63,11 @@ class ScanSupervisor : public QObject {
   void onView(const ViewUpdate& view);
   void onSweep(const SweepUpdate& sweep);
   void onFinished(const ScanOutcome& outcome);
+  void onPreview(const MovePreviewUpdate& preview);
+  void decidePreview(bool execute);
+  void endPreview();
+  /// The live arm, and a preview's ghost arm, path and target, in the view's arm overlay.
+  void drawArm();
 
   QMainWindow* window_;
   PointCloudView* view_;
@@ -75,6 +86,11 @@ class ScanSupervisor : public QObject {
   ScanOutcome outcome_;
   bool shownOnce_ = false;
   QElapsedTimer sampleShown_;
+  std::optional<robot::JointVector> liveJoints_;
+  std::optional<MovePreviewUpdate> preview_;
+  bool previewWaitsForOperator_ = false;
+  QElapsedTimer previewClock_;
+  QTimer* previewTimer_;
 };
 
 }  // namespace pomeseg::widgets

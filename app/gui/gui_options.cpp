@@ -62,6 +62,7 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
     return std::nullopt;
   }
   options.preset = parser.value(preset);
+  options.sceneGiven = parser.isSet(preset) || parser.isSet(views) || parser.isSet(seed);
   if (options.preset != QStringLiteral("trellis-demo") && options.preset != QStringLiteral("trellis-dense") &&
       options.preset != QStringLiteral("single-apple")) {
     error = QStringLiteral("--preset '%1': expected trellis-demo, trellis-dense or single-apple").arg(options.preset);

@@ -17,6 +17,7 @@ struct GuiOptions {
   QString preset = QStringLiteral("trellis-demo");  ///< --preset for the simulated orchard
   int views = 5;                                    ///< --views
   std::uint64_t seed = 1;                           ///< --seed
+  bool sceneGiven = false;  ///< one of --preset, --views, --seed was given: the Scan panel starts from them
   QString screenshot;  ///< --screenshot OUT.png: render, save, exit
   QSize viewSize;      ///< --size WxH of the 3D view (screenshots default to 1024x768)
   std::optional<widgets::ColorMode> colorMode;

@@ -1,12 +1,11 @@
 // pomeseg: the desktop application.
+#include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
-#include "widgets/main_window.h"
-#include "widgets/point_cloud_view.h"
+
 #include "widgets/vtk_message_log.h"
 
 #include <QApplication>
 #include <QMetaObject>
-#include <QTimer>
 
 #include <cstdio>
 #include <cstdlib>
@@ -41,54 +40,21 @@ int main(int argc, char** argv) {
     return fail(error + QStringLiteral(" (see --help)"));
   }
 
-  widgets::MainWindow window;
-  widgets::VtkMessageLog vtkLog([&window](widgets::VtkMessageLog::Level level, const std::string& text) {
-    if (level == widgets::VtkMessageLog::Level::Text) {
-      return;
-    }
-    const QString line = QStringLiteral("VTK %1: %2")
-                             .arg(level == widgets::VtkMessageLog::Level::Error ? QStringLiteral("error") : QStringLiteral("warning"),
-                                  QString::fromStdString(text).trimmed());
-    QMetaObject::invokeMethod(&window, [&window, line] { window.log(line); }, Qt::QueuedConnection);
-  });
-
-  const bool batch = !options->screenshot.isEmpty();
-  window.setBatchMode(batch);
-  if (options->colorMode) {
-    window.setColorMode(*options->colorMode);
-  }
-  if (options->pointSize) {
-    window.setPointSize(*options->pointSize);
-  }
-  if (options->viewSize.isValid()) {
-    window.view()->setFixedSize(options->viewSize);
-  }
-
-  int status = 0;
-  if (batch) {
-    QObject::connect(&window, &widgets::MainWindow::loadFailed, &application, [&status] {
-      status = 1;
-      QApplication::exit(1);
-    });
-    QObject::connect(&window, &widgets::MainWindow::loadFinished, &application, [&window, &options, &status] {
-      const QString saveError = window.saveScreenshot(options->screenshot);
-      if (!saveError.isEmpty()) {
-        std::fprintf(stderr, "pomeseg: %s\n", qPrintable(saveError));
-        status = 1;
+  std::unique_ptr<widgets::VtkMessageLog> vtkLog;
+  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options, [&vtkLog](widgets::MainWindow& window) {
+    vtkLog = std::make_unique<widgets::VtkMessageLog>([&window](widgets::VtkMessageLog::Level level, const std::string& text) {
+      if (level == widgets::VtkMessageLog::Level::Text) {
+        return;
       }
-      QApplication::exit(status);
+      const QString line =
+          QStringLiteral("VTK %1: %2")
+              .arg(level == widgets::VtkMessageLog::Level::Error ? QStringLiteral("error") : QStringLiteral("warning"),
+                   QString::fromStdString(text).trimmed());
+      QMetaObject::invokeMethod(&window, [&window, line] { window.log(line); }, Qt::QueuedConnection);
     });
-  }
-  window.show();
-  if (options->openFile.isEmpty()) {
-    widgets::DemoOptions demo;
-    demo.preset = options->preset;
-    demo.views = options->views;
-    demo.seed = options->seed;
-    window.openDemo(demo);
-  } else {
-    window.openFile(options->openFile);
-  }
+  });
   const int loopStatus = QApplication::exec();
-  return batch ? status : loopStatus;
+  const int status = launch->batch ? launch->status : loopStatus;
+  vtkLog.reset();  // before the window it reports to
+  return status;
 }

@@ -3,6 +3,7 @@ pomeseg_add_test(app_cli_tests
   LIBS nlohmann_json::nlohmann_json pomeseg::session pomeseg::io LABELS app)
 add_dependencies(app_cli_tests pomeseg-cli pomeseg-armd)
 if(POMESEG_BUILD_GUI)
-  pomeseg_add_test(app_gui_tests GUI SOURCES gui/gui_screenshot_test.cpp LIBS pomeseg::io LABELS app)
+  pomeseg_add_test(app_gui_tests GUI SOURCES gui/gui_screenshot_test.cpp gui/gui_demo_scan_test.cpp
+    LIBS pomeseg::io pomeseg::gui_app LABELS app)
   add_dependencies(app_gui_tests pomeseg)
 endif()

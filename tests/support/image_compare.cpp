@@ -4,6 +4,7 @@
 
 #include <QDir>
 #include <QFileInfo>
+#include <QSet>
 
 #include <algorithm>
 #include <cstdlib>
@@ -99,6 +100,16 @@ double foregroundFraction(const QImage& imageIn, const QColor& background, int t
     }
   }
   return static_cast<double>(count) / (static_cast<double>(image.width()) * image.height());
+}
+
+int distinctColours(const QImage& image) {
+  QSet<QRgb> colours;
+  for (int y = 0; y < image.height(); y += 2) {
+    for (int x = 0; x < image.width(); x += 2) {
+      colours.insert(image.pixel(x, y) & 0xF0F0F0U);
+    }
+  }
+  return static_cast<int>(colours.size());
 }
 
 }  // namespace pomeseg::test

@@ -28,6 +28,10 @@ std::string saveForInspection(const QImage& image, const std::string& name);
 [[nodiscard]] std::string checkAgainstBaseline(const QImage& actual, const std::string& baselineDir, const std::string& name,
                                                int channelTolerance = 24, double maxFractionDifferent = 0.01);
 
+/// How many distinct colours (each channel quantised to 16 levels, every second pixel) an image
+/// holds: a blank panel has one or two.
+[[nodiscard]] int distinctColours(const QImage& image);
+
 /// Share of pixels not within `tolerance` of `background`.
 [[nodiscard]] double foregroundFraction(const QImage& image, const QColor& background, int tolerance = 12);
 

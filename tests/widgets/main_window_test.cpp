@@ -100,7 +100,7 @@ TEST_F(MainWindowTest, ABrokenFileShowsADialogAndKeepsTheCurrentCloud) {
   QSignalSpy failed(&window, &MainWindow::loadFailed);
   window.openFile(QString::fromStdString((dir / "cut.pcd").string()));
   ASSERT_TRUE(failed.wait(30000) || !failed.isEmpty());
-  QTRY_VERIFY_WITH_TIMEOUT(!dialogText.isEmpty(), 5000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !dialogText.isEmpty(); }, 5000));
   EXPECT_TRUE(dialogText.contains(QStringLiteral("cut.pcd"))) << dialogText.toStdString();
   EXPECT_TRUE(dialogText.contains(QStringLiteral("truncated"))) << dialogText.toStdString();
   EXPECT_EQ(window.view()->shownPoints(), shown);

@@ -3,6 +3,7 @@
 #include "widgets/scan_supervisor.h"
 
 #include "tests/support/gui_test_main.h"
+#include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
 #include "widgets/main_window.h"
 #include "widgets/pipeline_settings.h"
@@ -42,146 +43,107 @@ class ScanSupervisorTest : public VtkCleanTest {
   }
 };
 
-/// Saves a widget's image for inspection and returns it.
-QImage grabPanel(QWidget* widget, const QString& name) {
-  const QImage image = widget->grab().toImage();
-  image.save(QString::fromStdString((failureArtifacts() / ("scan_" + name.toStdString() + ".png")).string()));
-  return image;
-}
 
-/// How many distinct colours (coarsely quantised) an image holds: a blank panel has one or two.
-int distinctColours(const QImage& image) {
-  QSet<QRgb> colours;
-  for (int y = 0; y < image.height(); y += 2) {
-    for (int x = 0; x < image.width(); x += 2) {
-      colours.insert(image.pixel(x, y) & 0xF0F0F0U);
-    }
-  }
-  return static_cast<int>(colours.size());
-}
 
-TEST_F(ScanSupervisorTest, RunsACompleteSimulatedScanWithoutBlockingTheWindow) {
+TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNextViewpoint) {
   MainWindow window;
-  window.resize(1400, 900);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ScanSupervisor* scan = window.scan();
-  ASSERT_NE(scan, nullptr);
-  for (const char* dock : {"ScanDock", "CameraDock", "SamplerDock", "ApplesDock", "PlannersDock"}) {
-    EXPECT_NE(window.findChild<QDockWidget*>(QString::fromLatin1(dock)), nullptr) << dock;
-  }
   ScanSettings settings;
-  settings.preset = QStringLiteral("trellis-dense");
-  settings.views = 3;
-  settings.seed = 2;
-  settings.sweeps = 45;
-  settings.selection = QStringLiteral("information");
-  scan->panel()->setSettings(settings);
-
-  // Event-loop latency: a 10 ms timer measures the longest gap between its ticks.
-  QElapsedTimer clock;
-  qint64 last = 0;
-  qint64 worst = 0;
-  qint64 worstSampling = 0;
-  bool sampling = false;
-  QObject::connect(scan->session(), &widgets::ScanSession::sweepDone, [&] { sampling = true; });
-  QTimer probe;
-  probe.setInterval(10);
-  QObject::connect(&probe, &QTimer::timeout, [&] {
-    const qint64 now = clock.elapsed();
-    worst = std::max(worst, now - last);
-    if (sampling) {
-      worstSampling = std::max(worstSampling, now - last);
-    }
-    last = now;
-  });
+  settings.views = 2;
+  settings.sweeps = 20;
+  settings.chains = 1;
+  settings.confirmMoves = true;
+  settings.realTimeArm = false;
   QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
   QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
-  std::size_t candidateMarkers = 0;
-  std::size_t trajectoryLines = 0;
-  QObject::connect(scan->session(), &widgets::ScanSession::viewCaptured, [&](const widgets::ViewUpdate& v) {
-    if (v.index >= 1) {
-      candidateMarkers = std::max(candidateMarkers, v.overlay.markers.size());
-      trajectoryLines = std::max(trajectoryLines, v.overlay.lines.size());
-    }
-  });
-  clock.start();
-  probe.start();
-  QTest::mouseClick(scan->panel()->startButton(), Qt::LeftButton);
-  EXPECT_TRUE(scan->session()->isRunning());
-  EXPECT_FALSE(scan->panel()->startButton()->isEnabled());
-  EXPECT_TRUE(scan->panel()->stopButton()->isEnabled());
-  ASSERT_TRUE(finished.wait(240000) || !failed.isEmpty()) << "no result within 4 minutes";
-  probe.stop();
-  ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
-  std::cout << "[ measured ] event-loop latency: worst gap " << worst << " ms between 10 ms ticks over the whole scan, "
-            << worstSampling << " ms while the sampler ran\n";
-  // Loose bounds: this catches a GUI thread that does the work itself (gaps of seconds) without
-  // failing on a loaded machine; the figures to quote are measured idle (README).
-  EXPECT_LT(worst, 2000) << "the window stalled";
-  EXPECT_LT(worstSampling, 1000) << "the window stalled while the sampler ran";
+  QSignalSpy previews(scan->session(), &widgets::ScanSession::previewReady);
+  std::vector<robot::JointVector> armPoses;
+  QObject::connect(scan->session(), &widgets::ScanSession::armMoved,
+                   [&](const robot::JointVector& q) { armPoses.push_back(q); });
+  ASSERT_TRUE(scan->start(settings));
 
-  EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
-  EXPECT_GT(scan->apples()->table()->rowCount(), 1);
-  EXPECT_GE(scan->planners()->table()->rowCount(), 3);  // start view + 2 moves, with their attempts
-  EXPECT_FALSE(scan->camera()->colorImage().isNull());
-  EXPECT_FALSE(scan->camera()->depthImage().isNull());
-  EXPECT_GT(scan->chainPlot()->samples(), 45U);
-  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("apple")), -1)
-      << scan->panel()->statusText().toStdString();
-  ASSERT_TRUE(scan->outcome().entropy);
-  // The 3D view's overlay: candidates while scanning; frustums, the arm and apple surfaces at the end.
-  EXPECT_GT(candidateMarkers, 10U);
-  EXPECT_GT(trajectoryLines, 3U * 8U);  // three frustums and more: the chosen pose and the trajectory
-  const widgets::SceneOverlay& overlay = window.view()->overlay();
-  EXPECT_EQ(overlay.lines.size(), 3U * 8U);  // one frustum per view
-  EXPECT_EQ(overlay.thickLines.size(), 8U);  // the arm's links
-  EXPECT_EQ(overlay.meshes.size(), scan->outcome().apples.size());
-  EXPECT_TRUE(scan->surfaceColorBar()->isVisible());
-  window.view()->renderImage().save(QString::fromStdString((failureArtifacts() / "scan_view_overlay.png").string()));
-
-  EXPECT_GT(distinctColours(grabPanel(scan->camera(), QStringLiteral("camera"))), 20);
-  EXPECT_GT(distinctColours(grabPanel(scan->chainPlot(), QStringLiteral("sampler"))), 3);
-  EXPECT_GT(distinctColours(grabPanel(scan->apples(), QStringLiteral("apples"))), 2);
-  EXPECT_GT(distinctColours(grabPanel(scan->planners(), QStringLiteral("planners"))), 2);
-
-  // Entropy colouring: the colour bar appears and the rendered view holds both ends of the scale
-  // (counted on the parts alone: the apple surfaces would cover them).
-  window.view()->setOverlay({});
-  scan->show(ScanDisplay::Entropy);
-  EXPECT_TRUE(scan->colorBar()->isVisible());
-  EXPECT_GT(distinctColours(grabPanel(scan->colorBar(), QStringLiteral("colorbar"))), 10);
-  const QImage view = window.view()->renderImage();
-  view.save(QString::fromStdString((failureArtifacts() / "scan_entropy_view.png").string()));
-  const core::Rgb8 low = widgets::scalarColor(0.0);
-  int lowPixels = 0;
-  int highPixels = 0;
-  for (int y = 0; y < view.height(); ++y) {
-    for (int x = 0; x < view.width(); ++x) {
-      const QColor c = view.pixelColor(x, y);
-      const auto near = [&](const core::Rgb8& t) {
-        return std::abs(c.red() - t.r) < 25 && std::abs(c.green() - t.g) < 25 && std::abs(c.blue() - t.b) < 25;
-      };
-      lowPixels += near(low) ? 1 : 0;
-      // The upper fifth of the scale (t ≥ 0.8).
-      bool upper = false;
-      for (double t = 0.8; t <= 1.0001 && !upper; t += 0.04) {
-        upper = near(widgets::scalarColor(t));
-      }
-      highPixels += upper ? 1 : 0;
+  // The start view's move: planned and shown, and the arm holds still until Execute.
+  ASSERT_TRUE(previews.isValid());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return previews.size() == 1; }, 60000));
+  ASSERT_TRUE(scan->preview().has_value());
+  EXPECT_TRUE(scan->panel()->executeButton()->isEnabled());
+  EXPECT_TRUE(scan->panel()->skipButton()->isEnabled());
+  EXPECT_NE(scan->panel()->previewText().indexOf(QStringLiteral("Execute")), -1)
+      << scan->panel()->previewText().toStdString();
+  const std::size_t posesBefore = armPoses.size();
+  QTest::qWait(1200);  // longer than one playthrough: a confirmed preview loops, it does not execute
+  EXPECT_TRUE(scan->preview().has_value());
+  EXPECT_EQ(armPoses.size(), posesBefore) << "the arm moved before the operator confirmed";
+  EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 16U) << "the live arm and the preview's ghost";
+  EXPECT_GT(window.view()->armOverlay().lines.size(), 8U) << "the target's frustum and the planned camera path";
+  const QImage ghost = window.view()->renderImage();
+  int ghostPixels = 0;
+  for (int y = 0; y < ghost.height(); ++y) {
+    for (int x = 0; x < ghost.width(); ++x) {
+      ghostPixels += colorNear(ghost.pixelColor(x, y), QColor(0, 200, 230), 30) ? 1 : 0;
     }
   }
-  EXPECT_GT(lowPixels, 100);
-  EXPECT_GT(highPixels, 20) << "the most uncertain parts are drawn at the top of the scale";
-  std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels
-            << " in the top fifth\n";
+  EXPECT_GT(ghostPixels, 50) << saveForInspection(ghost, "scan_preview_ghost");
+  QTest::mouseClick(scan->panel()->executeButton(), Qt::LeftButton);
+  EXPECT_FALSE(scan->preview().has_value());
+  EXPECT_FALSE(scan->panel()->executeButton()->isEnabled());
 
-  // Selecting an apple focuses the view on it.
-  const widgets::CameraPose before = window.view()->cameraPose();
-  scan->apples()->table()->selectRow(0);
-  const widgets::CameraPose after = window.view()->cameraPose();
-  EXPECT_GT((after.focalPoint - before.focalPoint).norm(), 1e-6);
-  EXPECT_NEAR((after.focalPoint - scan->outcome().apples.front().centre).norm(), 0.0, 1e-6);
+  // View 2's first candidate is skipped: the next best is planned and previewed.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return previews.size() == 2; }, 60000));
+  const int viewOfFirst = scan->preview()->view;
+  EXPECT_EQ(viewOfFirst, 1);
+  const auto firstTarget = scan->preview()->target;
+  EXPECT_EQ(scan->panel()->skipButton()->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_K));
+  EXPECT_EQ(scan->panel()->executeButton()->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_Return));
+  QTest::mouseClick(scan->panel()->skipButton(), Qt::LeftButton);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return previews.size() == 3; }, 60000));
+  EXPECT_EQ(scan->preview()->view, 1);
+  EXPECT_FALSE(scan->preview()->target.isApprox(firstTarget, 1e-9)) << "another viewpoint";
+  QTest::mouseClick(scan->panel()->executeButton(), Qt::LeftButton);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !finished.isEmpty() || !failed.isEmpty(); }, 120000));
+  ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
+  EXPECT_EQ(previews.size(), 3);
+  EXPECT_GT(scan->planners()->table()->rowCount(), 2);
+  ASSERT_FALSE(armPoses.empty());
+  EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 8U);
+}
+
+TEST_F(ScanSupervisorTest, NextViewCapturesOneViewAtATimeAndStopEndsIt) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.views = 4;
+  settings.previewMoves = false;
+  settings.realTimeArm = false;
+  scan->panel()->setSettings(settings);
+  QSignalSpy views(scan->session(), &widgets::ScanSession::viewCaptured);
+  QSignalSpy paused(scan->session(), &widgets::ScanSession::pausedChanged);
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  // Idle: Next view starts a scan that pauses after its first view.
+  QTest::mouseClick(scan->panel()->nextViewButton(), Qt::LeftButton);
+  EXPECT_TRUE(scan->session()->isRunning());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return views.size() == 1; }, 60000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return scan->session()->isPaused(); }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return scan->panel()->pauseButton()->isChecked(); }, 5000));
+  EXPECT_EQ(scan->panel()->pauseButton()->text(), QStringLiteral("Resume"));
+  QTest::qWait(1000);
+  EXPECT_EQ(views.size(), 1) << "paused after one view";
+  // Next view again: one more, then paused again.
+  QTest::mouseClick(scan->panel()->nextViewButton(), Qt::LeftButton);
+  EXPECT_FALSE(scan->session()->isPaused());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return views.size() == 2; }, 60000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return scan->session()->isPaused(); }, 5000));
+  QTest::qWait(500);
+  EXPECT_EQ(views.size(), 2);
+  EXPECT_EQ(views.last().first().value<widgets::ViewUpdate>().index, 1);
+  QTest::mouseClick(scan->panel()->stopButton(), Qt::LeftButton);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_FALSE(scan->session()->isRunning());
+  EXPECT_FALSE(scan->panel()->pauseButton()->isChecked());
 }
 
 TEST_F(ScanSupervisorTest, AnUnreachableArmdIsAVisibleErrorAndTheScanCanBeRestarted) {
@@ -255,6 +217,9 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
     s.armd = QStringLiteral("127.0.0.1:5000");
     s.sweeps = 300;
     s.alpha = 1.25;
+    s.previewMoves = true;
+    s.confirmMoves = true;
+    s.realTimeArm = false;
     window.scan()->panel()->setSettings(s);
     window.saveSettings();
   }
@@ -267,6 +232,8 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
   EXPECT_EQ(back.armd, QStringLiteral("127.0.0.1:5000"));
   EXPECT_EQ(back.sweeps, 300);
   EXPECT_DOUBLE_EQ(back.alpha, 1.25);
+  EXPECT_TRUE(back.confirmMoves);
+  EXPECT_FALSE(back.realTimeArm);
 }
 
 TEST_F(ScanSupervisorTest, TheHeightColouringHasAColourBarWithTheCloudsRange) {

@@ -1,0 +1,68 @@
+#include "app/gui/gui_launch.h"
+
+#include "widgets/point_cloud_view.h"
+#include "widgets/scan_panels.h"
+#include "widgets/scan_supervisor.h"
+
+#include <QApplication>
+#include <QMetaObject>
+
+#include <cstdio>
+
+namespace pomeseg::app {
+
+std::unique_ptr<GuiLaunch> launchGui(const GuiOptions& options,
+                                     const std::function<void(widgets::MainWindow&)>& beforeShow) {
+  auto launch = std::make_unique<GuiLaunch>();
+  launch->window = std::make_unique<widgets::MainWindow>();
+  widgets::MainWindow* window = launch->window.get();
+  if (beforeShow) {
+    beforeShow(*window);
+  }
+  launch->batch = !options.screenshot.isEmpty();
+  window->setBatchMode(launch->batch);
+  if (options.colorMode) {
+    window->setColorMode(*options.colorMode);
+  }
+  if (options.pointSize) {
+    window->setPointSize(*options.pointSize);
+  }
+  if (options.viewSize.isValid()) {
+    window->view()->setFixedSize(options.viewSize);
+  }
+  if (launch->batch) {
+    GuiLaunch* state = launch.get();
+    QObject::connect(window, &widgets::MainWindow::loadFailed, window, [state] {
+      state->status = 1;
+      QApplication::exit(1);
+    });
+    QObject::connect(window, &widgets::MainWindow::loadFinished, window, [state, window, out = options.screenshot] {
+      const QString saveError = window->saveScreenshot(out);
+      if (!saveError.isEmpty()) {
+        std::fprintf(stderr, "pomeseg: %s\n", qPrintable(saveError));
+        state->status = 1;
+      }
+      QApplication::exit(state->status);
+    });
+  }
+  window->show();
+  if (options.openFile.isEmpty()) {
+    widgets::DemoOptions demo;
+    demo.preset = options.preset;
+    demo.views = options.views;
+    demo.seed = options.seed;
+    if (options.sceneGiven) {
+      widgets::ScanSettings scan = window->scan()->panel()->settings();
+      scan.preset = options.preset;
+      scan.views = options.views;
+      scan.seed = options.seed;
+      window->scan()->panel()->setSettings(scan);
+    }
+    window->openDemo(demo);
+  } else {
+    window->openFile(options.openFile);
+  }
+  return launch;
+}
+
+}  // namespace pomeseg::app

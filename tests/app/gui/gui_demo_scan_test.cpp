@@ -1,0 +1,220 @@
+// QTest drives a complete simulated scan from the pomeseg program's --demo start-up: connect
+// (the simulated arm), start, previewed moves, several views, the sampler, results, panels.
+#include "app/gui/gui_launch.h"
+#include "app/gui/gui_options.h"
+
+#include "tests/support/gui_test_main.h"
+#include "tests/support/image_compare.h"
+#include "tests/support/test_paths.h"
+#include "widgets/main_window.h"
+#include "widgets/point_cloud_view.h"
+#include "widgets/scan_panels.h"
+#include "widgets/scan_supervisor.h"
+
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QPushButton>
+#include <QSet>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTest>
+#include <QTimer>
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+namespace pomeseg::test {
+namespace {
+
+using widgets::MainWindow;
+using widgets::ScanDisplay;
+using widgets::ScanSettings;
+using widgets::ScanSupervisor;
+
+class DemoScanTest : public VtkCleanTest {
+ protected:
+  void SetUp() override {
+    VtkCleanTest::SetUp();
+    QSettings().clear();
+  }
+  void TearDown() override {
+    QSettings().clear();
+    VtkCleanTest::TearDown();
+  }
+};
+
+/// Saves a widget's image for inspection and returns it.
+QImage grabPanel(QWidget* widget, const QString& name) {
+  const QImage image = widget->grab().toImage();
+  image.save(QString::fromStdString((failureArtifacts() / ("scan_" + name.toStdString() + ".png")).string()));
+  return image;
+}
+
+
+TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
+  // The program's own start-up, as `pomeseg --demo --preset trellis-dense --views 3 --seed 2`.
+  QString error;
+  bool exitNow = false;
+  const auto options = app::parseGuiOptions(
+      {QStringLiteral("pomeseg"), QStringLiteral("--demo"), QStringLiteral("--preset"), QStringLiteral("trellis-dense"),
+       QStringLiteral("--views"), QStringLiteral("3"), QStringLiteral("--seed"), QStringLiteral("2")},
+      error, exitNow);
+  ASSERT_TRUE(options.has_value()) << error.toStdString();
+  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options);
+  MainWindow& window = *launch->window;
+  window.resize(1400, 900);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  // The simulated orchard is shown first (the demo's own views), ready to scan.
+  QSignalSpy loaded(&window, &MainWindow::loadFinished);
+  ASSERT_TRUE(loaded.wait(120000)) << "the demo scene did not load";
+  ASSERT_GT(window.view()->shownPoints(), 1000U);
+  ScanSupervisor* scan = window.scan();
+  ASSERT_NE(scan, nullptr);
+  for (const char* dock : {"ScanDock", "CameraDock", "SamplerDock", "ApplesDock", "PlannersDock"}) {
+    EXPECT_NE(window.findChild<QDockWidget*>(QString::fromLatin1(dock)), nullptr) << dock;
+  }
+  // The command line's scene is the Scan panel's; the operator picks the rest.
+  ScanSettings settings = scan->panel()->settings();
+  EXPECT_EQ(settings.preset, QStringLiteral("trellis-dense"));
+  EXPECT_EQ(settings.views, 3);
+  EXPECT_EQ(settings.seed, 2U);
+  EXPECT_TRUE(settings.previewMoves) << "moves are previewed by default";
+  EXPECT_TRUE(settings.realTimeArm) << "the simulated arm moves in real time by default";
+  settings.sweeps = 45;
+  settings.selection = QStringLiteral("information");
+  scan->panel()->setSettings(settings);
+
+  // Each move is previewed (a ghost arm runs along the planned path), then executed while the
+  // view follows the arm in real time.
+  int previews = 0;
+  std::size_t ghostLinks = 0;
+  int armUpdates = 0;
+  QObject::connect(scan->session(), &widgets::ScanSession::previewReady, [&](const widgets::MovePreviewUpdate& p) {
+    ++previews;
+    EXPECT_GT(p.duration(), 0.0);
+    EXPECT_GE(p.positions.size(), 2U);
+  });
+  QObject::connect(scan->session(), &widgets::ScanSession::armMoved, [&](const robot::JointVector&) { ++armUpdates; });
+  QTimer ghostProbe;
+  ghostProbe.setInterval(50);
+  QObject::connect(&ghostProbe, &QTimer::timeout, [&] {
+    if (scan->preview()) {
+      ghostLinks = std::max(ghostLinks, window.view()->armOverlay().thickLines.size());
+    }
+  });
+  ghostProbe.start();
+
+  // Event-loop latency: a 10 ms timer measures the longest gap between its ticks.
+  QElapsedTimer clock;
+  qint64 last = 0;
+  qint64 worst = 0;
+  qint64 worstSampling = 0;
+  bool sampling = false;
+  QObject::connect(scan->session(), &widgets::ScanSession::sweepDone, [&] { sampling = true; });
+  QTimer probe;
+  probe.setInterval(10);
+  QObject::connect(&probe, &QTimer::timeout, [&] {
+    const qint64 now = clock.elapsed();
+    worst = std::max(worst, now - last);
+    if (sampling) {
+      worstSampling = std::max(worstSampling, now - last);
+    }
+    last = now;
+  });
+  QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  std::size_t candidateMarkers = 0;
+  std::size_t trajectoryLines = 0;
+  QObject::connect(scan->session(), &widgets::ScanSession::viewCaptured, [&](const widgets::ViewUpdate& v) {
+    if (v.index >= 1) {
+      candidateMarkers = std::max(candidateMarkers, v.overlay.markers.size());
+      trajectoryLines = std::max(trajectoryLines, v.overlay.lines.size());
+    }
+  });
+  clock.start();
+  probe.start();
+  QTest::mouseClick(scan->panel()->startButton(), Qt::LeftButton);
+  EXPECT_TRUE(scan->session()->isRunning());
+  EXPECT_FALSE(scan->panel()->startButton()->isEnabled());
+  EXPECT_TRUE(scan->panel()->stopButton()->isEnabled());
+  ASSERT_TRUE(finished.wait(240000) || !failed.isEmpty()) << "no result within 4 minutes";
+  probe.stop();
+  ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
+  std::cout << "[ measured ] event-loop latency: worst gap " << worst << " ms between 10 ms ticks over the whole scan, "
+            << worstSampling << " ms while the sampler ran\n";
+  // Loose bounds: this catches a GUI thread that does the work itself (gaps of seconds) without
+  // failing on a loaded machine; the figures to quote are measured idle (README).
+  EXPECT_LT(worst, 2000) << "the window stalled";
+  EXPECT_LT(worstSampling, 1000) << "the window stalled while the sampler ran";
+
+  EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+  EXPECT_GT(scan->apples()->table()->rowCount(), 1);
+  EXPECT_GE(scan->planners()->table()->rowCount(), 3);  // start view + 2 moves, with their attempts
+  EXPECT_FALSE(scan->camera()->colorImage().isNull());
+  EXPECT_FALSE(scan->camera()->depthImage().isNull());
+  EXPECT_GT(scan->chainPlot()->samples(), 45U);
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("apple")), -1)
+      << scan->panel()->statusText().toStdString();
+  ASSERT_TRUE(scan->outcome().entropy);
+  // The 3D view's overlay: candidates while scanning; frustums, the arm and apple surfaces at the end.
+  EXPECT_GT(candidateMarkers, 10U);
+  EXPECT_GT(trajectoryLines, 3U * 8U);  // three frustums and more: the chosen pose and the trajectory
+  const widgets::SceneOverlay& overlay = window.view()->overlay();
+  EXPECT_EQ(overlay.lines.size(), 3U * 8U);  // one frustum per view
+  EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 8U);  // the arm's links, where it stopped
+  EXPECT_EQ(previews, 3) << "the start view and two moves";
+  EXPECT_EQ(ghostLinks, 16U) << "the live arm and the preview's ghost";
+  std::cout << "[ measured ] " << armUpdates << " arm poses drawn during the scan's moves\n";
+  EXPECT_GT(armUpdates, 3 * 10) << "the arm is animated while it moves";
+  EXPECT_EQ(overlay.meshes.size(), scan->outcome().apples.size());
+  EXPECT_TRUE(scan->surfaceColorBar()->isVisible());
+  window.view()->renderImage().save(QString::fromStdString((failureArtifacts() / "scan_view_overlay.png").string()));
+
+  EXPECT_GT(distinctColours(grabPanel(scan->camera(), QStringLiteral("camera"))), 20);
+  EXPECT_GT(distinctColours(grabPanel(scan->chainPlot(), QStringLiteral("sampler"))), 3);
+  EXPECT_GT(distinctColours(grabPanel(scan->apples(), QStringLiteral("apples"))), 2);
+  EXPECT_GT(distinctColours(grabPanel(scan->planners(), QStringLiteral("planners"))), 2);
+
+  // Entropy colouring: the colour bar appears and the rendered view holds both ends of the scale
+  // (counted on the parts alone: the apple surfaces would cover them).
+  window.view()->setOverlay({});
+  scan->show(ScanDisplay::Entropy);
+  EXPECT_TRUE(scan->colorBar()->isVisible());
+  EXPECT_GT(distinctColours(grabPanel(scan->colorBar(), QStringLiteral("colorbar"))), 10);
+  const QImage view = window.view()->renderImage();
+  view.save(QString::fromStdString((failureArtifacts() / "scan_entropy_view.png").string()));
+  const core::Rgb8 low = widgets::scalarColor(0.0);
+  int lowPixels = 0;
+  int highPixels = 0;
+  for (int y = 0; y < view.height(); ++y) {
+    for (int x = 0; x < view.width(); ++x) {
+      const QColor c = view.pixelColor(x, y);
+      const auto near = [&](const core::Rgb8& t) {
+        return std::abs(c.red() - t.r) < 25 && std::abs(c.green() - t.g) < 25 && std::abs(c.blue() - t.b) < 25;
+      };
+      lowPixels += near(low) ? 1 : 0;
+      // The upper fifth of the scale (t ≥ 0.8).
+      bool upper = false;
+      for (double t = 0.8; t <= 1.0001 && !upper; t += 0.04) {
+        upper = near(widgets::scalarColor(t));
+      }
+      highPixels += upper ? 1 : 0;
+    }
+  }
+  EXPECT_GT(lowPixels, 100);
+  EXPECT_GT(highPixels, 20) << "the most uncertain parts are drawn at the top of the scale";
+  std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels
+            << " in the top fifth\n";
+
+  // Selecting an apple focuses the view on it.
+  const widgets::CameraPose before = window.view()->cameraPose();
+  scan->apples()->table()->selectRow(0);
+  const widgets::CameraPose after = window.view()->cameraPose();
+  EXPECT_GT((after.focalPoint - before.focalPoint).norm(), 1e-6);
+  EXPECT_NEAR((after.focalPoint - scan->outcome().apples.front().centre).norm(), 0.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace pomeseg::test
