@@ -23,8 +23,12 @@ struct Rgb8 {
 
 /// A named per-point scalar (e.g. "label", "intensity", "curvature"), one value per point.
 struct ScalarField {
+  enum class Storage { Float32, UInt32 };
   std::string name;
   std::vector<float> values;
+  /// How files store it: UInt32 for ids (PCL's PointXYZRGBL `label` is a uint32); values are
+  /// whole numbers below 2^24 then, exact in a float.
+  Storage storage = Storage::Float32;
 };
 
 /// Axis-aligned bounds of a set of points; empty when no finite point was seen.

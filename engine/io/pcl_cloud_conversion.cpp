@@ -2,6 +2,7 @@
 
 #include <pcl/PCLPointCloud2.h>
 
+#include <cmath>
 #include <cstring>
 #include <optional>
 #include <stdexcept>
@@ -109,7 +110,11 @@ ConversionResult fromPcl(const pcl::PCLPointCloud2& blob, bool keepNonFinite) {
     cloud.colors.reserve(n);
   }
   for (const auto* f : scalars) {
-    cloud.fields.push_back({f->name, {}});
+    // Unsigned ids stay unsigned when written back; everything else is stored as float.
+    const bool integer = f->datatype == PCLPointField::UINT8 || f->datatype == PCLPointField::UINT16 ||
+                         f->datatype == PCLPointField::UINT32;
+    cloud.fields.push_back(
+        {f->name, {}, integer ? core::ScalarField::Storage::UInt32 : core::ScalarField::Storage::Float32});
     cloud.fields.back().values.reserve(n);
   }
 
@@ -175,7 +180,7 @@ void toPcl(const core::PointCloud& cloud, pcl::PCLPointCloud2& blob) {
     addField("rgb", PCLPointField::FLOAT32);
   }
   for (const auto& f : cloud.fields) {
-    addField(f.name, PCLPointField::FLOAT32);
+    addField(f.name, f.storage == core::ScalarField::Storage::UInt32 ? PCLPointField::UINT32 : PCLPointField::FLOAT32);
   }
   blob.point_step = offset;
   blob.row_step = blob.point_step * blob.width;
@@ -192,7 +197,13 @@ void toPcl(const core::PointCloud& cloud, pcl::PCLPointCloud2& blob) {
       next += 4;
     }
     for (const auto& f : cloud.fields) {
-      std::memcpy(out + next, &f.values[i], 4);
+      if (f.storage == core::ScalarField::Storage::UInt32) {
+        const float v = f.values[i];
+        const auto u = std::isfinite(v) && v > 0.0F ? static_cast<std::uint32_t>(std::lround(v)) : std::uint32_t{0};
+        std::memcpy(out + next, &u, 4);
+      } else {
+        std::memcpy(out + next, &f.values[i], 4);
+      }
       next += 4;
     }
   }

@@ -52,7 +52,7 @@ if grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"](Q[A-Z][A-Za-z]*|
   echo "FAIL: engine/ includes Qt headers (above)"; status=1
 fi
 for lib in "$build"/lib/libpomeseg_*.a; do
-  case "$(basename "$lib")" in libpomeseg_widgets*|libpomeseg_*test*) continue ;; esac
+  case "$(basename "$lib")" in libpomeseg_widgets*|libpomeseg_gui_app*|libpomeseg_*test*) continue ;; esac  # the GUI side
   if nm -C --undefined-only "$lib" 2>/dev/null | grep -qE '\bQ(String|Object|Widget|Core|Application|Byte)'; then
     echo "FAIL: $lib references Qt symbols"; status=1
   fi

@@ -1,0 +1,32 @@
+/// @brief Labels from a run folder: the segmentation's point estimate (pre-labels, exports) and the simulated ground truth.
+#pragma once
+
+#include "engine/core/point_cloud.h"
+#include "engine/core/point_labels.h"
+
+#include <filesystem>
+#include <optional>
+
+namespace pomeseg::annotation {
+
+/// A run's registered map and labels for each of its points, in map.pcd's order.
+struct RunLabels {
+  core::PointCloud map;  ///< map.pcd without its label / part / view fields
+  core::PointLabels labels;
+};
+
+/// The point estimate of RUN (map.pcd's `part` field and segmentation.json's parts): a point of
+/// a part assigned to apple k is class "apple", instance k + 1, with the part's association
+/// entropy; a point of any other part is "background" (instance 0, the part's entropy); a point
+/// in no part is "unlabelled" (entropy 0). Throws core::InputError naming the file at fault.
+[[nodiscard]] RunLabels pointEstimateLabels(const std::filesystem::path& run, const core::ClassTable& table);
+
+/// The simulated ground truth of RUN's map (map.pcd's `label` field: the scene's instance id per
+/// point) with the classes of `sceneGroundTruth` (scene_gt.json "instances"): apples keep their
+/// instance id, stuff (leaf, branch, trellis posts and wires, background) has instance 0.
+/// nullopt when the map has no `label` field (a real scan).
+[[nodiscard]] std::optional<core::PointLabels> simulatedGroundTruth(const std::filesystem::path& run,
+                                                                    const std::filesystem::path& sceneGroundTruth,
+                                                                    const core::ClassTable& table);
+
+}  // namespace pomeseg::annotation
