@@ -2,7 +2,7 @@ pomeseg_add_test(engine_core_tests
   SOURCES core/point_cloud_test.cpp core/progress_test.cpp core/error_test.cpp
   LIBS pomeseg::core LABELS engine)
 pomeseg_add_test(engine_io_tests
-  SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp
+  SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp
   LIBS pomeseg::io LABELS engine)
 pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp LIBS pomeseg::robot LABELS engine)
 pomeseg_add_test(engine_sim_tests
@@ -30,3 +30,5 @@ pomeseg_add_test(engine_devices_tests
   LIBS pomeseg::devices pomeseg::planning pomeseg::sim LABELS engine)
 pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp LIBS pomeseg::scan pomeseg::io LABELS engine)
 target_compile_definitions(engine_scan_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
+pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp
+  LIBS pomeseg::annotation pomeseg::io nlohmann_json::nlohmann_json LABELS engine)
