@@ -20,6 +20,8 @@ void addScanCommands(CLI::App& app, CommandAction& action);
 void addImportCommand(CLI::App& app, CommandAction& action);
 /// Adds `evaluate --pred apples.json --gt scene_gt.json`.
 void addEvaluateCommand(CLI::App& app, CommandAction& action);
+/// Adds `export --run RUN --format semantickitti|pcd|ply|json --out PATH`.
+void addExportCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench pipeline` (later: gibbs, planners).
 void addBenchCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench gibbs` under the bench command.

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   cli::addSimulateCommand(app, action);
   cli::addScanCommands(app, action);
   cli::addEvaluateCommand(app, action);
+  cli::addExportCommand(app, action);
   cli::addBenchCommand(app, action);
   cli::addRobotCommand(app, action);
 

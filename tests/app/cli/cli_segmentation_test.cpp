@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -98,6 +99,87 @@ TEST_F(CliSegmentedScan, EvaluateBadInput) {
   expectCliError({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", (dir / "trunc.json").string()},
                  {"trunc.json"});
   expectCliError({"evaluate", "--pred", (run() / "apples.json").string()}, {"--gt"});
+}
+
+TEST_F(CliSegmentedScan, ExportsThePointEstimateInEveryFormatAndTheyAgree) {
+  TempDir out;
+  for (const char* format : {"semantickitti", "pcd", "ply", "json"}) {
+    const ProcessResult r = runCli({"export", "--run", run().string(), "--format", format, "--out",
+                                    (out / (std::string("x-") + format)).string(), "--json"});
+    ASSERT_EQ(r.exitCode, 0) << format << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GE(j["instances"].get<int>(), 5) << format;
+    for (const auto& f : j["files"]) {
+      EXPECT_TRUE(std::filesystem::exists(f.get<std::string>())) << f;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "x-semantickitti.bin"));
+  EXPECT_TRUE(std::filesystem::exists(out / "x-semantickitti.pcd"));
+  // The three label exports say the same thing point for point (and match the run itself).
+  for (const auto& [pred, gt] : std::vector<std::pair<std::string, std::string>>{
+           {"x-semantickitti.label", "x-pcd.pcd"}, {"x-ply.ply", "x-pcd.pcd"}, {"x-pcd.pcd", run().string()}}) {
+    const std::string p = pred.front() == '/' ? pred : (out / pred).string();
+    const std::string g = gt.front() == '/' ? gt : (out / gt).string();
+    const ProcessResult r = runCli({"evaluate", "--pred-labels", p, "--gt-labels", g, "--json"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto m = nlohmann::json::parse(r.out)["labels"];
+    EXPECT_DOUBLE_EQ(m["accuracy"].get<double>(), 1.0) << pred << " vs " << gt;
+    EXPECT_DOUBLE_EQ(m["ari"].get<double>(), 1.0) << pred << " vs " << gt;
+    EXPECT_DOUBLE_EQ(m["pq"].get<double>(), 1.0) << pred << " vs " << gt;
+  }
+  // apples.json from the labelled instances finds the apples as well as the segmentation does.
+  const ProcessResult fromLabels = runCli(
+      {"evaluate", "--pred", (out / "x-json.json").string(), "--gt", groundTruth().string(), "--json"});
+  ASSERT_EQ(fromLabels.exitCode, 0) << fromLabels.err;
+  EXPECT_GE(nlohmann::json::parse(fromLabels.out)["f1"].get<double>(), 0.9);
+}
+
+TEST_F(CliSegmentedScan, EvaluateGivesLabelMetricsAndAReportAgainstTheSimulatedTruth) {
+  TempDir out;
+  const ProcessResult r = runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt",
+                                  groundTruth().string(), "--report", (out / "report").string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto m = nlohmann::json::parse(r.out)["labels"];
+  EXPECT_GT(m["class_iou"]["apple"].get<double>(), 0.9);
+  EXPECT_GT(m["pq"].get<double>(), 0.8);
+  EXPECT_GT(m["ari"].get<double>(), 0.8);
+  EXPECT_GE(m["instances_matched"].get<int>(), 5);
+  const double auroc = m["entropy_auroc_points"].get<double>();
+  EXPECT_GT(auroc, 0.5) << "entropy is higher on wrongly labelled points";
+  EXPECT_EQ(m["reliability"].size(), 10U);
+  const std::string report = readFile(out / "report" / "report.md");
+  for (const char* part : {"## Classes", "| apple |", "panoptic quality", "adjusted Rand index", "Entropy calibration",
+                           "class_iou.png", "reliability.png"}) {
+    EXPECT_NE(report.find(part), std::string::npos) << part;
+  }
+  for (const char* png : {"class_iou.png", "reliability.png"}) {
+    const std::string bytes = readFile(out / "report" / png);
+    ASSERT_GT(bytes.size(), 1000U) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
+}
+
+TEST_F(CliSegmentedScan, LabelCommandsRefuseBadInputWithOneLine) {
+  TempDir out;
+  // A label file for another cloud: the count mismatch is named.
+  {
+    std::ofstream(out / "short.label", std::ios::binary) << std::string(40, '\0');
+  }
+  expectCliError({"evaluate", "--pred-labels", (out / "short.label").string(), "--gt-labels", run().string()},
+                 {"short.label", "has 10 labels but the cloud has"});
+  expectCliError({"evaluate", "--pred-labels", (out / "short.label").string()}, {"--gt-labels"});
+  expectCliError({"export", "--run", run().string(), "--format", "xyz", "--out", (out / "a").string()},
+                 {"--format"});
+  expectCliError({"export", "--run", (out / "nowhere").string(), "--format", "pcd", "--out", (out / "a").string()},
+                 {"--run"});
+  expectCliError({"export", "--run", run().string(), "--format", "pcd", "--out", (out / "no" / "a").string()},
+                 {"does not exist"});
+  // A truncated labelled cloud: a clear error naming it.
+  const ProcessResult ok = runCli({"export", "--run", run().string(), "--format", "pcd", "--out", (out / "full").string()});
+  ASSERT_EQ(ok.exitCode, 0) << ok.err;
+  copyTruncated(out / "full.pcd", out / "cut.pcd", std::filesystem::file_size(out / "full.pcd") / 2);
+  expectCliError({"evaluate", "--pred-labels", (out / "cut.pcd").string(), "--gt-labels", run().string()},
+                 {"cut.pcd"});
 }
 
 TEST(CliSegmentMethod, UnknownMethodAndSweepsAreRejected) {
