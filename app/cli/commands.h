@@ -22,6 +22,8 @@ void addImportCommand(CLI::App& app, CommandAction& action);
 void addEvaluateCommand(CLI::App& app, CommandAction& action);
 /// Adds `export --run RUN --format semantickitti|pcd|ply|json --out PATH`.
 void addExportCommand(CLI::App& app, CommandAction& action);
+/// Adds `experiment fig4 --out DIR` and `experiment fig5 --out DIR`.
+void addExperimentCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench pipeline` (later: gibbs, planners).
 void addBenchCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench gibbs` under the bench command.

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   cli::addScanCommands(app, action);
   cli::addEvaluateCommand(app, action);
   cli::addExportCommand(app, action);
+  cli::addExperimentCommand(app, action);
   cli::addBenchCommand(app, action);
   cli::addRobotCommand(app, action);
 
