@@ -1,4 +1,4 @@
 pomeseg_engine_module(annotation
-  SOURCES label_document.cpp run_labels.cpp instance_spheres.cpp
+  SOURCES label_document.cpp run_labels.cpp instance_spheres.cpp screen_selection.cpp
   PUBLIC_DEPS pomeseg::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS pomeseg::io)

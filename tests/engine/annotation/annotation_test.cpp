@@ -3,6 +3,7 @@
 #include "engine/annotation/instance_spheres.h"
 #include "engine/annotation/label_document.h"
 #include "engine/annotation/run_labels.h"
+#include "engine/annotation/screen_selection.h"
 
 #include "engine/core/error.h"
 #include "engine/io/cloud_writer.h"
@@ -13,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 #include <random>
 
@@ -190,6 +192,71 @@ TEST(InstanceSpheres, FitsLabelledApplesAndWritesApplesJson) {
   const auto ci = j["apples"][0]["radius_ci"].get<std::vector<double>>();
   EXPECT_LT(ci[0], spheres[0].radius);
   EXPECT_GT(ci[1], spheres[0].radius);
+}
+
+}  // namespace
+}  // namespace pomeseg::annotation
+
+namespace pomeseg::annotation {
+namespace {
+
+/// Points placed directly in NDC (worldToClip = identity) on a 100 x 100 viewport.
+core::PointCloud ndcPoints(const std::vector<Eigen::Vector3f>& points) {
+  core::PointCloud c;
+  c.points = points;
+  c.width = static_cast<std::uint32_t>(points.size());
+  return c;
+}
+
+Eigen::Vector3f atPixel(float x, float y, float z = 0.0F) {
+  return {x / 50.0F - 1.0F, 1.0F - y / 50.0F, z};
+}
+
+TEST(ScreenSelection, BrushBoxAndLassoPickWhatIsInside) {
+  const core::PointCloud cloud = ndcPoints({atPixel(10, 10), atPixel(14, 10), atPixel(30, 30), atPixel(80, 20),
+                                            atPixel(50, 90), {0.0F, 0.0F, 2.0F} /* beyond the far plane */,
+                                            {std::nanf(""), 0.0F, 0.0F}});
+  ScreenProjection p;
+  p.width = 100;
+  p.height = 100;
+  SelectionShape brush;
+  brush.path = {{10.0F, 10.0F}};
+  brush.radius = 5.0F;
+  EXPECT_EQ(selectOnScreen(cloud, p, brush), (std::vector<std::uint32_t>{0, 1}));
+  brush.radius = 3.0F;
+  EXPECT_EQ(selectOnScreen(cloud, p, brush), (std::vector<std::uint32_t>{0}));
+  // A stroke: every point near the dragged path.
+  brush.path = {{10.0F, 10.0F}, {80.0F, 20.0F}};
+  EXPECT_EQ(selectOnScreen(cloud, p, brush), (std::vector<std::uint32_t>{0, 1, 3}));
+  SelectionShape box;
+  box.kind = SelectionShape::Kind::Box;
+  box.path = {{0.0F, 0.0F}, {40.0F, 40.0F}};
+  EXPECT_EQ(selectOnScreen(cloud, p, box), (std::vector<std::uint32_t>{0, 1, 2}));
+  SelectionShape lasso;
+  lasso.kind = SelectionShape::Kind::Lasso;
+  lasso.path = {{20.0F, 20.0F}, {95.0F, 5.0F}, {95.0F, 99.0F}, {30.0F, 99.0F}};  // around points 2, 3 and 4
+  EXPECT_EQ(selectOnScreen(cloud, p, lasso), (std::vector<std::uint32_t>{2, 3, 4}));
+  EXPECT_TRUE(selectOnScreen(cloud, p, SelectionShape{}).empty()) << "an empty path selects nothing";
+}
+
+TEST(ScreenSelection, VisibleOnlySkipsPointsBehindTheSurface) {
+  // Two points on the same pixel: one at the rendered depth, one behind it.
+  const core::PointCloud cloud = ndcPoints({atPixel(40, 40, -0.2F), atPixel(40, 40, 0.6F), atPixel(70, 70, 0.6F)});
+  ScreenProjection p;
+  p.width = 100;
+  p.height = 100;
+  DepthImage depth;
+  depth.width = 100;
+  depth.height = 100;
+  depth.depth.assign(100 * 100, 1.0F);
+  depth.depth[static_cast<std::size_t>(100 - 1 - 40) * 100 + 40] = 0.5F * (-0.2F + 1.0F);  // row 0 at the bottom
+  SelectionShape box;
+  box.kind = SelectionShape::Kind::Box;
+  box.path = {{0.0F, 0.0F}, {99.0F, 99.0F}};
+  EXPECT_EQ(selectOnScreen(cloud, p, box, {}, &depth), (std::vector<std::uint32_t>{0, 2}));
+  SelectionOptions through;
+  through.visibleOnly = false;
+  EXPECT_EQ(selectOnScreen(cloud, p, box, through, &depth), (std::vector<std::uint32_t>{0, 1, 2}));
 }
 
 }  // namespace

@@ -1,0 +1,50 @@
+/// @brief Screen-space selection of points: brush, box and lasso over the projected cloud, optionally only the visible ones.
+#pragma once
+
+#include "engine/core/point_cloud.h"
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <vector>
+
+namespace pomeseg::annotation {
+
+/// How the view maps the base frame to the screen: `worldToClip` to OpenGL clip coordinates
+/// (NDC x, y, z in [-1, 1] after the divide), a viewport of `width` x `height` pixels with y down.
+struct ScreenProjection {
+  Eigen::Matrix4d worldToClip = Eigen::Matrix4d::Identity();
+  int width = 1;
+  int height = 1;
+};
+
+/// The rendered depth (window z in [0, 1], 1 = nothing) of the whole viewport, row 0 at the
+/// BOTTOM (OpenGL's order, as vtkRenderWindow::GetZbufferData returns it).
+struct DepthImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> depth;
+  [[nodiscard]] bool empty() const { return depth.empty(); }
+};
+
+struct SelectionShape {
+  enum class Kind { Brush, Box, Lasso };
+  Kind kind = Kind::Brush;
+  std::vector<Eigen::Vector2f> path;  ///< Brush: the stroke's cursor positions; Box: two corners; Lasso: the polygon
+  float radius = 10.0F;               ///< Brush: pixels around each position
+};
+
+struct SelectionOptions {
+  /// Only points not hidden behind the rendered surface: a point is visible when its window
+  /// depth is within `depthTolerance` of the depth buffer at its pixel (or a neighbour's).
+  bool visibleOnly = true;
+  float depthTolerance = 0.002F;
+};
+
+/// The indices (ascending) of the finite points of `cloud` inside `shape` on the screen and in
+/// front of the camera. Threading: pure; safe from any thread.
+[[nodiscard]] std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud, const ScreenProjection& projection,
+                                                        const SelectionShape& shape, const SelectionOptions& options = {},
+                                                        const DepthImage* depth = nullptr);
+
+}  // namespace pomeseg::annotation
