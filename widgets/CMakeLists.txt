@@ -2,13 +2,13 @@
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 add_library(pomeseg_widgets STATIC
-  color_mode.cpp main_window.cpp offscreen_render_surface.cpp scan_panels.cpp scan_session.cpp scan_supervisor.cpp scene_overlay.cpp pipeline_settings.cpp point_cloud_layer.cpp point_cloud_view.cpp
+  annotation_supervisor.cpp color_mode.cpp main_window.cpp offscreen_render_surface.cpp scan_panels.cpp scan_session.cpp scan_supervisor.cpp scene_overlay.cpp pipeline_settings.cpp point_cloud_layer.cpp point_cloud_view.cpp
   scene_jobs.cpp view_defaults.cpp vtk_message_log.cpp
   ${PROJECT_SOURCE_DIR}/resources/pomeseg.qrc)
 add_library(pomeseg::widgets ALIAS pomeseg_widgets)
 target_include_directories(pomeseg_widgets PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(pomeseg_widgets
-  PUBLIC pomeseg::core pomeseg::io pomeseg::devices pomeseg::segmentation Qt6::Widgets Qt6::Concurrent
+  PUBLIC pomeseg::core pomeseg::io pomeseg::devices pomeseg::segmentation pomeseg::annotation Qt6::Widgets Qt6::Concurrent
   PRIVATE pomeseg::sim pomeseg::perception pomeseg::scan
           VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
           VTK::InteractionStyle VTK::InteractionWidgets VTK::RenderingAnnotation VTK::RenderingFreeType)

@@ -4,6 +4,7 @@
 #include "engine/io/data_paths.h"
 #include "widgets/point_cloud_view.h"
 #include "widgets/scan_panels.h"
+#include "widgets/annotation_supervisor.h"
 #include "widgets/scan_supervisor.h"
 #include "widgets/view_defaults.h"
 
@@ -214,10 +215,32 @@ void MainWindow::createMenus() {
   }
   file->addAction(stopAction_);
   file->addSeparator();
+  QAction* saveLabels = file->addAction(tr("Save &Labels…"), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Save labels"), QString(),
+        tr("Labelled PCD (*.pcd);;Labelled PLY (*.ply);;SemanticKITTI (*.label);;Apples (*.json)"));
+    if (!path.isEmpty()) {
+      if (const QString error = annotation_->save(path.toStdString()); !error.isEmpty()) {
+        reportError(tr("Labels not saved"), error);
+      }
+    }
+  });
+  saveLabels->setShortcut(QKeySequence::Save);
+  file->addAction(tr("&Import Labels…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Import labels for the shown cloud"), QString(),
+                                                      tr("Labels (*.pcd *.ply *.label)"));
+    if (!path.isEmpty()) {
+      if (const QString error = annotation_->importLabels(path.toStdString()); !error.isEmpty()) {
+        reportError(tr("Labels not imported"), error);
+      }
+    }
+  });
+  file->addSeparator();
   file->addAction(screenshotAction_);
   file->addSeparator();
   file->addAction(quitAction_);
 
+  editMenu_ = menuBar()->addMenu(tr("&Edit"));
   viewMenu_ = menuBar()->addMenu(tr("&View"));
   viewMenu_->addAction(resetCameraAction_);
   viewMenu_->addSeparator();
@@ -267,6 +290,8 @@ void MainWindow::createDocks() {
 
   scan_ = new ScanSupervisor(this, view_, datasets_.toStdString(), viewMenu_);
   connect(scan_, &ScanSupervisor::logLine, this, &MainWindow::log);
+  annotation_ = new AnnotationSupervisor(this, view_, editMenu_, viewMenu_);
+  connect(annotation_, &AnnotationSupervisor::logLine, this, &MainWindow::log);
   // Esc (File > Stop) stops a load and a scan alike: it is always enabled.
   stopAction_->setText(tr("S&top (load, scan and arm)"));
   stopAction_->setEnabled(true);
@@ -494,6 +519,10 @@ void MainWindow::showShortcuts() {
          "<tr><td><b>A</b></td><td>orientation axes</td></tr>"
          "<tr><td><b>Ctrl+O</b>, <b>Ctrl+Shift+S</b>, <b>Ctrl+Q</b></td><td>open, screenshot, quit</td></tr>"
          "<tr><td><b>Esc</b></td><td>stop the scan and the arm (from anywhere in the window)</td></tr>"
+         "<tr><td><b>Left drag</b> (annotating)</td><td>brush / box / lasso with the current class; Ctrl erases, Shift goes through</td></tr>"
+         "<tr><td><b>Ctrl+Z</b> / <b>Ctrl+Shift+Z</b></td><td>undo / redo a label edit</td></tr>"
+         "<tr><td><b>N</b></td><td>new instance id</td></tr>"
+         "<tr><td><b>Ctrl+S</b></td><td>save labels</td></tr>"
          "<tr><td><b>Ctrl+N</b></td><td>next view: capture one more view, then pause</td></tr>"
          "<tr><td><b>Ctrl+Return</b> / <b>Ctrl+K</b></td><td>execute / skip the previewed move</td></tr>"
          "</table>"));

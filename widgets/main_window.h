@@ -28,6 +28,7 @@ namespace pomeseg::widgets {
 class ColorBar;
 class PointCloudView;
 class ScanSupervisor;
+class AnnotationSupervisor;
 struct PickedPoint;
 
 /// The application window. Files load, and scans are simulated, on a worker thread (QtConcurrent);
@@ -48,6 +49,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] PointCloudView* view() const { return view_; }
   /// The scan docks (control, camera, sampler, apples, planners) and their session.
   [[nodiscard]] ScanSupervisor* scan() const { return scan_; }
+  [[nodiscard]] AnnotationSupervisor* annotation() const { return annotation_; }
   [[nodiscard]] ColorBar* heightColorBar() const { return heightBar_; }
 
   /// Starts loading `path` in the background; loadFinished() or loadFailed() follows.
@@ -102,6 +104,8 @@ class MainWindow : public QMainWindow {
 
   PointCloudView* view_ = nullptr;
   ScanSupervisor* scan_ = nullptr;
+  AnnotationSupervisor* annotation_ = nullptr;
+  QMenu* editMenu_ = nullptr;
   QDockWidget* infoDock_ = nullptr;
   QDockWidget* logDock_ = nullptr;
   QTreeWidget* info_ = nullptr;

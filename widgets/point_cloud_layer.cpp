@@ -122,6 +122,38 @@ std::size_t PointCloudLayer::lodPoints() const {
   return static_cast<std::size_t>(lod_->GetNumberOfPoints() > 0 ? lod_->GetNumberOfPoints() : full_->GetNumberOfPoints());
 }
 
+void PointCloudLayer::refreshColors(const std::vector<std::uint32_t>& cloudIndices) {
+  if (!cloud_ || !cloud_->hasColors()) {
+    return;
+  }
+  const auto update = [&](vtkPolyData* poly, const std::vector<std::size_t>& toCloud) {
+    auto* rgb = vtkUnsignedCharArray::SafeDownCast(poly->GetPointData()->GetArray(kRgbArray));
+    if (rgb == nullptr || toCloud.empty()) {
+      return;
+    }
+    unsigned char* out = rgb->GetPointer(0);
+    bool changed = false;
+    for (const std::uint32_t i : cloudIndices) {
+      const auto it = std::lower_bound(toCloud.begin(), toCloud.end(), static_cast<std::size_t>(i));
+      if (it == toCloud.end() || *it != i) {
+        continue;
+      }
+      const auto k = static_cast<std::size_t>(it - toCloud.begin());
+      const core::Rgb8& c = cloud_->colors[i];
+      out[3 * k] = c.r;
+      out[3 * k + 1] = c.g;
+      out[3 * k + 2] = c.b;
+      changed = true;
+    }
+    if (changed) {
+      rgb->Modified();
+      poly->Modified();
+    }
+  };
+  update(full_, shownToCloud_);
+  update(lod_, lodToCloud_);
+}
+
 void PointCloudLayer::rebuild() {
   shownToCloud_.clear();
   bounds_ = core::Bounds{};
@@ -151,8 +183,10 @@ void PointCloudLayer::rebuild() {
       subset.resize(lodBudget_);
       std::sort(subset.begin(), subset.end());
       buildPolyData(*cloud_, subset, upAxis_, lod_);
+      lodToCloud_ = std::move(subset);
     } else {
       lod_->Initialize();
+      lodToCloud_.clear();
     }
   }
   full_->Modified();

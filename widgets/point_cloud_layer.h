@@ -35,6 +35,8 @@ class PointCloudLayer {
 
   /// Replaces the shown cloud (non-finite points are skipped). nullptr clears the layer.
   void setCloud(std::shared_ptr<const core::PointCloud> cloud);
+  /// Re-reads the colours of these cloud points (the cloud was recoloured in place).
+  void refreshColors(const std::vector<std::uint32_t>& cloudIndices);
   [[nodiscard]] const std::shared_ptr<const core::PointCloud>& cloud() const { return cloud_; }
   /// Points drawn at full detail (finite points of the cloud).
   [[nodiscard]] std::size_t shownPoints() const;
@@ -70,6 +72,7 @@ class PointCloudLayer {
   vtkRenderer* renderer_;
   std::shared_ptr<const core::PointCloud> cloud_;
   std::vector<std::size_t> shownToCloud_;  ///< shown point index -> cloud index
+  std::vector<std::size_t> lodToCloud_;  ///< the LOD subset's cloud indices (ascending)
   vtkNew<vtkPolyData> full_;
   vtkNew<vtkPolyData> lod_;
   vtkNew<vtkPolyDataMapper> fullMapper_;

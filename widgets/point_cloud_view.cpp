@@ -13,6 +13,7 @@
 #include <vtkAxesActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
+#include <vtkMatrix4x4.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkGenericRenderWindowInteractor.h>
@@ -158,6 +159,47 @@ void PointCloudView::setOverlay(const SceneOverlay& overlay) {
 
 const SceneOverlay& PointCloudView::overlay() const {
   return overlay_->current();
+}
+
+void PointCloudView::setStrokeMode(bool on) {
+  strokeMode_ = on;
+  setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
+}
+
+annotation::ScreenProjection PointCloudView::screenProjection() const {
+  const QSize pixels = renderPixelSize();
+  annotation::ScreenProjection p;
+  p.width = std::max(1, pixels.width());
+  p.height = std::max(1, pixels.height());
+  vtkMatrix4x4* m = renderer_->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+      static_cast<double>(p.width) / p.height, -1.0, 1.0);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      p.worldToClip(r, c) = m->GetElement(r, c);
+    }
+  }
+  return p;
+}
+
+annotation::DepthImage PointCloudView::depthImage() {
+  if (dirty_ || lastFrameLowDetail_ || frame_.size() != renderPixelSize()) {
+    renderFrame(false);
+  }
+  const QSize pixels = renderPixelSize();
+  const int radius = std::max(pixels.width(), pixels.height());
+  const auto patch = surface_->readDepth(0, 0, radius);
+  annotation::DepthImage image;
+  if (patch.x0 == 0 && patch.y0 == 0 && patch.width == pixels.width() && patch.height == pixels.height()) {
+    image.width = patch.width;
+    image.height = patch.height;
+    image.depth = patch.depth;
+  }
+  return image;
+}
+
+void PointCloudView::refreshColors(const std::vector<std::uint32_t>& cloudIndices) {
+  layer_->refreshColors(cloudIndices);
+  requestRender();
 }
 
 void PointCloudView::setArmOverlay(const SceneOverlay& overlay) {
@@ -403,6 +445,14 @@ void PointCloudView::mousePressEvent(QMouseEvent* event) {
   pressedButton_ = event->button();
   pressPosition_ = event->position();
   dragging_ = false;
+  if (strokeMode_ && event->button() == Qt::LeftButton) {
+    stroking_ = true;
+    dragging_ = true;  // reduced detail while painting
+    const double ratio = devicePixelRatioF();
+    emit stroke(0, event->position() * ratio, event->modifiers());
+    event->accept();
+    return;
+  }
   switch (event->button()) {
     case Qt::LeftButton:
       forwardMouse(event, vtkCommand::LeftButtonPressEvent);
@@ -424,6 +474,11 @@ void PointCloudView::mouseMoveEvent(QMouseEvent* event) {
   if (pressedButton_ == Qt::NoButton) {
     return;
   }
+  if (stroking_) {
+    emit stroke(1, event->position() * devicePixelRatioF(), event->modifiers());
+    event->accept();
+    return;
+  }
   if (!dragging_ && (event->position() - pressPosition_).manhattanLength() >= kDragThresholdPixels) {
     dragging_ = true;
   }
@@ -433,6 +488,15 @@ void PointCloudView::mouseMoveEvent(QMouseEvent* event) {
 
 void PointCloudView::mouseReleaseEvent(QMouseEvent* event) {
   if (event->button() != pressedButton_) {
+    return;
+  }
+  if (stroking_) {
+    stroking_ = false;
+    pressedButton_ = Qt::NoButton;
+    dragging_ = false;
+    emit stroke(2, event->position() * devicePixelRatioF(), event->modifiers());
+    requestRender();  // back to full detail
+    event->accept();
     return;
   }
   switch (event->button()) {

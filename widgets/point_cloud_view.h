@@ -1,6 +1,7 @@
 /// @brief PointCloudView: the interactive 3D view (VTK rendered offscreen, painted by a Qt6 widget).
 #pragma once
 
+#include "engine/annotation/screen_selection.h"
 #include "engine/core/point_cloud.h"
 #include "widgets/color_mode.h"
 
@@ -72,6 +73,19 @@ class PointCloudView : public QWidget {
   /// and its path) without rebuilding the main one.
   void setArmOverlay(const SceneOverlay& overlay);
   [[nodiscard]] const SceneOverlay& armOverlay() const;
+
+  /// Stroke mode (annotation): the left button no longer rotates; its press, drags and release
+  /// are reported as stroke() in device pixels (y down). Middle and right buttons still move
+  /// the camera. While a stroke runs, frames are drawn at reduced detail.
+  void setStrokeMode(bool on);
+  [[nodiscard]] bool strokeMode() const { return strokeMode_; }
+  /// The current camera as world → clip coordinates over the render's device pixels.
+  [[nodiscard]] annotation::ScreenProjection screenProjection() const;
+  /// The depth buffer of a full-detail frame of the current view (renders one if needed).
+  [[nodiscard]] annotation::DepthImage depthImage();
+  /// The shown cloud's colours of `cloudIndices` changed (the cloud object was edited in place
+  /// by its owner): updates just those points.
+  void refreshColors(const std::vector<std::uint32_t>& cloudIndices);
   [[nodiscard]] std::shared_ptr<const core::PointCloud> cloud() const;
   [[nodiscard]] std::size_t shownPoints() const;
 
@@ -116,6 +130,8 @@ class PointCloudView : public QWidget {
 
  signals:
   void pointPicked(const pomeseg::widgets::PickedPoint& point);
+  /// phase: 0 begin, 1 move, 2 end; `position` in device pixels, y down.
+  void stroke(int phase, QPointF position, Qt::KeyboardModifiers modifiers);
   void pickMissed(QPoint widgetPosition);
   void frameRendered(double milliseconds, bool lowDetail);
   void cameraChanged();
@@ -144,6 +160,8 @@ class PointCloudView : public QWidget {
   std::unique_ptr<PointCloudLayer> layer_;
   std::unique_ptr<OverlayLayer> overlay_;
   std::unique_ptr<OverlayLayer> armOverlay_;
+  bool strokeMode_ = false;
+  bool stroking_ = false;
   struct VtkParts;
   std::unique_ptr<VtkParts> vtk_;
 

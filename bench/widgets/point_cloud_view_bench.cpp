@@ -1,7 +1,10 @@
 // Frame time of the 3D view (VTK offscreen render + read-back) for 100k and 1M points, at full
 // detail and at the level of detail used while the camera moves, with an empty view as the
 // reference measured in the same run. Run: xvfb-run -a pomeseg-bench-view [--benchmark_format=json]
+#include "widgets/annotation_supervisor.h"
 #include "widgets/point_cloud_view.h"
+
+#include <QMainWindow>
 
 #include <QApplication>
 #include <QMouseEvent>
@@ -9,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <cmath>
 #include <random>
 
 namespace {
@@ -98,9 +102,43 @@ void BM_UpdateCloudAndFrame(benchmark::State& state) {
   }
 }
 
+/// One brush-stroke update on a 1M-point cloud in annotation mode, as the operator sees it: the
+/// mouse-move handling (selection under the new segment, the preview colours written into the
+/// VTK colour array) plus the reduced-detail frame drawn while the button is held.
+void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
+  QMainWindow window;
+  auto* view = new PointCloudView(&window);
+  window.setCentralWidget(view);
+  view->setFixedSize(800, 600);
+  window.show();
+  QApplication::processEvents();
+  view->setCloud(scanLikeCloud(1'000'000));
+  view->setLevelOfDetailBudget(200'000);
+  (void)view->renderImage();
+  pomeseg::widgets::AnnotationSupervisor annotation(&window, view, nullptr, nullptr);
+  (void)annotation.begin();
+  (void)view->renderImage();
+  const QPointF start(300, 300);
+  QMouseEvent press(QEvent::MouseButtonPress, start, view->mapToGlobal(start), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(view, &press);
+  double x = 300.0;
+  for (auto _ : state) {
+    x = x > 500.0 ? 300.0 : x + 4.0;
+    const QPointF p(x, 300.0 + 20.0 * std::sin(x / 30.0));
+    QMouseEvent move(QEvent::MouseMove, p, view->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(view, &move);
+    view->repaint();  // the frame the operator sees during the stroke
+  }
+  state.counters["low_detail"] = view->lastFrameWasLowDetail() ? 1.0 : 0.0;
+  QMouseEvent release(QEvent::MouseButtonRelease, start, view->mapToGlobal(start), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(view, &release);
+  state.counters["labelled"] = static_cast<double>(annotation.document().size());
+}
+
 BENCHMARK(BM_FrameFullDetail)->Arg(0)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FrameWhileMoving)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UpdateCloudAndFrame)->Arg(100'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AnnotationStrokeUpdate1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
 BENCHMARK(BM_SetCloud)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace

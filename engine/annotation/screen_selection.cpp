@@ -53,6 +53,15 @@ std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud, const S
   const auto h = static_cast<float>(projection.height);
   const bool useDepth = options.visibleOnly && depth != nullptr && depth->width == projection.width &&
                         depth->height == projection.height && !depth->empty();
+  // Perspective: clip z = a·w + b for every point (w = the distance along the view axis), so a
+  // depth-buffer value maps back to a distance: w = b / (z_ndc − a). Orthographic (w constant):
+  // window depths are linear already and compared as they are, scaled by the depth range.
+  const Eigen::Vector3f zRow = m.block<1, 3>(2, 0).transpose();
+  const Eigen::Vector3f wRow = m.block<1, 3>(3, 0).transpose();
+  const bool perspective = wRow.squaredNorm() > 1e-12F;
+  const float a = perspective ? zRow.dot(wRow) / wRow.squaredNorm() : 0.0F;
+  const float b = perspective ? m(2, 3) - a * m(3, 3) : 0.0F;
+  const float orthoScale = perspective ? 0.0F : 0.5F * zRow.norm();  // window z per metre
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     const Eigen::Vector4f c = m * p.homogeneous();
@@ -105,8 +114,16 @@ std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud, const S
           nearest = std::min(nearest, depth->depth[static_cast<std::size_t>(qy) * depth->width + qx]);
         }
       }
-      if (windowZ > nearest + options.depthTolerance) {
-        continue;
+      if (nearest < 1.0F) {
+        if (perspective) {
+          const float denominator = (2.0F * nearest - 1.0F) - a;
+          const float surface = std::abs(denominator) > 1e-12F ? b / denominator : 0.0F;
+          if (surface > 0.0F && c.w() > surface + options.depthTolerance) {
+            continue;
+          }
+        } else if (windowZ > nearest + options.depthTolerance * orthoScale) {
+          continue;
+        }
       }
     }
     out.push_back(static_cast<std::uint32_t>(i));

@@ -35,10 +35,11 @@ struct SelectionShape {
 };
 
 struct SelectionOptions {
-  /// Only points not hidden behind the rendered surface: a point is visible when its window
-  /// depth is within `depthTolerance` of the depth buffer at its pixel (or a neighbour's).
+  /// Only points not hidden behind the rendered surface: a point is visible when it is at most
+  /// `depthTolerance` metres (along the view direction) behind the nearest rendered surface at
+  /// its pixel or a neighbour's.
   bool visibleOnly = true;
-  float depthTolerance = 0.002F;
+  float depthTolerance = 0.01F;
 };
 
 /// The indices (ascending) of the finite points of `cloud` inside `shape` on the screen and in
