@@ -20,6 +20,7 @@
 #include <QMenu>
 #include <QPixmap>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
@@ -74,8 +75,17 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
   layout->addStretch(1);
   dock_ = new QDockWidget(tr("Annotate"), window);
   dock_->setObjectName(QStringLiteral("AnnotateDock"));
-  dock_->setWidget(panel);
+  auto* scroll = new QScrollArea(window);  // the controls scroll, so that the window can be small
+  scroll->setWidget(panel);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  dock_->setWidget(scroll);
   window->addDockWidget(Qt::RightDockWidgetArea, dock_);
+  // Tabbed with the Cloud dock: the right column keeps its height.
+  if (auto* cloudDock = window->findChild<QDockWidget*>(QStringLiteral("CloudDock")); cloudDock != nullptr) {
+    window->tabifyDockWidget(cloudDock, dock_);
+    cloudDock->raise();
+  }
   if (viewMenu != nullptr) {
     viewMenu->addAction(dock_->toggleViewAction());
   }
