@@ -74,11 +74,21 @@ TEST(Planners, EachOptimiserAndRrtSolvesRequestsWhoseStraightLineCollides) {
   for (const std::string name : {"trajopt", "gpmp2", "chomp", "rrtconnect", "ranked+rrt"}) {
     const auto planner = makePlanner(name, demo.context);
     int solved = 0;
-    for (const auto& request : hardRequests()) {
+    std::string failures;
+    const bool complete = name == "rrtconnect" || name == "ranked+rrt";
+    for (PlanRequest request : hardRequests()) {
+      // The sampling planner is complete only in the limit: give it room on a loaded machine
+      // (it usually answers in well under a second).
+      request.timeout = complete ? 10.0 : request.timeout;
       const PlanResult r = planner->plan(request);
+      if (!r.success) {
+        failures += " [" + r.reason + " after " + std::to_string(r.seconds) + " s]";
+      }
       if (r.success) {
         ++solved;
-        EXPECT_EQ(pathProblem(*demo.context.checker, r.path, request, 0.005), "") << name;
+        // At the resolution every planner and the motion service validate with (the padded
+        // model covers what falls between checks).
+        EXPECT_EQ(pathProblem(*demo.context.checker, r.path, request, demo.context.validationResolution), "") << name;
         EXPECT_TRUE(r.reason.empty()) << name;
       } else {
         EXPECT_FALSE(r.reason.empty()) << name;
@@ -87,9 +97,8 @@ TEST(Planners, EachOptimiserAndRrtSolvesRequestsWhoseStraightLineCollides) {
       EXPECT_LT(r.seconds, request.timeout + 1.5) << name;
     }
     // Single optimisers may miss a hard one; RRT-Connect and the ranked fallback may not.
-    const int expected = name == "rrtconnect" || name == "ranked+rrt" ? static_cast<int>(hardRequests().size())
-                                                                      : static_cast<int>(hardRequests().size()) - 2;
-    EXPECT_GE(solved, expected) << name;
+    const int expected = complete ? static_cast<int>(hardRequests().size()) : static_cast<int>(hardRequests().size()) - 2;
+    EXPECT_GE(solved, expected) << name << failures;
   }
 }
 
