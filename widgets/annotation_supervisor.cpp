@@ -278,29 +278,19 @@ void AnnotationSupervisor::applySelection(Qt::KeyboardModifiers modifiers, const
 }
 
 bool AnnotationSupervisor::undo() {
-  if (!active_ || !document_.canUndo()) {
-    return false;
-  }
-  const core::PointLabels before = document_.labels();
-  document_.undo();
-  std::vector<std::uint32_t> changed;
-  for (std::size_t i = 0; i < before.size(); ++i) {
-    if (before.classes[i] != document_.labels().classes[i] || before.instances[i] != document_.labels().instances[i]) {
-      changed.push_back(static_cast<std::uint32_t>(i));
-    }
-  }
-  recolor(changed);
-  emit labelsChanged();
-  updateState();
-  return true;
+  return step(true);
 }
 
 bool AnnotationSupervisor::redo() {
-  if (!active_ || !document_.canRedo()) {
+  return step(false);
+}
+
+bool AnnotationSupervisor::step(bool back) {
+  if (!active_ || !(back ? document_.canUndo() : document_.canRedo())) {
     return false;
   }
   const core::PointLabels before = document_.labels();
-  document_.redo();
+  (void)(back ? document_.undo() : document_.redo());
   std::vector<std::uint32_t> changed;
   for (std::size_t i = 0; i < before.size(); ++i) {
     if (before.classes[i] != document_.labels().classes[i] || before.instances[i] != document_.labels().instances[i]) {

@@ -79,6 +79,8 @@ class AnnotationSupervisor : public QObject {
   void onStroke(int phase, QPointF position, Qt::KeyboardModifiers modifiers);
   /// Applies the current class / instance (Ctrl: erase) to strokePoints_ as one edit.
   void applySelection(Qt::KeyboardModifiers modifiers, const QString& what);
+  /// Undo (back) or redo one edit and recolour the points it touched.
+  bool step(bool back);
   void recolor(const std::vector<std::uint32_t>& points);
   void recolorAll();
   void updateState();

@@ -15,7 +15,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -48,17 +47,6 @@ std::filesystem::path outputFolder(const std::string& out) {
   return out;
 }
 
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  io::replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) {
-      throw core::InputError(path.string(), "cannot write the file");
-    }
-  });
-}
-
 int runFig4(const Fig4Options& o) {
   const std::filesystem::path dir = outputFolder(o.out);
   StderrProgress sink("experiment fig4", !o.json);
@@ -78,7 +66,7 @@ int runFig4(const Fig4Options& o) {
           << run.apples << ',' << m.predictions << ',' << m.precision << '\n';
     }
   });
-  writeText(dir / "fig4.csv", csv.str());
+  io::writeTextFile(dir / "fig4.csv", csv.str());
   nlohmann::json summary = nlohmann::json::array();
   for (const auto& preset : o.presets) {
     std::vector<eval::PlotSeries> series;
@@ -206,7 +194,7 @@ int runFig5(const Fig5Options& o) {
       }
     }
   }
-  writeText(dir / "fig5.csv", csv.str());
+  io::writeTextFile(dir / "fig5.csv", csv.str());
   const auto values = [](const std::map<double, eval::PlotSeries>& m) {
     std::vector<eval::PlotSeries> v;
     for (const auto& [k, s] : m) {

@@ -6,7 +6,6 @@
 #include "engine/io/atomic_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 namespace pomeseg::eval {
@@ -69,15 +68,7 @@ void writeLabelReport(const std::filesystem::path& directory, const LabelMetrics
     writeBarChart(directory / "reliability.png", binNames, rates, "Error rate per entropy bin", "error rate");
     md << "\n![Reliability](reliability.png)\n";
   }
-  const std::string text = md.str();
-  io::replaceFileAtomically(directory / "report.md", [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      throw core::InputError((directory / "report.md").string(), "cannot write the file");
-    }
-  });
+  io::writeTextFile(directory / "report.md", md.str());
 }
 
 }  // namespace pomeseg::eval

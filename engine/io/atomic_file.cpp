@@ -1,5 +1,7 @@
 #include "engine/io/atomic_file.h"
 
+#include <fstream>
+
 #include "engine/core/error.h"
 
 #include <atomic>
@@ -27,6 +29,17 @@ void replaceFileAtomically(const std::filesystem::path& target,
     std::filesystem::remove(tmp, ec);
     throw;
   }
+}
+
+void writeTextFile(const std::filesystem::path& target, const std::string& text) {
+  replaceFileAtomically(target, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) {
+      throw core::InputError(target.string(), "cannot write the file (disk full or no permission?)");
+    }
+  });
 }
 
 }  // namespace pomeseg::io

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <string>
 
 namespace pomeseg::io {
 
@@ -10,5 +11,8 @@ namespace pomeseg::io {
 /// exception the temporary is removed, the target is untouched and the exception propagates.
 void replaceFileAtomically(const std::filesystem::path& target,
                            const std::function<void(const std::filesystem::path& tmpPath)>& write);
+
+/// Writes `text` to `target` atomically (as above); throws core::InputError when it cannot.
+void writeTextFile(const std::filesystem::path& target, const std::string& text);
 
 }  // namespace pomeseg::io

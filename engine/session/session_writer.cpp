@@ -5,7 +5,6 @@
 #include "engine/io/image_io.h"
 
 #include <cstdio>
-#include <fstream>
 
 namespace pomeseg::session {
 namespace {
@@ -14,17 +13,6 @@ std::string frameName(int index) {
   char name[32];
   std::snprintf(name, sizeof name, "%06d.png", index);
   return name;
-}
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  io::replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-      throw core::InputError(path.string(), "cannot write (disk full?)");
-    }
-  });
 }
 
 std::string tumLine(double stamp, const core::Pose& pose) {
@@ -105,7 +93,7 @@ void SessionWriter::finish(const nlohmann::json& extra) {
       root[key] = value;
     }
   }
-  writeText(directory_ / "session.json", root.dump(2) + "\n");
+  io::writeTextFile(directory_ / "session.json", root.dump(2) + "\n");
   std::string poses = "# pomeseg session: camera optical frame in base as reported by the arm (TUM: stamp tx ty tz qx qy qz qw)\n";
   bool any = false;
   for (std::size_t i = 0; i < frames_.size(); ++i) {
@@ -115,7 +103,7 @@ void SessionWriter::finish(const nlohmann::json& extra) {
     }
   }
   if (any) {
-    writeText(directory_ / "poses.txt", poses);
+    io::writeTextFile(directory_ / "poses.txt", poses);
   }
 }
 
@@ -143,7 +131,7 @@ void writeSceneGroundTruth(const std::filesystem::path& directory, const SceneGr
       root[key] = value;
     }
   }
-  writeText(directory / "scene_gt.json", root.dump(2) + "\n");
+  io::writeTextFile(directory / "scene_gt.json", root.dump(2) + "\n");
 }
 
 }  // namespace pomeseg::session

@@ -26,6 +26,16 @@ void VtkCleanTest::TearDown() {
   EXPECT_EQ(vtkLog->errors(), errorsBefore_) << "VTK reported an error during the test: " << vtkLog->lastError();
 }
 
+void WindowTest::SetUp() {
+  VtkCleanTest::SetUp();
+  QSettings().clear();
+}
+
+void WindowTest::TearDown() {
+  QSettings().clear();
+  VtkCleanTest::TearDown();
+}
+
 }  // namespace pomeseg::test
 
 int main(int argc, char** argv) {

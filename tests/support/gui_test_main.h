@@ -19,4 +19,11 @@ class VtkCleanTest : public testing::Test {
   int errorsBefore_ = 0;
 };
 
+/// A VtkCleanTest whose QSettings start and end empty (windows restore and save their settings).
+class WindowTest : public VtkCleanTest {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+};
+
 }  // namespace pomeseg::test

@@ -38,11 +38,10 @@ std::shared_ptr<core::PointCloud> wall(int n) {
   return c;
 }
 
-class AnnotationTest : public VtkCleanTest {
+class AnnotationTest : public WindowTest {
  protected:
   void SetUp() override {
-    VtkCleanTest::SetUp();
-    QSettings().clear();
+    WindowTest::SetUp();
     window = std::make_unique<MainWindow>();
     window->resize(1100, 800);
     window->show();
@@ -56,8 +55,7 @@ class AnnotationTest : public VtkCleanTest {
   }
   void TearDown() override {
     window.reset();
-    QSettings().clear();
-    VtkCleanTest::TearDown();
+    WindowTest::TearDown();
   }
   /// Drags the left button over the view through `points` (widget coordinates).
   void drag(const std::vector<QPoint>& points, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {

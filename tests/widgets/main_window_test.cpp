@@ -24,17 +24,8 @@ namespace {
 using widgets::ColorMode;
 using widgets::MainWindow;
 
-class MainWindowTest : public VtkCleanTest {
+class MainWindowTest : public WindowTest {
  protected:
-  void SetUp() override {
-    VtkCleanTest::SetUp();
-    QSettings().clear();
-  }
-  void TearDown() override {
-    QSettings().clear();
-    VtkCleanTest::TearDown();
-  }
-
   static bool openAndWait(MainWindow& window, const QString& path) {
     QSignalSpy finished(&window, &MainWindow::loadFinished);
     QSignalSpy failed(&window, &MainWindow::loadFailed);

@@ -31,19 +31,7 @@ using widgets::ScanDisplay;
 using widgets::ScanSettings;
 using widgets::ScanSupervisor;
 
-class ScanSupervisorTest : public VtkCleanTest {
- protected:
-  void SetUp() override {
-    VtkCleanTest::SetUp();
-    QSettings().clear();
-  }
-  void TearDown() override {
-    QSettings().clear();
-    VtkCleanTest::TearDown();
-  }
-};
-
-
+class ScanSupervisorTest : public WindowTest {};
 
 TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNextViewpoint) {
   MainWindow window;

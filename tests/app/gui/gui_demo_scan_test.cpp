@@ -33,17 +33,7 @@ using widgets::ScanDisplay;
 using widgets::ScanSettings;
 using widgets::ScanSupervisor;
 
-class DemoScanTest : public VtkCleanTest {
- protected:
-  void SetUp() override {
-    VtkCleanTest::SetUp();
-    QSettings().clear();
-  }
-  void TearDown() override {
-    QSettings().clear();
-    VtkCleanTest::TearDown();
-  }
-};
+class DemoScanTest : public WindowTest {};
 
 /// Saves a widget's image for inspection and returns it.
 QImage grabPanel(QWidget* widget, const QString& name) {
