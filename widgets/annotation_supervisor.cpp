@@ -9,8 +9,11 @@
 #include "engine/io/json_file.h"
 #include "engine/io/label_files.h"
 
+#include <nlohmann/json.hpp>
+
 #include <QAction>
 #include <QCheckBox>
+#include <QDateTime>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -22,6 +25,8 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
+#include <QStandardPaths>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -111,7 +116,82 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
   });
   connect(newInstance_, &QPushButton::clicked, this, [this] { instance_->setValue(document_.newInstanceId()); });
   connect(view_, &PointCloudView::stroke, this, &AnnotationSupervisor::onStroke);
+  recoveryDirectory_ =
+      std::filesystem::path(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString()) / "recovery";
+  autosave_ = new QTimer(this);
+  autosave_->setInterval(60000);
+  connect(autosave_, &QTimer::timeout, this, [this] {
+    if (const QString error = autosaveNow(); !error.isEmpty()) {
+      emit logLine(tr("Autosave failed: %1").arg(error));
+    }
+  });
+  autosave_->start();
   updateState();
+}
+
+void AnnotationSupervisor::setAutosaveInterval(int milliseconds) { autosave_->setInterval(std::max(10, milliseconds)); }
+void AnnotationSupervisor::setRecoveryDirectory(std::filesystem::path directory) { recoveryDirectory_ = std::move(directory); }
+
+QString AnnotationSupervisor::autosaveNow() {
+  if (!active_ || !document_.modified() || document_.edits() == autosavedEdits_) {
+    return {};
+  }
+  try {
+    std::error_code ec;
+    std::filesystem::create_directories(recoveryDirectory_, ec);
+    io::writeLabelledCloud(recoveryDirectory_ / "labels.pcd", *source_, document_.labels(), io::CloudEncoding::Binary);
+    io::writeJsonFile(recoveryDirectory_ / "recovery.json",
+                      {{"format", "pomeseg-recovery"},
+                       {"points", document_.size()},
+                       {"source", window_->windowTitle().toStdString()},
+                       {"saved_at", QDateTime::currentDateTime().toString(Qt::ISODate).toStdString()}});
+    autosavedEdits_ = document_.edits();
+    return {};
+  } catch (const core::InputError& e) {
+    return QString::fromStdString(e.what());
+  }
+}
+
+QString AnnotationSupervisor::recoveryDescription() const {
+  const std::filesystem::path labels = recoveryDirectory_ / "labels.pcd";
+  std::error_code ec;
+  if (!std::filesystem::exists(labels, ec)) {
+    return {};
+  }
+  try {
+    const nlohmann::json j = io::readJsonFile(recoveryDirectory_ / "recovery.json");
+    const std::string source = j.value("source", std::string());
+    return tr("Unsaved labels of %1 points%2, autosaved %3")
+        .arg(j.value("points", 0))
+        .arg(source.empty() ? QString() : tr(" (%1)").arg(QString::fromStdString(source)))
+        .arg(QString::fromStdString(j.value("saved_at", std::string())));
+  } catch (const core::InputError&) {
+    return tr("Unsaved labels (no description)");
+  }
+}
+
+QString AnnotationSupervisor::recover() {
+  try {
+    io::LabelledCloud recovered = io::readLabelledCloud(recoveryDirectory_ / "labels.pcd", table_);
+    auto cloud = std::make_shared<const core::PointCloud>(std::move(recovered.cloud));
+    end();
+    view_->setCloud(cloud);
+    if (!begin(std::move(recovered.labels))) {
+      return tr("the recovered cloud is empty");
+    }
+    emit logLine(tr("Recovered unsaved labels (%n point(s)); save them to keep them", nullptr,
+                    static_cast<int>(document_.size())));
+    return {};
+  } catch (const core::InputError& e) {
+    return QString::fromStdString(e.what());
+  }
+}
+
+void AnnotationSupervisor::discardRecovery() {
+  std::error_code ec;
+  std::filesystem::remove(recoveryDirectory_ / "labels.pcd", ec);
+  std::filesystem::remove(recoveryDirectory_ / "recovery.json", ec);
+  autosavedEdits_ = static_cast<std::size_t>(-1);
 }
 
 void AnnotationSupervisor::setClassTable(core::ClassTable table) {
@@ -154,6 +234,7 @@ bool AnnotationSupervisor::begin(std::optional<core::PointLabels> labels) {
                                             ? *labels
                                             : core::PointLabels::unlabelled(cloud->size()));
   active_ = true;
+  autosavedEdits_ = static_cast<std::size_t>(-1);
   recolorAll();
   view_->setColorMode(ColorMode::Rgb);
   view_->updateCloud(shown_);
@@ -167,6 +248,9 @@ bool AnnotationSupervisor::begin(std::optional<core::PointLabels> labels) {
 void AnnotationSupervisor::end() {
   if (!active_) {
     return;
+  }
+  if (const QString error = autosaveNow(); !error.isEmpty()) {
+    emit logLine(tr("Autosave failed: %1").arg(error));
   }
   active_ = false;
   view_->setStrokeMode(false);
@@ -319,6 +403,7 @@ QString AnnotationSupervisor::save(const std::filesystem::path& path) {
       io::writeLabelledCloud(path, *source_, document_.labels());
     }
     document_.markSaved();
+    discardRecovery();
     emit logLine(tr("Labels saved to %1").arg(QString::fromStdString(path.string())));
     updateState();
     return {};
@@ -346,6 +431,7 @@ QString AnnotationSupervisor::importLabels(const std::filesystem::path& path) {
     }
     labels.entropy.clear();
     document_ = annotation::LabelDocument(std::move(labels));
+    autosavedEdits_ = static_cast<std::size_t>(-1);
     recolorAll();
     view_->updateCloud(shown_);
     emit logLine(tr("Labels loaded from %1").arg(QString::fromStdString(path.string())));

@@ -22,6 +22,7 @@ class QMainWindow;
 class QMenu;
 class QPushButton;
 class QSpinBox;
+class QTimer;
 
 namespace pomeseg::widgets {
 
@@ -67,6 +68,19 @@ class AnnotationSupervisor : public QObject {
   /// Opens labels for the shown cloud from a labelled .pcd/.ply of the same points, a .label,
   /// or a run folder's point estimate; returns an error message (nothing changes on error).
   [[nodiscard]] QString importLabels(const std::filesystem::path& path);
+  /// Crash recovery: unsaved labels are written to the recovery folder every autosave interval
+  /// (default 60 s), when annotating ends and on quit; a successful save() removes them. The
+  /// folder defaults to <app data>/recovery.
+  void setAutosaveInterval(int milliseconds);
+  void setRecoveryDirectory(std::filesystem::path directory);
+  [[nodiscard]] const std::filesystem::path& recoveryDirectory() const { return recoveryDirectory_; }
+  /// Writes the recovery files now if there is unsaved work; returns an error message or "".
+  QString autosaveNow();
+  /// What the recovery folder holds ("" when nothing): one line for the operator.
+  [[nodiscard]] QString recoveryDescription() const;
+  /// Shows the recovered cloud with its labels and goes on annotating (unsaved); error or "".
+  QString recover();
+  void discardRecovery();
   /// Time of the last stroke update (selection, edit, recolouring), ms.
   [[nodiscard]] double lastStrokeMs() const { return lastStrokeMs_; }
   [[nodiscard]] QDockWidget* dock() const { return dock_; }
@@ -110,6 +124,9 @@ class AnnotationSupervisor : public QObject {
   annotation::ScreenProjection projection_;
   std::vector<std::uint32_t> strokePoints_;  ///< selected so far in this stroke (brush)
   double lastStrokeMs_ = 0.0;
+  std::filesystem::path recoveryDirectory_;
+  QTimer* autosave_ = nullptr;
+  std::size_t autosavedEdits_ = static_cast<std::size_t>(-1);  ///< document state last autosaved
 };
 
 }  // namespace pomeseg::widgets

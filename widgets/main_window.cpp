@@ -335,6 +335,9 @@ void MainWindow::saveSettings() const {
 
 void MainWindow::closeEvent(QCloseEvent* event) {
   scan_->stop();
+  if (const QString error = annotation_->autosaveNow(); !error.isEmpty()) {
+    log(tr("Unsaved labels could not be kept: %1").arg(error));
+  }
   jobStop_.request_stop();
   if (!batch_) {
     saveSettings();

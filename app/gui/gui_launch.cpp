@@ -1,10 +1,12 @@
 #include "app/gui/gui_launch.h"
 
+#include "widgets/annotation_supervisor.h"
 #include "widgets/point_cloud_view.h"
 #include "widgets/scan_panels.h"
 #include "widgets/scan_supervisor.h"
 
 #include <QApplication>
+#include <QMessageBox>
 #include <QMetaObject>
 
 #include <cstdio>
@@ -46,6 +48,21 @@ std::unique_ptr<GuiLaunch> launchGui(const GuiOptions& options,
     });
   }
   window->show();
+  // Work a crash (or a quit without saving) left behind is offered before anything else opens.
+  if (const QString recovered = window->annotation()->recoveryDescription(); !launch->batch && !recovered.isEmpty()) {
+    const auto answer = QMessageBox::question(
+        window, QObject::tr("Recover labels"), QObject::tr("%1. Recover them? (No discards them.)").arg(recovered),
+        QMessageBox::Yes | QMessageBox::No | QMessageBox::Cancel, QMessageBox::Yes);
+    if (answer == QMessageBox::Yes) {
+      if (const QString error = window->annotation()->recover(); error.isEmpty()) {
+        return launch;
+      } else {
+        window->log(QObject::tr("Recovery failed: %1").arg(error));
+      }
+    } else if (answer == QMessageBox::No) {
+      window->annotation()->discardRecovery();
+    }
+  }
   if (options.openFile.isEmpty()) {
     widgets::DemoOptions demo;
     demo.preset = options.preset;

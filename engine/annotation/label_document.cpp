@@ -89,6 +89,7 @@ void LabelDocument::record(Edit edit) {
   historyPoints_ += edit.points.size();
   history_.push_back(std::move(edit));
   ++done_;
+  ++changes_;
   trimHistory();
 }
 
@@ -118,6 +119,7 @@ bool LabelDocument::undo() {
     return false;
   }
   const Edit& e = history_[--done_];
+  ++changes_;
   for (std::size_t k = e.points.size(); k-- > 0;) {
     labels_.classes[e.points[k]] = e.oldClass[k];
     labels_.instances[e.points[k]] = e.oldInstance[k];
@@ -130,6 +132,7 @@ bool LabelDocument::redo() {
     return false;
   }
   const Edit& e = history_[done_++];
+  ++changes_;
   for (std::size_t k = 0; k < e.points.size(); ++k) {
     labels_.classes[e.points[k]] = e.newClass[k];
     labels_.instances[e.points[k]] = e.newInstance[k];

@@ -47,6 +47,8 @@ class LabelDocument {
   bool redo();
   /// Edits since the document was last marked saved (undo past the save point counts too).
   [[nodiscard]] bool modified() const { return done_ != savedAt_; }
+  /// A number that changes with every edit, undo and redo (autosave compares it).
+  [[nodiscard]] std::size_t edits() const { return changes_; }
   void markSaved() { savedAt_ = done_; }
 
  private:
@@ -64,6 +66,7 @@ class LabelDocument {
   std::size_t done_ = 0;  ///< edits applied (history_[0..done_) ), the rest are redoable
   std::size_t savedAt_ = 0;
   std::size_t historyPoints_ = 0;
+  std::size_t changes_ = 0;
 };
 
 }  // namespace pomeseg::annotation

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -26,13 +27,25 @@ void VtkCleanTest::TearDown() {
   EXPECT_EQ(vtkLog->errors(), errorsBefore_) << "VTK reported an error during the test: " << vtkLog->lastError();
 }
 
+namespace {
+/// Labels autosaved by an earlier test would make the next window offer a recovery.
+void removeRecoveredWork() {
+  std::error_code ec;
+  std::filesystem::remove_all(
+      std::filesystem::path(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString()) / "recovery",
+      ec);
+}
+}  // namespace
+
 void WindowTest::SetUp() {
   VtkCleanTest::SetUp();
   QSettings().clear();
+  removeRecoveredWork();
 }
 
 void WindowTest::TearDown() {
   QSettings().clear();
+  removeRecoveredWork();
   VtkCleanTest::TearDown();
 }
 

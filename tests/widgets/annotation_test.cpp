@@ -177,5 +177,52 @@ TEST_F(AnnotationTest, LabelsSaveAndLoadBackAndABadImportChangesNothing) {
   EXPECT_EQ(annotation->document().labels().classes, labels.classes);
 }
 
+TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
+  TempDir dir;
+  annotation->setRecoveryDirectory(dir / "recovery");
+  annotation->setAutosaveInterval(50);
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  annotation->setCurrentClass(1);
+  annotation->setCurrentInstance(9);
+  drag({centre - QPoint(40, 0), centre + QPoint(40, 0)});
+  const core::PointLabels labels = annotation->document().labels();
+  ASSERT_GT(labelled(1), 0U);
+  // The interval autosave writes the unsaved work without a word from the user.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !annotation->recoveryDescription().isEmpty(); }, 5000));
+  EXPECT_NE(annotation->recoveryDescription().indexOf(QString::number(cloud->size())), -1)
+      << annotation->recoveryDescription().toStdString();
+  // "Crash": the window goes away without saving; the next one recovers the cloud and labels.
+  window.reset();
+  window = std::make_unique<MainWindow>();
+  window->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+  annotation = window->annotation();
+  annotation->setRecoveryDirectory(dir / "recovery");
+  ASSERT_FALSE(annotation->recoveryDescription().isEmpty());
+  ASSERT_TRUE(annotation->recover().isEmpty());
+  EXPECT_TRUE(annotation->active());
+  EXPECT_EQ(annotation->document().labels().classes, labels.classes);
+  EXPECT_EQ(annotation->document().labels().instances, labels.instances);
+  ASSERT_EQ(window->view()->cloud()->size(), cloud->size());
+  // Saving for real clears the recovery; quitting with nothing unsaved leaves none.
+  ASSERT_TRUE(annotation->save(dir / "kept.pcd").isEmpty());
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+  window->close();
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+}
+
+TEST_F(AnnotationTest, QuittingWithUnsavedLabelsKeepsThemForTheNextStart) {
+  TempDir dir;
+  annotation->setRecoveryDirectory(dir / "recovery");
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  drag({centre - QPoint(20, 0), centre + QPoint(20, 0)});
+  ASSERT_TRUE(annotation->document().modified());
+  window->close();  // save on quit: the recovery files
+  EXPECT_FALSE(annotation->recoveryDescription().isEmpty());
+  annotation->discardRecovery();
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+}
+
 }  // namespace
 }  // namespace pomeseg::test

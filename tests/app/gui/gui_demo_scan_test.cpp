@@ -9,9 +9,12 @@
 #include "widgets/main_window.h"
 #include "widgets/point_cloud_view.h"
 #include "widgets/scan_panels.h"
+#include "widgets/annotation_supervisor.h"
 #include "widgets/scan_supervisor.h"
 
+#include <QApplication>
 #include <QDockWidget>
+#include <QMessageBox>
 #include <QElapsedTimer>
 #include <QPushButton>
 #include <QSet>
@@ -23,6 +26,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <iostream>
 
 namespace pomeseg::test {
@@ -204,6 +209,52 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   const widgets::CameraPose after = window.view()->cameraPose();
   EXPECT_GT((after.focalPoint - before.focalPoint).norm(), 1e-6);
   EXPECT_NEAR((after.focalPoint - scan->outcome().apples.front().centre).norm(), 0.0, 1e-6);
+}
+
+TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
+  // A session labels with a box and quits without saving (the recovery files are its save on quit).
+  {
+    MainWindow second;
+    second.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&second));
+    auto cloud = std::make_shared<core::PointCloud>();
+    for (int i = 0; i < 400; ++i) {
+      cloud->points.emplace_back(1.0F, -0.2F + 0.001F * i, 0.0F);
+      cloud->colors.push_back({100, 100, 100});
+    }
+    cloud->width = 400;
+    second.view()->setCloud(cloud);
+    (void)second.view()->renderImage();
+    ASSERT_TRUE(second.annotation()->begin());
+    second.annotation()->setTool(widgets::AnnotationSupervisor::Tool::Box);
+    QWidget* v = second.view();
+    QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, QPoint(5, 5));
+    QMouseEvent move(QEvent::MouseMove, QPointF(v->width() - 5, v->height() - 5),
+                     v->mapToGlobal(QPointF(v->width() - 5, v->height() - 5)), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(v, &move);
+    QTest::mouseRelease(v, Qt::LeftButton, Qt::NoModifier, QPoint(v->width() - 5, v->height() - 5));
+    ASSERT_TRUE(second.annotation()->document().modified());
+    second.close();
+  }
+  // The program starts: it asks, the operator says Yes, the labels are back.
+  QString question;
+  QTimer::singleShot(200, [&] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      question = box->text();
+      box->button(QMessageBox::Yes)->click();
+    }
+  });
+  QString error;
+  bool exitNow = false;
+  const auto options = app::parseGuiOptions({QStringLiteral("pomeseg")}, error, exitNow);
+  ASSERT_TRUE(options.has_value());
+  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options);
+  EXPECT_NE(question.indexOf(QStringLiteral("400 points")), -1) << question.toStdString();
+  ASSERT_TRUE(launch->window->annotation()->active());
+  EXPECT_EQ(launch->window->annotation()->document().size(), 400U);
+  const auto& classes = launch->window->annotation()->document().labels().classes;
+  EXPECT_GT(std::count(classes.begin(), classes.end(), std::uint16_t{1}), 100);
+  launch->window->annotation()->discardRecovery();
 }
 
 }  // namespace
