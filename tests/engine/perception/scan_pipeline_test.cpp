@@ -18,19 +18,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-core::RgbdFrame toFrame(const sim::SimulatedView& view, const core::CameraIntrinsics& k) {
-  core::RgbdFrame f;
-  f.index = view.index;
-  f.stamp = view.stamp;
-  f.color = view.frame.color;
-  f.depth = view.frame.depth;
-  f.labels = view.frame.labels;
-  f.intrinsics = k;
-  f.reportedPose = view.reportedPose;
-  f.truePose = view.truePose;
-  return f;
-}
-
 class SimulatedScan : public testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -48,7 +35,7 @@ std::unique_ptr<sim::SimulatedSession> SimulatedScan::session;
 TEST_F(SimulatedScan, RegistrationFixesTheArmsErrorToTheTargets) {
   ScanPipeline pipeline;
   for (const auto& v : session->views) {
-    (void)pipeline.addView(toFrame(v, session->options.intrinsics));
+    (void)pipeline.addView(sim::frameOf(v, session->options.intrinsics));
   }
   const PipelineResult r = pipeline.finish();
   EXPECT_EQ(r.summary.views, 5U);
@@ -79,7 +66,7 @@ TEST_F(SimulatedScan, RegistrationFixesTheArmsErrorToTheTargets) {
 TEST_F(SimulatedScan, ReportAndRunFolder) {
   ScanPipeline pipeline;
   for (const auto& v : session->views) {
-    (void)pipeline.addView(toFrame(v, session->options.intrinsics));
+    (void)pipeline.addView(sim::frameOf(v, session->options.intrinsics));
   }
   const PipelineResult r = pipeline.finish();
   pomeseg::test::TempDir dir;
@@ -108,14 +95,14 @@ TEST_F(SimulatedScan, ReportAndRunFolder) {
 
 TEST_F(SimulatedScan, BadFramesAreSkippedWithAReason) {
   ScanPipeline pipeline;
-  core::RgbdFrame good = toFrame(session->views[0], session->options.intrinsics);
+  core::RgbdFrame good = sim::frameOf(session->views[0], session->options.intrinsics);
   core::RgbdFrame wrongSize = good;
   wrongSize.depth = core::ImageU16(320, 240, 1, 1000);
   core::RgbdFrame noDepth = good;
   noDepth.depth = core::ImageU16(640, 480, 1, 0);
   core::RgbdFrame badIntrinsics = good;
   badIntrinsics.intrinsics.fx = -1.0;
-  core::RgbdFrame noColour = toFrame(session->views[1], session->options.intrinsics);
+  core::RgbdFrame noColour = sim::frameOf(session->views[1], session->options.intrinsics);
   noColour.color = {};
   EXPECT_FALSE(pipeline.addView(wrongSize).used);
   EXPECT_NE(pipeline.views().back().skipped.find("320 x 240"), std::string::npos) << pipeline.views().back().skipped;
