@@ -46,45 +46,59 @@ RunLabels pointEstimateLabels(const std::filesystem::path& run, const core::Clas
   if (!seg.contains("parts") || !seg["parts"].is_array()) {
     throw core::InputError(segPath.string(), "has no 'parts' list");
   }
-  struct PartLabel {
-    int apple = -1;
-    float entropy = 0.0F;
-  };
-  std::vector<PartLabel> parts;
+  std::vector<int> partApple;
+  std::vector<float> partEntropy;
   try {
     for (const auto& p : seg["parts"]) {
-      parts.push_back({p.value("apple", -1), static_cast<float>(p.value("entropy", 0.0))});
+      partApple.push_back(p.value("apple", -1));
+      partEntropy.push_back(static_cast<float>(p.value("entropy", 0.0)));
     }
   } catch (const nlohmann::json::exception& e) {
     throw core::InputError(segPath.string(), std::string("malformed part: ") + e.what());
   }
-  const std::uint16_t apple = classId(table, "apple", segPath);
-  const std::uint16_t background = classId(table, "background", segPath);
-  RunLabels out;
   const std::size_t n = map.cloud.size();
-  out.labels = core::PointLabels::unlabelled(n);
-  out.labels.entropy.assign(n, 0.0F);
+  std::vector<std::int32_t> pointPart(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     const long p = fieldValue(*part, i);
-    if (p < 0) {
-      continue;
-    }
-    if (static_cast<std::size_t>(p) >= parts.size()) {
+    if (p >= 0 && static_cast<std::size_t>(p) >= partApple.size()) {
       throw core::InputError(mapPath.string(), "point " + std::to_string(i) + " is in part " + std::to_string(p) +
-                                                   ", but segmentation.json has " + std::to_string(parts.size()) +
+                                                   ", but segmentation.json has " + std::to_string(partApple.size()) +
                                                    " parts");
     }
-    const PartLabel& pl = parts[static_cast<std::size_t>(p)];
-    if (pl.apple >= 0 && pl.apple < 65535) {
-      out.labels.classes[i] = apple;
-      out.labels.instances[i] = static_cast<std::uint16_t>(pl.apple + 1);
-    } else {
-      out.labels.classes[i] = background;
-    }
-    out.labels.entropy[i] = std::isfinite(pl.entropy) ? std::max(0.0F, pl.entropy) : 0.0F;
+    pointPart[i] = static_cast<std::int32_t>(std::max(-1L, p));
   }
+  (void)classId(table, "apple", segPath);  // the table must have both classes
+  (void)classId(table, "background", segPath);
+  RunLabels out;
+  out.labels = labelsFromParts(pointPart, partApple, partEntropy, table);
+  out.pointPart = std::move(pointPart);
   out.map = withoutRunFields(std::move(map.cloud));
   return out;
+}
+
+core::PointLabels labelsFromParts(const std::vector<std::int32_t>& pointPart, const std::vector<int>& partApple,
+                                  const std::vector<float>& partEntropy, const core::ClassTable& table) {
+  const std::uint16_t apple = classId(table, "apple", "the class table");
+  const std::uint16_t background = classId(table, "background", "the class table");
+  const std::size_t n = pointPart.size();
+  core::PointLabels labels = core::PointLabels::unlabelled(n);
+  labels.entropy.assign(n, 0.0F);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t p = pointPart[i];
+    if (p < 0 || static_cast<std::size_t>(p) >= partApple.size()) {
+      continue;
+    }
+    const int a = partApple[static_cast<std::size_t>(p)];
+    if (a >= 0 && a < 65535) {
+      labels.classes[i] = apple;
+      labels.instances[i] = static_cast<std::uint16_t>(a + 1);
+    } else {
+      labels.classes[i] = background;
+    }
+    const float e = static_cast<std::size_t>(p) < partEntropy.size() ? partEntropy[static_cast<std::size_t>(p)] : 0.0F;
+    labels.entropy[i] = std::isfinite(e) ? std::max(0.0F, e) : 0.0F;
+  }
+  return labels;
 }
 
 std::optional<core::PointLabels> simulatedGroundTruth(const std::filesystem::path& run,

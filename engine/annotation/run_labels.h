@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 namespace pomeseg::annotation {
 
@@ -13,6 +14,7 @@ namespace pomeseg::annotation {
 struct RunLabels {
   core::PointCloud map;  ///< map.pcd without its label / part / view fields
   core::PointLabels labels;
+  std::vector<std::int32_t> pointPart;  ///< each point's supervoxel (map.pcd's `part`), −1 for none
 };
 
 /// The point estimate of RUN (map.pcd's `part` field and segmentation.json's parts): a point of
@@ -20,6 +22,13 @@ struct RunLabels {
 /// entropy; a point of any other part is "background" (instance 0, the part's entropy); a point
 /// in no part is "unlabelled" (entropy 0). Throws core::InputError naming the file at fault.
 [[nodiscard]] RunLabels pointEstimateLabels(const std::filesystem::path& run, const core::ClassTable& table);
+
+/// Labels from per-part results: a point of part p (pointPart, −1: none) is class "apple",
+/// instance partApple[p] + 1 when partApple[p] ≥ 0, else "background", with entropy
+/// partEntropy[p] (bits); points in no part (or a part beyond the lists) are unlabelled,
+/// entropy 0. Throws core::InputError when the table lacks "apple" or "background".
+[[nodiscard]] core::PointLabels labelsFromParts(const std::vector<std::int32_t>& pointPart, const std::vector<int>& partApple,
+                                                const std::vector<float>& partEntropy, const core::ClassTable& table);
 
 /// The simulated ground truth of RUN's map (map.pcd's `label` field: the scene's instance id per
 /// point) with the classes of `sceneGroundTruth` (scene_gt.json "instances"): apples keep their

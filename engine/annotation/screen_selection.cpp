@@ -131,4 +131,30 @@ std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud, const S
   return out;
 }
 
+std::optional<std::uint32_t> pointAtScreen(const core::PointCloud& cloud, const ScreenProjection& projection,
+                                           const Eigen::Vector2f& position, float radius, const SelectionOptions& options,
+                                           const DepthImage* depth) {
+  SelectionShape disc;
+  disc.kind = SelectionShape::Kind::Brush;
+  disc.path = {position};
+  disc.radius = radius;
+  const std::vector<std::uint32_t> near = selectOnScreen(cloud, projection, disc, options, depth);
+  const Eigen::Matrix4f m = projection.worldToClip.cast<float>();
+  std::optional<std::uint32_t> best;
+  float bestDistance = 0.0F;
+  float bestDepth = 0.0F;
+  for (const std::uint32_t i : near) {
+    const Eigen::Vector4f c = m * cloud.points[i].homogeneous();
+    const float x = (c.x() / c.w() + 1.0F) * 0.5F * static_cast<float>(projection.width);
+    const float y = (1.0F - c.y() / c.w()) * 0.5F * static_cast<float>(projection.height);
+    const float d2 = (Eigen::Vector2f(x, y) - position).squaredNorm();
+    if (!best || d2 < bestDistance - 0.25F || (std::abs(d2 - bestDistance) <= 0.25F && c.w() < bestDepth)) {
+      best = i;
+      bestDistance = d2;
+      bestDepth = c.w();
+    }
+  }
+  return best;
+}
+
 }  // namespace pomeseg::annotation

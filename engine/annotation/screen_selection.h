@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace pomeseg::annotation {
@@ -47,5 +48,12 @@ struct SelectionOptions {
 [[nodiscard]] std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud, const ScreenProjection& projection,
                                                         const SelectionShape& shape, const SelectionOptions& options = {},
                                                         const DepthImage* depth = nullptr);
+
+/// The point nearest on screen to `position` among those within `radius` pixels of it (visible
+/// ones only when `options.visibleOnly` and a depth image are given); ties go to the nearer one.
+[[nodiscard]] std::optional<std::uint32_t> pointAtScreen(const core::PointCloud& cloud, const ScreenProjection& projection,
+                                                         const Eigen::Vector2f& position, float radius,
+                                                         const SelectionOptions& options = {},
+                                                         const DepthImage* depth = nullptr);
 
 }  // namespace pomeseg::annotation

@@ -178,6 +178,9 @@ void writeLabelledCloud(const std::filesystem::path& path, const core::PointClou
   const std::string classField = ply ? kPlyClassField : kPcdClassField;
   const std::string instanceField = ply ? kPlyInstanceField : kPcdInstanceField;
   core::PointCloud out = cloud;
+  if (!out.isOrganized()) {
+    out.width = static_cast<std::uint32_t>(out.size());  // an unorganised cloud built in memory may not say its width
+  }
   std::erase_if(out.fields, [&](const core::ScalarField& f) {
     return f.name == kPcdClassField || f.name == kPcdInstanceField || f.name == kPlyClassField ||
            f.name == kPlyInstanceField || f.name == kEntropyField;
@@ -224,41 +227,48 @@ LabelledCloud readLabelledCloud(const std::filesystem::path& path, const core::C
   return result;
 }
 
-core::ClassTable readClassTable(const std::filesystem::path& path) {
-  const nlohmann::json j = readJsonFile(path);
+core::ClassTable classTableFromJson(const nlohmann::json& j, const std::string& source) {
   core::ClassTable table;
   try {
     for (const auto& c : j.at("classes")) {
       core::ClassTable::Entry e;
       const int id = c.at("id").get<int>();
       if (id < 0 || id > 65535) {
-        throw core::InputError(path.string(), "class id " + std::to_string(id) + " is outside 0..65535");
+        throw core::InputError(source, "class id " + std::to_string(id) + " is outside 0..65535");
       }
       e.id = static_cast<std::uint16_t>(id);
       e.name = c.at("name").get<std::string>();
       const auto rgb = c.at("color").get<std::vector<int>>();
       if (rgb.size() != 3 || std::any_of(rgb.begin(), rgb.end(), [](int v) { return v < 0 || v > 255; })) {
-        throw core::InputError(path.string(), "class '" + e.name + "': color must be [r, g, b] in 0..255");
+        throw core::InputError(source, "class '" + e.name + "': color must be [r, g, b] in 0..255");
       }
       e.color = {static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]), static_cast<std::uint8_t>(rgb[2])};
       e.things = c.value("things", false);
       table.entries.push_back(std::move(e));
     }
   } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(path.string(), std::string("not a class table: ") + e.what());
+    throw core::InputError(source, std::string("not a class table: ") + e.what());
   }
   if (const auto problem = table.problem()) {
-    throw core::InputError(path.string(), *problem);
+    throw core::InputError(source, *problem);
   }
   return table;
 }
 
-void writeClassTable(const std::filesystem::path& path, const core::ClassTable& table) {
+nlohmann::json classTableJson(const core::ClassTable& table) {
   nlohmann::json classes = nlohmann::json::array();
   for (const auto& e : table.entries) {
     classes.push_back({{"id", e.id}, {"name", e.name}, {"color", {e.color.r, e.color.g, e.color.b}}, {"things", e.things}});
   }
-  writeJsonFile(path, nlohmann::json{{"format", "pomeseg-classes"}, {"classes", classes}});
+  return nlohmann::json{{"format", "pomeseg-classes"}, {"classes", classes}};
+}
+
+core::ClassTable readClassTable(const std::filesystem::path& path) {
+  return classTableFromJson(readJsonFile(path), path.string());
+}
+
+void writeClassTable(const std::filesystem::path& path, const core::ClassTable& table) {
+  writeJsonFile(path, classTableJson(table));
 }
 
 }  // namespace pomeseg::io

@@ -5,7 +5,10 @@
 #include "engine/core/point_labels.h"
 #include "engine/io/cloud_writer.h"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <filesystem>
+#include <string>
 
 namespace pomeseg::io {
 
@@ -57,5 +60,8 @@ struct LabelledCloud {
 /// A class table as JSON: {"classes": [{"id", "name", "color": [r,g,b], "things"?}]}.
 [[nodiscard]] core::ClassTable readClassTable(const std::filesystem::path& path);
 void writeClassTable(const std::filesystem::path& path, const core::ClassTable& table);
+/// The same as JSON values (`source` names the document in errors).
+[[nodiscard]] core::ClassTable classTableFromJson(const nlohmann::json& json, const std::string& source);
+[[nodiscard]] nlohmann::json classTableJson(const core::ClassTable& table);
 
 }  // namespace pomeseg::io

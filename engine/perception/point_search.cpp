@@ -76,6 +76,19 @@ void PointSearch::kNearest(const Eigen::Vector3f& q, int k, std::vector<std::uin
   }
 }
 
+void PointSearch::withinRadius(const Eigen::Vector3f& q, float radius, std::vector<std::uint32_t>& indices) const {
+  indices.clear();
+  if (!impl_->tree || !q.allFinite() || !(radius > 0.0F)) {
+    return;
+  }
+  std::vector<std::pair<std::uint32_t, float>> matches;
+  impl_->tree->radiusSearch(q.data(), radius * radius, matches, nanoflann::SearchParams(32, 0.0F, false));
+  indices.reserve(matches.size());
+  for (const auto& m : matches) {
+    indices.push_back(impl_->original[m.first]);
+  }
+}
+
 int workerCount(int threads) { return std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())); }
 
 void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t, std::size_t, int)>& fn) {
