@@ -2,7 +2,8 @@
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 add_library(pomeseg_widgets STATIC
-  annotation_supervisor.cpp color_mode.cpp main_window.cpp offscreen_render_surface.cpp scan_panels.cpp scan_session.cpp scan_supervisor.cpp scene_overlay.cpp pipeline_settings.cpp point_cloud_layer.cpp point_cloud_view.cpp
+  annotation_supervisor.cpp annotation_panel.cpp annotation_tools.cpp annotation_review.cpp annotation_project.cpp
+  class_table_dialog.cpp color_mode.cpp main_window.cpp offscreen_render_surface.cpp scan_panels.cpp scan_session.cpp scan_supervisor.cpp scene_overlay.cpp pipeline_settings.cpp point_cloud_layer.cpp point_cloud_view.cpp
   scene_jobs.cpp view_defaults.cpp vtk_message_log.cpp
   ${PROJECT_SOURCE_DIR}/resources/pomeseg.qrc)
 add_library(pomeseg::widgets ALIAS pomeseg_widgets)

@@ -47,37 +47,7 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
     : QObject(window), window_(window), view_(view) {
   auto* panel = new QWidget(window);
   panel->setObjectName(QStringLiteral("AnnotationPanel"));
-  auto* layout = new QVBoxLayout(panel);
-  enabled_ = new QCheckBox(tr("Annotate the shown cloud"), panel);
-  enabled_->setToolTip(tr("The left button labels points; middle / right buttons and the wheel move the camera"));
-  layout->addWidget(enabled_);
-  auto* form = new QFormLayout;
-  class_ = new QComboBox(panel);
-  instance_ = new QSpinBox(panel);
-  instance_->setRange(0, 65535);
-  instance_->setToolTip(tr("0 = no instance (leaves, branches, …)"));
-  newInstance_ = new QPushButton(tr("New instance"), panel);
-  newInstance_->setToolTip(tr("The next free instance id (N)"));
-  newInstance_->setShortcut(QKeySequence(Qt::Key_N));
-  tool_ = new QComboBox(panel);
-  tool_->addItems({tr("Brush"), tr("Box"), tr("Lasso")});
-  radius_ = new QSpinBox(panel);
-  radius_->setRange(1, 200);
-  radius_->setValue(20);
-  radius_->setSuffix(tr(" px"));
-  visibleOnly_ = new QCheckBox(tr("Only visible points (Shift: through)"), panel);
-  visibleOnly_->setChecked(true);
-  form->addRow(tr("Class"), class_);
-  form->addRow(tr("Instance"), instance_);
-  form->addRow(QString(), newInstance_);
-  form->addRow(tr("Tool"), tool_);
-  form->addRow(tr("Brush radius"), radius_);
-  layout->addLayout(form);
-  layout->addWidget(visibleOnly_);
-  status_ = new QLabel(tr("Open a cloud or scan, then tick Annotate."), panel);
-  status_->setWordWrap(true);
-  layout->addWidget(status_);
-  layout->addStretch(1);
+  buildPanel(panel);
   dock_ = new QDockWidget(tr("Annotate"), window);
   dock_->setObjectName(QStringLiteral("AnnotateDock"));
   auto* scroll = new QScrollArea(window);  // the controls scroll, so that the window can be small
@@ -106,7 +76,7 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
   }
   window->addAction(undoAction_);
   window->addAction(redoAction_);
-  setClassTable(core::ClassTable::standard());
+  (void)setClassTable(core::ClassTable::standard());
   connect(enabled_, &QCheckBox::toggled, this, [this](bool on) {
     if (on && !active_ && !begin()) {
       enabled_->setChecked(false);
@@ -114,7 +84,6 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
       end();
     }
   });
-  connect(newInstance_, &QPushButton::clicked, this, [this] { instance_->setValue(document_.newInstanceId()); });
   connect(view_, &PointCloudView::stroke, this, &AnnotationSupervisor::onStroke);
   recoveryDirectory_ =
       std::filesystem::path(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString()) / "recovery";
@@ -194,7 +163,16 @@ void AnnotationSupervisor::discardRecovery() {
   autosavedEdits_ = static_cast<std::size_t>(-1);
 }
 
-void AnnotationSupervisor::setClassTable(core::ClassTable table) {
+QString AnnotationSupervisor::setClassTable(core::ClassTable table) {
+  if (const auto problem = table.problem()) {
+    return QString::fromStdString(*problem);
+  }
+  if (active_) {
+    if (const auto problem = io::labelProblem(document_.labels(), document_.size(), table)) {
+      return tr("the labels use a class the new list lacks (%1)").arg(QString::fromStdString(*problem));
+    }
+  }
+  const std::uint16_t keep = class_->count() > 0 ? currentClass() : 0;
   table_ = std::move(table);
   class_->clear();
   for (const auto& e : table_.entries) {
@@ -202,7 +180,13 @@ void AnnotationSupervisor::setClassTable(core::ClassTable table) {
     swatch.fill(QColor(e.color.r, e.color.g, e.color.b));
     class_->addItem(QIcon(swatch), QStringLiteral("%1  %2").arg(e.id).arg(QString::fromStdString(e.name)), e.id);
   }
-  setCurrentClass(table_.find(std::string("apple")) != nullptr ? table_.find(std::string("apple"))->id : 0);
+  const core::ClassTable::Entry* apple = table_.find(std::string("apple"));
+  setCurrentClass(keep != 0 && table_.find(keep) != nullptr ? keep : apple != nullptr ? apple->id : 0);
+  if (active_) {
+    recolorAll();
+    view_->updateCloud(shown_);
+  }
+  return {};
 }
 
 void AnnotationSupervisor::setCurrentClass(std::uint16_t id) {
@@ -225,6 +209,28 @@ bool AnnotationSupervisor::begin(std::optional<core::PointLabels> labels) {
     status_->setText(tr("Nothing to annotate: open a cloud or run a scan first."));
     return false;
   }
+  if (!labels && shown_ && cloud == shown_ && source_ && document_.size() == cloud->size()) {
+    // The view still shows this session's cloud: annotating resumes with its labels and history.
+    active_ = true;
+    view_->setColorMode(ColorMode::Rgb);
+    if (visibility() != Visibility::All) {
+      applyVisibility();
+    }
+    view_->setStrokeMode(true);
+    enabled_->setChecked(true);
+    emit logLine(tr("Annotating again (%n point(s))", nullptr, static_cast<int>(cloud->size())));
+    rebuildReview();
+    updateState();
+    return true;
+  }
+  const bool sameCloud = suggestions_ && suggestions_->size() == cloud->size();
+  resetCloudState();  // fillers, parts and review belong to the previous cloud
+  if (!sameCloud) {
+    suggestions_.reset();
+    suggestionParts_.clear();
+  } else if (suggestionParts_.size() == cloud->size()) {
+    parts_ = suggestionParts_;
+  }
   source_ = cloud;
   shown_ = std::make_shared<core::PointCloud>(*cloud);
   if (!shown_->hasColors()) {
@@ -237,10 +243,15 @@ bool AnnotationSupervisor::begin(std::optional<core::PointLabels> labels) {
   autosavedEdits_ = static_cast<std::size_t>(-1);
   recolorAll();
   view_->setColorMode(ColorMode::Rgb);
-  view_->updateCloud(shown_);
+  if (visibility() != Visibility::All) {
+    applyVisibility();  // also shows shown_
+  } else {
+    view_->updateCloud(shown_);
+  }
   view_->setStrokeMode(true);
   enabled_->setChecked(true);
   emit logLine(tr("Annotating %n point(s)", nullptr, static_cast<int>(cloud->size())));
+  rebuildReview();
   updateState();
   return true;
 }
@@ -252,10 +263,18 @@ void AnnotationSupervisor::end() {
   if (const QString error = autosaveNow(); !error.isEmpty()) {
     emit logLine(tr("Autosave failed: %1").arg(error));
   }
+  clearHighlight();
+  if (visibility() != Visibility::All) {
+    for (std::size_t i = 0; i < shown_->size(); ++i) {
+      shown_->points[i] = source_->points[i];
+    }
+    view_->updateCloud(shown_);  // the hidden points come back; the filter applies again when annotating resumes
+  }
   active_ = false;
   view_->setStrokeMode(false);
   enabled_->setChecked(false);
   updateState();
+  updateReviewState();
 }
 
 core::Rgb8 AnnotationSupervisor::colorOf(std::size_t point) const {
@@ -292,6 +311,17 @@ void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardMod
   timer.start();
   const Eigen::Vector2f p(static_cast<float>(position.x()), static_cast<float>(position.y()));
   const auto tool = static_cast<Tool>(tool_->currentIndex());
+  if (tool == Tool::SupervoxelFill || tool == Tool::RegionFill || tool == Tool::Pick) {
+    if (phase == 2) {  // a click: on release
+      if (tool == Tool::Pick) {
+        (void)pickAt(position);
+      } else {
+        (void)fillAt(position, modifiers);
+      }
+    }
+    lastStrokeMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
+    return;
+  }
   if (phase == 0) {
     projection_ = view_->screenProjection();
     depth_ = visibleOnly_->isChecked() && !(modifiers & Qt::ShiftModifier) ? view_->depthImage() : annotation::DepthImage{};
@@ -341,24 +371,44 @@ void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardMod
   lastStrokeMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
 }
 
-void AnnotationSupervisor::applySelection(Qt::KeyboardModifiers modifiers, const QString& what) {
-  const bool erase = (modifiers & Qt::ControlModifier) != 0;
+annotation::LabelChange AnnotationSupervisor::currentChange(bool erase) const {
   annotation::LabelChange change;
   change.classId = erase ? std::uint16_t{0} : currentClass();
   const core::ClassTable::Entry* e = table_.find(*change.classId);
   change.instance = erase || e == nullptr || !e->things ? std::uint16_t{0} : currentInstance();
-  const QString description = erase ? tr("erase (%1)").arg(what)
-                                    : tr("%1: %2, instance %3")
-                                          .arg(what, e != nullptr ? QString::fromStdString(e->name) : QString())
-                                          .arg(*change.instance);
-  const std::size_t changed = document_.apply(strokePoints_, change, description.toStdString());
-  recolor(strokePoints_);  // also restores the preview of points that did not change
+  return change;
+}
+
+QString AnnotationSupervisor::changeDescription(const annotation::LabelChange& change, const QString& what) const {
+  if (change.classId && *change.classId == 0) {
+    return tr("erase (%1)").arg(what);
+  }
+  const core::ClassTable::Entry* e = change.classId ? table_.find(*change.classId) : nullptr;
+  return tr("%1: %2, instance %3")
+      .arg(what, e != nullptr ? QString::fromStdString(e->name) : QString())
+      .arg(change.instance.value_or(0));
+}
+
+std::size_t AnnotationSupervisor::edit(const std::vector<std::uint32_t>& points, const annotation::LabelChange& change,
+                                       const QString& description) {
+  clearHighlight();
+  const std::size_t changed = document_.apply(points, change, description.toStdString());
+  recolor(points);  // also restores the preview of points that did not change
   if (changed > 0) {
     emit logLine(tr("%1 (%n point(s))", nullptr, static_cast<int>(changed)).arg(description));
     emit labelsChanged();
+    if (visibility() != Visibility::All) {
+      applyVisibility();
+    }
   }
-  strokePoints_.clear();
   updateState();
+  return changed;
+}
+
+void AnnotationSupervisor::applySelection(Qt::KeyboardModifiers modifiers, const QString& what) {
+  const annotation::LabelChange change = currentChange((modifiers & Qt::ControlModifier) != 0);
+  (void)edit(strokePoints_, change, changeDescription(change, what));
+  strokePoints_.clear();
 }
 
 bool AnnotationSupervisor::undo() {
@@ -381,8 +431,12 @@ bool AnnotationSupervisor::step(bool back) {
       changed.push_back(static_cast<std::uint32_t>(i));
     }
   }
+  clearHighlight();
   recolor(changed);
   emit labelsChanged();
+  if (visibility() != Visibility::All) {
+    applyVisibility();
+  }
   updateState();
   return true;
 }
@@ -419,8 +473,18 @@ QString AnnotationSupervisor::importLabels(const std::filesystem::path& path) {
   try {
     core::PointLabels labels;
     if (std::filesystem::is_directory(path)) {
-      labels = annotation::pointEstimateLabels(path, table_).labels;
-    } else if (path.extension() == ".label") {
+      // A run folder: its point estimate becomes suggestions to review and accept.
+      annotation::RunLabels run = annotation::pointEstimateLabels(path, table_);
+      if (run.labels.size() != source_->size()) {
+        return tr("%1: the run's map has %2 points, the shown cloud %3")
+            .arg(QString::fromStdString(path.string()))
+            .arg(run.labels.size())
+            .arg(source_->size());
+      }
+      return setSuggestions(std::move(run.labels), std::move(run.pointPart),
+                            tr("run %1").arg(QString::fromStdString(path.filename().string())));
+    }
+    if (path.extension() == ".label") {
       labels = io::readSemanticKittiLabels(path, source_->size(), table_);
     } else {
       io::LabelledCloud labelled = io::readLabelledCloud(path, table_);

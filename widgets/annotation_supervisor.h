@@ -1,7 +1,9 @@
-/// @brief AnnotationSupervisor: the Annotate dock — label the shown cloud with brush / box / lasso, classes and instances, undo / redo, save and export.
+/// @brief AnnotationSupervisor: the Annotate dock — label the shown cloud (brush, box, lasso, fills), classes and instances, review by entropy, undo / redo, projects and exports.
 #pragma once
 
 #include "engine/annotation/label_document.h"
+#include "engine/annotation/region_fill.h"
+#include "engine/annotation/review.h"
 #include "engine/annotation/screen_selection.h"
 #include "engine/core/point_cloud.h"
 #include "engine/core/point_labels.h"
@@ -29,29 +31,41 @@ namespace pomeseg::widgets {
 class PointCloudView;
 
 /// Labels the cloud the view shows. Turning annotation on takes the view's cloud (its labels
-/// start unlabelled, or from a run's point estimate / a labelled file), colours each labelled
-/// point by its class (apples: by instance), and turns the view's left button into the tool:
-/// a brush stroke, a box or a lasso; Shift adds to "only visible" the points behind, Ctrl
-/// erases (sets "unlabelled"). Each stroke is one undoable edit.
+/// start unlabelled, or from a labelled file / project), colours each labelled point by its
+/// class (apples: by instance), and turns the view's left button into the tool: a brush stroke,
+/// a box or a lasso, a click for supervoxel fill, connected-region fill or pick (eyedropper);
+/// Shift adds to "only visible" the points behind, Ctrl erases (sets "unlabelled"). Each stroke,
+/// fill, merge, split or accepted suggestion is one undoable edit.
+///
+/// Suggestions (the segmentation's point estimate with each part's association entropy, from a
+/// finished scan or a run folder) are not labels until accepted: the review walks the suggested
+/// objects or the parts from the highest entropy down, highlights and frames each; accepting
+/// an object labels its points as a new instance.
 ///
 /// Threading: GUI thread only. A stroke's selection and recolouring run in the event handler
-/// (measured ≈ 20–40 ms on 1M points, see README).
+/// (measured ≈ 20–40 ms on 1M points, see README); supervoxels of a cloud without a "part"
+/// field are computed on the GUI thread at the first supervoxel fill (once per cloud).
 class AnnotationSupervisor : public QObject {
   Q_OBJECT
 
  public:
   AnnotationSupervisor(QMainWindow* window, PointCloudView* view, QMenu* editMenu, QMenu* viewMenu);
 
-  enum class Tool { Brush, Box, Lasso };
+  enum class Tool { Brush, Box, Lasso, SupervoxelFill, RegionFill, Pick };
+  enum class Visibility { All, HideLabelled, OnlyCurrentClass };
+  enum class ReviewKind { Objects, Parts };
 
   /// Starts annotating the view's current cloud with `labels` (unlabelled when empty or of
-  /// another size). False when the view shows nothing.
+  /// another size); without labels, when the view still shows the cloud annotated last, goes on
+  /// with its labels and undo history. False when the view shows nothing.
   bool begin(std::optional<core::PointLabels> labels = std::nullopt);
   void end();
   [[nodiscard]] bool active() const { return active_; }
   [[nodiscard]] const annotation::LabelDocument& document() const { return document_; }
   [[nodiscard]] const core::ClassTable& classes() const { return table_; }
-  void setClassTable(core::ClassTable table);
+  /// Replaces the class list; refused (error message) when the table is unusable or the labels
+  /// being edited use a class it lacks. "" on success.
+  QString setClassTable(core::ClassTable table);
   void setCurrentClass(std::uint16_t id);
   void setCurrentInstance(std::uint16_t instance);
   [[nodiscard]] std::uint16_t currentClass() const;
@@ -59,14 +73,47 @@ class AnnotationSupervisor : public QObject {
   void setTool(Tool tool);
   void setBrushRadius(int pixels);
   void setVisibleOnly(bool on);
+  void setVisibility(Visibility visibility);
+  [[nodiscard]] Visibility visibility() const;
+
+  /// Suggested labels for the shown cloud (same size), each point's part (may be empty).
+  /// Error message or "".
+  QString setSuggestions(core::PointLabels suggestions, std::vector<std::int32_t> pointPart, const QString& origin);
+  [[nodiscard]] bool hasSuggestions() const { return suggestions_.has_value(); }
+  void setReviewKind(ReviewKind kind);
+  [[nodiscard]] const std::vector<annotation::ReviewItem>& reviewItems() const { return review_; }
+  [[nodiscard]] int reviewIndex() const { return reviewIndex_; }
+  /// Goes to the next / previous item (highlighted and framed in the view); false at the end.
+  bool reviewNext();
+  bool reviewPrevious();
+  /// The current item: an object becomes a new instance of its suggested class; a part gets the
+  /// current class and instance. Then goes to the next item. Points changed.
+  std::size_t acceptReviewItem();
+  /// Every suggested object not yet labelled becomes an instance (one edit). Points changed.
+  std::size_t acceptAllObjects();
+  /// Instance `from` joins `into` (one edit); split divides `instance` in two (2-means on the
+  /// positions), the far half getting a new id. Points changed.
+  std::size_t mergeInstance(std::uint16_t from, std::uint16_t into);
+  std::size_t splitInstance(std::uint16_t instance);
+  /// Selects, as the tools do, the points a click at `position` (device pixels) reaches with the
+  /// current fill tool; applies the current class / instance (Ctrl: erase). Points changed.
+  std::size_t fillAt(QPointF position, Qt::KeyboardModifiers modifiers = {});
+  /// Eyedropper: the current class and instance become those of the point at `position`.
+  bool pickAt(QPointF position);
+
+  /// An annotation project (*.pomeseg: the cloud, labels, class table, suggestions). "" on success.
+  [[nodiscard]] QString saveProject(const std::filesystem::path& path);
+  [[nodiscard]] QString openProject(const std::filesystem::path& path);
+
   /// Undo / redo as the Edit menu does.
   bool undo();
   bool redo();
   /// Writes the labels: .pcd / .ply (labelled cloud), .label (SemanticKITTI, with .bin beside),
   /// .json (apples.json of the labelled apples). Returns an error message, empty on success.
   [[nodiscard]] QString save(const std::filesystem::path& path);
-  /// Opens labels for the shown cloud from a labelled .pcd/.ply of the same points, a .label,
-  /// or a run folder's point estimate; returns an error message (nothing changes on error).
+  /// Opens labels for the shown cloud from a labelled .pcd/.ply of the same points or a .label;
+  /// a run folder's point estimate becomes suggestions (see setSuggestions). Returns an error
+  /// message (nothing changes on error).
   [[nodiscard]] QString importLabels(const std::filesystem::path& path);
   /// Crash recovery: unsaved labels are written to the recovery folder every autosave interval
   /// (default 60 s), when annotating ends and on quit; a successful save() removes them. The
@@ -90,7 +137,25 @@ class AnnotationSupervisor : public QObject {
   void labelsChanged();
 
  private:
+  void buildPanel(QWidget* panel);
   void onStroke(int phase, QPointF position, Qt::KeyboardModifiers modifiers);
+  /// Applies `change` to `points` as one edit named `description`, recolours, refilters.
+  std::size_t edit(const std::vector<std::uint32_t>& points, const annotation::LabelChange& change, const QString& description);
+  /// The labels' change for the current class / instance (Ctrl: erase) and its description.
+  [[nodiscard]] annotation::LabelChange currentChange(bool erase) const;
+  [[nodiscard]] QString changeDescription(const annotation::LabelChange& change, const QString& what) const;
+  /// Points hidden by the visibility filter get NaN positions in shown_; the view rebuilds.
+  void applyVisibility();
+  [[nodiscard]] bool hidden(std::size_t point) const;
+  /// Per-point parts (suggestions', the cloud's "part" field, or computed now).
+  const std::vector<std::int32_t>& parts();
+  void rebuildReview();
+  void showReviewItem();
+  void clearHighlight();
+  void updateReviewState();
+  void editClasses();
+  /// Resets per-cloud state (suggestions, parts, filler, review) when a new cloud is annotated.
+  void resetCloudState();
   /// Applies the current class / instance (Ctrl: erase) to strokePoints_ as one edit.
   void applySelection(Qt::KeyboardModifiers modifiers, const QString& what);
   /// Undo (back) or redo one edit and recolour the points it touched.
@@ -108,6 +173,14 @@ class AnnotationSupervisor : public QObject {
   QSpinBox* instance_ = nullptr;
   QPushButton* newInstance_ = nullptr;
   QComboBox* tool_ = nullptr;
+  QComboBox* show_ = nullptr;
+  QSpinBox* mergeFrom_ = nullptr;
+  QComboBox* reviewKind_ = nullptr;
+  QLabel* reviewStatus_ = nullptr;
+  QPushButton* reviewPrev_ = nullptr;
+  QPushButton* reviewNext_ = nullptr;
+  QPushButton* accept_ = nullptr;
+  QPushButton* acceptAll_ = nullptr;
   QSpinBox* radius_ = nullptr;
   QCheckBox* visibleOnly_ = nullptr;
   QLabel* status_ = nullptr;
@@ -123,6 +196,14 @@ class AnnotationSupervisor : public QObject {
   annotation::DepthImage depth_;
   annotation::ScreenProjection projection_;
   std::vector<std::uint32_t> strokePoints_;  ///< selected so far in this stroke (brush)
+  std::optional<core::PointLabels> suggestions_;
+  std::vector<std::int32_t> parts_;  ///< per point; empty until known
+  std::vector<std::int32_t> suggestionParts_;  ///< the suggestions' parts (kept across begin())
+  std::unique_ptr<annotation::RegionFiller> filler_;
+  std::vector<annotation::ReviewItem> review_;
+  int reviewIndex_ = -1;
+  std::vector<std::uint32_t> highlighted_;
+  QString suggestionOrigin_;
   double lastStrokeMs_ = 0.0;
   std::filesystem::path recoveryDirectory_;
   QTimer* autosave_ = nullptr;

@@ -235,6 +235,30 @@ void MainWindow::createMenus() {
       }
     }
   });
+  file->addAction(tr("Open Label &Project…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open an annotation project"), QString(),
+                                                      tr("pomeseg projects (*.pomeseg)"));
+    if (!path.isEmpty()) {
+      if (const QString error = annotation_->openProject(path.toStdString()); !error.isEmpty()) {
+        reportError(tr("Project not opened"), error);
+      } else {
+        setWindowTitle(tr("%1 — pomeseg").arg(QFileInfo(path).fileName()));
+      }
+    }
+  });
+  file->addAction(tr("Save Label P&roject…"), this, [this] {
+    QString path = QFileDialog::getSaveFileName(this, tr("Save the annotation project"), QString(),
+                                                tr("pomeseg projects (*.pomeseg)"));
+    if (path.isEmpty()) {
+      return;
+    }
+    if (!path.endsWith(QStringLiteral(".pomeseg"))) {
+      path += QStringLiteral(".pomeseg");
+    }
+    if (const QString error = annotation_->saveProject(path.toStdString()); !error.isEmpty()) {
+      reportError(tr("Project not saved"), error);
+    }
+  });
   file->addSeparator();
   file->addAction(screenshotAction_);
   file->addSeparator();
@@ -292,6 +316,14 @@ void MainWindow::createDocks() {
   connect(scan_, &ScanSupervisor::logLine, this, &MainWindow::log);
   annotation_ = new AnnotationSupervisor(this, view_, editMenu_, viewMenu_);
   connect(annotation_, &AnnotationSupervisor::logLine, this, &MainWindow::log);
+  connect(scan_, &ScanSupervisor::scanFinished, this, [this] {
+    // The segmentation's point estimate: suggestions for annotating the scanned map.
+    if (const QString error = annotation_->setSuggestions(scan_->outcome().preLabels, scan_->outcome().pointPart,
+                                                           tr("the scan"));
+        !error.isEmpty()) {
+      log(tr("No suggestions from the scan: %1").arg(error));
+    }
+  });
   // Esc (File > Stop) stops a load and a scan alike: it is always enabled.
   stopAction_->setText(tr("S&top (load, scan and arm)"));
   stopAction_->setEnabled(true);
@@ -415,6 +447,8 @@ void MainWindow::onLoaded() {
     return;
   }
   currentFile_ = scene.source;
+  annotation_->end();  // a new cloud: annotating it starts afresh (the old labels were autosaved)
+  (void)annotation_->setSuggestions({}, {}, {});
   upActions_[scene.up == UpAxis::PlusZ ? 0 : 1]->setChecked(true);
   view_->setCloud(scene.cloud, scene.up);
   showCloudInfo(scene);
@@ -525,6 +559,12 @@ void MainWindow::showShortcuts() {
          "<tr><td><b>Left drag</b> (annotating)</td><td>brush / box / lasso with the current class; Ctrl erases, Shift goes through</td></tr>"
          "<tr><td><b>Ctrl+Z</b> / <b>Ctrl+Shift+Z</b></td><td>undo / redo a label edit</td></tr>"
          "<tr><td><b>N</b></td><td>new instance id</td></tr>"
+         "<tr><td><b>B / X / L</b></td><td>brush / box / lasso tool</td></tr>"
+         "<tr><td><b>F / G</b></td><td>supervoxel fill / connected-region fill tool (click)</td></tr>"
+         "<tr><td><b>I</b></td><td>pick: take a point's class and instance</td></tr>"
+         "<tr><td><b>H</b> / <b>Shift+H</b></td><td>hide labelled points / show only the current class (again: all)</td></tr>"
+         "<tr><td><b>] / [</b></td><td>review the next / previous object or part (highest entropy first)</td></tr>"
+         "<tr><td><b>Y</b> / <b>Shift+Y</b></td><td>accept the reviewed item / all suggested objects</td></tr>"
          "<tr><td><b>Ctrl+S</b></td><td>save labels</td></tr>"
          "<tr><td><b>Ctrl+N</b></td><td>next view: capture one more view, then pause</td></tr>"
          "<tr><td><b>Ctrl+Return</b> / <b>Ctrl+K</b></td><td>execute / skip the previewed move</td></tr>"

@@ -1,5 +1,7 @@
 #include "widgets/scan_session.h"
 
+#include "engine/annotation/run_labels.h"
+
 #include "widgets/pipeline_settings.h"
 
 #include "engine/core/error.h"
@@ -459,6 +461,19 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       return scalarColor(part < entropy.size() ? entropy[part] / outcome.entropyMax : 0.0);
     });
     outcome.apples = seg.apples;
+    {
+      std::vector<int> partApple(r.parts.parts.size(), -1);
+      for (std::size_t a = 0; a < seg.apples.size(); ++a) {
+        for (const std::uint32_t part : seg.apples[a].partIds) {
+          if (part < partApple.size()) {
+            partApple[part] = seg.apples[a].id;
+          }
+        }
+      }
+      const std::vector<float> partEntropy(entropy.begin(), entropy.end());
+      outcome.preLabels = annotation::labelsFromParts(pointPart, partApple, partEntropy, core::ClassTable::standard());
+      outcome.pointPart = pointPart;
+    }
     outcome.overlay = viewsOverlay(cameras, {});
     for (const auto& surface : seg.surfaces) {
       SceneOverlay::Mesh mesh;

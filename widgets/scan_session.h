@@ -4,6 +4,7 @@
 
 #include "engine/core/image.h"
 #include "engine/core/point_cloud.h"
+#include "engine/core/point_labels.h"
 #include "engine/devices/arm_controller.h"
 #include "engine/robot/sawyer.h"
 #include "engine/segmentation/segmentation.h"
@@ -84,6 +85,8 @@ struct ScanOutcome {
   std::shared_ptr<const core::PointCloud> entropy;  ///< coloured by part entropy (see entropyRange)
   double entropyMax = 1.0;                          ///< bits at the top of the entropy colour scale
   std::vector<segmentation::AppleEstimate> apples;
+  core::PointLabels preLabels;           ///< the point estimate per map point (apple instances = apples' order + 1, entropy)
+  std::vector<std::int32_t> pointPart;   ///< each map point's supervoxel, −1 none
   SceneOverlay overlay;         ///< frustums, the arm, and each apple's surface coloured by its uncertainty
   double surfaceStdMax = 0.02;  ///< m at the top of the surfaces' colour scale
   double seconds = 0.0;

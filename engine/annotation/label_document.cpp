@@ -14,25 +14,32 @@ LabelDocument::LabelDocument(core::PointLabels labels, std::size_t maxHistoryPoi
 
 std::size_t LabelDocument::apply(const std::vector<std::uint32_t>& points, const LabelChange& change,
                                  std::string description) {
+  return applyEach({{points, change}}, std::move(description));
+}
+
+std::size_t LabelDocument::applyEach(const std::vector<std::pair<std::vector<std::uint32_t>, LabelChange>>& changes,
+                                     std::string description) {
   Edit edit;
   edit.description = std::move(description);
   const std::size_t n = labels_.size();
-  for (const std::uint32_t p : points) {
-    if (p >= n) {
-      continue;
+  for (const auto& [points, change] : changes) {
+    for (const std::uint32_t p : points) {
+      if (p >= n) {
+        continue;
+      }
+      const std::uint16_t c = change.classId.value_or(labels_.classes[p]);
+      const std::uint16_t i = change.instance.value_or(labels_.instances[p]);
+      if (c == labels_.classes[p] && i == labels_.instances[p]) {
+        continue;
+      }
+      edit.points.push_back(p);
+      edit.oldClass.push_back(labels_.classes[p]);
+      edit.oldInstance.push_back(labels_.instances[p]);
+      edit.newClass.push_back(c);
+      edit.newInstance.push_back(i);
+      labels_.classes[p] = c;  // a point listed twice is recorded twice; undo replays in reverse, so that is exact
+      labels_.instances[p] = i;
     }
-    const std::uint16_t c = change.classId.value_or(labels_.classes[p]);
-    const std::uint16_t i = change.instance.value_or(labels_.instances[p]);
-    if (c == labels_.classes[p] && i == labels_.instances[p]) {
-      continue;
-    }
-    edit.points.push_back(p);
-    edit.oldClass.push_back(labels_.classes[p]);
-    edit.oldInstance.push_back(labels_.instances[p]);
-    edit.newClass.push_back(c);
-    edit.newInstance.push_back(i);
-    labels_.classes[p] = c;  // a point listed twice is recorded once: its second visit changes nothing
-    labels_.instances[p] = i;
   }
   const std::size_t changed = edit.points.size();
   if (changed > 0) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pomeseg::annotation {
@@ -31,6 +32,10 @@ class LabelDocument {
   /// Sets `change` on `points` (indices; out-of-range ones are ignored) as one undoable edit
   /// named `description`. Returns the number of points whose labels changed (0: no edit recorded).
   std::size_t apply(const std::vector<std::uint32_t>& points, const LabelChange& change, std::string description);
+  /// Several changes (each on its points, in order) as ONE undoable edit. Returns the number of
+  /// point changes recorded.
+  std::size_t applyEach(const std::vector<std::pair<std::vector<std::uint32_t>, LabelChange>>& changes,
+                        std::string description);
   /// Gives every point of instance `from` the instance `into` (and `into`'s class) as one edit.
   std::size_t mergeInstances(std::uint16_t from, std::uint16_t into);
   /// The smallest instance id not in use (1 when none is).

@@ -1,5 +1,5 @@
 pomeseg_add_test(widgets_tests GUI
-  SOURCES point_cloud_view_test.cpp point_cloud_view_interaction_test.cpp main_window_test.cpp scan_supervisor_test.cpp annotation_test.cpp view_defaults_test.cpp
+  SOURCES point_cloud_view_test.cpp point_cloud_view_interaction_test.cpp main_window_test.cpp scan_supervisor_test.cpp annotation_test.cpp annotation_review_test.cpp view_defaults_test.cpp
           view_test_helpers.cpp
   LIBS pomeseg::io)
 # The same view tests at a device pixel ratio of 2 (HiDPI).

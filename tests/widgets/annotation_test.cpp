@@ -1,6 +1,7 @@
 // Annotation in the main window: a brush stroke with the mouse labels the points under it (and
 // only the visible ones), colours them, is one undoable edit; box and erase; labels save and
 // load back; a bad import changes nothing.
+#include "tests/widgets/annotation_fixture.h"
 #include "widgets/annotation_supervisor.h"
 
 #include "engine/io/label_files.h"
@@ -24,58 +25,6 @@ namespace {
 
 using widgets::AnnotationSupervisor;
 using widgets::MainWindow;
-
-/// A dense grey wall (z up, facing the default camera along +x) of n x n points.
-std::shared_ptr<core::PointCloud> wall(int n) {
-  auto c = std::make_shared<core::PointCloud>();
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      c->points.emplace_back(1.0F, -0.5F + static_cast<float>(i) / (n - 1), -0.5F + static_cast<float>(j) / (n - 1));
-      c->colors.push_back({120, 120, 120});
-    }
-  }
-  c->width = static_cast<std::uint32_t>(c->size());
-  return c;
-}
-
-class AnnotationTest : public WindowTest {
- protected:
-  void SetUp() override {
-    WindowTest::SetUp();
-    window = std::make_unique<MainWindow>();
-    window->resize(1100, 800);
-    window->show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
-    cloud = wall(200);
-    window->view()->setCloud(cloud);
-    (void)window->view()->renderImage();
-    annotation = window->annotation();
-    ASSERT_NE(annotation, nullptr);
-    ASSERT_TRUE(annotation->begin());
-  }
-  void TearDown() override {
-    window.reset();
-    WindowTest::TearDown();
-  }
-  /// Drags the left button over the view through `points` (widget coordinates).
-  void drag(const std::vector<QPoint>& points, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-    QWidget* v = window->view();
-    QTest::mousePress(v, Qt::LeftButton, modifiers, points.front());
-    for (std::size_t i = 1; i < points.size(); ++i) {
-      QMouseEvent move(QEvent::MouseMove, QPointF(points[i]), v->mapToGlobal(QPointF(points[i])), Qt::NoButton,
-                       Qt::LeftButton, modifiers);
-      QApplication::sendEvent(v, &move);
-    }
-    QTest::mouseRelease(v, Qt::LeftButton, modifiers, points.back());
-  }
-  [[nodiscard]] std::size_t labelled(std::uint16_t cls) const {
-    const auto& c = annotation->document().labels().classes;
-    return static_cast<std::size_t>(std::count(c.begin(), c.end(), cls));
-  }
-  std::unique_ptr<MainWindow> window;
-  std::shared_ptr<core::PointCloud> cloud;
-  AnnotationSupervisor* annotation = nullptr;
-};
 
 TEST_F(AnnotationTest, ABrushStrokeLabelsWhatItCoversAsOneUndoableEdit) {
   const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);

@@ -150,7 +150,8 @@ TEST_F(MainWindowTest, HasTheCloudAndLogDocksAndTheMenus) {
   for (QAction* a : window.menuBar()->actions()) {
     menus << a->text().remove(QLatin1Char('&'));
   }
-  EXPECT_EQ(menus, (QStringList{QStringLiteral("File"), QStringLiteral("Edit"), QStringLiteral("View"), QStringLiteral("Help")}));
+  EXPECT_EQ(menus, (QStringList{QStringLiteral("File"), QStringLiteral("Edit"), QStringLiteral("View"), QStringLiteral("Label"),
+                                 QStringLiteral("Help")}));
 }
 
 TEST_F(MainWindowTest, SavesScreenshots) {

@@ -5,6 +5,7 @@
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
+#include "widgets/annotation_supervisor.h"
 #include "widgets/main_window.h"
 #include "widgets/pipeline_settings.h"
 #include "widgets/point_cloud_view.h"
@@ -96,6 +97,15 @@ TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNe
   EXPECT_GT(scan->planners()->table()->rowCount(), 2);
   ASSERT_FALSE(armPoses.empty());
   EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 8U);
+  // The segmentation's point estimate becomes the annotation's suggestions: one review item per
+  // apple found, and accepting one labels its points.
+  widgets::AnnotationSupervisor* annotation = window.annotation();
+  ASSERT_TRUE(annotation->hasSuggestions());
+  ASSERT_TRUE(annotation->begin());
+  EXPECT_EQ(annotation->reviewItems().size(), scan->outcome().apples.size());
+  ASSERT_FALSE(scan->outcome().apples.empty());
+  ASSERT_TRUE(annotation->reviewNext());
+  EXPECT_EQ(annotation->acceptReviewItem(), annotation->reviewItems().front().points.size());
 }
 
 TEST_F(ScanSupervisorTest, NextViewCapturesOneViewAtATimeAndStopEndsIt) {
