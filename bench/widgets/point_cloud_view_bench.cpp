@@ -135,10 +135,70 @@ void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
   state.counters["labelled"] = static_cast<double>(annotation.document().size());
 }
 
+/// The click tools and view filters on 1M points, as the operator sees them (the frame
+/// included): 0 region fill (the 667k-point shell: the largest region there is), 1 supervoxel
+/// fill (parts from the cloud's "part" field), 2 toggling "hide labelled", 3 one review step
+/// (highlight + framing of a suggested object).
+void BM_AnnotationTools1M(benchmark::State& state) {
+  QMainWindow window;
+  auto* view = new PointCloudView(&window);
+  window.setCentralWidget(view);
+  view->setFixedSize(800, 600);
+  window.show();
+  QApplication::processEvents();
+  auto cloud = std::make_shared<PointCloud>(*scanLikeCloud(1'000'000));
+  std::vector<std::int32_t> parts(cloud->size());
+  for (std::size_t i = 0; i < cloud->size(); ++i) {  // 5 cm cells: a few hundred points per part
+    const Eigen::Vector3f& p = cloud->points[i];
+    parts[i] = static_cast<std::int32_t>(std::floor((p.x() + 1.0F) / 0.05F) + 40 * std::floor((p.y() + 1.0F) / 0.05F) +
+                                         1600 * std::floor((p.z() + 1.0F) / 0.05F));
+  }
+  cloud->fields.push_back({"part", std::vector<float>(parts.begin(), parts.end())});
+  view->setCloud(cloud);
+  (void)view->renderImage();
+  pomeseg::widgets::AnnotationSupervisor annotation(&window, view, nullptr, nullptr);
+  (void)annotation.begin();
+  const int mode = static_cast<int>(state.range(0));
+  using Tool = pomeseg::widgets::AnnotationSupervisor::Tool;
+  annotation.setTool(mode == 0 ? Tool::RegionFill : Tool::SupervoxelFill);
+  const QPointF centre(400.0 * view->devicePixelRatioF(), 300.0 * view->devicePixelRatioF());
+  pomeseg::core::PointLabels suggestions = pomeseg::core::PointLabels::unlabelled(cloud->size());
+  suggestions.entropy.assign(cloud->size(), 0.0F);
+  for (std::size_t i = 0; i < cloud->size(); ++i) {  // 40 suggested objects around the shell
+    if (i % 3 != 0) {
+      suggestions.classes[i] = 1;
+      suggestions.instances[i] = static_cast<std::uint16_t>(1 + (i / 3) % 40);
+      suggestions.entropy[i] = static_cast<float>((i / 3) % 40) / 40.0F;
+    }
+  }
+  if (mode == 3) {
+    (void)annotation.setSuggestions(suggestions, parts, QStringLiteral("bench"));
+  } else {
+    (void)annotation.fillAt(centre);  // builds the kd-tree / reads the parts once
+  }
+  std::size_t changed = 0;
+  bool hide = true;
+  for (auto _ : state) {
+    if (mode <= 1) {
+      changed = annotation.fillAt(centre);
+    } else if (mode == 2) {
+      annotation.setVisibility(hide ? pomeseg::widgets::AnnotationSupervisor::Visibility::HideLabelled
+                                    : pomeseg::widgets::AnnotationSupervisor::Visibility::All);
+      hide = !hide;
+    } else if (!annotation.reviewNext()) {
+      (void)annotation.reviewPrevious();
+    }
+    view->repaint();
+  }
+  state.counters["changed"] = static_cast<double>(changed);
+  state.counters["shown"] = static_cast<double>(view->shownPoints());
+}
+
 BENCHMARK(BM_FrameFullDetail)->Arg(0)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FrameWhileMoving)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UpdateCloudAndFrame)->Arg(100'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_AnnotationStrokeUpdate1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
+BENCHMARK(BM_AnnotationTools1M)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(6);
 BENCHMARK(BM_SetCloud)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
