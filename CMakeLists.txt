@@ -10,6 +10,7 @@ project(pomeseg
 option(POMESEG_BUILD_GUI "Build the Qt6 GUI and widgets" ON)
 option(POMESEG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(POMESEG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(POMESEG_WITH_ROS "Build the ROS 1 parts (Sawyer through the Intera SDK, RealSense topics and .bag files)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(PomesegCompilerSettings)

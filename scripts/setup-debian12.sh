@@ -22,6 +22,11 @@ packages=(
   xvfb xauth libgl1-mesa-dri mesa-utils
   # packaging
   dpkg-dev file
+  # ROS 1 (the Sawyer's Intera interface, RealSense topics and .bag recordings; CMake option
+  # POMESEG_WITH_ROS): roscore, roscpp, actionlib, the message packages, rosbag storage, and the
+  # message generators (control_msgs is generated at build time)
+  ros-core-dev libroscpp-dev libactionlib-dev libactionlib-msgs-dev libsensor-msgs-dev libtrajectory-msgs-dev
+  librosbag-storage-dev pluginlib-dev ros-message-generation
 )
 
 missing=()

@@ -1,6 +1,9 @@
 // pomeseg-armd: the arm controller server — the paper's TCP front end in front of the (simulated) Sawyer.
 #include "engine/core/error.h"
 #include "engine/devices/arm_backend.h"
+#if defined(POMESEG_HAVE_ROS)
+#include "engine/rosbridge/ros_arm_backend.h"
+#endif
 #include "engine/devices/armd_protocol.h"
 #include "engine/devices/armd_server.h"
 #include "engine/devices/motion_service.h"
@@ -50,9 +53,23 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen, "HOST:PORT to listen on (port 0: any free port, printed at start)")
       ->capture_default_str();
   app.add_option("--token-file", tokenFile, "Require this shared secret (the file's first line) in every request");
-  app.add_option("--backend", backend, "The arm: simulated (the simulated Sawyer)")
+#if defined(POMESEG_HAVE_ROS)
+  const std::vector<std::string> backends{"simulated", "ros"};
+#else
+  const std::vector<std::string> backends{"simulated"};
+#endif
+  app.add_option("--backend", backend,
+                 "The arm: simulated (the simulated Sawyer), ros (a Sawyer through the Intera SDK: ROS_MASTER_URI)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"simulated"}));
+      ->check(CLI::IsMember(backends));
+  std::string rosJointStates = "/robot/joint_states";
+  std::string rosAction = "/robot/limb/right/follow_joint_trajectory";
+  double rosTimeout = 5.0;
+  app.add_option("--ros-joint-states", rosJointStates, "ros backend: the joint state topic")->capture_default_str();
+  app.add_option("--ros-action", rosAction, "ros backend: the FollowJointTrajectory action")->capture_default_str();
+  app.add_option("--ros-timeout", rosTimeout, "ros backend: seconds to wait for the master, joint states and the action")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 600.0));
   app.add_option("--preset", preset,
                  "Simulated backend: the scene whose trellis (posts, wires), floor and wall are obstacles")
       ->capture_default_str();
@@ -96,10 +113,19 @@ int main(int argc, char** argv) {
     }
     const sim::SceneSpec spec = sim::loadPreset(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
     const sim::Scene scene = sim::generateScene(spec, seed);
-    auto arm = std::make_shared<sim::SimulatedArm>();
-    auto controller =
-        std::make_shared<devices::MotionService>(std::make_shared<devices::SimulatedArmBackend>(arm, realTime),
-                                                 sim::planningSceneOf(scene, {.trueCanopy = false}));
+    std::shared_ptr<devices::ArmBackend> arm;
+    if (backend == "ros") {
+#if defined(POMESEG_HAVE_ROS)
+      rosbridge::RosArmOptions ros;
+      ros.jointStatesTopic = rosJointStates;
+      ros.actionName = rosAction;
+      ros.connectTimeout = rosTimeout;
+      arm = std::make_shared<rosbridge::RosArmBackend>(ros);
+#endif
+    } else {
+      arm = std::make_shared<devices::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>(), realTime);
+    }
+    auto controller = std::make_shared<devices::MotionService>(arm, sim::planningSceneOf(scene, {.trueCanopy = false}));
     devices::ArmdServer server(controller, options);
     if (!quiet) {
       server.setLog([](const std::string& line) { std::cerr << "pomeseg-armd: " << line << '\n'; });

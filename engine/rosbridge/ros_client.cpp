@@ -1,0 +1,310 @@
+// Compiled as C++17: ROS 1's generated message headers use std::allocator<void>::rebind.
+#include "engine/rosbridge/ros_client.h"
+
+#include <actionlib/client/simple_action_client.h>
+#include <actionlib/server/simple_action_server.h>
+#include <control_msgs/FollowJointTrajectoryAction.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+namespace pomeseg::rosbridge {
+namespace {
+
+using Action = control_msgs::FollowJointTrajectoryAction;
+using Result = control_msgs::FollowJointTrajectoryResult;
+using Clock = std::chrono::steady_clock;
+
+std::mutex& initMutex() {
+  static std::mutex m;
+  return m;
+}
+
+trajectory_msgs::JointTrajectory toMessage(const TrajectoryData& t) {
+  trajectory_msgs::JointTrajectory m;
+  m.header.stamp = ros::Time(0);
+  m.joint_names = t.jointNames;
+  for (const auto& p : t.points) {
+    trajectory_msgs::JointTrajectoryPoint point;
+    point.positions = p.positions;
+    point.velocities = p.velocities;
+    point.accelerations = p.accelerations;
+    point.time_from_start = ros::Duration(p.time);
+    m.points.push_back(point);
+  }
+  return m;
+}
+
+TrajectoryData fromMessage(const trajectory_msgs::JointTrajectory& m) {
+  TrajectoryData t;
+  t.jointNames = m.joint_names;
+  for (const auto& p : m.points) {
+    t.points.push_back({p.positions, p.velocities, p.accelerations, p.time_from_start.toSec()});
+  }
+  return t;
+}
+
+}  // namespace
+
+std::string errorCodeName(int code) {
+  switch (code) {
+    case Result::SUCCESSFUL:
+      return "SUCCESSFUL";
+    case Result::INVALID_GOAL:
+      return "INVALID_GOAL";
+    case Result::INVALID_JOINTS:
+      return "INVALID_JOINTS";
+    case Result::OLD_HEADER_TIMESTAMP:
+      return "OLD_HEADER_TIMESTAMP";
+    case Result::PATH_TOLERANCE_VIOLATED:
+      return "PATH_TOLERANCE_VIOLATED";
+    case Result::GOAL_TOLERANCE_VIOLATED:
+      return "GOAL_TOLERANCE_VIOLATED";
+    default:
+      return "error " + std::to_string(code);
+  }
+}
+
+std::string masterUri() {
+  const char* env = std::getenv("ROS_MASTER_URI");
+  return ros::isInitialized() ? ros::master::getURI() : (env != nullptr ? env : "http://localhost:11311");
+}
+
+bool masterReachable() { return ros::isInitialized() && ros::master::check(); }
+
+void connectToRos(const std::string& nodeName, double timeoutSeconds) {
+  const std::lock_guard<std::mutex> lock(initMutex());
+  if (!ros::isInitialized()) {
+    ros::M_string remappings;
+    ros::init(remappings, nodeName, ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
+    ros::master::setRetryTimeout(ros::WallDuration(0.5));
+  }
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeoutSeconds);
+  while (!ros::master::check()) {
+    if (Clock::now() >= deadline) {
+      throw RosError("ROS master " + ros::master::getURI() + " does not answer within " + std::to_string(timeoutSeconds) +
+                     " s (is roscore running? check ROS_MASTER_URI and ROS_IP)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  static std::unique_ptr<ros::AsyncSpinner> spinner;
+  if (!spinner) {
+    ros::start();
+    spinner = std::make_unique<ros::AsyncSpinner>(2);
+    spinner->start();
+  }
+}
+
+struct TrajectoryClient::Impl {
+  std::vector<std::string> joints;
+  std::unique_ptr<ros::NodeHandle> node;
+  ros::Subscriber subscriber;
+  std::unique_ptr<actionlib::SimpleActionClient<Action>> client;
+  mutable std::mutex mutex;
+  std::vector<double> positions;
+  Clock::time_point stamp;
+
+  void onState(const sensor_msgs::JointState::ConstPtr& m) {
+    std::vector<double> q(joints.size());
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      bool found = false;
+      for (std::size_t k = 0; k < m->name.size() && k < m->position.size(); ++k) {
+        if (m->name[k] == joints[j]) {
+          q[j] = m->position[k];
+          found = std::isfinite(q[j]);
+          break;
+        }
+      }
+      if (!found) {
+        return;  // another arm's or the head's state, or incomplete
+      }
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    positions = std::move(q);
+    stamp = Clock::now();
+  }
+};
+
+TrajectoryClient::TrajectoryClient(const std::string& jointStatesTopic, const std::string& actionName,
+                                   std::vector<std::string> joints, double timeoutSeconds)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->joints = std::move(joints);
+  impl_->node = std::make_unique<ros::NodeHandle>();
+  Impl* impl = impl_.get();
+  impl_->subscriber = impl_->node->subscribe<sensor_msgs::JointState>(
+      jointStatesTopic, 10, [impl](const sensor_msgs::JointState::ConstPtr& m) { impl->onState(m); });
+  impl_->client = std::make_unique<actionlib::SimpleActionClient<Action>>(*impl_->node, actionName, false);
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeoutSeconds);
+  for (;;) {
+    std::vector<double> q;
+    double age = 0.0;
+    const bool haveJoints = latestJoints(q, age);
+    const bool haveServer = impl_->client->isServerConnected();
+    if (haveJoints && haveServer) {
+      return;
+    }
+    if (Clock::now() >= deadline) {
+      if (!haveJoints) {
+        throw RosError(jointStatesTopic + ": no joint state with the arm's joints within " +
+                       std::to_string(timeoutSeconds) + " s (is the robot on and enabled?)");
+      }
+      throw RosError(actionName + ": no FollowJointTrajectory action server within " + std::to_string(timeoutSeconds) +
+                     " s (start intera_interface's joint_trajectory_action_server.py)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+TrajectoryClient::~TrajectoryClient() {
+  if (impl_->client) {
+    const auto state = impl_->client->getState();
+    if (state == actionlib::SimpleClientGoalState::ACTIVE || state == actionlib::SimpleClientGoalState::PENDING) {
+      impl_->client->cancelGoal();
+    }
+  }
+  impl_->subscriber.shutdown();
+}
+
+bool TrajectoryClient::latestJoints(std::vector<double>& positions, double& ageSeconds) const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (impl_->positions.empty()) {
+    return false;
+  }
+  positions = impl_->positions;
+  ageSeconds = std::chrono::duration<double>(Clock::now() - impl_->stamp).count();
+  return true;
+}
+
+bool TrajectoryClient::serverConnected() const { return impl_->client->isServerConnected(); }
+
+GoalOutcome TrajectoryClient::follow(const TrajectoryData& trajectory, double timeoutSeconds,
+                                     const std::function<bool()>& stopRequested) {
+  control_msgs::FollowJointTrajectoryGoal goal;
+  goal.trajectory = toMessage(trajectory);
+  GoalOutcome outcome;
+  std::size_t feedbacks = 0;
+  std::mutex feedbackMutex;
+  impl_->client->sendGoal(goal, actionlib::SimpleActionClient<Action>::SimpleDoneCallback(),
+                          actionlib::SimpleActionClient<Action>::SimpleActiveCallback(),
+                          [&](const control_msgs::FollowJointTrajectoryFeedbackConstPtr&) {
+                            const std::lock_guard<std::mutex> lock(feedbackMutex);
+                            ++feedbacks;
+                          });
+  const auto started = Clock::now();
+  bool cancelled = false;
+  while (!impl_->client->waitForResult(ros::Duration(0.02))) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
+    if (!cancelled && stopRequested && stopRequested()) {
+      impl_->client->cancelGoal();
+      cancelled = true;
+    }
+    if (elapsed > timeoutSeconds + (cancelled ? 2.0 : 0.0)) {
+      impl_->client->cancelGoal();
+      impl_->client->stopTrackingGoal();
+      outcome.state = GoalOutcome::State::TimedOut;
+      outcome.text = "no result within " + std::to_string(timeoutSeconds) + " s (the goal was cancelled)";
+      const std::lock_guard<std::mutex> lock(feedbackMutex);
+      outcome.feedbacks = feedbacks;
+      return outcome;
+    }
+  }
+  const auto state = impl_->client->getState();
+  const auto result = impl_->client->getResult();
+  outcome.errorCode = result ? result->error_code : 0;
+  outcome.errorName = errorCodeName(outcome.errorCode);
+  outcome.text = result && !result->error_string.empty() ? result->error_string : state.getText();
+  using S = actionlib::SimpleClientGoalState;
+  switch (state.state_) {
+    case S::SUCCEEDED:
+      outcome.state = GoalOutcome::State::Succeeded;
+      break;
+    case S::PREEMPTED:
+    case S::RECALLED:
+      outcome.state = GoalOutcome::State::Preempted;
+      break;
+    case S::REJECTED:
+      outcome.state = GoalOutcome::State::Rejected;
+      break;
+    case S::ABORTED:
+      outcome.state = GoalOutcome::State::Aborted;
+      break;
+    default:
+      outcome.state = GoalOutcome::State::Lost;
+      break;
+  }
+  const std::lock_guard<std::mutex> lock(feedbackMutex);
+  outcome.feedbacks = feedbacks;
+  return outcome;
+}
+
+struct TrajectoryServer::Impl {
+  std::vector<std::string> joints;
+  std::unique_ptr<ros::NodeHandle> node;
+  ros::Publisher publisher;
+  std::unique_ptr<actionlib::SimpleActionServer<Action>> server;
+  Execute execute;
+  std::mutex publishMutex;
+
+  void onGoal(const control_msgs::FollowJointTrajectoryGoalConstPtr& goal) {
+    const TrajectoryData data = fromMessage(goal->trajectory);
+    const auto preempted = [this] { return server->isPreemptRequested() || !ros::ok(); };
+    const auto feedback = [this, &data](const std::vector<double>& actual) {
+      control_msgs::FollowJointTrajectoryFeedback f;
+      f.header.stamp = ros::Time::now();
+      f.joint_names = joints;
+      f.actual.positions = actual;
+      server->publishFeedback(f);
+    };
+    const GoalOutcome outcome = execute(data, preempted, feedback);
+    Result result;
+    result.error_code = outcome.errorCode;
+    result.error_string = outcome.text;
+    switch (outcome.state) {
+      case GoalOutcome::State::Succeeded:
+        server->setSucceeded(result);
+        break;
+      case GoalOutcome::State::Preempted:
+        server->setPreempted(result, outcome.text);
+        break;
+      default:
+        server->setAborted(result, outcome.text);
+        break;
+    }
+  }
+};
+
+TrajectoryServer::TrajectoryServer(const std::string& jointStatesTopic, const std::string& actionName,
+                                   std::vector<std::string> joints, Execute execute)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->joints = std::move(joints);
+  impl_->execute = std::move(execute);
+  impl_->node = std::make_unique<ros::NodeHandle>();
+  impl_->publisher = impl_->node->advertise<sensor_msgs::JointState>(jointStatesTopic, 10);
+  Impl* impl = impl_.get();
+  impl_->server = std::make_unique<actionlib::SimpleActionServer<Action>>(
+      *impl_->node, actionName, [impl](const control_msgs::FollowJointTrajectoryGoalConstPtr& g) { impl->onGoal(g); },
+      false);
+  impl_->server->start();
+}
+
+TrajectoryServer::~TrajectoryServer() {
+  impl_->server->shutdown();
+  impl_->publisher.shutdown();
+}
+
+void TrajectoryServer::publishJointStates(const std::vector<double>& positions, const std::vector<double>& velocities) {
+  sensor_msgs::JointState m;
+  m.header.stamp = ros::Time::now();
+  m.name = impl_->joints;
+  m.position = positions;
+  m.velocity = velocities;
+  const std::lock_guard<std::mutex> lock(impl_->publishMutex);
+  impl_->publisher.publish(m);
+}
+
+}  // namespace pomeseg::rosbridge

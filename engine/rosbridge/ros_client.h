@@ -1,0 +1,94 @@
+/// @brief ROS 1 client and server for joint trajectories, behind plain C++17 types (ROS 1's generated messages do not compile as C++20).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pomeseg::rosbridge {
+
+/// Thrown for a missing master, topic or action server, with what is missing in the text.
+class RosError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TrajectoryPointData {
+  std::vector<double> positions;
+  std::vector<double> velocities;     ///< empty: unknown
+  std::vector<double> accelerations;  ///< empty: unknown
+  double time = 0.0;                  ///< s from the start (time_from_start)
+};
+
+struct TrajectoryData {
+  std::vector<std::string> jointNames;
+  std::vector<TrajectoryPointData> points;
+};
+
+/// How a FollowJointTrajectory goal ended.
+struct GoalOutcome {
+  enum class State { Succeeded, Preempted, Rejected, Aborted, Lost, TimedOut };
+  State state = State::Lost;
+  int errorCode = 0;       ///< control_msgs error_code (0 SUCCESSFUL, −1 INVALID_GOAL, …, −5 GOAL_TOLERANCE_VIOLATED)
+  std::string errorName;   ///< "PATH_TOLERANCE_VIOLATED", …
+  std::string text;        ///< the controller's error_string or status text
+  std::size_t feedbacks = 0;
+};
+
+/// The name of a control_msgs error code ("PATH_TOLERANCE_VIOLATED"), or "error <n>".
+[[nodiscard]] std::string errorCodeName(int code);
+
+/// Initialises roscpp for this process once (the first call names the node) and spins on two
+/// background threads; throws RosError naming the master (ROS_MASTER_URI) when it does not
+/// answer within `timeoutSeconds`. Safe from any thread.
+void connectToRos(const std::string& nodeName, double timeoutSeconds);
+[[nodiscard]] std::string masterUri();
+[[nodiscard]] bool masterReachable();
+
+/// Subscribes to joint states and talks to a FollowJointTrajectory action server.
+/// Threading: latestJoints() from any thread; follow() from one thread at a time.
+class TrajectoryClient {
+ public:
+  /// Waits (up to `timeoutSeconds`) for a joint state carrying every name of `joints` and for the
+  /// action server; throws RosError naming the topic or action otherwise.
+  TrajectoryClient(const std::string& jointStatesTopic, const std::string& actionName, std::vector<std::string> joints,
+                   double timeoutSeconds);
+  ~TrajectoryClient();
+  TrajectoryClient(const TrajectoryClient&) = delete;
+  TrajectoryClient& operator=(const TrajectoryClient&) = delete;
+
+  /// The latest positions of `joints` (in that order) and their age in seconds; false when none came.
+  bool latestJoints(std::vector<double>& positions, double& ageSeconds) const;
+  [[nodiscard]] bool serverConnected() const;
+  /// Sends the goal (header stamp 0: now) and waits for its end; `stopRequested` is polled every
+  /// 20 ms and cancels the goal; after `timeoutSeconds` the goal is cancelled and TimedOut.
+  GoalOutcome follow(const TrajectoryData& trajectory, double timeoutSeconds, const std::function<bool()>& stopRequested);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A FollowJointTrajectory action server and a joint state publisher (a simulated arm behind
+/// ROS). `execute` runs on the server's thread for each goal: it gets the goal, a function that
+/// says whether a cancel arrived, and one to publish feedback (actual positions).
+/// Threading: publishJointStates() from any thread.
+class TrajectoryServer {
+ public:
+  using Execute = std::function<GoalOutcome(const TrajectoryData& goal, const std::function<bool()>& preempted,
+                                            const std::function<void(const std::vector<double>&)>& feedback)>;
+  TrajectoryServer(const std::string& jointStatesTopic, const std::string& actionName, std::vector<std::string> joints,
+                   Execute execute);
+  ~TrajectoryServer();
+  TrajectoryServer(const TrajectoryServer&) = delete;
+  TrajectoryServer& operator=(const TrajectoryServer&) = delete;
+  void publishJointStates(const std::vector<double>& positions, const std::vector<double>& velocities);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pomeseg::rosbridge

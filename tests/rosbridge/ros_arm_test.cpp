@@ -1,0 +1,186 @@
+// The Sawyer through ROS 1 on loopback: a real roscore on a free port, the simulated Sawyer
+// behind the Intera interface (pomeseg-sim-sawyer-ros), pomeseg-armd's ros backend and the
+// in-process RosArmBackend — a full scan, follow / stop (cancel) / rejection, and bad conditions
+// that must end with a clear message within a timeout. The generated control_msgs match the
+// upstream MD5 sums.
+#include "engine/core/error.h"
+#include "engine/robot/joint_trajectory.h"
+#include "engine/rosbridge/ros_arm_backend.h"
+#include "engine/rosbridge/ros_client.h"
+#include "tests/support/background_process.h"
+#include "tests/support/run_process.h"
+#include "tests/support/test_paths.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <thread>
+
+namespace pomeseg::test {
+namespace {
+
+int freePort() {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  (void)::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  (void)::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
+  const int port = ntohs(a.sin_port);
+  ::close(s);
+  return port;
+}
+
+/// roscore on a free loopback port for this test process (ROS_MASTER_URI, ROS_IP, ROS_HOME
+/// set for it and its children); stopped (SIGINT: it takes rosmaster down) at the end.
+class RosTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    port = freePort();
+    uri = "http://127.0.0.1:" + std::to_string(port);
+    ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
+    ::setenv("ROS_IP", "127.0.0.1", 1);
+    ::setenv("ROS_HOME", home.path().c_str(), 1);
+    master = std::make_unique<BackgroundProcess>("/usr/bin/roscore", std::vector<std::string>{"-p", std::to_string(port)});
+  }
+  void TearDown() override {
+    sim.reset();
+    if (master) {
+      (void)master->kill(SIGINT);
+    }
+  }
+  /// Starts the simulated Sawyer and waits until it serves.
+  void startSimulatedSawyer(double realTime = 5.0) {
+    sim = std::make_unique<BackgroundProcess>(
+        program("pomeseg-sim-sawyer-ros"), std::vector<std::string>{"--real-time", std::to_string(realTime), "--timeout", "30"});
+    const auto line = sim->readLine(std::chrono::seconds(40));
+    ASSERT_TRUE(line.has_value()) << "pomeseg-sim-sawyer-ros did not start";
+    ASSERT_NE(line->find("serving"), std::string::npos) << *line;
+  }
+  TempDir home;
+  int port = 0;
+  std::string uri;
+  std::unique_ptr<BackgroundProcess> master;
+  std::unique_ptr<BackgroundProcess> sim;
+};
+
+TEST(RosMessages, TheGeneratedFollowJointTrajectoryMatchesControlMsgsChecksums) {
+  // The MD5 sums of control_msgs 1.5 (what a real Sawyer's action server checks).
+  const std::vector<std::pair<std::string, std::string>> expected{
+      {"FollowJointTrajectoryAction", "bc4f9b743838566551c0390c65f1a248"},
+      {"FollowJointTrajectoryGoal", "69636787b6ecbde4d61d711979bc7ecb"},
+      {"FollowJointTrajectoryActionGoal", "cff5c1d533bf2f82dd0138d57f4304bb"},
+      {"FollowJointTrajectoryResult", "493383b18409bfb604b4e26c676401d2"},
+      {"FollowJointTrajectoryActionResult", "c4fb3b000dc9da4fd99699380efcc5d9"},
+      {"FollowJointTrajectoryFeedback", "10817c60c2486ef6b33e97dcd87f4474"},
+      {"FollowJointTrajectoryActionFeedback", "d8920dc4eae9fc107e00999cce4be641"}};
+  for (const auto& [name, md5] : expected) {
+    const std::string header = readFile(std::filesystem::path(POMESEG_ROS_GENERATED_DIR) / "control_msgs" / (name + ".h"));
+    EXPECT_NE(header.find("return \"" + md5 + "\";"), std::string::npos) << name;
+  }
+}
+
+TEST_F(RosTest, AFullScanRunsThroughArmdsRosBackend) {
+  startSimulatedSawyer();
+  BackgroundProcess armd(program("pomeseg-armd"), {"--backend", "ros", "--listen", "127.0.0.1:0", "--quiet"});
+  const auto line = armd.readLine(std::chrono::seconds(30));
+  ASSERT_TRUE(line.has_value()) << "pomeseg-armd did not start";
+  ASSERT_NE(line->find("Sawyer through ROS (" + uri), std::string::npos) << *line;
+  const int armdPort = std::stoi(line->substr(line->find("127.0.0.1:") + 10));
+  const TempDir dir;
+  const ProcessResult scan = runProcess(program("pomeseg-cli"),
+                                        {"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30",
+                                         "--armd", "127.0.0.1:" + std::to_string(armdPort), "--out",
+                                         (dir.path() / "run").string(), "--quiet"},
+                                        std::chrono::seconds(240));
+  ASSERT_EQ(scan.exitCode, 0) << scan.err;
+  const nlohmann::json report = nlohmann::json::parse(readFile(dir.path() / "run" / "report.json"));
+  EXPECT_NE(report["input"]["arm"].get<std::string>().find("pomeseg-armd"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "run" / "apples.json"));
+}
+
+TEST_F(RosTest, TheBackendFollowsStopsAndNamesEveryRejection) {
+  startSimulatedSawyer(1.0);
+  rosbridge::RosArmOptions options;
+  options.connectTimeout = 30.0;
+  rosbridge::RosArmBackend backend(options);
+  const robot::JointVector start = backend.joints();
+  EXPECT_LT((start - *robot::SawyerModel::namedPose("neutral")).cwiseAbs().maxCoeff(), 1e-6);
+  // A short move: followed to the end.
+  robot::JointVector target = start;
+  target[0] += 0.2;
+  target[3] -= 0.15;
+  const robot::JointTrajectory move = robot::straightLineTrajectory(backend.model(), start, target, 0.5);
+  const sim::ExecutionResult done = backend.execute(move, {});
+  ASSERT_TRUE(done.ok()) << done.reason;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_LT((backend.joints() - target).cwiseAbs().maxCoeff(), 0.01);
+  // A long move stopped half way: the goal is cancelled and the arm halts short of the target.
+  robot::JointVector far = target;
+  far[0] -= 1.2;
+  std::stop_source stop;
+  sim::ExecutionResult stopped;
+  std::jthread mover([&] { stopped = backend.execute(robot::straightLineTrajectory(backend.model(), target, far, 0.3), stop.get_token()); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const auto stopAt = std::chrono::steady_clock::now();
+  stop.request_stop();
+  mover.join();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - stopAt).count(), 3.0);
+  EXPECT_EQ(stopped.code, sim::ExecutionCode::Preempted) << stopped.reason;
+  EXPECT_GT((backend.joints() - far).cwiseAbs().maxCoeff(), 0.2) << "halted before the target";
+  // Refused before sending: a first point away from the arm, a wrong joint name.
+  robot::JointTrajectory away = robot::straightLineTrajectory(backend.model(), far, target, 0.5);
+  const sim::ExecutionResult refused = backend.execute(away, {});
+  EXPECT_EQ(refused.code, sim::ExecutionCode::InvalidGoal);
+  EXPECT_NE(refused.reason.find("rad from the arm's joints"), std::string::npos) << refused.reason;
+  robot::JointTrajectory renamed = move;
+  renamed.jointNames[2] = "left_j2";
+  EXPECT_EQ(backend.execute(renamed, {}).code, sim::ExecutionCode::InvalidJoints);
+  // The controller's own rejection (sent past the local check): its code and text come back.
+  const auto& names = robot::SawyerModel::jointNames();
+  rosbridge::TrajectoryClient client("/robot/joint_states", "/robot/limb/right/follow_joint_trajectory",
+                                     std::vector<std::string>(names.begin(), names.end()), 10.0);
+  rosbridge::TrajectoryData bad;
+  bad.jointNames = std::vector<std::string>(names.begin(), names.end());
+  bad.points.push_back({std::vector<double>(7, 0.0), {}, {}, 0.0});
+  bad.points.push_back({std::vector<double>(7, 0.0), {}, {}, 1.0});
+  const rosbridge::GoalOutcome aborted = client.follow(bad, 10.0, {});
+  EXPECT_EQ(aborted.state, rosbridge::GoalOutcome::State::Aborted);
+  EXPECT_EQ(aborted.errorCode, -1) << aborted.errorName << ": " << aborted.text;
+  EXPECT_EQ(aborted.errorName, "INVALID_GOAL");
+  EXPECT_FALSE(aborted.text.empty());
+}
+
+TEST_F(RosTest, NoActionServerOrNoMasterEndsWithAClearMessageInTime) {
+  // The master is up but nothing serves the arm: armd names the joint state topic.
+  const auto started = std::chrono::steady_clock::now();
+  const ProcessResult noServer =
+      runProcess(program("pomeseg-armd"), {"--backend", "ros", "--ros-timeout", "2", "--listen", "127.0.0.1:0"},
+                 std::chrono::seconds(60));
+  EXPECT_FALSE(noServer.timedOut);
+  EXPECT_EQ(noServer.exitCode, 1);
+  EXPECT_NE(noServer.err.find("/robot/joint_states"), std::string::npos) << noServer.err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 30.0);
+  // No master at all: named, within the timeout.
+  const std::string nowhere = "http://127.0.0.1:" + std::to_string(freePort());
+  const ProcessResult noMaster =
+      runProcess(program("pomeseg-armd"), {"--backend", "ros", "--ros-timeout", "1", "--listen", "127.0.0.1:0"},
+                 std::chrono::seconds(30), {{"ROS_MASTER_URI", nowhere}});
+  EXPECT_FALSE(noMaster.timedOut);
+  EXPECT_EQ(noMaster.exitCode, 1);
+  EXPECT_NE(noMaster.err.find("ROS master " + nowhere), std::string::npos) << noMaster.err;
+  EXPECT_NE(noMaster.err.find("roscore"), std::string::npos) << noMaster.err;
+}
+
+}  // namespace
+}  // namespace pomeseg::test
