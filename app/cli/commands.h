@@ -18,6 +18,8 @@ void addSimulateCommand(CLI::App& app, CommandAction& action);
 void addScanCommands(CLI::App& app, CommandAction& action);
 /// Adds `import-rgbd --color C --depth D --intrinsics K [--pose P] --out cloud.pcd`.
 void addImportCommand(CLI::App& app, CommandAction& action);
+/// Adds `import-bag --bag X.bag --out DIR` (RealSense recordings; needs the ROS build).
+void addBagCommand(CLI::App& app, CommandAction& action);
 /// Adds `evaluate --pred apples.json --gt scene_gt.json`.
 void addEvaluateCommand(CLI::App& app, CommandAction& action);
 /// Adds `export --run RUN --format semantickitti|pcd|ply|json --out PATH`.

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cli::CommandAction action;
   cli::addInfoCommand(app, action);
   cli::addImportCommand(app, action);
+  cli::addBagCommand(app, action);
   cli::addSimulateCommand(app, action);
   cli::addScanCommands(app, action);
   cli::addEvaluateCommand(app, action);

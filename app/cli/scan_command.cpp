@@ -1,4 +1,5 @@
 // pomeseg-cli scan / segment: the perception pipeline over a session (or a simulated scan), or one cloud.
+#include "app/cli/bag_session.h"
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
 #include "app/cli/simulated_world.h"
@@ -276,8 +277,19 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       perception::ScanPipeline pipeline(config.pipeline);
       nlohmann::json input;
       if (!o->session.empty()) {
-        devices::SessionCamera camera(o->session);
+        std::filesystem::path sessionDir = o->session;
+        nlohmann::json bag;
+        if (std::filesystem::path(o->session).extension() == ".bag") {
+          // A RealSense recording: converted into RUN/session, then played back like any session.
+          sessionDir = std::filesystem::path(o->out) / "session";
+          std::filesystem::create_directories(o->out);
+          bag = importBagSession(o->session, sessionDir, {}, true);
+        }
+        devices::SessionCamera camera(sessionDir);
         input = {{"session", o->session}, {"frames", camera.reader().size()}};
+        if (!bag.is_null()) {
+          input["bag"] = bag;
+        }
         std::size_t i = 0;
         while (auto frame = camera.grab({})) {
           ++i;

@@ -46,14 +46,16 @@ target_link_libraries(pomeseg_ros_msgs INTERFACE PkgConfig::POMESEG_ROS)
 
 # The ROS side, compiled as C++17 (ROS 1's generated messages use std::allocator<void>::rebind, gone in C++20);
 # its header has plain standard types only.
-add_library(pomeseg_ros_client STATIC ros_client.cpp)
+find_library(POMESEG_ROSLZ4 roslz4 REQUIRED)  # bag chunks (the bag reader is our own: see ros_bag.h)
+find_library(POMESEG_BZ2 bz2 REQUIRED)
+add_library(pomeseg_ros_client STATIC ros_client.cpp ros_bag.cpp)
 add_library(pomeseg::ros_client ALIAS pomeseg_ros_client)
 set_target_properties(pomeseg_ros_client PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 target_include_directories(pomeseg_ros_client PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(pomeseg_ros_client PRIVATE pomeseg::ros_msgs)
+target_link_libraries(pomeseg_ros_client PRIVATE pomeseg::ros_msgs ${POMESEG_ROSLZ4} ${POMESEG_BZ2})
 target_compile_options(pomeseg_ros_client PRIVATE ${POMESEG_WARNING_FLAGS} -Wno-deprecated-declarations)
 
 pomeseg_engine_module(rosbridge
-  SOURCES ros_arm_backend.cpp
+  SOURCES ros_arm_backend.cpp realsense_bag.cpp
   PUBLIC_DEPS pomeseg::devices pomeseg::robot pomeseg::sim
-  PRIVATE_DEPS pomeseg::ros_client pomeseg::core)
+  PRIVATE_DEPS pomeseg::ros_client pomeseg::core pomeseg::session)

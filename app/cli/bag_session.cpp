@@ -1,0 +1,32 @@
+#include "app/cli/bag_session.h"
+
+#include "engine/core/error.h"
+
+#if defined(POMESEG_HAVE_ROS)
+#include "engine/rosbridge/realsense_bag.h"
+#endif
+
+namespace pomeseg::cli {
+
+nlohmann::json importBagSession(const std::filesystem::path& bag, const std::filesystem::path& out,
+                                const BagSessionOptions& options, bool overwrite) {
+#if defined(POMESEG_HAVE_ROS)
+  rosbridge::BagImportOptions o;
+  o.every = options.every;
+  o.maxFrames = options.maxFrames;
+  o.syncTolerance = options.syncMs / 1000.0;
+  o.depthUnits = options.depthUnits;
+  const rosbridge::BagImportSummary s = rosbridge::importRealSenseBag(bag, out, o, overwrite);
+  return {{"bag", bag.string()},         {"session", out.string()},      {"frames", s.frames},
+          {"with_pose", s.withPose},     {"depth_images", s.depthImages}, {"color_images", s.colorImages},
+          {"unmatched", s.unmatched},    {"depth_topic", s.depthTopic},  {"color_topic", s.colorTopic},
+          {"depth_units", s.depthUnits}, {"aligned", s.aligned}};
+#else
+  (void)out;
+  (void)options;
+  (void)overwrite;
+  throw core::InputError(bag.string(), "this pomeseg was built without ROS (POMESEG_WITH_ROS): .bag files need it");
+#endif
+}
+
+}  // namespace pomeseg::cli

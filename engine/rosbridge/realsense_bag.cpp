@@ -1,0 +1,377 @@
+#include "engine/rosbridge/realsense_bag.h"
+
+#include "engine/core/error.h"
+#include "engine/rosbridge/ros_bag.h"
+#include "engine/session/session_writer.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <set>
+
+namespace pomeseg::rosbridge {
+namespace {
+
+constexpr double kSr300DepthUnit = 0.000124986647;
+
+/// The stream a topic belongs to: "/device_0/sensor_0/Depth_0" for ".../image/data",
+/// ".../info/camera_info" and ".../tf/0"; "/camera/color" for "/camera/color/image_raw" and
+/// "/camera/color/camera_info".
+std::string streamOf(const std::string& topic) {
+  for (const char* suffix : {"/image/data", "/info/camera_info", "/image_raw", "/camera_info", "/image_rect_raw"}) {
+    const std::string s(suffix);
+    if (topic.size() > s.size() && topic.compare(topic.size() - s.size(), s.size(), s) == 0) {
+      return topic.substr(0, topic.size() - s.size());
+    }
+  }
+  if (const auto tf = topic.find("/tf/"); tf != std::string::npos) {
+    return topic.substr(0, tf);
+  }
+  return topic;
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+bool isDepthStream(const std::string& stream) { return lower(stream).find("depth") != std::string::npos; }
+bool isColorStream(const std::string& stream) { return lower(stream).find("color") != std::string::npos; }
+
+bool depthEncoding(const std::string& e) { return e == "16UC1" || e == "mono16" || e == "32FC1"; }
+bool colorEncoding(const std::string& e) { return e == "rgb8" || e == "bgr8" || e == "rgba8" || e == "bgra8"; }
+
+core::CameraIntrinsics intrinsicsOf(const BagCameraInfo& info) {
+  core::CameraIntrinsics k;
+  k.width = info.width;
+  k.height = info.height;
+  k.fx = info.k[0];
+  k.fy = info.k[4];
+  k.cx = info.k[2];
+  k.cy = info.k[5];
+  return k;
+}
+
+Eigen::Isometry3d isometryOf(const BagTransform& t) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::Quaterniond(t.rotation[3], t.rotation[0], t.rotation[1], t.rotation[2]).normalized().toRotationMatrix();
+  out.translation() = Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
+  return out;
+}
+
+/// Depth in metres per pixel (NaN: no reading) from a depth image.
+std::vector<double> depthMetres(const BagImage& image, double units, const std::string& file) {
+  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
+  const std::size_t bytes = image.encoding == "32FC1" ? 4 : 2;
+  if (image.step < image.width * bytes || image.data.size() < static_cast<std::size_t>(image.step) * image.height) {
+    throw core::InputError(file, image.topic + ": a depth image holds " + std::to_string(image.data.size()) +
+                                     " bytes, too few for " + std::to_string(image.width) + " x " +
+                                     std::to_string(image.height) + " " + image.encoding);
+  }
+  std::vector<double> out(n, std::nan(""));
+  for (int v = 0; v < image.height; ++v) {
+    const std::uint8_t* row = image.data.data() + static_cast<std::size_t>(v) * image.step;
+    for (int u = 0; u < image.width; ++u) {
+      const std::uint8_t* p = row + static_cast<std::size_t>(u) * bytes;
+      double metres = 0.0;
+      if (bytes == 4) {
+        float f = 0.0F;
+        std::memcpy(&f, p, 4);
+        metres = f;
+      } else {
+        const std::uint16_t raw = image.bigEndian ? static_cast<std::uint16_t>((p[0] << 8) | p[1])
+                                                  : static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+        metres = raw * units;
+      }
+      if (std::isfinite(metres) && metres > 0.0) {
+        out[static_cast<std::size_t>(v) * image.width + u] = metres;
+      }
+    }
+  }
+  return out;
+}
+
+core::ImageRgb8 colorImage(const BagImage& image, const std::string& file) {
+  const int channels = image.encoding == "rgba8" || image.encoding == "bgra8" ? 4 : 3;
+  const bool bgr = image.encoding[0] == 'b';
+  if (image.step < static_cast<std::uint32_t>(image.width * channels) ||
+      image.data.size() < static_cast<std::size_t>(image.step) * image.height) {
+    throw core::InputError(file, image.topic + ": a colour image holds too few bytes for " + std::to_string(image.width) +
+                                     " x " + std::to_string(image.height) + " " + image.encoding);
+  }
+  core::ImageRgb8 out(image.width, image.height, 3);
+  for (int v = 0; v < image.height; ++v) {
+    const std::uint8_t* row = image.data.data() + static_cast<std::size_t>(v) * image.step;
+    for (int u = 0; u < image.width; ++u) {
+      const std::uint8_t* p = row + static_cast<std::size_t>(u) * channels;
+      out.at(u, v, 0) = bgr ? p[2] : p[0];
+      out.at(u, v, 1) = p[1];
+      out.at(u, v, 2) = bgr ? p[0] : p[2];
+    }
+  }
+  return out;
+}
+
+/// RosError texts start with the file name already.
+core::InputError bagError(const std::string& file, const RosError& e) {
+  std::string what = e.what();
+  if (what.rfind(file + ": ", 0) == 0) {
+    what = what.substr(file.size() + 2);
+  } else if (what.rfind(file + " ", 0) == 0) {
+    what = what.substr(file.size() + 1);
+  }
+  return core::InputError(file, what);
+}
+
+struct Streams {
+  std::map<std::string, BagCameraInfo> infos;
+  std::map<std::string, Eigen::Isometry3d> extrinsics;
+  std::map<std::string, std::vector<double>> stamps;  ///< image stamps per stream
+  std::map<std::string, std::string> encodings;
+  std::vector<std::pair<double, robot::JointVector>> joints;
+  std::optional<double> depthUnits;
+};
+
+}  // namespace
+
+BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std::filesystem::path& session,
+                                    const BagImportOptions& options, bool overwrite) {
+  const std::string file = bag.string();
+  Streams s;
+  const auto& names = robot::SawyerModel::jointNames();
+  // Pass 1: streams, calibration, options, joint states and image stamps (image data is dropped).
+  BagVisitor scan;
+  scan.cameraInfo = [&](const BagCameraInfo& info) { s.infos.emplace(streamOf(info.topic), info); };
+  scan.transform = [&](const BagTransform& t) { s.extrinsics[streamOf(t.topic)] = isometryOf(t); };
+  scan.value = [&](const BagValue& v) {
+    std::string t = lower(v.topic);
+    std::replace(t.begin(), t.end(), ' ', '_');
+    if (t.find("depth_units") != std::string::npos && v.value > 0.0) {
+      s.depthUnits = v.value;
+    }
+  };
+  scan.jointState = [&](const BagJointState& j) {
+    robot::JointVector q;
+    for (int k = 0; k < robot::kJoints; ++k) {
+      const auto it = std::find(j.names.begin(), j.names.end(), names[static_cast<std::size_t>(k)]);
+      const auto at = static_cast<std::size_t>(it - j.names.begin());
+      if (it == j.names.end() || at >= j.positions.size() || !std::isfinite(j.positions[at])) {
+        return;
+      }
+      q[k] = j.positions[at];
+    }
+    s.joints.emplace_back(j.stamp, q);
+  };
+  scan.image = [&](const BagImage& image) {
+    const std::string stream = streamOf(image.topic);
+    s.stamps[stream].push_back(image.stamp);
+    s.encodings[stream] = image.encoding;
+  };
+  try {
+    readBag(file, scan);
+  } catch (const RosError& e) {
+    throw bagError(file, e);
+  }
+  std::string depthStream;
+  std::string colorStream;
+  for (const auto& [stream, stamps] : s.stamps) {
+    const std::string& encoding = s.encodings[stream];
+    if (isDepthStream(stream) && depthStream.empty()) {
+      if (!depthEncoding(encoding)) {
+        throw core::InputError(file, stream + ": depth encoding '" + encoding + "' is not supported (16UC1, mono16, 32FC1)");
+      }
+      depthStream = stream;
+    } else if (isColorStream(stream) && colorStream.empty()) {
+      if (!colorEncoding(encoding)) {
+        throw core::InputError(file, stream + ": colour encoding '" + encoding + "' is not supported (rgb8, bgr8, rgba8, bgra8)");
+      }
+      colorStream = stream;
+    }
+  }
+  if (depthStream.empty() || colorStream.empty()) {
+    throw core::InputError(file, std::string("no ") + (depthStream.empty() ? "depth" : "colour") +
+                                     " image stream (sensor_msgs/Image on a topic naming Depth / Color)");
+  }
+  for (const std::string& stream : {depthStream, colorStream}) {
+    if (!s.infos.contains(stream)) {
+      throw core::InputError(file, stream + ": no CameraInfo (intrinsics) for this stream");
+    }
+  }
+  BagImportSummary summary;
+  summary.depthTopic = depthStream;
+  summary.colorTopic = colorStream;
+  summary.depthImages = s.stamps[depthStream].size();
+  summary.colorImages = s.stamps[colorStream].size();
+  const bool realsenseLayout = depthStream.rfind("/device_", 0) == 0;
+  summary.depthUnits = options.depthUnits > 0.0 ? options.depthUnits
+                       : s.depthUnits         ? *s.depthUnits
+                       : realsenseLayout      ? kSr300DepthUnit
+                                              : 0.001;
+  const core::CameraIntrinsics depthK = intrinsicsOf(s.infos[depthStream]);
+  core::CameraIntrinsics colorK = intrinsicsOf(s.infos[colorStream]);
+  colorK.depthScale = s.encodings[depthStream] == "32FC1" ? kSr300DepthUnit : summary.depthUnits;
+  summary.camera = colorK;
+  summary.aligned = lower(depthStream).find("aligned") != std::string::npos ||
+                    (depthK.width == colorK.width && depthK.height == colorK.height && std::abs(depthK.fx - colorK.fx) < 1e-6 &&
+                     std::abs(depthK.cx - colorK.cx) < 1e-6);
+  // The pairs: each depth image with the nearest colour image within the tolerance.
+  const std::vector<double>& colorStamps = s.stamps[colorStream];
+  std::map<double, double> pairOfDepth;  // depth stamp -> colour stamp
+  double nearestMiss = 1e300;
+  for (const double d : s.stamps[depthStream]) {
+    const auto it = std::lower_bound(colorStamps.begin(), colorStamps.end(), d);
+    double best = 1e300;
+    double bestStamp = 0.0;
+    for (auto c = it == colorStamps.begin() ? it : std::prev(it); c != colorStamps.end() && c <= it; ++c) {
+      if (std::abs(*c - d) < best) {
+        best = std::abs(*c - d);
+        bestStamp = *c;
+      }
+    }
+    if (best <= options.syncTolerance) {
+      pairOfDepth[d] = bestStamp;
+    } else {
+      ++summary.unmatched;
+      nearestMiss = std::min(nearestMiss, best);
+    }
+  }
+  if (pairOfDepth.empty()) {
+    throw core::InputError(file, "depth and colour are out of sync: no colour image within " +
+                                     std::to_string(options.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
+                                     (nearestMiss < 1e299 ? std::to_string(nearestMiss * 1000.0) + " ms" : std::string("none")) +
+                                     ")");
+  }
+  // Depth → colour: p_colour = T_colour⁻¹ · T_depth · p_depth (both relative to the recording's reference).
+  const Eigen::Isometry3d depthToColor =
+      (s.extrinsics.contains(colorStream) ? s.extrinsics[colorStream] : Eigen::Isometry3d::Identity()).inverse() *
+      (s.extrinsics.contains(depthStream) ? s.extrinsics[depthStream] : Eigen::Isometry3d::Identity());
+  std::sort(s.joints.begin(), s.joints.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  session::SessionWriter writer(session, colorK, overwrite);
+  // Pass 2: images, paired as planned; a frame is written when both halves are there.
+  std::map<double, BagImage> pendingDepth;
+  std::map<double, core::ImageRgb8> pendingColor;
+  std::set<double> wantedColor;
+  for (const auto& [d, c] : pairOfDepth) {
+    wantedColor.insert(c);
+  }
+  std::size_t pairIndex = 0;
+  const auto emit = [&](const BagImage& depth, const core::ImageRgb8& color) {
+    const std::size_t k = pairIndex++;
+    if (k % static_cast<std::size_t>(std::max(1, options.every)) != 0 ||
+        (options.maxFrames > 0 && summary.frames >= static_cast<std::size_t>(options.maxFrames))) {
+      return;
+    }
+    if (depth.width != depthK.width || depth.height != depthK.height || color.width != colorK.width ||
+        color.height != colorK.height) {
+      throw core::InputError(file, "an image's size differs from its CameraInfo (" + std::to_string(depth.width) + " x " +
+                                       std::to_string(depth.height) + " depth, " + std::to_string(color.width) + " x " +
+                                       std::to_string(color.height) + " colour)");
+    }
+    const std::vector<double> metres = depthMetres(depth, summary.depthUnits, file);
+    session::Frame frame;
+    frame.info.index = static_cast<int>(summary.frames);
+    frame.info.stamp = depth.stamp - (s.stamps[depthStream].empty() ? 0.0 : s.stamps[depthStream].front());
+    frame.color = color;
+    frame.depth = core::ImageU16(colorK.width, colorK.height, 1, 0);
+    for (int v = 0; v < depthK.height; ++v) {
+      for (int u = 0; u < depthK.width; ++u) {
+        const double z = metres[static_cast<std::size_t>(v) * depthK.width + u];
+        if (!std::isfinite(z)) {
+          continue;
+        }
+        int cu = u;
+        int cv = v;
+        double cz = z;
+        if (!summary.aligned) {
+          const Eigen::Vector3d p = depthToColor * (depthK.ray(u, v) * z);
+          if (p.z() <= 0.0) {
+            continue;
+          }
+          const Eigen::Vector2d px = colorK.project(p);
+          cu = static_cast<int>(std::lround(px.x()));
+          cv = static_cast<int>(std::lround(px.y()));
+          cz = p.z();
+        }
+        if (!frame.depth.contains(cu, cv)) {
+          continue;
+        }
+        const double raw = std::round(cz / colorK.depthScale);
+        if (raw >= 1.0 && raw <= 65535.0) {
+          std::uint16_t& out = frame.depth.at(cu, cv);
+          const auto value = static_cast<std::uint16_t>(raw);
+          out = out == 0 ? value : std::min(out, value);  // the nearer surface wins
+        }
+      }
+    }
+    // The arm's joints nearest in time give the pose.
+    const auto near = std::lower_bound(s.joints.begin(), s.joints.end(), depth.stamp,
+                                       [](const auto& j, double t) { return j.first < t; });
+    std::optional<robot::JointVector> q;
+    double gap = 1e300;
+    for (auto it = near == s.joints.begin() ? near : std::prev(near); it != s.joints.end() && it <= near; ++it) {
+      if (std::abs(it->first - depth.stamp) < gap) {
+        gap = std::abs(it->first - depth.stamp);
+        q = it->second;
+      }
+    }
+    if (q && gap <= options.jointTolerance) {
+      std::array<double, 7> joints{};
+      for (int k2 = 0; k2 < robot::kJoints; ++k2) {
+        joints[static_cast<std::size_t>(k2)] = (*q)[k2];
+      }
+      frame.info.joints = joints;
+      frame.reportedPose = robot::cameraPose(robot::SawyerModel{}, *q, options.mount);
+      ++summary.withPose;
+    }
+    writer.add(frame);
+    ++summary.frames;
+  };
+  BagVisitor images;
+  images.image = [&](const BagImage& image) {
+    const std::string stream = streamOf(image.topic);
+    if (stream == depthStream && pairOfDepth.contains(image.stamp)) {
+      const double c = pairOfDepth[image.stamp];
+      if (const auto it = pendingColor.find(c); it != pendingColor.end()) {
+        emit(image, it->second);
+      } else {
+        pendingDepth.emplace(image.stamp, image);
+      }
+    } else if (stream == colorStream && wantedColor.contains(image.stamp)) {
+      core::ImageRgb8 color = colorImage(image, file);
+      bool used = false;
+      for (auto it = pendingDepth.begin(); it != pendingDepth.end();) {
+        if (pairOfDepth[it->first] == image.stamp) {
+          emit(it->second, color);
+          it = pendingDepth.erase(it);
+          used = true;
+        } else {
+          ++it;
+        }
+      }
+      pendingColor[image.stamp] = std::move(color);  // another depth image may pair with it later
+      (void)used;
+      while (pendingColor.size() > 8) {
+        pendingColor.erase(pendingColor.begin());
+      }
+    }
+  };
+  try {
+    readBag(file, images);
+  } catch (const RosError& e) {
+    throw bagError(file, e);
+  }
+  writer.finish({{"source", "realsense-bag"},
+                 {"bag", file},
+                 {"depth_topic", depthStream},
+                 {"color_topic", colorStream},
+                 {"depth_units", summary.depthUnits},
+                 {"aligned", summary.aligned},
+                 {"poses", summary.withPose > 0 ? "from the arm's joint states" : "none (a single-view sequence)"}});
+  return summary;
+}
+
+}  // namespace pomeseg::rosbridge

@@ -1,0 +1,241 @@
+// Compiled as C++17 (ROS 1's generated messages). A reader of the ROS bag 2.0 format
+// (http://wiki.ros.org/Bags/Format/2.0): records of a header (name=value fields) and data;
+// chunks hold connection and message records, compressed with LZ4 (roslz4) or BZ2.
+#include "engine/rosbridge/ros_bag.h"
+
+#include <bzlib.h>
+#include <geometry_msgs/Transform.h>
+#include <ros/serialization.h>
+#include <roslz4/lz4s.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/Float32.h>
+#include <std_msgs/Float64.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace pomeseg::rosbridge {
+namespace {
+
+constexpr char kMagic[] = "#ROSBAG V2.0\n";
+constexpr std::uint8_t kMessageData = 0x02;
+constexpr std::uint8_t kChunk = 0x05;
+constexpr std::uint8_t kConnection = 0x07;
+constexpr std::uint32_t kMaxRecord = 1U << 30;  // 1 GiB: larger is a corrupt length
+
+struct Connection {
+  std::string topic;
+  std::string type;
+  std::string md5;
+};
+
+using Fields = std::map<std::string, std::string>;
+
+std::uint32_t u32(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+
+/// A header's (or connection header's) name=value fields.
+Fields parseFields(const std::uint8_t* p, std::size_t size, const std::string& where) {
+  Fields fields;
+  std::size_t at = 0;
+  while (at < size) {
+    if (size - at < 4) {
+      throw RosError(where + ": a header field is cut short");
+    }
+    const std::uint32_t len = u32(p + at);
+    at += 4;
+    if (len > size - at) {
+      throw RosError(where + ": a header field runs past its record");
+    }
+    const std::string field(reinterpret_cast<const char*>(p + at), len);
+    at += len;
+    const auto eq = field.find('=');
+    if (eq == std::string::npos) {
+      throw RosError(where + ": a header field has no '='");
+    }
+    fields[field.substr(0, eq)] = field.substr(eq + 1);
+  }
+  return fields;
+}
+
+std::uint32_t fieldU32(const Fields& f, const char* name, const std::string& where) {
+  const auto it = f.find(name);
+  if (it == f.end() || it->second.size() != 4) {
+    throw RosError(where + ": the record has no 4-byte '" + std::string(name) + "'");
+  }
+  return u32(reinterpret_cast<const std::uint8_t*>(it->second.data()));
+}
+
+template <typename M>
+M deserialize(const std::uint8_t* data, std::uint32_t size, const Connection& c, const std::string& where) {
+  if (c.md5 != ros::message_traits::MD5Sum<M>::value() && c.md5 != "*") {
+    throw RosError(where + ": topic " + c.topic + " has type " + c.type + " with MD5 " + c.md5 + ", expected " +
+                   ros::message_traits::MD5Sum<M>::value());
+  }
+  M message;
+  try {
+    ros::serialization::IStream stream(const_cast<std::uint8_t*>(data), size);
+    ros::serialization::deserialize(stream, message);
+  } catch (const ros::Exception& e) {
+    throw RosError(where + ": malformed " + c.type + " on " + c.topic + " (" + e.what() + ")");
+  }
+  return message;
+}
+
+double stampOf(const ros::Time& header, double bagTime) { return header.isZero() ? bagTime : header.toSec(); }
+
+class Reader {
+ public:
+  Reader(std::string file, const BagVisitor& visitor) : file_(std::move(file)), visitor_(visitor) {}
+
+  /// Every record of [p, p + size) (the file after the magic, or a decompressed chunk).
+  void records(const std::uint8_t* p, std::size_t size, std::size_t base) {
+    std::size_t at = 0;
+    while (at < size) {
+      const std::string where = file_ + " (byte " + std::to_string(base + at) + ")";
+      if (size - at < 4) {
+        throw RosError(where + ": truncated record");
+      }
+      const std::uint32_t headerLen = u32(p + at);
+      if (headerLen > kMaxRecord || headerLen > size - at - 4) {
+        throw RosError(where + ": truncated (a record header runs past the end)");
+      }
+      const Fields header = parseFields(p + at + 4, headerLen, where);
+      std::size_t dataAt = at + 4 + headerLen;
+      if (size - dataAt < 4) {
+        throw RosError(where + ": truncated record (no data length)");
+      }
+      const std::uint32_t dataLen = u32(p + dataAt);
+      dataAt += 4;
+      if (dataLen > kMaxRecord || dataLen > size - dataAt) {
+        throw RosError(where + ": truncated (a record's data runs past the end)");
+      }
+      const auto op = header.find("op");
+      if (op == header.end() || op->second.size() != 1) {
+        throw RosError(where + ": a record without an op code");
+      }
+      handle(static_cast<std::uint8_t>(op->second[0]), header, p + dataAt, dataLen, base + dataAt, where);
+      at = dataAt + dataLen;
+    }
+  }
+
+ private:
+  void handle(std::uint8_t op, const Fields& header, const std::uint8_t* data, std::uint32_t size, std::size_t base,
+              const std::string& where) {
+    if (op == kConnection) {
+      const Fields c = parseFields(data, size, where);
+      Connection conn;
+      const auto topic = header.find("topic");
+      conn.topic = topic != header.end() ? topic->second : (c.count("topic") != 0U ? c.at("topic") : std::string());
+      conn.type = c.count("type") != 0U ? c.at("type") : std::string();
+      conn.md5 = c.count("md5sum") != 0U ? c.at("md5sum") : std::string();
+      connections_[fieldU32(header, "conn", where)] = conn;
+    } else if (op == kChunk) {
+      const auto compression = header.find("compression");
+      const std::uint32_t uncompressed = fieldU32(header, "size", where);
+      if (uncompressed > kMaxRecord) {
+        throw RosError(where + ": a chunk claims " + std::to_string(uncompressed) + " bytes");
+      }
+      const std::string kind = compression != header.end() ? compression->second : "none";
+      if (kind == "none") {
+        records(data, size, base);
+        return;
+      }
+      std::vector<std::uint8_t> out(uncompressed);
+      unsigned int outSize = uncompressed;
+      int rc = 0;
+      if (kind == "lz4") {
+        rc = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(const_cast<std::uint8_t*>(data)), size,
+                                         reinterpret_cast<char*>(out.data()), &outSize);
+        rc = rc == ROSLZ4_OK ? 0 : 1;
+      } else if (kind == "bz2") {
+        rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &outSize,
+                                        reinterpret_cast<char*>(const_cast<std::uint8_t*>(data)), size, 0, 0);
+        rc = rc == BZ_OK ? 0 : 1;
+      } else {
+        throw RosError(where + ": unknown chunk compression '" + kind + "'");
+      }
+      if (rc != 0 || outSize != uncompressed) {
+        throw RosError(where + ": a " + kind + " chunk does not decompress (truncated or corrupt)");
+      }
+      records(out.data(), out.size(), 0);
+    } else if (op == kMessageData) {
+      const std::uint32_t conn = fieldU32(header, "conn", where);
+      const auto connection = connections_.find(conn);
+      if (connection == connections_.end()) {
+        throw RosError(where + ": a message on connection " + std::to_string(conn) + " before its connection record");
+      }
+      const auto time = header.find("time");
+      if (time == header.end() || time->second.size() != 8) {
+        throw RosError(where + ": a message without its 8-byte time");
+      }
+      const auto* t = reinterpret_cast<const std::uint8_t*>(time->second.data());
+      message(connection->second, static_cast<double>(u32(t)) + 1e-9 * u32(t + 4), data, size, where);
+    }
+    // Bag header, index data and chunk info records only serve random access: skipped.
+  }
+
+  void message(const Connection& c, double time, const std::uint8_t* data, std::uint32_t size, const std::string& where) {
+    if (c.type == "sensor_msgs/Image" && visitor_.image) {
+      const auto m = deserialize<sensor_msgs::Image>(data, size, c, where);
+      visitor_.image({c.topic, stampOf(m.header.stamp, time), static_cast<int>(m.width), static_cast<int>(m.height),
+                      m.encoding, m.step, m.is_bigendian != 0, m.data});
+    } else if (c.type == "sensor_msgs/CameraInfo" && visitor_.cameraInfo) {
+      const auto m = deserialize<sensor_msgs::CameraInfo>(data, size, c, where);
+      BagCameraInfo info;
+      info.topic = c.topic;
+      info.width = static_cast<int>(m.width);
+      info.height = static_cast<int>(m.height);
+      for (std::size_t i = 0; i < 9; ++i) {
+        info.k[i] = m.K[i];
+      }
+      info.distortionModel = m.distortion_model;
+      info.distortion = m.D;
+      visitor_.cameraInfo(info);
+    } else if (c.type == "sensor_msgs/JointState" && visitor_.jointState) {
+      const auto m = deserialize<sensor_msgs::JointState>(data, size, c, where);
+      visitor_.jointState({c.topic, stampOf(m.header.stamp, time), m.name, m.position});
+    } else if (c.type == "geometry_msgs/Transform" && visitor_.transform) {
+      const auto m = deserialize<geometry_msgs::Transform>(data, size, c, where);
+      visitor_.transform({c.topic,
+                          {m.translation.x, m.translation.y, m.translation.z},
+                          {m.rotation.x, m.rotation.y, m.rotation.z, m.rotation.w}});
+    } else if (c.type == "std_msgs/Float32" && visitor_.value) {
+      visitor_.value({c.topic, static_cast<double>(deserialize<std_msgs::Float32>(data, size, c, where).data)});
+    } else if (c.type == "std_msgs/Float64" && visitor_.value) {
+      visitor_.value({c.topic, deserialize<std_msgs::Float64>(data, size, c, where).data});
+    }
+  }
+
+  std::string file_;
+  const BagVisitor& visitor_;
+  std::map<std::uint32_t, Connection> connections_;
+};
+
+}  // namespace
+
+void readBag(const std::string& path, const BagVisitor& visitor) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw RosError(path + ": no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw RosError(path + ": cannot open");
+  }
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t magic = sizeof kMagic - 1;
+  if (bytes.size() < magic || std::memcmp(bytes.data(), kMagic, magic) != 0) {
+    throw RosError(path + ": not a ROS 1 bag (no '#ROSBAG V2.0' line)");
+  }
+  Reader reader(path, visitor);
+  reader.records(bytes.data() + magic, bytes.size() - magic, magic);
+}
+
+}  // namespace pomeseg::rosbridge

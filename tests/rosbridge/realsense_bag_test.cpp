@@ -1,0 +1,167 @@
+// RealSense .bag recordings as sessions: a bag written by the official rosbag library (Python)
+// in RealSense Viewer's layout, from simulated SR300 frames, replays as a session with the same
+// images and the arm's poses; `scan --session X.bag` runs on it; bad bags fail with one clear line.
+#include "engine/core/error.h"
+#include "engine/robot/kinematics.h"
+#include "engine/rosbridge/realsense_bag.h"
+#include "engine/session/session_reader.h"
+#include "engine/sim/scene_spec.h"
+#include "engine/sim/session_simulation.h"
+#include "tests/support/run_process.h"
+#include "tests/support/test_paths.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iostream>
+
+namespace pomeseg::test {
+namespace {
+
+/// Three simulated views as raw files and a manifest for write_realsense_bag.py.
+class BagTest : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const sim::SceneSpec spec = sim::loadPreset("trellis-demo", datasets());
+    sim::SimulationOptions options;
+    options.views = 3;
+    options.seed = 4;
+    options.fkError = {};
+    session_ = std::make_unique<sim::SimulatedSession>(sim::simulateSession(spec, options));
+  }
+  static void TearDownTestSuite() { session_.reset(); }
+
+  void SetUp() override {
+    const auto& k = session_->options.intrinsics;
+    nlohmann::json frames = nlohmann::json::array();
+    for (const auto& v : session_->views) {
+      const std::string n = std::to_string(v.index);
+      std::ofstream(dir / ("depth" + n + ".raw"), std::ios::binary)
+          .write(reinterpret_cast<const char*>(v.frame.depth.data.data()),
+                 static_cast<std::streamsize>(v.frame.depth.data.size() * 2));
+      std::ofstream(dir / ("color" + n + ".raw"), std::ios::binary)
+          .write(reinterpret_cast<const char*>(v.frame.color.data.data()),
+                 static_cast<std::streamsize>(v.frame.color.data.size()));
+      frames.push_back({{"stamp", 1000.0 + v.stamp},
+                        {"depth", "depth" + n + ".raw"},
+                        {"color", "color" + n + ".raw"},
+                        {"joints", std::vector<double>(v.joints.data(), v.joints.data() + 7)}});
+    }
+    std::ofstream(dir / "manifest.json")
+        << nlohmann::json{{"camera", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}},
+                          {"depth_units", k.depthScale},
+                          {"frames", frames}}
+               .dump();
+  }
+  /// Writes dir/NAME with the script's extra options; fails the test when the script does.
+  std::filesystem::path writeBag(const std::string& name, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args{(testsSource() / "rosbridge" / "write_realsense_bag.py").string(),
+                                  (dir / "manifest.json").string(), (dir / name).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const ProcessResult r = runProcess("/usr/bin/python3", args, std::chrono::seconds(120));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return dir / name;
+  }
+  std::string importError(const std::filesystem::path& bag) {
+    try {
+      (void)rosbridge::importRealSenseBag(bag, dir / ("session-" + bag.filename().string()));
+    } catch (const core::InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  static std::unique_ptr<sim::SimulatedSession> session_;
+  TempDir dir;
+};
+
+std::unique_ptr<sim::SimulatedSession> BagTest::session_;
+
+TEST_F(BagTest, ARealSenseRecordingReplaysAsASessionWithItsImagesAndPoses) {
+  const auto bag = writeBag("scan.bag");
+  const rosbridge::BagImportSummary s = rosbridge::importRealSenseBag(bag, dir / "session");
+  EXPECT_EQ(s.frames, 3U);
+  EXPECT_EQ(s.withPose, 3U);
+  EXPECT_EQ(s.unmatched, 0U);
+  EXPECT_TRUE(s.aligned);
+  EXPECT_EQ(s.depthTopic, "/device_0/sensor_0/Depth_0");
+  EXPECT_EQ(s.colorTopic, "/device_0/sensor_1/Color_0");
+  EXPECT_NEAR(s.depthUnits, 0.000124986647, 1e-12);
+  const session::SessionReader reader(dir / "session");
+  ASSERT_EQ(reader.size(), 3U);
+  EXPECT_NEAR(reader.camera().fx, session_->options.intrinsics.fx, 1e-9);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const session::Frame f = reader.readFrame(i);
+    const auto& v = session_->views[i];
+    EXPECT_EQ(f.color, v.frame.color) << i;
+    EXPECT_EQ(f.depth, v.frame.depth) << i << ": raw depth survives (same units)";
+    ASSERT_TRUE(f.reportedPose.has_value());
+    EXPECT_TRUE(f.reportedPose->isApprox(robot::cameraPose(robot::SawyerModel{}, v.joints, robot::CameraMount{}), 1e-6));
+    EXPECT_TRUE(f.reportedPose->isApprox(v.truePose, 1e-6)) << "no FK error in this simulation";
+    EXPECT_NEAR(f.info.stamp, v.stamp - session_->views[0].stamp, 1e-6);
+  }
+  // bgr8 colour, BZ2 chunks: the same images.
+  const auto bgr = writeBag("bgr.bag", {"--color-encoding", "bgr8", "--compression", "bz2"});
+  (void)rosbridge::importRealSenseBag(bgr, dir / "session-bgr");
+  EXPECT_EQ(session::SessionReader(dir / "session-bgr").readFrame(1).color, session_->views[1].frame.color);
+  // Without joint states: a single-view sequence (no poses), still every frame.
+  const auto still = writeBag("still.bag", {"--no-joints"});
+  const auto noPoses = rosbridge::importRealSenseBag(still, dir / "session-still");
+  EXPECT_EQ(noPoses.frames, 3U);
+  EXPECT_EQ(noPoses.withPose, 0U);
+}
+
+TEST_F(BagTest, ScanRunsOnABagLikeOnASession) {
+  const auto bag = writeBag("scan.bag");
+  const ProcessResult r = runProcess(program("pomeseg-cli"),
+                                     {"scan", "--session", bag.string(), "--out", (dir / "run").string(), "--sweeps", "30",
+                                      "--quiet", "--json"},
+                                     std::chrono::seconds(240));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "session" / "session.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "apples.json"));
+  const nlohmann::json report = nlohmann::json::parse(readFile(dir / "run" / "report.json"));
+  EXPECT_EQ(report["input"]["bag"]["frames"], 3);
+  const ProcessResult imported = runProcess(program("pomeseg-cli"),
+                                            {"import-bag", "--bag", bag.string(), "--out", (dir / "s2").string(), "--every", "2", "--json"});
+  ASSERT_EQ(imported.exitCode, 0) << imported.err;
+  EXPECT_EQ(nlohmann::json::parse(imported.out)["frames"], 2);
+}
+
+TEST_F(BagTest, BadRecordingsFailWithOneClearLine) {
+  const auto good = writeBag("good.bag");
+  // Truncated (a recording cut off mid-write).
+  const std::string bytes = readFile(good);
+  writeFile(dir / "cut.bag", bytes.substr(0, bytes.size() / 2));
+  EXPECT_NE(importError(dir / "cut.bag").find("truncated"), std::string::npos) << importError(dir / "cut.bag");
+  // Not a bag, missing, empty.
+  writeFile(dir / "text.bag", "hello");
+  EXPECT_NE(importError(dir / "text.bag").find("not a ROS 1 bag"), std::string::npos);
+  EXPECT_NE(importError(dir / "missing.bag").find("no such file"), std::string::npos);
+  writeFile(dir / "empty.bag", "");
+  EXPECT_NE(importError(dir / "empty.bag").find("not a ROS 1 bag"), std::string::npos);
+  // A colour encoding pomeseg does not read, no CameraInfo for depth, colour 0.5 s off.
+  EXPECT_NE(importError(writeBag("bgr16.bag", {"--color-encoding", "bgr16"})).find("colour encoding 'bgr16'"),
+            std::string::npos);
+  EXPECT_NE(importError(writeBag("noinfo.bag", {"--no-depth-info"})).find("no CameraInfo"), std::string::npos);
+  const std::string skew = importError(writeBag("skew.bag", {"--color-skew", "0.5"}));
+  EXPECT_NE(skew.find("out of sync"), std::string::npos) << skew;
+  EXPECT_NE(skew.find("500"), std::string::npos) << skew;
+  // Every error names the file.
+  EXPECT_NE(importError(dir / "cut.bag").find("cut.bag"), std::string::npos);
+  // A depth image whose row step says more bytes than it holds (uncompressed chunks, so the
+  // message itself is damaged): found, not read out of bounds.
+  std::string corrupt = readFile(writeBag("plain.bag", {"--compression", "none"}));
+  const auto at = corrupt.find("16UC1");
+  ASSERT_NE(at, std::string::npos);
+  corrupt[at + 5 + 1 + 3] = '\x7f';  // the high byte of `step`, after the encoding and is_bigendian
+  writeFile(dir / "corrupt.bag", corrupt);
+  const std::string e = importError(dir / "corrupt.bag");
+  EXPECT_NE(e.find("too few"), std::string::npos) << e;
+  EXPECT_NE(e.find("corrupt.bag"), std::string::npos) << e;
+  std::cout << "[ corrupt bag ] " << e << "\n";
+}
+
+}  // namespace
+}  // namespace pomeseg::test
