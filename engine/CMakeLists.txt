@@ -12,5 +12,7 @@ add_subdirectory(sim)
 add_subdirectory(devices)
 add_subdirectory(scan)
 if(POMESEG_WITH_ROS)
-  add_subdirectory(rosbridge)
+  add_subdirectory(rosbridge)  # sets POMESEG_ROS_ENABLED when the ROS packages are there
+else()
+  set(POMESEG_ROS_ENABLED OFF CACHE INTERNAL "")
 endif()

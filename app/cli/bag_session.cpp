@@ -4,6 +4,7 @@
 
 #if defined(POMESEG_HAVE_ROS)
 #include "engine/rosbridge/realsense_bag.h"
+#include "engine/rosbridge/ros_camera.h"
 #endif
 
 namespace pomeseg::cli {
@@ -26,6 +27,22 @@ nlohmann::json importBagSession(const std::filesystem::path& bag, const std::fil
   (void)options;
   (void)overwrite;
   throw core::InputError(bag.string(), "this pomeseg was built without ROS (POMESEG_WITH_ROS): .bag files need it");
+#endif
+}
+
+std::unique_ptr<devices::CameraSource> makeRosCamera(const RosCameraCliOptions& options) {
+#if defined(POMESEG_HAVE_ROS)
+  rosbridge::RosCameraOptions o;
+  o.colorTopic = options.colorTopic;
+  o.depthTopic = options.depthTopic;
+  o.infoTopic = options.infoTopic;
+  o.depthUnits = options.depthUnits;
+  o.syncTolerance = options.syncMs / 1000.0;
+  o.timeout = options.timeout;
+  return std::make_unique<rosbridge::RosCamera>(o);
+#else
+  (void)options;
+  throw core::InputError("--camera ros", "this pomeseg was built without ROS (POMESEG_WITH_ROS)");
 #endif
 }
 

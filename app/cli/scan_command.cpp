@@ -56,6 +56,8 @@ struct ScanOptions {
   int chains = 0;
   bool json = false;
   bool quiet = false;
+  std::string camera = "sim";
+  RosCameraCliOptions rosCamera;
 };
 
 struct Configs {
@@ -174,7 +176,12 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
   options.sphere.seed = o.seed;
   options.pipeline = pipeline.config();
   options.keepFrames = !o.saveSession.empty();
-  scan::ActiveScanResult active = scan::runActiveScan(*world.camera, controller, options, progress);
+  std::unique_ptr<devices::CameraSource> rosCamera;
+  if (o.camera == "ros") {
+    rosCamera = makeRosCamera(o.rosCamera);  // a real (or ROS-simulated) camera on the arm
+  }
+  scan::ActiveScanResult active =
+      scan::runActiveScan(rosCamera ? *rosCamera : *world.camera, controller, options, progress);
   pipeline = std::move(active.pipeline);
   nlohmann::json moves = nlohmann::json::array();
   for (const auto& v : active.views) {
@@ -227,6 +234,7 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
           {"planner", o.planner},
           {"armd", o.armd},
           {"arm", controller.describe()},
+          {"camera", rosCamera ? rosCamera->describe() : world.camera->describe()},
           {"moves", moves},
           {"fk_error_mm", o.fkErrorMm},
           {"fk_error_deg", o.fkErrorDeg},
@@ -263,6 +271,21 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::IsMember(planning::plannerNames()));
   scan->add_option("--armd", o->armd, "Drive the arm through pomeseg-armd at HOST:PORT (default: in process)");
+  scan->add_option("--camera", o->camera,
+                   "Where the frames come from in an active scan: sim (the simulated SR300 at the arm's pose) or ros "
+                   "(colour, aligned depth and CameraInfo topics; poses from /robot/joint_states)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sim", "ros"}));
+  scan->add_option("--ros-color", o->rosCamera.colorTopic, "ros camera: colour topic")->capture_default_str();
+  scan->add_option("--ros-depth", o->rosCamera.depthTopic, "ros camera: depth aligned to colour")->capture_default_str();
+  scan->add_option("--ros-info", o->rosCamera.infoTopic, "ros camera: the colour CameraInfo")->capture_default_str();
+  scan->add_option("--ros-depth-units", o->rosCamera.depthUnits, "ros camera: metres per 16UC1 unit (32FC1 is metres)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-7, 1.0));
+  scan->add_option("--ros-sync-ms", o->rosCamera.syncMs, "ros camera: largest colour / depth stamp difference (ms)")
+      ->capture_default_str();
+  scan->add_option("--ros-timeout", o->rosCamera.timeout, "ros camera: seconds to wait for CameraInfo and each frame")
+      ->capture_default_str();
   scan->add_option("--token-file", o->tokenFile, "File holding pomeseg-armd's shared secret");
   scan->add_option("--out", o->out, "Run folder to write")->required();
   scan->add_option("--config", o->config, "Pipeline configuration (JSON; see docs/perception.md)");

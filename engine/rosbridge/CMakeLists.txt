@@ -56,6 +56,6 @@ target_link_libraries(pomeseg_ros_client PRIVATE pomeseg::ros_msgs ${POMESEG_ROS
 target_compile_options(pomeseg_ros_client PRIVATE ${POMESEG_WARNING_FLAGS} -Wno-deprecated-declarations)
 
 pomeseg_engine_module(rosbridge
-  SOURCES ros_arm_backend.cpp realsense_bag.cpp
+  SOURCES ros_arm_backend.cpp realsense_bag.cpp image_messages.cpp ros_camera.cpp
   PUBLIC_DEPS pomeseg::devices pomeseg::robot pomeseg::sim
   PRIVATE_DEPS pomeseg::ros_client pomeseg::core pomeseg::session)

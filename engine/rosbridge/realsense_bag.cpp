@@ -1,6 +1,7 @@
 #include "engine/rosbridge/realsense_bag.h"
 
 #include "engine/core/error.h"
+#include "engine/rosbridge/image_messages.h"
 #include "engine/rosbridge/ros_bag.h"
 #include "engine/session/session_writer.h"
 
@@ -42,19 +43,7 @@ std::string lower(std::string s) {
 bool isDepthStream(const std::string& stream) { return lower(stream).find("depth") != std::string::npos; }
 bool isColorStream(const std::string& stream) { return lower(stream).find("color") != std::string::npos; }
 
-bool depthEncoding(const std::string& e) { return e == "16UC1" || e == "mono16" || e == "32FC1"; }
-bool colorEncoding(const std::string& e) { return e == "rgb8" || e == "bgr8" || e == "rgba8" || e == "bgra8"; }
 
-core::CameraIntrinsics intrinsicsOf(const BagCameraInfo& info) {
-  core::CameraIntrinsics k;
-  k.width = info.width;
-  k.height = info.height;
-  k.fx = info.k[0];
-  k.fy = info.k[4];
-  k.cx = info.k[2];
-  k.cy = info.k[5];
-  return k;
-}
 
 Eigen::Isometry3d isometryOf(const BagTransform& t) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
@@ -63,58 +52,7 @@ Eigen::Isometry3d isometryOf(const BagTransform& t) {
   return out;
 }
 
-/// Depth in metres per pixel (NaN: no reading) from a depth image.
-std::vector<double> depthMetres(const BagImage& image, double units, const std::string& file) {
-  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
-  const std::size_t bytes = image.encoding == "32FC1" ? 4 : 2;
-  if (image.step < image.width * bytes || image.data.size() < static_cast<std::size_t>(image.step) * image.height) {
-    throw core::InputError(file, image.topic + ": a depth image holds " + std::to_string(image.data.size()) +
-                                     " bytes, too few for " + std::to_string(image.width) + " x " +
-                                     std::to_string(image.height) + " " + image.encoding);
-  }
-  std::vector<double> out(n, std::nan(""));
-  for (int v = 0; v < image.height; ++v) {
-    const std::uint8_t* row = image.data.data() + static_cast<std::size_t>(v) * image.step;
-    for (int u = 0; u < image.width; ++u) {
-      const std::uint8_t* p = row + static_cast<std::size_t>(u) * bytes;
-      double metres = 0.0;
-      if (bytes == 4) {
-        float f = 0.0F;
-        std::memcpy(&f, p, 4);
-        metres = f;
-      } else {
-        const std::uint16_t raw = image.bigEndian ? static_cast<std::uint16_t>((p[0] << 8) | p[1])
-                                                  : static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-        metres = raw * units;
-      }
-      if (std::isfinite(metres) && metres > 0.0) {
-        out[static_cast<std::size_t>(v) * image.width + u] = metres;
-      }
-    }
-  }
-  return out;
-}
 
-core::ImageRgb8 colorImage(const BagImage& image, const std::string& file) {
-  const int channels = image.encoding == "rgba8" || image.encoding == "bgra8" ? 4 : 3;
-  const bool bgr = image.encoding[0] == 'b';
-  if (image.step < static_cast<std::uint32_t>(image.width * channels) ||
-      image.data.size() < static_cast<std::size_t>(image.step) * image.height) {
-    throw core::InputError(file, image.topic + ": a colour image holds too few bytes for " + std::to_string(image.width) +
-                                     " x " + std::to_string(image.height) + " " + image.encoding);
-  }
-  core::ImageRgb8 out(image.width, image.height, 3);
-  for (int v = 0; v < image.height; ++v) {
-    const std::uint8_t* row = image.data.data() + static_cast<std::size_t>(v) * image.step;
-    for (int u = 0; u < image.width; ++u) {
-      const std::uint8_t* p = row + static_cast<std::size_t>(u) * channels;
-      out.at(u, v, 0) = bgr ? p[2] : p[0];
-      out.at(u, v, 1) = p[1];
-      out.at(u, v, 2) = bgr ? p[0] : p[2];
-    }
-  }
-  return out;
-}
 
 /// RosError texts start with the file name already.
 core::InputError bagError(const std::string& file, const RosError& e) {
@@ -181,12 +119,12 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
   for (const auto& [stream, stamps] : s.stamps) {
     const std::string& encoding = s.encodings[stream];
     if (isDepthStream(stream) && depthStream.empty()) {
-      if (!depthEncoding(encoding)) {
+      if (!isDepthEncoding(encoding)) {
         throw core::InputError(file, stream + ": depth encoding '" + encoding + "' is not supported (16UC1, mono16, 32FC1)");
       }
       depthStream = stream;
     } else if (isColorStream(stream) && colorStream.empty()) {
-      if (!colorEncoding(encoding)) {
+      if (!isColorEncoding(encoding)) {
         throw core::InputError(file, stream + ": colour encoding '" + encoding + "' is not supported (rgb8, bgr8, rgba8, bgra8)");
       }
       colorStream = stream;

@@ -11,25 +11,8 @@
 
 namespace pomeseg::rosbridge {
 
-struct BagImage {
-  std::string topic;
-  double stamp = 0.0;  ///< s (header stamp; the bag time when the header has none)
-  int width = 0;
-  int height = 0;
-  std::string encoding;  ///< "16UC1", "mono16", "32FC1", "rgb8", "bgr8", …
-  std::uint32_t step = 0;
-  bool bigEndian = false;
-  std::vector<std::uint8_t> data;
-};
-
-struct BagCameraInfo {
-  std::string topic;
-  int width = 0;
-  int height = 0;
-  std::array<double, 9> k{};  ///< row-major intrinsic matrix
-  std::string distortionModel;
-  std::vector<double> distortion;
-};
+using BagImage = RosImage;
+using BagCameraInfo = RosCameraInfo;
 
 struct BagJointState {
   std::string topic;

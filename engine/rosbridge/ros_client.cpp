@@ -5,9 +5,14 @@
 #include <actionlib/server/simple_action_server.h>
 #include <control_msgs/FollowJointTrajectoryAction.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <optional>
 #include <cmath>
 #include <cstdlib>
 #include <mutex>
@@ -77,6 +82,8 @@ std::string masterUri() {
 
 bool masterReachable() { return ros::isInitialized() && ros::master::check(); }
 
+double rosNow() { return ros::isInitialized() ? ros::Time::now().toSec() : 0.0; }
+
 void connectToRos(const std::string& nodeName, double timeoutSeconds) {
   const std::lock_guard<std::mutex> lock(initMutex());
   if (!ros::isInitialized()) {
@@ -100,11 +107,10 @@ void connectToRos(const std::string& nodeName, double timeoutSeconds) {
   }
 }
 
-struct TrajectoryClient::Impl {
+struct JointStateListener::Impl {
   std::vector<std::string> joints;
   std::unique_ptr<ros::NodeHandle> node;
   ros::Subscriber subscriber;
-  std::unique_ptr<actionlib::SimpleActionClient<Action>> client;
   mutable std::mutex mutex;
   std::vector<double> positions;
   Clock::time_point stamp;
@@ -130,14 +136,38 @@ struct TrajectoryClient::Impl {
   }
 };
 
-TrajectoryClient::TrajectoryClient(const std::string& jointStatesTopic, const std::string& actionName,
-                                   std::vector<std::string> joints, double timeoutSeconds)
+JointStateListener::JointStateListener(const std::string& topic, std::vector<std::string> joints)
     : impl_(std::make_unique<Impl>()) {
   impl_->joints = std::move(joints);
   impl_->node = std::make_unique<ros::NodeHandle>();
   Impl* impl = impl_.get();
   impl_->subscriber = impl_->node->subscribe<sensor_msgs::JointState>(
-      jointStatesTopic, 10, [impl](const sensor_msgs::JointState::ConstPtr& m) { impl->onState(m); });
+      topic, 10, [impl](const sensor_msgs::JointState::ConstPtr& m) { impl->onState(m); });
+}
+
+JointStateListener::~JointStateListener() { impl_->subscriber.shutdown(); }
+
+bool JointStateListener::latest(std::vector<double>& positions, double& ageSeconds) const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (impl_->positions.empty()) {
+    return false;
+  }
+  positions = impl_->positions;
+  ageSeconds = std::chrono::duration<double>(Clock::now() - impl_->stamp).count();
+  return true;
+}
+
+struct TrajectoryClient::Impl {
+  std::unique_ptr<JointStateListener> joints;
+  std::unique_ptr<ros::NodeHandle> node;
+  std::unique_ptr<actionlib::SimpleActionClient<Action>> client;
+};
+
+TrajectoryClient::TrajectoryClient(const std::string& jointStatesTopic, const std::string& actionName,
+                                   std::vector<std::string> joints, double timeoutSeconds)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->joints = std::make_unique<JointStateListener>(jointStatesTopic, std::move(joints));
+  impl_->node = std::make_unique<ros::NodeHandle>();
   impl_->client = std::make_unique<actionlib::SimpleActionClient<Action>>(*impl_->node, actionName, false);
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeoutSeconds);
   for (;;) {
@@ -167,17 +197,10 @@ TrajectoryClient::~TrajectoryClient() {
       impl_->client->cancelGoal();
     }
   }
-  impl_->subscriber.shutdown();
 }
 
 bool TrajectoryClient::latestJoints(std::vector<double>& positions, double& ageSeconds) const {
-  const std::lock_guard<std::mutex> lock(impl_->mutex);
-  if (impl_->positions.empty()) {
-    return false;
-  }
-  positions = impl_->positions;
-  ageSeconds = std::chrono::duration<double>(Clock::now() - impl_->stamp).count();
-  return true;
+  return impl_->joints->latest(positions, ageSeconds);
 }
 
 bool TrajectoryClient::serverConnected() const { return impl_->client->isServerConnected(); }
@@ -305,6 +328,166 @@ void TrajectoryServer::publishJointStates(const std::vector<double>& positions, 
   m.velocity = velocities;
   const std::lock_guard<std::mutex> lock(impl_->publishMutex);
   impl_->publisher.publish(m);
+}
+
+
+namespace {
+
+RosImage imageOf(const std::string& topic, const sensor_msgs::Image& m) {
+  return {topic, m.header.stamp.toSec(), static_cast<int>(m.width), static_cast<int>(m.height), m.encoding, m.step,
+          m.is_bigendian != 0, m.data};
+}
+
+sensor_msgs::Image messageOf(const RosImage& image) {
+  sensor_msgs::Image m;
+  m.header.stamp = image.stamp > 0.0 ? ros::Time(image.stamp) : ros::Time::now();
+  m.header.frame_id = "camera_color_optical_frame";
+  m.width = static_cast<std::uint32_t>(image.width);
+  m.height = static_cast<std::uint32_t>(image.height);
+  m.encoding = image.encoding;
+  m.step = image.step;
+  m.is_bigendian = image.bigEndian ? 1 : 0;
+  m.data = image.data;
+  return m;
+}
+
+}  // namespace
+
+struct ImageStreams::Impl {
+  ImageTopics topics;
+  std::unique_ptr<ros::NodeHandle> node;
+  ros::Subscriber color, depth, info;
+  mutable std::mutex mutex;
+  mutable std::condition_variable changed;
+  std::deque<RosImage> colors, depths;
+  std::optional<RosCameraInfo> cameraInfo;
+  double lastReturned = -1.0;  ///< depth stamp of the last pair handed out
+
+  void add(std::deque<RosImage>& queue, RosImage image) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      queue.push_back(std::move(image));
+      while (queue.size() > 10) {
+        queue.pop_front();
+      }
+    }
+    changed.notify_all();
+  }
+};
+
+ImageStreams::ImageStreams(ImageTopics topics) : impl_(std::make_unique<Impl>()) {
+  impl_->topics = std::move(topics);
+  impl_->node = std::make_unique<ros::NodeHandle>();
+  Impl* impl = impl_.get();
+  impl_->color = impl_->node->subscribe<sensor_msgs::Image>(impl_->topics.color, 3, [impl](const sensor_msgs::Image::ConstPtr& m) {
+    impl->add(impl->colors, imageOf(impl->topics.color, *m));
+  });
+  impl_->depth = impl_->node->subscribe<sensor_msgs::Image>(impl_->topics.depth, 3, [impl](const sensor_msgs::Image::ConstPtr& m) {
+    impl->add(impl->depths, imageOf(impl->topics.depth, *m));
+  });
+  impl_->info = impl_->node->subscribe<sensor_msgs::CameraInfo>(
+      impl_->topics.info, 1, [impl](const sensor_msgs::CameraInfo::ConstPtr& m) {
+        RosCameraInfo info;
+        info.topic = impl->topics.info;
+        info.width = static_cast<int>(m->width);
+        info.height = static_cast<int>(m->height);
+        for (std::size_t i = 0; i < 9; ++i) {
+          info.k[i] = m->K[i];
+        }
+        info.distortionModel = m->distortion_model;
+        info.distortion = m->D;
+        {
+          const std::lock_guard<std::mutex> lock(impl->mutex);
+          impl->cameraInfo = info;
+        }
+        impl->changed.notify_all();
+      });
+}
+
+ImageStreams::~ImageStreams() {
+  impl_->color.shutdown();
+  impl_->depth.shutdown();
+  impl_->info.shutdown();
+}
+
+const ImageTopics& ImageStreams::topics() const { return impl_->topics; }
+
+bool ImageStreams::cameraInfo(double timeoutSeconds, RosCameraInfo& info) const {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  const bool got = impl_->changed.wait_for(lock, std::chrono::duration<double>(timeoutSeconds),
+                                           [this] { return impl_->cameraInfo.has_value(); });
+  if (got) {
+    info = *impl_->cameraInfo;
+  }
+  return got;
+}
+
+ImageStreams::Pair ImageStreams::next(double timeoutSeconds, double tolerance, double notBefore,
+                                      const std::function<bool()>& stop, RosImage& color, RosImage& depth, double& gap) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeoutSeconds);
+  gap = 1e300;
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  for (;;) {
+    // The newest depth image (after the last one returned) with a colour image close enough.
+    bool freshDepth = false;
+    for (auto d = impl_->depths.rbegin(); d != impl_->depths.rend(); ++d) {
+      if (d->stamp <= impl_->lastReturned || d->stamp < notBefore) {
+        break;
+      }
+      freshDepth = true;
+      for (const auto& c : impl_->colors) {
+        const double g = std::abs(c.stamp - d->stamp);
+        gap = std::min(gap, g);
+        if (g <= tolerance) {
+          color = c;
+          depth = *d;
+          impl_->lastReturned = d->stamp;
+          return Pair::Ok;
+        }
+      }
+    }
+    if (stop && stop()) {
+      return Pair::Stopped;
+    }
+    if (Clock::now() >= deadline) {
+      return impl_->colors.empty() ? Pair::NoColor : !freshDepth ? Pair::NoDepth : Pair::OutOfSync;
+    }
+    impl_->changed.wait_for(lock, std::chrono::milliseconds(20));
+  }
+}
+
+struct ImagePublisher::Impl {
+  ImageTopics topics;
+  std::unique_ptr<ros::NodeHandle> node;
+  ros::Publisher color, depth, info;
+};
+
+ImagePublisher::ImagePublisher(ImageTopics topics) : impl_(std::make_unique<Impl>()) {
+  impl_->topics = std::move(topics);
+  impl_->node = std::make_unique<ros::NodeHandle>();
+  impl_->color = impl_->node->advertise<sensor_msgs::Image>(impl_->topics.color, 2);
+  impl_->depth = impl_->node->advertise<sensor_msgs::Image>(impl_->topics.depth, 2);
+  impl_->info = impl_->node->advertise<sensor_msgs::CameraInfo>(impl_->topics.info, 2);
+}
+
+ImagePublisher::~ImagePublisher() = default;
+
+void ImagePublisher::publish(const RosImage& color, const RosImage& depth, const RosCameraInfo* info) {
+  if (info != nullptr) {
+    sensor_msgs::CameraInfo m;
+    m.header.stamp = ros::Time(color.stamp);
+    m.header.frame_id = "camera_color_optical_frame";
+    m.width = static_cast<std::uint32_t>(info->width);
+    m.height = static_cast<std::uint32_t>(info->height);
+    for (std::size_t i = 0; i < 9; ++i) {
+      m.K[i] = info->k[i];
+    }
+    m.distortion_model = info->distortionModel;
+    m.D = info->distortion;
+    impl_->info.publish(m);
+  }
+  impl_->color.publish(messageOf(color));
+  impl_->depth.publish(messageOf(depth));
 }
 
 }  // namespace pomeseg::rosbridge

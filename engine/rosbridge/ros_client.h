@@ -1,6 +1,8 @@
 /// @brief ROS 1 client and server for joint trajectories, behind plain C++17 types (ROS 1's generated messages do not compile as C++20).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -13,6 +15,70 @@ namespace pomeseg::rosbridge {
 class RosError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+struct RosImage {
+  std::string topic;
+  double stamp = 0.0;  ///< s (header stamp)
+  int width = 0;
+  int height = 0;
+  std::string encoding;  ///< "16UC1", "mono16", "32FC1", "rgb8", "bgr8", …
+  std::uint32_t step = 0;
+  bool bigEndian = false;
+  std::vector<std::uint8_t> data;
+};
+
+struct RosCameraInfo {
+  std::string topic;
+  int width = 0;
+  int height = 0;
+  std::array<double, 9> k{};  ///< row-major intrinsic matrix
+  std::string distortionModel;
+  std::vector<double> distortion;
+};
+
+/// Topics of an RGB-D camera (realsense2_camera's names with align_depth on).
+struct ImageTopics {
+  std::string color = "/camera/color/image_raw";
+  std::string depth = "/camera/aligned_depth_to_color/image_raw";
+  std::string info = "/camera/color/camera_info";
+};
+
+/// Subscribes to colour, depth and CameraInfo and pairs colour with depth by stamp.
+/// Threading: any thread; images arrive on ROS's spinner threads and are buffered (newest 10).
+class ImageStreams {
+ public:
+  explicit ImageStreams(ImageTopics topics);
+  ~ImageStreams();
+  ImageStreams(const ImageStreams&) = delete;
+  ImageStreams& operator=(const ImageStreams&) = delete;
+  /// The latest CameraInfo, waiting up to `timeoutSeconds`; false when none came.
+  bool cameraInfo(double timeoutSeconds, RosCameraInfo& info) const;
+  enum class Pair { Ok, NoColor, NoDepth, OutOfSync, Stopped };
+  /// The newest colour / depth pair within `tolerance` s not returned before and with a depth
+  /// stamp of at least `notBefore` (ROS time, s: frames taken after the arm stopped), waiting up
+  /// to `timeoutSeconds`. On OutOfSync, `gap` is the smallest stamp difference seen (s).
+  Pair next(double timeoutSeconds, double tolerance, double notBefore, const std::function<bool()>& stop, RosImage& color,
+            RosImage& depth, double& gap);
+  [[nodiscard]] const ImageTopics& topics() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Publishes colour, depth and CameraInfo (a simulated camera behind ROS).
+class ImagePublisher {
+ public:
+  explicit ImagePublisher(ImageTopics topics);
+  ~ImagePublisher();
+  ImagePublisher(const ImagePublisher&) = delete;
+  ImagePublisher& operator=(const ImagePublisher&) = delete;
+  void publish(const RosImage& color, const RosImage& depth, const RosCameraInfo* info);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 struct TrajectoryPointData {
@@ -46,6 +112,26 @@ struct GoalOutcome {
 void connectToRos(const std::string& nodeName, double timeoutSeconds);
 [[nodiscard]] std::string masterUri();
 [[nodiscard]] bool masterReachable();
+/// ROS time now (s; the wall clock unless /use_sim_time).
+[[nodiscard]] double rosNow();
+
+/// The latest positions of some joints from a sensor_msgs/JointState topic (messages lacking one
+/// of the joints — another arm's, the head's — are ignored).
+/// Threading: latest() from any thread; updates arrive on ROS's spinner threads.
+class JointStateListener {
+ public:
+  JointStateListener(const std::string& topic, std::vector<std::string> joints);
+  ~JointStateListener();
+  JointStateListener(const JointStateListener&) = delete;
+  JointStateListener& operator=(const JointStateListener&) = delete;
+  /// The positions of the joints (in the constructor's order) and their age in seconds; false
+  /// when none came yet.
+  bool latest(std::vector<double>& positions, double& ageSeconds) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Subscribes to joint states and talks to a FollowJointTrajectory action server.
 /// Threading: latestJoints() from any thread; follow() from one thread at a time.

@@ -7,3 +7,6 @@ add_dependencies(rosbridge_tests pomeseg-armd pomeseg-sim-sawyer-ros pomeseg-cli
 pomeseg_add_test(rosbridge_bag_tests SOURCES realsense_bag_test.cpp
   LIBS pomeseg::rosbridge pomeseg::sim pomeseg::session pomeseg::io nlohmann_json::nlohmann_json LABELS ros)
 add_dependencies(rosbridge_bag_tests pomeseg-cli)
+pomeseg_add_test(rosbridge_camera_tests SOURCES ros_camera_test.cpp
+  LIBS pomeseg::rosbridge pomeseg::robot nlohmann_json::nlohmann_json LABELS ros)
+add_dependencies(rosbridge_camera_tests pomeseg-armd pomeseg-sim-sawyer-ros pomeseg-sim-sr300-ros pomeseg-cli)

@@ -7,6 +7,7 @@
 #include "engine/robot/joint_trajectory.h"
 #include "engine/rosbridge/ros_arm_backend.h"
 #include "engine/rosbridge/ros_client.h"
+#include "tests/rosbridge/ros_fixture.h"
 #include "tests/support/background_process.h"
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
@@ -15,9 +16,6 @@
 
 #include <gtest/gtest.h>
 
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -26,53 +24,6 @@
 
 namespace pomeseg::test {
 namespace {
-
-int freePort() {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  (void)::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  (void)::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
-  const int port = ntohs(a.sin_port);
-  ::close(s);
-  return port;
-}
-
-/// roscore on a free loopback port for this test process (ROS_MASTER_URI, ROS_IP, ROS_HOME
-/// set for it and its children); stopped (SIGINT: it takes rosmaster down) at the end.
-class RosTest : public testing::Test {
- protected:
-  void SetUp() override {
-    port = freePort();
-    uri = "http://127.0.0.1:" + std::to_string(port);
-    ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
-    ::setenv("ROS_IP", "127.0.0.1", 1);
-    ::setenv("ROS_HOME", home.path().c_str(), 1);
-    master = std::make_unique<BackgroundProcess>("/usr/bin/roscore", std::vector<std::string>{"-p", std::to_string(port)});
-  }
-  void TearDown() override {
-    sim.reset();
-    if (master) {
-      (void)master->kill(SIGINT);
-    }
-  }
-  /// Starts the simulated Sawyer and waits until it serves.
-  void startSimulatedSawyer(double realTime = 5.0) {
-    sim = std::make_unique<BackgroundProcess>(
-        program("pomeseg-sim-sawyer-ros"), std::vector<std::string>{"--real-time", std::to_string(realTime), "--timeout", "30"});
-    const auto line = sim->readLine(std::chrono::seconds(40));
-    ASSERT_TRUE(line.has_value()) << "pomeseg-sim-sawyer-ros did not start";
-    ASSERT_NE(line->find("serving"), std::string::npos) << *line;
-  }
-  TempDir home;
-  int port = 0;
-  std::string uri;
-  std::unique_ptr<BackgroundProcess> master;
-  std::unique_ptr<BackgroundProcess> sim;
-};
 
 TEST(RosMessages, TheGeneratedFollowJointTrajectoryMatchesControlMsgsChecksums) {
   // The MD5 sums of control_msgs 1.5 (what a real Sawyer's action server checks).
