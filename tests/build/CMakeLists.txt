@@ -3,3 +3,6 @@ add_test(NAME build_no_qt5_linkage
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_linkage.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
 add_test(NAME build_no_qt5_linkage_self_test COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_linkage.sh" --self-test)
 set_tests_properties(build_no_qt5_linkage build_no_qt5_linkage_self_test PROPERTIES LABELS build)
+# The ROS parts are optional: a configuration without them builds the programs with no ROS at all.
+add_test(NAME build_without_ros COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_without_ros.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(build_without_ros PROPERTIES LABELS build TIMEOUT 300)
