@@ -23,10 +23,12 @@ packages=(
   # packaging
   dpkg-dev file
   # ROS 1 (the Sawyer's Intera interface, RealSense topics and .bag recordings; CMake option
-  # POMESEG_WITH_ROS): roscore, roscpp, actionlib, the message packages, rosbag storage, and the
-  # message generators (control_msgs is generated at build time)
-  ros-core-dev libroscpp-dev libactionlib-dev libactionlib-msgs-dev libsensor-msgs-dev libtrajectory-msgs-dev
-  librosbag-storage-dev pluginlib-dev ros-message-generation
+  # POMESEG_WITH_ROS): roscore, roscpp, actionlib, the message packages, the message generators
+  # (control_msgs is generated at build time), LZ4 / BZ2 for bag chunks, and the Python rosbag
+  # the tests write RealSense-layout bags with
+  ros-core-dev python3-roslaunch libroscpp-dev libactionlib-dev libactionlib-msgs-dev libsensor-msgs-dev
+  libtrajectory-msgs-dev libgeometry-msgs-dev libstd-msgs-dev ros-message-generation python3-gencpp
+  libroslz4-dev libbz2-dev python3-rosbag python3-genpy python3-sensor-msgs python3-std-msgs python3-geometry-msgs
 )
 
 missing=()
