@@ -28,10 +28,7 @@ QString AnnotationSupervisor::saveProject(const std::filesystem::path& path) {
     project.currentClass = currentClass();
     project.currentInstance = currentInstance();
     annotation::writeLabelProject(path, project);
-    document_.markSaved();
-    discardRecovery();
-    emit logLine(tr("Project saved to %1").arg(QString::fromStdString(path.string())));
-    updateState();
+    savedTo(path, tr("Project"));
     return {};
   } catch (const core::InputError& e) {
     return QString::fromStdString(e.what());

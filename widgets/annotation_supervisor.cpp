@@ -209,48 +209,41 @@ bool AnnotationSupervisor::begin(std::optional<core::PointLabels> labels) {
     status_->setText(tr("Nothing to annotate: open a cloud or run a scan first."));
     return false;
   }
-  if (!labels && shown_ && cloud == shown_ && source_ && document_.size() == cloud->size()) {
-    // The view still shows this session's cloud: annotating resumes with its labels and history.
-    active_ = true;
-    view_->setColorMode(ColorMode::Rgb);
-    if (visibility() != Visibility::All) {
-      applyVisibility();
+  // The view still shows this session's cloud: annotating resumes with its labels and history.
+  const bool resume = !labels && shown_ && cloud == shown_ && source_ && document_.size() == cloud->size();
+  if (!resume) {
+    const bool sameCloud = suggestions_ && suggestions_->size() == cloud->size();
+    resetCloudState();  // fillers, parts and review belong to the previous cloud
+    if (!sameCloud) {
+      suggestions_.reset();
+      suggestionParts_.clear();
+    } else if (suggestionParts_.size() == cloud->size()) {
+      parts_ = suggestionParts_;
     }
-    view_->setStrokeMode(true);
-    enabled_->setChecked(true);
-    emit logLine(tr("Annotating again (%n point(s))", nullptr, static_cast<int>(cloud->size())));
-    rebuildReview();
-    updateState();
-    return true;
+    source_ = cloud;
+    shown_ = std::make_shared<core::PointCloud>(*cloud);
+    if (!shown_->hasColors()) {
+      shown_->colors.assign(shown_->size(), core::Rgb8{170, 170, 170});
+    }
+    document_ = annotation::LabelDocument(labels && labels->size() == cloud->size()
+                                              ? *labels
+                                              : core::PointLabels::unlabelled(cloud->size()));
+    autosavedEdits_ = static_cast<std::size_t>(-1);
   }
-  const bool sameCloud = suggestions_ && suggestions_->size() == cloud->size();
-  resetCloudState();  // fillers, parts and review belong to the previous cloud
-  if (!sameCloud) {
-    suggestions_.reset();
-    suggestionParts_.clear();
-  } else if (suggestionParts_.size() == cloud->size()) {
-    parts_ = suggestionParts_;
-  }
-  source_ = cloud;
-  shown_ = std::make_shared<core::PointCloud>(*cloud);
-  if (!shown_->hasColors()) {
-    shown_->colors.assign(shown_->size(), core::Rgb8{170, 170, 170});
-  }
-  document_ = annotation::LabelDocument(labels && labels->size() == cloud->size()
-                                            ? *labels
-                                            : core::PointLabels::unlabelled(cloud->size()));
   active_ = true;
-  autosavedEdits_ = static_cast<std::size_t>(-1);
-  recolorAll();
+  if (!resume) {
+    recolorAll();
+  }
   view_->setColorMode(ColorMode::Rgb);
   if (visibility() != Visibility::All) {
     applyVisibility();  // also shows shown_
-  } else {
+  } else if (!resume) {
     view_->updateCloud(shown_);
   }
   view_->setStrokeMode(true);
   enabled_->setChecked(true);
-  emit logLine(tr("Annotating %n point(s)", nullptr, static_cast<int>(cloud->size())));
+  emit logLine((resume ? tr("Annotating again (%n point(s))", nullptr, static_cast<int>(cloud->size()))
+                       : tr("Annotating %n point(s)", nullptr, static_cast<int>(cloud->size()))));
   rebuildReview();
   updateState();
   return true;
@@ -411,6 +404,13 @@ void AnnotationSupervisor::applySelection(Qt::KeyboardModifiers modifiers, const
   strokePoints_.clear();
 }
 
+void AnnotationSupervisor::savedTo(const std::filesystem::path& path, const QString& what) {
+  document_.markSaved();
+  discardRecovery();  // the work is safe: no recovery offer next time
+  emit logLine(tr("%1 saved to %2").arg(what, QString::fromStdString(path.string())));
+  updateState();
+}
+
 bool AnnotationSupervisor::undo() {
   return step(true);
 }
@@ -456,10 +456,7 @@ QString AnnotationSupervisor::save(const std::filesystem::path& path) {
     } else {
       io::writeLabelledCloud(path, *source_, document_.labels());
     }
-    document_.markSaved();
-    discardRecovery();
-    emit logLine(tr("Labels saved to %1").arg(QString::fromStdString(path.string())));
-    updateState();
+    savedTo(path, tr("Labels"));
     return {};
   } catch (const core::InputError& e) {
     return QString::fromStdString(e.what());

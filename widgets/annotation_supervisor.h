@@ -163,6 +163,8 @@ class AnnotationSupervisor : public QObject {
   void recolor(const std::vector<std::uint32_t>& points);
   void recolorAll();
   void updateState();
+  /// After a successful save: not modified, no recovery files, a log line.
+  void savedTo(const std::filesystem::path& path, const QString& what);
   [[nodiscard]] core::Rgb8 colorOf(std::size_t point) const;
 
   QMainWindow* window_;

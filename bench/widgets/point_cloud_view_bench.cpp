@@ -105,13 +105,19 @@ void BM_UpdateCloudAndFrame(benchmark::State& state) {
 /// One brush-stroke update on a 1M-point cloud in annotation mode, as the operator sees it: the
 /// mouse-move handling (selection under the new segment, the preview colours written into the
 /// VTK colour array) plus the reduced-detail frame drawn while the button is held.
-void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
-  QMainWindow window;
+/// An 800x600 view in a shown window (annotation needs a main window).
+PointCloudView* viewIn(QMainWindow& window) {
   auto* view = new PointCloudView(&window);
   window.setCentralWidget(view);
   view->setFixedSize(800, 600);
   window.show();
   QApplication::processEvents();
+  return view;
+}
+
+void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
+  QMainWindow window;
+  PointCloudView* view = viewIn(window);
   view->setCloud(scanLikeCloud(1'000'000));
   view->setLevelOfDetailBudget(200'000);
   (void)view->renderImage();
@@ -141,11 +147,7 @@ void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
 /// (highlight + framing of a suggested object).
 void BM_AnnotationTools1M(benchmark::State& state) {
   QMainWindow window;
-  auto* view = new PointCloudView(&window);
-  window.setCentralWidget(view);
-  view->setFixedSize(800, 600);
-  window.show();
-  QApplication::processEvents();
+  PointCloudView* view = viewIn(window);
   auto cloud = std::make_shared<PointCloud>(*scanLikeCloud(1'000'000));
   std::vector<std::int32_t> parts(cloud->size());
   for (std::size_t i = 0; i < cloud->size(); ++i) {  // 5 cm cells: a few hundred points per part

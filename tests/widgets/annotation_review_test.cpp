@@ -62,8 +62,13 @@ TwoAppleScene twoApples(std::vector<int> partApple = {-1, -1, -1, -1, 0, 0, 1, 1
 class AnnotationReviewTest : public AnnotationTest {
  protected:
   void show(const TwoAppleScene& s) {
-    window->activateWindow();  // window shortcuts need the active window
-    ASSERT_TRUE(QTest::qWaitForWindowActive(window.get()));
+    // Window shortcuts need the active window; under a loaded Xvfb without a window manager the
+    // activation can lag, so it is also set directly.
+    window->activateWindow();
+    if (!QTest::qWaitForWindowActive(window.get(), 15000)) {
+      QApplication::setActiveWindow(window.get());
+    }
+    ASSERT_TRUE(QTest::qWaitFor([&] { return window->isActiveWindow(); }, 5000)) << "the window did not become active";
     annotation->end();
     window->view()->setCloud(s.cloud);
     (void)window->view()->renderImage();
