@@ -14,6 +14,10 @@ target_link_libraries(pomeseg_widgets
           VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
           VTK::InteractionStyle VTK::InteractionWidgets VTK::RenderingAnnotation VTK::RenderingFreeType)
 pomeseg_target_defaults(pomeseg_widgets)
+if(POMESEG_ROS_ENABLED)
+  target_link_libraries(pomeseg_widgets PRIVATE pomeseg::rosbridge)
+  target_compile_definitions(pomeseg_widgets PRIVATE POMESEG_HAVE_ROS=1)
+endif()
 target_compile_definitions(pomeseg_widgets PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 # VTK's object factories (OpenGL2 render window, interactor styles, fonts) must be registered.
 vtk_module_autoinit(TARGETS pomeseg_widgets

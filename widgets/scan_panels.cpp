@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QStandardItemModel>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -50,6 +51,34 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   address_ = new QLineEdit(QStringLiteral("127.0.0.1:47800"), this);
   address_->setEnabled(false);
   connect(source_, &QComboBox::currentIndexChanged, this, [this](int i) { address_->setEnabled(i == 1); });
+  camera_ = new QComboBox(this);
+  camera_->setObjectName(QStringLiteral("CameraSource"));
+  camera_->addItems({tr("Simulated SR300"), tr("ROS topics (realsense2_camera)")});
+  camera_->setToolTip(tr("ROS: colour, depth aligned to colour and CameraInfo (ROS_MASTER_URI); poses from the "
+                         "arm's /robot/joint_states — use with pomeseg-armd --backend ros"));
+#if !defined(POMESEG_HAVE_ROS)
+  if (auto* model = qobject_cast<QStandardItemModel*>(camera_->model()); model != nullptr) {
+    model->item(1)->setEnabled(false);  // this build has no ROS
+    model->item(1)->setToolTip(tr("This pomeseg was built without ROS"));
+  }
+#endif
+  const ScanSettings defaults;
+  rosColor_ = new QLineEdit(defaults.rosColor, this);
+  rosDepth_ = new QLineEdit(defaults.rosDepth, this);
+  rosInfo_ = new QLineEdit(defaults.rosInfo, this);
+  rosDepthUnits_ = new QDoubleSpinBox(this);
+  rosDepthUnits_->setDecimals(12);  // the SR300 unit 0.000124986647 exactly
+  rosDepthUnits_->setRange(1e-7, 1.0);
+  rosDepthUnits_->setSingleStep(0.0001);
+  rosDepthUnits_->setValue(defaults.rosDepthUnits);
+  rosDepthUnits_->setToolTip(tr("Metres per 16UC1 depth unit: 0.001 (mm) for realsense2_camera; the SR300's raw unit is 0.000124986647"));
+  const auto enableRos = [this](int i) {
+    for (QWidget* w : std::initializer_list<QWidget*>{rosColor_, rosDepth_, rosInfo_, rosDepthUnits_}) {
+      w->setEnabled(i == 1);
+    }
+  };
+  connect(camera_, &QComboBox::currentIndexChanged, this, enableRos);
+  enableRos(0);
   preset_ = new QComboBox(this);
   preset_->addItems({QStringLiteral("trellis-demo"), QStringLiteral("trellis-dense"), QStringLiteral("single-apple")});
   seed_ = new QSpinBox(this);
@@ -82,6 +111,11 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
           [this](int i) { emit displayChanged(static_cast<ScanDisplay>(i)); });
   form->addRow(tr("Arm"), source_);
   form->addRow(tr("armd address"), address_);
+  form->addRow(tr("Camera"), camera_);
+  form->addRow(tr("Colour topic"), rosColor_);
+  form->addRow(tr("Depth topic"), rosDepth_);
+  form->addRow(tr("CameraInfo topic"), rosInfo_);
+  form->addRow(tr("Depth units (m)"), rosDepthUnits_);
   form->addRow(tr("Scene"), preset_);
   form->addRow(tr("Seed"), seed_);
   form->addRow(tr("Views"), views_);
@@ -183,6 +217,11 @@ ScanSettings ScanPanel::settings() const {
   s.previewMoves = previewMoves_->isChecked();
   s.confirmMoves = confirmMoves_->isChecked();
   s.realTimeArm = realTimeArm_->isChecked();
+  s.camera = camera_->currentIndex() == 1 ? QStringLiteral("ros") : QStringLiteral("sim");
+  s.rosColor = rosColor_->text().trimmed();
+  s.rosDepth = rosDepth_->text().trimmed();
+  s.rosInfo = rosInfo_->text().trimmed();
+  s.rosDepthUnits = rosDepthUnits_->value();
   return s;
 }
 
@@ -207,6 +246,11 @@ void ScanPanel::setSettings(const ScanSettings& s) {
   selection_->setCurrentText(s.selection);
   planner_->setCurrentText(s.planner);
   source_->setCurrentIndex(s.armd.isEmpty() ? 0 : 1);
+  camera_->setCurrentIndex(s.camera == QStringLiteral("ros") ? 1 : 0);
+  rosColor_->setText(s.rosColor);
+  rosDepth_->setText(s.rosDepth);
+  rosInfo_->setText(s.rosInfo);
+  rosDepthUnits_->setValue(s.rosDepthUnits);
   if (!s.armd.isEmpty()) {
     address_->setText(s.armd);
   }

@@ -68,6 +68,11 @@ class ScanPanel : public QWidget {
  private:
   QComboBox* source_ = nullptr;
   QLineEdit* address_ = nullptr;
+  QComboBox* camera_ = nullptr;
+  QLineEdit* rosColor_ = nullptr;
+  QLineEdit* rosDepth_ = nullptr;
+  QLineEdit* rosInfo_ = nullptr;
+  QDoubleSpinBox* rosDepthUnits_ = nullptr;
   QComboBox* preset_ = nullptr;
   QSpinBox* seed_ = nullptr;
   QSpinBox* views_ = nullptr;

@@ -1,6 +1,9 @@
 #include "widgets/scan_session.h"
 
 #include "engine/annotation/run_labels.h"
+#if defined(POMESEG_HAVE_ROS)
+#include "engine/rosbridge/ros_camera.h"
+#endif
 
 #include "widgets/pipeline_settings.h"
 
@@ -362,7 +365,22 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
         return execute ? scan::PreviewDecision::Execute : scan::PreviewDecision::Skip;
       };
     }
-    const double depthScale = rig.sensor->intrinsics().depthScale;
+    // The frames: the simulated SR300 where the arm is, or a camera on ROS topics.
+    std::unique_ptr<devices::CameraSource> rosCamera;
+    if (settings.camera == QStringLiteral("ros")) {
+#if defined(POMESEG_HAVE_ROS)
+      rosbridge::RosCameraOptions ros;
+      ros.colorTopic = settings.rosColor.toStdString();
+      ros.depthTopic = settings.rosDepth.toStdString();
+      ros.infoTopic = settings.rosInfo.toStdString();
+      ros.depthUnits = settings.rosDepthUnits;
+      rosCamera = std::make_unique<rosbridge::RosCamera>(ros);
+#else
+      throw core::InputError("camera", "this pomeseg was built without ROS: the ROS camera is not available");
+#endif
+    }
+    devices::CameraSource& source = rosCamera ? *rosCamera : static_cast<devices::CameraSource&>(*rig.camera);
+    const double depthScale = source.intrinsics().depthScale;
     // The camera's frames are kept (as images) for the view update that follows each capture.
     class ObservedCamera final : public devices::CameraSource {
      public:
@@ -384,7 +402,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       devices::CameraSource& inner_;
       double depthScale_;
     };
-    ObservedCamera camera(*rig.camera, depthScale);
+    ObservedCamera camera(source, depthScale);
     std::vector<core::Pose> cameras;
     scan::ActiveScanResult active = scan::runActiveScan(
         camera, *rig.arm, options, progress.subStage("scan", 0.0, 0.6), stop,

@@ -42,6 +42,11 @@ struct ScanSettings {
   bool previewMoves = true;   ///< show each planned move (the arm animated along it) before executing it
   bool confirmMoves = false;  ///< with previews: wait for Execute / Skip instead of executing after one playthrough
   bool realTimeArm = true;    ///< the simulated arm moves in real time (false: as fast as it can)
+  QString camera = QStringLiteral("sim");  ///< "sim" (the simulated SR300 at the arm's pose) or "ros" (topics)
+  QString rosColor = QStringLiteral("/camera/color/image_raw");
+  QString rosDepth = QStringLiteral("/camera/aligned_depth_to_color/image_raw");
+  QString rosInfo = QStringLiteral("/camera/color/camera_info");
+  double rosDepthUnits = 0.001;  ///< m per 16UC1 unit (32FC1 is metres)
 };
 
 /// A planned move, before it is executed: the path timed as the arm will follow it.

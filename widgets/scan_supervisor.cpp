@@ -242,6 +242,11 @@ void ScanSupervisor::saveSettings() const {
   settings.setValue(QStringLiteral("scan/previewMoves"), s.previewMoves);
   settings.setValue(QStringLiteral("scan/confirmMoves"), s.confirmMoves);
   settings.setValue(QStringLiteral("scan/realTimeArm"), s.realTimeArm);
+  settings.setValue(QStringLiteral("scan/camera"), s.camera);
+  settings.setValue(QStringLiteral("scan/rosColor"), s.rosColor);
+  settings.setValue(QStringLiteral("scan/rosDepth"), s.rosDepth);
+  settings.setValue(QStringLiteral("scan/rosInfo"), s.rosInfo);
+  settings.setValue(QStringLiteral("scan/rosDepthUnits"), s.rosDepthUnits);
 }
 
 void ScanSupervisor::restoreSettings() {
@@ -260,6 +265,11 @@ void ScanSupervisor::restoreSettings() {
   s.pipelineJson = settings.value(QStringLiteral("scan/pipeline")).toString();
   s.previewMoves = settings.value(QStringLiteral("scan/previewMoves"), s.previewMoves).toBool();
   s.confirmMoves = settings.value(QStringLiteral("scan/confirmMoves"), s.confirmMoves).toBool();
+  s.camera = settings.value(QStringLiteral("scan/camera"), s.camera).toString();
+  s.rosColor = settings.value(QStringLiteral("scan/rosColor"), s.rosColor).toString();
+  s.rosDepth = settings.value(QStringLiteral("scan/rosDepth"), s.rosDepth).toString();
+  s.rosInfo = settings.value(QStringLiteral("scan/rosInfo"), s.rosInfo).toString();
+  s.rosDepthUnits = settings.value(QStringLiteral("scan/rosDepthUnits"), s.rosDepthUnits).toDouble();
   s.realTimeArm = settings.value(QStringLiteral("scan/realTimeArm"), s.realTimeArm).toBool();
   if (QString error; !s.pipelineJson.isEmpty() && !parsePipelineSettings(s.pipelineJson, error)) {
     emit logLine(tr("Saved pipeline settings ignored: %1").arg(error));

@@ -22,6 +22,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <iostream>
 
 namespace pomeseg::test {
@@ -159,6 +160,43 @@ TEST_F(ScanSupervisorTest, AnUnreachableArmdIsAVisibleErrorAndTheScanCanBeRestar
   EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Scan failed")), -1);
   EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
   EXPECT_FALSE(scan->session()->isRunning());
+}
+
+TEST_F(ScanSupervisorTest, TheRosCameraWithoutAMasterIsAVisibleErrorAndTheChoiceIsKept) {
+  // No master on this port: the scan ends with the master named, within the camera's timeout.
+  const std::string nowhere = "http://127.0.0.1:9";
+  ::setenv("ROS_MASTER_URI", nowhere.c_str(), 1);
+  ::setenv("ROS_IP", "127.0.0.1", 1);
+  {
+    MainWindow window;
+    window.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+    ScanSupervisor* scan = window.scan();
+    ScanSettings settings = scan->panel()->settings();
+    settings.camera = QStringLiteral("ros");
+    settings.rosColor = QStringLiteral("/sr300/color/image_raw");
+    settings.rosDepthUnits = 0.000124986647;
+    settings.views = 2;
+    scan->panel()->setSettings(settings);
+    EXPECT_EQ(scan->panel()->settings().camera, QStringLiteral("ros"));
+    QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+    QElapsedTimer timer;
+    timer.start();
+    ASSERT_TRUE(scan->start(scan->panel()->settings()));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !failed.isEmpty(); }, 30000));
+    EXPECT_LT(timer.elapsed(), 20000);
+    const QString message = failed.first().first().toString();
+    EXPECT_NE(message.indexOf(QStringLiteral("ROS master ") + QString::fromStdString(nowhere)), -1) << message.toStdString();
+    EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Scan failed")), -1);
+    EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+    window.saveSettings();  // as closing the window does
+  }
+  // The choice survives a restart of the window.
+  MainWindow again;
+  const ScanSettings restored = again.scan()->panel()->settings();
+  EXPECT_EQ(restored.camera, QStringLiteral("ros"));
+  EXPECT_EQ(restored.rosColor, QStringLiteral("/sr300/color/image_raw"));
+  EXPECT_NEAR(restored.rosDepthUnits, 0.000124986647, 1e-12);
 }
 
 TEST_F(ScanSupervisorTest, StopEndsAScanPromptlyAndPauseHoldsIt) {
