@@ -72,13 +72,7 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   rosDepthUnits_->setSingleStep(0.0001);
   rosDepthUnits_->setValue(defaults.rosDepthUnits);
   rosDepthUnits_->setToolTip(tr("Metres per 16UC1 depth unit: 0.001 (mm) for realsense2_camera; the SR300's raw unit is 0.000124986647"));
-  const auto enableRos = [this](int i) {
-    for (QWidget* w : std::initializer_list<QWidget*>{rosColor_, rosDepth_, rosInfo_, rosDepthUnits_}) {
-      w->setEnabled(i == 1);
-    }
-  };
-  connect(camera_, &QComboBox::currentIndexChanged, this, enableRos);
-  enableRos(0);
+
   preset_ = new QComboBox(this);
   preset_->addItems({QStringLiteral("trellis-demo"), QStringLiteral("trellis-dense"), QStringLiteral("single-apple")});
   seed_ = new QSpinBox(this);
@@ -116,6 +110,14 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Depth topic"), rosDepth_);
   form->addRow(tr("CameraInfo topic"), rosInfo_);
   form->addRow(tr("Depth units (m)"), rosDepthUnits_);
+  // The topics only show with the ROS camera: the simulator's dock stays compact.
+  const auto showRos = [this, form](int i) {
+    for (QWidget* w : std::initializer_list<QWidget*>{rosColor_, rosDepth_, rosInfo_, rosDepthUnits_}) {
+      form->setRowVisible(w, i == 1);
+    }
+  };
+  connect(camera_, &QComboBox::currentIndexChanged, this, showRos);
+  showRos(0);
   form->addRow(tr("Scene"), preset_);
   form->addRow(tr("Seed"), seed_);
   form->addRow(tr("Views"), views_);

@@ -179,8 +179,8 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
   }
   if (pairOfDepth.empty()) {
     throw core::InputError(file, "depth and colour are out of sync: no colour image within " +
-                                     std::to_string(options.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
-                                     (nearestMiss < 1e299 ? std::to_string(nearestMiss * 1000.0) + " ms" : std::string("none")) +
+                                     formatNumber(options.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
+                                     (nearestMiss < 1e299 ? formatNumber(nearestMiss * 1000.0) + " ms" : std::string("none")) +
                                      ")");
   }
   // Depth → colour: p_colour = T_colour⁻¹ · T_depth · p_depth (both relative to the recording's reference).

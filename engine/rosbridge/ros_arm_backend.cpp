@@ -61,7 +61,7 @@ robot::JointVector RosArmBackend::joints() const {
   double age = 0.0;
   if (!impl_->client->latestJoints(q, age) || age > impl_->options.stateMaxAge) {
     throw core::InputError(impl_->options.jointStatesTopic,
-                           "no joint state for " + std::to_string(age) + " s (the robot stopped publishing)");
+                           "no joint state for " + formatNumber(age) + " s (the robot stopped publishing)");
   }
   robot::JointVector out;
   for (int j = 0; j < robot::kJoints; ++j) {
@@ -95,8 +95,8 @@ std::optional<std::string> RosArmBackend::validate(const robot::JointTrajectory&
   }
   const double start = (trajectory.points.front().positions - joints()).cwiseAbs().maxCoeff();
   if (start > impl_->options.startTolerance) {
-    return "INVALID_GOAL: point 0 is " + std::to_string(start) + " rad from the arm's joints (the server aborts beyond " +
-           std::to_string(impl_->options.startTolerance) + " rad)";
+    return "INVALID_GOAL: point 0 is " + formatNumber(start) + " rad from the arm's joints (the server aborts beyond " +
+           formatNumber(impl_->options.startTolerance) + " rad)";
   }
   return std::nullopt;
 }

@@ -31,7 +31,7 @@ RosCamera::RosCamera(RosCameraOptions options) : impl_(std::make_unique<Impl>())
   }
   RosCameraInfo info;
   if (!impl_->streams->cameraInfo(o.timeout, info)) {
-    throw core::InputError(o.infoTopic, "no CameraInfo within " + std::to_string(o.timeout) +
+    throw core::InputError(o.infoTopic, "no CameraInfo within " + formatNumber(o.timeout) +
                                             " s (is the camera node running? the intrinsics come from it)");
   }
   intrinsics_ = intrinsicsOf(info);
@@ -56,13 +56,13 @@ std::optional<devices::RgbdFrame> RosCamera::grab(const std::stop_token& stop) {
     case ImageStreams::Pair::Stopped:
       return std::nullopt;
     case ImageStreams::Pair::NoColor:
-      throw core::InputError(o.colorTopic, "no colour image within " + std::to_string(o.timeout) + " s");
+      throw core::InputError(o.colorTopic, "no colour image within " + formatNumber(o.timeout) + " s");
     case ImageStreams::Pair::NoDepth:
-      throw core::InputError(o.depthTopic, "no depth image within " + std::to_string(o.timeout) + " s");
+      throw core::InputError(o.depthTopic, "no depth image within " + formatNumber(o.timeout) + " s");
     case ImageStreams::Pair::OutOfSync:
       throw core::InputError(o.depthTopic, "colour and depth are out of sync: the nearest stamps are " +
-                                               std::to_string(gap * 1000.0) + " ms apart (tolerance " +
-                                               std::to_string(o.syncTolerance * 1000.0) + " ms)");
+                                               formatNumber(gap * 1000.0) + " ms apart (tolerance " +
+                                               formatNumber(o.syncTolerance * 1000.0) + " ms)");
     case ImageStreams::Pair::Ok:
       break;
   }

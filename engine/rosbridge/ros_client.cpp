@@ -14,6 +14,7 @@
 #include <deque>
 #include <optional>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <thread>
@@ -56,6 +57,12 @@ TrajectoryData fromMessage(const trajectory_msgs::JointTrajectory& m) {
 
 }  // namespace
 
+std::string formatNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
 std::string errorCodeName(int code) {
   switch (code) {
     case Result::SUCCESSFUL:
@@ -94,7 +101,7 @@ void connectToRos(const std::string& nodeName, double timeoutSeconds) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeoutSeconds);
   while (!ros::master::check()) {
     if (Clock::now() >= deadline) {
-      throw RosError("ROS master " + ros::master::getURI() + " does not answer within " + std::to_string(timeoutSeconds) +
+      throw RosError("ROS master " + ros::master::getURI() + " does not answer within " + formatNumber(timeoutSeconds) +
                      " s (is roscore running? check ROS_MASTER_URI and ROS_IP)");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -181,9 +188,9 @@ TrajectoryClient::TrajectoryClient(const std::string& jointStatesTopic, const st
     if (Clock::now() >= deadline) {
       if (!haveJoints) {
         throw RosError(jointStatesTopic + ": no joint state with the arm's joints within " +
-                       std::to_string(timeoutSeconds) + " s (is the robot on and enabled?)");
+                       formatNumber(timeoutSeconds) + " s (is the robot on and enabled?)");
       }
-      throw RosError(actionName + ": no FollowJointTrajectory action server within " + std::to_string(timeoutSeconds) +
+      throw RosError(actionName + ": no FollowJointTrajectory action server within " + formatNumber(timeoutSeconds) +
                      " s (start intera_interface's joint_trajectory_action_server.py)");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -230,7 +237,7 @@ GoalOutcome TrajectoryClient::follow(const TrajectoryData& trajectory, double ti
       impl_->client->cancelGoal();
       impl_->client->stopTrackingGoal();
       outcome.state = GoalOutcome::State::TimedOut;
-      outcome.text = "no result within " + std::to_string(timeoutSeconds) + " s (the goal was cancelled)";
+      outcome.text = "no result within " + formatNumber(timeoutSeconds) + " s (the goal was cancelled)";
       const std::lock_guard<std::mutex> lock(feedbackMutex);
       outcome.feedbacks = feedbacks;
       return outcome;

@@ -103,6 +103,9 @@ struct GoalOutcome {
   std::size_t feedbacks = 0;
 };
 
+/// A number for messages: up to 4 significant digits, no trailing zeros ("1", "2.5", "512.3").
+[[nodiscard]] std::string formatNumber(double value);
+
 /// The name of a control_msgs error code ("PATH_TOLERANCE_VIOLATED"), or "error <n>".
 [[nodiscard]] std::string errorCodeName(int code);
 
