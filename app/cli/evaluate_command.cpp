@@ -158,8 +158,8 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
       std::optional<eval::LabelMetrics> labels;
       if (std::filesystem::exists(run / "segmentation.json") && std::filesystem::exists(run / "map.pcd")) {
         parts = eval::evaluatePartAssociations(run, o->gt);
-        if (const auto truth = annotation::simulatedGroundTruth(run, o->gt, table)) {
-          labels = eval::evaluateLabels(annotation::pointEstimateLabels(run, table).labels, *truth, table);
+        if (const auto trueLabels = annotation::simulatedGroundTruth(run, o->gt, table)) {
+          labels = eval::evaluateLabels(annotation::pointEstimateLabels(run, table).labels, *trueLabels, table);
           if (!o->report.empty()) {
             eval::writeLabelReport(o->report, *labels, "pomeseg evaluation of " + run.string(),
                                    {"prediction: the point estimate of " + run.string(), "ground truth: " + o->gt});
