@@ -153,9 +153,11 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
   core::CameraIntrinsics colorK = intrinsicsOf(s.infos[colorStream]);
   colorK.depthScale = s.encodings[depthStream] == "32FC1" ? kSr300DepthUnit : summary.depthUnits;
   summary.camera = colorK;
-  summary.aligned = lower(depthStream).find("aligned") != std::string::npos ||
-                    (depthK.width == colorK.width && depthK.height == colorK.height && std::abs(depthK.fx - colorK.fx) < 1e-6 &&
-                     std::abs(depthK.cx - colorK.cx) < 1e-6);
+  // Aligned: already in the colour camera's geometry (by name or by identical intrinsics), and of its size.
+  summary.aligned = depthK.width == colorK.width && depthK.height == colorK.height &&
+                    (lower(depthStream).find("aligned") != std::string::npos ||
+                     (std::abs(depthK.fx - colorK.fx) < 1e-6 && std::abs(depthK.fy - colorK.fy) < 1e-6 &&
+                      std::abs(depthK.cx - colorK.cx) < 1e-6 && std::abs(depthK.cy - colorK.cy) < 1e-6));
   // The pairs: each depth image with the nearest colour image within the tolerance.
   const std::vector<double>& colorStamps = s.stamps[colorStream];
   std::map<double, double> pairOfDepth;  // depth stamp -> colour stamp
@@ -221,27 +223,39 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
         if (!std::isfinite(z)) {
           continue;
         }
-        int cu = u;
-        int cv = v;
-        double cz = z;
-        if (!summary.aligned) {
-          const Eigen::Vector3d p = depthToColor * (depthK.ray(u, v) * z);
-          if (p.z() <= 0.0) {
-            continue;
+        const double raw = std::round(z / colorK.depthScale);
+        if (summary.aligned) {
+          if (raw >= 1.0 && raw <= 65535.0) {
+            frame.depth.at(u, v) = static_cast<std::uint16_t>(raw);
           }
-          const Eigen::Vector2d px = colorK.project(p);
-          cu = static_cast<int>(std::lround(px.x()));
-          cv = static_cast<int>(std::lround(px.y()));
-          cz = p.z();
-        }
-        if (!frame.depth.contains(cu, cv)) {
           continue;
         }
-        const double raw = std::round(cz / colorK.depthScale);
-        if (raw >= 1.0 && raw <= 65535.0) {
-          std::uint16_t& out = frame.depth.at(cu, cv);
-          const auto value = static_cast<std::uint16_t>(raw);
-          out = out == 0 ? value : std::min(out, value);  // the nearer surface wins
+        // Unaligned: the depth pixel's footprint (its corners at its depth) projected into the
+        // colour camera, every colour pixel inside it taking the depth (the nearer surface wins),
+        // as librealsense's align does: no holes where colour pixels are finer than depth's.
+        const Eigen::Vector3d lo = depthToColor * (depthK.ray(u - 0.5, v - 0.5) * z);
+        const Eigen::Vector3d hi = depthToColor * (depthK.ray(u + 0.5, v + 0.5) * z);
+        if (lo.z() <= 0.0 || hi.z() <= 0.0) {
+          continue;
+        }
+        const Eigen::Vector2d a = colorK.project(lo);
+        const Eigen::Vector2d b = colorK.project(hi);
+        const double cz = (depthToColor * (depthK.ray(u, v) * z)).z();
+        const double craw = std::round(cz / colorK.depthScale);
+        if (!(craw >= 1.0 && craw <= 65535.0)) {
+          continue;
+        }
+        const auto value = static_cast<std::uint16_t>(craw);
+        // The colour pixels whose centres lie in the footprint.
+        const int u0 = std::max(0, static_cast<int>(std::ceil(std::min(a.x(), b.x()))));
+        const int u1 = std::min(colorK.width - 1, static_cast<int>(std::floor(std::max(a.x(), b.x()))));
+        const int v0 = std::max(0, static_cast<int>(std::ceil(std::min(a.y(), b.y()))));
+        const int v1 = std::min(colorK.height - 1, static_cast<int>(std::floor(std::max(a.y(), b.y()))));
+        for (int cv = v0; cv <= v1; ++cv) {
+          for (int cu = u0; cu <= u1; ++cu) {
+            std::uint16_t& out = frame.depth.at(cu, cv);
+            out = out == 0 ? value : std::min(out, value);
+          }
         }
       }
     }

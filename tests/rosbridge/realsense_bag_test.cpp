@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 
@@ -110,6 +111,74 @@ TEST_F(BagTest, ARealSenseRecordingReplaysAsASessionWithItsImagesAndPoses) {
   const auto noPoses = rosbridge::importRealSenseBag(still, dir / "session-still");
   EXPECT_EQ(noPoses.frames, 3U);
   EXPECT_EQ(noPoses.withPose, 0U);
+}
+
+TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
+  // A wall 1 m away with a vertical stripe 0.9 m away at the depth camera's centre column, seen by
+  // the SR300's wide depth camera (fx 475) while the colour camera (fx 617.65, narrower) sits
+  // 25.7 mm to its right: after alignment the colour image is covered without holes, depths are
+  // kept, and the stripe appears where the extrinsic puts it.
+  const auto& k = session_->options.intrinsics;
+  const double unit = k.depthScale;
+  const auto wallRaw = static_cast<std::uint16_t>(std::lround(1.0 / unit));
+  const auto stripeRaw = static_cast<std::uint16_t>(std::lround(0.9 / unit));
+  std::vector<std::uint16_t> depth(static_cast<std::size_t>(k.width) * k.height, wallRaw);
+  for (int v = 0; v < k.height; ++v) {
+    depth[static_cast<std::size_t>(v) * k.width + 310] = stripeRaw;
+  }
+  std::vector<std::uint8_t> color(static_cast<std::size_t>(k.width) * k.height * 3, 128);
+  std::ofstream(dir / "wall_depth.raw", std::ios::binary)
+      .write(reinterpret_cast<const char*>(depth.data()), static_cast<std::streamsize>(depth.size() * 2));
+  std::ofstream(dir / "wall_color.raw", std::ios::binary)
+      .write(reinterpret_cast<const char*>(color.data()), static_cast<std::streamsize>(color.size()));
+  const double fxc = 617.65;
+  const double cxc = 312.0;
+  std::ofstream(dir / "wall.json")
+      << nlohmann::json{{"camera", {{"width", k.width}, {"height", k.height}, {"fx", fxc}, {"fy", fxc}, {"cx", cxc}, {"cy", 242.0}}},
+                        {"depth_units", unit},
+                        {"frames", {{{"stamp", 5.0}, {"depth", "wall_depth.raw"}, {"color", "wall_color.raw"}}}}}
+             .dump();
+  // The colour stream's extrinsic: its origin at x = +25.7 mm in the depth (reference) frame.
+  const double colorX = 0.0257;
+  const ProcessResult r = runProcess("/usr/bin/python3",
+                                     {(testsSource() / "rosbridge" / "write_realsense_bag.py").string(),
+                                      (dir / "wall.json").string(), (dir / "wall.bag").string(), "--no-joints",
+                                      "--depth-intrinsics", "475,475,310,245", "--color-translation", "0.0257,0,0"},
+                                     std::chrono::seconds(60));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto s = rosbridge::importRealSenseBag(dir / "wall.bag", dir / "session-wall");
+  EXPECT_FALSE(s.aligned);
+  const session::Frame f = session::SessionReader(dir / "session-wall").readFrame(0);
+  // The stripe (x = 0 in the depth frame at 0.9 m) is at u = fx_c · (0 − 0.0257) / 0.9 + c_x in colour.
+  const double expected = fxc * (0.0 - colorX) / 0.9 + cxc;
+  std::size_t wrong = 0;
+  std::size_t holesAwayFromTheStripe = 0;
+  std::size_t shadow = 0;
+  for (int v = 0; v < f.depth.height; ++v) {
+    for (int u = 0; u < f.depth.width; ++u) {
+      const std::uint16_t d = f.depth.at(u, v);
+      if (d == 0) {
+        // The wall behind the stripe that only the colour camera sees (parallax: fx·b·(1/0.9 − 1/1) ≈ 1.8 px).
+        (std::abs(u - expected) <= 4.0 ? shadow : holesAwayFromTheStripe) += 1;
+      } else if (std::abs(static_cast<int>(d) - wallRaw) > 1 && std::abs(static_cast<int>(d) - stripeRaw) > 1) {
+        ++wrong;
+      }
+    }
+  }
+  EXPECT_EQ(holesAwayFromTheStripe, 0U) << "the wider depth camera covers the colour image without holes";
+  EXPECT_LE(shadow, static_cast<std::size_t>(2 * f.depth.height)) << "at most the stripe's parallax shadow";
+  EXPECT_EQ(wrong, 0U);
+  double sum = 0.0;
+  int n = 0;
+  for (int u = 0; u < f.depth.width; ++u) {
+    if (std::abs(static_cast<int>(f.depth.at(u, 242)) - stripeRaw) <= 1) {
+      sum += u;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_LE(n, 3) << "one depth column covers 1.3 colour columns";
+  EXPECT_NEAR(sum / n, expected, 1.0);
 }
 
 TEST_F(BagTest, ScanRunsOnABagLikeOnASession) {

@@ -39,6 +39,8 @@ def main():
     parser.add_argument("--color-skew", type=float, default=0.0)
     parser.add_argument("--no-depth-info", action="store_true")
     parser.add_argument("--compression", default="lz4")
+    parser.add_argument("--depth-intrinsics", help="fx,fy,cx,cy of the depth stream (default: the colour's)")
+    parser.add_argument("--color-translation", help="tx,ty,tz (m) of the colour stream's extrinsics (tf)")
     args = parser.parse_args()
     with open(args.manifest) as f:
         manifest = json.load(f)
@@ -53,9 +55,16 @@ def main():
         identity = Transform()
         identity.rotation.w = 1.0
         bag.write(DEPTH + "/tf/0", identity, start)
-        bag.write(COLOR + "/tf/0", identity, start)
+        color_tf = Transform()
+        color_tf.rotation.w = 1.0
+        if args.color_translation:
+            color_tf.translation.x, color_tf.translation.y, color_tf.translation.z = map(float, args.color_translation.split(","))
+        bag.write(COLOR + "/tf/0", color_tf, start)
+        depth_k = dict(k)
+        if args.depth_intrinsics:
+            depth_k["fx"], depth_k["fy"], depth_k["cx"], depth_k["cy"] = map(float, args.depth_intrinsics.split(","))
         if not args.no_depth_info:
-            bag.write(DEPTH + "/info/camera_info", camera_info(start, k, width, height), start)
+            bag.write(DEPTH + "/info/camera_info", camera_info(start, depth_k, width, height), start)
         bag.write(COLOR + "/info/camera_info", camera_info(start, k, width, height), start)
         for frame in manifest["frames"]:
             t = genpy.Time.from_sec(frame["stamp"])
