@@ -225,52 +225,57 @@ void ScanSupervisor::drawArm() {
   view_->setArmOverlay(overlay);
 }
 
+namespace {
+
+/// Every persisted scan setting with its QSettings key: saving and restoring walk the same list.
+template <typename Settings, typename Visit>
+void forEachScanSetting(Settings& s, Visit&& visit) {
+  visit(QStringLiteral("scan/preset"), s.preset);
+  visit(QStringLiteral("scan/seed"), s.seed);
+  visit(QStringLiteral("scan/views"), s.views);
+  visit(QStringLiteral("scan/selection"), s.selection);
+  visit(QStringLiteral("scan/planner"), s.planner);
+  visit(QStringLiteral("scan/armd"), s.armd);
+  visit(QStringLiteral("scan/sweeps"), s.sweeps);
+  visit(QStringLiteral("scan/chains"), s.chains);
+  visit(QStringLiteral("scan/alpha"), s.alpha);
+  visit(QStringLiteral("scan/minParts"), s.minPartsPerObject);
+  visit(QStringLiteral("scan/pipeline"), s.pipelineJson);
+  visit(QStringLiteral("scan/previewMoves"), s.previewMoves);
+  visit(QStringLiteral("scan/confirmMoves"), s.confirmMoves);
+  visit(QStringLiteral("scan/realTimeArm"), s.realTimeArm);
+  visit(QStringLiteral("scan/camera"), s.camera);
+  visit(QStringLiteral("scan/rosColor"), s.rosColor);
+  visit(QStringLiteral("scan/rosDepth"), s.rosDepth);
+  visit(QStringLiteral("scan/rosInfo"), s.rosInfo);
+  visit(QStringLiteral("scan/rosDepthUnits"), s.rosDepthUnits);
+}
+
+/// The seed is stored as qulonglong (as it always was); the rest as QVariant holds them.
+QVariant stored(std::uint64_t value) { return static_cast<qulonglong>(value); }
+template <typename T>
+QVariant stored(const T& value) {
+  return QVariant::fromValue(value);
+}
+void load(const QVariant& value, std::uint64_t& out) { out = value.toULongLong(); }
+template <typename T>
+void load(const QVariant& value, T& out) {
+  out = value.value<T>();
+}
+
+}  // namespace
+
 void ScanSupervisor::saveSettings() const {
   const ScanSettings s = panel_->settings();
   QSettings settings;
-  settings.setValue(QStringLiteral("scan/preset"), s.preset);
-  settings.setValue(QStringLiteral("scan/seed"), static_cast<qulonglong>(s.seed));
-  settings.setValue(QStringLiteral("scan/views"), s.views);
-  settings.setValue(QStringLiteral("scan/selection"), s.selection);
-  settings.setValue(QStringLiteral("scan/planner"), s.planner);
-  settings.setValue(QStringLiteral("scan/armd"), s.armd);
-  settings.setValue(QStringLiteral("scan/sweeps"), s.sweeps);
-  settings.setValue(QStringLiteral("scan/chains"), s.chains);
-  settings.setValue(QStringLiteral("scan/alpha"), s.alpha);
-  settings.setValue(QStringLiteral("scan/minParts"), s.minPartsPerObject);
-  settings.setValue(QStringLiteral("scan/pipeline"), s.pipelineJson);
-  settings.setValue(QStringLiteral("scan/previewMoves"), s.previewMoves);
-  settings.setValue(QStringLiteral("scan/confirmMoves"), s.confirmMoves);
-  settings.setValue(QStringLiteral("scan/realTimeArm"), s.realTimeArm);
-  settings.setValue(QStringLiteral("scan/camera"), s.camera);
-  settings.setValue(QStringLiteral("scan/rosColor"), s.rosColor);
-  settings.setValue(QStringLiteral("scan/rosDepth"), s.rosDepth);
-  settings.setValue(QStringLiteral("scan/rosInfo"), s.rosInfo);
-  settings.setValue(QStringLiteral("scan/rosDepthUnits"), s.rosDepthUnits);
+  forEachScanSetting(s, [&](const QString& key, const auto& value) { settings.setValue(key, stored(value)); });
 }
 
 void ScanSupervisor::restoreSettings() {
   const QSettings settings;
   ScanSettings s;
-  s.preset = settings.value(QStringLiteral("scan/preset"), s.preset).toString();
-  s.seed = settings.value(QStringLiteral("scan/seed"), static_cast<qulonglong>(s.seed)).toULongLong();
-  s.views = settings.value(QStringLiteral("scan/views"), s.views).toInt();
-  s.selection = settings.value(QStringLiteral("scan/selection"), s.selection).toString();
-  s.planner = settings.value(QStringLiteral("scan/planner"), s.planner).toString();
-  s.armd = settings.value(QStringLiteral("scan/armd"), s.armd).toString();
-  s.sweeps = settings.value(QStringLiteral("scan/sweeps"), s.sweeps).toInt();
-  s.chains = settings.value(QStringLiteral("scan/chains"), s.chains).toInt();
-  s.alpha = settings.value(QStringLiteral("scan/alpha"), s.alpha).toDouble();
-  s.minPartsPerObject = settings.value(QStringLiteral("scan/minParts"), s.minPartsPerObject).toInt();
-  s.pipelineJson = settings.value(QStringLiteral("scan/pipeline")).toString();
-  s.previewMoves = settings.value(QStringLiteral("scan/previewMoves"), s.previewMoves).toBool();
-  s.confirmMoves = settings.value(QStringLiteral("scan/confirmMoves"), s.confirmMoves).toBool();
-  s.camera = settings.value(QStringLiteral("scan/camera"), s.camera).toString();
-  s.rosColor = settings.value(QStringLiteral("scan/rosColor"), s.rosColor).toString();
-  s.rosDepth = settings.value(QStringLiteral("scan/rosDepth"), s.rosDepth).toString();
-  s.rosInfo = settings.value(QStringLiteral("scan/rosInfo"), s.rosInfo).toString();
-  s.rosDepthUnits = settings.value(QStringLiteral("scan/rosDepthUnits"), s.rosDepthUnits).toDouble();
-  s.realTimeArm = settings.value(QStringLiteral("scan/realTimeArm"), s.realTimeArm).toBool();
+  // A key that is absent keeps its default.
+  forEachScanSetting(s, [&](const QString& key, auto& value) { load(settings.value(key, stored(value)), value); });
   if (QString error; !s.pipelineJson.isEmpty() && !parsePipelineSettings(s.pipelineJson, error)) {
     emit logLine(tr("Saved pipeline settings ignored: %1").arg(error));
     s.pipelineJson.clear();
