@@ -166,43 +166,33 @@ std::size_t AnnotationSupervisor::acceptAllObjects() {
     return 0;
   }
   const std::vector<annotation::ReviewItem> objects = annotation::reviewObjects(*source_, *suggestions_);
-  std::vector<std::pair<std::vector<std::uint32_t>, annotation::LabelChange>> changes;
-  std::uint16_t next = document_.newInstanceId();
   const auto& labels = document_.labels();
+  std::vector<const annotation::ReviewItem*> accepted;
+  std::size_t things = 0;
   for (const auto& object : objects) {
     // Objects already labelled (most of their points) are left as they are.
     const auto labelled = std::count_if(object.points.begin(), object.points.end(),
                                         [&](std::uint32_t p) { return labels.classes[p] != 0; });
-    if (2 * static_cast<std::size_t>(labelled) > object.points.size()) {
-      continue;
+    if (2 * static_cast<std::size_t>(labelled) <= object.points.size()) {
+      accepted.push_back(&object);
+      const core::ClassTable::Entry* e = table_.find(object.classId);
+      things += e != nullptr && e->things ? 1 : 0;
     }
-    const core::ClassTable::Entry* e = table_.find(object.classId);
-    std::uint16_t id = 0;
-    if (e != nullptr && e->things) {
-      while (next != 0 && std::find(labels.instances.begin(), labels.instances.end(), next) != labels.instances.end()) {
-        ++next;
-      }
-      id = next++;
-    }
-    changes.push_back({object.points, {object.classId, id}});
+  }
+  const std::vector<std::uint16_t> ids = document_.newInstanceIds(things);
+  std::vector<std::pair<std::vector<std::uint32_t>, annotation::LabelChange>> changes;
+  std::vector<std::uint32_t> touched;
+  std::size_t nextId = 0;
+  for (const annotation::ReviewItem* object : accepted) {
+    const core::ClassTable::Entry* e = table_.find(object->classId);
+    const std::uint16_t id = e != nullptr && e->things && nextId < ids.size() ? ids[nextId++] : std::uint16_t{0};
+    changes.push_back({object->points, {object->classId, id}});
+    touched.insert(touched.end(), object->points.begin(), object->points.end());
   }
   clearHighlight();
-  const std::size_t changed =
-      document_.applyEach(changes, tr("accept %n suggested object(s)", nullptr, static_cast<int>(changes.size())).toStdString());
-  std::vector<std::uint32_t> touched;
-  for (const auto& [points, change] : changes) {
-    touched.insert(touched.end(), points.begin(), points.end());
-  }
-  std::sort(touched.begin(), touched.end());
-  recolor(touched);
-  if (changed > 0) {
-    emit logLine(tr("Accepted %n suggested object(s)", nullptr, static_cast<int>(changes.size())));
-    emit labelsChanged();
-    if (visibility() != Visibility::All) {
-      applyVisibility();
-    }
-  }
-  updateState();
+  const QString description = tr("accept %n suggested object(s)", nullptr, static_cast<int>(changes.size()));
+  const std::size_t changed = document_.applyEach(changes, description.toStdString());
+  labelsEdited(touched, changed, description);
   updateReviewState();
   return changed;
 }

@@ -17,17 +17,14 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QElapsedTimer>
-#include <QFormLayout>
 #include <QLabel>
 #include <QMainWindow>
 #include <QMenu>
 #include <QPixmap>
-#include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTimer>
-#include <QVBoxLayout>
 
 #include <algorithm>
 
@@ -270,17 +267,20 @@ void AnnotationSupervisor::end() {
   updateReviewState();
 }
 
-core::Rgb8 AnnotationSupervisor::colorOf(std::size_t point) const {
-  const auto& labels = document_.labels();
-  const std::uint16_t cls = labels.classes[point];
-  if (cls == 0) {
-    return source_->hasColors() ? source_->colors[point] : core::Rgb8{170, 170, 170};
-  }
-  const core::ClassTable::Entry* e = table_.find(cls);
-  if (e != nullptr && e->things && labels.instances[point] != 0) {
-    return objectColor(static_cast<int>(labels.instances[point]) - 1);
+core::Rgb8 AnnotationSupervisor::labelColor(std::uint16_t classId, std::uint16_t instance) const {
+  const core::ClassTable::Entry* e = table_.find(classId);
+  if (e != nullptr && e->things && instance != 0) {
+    return objectColor(static_cast<int>(instance) - 1);
   }
   return e != nullptr ? e->color : core::Rgb8{255, 0, 255};
+}
+
+core::Rgb8 AnnotationSupervisor::colorOf(std::size_t point) const {
+  const auto& labels = document_.labels();
+  if (labels.classes[point] == 0) {
+    return source_->hasColors() ? source_->colors[point] : core::Rgb8{170, 170, 170};
+  }
+  return labelColor(labels.classes[point], labels.instances[point]);
 }
 
 void AnnotationSupervisor::recolorAll() {
@@ -341,11 +341,7 @@ void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardMod
     const auto selected = annotation::selectOnScreen(*shown_, projection_, segment, options, &depth_);
     strokePoints_ = unite(std::move(strokePoints_), selected);
     const bool erase = (modifiers & Qt::ControlModifier) != 0;
-    const core::ClassTable::Entry* e = table_.find(currentClass());
-    const core::Rgb8 preview = erase ? core::Rgb8{255, 255, 255}
-                               : e != nullptr && e->things && currentInstance() != 0
-                                   ? objectColor(static_cast<int>(currentInstance()) - 1)
-                                   : (e != nullptr ? e->color : core::Rgb8{255, 0, 255});
+    const core::Rgb8 preview = erase ? core::Rgb8{255, 255, 255} : labelColor(currentClass(), currentInstance());
     for (const std::uint32_t i : selected) {
       shown_->colors[i] = preview;
     }
@@ -386,16 +382,23 @@ std::size_t AnnotationSupervisor::edit(const std::vector<std::uint32_t>& points,
                                        const QString& description) {
   clearHighlight();
   const std::size_t changed = document_.apply(points, change, description.toStdString());
-  recolor(points);  // also restores the preview of points that did not change
+  labelsEdited(points, changed, description);  // recolouring `points` also restores a stroke's preview
+  return changed;
+}
+
+void AnnotationSupervisor::labelsEdited(const std::vector<std::uint32_t>& points, std::size_t changed,
+                                        const QString& description) {
+  recolor(points);
   if (changed > 0) {
-    emit logLine(tr("%1 (%n point(s))", nullptr, static_cast<int>(changed)).arg(description));
+    if (!description.isEmpty()) {
+      emit logLine(tr("%1 (%n point(s))", nullptr, static_cast<int>(changed)).arg(description));
+    }
     emit labelsChanged();
     if (visibility() != Visibility::All) {
-      applyVisibility();
+      applyVisibility();  // newly labelled points may hide, unlabelled ones come back
     }
   }
   updateState();
-  return changed;
 }
 
 void AnnotationSupervisor::applySelection(Qt::KeyboardModifiers modifiers, const QString& what) {
@@ -423,21 +426,11 @@ bool AnnotationSupervisor::step(bool back) {
   if (!active_ || !(back ? document_.canUndo() : document_.canRedo())) {
     return false;
   }
-  const core::PointLabels before = document_.labels();
+  // The edit knows its points: no need to compare the whole cloud's labels before and after.
+  const std::vector<std::uint32_t> points = back ? document_.undoPoints() : document_.redoPoints();
   (void)(back ? document_.undo() : document_.redo());
-  std::vector<std::uint32_t> changed;
-  for (std::size_t i = 0; i < before.size(); ++i) {
-    if (before.classes[i] != document_.labels().classes[i] || before.instances[i] != document_.labels().instances[i]) {
-      changed.push_back(static_cast<std::uint32_t>(i));
-    }
-  }
   clearHighlight();
-  recolor(changed);
-  emit labelsChanged();
-  if (visibility() != Visibility::All) {
-    applyVisibility();
-  }
-  updateState();
+  labelsEdited(points, points.size(), {});
   return true;
 }
 

@@ -166,6 +166,11 @@ class AnnotationSupervisor : public QObject {
   /// After a successful save: not modified, no recovery files, a log line.
   void savedTo(const std::filesystem::path& path, const QString& what);
   [[nodiscard]] core::Rgb8 colorOf(std::size_t point) const;
+  /// A labelled point's colour: its class's, or (a class with instances) its instance's.
+  [[nodiscard]] core::Rgb8 labelColor(std::uint16_t classId, std::uint16_t instance) const;
+  /// After the labels of `points` changed (`changed` of them; a log line with `description` when
+  /// not empty): recolours them, tells listeners, refilters, updates the actions.
+  void labelsEdited(const std::vector<std::uint32_t>& points, std::size_t changed, const QString& description);
 
   QMainWindow* window_;
   PointCloudView* view_;

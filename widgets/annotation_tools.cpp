@@ -163,15 +163,7 @@ std::size_t AnnotationSupervisor::mergeInstance(std::uint16_t from, std::uint16_
   }
   clearHighlight();
   const std::size_t changed = document_.mergeInstances(from, into);
-  recolor(points);
-  if (changed > 0) {
-    emit logLine(tr("Merged instance %1 into %2 (%n point(s))", nullptr, static_cast<int>(changed)).arg(from).arg(into));
-    emit labelsChanged();
-    if (visibility() != Visibility::All) {
-      applyVisibility();
-    }
-  }
-  updateState();
+  labelsEdited(points, changed, tr("merge instance %1 into %2").arg(from).arg(into));
   return changed;
 }
 

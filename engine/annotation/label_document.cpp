@@ -63,16 +63,22 @@ std::size_t LabelDocument::mergeInstances(std::uint16_t from, std::uint16_t into
 }
 
 std::uint16_t LabelDocument::newInstanceId() const {
+  const std::vector<std::uint16_t> ids = newInstanceIds(1);
+  return ids.empty() ? std::uint16_t{0} : ids.front();  // 0: all 65535 in use
+}
+
+std::vector<std::uint16_t> LabelDocument::newInstanceIds(std::size_t count) const {
   std::vector<bool> used(65536, false);
   for (const std::uint16_t i : labels_.instances) {
     used[i] = true;
   }
-  for (std::size_t id = 1; id < used.size(); ++id) {
+  std::vector<std::uint16_t> ids;
+  for (std::size_t id = 1; id < used.size() && ids.size() < count; ++id) {
     if (!used[id]) {
-      return static_cast<std::uint16_t>(id);
+      ids.push_back(static_cast<std::uint16_t>(id));
     }
   }
-  return 0;  // all 65535 in use
+  return ids;
 }
 
 std::vector<std::uint32_t> LabelDocument::pointsOfInstance(std::uint16_t instance) const {
@@ -119,6 +125,16 @@ std::string LabelDocument::undoText() const {
 
 std::string LabelDocument::redoText() const {
   return canRedo() ? history_[done_].description : std::string();
+}
+
+const std::vector<std::uint32_t>& LabelDocument::undoPoints() const {
+  static const std::vector<std::uint32_t> none;
+  return canUndo() ? history_[done_ - 1].points : none;
+}
+
+const std::vector<std::uint32_t>& LabelDocument::redoPoints() const {
+  static const std::vector<std::uint32_t> none;
+  return canRedo() ? history_[done_].points : none;
 }
 
 bool LabelDocument::undo() {

@@ -40,6 +40,8 @@ class LabelDocument {
   std::size_t mergeInstances(std::uint16_t from, std::uint16_t into);
   /// The smallest instance id not in use (1 when none is).
   [[nodiscard]] std::uint16_t newInstanceId() const;
+  /// The `count` smallest instance ids not in use, ascending (fewer when the ids run out).
+  [[nodiscard]] std::vector<std::uint16_t> newInstanceIds(std::size_t count) const;
   /// The points with instance `instance`.
   [[nodiscard]] std::vector<std::uint32_t> pointsOfInstance(std::uint16_t instance) const;
 
@@ -48,6 +50,10 @@ class LabelDocument {
   /// The description of the edit undo() would revert / redo() would repeat ("" when none).
   [[nodiscard]] std::string undoText() const;
   [[nodiscard]] std::string redoText() const;
+  /// The points the edit undo() would revert / redo() would repeat changes (empty when none;
+  /// a point may be listed more than once).
+  [[nodiscard]] const std::vector<std::uint32_t>& undoPoints() const;
+  [[nodiscard]] const std::vector<std::uint32_t>& redoPoints() const;
   bool undo();
   bool redo();
   /// Edits since the document was last marked saved (undo past the save point counts too).

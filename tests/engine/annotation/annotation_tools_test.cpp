@@ -1,6 +1,7 @@
 // Annotation tools: supervoxel and connected-region fill, the review queue, splitting an
 // instance, picking a point on screen, and annotation projects (round trip, bad files).
 #include "engine/annotation/instance_split.h"
+#include "engine/annotation/label_document.h"
 #include "engine/annotation/label_project.h"
 #include "engine/annotation/region_fill.h"
 #include "engine/annotation/review.h"
@@ -273,6 +274,28 @@ TEST(LabelProject, BadFilesGiveOneClearErrorAndASaveNeverLosesThePreviousProject
   expectError("p.suggestions.label");
   std::filesystem::remove(dir / "p.cloud.pcd");
   expectError("p.cloud.pcd");
+}
+
+}  // namespace
+}  // namespace pomeseg::annotation
+
+namespace pomeseg::annotation {
+namespace {
+
+TEST(LabelDocumentPoints, UndoAndRedoNameTheirPointsAndFreeIdsSkipUsedOnes) {
+  core::PointLabels labels = core::PointLabels::unlabelled(10);
+  labels.instances[0] = 1;
+  labels.instances[1] = 3;
+  LabelDocument doc(labels);
+  EXPECT_TRUE(doc.undoPoints().empty());
+  EXPECT_EQ(doc.newInstanceIds(3), (std::vector<std::uint16_t>{2, 4, 5}));
+  EXPECT_EQ(doc.newInstanceId(), 2);
+  ASSERT_EQ(doc.apply({4, 7, 9}, {1, 2}, "a"), 3U);
+  EXPECT_EQ(doc.undoPoints(), (std::vector<std::uint32_t>{4, 7, 9}));
+  EXPECT_TRUE(doc.redoPoints().empty());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.redoPoints(), (std::vector<std::uint32_t>{4, 7, 9}));
+  EXPECT_TRUE(doc.undoPoints().empty());
 }
 
 }  // namespace
