@@ -3,6 +3,7 @@
 // /robot/limb/right/follow_joint_trajectory, with the joint trajectory action server's rules and
 // tolerances (engine/sim/simulated_arm). For tests and for trying pomeseg-armd --backend ros.
 #include "engine/rosbridge/ros_client.h"
+#include "engine/rosbridge/trajectory_data.h"
 #include "engine/sim/simulated_arm.h"
 
 #include <CLI/CLI.hpp>
@@ -20,43 +21,7 @@ void onSignal(int /*signal*/) { running = false; }
 
 using namespace pomeseg;
 
-std::optional<robot::JointVector> vectorOf(const std::vector<double>& v) {
-  if (v.size() != static_cast<std::size_t>(robot::kJoints)) {
-    return std::nullopt;
-  }
-  return robot::JointVector(Eigen::Map<const robot::JointVector>(v.data()));
-}
-
 std::vector<double> values(const robot::JointVector& q) { return {q.data(), q.data() + q.size()}; }
-
-robot::JointTrajectory trajectoryOf(const rosbridge::TrajectoryData& goal) {
-  robot::JointTrajectory t;
-  t.jointNames = goal.jointNames;
-  for (const auto& p : goal.points) {
-    robot::TrajectoryPoint point;
-    point.positions = vectorOf(p.positions).value_or(robot::JointVector::Constant(std::nan("")));
-    point.velocities = vectorOf(p.velocities);
-    point.accelerations = vectorOf(p.accelerations);
-    point.time = p.time;
-    t.points.push_back(point);
-  }
-  return t;
-}
-
-int errorCodeOf(sim::ExecutionCode code) {
-  switch (code) {
-    case sim::ExecutionCode::InvalidJoints:
-      return -2;
-    case sim::ExecutionCode::InvalidGoal:
-      return -1;
-    case sim::ExecutionCode::PathToleranceViolated:
-      return -4;
-    case sim::ExecutionCode::GoalToleranceViolated:
-      return -5;
-    default:
-      return 0;
-  }
-}
 
 }  // namespace
 
@@ -85,10 +50,10 @@ int main(int argc, char** argv) {
         [arm, realTime](const rosbridge::TrajectoryData& goal, const std::function<bool()>& preempted,
                         const std::function<void(const std::vector<double>&)>& feedback) {
           rosbridge::GoalOutcome outcome;
-          const robot::JointTrajectory trajectory = trajectoryOf(goal);
+          const robot::JointTrajectory trajectory = rosbridge::jointTrajectory(goal);
           if (const auto problem = arm->validate(trajectory)) {
             outcome.state = rosbridge::GoalOutcome::State::Aborted;
-            outcome.errorCode = errorCodeOf(problem->first);
+            outcome.errorCode = rosbridge::errorCodeOf(problem->first);
             outcome.text = problem->second;
             return outcome;
           }
@@ -105,7 +70,7 @@ int main(int argc, char** argv) {
                 }
               },
               realTime);
-          outcome.errorCode = errorCodeOf(r.code);
+          outcome.errorCode = rosbridge::errorCodeOf(r.code);
           outcome.text = r.reason;
           outcome.state = r.ok() ? rosbridge::GoalOutcome::State::Succeeded
                           : r.code == sim::ExecutionCode::Preempted ? rosbridge::GoalOutcome::State::Preempted

@@ -48,7 +48,7 @@ target_link_libraries(pomeseg_ros_msgs INTERFACE PkgConfig::POMESEG_ROS)
 # its header has plain standard types only.
 find_library(POMESEG_ROSLZ4 roslz4 REQUIRED)  # bag chunks (the bag reader is our own: see ros_bag.h)
 find_library(POMESEG_BZ2 bz2 REQUIRED)
-add_library(pomeseg_ros_client STATIC ros_client.cpp ros_bag.cpp)
+add_library(pomeseg_ros_client STATIC ros_client.cpp ros_bag.cpp ros_messages.cpp)
 add_library(pomeseg::ros_client ALIAS pomeseg_ros_client)
 set_target_properties(pomeseg_ros_client PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 target_include_directories(pomeseg_ros_client PUBLIC "${PROJECT_SOURCE_DIR}")
@@ -56,6 +56,6 @@ target_link_libraries(pomeseg_ros_client PRIVATE pomeseg::ros_msgs ${POMESEG_ROS
 target_compile_options(pomeseg_ros_client PRIVATE ${POMESEG_WARNING_FLAGS} -Wno-deprecated-declarations)
 
 pomeseg_engine_module(rosbridge
-  SOURCES ros_arm_backend.cpp realsense_bag.cpp image_messages.cpp ros_camera.cpp
+  SOURCES ros_arm_backend.cpp realsense_bag.cpp image_messages.cpp ros_camera.cpp trajectory_data.cpp
   PUBLIC_DEPS pomeseg::devices pomeseg::robot pomeseg::sim
   PRIVATE_DEPS pomeseg::ros_client pomeseg::core pomeseg::session)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -65,6 +66,19 @@ core::InputError bagError(const std::string& file, const RosError& e) {
   return core::InputError(file, what);
 }
 
+/// The element of [begin, end) (ascending by `key`) nearest to `t`, and its distance; (end, ∞) when empty.
+template <typename It, typename Key>
+std::pair<It, double> nearestTo(It begin, It end, double t, Key key) {
+  const It after = std::lower_bound(begin, end, t, [&](const auto& e, double v) { return key(e) < v; });
+  std::pair<It, double> best{end, std::numeric_limits<double>::infinity()};
+  for (It c = after == begin ? after : std::prev(after); c != end && c <= after; ++c) {
+    if (std::abs(key(*c) - t) < best.second) {
+      best = {c, std::abs(key(*c) - t)};
+    }
+  }
+  return best;
+}
+
 struct Streams {
   std::map<std::string, BagCameraInfo> infos;
   std::map<std::string, Eigen::Isometry3d> extrinsics;
@@ -92,17 +106,11 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
       s.depthUnits = v.value;
     }
   };
+  const std::vector<std::string> armJoints(names.begin(), names.end());
   scan.jointState = [&](const BagJointState& j) {
-    robot::JointVector q;
-    for (int k = 0; k < robot::kJoints; ++k) {
-      const auto it = std::find(j.names.begin(), j.names.end(), names[static_cast<std::size_t>(k)]);
-      const auto at = static_cast<std::size_t>(it - j.names.begin());
-      if (it == j.names.end() || at >= j.positions.size() || !std::isfinite(j.positions[at])) {
-        return;
-      }
-      q[k] = j.positions[at];
+    if (std::vector<double> q; positionsOf(j.names, j.positions, armJoints, q)) {
+      s.joints.emplace_back(j.stamp, robot::JointVector(Eigen::Map<const robot::JointVector>(q.data())));
     }
-    s.joints.emplace_back(j.stamp, q);
   };
   scan.image = [&](const BagImage& image) {
     const std::string stream = streamOf(image.topic);
@@ -159,30 +167,23 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
                      (std::abs(depthK.fx - colorK.fx) < 1e-6 && std::abs(depthK.fy - colorK.fy) < 1e-6 &&
                       std::abs(depthK.cx - colorK.cx) < 1e-6 && std::abs(depthK.cy - colorK.cy) < 1e-6));
   // The pairs: each depth image with the nearest colour image within the tolerance.
-  const std::vector<double>& colorStamps = s.stamps[colorStream];
+  std::vector<double>& colorStamps = s.stamps[colorStream];
+  std::sort(colorStamps.begin(), colorStamps.end());  // file order need not be time order
   std::map<double, double> pairOfDepth;  // depth stamp -> colour stamp
-  double nearestMiss = 1e300;
+  double nearestMiss = std::numeric_limits<double>::infinity();
   for (const double d : s.stamps[depthStream]) {
-    const auto it = std::lower_bound(colorStamps.begin(), colorStamps.end(), d);
-    double best = 1e300;
-    double bestStamp = 0.0;
-    for (auto c = it == colorStamps.begin() ? it : std::prev(it); c != colorStamps.end() && c <= it; ++c) {
-      if (std::abs(*c - d) < best) {
-        best = std::abs(*c - d);
-        bestStamp = *c;
-      }
-    }
-    if (best <= options.syncTolerance) {
-      pairOfDepth[d] = bestStamp;
+    const auto [c, gap] = nearestTo(colorStamps.begin(), colorStamps.end(), d, [](double v) { return v; });
+    if (gap <= options.syncTolerance) {
+      pairOfDepth[d] = *c;
     } else {
       ++summary.unmatched;
-      nearestMiss = std::min(nearestMiss, best);
+      nearestMiss = std::min(nearestMiss, gap);
     }
   }
   if (pairOfDepth.empty()) {
     throw core::InputError(file, "depth and colour are out of sync: no colour image within " +
                                      formatNumber(options.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
-                                     (nearestMiss < 1e299 ? formatNumber(nearestMiss * 1000.0) + " ms" : std::string("none")) +
+                                     (std::isfinite(nearestMiss) ? formatNumber(nearestMiss * 1000.0) + " ms" : std::string("none")) +
                                      ")");
   }
   // Depth → colour: p_colour = T_colour⁻¹ · T_depth · p_depth (both relative to the recording's reference).
@@ -260,16 +261,10 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
       }
     }
     // The arm's joints nearest in time give the pose.
-    const auto near = std::lower_bound(s.joints.begin(), s.joints.end(), depth.stamp,
-                                       [](const auto& j, double t) { return j.first < t; });
-    std::optional<robot::JointVector> q;
-    double gap = 1e300;
-    for (auto it = near == s.joints.begin() ? near : std::prev(near); it != s.joints.end() && it <= near; ++it) {
-      if (std::abs(it->first - depth.stamp) < gap) {
-        gap = std::abs(it->first - depth.stamp);
-        q = it->second;
-      }
-    }
+    const auto [near, gap] =
+        nearestTo(s.joints.begin(), s.joints.end(), depth.stamp, [](const auto& j) { return j.first; });
+    const std::optional<robot::JointVector> q =
+        near != s.joints.end() ? std::optional<robot::JointVector>(near->second) : std::nullopt;
     if (q && gap <= options.jointTolerance) {
       std::array<double, 7> joints{};
       for (int k2 = 0; k2 < robot::kJoints; ++k2) {

@@ -2,36 +2,9 @@
 
 #include "engine/core/error.h"
 #include "engine/rosbridge/ros_client.h"
+#include "engine/rosbridge/trajectory_data.h"
 
 namespace pomeseg::rosbridge {
-namespace {
-
-TrajectoryData toData(const robot::JointTrajectory& t) {
-  TrajectoryData d;
-  d.jointNames = t.jointNames;
-  const auto values = [](const robot::JointVector& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-  for (const auto& p : t.points) {
-    d.points.push_back({values(p.positions), p.velocities ? values(*p.velocities) : std::vector<double>{},
-                        p.accelerations ? values(*p.accelerations) : std::vector<double>{}, p.time});
-  }
-  return d;
-}
-
-sim::ExecutionCode codeOf(int errorCode) {
-  switch (errorCode) {
-    case -2:
-      return sim::ExecutionCode::InvalidJoints;
-    case -4:
-      return sim::ExecutionCode::PathToleranceViolated;
-    case -5:
-      return sim::ExecutionCode::GoalToleranceViolated;
-    default:
-      return sim::ExecutionCode::InvalidGoal;
-  }
-}
-
-}  // namespace
-
 struct RosArmBackend::Impl {
   RosArmOptions options;
   robot::SawyerModel model;
@@ -112,7 +85,7 @@ sim::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajec
   if (!masterReachable() || !impl_->client->serverConnected()) {
     throw core::InputError(impl_->options.actionName, "the action server went away (master " + masterUri() + ")");
   }
-  const GoalOutcome outcome = impl_->client->follow(toData(trajectory), trajectory.duration() + impl_->options.resultMargin,
+  const GoalOutcome outcome = impl_->client->follow(trajectoryData(trajectory), trajectory.duration() + impl_->options.resultMargin,
                                                     [&stop] { return stop.stop_requested(); });
   const std::string coded = outcome.errorName + " (" + std::to_string(outcome.errorCode) + ")" +
                             (outcome.text.empty() ? std::string() : ": " + outcome.text);
@@ -121,7 +94,7 @@ sim::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajec
       if (outcome.errorCode == 0) {
         r.code = sim::ExecutionCode::Succeeded;
       } else {
-        r.code = codeOf(outcome.errorCode);
+        r.code = executionCodeOf(outcome.errorCode);
         r.reason = "the controller reported success with " + coded;
       }
       break;
@@ -130,11 +103,11 @@ sim::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajec
       r.reason = "stopped: the goal was cancelled";
       break;
     case GoalOutcome::State::Rejected:
-      r.code = codeOf(outcome.errorCode);
+      r.code = executionCodeOf(outcome.errorCode);
       r.reason = "rejected by the controller: " + coded;
       break;
     case GoalOutcome::State::Aborted:
-      r.code = codeOf(outcome.errorCode);
+      r.code = executionCodeOf(outcome.errorCode);
       r.reason = "aborted by the controller: " + coded;
       break;
     case GoalOutcome::State::Lost:

@@ -3,6 +3,8 @@
 // chunks hold connection and message records, compressed with LZ4 (roslz4) or BZ2.
 #include "engine/rosbridge/ros_bag.h"
 
+#include "engine/rosbridge/ros_messages.h"
+
 #include <bzlib.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/serialization.h>
@@ -183,21 +185,11 @@ class Reader {
 
   void message(const Connection& c, double time, const std::uint8_t* data, std::uint32_t size, const std::string& where) {
     if (c.type == "sensor_msgs/Image" && visitor_.image) {
-      const auto m = deserialize<sensor_msgs::Image>(data, size, c, where);
-      visitor_.image({c.topic, stampOf(m.header.stamp, time), static_cast<int>(m.width), static_cast<int>(m.height),
-                      m.encoding, m.step, m.is_bigendian != 0, m.data});
+      BagImage image = imageOf(c.topic, deserialize<sensor_msgs::Image>(data, size, c, where));
+      image.stamp = image.stamp > 0.0 ? image.stamp : time;  // no header stamp: the bag's time
+      visitor_.image(image);
     } else if (c.type == "sensor_msgs/CameraInfo" && visitor_.cameraInfo) {
-      const auto m = deserialize<sensor_msgs::CameraInfo>(data, size, c, where);
-      BagCameraInfo info;
-      info.topic = c.topic;
-      info.width = static_cast<int>(m.width);
-      info.height = static_cast<int>(m.height);
-      for (std::size_t i = 0; i < 9; ++i) {
-        info.k[i] = m.K[i];
-      }
-      info.distortionModel = m.distortion_model;
-      info.distortion = m.D;
-      visitor_.cameraInfo(info);
+      visitor_.cameraInfo(cameraInfoOf(c.topic, deserialize<sensor_msgs::CameraInfo>(data, size, c, where)));
     } else if (c.type == "sensor_msgs/JointState" && visitor_.jointState) {
       const auto m = deserialize<sensor_msgs::JointState>(data, size, c, where);
       visitor_.jointState({c.topic, stampOf(m.header.stamp, time), m.name, m.position});

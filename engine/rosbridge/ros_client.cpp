@@ -1,6 +1,8 @@
 // Compiled as C++17: ROS 1's generated message headers use std::allocator<void>::rebind.
 #include "engine/rosbridge/ros_client.h"
 
+#include "engine/rosbridge/ros_messages.h"
+
 #include <actionlib/client/simple_action_client.h>
 #include <actionlib/server/simple_action_server.h>
 #include <control_msgs/FollowJointTrajectoryAction.h>
@@ -9,6 +11,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -114,6 +117,20 @@ void connectToRos(const std::string& nodeName, double timeoutSeconds) {
   }
 }
 
+bool positionsOf(const std::vector<std::string>& names, const std::vector<double>& positions,
+                 const std::vector<std::string>& wanted, std::vector<double>& out) {
+  out.assign(wanted.size(), 0.0);
+  for (std::size_t j = 0; j < wanted.size(); ++j) {
+    const auto it = std::find(names.begin(), names.end(), wanted[j]);
+    const auto at = static_cast<std::size_t>(it - names.begin());
+    if (it == names.end() || at >= positions.size() || !std::isfinite(positions[at])) {
+      return false;
+    }
+    out[j] = positions[at];
+  }
+  return true;
+}
+
 struct JointStateListener::Impl {
   std::vector<std::string> joints;
   std::unique_ptr<ros::NodeHandle> node;
@@ -123,19 +140,9 @@ struct JointStateListener::Impl {
   Clock::time_point stamp;
 
   void onState(const sensor_msgs::JointState::ConstPtr& m) {
-    std::vector<double> q(joints.size());
-    for (std::size_t j = 0; j < joints.size(); ++j) {
-      bool found = false;
-      for (std::size_t k = 0; k < m->name.size() && k < m->position.size(); ++k) {
-        if (m->name[k] == joints[j]) {
-          q[j] = m->position[k];
-          found = std::isfinite(q[j]);
-          break;
-        }
-      }
-      if (!found) {
-        return;  // another arm's or the head's state, or incomplete
-      }
+    std::vector<double> q;
+    if (!positionsOf(m->name, m->position, joints, q)) {
+      return;  // another arm's or the head's state, or incomplete
     }
     const std::lock_guard<std::mutex> lock(mutex);
     positions = std::move(q);
@@ -338,28 +345,6 @@ void TrajectoryServer::publishJointStates(const std::vector<double>& positions, 
 }
 
 
-namespace {
-
-RosImage imageOf(const std::string& topic, const sensor_msgs::Image& m) {
-  return {topic, m.header.stamp.toSec(), static_cast<int>(m.width), static_cast<int>(m.height), m.encoding, m.step,
-          m.is_bigendian != 0, m.data};
-}
-
-sensor_msgs::Image messageOf(const RosImage& image) {
-  sensor_msgs::Image m;
-  m.header.stamp = image.stamp > 0.0 ? ros::Time(image.stamp) : ros::Time::now();
-  m.header.frame_id = "camera_color_optical_frame";
-  m.width = static_cast<std::uint32_t>(image.width);
-  m.height = static_cast<std::uint32_t>(image.height);
-  m.encoding = image.encoding;
-  m.step = image.step;
-  m.is_bigendian = image.bigEndian ? 1 : 0;
-  m.data = image.data;
-  return m;
-}
-
-}  // namespace
-
 struct ImageStreams::Impl {
   ImageTopics topics;
   std::unique_ptr<ros::NodeHandle> node;
@@ -394,15 +379,7 @@ ImageStreams::ImageStreams(ImageTopics topics) : impl_(std::make_unique<Impl>())
   });
   impl_->info = impl_->node->subscribe<sensor_msgs::CameraInfo>(
       impl_->topics.info, 1, [impl](const sensor_msgs::CameraInfo::ConstPtr& m) {
-        RosCameraInfo info;
-        info.topic = impl->topics.info;
-        info.width = static_cast<int>(m->width);
-        info.height = static_cast<int>(m->height);
-        for (std::size_t i = 0; i < 9; ++i) {
-          info.k[i] = m->K[i];
-        }
-        info.distortionModel = m->distortion_model;
-        info.distortion = m->D;
+        const RosCameraInfo info = cameraInfoOf(impl->topics.info, *m);
         {
           const std::lock_guard<std::mutex> lock(impl->mutex);
           impl->cameraInfo = info;
@@ -481,20 +458,10 @@ ImagePublisher::~ImagePublisher() = default;
 
 void ImagePublisher::publish(const RosImage& color, const RosImage& depth, const RosCameraInfo* info) {
   if (info != nullptr) {
-    sensor_msgs::CameraInfo m;
-    m.header.stamp = ros::Time(color.stamp);
-    m.header.frame_id = "camera_color_optical_frame";
-    m.width = static_cast<std::uint32_t>(info->width);
-    m.height = static_cast<std::uint32_t>(info->height);
-    for (std::size_t i = 0; i < 9; ++i) {
-      m.K[i] = info->k[i];
-    }
-    m.distortion_model = info->distortionModel;
-    m.D = info->distortion;
-    impl_->info.publish(m);
+    impl_->info.publish(cameraInfoMessage(*info, color.stamp));
   }
-  impl_->color.publish(messageOf(color));
-  impl_->depth.publish(messageOf(depth));
+  impl_->color.publish(imageMessage(color));
+  impl_->depth.publish(imageMessage(depth));
 }
 
 }  // namespace pomeseg::rosbridge

@@ -118,6 +118,11 @@ void connectToRos(const std::string& nodeName, double timeoutSeconds);
 /// ROS time now (s; the wall clock unless /use_sim_time).
 [[nodiscard]] double rosNow();
 
+/// The positions of the `wanted` joints from a joint state's `names` / `positions` (any order,
+/// other joints ignored); false when one is missing or not finite.
+bool positionsOf(const std::vector<std::string>& names, const std::vector<double>& positions,
+                 const std::vector<std::string>& wanted, std::vector<double>& out);
+
 /// The latest positions of some joints from a sensor_msgs/JointState topic (messages lacking one
 /// of the joints — another arm's, the head's — are ignored).
 /// Threading: latest() from any thread; updates arrive on ROS's spinner threads.

@@ -1,0 +1,81 @@
+#include "engine/rosbridge/trajectory_data.h"
+
+#include <cmath>
+#include <optional>
+
+namespace pomeseg::rosbridge {
+namespace {
+
+// control_msgs/FollowJointTrajectoryResult's constants.
+constexpr int kSuccessful = 0;
+constexpr int kInvalidGoal = -1;
+constexpr int kInvalidJoints = -2;
+constexpr int kPathToleranceViolated = -4;
+constexpr int kGoalToleranceViolated = -5;
+
+std::vector<double> values(const robot::JointVector& v) { return {v.data(), v.data() + v.size()}; }
+
+std::optional<robot::JointVector> vectorOf(const std::vector<double>& v) {
+  if (v.size() != static_cast<std::size_t>(robot::kJoints)) {
+    return std::nullopt;
+  }
+  return robot::JointVector(Eigen::Map<const robot::JointVector>(v.data()));
+}
+
+}  // namespace
+
+TrajectoryData trajectoryData(const robot::JointTrajectory& t) {
+  TrajectoryData d;
+  d.jointNames = t.jointNames;
+  for (const auto& p : t.points) {
+    d.points.push_back({values(p.positions), p.velocities ? values(*p.velocities) : std::vector<double>{},
+                        p.accelerations ? values(*p.accelerations) : std::vector<double>{}, p.time});
+  }
+  return d;
+}
+
+robot::JointTrajectory jointTrajectory(const TrajectoryData& data) {
+  robot::JointTrajectory t;
+  t.jointNames = data.jointNames;
+  for (const auto& p : data.points) {
+    robot::TrajectoryPoint point;
+    point.positions = vectorOf(p.positions).value_or(robot::JointVector::Constant(std::nan("")));
+    point.velocities = vectorOf(p.velocities);
+    point.accelerations = vectorOf(p.accelerations);
+    point.time = p.time;
+    t.points.push_back(point);
+  }
+  return t;
+}
+
+int errorCodeOf(sim::ExecutionCode code) {
+  switch (code) {
+    case sim::ExecutionCode::InvalidJoints:
+      return kInvalidJoints;
+    case sim::ExecutionCode::InvalidGoal:
+      return kInvalidGoal;
+    case sim::ExecutionCode::PathToleranceViolated:
+      return kPathToleranceViolated;
+    case sim::ExecutionCode::GoalToleranceViolated:
+      return kGoalToleranceViolated;
+    case sim::ExecutionCode::Succeeded:
+    case sim::ExecutionCode::Preempted:
+      break;
+  }
+  return kSuccessful;
+}
+
+sim::ExecutionCode executionCodeOf(int errorCode) {
+  switch (errorCode) {
+    case kInvalidJoints:
+      return sim::ExecutionCode::InvalidJoints;
+    case kPathToleranceViolated:
+      return sim::ExecutionCode::PathToleranceViolated;
+    case kGoalToleranceViolated:
+      return sim::ExecutionCode::GoalToleranceViolated;
+    default:
+      return sim::ExecutionCode::InvalidGoal;
+  }
+}
+
+}  // namespace pomeseg::rosbridge
