@@ -15,10 +15,15 @@
 #include <std_msgs/Float32.h>
 #include <std_msgs/Float64.h>
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace pomeseg::rosbridge {
 namespace {
@@ -212,22 +217,63 @@ class Reader {
 
 }  // namespace
 
+namespace {
+
+/// The file mapped read-only (a recording can be gigabytes: its pages are read as the records are).
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) {
+      throw RosError(path + ": cannot open (" + std::strerror(errno) + ")");
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw RosError(path + ": not a regular file");
+    }
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ > 0) {
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+      if (p == MAP_FAILED) {
+        ::close(fd_);
+        throw RosError(path + ": cannot map (" + std::strerror(errno) + ")");
+      }
+      data_ = static_cast<const std::uint8_t*>(p);
+      (void)::madvise(p, size_, MADV_SEQUENTIAL);
+    }
+  }
+  ~MappedFile() {
+    if (data_ != nullptr) {
+      ::munmap(const_cast<std::uint8_t*>(data_), size_);
+    }
+    ::close(fd_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  [[nodiscard]] const std::uint8_t* data() const { return data_; }
+  [[nodiscard]] std::size_t size() const { return size_; }
+
+ private:
+  int fd_ = -1;
+  const std::uint8_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
 void readBag(const std::string& path, const BagVisitor& visitor) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw RosError(path + ": no such file");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw RosError(path + ": cannot open");
-  }
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const MappedFile file(path);
   const std::size_t magic = sizeof kMagic - 1;
-  if (bytes.size() < magic || std::memcmp(bytes.data(), kMagic, magic) != 0) {
+  if (file.size() < magic || std::memcmp(file.data(), kMagic, magic) != 0) {
     throw RosError(path + ": not a ROS 1 bag (no '#ROSBAG V2.0' line)");
   }
   Reader reader(path, visitor);
-  reader.records(bytes.data() + magic, bytes.size() - magic, magic);
+  reader.records(file.data() + magic, file.size() - magic, magic);
 }
 
 }  // namespace pomeseg::rosbridge
