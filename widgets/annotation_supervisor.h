@@ -147,6 +147,8 @@ class AnnotationSupervisor : public QObject {
   /// Points hidden by the visibility filter get NaN positions in shown_; the view rebuilds.
   void applyVisibility();
   [[nodiscard]] bool hidden(std::size_t point) const;
+  /// The shown point nearest the cursor (device pixels) within a few pixels; a status line when none.
+  std::optional<std::uint32_t> pointUnderCursor(QPointF position, bool visibleOnly);
   /// Per-point parts (suggestions', the cloud's "part" field, or computed now).
   const std::vector<std::int32_t>& parts();
   void rebuildReview();

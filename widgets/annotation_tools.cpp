@@ -91,22 +91,26 @@ const std::vector<std::int32_t>& AnnotationSupervisor::parts() {
   return parts_;
 }
 
+std::optional<std::uint32_t> AnnotationSupervisor::pointUnderCursor(QPointF position, bool visibleOnly) {
+  annotation::SelectionOptions options;
+  options.visibleOnly = visibleOnly;
+  const annotation::DepthImage depth = visibleOnly ? view_->depthImage() : annotation::DepthImage{};
+  const auto point = annotation::pointAtScreen(*shown_, view_->screenProjection(),
+                                               {static_cast<float>(position.x()), static_cast<float>(position.y())},
+                                               kClickRadius * static_cast<float>(view_->devicePixelRatioF()), options, &depth);
+  if (!point) {
+    status_->setText(tr("No point under the cursor."));
+  }
+  return point;
+}
+
 std::size_t AnnotationSupervisor::fillAt(QPointF position, Qt::KeyboardModifiers modifiers) {
   if (!active_) {
     return 0;
   }
-  const auto tool = static_cast<Tool>(tool_->currentIndex());
-  const bool supervoxel = tool != Tool::RegionFill;
-  const annotation::ScreenProjection projection = view_->screenProjection();
-  const bool visibleOnly = visibleOnly_->isChecked() && !(modifiers & Qt::ShiftModifier);
-  const annotation::DepthImage depth = visibleOnly ? view_->depthImage() : annotation::DepthImage{};
-  annotation::SelectionOptions options;
-  options.visibleOnly = visibleOnly;
-  const auto seed = annotation::pointAtScreen(*shown_, projection,
-                                              {static_cast<float>(position.x()), static_cast<float>(position.y())},
-                                              kClickRadius * static_cast<float>(view_->devicePixelRatioF()), options, &depth);
+  const bool supervoxel = static_cast<Tool>(tool_->currentIndex()) != Tool::RegionFill;
+  const auto seed = pointUnderCursor(position, visibleOnly_->isChecked() && !(modifiers & Qt::ShiftModifier));
   if (!seed) {
-    status_->setText(tr("No point under the cursor."));
     return 0;
   }
   std::vector<std::uint32_t> region;
@@ -127,14 +131,8 @@ bool AnnotationSupervisor::pickAt(QPointF position) {
   if (!active_) {
     return false;
   }
-  annotation::SelectionOptions options;
-  options.visibleOnly = visibleOnly_->isChecked();
-  const annotation::DepthImage depth = options.visibleOnly ? view_->depthImage() : annotation::DepthImage{};
-  const auto seed = annotation::pointAtScreen(*shown_, view_->screenProjection(),
-                                              {static_cast<float>(position.x()), static_cast<float>(position.y())},
-                                              kClickRadius * static_cast<float>(view_->devicePixelRatioF()), options, &depth);
+  const auto seed = pointUnderCursor(position, visibleOnly_->isChecked());
   if (!seed) {
-    status_->setText(tr("No point under the cursor."));
     return false;
   }
   const std::uint16_t cls = document_.labels().classes[*seed];

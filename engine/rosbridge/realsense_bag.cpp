@@ -289,18 +289,15 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
       }
     } else if (stream == colorStream && wantedColor.contains(image.stamp)) {
       core::ImageRgb8 color = colorImage(image, file);
-      bool used = false;
       for (auto it = pendingDepth.begin(); it != pendingDepth.end();) {
         if (pairOfDepth[it->first] == image.stamp) {
           emit(it->second, color);
           it = pendingDepth.erase(it);
-          used = true;
         } else {
           ++it;
         }
       }
       pendingColor[image.stamp] = std::move(color);  // another depth image may pair with it later
-      (void)used;
       while (pendingColor.size() > 8) {
         pendingColor.erase(pendingColor.begin());
       }
