@@ -484,10 +484,15 @@ QString AnnotationSupervisor::importLabels(const std::filesystem::path& path) {
       return QString::fromStdString(path.string() + ": " + *problem);
     }
     labels.entropy.clear();
+    clearHighlight();
     document_ = annotation::LabelDocument(std::move(labels));
     autosavedEdits_ = static_cast<std::size_t>(-1);
     recolorAll();
-    view_->updateCloud(shown_);
+    if (visibility() != Visibility::All) {
+      applyVisibility();  // the filter follows the imported labels
+    } else {
+      view_->updateCloud(shown_);
+    }
     emit logLine(tr("Labels loaded from %1").arg(QString::fromStdString(path.string())));
     emit labelsChanged();
     updateState();
