@@ -34,3 +34,6 @@ if(POMESEG_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(packaging)
+
+# The modules and what each links, for the layering test (tests/build/check_module_layering.py).
+pomeseg_write_module_graph("${PROJECT_BINARY_DIR}/module_graph.txt")

@@ -1,6 +1,6 @@
 # @brief Finds every third-party dependency once, working around the Debian 12 traps.
 #
-# See ../shared/reference/debian12-build.md. In short:
+# See docs/building.md ("Debian 12 traps"). In short:
 #  1. PCL's imported targets carry VTK::GUISupportQt (Qt5): stripped below, and PCL components
 #     are always linked one by one, never through ${PCL_LIBRARIES}.
 #  2. Debian's VTK needs MPI::MPI_C: find MPI (C) before VTK.

@@ -1,6 +1,8 @@
 # @brief The test suite (GoogleTest). Mirrors the source tree; GUI tests need an X display
 # (xvfb-run -a) and carry the label "gui".
 include(GoogleTest)
+include(PomesegTestData)
+pomeseg_check_test_data("${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 set(POMESEG_TEST_HOME "${PROJECT_BINARY_DIR}/test-home")
 file(MAKE_DIRECTORY "${POMESEG_TEST_HOME}/config" "${POMESEG_TEST_HOME}/runtime")
@@ -13,13 +15,13 @@ add_library(pomeseg_test_support STATIC support/test_paths.cpp support/run_proce
 target_include_directories(pomeseg_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(pomeseg_test_support PUBLIC GTest::gtest)
 target_compile_definitions(pomeseg_test_support PUBLIC
-  POMESEG_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata"
+  POMESEG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   POMESEG_BINARY_DIR="${PROJECT_BINARY_DIR}"
   POMESEG_TESTS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 pomeseg_target_defaults(pomeseg_test_support)
 
 if(POMESEG_BUILD_GUI)
-  add_library(pomeseg_gui_test_support STATIC support/image_compare.cpp support/gui_test_main.cpp)
+  add_library(pomeseg_gui_test_support STATIC support/image_compare.cpp support/gui_test_main.cpp support/modal_dialog_watchdog.cpp)
   target_link_libraries(pomeseg_gui_test_support PUBLIC pomeseg_test_support pomeseg::widgets Qt6::Gui Qt6::Test)
   pomeseg_target_defaults(pomeseg_gui_test_support)
 endif()

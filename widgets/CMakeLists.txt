@@ -10,7 +10,7 @@ add_library(pomeseg::widgets ALIAS pomeseg_widgets)
 target_include_directories(pomeseg_widgets PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(pomeseg_widgets
   PUBLIC pomeseg::core pomeseg::io pomeseg::devices pomeseg::segmentation pomeseg::annotation Qt6::Widgets Qt6::Concurrent
-  PRIVATE pomeseg::sim pomeseg::perception pomeseg::scan
+  PRIVATE pomeseg::sim pomeseg::simrig pomeseg::perception pomeseg::scan
           VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
           VTK::InteractionStyle VTK::InteractionWidgets VTK::RenderingAnnotation VTK::RenderingFreeType)
 pomeseg_target_defaults(pomeseg_widgets)

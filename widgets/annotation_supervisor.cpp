@@ -1,10 +1,10 @@
 #include "widgets/annotation_supervisor.h"
 
 #include "widgets/point_cloud_view.h"
-#include "widgets/scan_session.h"
 
 #include "engine/annotation/instance_spheres.h"
 #include "engine/annotation/run_labels.h"
+#include "engine/core/color_map.h"
 #include "engine/core/error.h"
 #include "engine/io/json_file.h"
 #include "engine/io/label_files.h"
@@ -270,7 +270,7 @@ void AnnotationSupervisor::end() {
 core::Rgb8 AnnotationSupervisor::labelColor(std::uint16_t classId, std::uint16_t instance) const {
   const core::ClassTable::Entry* e = table_.find(classId);
   if (e != nullptr && e->things && instance != 0) {
-    return objectColor(static_cast<int>(instance) - 1);
+    return core::categoricalColor(static_cast<int>(instance) - 1);
   }
   return e != nullptr ? e->color : core::Rgb8{255, 0, 255};
 }

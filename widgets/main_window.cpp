@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
+#include "engine/sim/scene_spec.h"
 #include "widgets/point_cloud_view.h"
 #include "widgets/scan_panels.h"
 #include "widgets/annotation_supervisor.h"
@@ -205,8 +206,8 @@ void MainWindow::createMenus() {
   file->addAction(openAction_);
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   demoMenu_ = file->addMenu(tr("Simulated &Orchard"));
-  for (const QString& preset :
-       {QStringLiteral("trellis-demo"), QStringLiteral("trellis-dense"), QStringLiteral("single-apple")}) {
+  for (const std::string& name : sim::presetNames()) {
+    const QString preset = QString::fromStdString(name);
     demoMenu_->addAction(preset, this, [this, preset] {
       DemoOptions options;
       options.preset = preset;

@@ -13,29 +13,11 @@
 
 namespace pomeseg::widgets {
 
-QString defaultPipelineSettingsJson() {
-  nlohmann::json all = perception::pipelineConfigToJson(perception::defaultPipelineConfig());
-  all["segmentation"] = segmentation::segmentationConfigToJson({});
-  return QString::fromStdString(all.dump(2));
-}
+QString defaultPipelineSettingsJson() { return QString::fromStdString(scan::runConfigToJson().dump(2)); }
 
 std::optional<PipelineSettings> parsePipelineSettings(const QString& json, QString& error) {
-  const std::string source = "pipeline settings";
   try {
-    nlohmann::json root = nlohmann::json::parse(json.toStdString());
-    if (!root.is_object()) {
-      error = QStringLiteral("pipeline settings: the document must be a JSON object");
-      return std::nullopt;
-    }
-    PipelineSettings s;
-    if (const auto it = root.find("segmentation"); it != root.end()) {
-      s.segmentation = segmentation::segmentationConfigFromJson(*it, source);
-      root.erase("segmentation");
-    }
-    s.pipeline = perception::pipelineConfigFromJson(root, source);
-    return s;
-  } catch (const nlohmann::json::exception& e) {
-    error = QStringLiteral("pipeline settings: not valid JSON (%1)").arg(QString::fromUtf8(e.what()));
+    return scan::runConfigFromText(json.toStdString(), "pipeline settings");
   } catch (const core::InputError& e) {
     error = QString::fromStdString(e.what());
   }

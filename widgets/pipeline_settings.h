@@ -1,8 +1,7 @@
 /// @brief Pipeline settings: every perception and segmentation parameter as one JSON document (as `pomeseg-cli config`), validated, and its editor dialog.
 #pragma once
 
-#include "engine/perception/pipeline_config.h"
-#include "engine/segmentation/segmentation.h"
+#include "engine/scan/run_config.h"
 
 #include <QDialog>
 #include <QString>
@@ -12,10 +11,8 @@ class QPlainTextEdit;
 
 namespace pomeseg::widgets {
 
-struct PipelineSettings {
-  perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
-  segmentation::SegmentationConfig segmentation;
-};
+/// The run configuration the dialog edits (one parser for GUI and CLI: engine/scan/run_config).
+using PipelineSettings = scan::RunConfig;
 
 /// The defaults as the JSON the editor starts from (2-space indented).
 [[nodiscard]] QString defaultPipelineSettingsJson();

@@ -1,5 +1,7 @@
 #include "widgets/point_cloud_layer.h"
 
+#include "engine/core/color_map.h"
+
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkFloatArray.h>
@@ -26,22 +28,13 @@ namespace {
 constexpr const char* kRgbArray = "rgb";
 constexpr const char* kHeightArray = "height";
 
-/// Viridis, sampled at five stops and interpolated linearly: perceptually uniform, colour-blind safe.
+/// The height lookup table: core::viridis sampled at 256 entries (the same map as every other scalar colouring).
 void fillViridis(vtkLookupTable* lut) {
-  constexpr std::array<std::array<double, 3>, 5> stops = {{{0.267, 0.005, 0.329},
-                                                           {0.231, 0.322, 0.545},
-                                                           {0.129, 0.569, 0.549},
-                                                           {0.369, 0.788, 0.384},
-                                                           {0.993, 0.906, 0.144}}};
   constexpr int entries = 256;
   lut->SetNumberOfTableValues(entries);
   for (int i = 0; i < entries; ++i) {
-    const double t = static_cast<double>(i) / (entries - 1) * (stops.size() - 1);
-    const auto k = std::min<std::size_t>(static_cast<std::size_t>(t), stops.size() - 2);
-    const double f = t - static_cast<double>(k);
-    lut->SetTableValue(i, stops[k][0] + f * (stops[k + 1][0] - stops[k][0]),
-                       stops[k][1] + f * (stops[k + 1][1] - stops[k][1]),
-                       stops[k][2] + f * (stops[k + 1][2] - stops[k][2]), 1.0);
+    const core::Rgb8 c = core::viridis(static_cast<double>(i) / (entries - 1));
+    lut->SetTableValue(i, c.r / 255.0, c.g / 255.0, c.b / 255.0, 1.0);
   }
   lut->Build();
 }

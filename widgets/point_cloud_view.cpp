@@ -285,7 +285,7 @@ std::size_t PointCloudView::levelOfDetailBudget() const {
 void PointCloudView::resetCamera() {
   vtkCamera* camera = renderer_->GetActiveCamera();
   const core::Bounds b = layer_->bounds();
-  const Eigen::Vector3d centre = b.empty() ? Eigen::Vector3d::Zero().eval() : b.center().cast<double>().eval();
+  const Eigen::Vector3d centre = b.empty() ? Eigen::Vector3d::Zero().eval() : b.centre().cast<double>().eval();
   // Base frame: from behind the robot towards the scene (+x, the arm's forward), slightly from
   // above; camera frame: along +z, as the sensor saw it.
   const Eigen::Vector3d direction =

@@ -1,5 +1,9 @@
 #include "widgets/scan_panels.h"
 
+#include "engine/core/color_map.h"
+#include "engine/planning/planner.h"
+#include "engine/sim/scene_spec.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QStandardItemModel>
@@ -74,30 +78,36 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   rosDepthUnits_->setToolTip(tr("Metres per 16UC1 depth unit: 0.001 (mm) for realsense2_camera; the SR300's raw unit is 0.000124986647"));
 
   preset_ = new QComboBox(this);
-  preset_->addItems({QStringLiteral("trellis-demo"), QStringLiteral("trellis-dense"), QStringLiteral("single-apple")});
+  for (const std::string& name : sim::presetNames()) {
+    preset_->addItem(QString::fromStdString(name));
+  }
   seed_ = new QSpinBox(this);
   seed_->setRange(1, 1000000);
   views_ = new QSpinBox(this);
   views_->setRange(1, 50);
-  views_->setValue(5);
+  views_->setValue(defaults.views);
   selection_ = new QComboBox(this);
-  selection_->addItems({QStringLiteral("farthest"), QStringLiteral("information")});
+  for (const planning::ViewSelection rule : planning::viewSelections()) {
+    selection_->addItem(QString::fromLatin1(planning::viewSelectionName(rule)), static_cast<int>(rule));
+  }
   planner_ = new QComboBox(this);
-  planner_->addItems({QStringLiteral("ranked+rrt"), QStringLiteral("ranked"), QStringLiteral("trajopt"),
-                      QStringLiteral("gpmp2"), QStringLiteral("chomp"), QStringLiteral("rrtconnect")});
+  for (const std::string& name : planning::plannerNames()) {
+    planner_->addItem(QString::fromStdString(name));
+  }
+  planner_->setCurrentText(defaults.planner);
   sweeps_ = new QSpinBox(this);
   sweeps_->setRange(10, 100000);
-  sweeps_->setValue(120);
+  sweeps_->setValue(defaults.sweeps);
   chains_ = new QSpinBox(this);
   chains_->setRange(1, 16);
-  chains_->setValue(2);
+  chains_->setValue(defaults.chains);
   alpha_ = new QDoubleSpinBox(this);
   alpha_->setRange(0.01, 100.0);
   alpha_->setDecimals(2);
-  alpha_->setValue(0.5);
+  alpha_->setValue(defaults.alpha);
   minParts_ = new QSpinBox(this);
   minParts_->setRange(1, 100);
-  minParts_->setValue(3);
+  minParts_->setValue(defaults.minPartsPerObject);
   display_ = new QComboBox(this);
   display_->addItems(
       {tr("Map (RGB)"), tr("Current sample"), tr("Objects (point estimate)"), tr("Association entropy")});
@@ -208,7 +218,7 @@ ScanSettings ScanPanel::settings() const {
   s.preset = preset_->currentText();
   s.seed = static_cast<std::uint64_t>(seed_->value());
   s.views = views_->value();
-  s.selection = selection_->currentText();
+  s.selection = static_cast<planning::ViewSelection>(selection_->currentData().toInt());
   s.planner = planner_->currentText();
   s.armd = source_->currentIndex() == 1 ? address_->text().trimmed() : QString();
   s.sweeps = sweeps_->value();
@@ -219,7 +229,7 @@ ScanSettings ScanPanel::settings() const {
   s.previewMoves = previewMoves_->isChecked();
   s.confirmMoves = confirmMoves_->isChecked();
   s.realTimeArm = realTimeArm_->isChecked();
-  s.camera = camera_->currentIndex() == 1 ? QStringLiteral("ros") : QStringLiteral("sim");
+  s.camera = camera_->currentIndex() == 1 ? CameraChoice::Ros : CameraChoice::Simulated;
   s.rosColor = rosColor_->text().trimmed();
   s.rosDepth = rosDepth_->text().trimmed();
   s.rosInfo = rosInfo_->text().trimmed();
@@ -245,10 +255,10 @@ void ScanPanel::setSettings(const ScanSettings& s) {
   preset_->setCurrentText(s.preset);
   seed_->setValue(static_cast<int>(s.seed));
   views_->setValue(s.views);
-  selection_->setCurrentText(s.selection);
+  selection_->setCurrentIndex(std::max(0, selection_->findData(static_cast<int>(s.selection))));
   planner_->setCurrentText(s.planner);
   source_->setCurrentIndex(s.armd.isEmpty() ? 0 : 1);
-  camera_->setCurrentIndex(s.camera == QStringLiteral("ros") ? 1 : 0);
+  camera_->setCurrentIndex(s.camera == CameraChoice::Ros ? 1 : 0);
   rosColor_->setText(s.rosColor);
   rosDepth_->setText(s.rosDepth);
   rosInfo_->setText(s.rosInfo);
@@ -475,7 +485,7 @@ void ChainPlot::paintEvent(QPaintEvent* /*event*/) {
   painter.drawText(QRect(0, bottom.top(), 38, 14), Qt::AlignRight, QString::number(maxComponents));
   painter.drawText(QRect(0, bottom.bottom() - 14, 38, 14), Qt::AlignRight, QStringLiteral("0"));
   for (const auto& [chain, points] : chains_) {
-    const core::Rgb8 c = objectColor(chain);
+    const core::Rgb8 c = core::categoricalColor(chain);
     painter.setPen(QPen(QColor(c.r, c.g, c.b), 1.5));
     QPainterPath joint;
     QPainterPath components;
@@ -512,7 +522,7 @@ void ColorBar::paintEvent(QPaintEvent* /*event*/) {
   painter.fillRect(rect(), palette().window());
   const QRect bar(60, 4, std::max(10, width() - 120), 14);
   for (int x = 0; x < bar.width(); ++x) {
-    const core::Rgb8 c = scalarColor(static_cast<double>(x) / std::max(1, bar.width() - 1));
+    const core::Rgb8 c = core::viridis(static_cast<double>(x) / std::max(1, bar.width() - 1));
     painter.setPen(QColor(c.r, c.g, c.b));
     painter.drawLine(bar.left() + x, bar.top(), bar.left() + x, bar.bottom());
   }

@@ -7,6 +7,7 @@
 
 #include "widgets/pipeline_settings.h"
 
+#include "engine/core/color_map.h"
 #include "engine/core/error.h"
 #include "engine/core/progress.h"
 #include "engine/perception/scan_pipeline.h"
@@ -14,7 +15,7 @@
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/robot/kinematics.h"
 #include "engine/scan/active_scan.h"
-#include "engine/scan/simulated_rig.h"
+#include "engine/simrig/simulated_rig.h"
 
 #include <QMetaObject>
 
@@ -141,36 +142,16 @@ robot::JointVector MovePreviewUpdate::jointsAt(double t) const {
   return positions[k - 1] + f * (positions[k] - positions[k - 1]);
 }
 
-core::Rgb8 objectColor(int label) {
-  static constexpr std::array<core::Rgb8, 12> palette{{{230, 25, 75},
-                                                       {60, 180, 75},
-                                                       {255, 225, 25},
-                                                       {0, 130, 200},
-                                                       {245, 130, 48},
-                                                       {145, 30, 180},
-                                                       {70, 240, 240},
-                                                       {240, 50, 230},
-                                                       {210, 245, 60},
-                                                       {250, 190, 212},
-                                                       {0, 128, 128},
-                                                       {170, 110, 40}}};
-  if (label < 0) {
-    return {150, 150, 150};
-  }
-  return palette[static_cast<std::size_t>(label) % palette.size()];
-}
+const char* cameraChoiceName(CameraChoice camera) { return camera == CameraChoice::Ros ? "ros" : "sim"; }
 
-core::Rgb8 scalarColor(double t) {
-  // A compact approximation of viridis: dark blue, teal, green, yellow.
-  static constexpr std::array<std::array<double, 3>, 5> stops{
-      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
-  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (stops.size() - 1);
-  const auto k = std::min<std::size_t>(static_cast<std::size_t>(t), stops.size() - 2);
-  const double f = t - static_cast<double>(k);
-  const auto mix = [&](int c) {
-    return static_cast<std::uint8_t>(std::lround(stops[k][c] + f * (stops[k + 1][c] - stops[k][c])));
-  };
-  return {mix(0), mix(1), mix(2)};
+std::optional<CameraChoice> cameraChoiceFromName(const QString& name) {
+  if (name == QLatin1String("sim")) {
+    return CameraChoice::Simulated;
+  }
+  if (name == QLatin1String("ros")) {
+    return CameraChoice::Ros;
+  }
+  return std::nullopt;
 }
 
 QImage depthImage(const core::ImageU16& depth, double depthScale, double maxRange) {
@@ -184,7 +165,7 @@ QImage depthImage(const core::ImageU16& depth, double depthScale, double maxRang
       const std::uint16_t raw = depth.at(u, v);
       core::Rgb8 c{0, 0, 0};
       if (raw != 0) {
-        c = scalarColor(1.0 - std::min(1.0, raw * depthScale / maxRange));
+        c = core::viridis(1.0 - std::min(1.0, raw * depthScale / maxRange));
       }
       line[3 * u] = c.r;
       line[3 * u + 1] = c.g;
@@ -304,13 +285,13 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       }
       pipelineSettings = *parsed;
     }
-    scan::RigOptions rigOptions;
+    simrig::RigOptions rigOptions;
     rigOptions.preset = settings.preset.toStdString();
     rigOptions.seed = settings.seed;
     rigOptions.armd = settings.armd.toStdString();
     rigOptions.token = settings.token.toStdString();
     rigOptions.realTimeFactor = settings.realTimeArm ? 1.0 : 0.0;
-    scan::SimulatedRig rig = scan::makeSimulatedRig(rigOptions, datasets_);
+    simrig::SimulatedRig rig = simrig::makeSimulatedRig(rigOptions, datasets_);
     // The arm's joints reach the view while it moves (also through armd, on a second connection).
     std::jthread armMonitor([this, live = rig.liveJoints](const std::stop_token& monitorStop) {
       lowerThisThreadsPriority();
@@ -332,8 +313,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     });
     scan::ActiveScanOptions options;
     options.views = settings.views;
-    options.selection =
-        planning::viewSelectionFromName(settings.selection.toStdString()).value_or(planning::ViewSelection::Farthest);
+    options.selection = settings.selection;
     options.planner = settings.planner.toStdString();
     options.sphere.seed = settings.seed;
     options.keepFrames = true;
@@ -367,7 +347,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     }
     // The frames: the simulated SR300 where the arm is, or a camera on ROS topics.
     std::unique_ptr<devices::CameraSource> rosCamera;
-    if (settings.camera == QStringLiteral("ros")) {
+    if (settings.camera == CameraChoice::Ros) {
 #if defined(POMESEG_HAVE_ROS)
       rosbridge::RosCameraOptions ros;
       ros.colorTopic = settings.rosColor.toStdString();
@@ -457,7 +437,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       u.components = s.components;
       if (s.chain == 0 && s.sweep % 4 == 0) {
         u.sampleCloud = colouredByPart(r.map, pointPart, [&](std::size_t part) {
-          return objectColor(part < s.assignment.size() ? s.assignment[part] : -1);
+          return core::categoricalColor(part < s.assignment.size() ? s.assignment[part] : -1);
         });
       }
       post([this, u] { emit sweepDone(u); });
@@ -468,7 +448,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     outcome.map = std::make_shared<const core::PointCloud>(r.map);
     const auto& object = seg.posterior.object;
     outcome.objects = colouredByPart(
-        r.map, pointPart, [&](std::size_t part) { return objectColor(part < object.size() ? object[part] : -1); });
+        r.map, pointPart, [&](std::size_t part) { return core::categoricalColor(part < object.size() ? object[part] : -1); });
     const auto& entropy = seg.posterior.entropy;
     double top = 0.0;
     for (const double e : entropy) {
@@ -476,7 +456,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
     }
     outcome.entropyMax = std::max(0.05, std::ceil(top * 100.0) / 100.0);  // the scale ends at the largest entropy
     outcome.entropy = colouredByPart(r.map, pointPart, [&](std::size_t part) {
-      return scalarColor(part < entropy.size() ? entropy[part] / outcome.entropyMax : 0.0);
+      return core::viridis(part < entropy.size() ? entropy[part] / outcome.entropyMax : 0.0);
     });
     outcome.apples = seg.apples;
     {
@@ -498,7 +478,7 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
       mesh.vertices = surface.vertices;
       mesh.faces = surface.faces;
       for (const float sd : surface.stddev) {
-        mesh.colors.push_back(scalarColor(sd / outcome.surfaceStdMax));
+        mesh.colors.push_back(core::viridis(sd / outcome.surfaceStdMax));
       }
       outcome.overlay.meshes.push_back(std::move(mesh));
     }

@@ -6,6 +6,7 @@
 #include "engine/core/point_cloud.h"
 #include "engine/core/point_labels.h"
 #include "engine/devices/arm_controller.h"
+#include "engine/planning/viewpoint_planner.h"
 #include "engine/robot/sawyer.h"
 #include "engine/segmentation/segmentation.h"
 #include "widgets/scene_overlay.h"
@@ -25,24 +26,31 @@
 
 namespace pomeseg::widgets {
 
-/// Everything the Scan panel sets.
+/// Where an active scan's frames come from.
+enum class CameraChoice { Simulated, Ros };
+/// "sim" / "ros" (as `pomeseg-cli scan --camera` and the saved settings spell them), and back.
+[[nodiscard]] const char* cameraChoiceName(CameraChoice camera);
+[[nodiscard]] std::optional<CameraChoice> cameraChoiceFromName(const QString& name);
+
+/// Everything the Scan panel sets. Names (preset, planner) are the engine's own (sim::presetNames(),
+/// planning::plannerNames()); the sampler's defaults are segmentation::SegmentationConfig's.
 struct ScanSettings {
   QString preset = QStringLiteral("trellis-demo");
   std::uint64_t seed = 1;
   int views = 5;
-  QString selection = QStringLiteral("farthest");  ///< or "information"
+  planning::ViewSelection selection = planning::ViewSelection::Farthest;
   QString planner = QStringLiteral("ranked+rrt");
   QString armd;  ///< HOST:PORT; empty: the simulated arm in process
   QString token;
-  int sweeps = 120;
-  int chains = 2;
-  double alpha = 0.5;
-  int minPartsPerObject = 3;
+  int sweeps = segmentation::SegmentationConfig{}.sampler.sweeps;
+  int chains = segmentation::SegmentationConfig{}.sampler.chains;
+  double alpha = segmentation::SegmentationConfig{}.sampler.concentration;
+  int minPartsPerObject = segmentation::SegmentationConfig{}.minPartsPerObject;
   QString pipelineJson;  ///< every pipeline parameter (see PipelineSettings); empty: the defaults
   bool previewMoves = true;   ///< show each planned move (the arm animated along it) before executing it
   bool confirmMoves = false;  ///< with previews: wait for Execute / Skip instead of executing after one playthrough
   bool realTimeArm = true;    ///< the simulated arm moves in real time (false: as fast as it can)
-  QString camera = QStringLiteral("sim");  ///< "sim" (the simulated SR300 at the arm's pose) or "ros" (topics)
+  CameraChoice camera = CameraChoice::Simulated;  ///< the simulated SR300 at the arm's pose, or ROS topics
   QString rosColor = QStringLiteral("/camera/color/image_raw");
   QString rosDepth = QStringLiteral("/camera/aligned_depth_to_color/image_raw");
   QString rosInfo = QStringLiteral("/camera/color/camera_info");
@@ -157,10 +165,6 @@ class ScanSession : public QObject {
 /// The arm's links as thick lines at `joints` (the live arm grey, a preview's ghost in its colour).
 [[nodiscard]] SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color = {120, 130, 145});
 
-/// The colour of object `label` (0, 1, …) in sample and object colourings; background is grey.
-[[nodiscard]] core::Rgb8 objectColor(int label);
-/// A perceptual colour map (dark blue → yellow) at t in [0, 1].
-[[nodiscard]] core::Rgb8 scalarColor(double t);
 /// False-colour depth image (0 = no depth: black).
 [[nodiscard]] QImage depthImage(const core::ImageU16& depth, double depthScale, double maxRange = 1.5);
 

@@ -150,7 +150,7 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   emit logLine(tr("Scan started: %1, %2 views, %3 next view, planner %4, arm %5")
                    .arg(settings.preset)
                    .arg(settings.views)
-                   .arg(settings.selection, settings.planner,
+                   .arg(QString::fromLatin1(planning::viewSelectionName(settings.selection)), settings.planner,
                         settings.armd.isEmpty() ? tr("simulated (in process)") : settings.armd));
   return true;
 }
@@ -251,13 +251,20 @@ void forEachScanSetting(Settings& s, Visit&& visit) {
   visit(QStringLiteral("scan/rosDepthUnits"), s.rosDepthUnits);
 }
 
-/// The seed is stored as qulonglong (as it always was); the rest as QVariant holds them.
+/// The seed is stored as qulonglong (as it always was), the rules by name; the rest as QVariant holds them.
 QVariant stored(std::uint64_t value) { return static_cast<qulonglong>(value); }
+QVariant stored(planning::ViewSelection value) { return QString::fromLatin1(planning::viewSelectionName(value)); }
+QVariant stored(CameraChoice value) { return QString::fromLatin1(cameraChoiceName(value)); }
 template <typename T>
 QVariant stored(const T& value) {
   return QVariant::fromValue(value);
 }
 void load(const QVariant& value, std::uint64_t& out) { out = value.toULongLong(); }
+/// An unknown name keeps the default.
+void load(const QVariant& value, planning::ViewSelection& out) {
+  out = planning::viewSelectionFromName(value.toString().toStdString()).value_or(out);
+}
+void load(const QVariant& value, CameraChoice& out) { out = cameraChoiceFromName(value.toString()).value_or(out); }
 template <typename T>
 void load(const QVariant& value, T& out) {
   out = value.value<T>();

@@ -1,6 +1,7 @@
 // pomeseg-armd: the arm controller server — the paper's TCP front end in front of the (simulated) Sawyer.
 #include "engine/core/error.h"
 #include "engine/devices/arm_backend.h"
+#include "engine/simrig/simulated_arm_backend.h"
 #if defined(POMESEG_HAVE_ROS)
 #include "engine/rosbridge/ros_arm_backend.h"
 #endif
@@ -8,7 +9,7 @@
 #include "engine/devices/armd_server.h"
 #include "engine/devices/motion_service.h"
 #include "engine/io/data_paths.h"
-#include "engine/sim/planning_scene_builder.h"
+#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
 
@@ -123,9 +124,9 @@ int main(int argc, char** argv) {
       arm = std::make_shared<rosbridge::RosArmBackend>(ros);
 #endif
     } else {
-      arm = std::make_shared<devices::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>(), realTime);
+      arm = std::make_shared<simrig::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>(), realTime);
     }
-    auto controller = std::make_shared<devices::MotionService>(arm, sim::planningSceneOf(scene, {.trueCanopy = false}));
+    auto controller = std::make_shared<devices::MotionService>(arm, simrig::planningSceneOf(scene, {.trueCanopy = false}));
     devices::ArmdServer server(controller, options);
     if (!quiet) {
       server.setLog([](const std::string& line) { std::cerr << "pomeseg-armd: " << line << '\n'; });

@@ -1,7 +1,8 @@
 add_executable(pomeseg-cli main.cpp bag_command.cpp bag_session.cpp bench_command.cpp bench_gibbs_command.cpp bench_planners_command.cpp bench_views_command.cpp view_experiment.cpp experiment_command.cpp cli_output.cpp evaluate_command.cpp export_command.cpp label_sources.cpp info_command.cpp import_command.cpp robot_command.cpp scan_command.cpp simulate_command.cpp)
-target_link_libraries(pomeseg-cli PRIVATE pomeseg::io pomeseg::robot pomeseg::sim pomeseg::perception pomeseg::devices pomeseg::segmentation pomeseg::eval pomeseg::annotation pomeseg::planning pomeseg::scan CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(pomeseg-cli PRIVATE pomeseg::io pomeseg::robot pomeseg::sim pomeseg::perception pomeseg::devices pomeseg::segmentation pomeseg::eval pomeseg::annotation pomeseg::planning pomeseg::scan pomeseg::simrig CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(pomeseg-cli PRIVATE POMESEG_VERSION="${PROJECT_VERSION}"
-  POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
+  POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets"
+  POMESEG_SOURCE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 pomeseg_target_defaults(pomeseg-cli)
 if(POMESEG_ROS_ENABLED)
   target_link_libraries(pomeseg-cli PRIVATE pomeseg::rosbridge)

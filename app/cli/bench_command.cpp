@@ -30,7 +30,7 @@ struct BenchOptions {
   int views = 5;
   double fkErrorMm = 5.0;
   double fkErrorDeg = 0.5;
-  std::string realdata = POMESEG_SOURCE_DATASETS_DIR "/../../shared/realdata";
+  std::string realdata = POMESEG_SOURCE_TEST_DATA_DIR;  ///< the repository's tests/data (absent when installed)
   bool grid = true;
   bool json = false;
 };
@@ -178,7 +178,7 @@ int runPipelineBench(const BenchOptions& o) {
     pair(real / "pcl-data/tutorials/pairwise/capture0001.pcd", real / "pcl-data/tutorials/pairwise/capture0002.pcd",
          "pairwise 1-2");
     std::vector<std::filesystem::path> frames;
-    for (const auto& e : std::filesystem::directory_iterator(real / "pcl-test/test/grabber_sequences/pcd")) {
+    for (const auto& e : std::filesystem::directory_iterator(real / "pcl-test/grabber_sequences")) {
       frames.push_back(e.path());
     }
     std::sort(frames.begin(), frames.end());
@@ -252,7 +252,7 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   pipeline->add_option("--fk-error-deg", o->fkErrorDeg, "Simulated FK orientation error per view (deg)")
       ->capture_default_str();
-  pipeline->add_option("--realdata", o->realdata, "Folder of the real captures (skipped when missing)")
+  pipeline->add_option("--realdata", o->realdata, "Folder of the real captures, laid out as tests/data (skipped when missing)")
       ->capture_default_str();
   pipeline->add_flag("!--no-grid", o->grid, "Skip the voxel x seed grid");
   pipeline->add_flag("--json", o->json, "One JSON object per result line");

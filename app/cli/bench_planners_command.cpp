@@ -7,7 +7,7 @@
 #include "engine/planning/planner.h"
 #include "engine/planning/time_parameterization.h"
 #include "engine/planning/viewpoint_planner.h"
-#include "engine/sim/planning_scene_builder.h"
+#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
 
@@ -53,14 +53,14 @@ int runPlannerBench(const PlannerBenchOptions& o) {
   const core::Progress progress(sink, "bench planners");
   const sim::SceneSpec spec = sim::loadPreset(o.preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   const sim::Scene scene = sim::generateScene(spec, o.seed);
-  const planning::PlanningScene planningScene = sim::planningSceneOf(scene);
+  const planning::PlanningScene planningScene = simrig::planningSceneOf(scene);
   auto body = std::make_shared<const planning::RobotBody>();
   const planning::PlanningContext context = planning::makePlanningContext(planningScene, body);
 
   // Targets: random reachable, collision-free camera poses on the viewing sphere, visited in
   // sequence from neutral (as a scan does).
   planning::TrellisPlane plane;
-  plane.point = Eigen::Vector3d(spec.planeX - 0.08, spec.centerY, spec.bottomZ + 0.5 * spec.height);
+  plane.point = Eigen::Vector3d(spec.planeX - 0.08, spec.centreY, spec.bottomZ + 0.5 * spec.height);
   plane.normal = -Eigen::Vector3d::UnitX();
   plane.extentZ = {spec.bottomZ, spec.bottomZ + spec.height};
   planning::ViewSphereOptions sphere;

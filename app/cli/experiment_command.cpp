@@ -123,7 +123,7 @@ int runFig5(const Fig5Options& o) {
   const segmentation::SensorViewpoints viewpoints = scan::sensorViewpoints(map);
   std::vector<eval::TrueApple> truth;
   for (const auto& a : world.scene->apples) {
-    truth.push_back({a.instanceId, a.center, a.radius, 1.0});
+    truth.push_back({a.instanceId, a.centre, a.radius, 1.0});
   }
   std::ostringstream csv;
   csv << "voxel_resolution_m,seed_resolution_m,parts,supervoxel_ms,ms_per_sample,apples_found,apples,f1\n";

@@ -8,7 +8,7 @@
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
 #include "engine/devices/session_camera.h"
-#include "engine/devices/simulated_camera.h"
+#include "engine/simrig/simulated_camera.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/data_paths.h"
 #include "engine/io/json_file.h"
@@ -17,8 +17,9 @@
 #include "engine/planning/planner.h"
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/scan/active_scan.h"
+#include "engine/scan/run_config.h"
 #include "engine/segmentation/segmentation.h"
-#include "engine/sim/planning_scene_builder.h"
+#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/sim/visibility.h"
@@ -60,37 +61,21 @@ struct ScanOptions {
   RosCameraCliOptions rosCamera;
 };
 
-struct Configs {
-  perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
-  segmentation::SegmentationConfig segmentation;
-};
-
-/// The config file holds the perception settings and a "segmentation" object; command-line
-/// options override the file.
-Configs loadConfig(const ScanOptions& o) {
-  Configs c;
-  if (!o.config.empty()) {
-    nlohmann::json root = io::readJsonFile(o.config);
-    if (!root.is_object()) {
-      throw core::InputError(o.config, "a configuration must be a JSON object");
-    }
-    if (const auto it = root.find("segmentation"); it != root.end()) {
-      c.segmentation = segmentation::segmentationConfigFromJson(*it, o.config);
-      root.erase("segmentation");
-    }
-    c.pipeline = perception::pipelineConfigFromJson(root, o.config);
-  }
+/// The config file (perception sections plus a "segmentation" object), then the command line's overrides.
+scan::RunConfig loadConfig(const ScanOptions& o) {
+  scan::RunConfig c = o.config.empty() ? scan::RunConfig{} : scan::readRunConfig(o.config);
+  scan::SamplerOverrides overrides;
   if (!o.method.empty()) {
-    c.segmentation.method = o.method;
+    overrides.method = o.method;
   }
-  c.segmentation.sampler.seed = o.seed;
   if (o.sweeps > 0) {
-    c.segmentation.sampler.sweeps = o.sweeps;
-    c.segmentation.sampler.burnIn = std::min(c.segmentation.sampler.burnIn, o.sweeps / 3);
+    overrides.sweeps = o.sweeps;
   }
   if (o.chains > 0) {
-    c.segmentation.sampler.chains = o.chains;
+    overrides.chains = o.chains;
   }
+  overrides.seed = o.seed;
+  scan::applyOverrides(c, overrides);
   return c;
 }
 
@@ -102,7 +87,7 @@ void addSegmentationOptions(CLI::App* cmd, ScanOptions& o) {
 }
 
 /// Runs segmentation on the pipeline's parts and writes apples.json, segmentation.json, surfaces/.
-segmentation::SegmentationResult segmentAndWrite(const ScanOptions& o, const Configs& c,
+segmentation::SegmentationResult segmentAndWrite(const ScanOptions& o, const scan::RunConfig& c,
                                                  const perception::PipelineResult& r,
                                                  const segmentation::SensorViewpoints& viewpoints,
                                                  const core::Progress& progress) {
@@ -294,7 +279,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   scan->add_flag("--quiet", o->quiet, "No progress on stderr");
   scan->callback([o, &action] {
     action = [o] {
-      const Configs config = loadConfig(*o);
+      const scan::RunConfig config = loadConfig(*o);
       StderrProgress sink("scan", !o->quiet && !o->json);
       const core::Progress progress(sink, "scan");
       perception::ScanPipeline pipeline(config.pipeline);
@@ -368,7 +353,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   segment->add_flag("--quiet", o->quiet, "No progress on stderr");
   segment->callback([o, &action] {
     action = [o] {
-      const Configs config = loadConfig(*o);
+      const scan::RunConfig config = loadConfig(*o);
       const io::LoadedCloud loaded = io::readCloud(o->cloud);
       StderrProgress sink("segment", !o->quiet && !o->json);
       const core::Progress progress(sink, "segment");
@@ -392,9 +377,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       app.add_subcommand("config", "Print the default pipeline configuration (JSON) to start a --config file from");
   config->callback([&action] {
     action = [] {
-      nlohmann::json all = perception::pipelineConfigToJson(perception::defaultPipelineConfig());
-      all["segmentation"] = segmentation::segmentationConfigToJson({});
-      std::cout << all.dump(2) << '\n';
+      std::cout << scan::runConfigToJson().dump(2) << '\n';
       return 0;
     };
   });

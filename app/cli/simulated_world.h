@@ -3,17 +3,17 @@
 
 #include "engine/io/data_paths.h"
 #include "engine/scan/active_scan.h"
-#include "engine/scan/simulated_rig.h"
+#include "engine/simrig/simulated_rig.h"
 
 #include <string>
 
 namespace pomeseg::cli {
 
-using SimulatedWorld = scan::SimulatedRig;
+using SimulatedWorld = simrig::SimulatedRig;
 
 inline SimulatedWorld makeSimulatedWorld(const std::string& preset, std::uint64_t seed, double fkErrorMm, double fkErrorDeg,
                                          const std::string& armd = {}, const std::string& token = {}) {
-  return scan::makeSimulatedRig({preset, seed, fkErrorMm, fkErrorDeg, armd, token},
+  return simrig::makeSimulatedRig({preset, seed, fkErrorMm, fkErrorDeg, armd, token},
                                 io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
 }
 

@@ -12,7 +12,7 @@ std::vector<eval::DetectionMetrics> applesPerViewCount(const scan::ActiveScanRes
                                                        int sweeps, std::uint64_t seed) {
   std::vector<eval::TrueApple> truth;
   for (const auto& a : scene.apples) {
-    truth.push_back({a.instanceId, a.center, a.radius, 1.0});  // every apple counts: coverage is the point
+    truth.push_back({a.instanceId, a.centre, a.radius, 1.0});  // every apple counts: coverage is the point
   }
   segmentation::SegmentationConfig config;
   config.sampler.sweeps = sweeps;

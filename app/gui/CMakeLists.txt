@@ -2,7 +2,7 @@
 # and the tests that drive the program's own window share it.
 add_library(pomeseg_gui_app STATIC gui_launch.cpp gui_options.cpp)
 add_library(pomeseg::gui_app ALIAS pomeseg_gui_app)
-target_link_libraries(pomeseg_gui_app PUBLIC pomeseg::widgets)
+target_link_libraries(pomeseg_gui_app PUBLIC pomeseg::widgets PRIVATE pomeseg::sim)
 pomeseg_target_defaults(pomeseg_gui_app)
 
 add_executable(pomeseg main.cpp)

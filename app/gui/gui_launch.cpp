@@ -76,6 +76,9 @@ std::unique_ptr<GuiLaunch> launchGui(const GuiOptions& options,
       window->scan()->panel()->setSettings(scan);
     }
     window->openDemo(demo);
+    if (options.scan) {
+      window->scan()->start(window->scan()->panel()->settings());
+    }
   } else {
     window->openFile(options.openFile);
   }

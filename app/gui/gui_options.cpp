@@ -1,10 +1,23 @@
 #include "app/gui/gui_options.h"
 
+#include "engine/sim/scene_spec.h"
+
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QRegularExpression>
 
 namespace pomeseg::app {
+namespace {
+
+QStringList presetNames() {
+  QStringList names;
+  for (const std::string& name : sim::presetNames()) {
+    names << QString::fromStdString(name);
+  }
+  return names;
+}
+
+}  // namespace
 
 std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString& error, bool& exitNow) {
   exitNow = false;
@@ -15,8 +28,10 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
   const QCommandLineOption versionOption = parser.addVersionOption();
   const QCommandLineOption open(QStringLiteral("open"), QStringLiteral("Open a PCD or PLY point cloud."), QStringLiteral("FILE"));
   const QCommandLineOption demo(QStringLiteral("demo"), QStringLiteral("Start on the simulated orchard (the default without a file)."));
-  const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("Scene of the simulated orchard: trellis-demo, trellis-dense, single-apple."),
-                                  QStringLiteral("NAME"), QStringLiteral("trellis-demo"));
+  const QStringList presets = presetNames();
+  const QCommandLineOption preset(QStringLiteral("preset"),
+                                  QStringLiteral("Scene of the simulated orchard: %1.").arg(presets.join(QStringLiteral(", "))),
+                                  QStringLiteral("NAME"), presets.value(0));
   const QCommandLineOption views(QStringLiteral("views"), QStringLiteral("Views of the simulated scan (1-50)."), QStringLiteral("N"),
                                  QStringLiteral("5"));
   const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("Seed of the simulated scene."), QStringLiteral("S"),
@@ -28,7 +43,9 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
   const QCommandLineOption color(QStringLiteral("color-mode"), QStringLiteral("rgb, height or uniform."), QStringLiteral("MODE"));
   const QCommandLineOption pointSize(QStringLiteral("point-size"), QStringLiteral("Point size in pixels (1-20)."),
                                      QStringLiteral("N"));
-  parser.addOptions({open, demo, preset, views, seed, screenshot, size, color, pointSize});
+  const QCommandLineOption scan(QStringLiteral("scan"),
+                                QStringLiteral("Start the active scan of the simulated orchard right away (as Start in the Scan dock)."));
+  parser.addOptions({open, demo, preset, views, seed, scan, screenshot, size, color, pointSize});
   parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("Point cloud to open (same as --open)."),
                                QStringLiteral("[FILE]"));
 
@@ -63,9 +80,13 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
   }
   options.preset = parser.value(preset);
   options.sceneGiven = parser.isSet(preset) || parser.isSet(views) || parser.isSet(seed);
-  if (options.preset != QStringLiteral("trellis-demo") && options.preset != QStringLiteral("trellis-dense") &&
-      options.preset != QStringLiteral("single-apple")) {
-    error = QStringLiteral("--preset '%1': expected trellis-demo, trellis-dense or single-apple").arg(options.preset);
+  if (!presets.contains(options.preset)) {
+    error = QStringLiteral("--preset '%1': expected one of %2").arg(options.preset, presets.join(QStringLiteral(", ")));
+    return std::nullopt;
+  }
+  options.scan = parser.isSet(scan);
+  if (options.scan && !options.openFile.isEmpty()) {
+    error = QStringLiteral("--scan scans the simulated orchard: it cannot be combined with a file");
     return std::nullopt;
   }
   bool ok = false;

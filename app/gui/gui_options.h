@@ -18,6 +18,7 @@ struct GuiOptions {
   int views = 5;                                    ///< --views
   std::uint64_t seed = 1;                           ///< --seed
   bool sceneGiven = false;  ///< one of --preset, --views, --seed was given: the Scan panel starts from them
+  bool scan = false;        ///< --scan: start the active scan right away (as the Scan dock's Start)
   QString screenshot;  ///< --screenshot OUT.png: render, save, exit
   QSize viewSize;      ///< --size WxH of the 3D view (screenshots default to 1024x768)
   std::optional<widgets::ColorMode> colorMode;

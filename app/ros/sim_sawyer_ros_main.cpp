@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
           }
           std::stop_source stop;
           int step = 0;
-          const sim::ExecutionResult r = arm->execute(
+          const robot::ExecutionResult r = arm->execute(
               trajectory, stop.get_token(),
               [&](double /*time*/, const robot::JointVector& q) {
                 if (preempted()) {
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
           outcome.errorCode = rosbridge::errorCodeOf(r.code);
           outcome.text = r.reason;
           outcome.state = r.ok() ? rosbridge::GoalOutcome::State::Succeeded
-                          : r.code == sim::ExecutionCode::Preempted ? rosbridge::GoalOutcome::State::Preempted
+                          : r.code == robot::ExecutionCode::Preempted ? rosbridge::GoalOutcome::State::Preempted
                                                                     : rosbridge::GoalOutcome::State::Aborted;
           return outcome;
         });

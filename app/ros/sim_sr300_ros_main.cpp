@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   std::string colorEncoding = "rgb8";
   double depthSkew = 0.0;
   bool noCameraInfo = false;
+  bool noNoise = false;
   double timeout = 10.0;
   app.add_option("--preset", preset, "Scene preset")->capture_default_str();
   app.add_option("--seed", seed, "Scene seed")->capture_default_str();
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"rgb8", "bgr8", "mono8"}));
   app.add_option("--depth-skew", depthSkew, "Offset of the depth stamps (s): out of sync on purpose")->capture_default_str();
   app.add_flag("--no-camera-info", noCameraInfo, "Publish no CameraInfo (a broken driver)");
+  app.add_flag("--no-noise", noNoise, "Ideal depth and colour (no sensor noise; the range limits still apply)");
   app.add_option("--timeout", timeout, "Seconds to wait for the ROS master")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
@@ -63,7 +65,9 @@ int main(int argc, char** argv) {
     const sim::SceneSpec spec = sim::loadPreset(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
     auto scene = std::make_shared<const sim::Scene>(sim::generateScene(spec, seed));
     const core::CameraIntrinsics k = core::sr300Intrinsics();
-    const sim::Sr300Simulator sensor(scene, k);
+    sim::SensorNoise noise;
+    noise.enabled = !noNoise;
+    const sim::Sr300Simulator sensor(scene, k, noise);
     const auto& names = robot::SawyerModel::jointNames();
     const rosbridge::JointStateListener joints(jointStates, std::vector<std::string>(names.begin(), names.end()));
     rosbridge::ImagePublisher publisher(topics);

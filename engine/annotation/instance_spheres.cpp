@@ -51,12 +51,12 @@ std::vector<InstanceSphere> fitInstanceSpheres(const core::PointCloud& cloud, co
     InstanceSphere s;
     s.instance = instance;
     s.classId = labels.classes[points.front()];
-    s.center = mean + c;
+    s.centre = mean + c;
     s.radius = std::sqrt(r2);
     s.points = points.size();
     double sum = 0.0;
     for (const std::size_t i : points) {
-      const double d = (cloud.points[i].cast<double>() - s.center).norm() - s.radius;
+      const double d = (cloud.points[i].cast<double>() - s.centre).norm() - s.radius;
       sum += d * d;
     }
     s.rms = std::sqrt(sum / static_cast<double>(points.size()));
@@ -64,7 +64,7 @@ std::vector<InstanceSphere> fitInstanceSpheres(const core::PointCloud& cloud, co
     const double dof = std::max<double>(1.0, static_cast<double>(m) - 4.0);
     const double sigma2 = (a * x - b).squaredNorm() / dof;
     const Eigen::Matrix4d cov = sigma2 * solver.solve(Eigen::Matrix4d::Identity());
-    s.centerStd = cov.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+    s.centreStd = cov.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
     // r = sqrt(d + |c|²): first-order propagation.
     Eigen::Vector4d grad;
     grad << c / s.radius, 0.5 / s.radius;
@@ -84,8 +84,8 @@ nlohmann::json applesJsonFromSpheres(const std::vector<InstanceSphere>& spheres,
     }
     constexpr double kZ90 = 1.6448536269514722;
     apples.push_back({{"id", s.instance},
-                      {"center", {s.center.x(), s.center.y(), s.center.z()}},
-                      {"center_std", {s.centerStd.x(), s.centerStd.y(), s.centerStd.z()}},
+                      {"center", {s.centre.x(), s.centre.y(), s.centre.z()}},
+                      {"center_std", {s.centreStd.x(), s.centreStd.y(), s.centreStd.z()}},
                       {"radius", s.radius},
                       {"radius_ci", {s.radius - kZ90 * s.radiusStd, s.radius + kZ90 * s.radiusStd}},
                       {"n_parts", 0},

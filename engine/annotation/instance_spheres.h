@@ -15,8 +15,8 @@ namespace pomeseg::annotation {
 struct InstanceSphere {
   std::uint16_t instance = 0;
   std::uint16_t classId = 0;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::Vector3d centerStd = Eigen::Vector3d::Zero();  ///< from the fit's residuals
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();  ///< from the fit's residuals
   double radius = 0.0;
   double radiusStd = 0.0;
   std::size_t points = 0;

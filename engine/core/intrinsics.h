@@ -34,7 +34,7 @@ struct CameraIntrinsics {
   friend bool operator==(const CameraIntrinsics&, const CameraIntrinsics&) = default;
 };
 
-/// The SR300 depth stream at 640x480 (see ../shared/reference/sr300.md), the simulator's camera.
+/// The SR300 depth stream at 640x480 (docs/hardware.md, "The SR300"), the simulator's camera.
 [[nodiscard]] CameraIntrinsics sr300Intrinsics();
 
 }  // namespace pomeseg::core

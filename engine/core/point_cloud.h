@@ -37,7 +37,7 @@ struct Bounds {
   Eigen::Vector3f max{Eigen::Vector3f::Constant(-std::numeric_limits<float>::infinity())};
 
   [[nodiscard]] bool empty() const { return (min.array() > max.array()).any(); }
-  [[nodiscard]] Eigen::Vector3f center() const { return 0.5F * (min + max); }
+  [[nodiscard]] Eigen::Vector3f centre() const { return 0.5F * (min + max); }
   [[nodiscard]] Eigen::Vector3f extent() const { return empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f(max - min); }
   void extend(const Eigen::Vector3f& p) {
     min = min.cwiseMin(p);

@@ -237,13 +237,13 @@ MoveResult MotionService::timeValidateAndExecute(const MoveRequest& request, con
     return failure("execute", "stopped before the motion", result);
   }
   const auto executeStart = std::chrono::steady_clock::now();
-  const sim::ExecutionResult executed = backend_->execute(trajectory, stop);
+  const robot::ExecutionResult executed = backend_->execute(trajectory, stop);
   result.executeSeconds = msSince(executeStart) / 1000.0;
   result.finalJoints = executed.finalJoints;
   if (!executed.ok()) {
     return failure(
         "execute",
-        std::string(sim::executionCodeName(executed.code)) + (executed.reason.empty() ? "" : ": " + executed.reason),
+        std::string(robot::executionCodeName(executed.code)) + (executed.reason.empty() ? "" : ": " + executed.reason),
         result);
   }
   result.success = true;

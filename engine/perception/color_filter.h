@@ -29,13 +29,13 @@ struct ColorFilterOptions {
   std::vector<ColorModel> models;
   float toleranceScale = 1.F;  ///< the user's threshold knob: > 1 keeps more, < 1 fewer
   /// H, S, V weights of the distance. Hue separates fruit from leaves; brightness changes with
-  /// light and shading (a real apple in ../shared/realdata has V ≈ 0.2, simulated ones 0.5–0.8),
+  /// light and shading (the real apple of tests/data has V ≈ 0.2, simulated ones 0.5–0.8),
   /// so it barely counts.
   Eigen::Vector3f weights{1.F, 0.05F, 0.01F};
   float minSaturation = 0.15F;  ///< greys (wires, posts, specular spots) never pass
 };
 
-/// Presets, calibrated on the real apple of ../shared/realdata and on simulated apples, leaves and
+/// Presets, calibrated on the real apple of tests/data and on simulated apples, leaves and
 /// branches (docs/perception.md): "red" (red apples), "green" (yellow-green apples, short of leaf
 /// green), "bicolour" (red and yellow), "apples" (all three). nullopt for unknown names.
 [[nodiscard]] std::optional<ColorFilterOptions> colorFilterPreset(const std::string& name);

@@ -120,7 +120,7 @@ CollisionReport CollisionChecker::check(const robot::JointVector& q) const {
   const auto& shapes = body_->shapes();
   for (std::size_t i = 0; i < shapes.size(); ++i) {
     Eigen::Isometry3d pose = poses[static_cast<std::size_t>(shapes[i].link)];
-    pose.translate(shapes[i].shape.center);
+    pose.translate(shapes[i].shape.centre);
     robot_->objects[i]->setTransform(pose.linear(), pose.translation());
     robot_->objects[i]->computeAABB();
   }

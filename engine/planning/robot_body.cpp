@@ -31,7 +31,7 @@ RobotBody::RobotBody(robot::SawyerModel model, robot::CameraMount mount, CameraB
   for (robot::CollisionShape shape : model_.collisionShapes()) {
     const int link = linkIndex(shape.link);
     if (shape.link == "head") {
-      shape.center += Eigen::Vector3d(0, 0, 0.2965);  // the head frame sits above right_l0's
+      shape.centre += Eigen::Vector3d(0, 0, 0.2965);  // the head frame sits above right_l0's
     }
     shapes_.push_back({link, shape});
   }
@@ -39,7 +39,7 @@ RobotBody::RobotBody(robot::SawyerModel model, robot::CameraMount mount, CameraB
   robot::CollisionShape cam;
   cam.link = "right_hand";
   cam.kind = robot::CollisionShape::Kind::Box;
-  cam.center = mount_.handToCamera * camera.offset;
+  cam.centre = mount_.handToCamera * camera.offset;
   cam.size = camera.size;  // axis-aligned in the hand frame (the default mount has no rotation)
   shapes_.push_back({8, cam});
 
@@ -48,13 +48,13 @@ RobotBody::RobotBody(robot::SawyerModel model, robot::CameraMount mount, CameraB
     std::vector<BodySphere>& target = link == 0 ? baseSpheres_ : spheres_;
     switch (shape.kind) {
       case robot::CollisionShape::Kind::Sphere:
-        target.push_back({link, shape.center, shape.radius});
+        target.push_back({link, shape.centre, shape.radius});
         break;
       case robot::CollisionShape::Kind::Capsule: {
         const int count = std::max(2, static_cast<int>(std::ceil(shape.length / shape.radius)) + 1);
         for (int k = 0; k < count; ++k) {
           const double t = -0.5 * shape.length + shape.length * k / (count - 1);
-          target.push_back({link, shape.center + Eigen::Vector3d(0, 0, t), shape.radius});
+          target.push_back({link, shape.centre + Eigen::Vector3d(0, 0, t), shape.radius});
         }
         break;
       }
@@ -67,7 +67,7 @@ RobotBody::RobotBody(robot::SawyerModel model, robot::CameraMount mount, CameraB
         const double radius = 0.5 * cross.norm();
         const int count = std::max(2, static_cast<int>(std::ceil(shape.size[axis] / radius)) + 1);
         for (int k = 0; k < count; ++k) {
-          Eigen::Vector3d c = shape.center;
+          Eigen::Vector3d c = shape.centre;
           c[axis] += -0.5 * shape.size[axis] + shape.size[axis] * k / (count - 1);
           target.push_back({link, c, radius});
         }

@@ -165,6 +165,11 @@ const char* viewSelectionName(ViewSelection mode) {
   return mode == ViewSelection::Farthest ? "farthest" : "information";
 }
 
+const std::vector<ViewSelection>& viewSelections() {
+  static const std::vector<ViewSelection> all{ViewSelection::Farthest, ViewSelection::Information};
+  return all;
+}
+
 double poseDistance(const core::Pose& a, const core::Pose& b) {
   const double translation = (a.translation() - b.translation()).norm();
   const double cosine = std::clamp(a.linear().col(2).dot(b.linear().col(2)), -1.0, 1.0);

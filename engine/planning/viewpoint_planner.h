@@ -78,6 +78,8 @@ struct InterestPoint {
 enum class ViewSelection { Farthest, Information };
 [[nodiscard]] std::optional<ViewSelection> viewSelectionFromName(const std::string& name);
 [[nodiscard]] const char* viewSelectionName(ViewSelection mode);
+/// Every rule, in the order menus list them.
+[[nodiscard]] const std::vector<ViewSelection>& viewSelections();
 
 struct SelectionInput {
   std::vector<core::Pose> history;        ///< past camera poses

@@ -32,7 +32,7 @@ struct CollisionShape {
   enum class Kind { Sphere, Capsule, Box };
   std::string link;
   Kind kind = Kind::Sphere;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0;
   double length = 0.0;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();

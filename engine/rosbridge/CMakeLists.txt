@@ -54,8 +54,9 @@ set_target_properties(pomeseg_ros_client PROPERTIES CXX_STANDARD 17 CXX_STANDARD
 target_include_directories(pomeseg_ros_client PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(pomeseg_ros_client PRIVATE pomeseg::ros_msgs ${POMESEG_ROSLZ4} ${POMESEG_BZ2})
 target_compile_options(pomeseg_ros_client PRIVATE ${POMESEG_WARNING_FLAGS} -Wno-deprecated-declarations)
+pomeseg_register_module(pomeseg_ros_client engine)
 
 pomeseg_engine_module(rosbridge
   SOURCES ros_arm_backend.cpp realsense_bag.cpp image_messages.cpp ros_camera.cpp trajectory_data.cpp
-  PUBLIC_DEPS pomeseg::devices pomeseg::robot pomeseg::sim
+  PUBLIC_DEPS pomeseg::devices pomeseg::robot
   PRIVATE_DEPS pomeseg::ros_client pomeseg::core pomeseg::session)

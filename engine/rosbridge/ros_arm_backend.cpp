@@ -74,10 +74,10 @@ std::optional<std::string> RosArmBackend::validate(const robot::JointTrajectory&
   return std::nullopt;
 }
 
-sim::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) {
-  sim::ExecutionResult r;
+robot::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) {
+  robot::ExecutionResult r;
   if (const auto problem = validate(trajectory)) {
-    r.code = problem->rfind("INVALID_JOINTS", 0) == 0 ? sim::ExecutionCode::InvalidJoints : sim::ExecutionCode::InvalidGoal;
+    r.code = problem->rfind("INVALID_JOINTS", 0) == 0 ? robot::ExecutionCode::InvalidJoints : robot::ExecutionCode::InvalidGoal;
     r.reason = *problem;
     r.finalJoints = joints();
     return r;
@@ -92,14 +92,14 @@ sim::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajec
   switch (outcome.state) {
     case GoalOutcome::State::Succeeded:
       if (outcome.errorCode == 0) {
-        r.code = sim::ExecutionCode::Succeeded;
+        r.code = robot::ExecutionCode::Succeeded;
       } else {
         r.code = executionCodeOf(outcome.errorCode);
         r.reason = "the controller reported success with " + coded;
       }
       break;
     case GoalOutcome::State::Preempted:
-      r.code = sim::ExecutionCode::Preempted;
+      r.code = robot::ExecutionCode::Preempted;
       r.reason = "stopped: the goal was cancelled";
       break;
     case GoalOutcome::State::Rejected:
@@ -111,11 +111,11 @@ sim::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajec
       r.reason = "aborted by the controller: " + coded;
       break;
     case GoalOutcome::State::Lost:
-      r.code = sim::ExecutionCode::InvalidGoal;
+      r.code = robot::ExecutionCode::InvalidGoal;
       r.reason = "the action server lost the goal (did it restart?)";
       break;
     case GoalOutcome::State::TimedOut:
-      r.code = sim::ExecutionCode::InvalidGoal;
+      r.code = robot::ExecutionCode::InvalidGoal;
       r.reason = impl_->options.actionName + ": " + outcome.text;
       break;
   }

@@ -36,7 +36,7 @@ class RosArmBackend final : public devices::ArmBackend {
   /// The latest joint state; throws core::InputError when none arrived for stateMaxAge.
   [[nodiscard]] robot::JointVector joints() const override;
   [[nodiscard]] std::optional<std::string> validate(const robot::JointTrajectory& trajectory) const override;
-  [[nodiscard]] sim::ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) override;
+  [[nodiscard]] robot::ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) override;
   [[nodiscard]] std::string describe() const override;
 
  private:

@@ -48,33 +48,33 @@ robot::JointTrajectory jointTrajectory(const TrajectoryData& data) {
   return t;
 }
 
-int errorCodeOf(sim::ExecutionCode code) {
+int errorCodeOf(robot::ExecutionCode code) {
   switch (code) {
-    case sim::ExecutionCode::InvalidJoints:
+    case robot::ExecutionCode::InvalidJoints:
       return kInvalidJoints;
-    case sim::ExecutionCode::InvalidGoal:
+    case robot::ExecutionCode::InvalidGoal:
       return kInvalidGoal;
-    case sim::ExecutionCode::PathToleranceViolated:
+    case robot::ExecutionCode::PathToleranceViolated:
       return kPathToleranceViolated;
-    case sim::ExecutionCode::GoalToleranceViolated:
+    case robot::ExecutionCode::GoalToleranceViolated:
       return kGoalToleranceViolated;
-    case sim::ExecutionCode::Succeeded:
-    case sim::ExecutionCode::Preempted:
+    case robot::ExecutionCode::Succeeded:
+    case robot::ExecutionCode::Preempted:
       break;
   }
   return kSuccessful;
 }
 
-sim::ExecutionCode executionCodeOf(int errorCode) {
+robot::ExecutionCode executionCodeOf(int errorCode) {
   switch (errorCode) {
     case kInvalidJoints:
-      return sim::ExecutionCode::InvalidJoints;
+      return robot::ExecutionCode::InvalidJoints;
     case kPathToleranceViolated:
-      return sim::ExecutionCode::PathToleranceViolated;
+      return robot::ExecutionCode::PathToleranceViolated;
     case kGoalToleranceViolated:
-      return sim::ExecutionCode::GoalToleranceViolated;
+      return robot::ExecutionCode::GoalToleranceViolated;
     default:
-      return sim::ExecutionCode::InvalidGoal;
+      return robot::ExecutionCode::InvalidGoal;
   }
 }
 

@@ -3,7 +3,7 @@
 
 #include "engine/robot/joint_trajectory.h"
 #include "engine/rosbridge/ros_client.h"
-#include "engine/sim/simulated_arm.h"
+#include "engine/robot/trajectory_execution.h"
 
 namespace pomeseg::rosbridge {
 
@@ -15,7 +15,7 @@ namespace pomeseg::rosbridge {
 
 /// control_msgs/FollowJointTrajectoryResult error_code of an outcome (SUCCESSFUL 0 for success
 /// and preemption, which is a goal state, not an error code) and back (unknown codes: INVALID_GOAL).
-[[nodiscard]] int errorCodeOf(sim::ExecutionCode code);
-[[nodiscard]] sim::ExecutionCode executionCodeOf(int errorCode);
+[[nodiscard]] int errorCodeOf(robot::ExecutionCode code);
+[[nodiscard]] robot::ExecutionCode executionCodeOf(int errorCode);
 
 }  // namespace pomeseg::rosbridge

@@ -36,7 +36,7 @@ struct Frame {
 /// Ground truth of a simulated session (scene_gt.json), in base.
 struct AppleGroundTruth {
   int id = 0;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0;
   double visibleFraction = 0.0;
   int cluster = -1;

@@ -197,12 +197,12 @@ void SessionReader::readGroundTruth() {
       if (!a["center"][k].is_number()) {
         throw core::InputError(source, where + ".center must hold numbers");
       }
-      apple.center[k] = a["center"][k].get<double>();
+      apple.centre[k] = a["center"][k].get<double>();
     }
     apple.radius = a["radius"].get<double>();
     apple.visibleFraction = a.value("visible_fraction", 1.0);
     apple.cluster = a.value("cluster", -1);
-    if (!apple.center.allFinite() || !(apple.radius > 0.0) ||
+    if (!apple.centre.allFinite() || !(apple.radius > 0.0) ||
         !(apple.visibleFraction >= 0.0 && apple.visibleFraction <= 1.0)) {
       throw core::InputError(source,
                              where + ": centre must be finite, radius positive, visible_fraction within [0, 1]");

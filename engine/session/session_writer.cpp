@@ -111,7 +111,7 @@ void writeSceneGroundTruth(const std::filesystem::path& directory, const SceneGr
   nlohmann::json apples = nlohmann::json::array();
   for (const auto& a : truth.apples) {
     apples.push_back({{"id", a.id},
-                      {"center", {a.center.x(), a.center.y(), a.center.z()}},
+                      {"center", {a.centre.x(), a.centre.y(), a.centre.z()}},
                       {"radius", a.radius},
                       {"visible_fraction", a.visibleFraction},
                       {"cluster", a.cluster}});

@@ -41,7 +41,7 @@ std::vector<ScanView> planScanViews(const SceneSpec& scene, const ScanPattern& p
   }
   // The canopy's front is a few centimetres in front of the wire plane.
   const double canopyX = scene.planeX - 0.08;
-  const Eigen::Vector3d centre(canopyX - pattern.standoff + pattern.radius, scene.centerY, pattern.centerZ);
+  const Eigen::Vector3d centre(canopyX - pattern.standoff + pattern.radius, scene.centreY, pattern.centreZ);
   std::vector<ScanView> result;
   robot::JointVector seed = start;
   const auto cells = gridFractions(views);

@@ -20,7 +20,7 @@ struct ScanPattern {
   double radius = 1.1;         ///< m
   double azimuthDeg = 22.0;    ///< half-range
   double elevationDeg = 18.0;  ///< half-range
-  double centerZ = 0.35;       ///< m, height of the patch's middle in base
+  double centreZ = 0.35;       ///< m, height of the patch's middle in base
 };
 
 struct ScanView {

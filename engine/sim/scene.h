@@ -67,7 +67,7 @@ struct Plane {
 /// Ground truth of one apple.
 struct AppleTruth {
   std::uint16_t instanceId = 0;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0;              ///< mean of the semi-axes
   Eigen::Vector3d radii = Eigen::Vector3d::Zero();
   std::uint32_t shape = 0;          ///< index into Scene::shapes

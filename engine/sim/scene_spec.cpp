@@ -141,7 +141,7 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
   } else {
     r.boolean("trellis", "enabled", s.trellis);
     r.number("trellis", "plane_x", s.planeX, 0.3, 3.0);
-    r.number("trellis", "center_y", s.centerY, -3.0, 3.0);
+    r.number("trellis", "center_y", s.centreY, -3.0, 3.0);
     r.number("trellis", "width", s.width, 0.2, 5.0);
     r.number("trellis", "height", s.height, 0.2, 4.0);
     r.number("trellis", "bottom_z", s.bottomZ, -1.0, 2.0);
@@ -201,7 +201,7 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
         if (!a["center"][k].is_number() || !std::isfinite(a["center"][k].get<double>())) {
           r.fail(field + ".center", "must hold three finite numbers");
         }
-        apple.center[k] = a["center"][k].get<double>();
+        apple.centre[k] = a["center"][k].get<double>();
       }
       if (a.contains("radius")) {
         if (!a["radius"].is_number() || a["radius"].get<double>() < 0.01 || a["radius"].get<double>() > 0.1) {
@@ -228,7 +228,7 @@ SceneSpec readSceneSpec(const std::filesystem::path& path) {
 std::string sceneSpecToJson(const SceneSpec& s) {
   json extra = json::array();
   for (const auto& a : s.extraApples) {
-    extra.push_back({{"center", {a.center.x(), a.center.y(), a.center.z()}}, {"radius", a.radius}, {"color", a.color}});
+    extra.push_back({{"center", {a.centre.x(), a.centre.y(), a.centre.z()}}, {"radius", a.radius}, {"color", a.color}});
   }
   const json root = {{"format", "pomeseg-scene"},
                      {"version", 1},
@@ -237,7 +237,7 @@ std::string sceneSpecToJson(const SceneSpec& s) {
                      {"trellis",
                       {{"enabled", s.trellis},
                        {"plane_x", s.planeX},
-                       {"center_y", s.centerY},
+                       {"center_y", s.centreY},
                        {"width", s.width},
                        {"height", s.height},
                        {"bottom_z", s.bottomZ},

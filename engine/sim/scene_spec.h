@@ -11,7 +11,7 @@ namespace pomeseg::sim {
 
 /// An apple placed by hand (e.g. the single-apple preset).
 struct AppleSpec {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.04;
   std::string color = "red";  ///< red, bicolour, green
 };
@@ -21,11 +21,11 @@ struct AppleSpec {
 struct SceneSpec {
   std::string name = "custom";
   std::string description;
-  // The trellis section: the wire plane at x = planeX, spanning y in centerY ± width/2 and
+  // The trellis section: the wire plane at x = planeX, spanning y in centreY ± width/2 and
   // z in bottomZ .. bottomZ + height.
   bool trellis = true;
   double planeX = 0.9;
-  double centerY = 0.0;
+  double centreY = 0.0;
   double width = 1.5;
   double height = 1.5;
   double bottomZ = -0.4;

@@ -36,7 +36,7 @@ SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions&
     view.index = static_cast<int>(i);
     const robot::JointTrajectory move = robot::straightLineTrajectory(model, arm.joints(), plan[i].joints, options.speedScale);
     view.move = arm.execute(move, stop);
-    if (view.move.code == ExecutionCode::Preempted) {
+    if (view.move.code == robot::ExecutionCode::Preempted) {
       throw core::Cancelled{};
     }
     if (!view.move.ok()) {
@@ -93,7 +93,7 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
   session::SceneGroundTruth truth;
   for (std::size_t i = 0; i < s.scene->apples.size(); ++i) {
     const AppleTruth& a = s.scene->apples[i];
-    truth.apples.push_back({a.instanceId, a.center, a.radius, s.visibleFractions.empty() ? 0.0 : s.visibleFractions[i], a.cluster});
+    truth.apples.push_back({a.instanceId, a.centre, a.radius, s.visibleFractions.empty() ? 0.0 : s.visibleFractions[i], a.cluster});
   }
   for (const SceneObject& o : s.scene->objects) {
     truth.instances.push_back({o.instanceId, className(o.cls)});

@@ -38,7 +38,7 @@ struct SimulatedView {
   robot::JointVector joints = robot::JointVector::Zero();
   core::Pose truePose = core::Pose::Identity();
   core::Pose reportedPose = core::Pose::Identity();
-  ExecutionResult move;  ///< how the arm got there
+  robot::ExecutionResult move;  ///< how the arm got there
 };
 
 struct SimulatedSession {
@@ -58,7 +58,7 @@ struct SimulatedSession {
 /// One simulated view as the frame a camera source would give (images, intrinsics, reported and true pose).
 [[nodiscard]] core::RgbdFrame frameOf(const SimulatedView& view, const core::CameraIntrinsics& intrinsics);
 
-/// Writes the session folder of ../shared/reference/interfaces.md: session.json, color/, depth/,
+/// Writes the session folder of docs/interfaces.md: session.json, color/, depth/,
 /// labels/, poses.txt (reported, with FK error), scene_gt.json (apples with visible_fraction,
 /// instances, true camera poses, noise model) and scene.json (the spec, for re-simulation).
 void writeSimulatedSession(const SimulatedSession& session, const std::filesystem::path& directory, bool overwrite = false);

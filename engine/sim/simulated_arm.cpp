@@ -12,6 +12,8 @@
 namespace pomeseg::sim {
 namespace {
 
+using robot::ExecutionCode;
+using robot::ExecutionResult;
 using robot::JointVector;
 using robot::kJoints;
 
@@ -39,18 +41,6 @@ struct Quintic {
 };
 
 }  // namespace
-
-const char* executionCodeName(ExecutionCode code) {
-  switch (code) {
-    case ExecutionCode::Succeeded: return "succeeded";
-    case ExecutionCode::InvalidJoints: return "invalid_joints";
-    case ExecutionCode::InvalidGoal: return "invalid_goal";
-    case ExecutionCode::PathToleranceViolated: return "path_tolerance_violated";
-    case ExecutionCode::GoalToleranceViolated: return "goal_tolerance_violated";
-    case ExecutionCode::Preempted: return "preempted";
-  }
-  return "invalid_goal";
-}
 
 SimulatedArm::SimulatedArm(robot::SawyerModel model, JtasOptions options, robot::JointVector initial)
     : model_(std::move(model)), options_(options), q_(initial) {}

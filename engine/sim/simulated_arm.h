@@ -4,6 +4,7 @@
 #include "engine/core/pose.h"
 #include "engine/robot/joint_trajectory.h"
 #include "engine/robot/sawyer.h"
+#include "engine/robot/trajectory_execution.h"
 
 #include <functional>
 #include <mutex>
@@ -23,18 +24,6 @@ struct JtasOptions {
   double stoppedVelocityTolerance = 0.25; ///< rad/s: "at rest"
   double goalTolerance = -1.0;            ///< rad; negative disables the final position check (default)
   double servoBandwidth = 30.0;           ///< rad/s: critically damped tracking of the interpolated command
-};
-
-enum class ExecutionCode { Succeeded, InvalidJoints, InvalidGoal, PathToleranceViolated, GoalToleranceViolated, Preempted };
-[[nodiscard]] const char* executionCodeName(ExecutionCode code);
-
-struct ExecutionResult {
-  ExecutionCode code = ExecutionCode::InvalidGoal;
-  std::string reason;          ///< empty on success
-  double duration = 0.0;       ///< simulated seconds spent moving
-  double maxPathError = 0.0;   ///< rad, largest tracking error seen
-  robot::JointVector finalJoints = robot::JointVector::Zero();
-  [[nodiscard]] bool ok() const { return code == ExecutionCode::Succeeded; }
 };
 
 /// Called at every control step with the simulated time and joints.
@@ -58,14 +47,14 @@ class SimulatedArm {
 
   /// Why the server would reject `trajectory` before moving (names, times, values, limits, start
   /// state), or nullopt when it is acceptable.
-  [[nodiscard]] std::optional<std::pair<ExecutionCode, std::string>> validate(const robot::JointTrajectory& trajectory) const;
+  [[nodiscard]] std::optional<std::pair<robot::ExecutionCode, std::string>> validate(const robot::JointTrajectory& trajectory) const;
 
   /// Executes like the JTAS: quintic interpolation through the points at the control rate, a
   /// servo that tracks the command within the velocity and acceleration limits, abort when the
   /// tracking error exceeds the path tolerance, success once at rest within goal_time after the
   /// last point. A stop request decelerates to rest and ends with Preempted.
   /// `realTimeFactor` > 0 paces the simulation against the wall clock (1 = real time).
-  ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop = {},
+  robot::ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop = {},
                           const ArmStateCallback& onStep = {}, double realTimeFactor = 0.0);
 
  private:

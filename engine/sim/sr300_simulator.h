@@ -13,7 +13,7 @@
 
 namespace pomeseg::sim {
 
-/// The noise model. Defaults follow ../shared/reference/sr300.md and are documented in
+/// The noise model. Defaults follow the SR300 figures of docs/hardware.md and are documented in
 /// docs/simulator.md; `enabled = false` renders ideal data (tests, ground truth).
 struct SensorNoise {
   bool enabled = true;

@@ -78,13 +78,13 @@ class Builder {
   };
 
   void planStructure() {
-    const double y0 = spec_.centerY - spec_.width / 2;
-    const double y1 = spec_.centerY + spec_.width / 2;
+    const double y0 = spec_.centreY - spec_.width / 2;
+    const double y1 = spec_.centreY + spec_.width / 2;
     const double top = spec_.bottomZ + spec_.height;
     if (spec_.posts) {
       for (const double y : {y0, y1}) {
         Material wood = makeMaterial(Pattern::Wood, tint({0.33F, 0.25F, 0.16F}, 0.1), 0.1F);
-        planned_.push_back({ObjectClass::Post, wood, y < spec_.centerY ? "post left" : "post right",
+        planned_.push_back({ObjectClass::Post, wood, y < spec_.centreY ? "post left" : "post right",
                             {spec_.planeX + 0.01, y, spec_.groundZ}, {spec_.planeX + 0.01, y, top + 0.08}, 0.05});
         obstacles_.push_back({planned_.back().a, planned_.back().b, 0.05});
       }
@@ -153,7 +153,7 @@ class Builder {
 
   bool overlapsApple(const Vector3d& c, double r, double gap) const {
     return std::any_of(scene_.apples.begin(), scene_.apples.end(),
-                       [&](const AppleTruth& a) { return (a.center - c).norm() < a.radius + r + gap; });
+                       [&](const AppleTruth& a) { return (a.centre - c).norm() < a.radius + r + gap; });
   }
 
   void addApple(const Vector3d& centre, double radius, Pattern pattern, int cluster) {
@@ -173,7 +173,7 @@ class Builder {
     scene_.shapes.push_back(s);
     AppleTruth truth;
     truth.instanceId = scene_.objects[o].instanceId;
-    truth.center = centre;
+    truth.centre = centre;
     truth.radii = radii;
     truth.radius = radii.mean();
     truth.shape = static_cast<std::uint32_t>(scene_.shapes.size() - 1);
@@ -183,7 +183,7 @@ class Builder {
 
   /// A point on the canopy where fruit hangs: below a wire, on the camera side of the trellis.
   Vector3d spurPoint() {
-    const double y = rng_.uniform(spec_.centerY - spec_.width / 2 + 0.1, spec_.centerY + spec_.width / 2 - 0.1);
+    const double y = rng_.uniform(spec_.centreY - spec_.width / 2 + 0.1, spec_.centreY + spec_.width / 2 - 0.1);
     double z = spec_.bottomZ + rng_.uniform(0.1, spec_.height - 0.05);
     if (!wireHeights_.empty()) {
       const double wire = wireHeights_[static_cast<std::size_t>(rng_.integer(0, static_cast<std::int64_t>(wireHeights_.size()) - 1))];
@@ -195,8 +195,8 @@ class Builder {
   void placeApples() {
     for (const AppleSpec& a : spec_.extraApples) {
       const Pattern p = a.color == "green" ? Pattern::GreenApple : a.color == "bicolour" ? Pattern::BicolourApple : Pattern::RedApple;
-      addApple(a.center, a.radius, p, -1);
-      spurs_.push_back({a.center + Vector3d(0, 0, a.radius), a.center + Vector3d(0, 0, a.radius + 0.03), 0.002});
+      addApple(a.centre, a.radius, p, -1);
+      spurs_.push_back({a.centre + Vector3d(0, 0, a.radius), a.centre + Vector3d(0, 0, a.radius + 0.03), 0.002});
     }
     int placed = 0;
     int cluster = 0;
@@ -233,7 +233,7 @@ class Builder {
           const Vector3d c = previous + dir * (previousR + r - 0.0015);
           bool clash = false;
           for (const auto& a : scene_.apples) {
-            if (&a != &scene_.apples.back() && (a.center - c).norm() < a.radius + r - 0.002) {
+            if (&a != &scene_.apples.back() && (a.centre - c).norm() < a.radius + r - 0.002) {
               clash = true;
             }
           }

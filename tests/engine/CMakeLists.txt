@@ -23,12 +23,12 @@ pomeseg_add_test(engine_segmentation_tests
 pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp eval/label_metrics_test.cpp LIBS pomeseg::eval LABELS engine)
 pomeseg_add_test(engine_planning_tests
   SOURCES planning/collision_test.cpp planning/planners_test.cpp planning/time_parameterization_test.cpp planning/viewpoint_test.cpp
-  LIBS pomeseg::planning pomeseg::sim pomeseg::io pomeseg::perception LABELS engine)
+  LIBS pomeseg::planning pomeseg::sim pomeseg::simrig pomeseg::io pomeseg::perception LABELS engine)
 target_compile_definitions(engine_planning_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 pomeseg_add_test(engine_devices_tests
   SOURCES devices/armd_protocol_test.cpp devices/armd_server_test.cpp
-  LIBS pomeseg::devices pomeseg::planning pomeseg::sim LABELS engine)
-pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp LIBS pomeseg::scan pomeseg::io LABELS engine)
+  LIBS pomeseg::devices pomeseg::planning pomeseg::sim pomeseg::simrig LABELS engine)
+pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp LIBS pomeseg::scan pomeseg::simrig pomeseg::io LABELS engine)
 target_compile_definitions(engine_scan_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp annotation/annotation_tools_test.cpp
   LIBS pomeseg::annotation pomeseg::io nlohmann_json::nlohmann_json LABELS engine)

@@ -72,7 +72,7 @@ TEST_F(RosTest, TheBackendFollowsStopsAndNamesEveryRejection) {
   target[0] += 0.2;
   target[3] -= 0.15;
   const robot::JointTrajectory move = robot::straightLineTrajectory(backend.model(), start, target, 0.5);
-  const sim::ExecutionResult done = backend.execute(move, {});
+  const robot::ExecutionResult done = backend.execute(move, {});
   ASSERT_TRUE(done.ok()) << done.reason;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_LT((backend.joints() - target).cwiseAbs().maxCoeff(), 0.01);
@@ -80,23 +80,23 @@ TEST_F(RosTest, TheBackendFollowsStopsAndNamesEveryRejection) {
   robot::JointVector far = target;
   far[0] -= 1.2;
   std::stop_source stop;
-  sim::ExecutionResult stopped;
+  robot::ExecutionResult stopped;
   std::jthread mover([&] { stopped = backend.execute(robot::straightLineTrajectory(backend.model(), target, far, 0.3), stop.get_token()); });
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   const auto stopAt = std::chrono::steady_clock::now();
   stop.request_stop();
   mover.join();
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - stopAt).count(), 3.0);
-  EXPECT_EQ(stopped.code, sim::ExecutionCode::Preempted) << stopped.reason;
+  EXPECT_EQ(stopped.code, robot::ExecutionCode::Preempted) << stopped.reason;
   EXPECT_GT((backend.joints() - far).cwiseAbs().maxCoeff(), 0.2) << "halted before the target";
   // Refused before sending: a first point away from the arm, a wrong joint name.
   robot::JointTrajectory away = robot::straightLineTrajectory(backend.model(), far, target, 0.5);
-  const sim::ExecutionResult refused = backend.execute(away, {});
-  EXPECT_EQ(refused.code, sim::ExecutionCode::InvalidGoal);
+  const robot::ExecutionResult refused = backend.execute(away, {});
+  EXPECT_EQ(refused.code, robot::ExecutionCode::InvalidGoal);
   EXPECT_NE(refused.reason.find("rad from the arm's joints"), std::string::npos) << refused.reason;
   robot::JointTrajectory renamed = move;
   renamed.jointNames[2] = "left_j2";
-  EXPECT_EQ(backend.execute(renamed, {}).code, sim::ExecutionCode::InvalidJoints);
+  EXPECT_EQ(backend.execute(renamed, {}).code, robot::ExecutionCode::InvalidJoints);
   // The controller's own rejection (sent past the local check): its code and text come back.
   const auto& names = robot::SawyerModel::jointNames();
   rosbridge::TrajectoryClient client("/robot/joint_states", "/robot/limb/right/follow_joint_trajectory",

@@ -52,7 +52,7 @@ TEST_F(RosTest, FramesCarryTheIntrinsicsDepthInEitherEncodingAndTheArmsPose) {
   const core::Pose expected = robot::cameraPose(robot::SawyerModel{}, neutral, {});
   std::vector<std::uint16_t> mmDepth;
   for (const char* encoding : {"16UC1", "32FC1"}) {
-    startSimulatedCamera({"--depth-encoding", encoding});
+    startSimulatedCamera({"--depth-encoding", encoding, "--no-noise"});  // the same depth in each: only the encoding differs
     rosbridge::RosCameraOptions o;
     o.timeout = 20.0;
     rosbridge::RosCamera rosCamera(o);
@@ -65,7 +65,7 @@ TEST_F(RosTest, FramesCarryTheIntrinsicsDepthInEitherEncodingAndTheArmsPose) {
     EXPECT_GT(valid, static_cast<long>(frame->depth.data.size() / 3)) << encoding;
     ASSERT_TRUE(frame->reportedPose.has_value());
     EXPECT_TRUE(frame->reportedPose->isApprox(expected, 1e-6));
-    // The same scene from the same pose: depth agrees between the encodings within the mm rounding and noise.
+    // The same scene from the same pose without noise: the encodings agree within the millimetre rounding.
     if (mmDepth.empty()) {
       mmDepth = frame->depth.data;
     } else {
@@ -77,7 +77,8 @@ TEST_F(RosTest, FramesCarryTheIntrinsicsDepthInEitherEncodingAndTheArmsPose) {
       }
       ASSERT_GT(differences.size(), mmDepth.size() / 3);
       std::nth_element(differences.begin(), differences.begin() + differences.size() / 2, differences.end());
-      EXPECT_LT(differences[differences.size() / 2], 0.005) << "median |16UC1 mm - 32FC1 m| depth difference";
+      EXPECT_LT(differences[differences.size() / 2], 0.0006) << "median |16UC1 mm - 32FC1 m| depth difference";
+      EXPECT_LT(*std::max_element(differences.begin(), differences.end()), 0.0011) << "largest difference";
     }
   }
 }

@@ -1,6 +1,7 @@
 // GoogleTest main for GUI tests: a real QApplication on the X display (run under xvfb-run -a),
-// isolated settings, and VTK's error output captured so tests can fail on it.
+// isolated settings, VTK's error output captured so tests can fail on it, and a watchdog on modal dialogs.
 #include "tests/support/gui_test_main.h"
+#include "tests/support/modal_dialog_watchdog.h"
 
 #include <QApplication>
 #include <QSettings>
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
       std::cerr << "VTK: " << text << '\n';
     }
   });
+  // No test waits on a dialog without a bound: one left open this long fails the test and is closed.
+  const pomeseg::test::ModalDialogWatchdog watchdog(std::chrono::seconds(20));
   const int status = RUN_ALL_TESTS();
   pomeseg::test::vtkLog.reset();
   return status;

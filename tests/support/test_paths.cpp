@@ -1,16 +1,17 @@
 #include "tests/support/test_paths.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 namespace pomeseg::test {
 
-std::filesystem::path realData(const std::string& relative) {
-  const auto path = std::filesystem::path(POMESEG_REALDATA_DIR) / relative;
-  EXPECT_TRUE(std::filesystem::exists(path)) << "real data file missing: " << path;
+std::filesystem::path testData(const std::string& relative) {
+  const auto path = std::filesystem::path(POMESEG_TEST_DATA_DIR) / relative;
+  if (!std::filesystem::exists(path)) {
+    throw std::runtime_error("test data file missing: " + path.string() + " (see tests/data/README.md)");
+  }
   return path;
 }
 
@@ -54,6 +55,9 @@ void writeFile(const std::filesystem::path& path, const std::string& bytes) {
 
 std::string readFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::runtime_error("cannot read " + path.string());
+  }
   std::ostringstream content;
   content << in.rdbuf();
   return content.str();

@@ -6,8 +6,9 @@
 
 namespace pomeseg::test {
 
-/// `relative` under ../shared/realdata (next to the project root). Fails the test if missing.
-[[nodiscard]] std::filesystem::path realData(const std::string& relative);
+/// `relative` under the repository's tests/data (real sensor captures, see tests/data/README.md).
+/// Throws std::runtime_error naming the file when it is missing, so the test fails at once.
+[[nodiscard]] std::filesystem::path testData(const std::string& relative);
 
 /// A program built by this project (bin/ of the build tree), e.g. "pomeseg-cli".
 [[nodiscard]] std::filesystem::path program(const std::string& name);
@@ -37,7 +38,7 @@ class TempDir {
 
 /// Writes `bytes` to `path` (binary), replacing it.
 void writeFile(const std::filesystem::path& path, const std::string& bytes);
-/// Reads a whole file.
+/// Reads a whole file; throws std::runtime_error when it cannot be opened.
 [[nodiscard]] std::string readFile(const std::filesystem::path& path);
 /// Copies the first `bytes` bytes of `from` to `to` (a truncated copy).
 void copyTruncated(const std::filesystem::path& from, const std::filesystem::path& to, std::uintmax_t bytes);

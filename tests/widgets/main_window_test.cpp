@@ -51,7 +51,7 @@ TEST_F(MainWindowTest, OpensARealFileInTheBackground) {
   MainWindow window;
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  const QString file = QString::fromStdString(realData("pcl-data/mOSD/test/test55.pcd").string());
+  const QString file = QString::fromStdString(testData("pcl-data/mOSD/test55.pcd").string());
   QSignalSpy finished(&window, &MainWindow::loadFinished);
   window.openFile(file);
   EXPECT_TRUE(window.isLoading() || !finished.isEmpty());
@@ -74,11 +74,11 @@ TEST_F(MainWindowTest, ABrokenFileShowsADialogAndKeepsTheCurrentCloud) {
   MainWindow window;
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  ASSERT_TRUE(openAndWait(window, QString::fromStdString(realData("uw-apple/apple.pcd").string())));
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString(testData("uw-apple/apple.pcd").string())));
   const std::size_t shown = window.view()->shownPoints();
 
   TempDir dir;
-  copyTruncated(realData("pcl-data/mOSD/test/test55.pcd"), dir / "cut.pcd", 100000);
+  copyTruncated(testData("pcl-data/mOSD/test55.pcd"), dir / "cut.pcd", 100000);
   QString dialogText;
   QTimer closer;
   QObject::connect(&closer, &QTimer::timeout, [&] {
@@ -112,7 +112,7 @@ TEST_F(MainWindowTest, ColourShortcutsAndPointSizeActions) {
   MainWindow window;
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  ASSERT_TRUE(openAndWait(window, QString::fromStdString(realData("uw-apple/apple.pcd").string())));
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString(testData("uw-apple/apple.pcd").string())));
   window.activateWindow();
   ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
   window.view()->setFocus();
@@ -159,7 +159,7 @@ TEST_F(MainWindowTest, SavesScreenshots) {
   window.view()->setFixedSize(320, 240);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  ASSERT_TRUE(openAndWait(window, QString::fromStdString(realData("uw-apple/apple.pcd").string())));
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString(testData("uw-apple/apple.pcd").string())));
   TempDir dir;
   const QString out = QString::fromStdString((dir / "shot.png").string());
   EXPECT_TRUE(window.saveScreenshot(out).isEmpty());

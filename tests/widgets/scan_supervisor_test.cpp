@@ -173,12 +173,12 @@ TEST_F(ScanSupervisorTest, TheRosCameraWithoutAMasterIsAVisibleErrorAndTheChoice
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
     ScanSupervisor* scan = window.scan();
     ScanSettings settings = scan->panel()->settings();
-    settings.camera = QStringLiteral("ros");
+    settings.camera = widgets::CameraChoice::Ros;
     settings.rosColor = QStringLiteral("/sr300/color/image_raw");
     settings.rosDepthUnits = 0.000124986647;
     settings.views = 2;
     scan->panel()->setSettings(settings);
-    EXPECT_EQ(scan->panel()->settings().camera, QStringLiteral("ros"));
+    EXPECT_EQ(scan->panel()->settings().camera, widgets::CameraChoice::Ros);
     QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
     QElapsedTimer timer;
     timer.start();
@@ -194,7 +194,7 @@ TEST_F(ScanSupervisorTest, TheRosCameraWithoutAMasterIsAVisibleErrorAndTheChoice
   // The choice survives a restart of the window.
   MainWindow again;
   const ScanSettings restored = again.scan()->panel()->settings();
-  EXPECT_EQ(restored.camera, QStringLiteral("ros"));
+  EXPECT_EQ(restored.camera, widgets::CameraChoice::Ros);
   EXPECT_EQ(restored.rosColor, QStringLiteral("/sr300/color/image_raw"));
   EXPECT_NEAR(restored.rosDepthUnits, 0.000124986647, 1e-12);
 }
@@ -248,7 +248,7 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
     ScanSettings s;
     s.preset = QStringLiteral("trellis-dense");
     s.views = 7;
-    s.selection = QStringLiteral("information");
+    s.selection = planning::ViewSelection::Information;
     s.planner = QStringLiteral("chomp");
     s.armd = QStringLiteral("127.0.0.1:5000");
     s.sweeps = 300;
@@ -263,7 +263,7 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
   const ScanSettings back = again.scan()->panel()->settings();
   EXPECT_EQ(back.preset, QStringLiteral("trellis-dense"));
   EXPECT_EQ(back.views, 7);
-  EXPECT_EQ(back.selection, QStringLiteral("information"));
+  EXPECT_EQ(back.selection, planning::ViewSelection::Information);
   EXPECT_EQ(back.planner, QStringLiteral("chomp"));
   EXPECT_EQ(back.armd, QStringLiteral("127.0.0.1:5000"));
   EXPECT_EQ(back.sweeps, 300);

@@ -8,7 +8,7 @@ namespace pomeseg::test {
 namespace {
 
 TEST(CliInfo, DescribesARealCloud) {
-  const auto file = realData("pcl-data/mOSD/test/test55.pcd").string();
+  const auto file = testData("pcl-data/mOSD/test55.pcd").string();
   const ProcessResult r = runCli({"info", file});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("points:    307200 (organised 640 x 480)"), std::string::npos) << r.out;
@@ -19,7 +19,7 @@ TEST(CliInfo, DescribesARealCloud) {
 }
 
 TEST(CliInfo, JsonIsOneObjectWithTheContractFields) {
-  const auto file = realData("uw-apple/apple.pcd").string();
+  const auto file = testData("uw-apple/apple.pcd").string();
   const ProcessResult r = runCli({"info", "--json", file});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   ASSERT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
@@ -57,7 +57,7 @@ TEST(CliInfoErrors, MissingFile) { expectCliError({"info", "/nonexistent/cloud.p
 
 TEST(CliInfoErrors, TruncatedFile) {
   TempDir dir;
-  copyTruncated(realData("pcl-data/tutorials/pairwise/capture0002.pcd"), dir / "cut.pcd", 5000);
+  copyTruncated(testData("pcl-data/tutorials/pairwise/capture0002.pcd"), dir / "cut.pcd", 5000);
   expectCliError({"info", (dir / "cut.pcd").string()}, {"cut.pcd", "truncated"});
 }
 
@@ -93,7 +93,7 @@ TEST(CliInfoErrors, HugeDeclaredCount) {
 }
 
 TEST(CliInfoErrors, MaxPointsOption) {
-  expectCliError({"info", "--max-points", "10", realData("uw-apple/apple.pcd").string()}, {"apple.pcd", "limit of 10"});
+  expectCliError({"info", "--max-points", "10", testData("uw-apple/apple.pcd").string()}, {"apple.pcd", "limit of 10"});
 }
 
 }  // namespace

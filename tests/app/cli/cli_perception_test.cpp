@@ -21,7 +21,7 @@ struct FrameFiles {
 FrameFiles writeRealFrame(const TempDir& dir) {
   io::CloudReadOptions keep;
   keep.keepNonFinite = true;
-  const core::PointCloud cloud = io::readCloud(realData("pcl-data/mOSD/learn/learn0.pcd"), keep).cloud;
+  const core::PointCloud cloud = io::readCloud(testData("pcl-data/mOSD/test55.pcd"), keep).cloud;
   core::ImageU16 depth(640, 480, 1, 0);
   core::ImageRgb8 color(640, 480, 3, 0);
   FrameFiles files{dir / "c.png", dir / "d.png", dir / "k.json", 0};
@@ -154,7 +154,7 @@ TEST(CliScan, BadInput) {
 TEST(CliSegment, OneRealCloud) {
   TempDir dir;
   const ProcessResult r = runCli(
-      {"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--out", (dir / "run").string(), "--json"});
+      {"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--out", (dir / "run").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_GT(summary["filtered_points"].get<int>(), 1500) << "the red apple passes the colour filter";
@@ -162,7 +162,7 @@ TEST(CliSegment, OneRealCloud) {
   // A cloud without colour: nothing for the colour filter to judge, everything is kept (a whole
   // room: ~15k parts, so only a few sweeps here).
   const ProcessResult grey =
-      runCli({"segment", "--cloud", realData("pcl-data/tutorials/pairwise/capture0001.pcd").string(), "--out",
+      runCli({"segment", "--cloud", testData("pcl-data/tutorials/pairwise/capture0001.pcd").string(), "--out",
               (dir / "grey").string(), "--sweeps", "6", "--chains", "1", "--json"});
   ASSERT_EQ(grey.exitCode, 0) << grey.err;
   const auto g = nlohmann::json::parse(grey.out);
@@ -176,7 +176,7 @@ TEST(CliConfig, PrintsAConfigThatScanAccepts) {
   const ProcessResult printed = runCli({"config"});
   ASSERT_EQ(printed.exitCode, 0);
   writeFile(dir / "config.json", printed.out);
-  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--config",
+  const ProcessResult r = runCli({"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--config",
                                   (dir / "config.json").string(), "--out", (dir / "run").string(), "--quiet"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
 }

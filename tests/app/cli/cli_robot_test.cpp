@@ -15,7 +15,7 @@ nlohmann::json fkJson(const std::vector<std::string>& joints) {
   return nlohmann::json::parse(r.out);
 }
 
-// ../shared/reference/sawyer.md: the FK reference values, to 1 mm.
+// docs/hardware.md, "Forward-kinematics check values": the reference values, to 1 mm.
 TEST(CliRobotFk, AllZeroReference) {
   const auto j = fkJson({"0", "0", "0", "0", "0", "0", "0"});
   EXPECT_NEAR(j["position"][0].get<double>(), 1.0155, 1e-3);

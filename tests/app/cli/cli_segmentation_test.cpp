@@ -184,17 +184,17 @@ TEST_F(CliSegmentedScan, LabelCommandsRefuseBadInputWithOneLine) {
 
 TEST(CliSegmentMethod, UnknownMethodAndSweepsAreRejected) {
   const TempDir dir;
-  expectCliError({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--method", "kmeans", "--out",
+  expectCliError({"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--method", "kmeans", "--out",
                   (dir / "r").string()},
                  {"--method"});
   expectCliError(
-      {"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--sweeps", "0", "--out", (dir / "r").string()},
+      {"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--sweeps", "0", "--out", (dir / "r").string()},
       {"--sweeps"});
 }
 
 TEST(CliSegmentMethod, TheRealAppleIsOneApple) {
   const TempDir dir;
-  const ProcessResult r = runCli({"segment", "--cloud", realData("uw-apple/apple.pcd").string(), "--out",
+  const ProcessResult r = runCli({"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--out",
                                   (dir / "run").string(), "--json", "--quiet"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto apples = nlohmann::json::parse(readFile(dir / "run" / "apples.json"));

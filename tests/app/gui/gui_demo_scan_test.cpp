@@ -2,6 +2,7 @@
 // (the simulated arm), start, previewed moves, several views, the sampler, results, panels.
 #include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
+#include "engine/core/color_map.h"
 
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
@@ -78,7 +79,7 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   EXPECT_TRUE(settings.previewMoves) << "moves are previewed by default";
   EXPECT_TRUE(settings.realTimeArm) << "the simulated arm moves in real time by default";
   settings.sweeps = 45;
-  settings.selection = QStringLiteral("information");
+  settings.selection = planning::ViewSelection::Information;
   scan->panel()->setSettings(settings);
 
   // Each move is previewed (a ghost arm runs along the planned path), then executed while the
@@ -180,7 +181,7 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   EXPECT_GT(distinctColours(grabPanel(scan->colorBar(), QStringLiteral("colorbar"))), 10);
   const QImage view = window.view()->renderImage();
   view.save(QString::fromStdString((failureArtifacts() / "scan_entropy_view.png").string()));
-  const core::Rgb8 low = widgets::scalarColor(0.0);
+  const core::Rgb8 low = core::viridis(0.0);
   int lowPixels = 0;
   int highPixels = 0;
   for (int y = 0; y < view.height(); ++y) {
@@ -193,7 +194,7 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
       // The upper fifth of the scale (t ≥ 0.8).
       bool upper = false;
       for (double t = 0.8; t <= 1.0001 && !upper; t += 0.04) {
-        upper = near(widgets::scalarColor(t));
+        upper = near(core::viridis(t));
       }
       highPixels += upper ? 1 : 0;
     }

@@ -29,7 +29,7 @@ TEST(GuiScreenshot, RendersARealFileAndExits) {
   TempDir dir;
   const auto out = dir / "apple.png";
   const ProcessResult r =
-      runGui({"--open", realData("uw-apple/apple.pcd").string(), "--screenshot", out.string(), "--size", "320x240"});
+      runGui({"--open", testData("uw-apple/apple.pcd").string(), "--screenshot", out.string(), "--size", "320x240"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const QImage image(QString::fromStdString(out.string()));
   ASSERT_FALSE(image.isNull());
@@ -77,7 +77,7 @@ TEST(GuiScreenshot, OtherPresetsAndSeeds) {
 
 TEST(GuiScreenshot, BrokenFileFailsWithOneLine) {
   TempDir dir;
-  copyTruncated(realData("pcl-data/tutorials/pairwise/capture0001.pcd"), dir / "cut.pcd", 3000);
+  copyTruncated(testData("pcl-data/tutorials/pairwise/capture0001.pcd"), dir / "cut.pcd", 3000);
   const ProcessResult r = runGui({"--open", (dir / "cut.pcd").string(), "--screenshot", (dir / "x.png").string()});
   expectGuiError(r, {"cut.pcd", "truncated"});
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
@@ -91,7 +91,7 @@ TEST(GuiScreenshot, MissingFileFailsWithOneLine) {
 
 TEST(GuiScreenshot, UnwritableOutputFails) {
   const ProcessResult r =
-      runGui({"--open", realData("uw-apple/apple.pcd").string(), "--screenshot", "/nonexistent/dir/x.png"});
+      runGui({"--open", testData("uw-apple/apple.pcd").string(), "--screenshot", "/nonexistent/dir/x.png"});
   expectGuiError(r, {"/nonexistent/dir/x.png", "cannot write screenshot"});
 }
 

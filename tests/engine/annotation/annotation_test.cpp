@@ -181,7 +181,7 @@ TEST(InstanceSpheres, FitsLabelledApplesAndWritesApplesJson) {
   ASSERT_EQ(spheres.size(), 2U);
   for (std::size_t a = 0; a < 2; ++a) {
     EXPECT_EQ(spheres[a].instance, 10 + a);
-    EXPECT_LT((spheres[a].center - apples[a].first).norm(), 0.002) << a;
+    EXPECT_LT((spheres[a].centre - apples[a].first).norm(), 0.002) << a;
     EXPECT_NEAR(spheres[a].radius, apples[a].second, 0.002) << a;
     EXPECT_LT(spheres[a].rms, 0.002);
   }

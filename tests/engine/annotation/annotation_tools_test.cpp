@@ -80,7 +80,7 @@ TEST(RegionFill, GrowsOverConnectedPointsAndStopsAtGapsAndOtherLabels) {
 }
 
 TEST(RegionFill, SupervoxelsOfARealAppleAndPartRegions) {
-  const io::LoadedCloud apple = io::readCloud(test::realData("uw-apple/apple.pcd"));
+  const io::LoadedCloud apple = io::readCloud(test::testData("uw-apple/apple.pcd"));
   EXPECT_FALSE(partsField(apple.cloud).has_value());
   const std::vector<std::int32_t> parts = supervoxelsOf(apple.cloud);
   ASSERT_EQ(parts.size(), apple.cloud.size());

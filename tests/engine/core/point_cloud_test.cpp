@@ -24,7 +24,7 @@ TEST(PointCloud, BoundsCoverFinitePointsOnly) {
   ASSERT_FALSE(b.empty());
   EXPECT_EQ(b.min, Eigen::Vector3f(-1.F, -2.F, 0.5F));
   EXPECT_EQ(b.max, Eigen::Vector3f(3.F, 5.F, 2.F));
-  EXPECT_EQ(b.center(), Eigen::Vector3f(1.F, 1.5F, 1.25F));
+  EXPECT_EQ(b.centre(), Eigen::Vector3f(1.F, 1.5F, 1.25F));
   EXPECT_EQ(b.extent(), Eigen::Vector3f(4.F, 7.F, 1.5F));
 }
 

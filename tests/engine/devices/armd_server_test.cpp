@@ -1,10 +1,10 @@
 #include "engine/devices/armd_server.h"
 
 #include "engine/core/error.h"
-#include "engine/devices/arm_backend.h"
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
 #include "engine/planning/planning_scene.h"
+#include "engine/simrig/simulated_arm_backend.h"
 
 #include <gtest/gtest.h>
 
@@ -16,6 +16,7 @@ namespace pomeseg::devices {
 namespace {
 
 using namespace std::chrono_literals;
+using simrig::SimulatedArmBackend;
 
 const robot::JointVector kNeutral = *robot::SawyerModel::namedPose("neutral");
 

@@ -10,7 +10,7 @@ namespace pomeseg::io {
 namespace {
 
 using pomeseg::test::readFile;
-using pomeseg::test::realData;
+using pomeseg::test::testData;
 using pomeseg::test::TempDir;
 using pomeseg::test::writeFile;
 
@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Formats, CloudRoundTrip,
 
 TEST(CloudWriter, RoundTripsARealSensorCloud) {
   TempDir dir;
-  const LoadedCloud original = readCloud(realData("pcl-data/mOSD/learn/learn0.pcd"));
+  const LoadedCloud original = readCloud(testData("pcl-data/mOSD/test55.pcd"));
   writeCloud(dir / "copy.pcd", original.cloud);
   const LoadedCloud copy = readCloud(dir / "copy.pcd");
   expectSameCloud(original.cloud, copy.cloud);
@@ -80,7 +80,7 @@ TEST(CloudWriter, KeepsOrganisation) {
   TempDir dir;
   CloudReadOptions keep;
   keep.keepNonFinite = true;
-  const LoadedCloud original = readCloud(realData("pcl-test/test/five_people.pcd"), keep);
+  const LoadedCloud original = readCloud(testData("pcl-test/grabber_sequences/frame_20121214T142255.814212.pcd"), keep);
   writeCloud(dir / "organised.pcd", original.cloud);
   const LoadedCloud copy = readCloud(dir / "organised.pcd", keep);
   EXPECT_EQ(copy.cloud.width, 640U);

@@ -7,7 +7,7 @@
 namespace pomeseg::io {
 namespace {
 
-using pomeseg::test::realData;
+using pomeseg::test::testData;
 using pomeseg::test::TempDir;
 using pomeseg::test::writeFile;
 using test::expectReadError;
@@ -16,7 +16,7 @@ using test::pcdHeader;
 TEST(ReadLimits, ALowerPointLimitRejectsARealFile) {
   CloudReadOptions options;
   options.limits.maxPoints = 1000;
-  expectReadError(realData("uw-apple/apple.pcd"), {"3161", "limit of 1000"}, options);
+  expectReadError(testData("uw-apple/apple.pcd"), {"3161", "limit of 1000"}, options);
 }
 
 TEST(ReadLimits, TooManyValuesPerPoint) {
@@ -32,7 +32,7 @@ TEST(ReadLimits, HeaderWithoutNewlinesDoesNotHang) {
 }
 
 TEST(CloudHeader, ReportsFieldsWithoutReadingTheBody) {
-  const CloudFileInfo info = readCloudHeader(realData("pcl-data/mOSD/test/test60.pcd"));
+  const CloudFileInfo info = readCloudHeader(testData("pcl-data/mOSD/test55.pcd"));
   EXPECT_EQ(info.format, CloudFormat::Pcd);
   EXPECT_EQ(info.points, 307200U);
   ASSERT_EQ(info.fields.size(), 5U);

@@ -141,7 +141,7 @@ TEST(LabelFiles, LabelledPcdAndPlyRoundTripLosslessly) {
 TEST(LabelFiles, ACloudWithoutLabelFieldsIsUnlabelledAndBadFieldsAreRefused) {
   TempDir dir;
   const core::ClassTable table = core::ClassTable::standard();
-  const LabelledCloud plain = readLabelledCloud(test::realData("uw-apple/apple.pcd"), table);
+  const LabelledCloud plain = readLabelledCloud(test::testData("uw-apple/apple.pcd"), table);
   EXPECT_FALSE(plain.hadLabels);
   EXPECT_EQ(plain.labels.size(), plain.cloud.size());
   // A fractional or unknown class id in a file is an error naming the point; the file stays.

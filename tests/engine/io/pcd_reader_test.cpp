@@ -8,13 +8,14 @@
 #include <cmath>
 #include <cstring>
 #include <set>
+#include <stdexcept>
 
 namespace pomeseg::io {
 namespace {
 
 using pomeseg::test::copyTruncated;
 using pomeseg::test::readFile;
-using pomeseg::test::realData;
+using pomeseg::test::testData;
 using pomeseg::test::TempDir;
 using pomeseg::test::writeFile;
 using test::expectReadError;
@@ -23,7 +24,7 @@ using test::pcdHeader;
 // ---- real sensor files -------------------------------------------------------------------------
 
 TEST(PcdReader, ReadsTheRealAppleAsciiCloud) {
-  const LoadedCloud loaded = readCloud(realData("uw-apple/apple.pcd"));
+  const LoadedCloud loaded = readCloud(testData("uw-apple/apple.pcd"));
   EXPECT_EQ(loaded.info.encoding, "ascii");
   EXPECT_EQ(loaded.info.points, 3161U);
   ASSERT_EQ(loaded.cloud.size(), 3161U);
@@ -48,7 +49,7 @@ TEST(PcdReader, ReadsTheRealAppleAsciiCloud) {
 }
 
 TEST(PcdReader, ReadsAnOrganisedLabelledTabletopScene) {
-  const LoadedCloud loaded = readCloud(realData("pcl-data/mOSD/test/test55.pcd"));
+  const LoadedCloud loaded = readCloud(testData("pcl-data/mOSD/test55.pcd"));
   EXPECT_EQ(loaded.info.encoding, "binary_compressed");
   EXPECT_EQ(loaded.info.width, 640U);
   EXPECT_EQ(loaded.info.height, 480U);
@@ -77,7 +78,7 @@ TEST(PcdReader, ReadsAnOrganisedLabelledTabletopScene) {
 TEST(PcdReader, KeepsNonFinitePointsAndOrganisationOnRequest) {
   CloudReadOptions options;
   options.keepNonFinite = true;
-  const LoadedCloud loaded = readCloud(realData("pcl-test/test/five_people.pcd"), options);
+  const LoadedCloud loaded = readCloud(testData("pcl-test/grabber_sequences/frame_20121214T142255.814212.pcd"), options);
   EXPECT_EQ(loaded.cloud.size(), 307200U);
   EXPECT_EQ(loaded.cloud.width, 640U);
   EXPECT_EQ(loaded.cloud.height, 480U);
@@ -87,14 +88,14 @@ TEST(PcdReader, KeepsNonFinitePointsAndOrganisationOnRequest) {
 }
 
 TEST(PcdReader, ReadsACloudWithoutColour) {
-  const LoadedCloud loaded = readCloud(realData("pcl-data/tutorials/pairwise/capture0001.pcd"));
+  const LoadedCloud loaded = readCloud(testData("pcl-data/tutorials/pairwise/capture0001.pcd"));
   EXPECT_FALSE(loaded.cloud.hasColors());
   EXPECT_GT(loaded.cloud.size(), 200000U);
   EXPECT_GT(loaded.cloud.bounds().min.z(), 0.5F);  // a sensor cloud: everything in front of the camera
 }
 
 TEST(PcdReader, ReadsTheGrabberSequence) {
-  for (const auto& entry : std::filesystem::directory_iterator(realData("pcl-test/test/grabber_sequences/pcd"))) {
+  for (const auto& entry : std::filesystem::directory_iterator(testData("pcl-test/grabber_sequences"))) {
     const LoadedCloud loaded = readCloud(entry.path());
     EXPECT_EQ(loaded.info.points, 307200U) << entry.path();
     EXPECT_GT(loaded.cloud.size(), 100000U) << entry.path();
@@ -102,6 +103,16 @@ TEST(PcdReader, ReadsTheGrabberSequence) {
 }
 
 // ---- broken files --------------------------------------------------------------------------------
+
+/// Where a binary_compressed body starts (after "DATA binary_compressed\n"); fails the test if it has none.
+std::size_t compressedDataOffset(const std::string& bytes) {
+  const std::string marker = "DATA binary_compressed\n";
+  const std::size_t at = bytes.find(marker);
+  if (at == std::string::npos || at + marker.size() + 2000 > bytes.size()) {
+    throw std::runtime_error("not a binary_compressed PCD of at least 2000 bytes of data");
+  }
+  return at + marker.size();
+}
 
 class BrokenPcd : public testing::Test {
  protected:
@@ -132,19 +143,20 @@ TEST_F(BrokenPcd, RandomBytes) {
 TEST_F(BrokenPcd, UnknownExtension) { expectReadError(dir / "cloud.xyz", {"unknown point cloud format"}); }
 
 TEST_F(BrokenPcd, TruncatedBinaryCompressed) {
-  copyTruncated(realData("pcl-data/mOSD/test/test55.pcd"), dir / "cut.pcd", 400000);
+  copyTruncated(testData("pcl-data/mOSD/test55.pcd"), dir / "cut.pcd", 400000);
   expectReadError(dir / "cut.pcd", {"truncated"});
 }
 
 TEST_F(BrokenPcd, TruncatedJustAfterTheHeader) {
-  const std::string full = readFile(realData("pcl-data/mOSD/test/test55.pcd"));
-  writeFile(dir / "cut.pcd", full.substr(0, full.find("DATA binary_compressed\n") + 23 + 4));
+  const std::string full = readFile(testData("pcl-data/mOSD/test55.pcd"));
+  const std::size_t data = compressedDataOffset(full);
+  writeFile(dir / "cut.pcd", full.substr(0, data + 4));
   expectReadError(dir / "cut.pcd", {"truncated"});
 }
 
 TEST_F(BrokenPcd, CorruptCompressedPayload) {
-  std::string bytes = readFile(realData("pcl-data/mOSD/test/test55.pcd"));
-  const std::size_t data = bytes.find("DATA binary_compressed\n") + 23;
+  std::string bytes = readFile(testData("pcl-data/mOSD/test55.pcd"));
+  const std::size_t data = compressedDataOffset(bytes);
   for (std::size_t i = data + 8; i < data + 2000; ++i) {
     bytes[i] = static_cast<char>(0xFF);  // LZF control bytes that reference data before the start
   }
@@ -153,8 +165,8 @@ TEST_F(BrokenPcd, CorruptCompressedPayload) {
 }
 
 TEST_F(BrokenPcd, CompressedSizesThatDisagreeWithTheHeader) {
-  std::string bytes = readFile(realData("pcl-data/mOSD/test/test55.pcd"));
-  const std::size_t data = bytes.find("DATA binary_compressed\n") + 23;
+  std::string bytes = readFile(testData("pcl-data/mOSD/test55.pcd"));
+  const std::size_t data = compressedDataOffset(bytes);
   const std::uint32_t wrong = 12345;
   std::memcpy(bytes.data() + data + 4, &wrong, 4);
   writeFile(dir / "sizes.pcd", bytes);
@@ -174,7 +186,7 @@ TEST_F(BrokenPcd, TruncatedBinary) {
 }
 
 TEST_F(BrokenPcd, TruncatedAscii) {
-  copyTruncated(realData("uw-apple/apple.pcd"), dir / "cut.pcd", 60000);
+  copyTruncated(testData("uw-apple/apple.pcd"), dir / "cut.pcd", 60000);
   expectReadError(dir / "cut.pcd", {"line"});
 }
 

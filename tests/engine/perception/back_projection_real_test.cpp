@@ -10,7 +10,7 @@ namespace pomeseg::perception {
 namespace {
 
 TEST(BackProjectionReal, ReproducesARealOrganisedCloud) {
-  const test::RealFrame f = test::realFrame("pcl-data/mOSD/test/test55.pcd");
+  const test::RealFrame f = test::realFrame("pcl-data/mOSD/test55.pcd");
   EXPECT_NEAR(f.intrinsics.fx, 525.0, 15.0) << "Kinect-class focal length";
   EXPECT_NEAR(f.intrinsics.cx, 320.0, 15.0);
   const core::PointCloud c = backProject(f.depthMm, &f.color, f.intrinsics);
@@ -33,7 +33,7 @@ TEST(BackProjectionReal, ReproducesARealOrganisedCloud) {
 }
 
 TEST(BackProjectionReal, FloatDepthInMetresGivesTheSameCloud) {
-  const test::RealFrame f = test::realFrame("pcl-test/test/grabber_sequences/pcd/frame_20121214T142255.814212.pcd");
+  const test::RealFrame f = test::realFrame("pcl-test/grabber_sequences/frame_20121214T142255.814212.pcd");
   core::ImageF32 metres(f.depthMm.width, f.depthMm.height, 1, 0.F);
   for (std::size_t i = 0; i < metres.data.size(); ++i) {
     metres.data[i] = f.depthMm.data[i] == 0 ? std::nanf("") : static_cast<float>(f.depthMm.data[i]) * 0.001F;

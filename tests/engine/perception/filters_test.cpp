@@ -39,7 +39,7 @@ TEST(StatisticalOutliers, RemovesIsolatedPointsFromAPlane) {
 }
 
 TEST(StatisticalOutliers, MatchesPclsFilterOnARealScene) {
-  const core::PointCloud cloud = io::readCloud(pomeseg::test::realData("pcl-data/tutorials/table_scene_mug_stereo_textured.pcd")).cloud;
+  const core::PointCloud cloud = io::readCloud(pomeseg::test::testData("pcl-data/mOSD/test55.pcd")).cloud;
   OutlierOptions options;
   options.neighbours = 20;
   options.stddevFactor = 1.0;
@@ -74,7 +74,7 @@ TEST(StatisticalOutliers, DisabledOrTinyCloudsKeepEverything) {
   EXPECT_EQ(statisticalOutlierIndices(c, {}).size(), 2U);
   OutlierOptions off;
   off.enabled = false;
-  EXPECT_EQ(statisticalOutlierIndices(io::readCloud(pomeseg::test::realData("uw-apple/apple.pcd")).cloud, off).size(), 3161U);
+  EXPECT_EQ(statisticalOutlierIndices(io::readCloud(pomeseg::test::testData("uw-apple/apple.pcd")).cloud, off).size(), 3161U);
 }
 
 TEST(HsvColours, ConversionAndHueWrapAround) {
@@ -100,7 +100,7 @@ TEST(HsvColours, PresetsExistAndUnknownNamesDoNot) {
 }
 
 TEST(ColourFilter, KeepsARealRedApple) {
-  const core::PointCloud apple = io::readCloud(pomeseg::test::realData("uw-apple/apple.pcd")).cloud;
+  const core::PointCloud apple = io::readCloud(pomeseg::test::testData("uw-apple/apple.pcd")).cloud;
   const auto kept = colorFilterIndices(apple, *colorFilterPreset("red"));
   EXPECT_GT(static_cast<double>(kept.size()) / static_cast<double>(apple.size()), 0.7);
   // Green leaves-like colours are rejected by the red filter.

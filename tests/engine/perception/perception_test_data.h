@@ -26,7 +26,7 @@ inline RealFrame realFrame(const std::string& relative) {
   io::CloudReadOptions keep;
   keep.keepNonFinite = true;
   RealFrame f;
-  f.cloud = io::readCloud(pomeseg::test::realData(relative), keep).cloud;
+  f.cloud = io::readCloud(pomeseg::test::testData(relative), keep).cloud;
   const int w = static_cast<int>(f.cloud.width);
   const int h = static_cast<int>(f.cloud.height);
   f.depthMm = core::ImageU16(w, h, 1, 0);

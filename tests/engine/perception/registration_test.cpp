@@ -77,8 +77,8 @@ TEST_F(SimulatedPair, NoOverlapIsRejected) {
 }
 
 TEST(RegistrationReal, PairwiseCapturesConvergeWithASmallResidual) {
-  const core::PointCloud a = io::readCloud(pomeseg::test::realData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud;
-  const core::PointCloud b = io::readCloud(pomeseg::test::realData("pcl-data/tutorials/pairwise/capture0002.pcd")).cloud;
+  const core::PointCloud a = io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud;
+  const core::PointCloud b = io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0002.pcd")).cloud;
   RegistrationOptions o;  // no arm prior: wide distances, any correction is plausible
   o.voxel = 0.02;
   o.distances = {0.2, 0.1, 0.05, 0.025, 0.0125};
@@ -97,11 +97,11 @@ TEST(RegistrationReal, PairwiseCapturesConvergeWithASmallResidual) {
 
 TEST(RegistrationReal, ConsecutiveGrabberFramesAreNearIdentity) {
   std::vector<std::filesystem::path> frames;
-  for (const auto& e : std::filesystem::directory_iterator(pomeseg::test::realData("pcl-test/test/grabber_sequences/pcd"))) {
+  for (const auto& e : std::filesystem::directory_iterator(pomeseg::test::testData("pcl-test/grabber_sequences"))) {
     frames.push_back(e.path());
   }
   std::sort(frames.begin(), frames.end());
-  ASSERT_EQ(frames.size(), 3U);
+  ASSERT_EQ(frames.size(), 2U);
   RegistrationOptions o;
   o.voxel = 0.01;
   o.distances = {0.1, 0.05, 0.025, 0.0125};

@@ -145,7 +145,7 @@ TEST(ScanPipelineStop, AStopRequestCancels) {
 }
 
 TEST(ProcessCloud, SegmentsARealCloudWithAndWithoutColour) {
-  const core::PointCloud scene = io::readCloud(pomeseg::test::realData("pcl-data/mOSD/test/test43.pcd")).cloud;
+  const core::PointCloud scene = io::readCloud(pomeseg::test::testData("pcl-data/mOSD/test55.pcd")).cloud;
   PipelineConfig config = defaultPipelineConfig();
   config.color.enabled = false;
   config.supervoxels.voxelResolution = 0.008;
@@ -154,10 +154,10 @@ TEST(ProcessCloud, SegmentsARealCloudWithAndWithoutColour) {
   EXPECT_LT(withColour.mapFull.size(), scene.size()) << "outliers are removed";
   EXPECT_GT(withColour.mapFull.size(), scene.size() * 8 / 10) << "the bulk survives (depth edges and far background go)";
   EXPECT_GT(withColour.parts.parts.size(), 30U);
-  const PipelineResult colourless = processCloud(io::readCloud(pomeseg::test::realData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud, config);
+  const PipelineResult colourless = processCloud(io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud, config);
   EXPECT_GT(colourless.parts.parts.size(), 30U);
   config.color = *colorFilterPreset("red");
-  const PipelineResult apple = processCloud(io::readCloud(pomeseg::test::realData("uw-apple/apple.pcd")).cloud, config);
+  const PipelineResult apple = processCloud(io::readCloud(pomeseg::test::testData("uw-apple/apple.pcd")).cloud, config);
   EXPECT_GT(apple.map.size(), 2000U) << "the real apple passes the red filter";
 }
 

@@ -14,7 +14,7 @@ namespace {
 
 TEST(Supervoxels, PartsOfARealSceneRespectObjectBoundaries) {
   // mOSD test55: 16 objects on a table, per-point labels (object = label / 10 - 1 for label >= 20).
-  const core::PointCloud cloud = io::readCloud(pomeseg::test::realData("pcl-data/mOSD/test/test55.pcd")).cloud;
+  const core::PointCloud cloud = io::readCloud(pomeseg::test::testData("pcl-data/mOSD/test55.pcd")).cloud;
   SupervoxelOptions options;
   options.voxelResolution = 0.008;
   options.seedResolution = 0.05;
@@ -54,7 +54,7 @@ TEST(Supervoxels, PartsOfARealSceneRespectObjectBoundaries) {
 }
 
 TEST(Supervoxels, FinerSeedsGiveMoreParts) {
-  const core::PointCloud cloud = voxelDownsample(io::readCloud(pomeseg::test::realData("pcl-data/mOSD/test/test24.pcd")).cloud, 0.004);
+  const core::PointCloud cloud = voxelDownsample(io::readCloud(pomeseg::test::testData("pcl-data/mOSD/test55.pcd")).cloud, 0.004);
   SupervoxelOptions coarse;
   coarse.voxelResolution = 0.006;
   coarse.seedResolution = 0.08;

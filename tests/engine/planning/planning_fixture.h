@@ -3,7 +3,7 @@
 
 #include "engine/io/data_paths.h"
 #include "engine/planning/planner.h"
-#include "engine/sim/planning_scene_builder.h"
+#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
 
@@ -23,7 +23,7 @@ inline const DemoPlanning& demoPlanning() {
     DemoPlanning d;
     const sim::SceneSpec spec = sim::loadPreset("trellis-demo", io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
     d.scene = sim::generateScene(spec, 1);
-    d.planningScene = sim::planningSceneOf(d.scene);
+    d.planningScene = simrig::planningSceneOf(d.scene);
     d.context = makePlanningContext(d.planningScene, d.body);
     return d;
   }();

@@ -91,7 +91,7 @@ TEST(TimeParameterization, TheSimulatedJointTrajectoryServerAcceptsAndTracksIt) 
   const auto path = randomPath(3, 6);
   const robot::JointTrajectory t = timeParameterize(model, path);
   EXPECT_FALSE(arm.validate(t).has_value());
-  const sim::ExecutionResult r = arm.execute(t);
+  const robot::ExecutionResult r = arm.execute(t);
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_LT((arm.joints() - path.back()).cwiseAbs().maxCoeff(), 0.01);
   EXPECT_LT(r.maxPathError, 0.1);

@@ -19,7 +19,7 @@ JointVector joints(std::initializer_list<double> values) {
   return q;
 }
 
-// Reference values: ../shared/reference/sawyer.md, "FK sanity check".
+// Reference values: docs/hardware.md, "Forward-kinematics check values".
 TEST(SawyerFk, AllZeroMatchesTheReference) {
   const Eigen::Isometry3d hand = handPose(kModel, JointVector::Zero());
   EXPECT_NEAR((hand.translation() - Eigen::Vector3d(1.0155, 0.1603, 0.317)).norm(), 0.0, 1e-3);

@@ -4,12 +4,16 @@
 
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
-#include "engine/scan/simulated_rig.h"
+#include "engine/simrig/simulated_rig.h"
 
 #include <gtest/gtest.h>
 
 namespace pomeseg::scan {
 namespace {
+
+using simrig::makeSimulatedRig;
+using simrig::RigOptions;
+using simrig::SimulatedRig;
 
 SimulatedRig demoRig() {
   RigOptions options;

@@ -59,7 +59,7 @@ TEST_F(SessionRoundTrip, EverythingWrittenReadsBackIdentically) {
   ASSERT_EQ(truth.apples.size(), simulated->scene->apples.size());
   for (std::size_t a = 0; a < truth.apples.size(); ++a) {
     EXPECT_EQ(truth.apples[a].id, simulated->scene->apples[a].instanceId);
-    EXPECT_TRUE(truth.apples[a].center.isApprox(simulated->scene->apples[a].center, 1e-9));
+    EXPECT_TRUE(truth.apples[a].centre.isApprox(simulated->scene->apples[a].centre, 1e-9));
     EXPECT_NEAR(truth.apples[a].visibleFraction, simulated->visibleFractions[a], 1e-12);
   }
   ASSERT_EQ(truth.truePoses.size(), 3U);

@@ -57,7 +57,7 @@ TEST(SceneSpec, RoundTripsThroughJson) {
   EXPECT_EQ(again.clusterMax, spec.clusterMax);
   ASSERT_EQ(again.extraApples.size(), 1U);
   EXPECT_EQ(again.extraApples[0].color, "green");
-  EXPECT_TRUE(again.extraApples[0].center.isApprox(spec.extraApples[0].center));
+  EXPECT_TRUE(again.extraApples[0].centre.isApprox(spec.extraApples[0].centre));
 }
 
 TEST(SceneSpec, DefaultsFillMissingFields) {

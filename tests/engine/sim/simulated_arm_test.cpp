@@ -9,6 +9,8 @@
 namespace pomeseg::sim {
 namespace {
 
+using robot::ExecutionCode;
+using robot::ExecutionResult;
 using robot::JointTrajectory;
 using robot::JointVector;
 using robot::SawyerModel;

@@ -29,10 +29,10 @@ TEST(TrellisGenerator, TheDemoSceneHasWhatThePaperDescribes) {
     EXPECT_GE(a.radius, 0.035 * 0.95);
     EXPECT_LE(a.radius, 0.045 * 1.05);
     // Inside the 1.5 m x 1.5 m section, on the camera side of the wires.
-    EXPECT_LT(std::abs(a.center.y()), 0.75);
-    EXPECT_GT(a.center.z(), -0.55);
-    EXPECT_LT(a.center.z(), 1.1);
-    EXPECT_LT(a.center.x(), spec.planeX);
+    EXPECT_LT(std::abs(a.centre.y()), 0.75);
+    EXPECT_GT(a.centre.z(), -0.55);
+    EXPECT_LT(a.centre.z(), 1.1);
+    EXPECT_LT(a.centre.x(), spec.planeX);
   }
   std::set<std::uint16_t> ids;
   for (const auto& o : scene.objects) {
@@ -48,7 +48,7 @@ TEST(TrellisGenerator, ApplesNeverInterpenetrateAndClustersTouch) {
     for (std::size_t j = i + 1; j < scene.apples.size(); ++j) {
       const auto& a = scene.apples[i];
       const auto& b = scene.apples[j];
-      const double gap = (a.center - b.center).norm() - a.radius - b.radius;
+      const double gap = (a.centre - b.centre).norm() - a.radius - b.radius;
       EXPECT_GT(gap, -0.006) << "apples " << a.instanceId << " and " << b.instanceId << " overlap";
       if (a.cluster >= 0 && a.cluster == b.cluster && gap < 0.004) {
         ++touching;
@@ -75,7 +75,7 @@ TEST(TrellisGenerator, DeterministicForASeed) {
     ASSERT_EQ(a.shapes[i].a, b.shapes[i].a) << "shape " << i;
     ASSERT_EQ(a.shapes[i].radii, b.shapes[i].radii) << "shape " << i;
   }
-  EXPECT_NE(a.apples[0].center, c.apples[0].center);
+  EXPECT_NE(a.apples[0].centre, c.apples[0].centre);
 }
 
 TEST(TrellisGenerator, ImpossibleSpecsFailClearly) {
@@ -95,7 +95,7 @@ TEST(TrellisGenerator, ImpossibleSpecsFailClearly) {
 TEST(TrellisGenerator, SingleApple) {
   const Scene scene = generateScene(loadPreset("single-apple", test::datasets()), 1);
   ASSERT_EQ(scene.apples.size(), 1U);
-  EXPECT_TRUE(scene.apples[0].center.isApprox(Eigen::Vector3d(0.82, 0.0, 0.35)));
+  EXPECT_TRUE(scene.apples[0].centre.isApprox(Eigen::Vector3d(0.82, 0.0, 0.35)));
   EXPECT_EQ(scene.count(ObjectClass::Leaf), 0U);
 }
 

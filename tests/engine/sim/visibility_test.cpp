@@ -12,7 +12,7 @@ class Visibility : public testing::Test {
  protected:
   Scene scene = generateScene(loadPreset("single-apple", pomeseg::test::datasets()), 1);
   RayCaster caster{scene};
-  Eigen::Vector3d centre = scene.apples[0].center;
+  Eigen::Vector3d centre = scene.apples[0].centre;
   [[nodiscard]] double fraction(const std::vector<core::Pose>& cameras) const {
     return appleVisibleFractions(caster, core::sr300Intrinsics(), cameras, 0.2, 1.5, 2000).at(0);
   }

@@ -9,13 +9,13 @@
 #include <functional>
 #include <memory>
 
-namespace pomeseg::devices {
+namespace pomeseg::simrig {
 
 /// Each grab() renders the scene from where the arm's camera is now; the reported pose carries
 /// the configured FK error. Never runs out.
 ///
-/// Threading: as CameraSource; the arm may move concurrently (its joints are read once per grab).
-class SimulatedCamera final : public CameraSource {
+/// Threading: as devices::CameraSource; the arm may move concurrently (its joints are read once per grab).
+class SimulatedCamera final : public devices::CameraSource {
  public:
   SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::shared_ptr<const sim::SimulatedArm> arm,
                   robot::CameraMount mount = {}, sim::FkError fkError = {}, std::uint64_t seed = 1);
@@ -26,7 +26,7 @@ class SimulatedCamera final : public CameraSource {
                   std::uint64_t seed = 1);
 
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return sensor_->intrinsics(); }
-  [[nodiscard]] std::optional<RgbdFrame> grab(const std::stop_token& stop) override;
+  [[nodiscard]] std::optional<core::RgbdFrame> grab(const std::stop_token& stop) override;
   [[nodiscard]] std::string describe() const override;
 
  private:
@@ -40,4 +40,4 @@ class SimulatedCamera final : public CameraSource {
   int next_ = 0;
 };
 
-}  // namespace pomeseg::devices
+}  // namespace pomeseg::simrig

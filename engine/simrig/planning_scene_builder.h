@@ -5,7 +5,7 @@
 #include "engine/planning/planning_scene.h"
 #include "engine/sim/scene.h"
 
-namespace pomeseg::sim {
+namespace pomeseg::simrig {
 
 struct PlanningSceneOptions {
   /// Voxelise the scene's leaves, branches and apples (the canopy as a complete map would show
@@ -18,6 +18,6 @@ struct PlanningSceneOptions {
 
 /// Posts and wires become capsules, the ground the floor, the far wall a box.
 /// Threading: pure function.
-[[nodiscard]] planning::PlanningScene planningSceneOf(const Scene& scene, const PlanningSceneOptions& options = {});
+[[nodiscard]] planning::PlanningScene planningSceneOf(const sim::Scene& scene, const PlanningSceneOptions& options = {});
 
-}  // namespace pomeseg::sim
+}  // namespace pomeseg::simrig

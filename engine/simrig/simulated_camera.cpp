@@ -1,8 +1,8 @@
-#include "engine/devices/simulated_camera.h"
+#include "engine/simrig/simulated_camera.h"
 
 #include "engine/core/random.h"
 
-namespace pomeseg::devices {
+namespace pomeseg::simrig {
 
 SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor,
                                  std::shared_ptr<const sim::SimulatedArm> arm, robot::CameraMount mount,
@@ -26,11 +26,11 @@ SimulatedCamera::SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sens
       fkError_(fkError),
       seed_(seed) {}
 
-std::optional<RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop) {
+std::optional<core::RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop) {
   if (stop.stop_requested()) {
     return std::nullopt;
   }
-  RgbdFrame frame;
+  core::RgbdFrame frame;
   frame.index = next_;
   const robot::JointVector q = joints_();
   frame.stamp = time_();
@@ -56,4 +56,4 @@ std::string SimulatedCamera::describe() const {
   return "simulated SR300 on the simulated Sawyer ('" + sensor_->scene()->name + "')";
 }
 
-}  // namespace pomeseg::devices
+}  // namespace pomeseg::simrig

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "engine/devices/arm_controller.h"
-#include "engine/devices/simulated_camera.h"
+#include "engine/simrig/simulated_camera.h"
 #include "engine/sim/scene.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
@@ -15,7 +15,7 @@
 #include <memory>
 #include <string>
 
-namespace pomeseg::scan {
+namespace pomeseg::simrig {
 
 /// Threading: built and used by one thread (the scan's worker).
 struct SimulatedRig {
@@ -24,7 +24,7 @@ struct SimulatedRig {
   std::shared_ptr<const sim::Scene> scene;
   std::shared_ptr<const sim::Sr300Simulator> sensor;
   std::unique_ptr<devices::ArmController> arm;
-  std::unique_ptr<devices::SimulatedCamera> camera;
+  std::unique_ptr<SimulatedCamera> camera;
   /// The arm's joints now, from any thread, also while a move runs on another (in process: the
   /// simulated Sawyer; armd: a second connection); nullopt when the arm cannot be reached.
   std::function<std::optional<robot::JointVector>()> liveJoints;
@@ -46,4 +46,4 @@ struct RigOptions {
 /// controller says the arm is. Throws core::InputError (unknown preset, bad address).
 [[nodiscard]] SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::path& datasets);
 
-}  // namespace pomeseg::scan
+}  // namespace pomeseg::simrig

@@ -1,15 +1,15 @@
-#include "engine/scan/simulated_rig.h"
+#include "engine/simrig/simulated_rig.h"
 
 #include "engine/core/error.h"
-#include "engine/devices/arm_backend.h"
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
-#include "engine/sim/planning_scene_builder.h"
+#include "engine/simrig/planning_scene_builder.h"
+#include "engine/simrig/simulated_arm_backend.h"
 #include "engine/sim/trellis_generator.h"
 
 #include <numbers>
 
-namespace pomeseg::scan {
+namespace pomeseg::simrig {
 
 SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::path& datasets) {
   SimulatedRig rig;
@@ -24,8 +24,8 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   if (options.armd.empty()) {
     auto arm = std::make_shared<sim::SimulatedArm>();
     rig.arm = std::make_unique<devices::MotionService>(
-        std::make_shared<devices::SimulatedArmBackend>(arm, options.realTimeFactor),
-        sim::planningSceneOf(*rig.scene, {.trueCanopy = false}));
+        std::make_shared<SimulatedArmBackend>(arm, options.realTimeFactor),
+        planningSceneOf(*rig.scene, {.trueCanopy = false}));
     rig.liveJoints = [arm]() -> std::optional<robot::JointVector> { return arm->joints(); };
   } else {
     const devices::ArmdEndpoint endpoint = devices::ArmdEndpoint::parse(options.armd, "--armd");
@@ -41,10 +41,10 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
     };
   }
   devices::ArmController* controller = rig.arm.get();
-  rig.camera = std::make_unique<devices::SimulatedCamera>(
+  rig.camera = std::make_unique<SimulatedCamera>(
       rig.sensor, [controller] { return controller->state().joints; }, robot::SawyerModel{}, rig.simulation.mount,
       rig.simulation.fkError, options.seed);
   return rig;
 }
 
-}  // namespace pomeseg::scan
+}  // namespace pomeseg::simrig

@@ -1,11 +1,17 @@
-#include "engine/sim/planning_scene_builder.h"
+#include "engine/simrig/planning_scene_builder.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace pomeseg::sim {
+namespace pomeseg::simrig {
 namespace {
+
+using sim::ObjectClass;
+using sim::Scene;
+using sim::SceneObject;
+using sim::Shape;
+using sim::ShapeKind;
 
 void sampleShape(const Shape& s, double spacing, core::PointCloud& out) {
   const auto add = [&](const Eigen::Vector3f& p) { out.points.push_back(p); };
@@ -93,4 +99,4 @@ planning::PlanningScene planningSceneOf(const Scene& scene, const PlanningSceneO
   return out;
 }
 
-}  // namespace pomeseg::sim
+}  // namespace pomeseg::simrig
