@@ -1,24 +1,23 @@
-# @brief pomeseg_widgets: Qt6 widgets and the Qt6-VTK view bridge (VTK renders offscreen, Qt paints).
+# @brief The Qt6 side: one sub-folder, static library and rule per part (view, scan, annotation, window), like the
+# engine's modules. The arrows point one way (tests/build/check_module_layering.py): view uses no other widget module;
+# scan and annotation use view only, never each other; the window (pomeseg::widgets) puts them together.
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
-add_library(pomeseg_widgets STATIC
-  annotation_supervisor.cpp annotation_panel.cpp annotation_tools.cpp annotation_review.cpp annotation_project.cpp
-  class_table_dialog.cpp color_mode.cpp main_window.cpp offscreen_render_surface.cpp scan_panels.cpp scan_session.cpp scan_supervisor.cpp scene_overlay.cpp pipeline_settings.cpp point_cloud_layer.cpp point_cloud_view.cpp
-  scene_jobs.cpp view_defaults.cpp vtk_message_log.cpp
-  ${PROJECT_SOURCE_DIR}/resources/pomeseg.qrc)
-add_library(pomeseg::widgets ALIAS pomeseg_widgets)
-target_include_directories(pomeseg_widgets PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(pomeseg_widgets
-  PUBLIC pomeseg::core pomeseg::io pomeseg::devices pomeseg::segmentation pomeseg::annotation Qt6::Widgets Qt6::Concurrent
-  PRIVATE pomeseg::sim pomeseg::simrig pomeseg::perception pomeseg::scan
-          VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
-          VTK::InteractionStyle VTK::InteractionWidgets VTK::RenderingAnnotation VTK::RenderingFreeType)
-pomeseg_target_defaults(pomeseg_widgets)
-if(POMESEG_ROS_ENABLED)
-  target_link_libraries(pomeseg_widgets PRIVATE pomeseg::rosbridge)
-  target_compile_definitions(pomeseg_widgets PRIVATE POMESEG_HAVE_ROS=1)
-endif()
-target_compile_definitions(pomeseg_widgets PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
-# VTK's object factories (OpenGL2 render window, interactor styles, fonts) must be registered.
-vtk_module_autoinit(TARGETS pomeseg_widgets
-  MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingAnnotation)
+
+# pomeseg_widget_module(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...]): the static library
+# pomeseg_widgets_<name> (alias pomeseg::widgets_<name>) for widgets/<name>/.
+function(pomeseg_widget_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target pomeseg_widgets_${name})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(pomeseg::widgets_${name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  pomeseg_target_defaults(${target})
+  pomeseg_register_module(${target} widgets)
+endfunction()
+
+add_subdirectory(view)
+add_subdirectory(scan)
+add_subdirectory(annotation)
+add_subdirectory(window)

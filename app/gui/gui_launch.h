@@ -3,7 +3,7 @@
 #pragma once
 
 #include "app/gui/gui_options.h"
-#include "widgets/main_window.h"
+#include "widgets/window/main_window.h"
 
 #include <functional>
 #include <memory>

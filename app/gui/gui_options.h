@@ -1,7 +1,7 @@
 /// @brief GuiOptions: the pomeseg GUI's command line (--open, --demo, --screenshot, --size, ...).
 #pragma once
 
-#include "widgets/color_mode.h"
+#include "widgets/view/color_mode.h"
 
 #include <QSize>
 #include <QString>

@@ -2,7 +2,7 @@
 #include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
 
-#include "widgets/vtk_message_log.h"
+#include "widgets/view/vtk_message_log.h"
 
 #include <QApplication>
 #include <QMetaObject>

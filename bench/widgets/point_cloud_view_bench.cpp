@@ -1,8 +1,8 @@
 // Frame time of the 3D view (VTK offscreen render + read-back) for 100k and 1M points, at full
 // detail and at the level of detail used while the camera moves, with an empty view as the
 // reference measured in the same run. Run: xvfb-run -a pomeseg-bench-view [--benchmark_format=json]
-#include "widgets/annotation_supervisor.h"
-#include "widgets/point_cloud_view.h"
+#include "widgets/annotation/annotation_supervisor.h"
+#include "widgets/view/point_cloud_view.h"
 
 #include <QMainWindow>
 

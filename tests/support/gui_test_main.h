@@ -1,7 +1,7 @@
 /// @brief Fixture for GUI tests that fails a test when VTK reports an error during it.
 #pragma once
 
-#include "widgets/vtk_message_log.h"
+#include "widgets/view/vtk_message_log.h"
 
 #include <gtest/gtest.h>
 

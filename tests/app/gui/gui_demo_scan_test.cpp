@@ -7,11 +7,11 @@
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
-#include "widgets/main_window.h"
-#include "widgets/point_cloud_view.h"
-#include "widgets/scan_panels.h"
-#include "widgets/annotation_supervisor.h"
-#include "widgets/scan_supervisor.h"
+#include "widgets/window/main_window.h"
+#include "widgets/view/point_cloud_view.h"
+#include "widgets/scan/scan_panels.h"
+#include "widgets/annotation/annotation_supervisor.h"
+#include "widgets/scan/scan_supervisor.h"
 
 #include <QApplication>
 #include <QDockWidget>
@@ -239,13 +239,16 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
     second.close();
   }
   // The program starts: it asks, the operator says Yes, the labels are back.
+  // Answered whenever the question shows (a loaded machine may take a while to open it).
   QString question;
-  QTimer::singleShot(200, [&] {
-    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+  QTimer answer;
+  QObject::connect(&answer, &QTimer::timeout, [&] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()); box != nullptr && question.isEmpty()) {
       question = box->text();
       box->button(QMessageBox::Yes)->click();
     }
   });
+  answer.start(20);
   QString error;
   bool exitNow = false;
   const auto options = app::parseGuiOptions({QStringLiteral("pomeseg")}, error, exitNow);

@@ -1,0 +1,178 @@
+// Annotation in the main window: a brush stroke with the mouse labels the points under it (and
+// only the visible ones), colours them, is one undoable edit; box and erase; labels save and
+// load back; a bad import changes nothing.
+#include "tests/widgets/annotation/annotation_fixture.h"
+#include "widgets/annotation/annotation_supervisor.h"
+
+#include "engine/core/color_map.h"
+#include "engine/io/label_files.h"
+#include "tests/support/gui_test_main.h"
+#include "tests/support/image_compare.h"
+#include "tests/support/test_paths.h"
+#include "widgets/window/main_window.h"
+#include "widgets/view/point_cloud_view.h"
+#include "widgets/scan/scan_session.h"
+
+#include <QSettings>
+#include <QTest>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iostream>
+
+namespace pomeseg::test {
+namespace {
+
+using widgets::AnnotationSupervisor;
+using widgets::MainWindow;
+
+TEST_F(AnnotationTest, ABrushStrokeLabelsWhatItCoversAsOneUndoableEdit) {
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  annotation->setCurrentClass(1);
+  annotation->setCurrentInstance(4);
+  annotation->setBrushRadius(15);
+  drag({centre - QPoint(60, 0), centre - QPoint(20, 0), centre + QPoint(20, 0), centre + QPoint(60, 0)});
+  const std::size_t apples = labelled(1);
+  EXPECT_GT(apples, 100U) << "the stroke covers a band of the wall";
+  EXPECT_LT(apples, cloud->size() / 4) << "and only a band";
+  const auto& labels = annotation->document().labels();
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (labels.classes[i] == 1) {
+      ASSERT_EQ(labels.instances[i], 4) << i;
+    }
+  }
+  std::cout << "[ measured ] stroke update " << annotation->lastStrokeMs() << " ms on " << cloud->size() << " points\n";
+  // The painted band is drawn in the instance's colour.
+  const QImage frame = window->view()->renderImage();
+  const core::Rgb8 c = core::categoricalColor(3);
+  const double ratio = window->view()->devicePixelRatioF();
+  const QPoint at(static_cast<int>(centre.x() * ratio), static_cast<int>(centre.y() * ratio));
+  EXPECT_TRUE(colorNear(frame.pixelColor(at), QColor(c.r, c.g, c.b), 40))
+      << saveForInspection(frame, "annotation_stroke");
+  // One edit: undo restores everything, redo repeats it.
+  EXPECT_TRUE(annotation->document().canUndo());
+  ASSERT_TRUE(annotation->undo());
+  EXPECT_EQ(labelled(1), 0U);
+  EXPECT_FALSE(annotation->document().canUndo());
+  ASSERT_TRUE(annotation->redo());
+  EXPECT_EQ(labelled(1), apples);
+  // Ctrl erases under the brush.
+  drag({centre - QPoint(10, 0), centre + QPoint(10, 0)}, Qt::ControlModifier);
+  EXPECT_LT(labelled(1), apples);
+  EXPECT_GT(labelled(1), 0U);
+}
+
+TEST_F(AnnotationTest, ABoxLabelsTheVisibleFaceOnlyUnlessThrough) {
+  // A second wall right behind the first: a visible-only box labels the front wall alone.
+  auto twoWalls = wall(120);
+  const auto front = twoWalls->size();
+  for (std::size_t i = 0; i < front; ++i) {
+    twoWalls->points.push_back(twoWalls->points[i] + Eigen::Vector3f(0.3F, 0.0F, 0.0F));
+    twoWalls->colors.push_back({90, 90, 90});
+  }
+  twoWalls->width = static_cast<std::uint32_t>(twoWalls->size());
+  annotation->end();
+  window->view()->setCloud(twoWalls);
+  (void)window->view()->renderImage();
+  ASSERT_TRUE(annotation->begin());
+  annotation->setTool(AnnotationSupervisor::Tool::Box);
+  annotation->setCurrentClass(2);
+  const QPoint c(window->view()->width() / 2, window->view()->height() / 2);
+  drag({c - QPoint(40, 40), c + QPoint(40, 40)});
+  const auto& labels = annotation->document().labels();
+  std::size_t frontLabelled = 0;
+  std::size_t backLabelled = 0;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    (i < front ? frontLabelled : backLabelled) += labels.classes[i] == 2 ? 1 : 0;
+  }
+  EXPECT_GT(frontLabelled, 50U);
+  EXPECT_LT(backLabelled, frontLabelled / 10) << "points behind the front wall are hidden";
+  annotation->setCurrentClass(3);
+  drag({c - QPoint(40, 40), c + QPoint(40, 40)}, Qt::ShiftModifier);  // through
+  std::size_t backThrough = 0;
+  for (std::size_t i = front; i < labels.size(); ++i) {
+    backThrough += annotation->document().labels().classes[i] == 3 ? 1 : 0;
+  }
+  EXPECT_GT(backThrough, frontLabelled / 2) << "Shift labels the hidden points too";
+}
+
+TEST_F(AnnotationTest, LabelsSaveAndLoadBackAndABadImportChangesNothing) {
+  TempDir dir;
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  annotation->setCurrentClass(1);
+  annotation->setCurrentInstance(2);
+  drag({centre - QPoint(30, 0), centre + QPoint(30, 0)});
+  const core::PointLabels labels = annotation->document().labels();
+  ASSERT_GT(labelled(1), 0U);
+  EXPECT_TRUE(annotation->document().modified());
+  for (const char* name : {"labels.pcd", "labels.ply", "labels.label"}) {
+    ASSERT_TRUE(annotation->save(dir / name).isEmpty()) << name;
+  }
+  EXPECT_FALSE(annotation->document().modified());
+  EXPECT_EQ(io::readLabelledCloud(dir / "labels.pcd", core::ClassTable::standard()).labels, labels);
+  EXPECT_EQ(io::readSemanticKittiLabels(dir / "labels.label", cloud->size(), core::ClassTable::standard()), labels);
+  ASSERT_TRUE(annotation->save(dir / "apples.json").isEmpty());
+  // Start over, then import what was saved.
+  ASSERT_TRUE(annotation->undo());
+  EXPECT_EQ(labelled(1), 0U);
+  ASSERT_TRUE(annotation->importLabels(dir / "labels.ply").isEmpty());
+  EXPECT_EQ(annotation->document().labels().classes, labels.classes);
+  EXPECT_EQ(annotation->document().labels().instances, labels.instances);
+  // A label file for another cloud: an error naming it, the labels stay.
+  io::writeSemanticKittiLabels(dir / "other.label", core::PointLabels::unlabelled(17));
+  const QString error = annotation->importLabels(dir / "other.label");
+  EXPECT_NE(error.indexOf(QStringLiteral("other.label")), -1) << error.toStdString();
+  EXPECT_NE(error.indexOf(QStringLiteral("has 17 labels")), -1) << error.toStdString();
+  EXPECT_EQ(annotation->document().labels().classes, labels.classes);
+}
+
+TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
+  TempDir dir;
+  annotation->setRecoveryDirectory(dir / "recovery");
+  annotation->setAutosaveInterval(50);
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  annotation->setCurrentClass(1);
+  annotation->setCurrentInstance(9);
+  drag({centre - QPoint(40, 0), centre + QPoint(40, 0)});
+  const core::PointLabels labels = annotation->document().labels();
+  ASSERT_GT(labelled(1), 0U);
+  // The interval autosave writes the unsaved work without a word from the user.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !annotation->recoveryDescription().isEmpty(); }, 5000));
+  EXPECT_NE(annotation->recoveryDescription().indexOf(QString::number(cloud->size())), -1)
+      << annotation->recoveryDescription().toStdString();
+  // "Crash": the window goes away without saving; the next one recovers the cloud and labels.
+  window.reset();
+  window = std::make_unique<MainWindow>();
+  window->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+  annotation = window->annotation();
+  annotation->setRecoveryDirectory(dir / "recovery");
+  ASSERT_FALSE(annotation->recoveryDescription().isEmpty());
+  ASSERT_TRUE(annotation->recover().isEmpty());
+  EXPECT_TRUE(annotation->active());
+  EXPECT_EQ(annotation->document().labels().classes, labels.classes);
+  EXPECT_EQ(annotation->document().labels().instances, labels.instances);
+  ASSERT_EQ(window->view()->cloud()->size(), cloud->size());
+  // Saving for real clears the recovery; quitting with nothing unsaved leaves none.
+  ASSERT_TRUE(annotation->save(dir / "kept.pcd").isEmpty());
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+  window->close();
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+}
+
+TEST_F(AnnotationTest, QuittingWithUnsavedLabelsKeepsThemForTheNextStart) {
+  TempDir dir;
+  annotation->setRecoveryDirectory(dir / "recovery");
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  drag({centre - QPoint(20, 0), centre + QPoint(20, 0)});
+  ASSERT_TRUE(annotation->document().modified());
+  window->close();  // save on quit: the recovery files
+  EXPECT_FALSE(annotation->recoveryDescription().isEmpty());
+  annotation->discardRecovery();
+  EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
+}
+
+}  // namespace
+}  // namespace pomeseg::test

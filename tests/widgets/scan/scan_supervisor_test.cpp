@@ -1,0 +1,341 @@
+// The scan docks: a complete simulated scan driven from the main window, live samples, results,
+// planner states, camera images, entropy colouring with its colour bar, errors and stop.
+#include "widgets/scan/scan_supervisor.h"
+
+#include "tests/support/gui_test_main.h"
+#include "tests/support/image_compare.h"
+#include "tests/support/test_paths.h"
+#include "widgets/annotation/annotation_supervisor.h"
+#include "widgets/window/main_window.h"
+#include "widgets/scan/pipeline_settings.h"
+#include "widgets/view/point_cloud_view.h"
+
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTest>
+#include <QTimer>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+
+namespace pomeseg::test {
+namespace {
+
+using widgets::MainWindow;
+using widgets::ScanDisplay;
+using widgets::ScanSettings;
+using widgets::ScanSupervisor;
+
+class ScanSupervisorTest : public WindowTest {};
+
+TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNextViewpoint) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.views = 2;
+  settings.sweeps = 20;
+  settings.chains = 1;
+  settings.confirmMoves = true;
+  settings.realTimeArm = false;
+  QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  QSignalSpy previews(scan->session(), &widgets::ScanSession::previewReady);
+  std::vector<robot::JointVector> armPoses;
+  QObject::connect(scan->session(), &widgets::ScanSession::armMoved,
+                   [&](const robot::JointVector& q) { armPoses.push_back(q); });
+  ASSERT_TRUE(scan->start(settings));
+
+  // The start view's move: planned and shown, and the arm holds still until Execute.
+  ASSERT_TRUE(previews.isValid());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return previews.size() == 1; }, 60000));
+  ASSERT_TRUE(scan->preview().has_value());
+  EXPECT_TRUE(scan->panel()->executeButton()->isEnabled());
+  EXPECT_TRUE(scan->panel()->skipButton()->isEnabled());
+  EXPECT_NE(scan->panel()->previewText().indexOf(QStringLiteral("Execute")), -1)
+      << scan->panel()->previewText().toStdString();
+  const std::size_t posesBefore = armPoses.size();
+  QTest::qWait(1200);  // longer than one playthrough: a confirmed preview loops, it does not execute
+  EXPECT_TRUE(scan->preview().has_value());
+  EXPECT_EQ(armPoses.size(), posesBefore) << "the arm moved before the operator confirmed";
+  EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 16U) << "the live arm and the preview's ghost";
+  EXPECT_GT(window.view()->armOverlay().lines.size(), 8U) << "the target's frustum and the planned camera path";
+  const QImage ghost = window.view()->renderImage();
+  int ghostPixels = 0;
+  for (int y = 0; y < ghost.height(); ++y) {
+    for (int x = 0; x < ghost.width(); ++x) {
+      ghostPixels += colorNear(ghost.pixelColor(x, y), QColor(0, 200, 230), 30) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(ghostPixels, 50) << saveForInspection(ghost, "scan_preview_ghost");
+  QTest::mouseClick(scan->panel()->executeButton(), Qt::LeftButton);
+  EXPECT_FALSE(scan->preview().has_value());
+  EXPECT_FALSE(scan->panel()->executeButton()->isEnabled());
+
+  // View 2's first candidate is skipped: the next best is planned and previewed.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return previews.size() == 2; }, 60000));
+  const int viewOfFirst = scan->preview()->view;
+  EXPECT_EQ(viewOfFirst, 1);
+  const auto firstTarget = scan->preview()->target;
+  EXPECT_EQ(scan->panel()->skipButton()->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_K));
+  EXPECT_EQ(scan->panel()->executeButton()->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_Return));
+  QTest::mouseClick(scan->panel()->skipButton(), Qt::LeftButton);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return previews.size() == 3; }, 60000));
+  EXPECT_EQ(scan->preview()->view, 1);
+  EXPECT_FALSE(scan->preview()->target.isApprox(firstTarget, 1e-9)) << "another viewpoint";
+  QTest::mouseClick(scan->panel()->executeButton(), Qt::LeftButton);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !finished.isEmpty() || !failed.isEmpty(); }, 120000));
+  ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
+  EXPECT_EQ(previews.size(), 3);
+  EXPECT_GT(scan->planners()->table()->rowCount(), 2);
+  ASSERT_FALSE(armPoses.empty());
+  EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 8U);
+  // The segmentation's point estimate becomes the annotation's suggestions: one review item per
+  // apple found, and accepting one labels its points.
+  widgets::AnnotationSupervisor* annotation = window.annotation();
+  ASSERT_TRUE(annotation->hasSuggestions());
+  ASSERT_TRUE(annotation->begin());
+  EXPECT_EQ(annotation->reviewItems().size(), scan->outcome().apples.size());
+  ASSERT_FALSE(scan->outcome().apples.empty());
+  ASSERT_TRUE(annotation->reviewNext());
+  EXPECT_EQ(annotation->acceptReviewItem(), annotation->reviewItems().front().points.size());
+}
+
+TEST_F(ScanSupervisorTest, NextViewCapturesOneViewAtATimeAndStopEndsIt) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.views = 4;
+  settings.previewMoves = false;
+  settings.realTimeArm = false;
+  scan->panel()->setSettings(settings);
+  QSignalSpy views(scan->session(), &widgets::ScanSession::viewCaptured);
+  QSignalSpy paused(scan->session(), &widgets::ScanSession::pausedChanged);
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  // Idle: Next view starts a scan that pauses after its first view.
+  QTest::mouseClick(scan->panel()->nextViewButton(), Qt::LeftButton);
+  EXPECT_TRUE(scan->session()->isRunning());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return views.size() == 1; }, 60000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return scan->session()->isPaused(); }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return scan->panel()->pauseButton()->isChecked(); }, 5000));
+  EXPECT_EQ(scan->panel()->pauseButton()->text(), QStringLiteral("Resume"));
+  QTest::qWait(1000);
+  EXPECT_EQ(views.size(), 1) << "paused after one view";
+  // Next view again: one more, then paused again.
+  QTest::mouseClick(scan->panel()->nextViewButton(), Qt::LeftButton);
+  EXPECT_FALSE(scan->session()->isPaused());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return views.size() == 2; }, 60000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return scan->session()->isPaused(); }, 5000));
+  QTest::qWait(500);
+  EXPECT_EQ(views.size(), 2);
+  EXPECT_EQ(views.last().first().value<widgets::ViewUpdate>().index, 1);
+  QTest::mouseClick(scan->panel()->stopButton(), Qt::LeftButton);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_FALSE(scan->session()->isRunning());
+  EXPECT_FALSE(scan->panel()->pauseButton()->isChecked());
+}
+
+TEST_F(ScanSupervisorTest, AnUnreachableArmdIsAVisibleErrorAndTheScanCanBeRestarted) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.armd = QStringLiteral("127.0.0.1:1");
+  settings.views = 2;
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  ASSERT_TRUE(scan->start(settings));
+  ASSERT_TRUE(failed.wait(30000));
+  EXPECT_NE(failed.first().first().toString().indexOf(QStringLiteral("pomeseg-armd at 127.0.0.1:1")), -1);
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Scan failed")), -1);
+  EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+  EXPECT_FALSE(scan->session()->isRunning());
+}
+
+TEST_F(ScanSupervisorTest, TheRosCameraWithoutAMasterIsAVisibleErrorAndTheChoiceIsKept) {
+  // No master on this port: the scan ends with the master named, within the camera's timeout.
+  const std::string nowhere = "http://127.0.0.1:9";
+  ::setenv("ROS_MASTER_URI", nowhere.c_str(), 1);
+  ::setenv("ROS_IP", "127.0.0.1", 1);
+  {
+    MainWindow window;
+    window.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+    ScanSupervisor* scan = window.scan();
+    ScanSettings settings = scan->panel()->settings();
+    settings.camera = widgets::CameraChoice::Ros;
+    settings.rosColor = QStringLiteral("/sr300/color/image_raw");
+    settings.rosDepthUnits = 0.000124986647;
+    settings.views = 2;
+    scan->panel()->setSettings(settings);
+    EXPECT_EQ(scan->panel()->settings().camera, widgets::CameraChoice::Ros);
+    QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+    QElapsedTimer timer;
+    timer.start();
+    ASSERT_TRUE(scan->start(scan->panel()->settings()));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !failed.isEmpty(); }, 30000));
+    EXPECT_LT(timer.elapsed(), 20000);
+    const QString message = failed.first().first().toString();
+    EXPECT_NE(message.indexOf(QStringLiteral("ROS master ") + QString::fromStdString(nowhere)), -1) << message.toStdString();
+    EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Scan failed")), -1);
+    EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+    window.saveSettings();  // as closing the window does
+  }
+  // The choice survives a restart of the window.
+  MainWindow again;
+  const ScanSettings restored = again.scan()->panel()->settings();
+  EXPECT_EQ(restored.camera, widgets::CameraChoice::Ros);
+  EXPECT_EQ(restored.rosColor, QStringLiteral("/sr300/color/image_raw"));
+  EXPECT_NEAR(restored.rosDepthUnits, 0.000124986647, 1e-12);
+}
+
+TEST_F(ScanSupervisorTest, StopEndsAScanPromptlyAndPauseHoldsIt) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.views = 6;
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
+  ASSERT_TRUE(scan->start(settings));
+  QTest::mouseClick(scan->panel()->pauseButton(), Qt::LeftButton);
+  EXPECT_TRUE(scan->session()->isPaused());
+  QTest::qWait(1500);
+  QTest::mouseClick(scan->panel()->pauseButton(), Qt::LeftButton);
+  EXPECT_FALSE(scan->session()->isPaused());
+  QTest::qWait(300);
+  QElapsedTimer clock;
+  clock.start();
+  QTest::mouseClick(scan->panel()->stopButton(), Qt::LeftButton);
+  ASSERT_TRUE(failed.wait(20000)) << "finished: " << finished.size() << ", running: " << scan->session()->isRunning();
+  EXPECT_TRUE(finished.isEmpty());
+  EXPECT_LT(clock.elapsed(), 15000);
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1)
+      << scan->panel()->statusText().toStdString();
+  EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+}
+
+TEST_F(ScanSupervisorTest, EscapeStopsTheScanFromAnywhereInTheWindow) {
+  MainWindow window;
+  window.show();
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  ScanSupervisor* scan = window.scan();
+  ScanSettings settings;
+  settings.views = 6;
+  QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  ASSERT_TRUE(scan->start(settings));
+  QTest::qWait(500);
+  QTest::keyClick(window.view(), Qt::Key_Escape);
+  ASSERT_TRUE(failed.wait(20000));
+  EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1);
+}
+
+TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
+  {
+    MainWindow window;
+    ScanSettings s;
+    s.preset = QStringLiteral("trellis-dense");
+    s.views = 7;
+    s.selection = planning::ViewSelection::Information;
+    s.planner = QStringLiteral("chomp");
+    s.armd = QStringLiteral("127.0.0.1:5000");
+    s.sweeps = 300;
+    s.alpha = 1.25;
+    s.previewMoves = true;
+    s.confirmMoves = true;
+    s.realTimeArm = false;
+    window.scan()->panel()->setSettings(s);
+    window.saveSettings();
+  }
+  MainWindow again;
+  const ScanSettings back = again.scan()->panel()->settings();
+  EXPECT_EQ(back.preset, QStringLiteral("trellis-dense"));
+  EXPECT_EQ(back.views, 7);
+  EXPECT_EQ(back.selection, planning::ViewSelection::Information);
+  EXPECT_EQ(back.planner, QStringLiteral("chomp"));
+  EXPECT_EQ(back.armd, QStringLiteral("127.0.0.1:5000"));
+  EXPECT_EQ(back.sweeps, 300);
+  EXPECT_DOUBLE_EQ(back.alpha, 1.25);
+  EXPECT_TRUE(back.confirmMoves);
+  EXPECT_FALSE(back.realTimeArm);
+}
+
+TEST_F(ScanSupervisorTest, TheHeightColouringHasAColourBarWithTheCloudsRange) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  auto cloud = std::make_shared<core::PointCloud>();
+  for (int i = 0; i <= 100; ++i) {
+    cloud->points.emplace_back(0.01F * i, 0.0F, -0.2F + 0.01F * i);
+  }
+  window.view()->setCloud(cloud);
+  window.setColorMode(widgets::ColorMode::Height);
+  (void)window.view()->renderImage();
+  QTest::qWait(100);
+  const auto range = window.view()->heightRange();
+  ASSERT_TRUE(range.has_value());
+  EXPECT_NEAR(range->first, -0.2, 1e-5);
+  EXPECT_NEAR(range->second, 0.8, 1e-5);
+  EXPECT_TRUE(window.heightColorBar()->isVisible());
+  window.setColorMode(widgets::ColorMode::Uniform);
+  (void)window.view()->renderImage();
+  QTest::qWait(100);
+  EXPECT_FALSE(window.view()->heightRange().has_value());
+  EXPECT_FALSE(window.heightColorBar()->isVisible());
+}
+
+TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
+  QString error;
+  const auto defaults = widgets::parsePipelineSettings(widgets::defaultPipelineSettingsJson(), error);
+  ASSERT_TRUE(defaults.has_value()) << error.toStdString();
+  EXPECT_EQ(defaults->segmentation.method, "dp-gpis");
+  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("{"), error).has_value());
+  EXPECT_NE(error.indexOf(QStringLiteral("not valid JSON")), -1) << error.toStdString();
+  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("[1]"), error).has_value());
+  EXPECT_FALSE(
+      widgets::parsePipelineSettings(QStringLiteral(R"({"segmentation": {"no_such_key": 1}})"), error).has_value());
+  EXPECT_NE(error.indexOf(QStringLiteral("no_such_key")), -1) << error.toStdString();
+}
+
+TEST_F(ScanSupervisorTest, TheSettingsDialogKeepsAnInvalidDocumentOpenWithItsError) {
+  widgets::PipelineSettingsDialog dialog(QString{});
+  dialog.show();
+  EXPECT_FALSE(dialog.json().isEmpty());  // starts from the defaults
+  auto* editor = dialog.findChild<QPlainTextEdit*>();
+  ASSERT_NE(editor, nullptr);
+  editor->setPlainText(QStringLiteral(R"({"segmentation": {"sampler": {"sweeps": "many"}}})"));
+  dialog.accept();
+  EXPECT_TRUE(dialog.isVisible());
+  EXPECT_FALSE(dialog.error().isEmpty());
+  editor->setPlainText(widgets::defaultPipelineSettingsJson());
+  dialog.accept();
+  EXPECT_FALSE(dialog.isVisible());
+  EXPECT_EQ(dialog.result(), QDialog::Accepted);
+}
+
+TEST_F(ScanSupervisorTest, ABadPipelineDocumentFailsTheScanWithItsReason) {
+  MainWindow window;
+  ScanSettings settings;
+  settings.views = 2;
+  settings.pipelineJson = QStringLiteral(R"({"no_such_stage": {}})");
+  QSignalSpy failed(window.scan(), &ScanSupervisor::scanFailed);
+  ASSERT_TRUE(window.scan()->start(settings));
+  ASSERT_TRUE(failed.wait(10000));
+  EXPECT_NE(failed.first().first().toString().indexOf(QStringLiteral("no_such_stage")), -1)
+      << failed.first().first().toString().toStdString();
+}
+
+}  // namespace
+}  // namespace pomeseg::test

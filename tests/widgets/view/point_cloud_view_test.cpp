@@ -1,0 +1,201 @@
+// Rendering of the 3D view, checked by pixels and against a baseline image (real window, Xvfb).
+#include "tests/support/gui_test_main.h"
+#include "tests/support/image_compare.h"
+#include "tests/widgets/view/view_test_helpers.h"
+#include "widgets/view/point_cloud_view.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pomeseg::test {
+namespace {
+
+using widgets::ColorMode;
+using widgets::UpAxis;
+
+class PointCloudViewTest : public VtkCleanTest {};
+
+QColor pixelAt(const QImage& image, QPointF logical) {
+  const double ratio = image.devicePixelRatio();
+  return image.pixelColor(static_cast<int>(logical.x() * ratio), static_cast<int>(logical.y() * ratio));
+}
+
+TEST_F(PointCloudViewTest, RendersAKnownCloudWithTheRightColoursInTheRightPlaces) {
+  auto view = makeView(QSize(400, 300));
+  view->setPointSize(3);
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  const QImage image = view->renderImage();
+  ASSERT_EQ(image.size(), QSize(400, 300) * expectedPixelRatio());
+  EXPECT_DOUBLE_EQ(image.devicePixelRatio(), expectedPixelRatio());
+
+  // Reset fits the plane's box to 85% of the view: x 30..370, y 22..278 px. Left half red, right
+  // half green, top band (y < -0.2 m, y points down) blue, corners background. Not mirrored, not
+  // flipped.
+  const auto where = [&](QPointF p) { return pixelAt(image, p).name().toStdString() + " at " + std::to_string(p.x()) + "," + std::to_string(p.y()); };
+  EXPECT_TRUE(colorNear(pixelAt(image, {140, 160}), Qt::red, 8)) << where({140, 160});
+  EXPECT_TRUE(colorNear(pixelAt(image, {260, 160}), Qt::green, 8)) << where({260, 160});
+  EXPECT_TRUE(colorNear(pixelAt(image, {200, 42}), Qt::blue, 8)) << where({200, 42});
+  EXPECT_TRUE(colorNear(pixelAt(image, {200, 75}), Qt::red, 8) || colorNear(pixelAt(image, {200, 75}), Qt::green, 8))
+      << where({200, 75});
+  EXPECT_TRUE(colorNear(pixelAt(image, {20, 150}), Qt::black, 4)) << where({20, 150});
+  EXPECT_TRUE(colorNear(pixelAt(image, {380, 150}), Qt::black, 4)) << where({380, 150});
+  EXPECT_TRUE(colorNear(pixelAt(image, {140, 225}), Qt::red, 8)) << where({140, 225});
+  for (const QPointF corner : {QPointF(5, 5), QPointF(395, 5), QPointF(5, 295), QPointF(395, 295)}) {
+    EXPECT_TRUE(colorNear(pixelAt(image, corner), Qt::black, 4)) << where(corner);
+  }
+  // The plane covers about 0.85 x 0.85 = 72% of the view.
+  const double covered = foregroundFraction(image, Qt::black);
+  EXPECT_GT(covered, 0.66);
+  EXPECT_LT(covered, 0.78);
+  const std::string name = "known_plane_" + std::to_string(image.width()) + "x" + std::to_string(image.height());
+  const std::string problem = checkAgainstBaseline(image, "widgets/view/baselines", name);
+  EXPECT_TRUE(problem.empty()) << problem;
+}
+
+TEST_F(PointCloudViewTest, ZUpConventionPutsPositiveZAtTheTop) {
+  auto view = makeView(QSize(300, 300));
+  auto cloud = std::make_shared<core::PointCloud>();
+  for (int i = 0; i <= 100; ++i) {
+    for (int k = 0; k <= 100; ++k) {  // a vertical wall at x = 1 facing the robot: red above z = 0.5, blue below
+      const float z = 0.01F * k;
+      cloud->points.emplace_back(1.F, 0.01F * i, z);
+      cloud->colors.push_back(z > 0.5F ? core::Rgb8{255, 0, 0} : core::Rgb8{0, 0, 255});
+    }
+  }
+  cloud->width = static_cast<std::uint32_t>(cloud->points.size());
+  view->setPointSize(4);
+  view->setCloud(cloud, UpAxis::PlusZ);
+  const QImage image = view->renderImage();
+  EXPECT_TRUE(colorNear(pixelAt(image, {150, 110}), Qt::red, 8)) << pixelAt(image, {150, 110}).name().toStdString();
+  EXPECT_TRUE(colorNear(pixelAt(image, {150, 190}), Qt::blue, 8)) << pixelAt(image, {150, 190}).name().toStdString();
+}
+
+TEST_F(PointCloudViewTest, UniformAndHeightColouring) {
+  auto view = makeView(QSize(400, 300));
+  view->setPointSize(3);
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  view->setUniformColor(QColor(255, 255, 0));
+  view->setColorMode(ColorMode::Uniform);
+  QImage image = view->renderImage();
+  EXPECT_TRUE(colorNear(pixelAt(image, {140, 160}), QColor(255, 255, 0), 8));
+  EXPECT_TRUE(colorNear(pixelAt(image, {260, 160}), QColor(255, 255, 0), 8));
+
+  // Height in the camera frame is -y: the top row is the highest (viridis yellow), the bottom the
+  // lowest (viridis purple).
+  view->setColorMode(ColorMode::Height);
+  image = view->renderImage();
+  const QColor top = pixelAt(image, {200, 30});
+  const QColor bottom = pixelAt(image, {200, 270});
+  EXPECT_GT(top.red() + top.green(), 400) << top.name().toStdString();
+  EXPECT_LT(bottom.green(), 60) << bottom.name().toStdString();
+  EXPECT_GT(bottom.blue(), bottom.green()) << bottom.name().toStdString();
+}
+
+TEST_F(PointCloudViewTest, CloudWithoutColourFallsBackToHeight) {
+  auto view = makeView();
+  auto cloud = std::make_shared<core::PointCloud>(*knownPlane());
+  cloud->colors.clear();
+  view->setCloud(cloud, UpAxis::MinusY);
+  EXPECT_EQ(view->colorMode(), ColorMode::Rgb);
+  EXPECT_EQ(view->effectiveColorMode(), ColorMode::Height);
+  EXPECT_GT(foregroundFraction(view->renderImage(), Qt::black), 0.25);
+}
+
+TEST_F(PointCloudViewTest, PointSizeChangesCoverage) {
+  auto view = makeView();
+  view->setCloud(randomCloud(2000), UpAxis::PlusZ);
+  view->setPointSize(1);
+  const double small = foregroundFraction(view->renderImage(), Qt::black);
+  view->setPointSize(6);
+  const double large = foregroundFraction(view->renderImage(), Qt::black);
+  EXPECT_GT(large, small * 4.0) << small << " vs " << large;
+  view->setPointSize(100);
+  EXPECT_DOUBLE_EQ(view->pointSize(), 20.0);  // clamped
+}
+
+TEST_F(PointCloudViewTest, NonFinitePointsAreSkipped) {
+  auto view = makeView();
+  auto cloud = std::make_shared<core::PointCloud>(*knownPlane());
+  cloud->points[0] = Eigen::Vector3f(std::nanf(""), 0.F, 0.F);
+  cloud->points[1] = Eigen::Vector3f(INFINITY, 0.F, 0.F);
+  view->setCloud(cloud, UpAxis::MinusY);
+  EXPECT_EQ(view->shownPoints(), cloud->size() - 2);
+  EXPECT_GT(foregroundFraction(view->renderImage(), Qt::black), 0.25);
+}
+
+TEST_F(PointCloudViewTest, EmptyAndClearedViewsRenderBackground) {
+  auto view = makeView();
+  EXPECT_LT(foregroundFraction(view->renderImage(), Qt::black), 0.001);
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  EXPECT_GT(foregroundFraction(view->renderImage(), Qt::black), 0.25);
+  view->setCloud(nullptr);
+  EXPECT_EQ(view->shownPoints(), 0U);
+  EXPECT_LT(foregroundFraction(view->renderImage(), Qt::black), 0.001);
+  view->setCloud(std::make_shared<core::PointCloud>());
+  EXPECT_LT(foregroundFraction(view->renderImage(), Qt::black), 0.001);
+}
+
+TEST_F(PointCloudViewTest, ResizeRendersAtTheNewSize) {
+  auto view = makeView(QSize(320, 240));
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  EXPECT_EQ(view->renderImage().size(), QSize(320, 240) * expectedPixelRatio());
+  view->setFixedSize(640, 200);
+  QApplication::processEvents();
+  const QImage wide = view->renderImage();
+  EXPECT_EQ(wide.size(), QSize(640, 200) * expectedPixelRatio());
+  EXPECT_GT(foregroundFraction(wide, Qt::black), 0.1);
+  // Painting through Qt (grab) shows the same frame the view rendered.
+  const QImage grabbed = view->grab().toImage();
+  EXPECT_EQ(grabbed.size(), wide.size());
+  EXPECT_LT(compareImages(grabbed, wide, 8).fractionDifferent, 0.01);
+}
+
+TEST_F(PointCloudViewTest, LargeCloudsKeepAReducedSubsetForInteraction) {
+  auto view = makeView();
+  view->setLevelOfDetailBudget(50'000);
+  view->setCloud(randomCloud(300'000), UpAxis::PlusZ);
+  EXPECT_EQ(view->shownPoints(), 300'000U);
+  (void)view->renderImage();
+  EXPECT_FALSE(view->lastFrameWasLowDetail());
+  const QPointF centre(200, 150);
+  sendMouse(view.get(), QEvent::MouseButtonPress, centre, Qt::LeftButton, Qt::LeftButton);
+  sendMouse(view.get(), QEvent::MouseMove, centre + QPointF(30, 0), Qt::NoButton, Qt::LeftButton);
+  view->repaint();
+  EXPECT_TRUE(view->lastFrameWasLowDetail());
+  sendMouse(view.get(), QEvent::MouseButtonRelease, centre + QPointF(30, 0), Qt::LeftButton, Qt::NoButton);
+  view->repaint();
+  EXPECT_FALSE(view->lastFrameWasLowDetail());
+}
+
+TEST_F(PointCloudViewTest, WheelZoomUsesLowDetailUntilItSettles) {
+  auto view = makeView();
+  view->setLevelOfDetailBudget(50'000);
+  view->setCloud(randomCloud(200'000), UpAxis::PlusZ);
+  (void)view->renderImage();
+  sendWheel(view.get(), QPointF(200, 150), 120);
+  view->repaint();
+  EXPECT_TRUE(view->lastFrameWasLowDetail());
+  QTest::qWait(400);  // the settle timer fires and asks for a full frame
+  view->repaint();
+  EXPECT_FALSE(view->lastFrameWasLowDetail());
+}
+
+TEST_F(PointCloudViewTest, SmallCloudsNeverDropDetail) {
+  auto view = makeView();
+  view->setCloud(randomCloud(1000), UpAxis::PlusZ);
+  sendMouse(view.get(), QEvent::MouseButtonPress, {200, 150}, Qt::LeftButton, Qt::LeftButton);
+  sendMouse(view.get(), QEvent::MouseMove, {240, 150}, Qt::NoButton, Qt::LeftButton);
+  view->repaint();
+  EXPECT_FALSE(view->lastFrameWasLowDetail());
+  sendMouse(view.get(), QEvent::MouseButtonRelease, {240, 150}, Qt::LeftButton, Qt::NoButton);
+}
+
+TEST_F(PointCloudViewTest, HiDpiRendersAtPhysicalResolution) {
+  auto view = makeView(QSize(200, 100));
+  EXPECT_DOUBLE_EQ(view->devicePixelRatioF(), expectedPixelRatio());
+  EXPECT_EQ(view->renderPixelSize(), QSize(200, 100) * expectedPixelRatio());
+}
+
+}  // namespace
+}  // namespace pomeseg::test

@@ -1,0 +1,174 @@
+// The main window: loading files in the background, errors as dialogs, settings, screenshots.
+#include "tests/support/gui_test_main.h"
+#include "tests/support/test_paths.h"
+#include "widgets/window/main_window.h"
+#include "widgets/view/point_cloud_view.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QDockWidget>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QRegularExpression>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QTest>
+#include <QTimer>
+#include <QTreeWidget>
+
+#include <gtest/gtest.h>
+
+namespace pomeseg::test {
+namespace {
+
+using widgets::ColorMode;
+using widgets::MainWindow;
+
+class MainWindowTest : public WindowTest {
+ protected:
+  static bool openAndWait(MainWindow& window, const QString& path) {
+    QSignalSpy finished(&window, &MainWindow::loadFinished);
+    QSignalSpy failed(&window, &MainWindow::loadFailed);
+    window.openFile(path);
+    return finished.wait(30000) || !failed.isEmpty() || failed.wait(100) ? !finished.isEmpty() : false;
+  }
+};
+
+QString infoValue(MainWindow& window, const QString& key) {
+  auto* tree = window.findChild<QTreeWidget*>(QStringLiteral("CloudInfo"));
+  if (tree == nullptr) {
+    return {};
+  }
+  for (int i = 0; i < tree->topLevelItemCount(); ++i) {
+    if (tree->topLevelItem(i)->text(0) == key) {
+      return tree->topLevelItem(i)->text(1);
+    }
+  }
+  return {};
+}
+
+TEST_F(MainWindowTest, OpensARealFileInTheBackground) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  const QString file = QString::fromStdString(testData("pcl-data/mOSD/test55.pcd").string());
+  QSignalSpy finished(&window, &MainWindow::loadFinished);
+  window.openFile(file);
+  EXPECT_TRUE(window.isLoading() || !finished.isEmpty());
+  ASSERT_TRUE(finished.wait(30000) || !finished.isEmpty());
+  EXPECT_EQ(window.currentFile(), file);
+  EXPECT_EQ(window.view()->shownPoints(), 175178U);
+  EXPECT_TRUE(window.windowTitle().contains(QStringLiteral("test55.pcd")));
+  const QString points = infoValue(window, QStringLiteral("Points"));
+  EXPECT_TRUE(QString(points).remove(QRegularExpression(QStringLiteral("[^0-9 ×]"))).startsWith(QStringLiteral("307200 ")))
+      << points.toStdString();
+  EXPECT_TRUE(points.contains(QStringLiteral("640 × 480"))) << points.toStdString();
+  EXPECT_TRUE(infoValue(window, QStringLiteral("Fields")).contains(QStringLiteral("label")));
+  EXPECT_EQ(window.view()->upAxis(), widgets::UpAxis::MinusY);  // organised sensor cloud
+  const QStringList recent = QSettings().value(QStringLiteral("files/recent")).toStringList();
+  ASSERT_FALSE(recent.isEmpty());
+  EXPECT_TRUE(recent.first().endsWith(QStringLiteral("test55.pcd")));
+}
+
+TEST_F(MainWindowTest, ABrokenFileShowsADialogAndKeepsTheCurrentCloud) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString(testData("uw-apple/apple.pcd").string())));
+  const std::size_t shown = window.view()->shownPoints();
+
+  TempDir dir;
+  copyTruncated(testData("pcl-data/mOSD/test55.pcd"), dir / "cut.pcd", 100000);
+  QString dialogText;
+  QTimer closer;
+  QObject::connect(&closer, &QTimer::timeout, [&] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      dialogText = box->text();
+      box->accept();
+    }
+  });
+  closer.start(20);
+  QSignalSpy failed(&window, &MainWindow::loadFailed);
+  window.openFile(QString::fromStdString((dir / "cut.pcd").string()));
+  ASSERT_TRUE(failed.wait(30000) || !failed.isEmpty());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !dialogText.isEmpty(); }, 5000));
+  EXPECT_TRUE(dialogText.contains(QStringLiteral("cut.pcd"))) << dialogText.toStdString();
+  EXPECT_TRUE(dialogText.contains(QStringLiteral("truncated"))) << dialogText.toStdString();
+  EXPECT_EQ(window.view()->shownPoints(), shown);
+  EXPECT_TRUE(window.currentFile().endsWith(QStringLiteral("apple.pcd")));
+}
+
+TEST_F(MainWindowTest, BatchModeReportsErrorsWithoutADialog) {
+  MainWindow window;
+  window.setBatchMode(true);
+  QSignalSpy failed(&window, &MainWindow::loadFailed);
+  window.openFile(QStringLiteral("/nonexistent/x.pcd"));
+  ASSERT_TRUE(failed.wait(10000) || !failed.isEmpty());
+  EXPECT_EQ(QApplication::activeModalWidget(), nullptr);
+  EXPECT_TRUE(failed.at(0).at(1).toString().contains(QStringLiteral("no such file")));
+}
+
+TEST_F(MainWindowTest, ColourShortcutsAndPointSizeActions) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString(testData("uw-apple/apple.pcd").string())));
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  window.view()->setFocus();
+  QTest::keyClick(window.view(), Qt::Key_2);
+  EXPECT_EQ(window.view()->colorMode(), ColorMode::Height);
+  QTest::keyClick(window.view(), Qt::Key_3);
+  EXPECT_EQ(window.view()->colorMode(), ColorMode::Uniform);
+  QTest::keyClick(window.view(), Qt::Key_1);
+  EXPECT_EQ(window.view()->colorMode(), ColorMode::Rgb);
+  const double size = window.view()->pointSize();
+  QTest::keyClick(window.view(), Qt::Key_Plus);
+  EXPECT_DOUBLE_EQ(window.view()->pointSize(), size + 1.0);
+}
+
+TEST_F(MainWindowTest, SettingsSurviveARestart) {
+  {
+    MainWindow window;
+    window.show();
+    window.setColorMode(ColorMode::Uniform);
+    window.setPointSize(5.0);
+    window.resize(900, 650);
+    window.close();  // closing saves
+  }
+  MainWindow again;
+  EXPECT_EQ(again.view()->colorMode(), ColorMode::Uniform);
+  EXPECT_DOUBLE_EQ(again.view()->pointSize(), 5.0);
+  EXPECT_EQ(again.size(), QSize(900, 650));
+}
+
+TEST_F(MainWindowTest, HasTheCloudAndLogDocksAndTheMenus) {
+  MainWindow window;
+  EXPECT_NE(window.findChild<QDockWidget*>(QStringLiteral("CloudDock")), nullptr);
+  EXPECT_NE(window.findChild<QDockWidget*>(QStringLiteral("LogDock")), nullptr);
+  QStringList menus;
+  for (QAction* a : window.menuBar()->actions()) {
+    menus << a->text().remove(QLatin1Char('&'));
+  }
+  EXPECT_EQ(menus, (QStringList{QStringLiteral("File"), QStringLiteral("Edit"), QStringLiteral("View"), QStringLiteral("Label"),
+                                 QStringLiteral("Help")}));
+}
+
+TEST_F(MainWindowTest, SavesScreenshots) {
+  MainWindow window;
+  window.view()->setFixedSize(320, 240);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString(testData("uw-apple/apple.pcd").string())));
+  TempDir dir;
+  const QString out = QString::fromStdString((dir / "shot.png").string());
+  EXPECT_TRUE(window.saveScreenshot(out).isEmpty());
+  const QImage image(out);
+  ASSERT_FALSE(image.isNull());
+  EXPECT_EQ(image.size(), window.view()->renderPixelSize());
+  const QString error = window.saveScreenshot(QStringLiteral("/nonexistent/dir/shot.png"));
+  EXPECT_TRUE(error.contains(QStringLiteral("cannot write screenshot"))) << error.toStdString();
+}
+
+}  // namespace
+}  // namespace pomeseg::test

@@ -1,0 +1,227 @@
+// AnnotationSupervisor: suggestions (the segmentation's point estimate), the review walk from
+// the highest association entropy down, accepting suggested objects and parts.
+#include "widgets/annotation/annotation_supervisor.h"
+
+#include "widgets/view/point_cloud_view.h"
+
+#include "engine/io/label_files.h"
+
+#include <QComboBox>
+#include <QLabel>
+#include <QPushButton>
+
+#include <algorithm>
+
+namespace pomeseg::widgets {
+namespace {
+
+constexpr core::Rgb8 kHighlight{255, 235, 0};
+/// Parts below this entropy (bits) are certain enough to skip in the parts review.
+constexpr double kMinPartEntropy = 0.01;
+
+}  // namespace
+
+QString AnnotationSupervisor::setSuggestions(core::PointLabels suggestions, std::vector<std::int32_t> pointPart,
+                                             const QString& origin) {
+  if (suggestions.size() == 0) {
+    suggestions_.reset();
+    suggestionParts_.clear();
+    if (active_) {
+      clearHighlight();
+      rebuildReview();
+    }
+    return {};
+  }
+  const std::size_t expected = active_ ? document_.size() : suggestions.size();
+  if (const auto problem = io::labelProblem(suggestions, expected, table_)) {
+    return QString::fromStdString(*problem);
+  }
+  if (!pointPart.empty() && pointPart.size() != suggestions.size()) {
+    return tr("%1 part ids for %2 points").arg(pointPart.size()).arg(suggestions.size());
+  }
+  suggestions_ = std::move(suggestions);
+  suggestionParts_ = std::move(pointPart);
+  suggestionOrigin_ = origin;
+  if (active_) {
+    clearHighlight();
+    parts_ = suggestionParts_;
+    rebuildReview();
+  }
+  std::size_t objects = 0;
+  {
+    std::vector<char> seen(65536, 0);
+    for (const std::uint16_t i : suggestions_->instances) {
+      objects += i != 0 && seen[i] == 0 ? 1 : 0;
+      seen[i] = 1;
+    }
+  }
+  emit logLine(tr("Suggestions from %1: %n object(s); review them with ] / [ and accept with Y", nullptr,
+                  static_cast<int>(objects))
+                   .arg(origin));
+  updateReviewState();
+  return {};
+}
+
+void AnnotationSupervisor::setReviewKind(ReviewKind kind) { reviewKind_->setCurrentIndex(static_cast<int>(kind)); }
+
+void AnnotationSupervisor::rebuildReview() {
+  clearHighlight();
+  review_.clear();
+  reviewIndex_ = -1;
+  if (active_ && suggestions_ && suggestions_->size() == document_.size()) {
+    if (static_cast<ReviewKind>(reviewKind_->currentIndex()) == ReviewKind::Objects) {
+      review_ = annotation::reviewObjects(*source_, *suggestions_);
+    } else {
+      review_ = annotation::reviewParts(*source_, *suggestions_, parts(), kMinPartEntropy);
+    }
+  }
+  updateReviewState();
+}
+
+bool AnnotationSupervisor::reviewNext() {
+  if (!active_ || reviewIndex_ + 1 >= static_cast<int>(review_.size())) {
+    if (active_ && !review_.empty()) {
+      reviewStatus_->setText(tr("End of the review (%n item(s)).", nullptr, static_cast<int>(review_.size())));
+    }
+    return false;
+  }
+  ++reviewIndex_;
+  showReviewItem();
+  return true;
+}
+
+bool AnnotationSupervisor::reviewPrevious() {
+  if (!active_ || reviewIndex_ <= 0 || review_.empty()) {
+    return false;
+  }
+  --reviewIndex_;
+  showReviewItem();
+  return true;
+}
+
+void AnnotationSupervisor::clearHighlight() {
+  if (highlighted_.empty() || !active_) {
+    highlighted_.clear();
+    return;
+  }
+  const std::vector<std::uint32_t> points = std::move(highlighted_);
+  highlighted_.clear();
+  recolor(points);
+}
+
+void AnnotationSupervisor::showReviewItem() {
+  clearHighlight();
+  const annotation::ReviewItem& item = review_[static_cast<std::size_t>(reviewIndex_)];
+  highlighted_ = item.points;
+  float extent = 0.0F;
+  for (const std::uint32_t p : highlighted_) {
+    shown_->colors[p] = kHighlight;
+    if (source_->points[p].allFinite()) {
+      extent = std::max(extent, (source_->points[p] - item.centroid).norm());
+    }
+  }
+  view_->refreshColors(highlighted_);
+  // Frame the item from the current viewing direction.
+  CameraPose pose = view_->cameraPose();
+  Eigen::Vector3d direction = pose.position - pose.focalPoint;
+  direction = direction.norm() > 1e-9 ? direction.normalized() : Eigen::Vector3d(-1.0, 0.0, 0.3).normalized();
+  pose.focalPoint = item.centroid.cast<double>();
+  pose.position = pose.focalPoint + direction * std::max(0.3, 10.0 * static_cast<double>(extent));  // about a third of the view
+  view_->setCameraPose(pose);
+  updateReviewState();
+}
+
+std::size_t AnnotationSupervisor::acceptReviewItem() {
+  if (!active_ || reviewIndex_ < 0 || reviewIndex_ >= static_cast<int>(review_.size())) {
+    return 0;
+  }
+  const annotation::ReviewItem item = review_[static_cast<std::size_t>(reviewIndex_)];
+  std::size_t changed = 0;
+  if (item.kind == annotation::ReviewItem::Kind::Object) {
+    const core::ClassTable::Entry* e = table_.find(item.classId);
+    const std::uint16_t id = e != nullptr && e->things ? document_.newInstanceId() : std::uint16_t{0};
+    annotation::LabelChange change{item.classId, id};
+    changed = edit(item.points, change,
+                   tr("accept object %1 (%2 bits) as %3 %4")
+                       .arg(item.id)
+                       .arg(item.entropy, 0, 'f', 2)
+                       .arg(e != nullptr ? QString::fromStdString(e->name) : QString::number(item.classId))
+                       .arg(id));
+    if (id != 0) {
+      setCurrentInstance(id);
+    }
+  } else {
+    const annotation::LabelChange change = currentChange(false);
+    changed = edit(item.points, change, changeDescription(change, tr("accept part %1").arg(item.id)));
+  }
+  if (!reviewNext()) {
+    clearHighlight();
+    updateReviewState();
+  }
+  return changed;
+}
+
+std::size_t AnnotationSupervisor::acceptAllObjects() {
+  if (!active_ || !suggestions_) {
+    return 0;
+  }
+  const std::vector<annotation::ReviewItem> objects = annotation::reviewObjects(*source_, *suggestions_);
+  const auto& labels = document_.labels();
+  std::vector<const annotation::ReviewItem*> accepted;
+  std::size_t things = 0;
+  for (const auto& object : objects) {
+    // Objects already labelled (most of their points) are left as they are.
+    const auto labelled = std::count_if(object.points.begin(), object.points.end(),
+                                        [&](std::uint32_t p) { return labels.classes[p] != 0; });
+    if (2 * static_cast<std::size_t>(labelled) <= object.points.size()) {
+      accepted.push_back(&object);
+      const core::ClassTable::Entry* e = table_.find(object.classId);
+      things += e != nullptr && e->things ? 1 : 0;
+    }
+  }
+  const std::vector<std::uint16_t> ids = document_.newInstanceIds(things);
+  std::vector<std::pair<std::vector<std::uint32_t>, annotation::LabelChange>> changes;
+  std::vector<std::uint32_t> touched;
+  std::size_t nextId = 0;
+  for (const annotation::ReviewItem* object : accepted) {
+    const core::ClassTable::Entry* e = table_.find(object->classId);
+    const std::uint16_t id = e != nullptr && e->things && nextId < ids.size() ? ids[nextId++] : std::uint16_t{0};
+    changes.push_back({object->points, {object->classId, id}});
+    touched.insert(touched.end(), object->points.begin(), object->points.end());
+  }
+  clearHighlight();
+  const QString description = tr("accept %n suggested object(s)", nullptr, static_cast<int>(changes.size()));
+  const std::size_t changed = document_.applyEach(changes, description.toStdString());
+  labelsEdited(touched, changed, description);
+  updateReviewState();
+  return changed;
+}
+
+void AnnotationSupervisor::updateReviewState() {
+  const bool any = active_ && !review_.empty();
+  reviewNext_->setEnabled(any && reviewIndex_ + 1 < static_cast<int>(review_.size()));
+  reviewPrev_->setEnabled(any && reviewIndex_ > 0);
+  accept_->setEnabled(any && reviewIndex_ >= 0);
+  acceptAll_->setEnabled(active_ && suggestions_.has_value());
+  if (!suggestions_) {
+    reviewStatus_->setText(tr("No suggestions: finish a scan, or import a run folder's segmentation."));
+  } else if (!active_) {
+    reviewStatus_->setText(tr("Suggestions from %1; tick Annotate to review them.").arg(suggestionOrigin_));
+  } else if (review_.empty()) {
+    reviewStatus_->setText(tr("Nothing to review."));
+  } else if (reviewIndex_ < 0) {
+    reviewStatus_->setText(tr("%n item(s) to review, the most uncertain first: press ] to start.", nullptr,
+                              static_cast<int>(review_.size())));
+  } else {
+    const auto& item = review_[static_cast<std::size_t>(reviewIndex_)];
+    reviewStatus_->setText(tr("%1 of %2: %3 %4, %5 bits, %6 points")
+                               .arg(reviewIndex_ + 1)
+                               .arg(review_.size())
+                               .arg(item.kind == annotation::ReviewItem::Kind::Object ? tr("object") : tr("part"))
+                               .arg(item.id)
+                               .arg(item.entropy, 0, 'f', 2)
+                               .arg(item.points.size()));
+  }
+}
+
+}  // namespace pomeseg::widgets

@@ -1,0 +1,537 @@
+#include "widgets/scan/scan_panels.h"
+
+#include "engine/core/color_map.h"
+#include "engine/planning/planner.h"
+#include "engine/sim/scene_spec.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QStandardItemModel>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPainter>
+#include <QPainterPath>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pomeseg::widgets {
+namespace {
+
+QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
+  auto* table = new QTableWidget(0, static_cast<int>(headers.size()), parent);
+  table->setHorizontalHeaderLabels(headers);
+  table->verticalHeader()->setVisible(false);
+  table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table->setSelectionMode(QAbstractItemView::SingleSelection);
+  table->horizontalHeader()->setStretchLastSection(true);
+  return table;
+}
+
+void setRow(QTableWidget* table, int row, const QStringList& values) {
+  for (int c = 0; c < values.size(); ++c) {
+    table->setItem(row, c, new QTableWidgetItem(values[c]));
+  }
+}
+
+}  // namespace
+
+ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  source_ = new QComboBox(this);
+  source_->addItems({tr("Simulator (in process)"), tr("pomeseg-armd")});
+  address_ = new QLineEdit(QStringLiteral("127.0.0.1:47800"), this);
+  address_->setEnabled(false);
+  connect(source_, &QComboBox::currentIndexChanged, this, [this](int i) { address_->setEnabled(i == 1); });
+  camera_ = new QComboBox(this);
+  camera_->setObjectName(QStringLiteral("CameraSource"));
+  camera_->addItems({tr("Simulated SR300"), tr("ROS topics (realsense2_camera)")});
+  camera_->setToolTip(tr("ROS: colour, depth aligned to colour and CameraInfo (ROS_MASTER_URI); poses from the "
+                         "arm's /robot/joint_states — use with pomeseg-armd --backend ros"));
+#if !defined(POMESEG_HAVE_ROS)
+  if (auto* model = qobject_cast<QStandardItemModel*>(camera_->model()); model != nullptr) {
+    model->item(1)->setEnabled(false);  // this build has no ROS
+    model->item(1)->setToolTip(tr("This pomeseg was built without ROS"));
+  }
+#endif
+  const ScanSettings defaults;
+  rosColor_ = new QLineEdit(defaults.rosColor, this);
+  rosDepth_ = new QLineEdit(defaults.rosDepth, this);
+  rosInfo_ = new QLineEdit(defaults.rosInfo, this);
+  rosDepthUnits_ = new QDoubleSpinBox(this);
+  rosDepthUnits_->setDecimals(12);  // the SR300 unit 0.000124986647 exactly
+  rosDepthUnits_->setRange(1e-7, 1.0);
+  rosDepthUnits_->setSingleStep(0.0001);
+  rosDepthUnits_->setValue(defaults.rosDepthUnits);
+  rosDepthUnits_->setToolTip(tr("Metres per 16UC1 depth unit: 0.001 (mm) for realsense2_camera; the SR300's raw unit is 0.000124986647"));
+
+  preset_ = new QComboBox(this);
+  for (const std::string& name : sim::presetNames()) {
+    preset_->addItem(QString::fromStdString(name));
+  }
+  seed_ = new QSpinBox(this);
+  seed_->setRange(1, 1000000);
+  views_ = new QSpinBox(this);
+  views_->setRange(1, 50);
+  views_->setValue(defaults.views);
+  selection_ = new QComboBox(this);
+  for (const planning::ViewSelection rule : planning::viewSelections()) {
+    selection_->addItem(QString::fromLatin1(planning::viewSelectionName(rule)), static_cast<int>(rule));
+  }
+  planner_ = new QComboBox(this);
+  for (const std::string& name : planning::plannerNames()) {
+    planner_->addItem(QString::fromStdString(name));
+  }
+  planner_->setCurrentText(defaults.planner);
+  sweeps_ = new QSpinBox(this);
+  sweeps_->setRange(10, 100000);
+  sweeps_->setValue(defaults.sweeps);
+  chains_ = new QSpinBox(this);
+  chains_->setRange(1, 16);
+  chains_->setValue(defaults.chains);
+  alpha_ = new QDoubleSpinBox(this);
+  alpha_->setRange(0.01, 100.0);
+  alpha_->setDecimals(2);
+  alpha_->setValue(defaults.alpha);
+  minParts_ = new QSpinBox(this);
+  minParts_->setRange(1, 100);
+  minParts_->setValue(defaults.minPartsPerObject);
+  display_ = new QComboBox(this);
+  display_->addItems(
+      {tr("Map (RGB)"), tr("Current sample"), tr("Objects (point estimate)"), tr("Association entropy")});
+  connect(display_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { emit displayChanged(static_cast<ScanDisplay>(i)); });
+  form->addRow(tr("Arm"), source_);
+  form->addRow(tr("armd address"), address_);
+  form->addRow(tr("Camera"), camera_);
+  form->addRow(tr("Colour topic"), rosColor_);
+  form->addRow(tr("Depth topic"), rosDepth_);
+  form->addRow(tr("CameraInfo topic"), rosInfo_);
+  form->addRow(tr("Depth units (m)"), rosDepthUnits_);
+  // The topics only show with the ROS camera: the simulator's dock stays compact.
+  const auto showRos = [this, form](int i) {
+    for (QWidget* w : std::initializer_list<QWidget*>{rosColor_, rosDepth_, rosInfo_, rosDepthUnits_}) {
+      form->setRowVisible(w, i == 1);
+    }
+  };
+  connect(camera_, &QComboBox::currentIndexChanged, this, showRos);
+  showRos(0);
+  form->addRow(tr("Scene"), preset_);
+  form->addRow(tr("Seed"), seed_);
+  form->addRow(tr("Views"), views_);
+  form->addRow(tr("Next view"), selection_);
+  form->addRow(tr("Planner"), planner_);
+  form->addRow(tr("Sweeps"), sweeps_);
+  form->addRow(tr("Chains"), chains_);
+  form->addRow(tr("α (new fruit)"), alpha_);
+  form->addRow(tr("Min parts / apple"), minParts_);
+  form->addRow(tr("Show"), display_);
+  layout->addLayout(form);
+  previewMoves_ = new QCheckBox(tr("Preview moves"), this);
+  previewMoves_->setToolTip(tr("Shows each planned move (a ghost arm along the path) before the arm follows it"));
+  previewMoves_->setChecked(true);
+  confirmMoves_ = new QCheckBox(tr("Confirm each move"), this);
+  confirmMoves_->setToolTip(tr("Waits for Execute or Skip after the preview instead of moving at its end"));
+  realTimeArm_ = new QCheckBox(tr("Real-time arm"), this);
+  realTimeArm_->setToolTip(tr("The simulated arm moves at its real speed (off: as fast as the computer can)"));
+  realTimeArm_->setChecked(true);
+  connect(previewMoves_, &QCheckBox::toggled, confirmMoves_, &QWidget::setEnabled);
+  layout->addWidget(previewMoves_);
+  layout->addWidget(confirmMoves_);
+  layout->addWidget(realTimeArm_);
+  auto* buttons = new QHBoxLayout;
+  start_ = new QPushButton(tr("Start scan"), this);
+  pause_ = new QPushButton(tr("Pause"), this);
+  pause_->setCheckable(true);
+  stop_ = new QPushButton(tr("Stop"), this);
+  stop_->setToolTip(tr("Stops the scan and the arm (Esc)"));
+  next_ = new QPushButton(tr("Next view"), this);
+  next_->setToolTip(tr("Captures one more view, then pauses (starts a scan when none runs) — Ctrl+N"));
+  next_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_N));
+  buttons->addWidget(start_);
+  buttons->addWidget(next_);
+  buttons->addWidget(pause_);
+  buttons->addWidget(stop_);
+  layout->addLayout(buttons);
+  preview_ = new QLabel(this);
+  preview_->setWordWrap(true);
+  preview_->hide();
+  auto* previewButtons = new QHBoxLayout;
+  execute_ = new QPushButton(tr("Execute move"), this);
+  execute_->setToolTip(tr("Moves the arm along the previewed path — Ctrl+Return"));
+  execute_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Return));
+  skip_ = new QPushButton(tr("Skip"), this);
+  skip_->setToolTip(tr("Rejects this move; the next best viewpoint is planned — Ctrl+K"));
+  skip_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
+  previewButtons->addWidget(execute_);
+  previewButtons->addWidget(skip_);
+  layout->addWidget(preview_);
+  layout->addLayout(previewButtons);
+  connect(execute_, &QPushButton::clicked, this, [this] { emit previewDecided(true); });
+  connect(skip_, &QPushButton::clicked, this, [this] { emit previewDecided(false); });
+  connect(next_, &QPushButton::clicked, this, [this] { emit nextViewRequested(settings()); });
+  pipeline_ = new QPushButton(tr("Pipeline settings…"), this);
+  pipeline_->setToolTip(tr("Every perception and segmentation parameter"));
+  connect(pipeline_, &QPushButton::clicked, this, &ScanPanel::pipelineSettingsRequested);
+  layout->addWidget(pipeline_);
+  stage_ = new QLabel(tr("Ready to scan"), this);
+  stage_->setWordWrap(true);
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1000);
+  elapsed_ = new QLabel(this);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(stage_);
+  layout->addWidget(progress_);
+  layout->addWidget(elapsed_);
+  layout->addWidget(status_);
+  layout->addStretch(1);
+  clock_ = new QTimer(this);
+  clock_->setInterval(200);
+  connect(clock_, &QTimer::timeout, this,
+          [this] { elapsed_->setText(tr("Elapsed %1 s").arg(timer_.elapsed() / 1000.0, 0, 'f', 1)); });
+  connect(start_, &QPushButton::clicked, this, [this] { emit startRequested(settings()); });
+  connect(pause_, &QPushButton::toggled, this, [this](bool on) {
+    pause_->setText(on ? tr("Resume") : tr("Pause"));
+    if (!syncingPause_) {
+      emit pauseToggled(on);
+    }
+  });
+  connect(stop_, &QPushButton::clicked, this, &ScanPanel::stopRequested);
+  setRunning(false);
+}
+
+ScanSettings ScanPanel::settings() const {
+  ScanSettings s;
+  s.preset = preset_->currentText();
+  s.seed = static_cast<std::uint64_t>(seed_->value());
+  s.views = views_->value();
+  s.selection = static_cast<planning::ViewSelection>(selection_->currentData().toInt());
+  s.planner = planner_->currentText();
+  s.armd = source_->currentIndex() == 1 ? address_->text().trimmed() : QString();
+  s.sweeps = sweeps_->value();
+  s.chains = chains_->value();
+  s.alpha = alpha_->value();
+  s.minPartsPerObject = minParts_->value();
+  s.pipelineJson = pipelineJson_;
+  s.previewMoves = previewMoves_->isChecked();
+  s.confirmMoves = confirmMoves_->isChecked();
+  s.realTimeArm = realTimeArm_->isChecked();
+  s.camera = camera_->currentIndex() == 1 ? CameraChoice::Ros : CameraChoice::Simulated;
+  s.rosColor = rosColor_->text().trimmed();
+  s.rosDepth = rosDepth_->text().trimmed();
+  s.rosInfo = rosInfo_->text().trimmed();
+  s.rosDepthUnits = rosDepthUnits_->value();
+  return s;
+}
+
+void ScanPanel::setPaused(bool paused) {
+  syncingPause_ = true;
+  pause_->setChecked(paused);
+  syncingPause_ = false;
+}
+
+void ScanPanel::setPreview(const QString& text, bool waitingForOperator) {
+  preview_->setText(text);
+  preview_->setVisible(!text.isEmpty());
+  execute_->setEnabled(!text.isEmpty());
+  skip_->setEnabled(!text.isEmpty());
+  execute_->setDefault(waitingForOperator);
+}
+
+void ScanPanel::setSettings(const ScanSettings& s) {
+  preset_->setCurrentText(s.preset);
+  seed_->setValue(static_cast<int>(s.seed));
+  views_->setValue(s.views);
+  selection_->setCurrentIndex(std::max(0, selection_->findData(static_cast<int>(s.selection))));
+  planner_->setCurrentText(s.planner);
+  source_->setCurrentIndex(s.armd.isEmpty() ? 0 : 1);
+  camera_->setCurrentIndex(s.camera == CameraChoice::Ros ? 1 : 0);
+  rosColor_->setText(s.rosColor);
+  rosDepth_->setText(s.rosDepth);
+  rosInfo_->setText(s.rosInfo);
+  rosDepthUnits_->setValue(s.rosDepthUnits);
+  if (!s.armd.isEmpty()) {
+    address_->setText(s.armd);
+  }
+  sweeps_->setValue(s.sweeps);
+  chains_->setValue(s.chains);
+  alpha_->setValue(s.alpha);
+  minParts_->setValue(s.minPartsPerObject);
+  pipelineJson_ = s.pipelineJson;
+  previewMoves_->setChecked(s.previewMoves);
+  confirmMoves_->setChecked(s.confirmMoves);
+  confirmMoves_->setEnabled(s.previewMoves);
+  realTimeArm_->setChecked(s.realTimeArm);
+}
+
+void ScanPanel::setRunning(bool running) {
+  start_->setEnabled(!running);
+  pause_->setEnabled(running);
+  stop_->setEnabled(running);
+  if (!running) {
+    setPaused(false);
+    setPreview({});
+    clock_->stop();
+  } else {
+    timer_.start();
+    clock_->start();
+    progress_->setValue(0);
+    setStatus({});
+  }
+  for (QWidget* w : std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_, sweeps_,
+                                                    chains_, alpha_, minParts_, previewMoves_, realTimeArm_}) {
+    w->setEnabled(!running);
+  }
+  address_->setEnabled(!running && source_->currentIndex() == 1);
+}
+
+void ScanPanel::setStage(const QString& stage, double fraction, const QString& message) {
+  stage_->setText(message.isEmpty() ? stage : stage + QStringLiteral(": ") + message);
+  if (fraction >= 0.0) {
+    progress_->setValue(static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * 1000)));
+  }
+}
+
+void ScanPanel::setStatus(const QString& status, bool error) {
+  status_->setText(status);
+  status_->setStyleSheet(error ? QStringLiteral("color: #c0392b; font-weight: bold;") : QString());
+}
+
+QString ScanPanel::statusText() const {
+  return status_->text();
+}
+
+QString ScanPanel::previewText() const {
+  return preview_->isVisible() || !preview_->text().isEmpty() ? preview_->text() : QString();
+}
+
+ScanDisplay ScanPanel::display() const {
+  return static_cast<ScanDisplay>(display_->currentIndex());
+}
+
+PlannerTable::PlannerTable(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  table_ = makeTable({tr("View"), tr("Planner"), tr("State"), tr("Time (s)"), tr("Reason")}, this);
+  layout->addWidget(table_);
+}
+
+void PlannerTable::clear() {
+  table_->setRowCount(0);
+}
+
+void PlannerTable::addMove(const ViewUpdate& view) {
+  if (view.move.stage.empty()) {
+    return;
+  }
+  const QString index = view.index >= 0 ? QString::number(view.index + 1) : tr("start");
+  for (const auto& a : view.move.attempts) {
+    const bool won = view.move.success && a.success && a.planner == view.move.planner;
+    const QString state = won           ? tr("won")
+                          : a.cancelled ? tr("cancelled")
+                          : a.success   ? tr("valid (late)")
+                                        : tr("failed");
+    const int row = table_->rowCount();
+    table_->insertRow(row);
+    setRow(table_, row,
+           {index, QString::fromStdString(a.planner), state, QString::number(a.seconds, 'f', 3),
+            QString::fromStdString(a.reason)});
+    if (!a.success && !a.cancelled) {
+      table_->item(row, 2)->setForeground(QColor(192, 57, 43));
+    }
+  }
+  const int row = table_->rowCount();
+  table_->insertRow(row);
+  setRow(table_, row,
+         {index, QString::fromStdString(view.move.planner), view.move.success ? tr("moved") : tr("move failed"),
+          QString::number(view.move.planMs / 1000.0, 'f', 3),
+          view.move.success ? tr("%1 s of motion, %2 of %3 candidates reachable")
+                                  .arg(view.move.trajectoryDuration, 0, 'f', 2)
+                                  .arg(view.reachable)
+                                  .arg(view.candidates)
+                            : QString::fromStdString(view.move.stage + ": " + view.move.reason)});
+  table_->scrollToBottom();
+}
+
+ApplesTable::ApplesTable(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  table_ = makeTable({tr("Apple"), tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("Radius (mm)"), tr("90 % interval"),
+                      tr("P"), tr("Parts")},
+                     this);
+  layout->addWidget(table_);
+  connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) {
+    if (row >= 0 && static_cast<std::size_t>(row) < apples_.size()) {
+      emit appleSelected(apples_[static_cast<std::size_t>(row)].centre, apples_[static_cast<std::size_t>(row)].radius);
+    }
+  });
+}
+
+void ApplesTable::setApples(const std::vector<segmentation::AppleEstimate>& apples) {
+  apples_ = apples;
+  table_->setRowCount(0);
+  for (const auto& a : apples) {
+    const int row = table_->rowCount();
+    table_->insertRow(row);
+    setRow(table_, row,
+           {QString::number(a.id), QString::number(a.centre.x(), 'f', 3), QString::number(a.centre.y(), 'f', 3),
+            QString::number(a.centre.z(), 'f', 3), QString::number(a.radius * 1000, 'f', 1),
+            QStringLiteral("%1–%2").arg(a.radiusLow * 1000, 0, 'f', 1).arg(a.radiusHigh * 1000, 0, 'f', 1),
+            QString::number(a.probability, 'f', 2), QString::number(a.parts)});
+  }
+}
+
+CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(200, 80);
+}
+
+void CameraPanel::setImages(const QImage& color, const QImage& depth) {
+  color_ = color;
+  depth_ = depth;
+  update();
+}
+
+void CameraPanel::paintEvent(QPaintEvent* /*event*/) {
+  QPainter painter(this);
+  painter.fillRect(rect(), palette().window());
+  if (color_.isNull()) {
+    painter.drawText(rect(), Qt::AlignCenter, tr("No frame yet"));
+    return;
+  }
+  const int half = width() / 2;
+  const auto draw = [&](const QImage& image, QRect box, const QString& title) {
+    if (image.isNull()) {
+      return;
+    }
+    const QSize size = image.size().scaled(box.size() - QSize(4, 20), Qt::KeepAspectRatio);
+    const QRect target(box.x() + (box.width() - size.width()) / 2, box.y() + 18, size.width(), size.height());
+    painter.drawImage(target, image);
+    painter.drawText(QRect(box.x(), box.y(), box.width(), 16), Qt::AlignCenter, title);
+  };
+  draw(color_, QRect(0, 0, half, height()), tr("colour"));
+  draw(depth_, QRect(half, 0, width() - half, height()), tr("depth (near = yellow)"));
+}
+
+ChainPlot::ChainPlot(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(220, 160);
+}
+
+void ChainPlot::clear() {
+  chains_.clear();
+  update();
+}
+
+void ChainPlot::addSweep(const SweepUpdate& sweep) {
+  chains_[sweep.chain].push_back({sweep.sweep, sweep.logJoint, sweep.components});
+  update();
+}
+
+std::size_t ChainPlot::samples() const {
+  std::size_t n = 0;
+  for (const auto& [chain, points] : chains_) {
+    n += points.size();
+  }
+  return n;
+}
+
+void ChainPlot::paintEvent(QPaintEvent* /*event*/) {
+  QPainter painter(this);
+  painter.setRenderHint(QPainter::Antialiasing);
+  painter.fillRect(rect(), Qt::white);
+  const QRect top(40, 16, width() - 50, height() / 2 - 30);
+  const QRect bottom(40, height() / 2 + 14, width() - 50, height() / 2 - 30);
+  painter.setPen(Qt::black);
+  painter.drawText(QRect(0, 0, width(), 14), Qt::AlignCenter, tr("log joint probability vs sweep"));
+  painter.drawText(QRect(0, height() / 2, width(), 14), Qt::AlignCenter, tr("components vs sweep"));
+  painter.setPen(QColor(200, 200, 200));
+  painter.drawRect(top);
+  painter.drawRect(bottom);
+  if (chains_.empty()) {
+    painter.setPen(Qt::gray);
+    painter.drawText(top, Qt::AlignCenter, tr("waiting for the sampler"));
+    return;
+  }
+  int maxSweep = 1;
+  double lo = 1e300;
+  double hi = -1e300;
+  int maxComponents = 1;
+  for (const auto& [chain, points] : chains_) {
+    for (const auto& p : points) {
+      maxSweep = std::max(maxSweep, p.sweep);
+      lo = std::min(lo, p.logJoint);
+      hi = std::max(hi, p.logJoint);
+      maxComponents = std::max(maxComponents, p.components);
+    }
+  }
+  if (hi - lo < 1e-9) {
+    hi = lo + 1.0;
+  }
+  painter.setPen(Qt::black);
+  painter.drawText(QRect(0, top.top(), 38, 14), Qt::AlignRight, QString::number(hi, 'g', 4));
+  painter.drawText(QRect(0, top.bottom() - 14, 38, 14), Qt::AlignRight, QString::number(lo, 'g', 4));
+  painter.drawText(QRect(0, bottom.top(), 38, 14), Qt::AlignRight, QString::number(maxComponents));
+  painter.drawText(QRect(0, bottom.bottom() - 14, 38, 14), Qt::AlignRight, QStringLiteral("0"));
+  for (const auto& [chain, points] : chains_) {
+    const core::Rgb8 c = core::categoricalColor(chain);
+    painter.setPen(QPen(QColor(c.r, c.g, c.b), 1.5));
+    QPainterPath joint;
+    QPainterPath components;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double x = top.left() + top.width() * static_cast<double>(points[i].sweep) / maxSweep;
+      const double yJ = top.bottom() - top.height() * (points[i].logJoint - lo) / (hi - lo);
+      const double yC = bottom.bottom() - bottom.height() * static_cast<double>(points[i].components) / maxComponents;
+      if (i == 0) {
+        joint.moveTo(x, yJ);
+        components.moveTo(x, yC);
+      } else {
+        joint.lineTo(x, yJ);
+        components.lineTo(x, yC);
+      }
+    }
+    painter.drawPath(joint);
+    painter.drawPath(components);
+  }
+}
+
+ColorBar::ColorBar(QWidget* parent) : QWidget(parent) {
+  setMinimumHeight(34);
+}
+
+void ColorBar::setRange(const QString& title, double low, double high) {
+  title_ = title;
+  low_ = low;
+  high_ = high;
+  update();
+}
+
+void ColorBar::paintEvent(QPaintEvent* /*event*/) {
+  QPainter painter(this);
+  painter.fillRect(rect(), palette().window());
+  const QRect bar(60, 4, std::max(10, width() - 120), 14);
+  for (int x = 0; x < bar.width(); ++x) {
+    const core::Rgb8 c = core::viridis(static_cast<double>(x) / std::max(1, bar.width() - 1));
+    painter.setPen(QColor(c.r, c.g, c.b));
+    painter.drawLine(bar.left() + x, bar.top(), bar.left() + x, bar.bottom());
+  }
+  painter.setPen(palette().windowText().color());
+  painter.drawText(QRect(0, bar.top(), 56, bar.height()), Qt::AlignRight | Qt::AlignVCenter,
+                   QString::number(low_, 'g', 3));
+  painter.drawText(QRect(bar.right() + 4, bar.top(), 56, bar.height()), Qt::AlignLeft | Qt::AlignVCenter,
+                   QString::number(high_, 'g', 3));
+  painter.drawText(QRect(0, bar.bottom() + 1, width(), 16), Qt::AlignCenter, title_);
+}
+
+}  // namespace pomeseg::widgets

@@ -1,0 +1,278 @@
+#include "widgets/view/point_cloud_layer.h"
+
+#include "engine/core/color_map.h"
+
+#include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkLookupTable.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkStaticPointLocator.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <array>
+#include <numeric>
+#include <random>
+#include <tuple>
+
+namespace pomeseg::widgets {
+namespace {
+
+constexpr const char* kRgbArray = "rgb";
+constexpr const char* kHeightArray = "height";
+
+/// The height lookup table: core::viridis sampled at 256 entries (the same map as every other scalar colouring).
+void fillViridis(vtkLookupTable* lut) {
+  constexpr int entries = 256;
+  lut->SetNumberOfTableValues(entries);
+  for (int i = 0; i < entries; ++i) {
+    const core::Rgb8 c = core::viridis(static_cast<double>(i) / (entries - 1));
+    lut->SetTableValue(i, c.r / 255.0, c.g / 255.0, c.b / 255.0, 1.0);
+  }
+  lut->Build();
+}
+
+/// Fills `poly` with the points `indices` of `cloud` as vertices, with rgb and height arrays.
+void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>& indices, UpAxis up, vtkPolyData* poly) {
+  const auto n = static_cast<vtkIdType>(indices.size());
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(n);
+  auto* xyz = static_cast<float*>(points->GetVoidPointer(0));
+  vtkNew<vtkFloatArray> height;
+  height->SetName(kHeightArray);
+  height->SetNumberOfValues(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    const auto& p = cloud.points[indices[static_cast<std::size_t>(i)]];
+    std::copy(p.data(), p.data() + 3, xyz + 3 * i);
+    height->SetValue(i, up == UpAxis::PlusZ ? p.z() : -p.y());
+  }
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfValues(n);
+  std::iota(connectivity->GetPointer(0), connectivity->GetPointer(0) + n, vtkIdType{0});
+  vtkNew<vtkCellArray> verts;
+  verts->SetData(1, connectivity);
+
+  poly->Initialize();
+  poly->SetPoints(points);
+  poly->SetVerts(verts);
+  poly->GetPointData()->AddArray(height);
+  if (cloud.hasColors()) {
+    vtkNew<vtkUnsignedCharArray> rgb;
+    rgb->SetName(kRgbArray);
+    rgb->SetNumberOfComponents(3);
+    rgb->SetNumberOfTuples(n);
+    auto* out = rgb->GetPointer(0);
+    for (vtkIdType i = 0; i < n; ++i) {
+      const auto& c = cloud.colors[indices[static_cast<std::size_t>(i)]];
+      out[3 * i] = c.r;
+      out[3 * i + 1] = c.g;
+      out[3 * i + 2] = c.b;
+    }
+    poly->GetPointData()->AddArray(rgb);
+  }
+}
+
+}  // namespace
+
+PointCloudLayer::PointCloudLayer(vtkRenderer* renderer) : renderer_(renderer) {
+  fillViridis(heightColors_);
+  const std::array<std::tuple<vtkPolyData*, vtkPolyDataMapper*, vtkActor*>, 2> parts = {
+      {{full_, fullMapper_, fullActor_}, {lod_, lodMapper_, lodActor_}}};
+  for (const auto& [data, mapper, actor] : parts) {
+    mapper->SetInputData(data);
+    mapper->StaticOn();  // the data only changes through rebuild(), which calls Modified()
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetRepresentationToPoints();
+    actor->GetProperty()->LightingOff();
+    actor->GetProperty()->SetPointSize(2.0);
+    actor->SetVisibility(0);
+    actor->PickableOff();  // picking reads the depth buffer instead (see PointCloudView)
+    renderer_->AddActor(actor);
+  }
+}
+
+PointCloudLayer::~PointCloudLayer() {
+  renderer_->RemoveActor(fullActor_);
+  renderer_->RemoveActor(lodActor_);
+}
+
+void PointCloudLayer::setCloud(std::shared_ptr<const core::PointCloud> cloud) {
+  cloud_ = std::move(cloud);
+  rebuild();
+}
+
+std::size_t PointCloudLayer::shownPoints() const { return shownToCloud_.size(); }
+
+std::size_t PointCloudLayer::lodPoints() const {
+  return static_cast<std::size_t>(lod_->GetNumberOfPoints() > 0 ? lod_->GetNumberOfPoints() : full_->GetNumberOfPoints());
+}
+
+void PointCloudLayer::refreshColors(const std::vector<std::uint32_t>& cloudIndices) {
+  if (!cloud_ || !cloud_->hasColors()) {
+    return;
+  }
+  const auto update = [&](vtkPolyData* poly, const std::vector<std::size_t>& toCloud) {
+    auto* rgb = vtkUnsignedCharArray::SafeDownCast(poly->GetPointData()->GetArray(kRgbArray));
+    if (rgb == nullptr || toCloud.empty()) {
+      return;
+    }
+    unsigned char* out = rgb->GetPointer(0);
+    bool changed = false;
+    for (const std::uint32_t i : cloudIndices) {
+      const auto it = std::lower_bound(toCloud.begin(), toCloud.end(), static_cast<std::size_t>(i));
+      if (it == toCloud.end() || *it != i) {
+        continue;
+      }
+      const auto k = static_cast<std::size_t>(it - toCloud.begin());
+      const core::Rgb8& c = cloud_->colors[i];
+      out[3 * k] = c.r;
+      out[3 * k + 1] = c.g;
+      out[3 * k + 2] = c.b;
+      changed = true;
+    }
+    if (changed) {
+      rgb->Modified();
+      poly->Modified();
+    }
+  };
+  update(full_, shownToCloud_);
+  update(lod_, lodToCloud_);
+}
+
+void PointCloudLayer::rebuild() {
+  shownToCloud_.clear();
+  bounds_ = core::Bounds{};
+  locator_ = nullptr;
+  if (cloud_) {
+    shownToCloud_.reserve(cloud_->size());
+    for (std::size_t i = 0; i < cloud_->size(); ++i) {
+      if (core::isFinitePoint(cloud_->points[i])) {
+        shownToCloud_.push_back(i);
+        bounds_.extend(cloud_->points[i]);
+      }
+    }
+  }
+  if (shownToCloud_.empty()) {
+    full_->Initialize();
+    lod_->Initialize();
+  } else {
+    buildPolyData(*cloud_, shownToCloud_, upAxis_, full_);
+    if (shownToCloud_.size() > lodBudget_) {
+      // A fixed-seed random subset: uniform over the cloud, identical from run to run.
+      std::vector<std::size_t> subset = shownToCloud_;
+      std::mt19937_64 rng(42);
+      for (std::size_t i = 0; i < lodBudget_; ++i) {
+        std::uniform_int_distribution<std::size_t> pick(i, subset.size() - 1);
+        std::swap(subset[i], subset[pick(rng)]);
+      }
+      subset.resize(lodBudget_);
+      std::sort(subset.begin(), subset.end());
+      buildPolyData(*cloud_, subset, upAxis_, lod_);
+      lodToCloud_ = std::move(subset);
+    } else {
+      lod_->Initialize();
+      lodToCloud_.clear();
+    }
+  }
+  full_->Modified();
+  lod_->Modified();
+  applyColoring();
+  setLowDetail(lowDetail_);
+}
+
+ColorMode PointCloudLayer::effectiveColorMode() const {
+  if (mode_ == ColorMode::Rgb && (!cloud_ || !cloud_->hasColors())) {
+    return ColorMode::Height;
+  }
+  return mode_;
+}
+
+void PointCloudLayer::setColorMode(ColorMode mode) {
+  mode_ = mode;
+  applyColoring();
+}
+
+void PointCloudLayer::setUniformColor(const QColor& color) {
+  uniform_ = color;
+  applyColoring();
+}
+
+void PointCloudLayer::setUpAxis(UpAxis axis) {
+  if (axis != upAxis_) {
+    upAxis_ = axis;
+    rebuild();
+  }
+}
+
+void PointCloudLayer::applyColoring() {
+  const ColorMode mode = effectiveColorMode();
+  const double lo = upAxis_ == UpAxis::PlusZ ? bounds_.min.z() : -bounds_.max.y();
+  const double hi = upAxis_ == UpAxis::PlusZ ? bounds_.max.z() : -bounds_.min.y();
+  for (vtkPolyDataMapper* mapper : {fullMapper_.Get(), lodMapper_.Get()}) {
+    if (mode == ColorMode::Uniform) {
+      mapper->ScalarVisibilityOff();
+      continue;
+    }
+    mapper->ScalarVisibilityOn();
+    mapper->SetScalarModeToUsePointFieldData();
+    if (mode == ColorMode::Rgb) {
+      mapper->SelectColorArray(kRgbArray);
+      mapper->SetColorModeToDirectScalars();
+    } else {
+      mapper->SelectColorArray(kHeightArray);
+      mapper->SetColorModeToMapScalars();
+      mapper->SetLookupTable(heightColors_);
+      mapper->UseLookupTableScalarRangeOff();
+      mapper->SetScalarRange(bounds_.empty() ? 0.0 : lo, bounds_.empty() || hi <= lo ? lo + 1.0 : hi);
+    }
+  }
+  for (vtkActor* actor : {fullActor_.Get(), lodActor_.Get()}) {
+    actor->GetProperty()->SetColor(uniform_.redF(), uniform_.greenF(), uniform_.blueF());
+  }
+}
+
+void PointCloudLayer::setPointSize(double pixels) {
+  fullActor_->GetProperty()->SetPointSize(static_cast<float>(pixels));
+  lodActor_->GetProperty()->SetPointSize(static_cast<float>(pixels));
+}
+
+void PointCloudLayer::setLodBudget(std::size_t points) {
+  lodBudget_ = std::max<std::size_t>(points, 1000);
+  rebuild();
+}
+
+void PointCloudLayer::setLowDetail(bool low) {
+  lowDetail_ = low;
+  const bool haveData = !shownToCloud_.empty();
+  const bool useLod = low && lod_->GetNumberOfPoints() > 0;
+  fullActor_->SetVisibility(haveData && !useLod ? 1 : 0);
+  lodActor_->SetVisibility(haveData && useLod ? 1 : 0);
+}
+
+std::optional<std::size_t> PointCloudLayer::nearestPoint(const Eigen::Vector3d& world, double maxDistance) const {
+  if (shownToCloud_.empty()) {
+    return std::nullopt;
+  }
+  if (!locator_) {
+    locator_ = vtkSmartPointer<vtkStaticPointLocator>::New();
+    locator_->SetDataSet(full_);
+    locator_->BuildLocator();
+  }
+  double distance2 = 0.0;
+  const double query[3] = {world.x(), world.y(), world.z()};
+  const vtkIdType id = locator_->FindClosestPointWithinRadius(maxDistance, query, distance2);
+  if (id < 0) {
+    return std::nullopt;
+  }
+  return shownToCloud_[static_cast<std::size_t>(id)];
+}
+
+}  // namespace pomeseg::widgets
