@@ -1,5 +1,7 @@
 #include "widgets/scan/scan_supervisor.h"
 
+#include "widgets/scan/scan_overlays.h"
+
 #include "widgets/scan/pipeline_settings.h"
 #include "widgets/view/point_cloud_view.h"
 

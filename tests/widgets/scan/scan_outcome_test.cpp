@@ -1,0 +1,136 @@
+// The scan side's pure parts, without a window: the run configuration the Scan dock makes (the same rule as
+// pomeseg-cli's overrides) and the outcome a finished scan shows.
+#include "engine/core/color_map.h"
+#include "engine/core/error.h"
+#include "engine/scan/run_config.h"
+#include "widgets/scan/scan_outcome.h"
+#include "widgets/scan/scan_settings.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace pomeseg::widgets {
+namespace {
+
+TEST(RunConfigOf, TheDockOverridesTheDocumentAsTheCommandLineDoes) {
+  ScanSettings settings;
+  settings.sweeps = 30;
+  settings.chains = 3;
+  settings.alpha = 1.25;
+  settings.minPartsPerObject = 4;
+  settings.seed = 9;
+  const scan::RunConfig config = runConfigOf(settings);
+  EXPECT_EQ(config.segmentation.sampler.sweeps, 30);
+  EXPECT_EQ(config.segmentation.sampler.burnIn, 10) << "burn-in: min(the document's 40, sweeps / 3)";
+  EXPECT_EQ(config.segmentation.sampler.chains, 3);
+  EXPECT_DOUBLE_EQ(config.segmentation.sampler.concentration, 1.25);
+  EXPECT_EQ(config.segmentation.minPartsPerObject, 4);
+  EXPECT_EQ(config.segmentation.sampler.seed, 9U);
+
+  // The CLI's path through the same rule gives the same document.
+  scan::RunConfig cli;
+  scan::applyOverrides(cli, {.sweeps = 30, .chains = 3, .concentration = 1.25, .minPartsPerObject = 4, .seed = 9});
+  EXPECT_EQ(scan::runConfigToJson(cli), scan::runConfigToJson(config));
+}
+
+TEST(RunConfigOf, APipelineDocumentIsReadAndItsSamplerStillOverridden) {
+  nlohmann::json document = scan::runConfigToJson();
+  document["segmentation"]["burn_in"] = 5;
+  document["supervoxels"]["seed_resolution"] = 0.03;
+  ScanSettings settings;
+  settings.pipelineJson = QString::fromStdString(document.dump());
+  settings.sweeps = 300;
+  const scan::RunConfig config = runConfigOf(settings);
+  EXPECT_DOUBLE_EQ(config.pipeline.supervoxels.seedResolution, 0.03);
+  EXPECT_EQ(config.segmentation.sampler.burnIn, 5) << "the document's burn-in is below sweeps / 3";
+  EXPECT_EQ(config.segmentation.sampler.sweeps, 300);
+}
+
+TEST(RunConfigOf, BadDocumentsAndValuesNameTheField) {
+  ScanSettings settings;
+  settings.pipelineJson = QStringLiteral("{\"supervoxels\": {\"seed_resolution\": -1}}");
+  try {
+    (void)runConfigOf(settings);
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("seed_resolution"), std::string::npos) << e.what();
+  }
+  settings.pipelineJson = QStringLiteral("{\"supervoxels\": ");
+  EXPECT_THROW((void)runConfigOf(settings), core::InputError);
+  settings.pipelineJson.clear();
+  settings.sweeps = 0;
+  EXPECT_THROW((void)runConfigOf(settings), core::InputError);
+}
+
+/// A map of 8 points in 3 parts (and one point in none): parts 0 and 1 are apple 7, part 2 background.
+struct FakeScan {
+  perception::PipelineResult map;
+  segmentation::SegmentationResult segmentation;
+  FakeScan() {
+    for (int i = 0; i < 8; ++i) {
+      map.map.points.emplace_back(0.01F * i, 0.F, 0.F);
+      map.map.colors.push_back({200, 10, 10});
+    }
+    map.map.width = 8;
+    map.parts.parts.resize(3);
+    map.parts.pointPart = {0, 0, 1, 1, 2, 2, 2, -1};
+    segmentation.posterior.object = {0, 0, -1};
+    segmentation.posterior.entropy = {0.1, 0.437, 0.0};
+    segmentation::AppleEstimate apple;
+    apple.id = 7;
+    apple.partIds = {0, 1};
+    segmentation.apples = {apple};
+    segmentation::SurfaceMesh surface;
+    surface.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    surface.stddev = {0.0F, 0.01F, 0.04F};
+    surface.faces = {{0, 1, 2}};
+    segmentation.surfaces = {surface};
+    segmentation.warnings = {"sampler warning"};
+  }
+};
+
+TEST(MakeScanOutcome, ColoursTheMapByObjectAndEntropyAndLabelsEveryPoint) {
+  const FakeScan scan;
+  const std::vector<core::Pose> cameras(2, core::Pose::Identity());
+  const ScanOutcome outcome = makeScanOutcome(scan.map, scan.segmentation, cameras, {"scan warning"}, 12.5);
+  ASSERT_EQ(outcome.map->size(), 8U);
+  ASSERT_EQ(outcome.objects->size(), 8U);
+  EXPECT_EQ(outcome.objects->colors[0], core::categoricalColor(0));
+  EXPECT_EQ(outcome.objects->colors[4], core::categoricalColor(-1)) << "background part: grey";
+  EXPECT_EQ(outcome.objects->colors[7], (core::Rgb8{70, 70, 70})) << "no part: dark grey";
+
+  EXPECT_DOUBLE_EQ(outcome.entropyMax, 0.44) << "the largest entropy, rounded up to 0.01 bit";
+  EXPECT_EQ(outcome.entropy->colors[2], core::viridis(0.437 / 0.44));
+  EXPECT_EQ(outcome.entropy->colors[4], core::viridis(0.0));
+
+  const core::ClassTable table = core::ClassTable::standard();
+  ASSERT_EQ(outcome.preLabels.size(), 8U);
+  EXPECT_EQ(outcome.preLabels.classes[0], table.find("apple")->id);
+  EXPECT_EQ(outcome.preLabels.instances[2], 8) << "instance = apple id + 1";
+  EXPECT_EQ(outcome.preLabels.classes[5], table.find("background")->id);
+  EXPECT_EQ(outcome.preLabels.classes[7], 0) << "unlabelled";
+  EXPECT_FLOAT_EQ(outcome.preLabels.entropy[3], 0.437F);
+  EXPECT_EQ(outcome.pointPart, scan.map.parts.pointPart);
+
+  ASSERT_EQ(outcome.overlay.meshes.size(), 1U);
+  EXPECT_EQ(outcome.overlay.meshes[0].colors[2], core::viridis(0.04 / outcome.surfaceStdMax));
+  EXPECT_FALSE(outcome.overlay.lines.empty()) << "the two cameras' frustums";
+  ASSERT_EQ(outcome.warnings.size(), 2);
+  EXPECT_EQ(outcome.warnings[0], QStringLiteral("scan warning"));
+  EXPECT_EQ(outcome.warnings[1], QStringLiteral("sampler warning"));
+  EXPECT_DOUBLE_EQ(outcome.seconds, 12.5);
+}
+
+TEST(MakeScanOutcome, AnEmptySegmentationStillGivesAMapAndAScale) {
+  FakeScan scan;
+  scan.segmentation = {};
+  const ScanOutcome outcome = makeScanOutcome(scan.map, scan.segmentation, {}, {}, 0.0);
+  EXPECT_DOUBLE_EQ(outcome.entropyMax, 0.05);
+  EXPECT_TRUE(outcome.apples.empty());
+  EXPECT_EQ(outcome.preLabels.classes[0], core::ClassTable::standard().find("background")->id) << "no apple: background";
+  EXPECT_TRUE(outcome.overlay.meshes.empty());
+}
+
+}  // namespace
+}  // namespace pomeseg::widgets

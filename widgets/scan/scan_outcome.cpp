@@ -1,0 +1,79 @@
+#include "widgets/scan/scan_outcome.h"
+
+#include "engine/annotation/run_labels.h"
+#include "engine/core/color_map.h"
+#include "widgets/scan/scan_overlays.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pomeseg::widgets {
+namespace {
+
+/// Each part's apple id (−1: background) from the apples' part lists.
+std::vector<int> partApples(std::size_t parts, const std::vector<segmentation::AppleEstimate>& apples) {
+  std::vector<int> partApple(parts, -1);
+  for (const auto& apple : apples) {
+    for (const std::uint32_t part : apple.partIds) {
+      if (part < partApple.size()) {
+        partApple[part] = apple.id;
+      }
+    }
+  }
+  return partApple;
+}
+
+}  // namespace
+
+ScanOutcome makeScanOutcome(const perception::PipelineResult& result, const segmentation::SegmentationResult& segmentation,
+                            const std::vector<core::Pose>& cameras, const std::vector<std::string>& warnings,
+                            double seconds) {
+  const core::PointCloud& map = result.map;
+  const std::vector<std::int32_t>& pointPart = result.parts.pointPart;
+  const std::size_t parts = result.parts.parts.size();
+  ScanOutcome outcome;
+  outcome.map = std::make_shared<const core::PointCloud>(map);
+
+  const auto& object = segmentation.posterior.object;
+  std::vector<core::Rgb8> objectColors(parts);
+  for (std::size_t p = 0; p < parts; ++p) {
+    objectColors[p] = core::categoricalColor(p < object.size() ? object[p] : -1);
+  }
+  outcome.objects = colouredByPart(map, pointPart, objectColors);
+
+  const auto& entropy = segmentation.posterior.entropy;
+  const double top = entropy.empty() ? 0.0 : *std::max_element(entropy.begin(), entropy.end());
+  outcome.entropyMax = std::max(0.05, std::ceil(top * 100.0) / 100.0);
+  std::vector<core::Rgb8> entropyColors(parts);
+  for (std::size_t p = 0; p < parts; ++p) {
+    entropyColors[p] = core::viridis(p < entropy.size() ? entropy[p] / outcome.entropyMax : 0.0);
+  }
+  outcome.entropy = colouredByPart(map, pointPart, entropyColors);
+
+  outcome.apples = segmentation.apples;
+  const std::vector<float> partEntropy(entropy.begin(), entropy.end());
+  outcome.preLabels = annotation::labelsFromParts(pointPart, partApples(parts, segmentation.apples), partEntropy,
+                                                  core::ClassTable::standard());
+  outcome.pointPart = pointPart;
+
+  outcome.overlay = viewsOverlay(cameras, {});
+  for (const auto& surface : segmentation.surfaces) {
+    SceneOverlay::Mesh mesh;
+    mesh.vertices = surface.vertices;
+    mesh.faces = surface.faces;
+    for (const float sd : surface.stddev) {
+      mesh.colors.push_back(core::viridis(sd / outcome.surfaceStdMax));
+    }
+    outcome.overlay.meshes.push_back(std::move(mesh));
+  }
+  for (const auto& w : warnings) {
+    outcome.warnings << QString::fromStdString(w);
+  }
+  for (const auto& w : segmentation.warnings) {
+    outcome.warnings << QString::fromStdString(w);
+  }
+  outcome.seconds = seconds;
+  return outcome;
+}
+
+}  // namespace pomeseg::widgets
