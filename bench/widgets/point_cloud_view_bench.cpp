@@ -138,7 +138,7 @@ void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
   state.counters["low_detail"] = view->lastFrameWasLowDetail() ? 1.0 : 0.0;
   QMouseEvent release(QEvent::MouseButtonRelease, start, view->mapToGlobal(start), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
   QApplication::sendEvent(view, &release);
-  state.counters["labelled"] = static_cast<double>(annotation.document().size());
+  state.counters["labelled"] = static_cast<double>(annotation.session()->document().size());
 }
 
 /// The click tools and view filters on 1M points, as the operator sees them (the frame
@@ -162,7 +162,7 @@ void BM_AnnotationTools1M(benchmark::State& state) {
   (void)annotation.begin();
   const int mode = static_cast<int>(state.range(0));
   using Tool = pomeseg::widgets::AnnotationSupervisor::Tool;
-  annotation.setTool(mode == 0 ? Tool::RegionFill : Tool::SupervoxelFill);
+  annotation.session()->setTool(mode == 0 ? Tool::RegionFill : Tool::SupervoxelFill);
   const QPointF centre(400.0 * view->devicePixelRatioF(), 300.0 * view->devicePixelRatioF());
   pomeseg::core::PointLabels suggestions = pomeseg::core::PointLabels::unlabelled(cloud->size());
   suggestions.entropy.assign(cloud->size(), 0.0F);
@@ -174,7 +174,7 @@ void BM_AnnotationTools1M(benchmark::State& state) {
     }
   }
   if (mode == 3) {
-    (void)annotation.setSuggestions(suggestions, parts, QStringLiteral("bench"));
+    (void)annotation.session()->setSuggestions(suggestions, parts, QStringLiteral("bench"));
   } else {
     (void)annotation.fillAt(centre);  // builds the kd-tree / reads the parts once
   }
@@ -184,11 +184,11 @@ void BM_AnnotationTools1M(benchmark::State& state) {
     if (mode <= 1) {
       changed = annotation.fillAt(centre);
     } else if (mode == 2) {
-      annotation.setVisibility(hide ? pomeseg::widgets::AnnotationSupervisor::Visibility::HideLabelled
+      annotation.session()->setVisibility(hide ? pomeseg::widgets::AnnotationSupervisor::Visibility::HideLabelled
                                     : pomeseg::widgets::AnnotationSupervisor::Visibility::All);
       hide = !hide;
-    } else if (!annotation.reviewNext()) {
-      (void)annotation.reviewPrevious();
+    } else if (!annotation.session()->reviewNext()) {
+      (void)annotation.session()->reviewPrevious();
     }
     view->repaint();
   }

@@ -15,3 +15,5 @@ pomeseg_add_test(widgets_window_tests GUI SOURCES window/main_window_test.cpp LI
 # The widget modules' pure parts (no display needed).
 pomeseg_add_test(widgets_scan_logic_tests SOURCES scan/scan_outcome_test.cpp
   LIBS pomeseg::widgets_scan nlohmann_json::nlohmann_json LABELS widgets)
+pomeseg_add_test(widgets_annotation_logic_tests SOURCES annotation/annotation_session_test.cpp
+  LIBS pomeseg::widgets_annotation pomeseg::io LABELS widgets)

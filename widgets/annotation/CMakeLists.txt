@@ -1,6 +1,6 @@
-# The Annotate side: labelling the shown cloud (tools, classes, instances, review, undo), label files and projects.
+# The Annotate side: the session (labels, settings, edits, review, files; no widget), the panel that mirrors it, the
+# supervisor that wires it to the view, menus and recovery, and the class-table editor.
 pomeseg_widget_module(annotation
-  SOURCES annotation_panel.cpp annotation_project.cpp annotation_review.cpp annotation_supervisor.cpp
-          annotation_tools.cpp class_table_dialog.cpp
-  PUBLIC_DEPS pomeseg::widgets_view pomeseg::core pomeseg::annotation Qt6::Widgets
-  PRIVATE_DEPS pomeseg::io)
+  SOURCES annotation_panel.cpp annotation_recovery.cpp annotation_session.cpp annotation_session_files.cpp
+          annotation_session_review.cpp annotation_session_tools.cpp annotation_supervisor.cpp class_table_dialog.cpp
+  PUBLIC_DEPS pomeseg::widgets_view pomeseg::core pomeseg::annotation pomeseg::io Qt6::Widgets)

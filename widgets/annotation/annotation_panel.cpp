@@ -1,8 +1,4 @@
-// The Annotate dock's controls and the Label menu of AnnotationSupervisor (its behaviour is in
-// annotation_supervisor.cpp, annotation_tools.cpp and annotation_review.cpp).
-#include "widgets/annotation/annotation_supervisor.h"
-
-#include "widgets/annotation/class_table_dialog.h"
+#include "widgets/annotation/annotation_panel.h"
 
 #include <QAction>
 #include <QCheckBox>
@@ -11,24 +7,14 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QMainWindow>
-#include <QMenu>
-#include <QMenuBar>
+#include <QPixmap>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
 namespace pomeseg::widgets {
 namespace {
-
-/// A window-wide action (works whichever dock has focus, also when the Annotate tab is hidden).
-QAction* windowAction(QMainWindow* window, QMenu* menu, const QString& text, const QKeySequence& key) {
-  auto* action = new QAction(text, window);
-  action->setShortcut(key);
-  window->addAction(action);
-  menu->addAction(action);
-  return action;
-}
 
 /// A button that triggers `action` (and shows its shortcut in the tooltip).
 QPushButton* buttonFor(QAction* action, QWidget* parent, const QString& text) {
@@ -41,76 +27,58 @@ QPushButton* buttonFor(QAction* action, QWidget* parent, const QString& text) {
 
 }  // namespace
 
-void AnnotationSupervisor::buildPanel(QWidget* panel) {
-  QMenu* menu = new QMenu(tr("&Label"), window_);
-  const QList<QAction*> menus = window_->menuBar()->actions();
-  window_->menuBar()->insertMenu(menus.isEmpty() ? nullptr : menus.back(), menu);  // before Help
-
-  auto* layout = new QVBoxLayout(panel);
-  enabled_ = new QCheckBox(tr("Annotate the shown cloud"), panel);
+AnnotationPanel::AnnotationPanel(AnnotationSession* session, const AnnotationActions& actions, QWidget* parent)
+    : QWidget(parent), session_(session) {
+  setObjectName(QStringLiteral("AnnotationPanel"));
+  using Visibility = AnnotationSession::Visibility;
+  using ReviewKind = AnnotationSession::ReviewKind;
+  auto* layout = new QVBoxLayout(this);
+  enabled_ = new QCheckBox(tr("Annotate the shown cloud"), this);
   enabled_->setToolTip(tr("The left button labels points; middle / right buttons and the wheel move the camera"));
+  connect(enabled_, &QCheckBox::toggled, this, &AnnotationPanel::annotateToggled);
   layout->addWidget(enabled_);
+
   auto* form = new QFormLayout;
-  class_ = new QComboBox(panel);
+  class_ = new QComboBox(this);
   class_->setObjectName(QStringLiteral("AnnotateClass"));
-  auto* editClasses = new QPushButton(tr("Edit…"), panel);
+  connect(class_, &QComboBox::currentIndexChanged, this, [this] {
+    session_->setCurrentClass(static_cast<std::uint16_t>(class_->currentData().toUInt()));
+  });
+  auto* editClasses = new QPushButton(tr("Edit…"), this);
   editClasses->setToolTip(tr("Add, rename, recolour or remove classes; load / save a class table (JSON)"));
-  connect(editClasses, &QPushButton::clicked, this, &AnnotationSupervisor::editClasses);
+  connect(editClasses, &QPushButton::clicked, this, &AnnotationPanel::editClassesRequested);
   auto* classRow = new QHBoxLayout;
   classRow->addWidget(class_, 1);
   classRow->addWidget(editClasses);
-  instance_ = new QSpinBox(panel);
+  instance_ = new QSpinBox(this);
   instance_->setRange(0, 65535);
   instance_->setToolTip(tr("0 = no instance (leaves, branches, …); the Pick tool takes a point's"));
-  QAction* newInstance = windowAction(window_, menu, tr("&New Instance"), QKeySequence(Qt::Key_N));
-  connect(newInstance, &QAction::triggered, this, [this] { instance_->setValue(document_.newInstanceId()); });
-  newInstance_ = buttonFor(newInstance, panel, tr("New instance"));
-  tool_ = new QComboBox(panel);
+  connect(instance_, &QSpinBox::valueChanged, this,
+          [this](int value) { session_->setCurrentInstance(static_cast<std::uint16_t>(value)); });
+  tool_ = new QComboBox(this);
   tool_->setObjectName(QStringLiteral("AnnotateTool"));
-  tool_->addItems({tr("Brush"), tr("Box"), tr("Lasso"), tr("Supervoxel fill"), tr("Region fill"), tr("Pick (eyedropper)")});
-  menu->addSeparator();
-  const std::array<std::pair<Tool, int>, 6> toolKeys{{{Tool::Brush, Qt::Key_B},
-                                                      {Tool::Box, Qt::Key_X},
-                                                      {Tool::Lasso, Qt::Key_L},
-                                                      {Tool::SupervoxelFill, Qt::Key_F},
-                                                      {Tool::RegionFill, Qt::Key_G},
-                                                      {Tool::Pick, Qt::Key_I}}};
-  for (const auto& [tool, key] : toolKeys) {
-    QAction* a = windowAction(window_, menu, tool_->itemText(static_cast<int>(tool)), QKeySequence(key));
-    connect(a, &QAction::triggered, this, [this, tool = tool] { setTool(tool); });
+  for (const AnnotationSession::Tool tool : allTools()) {
+    tool_->addItem(toolName(tool), static_cast<int>(tool));
   }
-  radius_ = new QSpinBox(panel);
+  connect(tool_, &QComboBox::currentIndexChanged, this, [this] {
+    session_->setTool(static_cast<AnnotationSession::Tool>(tool_->currentData().toInt()));
+  });
+  radius_ = new QSpinBox(this);
   radius_->setRange(1, 200);
-  radius_->setValue(20);
   radius_->setSuffix(tr(" px"));
-  visibleOnly_ = new QCheckBox(tr("Only visible points (Shift: through)"), panel);
-  visibleOnly_->setChecked(true);
-  show_ = new QComboBox(panel);
+  connect(radius_, &QSpinBox::valueChanged, this, [this](int value) { session_->setBrushRadius(value); });
+  visibleOnly_ = new QCheckBox(tr("Only visible points (Shift: through)"), this);
+  connect(visibleOnly_, &QCheckBox::toggled, this, [this](bool on) { session_->setVisibleOnly(on); });
+  show_ = new QComboBox(this);
   show_->setObjectName(QStringLiteral("AnnotateShow"));
-  show_->addItems({tr("All points"), tr("Unlabelled only (hide labelled)"), tr("Only the current class")});
-  connect(show_, &QComboBox::currentIndexChanged, this, [this] {
-    if (active_) {
-      applyVisibility();
-      updateState();
-    }
-  });
-  connect(class_, &QComboBox::currentIndexChanged, this, [this] {
-    if (active_ && visibility() == Visibility::OnlyCurrentClass) {
-      applyVisibility();
-    }
-  });
-  menu->addSeparator();
-  QAction* hideLabelled = windowAction(window_, menu, tr("&Hide Labelled Points"), QKeySequence(Qt::Key_H));
-  connect(hideLabelled, &QAction::triggered, this, [this] {
-    setVisibility(visibility() == Visibility::HideLabelled ? Visibility::All : Visibility::HideLabelled);
-  });
-  QAction* onlyClass = windowAction(window_, menu, tr("Show Only the &Current Class"), QKeySequence(Qt::SHIFT | Qt::Key_H));
-  connect(onlyClass, &QAction::triggered, this, [this] {
-    setVisibility(visibility() == Visibility::OnlyCurrentClass ? Visibility::All : Visibility::OnlyCurrentClass);
-  });
+  show_->addItem(tr("All points"), static_cast<int>(Visibility::All));
+  show_->addItem(tr("Unlabelled only (hide labelled)"), static_cast<int>(Visibility::HideLabelled));
+  show_->addItem(tr("Only the current class"), static_cast<int>(Visibility::OnlyCurrentClass));
+  connect(show_, &QComboBox::currentIndexChanged, this,
+          [this] { session_->setVisibility(static_cast<Visibility>(show_->currentData().toInt())); });
   form->addRow(tr("Class"), classRow);
   form->addRow(tr("Instance"), instance_);
-  form->addRow(QString(), newInstance_);
+  form->addRow(QString(), buttonFor(actions.newInstance, this, tr("New instance")));
   form->addRow(tr("Tool"), tool_);
   form->addRow(tr("Brush radius"), radius_);
   form->addRow(tr("Show"), show_);
@@ -118,43 +86,41 @@ void AnnotationSupervisor::buildPanel(QWidget* panel) {
   layout->addWidget(visibleOnly_);
 
   // Instances: merge another into the current one, split the current one in two.
-  auto* instances = new QGroupBox(tr("Instances"), panel);
+  auto* instances = new QGroupBox(tr("Instances"), this);
   auto* instanceRow = new QHBoxLayout(instances);
   mergeFrom_ = new QSpinBox(instances);
   mergeFrom_->setRange(1, 65535);
   mergeFrom_->setToolTip(tr("The instance to merge into the current one"));
   auto* merge = new QPushButton(tr("Merge into current"), instances);
   connect(merge, &QPushButton::clicked, this, [this] {
-    (void)mergeInstance(static_cast<std::uint16_t>(mergeFrom_->value()), currentInstance());
+    (void)session_->mergeInstance(static_cast<std::uint16_t>(mergeFrom_->value()), session_->currentInstance());
   });
   auto* split = new QPushButton(tr("Split current"), instances);
   split->setToolTip(tr("Divide the current instance in two (two touching apples labelled as one)"));
-  connect(split, &QPushButton::clicked, this, [this] { (void)splitInstance(currentInstance()); });
+  connect(split, &QPushButton::clicked, this, [this] {
+    const std::uint16_t id = session_->document().newInstanceId();
+    if (session_->splitInstance(session_->currentInstance()) > 0) {
+      mergeFrom_->setValue(id);  // one click merges them back
+    }
+  });
   instanceRow->addWidget(mergeFrom_);
   instanceRow->addWidget(merge);
   instanceRow->addWidget(split);
   layout->addWidget(instances);
 
   // Review: suggested objects or parts, highest association entropy first.
-  auto* review = new QGroupBox(tr("Review (highest entropy first)"), panel);
+  auto* review = new QGroupBox(tr("Review (highest entropy first)"), this);
   auto* reviewLayout = new QVBoxLayout(review);
   reviewKind_ = new QComboBox(review);
   reviewKind_->setObjectName(QStringLiteral("ReviewKind"));
-  reviewKind_->addItems({tr("Suggested objects"), tr("Parts (supervoxels)")});
-  connect(reviewKind_, &QComboBox::currentIndexChanged, this, [this] { rebuildReview(); });
-  menu->addSeparator();
-  QAction* next = windowAction(window_, menu, tr("Review &Next"), QKeySequence(Qt::Key_BracketRight));
-  QAction* previous = windowAction(window_, menu, tr("Review &Previous"), QKeySequence(Qt::Key_BracketLeft));
-  QAction* accept = windowAction(window_, menu, tr("&Accept Item"), QKeySequence(Qt::Key_Y));
-  QAction* acceptAll = windowAction(window_, menu, tr("Accept All &Objects"), QKeySequence(Qt::SHIFT | Qt::Key_Y));
-  connect(next, &QAction::triggered, this, [this] { (void)reviewNext(); });
-  connect(previous, &QAction::triggered, this, [this] { (void)reviewPrevious(); });
-  connect(accept, &QAction::triggered, this, [this] { (void)acceptReviewItem(); });
-  connect(acceptAll, &QAction::triggered, this, [this] { (void)acceptAllObjects(); });
-  reviewPrev_ = buttonFor(previous, review, tr("◀ Previous"));
-  reviewNext_ = buttonFor(next, review, tr("Next ▶"));
-  accept_ = buttonFor(accept, review, tr("Accept"));
-  acceptAll_ = buttonFor(acceptAll, review, tr("Accept all objects"));
+  reviewKind_->addItem(tr("Suggested objects"), static_cast<int>(ReviewKind::Objects));
+  reviewKind_->addItem(tr("Parts (supervoxels)"), static_cast<int>(ReviewKind::Parts));
+  connect(reviewKind_, &QComboBox::currentIndexChanged, this,
+          [this] { session_->setReviewKind(static_cast<ReviewKind>(reviewKind_->currentData().toInt())); });
+  reviewPrev_ = buttonFor(actions.reviewPrevious, review, tr("◀ Previous"));
+  reviewNext_ = buttonFor(actions.reviewNext, review, tr("Next ▶"));
+  accept_ = buttonFor(actions.accept, review, tr("Accept"));
+  acceptAll_ = buttonFor(actions.acceptAll, review, tr("Accept all objects"));
   reviewStatus_ = new QLabel(review);
   reviewStatus_->setObjectName(QStringLiteral("ReviewStatus"));
   reviewStatus_->setWordWrap(true);
@@ -170,21 +136,59 @@ void AnnotationSupervisor::buildPanel(QWidget* panel) {
   reviewLayout->addWidget(reviewStatus_);
   layout->addWidget(review);
 
-  status_ = new QLabel(tr("Open a cloud or scan, then tick Annotate."), panel);
+  status_ = new QLabel(this);
+  status_->setObjectName(QStringLiteral("AnnotateStatus"));
   status_->setWordWrap(true);
   layout->addWidget(status_);
   layout->addStretch(1);
+
+  connect(session_, &AnnotationSession::stateChanged, this, &AnnotationPanel::refresh);
+  connect(session_, &AnnotationSession::classTableChanged, this, &AnnotationPanel::refreshClasses);
+  refreshClasses();
 }
 
-void AnnotationSupervisor::editClasses() {
-  ClassTableDialog dialog(table_, active_ ? &document_.labels() : nullptr, window_);
-  if (dialog.exec() == QDialog::Accepted) {
-    if (const QString error = setClassTable(dialog.table()); !error.isEmpty()) {
-      emit logLine(tr("Class list not changed: %1").arg(error));
-    } else {
-      emit logLine(tr("Class list: %n class(es)", nullptr, static_cast<int>(table_.entries.size())));
+void AnnotationPanel::refreshClasses() {
+  {
+    const QSignalBlocker block(class_);
+    class_->clear();
+    for (const auto& e : session_->classes().entries) {
+      QPixmap swatch(12, 12);
+      swatch.fill(QColor(e.color.r, e.color.g, e.color.b));
+      class_->addItem(QIcon(swatch), QStringLiteral("%1  %2").arg(e.id).arg(QString::fromStdString(e.name)), e.id);
     }
   }
+  refresh();
+}
+
+void AnnotationPanel::refresh() {
+  const QSignalBlocker blockEnabled(enabled_);
+  const QSignalBlocker blockClass(class_);
+  const QSignalBlocker blockInstance(instance_);
+  const QSignalBlocker blockTool(tool_);
+  const QSignalBlocker blockRadius(radius_);
+  const QSignalBlocker blockVisible(visibleOnly_);
+  const QSignalBlocker blockShow(show_);
+  const QSignalBlocker blockReview(reviewKind_);
+  const AnnotationSession& s = *session_;
+  enabled_->setChecked(s.active());
+  class_->setCurrentIndex(class_->findData(s.currentClass()));
+  instance_->setValue(s.currentInstance());
+  tool_->setCurrentIndex(tool_->findData(static_cast<int>(s.tool())));
+  radius_->setValue(s.brushRadius());
+  visibleOnly_->setChecked(s.visibleOnly());
+  show_->setCurrentIndex(show_->findData(static_cast<int>(s.visibility())));
+  reviewKind_->setCurrentIndex(reviewKind_->findData(static_cast<int>(s.reviewKind())));
+  const int items = static_cast<int>(s.reviewItems().size());
+  const bool any = s.active() && items > 0;
+  reviewNext_->setEnabled(any && s.reviewIndex() + 1 < items);
+  reviewPrev_->setEnabled(any && s.reviewIndex() > 0);
+  accept_->setEnabled(any && s.reviewIndex() >= 0);
+  acceptAll_->setEnabled(s.active() && s.hasSuggestions());
+  reviewStatus_->setText(s.reviewStatus());
+  status_->setText(s.status());
+  status_->setToolTip(s.visibility() != AnnotationSession::Visibility::All
+                          ? tr("%n point(s) hidden", nullptr, static_cast<int>(s.hiddenPoints()))
+                          : QString());
 }
 
 }  // namespace pomeseg::widgets

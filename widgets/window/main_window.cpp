@@ -314,7 +314,7 @@ void MainWindow::createDocks() {
   connect(annotation_, &AnnotationSupervisor::logLine, this, &MainWindow::log);
   connect(scan_, &ScanSupervisor::scanFinished, this, [this] {
     // The segmentation's point estimate: suggestions for annotating the scanned map.
-    if (const QString error = annotation_->setSuggestions(scan_->outcome().preLabels, scan_->outcome().pointPart,
+    if (const QString error = annotation_->session()->setSuggestions(scan_->outcome().preLabels, scan_->outcome().pointPart,
                                                            tr("the scan"));
         !error.isEmpty()) {
       log(tr("No suggestions from the scan: %1").arg(error));
@@ -444,7 +444,7 @@ void MainWindow::onLoaded() {
   }
   currentFile_ = scene.source;
   annotation_->end();  // a new cloud: annotating it starts afresh (the old labels were autosaved)
-  (void)annotation_->setSuggestions({}, {}, {});
+  (void)annotation_->session()->setSuggestions({}, {}, {});
   upActions_[scene.up == UpAxis::PlusZ ? 0 : 1]->setChecked(true);
   view_->setCloud(scene.cloud, scene.up);
   showCloudInfo(scene);

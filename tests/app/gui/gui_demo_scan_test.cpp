@@ -228,14 +228,14 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
     second.view()->setCloud(cloud);
     (void)second.view()->renderImage();
     ASSERT_TRUE(second.annotation()->begin());
-    second.annotation()->setTool(widgets::AnnotationSupervisor::Tool::Box);
+    second.annotation()->session()->setTool(widgets::AnnotationSupervisor::Tool::Box);
     QWidget* v = second.view();
     QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, QPoint(5, 5));
     QMouseEvent move(QEvent::MouseMove, QPointF(v->width() - 5, v->height() - 5),
                      v->mapToGlobal(QPointF(v->width() - 5, v->height() - 5)), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(v, &move);
     QTest::mouseRelease(v, Qt::LeftButton, Qt::NoModifier, QPoint(v->width() - 5, v->height() - 5));
-    ASSERT_TRUE(second.annotation()->document().modified());
+    ASSERT_TRUE(second.annotation()->session()->document().modified());
     second.close();
   }
   // The program starts: it asks, the operator says Yes, the labels are back.
@@ -256,8 +256,8 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
   const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options);
   EXPECT_NE(question.indexOf(QStringLiteral("400 points")), -1) << question.toStdString();
   ASSERT_TRUE(launch->window->annotation()->active());
-  EXPECT_EQ(launch->window->annotation()->document().size(), 400U);
-  const auto& classes = launch->window->annotation()->document().labels().classes;
+  EXPECT_EQ(launch->window->annotation()->session()->document().size(), 400U);
+  const auto& classes = launch->window->annotation()->session()->document().labels().classes;
   EXPECT_GT(std::count(classes.begin(), classes.end(), std::uint16_t{1}), 100);
   launch->window->annotation()->discardRecovery();
 }

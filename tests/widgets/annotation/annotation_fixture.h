@@ -2,6 +2,7 @@
 #pragma once
 
 #include "tests/support/gui_test_main.h"
+#include "tests/widgets/annotation/annotation_scenes.h"
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/window/main_window.h"
 #include "widgets/view/point_cloud_view.h"
@@ -16,19 +17,6 @@
 #include <memory>
 
 namespace pomeseg::test {
-
-/// A dense grey wall (z up, facing the default camera along +x) of n x n points.
-inline std::shared_ptr<core::PointCloud> wall(int n) {
-  auto c = std::make_shared<core::PointCloud>();
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      c->points.emplace_back(1.0F, -0.5F + static_cast<float>(i) / (n - 1), -0.5F + static_cast<float>(j) / (n - 1));
-      c->colors.push_back({120, 120, 120});
-    }
-  }
-  c->width = static_cast<std::uint32_t>(c->size());
-  return c;
-}
 
 class AnnotationTest : public WindowTest {
  public:
@@ -65,7 +53,7 @@ class AnnotationTest : public WindowTest {
     QTest::mouseRelease(v, Qt::LeftButton, modifiers, points.back());
   }
   [[nodiscard]] std::size_t labelled(std::uint16_t cls) const {
-    const auto& c = annotation->document().labels().classes;
+    const auto& c = annotation->session()->document().labels().classes;
     return static_cast<std::size_t>(std::count(c.begin(), c.end(), cls));
   }
   std::unique_ptr<MainWindow> window;

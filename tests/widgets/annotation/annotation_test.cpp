@@ -29,14 +29,14 @@ using widgets::MainWindow;
 
 TEST_F(AnnotationTest, ABrushStrokeLabelsWhatItCoversAsOneUndoableEdit) {
   const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
-  annotation->setCurrentClass(1);
-  annotation->setCurrentInstance(4);
-  annotation->setBrushRadius(15);
+  annotation->session()->setCurrentClass(1);
+  annotation->session()->setCurrentInstance(4);
+  annotation->session()->setBrushRadius(15);
   drag({centre - QPoint(60, 0), centre - QPoint(20, 0), centre + QPoint(20, 0), centre + QPoint(60, 0)});
   const std::size_t apples = labelled(1);
   EXPECT_GT(apples, 100U) << "the stroke covers a band of the wall";
   EXPECT_LT(apples, cloud->size() / 4) << "and only a band";
-  const auto& labels = annotation->document().labels();
+  const auto& labels = annotation->session()->document().labels();
   for (std::size_t i = 0; i < labels.size(); ++i) {
     if (labels.classes[i] == 1) {
       ASSERT_EQ(labels.instances[i], 4) << i;
@@ -51,11 +51,11 @@ TEST_F(AnnotationTest, ABrushStrokeLabelsWhatItCoversAsOneUndoableEdit) {
   EXPECT_TRUE(colorNear(frame.pixelColor(at), QColor(c.r, c.g, c.b), 40))
       << saveForInspection(frame, "annotation_stroke");
   // One edit: undo restores everything, redo repeats it.
-  EXPECT_TRUE(annotation->document().canUndo());
-  ASSERT_TRUE(annotation->undo());
+  EXPECT_TRUE(annotation->session()->document().canUndo());
+  ASSERT_TRUE(annotation->session()->undo());
   EXPECT_EQ(labelled(1), 0U);
-  EXPECT_FALSE(annotation->document().canUndo());
-  ASSERT_TRUE(annotation->redo());
+  EXPECT_FALSE(annotation->session()->document().canUndo());
+  ASSERT_TRUE(annotation->session()->redo());
   EXPECT_EQ(labelled(1), apples);
   // Ctrl erases under the brush.
   drag({centre - QPoint(10, 0), centre + QPoint(10, 0)}, Qt::ControlModifier);
@@ -76,11 +76,11 @@ TEST_F(AnnotationTest, ABoxLabelsTheVisibleFaceOnlyUnlessThrough) {
   window->view()->setCloud(twoWalls);
   (void)window->view()->renderImage();
   ASSERT_TRUE(annotation->begin());
-  annotation->setTool(AnnotationSupervisor::Tool::Box);
-  annotation->setCurrentClass(2);
+  annotation->session()->setTool(AnnotationSupervisor::Tool::Box);
+  annotation->session()->setCurrentClass(2);
   const QPoint c(window->view()->width() / 2, window->view()->height() / 2);
   drag({c - QPoint(40, 40), c + QPoint(40, 40)});
-  const auto& labels = annotation->document().labels();
+  const auto& labels = annotation->session()->document().labels();
   std::size_t frontLabelled = 0;
   std::size_t backLabelled = 0;
   for (std::size_t i = 0; i < labels.size(); ++i) {
@@ -88,11 +88,11 @@ TEST_F(AnnotationTest, ABoxLabelsTheVisibleFaceOnlyUnlessThrough) {
   }
   EXPECT_GT(frontLabelled, 50U);
   EXPECT_LT(backLabelled, frontLabelled / 10) << "points behind the front wall are hidden";
-  annotation->setCurrentClass(3);
+  annotation->session()->setCurrentClass(3);
   drag({c - QPoint(40, 40), c + QPoint(40, 40)}, Qt::ShiftModifier);  // through
   std::size_t backThrough = 0;
   for (std::size_t i = front; i < labels.size(); ++i) {
-    backThrough += annotation->document().labels().classes[i] == 3 ? 1 : 0;
+    backThrough += annotation->session()->document().labels().classes[i] == 3 ? 1 : 0;
   }
   EXPECT_GT(backThrough, frontLabelled / 2) << "Shift labels the hidden points too";
 }
@@ -100,31 +100,31 @@ TEST_F(AnnotationTest, ABoxLabelsTheVisibleFaceOnlyUnlessThrough) {
 TEST_F(AnnotationTest, LabelsSaveAndLoadBackAndABadImportChangesNothing) {
   TempDir dir;
   const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
-  annotation->setCurrentClass(1);
-  annotation->setCurrentInstance(2);
+  annotation->session()->setCurrentClass(1);
+  annotation->session()->setCurrentInstance(2);
   drag({centre - QPoint(30, 0), centre + QPoint(30, 0)});
-  const core::PointLabels labels = annotation->document().labels();
+  const core::PointLabels labels = annotation->session()->document().labels();
   ASSERT_GT(labelled(1), 0U);
-  EXPECT_TRUE(annotation->document().modified());
+  EXPECT_TRUE(annotation->session()->document().modified());
   for (const char* name : {"labels.pcd", "labels.ply", "labels.label"}) {
     ASSERT_TRUE(annotation->save(dir / name).isEmpty()) << name;
   }
-  EXPECT_FALSE(annotation->document().modified());
+  EXPECT_FALSE(annotation->session()->document().modified());
   EXPECT_EQ(io::readLabelledCloud(dir / "labels.pcd", core::ClassTable::standard()).labels, labels);
   EXPECT_EQ(io::readSemanticKittiLabels(dir / "labels.label", cloud->size(), core::ClassTable::standard()), labels);
   ASSERT_TRUE(annotation->save(dir / "apples.json").isEmpty());
   // Start over, then import what was saved.
-  ASSERT_TRUE(annotation->undo());
+  ASSERT_TRUE(annotation->session()->undo());
   EXPECT_EQ(labelled(1), 0U);
   ASSERT_TRUE(annotation->importLabels(dir / "labels.ply").isEmpty());
-  EXPECT_EQ(annotation->document().labels().classes, labels.classes);
-  EXPECT_EQ(annotation->document().labels().instances, labels.instances);
+  EXPECT_EQ(annotation->session()->document().labels().classes, labels.classes);
+  EXPECT_EQ(annotation->session()->document().labels().instances, labels.instances);
   // A label file for another cloud: an error naming it, the labels stay.
   io::writeSemanticKittiLabels(dir / "other.label", core::PointLabels::unlabelled(17));
   const QString error = annotation->importLabels(dir / "other.label");
   EXPECT_NE(error.indexOf(QStringLiteral("other.label")), -1) << error.toStdString();
   EXPECT_NE(error.indexOf(QStringLiteral("has 17 labels")), -1) << error.toStdString();
-  EXPECT_EQ(annotation->document().labels().classes, labels.classes);
+  EXPECT_EQ(annotation->session()->document().labels().classes, labels.classes);
 }
 
 TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
@@ -133,10 +133,10 @@ TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
   annotation->setAutosaveInterval(50);
   EXPECT_TRUE(annotation->recoveryDescription().isEmpty());
   const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
-  annotation->setCurrentClass(1);
-  annotation->setCurrentInstance(9);
+  annotation->session()->setCurrentClass(1);
+  annotation->session()->setCurrentInstance(9);
   drag({centre - QPoint(40, 0), centre + QPoint(40, 0)});
-  const core::PointLabels labels = annotation->document().labels();
+  const core::PointLabels labels = annotation->session()->document().labels();
   ASSERT_GT(labelled(1), 0U);
   // The interval autosave writes the unsaved work without a word from the user.
   ASSERT_TRUE(QTest::qWaitFor([&] { return !annotation->recoveryDescription().isEmpty(); }, 5000));
@@ -152,8 +152,8 @@ TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
   ASSERT_FALSE(annotation->recoveryDescription().isEmpty());
   ASSERT_TRUE(annotation->recover().isEmpty());
   EXPECT_TRUE(annotation->active());
-  EXPECT_EQ(annotation->document().labels().classes, labels.classes);
-  EXPECT_EQ(annotation->document().labels().instances, labels.instances);
+  EXPECT_EQ(annotation->session()->document().labels().classes, labels.classes);
+  EXPECT_EQ(annotation->session()->document().labels().instances, labels.instances);
   ASSERT_EQ(window->view()->cloud()->size(), cloud->size());
   // Saving for real clears the recovery; quitting with nothing unsaved leaves none.
   ASSERT_TRUE(annotation->save(dir / "kept.pcd").isEmpty());
@@ -167,7 +167,7 @@ TEST_F(AnnotationTest, QuittingWithUnsavedLabelsKeepsThemForTheNextStart) {
   annotation->setRecoveryDirectory(dir / "recovery");
   const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
   drag({centre - QPoint(20, 0), centre + QPoint(20, 0)});
-  ASSERT_TRUE(annotation->document().modified());
+  ASSERT_TRUE(annotation->session()->document().modified());
   window->close();  // save on quit: the recovery files
   EXPECT_FALSE(annotation->recoveryDescription().isEmpty());
   annotation->discardRecovery();

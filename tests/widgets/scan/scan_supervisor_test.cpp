@@ -101,12 +101,12 @@ TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNe
   // The segmentation's point estimate becomes the annotation's suggestions: one review item per
   // apple found, and accepting one labels its points.
   widgets::AnnotationSupervisor* annotation = window.annotation();
-  ASSERT_TRUE(annotation->hasSuggestions());
+  ASSERT_TRUE(annotation->session()->hasSuggestions());
   ASSERT_TRUE(annotation->begin());
-  EXPECT_EQ(annotation->reviewItems().size(), scan->outcome().apples.size());
+  EXPECT_EQ(annotation->session()->reviewItems().size(), scan->outcome().apples.size());
   ASSERT_FALSE(scan->outcome().apples.empty());
-  ASSERT_TRUE(annotation->reviewNext());
-  EXPECT_EQ(annotation->acceptReviewItem(), annotation->reviewItems().front().points.size());
+  ASSERT_TRUE(annotation->session()->reviewNext());
+  EXPECT_EQ(annotation->session()->acceptReviewItem(), annotation->session()->reviewItems().front().points.size());
 }
 
 TEST_F(ScanSupervisorTest, NextViewCapturesOneViewAtATimeAndStopEndsIt) {

@@ -1,14 +1,8 @@
-// AnnotationSupervisor: suggestions (the segmentation's point estimate), the review walk from
-// the highest association entropy down, accepting suggested objects and parts.
-#include "widgets/annotation/annotation_supervisor.h"
-
-#include "widgets/view/point_cloud_view.h"
+// AnnotationSession: suggestions (a segmentation's point estimate), the review walk from the highest association
+// entropy down, accepting suggested objects and parts.
+#include "widgets/annotation/annotation_session.h"
 
 #include "engine/io/label_files.h"
-
-#include <QComboBox>
-#include <QLabel>
-#include <QPushButton>
 
 #include <algorithm>
 
@@ -21,8 +15,8 @@ constexpr double kMinPartEntropy = 0.01;
 
 }  // namespace
 
-QString AnnotationSupervisor::setSuggestions(core::PointLabels suggestions, std::vector<std::int32_t> pointPart,
-                                             const QString& origin) {
+QString AnnotationSession::setSuggestions(core::PointLabels suggestions, std::vector<std::int32_t> pointPart,
+                                          const QString& origin) {
   if (suggestions.size() == 0) {
     suggestions_.reset();
     suggestionParts_.clear();
@@ -30,6 +24,7 @@ QString AnnotationSupervisor::setSuggestions(core::PointLabels suggestions, std:
       clearHighlight();
       rebuildReview();
     }
+    emit stateChanged();
     return {};
   }
   const std::size_t expected = active_ ? document_.size() : suggestions.size();
@@ -47,41 +42,43 @@ QString AnnotationSupervisor::setSuggestions(core::PointLabels suggestions, std:
     parts_ = suggestionParts_;
     rebuildReview();
   }
+  std::vector<char> seen(65536, 0);
   std::size_t objects = 0;
-  {
-    std::vector<char> seen(65536, 0);
-    for (const std::uint16_t i : suggestions_->instances) {
-      objects += i != 0 && seen[i] == 0 ? 1 : 0;
-      seen[i] = 1;
-    }
+  for (const std::uint16_t i : suggestions_->instances) {
+    objects += i != 0 && seen[i] == 0 ? 1 : 0;
+    seen[i] = 1;
   }
   emit logLine(tr("Suggestions from %1: %n object(s); review them with ] / [ and accept with Y", nullptr,
                   static_cast<int>(objects))
                    .arg(origin));
-  updateReviewState();
+  emit stateChanged();
   return {};
 }
 
-void AnnotationSupervisor::setReviewKind(ReviewKind kind) { reviewKind_->setCurrentIndex(static_cast<int>(kind)); }
+void AnnotationSession::setReviewKind(ReviewKind kind) {
+  if (kind != reviewKind_) {
+    reviewKind_ = kind;
+    rebuildReview();
+  }
+}
 
-void AnnotationSupervisor::rebuildReview() {
+void AnnotationSession::rebuildReview() {
   clearHighlight();
   review_.clear();
   reviewIndex_ = -1;
+  reviewAtEnd_ = false;
   if (active_ && suggestions_ && suggestions_->size() == document_.size()) {
-    if (static_cast<ReviewKind>(reviewKind_->currentIndex()) == ReviewKind::Objects) {
-      review_ = annotation::reviewObjects(*source_, *suggestions_);
-    } else {
-      review_ = annotation::reviewParts(*source_, *suggestions_, parts(), kMinPartEntropy);
-    }
+    review_ = reviewKind_ == ReviewKind::Objects ? annotation::reviewObjects(*source_, *suggestions_)
+                                                 : annotation::reviewParts(*source_, *suggestions_, parts(), kMinPartEntropy);
   }
-  updateReviewState();
+  emit stateChanged();
 }
 
-bool AnnotationSupervisor::reviewNext() {
+bool AnnotationSession::reviewNext() {
   if (!active_ || reviewIndex_ + 1 >= static_cast<int>(review_.size())) {
     if (active_ && !review_.empty()) {
-      reviewStatus_->setText(tr("End of the review (%n item(s)).", nullptr, static_cast<int>(review_.size())));
+      reviewAtEnd_ = true;  // the status says so; the last item stays current
+      emit stateChanged();
     }
     return false;
   }
@@ -90,7 +87,7 @@ bool AnnotationSupervisor::reviewNext() {
   return true;
 }
 
-bool AnnotationSupervisor::reviewPrevious() {
+bool AnnotationSession::reviewPrevious() {
   if (!active_ || reviewIndex_ <= 0 || review_.empty()) {
     return false;
   }
@@ -99,7 +96,7 @@ bool AnnotationSupervisor::reviewPrevious() {
   return true;
 }
 
-void AnnotationSupervisor::clearHighlight() {
+void AnnotationSession::clearHighlight() {
   if (highlighted_.empty() || !active_) {
     highlighted_.clear();
     return;
@@ -109,8 +106,9 @@ void AnnotationSupervisor::clearHighlight() {
   recolor(points);
 }
 
-void AnnotationSupervisor::showReviewItem() {
+void AnnotationSession::showReviewItem() {
   clearHighlight();
+  reviewAtEnd_ = false;
   const annotation::ReviewItem& item = review_[static_cast<std::size_t>(reviewIndex_)];
   highlighted_ = item.points;
   float extent = 0.0F;
@@ -120,18 +118,12 @@ void AnnotationSupervisor::showReviewItem() {
       extent = std::max(extent, (source_->points[p] - item.centroid).norm());
     }
   }
-  view_->refreshColors(highlighted_);
-  // Frame the item from the current viewing direction.
-  CameraPose pose = view_->cameraPose();
-  Eigen::Vector3d direction = pose.position - pose.focalPoint;
-  direction = direction.norm() > 1e-9 ? direction.normalized() : Eigen::Vector3d(-1.0, 0.0, 0.3).normalized();
-  pose.focalPoint = item.centroid.cast<double>();
-  pose.position = pose.focalPoint + direction * std::max(0.3, 10.0 * static_cast<double>(extent));  // about a third of the view
-  view_->setCameraPose(pose);
-  updateReviewState();
+  emit colorsChanged(highlighted_);
+  emit reviewItemShown(item.centroid, extent);
+  emit stateChanged();
 }
 
-std::size_t AnnotationSupervisor::acceptReviewItem() {
+std::size_t AnnotationSession::acceptReviewItem() {
   if (!active_ || reviewIndex_ < 0 || reviewIndex_ >= static_cast<int>(review_.size())) {
     return 0;
   }
@@ -140,8 +132,7 @@ std::size_t AnnotationSupervisor::acceptReviewItem() {
   if (item.kind == annotation::ReviewItem::Kind::Object) {
     const core::ClassTable::Entry* e = table_.find(item.classId);
     const std::uint16_t id = e != nullptr && e->things ? document_.newInstanceId() : std::uint16_t{0};
-    annotation::LabelChange change{item.classId, id};
-    changed = edit(item.points, change,
+    changed = edit(item.points, annotation::LabelChange{item.classId, id},
                    tr("accept object %1 (%2 bits) as %3 %4")
                        .arg(item.id)
                        .arg(item.entropy, 0, 'f', 2)
@@ -156,12 +147,11 @@ std::size_t AnnotationSupervisor::acceptReviewItem() {
   }
   if (!reviewNext()) {
     clearHighlight();
-    updateReviewState();
   }
   return changed;
 }
 
-std::size_t AnnotationSupervisor::acceptAllObjects() {
+std::size_t AnnotationSession::acceptAllObjects() {
   if (!active_ || !suggestions_) {
     return 0;
   }
@@ -193,35 +183,33 @@ std::size_t AnnotationSupervisor::acceptAllObjects() {
   const QString description = tr("accept %n suggested object(s)", nullptr, static_cast<int>(changes.size()));
   const std::size_t changed = document_.applyEach(changes, description.toStdString());
   labelsEdited(touched, changed, description);
-  updateReviewState();
   return changed;
 }
 
-void AnnotationSupervisor::updateReviewState() {
-  const bool any = active_ && !review_.empty();
-  reviewNext_->setEnabled(any && reviewIndex_ + 1 < static_cast<int>(review_.size()));
-  reviewPrev_->setEnabled(any && reviewIndex_ > 0);
-  accept_->setEnabled(any && reviewIndex_ >= 0);
-  acceptAll_->setEnabled(active_ && suggestions_.has_value());
+QString AnnotationSession::reviewStatus() const {
   if (!suggestions_) {
-    reviewStatus_->setText(tr("No suggestions: finish a scan, or import a run folder's segmentation."));
-  } else if (!active_) {
-    reviewStatus_->setText(tr("Suggestions from %1; tick Annotate to review them.").arg(suggestionOrigin_));
-  } else if (review_.empty()) {
-    reviewStatus_->setText(tr("Nothing to review."));
-  } else if (reviewIndex_ < 0) {
-    reviewStatus_->setText(tr("%n item(s) to review, the most uncertain first: press ] to start.", nullptr,
-                              static_cast<int>(review_.size())));
-  } else {
-    const auto& item = review_[static_cast<std::size_t>(reviewIndex_)];
-    reviewStatus_->setText(tr("%1 of %2: %3 %4, %5 bits, %6 points")
-                               .arg(reviewIndex_ + 1)
-                               .arg(review_.size())
-                               .arg(item.kind == annotation::ReviewItem::Kind::Object ? tr("object") : tr("part"))
-                               .arg(item.id)
-                               .arg(item.entropy, 0, 'f', 2)
-                               .arg(item.points.size()));
+    return tr("No suggestions: finish a scan, or import a run folder's segmentation.");
   }
+  if (!active_) {
+    return tr("Suggestions from %1; tick Annotate to review them.").arg(suggestionOrigin_);
+  }
+  if (review_.empty()) {
+    return tr("Nothing to review.");
+  }
+  if (reviewIndex_ < 0) {
+    return tr("%n item(s) to review, the most uncertain first: press ] to start.", nullptr, static_cast<int>(review_.size()));
+  }
+  if (reviewAtEnd_) {
+    return tr("End of the review (%n item(s)).", nullptr, static_cast<int>(review_.size()));
+  }
+  const auto& item = review_[static_cast<std::size_t>(reviewIndex_)];
+  return tr("%1 of %2: %3 %4, %5 bits, %6 points")
+      .arg(reviewIndex_ + 1)
+      .arg(review_.size())
+      .arg(item.kind == annotation::ReviewItem::Kind::Object ? tr("object") : tr("part"))
+      .arg(item.id)
+      .arg(item.entropy, 0, 'f', 2)
+      .arg(item.points.size());
 }
 
 }  // namespace pomeseg::widgets
