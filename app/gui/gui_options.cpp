@@ -45,7 +45,9 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
                                      QStringLiteral("N"));
   const QCommandLineOption scan(QStringLiteral("scan"),
                                 QStringLiteral("Start the active scan of the simulated orchard right away (as Start in the Scan dock)."));
-  parser.addOptions({open, demo, preset, views, seed, scan, screenshot, size, color, pointSize});
+  const QCommandLineOption listBindings(QStringLiteral("list-bindings"),
+                                        QStringLiteral("Print every key and mouse binding (Markdown, as docs/keyboard.md) and exit."));
+  parser.addOptions({open, demo, preset, views, seed, scan, screenshot, size, color, pointSize, listBindings});
   parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("Point cloud to open (same as --open)."),
                                QStringLiteral("[FILE]"));
 
@@ -85,6 +87,7 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
     return std::nullopt;
   }
   options.scan = parser.isSet(scan);
+  options.listBindings = parser.isSet(listBindings);
   if (options.scan && !options.openFile.isEmpty()) {
     error = QStringLiteral("--scan scans the simulated orchard: it cannot be combined with a file");
     return std::nullopt;

@@ -19,6 +19,7 @@ struct GuiOptions {
   std::uint64_t seed = 1;                           ///< --seed
   bool sceneGiven = false;  ///< one of --preset, --views, --seed was given: the Scan panel starts from them
   bool scan = false;        ///< --scan: start the active scan right away (as the Scan dock's Start)
+  bool listBindings = false;  ///< --list-bindings: print every key and mouse binding (Markdown) and exit
   QString screenshot;  ///< --screenshot OUT.png: render, save, exit
   QSize viewSize;      ///< --size WxH of the 3D view (screenshots default to 1024x768)
   std::optional<widgets::ColorMode> colorMode;

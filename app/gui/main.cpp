@@ -3,6 +3,7 @@
 #include "app/gui/gui_options.h"
 
 #include "widgets/view/vtk_message_log.h"
+#include "widgets/window/key_bindings.h"
 
 #include <QApplication>
 #include <QMetaObject>
@@ -40,6 +41,11 @@ int main(int argc, char** argv) {
     return fail(error + QStringLiteral(" (see --help)"));
   }
 
+  if (options->listBindings) {
+    const widgets::MainWindow window;  // never shown: its actions, buttons and view carry the bindings
+    std::fputs(qPrintable(widgets::keyBindingsMarkdown(widgets::keyBindings(window))), stdout);
+    return 0;
+  }
   std::unique_ptr<widgets::VtkMessageLog> vtkLog;
   const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options, [&vtkLog](widgets::MainWindow& window) {
     vtkLog = std::make_unique<widgets::VtkMessageLog>([&window](widgets::VtkMessageLog::Level level, const std::string& text) {

@@ -569,42 +569,63 @@ void PointCloudView::wheelEvent(QWheelEvent* event) {
   event->accept();
 }
 
-void PointCloudView::keyPressEvent(QKeyEvent* event) {
-  constexpr double kStepDegrees = 10.0;
-  switch (event->key()) {
-    case Qt::Key_R:
-      resetCamera();
-      break;
-    case Qt::Key_Plus:
-    case Qt::Key_Equal:
-      setPointSize(pointSize_ + 1.0);
-      break;
-    case Qt::Key_Minus:
-      setPointSize(pointSize_ - 1.0);
-      break;
-    case Qt::Key_Left:
-      rotateCamera(-kStepDegrees, 0.0);
-      break;
-    case Qt::Key_Right:
-      rotateCamera(kStepDegrees, 0.0);
-      break;
-    case Qt::Key_Up:
-      rotateCamera(0.0, kStepDegrees);
-      break;
-    case Qt::Key_Down:
-      rotateCamera(0.0, -kStepDegrees);
-      break;
-    case Qt::Key_PageUp:
-      zoomCamera(1.25);
-      break;
-    case Qt::Key_PageDown:
-      zoomCamera(0.8);
-      break;
-    default:
-      QWidget::keyPressEvent(event);
-      return;
+namespace {
+
+/// A key the view handles itself (with focus), with its help text.
+struct ViewKey {
+  std::vector<int> keys;
+  const char* input;
+  const char* action;
+  void (*apply)(PointCloudView& view);
+};
+
+constexpr double kStepDegrees = 10.0;
+
+/// The view's keys: keyPressEvent and bindings() both read this table.
+const std::vector<ViewKey>& viewKeys() {
+  static const std::vector<ViewKey> keys{
+      {{Qt::Key_R}, QT_TR_NOOP("R"), QT_TR_NOOP("reset the camera"), [](PointCloudView& v) { v.resetCamera(); }},
+      {{Qt::Key_Plus, Qt::Key_Equal}, QT_TR_NOOP("+"), QT_TR_NOOP("bigger points"),
+       [](PointCloudView& v) { v.setPointSize(v.pointSize() + 1.0); }},
+      {{Qt::Key_Minus}, QT_TR_NOOP("-"), QT_TR_NOOP("smaller points"),
+       [](PointCloudView& v) { v.setPointSize(v.pointSize() - 1.0); }},
+      {{Qt::Key_Left}, QT_TR_NOOP("Left"), QT_TR_NOOP("rotate 10° left"), [](PointCloudView& v) { v.rotateCamera(-kStepDegrees, 0.0); }},
+      {{Qt::Key_Right}, QT_TR_NOOP("Right"), QT_TR_NOOP("rotate 10° right"), [](PointCloudView& v) { v.rotateCamera(kStepDegrees, 0.0); }},
+      {{Qt::Key_Up}, QT_TR_NOOP("Up"), QT_TR_NOOP("rotate 10° up"), [](PointCloudView& v) { v.rotateCamera(0.0, kStepDegrees); }},
+      {{Qt::Key_Down}, QT_TR_NOOP("Down"), QT_TR_NOOP("rotate 10° down"), [](PointCloudView& v) { v.rotateCamera(0.0, -kStepDegrees); }},
+      {{Qt::Key_PageUp}, QT_TR_NOOP("PgUp"), QT_TR_NOOP("zoom in"), [](PointCloudView& v) { v.zoomCamera(1.25); }},
+      {{Qt::Key_PageDown}, QT_TR_NOOP("PgDown"), QT_TR_NOOP("zoom out"), [](PointCloudView& v) { v.zoomCamera(0.8); }},
+  };
+  return keys;
+}
+
+}  // namespace
+
+std::vector<Binding> PointCloudView::bindings() {
+  std::vector<Binding> out{
+      {tr("Left drag"), tr("rotate (trackball)")},
+      {tr("Shift + left drag, middle drag"), tr("pan")},
+      {tr("Right drag, wheel"), tr("zoom")},
+      {tr("Ctrl + left drag"), tr("spin about the view axis")},
+      {tr("Click"), tr("pick a point: index, coordinates and colour in the status bar and the log")},
+      {tr("Double click"), tr("rotate about the picked point from now on")},
+      {tr("Left drag / click, annotating"), tr("label with the current tool; Ctrl erases, Shift goes through")},
+  };
+  for (const ViewKey& key : viewKeys()) {
+    out.push_back({tr(key.input), tr(key.action)});
   }
-  event->accept();
+  return out;
+}
+
+void PointCloudView::keyPressEvent(QKeyEvent* event) {
+  for (const ViewKey& key : viewKeys()) {
+    if (std::find(key.keys.begin(), key.keys.end(), event->key()) != key.keys.end()) {
+      key.apply(*this);
+      event->accept();
+      return;
+    }
+  }
+  QWidget::keyPressEvent(event);
 }
 
 std::optional<PickedPoint> PointCloudView::pickAt(QPoint widgetPosition) {

@@ -43,6 +43,12 @@ struct CameraPose {
   Eigen::Vector3d viewUp{Eigen::Vector3d::UnitZ()};
 };
 
+/// One input binding as the help lists it: the keys or mouse gesture, and what it does.
+struct Binding {
+  QString input;
+  QString action;
+};
+
 /// The 3D view used across pomeseg.
 ///
 /// Mouse: left drag rotates (trackball), Shift+left or middle drag pans, right drag or wheel zooms,
@@ -127,6 +133,9 @@ class PointCloudView : public QWidget {
   [[nodiscard]] double lastFrameMilliseconds() const { return lastFrameMs_; }
   [[nodiscard]] bool lastFrameWasLowDetail() const { return lastFrameLowDetail_; }
   [[nodiscard]] QSize renderPixelSize() const;
+
+  /// The view's own mouse gestures and keys, as the help lists them (the key handling reads the same table).
+  [[nodiscard]] static std::vector<Binding> bindings();
 
  signals:
   void pointPicked(const pomeseg::widgets::PickedPoint& point);

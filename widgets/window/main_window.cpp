@@ -1,5 +1,7 @@
 #include "widgets/window/main_window.h"
 
+#include "widgets/window/key_bindings.h"
+
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "engine/sim/scene_spec.h"
@@ -535,36 +537,10 @@ void MainWindow::chooseScreenshotFile() {
 }
 
 void MainWindow::showShortcuts() {
-  QMessageBox::information(
-      this, tr("Keyboard and Mouse"),
-      tr("<table>"
-         "<tr><td><b>Left drag</b></td><td>rotate</td></tr>"
-         "<tr><td><b>Shift + left drag</b>, <b>middle drag</b></td><td>pan</td></tr>"
-         "<tr><td><b>Right drag</b>, <b>wheel</b></td><td>zoom</td></tr>"
-         "<tr><td><b>Ctrl + left drag</b></td><td>spin about the view axis</td></tr>"
-         "<tr><td><b>Click</b></td><td>pick a point (shown in the status bar and log)</td></tr>"
-         "<tr><td><b>Double click</b></td><td>rotate about the picked point</td></tr>"
-         "<tr><td><b>R</b></td><td>reset camera</td></tr>"
-         "<tr><td><b>1 / 2 / 3</b></td><td>colour by RGB / height / uniform</td></tr>"
-         "<tr><td><b>+ / −</b></td><td>bigger / smaller points</td></tr>"
-         "<tr><td><b>Arrows</b></td><td>rotate in 10° steps</td></tr>"
-         "<tr><td><b>Page Up / Down</b></td><td>zoom in / out</td></tr>"
-         "<tr><td><b>A</b></td><td>orientation axes</td></tr>"
-         "<tr><td><b>Ctrl+O</b>, <b>Ctrl+Shift+S</b>, <b>Ctrl+Q</b></td><td>open, screenshot, quit</td></tr>"
-         "<tr><td><b>Esc</b></td><td>stop the scan and the arm (from anywhere in the window)</td></tr>"
-         "<tr><td><b>Left drag</b> (annotating)</td><td>brush / box / lasso with the current class; Ctrl erases, Shift goes through</td></tr>"
-         "<tr><td><b>Ctrl+Z</b> / <b>Ctrl+Shift+Z</b></td><td>undo / redo a label edit</td></tr>"
-         "<tr><td><b>N</b></td><td>new instance id</td></tr>"
-         "<tr><td><b>B / X / L</b></td><td>brush / box / lasso tool</td></tr>"
-         "<tr><td><b>F / G</b></td><td>supervoxel fill / connected-region fill tool (click)</td></tr>"
-         "<tr><td><b>I</b></td><td>pick: take a point's class and instance</td></tr>"
-         "<tr><td><b>H</b> / <b>Shift+H</b></td><td>hide labelled points / show only the current class (again: all)</td></tr>"
-         "<tr><td><b>] / [</b></td><td>review the next / previous object or part (highest entropy first)</td></tr>"
-         "<tr><td><b>Y</b> / <b>Shift+Y</b></td><td>accept the reviewed item / all suggested objects</td></tr>"
-         "<tr><td><b>Ctrl+S</b></td><td>save labels</td></tr>"
-         "<tr><td><b>Ctrl+N</b></td><td>next view: capture one more view, then pause</td></tr>"
-         "<tr><td><b>Ctrl+Return</b> / <b>Ctrl+K</b></td><td>execute / skip the previewed move</td></tr>"
-         "</table>"));
+  QMessageBox box(QMessageBox::Information, tr("Keyboard and Mouse"), keyBindingsHtml(keyBindings(*this)),
+                  QMessageBox::Close, this);
+  box.setTextFormat(Qt::RichText);
+  box.exec();
 }
 
 void MainWindow::showAbout() {

@@ -1,6 +1,7 @@
 // The main window: loading files in the background, errors as dialogs, settings, screenshots.
 #include "tests/support/gui_test_main.h"
 #include "tests/support/test_paths.h"
+#include "widgets/window/key_bindings.h"
 #include "widgets/window/main_window.h"
 #include "widgets/view/point_cloud_view.h"
 
@@ -17,6 +18,8 @@
 #include <QTreeWidget>
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 namespace pomeseg::test {
 namespace {
@@ -106,6 +109,38 @@ TEST_F(MainWindowTest, BatchModeReportsErrorsWithoutADialog) {
   ASSERT_TRUE(failed.wait(10000) || !failed.isEmpty());
   EXPECT_EQ(QApplication::activeModalWidget(), nullptr);
   EXPECT_TRUE(failed.at(0).at(1).toString().contains(QStringLiteral("no such file")));
+}
+
+TEST_F(MainWindowTest, TheKeyboardHelpIsTheProgramsOwnBindingsAndTheDocsMatchIt) {
+  MainWindow window;
+  const std::vector<widgets::KeyBinding> bindings = widgets::keyBindings(window);
+  const auto has = [&](const QString& input, const QString& action) {
+    return std::any_of(bindings.begin(), bindings.end(),
+                       [&](const widgets::KeyBinding& b) { return b.input == input && b.action.contains(action); });
+  };
+  // From the menus' actions, the docks' buttons and the view's own table.
+  EXPECT_TRUE(has(QStringLiteral("Ctrl+O"), QStringLiteral("Open")));
+  EXPECT_TRUE(has(QStringLiteral("Shift+Y"), QStringLiteral("Accept All")));
+  EXPECT_TRUE(has(QStringLiteral("Ctrl+K"), QStringLiteral("Skip")));
+  EXPECT_TRUE(has(QStringLiteral("PgUp"), QStringLiteral("zoom in")));
+  EXPECT_TRUE(has(QStringLiteral("Esc"), QStringLiteral("Stop")));
+  // An action added to a menu shows up by itself.
+  QAction* extra = window.menuBar()->actions().front()->menu()->addAction(QStringLiteral("Probe Action"));
+  extra->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_P));
+  EXPECT_EQ(widgets::keyBindings(window).size(), bindings.size() + 1);
+  delete extra;
+  // Every key appears once.
+  std::vector<QString> inputs;
+  for (const auto& b : bindings) {
+    inputs.push_back(b.input);
+  }
+  std::sort(inputs.begin(), inputs.end());
+  EXPECT_EQ(std::adjacent_find(inputs.begin(), inputs.end()), inputs.end()) << "a key listed twice";
+  // docs/keyboard.md is this list (regenerate: xvfb-run -a build/bin/pomeseg --list-bindings > docs/keyboard.md).
+  const auto docs = testsSource().parent_path() / "docs" / "keyboard.md";
+  EXPECT_EQ(readFile(docs), widgets::keyBindingsMarkdown(bindings).toStdString())
+      << docs << " is out of date: xvfb-run -a build/bin/pomeseg --list-bindings > docs/keyboard.md";
+  EXPECT_TRUE(widgets::keyBindingsHtml(bindings).contains(QStringLiteral("<b>Label</b>")));
 }
 
 TEST_F(MainWindowTest, ColourShortcutsAndPointSizeActions) {
