@@ -2,10 +2,8 @@
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
 #include "app/cli/label_sources.h"
-#include "engine/annotation/instance_spheres.h"
+#include "engine/annotation/label_export.h"
 #include "engine/annotation/run_labels.h"
-#include "engine/io/json_file.h"
-#include "engine/io/label_files.h"
 
 #include <nlohmann/json.hpp>
 
@@ -23,15 +21,13 @@ struct ExportOptions {
   bool json = false;
 };
 
-/// PATH with `extension` (replacing a known one, or appended).
-std::filesystem::path withExtension(std::filesystem::path path, const std::string& extension) {
-  const std::string e = path.extension().string();
-  if (e == ".label" || e == ".bin" || e == ".pcd" || e == ".ply" || e == ".json") {
-    path.replace_extension(extension);
-  } else {
-    path += extension;
+/// The formats' names, as --format takes them.
+std::vector<std::string> formatNames() {
+  std::vector<std::string> names;
+  for (const auto& f : annotation::labelFormats()) {
+    names.emplace_back(f.name);
   }
-  return path;
+  return names;
 }
 
 }  // namespace
@@ -42,7 +38,7 @@ void addExportCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--run", o->run, "Run folder (scan or segment --out)")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--format", o->format, "semantickitti | pcd | ply | json")
       ->required()
-      ->check(CLI::IsMember({"semantickitti", "pcd", "ply", "json"}));
+      ->check(CLI::IsMember(formatNames()));
   cmd->add_option("--out", o->out,
                   "Output path; semantickitti writes OUT.label with OUT.bin and OUT.pcd beside it (same point order)")
       ->required();
@@ -52,20 +48,10 @@ void addExportCommand(CLI::App& app, CommandAction& action) {
     action = [o] {
       const core::ClassTable table = classTableOption(o->classes);
       const annotation::RunLabels run = annotation::pointEstimateLabels(o->run, table);
-      std::vector<std::filesystem::path> written;
-      if (o->format == "semantickitti") {
-        written = {withExtension(o->out, ".label"), withExtension(o->out, ".bin"), withExtension(o->out, ".pcd")};
-        io::writeSemanticKittiLabels(written[0], run.labels);
-        io::writeKittiBin(written[1], run.map);
-        io::writeCloud(written[2], run.map, io::CloudEncoding::Binary);
-      } else if (o->format == "pcd" || o->format == "ply") {
-        written = {withExtension(o->out, "." + o->format)};
-        io::writeLabelledCloud(written[0], run.map, run.labels);
-      } else {
-        written = {withExtension(o->out, ".json")};
-        const auto spheres = annotation::fitInstanceSpheres(run.map, run.labels, table);
-        io::writeJsonFile(written[0], annotation::applesJsonFromSpheres(spheres, table));
-      }
+      // A run's SemanticKITTI export carries its map beside the labels (the same point order).
+      const std::vector<std::filesystem::path> written =
+          annotation::writeLabels(o->out, *annotation::labelFormatFromName(o->format), run.map, run.labels, table,
+                                  {.cloudBeside = true});
       std::size_t instances = 0;
       {
         std::vector<bool> seen(65536, false);

@@ -1,7 +1,7 @@
 // AnnotationSession: saving labels in every format, importing labels or a run's suggestions, annotation projects.
 #include "widgets/annotation/annotation_session.h"
 
-#include "engine/annotation/instance_spheres.h"
+#include "engine/annotation/label_export.h"
 #include "engine/annotation/label_project.h"
 #include "engine/annotation/run_labels.h"
 #include "engine/core/error.h"
@@ -17,16 +17,11 @@ QString AnnotationSession::save(const std::filesystem::path& path) {
     return tr("nothing is being annotated");
   }
   try {
-    const std::string ext = path.extension().string();
-    if (ext == ".label") {
-      io::writeSemanticKittiLabels(path, document_.labels());
-      io::writeKittiBin(std::filesystem::path(path).replace_extension(".bin"), *source_);
-    } else if (ext == ".json") {
-      io::writeJsonFile(path, annotation::applesJsonFromSpheres(
-                                  annotation::fitInstanceSpheres(*source_, document_.labels(), table_), table_));
-    } else {
-      io::writeLabelledCloud(path, *source_, document_.labels());
+    const auto format = annotation::labelFormatOfPath(path);
+    if (!format) {
+      return tr("%1: not a label file (.pcd, .ply, .label or .json)").arg(QString::fromStdString(path.string()));
     }
+    (void)annotation::writeLabels(path, *format, *source_, document_.labels(), table_);
     document_.markSaved();
     emit logLine(tr("Labels saved to %1").arg(QString::fromStdString(path.string())));
     updateStatus();

@@ -2,6 +2,7 @@
 
 #include "widgets/window/key_bindings.h"
 
+#include "engine/annotation/label_export.h"
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "engine/sim/scene_spec.h"
@@ -39,6 +40,20 @@ namespace pomeseg::widgets {
 namespace {
 
 constexpr int kMaxRecentFiles = 8;
+
+/// The file-dialog filter of the label formats (annotation::labelFormats()): one entry per format to save, or one
+/// entry of every readable format to import.
+QString labelFileFilter(bool import) {
+  QStringList entries;
+  QStringList readable;
+  for (const auto& f : annotation::labelFormats()) {
+    entries << QStringLiteral("%1 (*%2)").arg(QString::fromLatin1(f.description), QString::fromLatin1(f.extension));
+    if (f.readable) {
+      readable << QStringLiteral("*%1").arg(QString::fromLatin1(f.extension));
+    }
+  }
+  return import ? MainWindow::tr("Labels (%1)").arg(readable.join(QLatin1Char(' '))) : entries.join(QStringLiteral(";;"));
+}
 
 QString formatCount(std::uint64_t n) {
   return QLocale().toString(static_cast<qulonglong>(n));
@@ -216,7 +231,7 @@ void MainWindow::createMenus() {
   QAction* saveLabels = file->addAction(tr("Save &Labels…"), this, [this] {
     const QString path = QFileDialog::getSaveFileName(
         this, tr("Save labels"), QString(),
-        tr("Labelled PCD (*.pcd);;Labelled PLY (*.ply);;SemanticKITTI (*.label);;Apples (*.json)"));
+        labelFileFilter(false));
     if (!path.isEmpty()) {
       if (const QString error = annotation_->save(path.toStdString()); !error.isEmpty()) {
         reportError(tr("Labels not saved"), error);
@@ -226,7 +241,7 @@ void MainWindow::createMenus() {
   saveLabels->setShortcut(QKeySequence::Save);
   file->addAction(tr("&Import Labels…"), this, [this] {
     const QString path = QFileDialog::getOpenFileName(this, tr("Import labels for the shown cloud"), QString(),
-                                                      tr("Labels (*.pcd *.ply *.label)"));
+                                                      labelFileFilter(true));
     if (!path.isEmpty()) {
       if (const QString error = annotation_->importLabels(path.toStdString()); !error.isEmpty()) {
         reportError(tr("Labels not imported"), error);
