@@ -16,8 +16,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # the libFuzzer target (clang with its sanitizer runtimes)
-  clang libclang-rt-14-dev
+  # the libFuzzer target (clang with its sanitizer runtimes); the code style check (build_format)
+  clang libclang-rt-14-dev clang-format
   # rendering without a GPU: X virtual framebuffer + Mesa llvmpipe
   xvfb xauth libgl1-mesa-dri mesa-utils
   # packaging

@@ -9,9 +9,9 @@
 #include "engine/devices/armd_server.h"
 #include "engine/devices/motion_service.h"
 #include "engine/io/data_paths.h"
-#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
+#include "engine/simrig/planning_scene_builder.h"
 
 #include <CLI/CLI.hpp>
 
@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   double rosTimeout = 5.0;
   app.add_option("--ros-joint-states", rosJointStates, "ros backend: the joint state topic")->capture_default_str();
   app.add_option("--ros-action", rosAction, "ros backend: the FollowJointTrajectory action")->capture_default_str();
-  app.add_option("--ros-timeout", rosTimeout, "ros backend: seconds to wait for the master, joint states and the action")
+  app.add_option("--ros-timeout", rosTimeout,
+                 "ros backend: seconds to wait for the master, joint states and the action")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 600.0));
   app.add_option("--preset", preset,
@@ -126,7 +127,8 @@ int main(int argc, char** argv) {
     } else {
       arm = std::make_shared<simrig::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>(), realTime);
     }
-    auto controller = std::make_shared<devices::MotionService>(arm, simrig::planningSceneOf(scene, {.trueCanopy = false}));
+    auto controller =
+        std::make_shared<devices::MotionService>(arm, simrig::planningSceneOf(scene, {.trueCanopy = false}));
     devices::ArmdServer server(controller, options);
     if (!quiet) {
       server.setLog([](const std::string& line) { std::cerr << "pomeseg-armd: " << line << '\n'; });

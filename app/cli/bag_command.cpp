@@ -21,11 +21,14 @@ void addBagCommand(CLI::App& app, CommandAction& action) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "import-bag", "A RealSense .bag recording (RealSense Viewer / librealsense, or rosbag record of realsense2_camera) "
-                    "to a session folder: depth aligned to colour, poses from the arm's joint states when recorded");
+      "import-bag",
+      "A RealSense .bag recording (RealSense Viewer / librealsense, or rosbag record of realsense2_camera) "
+      "to a session folder: depth aligned to colour, poses from the arm's joint states when recorded");
   cmd->add_option("--bag", o->bag, "The recording")->required();
   cmd->add_option("--out", o->out, "Session folder to write")->required();
-  cmd->add_option("--every", o->session.every, "Keep every n-th frame")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--every", o->session.every, "Keep every n-th frame")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--max-frames", o->session.maxFrames, "At most this many frames (0: all)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));

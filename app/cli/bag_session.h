@@ -1,9 +1,10 @@
-/// @brief pomeseg-cli's ROS devices: RealSense .bag recordings as sessions (import-bag, scan --session X.bag) and the ROS camera (scan --camera ros).
+/// @brief pomeseg-cli's ROS devices: RealSense .bag recordings as sessions (import-bag, scan --session X.bag) and the
+/// ROS camera (scan --camera ros).
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include "engine/devices/camera_source.h"
+
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <memory>

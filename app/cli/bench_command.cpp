@@ -252,7 +252,9 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   pipeline->add_option("--fk-error-deg", o->fkErrorDeg, "Simulated FK orientation error per view (deg)")
       ->capture_default_str();
-  pipeline->add_option("--realdata", o->realdata, "Folder of the real captures, laid out as tests/data (skipped when missing)")
+  pipeline
+      ->add_option("--realdata", o->realdata,
+                   "Folder of the real captures, laid out as tests/data (skipped when missing)")
       ->capture_default_str();
   pipeline->add_flag("!--no-grid", o->grid, "Skip the voxel x seed grid");
   pipeline->add_flag("--json", o->json, "One JSON object per result line");

@@ -7,9 +7,9 @@
 #include "engine/planning/planner.h"
 #include "engine/planning/time_parameterization.h"
 #include "engine/planning/viewpoint_planner.h"
-#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
+#include "engine/simrig/planning_scene_builder.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,8 +1,8 @@
 // pomeseg-cli bench views: apples found vs number of views for the next-view rules (farthest, information).
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
-#include "app/cli/view_experiment.h"
 #include "app/cli/stderr_progress.h"
+#include "app/cli/view_experiment.h"
 
 #include <nlohmann/json.hpp>
 

@@ -10,7 +10,8 @@ namespace pomeseg::cli {
 namespace {
 std::string flatten(std::string_view text) {
   std::string line(text);
-  std::replace_if(line.begin(), line.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  std::replace_if(
+      line.begin(), line.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
   while (!line.empty() && line.back() == ' ') {
     line.pop_back();
   }
@@ -18,10 +19,16 @@ std::string flatten(std::string_view text) {
 }
 }  // namespace
 
-void printError(std::string_view message) { std::cerr << "pomeseg-cli: " << flatten(message) << '\n'; }
+void printError(std::string_view message) {
+  std::cerr << "pomeseg-cli: " << flatten(message) << '\n';
+}
 
-void printWarning(std::string_view message) { std::cerr << "pomeseg-cli: warning: " << flatten(message) << '\n'; }
+void printWarning(std::string_view message) {
+  std::cerr << "pomeseg-cli: warning: " << flatten(message) << '\n';
+}
 
-void printJsonLine(const nlohmann::json& object) { std::cout << object.dump() << '\n' << std::flush; }
+void printJsonLine(const nlohmann::json& object) {
+  std::cout << object.dump() << '\n' << std::flush;
+}
 
 }  // namespace pomeseg::cli

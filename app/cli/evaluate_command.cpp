@@ -1,13 +1,13 @@
 // pomeseg-cli evaluate: apples against simulated (or annotated) ground truth.
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/label_sources.h"
+#include "engine/annotation/run_labels.h"
 #include "engine/core/error.h"
 #include "engine/eval/detection_metrics.h"
 #include "engine/eval/label_metrics.h"
 #include "engine/eval/label_report.h"
 #include "engine/eval/part_metrics.h"
-#include "engine/annotation/run_labels.h"
-#include "app/cli/label_sources.h"
 
 #include <nlohmann/json.hpp>
 
@@ -88,8 +88,9 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--gt", o->gt, "Ground truth (SESSION/scene_gt.json)");
   cmd->add_option("--pred-labels", o->predLabels,
                   "Predicted per-point labels: a run folder (its point estimate), a labelled .pcd/.ply, or a .label");
-  cmd->add_option("--gt-labels", o->gtLabels,
-                  "Ground-truth labels (.pcd/.ply/.label, e.g. annotated); default with a run and --gt: the simulated truth");
+  cmd->add_option(
+      "--gt-labels", o->gtLabels,
+      "Ground-truth labels (.pcd/.ply/.label, e.g. annotated); default with a run and --gt: the simulated truth");
   cmd->add_option("--classes", o->classes, "Class table JSON (default: the standard table)");
   cmd->add_option("--report", o->report, "Write DIR/report.md with PNG plots of the label metrics");
   cmd->add_option("--min-visible", o->minVisible, "Recall counts apples at least this visible")
@@ -167,8 +168,9 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
         }
       }
       if (!o->report.empty() && !labels) {
-        throw core::InputError("--report", "the run has no per-point ground truth to report on: give --pred-labels "
-                                           "and --gt-labels");
+        throw core::InputError("--report",
+                               "the run has no per-point ground truth to report on: give --pred-labels "
+                               "and --gt-labels");
       }
       if (o->json) {
         nlohmann::json j = {{"predictions", m.predictions},

@@ -86,7 +86,8 @@ int runFig4(const Fig4Options& o) {
         mean.push_back(m);
       }
       series.push_back(s);
-      summary.push_back({{"preset", preset}, {"selection", selection}, {"apples", apples[preset]}, {"mean_found", mean}});
+      summary.push_back(
+          {{"preset", preset}, {"selection", selection}, {"apples", apples[preset]}, {"mean_found", mean}});
       if (!o.json) {
         std::printf("%-13s %-12s apples found (of %zu) after 1..%d views:", preset.c_str(), selection.c_str(),
                     apples[preset], o.views);
@@ -188,9 +189,9 @@ int runFig5(const Fig5Options& o) {
                        {"apples_found", m.matchedPredictions},
                        {"f1", m.f1}});
       } else {
-        std::printf("voxel %4.1f mm, seed %4.1f mm: %5zu parts, %7.2f ms per Gibbs sample, %zu of %zu apples (F1 %.2f)\n",
-                    voxel * 1000, seedSize * 1000, parts.parts.size(), msPerSample, m.matchedPredictions, truth.size(),
-                    m.f1);
+        std::printf(
+            "voxel %4.1f mm, seed %4.1f mm: %5zu parts, %7.2f ms per Gibbs sample, %zu of %zu apples (F1 %.2f)\n",
+            voxel * 1000, seedSize * 1000, parts.parts.size(), msPerSample, m.matchedPredictions, truth.size(), m.f1);
       }
     }
   }
@@ -230,8 +231,12 @@ void addExperimentCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::IsMember({"farthest", "information"}));
   fig4->add_option("--views", f4->views, "Viewpoints per scan")->capture_default_str()->check(CLI::Range(1, 20));
-  fig4->add_option("--seeds", f4->seeds, "Scenes (seeds 1..N) per preset")->capture_default_str()->check(CLI::Range(1, 100));
-  fig4->add_option("--sweeps", f4->sweeps, "Gibbs sweeps per segmentation")->capture_default_str()->check(CLI::Range(10, 10000));
+  fig4->add_option("--seeds", f4->seeds, "Scenes (seeds 1..N) per preset")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  fig4->add_option("--sweeps", f4->sweeps, "Gibbs sweeps per segmentation")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 10000));
   fig4->add_flag("--json", f4->json, "One JSON summary line");
   fig4->callback([f4, &action] { action = [f4] { return runFig4(*f4); }; });
 

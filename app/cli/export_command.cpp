@@ -34,7 +34,8 @@ std::vector<std::string> formatNames() {
 
 void addExportCommand(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<ExportOptions>();
-  CLI::App* cmd = app.add_subcommand("export", "Export a run's point-estimate labels (SemanticKITTI, PCD, PLY, apples.json)");
+  CLI::App* cmd =
+      app.add_subcommand("export", "Export a run's point-estimate labels (SemanticKITTI, PCD, PLY, apples.json)");
   cmd->add_option("--run", o->run, "Run folder (scan or segment --out)")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--format", o->format, "semantickitti | pcd | ply | json")
       ->required()
@@ -49,9 +50,8 @@ void addExportCommand(CLI::App& app, CommandAction& action) {
       const core::ClassTable table = classTableOption(o->classes);
       const annotation::RunLabels run = annotation::pointEstimateLabels(o->run, table);
       // A run's SemanticKITTI export carries its map beside the labels (the same point order).
-      const std::vector<std::filesystem::path> written =
-          annotation::writeLabels(o->out, *annotation::labelFormatFromName(o->format), run.map, run.labels, table,
-                                  {.cloudBeside = true});
+      const std::vector<std::filesystem::path> written = annotation::writeLabels(
+          o->out, *annotation::labelFormatFromName(o->format), run.map, run.labels, table, {.cloudBeside = true});
       std::size_t instances = 0;
       {
         std::vector<bool> seen(65536, false);

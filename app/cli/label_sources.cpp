@@ -17,8 +17,9 @@ core::PointLabels loadLabels(const std::filesystem::path& source, const core::Cl
   }
   if (source.extension() == ".label") {
     if (!points) {
-      throw core::InputError(source.string(), "a .label file has no points of its own: compare it with a labelled "
-                                              "cloud or run (the other side), or export its cloud with it");
+      throw core::InputError(source.string(),
+                             "a .label file has no points of its own: compare it with a labelled "
+                             "cloud or run (the other side), or export its cloud with it");
     }
     return io::readSemanticKittiLabels(source, *points, table);
   }

@@ -1,4 +1,5 @@
-/// @brief Where pomeseg-cli's label commands take labels from: a run folder, a labelled PCD / PLY, or a SemanticKITTI .label.
+/// @brief Where pomeseg-cli's label commands take labels from: a run folder, a labelled PCD / PLY, or a SemanticKITTI
+/// .label.
 #pragma once
 
 #include "engine/core/point_labels.h"

@@ -77,9 +77,11 @@ void addRobotCommand(CLI::App& app, CommandAction& action) {
   CLI::App* robotCmd = app.add_subcommand("robot", "Sawyer kinematics: forward (fk) and inverse (ik)");
   robotCmd->require_subcommand(1);
 
-  CLI::App* fk = robotCmd->add_subcommand("fk", "Print the right_hand (or camera) pose in base for 7 joint angles (rad)");
+  CLI::App* fk =
+      robotCmd->add_subcommand("fk", "Print the right_hand (or camera) pose in base for 7 joint angles (rad)");
   fk->add_option("Q", options->joints, "right_j0 .. right_j6 in radians")->expected(robot::kJoints)->required();
-  fk->add_option("--frame", options->frame, "hand (right_hand) or camera (the SR300 optical frame)")->capture_default_str();
+  fk->add_option("--frame", options->frame, "hand (right_hand) or camera (the SR300 optical frame)")
+      ->capture_default_str();
   fk->add_flag("--json", options->json, "Print one JSON object");
   fk->callback([options, &action] {
     action = [options] {
@@ -114,8 +116,9 @@ void addRobotCommand(CLI::App& app, CommandAction& action) {
       const robot::SawyerModel model;
       const auto target = core::parseTum(options->pose);
       if (!target) {
-        throw core::InputError("--pose", "expected 7 finite numbers \"tx ty tz qx qy qz qw\" with a unit quaternion, got '" +
-                                             options->pose + "'");
+        throw core::InputError(
+            "--pose",
+            "expected 7 finite numbers \"tx ty tz qx qy qz qw\" with a unit quaternion, got '" + options->pose + "'");
       }
       std::vector<robot::JointVector> seeds;
       if (!options->seed.empty()) {

@@ -8,7 +8,6 @@
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
 #include "engine/devices/session_camera.h"
-#include "engine/simrig/simulated_camera.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/data_paths.h"
 #include "engine/io/json_file.h"
@@ -19,10 +18,11 @@
 #include "engine/scan/active_scan.h"
 #include "engine/scan/run_config.h"
 #include "engine/segmentation/segmentation.h"
-#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/sim/visibility.h"
+#include "engine/simrig/planning_scene_builder.h"
+#include "engine/simrig/simulated_camera.h"
 
 #include <nlohmann/json.hpp>
 
@@ -262,7 +262,8 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::IsMember({"sim", "ros"}));
   scan->add_option("--ros-color", o->rosCamera.colorTopic, "ros camera: colour topic")->capture_default_str();
-  scan->add_option("--ros-depth", o->rosCamera.depthTopic, "ros camera: depth aligned to colour")->capture_default_str();
+  scan->add_option("--ros-depth", o->rosCamera.depthTopic, "ros camera: depth aligned to colour")
+      ->capture_default_str();
   scan->add_option("--ros-info", o->rosCamera.infoTopic, "ros camera: the colour CameraInfo")->capture_default_str();
   scan->add_option("--ros-depth-units", o->rosCamera.depthUnits, "ros camera: metres per 16UC1 unit (32FC1 is metres)")
       ->capture_default_str()

@@ -35,17 +35,21 @@ struct SimulateOptions {
 
 void addSimulateCommand(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand("simulate", "Simulate a scan (Sawyer + SR300) of a trellis scene and write a session folder");
+  CLI::App* cmd =
+      app.add_subcommand("simulate", "Simulate a scan (Sawyer + SR300) of a trellis scene and write a session folder");
   auto* preset = cmd->add_option("--preset", o->preset, "Scene preset: trellis-demo, trellis-dense, single-apple");
   auto* scene = cmd->add_option("--scene", o->scene, "Scene file (JSON, see datasets/scenes/README.md)");
   preset->excludes(scene);
   cmd->add_option("--views", o->views, "Number of views")->capture_default_str()->check(CLI::Range(1, 200));
-  cmd->add_option("--seed", o->seed, "Seed for the scene layout, the sensor noise and the FK error")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed for the scene layout, the sensor noise and the FK error")
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "Session folder to write")->required();
   cmd->add_option("--fk-error-mm", o->fkErrorMm, "Error of the arm's reported camera position per view (mm)")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--fk-error-deg", o->fkErrorDeg, "Error of the arm's reported camera orientation per view (degrees)")
-      ->capture_default_str()->check(CLI::Range(0.0, 20.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 20.0));
   cmd->add_flag("--no-noise", o->noNoise, "Render ideal depth and colour (no sensor noise)");
   cmd->add_flag("--overwrite", o->overwrite, "Replace a session already in --out");
   cmd->add_flag("--json", o->json, "Print one JSON summary object on stdout");
@@ -55,7 +59,9 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       if (o->preset.empty() && o->scene.empty()) {
         o->preset = "trellis-demo";
       }
-      const sim::SceneSpec spec = o->scene.empty() ? sim::loadPreset(o->preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR)) : sim::readSceneSpec(o->scene);
+      const sim::SceneSpec spec = o->scene.empty()
+                                      ? sim::loadPreset(o->preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR))
+                                      : sim::readSceneSpec(o->scene);
       sim::SimulationOptions options;
       options.views = o->views;
       options.seed = o->seed;
@@ -83,9 +89,10 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
                        {"objects", session.scene->objects.size()},
                        {"seconds", seconds}});
       } else {
-        std::cout << "wrote " << o->out << ": " << session.views.size() << " views of '" << spec.name << "' (seed " << o->seed
-                  << "), " << session.scene->apples.size() << " apples (" << visible << " at least 25% visible), "
-                  << session.scene->objects.size() << " objects, in " << seconds << " s\n";
+        std::cout << "wrote " << o->out << ": " << session.views.size() << " views of '" << spec.name << "' (seed "
+                  << o->seed << "), " << session.scene->apples.size() << " apples (" << visible
+                  << " at least 25% visible), " << session.scene->objects.size() << " objects, in " << seconds
+                  << " s\n";
       }
       return 0;
     };

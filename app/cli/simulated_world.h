@@ -1,4 +1,5 @@
-/// @brief makeSimulatedWorld: the CLI's simulated rig for a preset (datasets from the source tree or the installed copy).
+/// @brief makeSimulatedWorld: the CLI's simulated rig for a preset (datasets from the source tree or the installed
+/// copy).
 #pragma once
 
 #include "engine/io/data_paths.h"
@@ -11,10 +12,11 @@ namespace pomeseg::cli {
 
 using SimulatedWorld = simrig::SimulatedRig;
 
-inline SimulatedWorld makeSimulatedWorld(const std::string& preset, std::uint64_t seed, double fkErrorMm, double fkErrorDeg,
-                                         const std::string& armd = {}, const std::string& token = {}) {
+inline SimulatedWorld makeSimulatedWorld(const std::string& preset, std::uint64_t seed, double fkErrorMm,
+                                         double fkErrorDeg, const std::string& armd = {},
+                                         const std::string& token = {}) {
   return simrig::makeSimulatedRig({preset, seed, fkErrorMm, fkErrorDeg, armd, token},
-                                io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+                                  io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
 }
 
 }  // namespace pomeseg::cli

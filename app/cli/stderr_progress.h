@@ -33,7 +33,8 @@ class StderrProgress final : public core::ProgressSink {
     started_ = true;
     std::string text(message.substr(0, 48));
     text.resize(48, ' ');
-    std::cerr << "\rpomeseg-cli: " << command_ << ' ' << static_cast<int>(std::lround(fraction * 100)) << "% " << text << std::flush;
+    std::cerr << "\rpomeseg-cli: " << command_ << ' ' << static_cast<int>(std::lround(fraction * 100)) << "% " << text
+              << std::flush;
   }
 
  private:

@@ -1,4 +1,5 @@
-/// @brief Apples found vs number of views for each next-view rule: the active scans behind `bench views` and `experiment fig4`.
+/// @brief Apples found vs number of views for each next-view rule: the active scans behind `bench views` and
+/// `experiment fig4`.
 #pragma once
 
 #include "engine/core/progress.h"

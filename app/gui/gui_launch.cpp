@@ -1,9 +1,9 @@
 #include "app/gui/gui_launch.h"
 
 #include "widgets/annotation/annotation_supervisor.h"
-#include "widgets/view/point_cloud_view.h"
 #include "widgets/scan/scan_panels.h"
 #include "widgets/scan/scan_supervisor.h"
+#include "widgets/view/point_cloud_view.h"
 
 #include <QApplication>
 #include <QMessageBox>

@@ -26,27 +26,34 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
       QStringLiteral("pomeseg: multi-view probabilistic segmentation of pome fruit with a low-cost RGB-D camera."));
   const QCommandLineOption helpOption = parser.addHelpOption();
   const QCommandLineOption versionOption = parser.addVersionOption();
-  const QCommandLineOption open(QStringLiteral("open"), QStringLiteral("Open a PCD or PLY point cloud."), QStringLiteral("FILE"));
-  const QCommandLineOption demo(QStringLiteral("demo"), QStringLiteral("Start on the simulated orchard (the default without a file)."));
+  const QCommandLineOption open(QStringLiteral("open"), QStringLiteral("Open a PCD or PLY point cloud."),
+                                QStringLiteral("FILE"));
+  const QCommandLineOption demo(QStringLiteral("demo"),
+                                QStringLiteral("Start on the simulated orchard (the default without a file)."));
   const QStringList presets = presetNames();
-  const QCommandLineOption preset(QStringLiteral("preset"),
-                                  QStringLiteral("Scene of the simulated orchard: %1.").arg(presets.join(QStringLiteral(", "))),
-                                  QStringLiteral("NAME"), presets.value(0));
-  const QCommandLineOption views(QStringLiteral("views"), QStringLiteral("Views of the simulated scan (1-50)."), QStringLiteral("N"),
-                                 QStringLiteral("5"));
-  const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("Seed of the simulated scene."), QStringLiteral("S"),
-                                QStringLiteral("1"));
+  const QCommandLineOption preset(
+      QStringLiteral("preset"),
+      QStringLiteral("Scene of the simulated orchard: %1.").arg(presets.join(QStringLiteral(", "))),
+      QStringLiteral("NAME"), presets.value(0));
+  const QCommandLineOption views(QStringLiteral("views"), QStringLiteral("Views of the simulated scan (1-50)."),
+                                 QStringLiteral("N"), QStringLiteral("5"));
+  const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("Seed of the simulated scene."),
+                                QStringLiteral("S"), QStringLiteral("1"));
   const QCommandLineOption screenshot(QStringLiteral("screenshot"),
-                                      QStringLiteral("Render the view to OUT (.png or .jpg) and exit."), QStringLiteral("OUT"));
+                                      QStringLiteral("Render the view to OUT (.png or .jpg) and exit."),
+                                      QStringLiteral("OUT"));
   const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Size of the 3D view in pixels (e.g. 800x600)."),
                                 QStringLiteral("WxH"));
-  const QCommandLineOption color(QStringLiteral("color-mode"), QStringLiteral("rgb, height or uniform."), QStringLiteral("MODE"));
+  const QCommandLineOption color(QStringLiteral("color-mode"), QStringLiteral("rgb, height or uniform."),
+                                 QStringLiteral("MODE"));
   const QCommandLineOption pointSize(QStringLiteral("point-size"), QStringLiteral("Point size in pixels (1-20)."),
                                      QStringLiteral("N"));
-  const QCommandLineOption scan(QStringLiteral("scan"),
-                                QStringLiteral("Start the active scan of the simulated orchard right away (as Start in the Scan dock)."));
-  const QCommandLineOption listBindings(QStringLiteral("list-bindings"),
-                                        QStringLiteral("Print every key and mouse binding (Markdown, as docs/keyboard.md) and exit."));
+  const QCommandLineOption scan(
+      QStringLiteral("scan"),
+      QStringLiteral("Start the active scan of the simulated orchard right away (as Start in the Scan dock)."));
+  const QCommandLineOption listBindings(
+      QStringLiteral("list-bindings"),
+      QStringLiteral("Print every key and mouse binding (Markdown, as docs/keyboard.md) and exit."));
   parser.addOptions({open, demo, preset, views, seed, scan, screenshot, size, color, pointSize, listBindings});
   parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("Point cloud to open (same as --open)."),
                                QStringLiteral("[FILE]"));

@@ -12,16 +12,16 @@
 namespace pomeseg::app {
 
 struct GuiOptions {
-  QString openFile;    ///< --open FILE or the positional FILE
-  bool demo = false;   ///< --demo: the simulated orchard (also the default without a file)
+  QString openFile;                                 ///< --open FILE or the positional FILE
+  bool demo = false;                                ///< --demo: the simulated orchard (also the default without a file)
   QString preset = QStringLiteral("trellis-demo");  ///< --preset for the simulated orchard
   int views = 5;                                    ///< --views
   std::uint64_t seed = 1;                           ///< --seed
-  bool sceneGiven = false;  ///< one of --preset, --views, --seed was given: the Scan panel starts from them
-  bool scan = false;        ///< --scan: start the active scan right away (as the Scan dock's Start)
+  bool sceneGiven = false;    ///< one of --preset, --views, --seed was given: the Scan panel starts from them
+  bool scan = false;          ///< --scan: start the active scan right away (as the Scan dock's Start)
   bool listBindings = false;  ///< --list-bindings: print every key and mouse binding (Markdown) and exit
-  QString screenshot;  ///< --screenshot OUT.png: render, save, exit
-  QSize viewSize;      ///< --size WxH of the 3D view (screenshots default to 1024x768)
+  QString screenshot;         ///< --screenshot OUT.png: render, save, exit
+  QSize viewSize;             ///< --size WxH of the 3D view (screenshots default to 1024x768)
   std::optional<widgets::ColorMode> colorMode;
   std::optional<double> pointSize;
 };

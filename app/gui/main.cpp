@@ -1,7 +1,6 @@
 // pomeseg: the desktop application.
 #include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
-
 #include "widgets/view/vtk_message_log.h"
 #include "widgets/window/key_bindings.h"
 
@@ -25,8 +24,9 @@ int main(int argc, char** argv) {
   // VTK 9.1 on Debian renders through GLX only: without an X display nothing can be drawn.
   const QByteArray platform = qgetenv("QT_QPA_PLATFORM");
   if (qEnvironmentVariableIsEmpty("DISPLAY") && (platform.isEmpty() || platform.startsWith("xcb"))) {
-    return fail(QStringLiteral("no X display (DISPLAY is not set). pomeseg draws with OpenGL through GLX: run it in a "
-                               "desktop session, or headless under 'xvfb-run -a'."));
+    return fail(
+        QStringLiteral("no X display (DISPLAY is not set). pomeseg draws with OpenGL through GLX: run it in a "
+                       "desktop session, or headless under 'xvfb-run -a'."));
   }
   QApplication application(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("pomeseg"));
@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<widgets::VtkMessageLog> vtkLog;
   const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options, [&vtkLog](widgets::MainWindow& window) {
-    vtkLog = std::make_unique<widgets::VtkMessageLog>([&window](widgets::VtkMessageLog::Level level, const std::string& text) {
+    vtkLog = std::make_unique<widgets::VtkMessageLog>([&window](widgets::VtkMessageLog::Level level,
+                                                                const std::string& text) {
       if (level == widgets::VtkMessageLog::Level::Text) {
         return;
       }
@@ -56,7 +57,8 @@ int main(int argc, char** argv) {
           QStringLiteral("VTK %1: %2")
               .arg(level == widgets::VtkMessageLog::Level::Error ? QStringLiteral("error") : QStringLiteral("warning"),
                    QString::fromStdString(text).trimmed());
-      QMetaObject::invokeMethod(&window, [&window, line] { window.log(line); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          &window, [&window, line] { window.log(line); }, Qt::QueuedConnection);
     });
   });
   const int loopStatus = QApplication::exec();

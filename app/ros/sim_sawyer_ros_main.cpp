@@ -17,11 +17,15 @@
 namespace {
 
 std::atomic<bool> running{true};
-void onSignal(int /*signal*/) { running = false; }
+void onSignal(int /*signal*/) {
+  running = false;
+}
 
 using namespace pomeseg;
 
-std::vector<double> values(const robot::JointVector& q) { return {q.data(), q.data() + q.size()}; }
+std::vector<double> values(const robot::JointVector& q) {
+  return {q.data(), q.data() + q.size()};
+}
 
 }  // namespace
 
@@ -72,9 +76,9 @@ int main(int argc, char** argv) {
               realTime);
           outcome.errorCode = rosbridge::errorCodeOf(r.code);
           outcome.text = r.reason;
-          outcome.state = r.ok() ? rosbridge::GoalOutcome::State::Succeeded
+          outcome.state = r.ok()                                      ? rosbridge::GoalOutcome::State::Succeeded
                           : r.code == robot::ExecutionCode::Preempted ? rosbridge::GoalOutcome::State::Preempted
-                                                                    : rosbridge::GoalOutcome::State::Aborted;
+                                                                      : rosbridge::GoalOutcome::State::Aborted;
           return outcome;
         });
     std::signal(SIGINT, onSignal);

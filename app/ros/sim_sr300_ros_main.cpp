@@ -23,7 +23,9 @@
 namespace {
 
 std::atomic<bool> running{true};
-void onSignal(int /*signal*/) { running = false; }
+void onSignal(int /*signal*/) {
+  running = false;
+}
 
 }  // namespace
 
@@ -55,7 +57,8 @@ int main(int argc, char** argv) {
   app.add_option("--color-encoding", colorEncoding, "rgb8, bgr8 (or mono8: a broken camera)")
       ->capture_default_str()
       ->check(CLI::IsMember({"rgb8", "bgr8", "mono8"}));
-  app.add_option("--depth-skew", depthSkew, "Offset of the depth stamps (s): out of sync on purpose")->capture_default_str();
+  app.add_option("--depth-skew", depthSkew, "Offset of the depth stamps (s): out of sync on purpose")
+      ->capture_default_str();
   app.add_flag("--no-camera-info", noCameraInfo, "Publish no CameraInfo (a broken driver)");
   app.add_flag("--no-noise", noNoise, "Ideal depth and colour (no sensor noise; the range limits still apply)");
   app.add_option("--timeout", timeout, "Seconds to wait for the ROS master")->capture_default_str();
@@ -116,7 +119,8 @@ int main(int argc, char** argv) {
         depth.step = static_cast<std::uint32_t>(4 * k.width);
         depth.data.resize(4 * n);
         for (std::size_t i = 0; i < n; ++i) {
-          const float metres = rendered.depth.data[i] == 0 ? std::nanf("") : static_cast<float>(rendered.depth.data[i] * k.depthScale);
+          const float metres =
+              rendered.depth.data[i] == 0 ? std::nanf("") : static_cast<float>(rendered.depth.data[i] * k.depthScale);
           std::memcpy(depth.data.data() + 4 * i, &metres, 4);
         }
       } else {  // 16UC1 in millimetres (or mono8: broken on purpose)

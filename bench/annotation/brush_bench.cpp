@@ -5,9 +5,8 @@
 #include "engine/annotation/label_document.h"
 #include "engine/annotation/screen_selection.h"
 
-#include <benchmark/benchmark.h>
-
 #include <Eigen/Geometry>
+#include <benchmark/benchmark.h>
 
 #include <random>
 

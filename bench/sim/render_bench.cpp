@@ -18,10 +18,13 @@ std::shared_ptr<const sim::Scene> scene(const char* preset) {
   if (std::string(preset) == "empty") {
     return std::make_shared<const sim::Scene>();
   }
-  return std::make_shared<const sim::Scene>(sim::generateScene(sim::loadPreset(preset, POMESEG_SOURCE_DATASETS_DIR), 1));
+  return std::make_shared<const sim::Scene>(
+      sim::generateScene(sim::loadPreset(preset, POMESEG_SOURCE_DATASETS_DIR), 1));
 }
 
-core::Pose scanPose() { return core::lookAt(Eigen::Vector3d(0.37, 0.0, 0.35), Eigen::Vector3d(1.0, 0.0, 0.35), Eigen::Vector3d::UnitZ()); }
+core::Pose scanPose() {
+  return core::lookAt(Eigen::Vector3d(0.37, 0.0, 0.35), Eigen::Vector3d(1.0, 0.0, 0.35), Eigen::Vector3d::UnitZ());
+}
 
 void renderFrames(benchmark::State& state, const char* preset, bool noise) {
   sim::SensorNoise n;
@@ -36,10 +39,18 @@ void renderFrames(benchmark::State& state, const char* preset, bool noise) {
   state.counters["shapes"] = static_cast<double>(sensor.scene()->shapes.size());
 }
 
-void BM_RenderEmpty(benchmark::State& s) { renderFrames(s, "empty", true); }
-void BM_RenderTrellisDemo(benchmark::State& s) { renderFrames(s, "trellis-demo", true); }
-void BM_RenderTrellisDemoIdeal(benchmark::State& s) { renderFrames(s, "trellis-demo", false); }
-void BM_RenderTrellisDense(benchmark::State& s) { renderFrames(s, "trellis-dense", true); }
+void BM_RenderEmpty(benchmark::State& s) {
+  renderFrames(s, "empty", true);
+}
+void BM_RenderTrellisDemo(benchmark::State& s) {
+  renderFrames(s, "trellis-demo", true);
+}
+void BM_RenderTrellisDemoIdeal(benchmark::State& s) {
+  renderFrames(s, "trellis-demo", false);
+}
+void BM_RenderTrellisDense(benchmark::State& s) {
+  renderFrames(s, "trellis-dense", true);
+}
 
 void BM_SimulateFiveViews(benchmark::State& state) {
   const sim::SceneSpec spec = sim::loadPreset("trellis-demo", POMESEG_SOURCE_DATASETS_DIR);

@@ -4,15 +4,14 @@
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/view/point_cloud_view.h"
 
-#include <QMainWindow>
-
 #include <QApplication>
+#include <QMainWindow>
 #include <QMouseEvent>
 
 #include <benchmark/benchmark.h>
 
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <random>
 
 namespace {
@@ -68,7 +67,8 @@ void BM_FrameWhileMoving(benchmark::State& state) {
   view->setLevelOfDetailBudget(200'000);
   // Hold the left button and move: every frame is drawn at reduced detail, as during a drag.
   const QPointF centre(400, 300);
-  QMouseEvent press(QEvent::MouseButtonPress, centre, view->mapToGlobal(centre), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent press(QEvent::MouseButtonPress, centre, view->mapToGlobal(centre), Qt::LeftButton, Qt::LeftButton,
+                    Qt::NoModifier);
   QApplication::sendEvent(view.get(), &press);
   double dx = 4.0;
   for (auto _ : state) {
@@ -79,7 +79,8 @@ void BM_FrameWhileMoving(benchmark::State& state) {
     dx = -dx;
   }
   state.counters["low_detail"] = view->lastFrameWasLowDetail() ? 1.0 : 0.0;
-  QMouseEvent release(QEvent::MouseButtonRelease, centre, view->mapToGlobal(centre), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QMouseEvent release(QEvent::MouseButtonRelease, centre, view->mapToGlobal(centre), Qt::LeftButton, Qt::NoButton,
+                      Qt::NoModifier);
   QApplication::sendEvent(view.get(), &release);
 }
 
@@ -125,7 +126,8 @@ void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
   (void)annotation.begin();
   (void)view->renderImage();
   const QPointF start(300, 300);
-  QMouseEvent press(QEvent::MouseButtonPress, start, view->mapToGlobal(start), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent press(QEvent::MouseButtonPress, start, view->mapToGlobal(start), Qt::LeftButton, Qt::LeftButton,
+                    Qt::NoModifier);
   QApplication::sendEvent(view, &press);
   double x = 300.0;
   for (auto _ : state) {
@@ -136,7 +138,8 @@ void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
     view->repaint();  // the frame the operator sees during the stroke
   }
   state.counters["low_detail"] = view->lastFrameWasLowDetail() ? 1.0 : 0.0;
-  QMouseEvent release(QEvent::MouseButtonRelease, start, view->mapToGlobal(start), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+  QMouseEvent release(QEvent::MouseButtonRelease, start, view->mapToGlobal(start), Qt::LeftButton, Qt::NoButton,
+                      Qt::NoModifier);
   QApplication::sendEvent(view, &release);
   state.counters["labelled"] = static_cast<double>(annotation.session()->document().size());
 }
@@ -185,7 +188,7 @@ void BM_AnnotationTools1M(benchmark::State& state) {
       changed = annotation.fillAt(centre);
     } else if (mode == 2) {
       annotation.session()->setVisibility(hide ? pomeseg::widgets::AnnotationSupervisor::Visibility::HideLabelled
-                                    : pomeseg::widgets::AnnotationSupervisor::Visibility::All);
+                                               : pomeseg::widgets::AnnotationSupervisor::Visibility::All);
       hide = !hide;
     } else if (!annotation.session()->reviewNext()) {
       (void)annotation.session()->reviewPrevious();

@@ -1,8 +1,7 @@
 #include "engine/annotation/instance_spheres.h"
 
-#include <nlohmann/json.hpp>
-
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <map>

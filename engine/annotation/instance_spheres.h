@@ -4,9 +4,8 @@
 #include "engine/core/point_cloud.h"
 #include "engine/core/point_labels.h"
 
-#include <nlohmann/json_fwd.hpp>
-
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 
 #include <vector>
 
@@ -26,13 +25,14 @@ struct InstanceSphere {
 /// One least-squares sphere (the algebraic fit) per instance of a "things" class with at least
 /// `minPoints` finite points, ordered by instance id. Instances that are not sphere-like (too
 /// few points, a degenerate fit) are left out.
-[[nodiscard]] std::vector<InstanceSphere> fitInstanceSpheres(const core::PointCloud& cloud, const core::PointLabels& labels,
+[[nodiscard]] std::vector<InstanceSphere> fitInstanceSpheres(const core::PointCloud& cloud,
+                                                             const core::PointLabels& labels,
                                                              const core::ClassTable& table, std::size_t minPoints = 10);
 
 /// apples.json (frame, units, apples [{id, center, center_std, radius, radius_ci, n_parts,
 /// probability, n_points, rms_m}]) of the spheres of class "apple": ids are the instance ids,
 /// probability 1, n_parts 0 (labels have no parts), radius_ci the 90 % interval of the fit.
-[[nodiscard]] nlohmann::json applesJsonFromSpheres(const std::vector<InstanceSphere>& spheres, const core::ClassTable& table,
-                                                   const std::string& frame = "base");
+[[nodiscard]] nlohmann::json applesJsonFromSpheres(const std::vector<InstanceSphere>& spheres,
+                                                   const core::ClassTable& table, const std::string& frame = "base");
 
 }  // namespace pomeseg::annotation

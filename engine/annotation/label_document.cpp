@@ -115,7 +115,8 @@ void LabelDocument::trimHistory() {
   if (drop > 0) {
     history_.erase(history_.begin(), history_.begin() + static_cast<std::ptrdiff_t>(drop));
     done_ -= drop;
-    savedAt_ = savedAt_ >= drop && savedAt_ != static_cast<std::size_t>(-1) ? savedAt_ - drop : static_cast<std::size_t>(-1);
+    savedAt_ =
+        savedAt_ >= drop && savedAt_ != static_cast<std::size_t>(-1) ? savedAt_ - drop : static_cast<std::size_t>(-1);
   }
 }
 

@@ -27,9 +27,11 @@ std::optional<LabelFormat> labelFormatFromName(const std::string& name) {
 
 std::optional<LabelFormat> labelFormatOfPath(const std::filesystem::path& path) {
   std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   const auto& all = labelFormats();
-  const auto it = std::find_if(all.begin(), all.end(), [&](const LabelFormatInfo& f) { return extension == f.extension; });
+  const auto it =
+      std::find_if(all.begin(), all.end(), [&](const LabelFormatInfo& f) { return extension == f.extension; });
   return it == all.end() ? std::nullopt : std::optional(it->format);
 }
 

@@ -1,5 +1,5 @@
-/// @brief The label file formats (SemanticKITTI, labelled PCD / PLY, apples.json): one list and one writer for the CLI's
-/// export and the GUI's Save Labels.
+/// @brief The label file formats (SemanticKITTI, labelled PCD / PLY, apples.json): one list and one writer for the
+/// CLI's export and the GUI's Save Labels.
 #pragma once
 
 #include "engine/core/point_cloud.h"

@@ -56,8 +56,8 @@ LabelProject readLabelProject(const std::filesystem::path& path) {
   LabelProject project;
   try {
     if (j.at("version").get<int>() > kVersion) {
-      throw core::InputError(path.string(), "written by a newer pomeseg (version " +
-                                                std::to_string(j.at("version").get<int>()) + ")");
+      throw core::InputError(path.string(),
+                             "written by a newer pomeseg (version " + std::to_string(j.at("version").get<int>()) + ")");
     }
     project.classes = io::classTableFromJson(j, path.string());
     const std::filesystem::path cloudFile = path.parent_path() / j.at("cloud").get<std::string>();

@@ -1,4 +1,5 @@
-/// @brief Annotation projects: the cloud, its labels, the class table and the segmentation's suggestions saved and reopened together.
+/// @brief Annotation projects: the cloud, its labels, the class table and the segmentation's suggestions saved and
+/// reopened together.
 #pragma once
 
 #include "engine/core/point_cloud.h"

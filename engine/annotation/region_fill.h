@@ -27,8 +27,8 @@ namespace pomeseg::annotation {
 [[nodiscard]] std::vector<std::uint32_t> partRegion(const std::vector<std::int32_t>& pointPart, std::uint32_t seed);
 
 struct RegionFillOptions {
-  float radius = 0.006F;        ///< m: points closer than this are connected
-  bool sameLabel = true;        ///< grow only through points with the seed's class and instance
+  float radius = 0.006F;  ///< m: points closer than this are connected
+  bool sameLabel = true;  ///< grow only through points with the seed's class and instance
   std::size_t maxPoints = 2'000'000;
 };
 

@@ -27,13 +27,15 @@ std::vector<ReviewItem> finish(std::map<std::int32_t, ReviewItem> groups, const 
       ++classes[suggestions.classes[p]];
     }
     item.entropy = meanEntropy && !item.points.empty() ? entropy / static_cast<double>(item.points.size()) : entropy;
-    item.centroid = finite > 0 ? Eigen::Vector3f((sum / static_cast<double>(finite)).cast<float>()) : Eigen::Vector3f::Zero();
+    item.centroid =
+        finite > 0 ? Eigen::Vector3f((sum / static_cast<double>(finite)).cast<float>()) : Eigen::Vector3f::Zero();
     item.classId = std::max_element(classes.begin(), classes.end(), [](const auto& a, const auto& b) {
                      return a.second < b.second;
                    })->first;
     out.push_back(std::move(item));
   }
-  std::stable_sort(out.begin(), out.end(), [](const ReviewItem& a, const ReviewItem& b) { return a.entropy > b.entropy; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const ReviewItem& a, const ReviewItem& b) { return a.entropy > b.entropy; });
   return out;
 }
 

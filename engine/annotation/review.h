@@ -24,7 +24,8 @@ struct ReviewItem {
 
 /// The suggested objects (instances ≠ 0 of `suggestions`), highest mean entropy first (ties:
 /// lower id first). Entropy counts as 0 when `suggestions` has none.
-[[nodiscard]] std::vector<ReviewItem> reviewObjects(const core::PointCloud& cloud, const core::PointLabels& suggestions);
+[[nodiscard]] std::vector<ReviewItem> reviewObjects(const core::PointCloud& cloud,
+                                                    const core::PointLabels& suggestions);
 
 /// The parts of `pointPart` whose entropy (from `suggestions.entropy`: every point of a part
 /// carries its part's) is at least `minEntropy` bits, highest first.

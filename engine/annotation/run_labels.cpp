@@ -112,9 +112,9 @@ std::optional<core::PointLabels> simulatedGroundTruth(const std::filesystem::pat
   }
   const nlohmann::json gt = io::readJsonFile(sceneGroundTruth);
   // The simulator's class names onto the table's.
-  const std::map<std::string, std::string> names{{"apple", "apple"},   {"leaf", "leaf"},      {"branch", "branch"},
-                                                 {"post", "trellis"},  {"wire", "trellis"},   {"trellis", "trellis"},
-                                                 {"background", "background"}};
+  const std::map<std::string, std::string> names{
+      {"apple", "apple"},  {"leaf", "leaf"},       {"branch", "branch"},        {"post", "trellis"},
+      {"wire", "trellis"}, {"trellis", "trellis"}, {"background", "background"}};
   std::map<long, std::pair<std::uint16_t, bool>> instanceClass;  // id -> (class, is a thing)
   if (!gt.contains("instances") || !gt["instances"].is_array()) {
     throw core::InputError(sceneGroundTruth.string(), "has no 'instances' list (not a simulated scene's ground truth)");

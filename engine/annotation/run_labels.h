@@ -1,4 +1,5 @@
-/// @brief Labels from a run folder: the segmentation's point estimate (pre-labels, exports) and the simulated ground truth.
+/// @brief Labels from a run folder: the segmentation's point estimate (pre-labels, exports) and the simulated ground
+/// truth.
 #pragma once
 
 #include "engine/core/point_cloud.h"
@@ -27,7 +28,8 @@ struct RunLabels {
 /// instance partApple[p] + 1 when partApple[p] ≥ 0, else "background", with entropy
 /// partEntropy[p] (bits); points in no part (or a part beyond the lists) are unlabelled,
 /// entropy 0. Throws core::InputError when the table lacks "apple" or "background".
-[[nodiscard]] core::PointLabels labelsFromParts(const std::vector<std::int32_t>& pointPart, const std::vector<int>& partApple,
+[[nodiscard]] core::PointLabels labelsFromParts(const std::vector<std::int32_t>& pointPart,
+                                                const std::vector<int>& partApple,
                                                 const std::vector<float>& partEntropy, const core::ClassTable& table);
 
 /// The simulated ground truth of RUN's map (map.pcd's `label` field: the scene's instance id per

@@ -132,8 +132,8 @@ std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud, const S
 }
 
 std::optional<std::uint32_t> pointAtScreen(const core::PointCloud& cloud, const ScreenProjection& projection,
-                                           const Eigen::Vector2f& position, float radius, const SelectionOptions& options,
-                                           const DepthImage* depth) {
+                                           const Eigen::Vector2f& position, float radius,
+                                           const SelectionOptions& options, const DepthImage* depth) {
   SelectionShape disc;
   disc.kind = SelectionShape::Kind::Brush;
   disc.path = {position};

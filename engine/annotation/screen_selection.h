@@ -1,4 +1,5 @@
-/// @brief Screen-space selection of points: brush, box and lasso over the projected cloud, optionally only the visible ones.
+/// @brief Screen-space selection of points: brush, box and lasso over the projected cloud, optionally only the visible
+/// ones.
 #pragma once
 
 #include "engine/core/point_cloud.h"
@@ -45,13 +46,15 @@ struct SelectionOptions {
 
 /// The indices (ascending) of the finite points of `cloud` inside `shape` on the screen and in
 /// front of the camera. Threading: pure; safe from any thread.
-[[nodiscard]] std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud, const ScreenProjection& projection,
-                                                        const SelectionShape& shape, const SelectionOptions& options = {},
+[[nodiscard]] std::vector<std::uint32_t> selectOnScreen(const core::PointCloud& cloud,
+                                                        const ScreenProjection& projection, const SelectionShape& shape,
+                                                        const SelectionOptions& options = {},
                                                         const DepthImage* depth = nullptr);
 
 /// The point nearest on screen to `position` among those within `radius` pixels of it (visible
 /// ones only when `options.visibleOnly` and a depth image are given); ties go to the nearer one.
-[[nodiscard]] std::optional<std::uint32_t> pointAtScreen(const core::PointCloud& cloud, const ScreenProjection& projection,
+[[nodiscard]] std::optional<std::uint32_t> pointAtScreen(const core::PointCloud& cloud,
+                                                         const ScreenProjection& projection,
                                                          const Eigen::Vector2f& position, float radius,
                                                          const SelectionOptions& options = {},
                                                          const DepthImage* depth = nullptr);

@@ -17,7 +17,8 @@ struct Image {
   std::vector<T> data;
 
   Image() = default;
-  Image(int w, int h, int c = 1, T fill = T{}) : width(w), height(h), channels(c), data(static_cast<std::size_t>(w) * h * c, fill) {}
+  Image(int w, int h, int c = 1, T fill = T{})
+      : width(w), height(h), channels(c), data(static_cast<std::size_t>(w) * h * c, fill) {}
 
   [[nodiscard]] bool empty() const { return data.empty(); }
   [[nodiscard]] std::size_t pixels() const { return static_cast<std::size_t>(width) * height; }
@@ -30,8 +31,8 @@ struct Image {
   friend bool operator==(const Image&, const Image&) = default;
 };
 
-using ImageRgb8 = Image<std::uint8_t>;   ///< 3 channels, R G B
-using ImageU16 = Image<std::uint16_t>;   ///< 1 channel: raw depth units or instance labels
-using ImageF32 = Image<float>;           ///< 1 channel: metric depth and similar
+using ImageRgb8 = Image<std::uint8_t>;  ///< 3 channels, R G B
+using ImageU16 = Image<std::uint16_t>;  ///< 1 channel: raw depth units or instance labels
+using ImageF32 = Image<float>;          ///< 1 channel: metric depth and similar
 
 }  // namespace pomeseg::core

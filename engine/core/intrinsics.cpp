@@ -8,7 +8,8 @@ std::optional<std::string> CameraIntrinsics::problem() const {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
     return "width and height must be 1..16384 (got " + std::to_string(width) + " x " + std::to_string(height) + ")";
   }
-  for (const auto& [name, value] : {std::pair<const char*, double>{"fx", fx}, {"fy", fy}, {"depth_scale", depthScale}}) {
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"fx", fx}, {"fy", fy}, {"depth_scale", depthScale}}) {
     if (!std::isfinite(value) || value <= 0.0) {
       return std::string(name) + " must be a positive number (got " + std::to_string(value) + ")";
     }

@@ -20,7 +20,7 @@ struct CameraIntrinsics {
   double cx = 310.0;
   double cy = 245.0;
   double depthScale = 0.000124986647;
-  std::string distortionModel;            ///< "" when none
+  std::string distortionModel;  ///< "" when none
   std::vector<double> distortionCoeffs;
 
   /// Ray direction (z = 1) through pixel (u, v) in the camera optical frame.

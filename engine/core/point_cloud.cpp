@@ -13,7 +13,8 @@ bool PointCloud::valid() const {
   if (!colors.empty() && colors.size() != points.size()) {
     return false;
   }
-  if (std::any_of(fields.begin(), fields.end(), [&](const ScalarField& f) { return f.values.size() != points.size(); })) {
+  if (std::any_of(fields.begin(), fields.end(),
+                  [&](const ScalarField& f) { return f.values.size() != points.size(); })) {
     return false;
   }
   return static_cast<std::size_t>(width) * height == points.size() || (height == 1 && width == 0 && points.empty());

@@ -38,7 +38,9 @@ struct Bounds {
 
   [[nodiscard]] bool empty() const { return (min.array() > max.array()).any(); }
   [[nodiscard]] Eigen::Vector3f centre() const { return 0.5F * (min + max); }
-  [[nodiscard]] Eigen::Vector3f extent() const { return empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f(max - min); }
+  [[nodiscard]] Eigen::Vector3f extent() const {
+    return empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f(max - min);
+  }
   void extend(const Eigen::Vector3f& p) {
     min = min.cwiseMin(p);
     max = max.cwiseMax(p);
@@ -76,6 +78,8 @@ struct PointCloud {
 };
 
 /// True when all three coordinates are finite.
-[[nodiscard]] inline bool isFinitePoint(const Eigen::Vector3f& p) { return p.allFinite(); }
+[[nodiscard]] inline bool isFinitePoint(const Eigen::Vector3f& p) {
+  return p.allFinite();
+}
 
 }  // namespace pomeseg::core

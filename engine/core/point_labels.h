@@ -1,4 +1,5 @@
-/// @brief PointLabels and ClassTable: per-point semantic class and instance ids (the annotation and export value types).
+/// @brief PointLabels and ClassTable: per-point semantic class and instance ids (the annotation and export value
+/// types).
 #pragma once
 
 #include "engine/core/point_cloud.h"

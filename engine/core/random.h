@@ -29,7 +29,9 @@ class Rng {
     }
   }
   /// An independent generator for sub-stream `stream` (e.g. one per frame or per pixel row).
-  [[nodiscard]] static Rng stream(std::uint64_t seed, std::uint64_t stream) { return Rng(mix64(seed ^ mix64(stream + 1))); }
+  [[nodiscard]] static Rng stream(std::uint64_t seed, std::uint64_t stream) {
+    return Rng(mix64(seed ^ mix64(stream + 1)));
+  }
 
   std::uint64_t next() {
     const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
@@ -89,7 +91,8 @@ inline double Rng::fastNormal() {
   const int bin = static_cast<int>(u);
   const auto& q = detail::normalQuantiles();
   if (bin > 0 && bin < kBins - 1) {
-    return q[static_cast<std::size_t>(bin)] + (u - bin) * (q[static_cast<std::size_t>(bin) + 1] - q[static_cast<std::size_t>(bin)]);
+    return q[static_cast<std::size_t>(bin)] +
+           (u - bin) * (q[static_cast<std::size_t>(bin) + 1] - q[static_cast<std::size_t>(bin)]);
   }
   // Tail beyond a = |z_1| (Marsaglia's exact method), on the side the bin says.
   const double a = -q[1];

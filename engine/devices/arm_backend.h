@@ -21,7 +21,7 @@ class ArmBackend {
   [[nodiscard]] virtual std::optional<std::string> validate(const robot::JointTrajectory& trajectory) const = 0;
   /// Executes to the end, a stop request (decelerate, then "preempted") or a failure.
   [[nodiscard]] virtual robot::ExecutionResult execute(const robot::JointTrajectory& trajectory,
-                                                     const std::stop_token& stop) = 0;
+                                                       const std::stop_token& stop) = 0;
   [[nodiscard]] virtual std::string describe() const = 0;
 };
 

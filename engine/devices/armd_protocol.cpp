@@ -173,8 +173,7 @@ ArmdRequest parseArmdRequest(std::string_view text) {
     } else {
       const json& waypoints = j["path"];
       if (!waypoints.is_array() || waypoints.size() < 2 || waypoints.size() > kArmdMaxPathPoints) {
-        throw ProtocolError("'path' must be an array of 2.." + std::to_string(kArmdMaxPathPoints) +
-                            " joint vectors");
+        throw ProtocolError("'path' must be an array of 2.." + std::to_string(kArmdMaxPathPoints) + " joint vectors");
       }
       for (std::size_t i = 0; i < waypoints.size(); ++i) {
         r.move.path.push_back(jointsFromJson(waypoints[i], "path[" + std::to_string(i) + "]"));

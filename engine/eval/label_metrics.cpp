@@ -201,7 +201,8 @@ LabelMetrics evaluateLabels(const core::PointLabels& predicted, const core::Poin
     std::vector<std::size_t> wrongIn(static_cast<std::size_t>(bins), 0);
     std::vector<double> entropySum(static_cast<std::size_t>(bins), 0.0);
     for (std::size_t k = 0; k < score.size(); ++k) {
-      const auto b = std::min<std::size_t>(static_cast<std::size_t>(score[k] / width), static_cast<std::size_t>(bins - 1));
+      const auto b =
+          std::min<std::size_t>(static_cast<std::size_t>(score[k] / width), static_cast<std::size_t>(bins - 1));
       ++m.reliability[b].points;
       wrongIn[b] += wrong[k] ? 1 : 0;
       entropySum[b] += score[k];

@@ -1,4 +1,5 @@
-/// @brief Label-based metrics: per-class IoU, panoptic quality, matched-instance IoU, adjusted Rand index, entropy calibration.
+/// @brief Label-based metrics: per-class IoU, panoptic quality, matched-instance IoU, adjusted Rand index, entropy
+/// calibration.
 #pragma once
 
 #include "engine/core/point_labels.h"

@@ -1,8 +1,7 @@
 #include "engine/eval/label_report.h"
 
-#include "engine/eval/plot.h"
-
 #include "engine/core/error.h"
+#include "engine/eval/plot.h"
 #include "engine/io/atomic_file.h"
 
 #include <cmath>

@@ -1,4 +1,5 @@
-/// @brief The evaluation report: Markdown with the label metrics and PNG plots (class IoU, reliability), written to a folder.
+/// @brief The evaluation report: Markdown with the label metrics and PNG plots (class IoU, reliability), written to a
+/// folder.
 #pragma once
 
 #include "engine/eval/label_metrics.h"

@@ -113,7 +113,9 @@ void writeLineChart(const std::filesystem::path& png, const std::vector<PlotSeri
   const int bottom = height - 60;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar ink(40, 40, 40);
-  const auto px = [&](double x) { return left + static_cast<int>(std::lround((x - xMin) / (xMax - xMin) * (right - left))); };
+  const auto px = [&](double x) {
+    return left + static_cast<int>(std::lround((x - xMin) / (xMax - xMin) * (right - left)));
+  };
   const auto py = [&](double y) { return bottom - static_cast<int>(std::lround(y / yMax * (bottom - top))); };
   cv::putText(image, title, {left, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, ink, 1, cv::LINE_AA);
   for (int t = 0; t <= 5; ++t) {
@@ -127,7 +129,8 @@ void writeLineChart(const std::filesystem::path& png, const std::vector<PlotSeri
   }
   cv::line(image, {left, top}, {left, bottom}, ink, 1);
   cv::line(image, {left, bottom}, {right, bottom}, ink, 1);
-  cv::putText(image, xLabel, {(left + right) / 2 - 40, height - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  cv::putText(image, xLabel, {(left + right) / 2 - 40, height - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
+              cv::LINE_AA);
   cv::putText(image, yLabel, {8, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& c = kSeriesColours[k % kSeriesColours.size()];

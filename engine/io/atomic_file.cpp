@@ -1,10 +1,9 @@
 #include "engine/io/atomic_file.h"
 
-#include <fstream>
-
 #include "engine/core/error.h"
 
 #include <atomic>
+#include <fstream>
 #include <unistd.h>
 
 namespace pomeseg::io {
@@ -17,8 +16,8 @@ void replaceFileAtomically(const std::filesystem::path& target,
   if (!std::filesystem::is_directory(dir, ec)) {
     throw core::InputError(target.string(), "folder '" + dir.string() + "' does not exist");
   }
-  const auto tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                          std::to_string(counter++));
+  const auto tmp =
+      dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
   try {
     write(tmp);
     std::filesystem::rename(tmp, target);

@@ -4,7 +4,9 @@
 
 namespace pomeseg::io {
 
-const char* formatName(CloudFormat format) { return format == CloudFormat::Pcd ? "pcd" : "ply"; }
+const char* formatName(CloudFormat format) {
+  return format == CloudFormat::Pcd ? "pcd" : "ply";
+}
 
 bool CloudFileInfo::hasField(const std::string& name) const {
   return std::any_of(fields.begin(), fields.end(), [&](const FieldInfo& f) { return f.name == name; });

@@ -33,8 +33,8 @@ struct CloudFileInfo {
   std::uint64_t points = 0;
   std::vector<FieldInfo> fields;
   std::uint64_t fileSize = 0;
-  std::uint64_t dataOffset = 0;  ///< byte offset of the point data in the file
-  std::uint64_t headerLines = 0;  ///< lines before the data (to name data lines in messages)
+  std::uint64_t dataOffset = 0;              ///< byte offset of the point data in the file
+  std::uint64_t headerLines = 0;             ///< lines before the data (to name data lines in messages)
   std::uint64_t asciiLinesBeforePoints = 0;  ///< ascii PLY: lines of elements stored before `vertex`
 
   [[nodiscard]] bool hasField(const std::string& name) const;

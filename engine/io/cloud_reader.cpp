@@ -18,7 +18,8 @@ namespace pomeseg::io {
 
 CloudFormat formatFromPath(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".pcd") {
     return CloudFormat::Pcd;
   }
@@ -55,9 +56,11 @@ LoadedCloud readCloud(const std::filesystem::path& path, const CloudReadOptions&
       status = reader.read(path.string(), blob, origin, orientation, version);
     }
   } catch (const std::bad_alloc&) {
-    throw core::InputError(path.string(), "not enough memory to read " + std::to_string(loaded.info.points) + " points");
+    throw core::InputError(path.string(),
+                           "not enough memory to read " + std::to_string(loaded.info.points) + " points");
   } catch (const std::exception& e) {
-    throw core::InputError(path.string(), std::string("malformed ") + formatName(loaded.info.format) + " data: " + e.what());
+    throw core::InputError(path.string(),
+                           std::string("malformed ") + formatName(loaded.info.format) + " data: " + e.what());
   }
   if (status < 0) {
     throw core::InputError(path.string(), std::string("malformed ") + formatName(loaded.info.format) +

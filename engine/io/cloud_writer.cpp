@@ -27,9 +27,10 @@ void writeCloud(const std::filesystem::path& path, const core::PointCloud& cloud
     int status = 0;
     if (format == CloudFormat::Pcd) {
       pcl::PCDWriter writer;
-      status = encoding == CloudEncoding::BinaryCompressed ? writer.writeBinaryCompressed(tmp.string(), blob, origin, orientation)
-               : encoding == CloudEncoding::Binary         ? writer.writeBinary(tmp.string(), blob, origin, orientation)
-                                                           : writer.writeASCII(tmp.string(), blob, origin, orientation, 8);
+      status = encoding == CloudEncoding::BinaryCompressed
+                   ? writer.writeBinaryCompressed(tmp.string(), blob, origin, orientation)
+               : encoding == CloudEncoding::Binary ? writer.writeBinary(tmp.string(), blob, origin, orientation)
+                                                   : writer.writeASCII(tmp.string(), blob, origin, orientation, 8);
     } else {
       pcl::PLYWriter writer;
       status = writer.write(tmp.string(), blob, origin, orientation, encoding != CloudEncoding::Ascii, false);

@@ -46,7 +46,10 @@ cv::Mat load(const std::filesystem::path& path) {
 
 std::string describe(const cv::Mat& m) {
   const int depth = m.depth();
-  const char* bits = depth == CV_8U ? "8-bit" : depth == CV_16U ? "16-bit" : depth == CV_32F ? "32-bit float" : "other-typed";
+  const char* bits = depth == CV_8U    ? "8-bit"
+                     : depth == CV_16U ? "16-bit"
+                     : depth == CV_32F ? "32-bit float"
+                                       : "other-typed";
   return std::string(bits) + " " + std::to_string(m.channels()) + "-channel";
 }
 
@@ -54,7 +57,8 @@ void write(const std::filesystem::path& path, const cv::Mat& mat, const char* ex
   quietOpenCv();
   replaceFileAtomically(path, [&](const std::filesystem::path& tmp) {
     std::vector<uchar> bytes;
-    const std::vector<int> params = std::string(extension) == ".png" ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1} : std::vector<int>{};
+    const std::vector<int> params =
+        std::string(extension) == ".png" ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1} : std::vector<int>{};
     if (!cv::imencode(extension, mat, bytes, params)) {
       throw core::InputError(path.string(), "cannot encode PNG");
     }
@@ -75,14 +79,22 @@ void write(const std::filesystem::path& path, const cv::Mat& mat, const char* ex
 core::ImageRgb8 readColorImage(const std::filesystem::path& path) {
   cv::Mat m = load(path);
   if (m.depth() != CV_8U) {
-    throw core::InputError(path.string(), "colour images must be 8-bit per channel, this is a " + describe(m) + " image");
+    throw core::InputError(path.string(),
+                           "colour images must be 8-bit per channel, this is a " + describe(m) + " image");
   }
   cv::Mat rgb;
   switch (m.channels()) {
-    case 1: cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB); break;
-    case 3: cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB); break;
-    case 4: cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB); break;
-    default: throw core::InputError(path.string(), "unsupported colour image: " + describe(m));
+    case 1:
+      cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB);
+      break;
+    case 3:
+      cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB);
+      break;
+    case 4:
+      cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB);
+      break;
+    default:
+      throw core::InputError(path.string(), "unsupported colour image: " + describe(m));
   }
   core::ImageRgb8 image(rgb.cols, rgb.rows, 3);
   for (int v = 0; v < rgb.rows; ++v) {
@@ -94,7 +106,8 @@ core::ImageRgb8 readColorImage(const std::filesystem::path& path) {
 core::ImageU16 readU16Image(const std::filesystem::path& path) {
   const cv::Mat m = load(path);
   if (m.depth() != CV_16U || m.channels() != 1) {
-    throw core::InputError(path.string(), "expected a 16-bit single-channel image, this is a " + describe(m) + " image");
+    throw core::InputError(path.string(),
+                           "expected a 16-bit single-channel image, this is a " + describe(m) + " image");
   }
   core::ImageU16 image(m.cols, m.rows, 1);
   for (int v = 0; v < m.rows; ++v) {
@@ -106,7 +119,8 @@ core::ImageU16 readU16Image(const std::filesystem::path& path) {
 core::ImageF32 readF32Image(const std::filesystem::path& path) {
   const cv::Mat m = load(path);
   if (m.depth() != CV_32F || m.channels() != 1) {
-    throw core::InputError(path.string(), "expected a 32-bit float single-channel image (metres), this is a " + describe(m) + " image");
+    throw core::InputError(
+        path.string(), "expected a 32-bit float single-channel image (metres), this is a " + describe(m) + " image");
   }
   core::ImageF32 image(m.cols, m.rows, 1);
   for (int v = 0; v < m.rows; ++v) {
@@ -115,7 +129,9 @@ core::ImageF32 readF32Image(const std::filesystem::path& path) {
   return image;
 }
 
-bool isFloatImage(const std::filesystem::path& path) { return load(path).depth() == CV_32F; }
+bool isFloatImage(const std::filesystem::path& path) {
+  return load(path).depth() == CV_32F;
+}
 
 void writeF32Tiff(const std::filesystem::path& path, const core::ImageF32& image) {
   if (image.channels != 1 || image.data.size() != image.pixels()) {

@@ -36,7 +36,8 @@ template <typename T>
 std::vector<T> readWhole(const std::filesystem::path& path, std::uintmax_t bytes) {
   std::vector<T> values(bytes / sizeof(T));
   std::ifstream in(path, std::ios::binary);
-  if (!in || !in.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(values.size() * sizeof(T)))) {
+  if (!in ||
+      !in.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(values.size() * sizeof(T)))) {
     throw core::InputError(path.string(), "cannot be read (truncated while reading?)");
   }
   return values;
@@ -75,7 +76,8 @@ core::ScalarField idField(const std::string& name, const std::vector<std::uint16
 
 }  // namespace
 
-std::optional<std::string> labelProblem(const core::PointLabels& labels, std::size_t points, const core::ClassTable& table) {
+std::optional<std::string> labelProblem(const core::PointLabels& labels, std::size_t points,
+                                        const core::ClassTable& table) {
   if (!labels.valid()) {
     return "the class, instance and entropy lists differ in length";
   }
@@ -106,7 +108,8 @@ void writeSemanticKittiLabels(const std::filesystem::path& path, const core::Poi
   }
   std::vector<std::uint32_t> packed(labels.size());
   for (std::size_t i = 0; i < packed.size(); ++i) {
-    packed[i] = static_cast<std::uint32_t>(labels.classes[i]) | (static_cast<std::uint32_t>(labels.instances[i]) << 16U);
+    packed[i] =
+        static_cast<std::uint32_t>(labels.classes[i]) | (static_cast<std::uint32_t>(labels.instances[i]) << 16U);
   }
   writeWhole(path, packed);
 }
@@ -115,8 +118,8 @@ core::PointLabels readSemanticKittiLabels(const std::filesystem::path& path, std
                                           const core::ClassTable& table) {
   const std::uintmax_t bytes = fileSize(path);
   if (bytes % 4 != 0 || bytes > kMaxLabelFileBytes) {
-    throw core::InputError(path.string(), "is " + std::to_string(bytes) +
-                                              " bytes: not a SemanticKITTI label file (4 bytes per point)");
+    throw core::InputError(
+        path.string(), "is " + std::to_string(bytes) + " bytes: not a SemanticKITTI label file (4 bytes per point)");
   }
   if (bytes / 4 != points) {
     throw core::InputError(path.string(), "has " + std::to_string(bytes / 4) + " labels but the cloud has " +
@@ -168,8 +171,8 @@ core::PointCloud readKittiBin(const std::filesystem::path& path) {
   return cloud;
 }
 
-void writeLabelledCloud(const std::filesystem::path& path, const core::PointCloud& cloud, const core::PointLabels& labels,
-                        CloudEncoding encoding) {
+void writeLabelledCloud(const std::filesystem::path& path, const core::PointCloud& cloud,
+                        const core::PointLabels& labels, CloudEncoding encoding) {
   if (!labels.valid() || labels.size() != cloud.size()) {
     throw core::InputError(path.string(), "refusing to write: " + std::to_string(labels.size()) + " labels for " +
                                               std::to_string(cloud.size()) + " points");
@@ -242,7 +245,8 @@ core::ClassTable classTableFromJson(const nlohmann::json& j, const std::string& 
       if (rgb.size() != 3 || std::any_of(rgb.begin(), rgb.end(), [](int v) { return v < 0 || v > 255; })) {
         throw core::InputError(source, "class '" + e.name + "': color must be [r, g, b] in 0..255");
       }
-      e.color = {static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]), static_cast<std::uint8_t>(rgb[2])};
+      e.color = {static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]),
+                 static_cast<std::uint8_t>(rgb[2])};
       e.things = c.value("things", false);
       table.entries.push_back(std::move(e));
     }
@@ -258,7 +262,8 @@ core::ClassTable classTableFromJson(const nlohmann::json& j, const std::string& 
 nlohmann::json classTableJson(const core::ClassTable& table) {
   nlohmann::json classes = nlohmann::json::array();
   for (const auto& e : table.entries) {
-    classes.push_back({{"id", e.id}, {"name", e.name}, {"color", {e.color.r, e.color.g, e.color.b}}, {"things", e.things}});
+    classes.push_back(
+        {{"id", e.id}, {"name", e.name}, {"color", {e.color.r, e.color.g, e.color.b}}, {"things", e.things}});
   }
   return nlohmann::json{{"format", "pomeseg-classes"}, {"classes", classes}};
 }

@@ -44,13 +44,13 @@ void writeKittiBin(const std::filesystem::path& path, const core::PointCloud& cl
 /// Writes the cloud with its labels as fields: PCD `label` (uint32 class) and `object` (uint32
 /// instance), PLY `class` and `instance` (uint), and `entropy` (float) when known. Other fields
 /// of the cloud named like these are replaced. Atomic; throws core::InputError.
-void writeLabelledCloud(const std::filesystem::path& path, const core::PointCloud& cloud, const core::PointLabels& labels,
-                        CloudEncoding encoding = CloudEncoding::Binary);
+void writeLabelledCloud(const std::filesystem::path& path, const core::PointCloud& cloud,
+                        const core::PointLabels& labels, CloudEncoding encoding = CloudEncoding::Binary);
 
 struct LabelledCloud {
-  core::PointCloud cloud;     ///< without the label fields
-  core::PointLabels labels;   ///< unlabelled where the file has no class field
-  bool hadLabels = false;     ///< the file had a class field
+  core::PointCloud cloud;    ///< without the label fields
+  core::PointLabels labels;  ///< unlabelled where the file has no class field
+  bool hadLabels = false;    ///< the file had a class field
 };
 
 /// Reads a PCD or PLY file and its label fields (either naming: label/object or class/instance),

@@ -18,13 +18,17 @@ using detail::splitWords;
 
 constexpr std::uint64_t kMaxHeaderBytes = 1U << 20U;
 
-bool isDataLine(std::string_view line) { return line.rfind("DATA", 0) == 0; }
+bool isDataLine(std::string_view line) {
+  return line.rfind("DATA", 0) == 0;
+}
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& reason) {
   throw core::InputError(path.string(), reason);
 }
 
-std::string lineRef(const HeaderLine& line) { return "header line " + std::to_string(line.number); }
+std::string lineRef(const HeaderLine& line) {
+  return "header line " + std::to_string(line.number);
+}
 
 std::uint64_t countOf(const std::filesystem::path& path, const HeaderLine& line, const std::string& word,
                       const char* key) {
@@ -196,7 +200,8 @@ CloudFileInfo readPcdHeader(const std::filesystem::path& path, const ReadLimits&
                    std::to_string(limits.maxFields));
   }
   for (const char* axis : {"x", "y", "z"}) {
-    const auto it = std::find_if(info.fields.begin(), info.fields.end(), [&](const FieldInfo& f) { return f.name == axis; });
+    const auto it =
+        std::find_if(info.fields.begin(), info.fields.end(), [&](const FieldInfo& f) { return f.name == axis; });
     if (it == info.fields.end()) {
       fail(path, std::string("has no '") + axis + "' field: not a point cloud with coordinates");
     }
@@ -219,8 +224,8 @@ CloudFileInfo readPcdHeader(const std::filesystem::path& path, const ReadLimits&
                    " is more than the limit of " + std::to_string(limits.maxPoints) + " points");
   }
   if (declared != info.width * info.height) {
-    fail(path, "POINTS " + std::to_string(declared) + " does not match WIDTH x HEIGHT = " +
-                   std::to_string(info.width) + " x " + std::to_string(info.height));
+    fail(path, "POINTS " + std::to_string(declared) + " does not match WIDTH x HEIGHT = " + std::to_string(info.width) +
+                   " x " + std::to_string(info.height));
   }
   if (declared > limits.maxPoints) {
     fail(path, "header claims " + std::to_string(declared) + " points, more than the limit of " +

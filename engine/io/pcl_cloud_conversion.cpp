@@ -31,29 +31,43 @@ double loadAs(const std::uint8_t* p) {
 /// Reads one value of any PCL datatype as double; nullopt for types this build does not know.
 std::optional<double> loadValue(std::uint8_t datatype, const std::uint8_t* p) {
   switch (datatype) {
-    case PCLPointField::INT8: return loadAs<std::int8_t>(p);
-    case PCLPointField::UINT8: return loadAs<std::uint8_t>(p);
-    case PCLPointField::INT16: return loadAs<std::int16_t>(p);
-    case PCLPointField::UINT16: return loadAs<std::uint16_t>(p);
-    case PCLPointField::INT32: return loadAs<std::int32_t>(p);
-    case PCLPointField::UINT32: return loadAs<std::uint32_t>(p);
-    case PCLPointField::FLOAT32: return loadAs<float>(p);
-    case PCLPointField::FLOAT64: return loadAs<double>(p);
-    default: return std::nullopt;
+    case PCLPointField::INT8:
+      return loadAs<std::int8_t>(p);
+    case PCLPointField::UINT8:
+      return loadAs<std::uint8_t>(p);
+    case PCLPointField::INT16:
+      return loadAs<std::int16_t>(p);
+    case PCLPointField::UINT16:
+      return loadAs<std::uint16_t>(p);
+    case PCLPointField::INT32:
+      return loadAs<std::int32_t>(p);
+    case PCLPointField::UINT32:
+      return loadAs<std::uint32_t>(p);
+    case PCLPointField::FLOAT32:
+      return loadAs<float>(p);
+    case PCLPointField::FLOAT64:
+      return loadAs<double>(p);
+    default:
+      return std::nullopt;
   }
 }
 
 std::size_t datatypeSize(std::uint8_t datatype) {
   switch (datatype) {
     case PCLPointField::INT8:
-    case PCLPointField::UINT8: return 1;
+    case PCLPointField::UINT8:
+      return 1;
     case PCLPointField::INT16:
-    case PCLPointField::UINT16: return 2;
+    case PCLPointField::UINT16:
+      return 2;
     case PCLPointField::INT32:
     case PCLPointField::UINT32:
-    case PCLPointField::FLOAT32: return 4;
-    case PCLPointField::FLOAT64: return 8;
-    default: return 0;
+    case PCLPointField::FLOAT32:
+      return 4;
+    case PCLPointField::FLOAT64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -136,7 +150,8 @@ ConversionResult fromPcl(const pcl::PCLPointCloud2& blob, bool keepNonFinite) {
       cloud.colors.push_back({c[2], c[1], c[0]});
     }
     for (std::size_t s = 0; s < scalars.size(); ++s) {
-      cloud.fields[s].values.push_back(static_cast<float>(*loadValue(scalars[s]->datatype, point + scalars[s]->offset)));
+      cloud.fields[s].values.push_back(
+          static_cast<float>(*loadValue(scalars[s]->datatype, point + scalars[s]->offset)));
     }
   }
   if (keepNonFinite || result.nonFinite == 0) {

@@ -16,7 +16,9 @@ using detail::splitWords;
 
 constexpr std::uint64_t kMaxHeaderBytes = 1U << 20U;
 
-bool isEndHeader(std::string_view line) { return line == "end_header"; }
+bool isEndHeader(std::string_view line) {
+  return line == "end_header";
+}
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& reason) {
   throw core::InputError(path.string(), reason);
@@ -29,10 +31,10 @@ struct PlyType {
 
 std::optional<PlyType> plyType(const std::string& name) {
   static const std::map<std::string, PlyType> types = {
-      {"char", {'I', 1}},   {"int8", {'I', 1}},    {"uchar", {'U', 1}},   {"uint8", {'U', 1}},
-      {"short", {'I', 2}},  {"int16", {'I', 2}},   {"ushort", {'U', 2}},  {"uint16", {'U', 2}},
-      {"int", {'I', 4}},    {"int32", {'I', 4}},   {"uint", {'U', 4}},    {"uint32", {'U', 4}},
-      {"float", {'F', 4}},  {"float32", {'F', 4}}, {"double", {'F', 8}},  {"float64", {'F', 8}}};
+      {"char", {'I', 1}},  {"int8", {'I', 1}},    {"uchar", {'U', 1}},  {"uint8", {'U', 1}},
+      {"short", {'I', 2}}, {"int16", {'I', 2}},   {"ushort", {'U', 2}}, {"uint16", {'U', 2}},
+      {"int", {'I', 4}},   {"int32", {'I', 4}},   {"uint", {'U', 4}},   {"uint32", {'U', 4}},
+      {"float", {'F', 4}}, {"float32", {'F', 4}}, {"double", {'F', 8}}, {"float64", {'F', 8}}};
   const auto it = types.find(name);
   return it == types.end() ? std::nullopt : std::optional<PlyType>(it->second);
 }
@@ -83,8 +85,8 @@ CloudFileInfo readPlyHeader(const std::filesystem::path& path, const ReadLimits&
       continue;
     }
     if (words[0] == "format") {
-      if (words.size() != 3 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
-                                words[1] != "binary_big_endian")) {
+      if (words.size() != 3 ||
+          (words[1] != "ascii" && words[1] != "binary_little_endian" && words[1] != "binary_big_endian")) {
         fail(path, where + ": format must be ascii, binary_little_endian or binary_big_endian");
       }
       if (words[2] != "1.0") {
@@ -132,7 +134,8 @@ CloudFileInfo readPlyHeader(const std::filesystem::path& path, const ReadLimits&
   if (info.encoding.empty()) {
     fail(path, "header has no 'format' line");
   }
-  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+  const auto vertex =
+      std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
   if (vertex == elements.end()) {
     fail(path, "has no 'vertex' element: not a point cloud");
   }

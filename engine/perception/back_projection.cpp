@@ -15,11 +15,13 @@ core::PointCloud project(const DepthImage& depth, const core::ImageRgb8* color, 
   const core::CameraIntrinsics& k = rays.intrinsics();
   const auto sizeText = [](int w, int h) { return std::to_string(w) + " x " + std::to_string(h); };
   if (depth.width != k.width || depth.height != k.height || depth.channels != 1) {
-    throw core::InputError("depth image", "is " + sizeText(depth.width, depth.height) + ", the intrinsics say " + sizeText(k.width, k.height));
+    throw core::InputError("depth image", "is " + sizeText(depth.width, depth.height) + ", the intrinsics say " +
+                                              sizeText(k.width, k.height));
   }
   if (color != nullptr && (color->width != depth.width || color->height != depth.height || color->channels != 3)) {
     throw core::InputError("colour image", "is " + sizeText(color->width, color->height) + ", the depth image is " +
-                                               sizeText(depth.width, depth.height) + " (colour must be aligned to depth)");
+                                               sizeText(depth.width, depth.height) +
+                                               " (colour must be aligned to depth)");
   }
   if (labels != nullptr && (labels->width != depth.width || labels->height != depth.height)) {
     throw core::InputError("label image", "is " + sizeText(labels->width, labels->height) + ", the depth image is " +
@@ -79,7 +81,8 @@ core::PointCloud backProject(const core::ImageU16& depth, const core::ImageRgb8*
 core::PointCloud backProject(const core::ImageF32& depth, const core::ImageRgb8* color, const PixelRays& rays,
                              const std::optional<core::Pose>& pose, const core::ImageU16* labels, int view,
                              const BackProjectionOptions& options) {
-  return project(depth, color, rays, pose, labels, view, options, [](float metres) { return static_cast<double>(metres); });
+  return project(depth, color, rays, pose, labels, view, options,
+                 [](float metres) { return static_cast<double>(metres); });
 }
 
 }  // namespace pomeseg::perception

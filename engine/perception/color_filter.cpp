@@ -44,9 +44,9 @@ const std::vector<std::string>& colorFilterPresetNames() {
 }
 
 std::optional<ColorFilterOptions> colorFilterPreset(const std::string& name) {
-  const ColorModel red{{0.0F, 0.6F, 0.45F}, 0.07F};      // hue wraps: 0.93..0.07
-  const ColorModel yellow{{0.13F, 0.6F, 0.6F}, 0.05F};   // the yellow side of bicolour apples
-  const ColorModel green{{0.2F, 0.55F, 0.7F}, 0.035F};   // apple green; leaf green starts at ~0.25
+  const ColorModel red{{0.0F, 0.6F, 0.45F}, 0.07F};     // hue wraps: 0.93..0.07
+  const ColorModel yellow{{0.13F, 0.6F, 0.6F}, 0.05F};  // the yellow side of bicolour apples
+  const ColorModel green{{0.2F, 0.55F, 0.7F}, 0.035F};  // apple green; leaf green starts at ~0.25
   ColorFilterOptions o;
   if (name == "red") {
     o.models = {red};

@@ -42,7 +42,8 @@ struct ColorFilterOptions {
 [[nodiscard]] const std::vector<std::string>& colorFilterPresetNames();
 
 /// Indices of the points kept. A cloud without colour keeps every point (the filter cannot judge).
-[[nodiscard]] std::vector<std::size_t> colorFilterIndices(const core::PointCloud& cloud, const ColorFilterOptions& options);
+[[nodiscard]] std::vector<std::size_t> colorFilterIndices(const core::PointCloud& cloud,
+                                                          const ColorFilterOptions& options);
 
 /// The points at `indices`, every channel and field carried along.
 [[nodiscard]] core::PointCloud selectPoints(const core::PointCloud& cloud, const std::vector<std::size_t>& indices);

@@ -59,7 +59,8 @@ std::vector<std::size_t> statisticalOutlierIndices(const core::PointCloud& cloud
   return kept;
 }
 
-std::vector<std::size_t> rangeCropIndices(const core::PointCloud& cloud, const core::Pose& camera, double minDepth, double maxDepth) {
+std::vector<std::size_t> rangeCropIndices(const core::PointCloud& cloud, const core::Pose& camera, double minDepth,
+                                          double maxDepth) {
   const Eigen::Vector3f axis = camera.linear().col(2).cast<float>();
   const Eigen::Vector3f origin = camera.translation().cast<float>();
   std::vector<std::size_t> kept;
@@ -73,7 +74,8 @@ std::vector<std::size_t> rangeCropIndices(const core::PointCloud& cloud, const c
   return kept;
 }
 
-std::vector<std::size_t> boxCropIndices(const core::PointCloud& cloud, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+std::vector<std::size_t> boxCropIndices(const core::PointCloud& cloud, const Eigen::Vector3f& lo,
+                                        const Eigen::Vector3f& hi) {
   std::vector<std::size_t> kept;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if ((cloud.points[i].array() >= lo.array()).all() && (cloud.points[i].array() <= hi.array()).all()) {

@@ -15,14 +15,14 @@ namespace pomeseg::perception {
 struct PipelineConfig {
   // Per view.
   bool rangeEnabled = true;
-  double rangeMin = 0.2;  ///< m along the optical axis (the SR300's near limit)
-  double rangeMax = 1.0;  ///< m; farther points are noisy (σ ≈ 6 mm at 1 m)
+  double rangeMin = 0.2;     ///< m along the optical axis (the SR300's near limit)
+  double rangeMax = 1.0;     ///< m; farther points are noisy (σ ≈ 6 mm at 1 m)
   double viewVoxel = 0.003;  ///< m: each view is down-sampled to this before filtering
   OutlierOptions outliers;
   RegistrationOptions registration;
   bool anchorToArm = true;  ///< after registration, move the whole map to agree best with every arm pose
   // Map.
-  double mapVoxel = 0.003;  ///< m
+  double mapVoxel = 0.003;             ///< m
   std::string colorPreset = "apples";  ///< red, green, bicolour, apples; "" keeps the options below
   ColorFilterOptions color;
   SupervoxelOptions supervoxels;

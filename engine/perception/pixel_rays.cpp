@@ -14,7 +14,8 @@ PixelRays::PixelRays(const core::CameraIntrinsics& k) : intrinsics_(k) {
     throw core::InputError("intrinsics", *problem);
   }
   std::string model = k.distortionModel;
-  std::transform(model.begin(), model.end(), model.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(model.begin(), model.end(), model.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   std::array<double, 5> c{};
   for (std::size_t i = 0; i < std::min<std::size_t>(5, k.distortionCoeffs.size()); ++i) {
     c[i] = k.distortionCoeffs[i];
@@ -22,12 +23,14 @@ PixelRays::PixelRays(const core::CameraIntrinsics& k) : intrinsics_(k) {
       throw core::InputError("intrinsics distortion.coeffs", "must be finite numbers");
     }
   }
-  const bool none = model.empty() || model == "none" || std::all_of(c.begin(), c.end(), [](double x) { return x == 0.0; });
+  const bool none =
+      model.empty() || model == "none" || std::all_of(c.begin(), c.end(), [](double x) { return x == 0.0; });
   const bool opencv = model == "brown_conrady" || model == "plumb_bob" || model == "opencv";
   const bool inverse = model == "inverse_brown_conrady";
   if (!none && !opencv && !inverse) {
-    throw core::InputError("intrinsics distortion.model", "'" + k.distortionModel +
-                                                              "' is not supported (none, brown_conrady / plumb_bob, inverse_brown_conrady)");
+    throw core::InputError(
+        "intrinsics distortion.model",
+        "'" + k.distortionModel + "' is not supported (none, brown_conrady / plumb_bob, inverse_brown_conrady)");
   }
   if (!none && k.distortionCoeffs.size() < 4) {
     throw core::InputError("intrinsics distortion.coeffs", "needs at least 4 coefficients (k1 k2 p1 p2 [k3])");

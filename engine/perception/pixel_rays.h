@@ -23,7 +23,9 @@ class PixelRays {
   explicit PixelRays(const core::CameraIntrinsics& intrinsics);
 
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const { return intrinsics_; }
-  [[nodiscard]] const Eigen::Vector2f& at(int u, int v) const { return rays_[static_cast<std::size_t>(v) * intrinsics_.width + u]; }
+  [[nodiscard]] const Eigen::Vector2f& at(int u, int v) const {
+    return rays_[static_cast<std::size_t>(v) * intrinsics_.width + u];
+  }
 
  private:
   core::CameraIntrinsics intrinsics_;

@@ -1,8 +1,7 @@
 #include "engine/perception/point_search.h"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
+#include <nanoflann.hpp>
 #include <thread>
 
 namespace pomeseg::perception {
@@ -11,8 +10,12 @@ namespace {
 /// nanoflann's dataset interface over the finite input points.
 struct Points {
   std::vector<Eigen::Vector3f> xyz;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return xyz.size(); }  // NOLINT(readability-identifier-naming)
-  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t dim) const { return xyz[i][static_cast<Eigen::Index>(dim)]; }  // NOLINT
+  [[nodiscard]] std::size_t kdtree_get_point_count() const {
+    return xyz.size();
+  }  // NOLINT(readability-identifier-naming)
+  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return xyz[i][static_cast<Eigen::Index>(dim)];
+  }  // NOLINT
   template <class Box>
   bool kdtree_get_bbox(Box& /*box*/) const {  // NOLINT(readability-identifier-naming)
     return false;
@@ -45,7 +48,9 @@ PointSearch::PointSearch(const std::vector<Eigen::Vector3f>& points) : impl_(std
 
 PointSearch::~PointSearch() = default;
 
-std::size_t PointSearch::size() const { return impl_->points.xyz.size(); }
+std::size_t PointSearch::size() const {
+  return impl_->points.xyz.size();
+}
 
 bool PointSearch::nearest(const Eigen::Vector3f& q, std::uint32_t& index, float& squaredDistance) const {
   if (!impl_->tree || !q.allFinite()) {
@@ -59,13 +64,15 @@ bool PointSearch::nearest(const Eigen::Vector3f& q, std::uint32_t& index, float&
   return true;
 }
 
-void PointSearch::kNearest(const Eigen::Vector3f& q, int k, std::vector<std::uint32_t>& indices, std::vector<float>& squaredDistances) const {
+void PointSearch::kNearest(const Eigen::Vector3f& q, int k, std::vector<std::uint32_t>& indices,
+                           std::vector<float>& squaredDistances) const {
   indices.clear();
   squaredDistances.clear();
   if (!impl_->tree || !q.allFinite() || k <= 0) {
     return;
   }
-  const auto want = static_cast<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(k), impl_->points.xyz.size()));
+  const auto want =
+      static_cast<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(k), impl_->points.xyz.size()));
   indices.resize(want);
   squaredDistances.resize(want);
   const std::size_t n = impl_->tree->knnSearch(q.data(), want, indices.data(), squaredDistances.data());
@@ -89,7 +96,9 @@ void PointSearch::withinRadius(const Eigen::Vector3f& q, float radius, std::vect
   }
 }
 
-int workerCount(int threads) { return std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())); }
+int workerCount(int threads) {
+  return std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t, std::size_t, int)>& fn) {
   const int workers = std::min<int>(workerCount(threads), static_cast<int>(std::max<std::size_t>(1, n / 256)));

@@ -26,7 +26,8 @@ class PointSearch {
   /// The nearest input point to q; false when the set is empty or q is not finite.
   bool nearest(const Eigen::Vector3f& q, std::uint32_t& index, float& squaredDistance) const;
   /// Up to k nearest input points (closest first).
-  void kNearest(const Eigen::Vector3f& q, int k, std::vector<std::uint32_t>& indices, std::vector<float>& squaredDistances) const;
+  void kNearest(const Eigen::Vector3f& q, int k, std::vector<std::uint32_t>& indices,
+                std::vector<float>& squaredDistances) const;
   /// The input points within `radius` of q (any order); empty when q is not finite.
   void withinRadius(const Eigen::Vector3f& q, float radius, std::vector<std::uint32_t>& indices) const;
 

@@ -4,12 +4,11 @@
 #include "engine/perception/point_search.h"
 #include "engine/perception/voxel_map.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -23,7 +22,8 @@ struct RegistrationTarget::Impl {
   std::unique_ptr<PointSearch> search;
 };
 
-RegistrationTarget::RegistrationTarget(const core::PointCloud& cloudInBase, const RegistrationOptions& options, bool alreadyReduced)
+RegistrationTarget::RegistrationTarget(const core::PointCloud& cloudInBase, const RegistrationOptions& options,
+                                       bool alreadyReduced)
     : impl_(std::make_unique<Impl>()) {
   const core::PointCloud reduced = alreadyReduced ? cloudInBase : voxelDownsample(cloudInBase, options.voxel);
   if (reduced.size() > static_cast<std::size_t>(options.normalNeighbours)) {
@@ -52,7 +52,9 @@ RegistrationTarget::RegistrationTarget(const core::PointCloud& cloudInBase, cons
 
 RegistrationTarget::~RegistrationTarget() = default;
 
-std::size_t RegistrationTarget::size() const { return impl_->points.size(); }
+std::size_t RegistrationTarget::size() const {
+  return impl_->points.size();
+}
 
 namespace {
 
@@ -71,8 +73,9 @@ struct Normal {
 /// linearised about `pivot` (the transformed source's centroid), which decouples it from the
 /// translation: about the base origin, a metre away, the two are nearly collinear and Gauss–Newton
 /// crawls.
-Normal accumulate(const std::vector<Eigen::Vector3f>& source, const core::Pose& pose, const RegistrationTarget::Impl& target,
-                  double maxDistance, int threads, const Eigen::Vector3d& pivot) {
+Normal accumulate(const std::vector<Eigen::Vector3f>& source, const core::Pose& pose,
+                  const RegistrationTarget::Impl& target, double maxDistance, int threads,
+                  const Eigen::Vector3d& pivot) {
   const int workers = workerCount(threads);
   std::vector<Normal> partial(static_cast<std::size_t>(workers));
   const Eigen::Matrix3f r = pose.linear().cast<float>();
@@ -120,8 +123,9 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
-RegistrationResult registerView(const core::PointCloud& sourceInCamera, const core::Pose& prior, const RegistrationTarget& target,
-                                const RegistrationOptions& options, const std::stop_token& stop) {
+RegistrationResult registerView(const core::PointCloud& sourceInCamera, const core::Pose& prior,
+                                const RegistrationTarget& target, const RegistrationOptions& options,
+                                const std::stop_token& stop) {
   RegistrationResult r;
   r.prior = prior;
   r.pose = prior;
@@ -148,7 +152,8 @@ RegistrationResult registerView(const core::PointCloud& sourceInCamera, const co
   core::Rng rng(7);
   if (source.size() > options.maxSourcePoints) {
     for (std::size_t i = 0; i < options.maxSourcePoints; ++i) {
-      std::swap(source[i], source[static_cast<std::size_t>(rng.integer(static_cast<std::int64_t>(i), static_cast<std::int64_t>(source.size()) - 1))]);
+      std::swap(source[i], source[static_cast<std::size_t>(rng.integer(static_cast<std::int64_t>(i),
+                                                                       static_cast<std::int64_t>(source.size()) - 1))]);
     }
     source.resize(options.maxSourcePoints);
   }
@@ -199,7 +204,8 @@ RegistrationResult registerView(const core::PointCloud& sourceInCamera, const co
       const double mse = ne.residual2 / static_cast<double>(ne.inliers);
       const bool tiny = angle < options.convergedRotation && step.tail<3>().norm() < options.convergedTranslation;
       const bool settled = previousMse > 0.0 && std::abs(mse - previousMse) < 1e-2 * previousMse &&
-                           angle < 3.0 * options.convergedRotation && step.tail<3>().norm() < 3.0 * options.convergedTranslation;
+                           angle < 3.0 * options.convergedRotation &&
+                           step.tail<3>().norm() < 3.0 * options.convergedTranslation;
       previousMse = mse;
       if (tiny || settled) {
         stageConverged = true;
@@ -226,11 +232,13 @@ RegistrationResult registerView(const core::PointCloud& sourceInCamera, const co
     r.decision = "too little overlap with the map (" + fixed(100 * r.inlierRatio, 0) + "% of points, need " +
                  fixed(100 * options.minInlierRatio, 0) + "%): the arm's pose is kept";
   } else if (r.rmsResidual > options.maxRmsResidual) {
-    r.decision = "residual " + fixed(r.rmsResidual * 1000, 2) + " mm is above " + fixed(options.maxRmsResidual * 1000, 2) +
-                 " mm: the arm's pose is kept";
-  } else if (r.correctionTranslation > options.maxCorrectionTranslation || r.correctionRotation > options.maxCorrectionRotation) {
+    r.decision = "residual " + fixed(r.rmsResidual * 1000, 2) + " mm is above " +
+                 fixed(options.maxRmsResidual * 1000, 2) + " mm: the arm's pose is kept";
+  } else if (r.correctionTranslation > options.maxCorrectionTranslation ||
+             r.correctionRotation > options.maxCorrectionRotation) {
     r.decision = "implausible correction (" + fixed(r.correctionTranslation * 1000, 1) + " mm, " +
-                 fixed(r.correctionRotation * 180 / std::numbers::pi, 2) + " deg from the arm's pose): the arm's pose is kept";
+                 fixed(r.correctionRotation * 180 / std::numbers::pi, 2) +
+                 " deg from the arm's pose): the arm's pose is kept";
   } else {
     r.accepted = true;
     r.pose = r.refined;

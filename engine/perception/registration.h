@@ -14,18 +14,18 @@ namespace pomeseg::perception {
 
 struct RegistrationOptions {
   bool enabled = true;
-  double voxel = 0.005;                ///< m: source and target are down-sampled to this
-  std::size_t maxSourcePoints = 4000;  ///< a fixed-seed random subset of the source beyond this
+  double voxel = 0.005;                                      ///< m: source and target are down-sampled to this
+  std::size_t maxSourcePoints = 4000;                        ///< a fixed-seed random subset of the source beyond this
   std::vector<double> distances{0.03, 0.015, 0.008, 0.004};  ///< coarse-to-fine correspondence distance (m)
-  int iterationsPerStage = 10;  ///< at most; a stage ends once an update is below the two limits below
+  int iterationsPerStage = 10;         ///< at most; a stage ends once an update is below the two limits below
   double convergedTranslation = 2e-4;  ///< m
   double convergedRotation = 1e-3;     ///< rad about the view's centroid (0.06°, ~0.3 mm at its edge)
-  int threads = 0;              ///< correspondence search threads (0 = all cores)
-  int normalNeighbours = 12;  ///< k for the target's normals
+  int threads = 0;                     ///< correspondence search threads (0 = all cores)
+  int normalNeighbours = 12;           ///< k for the target's normals
   // Acceptance: a refinement replaces the prior only if all hold.
-  double maxRmsResidual = 0.003;     ///< m, point-to-plane RMS of the inliers at the last stage
-  double minInlierRatio = 0.15;      ///< share of source points with a target point within 2 × the last distance
-  double maxCorrectionTranslation = 0.03;                    ///< m from the prior
+  double maxRmsResidual = 0.003;           ///< m, point-to-plane RMS of the inliers at the last stage
+  double minInlierRatio = 0.15;            ///< share of source points with a target point within 2 × the last distance
+  double maxCorrectionTranslation = 0.03;  ///< m from the prior
   double maxCorrectionRotation = 5.0 * std::numbers::pi / 180.0;  ///< rad from the prior
 };
 
@@ -50,7 +50,8 @@ struct RegistrationResult {
 class RegistrationTarget {
  public:
   /// `cloudInBase` is down-sampled to options.voxel unless `alreadyReduced`.
-  RegistrationTarget(const core::PointCloud& cloudInBase, const RegistrationOptions& options, bool alreadyReduced = false);
+  RegistrationTarget(const core::PointCloud& cloudInBase, const RegistrationOptions& options,
+                     bool alreadyReduced = false);
   ~RegistrationTarget();
   RegistrationTarget(const RegistrationTarget&) = delete;
   RegistrationTarget& operator=(const RegistrationTarget&) = delete;

@@ -16,7 +16,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 core::PointCloud transformed(const core::PointCloud& cloud, const core::Pose& pose) {
   core::PointCloud out = cloud;
@@ -32,8 +34,8 @@ core::PointCloud transformed(const core::PointCloud& cloud, const core::Pose& po
 /// points attached to each camera (centre, and points along its axes), i.e. the best agreement of
 /// a whole trajectory `from` with `to`.
 core::Pose alignTrajectories(const std::vector<core::Pose>& from, const std::vector<core::Pose>& to) {
-  const std::array<Eigen::Vector3d, 4> probes = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0.1, 0, 0),
-                                                 Eigen::Vector3d(0, 0.1, 0)};
+  const std::array<Eigen::Vector3d, 4> probes = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.5),
+                                                 Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0)};
   Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(from.size() * probes.size()));
   Eigen::Matrix3Xd b(3, a.cols());
   Eigen::Index k = 0;
@@ -67,13 +69,15 @@ core::PoseDifference median(std::vector<core::PoseDifference> d) {
   return {mid(tr), mid(rot)};
 }
 
-void colourAndSupervoxels(PipelineResult& result, const PipelineConfig& config, const core::Progress& progress, const std::stop_token& stop) {
+void colourAndSupervoxels(PipelineResult& result, const PipelineConfig& config, const core::Progress& progress,
+                          const std::stop_token& stop) {
   progress.report(0.0, "colour filter");
   auto start = Clock::now();
   result.map = selectPoints(result.mapFull, colorFilterIndices(result.mapFull, config.color));
   result.colorFilterMs = msSince(start);
   if (result.map.empty() && !result.mapFull.empty()) {
-    result.warnings.push_back("no point passed the colour filter (preset '" + config.colorPreset + "'): nothing to segment");
+    result.warnings.push_back("no point passed the colour filter (preset '" + config.colorPreset +
+                              "'): nothing to segment");
   }
   core::throwIfStopRequested(stop);
   progress.report(0.3, "supervoxels");
@@ -107,7 +111,8 @@ const ViewReport& ScanPipeline::addView(const core::RgbdFrame& frame, const std:
   view.index = frame.index;
   view.stamp = frame.stamp;
   view.truePose = frame.truePose;
-  const core::Pose prior = frame.reportedPose.value_or(views_.empty() || !views_.back().used ? core::Pose::Identity() : views_.back().finalPose);
+  const core::Pose prior = frame.reportedPose.value_or(views_.empty() || !views_.back().used ? core::Pose::Identity()
+                                                                                             : views_.back().finalPose);
   view.finalPose = prior;
   view.registration.prior = prior;
   view.registration.pose = prior;
@@ -152,12 +157,14 @@ const ViewReport& ScanPipeline::addView(const core::RgbdFrame& frame, const std:
     const core::PointCloud predicted = transformed(reduced, prior);
     const core::Bounds box = predicted.bounds();
     const core::PointCloud mapNow = registrationMap_.toCloud();
-    const core::PointCloud nearby =
-        selectPoints(mapNow, boxCropIndices(mapNow, box.min - Eigen::Vector3f::Constant(0.05F), box.max + Eigen::Vector3f::Constant(0.05F)));
+    const core::PointCloud nearby = selectPoints(
+        mapNow,
+        boxCropIndices(mapNow, box.min - Eigen::Vector3f::Constant(0.05F), box.max + Eigen::Vector3f::Constant(0.05F)));
     const RegistrationTarget target(nearby, config_.registration, true);
     view.registration = registerView(reduced, prior, target, config_.registration, stop);
   } else {
-    view.registration.decision = map_.voxelCount() == 0 ? "first view: the map starts at the arm's pose" : "registration disabled";
+    view.registration.decision =
+        map_.voxelCount() == 0 ? "first view: the map starts at the arm's pose" : "registration disabled";
   }
   view.finalPose = view.registration.pose;
   view.registrationMs = msSince(start);
@@ -194,7 +201,8 @@ PipelineResult ScanPipeline::finish(const core::Progress& progress, const std::s
   }
   if (config_.anchorToArm && finals.size() >= 1) {
     // Include the first (reference) view, which is "accepted" implicitly.
-    const auto first = std::find_if(result.views.begin(), result.views.end(), [](const ViewReport& v) { return v.used; });
+    const auto first =
+        std::find_if(result.views.begin(), result.views.end(), [](const ViewReport& v) { return v.used; });
     if (first != result.views.end() && !first->registration.accepted) {
       finals.push_back(first->finalPose);
       priors.push_back(first->registration.prior);
@@ -321,32 +329,34 @@ nlohmann::json PipelineResult::report() const {
     }
   }
   std::sort(perView.begin(), perView.end());
-  nlohmann::json out = {
-      {"format", "pomeseg-report"},
-      {"version", 1},
-      {"views", perViewJson},
-      {"registration_summary",
-       {{"views_used", summary.views},
-        {"accepted", summary.accepted},
-        {"evaluated", summary.evaluated},
-        {"anchor", difference(core::poseDifference(core::Pose::Identity(), anchor))},
-        {"median_error_prior", difference(summary.medianPrior)},
-        {"median_error_final", difference(summary.medianFinal)},
-        {"median_error_aligned", difference(summary.medianAligned)}}},
-      {"map", {{"points_registered", mapFull.size()}, {"points_after_color_filter", map.size()}, {"voxel_m", config.mapVoxel}}},
-      {"supervoxels",
-       {{"parts", parts.parts.size()},
-        {"adjacency_edges", parts.adjacency.size()},
-        {"voxel_resolution_m", config.supervoxels.voxelResolution},
-        {"seed_resolution_m", config.supervoxels.seedResolution}}},
-      {"timings_ms",
-       {{"per_view_median", perView.empty() ? 0.0 : perView[perView.size() / 2]},
-        {"per_view_max", perView.empty() ? 0.0 : perView.back()},
-        {"color_filter", colorFilterMs},
-        {"supervoxels", supervoxelMs},
-        {"total", totalMs}}},
-      {"config", pipelineConfigToJson(config)},
-      {"warnings", warnings}};
+  nlohmann::json out = {{"format", "pomeseg-report"},
+                        {"version", 1},
+                        {"views", perViewJson},
+                        {"registration_summary",
+                         {{"views_used", summary.views},
+                          {"accepted", summary.accepted},
+                          {"evaluated", summary.evaluated},
+                          {"anchor", difference(core::poseDifference(core::Pose::Identity(), anchor))},
+                          {"median_error_prior", difference(summary.medianPrior)},
+                          {"median_error_final", difference(summary.medianFinal)},
+                          {"median_error_aligned", difference(summary.medianAligned)}}},
+                        {"map",
+                         {{"points_registered", mapFull.size()},
+                          {"points_after_color_filter", map.size()},
+                          {"voxel_m", config.mapVoxel}}},
+                        {"supervoxels",
+                         {{"parts", parts.parts.size()},
+                          {"adjacency_edges", parts.adjacency.size()},
+                          {"voxel_resolution_m", config.supervoxels.voxelResolution},
+                          {"seed_resolution_m", config.supervoxels.seedResolution}}},
+                        {"timings_ms",
+                         {{"per_view_median", perView.empty() ? 0.0 : perView[perView.size() / 2]},
+                          {"per_view_max", perView.empty() ? 0.0 : perView.back()},
+                          {"color_filter", colorFilterMs},
+                          {"supervoxels", supervoxelMs},
+                          {"total", totalMs}}},
+                        {"config", pipelineConfigToJson(config)},
+                        {"warnings", warnings}};
   return out;
 }
 

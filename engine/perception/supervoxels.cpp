@@ -26,8 +26,9 @@ std::vector<std::uint32_t> PartSet::neighbours(std::uint32_t part) const {
 
 PartSet extractSupervoxels(const core::PointCloud& cloud, const SupervoxelOptions& options) {
   if (!(options.voxelResolution > 0.0) || !(options.seedResolution > 0.0)) {
-    throw core::InputError("supervoxels", "voxel and seed resolution must be positive (got " + std::to_string(options.voxelResolution) +
-                                              ", " + std::to_string(options.seedResolution) + ")");
+    throw core::InputError("supervoxels", "voxel and seed resolution must be positive (got " +
+                                              std::to_string(options.voxelResolution) + ", " +
+                                              std::to_string(options.seedResolution) + ")");
   }
   if (options.seedResolution < options.voxelResolution) {
     throw core::InputError("supervoxels", "the seed resolution must not be smaller than the voxel resolution");
@@ -54,7 +55,8 @@ PartSet extractSupervoxels(const core::PointCloud& cloud, const SupervoxelOption
   input->height = 1;
   input->is_dense = true;
 
-  pcl::SupervoxelClustering<PointT> vccs(static_cast<float>(options.voxelResolution), static_cast<float>(options.seedResolution));
+  pcl::SupervoxelClustering<PointT> vccs(static_cast<float>(options.voxelResolution),
+                                         static_cast<float>(options.seedResolution));
   vccs.setUseSingleCameraTransform(false);
   vccs.setInputCloud(input);
   vccs.setColorImportance(static_cast<float>(options.colorImportance));
@@ -92,7 +94,8 @@ PartSet extractSupervoxels(const core::PointCloud& cloud, const SupervoxelOption
       colour += Eigen::Vector3d(c.r, c.g, c.b);
     }
     colour /= static_cast<double>(it->second.size());
-    part.meanColor = {static_cast<std::uint8_t>(std::lround(colour.x())), static_cast<std::uint8_t>(std::lround(colour.y())),
+    part.meanColor = {static_cast<std::uint8_t>(std::lround(colour.x())),
+                      static_cast<std::uint8_t>(std::lround(colour.y())),
                       static_cast<std::uint8_t>(std::lround(colour.z()))};
     part.points = it->second;
     for (const auto& v : sv->voxels_->points) {

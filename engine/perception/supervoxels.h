@@ -17,24 +17,24 @@ struct SupervoxelOptions {
   double colorImportance = 0.2;
   double spatialImportance = 0.4;
   double normalImportance = 1.0;
-  int refineIterations = 0;  ///< extra VCCS refinement passes (0: none)
+  int refineIterations = 0;   ///< extra VCCS refinement passes (0: none)
   std::size_t minPoints = 1;  ///< parts with fewer member points are dropped (their points unassigned)
 };
 
 /// One supervoxel.
 struct Part {
-  std::uint32_t id = 0;            ///< 0..parts-1, stable for a given input and options
+  std::uint32_t id = 0;  ///< 0..parts-1, stable for a given input and options
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  ///< unit (sign arbitrary)
   core::Rgb8 meanColor;
-  std::vector<std::uint32_t> points;  ///< indices into the input cloud
+  std::vector<std::uint32_t> points;    ///< indices into the input cloud
   std::vector<Eigen::Vector3f> voxels;  ///< the part's voxel centroids (a sub-sampled surface)
 };
 
 struct PartSet {
   std::vector<Part> parts;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> adjacency;  ///< (a, b) with a < b, each once
-  std::vector<std::int32_t> pointPart;  ///< per input point: its part id, or -1
+  std::vector<std::int32_t> pointPart;                             ///< per input point: its part id, or -1
   SupervoxelOptions options;
   [[nodiscard]] std::vector<std::uint32_t> neighbours(std::uint32_t part) const;
 };

@@ -4,7 +4,6 @@
 #include "engine/core/random.h"
 
 #include <algorithm>
-
 #include <cmath>
 
 namespace pomeseg::perception {
@@ -86,7 +85,9 @@ void VoxelMap::add(const core::PointCloud& cloud) {
   const std::size_t perVoxel = kept_.size() * kCandidates;
   const double inv = 1.0 / voxelSize_;
   voxels_.reserve(voxels_.size() + cloud.size() / 3);
-  votes_.reserve(votes_.capacity() / std::max<std::size_t>(1, perVoxel) < voxels_.capacity() ? voxels_.capacity() * perVoxel : votes_.capacity());
+  votes_.reserve(votes_.capacity() / std::max<std::size_t>(1, perVoxel) < voxels_.capacity()
+                     ? voxels_.capacity() * perVoxel
+                     : votes_.capacity());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) {
@@ -146,8 +147,10 @@ core::PointCloud VoxelMap::toCloud() const {
     const Voxel& v = voxels_[slot];
     out.points.push_back((v.sum / v.count).cast<float>());
     if (anyColor_) {
-      const Eigen::Vector3f c = v.colorCount > 0 ? Eigen::Vector3f(v.colorSum / static_cast<float>(v.colorCount)) : Eigen::Vector3f::Constant(128.F);
-      out.colors.push_back({static_cast<std::uint8_t>(std::lround(c.x())), static_cast<std::uint8_t>(std::lround(c.y())),
+      const Eigen::Vector3f c = v.colorCount > 0 ? Eigen::Vector3f(v.colorSum / static_cast<float>(v.colorCount))
+                                                 : Eigen::Vector3f::Constant(128.F);
+      out.colors.push_back({static_cast<std::uint8_t>(std::lround(c.x())),
+                            static_cast<std::uint8_t>(std::lround(c.y())),
                             static_cast<std::uint8_t>(std::lround(c.z()))});
     }
     for (std::size_t f = 0; f < kept_.size(); ++f) {

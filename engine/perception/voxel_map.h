@@ -41,7 +41,7 @@ class VoxelMap {
   };
   double voxelSize_;
   std::vector<std::string> fields_;
-  std::vector<std::string> kept_;        ///< fields present in the first cloud
+  std::vector<std::string> kept_;  ///< fields present in the first cloud
   bool initialised_ = false;
   bool anyColor_ = false;
   /// Open addressing (linear probing, power-of-two capacity, at most half full): voxel key ->
@@ -49,8 +49,8 @@ class VoxelMap {
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint32_t> slots_;
   std::uint32_t findOrInsert(std::uint64_t key);
-  std::vector<Voxel> voxels_;                                ///< in order of first appearance
-  std::vector<Vote> votes_;                                  ///< slot * kept * kCandidates
+  std::vector<Voxel> voxels_;  ///< in order of first appearance
+  std::vector<Vote> votes_;    ///< slot * kept * kCandidates
 };
 
 /// One-shot voxel down-sampling of a cloud (the map of a single cloud).

@@ -128,10 +128,10 @@ IkResult solveIk(const SawyerModel& model, const Eigen::Isometry3d& target, cons
     }
   }
   if (!result.success) {
-    result.reason = "no joint solution within limits reaches the pose (best: " +
-                    std::to_string(result.positionError * 1000.0) + " mm, " +
-                    std::to_string(result.orientationError * 180.0 / M_PI) + " deg off after " +
-                    std::to_string(result.seedsTried) + " seeds)";
+    result.reason =
+        "no joint solution within limits reaches the pose (best: " + std::to_string(result.positionError * 1000.0) +
+        " mm, " + std::to_string(result.orientationError * 180.0 / M_PI) + " deg off after " +
+        std::to_string(result.seedsTried) + " seeds)";
   }
   return result;
 }

@@ -27,7 +27,8 @@ struct JointTrajectory {
 /// A straight joint-space move from `from` to `to` with quintic (minimum-jerk) timing, as fast as
 /// `speedScale` (0..1] of the velocity and acceleration limits allow, sampled every `sampleDt`
 /// seconds (the last sample is exactly at the end). Point 0 is `from` at t = 0, at rest.
-[[nodiscard]] JointTrajectory straightLineTrajectory(const SawyerModel& model, const JointVector& from, const JointVector& to,
-                                                     double speedScale = 0.5, double sampleDt = 0.1);
+[[nodiscard]] JointTrajectory straightLineTrajectory(const SawyerModel& model, const JointVector& from,
+                                                     const JointVector& to, double speedScale = 0.5,
+                                                     double sampleDt = 0.1);
 
 }  // namespace pomeseg::robot

@@ -36,16 +36,20 @@ ChainFrames forwardKinematics(const SawyerModel& model, const JointVector& q) {
   ChainFrames frames;
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();  // base -> right_arm_base_link is identity
   for (int i = 0; i < kJoints; ++i) {
-    t = t * originTransform(model.joints()[static_cast<std::size_t>(i)]) * Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ());
+    t = t * originTransform(model.joints()[static_cast<std::size_t>(i)]) *
+        Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ());
     frames.links[static_cast<std::size_t>(i)] = t;
   }
   frames.hand = t * model.l6ToHand();
   return frames;
 }
 
-Eigen::Isometry3d handPose(const SawyerModel& model, const JointVector& q) { return forwardKinematics(model, q).hand; }
+Eigen::Isometry3d handPose(const SawyerModel& model, const JointVector& q) {
+  return forwardKinematics(model, q).hand;
+}
 
-Eigen::Matrix<double, 6, kJoints> jacobian(const SawyerModel& model, const JointVector& q, const Eigen::Isometry3d& handToTool) {
+Eigen::Matrix<double, 6, kJoints> jacobian(const SawyerModel& model, const JointVector& q,
+                                           const Eigen::Isometry3d& handToTool) {
   const ChainFrames frames = forwardKinematics(model, q);
   const Eigen::Vector3d tool = (frames.hand * handToTool).translation();
   Eigen::Matrix<double, 6, kJoints> j;

@@ -19,21 +19,33 @@ SawyerModel::SawyerModel() {
       {"right_j3", "right_l2", "right_l3", {0, -0.042, 0.26}, {-kPi / 2, 0, 0}, -3.0439, 3.0439, 1.957, 10.0},
       {"right_j4", "right_l3", "right_l4", {0, -0.125, -0.1265}, {kPi / 2, 0, 0}, -2.9761, 2.9761, 3.485, 12.0},
       {"right_j5", "right_l4", "right_l5", {0, 0.031, 0.275}, {-kPi / 2, 0, 0}, -2.9761, 2.9761, 3.485, 12.0},
-      {"right_j6", "right_l5", "right_l6", {0, -0.11, 0.1053}, {-kPi / 2, -0.17453, 3.1416}, -4.7124, 4.7124, 4.545, 12.0},
+      {"right_j6",
+       "right_l5",
+       "right_l6",
+       {0, -0.11, 0.1053},
+       {-kPi / 2, -0.17453, 3.1416},
+       -4.7124,
+       4.7124,
+       4.545,
+       12.0},
   }};
   l6ToHand_ = Eigen::Isometry3d::Identity();
   l6ToHand_.translation() = Eigen::Vector3d(0, 0, 0.0245);
   l6ToHand_.linear() = core::rpyToMatrix(0, 0, 1.570796);
 
   using Kind = CollisionShape::Kind;
-  const auto sphere = [](const char* link, Eigen::Vector3d c, double r) { return CollisionShape{link, Kind::Sphere, c, r, 0.0, {}}; };
+  const auto sphere = [](const char* link, Eigen::Vector3d c, double r) {
+    return CollisionShape{link, Kind::Sphere, c, r, 0.0, {}};
+  };
   const auto capsule = [](const char* link, Eigen::Vector3d c, double length, double r) {
     return CollisionShape{link, Kind::Capsule, c, r, length, {}};
   };
-  const auto box = [](const char* link, Eigen::Vector3d c, Eigen::Vector3d size) { return CollisionShape{link, Kind::Box, c, 0.0, 0.0, size}; };
+  const auto box = [](const char* link, Eigen::Vector3d c, Eigen::Vector3d size) {
+    return CollisionShape{link, Kind::Box, c, 0.0, 0.0, size};
+  };
   shapes_ = {
-      capsule("base", {-0.02, 0, -0.29}, 0.62, 0.18),  // pedestal (link "pedestal" is fixed to base)
-      box("base", {-0.325, 0, -0.38}, {0.22, 0.40, 0.53}),  // controller box
+      capsule("base", {-0.02, 0, -0.29}, 0.62, 0.18),         // pedestal (link "pedestal" is fixed to base)
+      box("base", {-0.325, 0, -0.38}, {0.22, 0.40, 0.53}),    // controller box
       box("base", {-0.1225, 0, -0.758}, {0.77, 0.70, 0.31}),  // pedestal feet
       capsule("right_arm_base_link", {0, 0, 0.12}, 0.24, 0.08),
       sphere("right_l0", {0.08, 0, 0.23}, 0.07),
@@ -58,8 +70,9 @@ const std::array<std::string, kJoints>& SawyerModel::jointNames() {
 }
 
 const std::vector<std::string>& SawyerModel::chainLinks() {
-  static const std::vector<std::string> links = {"right_arm_base_link", "right_l0", "right_l1", "right_l2", "right_l3",
-                                                 "right_l4", "right_l5", "right_l6", "right_hand"};
+  static const std::vector<std::string> links = {
+      "right_arm_base_link", "right_l0", "right_l1", "right_l2", "right_l3", "right_l4", "right_l5", "right_l6",
+      "right_hand"};
   return links;
 }
 

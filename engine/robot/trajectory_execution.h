@@ -9,16 +9,23 @@ namespace pomeseg::robot {
 
 /// The outcomes of the Intera joint trajectory action server (control_msgs/FollowJointTrajectory), which every arm
 /// backend reports in: the simulated Sawyer, the real one through ROS, and pomeseg-armd's replies.
-enum class ExecutionCode { Succeeded, InvalidJoints, InvalidGoal, PathToleranceViolated, GoalToleranceViolated, Preempted };
+enum class ExecutionCode {
+  Succeeded,
+  InvalidJoints,
+  InvalidGoal,
+  PathToleranceViolated,
+  GoalToleranceViolated,
+  Preempted
+};
 
 /// "succeeded", "invalid_joints", "invalid_goal", "path_tolerance_violated", "goal_tolerance_violated", "preempted".
 [[nodiscard]] const char* executionCodeName(ExecutionCode code);
 
 struct ExecutionResult {
   ExecutionCode code = ExecutionCode::InvalidGoal;
-  std::string reason;          ///< empty on success
-  double duration = 0.0;       ///< seconds spent moving
-  double maxPathError = 0.0;   ///< rad, largest tracking error seen
+  std::string reason;         ///< empty on success
+  double duration = 0.0;      ///< seconds spent moving
+  double maxPathError = 0.0;  ///< rad, largest tracking error seen
   JointVector finalJoints = JointVector::Zero();
   [[nodiscard]] bool ok() const { return code == ExecutionCode::Succeeded; }
 };

@@ -7,8 +7,12 @@
 
 namespace pomeseg::rosbridge {
 
-bool isDepthEncoding(const std::string& e) { return e == "16UC1" || e == "mono16" || e == "32FC1"; }
-bool isColorEncoding(const std::string& e) { return e == "rgb8" || e == "bgr8" || e == "rgba8" || e == "bgra8"; }
+bool isDepthEncoding(const std::string& e) {
+  return e == "16UC1" || e == "mono16" || e == "32FC1";
+}
+bool isColorEncoding(const std::string& e) {
+  return e == "rgb8" || e == "bgr8" || e == "rgba8" || e == "bgra8";
+}
 
 core::CameraIntrinsics intrinsicsOf(const RosCameraInfo& info) {
   core::CameraIntrinsics k;
@@ -60,8 +64,8 @@ std::vector<double> depthMetres(const RosImage& image, double units, const std::
 
 core::ImageRgb8 colorImage(const RosImage& image, const std::string& source) {
   if (!isColorEncoding(image.encoding)) {
-    throw core::InputError(source, image.topic + ": colour encoding '" + image.encoding +
-                                       "' is not supported (rgb8, bgr8, rgba8, bgra8)");
+    throw core::InputError(
+        source, image.topic + ": colour encoding '" + image.encoding + "' is not supported (rgb8, bgr8, rgba8, bgra8)");
   }
   const int channels = image.encoding == "rgba8" || image.encoding == "bgra8" ? 4 : 3;
   const bool bgr = image.encoding[0] == 'b';

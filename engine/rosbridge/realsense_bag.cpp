@@ -41,19 +41,20 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool isDepthStream(const std::string& stream) { return lower(stream).find("depth") != std::string::npos; }
-bool isColorStream(const std::string& stream) { return lower(stream).find("color") != std::string::npos; }
-
-
+bool isDepthStream(const std::string& stream) {
+  return lower(stream).find("depth") != std::string::npos;
+}
+bool isColorStream(const std::string& stream) {
+  return lower(stream).find("color") != std::string::npos;
+}
 
 Eigen::Isometry3d isometryOf(const BagTransform& t) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = Eigen::Quaterniond(t.rotation[3], t.rotation[0], t.rotation[1], t.rotation[2]).normalized().toRotationMatrix();
+  out.linear() =
+      Eigen::Quaterniond(t.rotation[3], t.rotation[0], t.rotation[1], t.rotation[2]).normalized().toRotationMatrix();
   out.translation() = Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
   return out;
 }
-
-
 
 /// RosError texts start with the file name already.
 core::InputError bagError(const std::string& file, const RosError& e) {
@@ -128,12 +129,14 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
     const std::string& encoding = s.encodings[stream];
     if (isDepthStream(stream) && depthStream.empty()) {
       if (!isDepthEncoding(encoding)) {
-        throw core::InputError(file, stream + ": depth encoding '" + encoding + "' is not supported (16UC1, mono16, 32FC1)");
+        throw core::InputError(file,
+                               stream + ": depth encoding '" + encoding + "' is not supported (16UC1, mono16, 32FC1)");
       }
       depthStream = stream;
     } else if (isColorStream(stream) && colorStream.empty()) {
       if (!isColorEncoding(encoding)) {
-        throw core::InputError(file, stream + ": colour encoding '" + encoding + "' is not supported (rgb8, bgr8, rgba8, bgra8)");
+        throw core::InputError(
+            file, stream + ": colour encoding '" + encoding + "' is not supported (rgb8, bgr8, rgba8, bgra8)");
       }
       colorStream = stream;
     }
@@ -154,9 +157,9 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
   summary.colorImages = s.stamps[colorStream].size();
   const bool realsenseLayout = depthStream.rfind("/device_", 0) == 0;
   summary.depthUnits = options.depthUnits > 0.0 ? options.depthUnits
-                       : s.depthUnits         ? *s.depthUnits
-                       : realsenseLayout      ? kSr300DepthUnit
-                                              : 0.001;
+                       : s.depthUnits           ? *s.depthUnits
+                       : realsenseLayout        ? kSr300DepthUnit
+                                                : 0.001;
   const core::CameraIntrinsics depthK = intrinsicsOf(s.infos[depthStream]);
   core::CameraIntrinsics colorK = intrinsicsOf(s.infos[colorStream]);
   colorK.depthScale = s.encodings[depthStream] == "32FC1" ? kSr300DepthUnit : summary.depthUnits;
@@ -169,7 +172,7 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
   // The pairs: each depth image with the nearest colour image within the tolerance.
   std::vector<double>& colorStamps = s.stamps[colorStream];
   std::sort(colorStamps.begin(), colorStamps.end());  // file order need not be time order
-  std::map<double, double> pairOfDepth;  // depth stamp -> colour stamp
+  std::map<double, double> pairOfDepth;               // depth stamp -> colour stamp
   double nearestMiss = std::numeric_limits<double>::infinity();
   for (const double d : s.stamps[depthStream]) {
     const auto [c, gap] = nearestTo(colorStamps.begin(), colorStamps.end(), d, [](double v) { return v; });
@@ -181,10 +184,11 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
     }
   }
   if (pairOfDepth.empty()) {
-    throw core::InputError(file, "depth and colour are out of sync: no colour image within " +
-                                     formatNumber(options.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
-                                     (std::isfinite(nearestMiss) ? formatNumber(nearestMiss * 1000.0) + " ms" : std::string("none")) +
-                                     ")");
+    throw core::InputError(
+        file, "depth and colour are out of sync: no colour image within " +
+                  formatNumber(options.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
+                  (std::isfinite(nearestMiss) ? formatNumber(nearestMiss * 1000.0) + " ms" : std::string("none")) +
+                  ")");
   }
   // Depth → colour: p_colour = T_colour⁻¹ · T_depth · p_depth (both relative to the recording's reference).
   const Eigen::Isometry3d depthToColor =
@@ -208,9 +212,9 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
     }
     if (depth.width != depthK.width || depth.height != depthK.height || color.width != colorK.width ||
         color.height != colorK.height) {
-      throw core::InputError(file, "an image's size differs from its CameraInfo (" + std::to_string(depth.width) + " x " +
-                                       std::to_string(depth.height) + " depth, " + std::to_string(color.width) + " x " +
-                                       std::to_string(color.height) + " colour)");
+      throw core::InputError(file, "an image's size differs from its CameraInfo (" + std::to_string(depth.width) +
+                                       " x " + std::to_string(depth.height) + " depth, " + std::to_string(color.width) +
+                                       " x " + std::to_string(color.height) + " colour)");
     }
     const std::vector<double> metres = depthMetres(depth, summary.depthUnits, file);
     session::Frame frame;

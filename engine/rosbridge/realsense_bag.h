@@ -1,4 +1,5 @@
-/// @brief RealSense .bag recordings as pomeseg sessions: pair depth and colour, align depth to colour, poses from joint states.
+/// @brief RealSense .bag recordings as pomeseg sessions: pair depth and colour, align depth to colour, poses from joint
+/// states.
 #pragma once
 
 #include "engine/core/intrinsics.h"
@@ -15,20 +16,21 @@ struct BagImportOptions {
   double jointTolerance = 0.05;  ///< s: the joint state nearest a frame, at most this far, gives its pose
   int every = 1;                 ///< keep every n-th frame
   int maxFrames = 0;             ///< 0: all
-  double depthUnits = 0.0;       ///< m per raw unit; 0: the recorded Depth Units option, else the SR300's (or mm for ROS topics)
-  robot::CameraMount mount;      ///< hand to camera, for poses from joints
+  double depthUnits =
+      0.0;  ///< m per raw unit; 0: the recorded Depth Units option, else the SR300's (or mm for ROS topics)
+  robot::CameraMount mount;  ///< hand to camera, for poses from joints
 };
 
 struct BagImportSummary {
-  std::size_t frames = 0;       ///< written to the session
+  std::size_t frames = 0;  ///< written to the session
   std::size_t depthImages = 0;
   std::size_t colorImages = 0;
-  std::size_t unmatched = 0;    ///< depth images with no colour image within syncTolerance
-  std::size_t withPose = 0;     ///< frames with a pose from the arm's joint states
+  std::size_t unmatched = 0;  ///< depth images with no colour image within syncTolerance
+  std::size_t withPose = 0;   ///< frames with a pose from the arm's joint states
   double depthUnits = 0.0;
   std::string depthTopic;
   std::string colorTopic;
-  bool aligned = false;         ///< depth was already aligned to colour (otherwise reprojected here)
+  bool aligned = false;  ///< depth was already aligned to colour (otherwise reprojected here)
   core::CameraIntrinsics camera;
 };
 

@@ -27,7 +27,9 @@ RosArmBackend::RosArmBackend(RosArmOptions options, robot::SawyerModel model) : 
 
 RosArmBackend::~RosArmBackend() = default;
 
-const robot::SawyerModel& RosArmBackend::model() const { return impl_->model; }
+const robot::SawyerModel& RosArmBackend::model() const {
+  return impl_->model;
+}
 
 robot::JointVector RosArmBackend::joints() const {
   std::vector<double> q;
@@ -55,7 +57,8 @@ std::optional<std::string> RosArmBackend::validate(const robot::JointTrajectory&
   for (std::size_t k = 0; k < trajectory.points.size(); ++k) {
     const auto& p = trajectory.points[k];
     if (!p.positions.allFinite() || !(p.time > previous) || (k == 0 && p.time != 0.0)) {
-      return "INVALID_GOAL: point " + std::to_string(k) + " is not finite or not after the previous one (point 0 at t = 0)";
+      return "INVALID_GOAL: point " + std::to_string(k) +
+             " is not finite or not after the previous one (point 0 at t = 0)";
     }
     previous = p.time;
     for (int j = 0; j < robot::kJoints; ++j) {
@@ -77,7 +80,8 @@ std::optional<std::string> RosArmBackend::validate(const robot::JointTrajectory&
 robot::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) {
   robot::ExecutionResult r;
   if (const auto problem = validate(trajectory)) {
-    r.code = problem->rfind("INVALID_JOINTS", 0) == 0 ? robot::ExecutionCode::InvalidJoints : robot::ExecutionCode::InvalidGoal;
+    r.code = problem->rfind("INVALID_JOINTS", 0) == 0 ? robot::ExecutionCode::InvalidJoints
+                                                      : robot::ExecutionCode::InvalidGoal;
     r.reason = *problem;
     r.finalJoints = joints();
     return r;
@@ -85,8 +89,9 @@ robot::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& traj
   if (!masterReachable() || !impl_->client->serverConnected()) {
     throw core::InputError(impl_->options.actionName, "the action server went away (master " + masterUri() + ")");
   }
-  const GoalOutcome outcome = impl_->client->follow(trajectoryData(trajectory), trajectory.duration() + impl_->options.resultMargin,
-                                                    [&stop] { return stop.stop_requested(); });
+  const GoalOutcome outcome =
+      impl_->client->follow(trajectoryData(trajectory), trajectory.duration() + impl_->options.resultMargin,
+                            [&stop] { return stop.stop_requested(); });
   const std::string coded = outcome.errorName + " (" + std::to_string(outcome.errorCode) + ")" +
                             (outcome.text.empty() ? std::string() : ": " + outcome.text);
   switch (outcome.state) {

@@ -11,10 +11,10 @@ namespace pomeseg::rosbridge {
 struct RosArmOptions {
   std::string jointStatesTopic = "/robot/joint_states";
   std::string actionName = "/robot/limb/right/follow_joint_trajectory";
-  double connectTimeout = 5.0;   ///< s: for the master, the first joint state and the action server
-  double resultMargin = 10.0;    ///< s beyond a trajectory's duration before the goal counts as lost
-  double stateMaxAge = 1.0;      ///< s: older joint states mean the robot stopped publishing
-  double startTolerance = 0.2;   ///< rad: point 0 must be this close to the arm (the JTAS aborts beyond)
+  double connectTimeout = 5.0;  ///< s: for the master, the first joint state and the action server
+  double resultMargin = 10.0;   ///< s beyond a trajectory's duration before the goal counts as lost
+  double stateMaxAge = 1.0;     ///< s: older joint states mean the robot stopped publishing
+  double startTolerance = 0.2;  ///< rad: point 0 must be this close to the arm (the JTAS aborts beyond)
 };
 
 /// A Sawyer driven through ROS 1. Construction connects (master, first joint state on the
@@ -36,7 +36,8 @@ class RosArmBackend final : public devices::ArmBackend {
   /// The latest joint state; throws core::InputError when none arrived for stateMaxAge.
   [[nodiscard]] robot::JointVector joints() const override;
   [[nodiscard]] std::optional<std::string> validate(const robot::JointTrajectory& trajectory) const override;
-  [[nodiscard]] robot::ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop) override;
+  [[nodiscard]] robot::ExecutionResult execute(const robot::JointTrajectory& trajectory,
+                                               const std::stop_token& stop) override;
   [[nodiscard]] std::string describe() const override;
 
  private:

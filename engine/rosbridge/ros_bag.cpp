@@ -6,7 +6,12 @@
 #include "engine/rosbridge/ros_messages.h"
 
 #include <bzlib.h>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <filesystem>
 #include <geometry_msgs/Transform.h>
+#include <map>
 #include <ros/serialization.h>
 #include <roslz4/lz4s.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -14,13 +19,6 @@
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float32.h>
 #include <std_msgs/Float64.h>
-
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <map>
-
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -95,7 +93,9 @@ M deserialize(const std::uint8_t* data, std::uint32_t size, const Connection& c,
   return message;
 }
 
-double stampOf(const ros::Time& header, double bagTime) { return header.isZero() ? bagTime : header.toSec(); }
+double stampOf(const ros::Time& header, double bagTime) {
+  return header.isZero() ? bagTime : header.toSec();
+}
 
 class Reader {
  public:
@@ -188,7 +188,8 @@ class Reader {
     // Bag header, index data and chunk info records only serve random access: skipped.
   }
 
-  void message(const Connection& c, double time, const std::uint8_t* data, std::uint32_t size, const std::string& where) {
+  void message(const Connection& c, double time, const std::uint8_t* data, std::uint32_t size,
+               const std::string& where) {
     if (c.type == "sensor_msgs/Image" && visitor_.image) {
       BagImage image = imageOf(c.topic, deserialize<sensor_msgs::Image>(data, size, c, where));
       image.stamp = image.stamp > 0.0 ? image.stamp : time;  // no header stamp: the bag's time

@@ -32,8 +32,8 @@ struct BagValue {
   double value = 0.0;
 };
 
-/// What to do with each message of a bag (any callback may be empty). Types other than sensor_msgs/Image, CameraInfo, JointState, geometry_msgs/Transform
-/// and std_msgs/Float32 / Float64 are skipped.
+/// What to do with each message of a bag (any callback may be empty). Types other than sensor_msgs/Image, CameraInfo,
+/// JointState, geometry_msgs/Transform and std_msgs/Float32 / Float64 are skipped.
 struct BagVisitor {
   std::function<void(const BagImage&)> image;
   std::function<void(const BagCameraInfo&)> cameraInfo;

@@ -27,7 +27,8 @@ RosCamera::RosCamera(RosCameraOptions options) : impl_(std::make_unique<Impl>())
   impl_->streams = std::make_unique<ImageStreams>(ImageTopics{o.colorTopic, o.depthTopic, o.infoTopic});
   if (!o.jointStatesTopic.empty()) {
     const auto& names = robot::SawyerModel::jointNames();
-    impl_->joints = std::make_unique<JointStateListener>(o.jointStatesTopic, std::vector<std::string>(names.begin(), names.end()));
+    impl_->joints =
+        std::make_unique<JointStateListener>(o.jointStatesTopic, std::vector<std::string>(names.begin(), names.end()));
   }
   RosCameraInfo info;
   if (!impl_->streams->cameraInfo(o.timeout, info)) {
@@ -36,7 +37,8 @@ RosCamera::RosCamera(RosCameraOptions options) : impl_(std::make_unique<Impl>())
   }
   intrinsics_ = intrinsicsOf(info);
   intrinsics_.depthScale = 0.000124986647;  // the frames' raw unit: the SR300's, whatever the topic's
-  intrinsics_.distortionModel = info.distortionModel == "plumb_bob" || info.distortionModel.empty() ? std::string() : info.distortionModel;
+  intrinsics_.distortionModel =
+      info.distortionModel == "plumb_bob" || info.distortionModel.empty() ? std::string() : info.distortionModel;
   if (const auto problem = intrinsics_.problem()) {
     throw core::InputError(o.infoTopic, "unusable CameraInfo: " + *problem);
   }
@@ -50,8 +52,8 @@ std::optional<devices::RgbdFrame> RosCamera::grab(const std::stop_token& stop) {
   RosImage depth;
   double gap = 0.0;
   // Only frames taken after this call: the scan grabs once the arm has stopped.
-  const auto result = impl_->streams->next(o.timeout, o.syncTolerance, rosNow(),
-                                           [&stop] { return stop.stop_requested(); }, color, depth, gap);
+  const auto result = impl_->streams->next(
+      o.timeout, o.syncTolerance, rosNow(), [&stop] { return stop.stop_requested(); }, color, depth, gap);
   switch (result) {
     case ImageStreams::Pair::Stopped:
       return std::nullopt;
@@ -70,8 +72,8 @@ std::optional<devices::RgbdFrame> RosCamera::grab(const std::stop_token& stop) {
     if (image->width != intrinsics_.width || image->height != intrinsics_.height) {
       throw core::InputError(image->topic, "the image is " + std::to_string(image->width) + " x " +
                                                std::to_string(image->height) + ", CameraInfo says " +
-                                               std::to_string(intrinsics_.width) + " x " + std::to_string(intrinsics_.height) +
-                                               " (is depth aligned to colour?)");
+                                               std::to_string(intrinsics_.width) + " x " +
+                                               std::to_string(intrinsics_.height) + " (is depth aligned to colour?)");
     }
   }
   devices::RgbdFrame frame;
@@ -108,7 +110,8 @@ std::optional<devices::RgbdFrame> RosCamera::grab(const std::stop_token& stop) {
 }
 
 std::string RosCamera::describe() const {
-  return "RGB-D camera through ROS (" + impl_->options.colorTopic + ", " + impl_->options.depthTopic + ", " + masterUri() + ")";
+  return "RGB-D camera through ROS (" + impl_->options.colorTopic + ", " + impl_->options.depthTopic + ", " +
+         masterUri() + ")";
 }
 
 }  // namespace pomeseg::rosbridge

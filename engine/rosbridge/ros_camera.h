@@ -1,4 +1,5 @@
-/// @brief RosCamera: RGB-D frames from ROS topics (realsense2_camera's colour, aligned depth and CameraInfo) as a CameraSource.
+/// @brief RosCamera: RGB-D frames from ROS topics (realsense2_camera's colour, aligned depth and CameraInfo) as a
+/// CameraSource.
 #pragma once
 
 #include "engine/devices/camera_source.h"
@@ -13,11 +14,12 @@ struct RosCameraOptions {
   std::string colorTopic = "/camera/color/image_raw";
   std::string depthTopic = "/camera/aligned_depth_to_color/image_raw";
   std::string infoTopic = "/camera/color/camera_info";
-  double depthUnits = 0.001;  ///< m per raw unit of 16UC1 depth (realsense2_camera: mm; the SR300's raw unit is 0.000124986647)
-  double syncTolerance = 0.02;  ///< s between the colour and depth stamps of a frame
-  double timeout = 5.0;         ///< s to wait for CameraInfo and for each frame
+  double depthUnits =
+      0.001;  ///< m per raw unit of 16UC1 depth (realsense2_camera: mm; the SR300's raw unit is 0.000124986647)
+  double syncTolerance = 0.02;                           ///< s between the colour and depth stamps of a frame
+  double timeout = 5.0;                                  ///< s to wait for CameraInfo and for each frame
   std::string jointStatesTopic = "/robot/joint_states";  ///< the arm's joints give each frame's pose ("" : none)
-  double jointMaxAge = 0.2;     ///< s: older joint states are not used for a pose
+  double jointMaxAge = 0.2;                              ///< s: older joint states are not used for a pose
   robot::CameraMount mount;
 };
 

@@ -5,21 +5,20 @@
 
 #include <actionlib/client/simple_action_client.h>
 #include <actionlib/server/simple_action_server.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
 #include <control_msgs/FollowJointTrajectoryAction.h>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <mutex>
+#include <optional>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
-
-#include <algorithm>
-#include <chrono>
-#include <condition_variable>
-#include <deque>
-#include <optional>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <mutex>
 #include <thread>
 
 namespace pomeseg::rosbridge {
@@ -90,9 +89,13 @@ std::string masterUri() {
   return ros::isInitialized() ? ros::master::getURI() : (env != nullptr ? env : "http://localhost:11311");
 }
 
-bool masterReachable() { return ros::isInitialized() && ros::master::check(); }
+bool masterReachable() {
+  return ros::isInitialized() && ros::master::check();
+}
 
-double rosNow() { return ros::isInitialized() ? ros::Time::now().toSec() : 0.0; }
+double rosNow() {
+  return ros::isInitialized() ? ros::Time::now().toSec() : 0.0;
+}
 
 void connectToRos(const std::string& nodeName, double timeoutSeconds) {
   const std::lock_guard<std::mutex> lock(initMutex());
@@ -159,7 +162,9 @@ JointStateListener::JointStateListener(const std::string& topic, std::vector<std
       topic, 10, [impl](const sensor_msgs::JointState::ConstPtr& m) { impl->onState(m); });
 }
 
-JointStateListener::~JointStateListener() { impl_->subscriber.shutdown(); }
+JointStateListener::~JointStateListener() {
+  impl_->subscriber.shutdown();
+}
 
 bool JointStateListener::latest(std::vector<double>& positions, double& ageSeconds) const {
   const std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -217,7 +222,9 @@ bool TrajectoryClient::latestJoints(std::vector<double>& positions, double& ageS
   return impl_->joints->latest(positions, ageSeconds);
 }
 
-bool TrajectoryClient::serverConnected() const { return impl_->client->isServerConnected(); }
+bool TrajectoryClient::serverConnected() const {
+  return impl_->client->isServerConnected();
+}
 
 GoalOutcome TrajectoryClient::follow(const TrajectoryData& trajectory, double timeoutSeconds,
                                      const std::function<bool()>& stopRequested) {
@@ -344,7 +351,6 @@ void TrajectoryServer::publishJointStates(const std::vector<double>& positions, 
   impl_->publisher.publish(m);
 }
 
-
 struct ImageStreams::Impl {
   ImageTopics topics;
   std::unique_ptr<ros::NodeHandle> node;
@@ -371,12 +377,12 @@ ImageStreams::ImageStreams(ImageTopics topics) : impl_(std::make_unique<Impl>())
   impl_->topics = std::move(topics);
   impl_->node = std::make_unique<ros::NodeHandle>();
   Impl* impl = impl_.get();
-  impl_->color = impl_->node->subscribe<sensor_msgs::Image>(impl_->topics.color, 3, [impl](const sensor_msgs::Image::ConstPtr& m) {
-    impl->add(impl->colors, imageOf(impl->topics.color, *m));
-  });
-  impl_->depth = impl_->node->subscribe<sensor_msgs::Image>(impl_->topics.depth, 3, [impl](const sensor_msgs::Image::ConstPtr& m) {
-    impl->add(impl->depths, imageOf(impl->topics.depth, *m));
-  });
+  impl_->color = impl_->node->subscribe<sensor_msgs::Image>(
+      impl_->topics.color, 3,
+      [impl](const sensor_msgs::Image::ConstPtr& m) { impl->add(impl->colors, imageOf(impl->topics.color, *m)); });
+  impl_->depth = impl_->node->subscribe<sensor_msgs::Image>(
+      impl_->topics.depth, 3,
+      [impl](const sensor_msgs::Image::ConstPtr& m) { impl->add(impl->depths, imageOf(impl->topics.depth, *m)); });
   impl_->info = impl_->node->subscribe<sensor_msgs::CameraInfo>(
       impl_->topics.info, 1, [impl](const sensor_msgs::CameraInfo::ConstPtr& m) {
         const RosCameraInfo info = cameraInfoOf(impl->topics.info, *m);
@@ -394,7 +400,9 @@ ImageStreams::~ImageStreams() {
   impl_->info.shutdown();
 }
 
-const ImageTopics& ImageStreams::topics() const { return impl_->topics; }
+const ImageTopics& ImageStreams::topics() const {
+  return impl_->topics;
+}
 
 bool ImageStreams::cameraInfo(double timeoutSeconds, RosCameraInfo& info) const {
   std::unique_lock<std::mutex> lock(impl_->mutex);
@@ -407,7 +415,8 @@ bool ImageStreams::cameraInfo(double timeoutSeconds, RosCameraInfo& info) const 
 }
 
 ImageStreams::Pair ImageStreams::next(double timeoutSeconds, double tolerance, double notBefore,
-                                      const std::function<bool()>& stop, RosImage& color, RosImage& depth, double& gap) {
+                                      const std::function<bool()>& stop, RosImage& color, RosImage& depth,
+                                      double& gap) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeoutSeconds);
   gap = 1e300;
   std::unique_lock<std::mutex> lock(impl_->mutex);

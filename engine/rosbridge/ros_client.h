@@ -1,4 +1,5 @@
-/// @brief ROS 1 client and server for joint trajectories, behind plain C++17 types (ROS 1's generated messages do not compile as C++20).
+/// @brief ROS 1 client and server for joint trajectories, behind plain C++17 types (ROS 1's generated messages do not
+/// compile as C++20).
 #pragma once
 
 #include <array>
@@ -58,8 +59,8 @@ class ImageStreams {
   /// The newest colour / depth pair within `tolerance` s not returned before and with a depth
   /// stamp of at least `notBefore` (ROS time, s: frames taken after the arm stopped), waiting up
   /// to `timeoutSeconds`. On OutOfSync, `gap` is the smallest stamp difference seen (s).
-  Pair next(double timeoutSeconds, double tolerance, double notBefore, const std::function<bool()>& stop, RosImage& color,
-            RosImage& depth, double& gap);
+  Pair next(double timeoutSeconds, double tolerance, double notBefore, const std::function<bool()>& stop,
+            RosImage& color, RosImage& depth, double& gap);
   [[nodiscard]] const ImageTopics& topics() const;
 
  private:
@@ -97,9 +98,9 @@ struct TrajectoryData {
 struct GoalOutcome {
   enum class State { Succeeded, Preempted, Rejected, Aborted, Lost, TimedOut };
   State state = State::Lost;
-  int errorCode = 0;       ///< control_msgs error_code (0 SUCCESSFUL, −1 INVALID_GOAL, …, −5 GOAL_TOLERANCE_VIOLATED)
-  std::string errorName;   ///< "PATH_TOLERANCE_VIOLATED", …
-  std::string text;        ///< the controller's error_string or status text
+  int errorCode = 0;  ///< control_msgs error_code (0 SUCCESSFUL, −1 INVALID_GOAL, …, −5 GOAL_TOLERANCE_VIOLATED)
+  std::string errorName;  ///< "PATH_TOLERANCE_VIOLATED", …
+  std::string text;       ///< the controller's error_string or status text
   std::size_t feedbacks = 0;
 };
 
@@ -158,7 +159,8 @@ class TrajectoryClient {
   [[nodiscard]] bool serverConnected() const;
   /// Sends the goal (header stamp 0: now) and waits for its end; `stopRequested` is polled every
   /// 20 ms and cancels the goal; after `timeoutSeconds` the goal is cancelled and TimedOut.
-  GoalOutcome follow(const TrajectoryData& trajectory, double timeoutSeconds, const std::function<bool()>& stopRequested);
+  GoalOutcome follow(const TrajectoryData& trajectory, double timeoutSeconds,
+                     const std::function<bool()>& stopRequested);
 
  private:
   struct Impl;

@@ -6,13 +6,21 @@ namespace {
 
 constexpr const char* kOpticalFrame = "camera_color_optical_frame";
 
-ros::Time timeOf(double stamp) { return stamp > 0.0 ? ros::Time(stamp) : ros::Time::now(); }
+ros::Time timeOf(double stamp) {
+  return stamp > 0.0 ? ros::Time(stamp) : ros::Time::now();
+}
 
 }  // namespace
 
 RosImage imageOf(const std::string& topic, const sensor_msgs::Image& m) {
-  return {topic, m.header.stamp.toSec(), static_cast<int>(m.width), static_cast<int>(m.height), m.encoding, m.step,
-          m.is_bigendian != 0, m.data};
+  return {topic,
+          m.header.stamp.toSec(),
+          static_cast<int>(m.width),
+          static_cast<int>(m.height),
+          m.encoding,
+          m.step,
+          m.is_bigendian != 0,
+          m.data};
 }
 
 RosCameraInfo cameraInfoOf(const std::string& topic, const sensor_msgs::CameraInfo& m) {

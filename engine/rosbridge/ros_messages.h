@@ -5,7 +5,6 @@
 
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
-
 #include <string>
 
 namespace pomeseg::rosbridge {

@@ -13,7 +13,9 @@ constexpr int kInvalidJoints = -2;
 constexpr int kPathToleranceViolated = -4;
 constexpr int kGoalToleranceViolated = -5;
 
-std::vector<double> values(const robot::JointVector& v) { return {v.data(), v.data() + v.size()}; }
+std::vector<double> values(const robot::JointVector& v) {
+  return {v.data(), v.data() + v.size()};
+}
 
 std::optional<robot::JointVector> vectorOf(const std::vector<double>& v) {
   if (v.size() != static_cast<std::size_t>(robot::kJoints)) {

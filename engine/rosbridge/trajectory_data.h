@@ -2,8 +2,8 @@
 #pragma once
 
 #include "engine/robot/joint_trajectory.h"
-#include "engine/rosbridge/ros_client.h"
 #include "engine/robot/trajectory_execution.h"
+#include "engine/rosbridge/ros_client.h"
 
 namespace pomeseg::rosbridge {
 

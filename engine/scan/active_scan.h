@@ -19,8 +19,8 @@ namespace pomeseg::scan {
 
 /// A planned, validated move shown before it is executed.
 struct MovePreview {
-  int view = 0;                                ///< index of the view it moves to
-  core::Pose target = core::Pose::Identity();  ///< the camera pose of the view
+  int view = 0;                                  ///< index of the view it moves to
+  core::Pose target = core::Pose::Identity();    ///< the camera pose of the view
   const devices::MoveResult* planned = nullptr;  ///< stage "planned": planner, attempts, path
   double speedScale = 0.5;
 };

@@ -33,7 +33,9 @@ RunConfig runConfigFromText(const std::string& text, const std::string& origin) 
   return runConfigFromJson(io::parseJson(text, origin), origin);
 }
 
-RunConfig readRunConfig(const std::filesystem::path& path) { return runConfigFromJson(io::readJsonFile(path), path.string()); }
+RunConfig readRunConfig(const std::filesystem::path& path) {
+  return runConfigFromJson(io::readJsonFile(path), path.string());
+}
 
 void applyOverrides(RunConfig& config, const SamplerOverrides& overrides) {
   segmentation::SegmentationConfig& s = config.segmentation;

@@ -11,13 +11,14 @@ std::string SceneGroundTruth::classOf(int id) const {
   if (id == 0) {
     return "none";
   }
-  const auto it = std::find_if(instances.begin(), instances.end(), [&](const InstanceGroundTruth& i) { return i.id == id; });
+  const auto it =
+      std::find_if(instances.begin(), instances.end(), [&](const InstanceGroundTruth& i) { return i.id == id; });
   return it == instances.end() ? std::string() : it->cls;
 }
 
 nlohmann::json intrinsicsToJson(const core::CameraIntrinsics& k) {
-  nlohmann::json j = {{"width", k.width}, {"height", k.height}, {"fx", k.fx},         {"fy", k.fy},
-                      {"cx", k.cx},       {"cy", k.cy},         {"depth_scale", k.depthScale}};
+  nlohmann::json j = {{"width", k.width}, {"height", k.height},         {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx},
+                      {"cy", k.cy},       {"depth_scale", k.depthScale}};
   if (!k.distortionModel.empty()) {
     j["distortion"] = {{"model", k.distortionModel}, {"coeffs", k.distortionCoeffs}};
   }
@@ -35,15 +36,16 @@ core::CameraIntrinsics intrinsicsFromJson(const nlohmann::json& j, const std::st
       throw core::InputError(source, std::string("intrinsics field '") + key + "' is missing");
     }
     if (!it->is_number() || !std::isfinite(it->get<double>())) {
-      throw core::InputError(source, std::string("intrinsics field '") + key + "' must be a finite number, got " + it->dump());
+      throw core::InputError(source,
+                             std::string("intrinsics field '") + key + "' must be a finite number, got " + it->dump());
     }
     return it->get<double>();
   };
   const auto integer = [&](const char* key) {
     const double v = number(key);
     if (v != std::floor(v) || v < 1 || v > 16384) {
-      throw core::InputError(source, std::string("intrinsics field '") + key + "' must be an integer 1..16384, got " +
-                                         std::to_string(v));
+      throw core::InputError(
+          source, std::string("intrinsics field '") + key + "' must be an integer 1..16384, got " + std::to_string(v));
     }
     return static_cast<int>(v);
   };

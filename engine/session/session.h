@@ -17,10 +17,10 @@ namespace pomeseg::session {
 /// One frame's entry in session.json (paths relative to the session folder).
 struct FrameInfo {
   int index = 0;
-  double stamp = 0.0;  ///< seconds
-  std::string color;   ///< e.g. color/000000.png
-  std::string depth;   ///< e.g. depth/000000.png
-  std::string labels;  ///< e.g. labels/000000.png; empty when the session has no labels
+  double stamp = 0.0;                           ///< seconds
+  std::string color;                            ///< e.g. color/000000.png
+  std::string depth;                            ///< e.g. depth/000000.png
+  std::string labels;                           ///< e.g. labels/000000.png; empty when the session has no labels
   std::optional<std::array<double, 7>> joints;  ///< right_j0..right_j6 when an arm recorded them
 };
 
@@ -50,7 +50,7 @@ struct InstanceGroundTruth {
 struct SceneGroundTruth {
   std::vector<AppleGroundTruth> apples;
   std::vector<InstanceGroundTruth> instances;
-  std::vector<core::Pose> truePoses;  ///< camera optical frame per frame, without FK error
+  std::vector<core::Pose> truePoses;                   ///< camera optical frame per frame, without FK error
   nlohmann::json metadata = nlohmann::json::object();  ///< scene name, seed, noise model, FK error, ...
 
   /// Class name of an instance id ("" if unknown, "none" for 0).

@@ -18,7 +18,8 @@ std::string frameName(int index) {
 std::string tumLine(double stamp, const core::Pose& pose) {
   const auto t = core::toTum(pose);
   char line[256];
-  std::snprintf(line, sizeof line, "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp, t[0], t[1], t[2], t[3], t[4], t[5], t[6]);
+  std::snprintf(line, sizeof line, "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp, t[0], t[1], t[2], t[3], t[4],
+                t[5], t[6]);
   return line;
 }
 
@@ -31,7 +32,8 @@ SessionWriter::SessionWriter(std::filesystem::path directory, core::CameraIntrin
   }
   std::error_code ec;
   if (std::filesystem::exists(directory_ / "session.json", ec) && !overwrite) {
-    throw core::InputError(directory_.string(), "already holds a session (session.json); choose another folder or overwrite");
+    throw core::InputError(directory_.string(),
+                           "already holds a session (session.json); choose another folder or overwrite");
   }
   if (std::filesystem::exists(directory_, ec) && !std::filesystem::is_directory(directory_, ec)) {
     throw core::InputError(directory_.string(), "exists and is not a folder");
@@ -46,13 +48,15 @@ SessionWriter::SessionWriter(std::filesystem::path directory, core::CameraIntrin
 
 void SessionWriter::add(const Frame& frame) {
   if (!frames_.empty() && (frame.info.index <= frames_.back().index || frame.info.stamp < frames_.back().stamp)) {
-    throw core::InputError(directory_.string(), "frame " + std::to_string(frame.info.index) + ": index and stamp must increase");
+    throw core::InputError(directory_.string(),
+                           "frame " + std::to_string(frame.info.index) + ": index and stamp must increase");
   }
   const auto checkSize = [&](const auto& image, const char* what) {
     if (image.width != camera_.width || image.height != camera_.height) {
-      throw core::InputError(directory_.string(), std::string("frame ") + std::to_string(frame.info.index) + ": " + what + " is " +
-                                                      std::to_string(image.width) + " x " + std::to_string(image.height) +
-                                                      ", the camera is " + std::to_string(camera_.width) + " x " +
+      throw core::InputError(directory_.string(), std::string("frame ") + std::to_string(frame.info.index) + ": " +
+                                                      what + " is " + std::to_string(image.width) + " x " +
+                                                      std::to_string(image.height) + ", the camera is " +
+                                                      std::to_string(camera_.width) + " x " +
                                                       std::to_string(camera_.height));
     }
   };
@@ -87,14 +91,16 @@ void SessionWriter::finish(const nlohmann::json& extra) {
     }
     frames.push_back(j);
   }
-  nlohmann::json root = {{"format", kFormat}, {"version", kVersion}, {"camera", intrinsicsToJson(camera_)}, {"frames", frames}};
+  nlohmann::json root = {
+      {"format", kFormat}, {"version", kVersion}, {"camera", intrinsicsToJson(camera_)}, {"frames", frames}};
   for (const auto& [key, value] : extra.items()) {
     if (!root.contains(key)) {
       root[key] = value;
     }
   }
   io::writeTextFile(directory_ / "session.json", root.dump(2) + "\n");
-  std::string poses = "# pomeseg session: camera optical frame in base as reported by the arm (TUM: stamp tx ty tz qx qy qz qw)\n";
+  std::string poses =
+      "# pomeseg session: camera optical frame in base as reported by the arm (TUM: stamp tx ty tz qx qy qz qw)\n";
   bool any = false;
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     if (poses_[i]) {
@@ -124,8 +130,13 @@ void writeSceneGroundTruth(const std::filesystem::path& directory, const SceneGr
   for (std::size_t k = 0; k < truth.truePoses.size(); ++k) {
     poses.push_back({{"index", k}, {"pose", core::toTum(truth.truePoses[k])}});
   }
-  nlohmann::json root = {{"format", "pomeseg-scene-gt"}, {"version", 1},      {"frame", "base"},          {"units", "m"},
-                         {"apples", apples},           {"instances", instances}, {"camera_poses_true", poses}};
+  nlohmann::json root = {{"format", "pomeseg-scene-gt"},
+                         {"version", 1},
+                         {"frame", "base"},
+                         {"units", "m"},
+                         {"apples", apples},
+                         {"instances", instances},
+                         {"camera_poses_true", poses}};
   for (const auto& [key, value] : truth.metadata.items()) {
     if (!root.contains(key)) {
       root[key] = value;

@@ -51,23 +51,38 @@ Eigen::Vector3f appleSkin(const Material& m, const Eigen::Vector3f& local, const
 
 }  // namespace
 
-Eigen::Vector3f albedo(const Material& m, const Eigen::Vector3f& p, const Eigen::Vector3f& local, const Eigen::Vector3f& n) {
+Eigen::Vector3f albedo(const Material& m, const Eigen::Vector3f& p, const Eigen::Vector3f& local,
+                       const Eigen::Vector3f& n) {
   Eigen::Vector3f c = m.base;
   switch (m.pattern) {
     case Pattern::RedApple:
     case Pattern::BicolourApple:
-    case Pattern::GreenApple: c = appleSkin(m, local, n); break;
+    case Pattern::GreenApple:
+      c = appleSkin(m, local, n);
+      break;
     case Pattern::Leaf: {
       // Veins: a darker midrib along the leaf's long axis and gentle mottling.
       const float midrib = 1.F - smoothstep(0.0F, 0.0025F, std::abs(local.y()));
-      c = m.base * (1.F + 0.22F * fractalNoise(local * 120.F, m.textureSeed)) + Eigen::Vector3f(0.06F, 0.08F, 0.02F) * midrib;
+      c = m.base * (1.F + 0.22F * fractalNoise(local * 120.F, m.textureSeed)) +
+          Eigen::Vector3f(0.06F, 0.08F, 0.02F) * midrib;
       break;
     }
-    case Pattern::Bark: c = m.base * (1.F + 0.45F * fractalNoise(Eigen::Vector3f(p.x() * 60.F, p.y() * 60.F, p.z() * 15.F), m.textureSeed)); break;
-    case Pattern::Wood: c = m.base * (1.F + 0.3F * fractalNoise(Eigen::Vector3f(p.x() * 40.F, p.y() * 40.F, p.z() * 4.F), m.textureSeed)); break;
-    case Pattern::Metal: c = m.base; break;
-    case Pattern::Ground: c = m.base * (1.F + 0.6F * fractalNoise(p * 25.F, m.textureSeed)); break;
-    case Pattern::Wall: c = m.base * (1.F + 0.1F * fractalNoise(p * 3.F, m.textureSeed)); break;
+    case Pattern::Bark:
+      c = m.base *
+          (1.F + 0.45F * fractalNoise(Eigen::Vector3f(p.x() * 60.F, p.y() * 60.F, p.z() * 15.F), m.textureSeed));
+      break;
+    case Pattern::Wood:
+      c = m.base * (1.F + 0.3F * fractalNoise(Eigen::Vector3f(p.x() * 40.F, p.y() * 40.F, p.z() * 4.F), m.textureSeed));
+      break;
+    case Pattern::Metal:
+      c = m.base;
+      break;
+    case Pattern::Ground:
+      c = m.base * (1.F + 0.6F * fractalNoise(p * 25.F, m.textureSeed));
+      break;
+    case Pattern::Wall:
+      c = m.base * (1.F + 0.1F * fractalNoise(p * 3.F, m.textureSeed));
+      break;
   }
   return c.cwiseMax(0.F).cwiseMin(1.F);
 }

@@ -13,6 +13,8 @@ namespace pomeseg::sim {
                                      const Eigen::Vector3f& n);
 
 /// Rec. 709 luminance of a linear colour.
-[[nodiscard]] inline float luminance(const Eigen::Vector3f& c) { return 0.2126F * c.x() + 0.7152F * c.y() + 0.0722F * c.z(); }
+[[nodiscard]] inline float luminance(const Eigen::Vector3f& c) {
+  return 0.2126F * c.x() + 0.7152F * c.y() + 0.0722F * c.z();
+}
 
 }  // namespace pomeseg::sim

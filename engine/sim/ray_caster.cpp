@@ -96,8 +96,8 @@ struct RayBoxData {
 
 /// Slab test against [lo, hi]: true when the ray enters the box before tMax (enter returns the
 /// entry distance, negative when the origin is inside).
-[[gnu::always_inline]] inline bool slab(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const RayBoxData& r, float tMax,
-                                        float& enter) {
+[[gnu::always_inline]] inline bool slab(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const RayBoxData& r,
+                                        float tMax, float& enter) {
   const float* l = lo.data();
   const float* h = hi.data();
   float tNear = -1e30F;
@@ -116,9 +116,12 @@ struct RayBoxData {
 
 float intersectShape(const Shape& shape, const Ray& ray) {
   switch (shape.kind) {
-    case ShapeKind::Ellipsoid: return intersectEllipsoid(shape, ray);
-    case ShapeKind::Capsule: return intersectCapsule(shape, ray);
-    case ShapeKind::EllipticDisc: return intersectDisc(shape, ray);
+    case ShapeKind::Ellipsoid:
+      return intersectEllipsoid(shape, ray);
+    case ShapeKind::Capsule:
+      return intersectCapsule(shape, ray);
+    case ShapeKind::EllipticDisc:
+      return intersectDisc(shape, ray);
   }
   return -1.F;
 }
@@ -241,7 +244,8 @@ std::uint32_t RayCaster::build(std::uint32_t begin, std::uint32_t end, std::vect
       if (acc == 0 || right == 0) {
         continue;
       }
-      const float cost = area(accLo, accHi) * static_cast<float>(acc) + rightArea[static_cast<std::size_t>(b) + 1] * static_cast<float>(right);
+      const float cost = area(accLo, accHi) * static_cast<float>(acc) +
+                         rightArea[static_cast<std::size_t>(b) + 1] * static_cast<float>(right);
       if (cost < bestCost) {
         bestCost = cost;
         bestAxis = axis;

@@ -18,8 +18,8 @@ struct Ray {
 };
 
 struct Hit {
-  float t = 0.F;                ///< distance along the (unit) ray
-  std::uint32_t object = 0;     ///< index into Scene::objects
+  float t = 0.F;             ///< distance along the (unit) ray
+  std::uint32_t object = 0;  ///< index into Scene::objects
   Eigen::Vector3f point = Eigen::Vector3f::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  ///< unit, facing the ray's origin
   Eigen::Vector3f local = Eigen::Vector3f::Zero();    ///< point in the shape's frame (for textures)

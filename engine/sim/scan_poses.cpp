@@ -33,9 +33,10 @@ std::vector<std::pair<double, double>> gridFractions(int n) {
 
 }  // namespace
 
-std::vector<ScanView> planScanViews(const SceneSpec& scene, const ScanPattern& pattern, int views, const robot::SawyerModel& model,
-                                    const robot::CameraMount& mount, const robot::JointVector& start,
-                                    std::vector<std::string>& warnings, const std::stop_token& stop) {
+std::vector<ScanView> planScanViews(const SceneSpec& scene, const ScanPattern& pattern, int views,
+                                    const robot::SawyerModel& model, const robot::CameraMount& mount,
+                                    const robot::JointVector& start, std::vector<std::string>& warnings,
+                                    const std::stop_token& stop) {
   if (views < 1 || views > 200) {
     throw core::InputError("--views", "must be 1..200, got " + std::to_string(views));
   }
@@ -54,7 +55,8 @@ std::vector<ScanView> planScanViews(const SceneSpec& scene, const ScanPattern& p
       const double azimuth = cells[i].first * pattern.azimuthDeg * kDeg * shrink;
       const double elevation = cells[i].second * pattern.elevationDeg * kDeg * shrink;
       // Direction from the centre back towards the robot (-x), turned by azimuth and elevation.
-      const Eigen::Vector3d direction(-std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      const Eigen::Vector3d direction(-std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                                      std::sin(elevation));
       const Eigen::Vector3d eye = centre + pattern.radius * direction;
       const core::Pose camera = core::lookAt(eye, centre, Eigen::Vector3d::UnitZ());
       robot::IkOptions options;

@@ -6,23 +6,31 @@ namespace pomeseg::sim {
 
 const char* className(ObjectClass cls) {
   switch (cls) {
-    case ObjectClass::Background: return "background";
-    case ObjectClass::Apple: return "apple";
-    case ObjectClass::Leaf: return "leaf";
-    case ObjectClass::Branch: return "branch";
-    case ObjectClass::Wire: return "wire";
-    case ObjectClass::Post: return "post";
+    case ObjectClass::Background:
+      return "background";
+    case ObjectClass::Apple:
+      return "apple";
+    case ObjectClass::Leaf:
+      return "leaf";
+    case ObjectClass::Branch:
+      return "branch";
+    case ObjectClass::Wire:
+      return "wire";
+    case ObjectClass::Post:
+      return "post";
   }
   return "background";
 }
 
 const SceneObject* Scene::objectByInstance(std::uint16_t id) const {
-  const auto it = std::find_if(objects.begin(), objects.end(), [&](const SceneObject& o) { return o.instanceId == id; });
+  const auto it =
+      std::find_if(objects.begin(), objects.end(), [&](const SceneObject& o) { return o.instanceId == id; });
   return it == objects.end() ? nullptr : &*it;
 }
 
 std::size_t Scene::count(ObjectClass cls) const {
-  return static_cast<std::size_t>(std::count_if(objects.begin(), objects.end(), [&](const SceneObject& o) { return o.cls == cls; }));
+  return static_cast<std::size_t>(
+      std::count_if(objects.begin(), objects.end(), [&](const SceneObject& o) { return o.cls == cls; }));
 }
 
 void shapeBounds(const Shape& s, Eigen::Vector3f& lo, Eigen::Vector3f& hi) {

@@ -18,9 +18,9 @@ enum class Pattern : std::uint8_t { RedApple, BicolourApple, GreenApple, Leaf, B
 
 struct Material {
   Pattern pattern = Pattern::Wall;
-  Eigen::Vector3f base{0.5F, 0.5F, 0.5F};  ///< linear albedo, 0..1
+  Eigen::Vector3f base{0.5F, 0.5F, 0.5F};         ///< linear albedo, 0..1
   Eigen::Vector3f blushDirection{0.F, 0.F, 1.F};  ///< bicolour apples: the sun-facing side
-  float variation = 0.1F;  ///< per-object random tint already folded into base; texture strength
+  float variation = 0.1F;                         ///< per-object random tint already folded into base; texture strength
   std::uint32_t textureSeed = 0;
 };
 
@@ -68,10 +68,10 @@ struct Plane {
 struct AppleTruth {
   std::uint16_t instanceId = 0;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  double radius = 0.0;              ///< mean of the semi-axes
+  double radius = 0.0;  ///< mean of the semi-axes
   Eigen::Vector3d radii = Eigen::Vector3d::Zero();
-  std::uint32_t shape = 0;          ///< index into Scene::shapes
-  int cluster = -1;                 ///< apples touching each other share a cluster id (-1: single)
+  std::uint32_t shape = 0;  ///< index into Scene::shapes
+  int cluster = -1;         ///< apples touching each other share a cluster id (-1: single)
 };
 
 /// A complete scene in the robot base frame (metres, z up).
@@ -83,7 +83,7 @@ struct Scene {
   std::vector<Shape> shapes;
   std::vector<Plane> planes;
   std::vector<AppleTruth> apples;
-  Eigen::Vector3f skyColor{0.62F, 0.72F, 0.85F};  ///< colour where a ray hits nothing
+  Eigen::Vector3f skyColor{0.62F, 0.72F, 0.85F};     ///< colour where a ray hits nothing
   Eigen::Vector3f sunDirection{-0.4F, 0.3F, 0.86F};  ///< towards the sun (unit after normalisation)
 
   [[nodiscard]] const SceneObject* objectByInstance(std::uint16_t id) const;

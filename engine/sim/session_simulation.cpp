@@ -11,8 +11,8 @@
 
 namespace pomeseg::sim {
 
-SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions& options, const core::Progress& progress,
-                                 const std::stop_token& stop) {
+SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions& options,
+                                 const core::Progress& progress, const std::stop_token& stop) {
   SimulatedSession result;
   result.spec = spec;
   result.options = options;
@@ -25,22 +25,25 @@ SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions&
   progress.report(0.05, "planning scan views");
   const robot::SawyerModel model;
   SimulatedArm arm(model);
-  const std::vector<ScanView> plan = planScanViews(spec, options.pattern, options.views, model, options.mount, arm.joints(),
-                                                   result.warnings, stop);
+  const std::vector<ScanView> plan =
+      planScanViews(spec, options.pattern, options.views, model, options.mount, arm.joints(), result.warnings, stop);
   double clock = 0.0;
   std::vector<core::Pose> cameras;
   for (std::size_t i = 0; i < plan.size(); ++i) {
     core::throwIfStopRequested(stop);
-    progress.report(0.1 + 0.8 * static_cast<double>(i) / plan.size(), "view " + std::to_string(i + 1) + " of " + std::to_string(plan.size()));
+    progress.report(0.1 + 0.8 * static_cast<double>(i) / plan.size(),
+                    "view " + std::to_string(i + 1) + " of " + std::to_string(plan.size()));
     SimulatedView view;
     view.index = static_cast<int>(i);
-    const robot::JointTrajectory move = robot::straightLineTrajectory(model, arm.joints(), plan[i].joints, options.speedScale);
+    const robot::JointTrajectory move =
+        robot::straightLineTrajectory(model, arm.joints(), plan[i].joints, options.speedScale);
     view.move = arm.execute(move, stop);
     if (view.move.code == robot::ExecutionCode::Preempted) {
       throw core::Cancelled{};
     }
     if (!view.move.ok()) {
-      throw core::InputError("simulation", "the arm could not reach view " + std::to_string(i) + ": " + view.move.reason);
+      throw core::InputError("simulation",
+                             "the arm could not reach view " + std::to_string(i) + ": " + view.move.reason);
     }
     clock += view.move.duration + options.settleTime;
     view.stamp = clock;
@@ -93,7 +96,8 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
   session::SceneGroundTruth truth;
   for (std::size_t i = 0; i < s.scene->apples.size(); ++i) {
     const AppleTruth& a = s.scene->apples[i];
-    truth.apples.push_back({a.instanceId, a.centre, a.radius, s.visibleFractions.empty() ? 0.0 : s.visibleFractions[i], a.cluster});
+    truth.apples.push_back(
+        {a.instanceId, a.centre, a.radius, s.visibleFractions.empty() ? 0.0 : s.visibleFractions[i], a.cluster});
   }
   for (const SceneObject& o : s.scene->objects) {
     truth.instances.push_back({o.instanceId, className(o.cls)});

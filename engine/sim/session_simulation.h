@@ -26,9 +26,9 @@ struct SimulationOptions {
   robot::CameraMount mount;
   ScanPattern pattern;
   core::CameraIntrinsics intrinsics = core::sr300Intrinsics();
-  double speedScale = 0.5;   ///< of the joint velocity / acceleration limits for moves between views
-  double settleTime = 0.5;   ///< s at rest before each frame
-  int threads = 0;           ///< render threads (0 = all cores)
+  double speedScale = 0.5;  ///< of the joint velocity / acceleration limits for moves between views
+  double settleTime = 0.5;  ///< s at rest before each frame
+  int threads = 0;          ///< render threads (0 = all cores)
 };
 
 struct SimulatedView {
@@ -61,6 +61,7 @@ struct SimulatedSession {
 /// Writes the session folder of docs/interfaces.md: session.json, color/, depth/,
 /// labels/, poses.txt (reported, with FK error), scene_gt.json (apples with visible_fraction,
 /// instances, true camera poses, noise model) and scene.json (the spec, for re-simulation).
-void writeSimulatedSession(const SimulatedSession& session, const std::filesystem::path& directory, bool overwrite = false);
+void writeSimulatedSession(const SimulatedSession& session, const std::filesystem::path& directory,
+                           bool overwrite = false);
 
 }  // namespace pomeseg::sim

@@ -72,7 +72,8 @@ void SimulatedArm::setJoints(const JointVector& q) {
 std::optional<std::pair<ExecutionCode, std::string>> SimulatedArm::validate(const robot::JointTrajectory& t) const {
   const auto& names = robot::SawyerModel::jointNames();
   if (t.jointNames.size() != kJoints) {
-    return std::pair{ExecutionCode::InvalidJoints, "the goal names " + std::to_string(t.jointNames.size()) + " joints; the right arm has 7"};
+    return std::pair{ExecutionCode::InvalidJoints,
+                     "the goal names " + std::to_string(t.jointNames.size()) + " joints; the right arm has 7"};
   }
   for (const auto& n : names) {
     if (std::count(t.jointNames.begin(), t.jointNames.end(), n) != 1) {
@@ -86,7 +87,8 @@ std::optional<std::pair<ExecutionCode, std::string>> SimulatedArm::validate(cons
   const auto canonical = [&](const JointVector& v) {
     JointVector out;
     for (int i = 0; i < kJoints; ++i) {
-      out[i] = v[std::find(t.jointNames.begin(), t.jointNames.end(), names[static_cast<std::size_t>(i)]) - t.jointNames.begin()];
+      out[i] = v[std::find(t.jointNames.begin(), t.jointNames.end(), names[static_cast<std::size_t>(i)]) -
+                 t.jointNames.begin()];
     }
     return out;
   };
@@ -99,10 +101,12 @@ std::optional<std::pair<ExecutionCode, std::string>> SimulatedArm::validate(cons
     }
     if (p.time <= previous) {
       return std::pair{ExecutionCode::InvalidGoal, where + ": time_from_start " + std::to_string(p.time) +
-                                                       " s does not increase (previous " + std::to_string(previous) + " s)"};
+                                                       " s does not increase (previous " + std::to_string(previous) +
+                                                       " s)"};
     }
     previous = p.time;
-    if (!p.positions.allFinite() || (p.velocities && !p.velocities->allFinite()) || (p.accelerations && !p.accelerations->allFinite())) {
+    if (!p.positions.allFinite() || (p.velocities && !p.velocities->allFinite()) ||
+        (p.accelerations && !p.accelerations->allFinite())) {
       return std::pair{ExecutionCode::InvalidGoal, where + ": positions, velocities and accelerations must be finite"};
     }
     if (const auto violation = model_.limitViolation(canonical(p.positions))) {
@@ -114,9 +118,10 @@ std::optional<std::pair<ExecutionCode, std::string>> SimulatedArm::validate(cons
   for (int i = 0; i < kJoints; ++i) {
     const double gap = std::abs(first[i] - current[i]);
     if (gap > options_.startTolerance) {
-      return std::pair{ExecutionCode::InvalidGoal, "the first point is " + std::to_string(gap) + " rad from the current state of " +
-                                                       names[static_cast<std::size_t>(i)] + " (more than the " +
-                                                       std::to_string(options_.startTolerance) + " rad tolerance): start at the current joints"};
+      return std::pair{ExecutionCode::InvalidGoal,
+                       "the first point is " + std::to_string(gap) + " rad from the current state of " +
+                           names[static_cast<std::size_t>(i)] + " (more than the " +
+                           std::to_string(options_.startTolerance) + " rad tolerance): start at the current joints"};
     }
   }
   return std::nullopt;
@@ -135,7 +140,9 @@ ExecutionResult SimulatedArm::execute(const robot::JointTrajectory& input, const
   const auto& names = robot::SawyerModel::jointNames();
   std::array<Eigen::Index, kJoints> column{};
   for (int i = 0; i < kJoints; ++i) {
-    column[static_cast<std::size_t>(i)] = std::find(input.jointNames.begin(), input.jointNames.end(), names[static_cast<std::size_t>(i)]) - input.jointNames.begin();
+    column[static_cast<std::size_t>(i)] =
+        std::find(input.jointNames.begin(), input.jointNames.end(), names[static_cast<std::size_t>(i)]) -
+        input.jointNames.begin();
   }
   const auto reorder = [&](const JointVector& v) {
     JointVector out;
@@ -179,8 +186,10 @@ ExecutionResult SimulatedArm::execute(const robot::JointTrajectory& input, const
     if (!points[k].velocities) {
       JointVector vel = JointVector::Zero();
       if (k > 0) {
-        const JointVector before = (points[k].positions - points[k - 1].positions) / (points[k].time - points[k - 1].time);
-        const JointVector after = (points[k + 1].positions - points[k].positions) / (points[k + 1].time - points[k].time);
+        const JointVector before =
+            (points[k].positions - points[k - 1].positions) / (points[k].time - points[k - 1].time);
+        const JointVector after =
+            (points[k + 1].positions - points[k].positions) / (points[k + 1].time - points[k].time);
         for (int i = 0; i < kJoints; ++i) {
           vel[i] = before[i] * after[i] > 0.0 ? 0.5 * (before[i] + after[i]) : 0.0;
         }
@@ -222,8 +231,8 @@ ExecutionResult SimulatedArm::execute(const robot::JointTrajectory& input, const
       const auto& p1 = points[segment + 1];
       const double local = t - p0.time;
       for (int i = 0; i < kJoints; ++i) {
-        const Quintic quintic(p0.positions[i], (*p0.velocities)[i], (*p0.accelerations)[i], p1.positions[i], (*p1.velocities)[i],
-                              (*p1.accelerations)[i], p1.time - p0.time);
+        const Quintic quintic(p0.positions[i], (*p0.velocities)[i], (*p0.accelerations)[i], p1.positions[i],
+                              (*p1.velocities)[i], (*p1.accelerations)[i], p1.time - p0.time);
         quintic.eval(local, qd[i], vd[i], ad[i]);
       }
     }
@@ -267,8 +276,9 @@ ExecutionResult SimulatedArm::execute(const robot::JointTrajectory& input, const
     result.maxPathError = std::max(result.maxPathError, error.maxCoeff(&worst));
     if (t <= end && error[worst] > options_.pathTolerance) {
       result.code = ExecutionCode::PathToleranceViolated;
-      result.reason = names[static_cast<std::size_t>(worst)] + " is " + std::to_string(error[worst]) + " rad off the trajectory at t = " +
-                      std::to_string(t) + " s (path tolerance " + std::to_string(options_.pathTolerance) +
+      result.reason = names[static_cast<std::size_t>(worst)] + " is " + std::to_string(error[worst]) +
+                      " rad off the trajectory at t = " + std::to_string(t) + " s (path tolerance " +
+                      std::to_string(options_.pathTolerance) +
                       " rad): the trajectory is faster than the arm can follow";
       stopping = true;
       aborted = true;

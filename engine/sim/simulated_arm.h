@@ -17,13 +17,13 @@ namespace pomeseg::sim {
 /// Tolerances of the Intera joint trajectory action server (dynamic_reconfigure defaults) and
 /// the simulated joint servo.
 struct JtasOptions {
-  double controlRate = 100.0;             ///< Hz: interpolation and servo rate
-  double startTolerance = 0.2;            ///< rad: the first point must be this close to the state
-  double pathTolerance = 0.2;             ///< rad: largest allowed tracking error on any joint
-  double goalTime = 0.1;                  ///< s after the last point to come to rest
-  double stoppedVelocityTolerance = 0.25; ///< rad/s: "at rest"
-  double goalTolerance = -1.0;            ///< rad; negative disables the final position check (default)
-  double servoBandwidth = 30.0;           ///< rad/s: critically damped tracking of the interpolated command
+  double controlRate = 100.0;              ///< Hz: interpolation and servo rate
+  double startTolerance = 0.2;             ///< rad: the first point must be this close to the state
+  double pathTolerance = 0.2;              ///< rad: largest allowed tracking error on any joint
+  double goalTime = 0.1;                   ///< s after the last point to come to rest
+  double stoppedVelocityTolerance = 0.25;  ///< rad/s: "at rest"
+  double goalTolerance = -1.0;             ///< rad; negative disables the final position check (default)
+  double servoBandwidth = 30.0;            ///< rad/s: critically damped tracking of the interpolated command
 };
 
 /// Called at every control step with the simulated time and joints.
@@ -47,7 +47,8 @@ class SimulatedArm {
 
   /// Why the server would reject `trajectory` before moving (names, times, values, limits, start
   /// state), or nullopt when it is acceptable.
-  [[nodiscard]] std::optional<std::pair<robot::ExecutionCode, std::string>> validate(const robot::JointTrajectory& trajectory) const;
+  [[nodiscard]] std::optional<std::pair<robot::ExecutionCode, std::string>> validate(
+      const robot::JointTrajectory& trajectory) const;
 
   /// Executes like the JTAS: quintic interpolation through the points at the control rate, a
   /// servo that tracks the command within the velocity and acceleration limits, abort when the
@@ -55,7 +56,7 @@ class SimulatedArm {
   /// last point. A stop request decelerates to rest and ends with Preempted.
   /// `realTimeFactor` > 0 paces the simulation against the wall clock (1 = real time).
   robot::ExecutionResult execute(const robot::JointTrajectory& trajectory, const std::stop_token& stop = {},
-                          const ArmStateCallback& onStep = {}, double realTimeFactor = 0.0);
+                                 const ArmStateCallback& onStep = {}, double realTimeFactor = 0.0);
 
  private:
   robot::SawyerModel model_;

@@ -15,14 +15,16 @@ namespace {
 
 /// Per-pixel result of the geometry pass.
 struct Sample {
-  float z = 0.F;          ///< noise-free depth along the optical axis (m), 0 when no hit
+  float z = 0.F;  ///< noise-free depth along the optical axis (m), 0 when no hit
   float cosIncidence = 1.F;
   float luminance = 1.F;
   std::uint16_t label = 0;
   std::array<float, 3> rgb{};  ///< shaded linear colour
 };
 
-float ramp(float x, float lo, float hi) { return std::clamp((x - lo) / (hi - lo), 0.F, 1.F); }
+float ramp(float x, float lo, float hi) {
+  return std::clamp((x - lo) / (hi - lo), 0.F, 1.F);
+}
 
 template <typename Fn>
 void parallelRows(int height, int threads, Fn&& fn) {
@@ -127,8 +129,10 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
       frame.labels.data[i] = s.label;
       frame.trueDepth.data[i] = s.z;
       for (int c = 0; c < 3; ++c) {
-        const double noisy = linearToSrgb8(s.rgb[static_cast<std::size_t>(c)]) + (noise_.enabled ? noise_.colorSigma * rng.fastNormal() : 0.0);
-        frame.color.data[3 * i + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::clamp(std::lround(noisy), 0L, 255L));
+        const double noisy = linearToSrgb8(s.rgb[static_cast<std::size_t>(c)]) +
+                             (noise_.enabled ? noise_.colorSigma * rng.fastNormal() : 0.0);
+        frame.color.data[3 * i + static_cast<std::size_t>(c)] =
+            static_cast<std::uint8_t>(std::clamp(std::lround(noisy), 0L, 255L));
       }
       if (s.z <= 0.F) {
         continue;
@@ -162,7 +166,8 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
           }
         }
         const float incidence = std::acos(std::clamp(s.cosIncidence, 0.F, 1.F)) * 180.F / std::numbers::pi_v<float>;
-        if (rng.uniform() < ramp(incidence, static_cast<float>(noise_.grazingStartDeg), static_cast<float>(noise_.grazingEndDeg))) {
+        if (rng.uniform() <
+            ramp(incidence, static_cast<float>(noise_.grazingStartDeg), static_cast<float>(noise_.grazingEndDeg))) {
           continue;
         }
         if (s.luminance < noise_.darkLuminance && rng.uniform() < 0.9 * (1.0 - s.luminance / noise_.darkLuminance)) {

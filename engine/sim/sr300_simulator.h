@@ -17,10 +17,10 @@ namespace pomeseg::sim {
 /// docs/simulator.md; `enabled = false` renders ideal data (tests, ground truth).
 struct SensorNoise {
   bool enabled = true;
-  double depthNoiseK = 0.006;   ///< σ_z = k·z² (1/m): 0.54 mm at 0.3 m, 1.5 mm at 0.5 m, 6 mm at 1 m
-  double minRange = 0.2;        ///< m: nearer surfaces give no depth
-  double maxRange = 1.5;        ///< m: farther surfaces give no depth
-  double edgeThreshold = 0.02;  ///< m: depth jump to a 4-neighbour that makes a pixel an edge pixel
+  double depthNoiseK = 0.006;            ///< σ_z = k·z² (1/m): 0.54 mm at 0.3 m, 1.5 mm at 0.5 m, 6 mm at 1 m
+  double minRange = 0.2;                 ///< m: nearer surfaces give no depth
+  double maxRange = 1.5;                 ///< m: farther surfaces give no depth
+  double edgeThreshold = 0.02;           ///< m: depth jump to a 4-neighbour that makes a pixel an edge pixel
   double flyingPixelProbability = 0.2;   ///< edge pixels whose depth mixes fore- and background
   double edgeDropoutProbability = 0.25;  ///< edge pixels that lose their depth
   double flyingReachOutOfRange = 0.08;   ///< m a flying pixel can trail towards out-of-range background

@@ -84,8 +84,12 @@ class Builder {
     if (spec_.posts) {
       for (const double y : {y0, y1}) {
         Material wood = makeMaterial(Pattern::Wood, tint({0.33F, 0.25F, 0.16F}, 0.1), 0.1F);
-        planned_.push_back({ObjectClass::Post, wood, y < spec_.centreY ? "post left" : "post right",
-                            {spec_.planeX + 0.01, y, spec_.groundZ}, {spec_.planeX + 0.01, y, top + 0.08}, 0.05});
+        planned_.push_back({ObjectClass::Post,
+                            wood,
+                            y < spec_.centreY ? "post left" : "post right",
+                            {spec_.planeX + 0.01, y, spec_.groundZ},
+                            {spec_.planeX + 0.01, y, top + 0.08},
+                            0.05});
         obstacles_.push_back({planned_.back().a, planned_.back().b, 0.05});
       }
     }
@@ -93,8 +97,12 @@ class Builder {
       const double z = spec_.bottomZ + (i + 0.5) * spec_.height / spec_.wires;
       wireHeights_.push_back(z);
       Material metal = makeMaterial(Pattern::Metal, {0.42F, 0.43F, 0.45F}, 0.F);
-      planned_.push_back({ObjectClass::Wire, metal, "wire " + std::to_string(i + 1), {spec_.planeX + 0.015, y0, z},
-                          {spec_.planeX + 0.015, y1, z}, 0.0018});
+      planned_.push_back({ObjectClass::Wire,
+                          metal,
+                          "wire " + std::to_string(i + 1),
+                          {spec_.planeX + 0.015, y0, z},
+                          {spec_.planeX + 0.015, y1, z},
+                          0.0018});
     }
     for (int t = 0; t < spec_.trees; ++t) {
       const double y = y0 + (t + 0.5) * spec_.width / spec_.trees + rng_.uniform(-0.04, 0.04);
@@ -124,19 +132,29 @@ class Builder {
   Pattern pickColour() {
     const double total = spec_.redShare + spec_.bicolourShare + spec_.greenShare;
     const double u = rng_.uniform(0.0, total);
-    return u < spec_.redShare ? Pattern::RedApple : u < spec_.redShare + spec_.bicolourShare ? Pattern::BicolourApple : Pattern::GreenApple;
+    return u < spec_.redShare                         ? Pattern::RedApple
+           : u < spec_.redShare + spec_.bicolourShare ? Pattern::BicolourApple
+                                                      : Pattern::GreenApple;
   }
 
   Material appleMaterial(Pattern pattern) {
     Material m;
     m.pattern = pattern;
     switch (pattern) {
-      case Pattern::RedApple: m.base = tint({0.55F, 0.045F, 0.04F}, 0.12); break;
-      case Pattern::BicolourApple: m.base = tint({0.6F, 0.55F, 0.16F}, 0.1); break;
-      default: m.base = tint({0.42F, 0.56F, 0.11F}, 0.1); break;
+      case Pattern::RedApple:
+        m.base = tint({0.55F, 0.045F, 0.04F}, 0.12);
+        break;
+      case Pattern::BicolourApple:
+        m.base = tint({0.6F, 0.55F, 0.16F}, 0.1);
+        break;
+      default:
+        m.base = tint({0.42F, 0.56F, 0.11F}, 0.1);
+        break;
     }
     const double azimuth = rng_.uniform(0.0, 2.0 * std::numbers::pi);
-    m.blushDirection = Vector3f(static_cast<float>(-0.7 * std::cos(azimuth) - 0.3), static_cast<float>(0.7 * std::sin(azimuth)), 0.5F).normalized();
+    m.blushDirection =
+        Vector3f(static_cast<float>(-0.7 * std::cos(azimuth) - 0.3), static_cast<float>(0.7 * std::sin(azimuth)), 0.5F)
+            .normalized();
     return m;
   }
 
@@ -148,7 +166,8 @@ class Builder {
 
   /// True when a sphere at c with radius r would cut into a planned branch, post or leader.
   bool hitsStructure(const Vector3d& c, double r) const {
-    return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Segment& s) { return segmentDistance(s, c) < r + s.radius + 0.002; });
+    return std::any_of(obstacles_.begin(), obstacles_.end(),
+                       [&](const Segment& s) { return segmentDistance(s, c) < r + s.radius + 0.002; });
   }
 
   bool overlapsApple(const Vector3d& c, double r, double gap) const {
@@ -157,13 +176,15 @@ class Builder {
   }
 
   void addApple(const Vector3d& centre, double radius, Pattern pattern, int cluster) {
-    const std::uint32_t o = addObject(ObjectClass::Apple, appleMaterial(pattern), "apple " + std::to_string(scene_.apples.size() + 1));
+    const std::uint32_t o =
+        addObject(ObjectClass::Apple, appleMaterial(pattern), "apple " + std::to_string(scene_.apples.size() + 1));
     Shape s;
     s.kind = ShapeKind::Ellipsoid;
     s.a = centre.cast<float>();
     // Slightly flattened along the apple's axis, which tilts a little from vertical.
     const double e = rng_.uniform(0.0, spec_.ellipticity);
-    const Vector3d radii(radius * (1.0 + e / 3), radius * (1.0 + e / 3 - rng_.uniform(0.0, e / 3)), radius * (1.0 - 2 * e / 3));
+    const Vector3d radii(radius * (1.0 + e / 3), radius * (1.0 + e / 3 - rng_.uniform(0.0, e / 3)),
+                         radius * (1.0 - 2 * e / 3));
     s.radii = radii.cast<float>();
     const Eigen::Matrix3d axes = (Eigen::AngleAxisd(rng_.uniform(0, 2 * std::numbers::pi), Vector3d::UnitZ()) *
                                   Eigen::AngleAxisd(rng_.uniform(-0.35, 0.35), Vector3d::UnitX()))
@@ -186,7 +207,8 @@ class Builder {
     const double y = rng_.uniform(spec_.centreY - spec_.width / 2 + 0.1, spec_.centreY + spec_.width / 2 - 0.1);
     double z = spec_.bottomZ + rng_.uniform(0.1, spec_.height - 0.05);
     if (!wireHeights_.empty()) {
-      const double wire = wireHeights_[static_cast<std::size_t>(rng_.integer(0, static_cast<std::int64_t>(wireHeights_.size()) - 1))];
+      const double wire =
+          wireHeights_[static_cast<std::size_t>(rng_.integer(0, static_cast<std::int64_t>(wireHeights_.size()) - 1))];
       z = wire - rng_.uniform(0.0, 0.03);
     }
     return {spec_.planeX - rng_.uniform(0.045, 0.08), y, z};
@@ -194,7 +216,9 @@ class Builder {
 
   void placeApples() {
     for (const AppleSpec& a : spec_.extraApples) {
-      const Pattern p = a.color == "green" ? Pattern::GreenApple : a.color == "bicolour" ? Pattern::BicolourApple : Pattern::RedApple;
+      const Pattern p = a.color == "green"      ? Pattern::GreenApple
+                        : a.color == "bicolour" ? Pattern::BicolourApple
+                                                : Pattern::RedApple;
       addApple(a.centre, a.radius, p, -1);
       spurs_.push_back({a.centre + Vector3d(0, 0, a.radius), a.centre + Vector3d(0, 0, a.radius + 0.03), 0.002});
     }
@@ -204,10 +228,13 @@ class Builder {
     while (placed < spec_.appleCount) {
       if (++attempts > 200 * (spec_.appleCount + 1)) {
         throw core::InputError("scene '" + spec_.name + "'", "no room for " + std::to_string(spec_.appleCount) +
-                                                                 " apples on the trellis (placed " + std::to_string(placed) + ")");
+                                                                 " apples on the trellis (placed " +
+                                                                 std::to_string(placed) + ")");
       }
       const int remaining = spec_.appleCount - placed;
-      int size = rng_.bernoulli(spec_.clusterProbability) ? static_cast<int>(rng_.integer(spec_.clusterMin, spec_.clusterMax)) : 1;
+      int size = rng_.bernoulli(spec_.clusterProbability)
+                     ? static_cast<int>(rng_.integer(spec_.clusterMin, spec_.clusterMax))
+                     : 1;
       size = std::min(size, remaining);
       const Vector3d spur = spurPoint();
       const double r0 = rng_.uniform(spec_.radiusMin, spec_.radiusMax);
@@ -271,7 +298,8 @@ class Builder {
     }
     for (int i = 0; i < spec_.leafCount; ++i) {
       for (int tries = 0; tries < 30; ++tries) {
-        const Segment& b = foliage_[static_cast<std::size_t>(rng_.integer(0, static_cast<std::int64_t>(foliage_.size()) - 1))];
+        const Segment& b =
+            foliage_[static_cast<std::size_t>(rng_.integer(0, static_cast<std::int64_t>(foliage_.size()) - 1))];
         const Vector3d anchor = b.a + rng_.uniform() * (b.b - b.a);
         const double length = rng_.uniform(spec_.leafLengthMin, spec_.leafLengthMax);
         const Vector3d offset(rng_.normal(0.0, spec_.leafSpread * 0.45), rng_.normal(0.0, spec_.leafSpread * 0.7),
@@ -296,7 +324,9 @@ class Builder {
         s.axes.col(0) = major.cast<float>();
         s.axes.col(1) = minor.cast<float>();
         s.axes.col(2) = normal.cast<float>();
-        s.radii = Vector3f(static_cast<float>(length / 2), static_cast<float>(length / 2 * rng_.uniform(spec_.leafAspectMin, spec_.leafAspectMax)), 0.F);
+        s.radii =
+            Vector3f(static_cast<float>(length / 2),
+                     static_cast<float>(length / 2 * rng_.uniform(spec_.leafAspectMin, spec_.leafAspectMax)), 0.F);
         s.object = o;
         scene_.shapes.push_back(s);
         break;
@@ -325,6 +355,8 @@ class Builder {
 
 }  // namespace
 
-Scene generateScene(const SceneSpec& spec, std::uint64_t seed) { return Builder(spec, seed).build(); }
+Scene generateScene(const SceneSpec& spec, std::uint64_t seed) {
+  return Builder(spec, seed).build();
+}
 
 }  // namespace pomeseg::sim

@@ -19,7 +19,8 @@ std::vector<double> appleVisibleFractions(const RayCaster& caster, const core::C
       // Fibonacci sphere, mapped onto the ellipsoid; the normal is the ellipsoid's.
       const double z = 1.0 - 2.0 * (i + 0.5) / samplesPerApple;
       const double r = std::sqrt(1.0 - z * z);
-      const Eigen::Vector3f unit(static_cast<float>(r * std::cos(i * golden)), static_cast<float>(r * std::sin(i * golden)), static_cast<float>(z));
+      const Eigen::Vector3f unit(static_cast<float>(r * std::cos(i * golden)),
+                                 static_cast<float>(r * std::sin(i * golden)), static_cast<float>(z));
       const Eigen::Vector3f local = unit.cwiseProduct(shape.radii);
       const Eigen::Vector3d point = (shape.a + shape.axes * local).cast<double>();
       const Eigen::Vector3d normal = (shape.axes * unit.cwiseQuotient(shape.radii)).normalized().cast<double>();
@@ -33,7 +34,8 @@ std::vector<double> appleVisibleFractions(const RayCaster& caster, const core::C
           continue;
         }
         const Eigen::Vector2d pixel = intrinsics.project(inCamera);
-        if (pixel.x() < -0.5 || pixel.y() < -0.5 || pixel.x() > intrinsics.width - 0.5 || pixel.y() > intrinsics.height - 0.5) {
+        if (pixel.x() < -0.5 || pixel.y() < -0.5 || pixel.x() > intrinsics.width - 0.5 ||
+            pixel.y() > intrinsics.height - 0.5) {
           continue;
         }
         const double distance = toCamera.norm();

@@ -18,6 +18,7 @@ struct PlanningSceneOptions {
 
 /// Posts and wires become capsules, the ground the floor, the far wall a box.
 /// Threading: pure function.
-[[nodiscard]] planning::PlanningScene planningSceneOf(const sim::Scene& scene, const PlanningSceneOptions& options = {});
+[[nodiscard]] planning::PlanningScene planningSceneOf(const sim::Scene& scene,
+                                                      const PlanningSceneOptions& options = {});
 
 }  // namespace pomeseg::simrig

@@ -1,4 +1,5 @@
-/// @brief SimulatedArmBackend: the simulated Sawyer (with the Intera action server's semantics) behind devices::ArmBackend.
+/// @brief SimulatedArmBackend: the simulated Sawyer (with the Intera action server's semantics) behind
+/// devices::ArmBackend.
 #pragma once
 
 #include "engine/devices/arm_backend.h"
@@ -25,7 +26,7 @@ class SimulatedArmBackend final : public devices::ArmBackend {
     return std::nullopt;
   }
   [[nodiscard]] robot::ExecutionResult execute(const robot::JointTrajectory& trajectory,
-                                             const std::stop_token& stop) override {
+                                               const std::stop_token& stop) override {
     return arm_->execute(trajectory, stop, {}, realTimeFactor_);
   }
   [[nodiscard]] std::string describe() const override { return "simulated Sawyer"; }

@@ -3,9 +3,9 @@
 #include "engine/core/error.h"
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
+#include "engine/sim/trellis_generator.h"
 #include "engine/simrig/planning_scene_builder.h"
 #include "engine/simrig/simulated_arm_backend.h"
-#include "engine/sim/trellis_generator.h"
 
 #include <numbers>
 
@@ -23,9 +23,9 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   }
   if (options.armd.empty()) {
     auto arm = std::make_shared<sim::SimulatedArm>();
-    rig.arm = std::make_unique<devices::MotionService>(
-        std::make_shared<SimulatedArmBackend>(arm, options.realTimeFactor),
-        planningSceneOf(*rig.scene, {.trueCanopy = false}));
+    rig.arm =
+        std::make_unique<devices::MotionService>(std::make_shared<SimulatedArmBackend>(arm, options.realTimeFactor),
+                                                 planningSceneOf(*rig.scene, {.trueCanopy = false}));
     rig.liveJoints = [arm]() -> std::optional<robot::JointVector> { return arm->joints(); };
   } else {
     const devices::ArmdEndpoint endpoint = devices::ArmdEndpoint::parse(options.armd, "--armd");

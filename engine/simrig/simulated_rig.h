@@ -3,16 +3,16 @@
 #pragma once
 
 #include "engine/devices/arm_controller.h"
-#include "engine/simrig/simulated_camera.h"
 #include "engine/sim/scene.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/sr300_simulator.h"
+#include "engine/simrig/simulated_camera.h"
 
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace pomeseg::simrig {
@@ -35,8 +35,8 @@ struct RigOptions {
   std::uint64_t seed = 1;
   double fkErrorMm = 3.0;
   double fkErrorDeg = 0.3;
-  std::string armd;   ///< HOST:PORT of pomeseg-armd; empty: the motion service in process
-  std::string token;  ///< armd's shared secret
+  std::string armd;             ///< HOST:PORT of pomeseg-armd; empty: the motion service in process
+  std::string token;            ///< armd's shared secret
   double realTimeFactor = 0.0;  ///< the in-process simulated arm: 0 as fast as possible, 1 real time
 };
 

@@ -18,3 +18,7 @@ add_test(NAME build_module_layering
 add_test(NAME build_module_layering_self_test
   COMMAND ${POMESEG_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/check_module_layering.py" --self-test)
 set_tests_properties(build_module_layering build_module_layering_self_test PROPERTIES LABELS build)
+# The code style is .clang-format's (clang-format 14).
+add_test(NAME build_format COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh" "${PROJECT_SOURCE_DIR}")
+add_test(NAME build_format_self_test COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh" --self-test)
+set_tests_properties(build_format build_format_self_test PROPERTIES LABELS build)

@@ -1,18 +1,18 @@
 // RealSense .bag recordings as sessions: a bag written by the official rosbag library (Python)
 // in RealSense Viewer's layout, from simulated SR300 frames, replays as a session with the same
 // images and the arm's poses; `scan --session X.bag` runs on it; bad bags fail with one clear line.
+#include "engine/rosbridge/realsense_bag.h"
+
 #include "engine/core/error.h"
 #include "engine/robot/kinematics.h"
-#include "engine/rosbridge/realsense_bag.h"
 #include "engine/session/session_reader.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -50,11 +50,10 @@ class BagTest : public testing::Test {
                         {"color", "color" + n + ".raw"},
                         {"joints", std::vector<double>(v.joints.data(), v.joints.data() + 7)}});
     }
-    std::ofstream(dir / "manifest.json")
-        << nlohmann::json{{"camera", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}},
-                          {"depth_units", k.depthScale},
-                          {"frames", frames}}
-               .dump();
+    std::ofstream(dir / "manifest.json") << nlohmann::json{
+        {"camera", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}},
+        {"depth_units", k.depthScale},
+        {"frames", frames}}.dump();
   }
   /// Writes dir/NAME with the script's extra options; fails the test when the script does.
   std::filesystem::path writeBag(const std::string& name, const std::vector<std::string>& extra = {}) {
@@ -98,7 +97,8 @@ TEST_F(BagTest, ARealSenseRecordingReplaysAsASessionWithItsImagesAndPoses) {
     EXPECT_EQ(f.color, v.frame.color) << i;
     EXPECT_EQ(f.depth, v.frame.depth) << i << ": raw depth survives (same units)";
     ASSERT_TRUE(f.reportedPose.has_value());
-    EXPECT_TRUE(f.reportedPose->isApprox(robot::cameraPose(robot::SawyerModel{}, v.joints, robot::CameraMount{}), 1e-6));
+    EXPECT_TRUE(
+        f.reportedPose->isApprox(robot::cameraPose(robot::SawyerModel{}, v.joints, robot::CameraMount{}), 1e-6));
     EXPECT_TRUE(f.reportedPose->isApprox(v.truePose, 1e-6)) << "no FK error in this simulation";
     EXPECT_NEAR(f.info.stamp, v.stamp - session_->views[0].stamp, 1e-6);
   }
@@ -133,11 +133,13 @@ TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
       .write(reinterpret_cast<const char*>(color.data()), static_cast<std::streamsize>(color.size()));
   const double fxc = 617.65;
   const double cxc = 312.0;
-  std::ofstream(dir / "wall.json")
-      << nlohmann::json{{"camera", {{"width", k.width}, {"height", k.height}, {"fx", fxc}, {"fy", fxc}, {"cx", cxc}, {"cy", 242.0}}},
-                        {"depth_units", unit},
-                        {"frames", {{{"stamp", 5.0}, {"depth", "wall_depth.raw"}, {"color", "wall_color.raw"}}}}}
-             .dump();
+  std::ofstream(dir / "wall.json") << nlohmann::json{
+      {"camera", {{"width", k.width}, {"height", k.height}, {"fx", fxc}, {"fy", fxc}, {"cx", cxc}, {"cy", 242.0}}},
+      {"depth_units", unit},
+      {"frames",
+       {{{"stamp", 5.0},
+         {"depth", "wall_depth.raw"},
+         {"color", "wall_color.raw"}}}}}.dump();
   // The colour stream's extrinsic: its origin at x = +25.7 mm in the depth (reference) frame.
   const double colorX = 0.0257;
   const ProcessResult r = runProcess("/usr/bin/python3",
@@ -183,17 +185,17 @@ TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
 
 TEST_F(BagTest, ScanRunsOnABagLikeOnASession) {
   const auto bag = writeBag("scan.bag");
-  const ProcessResult r = runProcess(program("pomeseg-cli"),
-                                     {"scan", "--session", bag.string(), "--out", (dir / "run").string(), "--sweeps", "30",
-                                      "--quiet", "--json"},
-                                     std::chrono::seconds(240));
+  const ProcessResult r = runProcess(
+      program("pomeseg-cli"),
+      {"scan", "--session", bag.string(), "--out", (dir / "run").string(), "--sweeps", "30", "--quiet", "--json"},
+      std::chrono::seconds(240));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "session" / "session.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "apples.json"));
   const nlohmann::json report = nlohmann::json::parse(readFile(dir / "run" / "report.json"));
   EXPECT_EQ(report["input"]["bag"]["frames"], 3);
-  const ProcessResult imported = runProcess(program("pomeseg-cli"),
-                                            {"import-bag", "--bag", bag.string(), "--out", (dir / "s2").string(), "--every", "2", "--json"});
+  const ProcessResult imported = runProcess(program("pomeseg-cli"), {"import-bag", "--bag", bag.string(), "--out",
+                                                                     (dir / "s2").string(), "--every", "2", "--json"});
   ASSERT_EQ(imported.exitCode, 0) << imported.err;
   EXPECT_EQ(nlohmann::json::parse(imported.out)["frames"], 2);
 }

@@ -12,10 +12,8 @@
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
-
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <csignal>
@@ -36,7 +34,8 @@ TEST(RosMessages, TheGeneratedFollowJointTrajectoryMatchesControlMsgsChecksums) 
       {"FollowJointTrajectoryFeedback", "10817c60c2486ef6b33e97dcd87f4474"},
       {"FollowJointTrajectoryActionFeedback", "d8920dc4eae9fc107e00999cce4be641"}};
   for (const auto& [name, md5] : expected) {
-    const std::string header = readFile(std::filesystem::path(POMESEG_ROS_GENERATED_DIR) / "control_msgs" / (name + ".h"));
+    const std::string header =
+        readFile(std::filesystem::path(POMESEG_ROS_GENERATED_DIR) / "control_msgs" / (name + ".h"));
     EXPECT_NE(header.find("return \"" + md5 + "\";"), std::string::npos) << name;
   }
 }
@@ -49,11 +48,11 @@ TEST_F(RosTest, AFullScanRunsThroughArmdsRosBackend) {
   ASSERT_NE(line->find("Sawyer through ROS (" + uri), std::string::npos) << *line;
   const int armdPort = std::stoi(line->substr(line->find("127.0.0.1:") + 10));
   const TempDir dir;
-  const ProcessResult scan = runProcess(program("pomeseg-cli"),
-                                        {"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30",
-                                         "--armd", "127.0.0.1:" + std::to_string(armdPort), "--out",
-                                         (dir.path() / "run").string(), "--quiet"},
-                                        std::chrono::seconds(240));
+  const ProcessResult scan =
+      runProcess(program("pomeseg-cli"),
+                 {"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30", "--armd",
+                  "127.0.0.1:" + std::to_string(armdPort), "--out", (dir.path() / "run").string(), "--quiet"},
+                 std::chrono::seconds(240));
   ASSERT_EQ(scan.exitCode, 0) << scan.err;
   const nlohmann::json report = nlohmann::json::parse(readFile(dir.path() / "run" / "report.json"));
   EXPECT_NE(report["input"]["arm"].get<std::string>().find("pomeseg-armd"), std::string::npos);
@@ -81,7 +80,9 @@ TEST_F(RosTest, TheBackendFollowsStopsAndNamesEveryRejection) {
   far[0] -= 1.2;
   std::stop_source stop;
   robot::ExecutionResult stopped;
-  std::jthread mover([&] { stopped = backend.execute(robot::straightLineTrajectory(backend.model(), target, far, 0.3), stop.get_token()); });
+  std::jthread mover([&] {
+    stopped = backend.execute(robot::straightLineTrajectory(backend.model(), target, far, 0.3), stop.get_token());
+  });
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   const auto stopAt = std::chrono::steady_clock::now();
   stop.request_stop();

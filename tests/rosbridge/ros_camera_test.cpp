@@ -2,9 +2,10 @@
 // (colour, aligned depth, CameraInfo) where the simulated Sawyer's joint states put it; a whole
 // scan with both the arm and the camera on ROS; depth encodings; and broken drivers (no
 // CameraInfo, a wrong encoding, stamps out of sync, no camera) ending with a clear error in time.
+#include "engine/rosbridge/ros_camera.h"
+
 #include "engine/core/error.h"
 #include "engine/robot/kinematics.h"
-#include "engine/rosbridge/ros_camera.h"
 #include "tests/rosbridge/ros_fixture.h"
 #include "tests/support/run_process.h"
 
@@ -33,11 +34,11 @@ TEST_F(RosTest, AWholeScanRunsWithTheArmAndTheCameraOnRos) {
   ASSERT_TRUE(line.has_value());
   const int armdPort = std::stoi(line->substr(line->find("127.0.0.1:") + 10));
   const TempDir dir;
-  const ProcessResult scan = runProcess(program("pomeseg-cli"),
-                                        {"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30",
-                                         "--armd", "127.0.0.1:" + std::to_string(armdPort), "--camera", "ros", "--out",
-                                         (dir.path() / "run").string(), "--quiet"},
-                                        std::chrono::seconds(240));
+  const ProcessResult scan = runProcess(
+      program("pomeseg-cli"),
+      {"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30", "--armd",
+       "127.0.0.1:" + std::to_string(armdPort), "--camera", "ros", "--out", (dir.path() / "run").string(), "--quiet"},
+      std::chrono::seconds(240));
   ASSERT_EQ(scan.exitCode, 0) << scan.err;
   const nlohmann::json report = nlohmann::json::parse(readFile(dir.path() / "run" / "report.json"));
   EXPECT_NE(report["input"]["camera"].get<std::string>().find("through ROS"), std::string::npos) << report["input"];
@@ -52,7 +53,8 @@ TEST_F(RosTest, FramesCarryTheIntrinsicsDepthInEitherEncodingAndTheArmsPose) {
   const core::Pose expected = robot::cameraPose(robot::SawyerModel{}, neutral, {});
   std::vector<std::uint16_t> mmDepth;
   for (const char* encoding : {"16UC1", "32FC1"}) {
-    startSimulatedCamera({"--depth-encoding", encoding, "--no-noise"});  // the same depth in each: only the encoding differs
+    startSimulatedCamera(
+        {"--depth-encoding", encoding, "--no-noise"});  // the same depth in each: only the encoding differs
     rosbridge::RosCameraOptions o;
     o.timeout = 20.0;
     rosbridge::RosCamera rosCamera(o);
@@ -61,7 +63,8 @@ TEST_F(RosTest, FramesCarryTheIntrinsicsDepthInEitherEncodingAndTheArmsPose) {
     const auto frame = rosCamera.grab({});
     ASSERT_TRUE(frame.has_value());
     ASSERT_EQ(frame->depth.width, rosCamera.intrinsics().width);
-    const auto valid = std::count_if(frame->depth.data.begin(), frame->depth.data.end(), [](std::uint16_t d) { return d > 0; });
+    const auto valid =
+        std::count_if(frame->depth.data.begin(), frame->depth.data.end(), [](std::uint16_t d) { return d > 0; });
     EXPECT_GT(valid, static_cast<long>(frame->depth.data.size() / 3)) << encoding;
     ASSERT_TRUE(frame->reportedPose.has_value());
     EXPECT_TRUE(frame->reportedPose->isApprox(expected, 1e-6));
@@ -72,7 +75,8 @@ TEST_F(RosTest, FramesCarryTheIntrinsicsDepthInEitherEncodingAndTheArmsPose) {
       std::vector<double> differences;
       for (std::size_t i = 0; i < mmDepth.size(); ++i) {
         if (mmDepth[i] > 0 && frame->depth.data[i] > 0) {
-          differences.push_back(std::abs(static_cast<double>(mmDepth[i]) - frame->depth.data[i]) * rosCamera.intrinsics().depthScale);
+          differences.push_back(std::abs(static_cast<double>(mmDepth[i]) - frame->depth.data[i]) *
+                                rosCamera.intrinsics().depthScale);
         }
       }
       ASSERT_GT(differences.size(), mmDepth.size() / 3);

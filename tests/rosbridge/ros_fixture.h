@@ -1,4 +1,5 @@
-/// @brief RosTest: a real roscore on a free loopback port per test process, and the simulated Sawyer / SR300 nodes on demand.
+/// @brief RosTest: a real roscore on a free loopback port per test process, and the simulated Sawyer / SR300 nodes on
+/// demand.
 #pragma once
 
 #include "tests/support/background_process.h"
@@ -6,15 +7,14 @@
 
 #include <gtest/gtest.h>
 
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <memory>
+#include <netinet/in.h>
 #include <string>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <vector>
 
 namespace pomeseg::test {
@@ -43,7 +43,8 @@ class RosTest : public testing::Test {
     ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
     ::setenv("ROS_IP", "127.0.0.1", 1);
     ::setenv("ROS_HOME", home.path().c_str(), 1);
-    master = std::make_unique<BackgroundProcess>("/usr/bin/roscore", std::vector<std::string>{"-p", std::to_string(port)});
+    master =
+        std::make_unique<BackgroundProcess>("/usr/bin/roscore", std::vector<std::string>{"-p", std::to_string(port)});
   }
   void TearDown() override {
     camera.reset();
@@ -62,7 +63,8 @@ class RosTest : public testing::Test {
     camera = start("pomeseg-sim-sr300-ros", extra, "publishing");
   }
   /// A ROS program of this build, once it printed `ready` (a word of its first line).
-  std::unique_ptr<BackgroundProcess> start(const std::string& name, std::vector<std::string> args, const std::string& ready) {
+  std::unique_ptr<BackgroundProcess> start(const std::string& name, std::vector<std::string> args,
+                                           const std::string& ready) {
     args.insert(args.end(), {"--timeout", "30"});
     auto p = std::make_unique<BackgroundProcess>(program(name), args);
     const auto line = p->readLine(std::chrono::seconds(40));

@@ -1,6 +1,7 @@
 // GoogleTest main for GUI tests: a real QApplication on the X display (run under xvfb-run -a),
 // isolated settings, VTK's error output captured so tests can fail on it, and a watchdog on modal dialogs.
 #include "tests/support/gui_test_main.h"
+
 #include "tests/support/modal_dialog_watchdog.h"
 
 #include <QApplication>
@@ -21,9 +22,13 @@ namespace {
 std::unique_ptr<widgets::VtkMessageLog> vtkLog;
 }
 
-const widgets::VtkMessageLog& vtkMessages() { return *vtkLog; }
+const widgets::VtkMessageLog& vtkMessages() {
+  return *vtkLog;
+}
 
-void VtkCleanTest::SetUp() { errorsBefore_ = vtkLog->errors(); }
+void VtkCleanTest::SetUp() {
+  errorsBefore_ = vtkLog->errors();
+}
 
 void VtkCleanTest::TearDown() {
   EXPECT_EQ(vtkLog->errors(), errorsBefore_) << "VTK reported an error during the test: " << vtkLog->lastError();
@@ -34,7 +39,8 @@ namespace {
 void removeRecoveredWork() {
   std::error_code ec;
   std::filesystem::remove_all(
-      std::filesystem::path(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString()) / "recovery",
+      std::filesystem::path(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString()) /
+          "recovery",
       ec);
 }
 }  // namespace

@@ -38,7 +38,8 @@ ImageDifference compareImages(const QImage& actualIn, const QImage& expectedIn, 
 }
 
 bool colorNear(const QColor& actual, const QColor& expected, int tolerance) {
-  return std::abs(actual.red() - expected.red()) <= tolerance && std::abs(actual.green() - expected.green()) <= tolerance &&
+  return std::abs(actual.red() - expected.red()) <= tolerance &&
+         std::abs(actual.green() - expected.green()) <= tolerance &&
          std::abs(actual.blue() - expected.blue()) <= tolerance;
 }
 
@@ -75,7 +76,8 @@ std::string checkAgainstBaseline(const QImage& actual, const std::string& baseli
       for (int x = 0; x < a.width(); ++x) {
         const QRgb pa = a.pixel(x, y);
         const QRgb pe = e.pixel(x, y);
-        const int d = std::max({std::abs(qRed(pa) - qRed(pe)), std::abs(qGreen(pa) - qGreen(pe)), std::abs(qBlue(pa) - qBlue(pe))});
+        const int d = std::max(
+            {std::abs(qRed(pa) - qRed(pe)), std::abs(qGreen(pa) - qGreen(pe)), std::abs(qBlue(pa) - qBlue(pe))});
         difference.setPixel(x, y, d > channelTolerance ? qRgb(255, 0, 255) : qRgb(d * 4, d * 4, d * 4));
       }
     }

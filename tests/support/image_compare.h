@@ -25,8 +25,9 @@ std::string saveForInspection(const QImage& image, const std::string& name);
 /// Compares `actual` with tests/<baselineDir>/<name>.png. On a mismatch saves the actual image
 /// and a difference image beside the other failures and returns a message naming them; returns
 /// "" on success. With POMESEG_UPDATE_BASELINES=1 the baseline is (re)written instead.
-[[nodiscard]] std::string checkAgainstBaseline(const QImage& actual, const std::string& baselineDir, const std::string& name,
-                                               int channelTolerance = 24, double maxFractionDifferent = 0.01);
+[[nodiscard]] std::string checkAgainstBaseline(const QImage& actual, const std::string& baselineDir,
+                                               const std::string& name, int channelTolerance = 24,
+                                               double maxFractionDifferent = 0.01);
 
 /// How many distinct colours (each channel quantised to 16 levels, every second pixel) an image
 /// holds: a blank panel has one or two.

@@ -15,7 +15,9 @@ std::filesystem::path testData(const std::string& relative) {
   return path;
 }
 
-std::filesystem::path program(const std::string& name) { return std::filesystem::path(POMESEG_BINARY_DIR) / "bin" / name; }
+std::filesystem::path program(const std::string& name) {
+  return std::filesystem::path(POMESEG_BINARY_DIR) / "bin" / name;
+}
 
 std::filesystem::path failureArtifacts() {
   const auto dir = std::filesystem::path(POMESEG_BINARY_DIR) / "test-failures";
@@ -23,9 +25,13 @@ std::filesystem::path failureArtifacts() {
   return dir;
 }
 
-std::filesystem::path testsSource() { return POMESEG_TESTS_SOURCE_DIR; }
+std::filesystem::path testsSource() {
+  return POMESEG_TESTS_SOURCE_DIR;
+}
 
-std::filesystem::path datasets() { return std::filesystem::path(POMESEG_TESTS_SOURCE_DIR).parent_path() / "datasets"; }
+std::filesystem::path datasets() {
+  return std::filesystem::path(POMESEG_TESTS_SOURCE_DIR).parent_path() / "datasets";
+}
 
 TempDir::TempDir() {
   std::random_device device;

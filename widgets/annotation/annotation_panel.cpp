@@ -41,9 +41,8 @@ AnnotationPanel::AnnotationPanel(AnnotationSession* session, const AnnotationAct
   auto* form = new QFormLayout;
   class_ = new QComboBox(this);
   class_->setObjectName(QStringLiteral("AnnotateClass"));
-  connect(class_, &QComboBox::currentIndexChanged, this, [this] {
-    session_->setCurrentClass(static_cast<std::uint16_t>(class_->currentData().toUInt()));
-  });
+  connect(class_, &QComboBox::currentIndexChanged, this,
+          [this] { session_->setCurrentClass(static_cast<std::uint16_t>(class_->currentData().toUInt())); });
   auto* editClasses = new QPushButton(tr("Edit…"), this);
   editClasses->setToolTip(tr("Add, rename, recolour or remove classes; load / save a class table (JSON)"));
   connect(editClasses, &QPushButton::clicked, this, &AnnotationPanel::editClassesRequested);
@@ -60,9 +59,8 @@ AnnotationPanel::AnnotationPanel(AnnotationSession* session, const AnnotationAct
   for (const AnnotationSession::Tool tool : allTools()) {
     tool_->addItem(toolName(tool), static_cast<int>(tool));
   }
-  connect(tool_, &QComboBox::currentIndexChanged, this, [this] {
-    session_->setTool(static_cast<AnnotationSession::Tool>(tool_->currentData().toInt()));
-  });
+  connect(tool_, &QComboBox::currentIndexChanged, this,
+          [this] { session_->setTool(static_cast<AnnotationSession::Tool>(tool_->currentData().toInt())); });
   radius_ = new QSpinBox(this);
   radius_->setRange(1, 200);
   radius_->setSuffix(tr(" px"));

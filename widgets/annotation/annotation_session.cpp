@@ -11,19 +11,26 @@ namespace pomeseg::widgets {
 
 QString toolName(AnnotationSession::Tool tool) {
   switch (tool) {
-    case AnnotationSession::Tool::Brush: return AnnotationSession::tr("Brush");
-    case AnnotationSession::Tool::Box: return AnnotationSession::tr("Box");
-    case AnnotationSession::Tool::Lasso: return AnnotationSession::tr("Lasso");
-    case AnnotationSession::Tool::SupervoxelFill: return AnnotationSession::tr("Supervoxel fill");
-    case AnnotationSession::Tool::RegionFill: return AnnotationSession::tr("Region fill");
-    case AnnotationSession::Tool::Pick: return AnnotationSession::tr("Pick (eyedropper)");
+    case AnnotationSession::Tool::Brush:
+      return AnnotationSession::tr("Brush");
+    case AnnotationSession::Tool::Box:
+      return AnnotationSession::tr("Box");
+    case AnnotationSession::Tool::Lasso:
+      return AnnotationSession::tr("Lasso");
+    case AnnotationSession::Tool::SupervoxelFill:
+      return AnnotationSession::tr("Supervoxel fill");
+    case AnnotationSession::Tool::RegionFill:
+      return AnnotationSession::tr("Region fill");
+    case AnnotationSession::Tool::Pick:
+      return AnnotationSession::tr("Pick (eyedropper)");
   }
   return {};
 }
 
 const std::vector<AnnotationSession::Tool>& allTools() {
   using Tool = AnnotationSession::Tool;
-  static const std::vector<Tool> tools{Tool::Brush, Tool::Box, Tool::Lasso, Tool::SupervoxelFill, Tool::RegionFill, Tool::Pick};
+  static const std::vector<Tool> tools{Tool::Brush,          Tool::Box,        Tool::Lasso,
+                                       Tool::SupervoxelFill, Tool::RegionFill, Tool::Pick};
   return tools;
 }
 
@@ -33,7 +40,8 @@ AnnotationSession::AnnotationSession(QObject* parent) : QObject(parent) {
 
 AnnotationSession::~AnnotationSession() = default;
 
-bool AnnotationSession::begin(const std::shared_ptr<const core::PointCloud>& cloud, std::optional<core::PointLabels> labels) {
+bool AnnotationSession::begin(const std::shared_ptr<const core::PointCloud>& cloud,
+                              std::optional<core::PointLabels> labels) {
   if (!cloud || cloud->empty()) {
     setStatus(tr("Nothing to annotate: open a cloud or run a scan first."));
     return false;
@@ -56,7 +64,7 @@ bool AnnotationSession::begin(const std::shared_ptr<const core::PointCloud>& clo
     }
     active_ = true;
     replaceDocument(labels && labels->size() == cloud->size() ? std::move(*labels)
-                                                             : core::PointLabels::unlabelled(cloud->size()));
+                                                              : core::PointLabels::unlabelled(cloud->size()));
   }
   active_ = true;
   if (visibility_ != Visibility::All) {
@@ -137,7 +145,9 @@ void AnnotationSession::setCurrentInstance(std::uint16_t instance) {
   }
 }
 
-void AnnotationSession::newInstance() { setCurrentInstance(document_.newInstanceId()); }
+void AnnotationSession::newInstance() {
+  setCurrentInstance(document_.newInstanceId());
+}
 
 void AnnotationSession::setTool(Tool tool) {
   if (tool != tool_) {
@@ -286,7 +296,8 @@ void AnnotationSession::setStatus(const QString& text) {
 void AnnotationSession::updateStatus() {
   if (active_) {
     const auto& classes = document_.labels().classes;
-    const auto labelled = static_cast<std::size_t>(std::count_if(classes.begin(), classes.end(), [](auto c) { return c != 0; }));
+    const auto labelled =
+        static_cast<std::size_t>(std::count_if(classes.begin(), classes.end(), [](auto c) { return c != 0; }));
     status_ = tr("%1 of %2 points labelled%3. Left drag: %4; Ctrl erases; Shift goes through.")
                   .arg(labelled)
                   .arg(document_.size())

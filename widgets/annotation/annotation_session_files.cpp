@@ -1,12 +1,11 @@
 // AnnotationSession: saving labels in every format, importing labels or a run's suggestions, annotation projects.
-#include "widgets/annotation/annotation_session.h"
-
 #include "engine/annotation/label_export.h"
 #include "engine/annotation/label_project.h"
 #include "engine/annotation/run_labels.h"
 #include "engine/core/error.h"
 #include "engine/io/json_file.h"
 #include "engine/io/label_files.h"
+#include "widgets/annotation/annotation_session.h"
 
 #include <nlohmann/json.hpp>
 
@@ -48,9 +47,8 @@ QString AnnotationSession::importLabels(const std::filesystem::path& path) {
       return setSuggestions(std::move(run.labels), std::move(run.pointPart),
                             tr("run %1").arg(QString::fromStdString(path.filename().string())));
     }
-    core::PointLabels labels = path.extension() == ".label"
-                                   ? io::readSemanticKittiLabels(path, source_->size(), table_)
-                                   : io::readLabelledCloud(path, table_).labels;
+    core::PointLabels labels = path.extension() == ".label" ? io::readSemanticKittiLabels(path, source_->size(), table_)
+                                                            : io::readLabelledCloud(path, table_).labels;
     if (const auto problem = io::labelProblem(labels, source_->size(), table_)) {
       return QString::fromStdString(path.string() + ": " + *problem);
     }

@@ -1,8 +1,7 @@
 // AnnotationSession: suggestions (a segmentation's point estimate), the review walk from the highest association
 // entropy down, accepting suggested objects and parts.
-#include "widgets/annotation/annotation_session.h"
-
 #include "engine/io/label_files.h"
+#include "widgets/annotation/annotation_session.h"
 
 #include <algorithm>
 
@@ -68,8 +67,9 @@ void AnnotationSession::rebuildReview() {
   reviewIndex_ = -1;
   reviewAtEnd_ = false;
   if (active_ && suggestions_ && suggestions_->size() == document_.size()) {
-    review_ = reviewKind_ == ReviewKind::Objects ? annotation::reviewObjects(*source_, *suggestions_)
-                                                 : annotation::reviewParts(*source_, *suggestions_, parts(), kMinPartEntropy);
+    review_ = reviewKind_ == ReviewKind::Objects
+                  ? annotation::reviewObjects(*source_, *suggestions_)
+                  : annotation::reviewParts(*source_, *suggestions_, parts(), kMinPartEntropy);
   }
   emit stateChanged();
 }
@@ -197,7 +197,8 @@ QString AnnotationSession::reviewStatus() const {
     return tr("Nothing to review.");
   }
   if (reviewIndex_ < 0) {
-    return tr("%n item(s) to review, the most uncertain first: press ] to start.", nullptr, static_cast<int>(review_.size()));
+    return tr("%n item(s) to review, the most uncertain first: press ] to start.", nullptr,
+              static_cast<int>(review_.size()));
   }
   if (reviewAtEnd_) {
     return tr("End of the review (%n item(s)).", nullptr, static_cast<int>(review_.size()));

@@ -1,8 +1,7 @@
 // AnnotationSession: the click tools' edits (supervoxel and region fill, pick), instance merge and split, the
 // visibility filter (hide labelled / only one class) and the parts the fills use.
-#include "widgets/annotation/annotation_session.h"
-
 #include "engine/annotation/instance_split.h"
+#include "widgets/annotation/annotation_session.h"
 
 #include <QElapsedTimer>
 
@@ -78,7 +77,8 @@ const std::vector<std::int32_t>& AnnotationSession::parts() {
     parts_.assign(source_->size(), -1);
   }
   const auto top = parts_.empty() ? -1 : *std::max_element(parts_.begin(), parts_.end());
-  emit logLine(tr("%n supervoxel(s) computed for the fill in %1 ms", nullptr, static_cast<int>(top + 1)).arg(timer.elapsed()));
+  emit logLine(
+      tr("%n supervoxel(s) computed for the fill in %1 ms", nullptr, static_cast<int>(top + 1)).arg(timer.elapsed()));
   return parts_;
 }
 

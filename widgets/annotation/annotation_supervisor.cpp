@@ -1,9 +1,8 @@
 #include "widgets/annotation/annotation_supervisor.h"
 
+#include "engine/core/error.h"
 #include "widgets/annotation/class_table_dialog.h"
 #include "widgets/view/point_cloud_view.h"
-
-#include "engine/core/error.h"
 
 #include <QAction>
 #include <QApplication>
@@ -123,9 +122,11 @@ AnnotationActions AnnotationSupervisor::createActions(QMenu* menu) {
   menu->addSeparator();
   a.hideLabelled = windowAction(window_, menu, tr("&Hide Labelled Points"), QKeySequence(Qt::Key_H));
   connect(a.hideLabelled, &QAction::triggered, session_, [this] {
-    session_->setVisibility(session_->visibility() == Visibility::HideLabelled ? Visibility::All : Visibility::HideLabelled);
+    session_->setVisibility(session_->visibility() == Visibility::HideLabelled ? Visibility::All
+                                                                               : Visibility::HideLabelled);
   });
-  a.onlyCurrentClass = windowAction(window_, menu, tr("Show Only the &Current Class"), QKeySequence(Qt::SHIFT | Qt::Key_H));
+  a.onlyCurrentClass =
+      windowAction(window_, menu, tr("Show Only the &Current Class"), QKeySequence(Qt::SHIFT | Qt::Key_H));
   connect(a.onlyCurrentClass, &QAction::triggered, session_, [this] {
     session_->setVisibility(session_->visibility() == Visibility::OnlyCurrentClass ? Visibility::All
                                                                                    : Visibility::OnlyCurrentClass);
@@ -167,8 +168,10 @@ void AnnotationSupervisor::updateUndoActions() {
   const bool active = session_->active();
   undoAction_->setEnabled(active && document.canUndo());
   redoAction_->setEnabled(active && document.canRedo());
-  undoAction_->setText(document.canUndo() ? tr("&Undo %1").arg(QString::fromStdString(document.undoText())) : tr("&Undo"));
-  redoAction_->setText(document.canRedo() ? tr("&Redo %1").arg(QString::fromStdString(document.redoText())) : tr("&Redo"));
+  undoAction_->setText(document.canUndo() ? tr("&Undo %1").arg(QString::fromStdString(document.undoText()))
+                                          : tr("&Undo"));
+  redoAction_->setText(document.canRedo() ? tr("&Redo %1").arg(QString::fromStdString(document.redoText()))
+                                          : tr("&Redo"));
 }
 
 void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardModifiers modifiers) {
@@ -193,7 +196,8 @@ void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardMod
   }
   if (phase == 0) {
     projection_ = view_->screenProjection();
-    depth_ = session_->visibleOnly() && !(modifiers & Qt::ShiftModifier) ? view_->depthImage() : annotation::DepthImage{};
+    depth_ =
+        session_->visibleOnly() && !(modifiers & Qt::ShiftModifier) ? view_->depthImage() : annotation::DepthImage{};
     stroke_ = {};
     stroke_.kind = tool == Tool::Brush ? annotation::SelectionShape::Kind::Brush
                    : tool == Tool::Box ? annotation::SelectionShape::Kind::Box
@@ -213,8 +217,9 @@ void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardMod
   if (tool == Tool::Brush) {
     // Paint as the cursor moves: select under the newest segment and show it at once.
     annotation::SelectionShape segment = stroke_;
-    segment.path.assign(stroke_.path.end() - std::min<std::ptrdiff_t>(2, static_cast<std::ptrdiff_t>(stroke_.path.size())),
-                        stroke_.path.end());
+    segment.path.assign(
+        stroke_.path.end() - std::min<std::ptrdiff_t>(2, static_cast<std::ptrdiff_t>(stroke_.path.size())),
+        stroke_.path.end());
     const auto selected = annotation::selectOnScreen(shown, projection_, segment, options, &depth_);
     strokePoints_ = unite(strokePoints_, selected);
     session_->preview(selected, erase);
@@ -233,9 +238,10 @@ std::optional<std::uint32_t> AnnotationSupervisor::pointUnderCursor(QPointF posi
   annotation::SelectionOptions options;
   options.visibleOnly = visibleOnly;
   const annotation::DepthImage depth = visibleOnly ? view_->depthImage() : annotation::DepthImage{};
-  const auto point = annotation::pointAtScreen(*session_->shown(), view_->screenProjection(),
-                                               {static_cast<float>(position.x()), static_cast<float>(position.y())},
-                                               kClickRadius * static_cast<float>(view_->devicePixelRatioF()), options, &depth);
+  const auto point =
+      annotation::pointAtScreen(*session_->shown(), view_->screenProjection(),
+                                {static_cast<float>(position.x()), static_cast<float>(position.y())},
+                                kClickRadius * static_cast<float>(view_->devicePixelRatioF()), options, &depth);
   if (!point) {
     session_->setStatus(tr("No point under the cursor."));
   }
@@ -324,7 +330,9 @@ QString AnnotationSupervisor::importLabels(const std::filesystem::path& path) {
   return session_->importLabels(path);
 }
 
-void AnnotationSupervisor::setAutosaveInterval(int milliseconds) { autosave_->setInterval(std::max(10, milliseconds)); }
+void AnnotationSupervisor::setAutosaveInterval(int milliseconds) {
+  autosave_->setInterval(std::max(10, milliseconds));
+}
 
 QString AnnotationSupervisor::autosaveNow() {
   if (!session_->active()) {

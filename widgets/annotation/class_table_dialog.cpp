@@ -60,7 +60,8 @@ ClassTableDialog::ClassTableDialog(const core::ClassTable& table, const core::Po
   connect(add, &QPushButton::clicked, this, &ClassTableDialog::addClass);
   connect(remove, &QPushButton::clicked, this, [this] { (void)removeRow(rows_->currentRow()); });
   connect(load, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Load a class table"), QString(), tr("Class tables (*.json)"));
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Load a class table"), QString(), tr("Class tables (*.json)"));
     if (path.isEmpty()) {
       return;
     }
@@ -76,7 +77,8 @@ ClassTableDialog::ClassTableDialog(const core::ClassTable& table, const core::Po
       message_->setText(p);
       return;
     }
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save the class table"), QString(), tr("Class tables (*.json)"));
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Save the class table"), QString(), tr("Class tables (*.json)"));
     if (path.isEmpty()) {
       return;
     }
@@ -148,7 +150,8 @@ core::ClassTable ClassTableDialog::table() const {
     e.id = static_cast<std::uint16_t>(std::clamp(rows_->item(row, kId)->data(Qt::EditRole).toInt(), 0, 65535));
     e.name = rows_->item(row, kName)->text().trimmed().toStdString();
     const QColor c = rows_->item(row, kColor)->background().color();
-    e.color = {static_cast<std::uint8_t>(c.red()), static_cast<std::uint8_t>(c.green()), static_cast<std::uint8_t>(c.blue())};
+    e.color = {static_cast<std::uint8_t>(c.red()), static_cast<std::uint8_t>(c.green()),
+               static_cast<std::uint8_t>(c.blue())};
     e.things = rows_->item(row, kThings)->checkState() == Qt::Checked;
     out.entries.push_back(std::move(e));
   }
@@ -162,7 +165,8 @@ void ClassTableDialog::addClass() {
     ++id;
   }
   const QColor color = QColor::fromHsv((static_cast<int>(id) * 67) % 360, 200, 220);
-  addRow({id, QStringLiteral("class %1").arg(id).toStdString(),
+  addRow({id,
+          QStringLiteral("class %1").arg(id).toStdString(),
           {static_cast<std::uint8_t>(color.red()), static_cast<std::uint8_t>(color.green()),
            static_cast<std::uint8_t>(color.blue())},
           false});

@@ -1,4 +1,5 @@
-/// @brief ClassTableDialog: edit the annotation class list (ids, names, colours, instance classes), load and save it as JSON.
+/// @brief ClassTableDialog: edit the annotation class list (ids, names, colours, instance classes), load and save it as
+/// JSON.
 #pragma once
 
 #include "engine/core/point_labels.h"

@@ -13,7 +13,9 @@
 
 namespace pomeseg::widgets {
 
-QString defaultPipelineSettingsJson() { return QString::fromStdString(scan::runConfigToJson().dump(2)); }
+QString defaultPipelineSettingsJson() {
+  return QString::fromStdString(scan::runConfigToJson().dump(2));
+}
 
 std::optional<PipelineSettings> parsePipelineSettings(const QString& json, QString& error) {
   try {
@@ -39,7 +41,8 @@ PipelineSettingsDialog::PipelineSettingsDialog(const QString& json, QWidget* par
   error_ = new QLabel(this);
   error_->setWordWrap(true);
   error_->setStyleSheet(QStringLiteral("color: #c0392b;"));
-  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults, this);
+  auto* buttons =
+      new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults, this);
   connect(buttons, &QDialogButtonBox::accepted, this, &PipelineSettingsDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
   connect(buttons->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, this, [this] {
@@ -52,9 +55,13 @@ PipelineSettingsDialog::PipelineSettingsDialog(const QString& json, QWidget* par
   layout->addWidget(buttons);
 }
 
-QString PipelineSettingsDialog::json() const { return editor_->toPlainText(); }
+QString PipelineSettingsDialog::json() const {
+  return editor_->toPlainText();
+}
 
-QString PipelineSettingsDialog::error() const { return error_->text(); }
+QString PipelineSettingsDialog::error() const {
+  return error_->text();
+}
 
 void PipelineSettingsDialog::accept() {
   QString message;

@@ -1,4 +1,5 @@
-/// @brief Pipeline settings: every perception and segmentation parameter as one JSON document (as `pomeseg-cli config`), validated, and its editor dialog.
+/// @brief Pipeline settings: every perception and segmentation parameter as one JSON document (as `pomeseg-cli
+/// config`), validated, and its editor dialog.
 #pragma once
 
 #include "engine/scan/run_config.h"

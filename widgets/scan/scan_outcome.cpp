@@ -25,7 +25,8 @@ std::vector<int> partApples(std::size_t parts, const std::vector<segmentation::A
 
 }  // namespace
 
-ScanOutcome makeScanOutcome(const perception::PipelineResult& result, const segmentation::SegmentationResult& segmentation,
+ScanOutcome makeScanOutcome(const perception::PipelineResult& result,
+                            const segmentation::SegmentationResult& segmentation,
                             const std::vector<core::Pose>& cameras, const std::vector<std::string>& warnings,
                             double seconds) {
   const core::PointCloud& map = result.map;

@@ -33,7 +33,8 @@ SceneOverlay viewsOverlay(const std::vector<core::Pose>& cameras, const std::vec
   return o;
 }
 
-std::shared_ptr<const core::PointCloud> colouredByPart(const core::PointCloud& map, const std::vector<std::int32_t>& pointPart,
+std::shared_ptr<const core::PointCloud> colouredByPart(const core::PointCloud& map,
+                                                       const std::vector<std::int32_t>& pointPart,
                                                        const std::vector<core::Rgb8>& partColors) {
   auto out = std::make_shared<core::PointCloud>();
   out->points = map.points;

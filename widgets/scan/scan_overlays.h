@@ -17,7 +17,8 @@ namespace pomeseg::widgets {
 [[nodiscard]] SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color = {120, 130, 145});
 
 /// Camera frustums of the past views (white) and the camera's path along the joint path `path` (cyan).
-[[nodiscard]] SceneOverlay viewsOverlay(const std::vector<core::Pose>& cameras, const std::vector<robot::JointVector>& path);
+[[nodiscard]] SceneOverlay viewsOverlay(const std::vector<core::Pose>& cameras,
+                                        const std::vector<robot::JointVector>& path);
 
 /// A copy of `map` coloured per point by its part's colour (`partColors[pointPart[i]]`); points in no part, or in a
 /// part without a colour, are dark grey.

@@ -6,7 +6,6 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QStandardItemModel>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -18,6 +17,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QStandardItemModel>
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -58,8 +58,9 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   camera_ = new QComboBox(this);
   camera_->setObjectName(QStringLiteral("CameraSource"));
   camera_->addItems({tr("Simulated SR300"), tr("ROS topics (realsense2_camera)")});
-  camera_->setToolTip(tr("ROS: colour, depth aligned to colour and CameraInfo (ROS_MASTER_URI); poses from the "
-                         "arm's /robot/joint_states — use with pomeseg-armd --backend ros"));
+  camera_->setToolTip(
+      tr("ROS: colour, depth aligned to colour and CameraInfo (ROS_MASTER_URI); poses from the "
+         "arm's /robot/joint_states — use with pomeseg-armd --backend ros"));
 #if !defined(POMESEG_HAVE_ROS)
   if (auto* model = qobject_cast<QStandardItemModel*>(camera_->model()); model != nullptr) {
     model->item(1)->setEnabled(false);  // this build has no ROS
@@ -75,7 +76,8 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   rosDepthUnits_->setRange(1e-7, 1.0);
   rosDepthUnits_->setSingleStep(0.0001);
   rosDepthUnits_->setValue(defaults.rosDepthUnits);
-  rosDepthUnits_->setToolTip(tr("Metres per 16UC1 depth unit: 0.001 (mm) for realsense2_camera; the SR300's raw unit is 0.000124986647"));
+  rosDepthUnits_->setToolTip(
+      tr("Metres per 16UC1 depth unit: 0.001 (mm) for realsense2_camera; the SR300's raw unit is 0.000124986647"));
 
   preset_ = new QComboBox(this);
   for (const std::string& name : sim::presetNames()) {
@@ -291,8 +293,8 @@ void ScanPanel::setRunning(bool running) {
     progress_->setValue(0);
     setStatus({});
   }
-  for (QWidget* w : std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_, sweeps_,
-                                                    chains_, alpha_, minParts_, previewMoves_, realTimeArm_}) {
+  for (QWidget* w : std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_,
+                                                    sweeps_, chains_, alpha_, minParts_, previewMoves_, realTimeArm_}) {
     w->setEnabled(!running);
   }
   address_->setEnabled(!running && source_->currentIndex() == 1);

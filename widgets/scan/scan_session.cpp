@@ -228,7 +228,8 @@ std::unique_ptr<devices::CameraSource> rosCamera([[maybe_unused]] const ScanSett
 /// mutex) and queued signals.
 class ScanRun {
  public:
-  ScanRun(ScanSession& session, const ScanSettings& settings, const std::stop_token& stop, const core::Progress& progress)
+  ScanRun(ScanSession& session, const ScanSettings& settings, const std::stop_token& stop,
+          const core::Progress& progress)
       : session_(session), settings_(settings), stop_(stop), progress_(progress) {}
 
   ScanOutcome run(const std::filesystem::path& datasets) {
@@ -329,7 +330,8 @@ class ScanRun {
     return execute ? scan::PreviewDecision::Execute : scan::PreviewDecision::Skip;
   }
 
-  void reportView(const scan::ActiveView& view, const perception::ScanPipeline& pipeline, const ObservedCamera& camera) {
+  void reportView(const scan::ActiveView& view, const perception::ScanPipeline& pipeline,
+                  const ObservedCamera& camera) {
     ViewUpdate update;
     update.index = view.index;
     update.move = view.move;
@@ -414,7 +416,9 @@ void ScanSession::run(const ScanSettings& settings, const std::stop_token& stop)
   } catch (const core::InputError& e) {
     report([this, message = QString::fromStdString(e.what())] { emit failed(message); });
   } catch (const std::exception& e) {
-    report([this, message = QStringLiteral("internal error: ") + QString::fromStdString(e.what())] { emit failed(message); });
+    report([this, message = QStringLiteral("internal error: ") + QString::fromStdString(e.what())] {
+      emit failed(message);
+    });
   }
 }
 

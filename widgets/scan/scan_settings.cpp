@@ -2,7 +2,9 @@
 
 namespace pomeseg::widgets {
 
-const char* cameraChoiceName(CameraChoice camera) { return camera == CameraChoice::Ros ? "ros" : "sim"; }
+const char* cameraChoiceName(CameraChoice camera) {
+  return camera == CameraChoice::Ros ? "ros" : "sim";
+}
 
 std::optional<CameraChoice> cameraChoiceFromName(const QString& name) {
   if (name == QLatin1String("sim")) {

@@ -1,11 +1,9 @@
 #include "widgets/scan/scan_supervisor.h"
 
-#include "widgets/scan/scan_overlays.h"
-
-#include "widgets/scan/pipeline_settings.h"
-#include "widgets/view/point_cloud_view.h"
-
 #include "engine/robot/kinematics.h"
+#include "widgets/scan/pipeline_settings.h"
+#include "widgets/scan/scan_overlays.h"
+#include "widgets/view/point_cloud_view.h"
 
 #include <QDockWidget>
 #include <QMainWindow>
@@ -254,19 +252,29 @@ void forEachScanSetting(Settings& s, Visit&& visit) {
 }
 
 /// The seed is stored as qulonglong (as it always was), the rules by name; the rest as QVariant holds them.
-QVariant stored(std::uint64_t value) { return static_cast<qulonglong>(value); }
-QVariant stored(planning::ViewSelection value) { return QString::fromLatin1(planning::viewSelectionName(value)); }
-QVariant stored(CameraChoice value) { return QString::fromLatin1(cameraChoiceName(value)); }
+QVariant stored(std::uint64_t value) {
+  return static_cast<qulonglong>(value);
+}
+QVariant stored(planning::ViewSelection value) {
+  return QString::fromLatin1(planning::viewSelectionName(value));
+}
+QVariant stored(CameraChoice value) {
+  return QString::fromLatin1(cameraChoiceName(value));
+}
 template <typename T>
 QVariant stored(const T& value) {
   return QVariant::fromValue(value);
 }
-void load(const QVariant& value, std::uint64_t& out) { out = value.toULongLong(); }
+void load(const QVariant& value, std::uint64_t& out) {
+  out = value.toULongLong();
+}
 /// An unknown name keeps the default.
 void load(const QVariant& value, planning::ViewSelection& out) {
   out = planning::viewSelectionFromName(value.toString().toStdString()).value_or(out);
 }
-void load(const QVariant& value, CameraChoice& out) { out = cameraChoiceFromName(value.toString()).value_or(out); }
+void load(const QVariant& value, CameraChoice& out) {
+  out = cameraChoiceFromName(value.toString()).value_or(out);
+}
 template <typename T>
 void load(const QVariant& value, T& out) {
   out = value.value<T>();

@@ -61,10 +61,10 @@ struct ScanOutcome {
   std::shared_ptr<const core::PointCloud> entropy;  ///< coloured by part entropy (see entropyMax)
   double entropyMax = 1.0;                          ///< bits at the top of the entropy colour scale
   std::vector<segmentation::AppleEstimate> apples;
-  core::PointLabels preLabels;          ///< the point estimate per map point (apple instances = apples' ids + 1, entropy)
+  core::PointLabels preLabels;  ///< the point estimate per map point (apple instances = apples' ids + 1, entropy)
   std::vector<std::int32_t> pointPart;  ///< each map point's supervoxel, −1 none
-  SceneOverlay overlay;         ///< frustums, and each apple's surface coloured by its uncertainty
-  double surfaceStdMax = 0.02;  ///< m at the top of the surfaces' colour scale
+  SceneOverlay overlay;                 ///< frustums, and each apple's surface coloured by its uncertainty
+  double surfaceStdMax = 0.02;          ///< m at the top of the surfaces' colour scale
   double seconds = 0.0;
   QStringList warnings;
 };

@@ -4,9 +4,12 @@ namespace pomeseg::widgets {
 
 QString colorModeName(ColorMode mode) {
   switch (mode) {
-    case ColorMode::Rgb: return QStringLiteral("rgb");
-    case ColorMode::Height: return QStringLiteral("height");
-    case ColorMode::Uniform: return QStringLiteral("uniform");
+    case ColorMode::Rgb:
+      return QStringLiteral("rgb");
+    case ColorMode::Height:
+      return QStringLiteral("height");
+    case ColorMode::Uniform:
+      return QStringLiteral("uniform");
   }
   return QStringLiteral("rgb");
 }

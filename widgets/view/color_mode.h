@@ -13,7 +13,7 @@ enum class ColorMode {
   Uniform,  ///< one colour for every point
 };
 
-[[nodiscard]] QString colorModeName(ColorMode mode);                   ///< "rgb", "height", "uniform"
+[[nodiscard]] QString colorModeName(ColorMode mode);  ///< "rgb", "height", "uniform"
 [[nodiscard]] std::optional<ColorMode> colorModeFromName(const QString& name);
 
 /// Which way is up when the camera is reset.

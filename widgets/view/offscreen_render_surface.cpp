@@ -16,11 +16,17 @@ OffscreenRenderSurface::OffscreenRenderSurface() : window_(vtkSmartPointer<vtkRe
   window_->SetWindowName("pomeseg offscreen view");
 }
 
-OffscreenRenderSurface::~OffscreenRenderSurface() { window_->Finalize(); }
+OffscreenRenderSurface::~OffscreenRenderSurface() {
+  window_->Finalize();
+}
 
-vtkRenderWindow* OffscreenRenderSurface::window() const { return window_; }
+vtkRenderWindow* OffscreenRenderSurface::window() const {
+  return window_;
+}
 
-void OffscreenRenderSurface::setPixelSize(QSize size) { size_ = size.expandedTo(QSize(1, 1)); }
+void OffscreenRenderSurface::setPixelSize(QSize size) {
+  size_ = size.expandedTo(QSize(1, 1));
+}
 
 QImage OffscreenRenderSurface::render() {
   const int* current = window_->GetSize();

@@ -4,10 +4,10 @@
 #include <QImage>
 #include <QSize>
 
-#include <vector>
-
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
+
+#include <vector>
 
 class vtkRenderWindow;
 class vtkFloatArray;

@@ -40,7 +40,8 @@ void fillViridis(vtkLookupTable* lut) {
 }
 
 /// Fills `poly` with the points `indices` of `cloud` as vertices, with rgb and height arrays.
-void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>& indices, UpAxis up, vtkPolyData* poly) {
+void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>& indices, UpAxis up,
+                   vtkPolyData* poly) {
   const auto n = static_cast<vtkIdType>(indices.size());
   vtkNew<vtkPoints> points;
   points->SetDataTypeToFloat();
@@ -109,10 +110,13 @@ void PointCloudLayer::setCloud(std::shared_ptr<const core::PointCloud> cloud) {
   rebuild();
 }
 
-std::size_t PointCloudLayer::shownPoints() const { return shownToCloud_.size(); }
+std::size_t PointCloudLayer::shownPoints() const {
+  return shownToCloud_.size();
+}
 
 std::size_t PointCloudLayer::lodPoints() const {
-  return static_cast<std::size_t>(lod_->GetNumberOfPoints() > 0 ? lod_->GetNumberOfPoints() : full_->GetNumberOfPoints());
+  return static_cast<std::size_t>(lod_->GetNumberOfPoints() > 0 ? lod_->GetNumberOfPoints()
+                                                                : full_->GetNumberOfPoints());
 }
 
 void PointCloudLayer::refreshColors(const std::vector<std::uint32_t>& cloudIndices) {

@@ -72,7 +72,7 @@ class PointCloudLayer {
   vtkRenderer* renderer_;
   std::shared_ptr<const core::PointCloud> cloud_;
   std::vector<std::size_t> shownToCloud_;  ///< shown point index -> cloud index
-  std::vector<std::size_t> lodToCloud_;  ///< the LOD subset's cloud indices (ascending)
+  std::vector<std::size_t> lodToCloud_;    ///< the LOD subset's cloud indices (ascending)
   vtkNew<vtkPolyData> full_;
   vtkNew<vtkPolyData> lod_;
   vtkNew<vtkPolyDataMapper> fullMapper_;

@@ -13,11 +13,11 @@
 #include <vtkAxesActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
-#include <vtkMatrix4x4.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkMatrix4x4.h>
 #include <vtkOrientationMarkerWidget.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -585,14 +585,30 @@ constexpr double kStepDegrees = 10.0;
 const std::vector<ViewKey>& viewKeys() {
   static const std::vector<ViewKey> keys{
       {{Qt::Key_R}, QT_TR_NOOP("R"), QT_TR_NOOP("reset the camera"), [](PointCloudView& v) { v.resetCamera(); }},
-      {{Qt::Key_Plus, Qt::Key_Equal}, QT_TR_NOOP("+"), QT_TR_NOOP("bigger points"),
+      {{Qt::Key_Plus, Qt::Key_Equal},
+       QT_TR_NOOP("+"),
+       QT_TR_NOOP("bigger points"),
        [](PointCloudView& v) { v.setPointSize(v.pointSize() + 1.0); }},
-      {{Qt::Key_Minus}, QT_TR_NOOP("-"), QT_TR_NOOP("smaller points"),
+      {{Qt::Key_Minus},
+       QT_TR_NOOP("-"),
+       QT_TR_NOOP("smaller points"),
        [](PointCloudView& v) { v.setPointSize(v.pointSize() - 1.0); }},
-      {{Qt::Key_Left}, QT_TR_NOOP("Left"), QT_TR_NOOP("rotate 10° left"), [](PointCloudView& v) { v.rotateCamera(-kStepDegrees, 0.0); }},
-      {{Qt::Key_Right}, QT_TR_NOOP("Right"), QT_TR_NOOP("rotate 10° right"), [](PointCloudView& v) { v.rotateCamera(kStepDegrees, 0.0); }},
-      {{Qt::Key_Up}, QT_TR_NOOP("Up"), QT_TR_NOOP("rotate 10° up"), [](PointCloudView& v) { v.rotateCamera(0.0, kStepDegrees); }},
-      {{Qt::Key_Down}, QT_TR_NOOP("Down"), QT_TR_NOOP("rotate 10° down"), [](PointCloudView& v) { v.rotateCamera(0.0, -kStepDegrees); }},
+      {{Qt::Key_Left},
+       QT_TR_NOOP("Left"),
+       QT_TR_NOOP("rotate 10° left"),
+       [](PointCloudView& v) { v.rotateCamera(-kStepDegrees, 0.0); }},
+      {{Qt::Key_Right},
+       QT_TR_NOOP("Right"),
+       QT_TR_NOOP("rotate 10° right"),
+       [](PointCloudView& v) { v.rotateCamera(kStepDegrees, 0.0); }},
+      {{Qt::Key_Up},
+       QT_TR_NOOP("Up"),
+       QT_TR_NOOP("rotate 10° up"),
+       [](PointCloudView& v) { v.rotateCamera(0.0, kStepDegrees); }},
+      {{Qt::Key_Down},
+       QT_TR_NOOP("Down"),
+       QT_TR_NOOP("rotate 10° down"),
+       [](PointCloudView& v) { v.rotateCamera(0.0, -kStepDegrees); }},
       {{Qt::Key_PageUp}, QT_TR_NOOP("PgUp"), QT_TR_NOOP("zoom in"), [](PointCloudView& v) { v.zoomCamera(1.25); }},
       {{Qt::Key_PageDown}, QT_TR_NOOP("PgDown"), QT_TR_NOOP("zoom out"), [](PointCloudView& v) { v.zoomCamera(0.8); }},
   };

@@ -5,7 +5,9 @@
 #include <QJsonObject>
 
 // Q_INIT_RESOURCE must be used outside any namespace.
-static void initPomesegResources() { Q_INIT_RESOURCE(pomeseg); }
+static void initPomesegResources() {
+  Q_INIT_RESOURCE(pomeseg);
+}
 
 namespace pomeseg::widgets {
 
@@ -44,8 +46,9 @@ ViewDefaults loadViewDefaults(const QString& path, QString* error) {
       if (lod >= 1000.0) {
         defaults.levelOfDetailPoints = static_cast<std::size_t>(lod);
       }
-      for (const auto& [key, target] : {std::pair<QString, QColor*>{QStringLiteral("background_top"), &defaults.backgroundTop},
-                                        std::pair<QString, QColor*>{QStringLiteral("background_bottom"), &defaults.backgroundBottom}}) {
+      for (const auto& [key, target] :
+           {std::pair<QString, QColor*>{QStringLiteral("background_top"), &defaults.backgroundTop},
+            std::pair<QString, QColor*>{QStringLiteral("background_bottom"), &defaults.backgroundBottom}}) {
         const QColor color = QColor::fromString(view.value(key).toString());
         if (color.isValid()) {
           *target = color;

@@ -15,7 +15,7 @@ class ForwardingOutputWindow : public vtkOutputWindow {
   static ForwardingOutputWindow* New();
   vtkTypeMacro(ForwardingOutputWindow, vtkOutputWindow)
 
-  void DisplayErrorText(const char* text) override {
+      void DisplayErrorText(const char* text) override {
     ++errors;
     {
       const std::lock_guard lock(mutex);
@@ -64,9 +64,13 @@ VtkMessageLog::~VtkMessageLog() {
   current() = nullptr;
 }
 
-int VtkMessageLog::errors() const { return current()->errors; }
+int VtkMessageLog::errors() const {
+  return current()->errors;
+}
 
-int VtkMessageLog::warnings() const { return current()->warnings; }
+int VtkMessageLog::warnings() const {
+  return current()->warnings;
+}
 
 std::string VtkMessageLog::lastError() const {
   const std::lock_guard lock(current()->mutex);

@@ -1,16 +1,15 @@
 #include "widgets/window/main_window.h"
 
-#include "widgets/window/key_bindings.h"
-
 #include "engine/annotation/label_export.h"
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "engine/sim/scene_spec.h"
-#include "widgets/view/point_cloud_view.h"
-#include "widgets/scan/scan_panels.h"
 #include "widgets/annotation/annotation_supervisor.h"
+#include "widgets/scan/scan_panels.h"
 #include "widgets/scan/scan_supervisor.h"
+#include "widgets/view/point_cloud_view.h"
 #include "widgets/view/view_defaults.h"
+#include "widgets/window/key_bindings.h"
 
 #include <QAction>
 #include <QActionGroup>
@@ -52,7 +51,8 @@ QString labelFileFilter(bool import) {
       readable << QStringLiteral("*%1").arg(QString::fromLatin1(f.extension));
     }
   }
-  return import ? MainWindow::tr("Labels (%1)").arg(readable.join(QLatin1Char(' '))) : entries.join(QStringLiteral(";;"));
+  return import ? MainWindow::tr("Labels (%1)").arg(readable.join(QLatin1Char(' ')))
+                : entries.join(QStringLiteral(";;"));
 }
 
 QString formatCount(std::uint64_t n) {
@@ -229,9 +229,7 @@ void MainWindow::createMenus() {
   file->addAction(stopAction_);
   file->addSeparator();
   QAction* saveLabels = file->addAction(tr("Save &Labels…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(
-        this, tr("Save labels"), QString(),
-        labelFileFilter(false));
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save labels"), QString(), labelFileFilter(false));
     if (!path.isEmpty()) {
       if (const QString error = annotation_->save(path.toStdString()); !error.isEmpty()) {
         reportError(tr("Labels not saved"), error);
@@ -240,8 +238,8 @@ void MainWindow::createMenus() {
   });
   saveLabels->setShortcut(QKeySequence::Save);
   file->addAction(tr("&Import Labels…"), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Import labels for the shown cloud"), QString(),
-                                                      labelFileFilter(true));
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Import labels for the shown cloud"), QString(), labelFileFilter(true));
     if (!path.isEmpty()) {
       if (const QString error = annotation_->importLabels(path.toStdString()); !error.isEmpty()) {
         reportError(tr("Labels not imported"), error);
@@ -331,8 +329,8 @@ void MainWindow::createDocks() {
   connect(annotation_, &AnnotationSupervisor::logLine, this, &MainWindow::log);
   connect(scan_, &ScanSupervisor::scanFinished, this, [this] {
     // The segmentation's point estimate: suggestions for annotating the scanned map.
-    if (const QString error = annotation_->session()->setSuggestions(scan_->outcome().preLabels, scan_->outcome().pointPart,
-                                                           tr("the scan"));
+    if (const QString error = annotation_->session()->setSuggestions(scan_->outcome().preLabels,
+                                                                     scan_->outcome().pointPart, tr("the scan"));
         !error.isEmpty()) {
       log(tr("No suggestions from the scan: %1").arg(error));
     }

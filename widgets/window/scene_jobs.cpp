@@ -11,7 +11,9 @@
 namespace pomeseg::widgets {
 namespace {
 
-QString formatCount(std::uint64_t n) { return QLocale().toString(static_cast<qulonglong>(n)); }
+QString formatCount(std::uint64_t n) {
+  return QLocale().toString(static_cast<qulonglong>(n));
+}
 
 QString formatVector(const Eigen::Vector3f& v) {
   return QStringLiteral("%1, %2, %3").arg(v.x(), 0, 'f', 4).arg(v.y(), 0, 'f', 4).arg(v.z(), 0, 'f', 4);
@@ -36,8 +38,12 @@ LoadedScene loadCloudFile(const QString& path) {
     // Organised sensor clouds are in the camera optical frame (y down); maps are z-up.
     scene.up = info.height > 1 ? UpAxis::MinusY : UpAxis::PlusZ;
     scene.info.append({QObject::tr("File"), QString::fromStdString(info.path.filename().string())});
-    scene.info.append({QObject::tr("Format"), QStringLiteral("%1 (%2)").arg(io::formatName(info.format), QString::fromStdString(info.encoding))});
-    scene.info.append({QObject::tr("Points"), formatCount(info.points) + (info.height > 1 ? QObject::tr(" (organised %1 × %2)").arg(info.width).arg(info.height) : QString())});
+    scene.info.append({QObject::tr("Format"), QStringLiteral("%1 (%2)").arg(io::formatName(info.format),
+                                                                            QString::fromStdString(info.encoding))});
+    scene.info.append(
+        {QObject::tr("Points"),
+         formatCount(info.points) +
+             (info.height > 1 ? QObject::tr(" (organised %1 × %2)").arg(info.width).arg(info.height) : QString())});
     scene.info.append({QObject::tr("Shown"), formatCount(loaded->cloud.size())});
     if (loaded->nonFinitePoints > 0) {
       scene.info.append({QObject::tr("NaN / infinite"), formatCount(loaded->nonFinitePoints)});
@@ -63,8 +69,8 @@ LoadedScene loadCloudFile(const QString& path) {
   return scene;
 }
 
-LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path& datasets, const core::Progress& progress,
-                         const std::stop_token& stop) {
+LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path& datasets,
+                         const core::Progress& progress, const std::stop_token& stop) {
   LoadedScene scene;
   scene.source = QObject::tr("simulated %1 (seed %2)").arg(options.preset).arg(options.seed);
   scene.title = QObject::tr("%1 (simulated)").arg(options.preset);
@@ -73,7 +79,8 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
     sim::SimulationOptions simOptions;
     simOptions.views = options.views;
     simOptions.seed = options.seed;
-    const sim::SimulatedSession session = simulateSession(spec, simOptions, progress.subStage("simulating", 0.0, 0.5), stop);
+    const sim::SimulatedSession session =
+        simulateSession(spec, simOptions, progress.subStage("simulating", 0.0, 0.5), stop);
     perception::PipelineConfig config = perception::defaultPipelineConfig();
     config.mapVoxel = options.voxelSize;
     config.supervoxelsEnabled = false;  // the view shows the registered map; segmentation runs elsewhere
@@ -81,7 +88,8 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
     std::size_t raw = 0;
     for (const sim::SimulatedView& view : session.views) {
       core::throwIfStopRequested(stop);
-      progress.report(0.5 + 0.4 * view.index / static_cast<double>(session.views.size()), "registering view " + std::to_string(view.index + 1));
+      progress.report(0.5 + 0.4 * view.index / static_cast<double>(session.views.size()),
+                      "registering view " + std::to_string(view.index + 1));
       raw += pipeline.addView(sim::frameOf(view, simOptions.intrinsics), stop).rawPoints;
     }
     const perception::PipelineResult result = pipeline.finish(progress.subStage("merging", 0.9, 1.0), stop);
@@ -93,16 +101,22 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
     scene.info.append({QObject::tr("Scene"), QString::fromStdString(spec.name)});
     scene.info.append({QObject::tr("Seed"), QString::number(options.seed)});
     scene.info.append({QObject::tr("Views"), QString::number(session.views.size())});
-    scene.info.append({QObject::tr("Apples"), QObject::tr("%1 (%2 at least 25% visible)").arg(session.scene->apples.size()).arg(visible)});
+    scene.info.append({QObject::tr("Apples"),
+                       QObject::tr("%1 (%2 at least 25% visible)").arg(session.scene->apples.size()).arg(visible)});
     scene.info.append({QObject::tr("Objects"), formatCount(session.scene->objects.size())});
     scene.info.append({QObject::tr("Depth points"), formatCount(raw)});
-    scene.info.append({QObject::tr("Map points"), QObject::tr("%1 (%2 mm voxels)").arg(formatCount(cloud->size())).arg(options.voxelSize * 1000.0)});
+    scene.info.append(
+        {QObject::tr("Map points"),
+         QObject::tr("%1 (%2 mm voxels)").arg(formatCount(cloud->size())).arg(options.voxelSize * 1000.0)});
     scene.info.append({QObject::tr("Fields"), QStringLiteral("x y z rgb label view")});
-    scene.info.append({QObject::tr("Registration"), QObject::tr("%1 of %2 views refined by ICP").arg(result.summary.accepted).arg(result.summary.views > 0 ? result.summary.views - 1 : 0)});
-    scene.info.append({QObject::tr("Pose error"), QObject::tr("arm %1 mm → %2 mm (%3 mm relative)")
-                                                     .arg(result.summary.medianPrior.translation * 1000.0, 0, 'f', 1)
-                                                     .arg(result.summary.medianFinal.translation * 1000.0, 0, 'f', 1)
-                                                     .arg(result.summary.medianAligned.translation * 1000.0, 0, 'f', 1)});
+    scene.info.append({QObject::tr("Registration"), QObject::tr("%1 of %2 views refined by ICP")
+                                                        .arg(result.summary.accepted)
+                                                        .arg(result.summary.views > 0 ? result.summary.views - 1 : 0)});
+    scene.info.append(
+        {QObject::tr("Pose error"), QObject::tr("arm %1 mm → %2 mm (%3 mm relative)")
+                                        .arg(result.summary.medianPrior.translation * 1000.0, 0, 'f', 1)
+                                        .arg(result.summary.medianFinal.translation * 1000.0, 0, 'f', 1)
+                                        .arg(result.summary.medianAligned.translation * 1000.0, 0, 'f', 1)});
     for (const auto& w : result.warnings) {
       scene.warnings << QString::fromStdString(w);
     }

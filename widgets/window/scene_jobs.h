@@ -20,8 +20,8 @@ namespace pomeseg::widgets {
 struct LoadedScene {
   std::shared_ptr<const core::PointCloud> cloud;
   UpAxis up = UpAxis::PlusZ;
-  QString source;  ///< file path, or "simulated trellis-demo (seed 1)"
-  QString title;   ///< for the window title
+  QString source;                       ///< file path, or "simulated trellis-demo (seed 1)"
+  QString title;                        ///< for the window title
   QList<QPair<QString, QString>> info;  ///< rows for the Cloud panel
   QStringList warnings;
   QString error;

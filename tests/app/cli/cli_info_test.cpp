@@ -1,8 +1,7 @@
 #include "tests/app/cli/cli_test_helpers.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace pomeseg::test {
 namespace {
@@ -42,9 +41,10 @@ TEST(CliInfo, JsonIsOneObjectWithTheContractFields) {
 
 TEST(CliInfo, PlyFile) {
   TempDir dir;
-  writeFile(dir / "p.ply",
-            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
-            "0 0 0\n1 2 3\n");
+  writeFile(
+      dir / "p.ply",
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
+      "0 0 0\n1 2 3\n");
   const ProcessResult r = runCli({"info", "--json", (dir / "p.ply").string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -53,7 +53,9 @@ TEST(CliInfo, PlyFile) {
   EXPECT_EQ(j["bounds"]["max"][2], 3.0);
 }
 
-TEST(CliInfoErrors, MissingFile) { expectCliError({"info", "/nonexistent/cloud.pcd"}, {"/nonexistent/cloud.pcd", "no such file"}); }
+TEST(CliInfoErrors, MissingFile) {
+  expectCliError({"info", "/nonexistent/cloud.pcd"}, {"/nonexistent/cloud.pcd", "no such file"});
+}
 
 TEST(CliInfoErrors, TruncatedFile) {
   TempDir dir;
@@ -75,20 +77,23 @@ TEST(CliInfoErrors, EmptyCloud) {
 
 TEST(CliInfoErrors, AllNaN) {
   TempDir dir;
-  writeFile(dir / "nan.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\ninf 0 0\n");
+  writeFile(dir / "nan.pcd",
+            "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\ninf 0 0\n");
   expectCliError({"info", (dir / "nan.pcd").string()}, {"nan.pcd", "no point with finite coordinates"});
 }
 
 TEST(CliInfoErrors, UnknownFieldType) {
   TempDir dir;
-  writeFile(dir / "field.pcd", "FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F X\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
+  writeFile(dir / "field.pcd",
+            "FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F X\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
   expectCliError({"info", (dir / "field.pcd").string()}, {"field 'w'", "TYPE 'X'"});
 }
 
 TEST(CliInfoErrors, HugeDeclaredCount) {
   TempDir dir;
-  writeFile(dir / "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 9000000000\nproperty float x\n"
-                              "property float y\nproperty float z\nend_header\n");
+  writeFile(dir / "huge.ply",
+            "ply\nformat binary_little_endian 1.0\nelement vertex 9000000000\nproperty float x\n"
+            "property float y\nproperty float z\nend_header\n");
   expectCliError({"info", (dir / "huge.ply").string()}, {"huge.ply", "limit"});
 }
 

@@ -1,8 +1,7 @@
 #include "tests/app/cli/cli_test_helpers.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace pomeseg::test {
 namespace {
@@ -57,7 +56,8 @@ TEST(CliRobotFk, BadJointValues) {
 }
 
 TEST(CliRobotIk, RoundTripsThroughFk) {
-  const ProcessResult ik = runCli({"robot", "ik", "--json", "--frame", "camera", "--pose", "0.42 0.1 0.4 -0.5 0.5 -0.5 0.5"});
+  const ProcessResult ik =
+      runCli({"robot", "ik", "--json", "--frame", "camera", "--pose", "0.42 0.1 0.4 -0.5 0.5 -0.5 0.5"});
   ASSERT_EQ(ik.exitCode, 0) << ik.err;
   const auto solution = nlohmann::json::parse(ik.out);
   std::vector<std::string> args = {"robot", "fk", "--json", "--frame", "camera"};

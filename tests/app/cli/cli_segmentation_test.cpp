@@ -128,8 +128,8 @@ TEST_F(CliSegmentedScan, ExportsThePointEstimateInEveryFormatAndTheyAgree) {
     EXPECT_DOUBLE_EQ(m["pq"].get<double>(), 1.0) << pred << " vs " << gt;
   }
   // apples.json from the labelled instances finds the apples as well as the segmentation does.
-  const ProcessResult fromLabels = runCli(
-      {"evaluate", "--pred", (out / "x-json.json").string(), "--gt", groundTruth().string(), "--json"});
+  const ProcessResult fromLabels =
+      runCli({"evaluate", "--pred", (out / "x-json.json").string(), "--gt", groundTruth().string(), "--json"});
   ASSERT_EQ(fromLabels.exitCode, 0) << fromLabels.err;
   EXPECT_GE(nlohmann::json::parse(fromLabels.out)["f1"].get<double>(), 0.9);
 }
@@ -162,24 +162,21 @@ TEST_F(CliSegmentedScan, EvaluateGivesLabelMetricsAndAReportAgainstTheSimulatedT
 TEST_F(CliSegmentedScan, LabelCommandsRefuseBadInputWithOneLine) {
   TempDir out;
   // A label file for another cloud: the count mismatch is named.
-  {
-    std::ofstream(out / "short.label", std::ios::binary) << std::string(40, '\0');
-  }
+  { std::ofstream(out / "short.label", std::ios::binary) << std::string(40, '\0'); }
   expectCliError({"evaluate", "--pred-labels", (out / "short.label").string(), "--gt-labels", run().string()},
                  {"short.label", "has 10 labels but the cloud has"});
   expectCliError({"evaluate", "--pred-labels", (out / "short.label").string()}, {"--gt-labels"});
-  expectCliError({"export", "--run", run().string(), "--format", "xyz", "--out", (out / "a").string()},
-                 {"--format"});
+  expectCliError({"export", "--run", run().string(), "--format", "xyz", "--out", (out / "a").string()}, {"--format"});
   expectCliError({"export", "--run", (out / "nowhere").string(), "--format", "pcd", "--out", (out / "a").string()},
                  {"--run"});
   expectCliError({"export", "--run", run().string(), "--format", "pcd", "--out", (out / "no" / "a").string()},
                  {"does not exist"});
   // A truncated labelled cloud: a clear error naming it.
-  const ProcessResult ok = runCli({"export", "--run", run().string(), "--format", "pcd", "--out", (out / "full").string()});
+  const ProcessResult ok =
+      runCli({"export", "--run", run().string(), "--format", "pcd", "--out", (out / "full").string()});
   ASSERT_EQ(ok.exitCode, 0) << ok.err;
   copyTruncated(out / "full.pcd", out / "cut.pcd", std::filesystem::file_size(out / "full.pcd") / 2);
-  expectCliError({"evaluate", "--pred-labels", (out / "cut.pcd").string(), "--gt-labels", run().string()},
-                 {"cut.pcd"});
+  expectCliError({"evaluate", "--pred-labels", (out / "cut.pcd").string(), "--gt-labels", run().string()}, {"cut.pcd"});
 }
 
 TEST(CliSegmentMethod, UnknownMethodAndSweepsAreRejected) {

@@ -1,9 +1,8 @@
 #include "engine/session/session_reader.h"
 #include "tests/app/cli/cli_test_helpers.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace pomeseg::test {
 namespace {
@@ -11,7 +10,8 @@ namespace {
 TEST(CliSimulate, WritesAValidSessionQuickly) {
   TempDir dir;
   const auto out = dir / "session";
-  const ProcessResult r = runCli({"simulate", "--preset", "trellis-demo", "--views", "5", "--seed", "1", "--out", out.string(), "--json"});
+  const ProcessResult r =
+      runCli({"simulate", "--preset", "trellis-demo", "--views", "5", "--seed", "1", "--out", out.string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["views"], 5);
@@ -29,8 +29,8 @@ TEST(CliSimulate, WritesAValidSessionQuickly) {
     EXPECT_EQ(frame.depth.height, 480);
     EXPECT_TRUE(frame.labels.has_value());
   }
-  for (const char* file : {"session.json", "poses.txt", "scene_gt.json", "scene.json", "color/000004.png", "depth/000004.png",
-                           "labels/000004.png"}) {
+  for (const char* file : {"session.json", "poses.txt", "scene_gt.json", "scene.json", "color/000004.png",
+                           "depth/000004.png", "labels/000004.png"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
 }
@@ -38,7 +38,8 @@ TEST(CliSimulate, WritesAValidSessionQuickly) {
 TEST(CliSimulate, TheSameSeedGivesTheSameSession) {
   TempDir dir;
   for (const char* name : {"a", "b"}) {
-    const ProcessResult r = runCli({"simulate", "--preset", "single-apple", "--views", "2", "--seed", "9", "--out", (dir / name).string(), "--quiet"});
+    const ProcessResult r = runCli({"simulate", "--preset", "single-apple", "--views", "2", "--seed", "9", "--out",
+                                    (dir / name).string(), "--quiet"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
   }
   for (const char* file : {"depth/000001.png", "labels/000001.png", "color/000000.png", "poses.txt", "scene_gt.json"}) {
@@ -49,23 +50,30 @@ TEST(CliSimulate, TheSameSeedGivesTheSameSession) {
 TEST(CliSimulate, ASceneFileWorksLikeAPreset) {
   TempDir dir;
   writeFile(dir / "tiny.json", R"({"name": "tiny", "apples": {"count": 3}, "leaves": {"count": 50}})");
-  const ProcessResult r = runCli({"simulate", "--scene", (dir / "tiny.json").string(), "--views", "1", "--out", (dir / "s").string(), "--json"});
+  const ProcessResult r = runCli(
+      {"simulate", "--scene", (dir / "tiny.json").string(), "--views", "1", "--out", (dir / "s").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["apples"], 3);
 }
 
 TEST(CliSimulate, BadInput) {
   TempDir dir;
-  expectCliError({"simulate", "--preset", "mars", "--out", (dir / "x").string()}, {"--preset", "unknown preset 'mars'"});
-  expectCliError({"simulate", "--scene", (dir / "none.json").string(), "--out", (dir / "x").string()}, {"none.json", "no such file"});
+  expectCliError({"simulate", "--preset", "mars", "--out", (dir / "x").string()},
+                 {"--preset", "unknown preset 'mars'"});
+  expectCliError({"simulate", "--scene", (dir / "none.json").string(), "--out", (dir / "x").string()},
+                 {"none.json", "no such file"});
   writeFile(dir / "bad.json", R"({"apples": {"count": "lots"}})");
-  expectCliError({"simulate", "--scene", (dir / "bad.json").string(), "--out", (dir / "x").string()}, {"bad.json", "apples.count"});
+  expectCliError({"simulate", "--scene", (dir / "bad.json").string(), "--out", (dir / "x").string()},
+                 {"bad.json", "apples.count"});
   expectCliError({"simulate", "--views", "0", "--out", (dir / "x").string()}, {"--views"});
   expectCliError({"simulate", "--preset", "trellis-demo"}, {"--out"});
   expectCliError({"simulate", "--preset", "trellis-demo", "--scene", "a.json", "--out", "x"}, {"--scene"});
   // An existing session is not overwritten by accident.
-  ASSERT_EQ(runCli({"simulate", "--preset", "single-apple", "--views", "1", "--out", (dir / "s").string(), "--quiet"}).exitCode, 0);
-  expectCliError({"simulate", "--preset", "single-apple", "--views", "1", "--out", (dir / "s").string(), "--quiet"}, {"already holds a session"});
+  ASSERT_EQ(runCli({"simulate", "--preset", "single-apple", "--views", "1", "--out", (dir / "s").string(), "--quiet"})
+                .exitCode,
+            0);
+  expectCliError({"simulate", "--preset", "single-apple", "--views", "1", "--out", (dir / "s").string(), "--quiet"},
+                 {"already holds a session"});
 }
 
 }  // namespace

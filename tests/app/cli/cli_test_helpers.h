@@ -11,7 +11,9 @@
 
 namespace pomeseg::test {
 
-inline ProcessResult runCli(const std::vector<std::string>& args) { return runProcess(program("pomeseg-cli"), args); }
+inline ProcessResult runCli(const std::vector<std::string>& args) {
+  return runProcess(program("pomeseg-cli"), args);
+}
 
 /// Expects a non-zero exit with exactly one stderr line containing every part.
 inline void expectCliError(const std::vector<std::string>& args, const std::vector<std::string>& parts) {

@@ -24,15 +24,25 @@ TEST(CliUsage, Version) {
   EXPECT_NE(r.out.find("pomeseg-cli "), std::string::npos) << r.out;
 }
 
-TEST(CliUsage, NoCommand) { expectCliError({}, {"subcommand", "--help"}); }
+TEST(CliUsage, NoCommand) {
+  expectCliError({}, {"subcommand", "--help"});
+}
 
-TEST(CliUsage, UnknownCommand) { expectCliError({"frobnicate"}, {"unknown command 'frobnicate'"}); }
+TEST(CliUsage, UnknownCommand) {
+  expectCliError({"frobnicate"}, {"unknown command 'frobnicate'"});
+}
 
-TEST(CliUsage, MissingArgument) { expectCliError({"info"}, {"FILE", "required"}); }
+TEST(CliUsage, MissingArgument) {
+  expectCliError({"info"}, {"FILE", "required"});
+}
 
-TEST(CliUsage, UnknownOption) { expectCliError({"info", "--bogus", "x.pcd"}, {"--bogus"}); }
+TEST(CliUsage, UnknownOption) {
+  expectCliError({"info", "--bogus", "x.pcd"}, {"--bogus"});
+}
 
-TEST(CliUsage, BadOptionValue) { expectCliError({"info", "--max-points", "many", "x.pcd"}, {"many"}); }
+TEST(CliUsage, BadOptionValue) {
+  expectCliError({"info", "--max-points", "many", "x.pcd"}, {"many"});
+}
 
 }  // namespace
 }  // namespace pomeseg::test

@@ -3,20 +3,19 @@
 #include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
 #include "engine/core/color_map.h"
-
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
-#include "widgets/window/main_window.h"
-#include "widgets/view/point_cloud_view.h"
-#include "widgets/scan/scan_panels.h"
 #include "widgets/annotation/annotation_supervisor.h"
+#include "widgets/scan/scan_panels.h"
 #include "widgets/scan/scan_supervisor.h"
+#include "widgets/view/point_cloud_view.h"
+#include "widgets/window/main_window.h"
 
 #include <QApplication>
 #include <QDockWidget>
-#include <QMessageBox>
 #include <QElapsedTimer>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QSet>
 #include <QSettings>
@@ -47,7 +46,6 @@ QImage grabPanel(QWidget* widget, const QString& name) {
   image.save(QString::fromStdString((failureArtifacts() / ("scan_" + name.toStdString() + ".png")).string()));
   return image;
 }
-
 
 TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   // The program's own start-up, as `pomeseg --demo --preset trellis-dense --views 3 --seed 2`.
@@ -158,7 +156,7 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   EXPECT_GT(candidateMarkers, 10U);
   EXPECT_GT(trajectoryLines, 3U * 8U);  // three frustums and more: the chosen pose and the trajectory
   const widgets::SceneOverlay& overlay = window.view()->overlay();
-  EXPECT_EQ(overlay.lines.size(), 3U * 8U);  // one frustum per view
+  EXPECT_EQ(overlay.lines.size(), 3U * 8U);                      // one frustum per view
   EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 8U);  // the arm's links, where it stopped
   EXPECT_EQ(previews, 3) << "the start view and two moves";
   EXPECT_EQ(ghostLinks, 16U) << "the live arm and the preview's ghost";
@@ -232,7 +230,8 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
     QWidget* v = second.view();
     QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, QPoint(5, 5));
     QMouseEvent move(QEvent::MouseMove, QPointF(v->width() - 5, v->height() - 5),
-                     v->mapToGlobal(QPointF(v->width() - 5, v->height() - 5)), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+                     v->mapToGlobal(QPointF(v->width() - 5, v->height() - 5)), Qt::NoButton, Qt::LeftButton,
+                     Qt::NoModifier);
     QApplication::sendEvent(v, &move);
     QTest::mouseRelease(v, Qt::LeftButton, Qt::NoModifier, QPoint(v->width() - 5, v->height() - 5));
     ASSERT_TRUE(second.annotation()->session()->document().modified());
@@ -243,7 +242,8 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
   QString question;
   QTimer answer;
   QObject::connect(&answer, &QTimer::timeout, [&] {
-    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()); box != nullptr && question.isEmpty()) {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        box != nullptr && question.isEmpty()) {
       question = box->text();
       box->button(QMessageBox::Yes)->click();
     }

@@ -49,7 +49,8 @@ TEST(GuiScreenshot, DefaultsToTheSimulatedOrchard) {
   const QImage image(QString::fromStdString(out.string()));
   ASSERT_EQ(image.size(), QSize(400, 300));
   // The canopy fills much of the view: mostly green leaves, with some red apples.
-  EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.25) << saveForInspection(image, "gui_default_demo");
+  EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.25)
+      << saveForInspection(image, "gui_default_demo");
   int green = 0;
   int red = 0;
   for (int y = 0; y < image.height(); ++y) {
@@ -66,8 +67,8 @@ TEST(GuiScreenshot, DefaultsToTheSimulatedOrchard) {
 TEST(GuiScreenshot, OtherPresetsAndSeeds) {
   TempDir dir;
   const auto out = dir / "single.png";
-  const ProcessResult r = runGui({"--demo", "--preset", "single-apple", "--views", "2", "--seed", "3", "--screenshot", out.string(),
-                                  "--size", "300x300"});
+  const ProcessResult r = runGui({"--demo", "--preset", "single-apple", "--views", "2", "--seed", "3", "--screenshot",
+                                  out.string(), "--size", "300x300"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const QImage image(QString::fromStdString(out.string()));
   EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.1) << saveForInspection(image, "gui_single_apple");

@@ -4,15 +4,13 @@
 #include "engine/annotation/label_document.h"
 #include "engine/annotation/run_labels.h"
 #include "engine/annotation/screen_selection.h"
-
 #include "engine/core/error.h"
 #include "engine/io/cloud_writer.h"
 #include "engine/io/json_file.h"
 #include "tests/support/test_paths.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -66,7 +64,8 @@ TEST(LabelDocument, RandomEditsUndoneInReverseRestoreEveryState) {
     for (auto& p : points) {
       p = rng() % 2000;
     }
-    if (doc.apply(points, {static_cast<std::uint16_t>(rng() % 6), static_cast<std::uint16_t>(rng() % 20)}, "edit") > 0) {
+    if (doc.apply(points, {static_cast<std::uint16_t>(rng() % 6), static_cast<std::uint16_t>(rng() % 20)}, "edit") >
+        0) {
       states.push_back(doc.labels());
     }
   }
@@ -114,12 +113,14 @@ struct FakeRun {
     map.fields.push_back({"part", {0, 0, 1, 2, -1, 2}});
     map.fields.push_back({"label", {4, 4, 4, 9, 0, 11}});
     io::writeCloud(dir / "map.pcd", map);
-    io::writeJsonFile(dir / "segmentation.json",
-                      {{"parts", {{{"apple", 0}, {"entropy", 0.1}}, {{"apple", 0}, {"entropy", 0.9}},
-                                  {{"apple", -1}, {"entropy", 0.5}}}}});
-    io::writeJsonFile(dir / "scene_gt.json",
-                      {{"instances", {{{"id", 4}, {"class", "apple"}}, {{"id", 9}, {"class", "leaf"}},
-                                      {{"id", 11}, {"class", "wire"}}}}});
+    io::writeJsonFile(
+        dir / "segmentation.json",
+        {{"parts",
+          {{{"apple", 0}, {"entropy", 0.1}}, {{"apple", 0}, {"entropy", 0.9}}, {{"apple", -1}, {"entropy", 0.5}}}}});
+    io::writeJsonFile(
+        dir / "scene_gt.json",
+        {{"instances",
+          {{{"id", 4}, {"class", "apple"}}, {{"id", 9}, {"class", "leaf"}}, {{"id", 11}, {"class", "wire"}}}}});
   }
 };
 
@@ -213,8 +214,12 @@ Eigen::Vector3f atPixel(float x, float y, float z = 0.0F) {
 }
 
 TEST(ScreenSelection, BrushBoxAndLassoPickWhatIsInside) {
-  const core::PointCloud cloud = ndcPoints({atPixel(10, 10), atPixel(14, 10), atPixel(30, 30), atPixel(80, 20),
-                                            atPixel(50, 90), {0.0F, 0.0F, 2.0F} /* beyond the far plane */,
+  const core::PointCloud cloud = ndcPoints({atPixel(10, 10),
+                                            atPixel(14, 10),
+                                            atPixel(30, 30),
+                                            atPixel(80, 20),
+                                            atPixel(50, 90),
+                                            {0.0F, 0.0F, 2.0F} /* beyond the far plane */,
                                             {std::nanf(""), 0.0F, 0.0F}});
   ScreenProjection p;
   p.width = 100;

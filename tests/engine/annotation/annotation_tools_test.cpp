@@ -7,15 +7,13 @@
 #include "engine/annotation/review.h"
 #include "engine/annotation/run_labels.h"
 #include "engine/annotation/screen_selection.h"
-
 #include "engine/core/error.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/json_file.h"
 #include "tests/support/test_paths.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>

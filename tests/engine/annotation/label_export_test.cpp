@@ -6,9 +6,8 @@
 #include "engine/io/label_files.h"
 #include "tests/support/test_paths.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -24,7 +23,8 @@ void sphereAndLeaves(core::PointCloud& cloud, core::PointLabels& labels) {
     const double r = apple ? std::sqrt(std::max(0.0, 1.0 - z * z)) : 0.0;
     const double phi = i * 2.39996;
     cloud.points.emplace_back(apple ? Eigen::Vector3f(static_cast<float>(0.04 * r * std::cos(phi)),
-                                                      static_cast<float>(0.04 * r * std::sin(phi)), static_cast<float>(0.04 * z))
+                                                      static_cast<float>(0.04 * r * std::sin(phi)),
+                                                      static_cast<float>(0.04 * z))
                                     : Eigen::Vector3f(0.2F + 0.001F * static_cast<float>(i), 0.F, 0.F));
     cloud.colors.push_back({200, 30, 30});
     labels.classes.push_back(apple ? 1 : 2);
@@ -78,7 +78,8 @@ TEST(WriteLabels, EveryFormatWritesWhatReadsBack) {
   EXPECT_EQ(j["apples"][0]["id"], 3);
   EXPECT_NEAR(j["apples"][0]["radius"].get<double>(), 0.04, 0.002);
 
-  EXPECT_THROW((void)writeLabels(dir / "no" / "folder" / "x", LabelFormat::Pcd, cloud, labels, table), core::InputError);
+  EXPECT_THROW((void)writeLabels(dir / "no" / "folder" / "x", LabelFormat::Pcd, cloud, labels, table),
+               core::InputError);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
+#include "engine/io/cloud_writer.h"
+
 #include "engine/io/atomic_file.h"
 #include "engine/io/cloud_reader.h"
-#include "engine/io/cloud_writer.h"
 #include "tests/engine/io/io_test_helpers.h"
 #include "tests/support/test_paths.h"
 
@@ -10,15 +11,16 @@ namespace pomeseg::io {
 namespace {
 
 using pomeseg::test::readFile;
-using pomeseg::test::testData;
 using pomeseg::test::TempDir;
+using pomeseg::test::testData;
 using pomeseg::test::writeFile;
 
 core::PointCloud sampleCloud() {
   core::PointCloud cloud;
   for (int i = 0; i < 100; ++i) {
     cloud.points.emplace_back(0.01F * i, -0.5F + 0.003F * i, 1.0F + 0.0001F * i * i);
-    cloud.colors.push_back({static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(255 - i), static_cast<std::uint8_t>(2 * i)});
+    cloud.colors.push_back(
+        {static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(255 - i), static_cast<std::uint8_t>(2 * i)});
   }
   cloud.fields.push_back({"label", {}});
   for (int i = 0; i < 100; ++i) {
@@ -59,9 +61,9 @@ TEST_P(CloudRoundTrip, WritesAndReadsBackLosslessly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, CloudRoundTrip,
-                         testing::Values(Case{"c.pcd", CloudEncoding::BinaryCompressed}, Case{"b.pcd", CloudEncoding::Binary},
-                                         Case{"a.pcd", CloudEncoding::Ascii}, Case{"b.ply", CloudEncoding::Binary},
-                                         Case{"a.ply", CloudEncoding::Ascii}),
+                         testing::Values(Case{"c.pcd", CloudEncoding::BinaryCompressed},
+                                         Case{"b.pcd", CloudEncoding::Binary}, Case{"a.pcd", CloudEncoding::Ascii},
+                                         Case{"b.ply", CloudEncoding::Binary}, Case{"a.ply", CloudEncoding::Ascii}),
                          [](const testing::TestParamInfo<Case>& param) {
                            std::string name = param.param.name;
                            name[1] = '_';

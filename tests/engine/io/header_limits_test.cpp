@@ -7,8 +7,8 @@
 namespace pomeseg::io {
 namespace {
 
-using pomeseg::test::testData;
 using pomeseg::test::TempDir;
+using pomeseg::test::testData;
 using pomeseg::test::writeFile;
 using test::expectReadError;
 using test::pcdHeader;

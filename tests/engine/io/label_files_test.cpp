@@ -89,9 +89,7 @@ TEST(LabelFiles, BadSemanticKittiImportsNameTheirFault) {
   expectError(dir / "missing.label", 10, "no such file");
   writeSemanticKittiLabels(dir / "ten.label", core::PointLabels::unlabelled(10));
   expectError(dir / "ten.label", 11, "has 10 labels but the cloud has 11 points");
-  {
-    std::ofstream(dir / "odd.label", std::ios::binary) << "abcdefg";
-  }
+  { std::ofstream(dir / "odd.label", std::ios::binary) << "abcdefg"; }
   expectError(dir / "odd.label", 2, "not a SemanticKITTI label file");
   core::PointLabels unknown = core::PointLabels::unlabelled(3);
   unknown.classes[2] = 77;

@@ -15,8 +15,8 @@ namespace {
 
 using pomeseg::test::copyTruncated;
 using pomeseg::test::readFile;
-using pomeseg::test::testData;
 using pomeseg::test::TempDir;
+using pomeseg::test::testData;
 using pomeseg::test::writeFile;
 using test::expectReadError;
 using test::pcdHeader;
@@ -78,7 +78,8 @@ TEST(PcdReader, ReadsAnOrganisedLabelledTabletopScene) {
 TEST(PcdReader, KeepsNonFinitePointsAndOrganisationOnRequest) {
   CloudReadOptions options;
   options.keepNonFinite = true;
-  const LoadedCloud loaded = readCloud(testData("pcl-test/grabber_sequences/frame_20121214T142255.814212.pcd"), options);
+  const LoadedCloud loaded =
+      readCloud(testData("pcl-test/grabber_sequences/frame_20121214T142255.814212.pcd"), options);
   EXPECT_EQ(loaded.cloud.size(), 307200U);
   EXPECT_EQ(loaded.cloud.width, 640U);
   EXPECT_EQ(loaded.cloud.height, 480U);
@@ -119,7 +120,9 @@ class BrokenPcd : public testing::Test {
   TempDir dir;
 };
 
-TEST_F(BrokenPcd, MissingFile) { expectReadError(dir / "nope.pcd", {"no such file"}); }
+TEST_F(BrokenPcd, MissingFile) {
+  expectReadError(dir / "nope.pcd", {"no such file"});
+}
 
 TEST_F(BrokenPcd, Directory) {
   std::filesystem::create_directory(dir / "folder.pcd");
@@ -140,7 +143,9 @@ TEST_F(BrokenPcd, RandomBytes) {
   expectReadError(dir / "junk.pcd", {"not a PCD file"});
 }
 
-TEST_F(BrokenPcd, UnknownExtension) { expectReadError(dir / "cloud.xyz", {"unknown point cloud format"}); }
+TEST_F(BrokenPcd, UnknownExtension) {
+  expectReadError(dir / "cloud.xyz", {"unknown point cloud format"});
+}
 
 TEST_F(BrokenPcd, TruncatedBinaryCompressed) {
   copyTruncated(testData("pcl-data/mOSD/test55.pcd"), dir / "cut.pcd", 400000);
@@ -302,8 +307,8 @@ TEST(PcdReaderFields, UnknownAndMultiValuedFieldsAreKeptOrReported) {
 
 TEST(PcdReaderFields, DoubleCoordinatesAndIntegerFields) {
   TempDir dir;
-  writeFile(dir / "mixed.pcd",
-            pcdHeader(1, "ascii", "x y z label weight", "8 8 8 2 1", "F F F U I", "1 1 1 1 1") + "1.5 -2.25 3 65535 -7\n");
+  writeFile(dir / "mixed.pcd", pcdHeader(1, "ascii", "x y z label weight", "8 8 8 2 1", "F F F U I", "1 1 1 1 1") +
+                                   "1.5 -2.25 3 65535 -7\n");
   const LoadedCloud loaded = readCloud(dir / "mixed.pcd");
   EXPECT_EQ(loaded.cloud.points[0], Eigen::Vector3f(1.5F, -2.25F, 3.F));
   EXPECT_FLOAT_EQ(loaded.cloud.field("label")->values[0], 65535.F);

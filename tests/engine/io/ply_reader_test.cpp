@@ -72,7 +72,8 @@ TEST_F(PlyReader, BinaryLittleEndian) {
 }
 
 TEST_F(PlyReader, BinaryBigEndianDoubles) {
-  std::string bytes = plyHeader("binary_big_endian", "element vertex 2\nproperty double x\nproperty double y\nproperty double z\n");
+  std::string bytes =
+      plyHeader("binary_big_endian", "element vertex 2\nproperty double x\nproperty double y\nproperty double z\n");
   for (const double v : {1.5, 2.5, 3.5, -4.0, 5.0, 6.0}) {
     append(bytes, v, true);
   }
@@ -84,7 +85,8 @@ TEST_F(PlyReader, BinaryBigEndianDoubles) {
 }
 
 TEST_F(PlyReader, TruncatedBinary) {
-  std::string bytes = plyHeader("binary_little_endian", "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n");
+  std::string bytes =
+      plyHeader("binary_little_endian", "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n");
   for (int i = 0; i < 10; ++i) {
     append(bytes, static_cast<float>(i));
   }
@@ -93,28 +95,31 @@ TEST_F(PlyReader, TruncatedBinary) {
 }
 
 TEST_F(PlyReader, TruncatedAscii) {
-  writeFile(dir / "cut.ply", plyHeader("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n") +
-                                 "1.000 2.000 3.000\n4.000 5.000 6.000\n");
+  writeFile(dir / "cut.ply",
+            plyHeader("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n") +
+                "1.000 2.000 3.000\n4.000 5.000 6.000\n");
   expectReadError(dir / "cut.ply", {"truncated", "declares 3 points", "has 2"});
 }
 
 TEST_F(PlyReader, NonNumericValue) {
-  writeFile(dir / "abc.ply", plyHeader("ascii", "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n") +
-                                 "1 2 3\n4 5 abc\n");
+  writeFile(dir / "abc.ply",
+            plyHeader("ascii", "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n") +
+                "1 2 3\n4 5 abc\n");
   expectReadError(dir / "abc.ply", {"line 10", "'abc' is not a number"});
 }
 
 TEST_F(PlyReader, WrongNumberOfValues) {
-  writeFile(dir / "cols.ply", plyHeader("ascii", "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n") +
-                                  "1 2 3 4\n4 5 6\n");
+  writeFile(dir / "cols.ply",
+            plyHeader("ascii", "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n") +
+                "1 2 3 4\n4 5 6\n");
   expectReadError(dir / "cols.ply", {"line 9", "has 4 values"});
 }
 
 TEST_F(PlyReader, ElementsBeforeTheVertices) {
-  writeFile(dir / "camera.ply",
-            plyHeader("ascii", "element camera 1\nproperty float view_px\nproperty float view_py\n"
-                               "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n") +
-                "0.5 0.25\n1 2 3\n4 5 6\n");
+  writeFile(dir / "camera.ply", plyHeader("ascii",
+                                          "element camera 1\nproperty float view_px\nproperty float view_py\n"
+                                          "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n") +
+                                    "0.5 0.25\n1 2 3\n4 5 6\n");
   const LoadedCloud loaded = readCloud(dir / "camera.ply");
   ASSERT_EQ(loaded.cloud.size(), 2U);
   EXPECT_EQ(loaded.cloud.points[0], Eigen::Vector3f(1, 2, 3));
@@ -136,12 +141,14 @@ TEST_F(PlyReader, BadFormatLine) {
 }
 
 TEST_F(PlyReader, UnknownPropertyType) {
-  writeFile(dir / "type.ply", plyHeader("ascii", "element vertex 1\nproperty float x\nproperty float y\nproperty half z\n") + "1 2 3\n");
+  writeFile(dir / "type.ply",
+            plyHeader("ascii", "element vertex 1\nproperty float x\nproperty float y\nproperty half z\n") + "1 2 3\n");
   expectReadError(dir / "type.ply", {"unknown property type 'half'"});
 }
 
 TEST_F(PlyReader, NoVertexElement) {
-  writeFile(dir / "faces.ply", plyHeader("ascii", "element face 1\nproperty list uchar int vertex_indices\n") + "3 0 1 2\n");
+  writeFile(dir / "faces.ply",
+            plyHeader("ascii", "element face 1\nproperty list uchar int vertex_indices\n") + "3 0 1 2\n");
   expectReadError(dir / "faces.ply", {"no 'vertex' element"});
 }
 
@@ -151,27 +158,31 @@ TEST_F(PlyReader, VertexWithoutZ) {
 }
 
 TEST_F(PlyReader, ListPropertyOnVertices) {
-  writeFile(dir / "list.ply", plyHeader("ascii", "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
-                                                 "property list uchar float weights\n") +
+  writeFile(dir / "list.ply", plyHeader("ascii",
+                                        "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                                        "property list uchar float weights\n") +
                                   "1 2 3 2 0.5 0.5\n");
   expectReadError(dir / "list.ply", {"'weights' is a list"});
 }
 
 TEST_F(PlyReader, HugeVertexCount) {
-  writeFile(dir / "huge.ply", plyHeader("binary_little_endian",
-                                        "element vertex 99999999999\nproperty float x\nproperty float y\nproperty float z\n") +
-                                  "abc");
+  writeFile(dir / "huge.ply",
+            plyHeader("binary_little_endian",
+                      "element vertex 99999999999\nproperty float x\nproperty float y\nproperty float z\n") +
+                "abc");
   expectReadError(dir / "huge.ply", {"limit"});
 }
 
 TEST_F(PlyReader, NoVertices) {
-  writeFile(dir / "none.ply", plyHeader("ascii", "element vertex 0\nproperty float x\nproperty float y\nproperty float z\n"));
+  writeFile(dir / "none.ply",
+            plyHeader("ascii", "element vertex 0\nproperty float x\nproperty float y\nproperty float z\n"));
   expectReadError(dir / "none.ply", {"contains no points"});
 }
 
 TEST_F(PlyReader, NanCoordinatesAreCounted) {
-  writeFile(dir / "nan.ply", plyHeader("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n") +
-                                 "1 2 3\nnan 1 1\n4 5 6\n");
+  writeFile(dir / "nan.ply",
+            plyHeader("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n") +
+                "1 2 3\nnan 1 1\n4 5 6\n");
   const LoadedCloud loaded = readCloud(dir / "nan.ply");
   EXPECT_EQ(loaded.cloud.size(), 2U);
   EXPECT_EQ(loaded.nonFinitePoints, 1U);

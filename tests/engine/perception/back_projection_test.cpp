@@ -1,5 +1,6 @@
-#include "engine/core/error.h"
 #include "engine/perception/back_projection.h"
+
+#include "engine/core/error.h"
 
 #include <gtest/gtest.h>
 

@@ -8,10 +8,9 @@
 #include "engine/sim/trellis_generator.h"
 #include "tests/engine/perception/perception_test_data.h"
 
+#include <gtest/gtest.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>
-
-#include <gtest/gtest.h>
 
 #include <set>
 
@@ -25,7 +24,8 @@ TEST(StatisticalOutliers, RemovesIsolatedPointsFromAPlane) {
     c.points.emplace_back(static_cast<float>(rng.uniform(0, 0.5)), static_cast<float>(rng.uniform(0, 0.5)), 0.F);
   }
   for (int i = 0; i < 40; ++i) {  // a sparse halo well off the plane
-    c.points.emplace_back(static_cast<float>(rng.uniform(0, 0.5)), static_cast<float>(rng.uniform(0, 0.5)), static_cast<float>(rng.uniform(0.1, 0.3)));
+    c.points.emplace_back(static_cast<float>(rng.uniform(0, 0.5)), static_cast<float>(rng.uniform(0, 0.5)),
+                          static_cast<float>(rng.uniform(0.1, 0.3)));
   }
   c.width = static_cast<std::uint32_t>(c.points.size());
   const auto kept = statisticalOutlierIndices(c, {});
@@ -64,7 +64,8 @@ TEST(StatisticalOutliers, MatchesPclsFilterOnARealScene) {
     common += a.count(static_cast<std::size_t>(i));
   }
   EXPECT_GT(static_cast<double>(common) / static_cast<double>(theirs.size()), 0.999);
-  EXPECT_NEAR(static_cast<double>(ours.size()), static_cast<double>(theirs.size()), 0.001 * static_cast<double>(theirs.size()));
+  EXPECT_NEAR(static_cast<double>(ours.size()), static_cast<double>(theirs.size()),
+              0.001 * static_cast<double>(theirs.size()));
 }
 
 TEST(StatisticalOutliers, DisabledOrTinyCloudsKeepEverything) {
@@ -74,7 +75,8 @@ TEST(StatisticalOutliers, DisabledOrTinyCloudsKeepEverything) {
   EXPECT_EQ(statisticalOutlierIndices(c, {}).size(), 2U);
   OutlierOptions off;
   off.enabled = false;
-  EXPECT_EQ(statisticalOutlierIndices(io::readCloud(pomeseg::test::testData("uw-apple/apple.pcd")).cloud, off).size(), 3161U);
+  EXPECT_EQ(statisticalOutlierIndices(io::readCloud(pomeseg::test::testData("uw-apple/apple.pcd")).cloud, off).size(),
+            3161U);
 }
 
 TEST(HsvColours, ConversionAndHueWrapAround) {
@@ -114,9 +116,11 @@ TEST(ColourFilter, KeepsARealRedApple) {
 TEST(ColourFilter, SeparatesSimulatedApplesFromLeaves) {
   // A simulated trellis view with ground-truth labels: the "apples" preset keeps most apple
   // points and drops most leaf points.
-  const auto scene = std::make_shared<const sim::Scene>(sim::generateScene(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), 2));
+  const auto scene = std::make_shared<const sim::Scene>(
+      sim::generateScene(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), 2));
   const sim::Sr300Simulator sensor(scene, core::sr300Intrinsics());
-  const core::Pose camera = core::lookAt(Eigen::Vector3d(0.37, 0.0, 0.35), Eigen::Vector3d(1.0, 0.0, 0.35), Eigen::Vector3d::UnitZ());
+  const core::Pose camera =
+      core::lookAt(Eigen::Vector3d(0.37, 0.0, 0.35), Eigen::Vector3d(1.0, 0.0, 0.35), Eigen::Vector3d::UnitZ());
   const sim::RenderedFrame f = sensor.render(camera, 1);
   const core::PointCloud cloud = backProject(f.depth, &f.color, sensor.intrinsics(), camera, &f.labels);
   const auto kept = colorFilterIndices(cloud, *colorFilterPreset("apples"));
@@ -159,7 +163,8 @@ TEST(RangeAndBoxCrop, SelectAlongTheOpticalAxisAndInsideABox) {
   c.width = 4;
   const core::Pose camera = core::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ());
   EXPECT_EQ(rangeCropIndices(c, camera, 0.2, 1.0), (std::vector<std::size_t>{1, 3}));
-  EXPECT_EQ(boxCropIndices(c, Eigen::Vector3f(0.3F, -0.1F, -0.1F), Eigen::Vector3f(1.5F, 0.1F, 0.1F)), (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ(boxCropIndices(c, Eigen::Vector3f(0.3F, -0.1F, -0.1F), Eigen::Vector3f(1.5F, 0.1F, 0.1F)),
+            (std::vector<std::size_t>{1, 2}));
 }
 
 }  // namespace

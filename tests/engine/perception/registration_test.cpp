@@ -1,6 +1,7 @@
 // ICP registration: simulated views with known error, real captures, and hostile geometry.
-#include "engine/perception/back_projection.h"
 #include "engine/perception/registration.h"
+
+#include "engine/perception/back_projection.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/simulated_arm.h"
 #include "engine/sim/sr300_simulator.h"
@@ -19,9 +20,11 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 class SimulatedPair : public testing::Test {
  protected:
   void SetUp() override {
-    scene = std::make_shared<const sim::Scene>(sim::generateScene(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), 3));
+    scene = std::make_shared<const sim::Scene>(
+        sim::generateScene(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), 3));
     sensor = std::make_unique<sim::Sr300Simulator>(scene, core::sr300Intrinsics());
-    first = core::lookAt(Eigen::Vector3d(0.37, -0.06, 0.35), Eigen::Vector3d(1.0, -0.06, 0.35), Eigen::Vector3d::UnitZ());
+    first =
+        core::lookAt(Eigen::Vector3d(0.37, -0.06, 0.35), Eigen::Vector3d(1.0, -0.06, 0.35), Eigen::Vector3d::UnitZ());
     second = core::lookAt(Eigen::Vector3d(0.37, 0.08, 0.3), Eigen::Vector3d(1.0, 0.05, 0.35), Eigen::Vector3d::UnitZ());
   }
   [[nodiscard]] core::PointCloud view(const core::Pose& camera, std::uint64_t seed, bool inBase) const {
@@ -29,7 +32,8 @@ class SimulatedPair : public testing::Test {
     BackProjectionOptions range;
     range.minDepth = 0.2;
     range.maxDepth = 1.0;
-    return backProject(f.depth, &f.color, sensor->intrinsics(), inBase ? std::optional<core::Pose>(camera) : std::nullopt, nullptr, -1, range);
+    return backProject(f.depth, &f.color, sensor->intrinsics(),
+                       inBase ? std::optional<core::Pose>(camera) : std::nullopt, nullptr, -1, range);
   }
   std::shared_ptr<const sim::Scene> scene;
   std::unique_ptr<sim::Sr300Simulator> sensor;
@@ -77,8 +81,10 @@ TEST_F(SimulatedPair, NoOverlapIsRejected) {
 }
 
 TEST(RegistrationReal, PairwiseCapturesConvergeWithASmallResidual) {
-  const core::PointCloud a = io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud;
-  const core::PointCloud b = io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0002.pcd")).cloud;
+  const core::PointCloud a =
+      io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud;
+  const core::PointCloud b =
+      io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0002.pcd")).cloud;
   RegistrationOptions o;  // no arm prior: wide distances, any correction is plausible
   o.voxel = 0.02;
   o.distances = {0.2, 0.1, 0.05, 0.025, 0.0125};

@@ -1,14 +1,14 @@
 // The whole perception pipeline on simulated scans, real clouds and bad frames.
+#include "engine/perception/scan_pipeline.h"
+
 #include "engine/core/error.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/perception/run_output.h"
-#include "engine/perception/scan_pipeline.h"
 #include "engine/sim/session_simulation.h"
 #include "tests/engine/perception/perception_test_data.h"
 
-#include <nlohmann/json.hpp>
-
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <numbers>
@@ -25,7 +25,8 @@ class SimulatedScan : public testing::Test {
     o.views = 5;
     o.seed = 2;
     o.fkError = {0.005, 0.5 * kDeg, 2};
-    session = std::make_unique<sim::SimulatedSession>(sim::simulateSession(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), o));
+    session = std::make_unique<sim::SimulatedSession>(
+        sim::simulateSession(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), o));
   }
   static void TearDownTestSuite() { session.reset(); }
   static std::unique_ptr<sim::SimulatedSession> session;
@@ -152,9 +153,11 @@ TEST(ProcessCloud, SegmentsARealCloudWithAndWithoutColour) {
   config.supervoxels.seedResolution = 0.05;
   const PipelineResult withColour = processCloud(scene, config);
   EXPECT_LT(withColour.mapFull.size(), scene.size()) << "outliers are removed";
-  EXPECT_GT(withColour.mapFull.size(), scene.size() * 8 / 10) << "the bulk survives (depth edges and far background go)";
+  EXPECT_GT(withColour.mapFull.size(), scene.size() * 8 / 10)
+      << "the bulk survives (depth edges and far background go)";
   EXPECT_GT(withColour.parts.parts.size(), 30U);
-  const PipelineResult colourless = processCloud(io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud, config);
+  const PipelineResult colourless =
+      processCloud(io::readCloud(pomeseg::test::testData("pcl-data/tutorials/pairwise/capture0001.pcd")).cloud, config);
   EXPECT_GT(colourless.parts.parts.size(), 30U);
   config.color = *colorFilterPreset("red");
   const PipelineResult apple = processCloud(io::readCloud(pomeseg::test::testData("uw-apple/apple.pcd")).cloud, config);
@@ -187,9 +190,12 @@ TEST(PipelineConfigJson, RoundTripsAndNamesBadFields) {
   expectError(R"({"color_filter": {"models": [[0.1, 2, 0.5, 0.05]]}})", "color_filter.models");
   expectError(R"({"color_filter": {"models": [[0.1, 0.5, 0.5]]}})", "color_filter.models");
   expectError(R"({"color_filter": {"preset": "red", "models": [[0.1, 0.5, 0.5, 0.05]]}})", "not both");
-  expectError(R"({"supervoxels": {"seed_resolution": 0.001, "voxel_resolution": 0.01}})", "supervoxels.seed_resolution");
+  expectError(R"({"supervoxels": {"seed_resolution": 0.001, "voxel_resolution": 0.01}})",
+              "supervoxels.seed_resolution");
   expectError(R"({"outliers": {"neighbours": 2.5}})", "outliers.neighbours");
-  const PipelineConfig custom = pipelineConfigFromJson(nlohmann::json::parse(R"({"color_filter": {"preset": "red", "tolerance_scale": 1.5}, "map": {"voxel": 0.004}})"), "x");
+  const PipelineConfig custom = pipelineConfigFromJson(
+      nlohmann::json::parse(R"({"color_filter": {"preset": "red", "tolerance_scale": 1.5}, "map": {"voxel": 0.004}})"),
+      "x");
   EXPECT_FLOAT_EQ(custom.color.toleranceScale, 1.5F);
   ASSERT_EQ(custom.color.models.size(), 1U);
   EXPECT_DOUBLE_EQ(custom.mapVoxel, 0.004);

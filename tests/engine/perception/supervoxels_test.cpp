@@ -1,6 +1,7 @@
 // VCCS supervoxels on a real labelled scene and on bad input.
-#include "engine/core/error.h"
 #include "engine/perception/supervoxels.h"
+
+#include "engine/core/error.h"
 #include "engine/perception/voxel_map.h"
 #include "tests/engine/perception/perception_test_data.h"
 
@@ -54,7 +55,8 @@ TEST(Supervoxels, PartsOfARealSceneRespectObjectBoundaries) {
 }
 
 TEST(Supervoxels, FinerSeedsGiveMoreParts) {
-  const core::PointCloud cloud = voxelDownsample(io::readCloud(pomeseg::test::testData("pcl-data/mOSD/test55.pcd")).cloud, 0.004);
+  const core::PointCloud cloud =
+      voxelDownsample(io::readCloud(pomeseg::test::testData("pcl-data/mOSD/test55.pcd")).cloud, 0.004);
   SupervoxelOptions coarse;
   coarse.voxelResolution = 0.006;
   coarse.seedResolution = 0.08;

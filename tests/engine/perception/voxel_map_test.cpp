@@ -1,5 +1,6 @@
-#include "engine/core/error.h"
 #include "engine/perception/voxel_map.h"
+
+#include "engine/core/error.h"
 
 #include <gtest/gtest.h>
 
@@ -19,11 +20,12 @@ core::PointCloud labelled(std::vector<Eigen::Vector3f> points, std::vector<float
 
 TEST(VoxelMapTest, OnePointPerVoxelWithCentroidMeanColourAndMajorityLabel) {
   VoxelMap map(0.01);
-  map.add(labelled({{0.001F, 0.001F, 0.001F}, {0.003F, 0.001F, 0.001F}, {0.005F, 0.001F, 0.001F}, {0.5F, 0.5F, 0.5F}}, {4, 9, 9, 2}));
+  map.add(labelled({{0.001F, 0.001F, 0.001F}, {0.003F, 0.001F, 0.001F}, {0.005F, 0.001F, 0.001F}, {0.5F, 0.5F, 0.5F}},
+                   {4, 9, 9, 2}));
   const core::PointCloud out = map.toCloud();
   ASSERT_EQ(out.size(), 2U);
   EXPECT_TRUE(out.points[0].isApprox(Eigen::Vector3f(0.003F, 0.001F, 0.001F)));
-  EXPECT_EQ(out.colors[0].r, 10);  // mean of 0, 10, 20
+  EXPECT_EQ(out.colors[0].r, 10);                       // mean of 0, 10, 20
   EXPECT_FLOAT_EQ(out.field("label")->values[0], 9.F);  // the majority, never an average (7.33)
   EXPECT_FLOAT_EQ(out.field("label")->values[1], 2.F);
   EXPECT_EQ(out.field("view"), nullptr);

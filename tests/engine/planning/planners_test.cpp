@@ -97,7 +97,8 @@ TEST(Planners, EachOptimiserAndRrtSolvesRequestsWhoseStraightLineCollides) {
       EXPECT_LT(r.seconds, request.timeout + 1.5) << name;
     }
     // Single optimisers may miss a hard one; RRT-Connect and the ranked fallback may not.
-    const int expected = complete ? static_cast<int>(hardRequests().size()) : static_cast<int>(hardRequests().size()) - 2;
+    const int expected =
+        complete ? static_cast<int>(hardRequests().size()) : static_cast<int>(hardRequests().size()) - 2;
     EXPECT_GE(solved, expected) << name << failures;
   }
 }

@@ -3,9 +3,9 @@
 
 #include "engine/io/data_paths.h"
 #include "engine/planning/planner.h"
-#include "engine/simrig/planning_scene_builder.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
+#include "engine/simrig/planning_scene_builder.h"
 
 #include <memory>
 

@@ -1,7 +1,8 @@
+#include "engine/robot/kinematics.h"
+
 #include "engine/core/random.h"
 #include "engine/robot/inverse_kinematics.h"
 #include "engine/robot/joint_trajectory.h"
-#include "engine/robot/kinematics.h"
 
 #include <gtest/gtest.h>
 
@@ -34,8 +35,9 @@ TEST(SawyerFk, NeutralMatchesTheReference) {
 
 TEST(SawyerFk, LinkOriginsAtZeroMatchTheReference) {
   const ChainFrames f = forwardKinematics(kModel, JointVector::Zero());
-  const std::vector<Eigen::Vector3d> expected = {{0, 0, 0.08},        {0.081, 0.05, 0.317}, {0.221, 0.1925, 0.317}, {0.481, 0.1505, 0.317},
-                                                 {0.606, 0.024, 0.317}, {0.881, 0.055, 0.317}, {0.991, 0.1603, 0.317}};
+  const std::vector<Eigen::Vector3d> expected = {{0, 0, 0.08},           {0.081, 0.05, 0.317},  {0.221, 0.1925, 0.317},
+                                                 {0.481, 0.1505, 0.317}, {0.606, 0.024, 0.317}, {0.881, 0.055, 0.317},
+                                                 {0.991, 0.1603, 0.317}};
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_NEAR((f.links[i].translation() - expected[i]).norm(), 0.0, 1e-3) << "right_l" << i;
   }

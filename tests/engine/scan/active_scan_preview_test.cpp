@@ -1,9 +1,8 @@
 // The active scan's preview hook: every move is planned without moving, shown, then executed as
 // previewed or skipped (the next candidate is tried); a stop during the preview ends the scan.
-#include "engine/scan/active_scan.h"
-
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
+#include "engine/scan/active_scan.h"
 #include "engine/simrig/simulated_rig.h"
 
 #include <gtest/gtest.h>

@@ -16,7 +16,8 @@ class SessionRoundTrip : public testing::Test {
     sim::SimulationOptions options;
     options.views = 3;
     options.seed = 4;
-    simulated = new sim::SimulatedSession(sim::simulateSession(sim::loadPreset("trellis-demo", test::datasets()), options));
+    simulated =
+        new sim::SimulatedSession(sim::simulateSession(sim::loadPreset("trellis-demo", test::datasets()), options));
   }
   static void TearDownTestSuite() {
     delete simulated;

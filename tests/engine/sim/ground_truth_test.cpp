@@ -52,7 +52,8 @@ TEST_F(GroundTruth, LabelledPixelsLieOnTheirObjects) {
       const AppleTruth& apple = scene->apples[id - 1];
       const Shape& shape = scene->shapes[apple.shape];
       const Eigen::Vector3d p = pointAt(u, v, z);
-      const Eigen::Vector3d local = (shape.axes.cast<double>().transpose() * (p - apple.centre)).cwiseQuotient(apple.radii);
+      const Eigen::Vector3d local =
+          (shape.axes.cast<double>().transpose() * (p - apple.centre)).cwiseQuotient(apple.radii);
       EXPECT_NEAR(local.norm(), 1.0, 0.01) << "pixel " << u << "," << v << " labelled apple " << id;
       ++checked;
     }

@@ -1,11 +1,11 @@
-#include "engine/core/random.h"
-
-#include <Eigen/Geometry>
 #include "engine/sim/ray_caster.h"
+
+#include "engine/core/random.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
 #include "tests/support/test_paths.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 namespace pomeseg::sim {
@@ -61,8 +61,9 @@ TEST(RayCasterTest, BvhAgreesWithBruteForceOnTheDemoScene) {
   EXPECT_GT(caster.nodeCount(), 100U);
   core::Rng rng(5);
   for (int i = 0; i < 2000; ++i) {
-    const Ray ray = rayFrom(Eigen::Vector3f(0.3F, static_cast<float>(rng.uniform(-0.5, 0.5)), static_cast<float>(rng.uniform(-0.2, 0.9))),
-                            Eigen::Vector3f(1.F, static_cast<float>(rng.uniform(-0.6, 0.6)), static_cast<float>(rng.uniform(-0.5, 0.5))));
+    const Ray ray = rayFrom(
+        Eigen::Vector3f(0.3F, static_cast<float>(rng.uniform(-0.5, 0.5)), static_cast<float>(rng.uniform(-0.2, 0.9))),
+        Eigen::Vector3f(1.F, static_cast<float>(rng.uniform(-0.6, 0.6)), static_cast<float>(rng.uniform(-0.5, 0.5))));
     float best = 1e30F;
     std::int64_t bestShape = -1;
     for (std::size_t s = 0; s < scene.shapes.size(); ++s) {

@@ -14,11 +14,13 @@ namespace pomeseg::sim::test {
 /// camera, turned by `tiltDeg` about the vertical, with albedo `albedo`.
 inline std::shared_ptr<const Scene> plateScene(double distance, double tiltDeg = 0.0, float albedo = 0.4F) {
   auto scene = std::make_shared<Scene>();
-  scene->objects.push_back({1, ObjectClass::Background, makeMaterial(Pattern::Metal, Eigen::Vector3f::Constant(albedo), 0.F), "plate"});
+  scene->objects.push_back(
+      {1, ObjectClass::Background, makeMaterial(Pattern::Metal, Eigen::Vector3f::Constant(albedo), 0.F), "plate"});
   Shape plate;
   plate.kind = ShapeKind::EllipticDisc;
   plate.a = Eigen::Vector3f(static_cast<float>(distance), 0.F, 0.F);
-  const Eigen::Matrix3f turn = Eigen::AngleAxisf(static_cast<float>(tiltDeg * M_PI / 180.0), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3f turn =
+      Eigen::AngleAxisf(static_cast<float>(tiltDeg * M_PI / 180.0), Eigen::Vector3f::UnitZ()).toRotationMatrix();
   plate.axes.col(0) = turn * Eigen::Vector3f::UnitY();
   plate.axes.col(1) = Eigen::Vector3f::UnitZ();
   plate.axes.col(2) = turn * Eigen::Vector3f::UnitX();
@@ -30,6 +32,8 @@ inline std::shared_ptr<const Scene> plateScene(double distance, double tiltDeg =
 }
 
 /// The camera at the origin looking along +x (image up = +z).
-inline core::Pose frontCamera() { return core::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()); }
+inline core::Pose frontCamera() {
+  return core::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ());
+}
 
 }  // namespace pomeseg::sim::test

@@ -1,6 +1,7 @@
 // The simulated Sawyer against the Intera joint trajectory action server's rules.
-#include "engine/robot/joint_trajectory.h"
 #include "engine/sim/simulated_arm.h"
+
+#include "engine/robot/joint_trajectory.h"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,9 @@ class Jtas : public testing::Test {
     g[6] -= 1.0;
     return g;
   }();
-  [[nodiscard]] JointTrajectory move(double speed = 0.5) const { return robot::straightLineTrajectory(arm.model(), arm.joints(), goal, speed); }
+  [[nodiscard]] JointTrajectory move(double speed = 0.5) const {
+    return robot::straightLineTrajectory(arm.model(), arm.joints(), goal, speed);
+  }
 };
 
 TEST_F(Jtas, ExecutesAValidTrajectory) {
@@ -139,7 +142,8 @@ TEST_F(Jtas, StatusIsReadableWhileMoving) {
 }
 
 TEST(FkErrorTest, PerturbsByTheConfiguredAmount) {
-  const core::Pose truth = core::lookAt(Eigen::Vector3d(0.4, 0.1, 0.3), Eigen::Vector3d(1, 0, 0.3), Eigen::Vector3d::UnitZ());
+  const core::Pose truth =
+      core::lookAt(Eigen::Vector3d(0.4, 0.1, 0.3), Eigen::Vector3d(1, 0, 0.3), Eigen::Vector3d::UnitZ());
   const FkError error{0.005, 0.5 * M_PI / 180.0, 3};
   for (std::uint64_t view = 0; view < 5; ++view) {
     const core::Pose reported = reportedPose(truth, error, view);

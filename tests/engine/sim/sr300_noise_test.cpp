@@ -50,7 +50,8 @@ TEST_P(Sr300Noise, DepthNoiseFollowsKzSquared) {
   const double quantisation = sensor.intrinsics().depthScale / std::sqrt(12.0);
   EXPECT_NEAR(s.sigma, std::hypot(expected, quantisation), 0.05 * expected) << "z = " << z;
   EXPECT_LT(std::abs(s.mean), 0.1 * expected + 2e-5) << "depth must be unbiased";
-  EXPECT_GT(static_cast<double>(s.valid) / static_cast<double>(s.total), 0.99);  // frontal, mid-grey: almost no dropouts
+  EXPECT_GT(static_cast<double>(s.valid) / static_cast<double>(s.total),
+            0.99);  // frontal, mid-grey: almost no dropouts
 }
 
 INSTANTIATE_TEST_SUITE_P(Distances, Sr300Noise, testing::Values(0.3, 0.5, 0.8, 1.2));
@@ -97,7 +98,8 @@ TEST(Sr300Model, GrazingAnglesAndDarkSurfacesDropOut) {
 TEST(Sr300Model, FlyingPixelsAppearAtDepthEdges) {
   // A near plate covering the left half of the view in front of a far one.
   auto scene = std::make_shared<Scene>(*test::plateScene(1.0));
-  scene->objects.push_back({2, ObjectClass::Leaf, makeMaterial(Pattern::Metal, Eigen::Vector3f::Constant(0.4F), 0.F), "near"});
+  scene->objects.push_back(
+      {2, ObjectClass::Leaf, makeMaterial(Pattern::Metal, Eigen::Vector3f::Constant(0.4F), 0.F), "near"});
   Shape near = scene->shapes[0];
   near.a = Eigen::Vector3f(0.5F, 1.0F, 0.F);  // its right edge at y = 0 (the image centre column)
   near.radii = Eigen::Vector3f(1.F, 1.F, 0.F);

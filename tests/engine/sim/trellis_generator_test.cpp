@@ -1,6 +1,7 @@
+#include "engine/sim/trellis_generator.h"
+
 #include "engine/core/error.h"
 #include "engine/sim/scene_spec.h"
-#include "engine/sim/trellis_generator.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>

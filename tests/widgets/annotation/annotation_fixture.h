@@ -1,11 +1,12 @@
-/// @brief AnnotationTest: a shown main window annotating a grey wall, with mouse-drag helpers (the annotation GUI tests' fixture).
+/// @brief AnnotationTest: a shown main window annotating a grey wall, with mouse-drag helpers (the annotation GUI
+/// tests' fixture).
 #pragma once
 
 #include "tests/support/gui_test_main.h"
 #include "tests/widgets/annotation/annotation_scenes.h"
 #include "widgets/annotation/annotation_supervisor.h"
-#include "widgets/window/main_window.h"
 #include "widgets/view/point_cloud_view.h"
+#include "widgets/window/main_window.h"
 
 #include <QApplication>
 #include <QMouseEvent>

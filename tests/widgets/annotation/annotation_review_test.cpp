@@ -2,11 +2,10 @@
 // region fills and the eyedropper by mouse clicks; hiding labelled points and showing one class in the view;
 // projects reopen into the view; the class list editor. The session's logic without a window is in
 // annotation_session_test.cpp.
-#include "tests/widgets/annotation/annotation_fixture.h"
-
-#include "tests/widgets/annotation/annotation_scenes.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
+#include "tests/widgets/annotation/annotation_fixture.h"
+#include "tests/widgets/annotation/annotation_scenes.h"
 #include "widgets/annotation/class_table_dialog.h"
 
 #include <QComboBox>
@@ -42,7 +41,9 @@ class AnnotationReviewTest : public AnnotationTest {
     return {static_cast<int>(std::lround((c.x() / c.w() + 1.0) * 0.5 * projection.width / ratio)),
             static_cast<int>(std::lround((1.0 - c.y() / c.w()) * 0.5 * projection.height / ratio))};
   }
-  void key(Qt::Key k, Qt::KeyboardModifiers modifiers = Qt::NoModifier) { QTest::keyClick(window->view(), k, modifiers); }
+  void key(Qt::Key k, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+    QTest::keyClick(window->view(), k, modifiers);
+  }
   void click(const QPoint& at, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
     QTest::mousePress(window->view(), Qt::LeftButton, modifiers, at);
     QTest::mouseRelease(window->view(), Qt::LeftButton, modifiers, at);
@@ -84,7 +85,8 @@ TEST_F(AnnotationReviewTest, TheReviewWalksObjectsMostUncertainFirstAndAccepting
     }
   }
   ASSERT_GT(highlighted, 1000) << saveForInspection(framed, "review_highlight");
-  EXPECT_NEAR(sx / highlighted, framed.width() / 2.0, framed.width() * 0.05) << saveForInspection(framed, "review_framing");
+  EXPECT_NEAR(sx / highlighted, framed.width() / 2.0, framed.width() * 0.05)
+      << saveForInspection(framed, "review_framing");
   EXPECT_NEAR(sy / highlighted, framed.height() / 2.0, framed.height() * 0.05);
   auto* status = window->findChild<QLabel*>(QStringLiteral("ReviewStatus"));
   ASSERT_NE(status, nullptr);
@@ -115,7 +117,8 @@ TEST_F(AnnotationReviewTest, TheReviewWalksObjectsMostUncertainFirstAndAccepting
   EXPECT_TRUE(annotation->session()->reviewNext());
   EXPECT_TRUE(annotation->session()->reviewPrevious());
   annotation->session()->setCurrentClass(2);
-  const std::vector<std::uint32_t> part = annotation->session()->reviewItems()[static_cast<std::size_t>(annotation->session()->reviewIndex())].points;
+  const std::vector<std::uint32_t> part =
+      annotation->session()->reviewItems()[static_cast<std::size_t>(annotation->session()->reviewIndex())].points;
   EXPECT_EQ(annotation->session()->acceptReviewItem(), part.size());
   EXPECT_EQ(count(part, 2), part.size());
 }
@@ -238,8 +241,9 @@ TEST_F(AnnotationReviewTest, AProjectSavesAndReopensLabelsClassesAndSuggestions)
   EXPECT_EQ(annotation->session()->reviewItems().size(), 2U);
   EXPECT_EQ(window->view()->cloud()->size(), s.cloud->size());
   // A damaged project: one clear error, the open work stays.
-  writeFile(dir / "bad.pomeseg", "{\"format\": \"pomeseg-label-project\", \"version\": 1, \"cloud\": \"missing.pcd\", "
-                                 "\"points\": 3, \"classes\": [{\"id\": 0, \"name\": \"unlabelled\", \"color\": [0,0,0]}]}");
+  writeFile(dir / "bad.pomeseg",
+            "{\"format\": \"pomeseg-label-project\", \"version\": 1, \"cloud\": \"missing.pcd\", "
+            "\"points\": 3, \"classes\": [{\"id\": 0, \"name\": \"unlabelled\", \"color\": [0,0,0]}]}");
   const QString error = annotation->openProject(dir / "bad.pomeseg");
   EXPECT_NE(error.indexOf(QStringLiteral("missing.pcd")), -1) << error.toStdString();
   EXPECT_EQ(annotation->session()->document().labels(), labels);

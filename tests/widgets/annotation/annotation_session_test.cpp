@@ -1,7 +1,6 @@
 // The annotation session without a window: labelling with undo / redo, resuming, the class list, the visibility
 // filter, fills and the eyedropper by point, instance split and merge, the review of suggestions, label files and
 // projects, and crash recovery.
-#include "widgets/annotation/annotation_recovery.h"
 #include "widgets/annotation/annotation_session.h"
 
 #include "engine/core/error.h"
@@ -9,6 +8,7 @@
 #include "engine/io/label_files.h"
 #include "tests/support/test_paths.h"
 #include "tests/widgets/annotation/annotation_scenes.h"
+#include "widgets/annotation/annotation_recovery.h"
 
 #include <gtest/gtest.h>
 
@@ -337,8 +337,9 @@ TEST_F(AnnotationSessionTest, AProjectSavesAndReopensEverything) {
   EXPECT_EQ(reopened.reviewItems().size(), 2U);
   EXPECT_TRUE(reopened.partsKnown()) << "the parts travel in the cloud's part field";
   // A damaged project: one clear error, the open work stays.
-  writeFile(dir / "bad.pomeseg", "{\"format\": \"pomeseg-label-project\", \"version\": 1, \"cloud\": \"missing.pcd\", "
-                                 "\"points\": 3, \"classes\": [{\"id\": 0, \"name\": \"unlabelled\", \"color\": [0,0,0]}]}");
+  writeFile(dir / "bad.pomeseg",
+            "{\"format\": \"pomeseg-label-project\", \"version\": 1, \"cloud\": \"missing.pcd\", "
+            "\"points\": 3, \"classes\": [{\"id\": 0, \"name\": \"unlabelled\", \"color\": [0,0,0]}]}");
   const QString error = reopened.openProject(dir / "bad.pomeseg");
   EXPECT_NE(error.indexOf(QStringLiteral("missing.pcd")), -1) << error.toStdString();
   EXPECT_EQ(reopened.document().labels(), labels);
@@ -357,7 +358,8 @@ TEST(AnnotationRecoveryTest, UnsavedWorkIsAutosavedOnceDescribedReadBackAndDisca
   ASSERT_GT(session.label(range(0, 40), false, QStringLiteral("brush")), 0U);
   ASSERT_TRUE(recovery.autosave(*session.source(), session.document(), session.documentGeneration(), "wall").isEmpty());
   const auto written = std::filesystem::last_write_time(dir / "recovery" / "labels.pcd");
-  EXPECT_NE(recovery.description().indexOf(QStringLiteral("400 points (wall)")), -1) << recovery.description().toStdString();
+  EXPECT_NE(recovery.description().indexOf(QStringLiteral("400 points (wall)")), -1)
+      << recovery.description().toStdString();
   std::filesystem::remove(dir / "recovery" / "labels.pcd");
   ASSERT_TRUE(recovery.autosave(*session.source(), session.document(), session.documentGeneration(), "wall").isEmpty());
   EXPECT_FALSE(std::filesystem::exists(dir / "recovery" / "labels.pcd")) << "no new edit: not written again";
@@ -375,7 +377,8 @@ TEST(AnnotationRecoveryTest, UnsavedWorkIsAutosavedOnceDescribedReadBackAndDisca
   writeFile(dir / "file", "x");
   recovery.setDirectory(dir / "file" / "recovery");
   ASSERT_GT(session.label(range(50, 60), false, QStringLiteral("brush")), 0U);
-  EXPECT_FALSE(recovery.autosave(*session.source(), session.document(), session.documentGeneration(), "wall").isEmpty());
+  EXPECT_FALSE(
+      recovery.autosave(*session.source(), session.document(), session.documentGeneration(), "wall").isEmpty());
 }
 
 }  // namespace

@@ -1,17 +1,16 @@
 // Annotation in the main window: a brush stroke with the mouse labels the points under it (and
 // only the visible ones), colours them, is one undoable edit; box and erase; labels save and
 // load back; a bad import changes nothing.
-#include "tests/widgets/annotation/annotation_fixture.h"
-#include "widgets/annotation/annotation_supervisor.h"
-
 #include "engine/core/color_map.h"
 #include "engine/io/label_files.h"
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
-#include "widgets/window/main_window.h"
-#include "widgets/view/point_cloud_view.h"
+#include "tests/widgets/annotation/annotation_fixture.h"
+#include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/scan/scan_session.h"
+#include "widgets/view/point_cloud_view.h"
+#include "widgets/window/main_window.h"
 
 #include <QSettings>
 #include <QTest>

@@ -1,13 +1,13 @@
 // The scan side's pure parts, without a window: the run configuration the Scan dock makes (the same rule as
 // pomeseg-cli's overrides) and the outcome a finished scan shows.
+#include "widgets/scan/scan_outcome.h"
+
 #include "engine/core/color_map.h"
 #include "engine/core/error.h"
 #include "engine/scan/run_config.h"
-#include "widgets/scan/scan_outcome.h"
 #include "widgets/scan/scan_settings.h"
 
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
 
 namespace pomeseg::widgets {
@@ -128,7 +128,8 @@ TEST(MakeScanOutcome, AnEmptySegmentationStillGivesAMapAndAScale) {
   const ScanOutcome outcome = makeScanOutcome(scan.map, scan.segmentation, {}, {}, 0.0);
   EXPECT_DOUBLE_EQ(outcome.entropyMax, 0.05);
   EXPECT_TRUE(outcome.apples.empty());
-  EXPECT_EQ(outcome.preLabels.classes[0], core::ClassTable::standard().find("background")->id) << "no apple: background";
+  EXPECT_EQ(outcome.preLabels.classes[0], core::ClassTable::standard().find("background")->id)
+      << "no apple: background";
   EXPECT_TRUE(outcome.overlay.meshes.empty());
 }
 

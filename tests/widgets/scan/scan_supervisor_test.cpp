@@ -6,9 +6,9 @@
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
 #include "widgets/annotation/annotation_supervisor.h"
-#include "widgets/window/main_window.h"
 #include "widgets/scan/pipeline_settings.h"
 #include "widgets/view/point_cloud_view.h"
+#include "widgets/window/main_window.h"
 
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -186,7 +186,8 @@ TEST_F(ScanSupervisorTest, TheRosCameraWithoutAMasterIsAVisibleErrorAndTheChoice
     ASSERT_TRUE(QTest::qWaitFor([&] { return !failed.isEmpty(); }, 30000));
     EXPECT_LT(timer.elapsed(), 20000);
     const QString message = failed.first().first().toString();
-    EXPECT_NE(message.indexOf(QStringLiteral("ROS master ") + QString::fromStdString(nowhere)), -1) << message.toStdString();
+    EXPECT_NE(message.indexOf(QStringLiteral("ROS master ") + QString::fromStdString(nowhere)), -1)
+        << message.toStdString();
     EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Scan failed")), -1);
     EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
     window.saveSettings();  // as closing the window does

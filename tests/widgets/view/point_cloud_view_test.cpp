@@ -1,8 +1,9 @@
 // Rendering of the 3D view, checked by pixels and against a baseline image (real window, Xvfb).
+#include "widgets/view/point_cloud_view.h"
+
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/widgets/view/view_test_helpers.h"
-#include "widgets/view/point_cloud_view.h"
 
 #include <gtest/gtest.h>
 
@@ -32,7 +33,9 @@ TEST_F(PointCloudViewTest, RendersAKnownCloudWithTheRightColoursInTheRightPlaces
   // Reset fits the plane's box to 85% of the view: x 30..370, y 22..278 px. Left half red, right
   // half green, top band (y < -0.2 m, y points down) blue, corners background. Not mirrored, not
   // flipped.
-  const auto where = [&](QPointF p) { return pixelAt(image, p).name().toStdString() + " at " + std::to_string(p.x()) + "," + std::to_string(p.y()); };
+  const auto where = [&](QPointF p) {
+    return pixelAt(image, p).name().toStdString() + " at " + std::to_string(p.x()) + "," + std::to_string(p.y());
+  };
   EXPECT_TRUE(colorNear(pixelAt(image, {140, 160}), Qt::red, 8)) << where({140, 160});
   EXPECT_TRUE(colorNear(pixelAt(image, {260, 160}), Qt::green, 8)) << where({260, 160});
   EXPECT_TRUE(colorNear(pixelAt(image, {200, 42}), Qt::blue, 8)) << where({200, 42});

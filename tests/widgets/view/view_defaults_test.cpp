@@ -1,5 +1,6 @@
-#include "tests/support/test_paths.h"
 #include "widgets/view/view_defaults.h"
+
+#include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +28,8 @@ TEST(ViewDefaults, MissingOrMalformedFilesFallBackAndSaySo) {
   defaults = loadViewDefaults(QString::fromStdString((dir / "bad.json").string()), &error);
   EXPECT_FALSE(error.isEmpty());
 
-  writeFile(dir / "range.json", R"({"view": {"point_size": 500, "color_mode": "height", "background_top": "#ff0000"}})");
+  writeFile(dir / "range.json",
+            R"({"view": {"point_size": 500, "color_mode": "height", "background_top": "#ff0000"}})");
   defaults = loadViewDefaults(QString::fromStdString((dir / "range.json").string()), &error);
   EXPECT_TRUE(error.contains(QStringLiteral("point_size")));
   EXPECT_DOUBLE_EQ(defaults.pointSize, 2.0);

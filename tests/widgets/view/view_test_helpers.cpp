@@ -40,7 +40,8 @@ void sendMouse(QWidget* widget, QEvent::Type type, QPointF pos, Qt::MouseButton 
   QApplication::sendEvent(widget, &event);
 }
 
-void drag(QWidget* widget, QPointF from, QPointF to, Qt::MouseButton button, Qt::KeyboardModifiers modifiers, int steps) {
+void drag(QWidget* widget, QPointF from, QPointF to, Qt::MouseButton button, Qt::KeyboardModifiers modifiers,
+          int steps) {
   sendMouse(widget, QEvent::MouseButtonPress, from, button, button, modifiers);
   for (int i = 1; i <= steps; ++i) {
     const QPointF p = from + (to - from) * (static_cast<double>(i) / steps);

@@ -22,7 +22,9 @@ inline std::shared_ptr<const core::PointCloud> knownPlane() {
       const float x = -0.4F + 0.004F * static_cast<float>(i);
       const float y = -0.3F + 0.004F * static_cast<float>(j);
       cloud->points.emplace_back(x, y, 1.0F);
-      cloud->colors.push_back(y < -0.2F ? core::Rgb8{0, 0, 255} : x < 0.F ? core::Rgb8{255, 0, 0} : core::Rgb8{0, 255, 0});
+      cloud->colors.push_back(y < -0.2F ? core::Rgb8{0, 0, 255}
+                              : x < 0.F ? core::Rgb8{255, 0, 0}
+                                        : core::Rgb8{0, 255, 0});
     }
   }
   cloud->width = static_cast<std::uint32_t>(cloud->points.size());
@@ -40,8 +42,8 @@ void sendMouse(QWidget* widget, QEvent::Type type, QPointF pos, Qt::MouseButton 
                Qt::KeyboardModifiers modifiers = Qt::NoModifier);
 
 /// Press at `from`, move in `steps` to `to`, release: a drag with `button`.
-void drag(QWidget* widget, QPointF from, QPointF to, Qt::MouseButton button, Qt::KeyboardModifiers modifiers = Qt::NoModifier,
-          int steps = 8);
+void drag(QWidget* widget, QPointF from, QPointF to, Qt::MouseButton button,
+          Qt::KeyboardModifiers modifiers = Qt::NoModifier, int steps = 8);
 
 void sendWheel(QWidget* widget, QPointF pos, int angleDelta);
 

@@ -1,9 +1,10 @@
 // The main window: loading files in the background, errors as dialogs, settings, screenshots.
+#include "widgets/window/main_window.h"
+
 #include "tests/support/gui_test_main.h"
 #include "tests/support/test_paths.h"
-#include "widgets/window/key_bindings.h"
-#include "widgets/window/main_window.h"
 #include "widgets/view/point_cloud_view.h"
+#include "widgets/window/key_bindings.h"
 
 #include <QAction>
 #include <QApplication>
@@ -63,7 +64,8 @@ TEST_F(MainWindowTest, OpensARealFileInTheBackground) {
   EXPECT_EQ(window.view()->shownPoints(), 175178U);
   EXPECT_TRUE(window.windowTitle().contains(QStringLiteral("test55.pcd")));
   const QString points = infoValue(window, QStringLiteral("Points"));
-  EXPECT_TRUE(QString(points).remove(QRegularExpression(QStringLiteral("[^0-9 ×]"))).startsWith(QStringLiteral("307200 ")))
+  EXPECT_TRUE(
+      QString(points).remove(QRegularExpression(QStringLiteral("[^0-9 ×]"))).startsWith(QStringLiteral("307200 ")))
       << points.toStdString();
   EXPECT_TRUE(points.contains(QStringLiteral("640 × 480"))) << points.toStdString();
   EXPECT_TRUE(infoValue(window, QStringLiteral("Fields")).contains(QStringLiteral("label")));
@@ -185,8 +187,8 @@ TEST_F(MainWindowTest, HasTheCloudAndLogDocksAndTheMenus) {
   for (QAction* a : window.menuBar()->actions()) {
     menus << a->text().remove(QLatin1Char('&'));
   }
-  EXPECT_EQ(menus, (QStringList{QStringLiteral("File"), QStringLiteral("Edit"), QStringLiteral("View"), QStringLiteral("Label"),
-                                 QStringLiteral("Help")}));
+  EXPECT_EQ(menus, (QStringList{QStringLiteral("File"), QStringLiteral("Edit"), QStringLiteral("View"),
+                                QStringLiteral("Label"), QStringLiteral("Help")}));
 }
 
 TEST_F(MainWindowTest, SavesScreenshots) {
