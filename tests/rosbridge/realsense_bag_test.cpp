@@ -8,6 +8,7 @@
 #include "engine/session/session_reader.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
 
@@ -97,9 +98,9 @@ TEST_F(BagTest, ARealSenseRecordingReplaysAsASessionWithItsImagesAndPoses) {
     EXPECT_EQ(f.color, v.frame.color) << i;
     EXPECT_EQ(f.depth, v.frame.depth) << i << ": raw depth survives (same units)";
     ASSERT_TRUE(f.reportedPose.has_value());
-    EXPECT_TRUE(
-        f.reportedPose->isApprox(robot::cameraPose(robot::SawyerModel{}, v.joints, robot::CameraMount{}), 1e-6));
-    EXPECT_TRUE(f.reportedPose->isApprox(v.truePose, 1e-6)) << "no FK error in this simulation";
+    EXPECT_APPROX_WITHIN(*f.reportedPose, robot::cameraPose(robot::SawyerModel{}, v.joints, robot::CameraMount{}),
+                         1e-6);
+    EXPECT_APPROX_WITHIN(*f.reportedPose, v.truePose, 1e-6) << "no FK error in this simulation";
     EXPECT_NEAR(f.info.stamp, v.stamp - session_->views[0].stamp, 1e-6);
   }
   // bgr8 colour, BZ2 chunks: the same images.

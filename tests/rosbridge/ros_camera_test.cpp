@@ -7,6 +7,7 @@
 #include "engine/core/error.h"
 #include "engine/robot/kinematics.h"
 #include "tests/rosbridge/ros_fixture.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/run_process.h"
 
 #include <nlohmann/json.hpp>
@@ -67,7 +68,7 @@ TEST_F(RosTest, FramesCarryTheIntrinsicsDepthInEitherEncodingAndTheArmsPose) {
         std::count_if(frame->depth.data.begin(), frame->depth.data.end(), [](std::uint16_t d) { return d > 0; });
     EXPECT_GT(valid, static_cast<long>(frame->depth.data.size() / 3)) << encoding;
     ASSERT_TRUE(frame->reportedPose.has_value());
-    EXPECT_TRUE(frame->reportedPose->isApprox(expected, 1e-6));
+    EXPECT_APPROX_WITHIN(*frame->reportedPose, expected, 1e-6);
     // The same scene from the same pose without noise: the encodings agree within the millimetre rounding.
     if (mmDepth.empty()) {
       mmDepth = frame->depth.data;

@@ -1,6 +1,7 @@
 #include "engine/devices/armd_protocol.h"
 
 #include "engine/core/error.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -47,7 +48,7 @@ TEST(ArmdProtocol, RequestJsonRoundTrips) {
   EXPECT_EQ(back.token, "abc");
   EXPECT_EQ(back.move.planner, "ranked");
   ASSERT_TRUE(back.move.camera.has_value());
-  EXPECT_TRUE(back.move.camera->isApprox(*r.move.camera, 1e-9));
+  EXPECT_APPROX_WITHIN(*back.move.camera, *r.move.camera, 1e-9);
 
   // A previewed path to follow, and a plan-only request.
   ArmdRequest follow;
@@ -55,7 +56,7 @@ TEST(ArmdProtocol, RequestJsonRoundTrips) {
   follow.move.path = {robot::JointVector::Zero(), robot::JointVector::Constant(0.1), robot::JointVector::Constant(0.2)};
   const ArmdRequest followBack = parseArmdRequest(armdRequestJson(follow).dump());
   ASSERT_EQ(followBack.move.path.size(), 3U);
-  EXPECT_TRUE(followBack.move.path[2].isApprox(follow.move.path[2]));
+  EXPECT_APPROX(followBack.move.path[2], follow.move.path[2]);
   EXPECT_TRUE(followBack.move.execute);
   EXPECT_FALSE(followBack.move.joints || followBack.move.camera);
   ArmdRequest planOnly = r;
@@ -68,8 +69,8 @@ TEST(ArmdProtocol, RequestJsonRoundTrips) {
   s.moving = true;
   s.backend = "simulated Sawyer";
   const ArmState sBack = armStateFromJson(armStateJson(s));
-  EXPECT_TRUE(sBack.joints.isApprox(s.joints));
-  EXPECT_TRUE(sBack.camera.isApprox(s.camera, 1e-9));
+  EXPECT_APPROX(sBack.joints, s.joints);
+  EXPECT_APPROX_WITHIN(sBack.camera, s.camera, 1e-9);
   EXPECT_TRUE(sBack.moving);
 
   MoveResult m;

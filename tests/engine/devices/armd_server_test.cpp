@@ -5,6 +5,7 @@
 #include "engine/devices/motion_service.h"
 #include "engine/planning/planning_scene.h"
 #include "engine/simrig/simulated_arm_backend.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -62,7 +63,7 @@ TEST(ArmdServer, RoundTripStateMoveAndCanopy) {
   ArmdClient client(running.endpoint());
   EXPECT_GT(client.ping(), 0.0);
   const ArmState state = client.state();
-  EXPECT_TRUE(state.joints.isApprox(kNeutral, 1e-9));
+  EXPECT_APPROX_WITHIN(state.joints, kNeutral, 1e-9);
   EXPECT_EQ(state.backend, "simulated Sawyer");
   EXPECT_FALSE(state.moving);
 
@@ -100,7 +101,7 @@ TEST(ArmdServer, RoundTripStateMoveAndCanopy) {
   const MoveResult refused = client.move(inside);
   EXPECT_FALSE(refused.success);
   EXPECT_EQ(refused.stage, "ik");
-  EXPECT_TRUE(client.state().joints.isApprox(before, 1e-12));
+  EXPECT_APPROX_WITHIN(client.state().joints, before, 1e-12);
 }
 
 TEST(ArmdServer, PreviewsAMoveWithoutMovingThenFollowsThePreviewedPath) {
@@ -118,7 +119,7 @@ TEST(ArmdServer, PreviewsAMoveWithoutMovingThenFollowsThePreviewedPath) {
   ASSERT_GE(planned.path.size(), 2U);
   EXPECT_LT((planned.path.back() - target).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_GT(planned.trajectoryDuration, 0.1);
-  EXPECT_TRUE(running.arm->joints().isApprox(kNeutral, 1e-12)) << "a preview must not move the arm";
+  EXPECT_APPROX_WITHIN(running.arm->joints(), kNeutral, 1e-12) << "a preview must not move the arm";
 
   MoveRequest follow;
   follow.path = planned.path;
@@ -144,7 +145,7 @@ TEST(ArmdServer, PreviewsAMoveWithoutMovingThenFollowsThePreviewedPath) {
   const MoveResult refused = client.move(bad);
   EXPECT_FALSE(refused.success);
   EXPECT_EQ(refused.stage, "validate") << refused.reason;
-  EXPECT_TRUE(running.arm->joints().isApprox(here, 1e-9));
+  EXPECT_APPROX_WITHIN(running.arm->joints(), here, 1e-9);
 }
 
 TEST(ArmdServer, StaysUpThroughTheHostileCorpusAndServesTheNextClient) {
@@ -180,7 +181,7 @@ TEST(ArmdServer, StaysUpThroughTheHostileCorpusAndServesTheNextClient) {
     (void)s.writeAll("\x00\x00", 2, std::chrono::steady_clock::now() + 1000ms);
   }
   ArmdClient client(e);
-  EXPECT_TRUE(client.state().joints.isApprox(kNeutral, 1e-9));
+  EXPECT_APPROX_WITHIN(client.state().joints, kNeutral, 1e-9);
   const ArmdServerStats stats = running.server->stats();
   EXPECT_GE(stats.rejected, 5U);
   EXPECT_GE(stats.dropped, 2U);
@@ -207,7 +208,7 @@ TEST(ArmdServer, RequiresTheTokenWhenConfigured) {
   ArmdClient none(running.endpoint());
   EXPECT_THROW((void)none.state(), core::InputError);
   ArmdClient right(running.endpoint(), "s3cret");
-  EXPECT_TRUE(right.state().joints.isApprox(kNeutral, 1e-9));
+  EXPECT_APPROX_WITHIN(right.state().joints, kNeutral, 1e-9);
 }
 
 TEST(ArmdServer, ServesConcurrentClientsAndRefusesASecondMove) {

@@ -3,6 +3,7 @@
 #include "engine/io/atomic_file.h"
 #include "engine/io/cloud_reader.h"
 #include "tests/engine/io/io_test_helpers.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -33,7 +34,7 @@ core::PointCloud sampleCloud() {
 void expectSameCloud(const core::PointCloud& a, const core::PointCloud& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_TRUE(a.points[i].isApprox(b.points[i], 1e-6F)) << "point " << i;
+    EXPECT_APPROX_WITHIN(a.points[i], b.points[i], 1e-6F) << "point " << i;
   }
   EXPECT_EQ(a.colors, b.colors);
   ASSERT_EQ(a.fields.size(), b.fields.size());

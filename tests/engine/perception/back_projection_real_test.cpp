@@ -3,6 +3,7 @@
 #include "engine/perception/back_projection.h"
 #include "engine/perception/pixel_rays.h"
 #include "tests/engine/perception/perception_test_data.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -43,7 +44,7 @@ TEST(BackProjectionReal, FloatDepthInMetresGivesTheSameCloud) {
   const core::PointCloud fromMetres = backProject(metres, &f.color, rays);
   ASSERT_EQ(fromMm.size(), fromMetres.size());
   for (std::size_t i = 0; i < fromMm.size(); i += 97) {
-    EXPECT_TRUE(fromMm.points[i].isApprox(fromMetres.points[i], 1e-5F));
+    EXPECT_APPROX_WITHIN(fromMm.points[i], fromMetres.points[i], 1e-5F);
   }
 }
 

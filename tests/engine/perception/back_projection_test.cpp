@@ -1,6 +1,7 @@
 #include "engine/perception/back_projection.h"
 
 #include "engine/core/error.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -30,8 +31,8 @@ TEST(BackProjection, PinholeGeometryColourAndLabels) {
   labels.at(3, 2) = 7;
   const core::PointCloud c = backProject(depth, &color, k, std::nullopt, &labels, 2);
   ASSERT_EQ(c.size(), 2U);
-  EXPECT_TRUE(c.points[0].isApprox(Eigen::Vector3f((0 - 1.5F) / 2 * 0.5F, (0 - 1.F) / 4 * 0.5F, 0.5F)));
-  EXPECT_TRUE(c.points[1].isApprox(Eigen::Vector3f((3 - 1.5F) / 2 * 2.F, (2 - 1.F) / 4 * 2.F, 2.F)));
+  EXPECT_APPROX(c.points[0], Eigen::Vector3f((0 - 1.5F) / 2 * 0.5F, (0 - 1.F) / 4 * 0.5F, 0.5F));
+  EXPECT_APPROX(c.points[1], Eigen::Vector3f((3 - 1.5F) / 2 * 2.F, (2 - 1.F) / 4 * 2.F, 2.F));
   EXPECT_EQ(c.colors[1], (core::Rgb8{255, 0, 0}));
   EXPECT_FLOAT_EQ(c.field("label")->values[1], 7.F);
   EXPECT_FLOAT_EQ(c.field("view")->values[0], 2.F);
@@ -48,7 +49,7 @@ TEST(BackProjection, PoseMovesPointsIntoBase) {
   const core::PointCloud base = backProject(depth, nullptr, k, pose);
   ASSERT_EQ(camera.size(), base.size());
   for (std::size_t i = 0; i < camera.size(); ++i) {
-    EXPECT_TRUE(base.points[i].isApprox((pose * camera.points[i].cast<double>()).cast<float>(), 1e-5F));
+    EXPECT_APPROX_WITHIN(base.points[i], (pose * camera.points[i].cast<double>()).cast<float>(), 1e-5F);
   }
 }
 

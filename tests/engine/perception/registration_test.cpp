@@ -7,6 +7,7 @@
 #include "engine/sim/sr300_simulator.h"
 #include "engine/sim/trellis_generator.h"
 #include "tests/engine/perception/perception_test_data.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -67,7 +68,7 @@ TEST_F(SimulatedPair, RejectsImplausibleCorrections) {
   const RegistrationResult r = registerView(view(second, 2, false), prior, target, options);
   EXPECT_FALSE(r.accepted);
   EXPECT_NE(r.decision.find("implausible correction"), std::string::npos) << r.decision;
-  EXPECT_TRUE(r.pose.isApprox(prior)) << "a rejected refinement keeps the arm's pose";
+  EXPECT_APPROX(r.pose, prior) << "a rejected refinement keeps the arm's pose";
 }
 
 TEST_F(SimulatedPair, NoOverlapIsRejected) {
@@ -77,7 +78,7 @@ TEST_F(SimulatedPair, NoOverlapIsRejected) {
   elsewhere.translation() += Eigen::Vector3d(0, 1.0, 0);  // a metre away: nothing overlaps
   const RegistrationResult r = registerView(view(second, 2, false), elsewhere, target, options);
   EXPECT_FALSE(r.accepted);
-  EXPECT_TRUE(r.pose.isApprox(elsewhere));
+  EXPECT_APPROX(r.pose, elsewhere);
 }
 
 TEST(RegistrationReal, PairwiseCapturesConvergeWithASmallResidual) {

@@ -1,6 +1,7 @@
 #include "engine/perception/voxel_map.h"
 
 #include "engine/core/error.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -24,7 +25,7 @@ TEST(VoxelMapTest, OnePointPerVoxelWithCentroidMeanColourAndMajorityLabel) {
                    {4, 9, 9, 2}));
   const core::PointCloud out = map.toCloud();
   ASSERT_EQ(out.size(), 2U);
-  EXPECT_TRUE(out.points[0].isApprox(Eigen::Vector3f(0.003F, 0.001F, 0.001F)));
+  EXPECT_APPROX(out.points[0], Eigen::Vector3f(0.003F, 0.001F, 0.001F));
   EXPECT_EQ(out.colors[0].r, 10);                       // mean of 0, 10, 20
   EXPECT_FLOAT_EQ(out.field("label")->values[0], 9.F);  // the majority, never an average (7.33)
   EXPECT_FLOAT_EQ(out.field("label")->values[1], 2.F);

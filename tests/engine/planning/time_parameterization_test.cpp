@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/sim/simulated_arm.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -36,8 +37,8 @@ TEST(TimeParameterization, RespectsTheLimitsAndStartsAndEndsAtRest) {
     const robot::JointTrajectory t = timeParameterize(model, path, options);
     ASSERT_GE(t.points.size(), 3U);
     EXPECT_DOUBLE_EQ(t.points.front().time, 0.0);
-    EXPECT_TRUE(t.points.front().positions.isApprox(path.front()));
-    EXPECT_TRUE(t.points.back().positions.isApprox(path.back()));
+    EXPECT_APPROX(t.points.front().positions, path.front());
+    EXPECT_APPROX(t.points.back().positions, path.back());
     EXPECT_TRUE(t.points.front().velocities->isZero());
     EXPECT_TRUE(t.points.back().velocities->isZero());
     for (std::size_t i = 1; i < t.points.size(); ++i) {

@@ -3,6 +3,7 @@
 #include "engine/core/random.h"
 #include "engine/robot/inverse_kinematics.h"
 #include "engine/robot/joint_trajectory.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -41,8 +42,8 @@ TEST(SawyerFk, LinkOriginsAtZeroMatchTheReference) {
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_NEAR((f.links[i].translation() - expected[i]).norm(), 0.0, 1e-3) << "right_l" << i;
   }
-  EXPECT_TRUE(f.frame("right_l3").isApprox(f.links[3]));
-  EXPECT_TRUE(f.frame("base").isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_APPROX(f.frame("right_l3"), f.links[3]);
+  EXPECT_APPROX(f.frame("base"), Eigen::Isometry3d::Identity());
 }
 
 TEST(SawyerModelTest, LimitsAndNamedPoses) {
@@ -141,8 +142,8 @@ TEST(StraightLineTrajectory, RespectsLimitsAndEndsAtRest) {
   const JointTrajectory t = straightLineTrajectory(kModel, from, to, 0.5, 0.1);
   ASSERT_GE(t.points.size(), 3U);
   EXPECT_DOUBLE_EQ(t.points.front().time, 0.0);
-  EXPECT_TRUE(t.points.front().positions.isApprox(from));
-  EXPECT_TRUE(t.points.back().positions.isApprox(to));
+  EXPECT_APPROX(t.points.front().positions, from);
+  EXPECT_APPROX(t.points.back().positions, to);
   EXPECT_LT(t.points.back().velocities->norm(), 1e-9);
   for (const auto& p : t.points) {
     EXPECT_TRUE((p.velocities->cwiseAbs().array() <= 0.5 * kModel.velocityLimits().array() + 1e-9).all());

@@ -4,6 +4,7 @@
 #include "engine/io/data_paths.h"
 #include "engine/scan/active_scan.h"
 #include "engine/simrig/simulated_rig.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -97,7 +98,7 @@ TEST(ActiveScanPreview, AStopDuringThePreviewEndsTheScanWithoutMoving) {
     return PreviewDecision::Execute;
   };
   EXPECT_THROW((void)runActiveScan(*rig.camera, *rig.arm, options, {}, stop.get_token()), core::Cancelled);
-  EXPECT_TRUE(rig.liveJoints()->isApprox(atStop, 1e-12));
+  EXPECT_APPROX_WITHIN(*rig.liveJoints(), atStop, 1e-12);
 }
 
 }  // namespace

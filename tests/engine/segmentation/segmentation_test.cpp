@@ -6,6 +6,7 @@
 #include "engine/core/progress.h"
 #include "engine/eval/detection_metrics.h"
 #include "engine/segmentation/synthetic_parts.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -264,7 +265,7 @@ TEST(PartViewpoints, NormalsFaceTheCameraThatSawThePart) {
   const auto where = partViewpoints(parts, map, viewpoints);
   ASSERT_EQ(where.size(), 2U);
   EXPECT_EQ(where[0], Eigen::Vector3d(1, 0, 0.5));
-  EXPECT_TRUE(where[1].isApprox(Eigen::Vector3d(-1, 0.1, 0.5), 1e-12));
+  EXPECT_APPROX_WITHIN(where[1], Eigen::Vector3d(-1, 0.1, 0.5), 1e-12);
   const auto observations = observationsFromParts(parts, where);
   EXPECT_GT(observations[0].normal.x(), 0.99);
   EXPECT_LT(observations[1].normal.x(), -0.99);

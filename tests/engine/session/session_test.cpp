@@ -3,6 +3,7 @@
 #include "engine/devices/session_camera.h"
 #include "engine/session/session_reader.h"
 #include "engine/sim/session_simulation.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -60,7 +61,7 @@ TEST_F(SessionRoundTrip, EverythingWrittenReadsBackIdentically) {
   ASSERT_EQ(truth.apples.size(), simulated->scene->apples.size());
   for (std::size_t a = 0; a < truth.apples.size(); ++a) {
     EXPECT_EQ(truth.apples[a].id, simulated->scene->apples[a].instanceId);
-    EXPECT_TRUE(truth.apples[a].centre.isApprox(simulated->scene->apples[a].centre, 1e-9));
+    EXPECT_APPROX_WITHIN(truth.apples[a].centre, simulated->scene->apples[a].centre, 1e-9);
     EXPECT_NEAR(truth.apples[a].visibleFraction, simulated->visibleFractions[a], 1e-12);
   }
   ASSERT_EQ(truth.truePoses.size(), 3U);

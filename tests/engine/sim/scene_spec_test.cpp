@@ -1,6 +1,7 @@
 #include "engine/sim/scene_spec.h"
 
 #include "engine/core/error.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -57,7 +58,7 @@ TEST(SceneSpec, RoundTripsThroughJson) {
   EXPECT_EQ(again.clusterMax, spec.clusterMax);
   ASSERT_EQ(again.extraApples.size(), 1U);
   EXPECT_EQ(again.extraApples[0].color, "green");
-  EXPECT_TRUE(again.extraApples[0].centre.isApprox(spec.extraApples[0].centre));
+  EXPECT_APPROX(again.extraApples[0].centre, spec.extraApples[0].centre);
 }
 
 TEST(SceneSpec, DefaultsFillMissingFields) {

@@ -2,6 +2,7 @@
 #include "engine/sim/simulated_arm.h"
 
 #include "engine/robot/joint_trajectory.h"
+#include "tests/support/eigen_matchers.h"
 
 #include <gtest/gtest.h>
 
@@ -51,7 +52,7 @@ TEST_F(Jtas, RejectsAFirstPointFarFromTheCurrentState) {
   EXPECT_EQ(r.code, ExecutionCode::InvalidGoal);
   EXPECT_NE(r.reason.find("right_j2"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("0.2"), std::string::npos) << r.reason;
-  EXPECT_TRUE(arm.joints().isApprox(start)) << "a rejected goal must not move the arm";
+  EXPECT_APPROX(arm.joints(), start) << "a rejected goal must not move the arm";
 }
 
 TEST_F(Jtas, AcceptsAFirstPointWithinTheTolerance) {
@@ -150,10 +151,10 @@ TEST(FkErrorTest, PerturbsByTheConfiguredAmount) {
     const core::PoseDifference d = core::poseDifference(truth, reported);
     EXPECT_NEAR(d.translation, 0.005, 1e-9);
     EXPECT_NEAR(d.rotation, 0.5 * M_PI / 180.0, 1e-9);
-    EXPECT_TRUE(reportedPose(truth, error, view).isApprox(reported)) << "deterministic";
+    EXPECT_APPROX(reportedPose(truth, error, view), reported) << "deterministic";
   }
-  EXPECT_FALSE(reportedPose(truth, error, 0).isApprox(reportedPose(truth, error, 1)));
-  EXPECT_TRUE(reportedPose(truth, FkError{}, 0).isApprox(truth));
+  EXPECT_NOT_APPROX(reportedPose(truth, error, 0), reportedPose(truth, error, 1));
+  EXPECT_APPROX(reportedPose(truth, FkError{}, 0), truth);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/sim/scene_spec.h"
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -96,7 +97,7 @@ TEST(TrellisGenerator, ImpossibleSpecsFailClearly) {
 TEST(TrellisGenerator, SingleApple) {
   const Scene scene = generateScene(loadPreset("single-apple", test::datasets()), 1);
   ASSERT_EQ(scene.apples.size(), 1U);
-  EXPECT_TRUE(scene.apples[0].centre.isApprox(Eigen::Vector3d(0.82, 0.0, 0.35)));
+  EXPECT_APPROX(scene.apples[0].centre, Eigen::Vector3d(0.82, 0.0, 0.35));
   EXPECT_EQ(scene.count(ObjectClass::Leaf), 0U);
 }
 

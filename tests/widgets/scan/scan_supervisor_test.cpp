@@ -2,6 +2,7 @@
 // planner states, camera images, entropy colouring with its colour bar, errors and stop.
 #include "widgets/scan/scan_supervisor.h"
 
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
@@ -90,7 +91,7 @@ TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNe
   QTest::mouseClick(scan->panel()->skipButton(), Qt::LeftButton);
   ASSERT_TRUE(QTest::qWaitFor([&] { return previews.size() == 3; }, 60000));
   EXPECT_EQ(scan->preview()->view, 1);
-  EXPECT_FALSE(scan->preview()->target.isApprox(firstTarget, 1e-9)) << "another viewpoint";
+  EXPECT_NOT_APPROX_WITHIN(scan->preview()->target, firstTarget, 1e-9) << "another viewpoint";
   QTest::mouseClick(scan->panel()->executeButton(), Qt::LeftButton);
   ASSERT_TRUE(QTest::qWaitFor([&] { return !finished.isEmpty() || !failed.isEmpty(); }, 120000));
   ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();

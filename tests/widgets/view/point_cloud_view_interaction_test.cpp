@@ -1,4 +1,5 @@
 // Mouse and keyboard interaction with the 3D view, and point picking (real window, Xvfb).
+#include "tests/support/eigen_matchers.h"
 #include "tests/support/gui_test_main.h"
 #include "tests/widgets/view/view_test_helpers.h"
 #include "widgets/view/point_cloud_view.h"
@@ -39,7 +40,7 @@ TEST_F(PointCloudViewInteraction, LeftDragRotatesAboutTheFocalPoint) {
   drag(view.get(), {200, 150}, {300, 150}, Qt::LeftButton);
   const CameraPose after = view->cameraPose();
   EXPECT_GT(changed.count(), 0);
-  EXPECT_TRUE(after.focalPoint.isApprox(initial.focalPoint, 1e-9));
+  EXPECT_APPROX_WITHIN(after.focalPoint, initial.focalPoint, 1e-9);
   EXPECT_NEAR(distance(after), distance(initial), 1e-6);
   const double angle = std::acos(std::clamp(direction(after).dot(direction(initial)), -1.0, 1.0));
   EXPECT_GT(angle, 0.3) << "a 100 px drag should turn the camera noticeably";
@@ -49,12 +50,12 @@ TEST_F(PointCloudViewInteraction, ShiftDragAndMiddleDragPan) {
   drag(view.get(), {200, 150}, {260, 150}, Qt::LeftButton, Qt::ShiftModifier);
   CameraPose after = view->cameraPose();
   EXPECT_GT((after.focalPoint - initial.focalPoint).norm(), 0.05);
-  EXPECT_TRUE(direction(after).isApprox(direction(initial), 1e-6));
+  EXPECT_APPROX_WITHIN(direction(after), direction(initial), 1e-6);
   const CameraPose beforeMiddle = after;
   drag(view.get(), {200, 150}, {200, 100}, Qt::MiddleButton);
   after = view->cameraPose();
   EXPECT_GT((after.focalPoint - beforeMiddle.focalPoint).norm(), 0.05);
-  EXPECT_TRUE(direction(after).isApprox(direction(initial), 1e-6));
+  EXPECT_APPROX_WITHIN(direction(after), direction(initial), 1e-6);
 }
 
 TEST_F(PointCloudViewInteraction, WheelAndRightDragZoom) {
@@ -71,13 +72,13 @@ TEST_F(PointCloudViewInteraction, WheelAndRightDragZoom) {
 TEST_F(PointCloudViewInteraction, KeysRotateZoomAndReset) {
   view->setFocus();
   QTest::keyClick(view.get(), Qt::Key_Left);
-  EXPECT_FALSE(view->cameraPose().position.isApprox(initial.position, 1e-6));
+  EXPECT_NOT_APPROX_WITHIN(view->cameraPose().position, initial.position, 1e-6);
   QTest::keyClick(view.get(), Qt::Key_PageUp);
   QTest::keyClick(view.get(), Qt::Key_Up);
   QTest::keyClick(view.get(), Qt::Key_R);
   const CameraPose reset = view->cameraPose();
-  EXPECT_TRUE(reset.position.isApprox(initial.position, 1e-6));
-  EXPECT_TRUE(reset.focalPoint.isApprox(initial.focalPoint, 1e-6));
+  EXPECT_APPROX_WITHIN(reset.position, initial.position, 1e-6);
+  EXPECT_APPROX_WITHIN(reset.focalPoint, initial.focalPoint, 1e-6);
   const double size = view->pointSize();
   QTest::keyClick(view.get(), Qt::Key_Plus);
   EXPECT_DOUBLE_EQ(view->pointSize(), size + 1.0);
@@ -139,7 +140,7 @@ TEST_F(PointCloudViewInteraction, DoubleClickCentresRotationOnThePickedPoint) {
   const CameraPose after = view->cameraPose();
   EXPECT_NEAR(after.focalPoint.z(), 1.0, 1e-6);
   EXPECT_NEAR(after.focalPoint.x(), -60.0 * 0.8 / 340.0, 0.01);
-  EXPECT_TRUE(direction(after).isApprox(direction(initial), 1e-6));
+  EXPECT_APPROX_WITHIN(direction(after), direction(initial), 1e-6);
 }
 
 }  // namespace
