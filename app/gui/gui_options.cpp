@@ -1,5 +1,6 @@
 #include "app/gui/gui_options.h"
 
+#include "engine/core/error.h"
 #include "engine/sim/scene_spec.h"
 
 #include <QCommandLineParser>
@@ -8,6 +9,11 @@
 
 namespace pomeseg::app {
 namespace {
+
+/// A bad command line: one line, as the program prints it.
+[[noreturn]] void fail(const QString& message) {
+  throw core::InputError("pomeseg", message.toStdString());
+}
 
 QStringList presetNames() {
   QStringList names;
@@ -19,8 +25,7 @@ QStringList presetNames() {
 
 }  // namespace
 
-std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString& error, bool& exitNow) {
-  exitNow = false;
+GuiOptions parseGuiOptions(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
       QStringLiteral("pomeseg: multi-view probabilistic segmentation of pome fruit with a low-cost RGB-D camera."));
@@ -59,56 +64,46 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
                                QStringLiteral("[FILE]"));
 
   if (!parser.parse(arguments)) {
-    error = parser.errorText();
-    return std::nullopt;
+    fail(parser.errorText());
   }
   if (parser.isSet(helpOption)) {
-    exitNow = true;
     parser.showHelp(0);  // prints and exits the process with status 0
   }
   if (parser.isSet(versionOption)) {
-    exitNow = true;
     parser.showVersion();
   }
 
   GuiOptions options;
   const QStringList positional = parser.positionalArguments();
   if (positional.size() > 1) {
-    error = QStringLiteral("more than one FILE given: %1").arg(positional.join(QLatin1Char(' ')));
-    return std::nullopt;
+    fail(QStringLiteral("more than one FILE given: %1").arg(positional.join(QLatin1Char(' '))));
   }
   if (parser.isSet(open) && !positional.isEmpty()) {
-    error = QStringLiteral("give the file either with --open or as FILE, not both");
-    return std::nullopt;
+    fail(QStringLiteral("give the file either with --open or as FILE, not both"));
   }
   options.openFile = parser.isSet(open) ? parser.value(open) : positional.value(0);
   options.demo = parser.isSet(demo);
   if (options.demo && !options.openFile.isEmpty()) {
-    error = QStringLiteral("--demo and --open cannot be combined");
-    return std::nullopt;
+    fail(QStringLiteral("--demo and --open cannot be combined"));
   }
   options.preset = parser.value(preset);
   options.sceneGiven = parser.isSet(preset) || parser.isSet(views) || parser.isSet(seed);
   if (!presets.contains(options.preset)) {
-    error = QStringLiteral("--preset '%1': expected one of %2").arg(options.preset, presets.join(QStringLiteral(", ")));
-    return std::nullopt;
+    fail(QStringLiteral("--preset '%1': expected one of %2").arg(options.preset, presets.join(QStringLiteral(", "))));
   }
   options.scan = parser.isSet(scan);
   options.listBindings = parser.isSet(listBindings);
   if (options.scan && !options.openFile.isEmpty()) {
-    error = QStringLiteral("--scan scans the simulated orchard: it cannot be combined with a file");
-    return std::nullopt;
+    fail(QStringLiteral("--scan scans the simulated orchard: it cannot be combined with a file"));
   }
   bool ok = false;
   options.views = parser.value(views).toInt(&ok);
   if (!ok || options.views < 1 || options.views > 50) {
-    error = QStringLiteral("--views '%1': expected a whole number 1..50").arg(parser.value(views));
-    return std::nullopt;
+    fail(QStringLiteral("--views '%1': expected a whole number 1..50").arg(parser.value(views)));
   }
   options.seed = parser.value(seed).toULongLong(&ok);
   if (!ok) {
-    error = QStringLiteral("--seed '%1': expected a non-negative whole number").arg(parser.value(seed));
-    return std::nullopt;
+    fail(QStringLiteral("--seed '%1': expected a non-negative whole number").arg(parser.value(seed)));
   }
   options.screenshot = parser.value(screenshot);
   if (parser.isSet(size)) {
@@ -116,8 +111,7 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
     const int w = match.hasMatch() ? match.captured(1).toInt() : 0;
     const int h = match.hasMatch() ? match.captured(2).toInt() : 0;
     if (w < 64 || h < 64 || w > 8192 || h > 8192) {
-      error = QStringLiteral("--size '%1': expected WxH with each side 64..8192").arg(parser.value(size));
-      return std::nullopt;
+      fail(QStringLiteral("--size '%1': expected WxH with each side 64..8192").arg(parser.value(size)));
     }
     options.viewSize = QSize(w, h);
   } else if (!options.screenshot.isEmpty()) {
@@ -126,16 +120,14 @@ std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString&
   if (parser.isSet(color)) {
     options.colorMode = widgets::colorModeFromName(parser.value(color));
     if (!options.colorMode) {
-      error = QStringLiteral("--color-mode '%1': expected rgb, height or uniform").arg(parser.value(color));
-      return std::nullopt;
+      fail(QStringLiteral("--color-mode '%1': expected rgb, height or uniform").arg(parser.value(color)));
     }
   }
   if (parser.isSet(pointSize)) {
     ok = false;
     const double value = parser.value(pointSize).toDouble(&ok);
     if (!ok || value < 1.0 || value > 20.0) {
-      error = QStringLiteral("--point-size '%1': expected a number 1..20").arg(parser.value(pointSize));
-      return std::nullopt;
+      fail(QStringLiteral("--point-size '%1': expected a number 1..20").arg(parser.value(pointSize)));
     }
     options.pointSize = value;
   }

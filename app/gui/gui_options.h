@@ -26,8 +26,8 @@ struct GuiOptions {
   std::optional<double> pointSize;
 };
 
-/// Parses `arguments` (argv as strings). On error returns nullopt and sets `error` to one line;
-/// for --help / --version sets `exitNow` after printing.
-[[nodiscard]] std::optional<GuiOptions> parseGuiOptions(const QStringList& arguments, QString& error, bool& exitNow);
+/// Parses `arguments` (argv as strings). A bad command line throws core::InputError (its reason is the one line the
+/// program prints); --help and --version print and exit the process.
+[[nodiscard]] GuiOptions parseGuiOptions(const QStringList& arguments);
 
 }  // namespace pomeseg::app

@@ -1,6 +1,7 @@
 // pomeseg: the desktop application.
 #include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
+#include "engine/core/error.h"
 #include "widgets/view/vtk_message_log.h"
 #include "widgets/window/key_bindings.h"
 
@@ -34,11 +35,11 @@ int main(int argc, char** argv) {
   QApplication::setApplicationVersion(QStringLiteral(POMESEG_VERSION));
   QApplication::setDesktopFileName(QStringLiteral("pomeseg"));
 
-  QString error;
-  bool exitNow = false;
-  const auto options = app::parseGuiOptions(QApplication::arguments(), error, exitNow);
-  if (!options) {
-    return fail(error + QStringLiteral(" (see --help)"));
+  std::optional<app::GuiOptions> options;
+  try {
+    options = app::parseGuiOptions(QApplication::arguments());
+  } catch (const core::InputError& e) {
+    return fail(QString::fromStdString(e.reason()) + QStringLiteral(" (see --help)"));
   }
 
   if (options->listBindings) {

@@ -40,11 +40,11 @@ AnnotationSession::AnnotationSession(QObject* parent) : QObject(parent) {
 
 AnnotationSession::~AnnotationSession() = default;
 
-bool AnnotationSession::begin(const std::shared_ptr<const core::PointCloud>& cloud,
-                              std::optional<core::PointLabels> labels) {
+QString AnnotationSession::begin(const std::shared_ptr<const core::PointCloud>& cloud,
+                                 std::optional<core::PointLabels> labels) {
   if (!cloud || cloud->empty()) {
     setStatus(tr("Nothing to annotate: open a cloud or run a scan first."));
-    return false;
+    return status_;
   }
   // The view still shows this session's cloud: annotating resumes with its labels and history.
   const bool resume = !labels && shown_ && cloud == shown_ && source_ && document_.size() == cloud->size();
@@ -76,7 +76,7 @@ bool AnnotationSession::begin(const std::shared_ptr<const core::PointCloud>& clo
                       : tr("Annotating %n point(s)", nullptr, static_cast<int>(cloud->size())));
   rebuildReview();
   updateStatus();
-  return true;
+  return {};
 }
 
 void AnnotationSession::end() {

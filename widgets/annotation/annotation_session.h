@@ -50,9 +50,9 @@ class AnnotationSession : public QObject {
   // ---- the cloud ----------------------------------------------------------------------------------------------
   /// Starts annotating `cloud` with `labels` (unlabelled when absent or of another size). Without labels, when
   /// `cloud` is the display copy of this session (the view still shows it), annotating resumes with its labels and
-  /// undo history. False (and a status line) for an empty cloud.
-  bool begin(const std::shared_ptr<const core::PointCloud>& cloud,
-             std::optional<core::PointLabels> labels = std::nullopt);
+  /// undo history. The problem ("" when annotating): nothing to annotate.
+  [[nodiscard]] QString begin(const std::shared_ptr<const core::PointCloud>& cloud,
+                              std::optional<core::PointLabels> labels = std::nullopt);
   /// Stops annotating; hidden points come back into the display copy (the filter applies again on resume).
   void end();
   [[nodiscard]] bool active() const { return active_; }

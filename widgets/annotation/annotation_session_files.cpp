@@ -109,7 +109,7 @@ QString AnnotationSession::openProject(const std::filesystem::path& path) {
       suggestionParts_ = std::move(*field);
     }
     suggestionOrigin_ = QString::fromStdString(project.source);
-    if (!begin(cloud, std::move(project.labels))) {
+    if (const QString problem = begin(cloud, std::move(project.labels)); !problem.isEmpty()) {
       return tr("the project's cloud is empty");
     }
     if (project.currentClass != 0) {

@@ -78,7 +78,7 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
 
   connect(panel_, &AnnotationPanel::annotateToggled, this, [this](bool on) {
     if (on && !session_->active()) {
-      (void)begin();
+      (void)begin();  // a problem shows in the panel's status line
     } else if (!on && session_->active()) {
       end();
     }
@@ -143,13 +143,13 @@ AnnotationActions AnnotationSupervisor::createActions(QMenu* menu) {
   return a;
 }
 
-bool AnnotationSupervisor::begin(std::optional<core::PointLabels> labels) {
-  if (!session_->begin(view_->cloud(), std::move(labels))) {
-    return false;
+QString AnnotationSupervisor::begin(std::optional<core::PointLabels> labels) {
+  if (QString problem = session_->begin(view_->cloud(), std::move(labels)); !problem.isEmpty()) {
+    return problem;
   }
   view_->setColorMode(ColorMode::Rgb);
   view_->setStrokeMode(true);
-  return true;
+  return {};
 }
 
 void AnnotationSupervisor::end() {
@@ -324,7 +324,7 @@ QString AnnotationSupervisor::openProject(const std::filesystem::path& path) {
 }
 
 QString AnnotationSupervisor::importLabels(const std::filesystem::path& path) {
-  if (!session_->active() && !begin()) {
+  if (!session_->active() && !begin().isEmpty()) {
     return tr("nothing to label: open a cloud first");
   }
   return session_->importLabels(path);
@@ -348,7 +348,7 @@ QString AnnotationSupervisor::recover() {
     auto cloud = std::make_shared<const core::PointCloud>(std::move(recovered.cloud));
     end();
     view_->setCloud(cloud);
-    if (!begin(std::move(recovered.labels))) {
+    if (!begin(std::move(recovered.labels)).isEmpty()) {
       return tr("the recovered cloud is empty");
     }
     emit logLine(tr("Recovered unsaved labels (%n point(s)); save them to keep them", nullptr,

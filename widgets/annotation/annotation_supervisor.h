@@ -47,8 +47,8 @@ class AnnotationSupervisor : public QObject {
   [[nodiscard]] QDockWidget* dock() const { return dock_; }
   [[nodiscard]] bool active() const { return session_->active(); }
 
-  /// Starts annotating the view's current cloud (see AnnotationSession::begin). False when the view shows nothing.
-  bool begin(std::optional<core::PointLabels> labels = std::nullopt);
+  /// Starts annotating the view's current cloud (see AnnotationSession::begin); the problem, "" when annotating.
+  [[nodiscard]] QString begin(std::optional<core::PointLabels> labels = std::nullopt);
   /// Ends annotating (autosaving unsaved work first).
   void end();
   /// Selects, as the tools do, the points a click at `position` (device pixels) reaches with the current fill tool;
@@ -72,10 +72,10 @@ class AnnotationSupervisor : public QObject {
   void setRecoveryDirectory(std::filesystem::path directory) { recovery_.setDirectory(std::move(directory)); }
   [[nodiscard]] const std::filesystem::path& recoveryDirectory() const { return recovery_.directory(); }
   /// Writes the recovery files now if there is unsaved work; an error message or "".
-  QString autosaveNow();
+  [[nodiscard]] QString autosaveNow();
   [[nodiscard]] QString recoveryDescription() const { return recovery_.description(); }
   /// Shows the recovered cloud with its labels and goes on annotating (unsaved); error or "".
-  QString recover();
+  [[nodiscard]] QString recover();
   void discardRecovery() { recovery_.discard(); }
 
  signals:

@@ -17,13 +17,13 @@ QString defaultPipelineSettingsJson() {
   return QString::fromStdString(scan::runConfigToJson().dump(2));
 }
 
-std::optional<PipelineSettings> parsePipelineSettings(const QString& json, QString& error) {
+QString pipelineSettingsProblem(const QString& json) {
   try {
-    return scan::runConfigFromText(json.toStdString(), "pipeline settings");
+    (void)scan::runConfigFromText(json.toStdString(), "pipeline settings");
+    return {};
   } catch (const core::InputError& e) {
-    error = QString::fromStdString(e.what());
+    return QString::fromStdString(e.what());
   }
-  return std::nullopt;
 }
 
 PipelineSettingsDialog::PipelineSettingsDialog(const QString& json, QWidget* parent) : QDialog(parent) {
@@ -64,9 +64,8 @@ QString PipelineSettingsDialog::error() const {
 }
 
 void PipelineSettingsDialog::accept() {
-  QString message;
-  if (!parsePipelineSettings(json(), message)) {
-    error_->setText(message);
+  if (const QString problem = pipelineSettingsProblem(json()); !problem.isEmpty()) {
+    error_->setText(problem);
     return;  // stay open: nothing is lost
   }
   error_->clear();

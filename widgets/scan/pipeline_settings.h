@@ -17,9 +17,9 @@ using PipelineSettings = scan::RunConfig;
 
 /// The defaults as the JSON the editor starts from (2-space indented).
 [[nodiscard]] QString defaultPipelineSettingsJson();
-/// Parses the document: the perception settings plus a "segmentation" object; unknown keys and
-/// bad values are errors. Returns the settings, or sets `error` (one line naming the field).
-[[nodiscard]] std::optional<PipelineSettings> parsePipelineSettings(const QString& json, QString& error);
+/// What is wrong with the document (one line naming the field: an unknown key, a bad value, not JSON), "" when it is a
+/// valid run configuration (scan::runConfigFromText reads it).
+[[nodiscard]] QString pipelineSettingsProblem(const QString& json);
 
 /// A JSON editor with validation; accepted only when the document parses.
 /// Threading: GUI thread only.

@@ -293,7 +293,8 @@ void ScanSupervisor::restoreSettings() {
   ScanSettings s;
   // A key that is absent keeps its default.
   forEachScanSetting(s, [&](const QString& key, auto& value) { load(settings.value(key, stored(value)), value); });
-  if (QString error; !s.pipelineJson.isEmpty() && !parsePipelineSettings(s.pipelineJson, error)) {
+  if (const QString error = s.pipelineJson.isEmpty() ? QString() : pipelineSettingsProblem(s.pipelineJson);
+      !error.isEmpty()) {
     emit logLine(tr("Saved pipeline settings ignored: %1").arg(error));
     s.pipelineJson.clear();
   }

@@ -19,7 +19,7 @@ void registerResources() {
   (void)done;
 }
 
-ViewDefaults loadViewDefaults(const QString& path, QString* error) {
+ViewDefaults loadViewDefaults(const QString& path) {
   registerResources();
   ViewDefaults defaults;
   QStringList problems;
@@ -56,9 +56,7 @@ ViewDefaults loadViewDefaults(const QString& path, QString* error) {
       }
     }
   }
-  if (error != nullptr) {
-    *error = problems.join(QStringLiteral("; "));
-  }
+  defaults.problems = problems.join(QStringLiteral("; "));
   return defaults;
 }
 

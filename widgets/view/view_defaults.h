@@ -16,6 +16,7 @@ struct ViewDefaults {
   std::size_t levelOfDetailPoints = 200'000;
   QColor backgroundTop{0x3d, 0x45, 0x4f};
   QColor backgroundBottom{0x1c, 0x1f, 0x24};
+  QString problems;  ///< what was wrong with the file the defaults were read from ("" when nothing)
 };
 
 /// Registers the program's Qt resources (:/pomeseg/…: the icon, default.json), which live in this static library;
@@ -23,8 +24,7 @@ struct ViewDefaults {
 void registerResources();
 
 /// Reads the "view" object of a pomeseg config file (a Qt resource path or a file). Missing or
-/// malformed entries keep their built-in value; `error` (if given) receives what was wrong.
-[[nodiscard]] ViewDefaults loadViewDefaults(const QString& path = QStringLiteral(":/pomeseg/config/default.json"),
-                                            QString* error = nullptr);
+/// malformed entries keep their built-in value; `problems` says what was wrong (it never fails).
+[[nodiscard]] ViewDefaults loadViewDefaults(const QString& path = QStringLiteral(":/pomeseg/config/default.json"));
 
 }  // namespace pomeseg::widgets

@@ -341,10 +341,9 @@ void MainWindow::createDocks() {
 }
 
 void MainWindow::restoreSettings() {
-  QString defaultsError;
-  const ViewDefaults defaults = loadViewDefaults(QStringLiteral(":/pomeseg/config/default.json"), &defaultsError);
-  if (!defaultsError.isEmpty()) {
-    log(tr("Default configuration: %1").arg(defaultsError));
+  const ViewDefaults defaults = loadViewDefaults(QStringLiteral(":/pomeseg/config/default.json"));
+  if (!defaults.problems.isEmpty()) {
+    log(tr("Default configuration: %1").arg(defaults.problems));
   }
   view_->setBackground(defaults.backgroundTop, defaults.backgroundBottom);
   view_->setLevelOfDetailBudget(defaults.levelOfDetailPoints);

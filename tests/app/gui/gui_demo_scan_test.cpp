@@ -49,14 +49,10 @@ QImage grabPanel(QWidget* widget, const QString& name) {
 
 TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   // The program's own start-up, as `pomeseg --demo --preset trellis-dense --views 3 --seed 2`.
-  QString error;
-  bool exitNow = false;
-  const auto options = app::parseGuiOptions(
+  const app::GuiOptions options = app::parseGuiOptions(
       {QStringLiteral("pomeseg"), QStringLiteral("--demo"), QStringLiteral("--preset"), QStringLiteral("trellis-dense"),
-       QStringLiteral("--views"), QStringLiteral("3"), QStringLiteral("--seed"), QStringLiteral("2")},
-      error, exitNow);
-  ASSERT_TRUE(options.has_value()) << error.toStdString();
-  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options);
+       QStringLiteral("--views"), QStringLiteral("3"), QStringLiteral("--seed"), QStringLiteral("2")});
+  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(options);
   MainWindow& window = *launch->window;
   window.resize(1400, 900);
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
@@ -225,7 +221,7 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
     cloud->width = 400;
     second.view()->setCloud(cloud);
     (void)second.view()->renderImage();
-    ASSERT_TRUE(second.annotation()->begin());
+    ASSERT_TRUE(second.annotation()->begin().isEmpty());
     second.annotation()->session()->setTool(widgets::AnnotationSupervisor::Tool::Box);
     QWidget* v = second.view();
     QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, QPoint(5, 5));
@@ -249,11 +245,7 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
     }
   });
   answer.start(20);
-  QString error;
-  bool exitNow = false;
-  const auto options = app::parseGuiOptions({QStringLiteral("pomeseg")}, error, exitNow);
-  ASSERT_TRUE(options.has_value());
-  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(*options);
+  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(app::parseGuiOptions({QStringLiteral("pomeseg")}));
   EXPECT_NE(question.indexOf(QStringLiteral("400 points")), -1) << question.toStdString();
   ASSERT_TRUE(launch->window->annotation()->active());
   EXPECT_EQ(launch->window->annotation()->session()->document().size(), 400U);

@@ -36,7 +36,7 @@ class AnnotationTest : public WindowTest {
     (void)window->view()->renderImage();
     annotation = window->annotation();
     ASSERT_NE(annotation, nullptr);
-    ASSERT_TRUE(annotation->begin());
+    ASSERT_TRUE(annotation->begin().isEmpty());
   }
   void TearDown() override {
     window.reset();

@@ -31,7 +31,7 @@ class AnnotationReviewTest : public AnnotationTest {
     annotation->end();
     window->view()->setCloud(s.cloud);
     (void)window->view()->renderImage();
-    ASSERT_TRUE(annotation->begin());
+    ASSERT_TRUE(annotation->begin().isEmpty());
   }
   /// Where `p` is drawn, in the view's logical pixels.
   [[nodiscard]] QPoint screenOf(const Eigen::Vector3f& p) const {
@@ -176,7 +176,7 @@ TEST_F(AnnotationReviewTest, HideLabelledAndShowOneClass) {
   EXPECT_EQ(window->view()->shownPoints(), all);
   annotation->end();  // the review framed b: look at the whole scene again, then go on annotating
   window->view()->resetCamera();
-  ASSERT_TRUE(annotation->begin());
+  ASSERT_TRUE(annotation->begin().isEmpty());
   EXPECT_EQ(count(s.b, 1), s.b.size()) << "annotating again keeps the labels";
   EXPECT_TRUE(annotation->session()->document().canUndo());
   const QPoint atBWide = screenOf(kCentreB - Eigen::Vector3f(kRadius, 0, 0));
@@ -230,7 +230,7 @@ TEST_F(AnnotationReviewTest, AProjectSavesAndReopensLabelsClassesAndSuggestions)
   (void)annotation->session()->setSuggestions({}, {}, {});
   ASSERT_TRUE(annotation->session()->setClassTable(core::ClassTable::standard()).isEmpty());
   window->view()->setCloud(wall(40));
-  ASSERT_TRUE(annotation->begin());
+  ASSERT_TRUE(annotation->begin().isEmpty());
   ASSERT_TRUE(annotation->openProject(dir / "orchard.pomeseg").isEmpty());
   EXPECT_TRUE(annotation->active());
   EXPECT_EQ(annotation->session()->document().labels(), labels);

@@ -65,7 +65,7 @@ class AnnotationSessionTest : public testing::Test {
 
 TEST_F(AnnotationSessionTest, LabelsAreEditsThatUndoRedoAndResume) {
   const auto cloud = wall(50);
-  ASSERT_TRUE(session.begin(cloud));
+  ASSERT_TRUE(session.begin(cloud).isEmpty());
   EXPECT_TRUE(session.active());
   EXPECT_EQ(shownChanges, 1) << "the display copy is shown";
   EXPECT_EQ(session.shown()->colors[0], cloud->colors[0]) << "unlabelled points keep their own colour";
@@ -97,26 +97,26 @@ TEST_F(AnnotationSessionTest, LabelsAreEditsThatUndoRedoAndResume) {
   session.end();
   EXPECT_FALSE(session.active());
   EXPECT_EQ(session.label(points, false, QStringLiteral("brush")), 0U) << "nothing happens when not annotating";
-  ASSERT_TRUE(session.begin(session.shown()));
+  ASSERT_TRUE(session.begin(session.shown()).isEmpty());
   EXPECT_EQ(labelled(kApple), 100U);
   EXPECT_TRUE(session.document().canUndo());
   // Another cloud starts afresh.
   const std::size_t generation = session.documentGeneration();
-  ASSERT_TRUE(session.begin(wall(10)));
+  ASSERT_TRUE(session.begin(wall(10)).isEmpty());
   EXPECT_EQ(labelled(kApple), 0U);
   EXPECT_FALSE(session.document().canUndo());
   EXPECT_NE(session.documentGeneration(), generation);
 }
 
 TEST_F(AnnotationSessionTest, AnEmptyCloudIsRefusedWithAReason) {
-  EXPECT_FALSE(session.begin(nullptr));
-  EXPECT_FALSE(session.begin(std::make_shared<core::PointCloud>()));
+  EXPECT_FALSE(session.begin(nullptr).isEmpty());
+  EXPECT_FALSE(session.begin(std::make_shared<core::PointCloud>()).isEmpty());
   EXPECT_FALSE(session.active());
   EXPECT_NE(session.status().indexOf(QStringLiteral("Nothing to annotate")), -1);
 }
 
 TEST_F(AnnotationSessionTest, TheClassListCannotDropAClassInUse) {
-  ASSERT_TRUE(session.begin(wall(20)));
+  ASSERT_TRUE(session.begin(wall(20)).isEmpty());
   session.setCurrentClass(kLeaf);
   ASSERT_GT(session.label(range(0, 10), false, QStringLiteral("brush")), 0U);
   core::ClassTable noLeaf = core::ClassTable::standard();
@@ -139,7 +139,7 @@ TEST_F(AnnotationSessionTest, TheClassListCannotDropAClassInUse) {
 
 TEST_F(AnnotationSessionTest, TheVisibilityFilterHidesPointsFromTheDisplayAndTheFills) {
   const TwoAppleScene s = twoApples();
-  ASSERT_TRUE(session.begin(s.cloud));
+  ASSERT_TRUE(session.begin(s.cloud).isEmpty());
   session.setCurrentClass(kApple);
   session.setCurrentInstance(3);
   ASSERT_EQ(session.label(s.b, false, QStringLiteral("brush")), s.b.size());
@@ -168,7 +168,7 @@ TEST_F(AnnotationSessionTest, TheVisibilityFilterHidesPointsFromTheDisplayAndThe
 
 TEST_F(AnnotationSessionTest, FillsAndTheEyedropperWorkFromAPoint) {
   const TwoAppleScene s = twoApples();
-  ASSERT_TRUE(session.begin(s.cloud));
+  ASSERT_TRUE(session.begin(s.cloud).isEmpty());
   EXPECT_TRUE(session.partsKnown()) << "the cloud's \"part\" field";
   session.setCurrentClass(kApple);
   session.setCurrentInstance(5);
@@ -195,7 +195,7 @@ TEST_F(AnnotationSessionTest, FillsAndTheEyedropperWorkFromAPoint) {
 
 TEST_F(AnnotationSessionTest, SupervoxelsAreComputedOnceForACloudWithoutParts) {
   const auto apple = std::make_shared<const core::PointCloud>(io::readCloud(testData("uw-apple/apple.pcd")).cloud);
-  ASSERT_TRUE(session.begin(apple));  // a real capture: no "part" field
+  ASSERT_TRUE(session.begin(apple).isEmpty());  // a real capture: no "part" field
   EXPECT_FALSE(session.partsKnown());
   session.setCurrentClass(kApple);
   std::size_t filled = 0;
@@ -209,7 +209,7 @@ TEST_F(AnnotationSessionTest, SupervoxelsAreComputedOnceForACloudWithoutParts) {
 
 TEST_F(AnnotationSessionTest, SplitSeparatesTwoApplesLabelledAsOneAndMergeJoinsThem) {
   const TwoAppleScene s = twoApples({-1, -1, -1, -1, 0, 0, 0, 0});  // one suggested object over both
-  ASSERT_TRUE(session.begin(s.cloud));
+  ASSERT_TRUE(session.begin(s.cloud).isEmpty());
   ASSERT_TRUE(session.setSuggestions(s.suggestions, s.parts, QStringLiteral("test")).isEmpty());
   ASSERT_EQ(session.reviewItems().size(), 1U);
   ASSERT_TRUE(session.reviewNext());
@@ -234,7 +234,7 @@ TEST_F(AnnotationSessionTest, SplitSeparatesTwoApplesLabelledAsOneAndMergeJoinsT
 
 TEST_F(AnnotationSessionTest, TheReviewWalksSuggestionsMostUncertainFirst) {
   const TwoAppleScene s = twoApples();
-  ASSERT_TRUE(session.begin(s.cloud));
+  ASSERT_TRUE(session.begin(s.cloud).isEmpty());
   EXPECT_NE(session.reviewStatus().indexOf(QStringLiteral("No suggestions")), -1);
   EXPECT_FALSE(session.setSuggestions(core::PointLabels::unlabelled(5), {}, QStringLiteral("bad")).isEmpty())
       << "suggestions of another size";
@@ -281,7 +281,7 @@ TEST_F(AnnotationSessionTest, TheReviewWalksSuggestionsMostUncertainFirst) {
 
 TEST_F(AnnotationSessionTest, LabelsSaveAndImportBackAndABadImportChangesNothing) {
   TempDir dir;
-  ASSERT_TRUE(session.begin(wall(30)));
+  ASSERT_TRUE(session.begin(wall(30)).isEmpty());
   session.setCurrentClass(kApple);
   session.setCurrentInstance(2);
   ASSERT_EQ(session.label(range(0, 300), false, QStringLiteral("brush")), 300U);
@@ -300,7 +300,7 @@ TEST_F(AnnotationSessionTest, LabelsSaveAndImportBackAndABadImportChangesNothing
   }
   // A file of another cloud: one line naming it, the labels stay.
   AnnotationSession other;
-  ASSERT_TRUE(other.begin(wall(10)));
+  ASSERT_TRUE(other.begin(wall(10)).isEmpty());
   ASSERT_TRUE(other.save(dir / "small.label").isEmpty());
   const QString error = session.importLabels(dir / "small.label");
   EXPECT_NE(error.indexOf(QStringLiteral("small.label")), -1) << error.toStdString();
@@ -312,7 +312,7 @@ TEST_F(AnnotationSessionTest, LabelsSaveAndImportBackAndABadImportChangesNothing
 TEST_F(AnnotationSessionTest, AProjectSavesAndReopensEverything) {
   TempDir dir;
   const TwoAppleScene s = twoApples();
-  ASSERT_TRUE(session.begin(s.cloud));
+  ASSERT_TRUE(session.begin(s.cloud).isEmpty());
   core::ClassTable classes = core::ClassTable::standard();
   classes.entries.push_back({6, "stem", {30, 160, 40}, false});
   ASSERT_TRUE(session.setClassTable(classes).isEmpty());
@@ -351,7 +351,7 @@ TEST(AnnotationRecoveryTest, UnsavedWorkIsAutosavedOnceDescribedReadBackAndDisca
   AnnotationRecovery recovery(dir / "recovery");
   EXPECT_TRUE(recovery.description().isEmpty());
   AnnotationSession session;
-  ASSERT_TRUE(session.begin(wall(20)));
+  ASSERT_TRUE(session.begin(wall(20)).isEmpty());
   EXPECT_TRUE(recovery.autosave(*session.source(), session.document(), session.documentGeneration(), "x").isEmpty());
   EXPECT_FALSE(std::filesystem::exists(dir / "recovery" / "labels.pcd")) << "nothing unsaved, nothing written";
   session.setCurrentClass(kLeaf);

@@ -74,7 +74,7 @@ TEST_F(AnnotationTest, ABoxLabelsTheVisibleFaceOnlyUnlessThrough) {
   annotation->end();
   window->view()->setCloud(twoWalls);
   (void)window->view()->renderImage();
-  ASSERT_TRUE(annotation->begin());
+  ASSERT_TRUE(annotation->begin().isEmpty());
   annotation->session()->setTool(AnnotationSupervisor::Tool::Box);
   annotation->session()->setCurrentClass(2);
   const QPoint c(window->view()->width() / 2, window->view()->height() / 2);

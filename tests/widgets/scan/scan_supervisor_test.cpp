@@ -103,7 +103,7 @@ TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNe
   // apple found, and accepting one labels its points.
   widgets::AnnotationSupervisor* annotation = window.annotation();
   ASSERT_TRUE(annotation->session()->hasSuggestions());
-  ASSERT_TRUE(annotation->begin());
+  ASSERT_TRUE(annotation->begin().isEmpty());
   EXPECT_EQ(annotation->session()->reviewItems().size(), scan->outcome().apples.size());
   ASSERT_FALSE(scan->outcome().apples.empty());
   ASSERT_TRUE(annotation->session()->reviewNext());
@@ -299,15 +299,14 @@ TEST_F(ScanSupervisorTest, TheHeightColouringHasAColourBarWithTheCloudsRange) {
 }
 
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
-  QString error;
-  const auto defaults = widgets::parsePipelineSettings(widgets::defaultPipelineSettingsJson(), error);
-  ASSERT_TRUE(defaults.has_value()) << error.toStdString();
-  EXPECT_EQ(defaults->segmentation.method, "dp-gpis");
-  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("{"), error).has_value());
+  EXPECT_TRUE(widgets::pipelineSettingsProblem(widgets::defaultPipelineSettingsJson()).isEmpty());
+  const scan::RunConfig defaults =
+      scan::runConfigFromText(widgets::defaultPipelineSettingsJson().toStdString(), "pipeline settings");
+  EXPECT_EQ(defaults.segmentation.method, "dp-gpis");
+  QString error = widgets::pipelineSettingsProblem(QStringLiteral("{"));
   EXPECT_NE(error.indexOf(QStringLiteral("not valid JSON")), -1) << error.toStdString();
-  EXPECT_FALSE(widgets::parsePipelineSettings(QStringLiteral("[1]"), error).has_value());
-  EXPECT_FALSE(
-      widgets::parsePipelineSettings(QStringLiteral(R"({"segmentation": {"no_such_key": 1}})"), error).has_value());
+  EXPECT_FALSE(widgets::pipelineSettingsProblem(QStringLiteral("[1]")).isEmpty());
+  error = widgets::pipelineSettingsProblem(QStringLiteral(R"({"segmentation": {"no_such_key": 1}})"));
   EXPECT_NE(error.indexOf(QStringLiteral("no_such_key")), -1) << error.toStdString();
 }
 
