@@ -22,3 +22,6 @@ set_tests_properties(build_module_layering build_module_layering_self_test PROPE
 add_test(NAME build_format COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh" "${PROJECT_SOURCE_DIR}")
 add_test(NAME build_format_self_test COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh" --self-test)
 set_tests_properties(build_format build_format_self_test PROPERTIES LABELS build)
+# Missing or damaged test data stops the configuration with one line naming the file.
+add_test(NAME build_test_data_check COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/check_test_data.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(build_test_data_check PROPERTIES LABELS build)

@@ -11,7 +11,8 @@ pomeseg_add_test(widgets_scan_tests GUI SOURCES scan/scan_supervisor_test.cpp LI
 pomeseg_add_test(widgets_annotation_tests GUI
   SOURCES annotation/annotation_test.cpp annotation/annotation_review_test.cpp
   LIBS pomeseg::widgets_annotation pomeseg::io)
-pomeseg_add_test(widgets_window_tests GUI SOURCES window/main_window_test.cpp LIBS pomeseg::widgets pomeseg::io)
+pomeseg_add_test(widgets_window_tests GUI SOURCES window/main_window_test.cpp ../support/modal_dialog_watchdog_test.cpp
+  LIBS pomeseg::widgets pomeseg::io)
 # The widget modules' pure parts (no display needed).
 pomeseg_add_test(widgets_scan_logic_tests SOURCES scan/scan_outcome_test.cpp
   LIBS pomeseg::widgets_scan nlohmann_json::nlohmann_json LABELS widgets)
