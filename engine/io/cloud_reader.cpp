@@ -16,6 +16,11 @@
 
 namespace pomeseg::io {
 
+const std::vector<std::string>& cloudFileExtensions() {
+  static const std::vector<std::string> extensions{".pcd", ".ply"};
+  return extensions;
+}
+
 CloudFormat formatFromPath(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),

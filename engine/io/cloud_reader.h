@@ -25,6 +25,9 @@ struct LoadedCloud {
   std::vector<std::string> warnings;  ///< one line each, e.g. dropped points, skipped fields
 };
 
+/// The extensions of the point cloud files pomeseg reads and writes (".pcd", ".ply"), as file dialogs list them.
+[[nodiscard]] const std::vector<std::string>& cloudFileExtensions();
+
 /// The format implied by the file name's extension (.pcd / .ply, any case). Throws InputError.
 [[nodiscard]] CloudFormat formatFromPath(const std::filesystem::path& path);
 

@@ -2,6 +2,7 @@
 
 #include "engine/annotation/label_export.h"
 #include "engine/core/error.h"
+#include "engine/io/cloud_reader.h"
 #include "engine/io/data_paths.h"
 #include "engine/sim/scene_spec.h"
 #include "widgets/annotation/annotation_supervisor.h"
@@ -39,6 +40,16 @@ namespace pomeseg::widgets {
 namespace {
 
 constexpr int kMaxRecentFiles = 8;
+
+/// The file-dialog filter of the point cloud files (io::cloudFileExtensions(), either case), then all files.
+QString cloudFileFilter() {
+  QStringList patterns;
+  for (const std::string& extension : io::cloudFileExtensions()) {
+    const QString e = QString::fromStdString(extension);
+    patterns << QStringLiteral("*%1").arg(e) << QStringLiteral("*%1").arg(e.toUpper());
+  }
+  return MainWindow::tr("Point clouds (%1);;All files (*)").arg(patterns.join(QLatin1Char(' ')));
+}
 
 /// The file-dialog filter of the label formats (annotation::labelFormats()): one entry per format to save, or one
 /// entry of every readable format to import.
@@ -517,7 +528,7 @@ void MainWindow::rebuildRecentMenu() {
 void MainWindow::chooseFileToOpen() {
   const QString dir = QSettings().value(QStringLiteral("files/lastDirectory")).toString();
   const QString path = QFileDialog::getOpenFileName(this, tr("Open Point Cloud"), dir,
-                                                    tr("Point clouds (*.pcd *.ply *.PCD *.PLY);;All files (*)"));
+                                                                                                        cloudFileFilter());
   if (!path.isEmpty()) {
     openFile(path);
   }
