@@ -527,8 +527,7 @@ void MainWindow::rebuildRecentMenu() {
 
 void MainWindow::chooseFileToOpen() {
   const QString dir = QSettings().value(QStringLiteral("files/lastDirectory")).toString();
-  const QString path = QFileDialog::getOpenFileName(this, tr("Open Point Cloud"), dir,
-                                                                                                        cloudFileFilter());
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open Point Cloud"), dir, cloudFileFilter());
   if (!path.isEmpty()) {
     openFile(path);
   }
