@@ -1,6 +1,7 @@
 // The GUI test main's watchdog: a modal dialog nobody answers fails the test and is closed, so nothing hangs.
-#include "tests/support/gui_test_main.h"
 #include "tests/support/modal_dialog_watchdog.h"
+
+#include "tests/support/gui_test_main.h"
 
 #include <QElapsedTimer>
 #include <QMessageBox>
