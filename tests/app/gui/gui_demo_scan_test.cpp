@@ -3,6 +3,7 @@
 #include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
 #include "engine/core/color_map.h"
+#include "engine/core/error.h"
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/test_paths.h"
@@ -252,6 +253,34 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
   const auto& classes = launch->window->annotation()->session()->document().labels().classes;
   EXPECT_GT(std::count(classes.begin(), classes.end(), std::uint16_t{1}), 100);
   launch->window->annotation()->discardRecovery();
+}
+
+TEST(GuiOptions, ScanListBindingsAndPresetsFromTheEngine) {
+  EXPECT_TRUE(app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--scan")}).scan);
+  EXPECT_TRUE(app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--list-bindings")}).listBindings);
+  EXPECT_FALSE(app::parseGuiOptions({QStringLiteral("pomeseg")}).scan);
+  try {
+    (void)app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--scan"), QStringLiteral("cloud.pcd")});
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(e.reason().find("--scan"), std::string::npos) << e.what();
+  }
+  try {
+    (void)app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--preset"), QStringLiteral("orchard")});
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(e.reason().find("trellis-demo, trellis-dense, single-apple"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(DemoScanTest, ScanStartsTheActiveScanAtOnce) {
+  const std::unique_ptr<app::GuiLaunch> launch = app::launchGui(app::parseGuiOptions(
+      {QStringLiteral("pomeseg"), QStringLiteral("--scan"), QStringLiteral("--views"), QStringLiteral("1")}));
+  widgets::ScanSupervisor* scan = launch->window->scan();
+  EXPECT_TRUE(scan->session()->isRunning()) << "started with the window";
+  EXPECT_EQ(scan->panel()->settings().views, 1);
+  scan->stop();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !scan->session()->isRunning(); }, 60000));
 }
 
 }  // namespace
