@@ -266,23 +266,20 @@ void AnnotationSession::labelsEdited(const std::vector<std::uint32_t>& points, s
 }
 
 bool AnnotationSession::undo() {
-  if (!active_ || !document_.canUndo()) {
-    return false;
-  }
-  // The edit knows its points: no need to compare the whole cloud's labels before and after.
-  const std::vector<std::uint32_t> points = document_.undoPoints();
-  (void)document_.undo();
-  clearHighlight();
-  labelsEdited(points, points.size(), {});
-  return true;
+  return step(true);
 }
 
 bool AnnotationSession::redo() {
-  if (!active_ || !document_.canRedo()) {
+  return step(false);
+}
+
+bool AnnotationSession::step(bool back) {
+  if (!active_ || !(back ? document_.canUndo() : document_.canRedo())) {
     return false;
   }
-  const std::vector<std::uint32_t> points = document_.redoPoints();
-  (void)document_.redo();
+  // The edit knows its points: no need to compare the whole cloud's labels before and after.
+  const std::vector<std::uint32_t> points = back ? document_.undoPoints() : document_.redoPoints();
+  (void)(back ? document_.undo() : document_.redo());
   clearHighlight();
   labelsEdited(points, points.size(), {});
   return true;

@@ -165,6 +165,8 @@ class AnnotationSession : public QObject {
   void labelsEdited(const std::vector<std::uint32_t>& points, std::size_t changed, const QString& description);
   [[nodiscard]] annotation::LabelChange currentChange(bool erase) const;
   [[nodiscard]] QString changeDescription(const annotation::LabelChange& change, const QString& what) const;
+  /// Undo (back) or redo one edit and recolour the points it touched.
+  bool step(bool back);
   /// Hidden points get NaN positions in the display copy; shownChanged follows.
   void applyVisibility();
   /// Per-point parts (suggestions', the cloud's "part" field, or computed now).
