@@ -5,6 +5,8 @@
 #include "tests/support/modal_dialog_watchdog.h"
 
 #include <QApplication>
+#include <QDir>
+
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -74,8 +76,10 @@ int main(int argc, char** argv) {
   const QTemporaryDir settingsDir;
   QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settingsDir.path());
   QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settingsDir.path());
-  QApplication::setOrganizationName(QStringLiteral("pomeseg-tests"));
-  QApplication::setApplicationName(QStringLiteral("pomeseg-tests"));
+    QApplication::setOrganizationName(QStringLiteral("pomeseg-tests"));
+  // CTest runs test processes in parallel, and the app data folder (autosaved labels) is per application name:
+  // each process gets its own, so one test's clean-up never removes another's recovery files.
+  QApplication::setApplicationName(QStringLiteral("pomeseg-tests-%1").arg(QApplication::applicationPid()));
   pomeseg::test::vtkLog = std::make_unique<pomeseg::widgets::VtkMessageLog>([](auto level, const std::string& text) {
     if (level != pomeseg::widgets::VtkMessageLog::Level::Text) {
       std::cerr << "VTK: " << text << '\n';
@@ -83,7 +87,8 @@ int main(int argc, char** argv) {
   });
   // No test waits on a dialog without a bound: one left open this long fails the test and is closed.
   const pomeseg::test::ModalDialogWatchdog watchdog(std::chrono::seconds(20));
-  const int status = RUN_ALL_TESTS();
+    const int status = RUN_ALL_TESTS();
   pomeseg::test::vtkLog.reset();
+  QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation)).removeRecursively();
   return status;
 }
