@@ -6,7 +6,6 @@
 
 #include <QApplication>
 #include <QDir>
-
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -76,7 +75,7 @@ int main(int argc, char** argv) {
   const QTemporaryDir settingsDir;
   QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settingsDir.path());
   QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settingsDir.path());
-    QApplication::setOrganizationName(QStringLiteral("pomeseg-tests"));
+  QApplication::setOrganizationName(QStringLiteral("pomeseg-tests"));
   // CTest runs test processes in parallel, and the app data folder (autosaved labels) is per application name:
   // each process gets its own, so one test's clean-up never removes another's recovery files.
   QApplication::setApplicationName(QStringLiteral("pomeseg-tests-%1").arg(QApplication::applicationPid()));
@@ -87,7 +86,7 @@ int main(int argc, char** argv) {
   });
   // No test waits on a dialog without a bound: one left open this long fails the test and is closed.
   const pomeseg::test::ModalDialogWatchdog watchdog(std::chrono::seconds(20));
-    const int status = RUN_ALL_TESTS();
+  const int status = RUN_ALL_TESTS();
   pomeseg::test::vtkLog.reset();
   QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation)).removeRecursively();
   return status;
