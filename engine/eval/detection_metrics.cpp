@@ -37,7 +37,16 @@ Eigen::Vector3d point(const nlohmann::json& j, const std::filesystem::path& path
   return p;
 }
 
+double f1Of(double precision, double recall) {
+  return precision + recall > 0.0 ? 2.0 * precision * recall / (precision + recall) : 0.0;
+}
+
 }  // namespace
+
+const std::vector<std::pair<double, double>>& visibilityBins() {
+  static const std::vector<std::pair<double, double>> bins{{0.0, 0.10}, {0.10, 0.25}, {0.25, 0.50}, {0.50, 1.0}};
+  return bins;
+}
 
 DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted, const std::vector<TrueApple>& truth,
                                     double minVisible, double matchFraction) {
@@ -83,9 +92,45 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
   m.precision =
       m.predictions > 0 ? static_cast<double>(m.matchedPredictions) / static_cast<double>(m.predictions) : 0.0;
   m.recall = m.visibleTruths > 0 ? static_cast<double>(m.matchedVisible) / static_cast<double>(m.visibleTruths) : 0.0;
-  m.f1 = m.precision + m.recall > 0.0 ? 2.0 * m.precision * m.recall / (m.precision + m.recall) : 0.0;
+  m.f1 = f1Of(m.precision, m.recall);
   m.medianCentreError = median(centre);
   m.medianRadiusError = median(radius);
+  m.recallAll = m.truths > 0 ? static_cast<double>(m.matchedPredictions) / static_cast<double>(m.truths) : 0.0;
+  m.f1All = f1Of(m.precision, m.recallAll);
+  // Per visibility bin: the last bin includes fully visible apples (visible fraction 1).
+  const auto& ranges = visibilityBins();
+  const auto binOf = [&](double visible) {
+    for (std::size_t b = 0; b < ranges.size(); ++b) {
+      if (visible < ranges[b].second || b + 1 == ranges.size()) {
+        return b;
+      }
+    }
+    return ranges.size() - 1;
+  };
+  std::vector<std::vector<double>> binCentre(ranges.size());
+  std::vector<std::vector<double>> binRadius(ranges.size());
+  m.bins.resize(ranges.size());
+  for (std::size_t b = 0; b < ranges.size(); ++b) {
+    m.bins[b].low = ranges[b].first;
+    m.bins[b].high = ranges[b].second;
+  }
+  for (const auto& t : truth) {
+    ++m.bins[binOf(t.visibleFraction)].truths;
+  }
+  for (const Match& match : m.matches) {
+    const auto t = std::find_if(truth.begin(), truth.end(), [&](const TrueApple& a) { return a.id == match.truth; });
+    const std::size_t b = binOf(t->visibleFraction);
+    ++m.bins[b].matched;
+    binCentre[b].push_back(match.centreError);
+    binRadius[b].push_back(match.radiusError);
+  }
+  for (std::size_t b = 0; b < ranges.size(); ++b) {
+    VisibilityBin& bin = m.bins[b];
+    bin.recall = bin.truths > 0 ? static_cast<double>(bin.matched) / static_cast<double>(bin.truths) : 0.0;
+    bin.f1 = f1Of(m.precision, bin.recall);
+    bin.medianCentreError = median(binCentre[b]);
+    bin.medianRadiusError = median(binRadius[b]);
+  }
   return m;
 }
 

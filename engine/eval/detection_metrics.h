@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pomeseg::eval {
@@ -30,6 +31,23 @@ struct Match {
   double radiusError = 0.0;  ///< m, |predicted − true|
 };
 
+/// Detection of the true apples whose visible fraction (the share of the surface any view saw) is in
+/// [low, high): how many there are, how many were found, and the errors of those found.
+struct VisibilityBin {
+  double low = 0.0;
+  double high = 1.0;
+  std::size_t truths = 0;
+  std::size_t matched = 0;
+  double recall = 0.0;  ///< matched / truths (0 when the bin is empty)
+  /// 2PR / (P + R) with P the overall precision: a false positive has no visible fraction, so every bin shares it.
+  double f1 = 0.0;
+  double medianCentreError = 0.0;  ///< m, over its matches (0 when none)
+  double medianRadiusError = 0.0;
+};
+
+/// The visibility bins every evaluation reports: 0–10, 10–25, 25–50 and 50–100 % of the surface seen.
+[[nodiscard]] const std::vector<std::pair<double, double>>& visibilityBins();
+
 struct DetectionMetrics {
   std::size_t predictions = 0;
   std::size_t truths = 0;         ///< all true apples
@@ -40,13 +58,18 @@ struct DetectionMetrics {
   double recall = 0.0;
   double f1 = 0.0;
   double medianCentreError = 0.0;  ///< m, over matches
-  double medianRadiusError = 0.0;  ///< m
+    double medianRadiusError = 0.0;  ///< m
+  /// Over every true apple, however little of it was seen.
+  double recallAll = 0.0;
+  double f1All = 0.0;
+  std::vector<VisibilityBin> bins;  ///< visibilityBins(), in order
   std::vector<Match> matches;
 };
 
 /// A prediction matches a true apple when their centres are within `matchFraction` of the true
 /// radius; matching is one-to-one, closest pairs first. Precision counts predictions matched to
-/// any true apple; recall counts true apples with visible_fraction ≥ `minVisible` that are matched.
+/// any true apple; recall counts true apples with visible_fraction ≥ `minVisible` that are matched
+/// (the figure used so far); recallAll / f1All count every true apple; bins split them by visibility.
 [[nodiscard]] DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted,
                                                   const std::vector<TrueApple>& truth, double minVisible = 0.25,
                                                   double matchFraction = 0.5);

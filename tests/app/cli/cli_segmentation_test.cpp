@@ -65,6 +65,21 @@ TEST_F(CliSegmentedScan, EvaluateReportsDetectionAndEntropyMetrics) {
     EXPECT_TRUE(m.contains(key)) << key;
   }
   EXPECT_GE(m["precision"].get<double>(), 0.9);
+  EXPECT_GE(m["recall"].get<double>(), 0.9) << "apples at least 25 % visible";
+  EXPECT_GE(m["f1"].get<double>(), 0.9);
+  // Every apple, and each visibility bin: the bins hold every true apple once, and what they found adds up.
+  ASSERT_EQ(m["bins"].size(), 4U);
+  std::size_t truths = 0;
+  std::size_t matched = 0;
+  for (const auto& bin : m["bins"]) {
+    truths += bin["truths"].get<std::size_t>();
+    matched += bin["matched"].get<std::size_t>();
+  }
+  EXPECT_EQ(truths, m["truths"].get<std::size_t>());
+  EXPECT_EQ(matched, m["matched"].get<std::size_t>());
+  EXPECT_NEAR(m["recall_all"].get<double>(), static_cast<double>(matched) / static_cast<double>(truths), 1e-9);
+  EXPECT_LT(m["recall_all"].get<double>(), m["recall"].get<double>()) << "three views leave apples unseen";
+  EXPECT_GE(m["bins"][3]["recall"].get<double>(), 0.9) << "the apples more than half seen are found";
   EXPECT_LE(m["median_center_error_mm"].get<double>(), 5.0);
   EXPECT_LE(m["median_radius_error_mm"].get<double>(), 3.0);
   const ProcessResult human =

@@ -54,6 +54,35 @@ TEST(DetectionMetrics, RecallCountsOnlyVisibleApplesButHiddenMatchesAreNotFalseP
   EXPECT_DOUBLE_EQ(m.precision, 1.0);  // the barely visible apple found is still a correct detection
 }
 
+TEST(DetectionMetrics, EveryAppleAndEachVisibilityBinAreCounted) {
+  // Six apples, one per bin edge case; four found (one 3 mm off), and one false positive.
+  const std::vector<TrueApple> apples{truth(1, 0.0, 0.02), truth(2, 0.2, 0.10), truth(3, 0.4, 0.24),
+                                      truth(4, 0.6, 0.25), truth(5, 0.8, 0.6),  truth(6, 1.0, 1.0)};
+  const auto m = evaluateDetections(
+      {predicted(0, 0.2), predicted(1, 0.403, 0.045), predicted(2, 0.8), predicted(3, 1.0), predicted(4, 3.0)}, apples);
+  EXPECT_EQ(m.visibleTruths, 3U) << "the >= 25 % figure counts apples 4, 5, 6";
+  EXPECT_NEAR(m.recall, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(m.precision, 4.0 / 5.0, 1e-12);
+  EXPECT_NEAR(m.recallAll, 4.0 / 6.0, 1e-12);
+  EXPECT_NEAR(m.f1All, 2.0 * 0.8 * (4.0 / 6.0) / (0.8 + 4.0 / 6.0), 1e-12);
+  ASSERT_EQ(m.bins.size(), 4U);
+  const auto expectBin = [&](std::size_t b, double low, std::size_t truths, std::size_t matched) {
+    EXPECT_DOUBLE_EQ(m.bins[b].low, low) << b;
+    EXPECT_EQ(m.bins[b].truths, truths) << b;
+    EXPECT_EQ(m.bins[b].matched, matched) << b;
+  };
+  expectBin(0, 0.0, 1, 0);   // 2 %
+  expectBin(1, 0.10, 2, 2);  // 10 % (the lower edge belongs to the bin) and 24 %
+  expectBin(2, 0.25, 1, 0);  // 25 %
+  expectBin(3, 0.50, 2, 2);  // 60 % and fully visible
+  EXPECT_DOUBLE_EQ(m.bins[1].recall, 1.0);
+  EXPECT_NEAR(m.bins[1].f1, 2.0 * 0.8 / 1.8, 1e-12) << "the overall precision with the bin's recall";
+  EXPECT_NEAR(m.bins[1].medianCentreError, 0.0015, 1e-9) << "median of 0 and 3 mm";
+  EXPECT_NEAR(m.bins[1].medianRadiusError, 0.003, 1e-9);
+  EXPECT_DOUBLE_EQ(m.bins[0].recall, 0.0);
+  EXPECT_DOUBLE_EQ(m.bins[0].medianCentreError, 0.0) << "no match: no error";
+}
+
 TEST(DetectionMetrics, EmptyInputs) {
   const auto none = evaluateDetections({}, {});
   EXPECT_DOUBLE_EQ(none.precision, 0.0);
