@@ -32,6 +32,15 @@ if(POMESEG_BUILD_GUI)
   if(POMESEG_BUILD_TESTS)
     # Not a timing test: only proves the benchmark still runs (one short repetition per case).
     add_test(NAME bench_view_smoke COMMAND pomeseg-bench-view --benchmark_filter=/100000 --benchmark_min_time=0.01)
-    set_tests_properties(bench_view_smoke PROPERTIES LABELS "gui;bench" ENVIRONMENT "${POMESEG_TEST_ENVIRONMENT}" TIMEOUT 300)
+        set_tests_properties(bench_view_smoke PROPERTIES LABELS "gui;bench" ENVIRONMENT "${POMESEG_TEST_ENVIRONMENT}" TIMEOUT 300)
+  endif()
+  add_executable(pomeseg-bench-gui-latency widgets/gui_latency_bench.cpp)
+  target_link_libraries(pomeseg-bench-gui-latency PRIVATE pomeseg::widgets benchmark::benchmark)
+  pomeseg_target_defaults(pomeseg-bench-gui-latency)
+  if(POMESEG_BUILD_TESTS)
+    # Proves the latency benchmark still runs (the idle reference only: the scan takes a minute).
+    add_test(NAME bench_gui_latency_smoke COMMAND pomeseg-bench-gui-latency --benchmark_filter=Idle)
+    set_tests_properties(bench_gui_latency_smoke PROPERTIES LABELS "gui;bench" ENVIRONMENT "${POMESEG_TEST_ENVIRONMENT}"
+                                                            TIMEOUT 300)
   endif()
 endif()

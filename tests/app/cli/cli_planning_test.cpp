@@ -52,7 +52,11 @@ TEST(CliBenchPlanners, ReportsEveryPlannerAsJson) {
   for (std::size_t i = 1; i < lines.size(); ++i) {
     EXPECT_EQ(lines[i]["type"], "planner");
     EXPECT_EQ(lines[i]["targets"].get<int>(), 6);
-    EXPECT_GE(lines[i]["success_rate"].get<double>(), 0.0);
+    const auto successes = lines[i]["successes"].get<int>();
+    EXPECT_NEAR(lines[i]["success_rate"].get<double>(), successes / 6.0, 1e-12);
+    EXPECT_EQ(lines[i]["failures"].size(), static_cast<std::size_t>(6 - successes)) << "each failure with its reason";
+    // A target whose straight joint-space line is free is planned by every optimiser.
+    EXPECT_GE(successes, lines[0]["straight_line_valid"].get<int>()) << lines[i]["planner"];
     EXPECT_GT(lines[i]["mean_s"].get<double>(), 0.0);
   }
   EXPECT_EQ(lines[2]["planner"], "ranked+rrt");

@@ -1,4 +1,6 @@
 // pomeseg-cli scan/segment with segmentation, evaluate, and bench gibbs.
+#include "engine/annotation/instance_spheres.h"
+#include "engine/io/cloud_reader.h"
 #include "tests/app/cli/cli_test_helpers.h"
 
 #include <gtest/gtest.h>
@@ -6,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -49,10 +52,16 @@ TEST_F(CliSegmentedScan, WritesApplesSegmentationAndSurfaces) {
   }
   const auto seg = nlohmann::json::parse(readFile(run() / "segmentation.json"));
   EXPECT_EQ(seg["samples"]["sweeps"], 60);
+  // Each part's association entropy is a probability's: at most log2 of the choices (the point estimate's
+  // clusters, another fruit, background), and the parts are mostly certain.
+  const double most = std::log2(static_cast<double>(seg["objects"].size()) + 2.0);
+  std::size_t certain = 0;
   for (const auto& p : seg["parts"]) {
     ASSERT_TRUE(p.contains("entropy"));
-    EXPECT_GE(p["entropy"].get<double>(), 0.0);
+    EXPECT_LE(p["entropy"].get<double>(), most + 1e-9);
+    certain += p["entropy"].get<double>() < 0.1 ? 1 : 0;
   }
+  EXPECT_GT(certain, seg["parts"].size() / 2);
 }
 
 TEST_F(CliSegmentedScan, EvaluateReportsDetectionAndEntropyMetrics) {
@@ -82,6 +91,9 @@ TEST_F(CliSegmentedScan, EvaluateReportsDetectionAndEntropyMetrics) {
   EXPECT_GE(m["bins"][3]["recall"].get<double>(), 0.9) << "the apples more than half seen are found";
   EXPECT_LE(m["median_center_error_mm"].get<double>(), 5.0);
   EXPECT_LE(m["median_radius_error_mm"].get<double>(), 3.0);
+  // On this scan the parts' entropy does tell wrongly associated parts (0.46 vs 0.01 bits, AUROC 0.80).
+  EXPECT_GT(m["mean_entropy_wrong"].get<double>(), m["mean_entropy_correct"].get<double>());
+  EXPECT_GT(m["entropy_auroc"].get<double>(), 0.7);
   const ProcessResult human =
       runCli({"evaluate", "--pred", (run() / "apples.json").string(), "--gt", groundTruth().string()});
   ASSERT_EQ(human.exitCode, 0) << human.err;
@@ -215,9 +227,21 @@ TEST(CliSegmentMethod, TheRealAppleIsOneApple) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto apples = nlohmann::json::parse(readFile(dir / "run" / "apples.json"));
   ASSERT_EQ(apples["apples"].size(), 1U) << apples.dump();
-  const double radius = apples["apples"][0]["radius"].get<double>();
-  EXPECT_GT(radius, 0.025);
-  EXPECT_LT(radius, 0.06);
+  // The reference: a least-squares sphere through all of the apple's points (it sees the same cap the camera did).
+  const core::PointCloud cloud = io::readCloud(testData("uw-apple/apple.pcd")).cloud;
+  core::PointLabels all = core::PointLabels::unlabelled(cloud.size());
+  std::fill(all.classes.begin(), all.classes.end(), std::uint16_t{1});
+  std::fill(all.instances.begin(), all.instances.end(), std::uint16_t{1});
+  const auto spheres = annotation::fitInstanceSpheres(cloud, all, core::ClassTable::standard());
+  ASSERT_EQ(spheres.size(), 1U);
+  const auto& found = apples["apples"][0];
+  const double radius = found["radius"].get<double>();
+  const Eigen::Vector3d centre(found["center"][0].get<double>(), found["center"][1].get<double>(),
+                               found["center"][2].get<double>());
+  std::cout << "[ measured ] real apple: radius " << radius * 1000 << " mm (least squares " << spheres[0].radius * 1000
+            << " mm), centres " << (centre - spheres[0].centre).norm() * 1000 << " mm apart\n";
+  EXPECT_NEAR(radius, spheres[0].radius, 0.004);
+  EXPECT_LT((centre - spheres[0].centre).norm(), 0.01);
 }
 
 TEST(CliBenchGibbs, JsonLinesWithBothSamplers) {

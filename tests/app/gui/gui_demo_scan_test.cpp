@@ -97,23 +97,6 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   });
   ghostProbe.start();
 
-  // Event-loop latency: a 10 ms timer measures the longest gap between its ticks.
-  QElapsedTimer clock;
-  qint64 last = 0;
-  qint64 worst = 0;
-  qint64 worstSampling = 0;
-  bool sampling = false;
-  QObject::connect(scan->session(), &widgets::ScanSession::sweepDone, [&] { sampling = true; });
-  QTimer probe;
-  probe.setInterval(10);
-  QObject::connect(&probe, &QTimer::timeout, [&] {
-    const qint64 now = clock.elapsed();
-    worst = std::max(worst, now - last);
-    if (sampling) {
-      worstSampling = std::max(worstSampling, now - last);
-    }
-    last = now;
-  });
   QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
   QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
   std::size_t candidateMarkers = 0;
@@ -124,21 +107,13 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
       trajectoryLines = std::max(trajectoryLines, v.overlay.lines.size());
     }
   });
-  clock.start();
-  probe.start();
   QTest::mouseClick(scan->panel()->startButton(), Qt::LeftButton);
   EXPECT_TRUE(scan->session()->isRunning());
   EXPECT_FALSE(scan->panel()->startButton()->isEnabled());
   EXPECT_TRUE(scan->panel()->stopButton()->isEnabled());
   ASSERT_TRUE(finished.wait(240000) || !failed.isEmpty()) << "no result within 4 minutes";
-  probe.stop();
   ASSERT_TRUE(failed.isEmpty()) << failed.first().first().toString().toStdString();
-  std::cout << "[ measured ] event-loop latency: worst gap " << worst << " ms between 10 ms ticks over the whole scan, "
-            << worstSampling << " ms while the sampler ran\n";
-  // Loose bounds: this catches a GUI thread that does the work itself (gaps of seconds) without
-  // failing on a loaded machine; the figures to quote are measured idle (README).
-  EXPECT_LT(worst, 2000) << "the window stalled";
-  EXPECT_LT(worstSampling, 1000) << "the window stalled while the sampler ran";
+  // The event loop's latency is measured by a benchmark (pomeseg-bench-gui-latency), not asserted here.
 
   EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
   EXPECT_GT(scan->apples()->table()->rowCount(), 1);

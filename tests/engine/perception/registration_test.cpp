@@ -51,7 +51,7 @@ TEST_F(SimulatedPair, RecoversAFiveMillimetreHalfDegreeError) {
     EXPECT_TRUE(r.accepted) << r.decision;
     const core::PoseDifference before = core::poseDifference(prior, second);
     const core::PoseDifference after = core::poseDifference(r.pose, second);
-    EXPECT_NEAR(before.translation, 0.005, 1e-9);
+    EXPECT_LT(after.translation, before.translation / 3) << "trial " << k << ": at least three times closer";
     EXPECT_LT(after.translation, 0.0015) << "trial " << k;
     EXPECT_LT(after.rotation, 0.15 * kDeg) << "trial " << k;
     EXPECT_LT(r.rmsResidual, 0.0025);

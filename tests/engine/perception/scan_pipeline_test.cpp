@@ -41,7 +41,7 @@ TEST_F(SimulatedScan, RegistrationFixesTheArmsErrorToTheTargets) {
   const PipelineResult r = pipeline.finish();
   EXPECT_EQ(r.summary.views, 5U);
   EXPECT_EQ(r.summary.accepted, 4U) << "every view after the first is refined";
-  EXPECT_NEAR(r.summary.medianPrior.translation, 0.005, 1e-9);
+  EXPECT_LT(r.summary.medianAligned.translation, r.summary.medianPrior.translation / 2) << "ICP halves the arm's error";
   // Relative to the true trajectory (after its best rigid alignment): issue 4's ≤ 2 mm / ≤ 0.2°.
   EXPECT_LT(r.summary.medianAligned.translation, 0.002);
   EXPECT_LT(r.summary.medianAligned.rotation, 0.2 * kDeg);
