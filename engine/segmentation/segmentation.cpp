@@ -172,18 +172,35 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
   if (config.method == "baseline") {
     progress.report(0.0, "baseline: clusters and RANSAC spheres");
     const auto spheres = baselineSpheres(map, config.baseline);
+    std::size_t inFront = 0;
     for (const auto& b : spheres) {
+      // The same post-filters as DP-GPIS's: the reporting radius window, and the sphere behind the surface it fits
+      // (most of its parts face the sensor from the sphere's outside: a concave patch is no apple).
+      if (b.sphere.radius < config.minReportedRadius || b.sphere.radius > config.maxReportedRadius) {
+        continue;
+      }
       AppleEstimate a;
       a.id = static_cast<int>(result.apples.size());
       a.centre = b.sphere.centre;
       a.radius = a.radiusLow = a.radiusHigh = b.sphere.radius;
+      std::size_t facingOut = 0;
       for (const auto& o : result.observations) {
         if (std::abs(b.sphere.signedDistance(o.centroid)) < 2.0 * config.baseline.inlierDistance) {
           a.partIds.push_back(o.part);
+          facingOut += (o.centroid - b.sphere.centre).dot(o.normal) > 0.0 ? 1 : 0;
         }
+      }
+      if (2 * facingOut < a.partIds.size()) {
+        ++inFront;
+        continue;
       }
       a.parts = static_cast<int>(a.partIds.size());
       result.apples.push_back(std::move(a));
+    }
+    if (inFront > 0) {
+      result.warnings.push_back(
+          std::to_string(inFront) +
+          " baseline sphere(s) dropped: in front of the surface they fit (concave from the sensor)");
     }
     progress.report(1.0, "done");
   } else {

@@ -109,6 +109,33 @@ TEST(SegmentParts, BaselineFindsTheSameTwoApplesOnTheRedPoints) {
   }
 }
 
+TEST(SegmentParts, TheBaselineGetsDpGpissFiltersASphereInFrontOfItsSurfaceIsNoApple) {
+  const SyntheticField field = twoApples(60);
+  core::PointCloud red;
+  for (std::size_t i = 0; i < field.map.size(); ++i) {
+    if (field.map.colors[i].r > 150) {
+      red.points.push_back(field.map.points[i]);
+      red.colors.push_back(field.map.colors[i]);
+    }
+  }
+  red.width = static_cast<std::uint32_t>(red.size());
+  SegmentationConfig config = quickConfig();
+  config.method = "baseline";
+  // Seen from the other side, the same caps are bowls: each sphere lies between the sensor and its surface.
+  const Eigen::Vector3d behind = 2.0 * field.apples[0].centre - field.viewpoint;
+  const SegmentationResult flipped = segmentParts(field.parts, red, SensorViewpoints{behind, {}}, config);
+  EXPECT_TRUE(flipped.apples.empty());
+  ASSERT_FALSE(flipped.warnings.empty());
+  EXPECT_NE(flipped.warnings.back().find("in front of the surface"), std::string::npos);
+  // And the reporting radius window applies to it as to DP-GPIS.
+  config.maxReportedRadius = 0.03;
+  const SegmentationResult small = segmentParts(field.parts, red, SensorViewpoints{field.viewpoint, {}}, config);
+  for (const auto& a : small.apples) {
+    EXPECT_LE(a.radius, 0.03);
+  }
+  EXPECT_LT(small.apples.size(), 2U) << "the 35-45 mm apples are outside the window";
+}
+
 TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {
   const SegmentationResult r =
       segmentParts(perception::PartSet{}, core::PointCloud{}, SensorViewpoints{}, quickConfig());
