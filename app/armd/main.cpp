@@ -72,9 +72,13 @@ int main(int argc, char** argv) {
                  "ros backend: seconds to wait for the master, joint states and the action")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 600.0));
-  app.add_option("--preset", preset,
-                 "Simulated backend: the scene whose trellis (posts, wires), floor and wall are obstacles")
-      ->capture_default_str();
+  auto* presetOption = app.add_option("--preset", preset,
+                                      "Simulated backend: the scene whose trellis (posts, wires), floor and wall are "
+                                      "obstacles")
+                           ->capture_default_str();
+  app.add_option("--scene", preset, "Simulated backend: a scene file instead of the preset")
+      ->check(CLI::ExistingFile)
+      ->excludes(presetOption);
   app.add_option("--seed", seed, "Simulated backend: the scene's seed")->capture_default_str();
   app.add_option("--real-time", realTime,
                  "Simulated backend: pace motion at this factor of real time (0: as fast as possible)")
@@ -113,7 +117,7 @@ int main(int argc, char** argv) {
     if (!tokenFile.empty()) {
       options.token = devices::readTokenFile(tokenFile);
     }
-    const sim::SceneSpec spec = sim::loadPreset(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+    const sim::SceneSpec spec = sim::loadScene(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
     const sim::Scene scene = sim::generateScene(spec, seed);
     std::shared_ptr<devices::ArmBackend> arm;
     if (backend == "ros") {

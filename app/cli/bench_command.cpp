@@ -1,6 +1,7 @@
 // pomeseg-cli bench pipeline: registration accuracy, per-view timing, supervoxels, and the paper's Fig. 5(a).
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/scene_options.h"
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
 #include "engine/io/cloud_reader.h"
@@ -58,7 +59,7 @@ std::string fmt(const char* format, double a, double b = 0, double c = 0, double
 }
 
 int runPipelineBench(const BenchOptions& o) {
-  const sim::SceneSpec spec = sim::loadPreset(o.preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+  const sim::SceneSpec spec = sim::loadScene(o.preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   StderrProgress sink("bench pipeline", !o.json);
   std::vector<double> priorT, finalT, alignedT, finalR, alignedR, priorR;
   std::vector<double> backProjection, filters, registration, map, perView, supervoxels;
@@ -243,7 +244,8 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
   bench->require_subcommand(1);
   CLI::App* pipeline =
       bench->add_subcommand("pipeline", "Registration accuracy and timing of the perception pipeline, and Fig. 5(a)");
-  pipeline->add_option("--preset", o->preset, "Scene preset")->capture_default_str();
+  addSceneOption(*pipeline, pipeline->add_option("--preset", o->preset, "Scene preset")->capture_default_str(),
+                 o->preset);
   pipeline->add_option("--sessions", o->sessions, "Simulated sessions (seeds 1..N)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));

@@ -1,6 +1,7 @@
 // pomeseg-cli bench planners: the paper's Table 1 — computation time and success rate per planner.
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/scene_options.h"
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
@@ -51,7 +52,7 @@ double meanOf(const std::vector<double>& v) {
 int runPlannerBench(const PlannerBenchOptions& o) {
   StderrProgress sink("bench planners", !o.json);
   const core::Progress progress(sink, "bench planners");
-  const sim::SceneSpec spec = sim::loadPreset(o.preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+  const sim::SceneSpec spec = sim::loadScene(o.preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   const sim::Scene scene = sim::generateScene(spec, o.seed);
   const planning::PlanningScene planningScene = simrig::planningSceneOf(scene);
   auto body = std::make_shared<const planning::RobotBody>();
@@ -185,7 +186,7 @@ void addBenchPlannersCommand(CLI::App& bench, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--seed", o->seed, "Seed of the scene and the targets")->capture_default_str();
-  cmd->add_option("--preset", o->preset, "Scene preset")->capture_default_str();
+  addSceneOption(*cmd, cmd->add_option("--preset", o->preset, "Scene preset")->capture_default_str(), o->preset);
   cmd->add_option("--timeout", o->timeout, "Computation budget per plan (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 600.0));

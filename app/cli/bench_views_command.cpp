@@ -1,8 +1,10 @@
 // pomeseg-cli bench views: apples found vs number of views for the next-view rules (farthest, information).
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/scene_options.h"
 #include "app/cli/stderr_progress.h"
 #include "app/cli/view_experiment.h"
+#include "engine/sim/scene_spec.h"
 
 #include <nlohmann/json.hpp>
 
@@ -52,7 +54,8 @@ int runViewBench(const ViewBenchOptions& o) {
       }
     }
   });
-  for (const auto& preset : o.presets) {
+  for (const auto& presetOrFile : o.presets) {
+    const std::string preset = sim::sceneLabel(presetOrFile);  // a scene file is named by its stem
     for (const auto& selection : o.selections) {
       const Curve& c = curves[{preset, selection}];
       if (o.json) {
@@ -86,7 +89,8 @@ void addBenchViewsCommand(CLI::App& bench, CommandAction& action) {
   auto o = std::make_shared<ViewBenchOptions>();
   CLI::App* cmd =
       bench.add_subcommand("views", "Apples found vs number of views for each next-view rule (active scans)");
-  cmd->add_option("--presets", o->presets, "Scene presets")->capture_default_str();
+  CLI::Option* presets = cmd->add_option("--presets", o->presets, "Scene presets")->capture_default_str();
+  addScenesOption(*cmd, o->scenes);
   cmd->add_option("--selections", o->selections, "Next-view rules")
       ->capture_default_str()
       ->check(CLI::IsMember({"farthest", "information"}));
@@ -98,7 +102,10 @@ void addBenchViewsCommand(CLI::App& bench, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::Range(10, 10000));
   cmd->add_flag("--json", o->json, "One JSON object per result line");
-  cmd->callback([o, &action] { action = [o] { return runViewBench(*o); }; });
+  cmd->callback([o, presets, &action] {
+    o->presets = scenesToRun(o->presets, *presets, o->scenes);
+    action = [o] { return runViewBench(*o); };
+  });
 }
 
 }  // namespace pomeseg::cli

@@ -195,7 +195,7 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
                             {"precision", m.precision},
                             {"recall", m.recall},
                             {"f1", m.f1},
-                                                        {"median_center_error_mm", m.medianCentreError * 1000},
+                            {"median_center_error_mm", m.medianCentreError * 1000},
                             {"median_radius_error_mm", m.medianRadiusError * 1000},
                             {"min_visible", o->minVisible},
                             {"recall_all", m.recallAll},
@@ -215,14 +215,15 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
       } else {
         std::printf("precision %.3f, recall %.3f, F1 %.3f (%zu predictions, %zu of %zu visible apples found)\n",
                     m.precision, m.recall, m.f1, m.predictions, m.matchedVisible, m.visibleTruths);
-                std::printf("median centre error %.2f mm, median radius error %.2f mm\n", m.medianCentreError * 1000,
+        std::printf("median centre error %.2f mm, median radius error %.2f mm\n", m.medianCentreError * 1000,
                     m.medianRadiusError * 1000);
-        std::printf("every apple: recall %.3f, F1 %.3f (%zu of %zu found)\n", m.recallAll, m.f1All, m.matchedPredictions,
-                    m.truths);
+        std::printf("every apple: recall %.3f, F1 %.3f (%zu of %zu found)\n", m.recallAll, m.f1All,
+                    m.matchedPredictions, m.truths);
         for (const auto& bin : m.bins) {
-          std::printf("  %3.0f-%3.0f %% visible: %zu of %zu found (recall %.3f, F1 %.3f), median errors %.1f / %.1f mm\n",
-                      bin.low * 100, bin.high * 100, bin.matched, bin.truths, bin.recall, bin.f1,
-                      bin.medianCentreError * 1000, bin.medianRadiusError * 1000);
+          std::printf(
+              "  %3.0f-%3.0f %% visible: %zu of %zu found (recall %.3f, F1 %.3f), median errors %.1f / %.1f mm\n",
+              bin.low * 100, bin.high * 100, bin.matched, bin.truths, bin.recall, bin.f1, bin.medianCentreError * 1000,
+              bin.medianRadiusError * 1000);
         }
         if (parts) {
           std::printf(

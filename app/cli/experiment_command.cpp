@@ -1,15 +1,17 @@
 // pomeseg-cli experiment fig4 | fig5: the paper's experiments on simulated scenes, as CSV and PNG plots.
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/scene_options.h"
 #include "app/cli/simulated_world.h"
 #include "app/cli/stderr_progress.h"
 #include "app/cli/view_experiment.h"
-#include "engine/core/error.h"
+#include "engine//core/error.h"
 #include "engine/eval/detection_metrics.h"
 #include "engine/eval/plot.h"
 #include "engine/io/atomic_file.h"
 #include "engine/perception/supervoxels.h"
 #include "engine/segmentation/segmentation.h"
+#include "engine/sim/scene_spec.h"
 
 #include <nlohmann/json.hpp>
 
@@ -68,7 +70,8 @@ int runFig4(const Fig4Options& o) {
   });
   io::writeTextFile(dir / "fig4.csv", csv.str());
   nlohmann::json summary = nlohmann::json::array();
-  for (const auto& preset : o.presets) {
+  for (const auto& presetOrFile : o.presets) {
+    const std::string preset = sim::sceneLabel(presetOrFile);  // a scene file is named by its stem
     std::vector<eval::PlotSeries> series;
     for (const auto& selection : o.selections) {
       eval::PlotSeries s;
@@ -226,7 +229,8 @@ void addExperimentCommand(CLI::App& app, CommandAction& action) {
   f4->seeds = 3;
   CLI::App* fig4 = experiment->add_subcommand("fig4", "Apples correctly located vs number of viewpoints, both rules");
   fig4->add_option("--out", f4->out, "Output folder")->required();
-  fig4->add_option("--presets", f4->presets, "Scene presets")->capture_default_str();
+  CLI::Option* presets = fig4->add_option("--presets", f4->presets, "Scene presets")->capture_default_str();
+  addScenesOption(*fig4, f4->scenes);
   fig4->add_option("--selections", f4->selections, "Next-view rules")
       ->capture_default_str()
       ->check(CLI::IsMember({"farthest", "information"}));
@@ -238,13 +242,16 @@ void addExperimentCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::Range(10, 10000));
   fig4->add_flag("--json", f4->json, "One JSON summary line");
-  fig4->callback([f4, &action] { action = [f4] { return runFig4(*f4); }; });
+  fig4->callback([f4, presets, &action] {
+    f4->presets = scenesToRun(f4->presets, *presets, f4->scenes);
+    action = [f4] { return runFig4(*f4); };
+  });
 
   auto f5 = std::make_shared<Fig5Options>();
   CLI::App* fig5 =
       experiment->add_subcommand("fig5", "Parts and time per Gibbs sample over voxel resolution x seed size");
   fig5->add_option("--out", f5->out, "Output folder")->required();
-  fig5->add_option("--preset", f5->preset, "Scene preset")->capture_default_str();
+  addSceneOption(*fig5, fig5->add_option("--preset", f5->preset, "Scene preset")->capture_default_str(), f5->preset);
   fig5->add_option("--seed", f5->seed, "Scene seed")->capture_default_str();
   fig5->add_option("--views", f5->views, "Views of the scan")->capture_default_str()->check(CLI::Range(1, 20));
   fig5->add_option("--voxel-resolutions", f5->voxels, "m")->capture_default_str()->check(CLI::Range(0.001, 0.05));

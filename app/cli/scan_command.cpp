@@ -2,6 +2,7 @@
 #include "app/cli/bag_session.h"
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/scene_options.h"
 #include "app/cli/simulated_world.h"
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
@@ -236,6 +237,8 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
                                   "Simulate a scan of a scene preset (trellis-demo, trellis-dense, single-apple)");
   auto* session = scan->add_option("--session", o->session, "A session folder (recorded or simulated)");
   preset->excludes(session);
+  addSceneOption(*scan, preset, o->preset);
+  scan->get_option("--scene")->excludes(session);
   scan->add_option("--views", o->views, "Views to simulate (with --preset)")
       ->capture_default_str()
       ->check(CLI::Range(1, 200));
@@ -309,7 +312,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         input = activeScan(*o, pipeline, progress.subStage("active scan", 0.0, 0.5));
       } else {
         const std::string name = o->preset.empty() ? "trellis-demo" : o->preset;
-        const sim::SceneSpec spec = sim::loadPreset(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+        const sim::SceneSpec spec = sim::loadScene(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
         sim::SimulationOptions options;
         options.views = o->views;
         options.seed = o->seed;

@@ -1,8 +1,9 @@
 #include "app/cli/view_experiment.h"
 
 #include "app/cli/simulated_world.h"
-#include "engine/planning/viewpoint_planner.h"
+#include "engine//planning/viewpoint_planner.h"
 #include "engine/segmentation/segmentation.h"
+#include "engine/sim/scene_spec.h"
 
 namespace pomeseg::cli {
 namespace {
@@ -56,7 +57,7 @@ void runViewExperiment(const ViewExperimentOptions& o, const core::Progress& pro
         options.keepFrames = true;
         const scan::ActiveScanResult active = scan::runActiveScan(*world.camera, *world.arm, options);
         ViewExperimentRun run;
-        run.preset = preset;
+        run.preset = sim::sceneLabel(preset);
         run.selection = selection;
         run.seed = seed;
         run.apples = world.scene->apples.size();

@@ -12,7 +12,8 @@
 namespace pomeseg::cli {
 
 struct ViewExperimentOptions {
-  std::vector<std::string> presets{"trellis-demo"};
+  std::vector<std::string> presets{"trellis-demo"};  ///< preset names or scene files (sim::loadScene)
+  std::vector<std::string> scenes;                   ///< --scenes FILE...: joined to `presets` before running
   std::vector<std::string> selections{"farthest", "information"};
   int views = 6;
   int seeds = 3;

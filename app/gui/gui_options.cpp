@@ -5,6 +5,7 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <QFileInfo>
 #include <QRegularExpression>
 
 namespace pomeseg::app {
@@ -59,7 +60,10 @@ GuiOptions parseGuiOptions(const QStringList& arguments) {
   const QCommandLineOption listBindings(
       QStringLiteral("list-bindings"),
       QStringLiteral("Print every key and mouse binding (Markdown, as docs/keyboard.md) and exit."));
-  parser.addOptions({open, demo, preset, views, seed, scan, screenshot, size, color, pointSize, listBindings});
+  const QCommandLineOption sceneFile(
+      QStringLiteral("scene"), QStringLiteral("A scene file (JSON) instead of the preset."), QStringLiteral("FILE"));
+  parser.addOptions(
+      {open, demo, preset, sceneFile, views, seed, scan, screenshot, size, color, pointSize, listBindings});
   parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("Point cloud to open (same as --open)."),
                                QStringLiteral("[FILE]"));
 
@@ -87,8 +91,16 @@ GuiOptions parseGuiOptions(const QStringList& arguments) {
     fail(QStringLiteral("--demo and --open cannot be combined"));
   }
   options.preset = parser.value(preset);
-  options.sceneGiven = parser.isSet(preset) || parser.isSet(views) || parser.isSet(seed);
-  if (!presets.contains(options.preset)) {
+  options.sceneGiven = parser.isSet(preset) || parser.isSet(sceneFile) || parser.isSet(views) || parser.isSet(seed);
+  if (parser.isSet(sceneFile)) {
+    if (parser.isSet(preset)) {
+      fail(QStringLiteral("give either --preset or --scene, not both"));
+    }
+    if (!QFileInfo(parser.value(sceneFile)).isFile()) {
+      fail(QStringLiteral("--scene '%1': no such file").arg(parser.value(sceneFile)));
+    }
+    options.preset = parser.value(sceneFile);  // sim::loadScene reads a preset's name or a scene file
+  } else if (!presets.contains(options.preset)) {
     fail(QStringLiteral("--preset '%1': expected one of %2").arg(options.preset, presets.join(QStringLiteral(", "))));
   }
   options.scan = parser.isSet(scan);

@@ -14,7 +14,7 @@ namespace pomeseg::app {
 struct GuiOptions {
   QString openFile;                                 ///< --open FILE or the positional FILE
   bool demo = false;                                ///< --demo: the simulated orchard (also the default without a file)
-  QString preset = QStringLiteral("trellis-demo");  ///< --preset for the simulated orchard
+  QString preset = QStringLiteral("trellis-demo");  ///< --preset NAME or --scene FILE for the simulated orchard
   int views = 5;                                    ///< --views
   std::uint64_t seed = 1;                           ///< --seed
   bool sceneGiven = false;    ///< one of --preset, --views, --seed was given: the Scan panel starts from them

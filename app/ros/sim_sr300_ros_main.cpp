@@ -44,7 +44,10 @@ int main(int argc, char** argv) {
   bool noCameraInfo = false;
   bool noNoise = false;
   double timeout = 10.0;
-  app.add_option("--preset", preset, "Scene preset")->capture_default_str();
+  auto* presetOption = app.add_option("--preset", preset, "Scene preset")->capture_default_str();
+  app.add_option("--scene", preset, "A scene file instead of the preset")
+      ->check(CLI::ExistingFile)
+      ->excludes(presetOption);
   app.add_option("--seed", seed, "Scene seed")->capture_default_str();
   app.add_option("--color-topic", topics.color)->capture_default_str();
   app.add_option("--depth-topic", topics.depth)->capture_default_str();
@@ -65,7 +68,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     rosbridge::connectToRos("pomeseg_sim_sr300", timeout);
-    const sim::SceneSpec spec = sim::loadPreset(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+    const sim::SceneSpec spec = sim::loadScene(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
     auto scene = std::make_shared<const sim::Scene>(sim::generateScene(spec, seed));
     const core::CameraIntrinsics k = core::sr300Intrinsics();
     sim::SensorNoise noise;

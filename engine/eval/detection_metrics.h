@@ -58,7 +58,7 @@ struct DetectionMetrics {
   double recall = 0.0;
   double f1 = 0.0;
   double medianCentreError = 0.0;  ///< m, over matches
-    double medianRadiusError = 0.0;  ///< m
+  double medianRadiusError = 0.0;  ///< m
   /// Over every true apple, however little of it was seen.
   double recallAll = 0.0;
   double f1All = 0.0;

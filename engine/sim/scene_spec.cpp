@@ -274,4 +274,26 @@ SceneSpec loadPreset(const std::string& name, const std::filesystem::path& datas
   return readSceneSpec(datasetsDir / "scenes" / (name + ".json"));
 }
 
+SceneSpec loadScene(const std::string& presetOrFile, const std::filesystem::path& datasetsDir) {
+  const auto& names = presetNames();
+  if (std::find(names.begin(), names.end(), presetOrFile) != names.end()) {
+    return loadPreset(presetOrFile, datasetsDir);
+  }
+  const std::filesystem::path file(presetOrFile);
+  if (file.extension() != ".json" && !std::filesystem::exists(file)) {
+    throw core::InputError("--preset",
+                           "unknown preset '" + presetOrFile +
+                               "' (trellis-demo, trellis-dense, single-apple, or a scene file with --scene)");
+  }
+  return readSceneSpec(file);
+}
+
+std::string sceneLabel(const std::string& presetOrFile) {
+  const auto& names = presetNames();
+  if (std::find(names.begin(), names.end(), presetOrFile) != names.end()) {
+    return presetOrFile;
+  }
+  return std::filesystem::path(presetOrFile).stem().string();
+}
+
 }  // namespace pomeseg::sim

@@ -68,4 +68,10 @@ struct SceneSpec {
 /// The preset file `name`.json in `datasetsDir`/scenes. Throws InputError for unknown names.
 [[nodiscard]] SceneSpec loadPreset(const std::string& name, const std::filesystem::path& datasetsDir);
 
+/// A scene by preset name or by file: a preset's name loads the preset; anything else is read as a scene file
+/// (`--scene FILE` of every command that takes `--preset`). Throws InputError naming the file or the unknown name.
+[[nodiscard]] SceneSpec loadScene(const std::string& presetOrFile, const std::filesystem::path& datasetsDir);
+/// What reports call the scene: the preset's name, or the scene file's name without folder and extension.
+[[nodiscard]] std::string sceneLabel(const std::string& presetOrFile);
+
 }  // namespace pomeseg::sim

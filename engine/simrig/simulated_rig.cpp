@@ -13,7 +13,7 @@ namespace pomeseg::simrig {
 
 SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::path& datasets) {
   SimulatedRig rig;
-  rig.spec = sim::loadPreset(options.preset, datasets);
+  rig.spec = sim::loadScene(options.preset, datasets);
   rig.simulation.seed = options.seed;
   rig.simulation.fkError = {options.fkErrorMm / 1000.0, options.fkErrorDeg * std::numbers::pi / 180.0, options.seed};
   rig.scene = std::make_shared<const sim::Scene>(sim::generateScene(rig.spec, options.seed));

@@ -31,7 +31,7 @@ struct SimulatedRig {
 };
 
 struct RigOptions {
-  std::string preset = "trellis-demo";
+  std::string preset = "trellis-demo";  ///< a preset name or a scene file (sim::loadScene)
   std::uint64_t seed = 1;
   double fkErrorMm = 3.0;
   double fkErrorDeg = 0.3;

@@ -254,6 +254,9 @@ void ScanPanel::setPreview(const QString& text, bool waitingForOperator) {
 }
 
 void ScanPanel::setSettings(const ScanSettings& s) {
+  if (preset_->findText(s.preset) < 0) {
+    preset_->addItem(s.preset);  // a scene file (pomeseg --scene FILE) joins the presets
+  }
   preset_->setCurrentText(s.preset);
   seed_->setValue(static_cast<int>(s.seed));
   views_->setValue(s.views);

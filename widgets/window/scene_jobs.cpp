@@ -75,7 +75,7 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
   scene.source = QObject::tr("simulated %1 (seed %2)").arg(options.preset).arg(options.seed);
   scene.title = QObject::tr("%1 (simulated)").arg(options.preset);
   try {
-    const sim::SceneSpec spec = sim::loadPreset(options.preset.toStdString(), datasets);
+    const sim::SceneSpec spec = sim::loadScene(options.preset.toStdString(), datasets);
     sim::SimulationOptions simOptions;
     simOptions.views = options.views;
     simOptions.seed = options.seed;

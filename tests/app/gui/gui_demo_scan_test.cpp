@@ -230,6 +230,21 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
   launch->window->annotation()->discardRecovery();
 }
 
+TEST(GuiOptions, ASceneFileInsteadOfThePreset) {
+  const TempDir dir;
+  writeFile(dir / "scene.json", readFile(datasets() / "scenes" / "single-apple.json"));
+  const QString file = QString::fromStdString((dir / "scene.json").string());
+  const app::GuiOptions options = app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--scene"), file});
+  EXPECT_EQ(options.preset, file);
+  EXPECT_TRUE(options.sceneGiven);
+  EXPECT_THROW((void)app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--scene"),
+                                           QString::fromStdString((dir / "none.json").string())}),
+               core::InputError);
+  EXPECT_THROW((void)app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--scene"), file,
+                                           QStringLiteral("--preset"), QStringLiteral("trellis-demo")}),
+               core::InputError);
+}
+
 TEST(GuiOptions, ScanListBindingsAndPresetsFromTheEngine) {
   EXPECT_TRUE(app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--scan")}).scan);
   EXPECT_TRUE(app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--list-bindings")}).listBindings);
