@@ -10,6 +10,7 @@
 #include "engine/perception/scan_pipeline.h"
 #include "engine/perception/supervoxels.h"
 #include "engine/sim/session_simulation.h"
+#include "engine/simrig/first_snapshot.h"
 
 #include <nlohmann/json.hpp>
 
@@ -72,7 +73,7 @@ int runPipelineBench(const BenchOptions& o) {
     options.views = o.views;
     options.seed = static_cast<std::uint64_t>(s);
     options.fkError = {o.fkErrorMm / 1000.0, o.fkErrorDeg * kDeg, static_cast<std::uint64_t>(s)};
-    const sim::SimulatedSession session = sim::simulateSession(spec, options);
+    const sim::SimulatedSession session = simrig::simulateAimedSession(spec, options);
     perception::ScanPipeline pipeline;
     for (const auto& v : session.views) {
       (void)pipeline.addView(sim::frameOf(v, options.intrinsics));

@@ -22,6 +22,7 @@
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/sim/visibility.h"
+#include "engine/simrig/first_snapshot.h"
 #include "engine/simrig/planning_scene_builder.h"
 #include "engine/simrig/simulated_camera.h"
 
@@ -318,7 +319,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         options.seed = o->seed;
         options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
         const sim::SimulatedSession simulated =
-            sim::simulateSession(spec, options, progress.subStage("simulate", 0.0, 0.2));
+            simrig::simulateAimedSession(spec, options, progress.subStage("simulate", 0.0, 0.2));
         if (!o->saveSession.empty()) {
           sim::writeSimulatedSession(simulated, o->saveSession);
         }

@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "engine/sim/session_simulation.h"
+#include "engine/simrig/first_snapshot.h"
 
 #include <nlohmann/json.hpp>
 
@@ -69,7 +70,8 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       options.noise.enabled = !o->noNoise;
       StderrProgress sink("simulate", !o->quiet && !o->json);
       const auto start = std::chrono::steady_clock::now();
-      const sim::SimulatedSession session = sim::simulateSession(spec, options, core::Progress(sink, "simulate"));
+      const sim::SimulatedSession session =
+          simrig::simulateAimedSession(spec, options, core::Progress(sink, "simulate"));
       sim::writeSimulatedSession(session, o->out, o->overwrite);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       for (const auto& w : session.warnings) {

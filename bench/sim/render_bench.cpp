@@ -55,6 +55,7 @@ void BM_RenderTrellisDense(benchmark::State& s) {
 void BM_SimulateFiveViews(benchmark::State& state) {
   const sim::SceneSpec spec = sim::loadPreset("trellis-demo", POMESEG_SOURCE_DATASETS_DIR);
   sim::SimulationOptions options;
+  options.aim = sim::trueAim(spec);  // ideal aim: this measures the simulation's speed only
   for (auto _ : state) {
     benchmark::DoNotOptimize(sim::simulateSession(spec, options));
   }

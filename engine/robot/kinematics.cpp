@@ -72,4 +72,8 @@ Eigen::Isometry3d cameraPose(const SawyerModel& model, const JointVector& q, con
   return handPose(model, q) * mount.handToCamera;
 }
 
+Eigen::Isometry3d startViewFacingTheRow() {
+  return core::lookAt(Eigen::Vector3d(0.42, 0.0, 0.3), Eigen::Vector3d(1.2, 0.0, 0.3), Eigen::Vector3d::UnitZ());
+}
+
 }  // namespace pomeseg::robot

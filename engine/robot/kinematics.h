@@ -37,6 +37,11 @@ struct CameraMount {
   [[nodiscard]] static Eigen::Isometry3d defaultHandToCamera();
 };
 
+/// The first snapshot's camera pose of every scan: 0.42 m forward, 0.3 m up, looking along +x at the row, before
+/// anything is known of it (the active scan's start view, and where fixed-pattern scans take the snapshot they aim
+/// from).
+[[nodiscard]] Eigen::Isometry3d startViewFacingTheRow();
+
 /// Camera optical frame in `base` at q.
 [[nodiscard]] Eigen::Isometry3d cameraPose(const SawyerModel& model, const JointVector& q, const CameraMount& mount);
 

@@ -8,6 +8,7 @@
 #include "engine/devices/camera_source.h"
 #include "engine/perception/scan_pipeline.h"
 #include "engine/planning/viewpoint_planner.h"
+#include "engine/robot/kinematics.h"
 #include "engine/segmentation/segmentation.h"
 
 #include <functional>
@@ -35,10 +36,9 @@ using PreviewCallback = std::function<PreviewDecision(const MovePreview&)>;
 
 struct ActiveScanOptions {
   int views = 5;  ///< frames to capture, the first at `startView`
-  /// Where the first snapshot is taken (the camera facing the row, before anything is known of
-  /// it); nullopt: where the arm is. Default: 0.42 m forward, 0.3 m up, looking along +x.
-  std::optional<core::Pose> startView =
-      core::lookAt(Eigen::Vector3d(0.42, 0.0, 0.3), Eigen::Vector3d(1.2, 0.0, 0.3), Eigen::Vector3d::UnitZ());
+                  /// Where the first snapshot is taken (the camera facing the row, before anything is known of
+                  /// it); nullopt: where the arm is. Default: 0.42 m forward, 0.3 m up, looking along +x.
+  std::optional<core::Pose> startView = robot::startViewFacingTheRow();
   planning::ViewSelection selection = planning::ViewSelection::Farthest;
   planning::ViewSphereOptions sphere;
   planning::PlaneFitOptions plane;

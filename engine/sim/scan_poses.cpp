@@ -33,16 +33,18 @@ std::vector<std::pair<double, double>> gridFractions(int n) {
 
 }  // namespace
 
-std::vector<ScanView> planScanViews(const SceneSpec& scene, const ScanPattern& pattern, int views,
+ScanAim trueAim(const SceneSpec& scene) {
+  return {scene.planeX - 0.08, scene.centreY};
+}
+
+std::vector<ScanView> planScanViews(const ScanAim& aim, const ScanPattern& pattern, int views,
                                     const robot::SawyerModel& model, const robot::CameraMount& mount,
                                     const robot::JointVector& start, std::vector<std::string>& warnings,
                                     const std::stop_token& stop) {
   if (views < 1 || views > 200) {
     throw core::InputError("--views", "must be 1..200, got " + std::to_string(views));
   }
-  // The canopy's front is a few centimetres in front of the wire plane.
-  const double canopyX = scene.planeX - 0.08;
-  const Eigen::Vector3d centre(canopyX - pattern.standoff + pattern.radius, scene.centreY, pattern.centreZ);
+  const Eigen::Vector3d centre(aim.canopyX - pattern.standoff + pattern.radius, aim.centreY, pattern.centreZ);
   std::vector<ScanView> result;
   robot::JointVector seed = start;
   const auto cells = gridFractions(views);

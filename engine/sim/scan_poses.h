@@ -23,6 +23,17 @@ struct ScanPattern {
   double centreZ = 0.35;       ///< m, height of the patch's middle in base
 };
 
+/// Where a fixed-pattern scan aims: the canopy's front (x, along the robot's forward axis) and the middle of the row
+/// (y), as estimated from a first snapshot (simrig::aimFromFirstSnapshot) — never read off the scene. trueAim() gives
+/// the scene's own, for tests that need ideal data.
+struct ScanAim {
+  double canopyX = 0.82;
+  double centreY = 0.0;
+};
+
+/// The scene's true canopy front (a few centimetres in front of the wire plane) and row middle: ideal data only.
+[[nodiscard]] ScanAim trueAim(const SceneSpec& scene);
+
 struct ScanView {
   core::Pose camera;
   robot::JointVector joints = robot::JointVector::Zero();
@@ -32,7 +43,7 @@ struct ScanView {
 /// Unreachable candidates are pulled towards the middle of the patch and retried; a view that
 /// still fails is reported in `warnings` and replaced by the next candidate. Throws
 /// core::InputError when fewer than `views` reachable poses exist.
-[[nodiscard]] std::vector<ScanView> planScanViews(const SceneSpec& scene, const ScanPattern& pattern, int views,
+[[nodiscard]] std::vector<ScanView> planScanViews(const ScanAim& aim, const ScanPattern& pattern, int views,
                                                   const robot::SawyerModel& model, const robot::CameraMount& mount,
                                                   const robot::JointVector& start, std::vector<std::string>& warnings,
                                                   const std::stop_token& stop = {});

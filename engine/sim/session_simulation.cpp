@@ -13,6 +13,11 @@ namespace pomeseg::sim {
 
 SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions& options,
                                  const core::Progress& progress, const std::stop_token& stop) {
+  if (!options.aim) {
+    throw core::InputError("simulation",
+                           "the scan has no aim: estimate it from a first snapshot "
+                           "(simrig::simulateAimedSession) or, for ideal data, use sim::trueAim");
+  }
   SimulatedSession result;
   result.spec = spec;
   result.options = options;
@@ -25,8 +30,8 @@ SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions&
   progress.report(0.05, "planning scan views");
   const robot::SawyerModel model;
   SimulatedArm arm(model);
-  const std::vector<ScanView> plan =
-      planScanViews(spec, options.pattern, options.views, model, options.mount, arm.joints(), result.warnings, stop);
+  const std::vector<ScanView> plan = planScanViews(*options.aim, options.pattern, options.views, model, options.mount,
+                                                   arm.joints(), result.warnings, stop);
   double clock = 0.0;
   std::vector<core::Pose> cameras;
   for (std::size_t i = 0; i < plan.size(); ++i) {

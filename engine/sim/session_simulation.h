@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stop_token>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ struct SimulationOptions {
   FkError fkError{0.003, 0.3 * 3.14159265358979 / 180.0, 1};  ///< 3 mm / 0.3° per view by default
   robot::CameraMount mount;
   ScanPattern pattern;
+  /// Where the pattern aims; required (simrig::simulateAimedSession estimates it from a first snapshot, as a real scan
+  /// must; sim::trueAim is for tests that need ideal data).
+  std::optional<ScanAim> aim;
   core::CameraIntrinsics intrinsics = core::sr300Intrinsics();
   double speedScale = 0.5;  ///< of the joint velocity / acceleration limits for moves between views
   double settleTime = 0.5;  ///< s at rest before each frame
@@ -50,8 +54,9 @@ struct SimulatedSession {
   std::vector<std::string> warnings;
 };
 
-/// Generates the scene, plans reachable scan views, moves the arm through the JTAS to each, and
-/// renders a frame there. Reports progress per view; a stop request ends it with core::Cancelled.
+/// Generates the scene, plans reachable scan views around `options.aim` (core::InputError when it is not set), moves
+/// the arm through the JTAS to each, and renders a frame there. Reports progress per view; a stop request ends it
+/// with core::Cancelled.
 [[nodiscard]] SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions& options,
                                                const core::Progress& progress = {}, const std::stop_token& stop = {});
 

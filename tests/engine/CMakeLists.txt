@@ -10,12 +10,12 @@ pomeseg_add_test(engine_sim_tests
           sim/ground_truth_test.cpp sim/simulated_arm_test.cpp sim/visibility_test.cpp
   LIBS pomeseg::sim pomeseg::perception LABELS engine)
 pomeseg_add_test(engine_session_tests SOURCES session/session_test.cpp session/session_errors_test.cpp
-  LIBS pomeseg::session pomeseg::sim pomeseg::devices pomeseg::io LABELS engine)
+  LIBS pomeseg::session pomeseg::sim pomeseg::simrig pomeseg::devices pomeseg::io LABELS engine)
 pomeseg_add_test(engine_perception_tests
   SOURCES perception/back_projection_test.cpp perception/back_projection_real_test.cpp perception/voxel_map_test.cpp
           perception/filters_test.cpp perception/registration_test.cpp perception/supervoxels_test.cpp
           perception/scan_pipeline_test.cpp
-  LIBS pomeseg::perception pomeseg::sim pomeseg::io pcl_common pcl_filters LABELS engine)
+  LIBS pomeseg::perception pomeseg::sim pomeseg::simrig pomeseg::io pcl_common pcl_filters LABELS engine)
 pomeseg_add_test(engine_segmentation_tests
   SOURCES segmentation/incremental_cholesky_test.cpp segmentation/gpis_likelihood_test.cpp segmentation/sampler_test.cpp
           segmentation/posterior_test.cpp segmentation/segmentation_test.cpp segmentation/surface_test.cpp
@@ -32,3 +32,4 @@ pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp LIB
 target_compile_definitions(engine_scan_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp annotation/annotation_tools_test.cpp annotation/label_export_test.cpp
   LIBS pomeseg::annotation pomeseg::io nlohmann_json::nlohmann_json LABELS engine)
+pomeseg_add_test(engine_simrig_tests SOURCES simrig/first_snapshot_test.cpp LIBS pomeseg::simrig LABELS engine)

@@ -8,6 +8,7 @@
 #include "engine/session/session_reader.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
+#include "engine/simrig/first_snapshot.h"
 #include "tests/support/eigen_matchers.h"
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
@@ -31,7 +32,7 @@ class BagTest : public testing::Test {
     options.views = 3;
     options.seed = 4;
     options.fkError = {};
-    session_ = std::make_unique<sim::SimulatedSession>(sim::simulateSession(spec, options));
+    session_ = std::make_unique<sim::SimulatedSession>(simrig::simulateAimedSession(spec, options));
   }
   static void TearDownTestSuite() { session_.reset(); }
 

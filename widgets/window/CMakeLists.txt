@@ -4,6 +4,6 @@ pomeseg_widget_module(window
   SOURCES key_bindings.cpp main_window.cpp scene_jobs.cpp
   PUBLIC_DEPS pomeseg::widgets_view pomeseg::widgets_scan pomeseg::widgets_annotation pomeseg::core pomeseg::io
               Qt6::Widgets Qt6::Concurrent
-  PRIVATE_DEPS pomeseg::annotation pomeseg::perception pomeseg::sim)
+  PRIVATE_DEPS pomeseg::annotation pomeseg::perception pomeseg::sim pomeseg::simrig)
 target_compile_definitions(pomeseg_widgets_window PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 add_library(pomeseg::widgets ALIAS pomeseg_widgets_window)

@@ -4,6 +4,7 @@
 #include "engine/io/cloud_reader.h"
 #include "engine/perception/scan_pipeline.h"
 #include "engine/sim/session_simulation.h"
+#include "engine/simrig/first_snapshot.h"
 
 #include <QFileInfo>
 #include <QLocale>
@@ -80,7 +81,7 @@ LoadedScene simulateDemo(const DemoOptions& options, const std::filesystem::path
     simOptions.views = options.views;
     simOptions.seed = options.seed;
     const sim::SimulatedSession session =
-        simulateSession(spec, simOptions, progress.subStage("simulating", 0.0, 0.5), stop);
+        simrig::simulateAimedSession(spec, simOptions, progress.subStage("simulating", 0.0, 0.5), stop);
     perception::PipelineConfig config = perception::defaultPipelineConfig();
     config.mapVoxel = options.voxelSize;
     config.supervoxelsEnabled = false;  // the view shows the registered map; segmentation runs elsewhere

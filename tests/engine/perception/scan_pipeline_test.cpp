@@ -5,6 +5,7 @@
 #include "engine/io/cloud_reader.h"
 #include "engine/perception/run_output.h"
 #include "engine/sim/session_simulation.h"
+#include "engine/simrig/first_snapshot.h"
 #include "tests/engine/perception/perception_test_data.h"
 
 #include <gtest/gtest.h>
@@ -26,7 +27,7 @@ class SimulatedScan : public testing::Test {
     o.seed = 2;
     o.fkError = {0.005, 0.5 * kDeg, 2};
     session = std::make_unique<sim::SimulatedSession>(
-        sim::simulateSession(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), o));
+        simrig::simulateAimedSession(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), o));
   }
   static void TearDownTestSuite() { session.reset(); }
   static std::unique_ptr<sim::SimulatedSession> session;

@@ -3,6 +3,7 @@
 #include "engine/devices/session_camera.h"
 #include "engine/session/session_reader.h"
 #include "engine/sim/session_simulation.h"
+#include "engine/simrig/first_snapshot.h"
 #include "tests/support/eigen_matchers.h"
 #include "tests/support/test_paths.h"
 
@@ -17,8 +18,8 @@ class SessionRoundTrip : public testing::Test {
     sim::SimulationOptions options;
     options.views = 3;
     options.seed = 4;
-    simulated =
-        new sim::SimulatedSession(sim::simulateSession(sim::loadPreset("trellis-demo", test::datasets()), options));
+    simulated = new sim::SimulatedSession(
+        simrig::simulateAimedSession(sim::loadPreset("trellis-demo", test::datasets()), options));
   }
   static void TearDownTestSuite() {
     delete simulated;
