@@ -32,6 +32,8 @@ void addBenchCommand(CLI::App& app, CommandAction& action);
 void addBenchGibbsCommand(CLI::App& bench, CommandAction& action);
 void addBenchPlannersCommand(CLI::App& bench, CommandAction& action);
 void addBenchViewsCommand(CLI::App& bench, CommandAction& action);
+/// Adds `bench quality` (segmentation quality over many scenes, with confidence intervals).
+void addBenchQualityCommand(CLI::App& bench, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
 void addRobotCommand(CLI::App& app, CommandAction& action);
 

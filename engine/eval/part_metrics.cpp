@@ -34,6 +34,56 @@ int majority(const std::map<int, std::size_t>& votes) {
 
 }  // namespace
 
+PartAssociationMetrics partAssociations(const core::PointCloud& map, const std::vector<std::int32_t>& partCluster,
+                                        const std::vector<double>& partEntropy, const std::set<int>& appleIds) {
+  const auto* label = map.field("label");
+  const auto* part = map.field("part");
+  if (label == nullptr || part == nullptr) {
+    throw core::InputError("map", "needs per-point \"label\" and \"part\" fields to score part associations");
+  }
+  const std::size_t n = partCluster.size();
+  std::vector<std::map<int, std::size_t>> votes(n);
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const auto p = static_cast<long>(std::lround(part->values[i]));
+    if (p >= 0 && static_cast<std::size_t>(p) < n) {
+      ++votes[static_cast<std::size_t>(p)][static_cast<int>(std::lround(label->values[i]))];
+    }
+  }
+  std::vector<int> truth(n, 0);
+  std::map<int, std::map<int, std::size_t>> objectVotes;
+  for (std::size_t i = 0; i < n; ++i) {
+    truth[i] = majority(votes[i]);
+    if (partCluster[i] >= 0) {
+      for (const auto& [l, c] : votes[i]) {
+        objectVotes[partCluster[i]][l] += c;
+      }
+    }
+  }
+  PartAssociationMetrics m;
+  std::vector<bool> wrong;
+  std::vector<double> scores;
+  double sumWrong = 0.0;
+  double sumRight = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (votes[i].empty()) {
+      continue;
+    }
+    const bool apple = appleIds.count(truth[i]) != 0;
+    const bool isWrong =
+        apple ? partCluster[i] < 0 || majority(objectVotes[partCluster[i]]) != truth[i] : partCluster[i] >= 0;
+    const double entropy = i < partEntropy.size() ? partEntropy[i] : 0.0;
+    ++m.parts;
+    m.wrong += isWrong ? 1 : 0;
+    wrong.push_back(isWrong);
+    scores.push_back(entropy);
+    (isWrong ? sumWrong : sumRight) += entropy;
+  }
+  m.auroc = auroc(scores, wrong);
+  m.meanEntropyWrong = m.wrong > 0 ? sumWrong / static_cast<double>(m.wrong) : 0.0;
+  m.meanEntropyCorrect = m.parts > m.wrong ? sumRight / static_cast<double>(m.parts - m.wrong) : 0.0;
+  return m;
+}
+
 std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesystem::path& run,
                                                                const std::filesystem::path& sceneGt) {
   const nlohmann::json seg = readJson(run / "segmentation.json");
@@ -55,59 +105,16 @@ std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesy
     }
   }
   const io::LoadedCloud map = io::readCloud(run / "map.pcd");
-  const auto* label = map.cloud.field("label");
-  const auto* part = map.cloud.field("part");
-  if (label == nullptr || part == nullptr) {
+  if (map.cloud.field("label") == nullptr || map.cloud.field("part") == nullptr) {
     return std::nullopt;
   }
-  const std::size_t n = seg["parts"].size();
-  std::vector<std::map<int, std::size_t>> votes(n);
-  for (std::size_t i = 0; i < map.cloud.size(); ++i) {
-    const auto p = static_cast<long>(std::lround(part->values[i]));
-    if (p >= 0 && static_cast<std::size_t>(p) < n) {
-      ++votes[static_cast<std::size_t>(p)][static_cast<int>(std::lround(label->values[i]))];
-    }
+  std::vector<std::int32_t> cluster;
+  std::vector<double> entropy;
+  for (const auto& p : seg["parts"]) {
+    cluster.push_back(p.value("cluster", p.value("object", -1)));
+    entropy.push_back(p.value("entropy", 0.0));
   }
-  std::vector<int> truth(n, 0);
-  std::map<int, std::map<int, std::size_t>> objectVotes;
-  std::vector<int> object(n, -1);
-  std::vector<double> entropy(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    truth[i] = majority(votes[i]);
-    object[i] = seg["parts"][i].value("cluster", seg["parts"][i].value("object", -1));
-    entropy[i] = seg["parts"][i].value("entropy", 0.0);
-    if (object[i] >= 0) {
-      for (const auto& [l, c] : votes[i]) {
-        objectVotes[object[i]][l] += c;
-      }
-    }
-  }
-  PartAssociationMetrics m;
-  std::vector<bool> wrong;
-  std::vector<double> scores;
-  double sumWrong = 0.0;
-  double sumRight = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (votes[i].empty()) {
-      continue;
-    }
-    const bool apple = appleIds.count(truth[i]) != 0;
-    bool isWrong = false;
-    if (apple) {
-      isWrong = object[i] < 0 || majority(objectVotes[object[i]]) != truth[i];
-    } else {
-      isWrong = object[i] >= 0;
-    }
-    ++m.parts;
-    m.wrong += isWrong ? 1 : 0;
-    wrong.push_back(isWrong);
-    scores.push_back(entropy[i]);
-    (isWrong ? sumWrong : sumRight) += entropy[i];
-  }
-  m.auroc = auroc(scores, wrong);
-  m.meanEntropyWrong = m.wrong > 0 ? sumWrong / static_cast<double>(m.wrong) : 0.0;
-  m.meanEntropyCorrect = m.parts > m.wrong ? sumRight / static_cast<double>(m.parts - m.wrong) : 0.0;
-  return m;
+  return partAssociations(map.cloud, cluster, entropy, appleIds);
 }
 
 }  // namespace pomeseg::eval

@@ -1,8 +1,13 @@
 /// @brief Part-level metrics of a run with simulated ground truth: wrong associations and entropy AUROC.
 #pragma once
 
+#include "engine/core/point_cloud.h"
+
+#include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <set>
+#include <vector>
 
 namespace pomeseg::eval {
 
@@ -13,6 +18,13 @@ struct PartAssociationMetrics {
   double meanEntropyWrong = 0.0;
   double meanEntropyCorrect = 0.0;
 };
+
+/// The same from memory: `map` carries the points' "label" (true instance) and "part" fields; per part its cluster in
+/// the point estimate (−1: background) and its association entropy; `appleIds` are the true instances that are apples.
+[[nodiscard]] PartAssociationMetrics partAssociations(const core::PointCloud& map,
+                                                      const std::vector<std::int32_t>& partCluster,
+                                                      const std::vector<double>& partEntropy,
+                                                      const std::set<int>& appleIds);
 
 /// A part's true instance is the majority ground-truth label of its points (map.pcd's "label"
 /// and "part" fields); a point-estimate cluster's is the majority over its parts. A part is

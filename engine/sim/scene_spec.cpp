@@ -158,6 +158,7 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
   s.clusterMax = static_cast<int>(cmax);
   r.range("apples", "radius", s.radiusMin, s.radiusMax, 0.01, 0.1);
   r.number("apples", "ellipticity", s.ellipticity, 0.0, 0.3);
+  r.range("apples", "depth", s.depthMin, s.depthMax, -0.3, 0.5);
   if (const json* colors = r.find("apples", "colors")) {
     if (!colors->is_object()) {
       r.fail("apples.colors", "must be an object {\"red\", \"bicolour\", \"green\"}");
@@ -250,6 +251,7 @@ std::string sceneSpecToJson(const SceneSpec& s) {
                        {"cluster_size", {s.clusterMin, s.clusterMax}},
                        {"radius", {s.radiusMin, s.radiusMax}},
                        {"ellipticity", s.ellipticity},
+                       {"depth", {s.depthMin, s.depthMax}},
                        {"colors", {{"red", s.redShare}, {"bicolour", s.bicolourShare}, {"green", s.greenShare}}}}},
                      {"leaves",
                       {{"count", s.leafCount},
@@ -261,15 +263,28 @@ std::string sceneSpecToJson(const SceneSpec& s) {
   return root.dump(2);
 }
 
+namespace {
+
+/// "trellis-demo, trellis-dense, …" for messages.
+std::string presetList() {
+  std::string out;
+  for (const auto& n : presetNames()) {
+    out += (out.empty() ? "" : ", ") + n;
+  }
+  return out;
+}
+
+}  // namespace
+
 const std::vector<std::string>& presetNames() {
-  static const std::vector<std::string> names = {"trellis-demo", "trellis-dense", "single-apple"};
+  static const std::vector<std::string> names = {"trellis-demo", "trellis-dense", "trellis-deep", "single-apple"};
   return names;
 }
 
 SceneSpec loadPreset(const std::string& name, const std::filesystem::path& datasetsDir) {
   const auto& names = presetNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
-    throw core::InputError("--preset", "unknown preset '" + name + "' (trellis-demo, trellis-dense, single-apple)");
+    throw core::InputError("--preset", "unknown preset '" + name + "' (" + presetList() + ")");
   }
   return readSceneSpec(datasetsDir / "scenes" / (name + ".json"));
 }
@@ -281,9 +296,8 @@ SceneSpec loadScene(const std::string& presetOrFile, const std::filesystem::path
   }
   const std::filesystem::path file(presetOrFile);
   if (file.extension() != ".json" && !std::filesystem::exists(file)) {
-    throw core::InputError("--preset",
-                           "unknown preset '" + presetOrFile +
-                               "' (trellis-demo, trellis-dense, single-apple, or a scene file with --scene)");
+    throw core::InputError(
+        "--preset", "unknown preset '" + presetOrFile + "' (" + presetList() + ", or a scene file with --scene)");
   }
   return readSceneSpec(file);
 }

@@ -40,6 +40,9 @@ struct SceneSpec {
   double radiusMin = 0.035;
   double radiusMax = 0.045;
   double ellipticity = 0.08;  ///< relative difference between the apple's axes
+  /// How far in front of the wire plane fruiting spurs hang (m; negative: behind the wires, deeper in the canopy).
+  double depthMin = 0.045;
+  double depthMax = 0.08;
   double redShare = 0.45;
   double bicolourShare = 0.35;
   double greenShare = 0.20;

@@ -20,7 +20,8 @@ pomeseg_add_test(engine_segmentation_tests
   SOURCES segmentation/incremental_cholesky_test.cpp segmentation/gpis_likelihood_test.cpp segmentation/sampler_test.cpp
           segmentation/posterior_test.cpp segmentation/segmentation_test.cpp segmentation/surface_test.cpp
   LIBS pomeseg::segmentation pomeseg::eval nlohmann_json::nlohmann_json LABELS engine)
-pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp eval/label_metrics_test.cpp LIBS pomeseg::eval LABELS engine)
+pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp eval/label_metrics_test.cpp eval/summary_statistics_test.cpp
+  LIBS pomeseg::eval LABELS engine)
 pomeseg_add_test(engine_planning_tests
   SOURCES planning/collision_test.cpp planning/planners_test.cpp planning/time_parameterization_test.cpp planning/viewpoint_test.cpp
   LIBS pomeseg::planning pomeseg::sim pomeseg::simrig pomeseg::io pomeseg::perception LABELS engine)

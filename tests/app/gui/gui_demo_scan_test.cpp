@@ -259,7 +259,9 @@ TEST(GuiOptions, ScanListBindingsAndPresetsFromTheEngine) {
     (void)app::parseGuiOptions({QStringLiteral("pomeseg"), QStringLiteral("--preset"), QStringLiteral("orchard")});
     FAIL() << "expected InputError";
   } catch (const core::InputError& e) {
-    EXPECT_NE(e.reason().find("trellis-demo, trellis-dense, single-apple"), std::string::npos) << e.what();
+    for (const char* preset : {"trellis-demo", "trellis-dense", "trellis-deep", "single-apple"}) {
+      EXPECT_NE(e.reason().find(preset), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -1,0 +1,212 @@
+// pomeseg-cli bench quality: segmentation quality over many scenes, DP-GPIS against the baseline on the same maps,
+// every figure as a mean with its 95 % confidence interval. Seeds 1-999 are the tuning split (thresholds may be
+// chosen on them); 1000 and above the test split, which is only ever reported (docs/segmentation.md).
+#include "app/cli/cli_output.h"
+#include "app/cli/commands.h"
+#include "app/cli/quality_run.h"
+#include "app/cli/scene_options.h"
+#include "app/cli/stderr_progress.h"
+#include "engine/core/error.h"
+#include "engine/eval/summary_statistics.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <regex>
+
+namespace pomeseg::cli {
+namespace {
+
+constexpr std::uint64_t kFirstTestSeed = 1000;
+
+struct QualityBenchOptions {
+  std::vector<std::string> presets{"trellis-demo", "trellis-dense", "trellis-deep"};
+  std::vector<std::string> scenes;
+  std::string seeds = "1000..1019";
+  int views = 5;
+  std::string selection = "farthest";
+  int sweeps = 0;
+  int chains = 0;
+  bool json = false;
+};
+
+/// "A..B" or "A": the seeds, in order.
+std::vector<std::uint64_t> parseSeeds(const std::string& text) {
+  const std::regex range(R"(^\s*(\d+)\s*(?:\.\.\s*(\d+))?\s*$)");
+  std::smatch m;
+  if (!std::regex_match(text, m, range)) {
+    throw core::InputError("--seeds", "'" + text + "' is not a seed or a range A..B");
+  }
+  const std::uint64_t a = std::stoull(m[1].str());
+  const std::uint64_t b = m[2].matched ? std::stoull(m[2].str()) : a;
+  if (b < a || b - a >= 10000) {
+    throw core::InputError("--seeds", "'" + text + "': the range must run upwards, at most 10000 seeds");
+  }
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t s = a; s <= b; ++s) {
+    seeds.push_back(s);
+  }
+  return seeds;
+}
+
+const char* splitOf(std::uint64_t seed) {
+  return seed >= kFirstTestSeed ? "test" : "tuning";
+}
+
+/// Every per-scene figure of one method, gathered for the summary.
+struct Figures {
+  std::map<std::string, std::vector<double>> values;
+  void add(const std::string& name, double v) { values[name].push_back(v); }
+};
+
+nlohmann::json runJson(const QualityRun& run, const MethodScore& s) {
+  const auto& d = s.detection;
+  nlohmann::json bins = nlohmann::json::array();
+  for (const auto& b : d.bins) {
+    bins.push_back({{"visible", {b.low, b.high}},
+                    {"truths", b.truths},
+                    {"matched", b.matched},
+                    {"recall", b.recall},
+                    {"f1", b.f1},
+                    {"median_center_error_mm", b.medianCentreError * 1000},
+                    {"median_radius_error_mm", b.medianRadiusError * 1000}});
+  }
+  nlohmann::json j = {{"type", "run"},
+                      {"scene", run.scene},
+                      {"seed", run.seed},
+                      {"split", splitOf(run.seed)},
+                      {"method", s.method},
+                      {"apples", run.apples},
+                      {"predictions", d.predictions},
+                      {"precision", d.precision},
+                      {"recall", d.recall},
+                      {"f1", d.f1},
+                      {"recall_all", d.recallAll},
+                      {"f1_all", d.f1All},
+                      {"bins", bins},
+                      {"median_center_error_mm", d.medianCentreError * 1000},
+                      {"median_radius_error_mm", d.medianRadiusError * 1000},
+                      {"segmentation_s", s.seconds},
+                      {"scan_s", run.scanSeconds}};
+  if (s.parts) {
+    j["entropy_auroc"] = std::isfinite(s.parts->auroc) ? nlohmann::json(s.parts->auroc) : nlohmann::json(nullptr);
+    j["wrong_parts"] = s.parts->wrong;
+    j["parts"] = s.parts->parts;
+  }
+  return j;
+}
+
+void collect(Figures& f, const MethodScore& s) {
+  const auto& d = s.detection;
+  f.add("f1", d.f1);
+  f.add("f1_all", d.f1All);
+  f.add("precision", d.precision);
+  f.add("recall", d.recall);
+  for (const auto& b : d.bins) {
+    const std::string name =
+        "f1_" + std::to_string(static_cast<int>(b.low * 100)) + "_" + std::to_string(static_cast<int>(b.high * 100));
+    f.add(name, b.truths > 0 ? b.f1 : std::nan(""));
+  }
+  f.add("median_center_error_mm", d.matches.empty() ? std::nan("") : d.medianCentreError * 1000);
+  f.add("median_radius_error_mm", d.matches.empty() ? std::nan("") : d.medianRadiusError * 1000);
+  f.add("segmentation_s", s.seconds);
+  if (s.parts) {
+    f.add("entropy_auroc", s.parts->auroc);
+  }
+}
+
+nlohmann::json intervalJson(const eval::Interval& i) {
+  return {{"n", i.n}, {"mean", i.mean}, {"ci95", {i.low, i.high}}, {"min", i.min}, {"max", i.max}};
+}
+
+int runQualityBench(const QualityBenchOptions& o) {
+  const std::vector<std::uint64_t> seeds = parseSeeds(o.seeds);
+  StderrProgress sink("bench quality", !o.json);
+  const std::size_t jobs = o.presets.size() * seeds.size();
+  std::size_t job = 0;
+  for (const auto& scene : o.presets) {
+    std::map<std::string, Figures> figures;  // per method
+    std::string label;
+    for (const std::uint64_t seed : seeds) {
+      sink.write(static_cast<double>(job++) / static_cast<double>(jobs), scene + " seed " + std::to_string(seed));
+      QualityRunOptions options;
+      options.scene = scene;
+      options.seed = seed;
+      options.views = o.views;
+      options.selection = o.selection;
+      options.sweeps = o.sweeps;
+      options.chains = o.chains;
+      const QualityRun run = runQualityScene(options);
+      label = run.scene;
+      for (const auto& s : run.methods) {
+        collect(figures[s.method], s);
+        if (o.json) {
+          printJsonLine(runJson(run, s));
+        }
+      }
+    }
+    const bool test = seeds.front() >= kFirstTestSeed;
+    const bool mixed = seeds.front() < kFirstTestSeed && seeds.back() >= kFirstTestSeed;
+    const std::string split = mixed ? "mixed" : test ? "test" : "tuning";
+    for (const auto& [method, f] : figures) {
+      nlohmann::json summary = {{"type", "summary"}, {"scene", label},        {"method", method},
+                                {"split", split},    {"views", o.views},      {"selection", o.selection},
+                                {"seeds", o.seeds},  {"scenes", seeds.size()}};
+      for (const auto& [name, values] : f.values) {
+        summary[name] = intervalJson(eval::meanInterval(values));
+      }
+      if (o.json) {
+        printJsonLine(summary);
+      } else {
+        const auto line = [&](const char* name, const char* unit) {
+          const eval::Interval i = eval::meanInterval(f.values.at(name));
+          if (i.n == 0) {
+            std::printf("  %-24s        -  (no scene has it)%s\n", name, unit);
+            return;
+          }
+          std::printf("  %-24s %8.3f  [%7.3f, %7.3f]  min %7.3f  max %7.3f  (n %zu)%s\n", name, i.mean, i.low, i.high,
+                      i.min, i.max, i.n, unit);
+        };
+        std::printf("%s, %s, %zu scenes (%s seeds %s), %d views, %s:\n", label.c_str(), method.c_str(), seeds.size(),
+                    split.c_str(), o.seeds.c_str(), o.views, o.selection.c_str());
+        for (const char* name : {"f1", "f1_all", "f1_0_10", "f1_10_25", "f1_25_50", "f1_50_100", "precision", "recall",
+                                 "median_center_error_mm", "median_radius_error_mm", "segmentation_s"}) {
+          line(name, "");
+        }
+        if (f.values.count("entropy_auroc") != 0) {
+          line("entropy_auroc", "");
+        }
+      }
+    }
+  }
+  sink.write(1.0, "done");
+  return 0;
+}
+
+}  // namespace
+
+void addBenchQualityCommand(CLI::App& bench, CommandAction& action) {
+  auto o = std::make_shared<QualityBenchOptions>();
+  CLI::App* cmd = bench.add_subcommand(
+      "quality", "Segmentation quality over many scenes: DP-GPIS and the baseline, means with 95 % intervals");
+  CLI::Option* presets = cmd->add_option("--presets", o->presets, "Scene presets")->capture_default_str();
+  addScenesOption(*cmd, o->scenes);
+  cmd->add_option("--seeds", o->seeds, "Scene seeds A..B (1-999: tuning split; 1000+: test split, report only)")
+      ->capture_default_str();
+  cmd->add_option("--views", o->views, "Views per scan")->capture_default_str()->check(CLI::Range(1, 20));
+  cmd->add_option("--selection", o->selection, "farthest | information (active scans) | pattern (fixed poses)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"farthest", "information", "pattern"}));
+  cmd->add_option("--sweeps", o->sweeps, "Gibbs sweeps per chain (default: the run configuration's)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--chains", o->chains, "Gibbs chains (default: the run configuration's)")->check(CLI::Range(1, 64));
+  cmd->add_flag("--json", o->json, "One JSON object per scene and method, then one summary per scene and method");
+  cmd->callback([o, presets, &action] {
+    o->presets = scenesToRun(o->presets, *presets, o->scenes);
+    action = [o] { return runQualityBench(*o); };
+  });
+}
+
+}  // namespace pomeseg::cli

@@ -1,0 +1,127 @@
+#include "app/cli/quality_run.h"
+
+#include "app/cli/simulated_world.h"
+#include "engine/core/error.h"
+#include "engine/io/data_paths.h"
+#include "engine/planning/viewpoint_planner.h"
+#include "engine/scan/run_config.h"
+#include "engine/segmentation/segmentation.h"
+#include "engine/sim/scene_spec.h"
+#include "engine/sim/visibility.h"
+#include "engine/simrig/first_snapshot.h"
+
+#include <chrono>
+#include <set>
+
+namespace pomeseg::cli {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// The map of the scene and the true camera poses of its views.
+struct ScannedScene {
+  perception::PipelineResult map;
+  std::vector<core::Pose> cameras;
+  std::shared_ptr<const sim::Scene> scene;
+  std::shared_ptr<const sim::Sr300Simulator> sensor;
+  sim::SimulationOptions simulation;
+};
+
+ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config) {
+  ScannedScene out;
+  if (o.selection == "pattern") {
+    const sim::SceneSpec spec = sim::loadScene(o.scene, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+    out.simulation.views = o.views;
+    out.simulation.seed = o.seed;
+    out.simulation.fkError.seed = o.seed;
+    const sim::SimulatedSession session = simrig::simulateAimedSession(spec, out.simulation);
+    perception::ScanPipeline pipeline(config.pipeline);
+    for (const auto& v : session.views) {
+      (void)pipeline.addView(sim::frameOf(v, out.simulation.intrinsics));
+      out.cameras.push_back(v.truePose);
+    }
+    out.map = pipeline.finish();
+    out.scene = session.scene;
+    out.sensor =
+        std::make_shared<const sim::Sr300Simulator>(session.scene, out.simulation.intrinsics, out.simulation.noise);
+    return out;
+  }
+  SimulatedWorld world = makeSimulatedWorld(o.scene, o.seed, 3.0, 0.3);
+  scan::ActiveScanOptions options;
+  options.views = o.views;
+  options.selection = *planning::viewSelectionFromName(o.selection);
+  options.sphere.seed = o.seed;
+  options.pipeline = config.pipeline;
+  options.keepFrames = true;
+  scan::ActiveScanResult active = scan::runActiveScan(*world.camera, *world.arm, options);
+  for (const auto& f : active.frames) {
+    out.cameras.push_back(f.truePose.value_or(core::Pose::Identity()));
+  }
+  out.map = active.pipeline.finish();
+  out.scene = world.scene;
+  out.sensor = world.sensor;
+  out.simulation = world.simulation;
+  return out;
+}
+
+MethodScore score(const std::string& method, const ScannedScene& scanned, const scan::RunConfig& config,
+                  const std::vector<eval::TrueApple>& truth, const std::set<int>& appleIds) {
+  segmentation::SegmentationConfig segmentation = config.segmentation;
+  segmentation.method = method;
+  segmentation.surfaces = false;  // scoring needs the apples, not their surfaces
+  const segmentation::SegmentationResult result =
+      segmentation::segmentParts(scanned.map.parts, scanned.map.map, scan::sensorViewpoints(scanned.map), segmentation);
+  MethodScore s;
+  s.method = method;
+  s.seconds = result.seconds;
+  std::vector<eval::PredictedApple> predicted;
+  for (const auto& a : result.apples) {
+    predicted.push_back({a.id, a.centre, a.radius, a.probability});
+  }
+  s.detection = eval::evaluateDetections(predicted, truth);
+  if (method == "dp-gpis" && !result.posterior.cluster.empty()) {
+    s.parts = eval::partAssociations(scanned.map.map, result.posterior.cluster, result.posterior.entropy, appleIds);
+  }
+  return s;
+}
+
+}  // namespace
+
+QualityRun runQualityScene(const QualityRunOptions& o) {
+  scan::RunConfig config;
+  scan::SamplerOverrides overrides;
+  overrides.seed = o.seed;
+  if (o.sweeps > 0) {
+    overrides.sweeps = o.sweeps;
+  }
+  if (o.chains > 0) {
+    overrides.chains = o.chains;
+  }
+  scan::applyOverrides(config, overrides);
+
+  const auto started = std::chrono::steady_clock::now();
+  const ScannedScene scanned = scanScene(o, config);
+  QualityRun run;
+  run.scene = sim::sceneLabel(o.scene);
+  run.seed = o.seed;
+  run.scanSeconds = secondsSince(started);
+  const std::vector<double> visible =
+      sim::appleVisibleFractions(scanned.sensor->caster(), scanned.simulation.intrinsics, scanned.cameras,
+                                 scanned.simulation.noise.minRange, scanned.simulation.noise.maxRange);
+  std::vector<eval::TrueApple> truth;
+  std::set<int> appleIds;
+  for (std::size_t i = 0; i < scanned.scene->apples.size(); ++i) {
+    const auto& a = scanned.scene->apples[i];
+    truth.push_back({a.instanceId, a.centre, a.radius, i < visible.size() ? visible[i] : 0.0});
+    appleIds.insert(a.instanceId);
+  }
+  run.apples = truth.size();
+  for (const char* method : {"dp-gpis", "baseline"}) {
+    run.methods.push_back(score(method, scanned, config, truth, appleIds));
+  }
+  return run;
+}
+
+}  // namespace pomeseg::cli
