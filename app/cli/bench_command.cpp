@@ -264,7 +264,7 @@ void addBenchCommand(CLI::App& app, CommandAction& action) {
   pipeline->callback([o, &action] { action = [o] { return runPipelineBench(*o); }; });
   addBenchGibbsCommand(*bench, action);
   addBenchPlannersCommand(*bench, action);
-    addBenchViewsCommand(*bench, action);
+  addBenchViewsCommand(*bench, action);
   addBenchQualityCommand(*bench, action);
 }
 

@@ -211,7 +211,7 @@ class Builder {
           wireHeights_[static_cast<std::size_t>(rng_.integer(0, static_cast<std::int64_t>(wireHeights_.size()) - 1))];
       z = wire - rng_.uniform(0.0, 0.03);
     }
-        return {spec_.planeX - rng_.uniform(spec_.depthMin, spec_.depthMax), y, z};
+    return {spec_.planeX - rng_.uniform(spec_.depthMin, spec_.depthMax), y, z};
   }
 
   void placeApples() {
