@@ -44,8 +44,8 @@ ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config
     }
     out.map = pipeline.finish();
     out.scene = session.scene;
-    out.sensor =
-        std::make_shared<const sim::Sr300Simulator>(session.scene, out.simulation.intrinsics, out.simulation.noise);
+    out.sensor = std::make_shared<const sim::Sr300Simulator>(session.scene, out.simulation.intrinsics,
+                                                             out.simulation.noise, out.simulation.light);
     return out;
   }
   SimulatedWorld world = makeSimulatedWorld(o.scene, o.seed, 3.0, 0.3);

@@ -24,7 +24,7 @@ SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions&
   progress.report(0.0, "generating the scene");
   auto scene = std::make_shared<const Scene>(generateScene(spec, options.seed));
   result.scene = scene;
-  const Sr300Simulator camera(scene, options.intrinsics, options.noise);
+  const Sr300Simulator camera(scene, options.intrinsics, options.noise, options.light);
   core::throwIfStopRequested(stop);
 
   progress.report(0.05, "planning scan views");

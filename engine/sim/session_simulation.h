@@ -23,6 +23,7 @@ struct SimulationOptions {
   int views = 5;
   std::uint64_t seed = 1;  ///< scene layout, sensor noise and FK error all derive from it
   SensorNoise noise;
+  Illumination light;  ///< the orchard's light and the colour camera's auto exposure (realistic by default)
   FkError fkError{0.003, 0.3 * 3.14159265358979 / 180.0, 1};  ///< 3 mm / 0.3° per view by default
   robot::CameraMount mount;
   ScanPattern pattern;

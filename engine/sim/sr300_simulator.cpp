@@ -18,6 +18,7 @@ struct Sample {
   float z = 0.F;  ///< noise-free depth along the optical axis (m), 0 when no hit
   float cosIncidence = 1.F;
   float luminance = 1.F;
+  float sunlit = 0.F;  ///< direct sun irradiance on the surface, 0..1 (0 in shadow)
   std::uint16_t label = 0;
   std::array<float, 3> rgb{};  ///< shaded linear colour
 };
@@ -64,8 +65,9 @@ std::uint8_t linearToSrgb8(float x) {
   return table[std::min<std::size_t>(static_cast<std::size_t>(clamped * 4096.F), 4095)];
 }
 
-Sr300Simulator::Sr300Simulator(std::shared_ptr<const Scene> scene, core::CameraIntrinsics intrinsics, SensorNoise noise)
-    : scene_(std::move(scene)), caster_(*scene_), intrinsics_(std::move(intrinsics)), noise_(noise) {
+Sr300Simulator::Sr300Simulator(std::shared_ptr<const Scene> scene, core::CameraIntrinsics intrinsics, SensorNoise noise,
+                               Illumination light)
+    : scene_(std::move(scene)), caster_(*scene_), intrinsics_(std::move(intrinsics)), noise_(noise), light_(light) {
   rays_.reserve(static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height);
   for (int v = 0; v < intrinsics_.height; ++v) {
     for (int u = 0; u < intrinsics_.width; ++u) {
@@ -84,6 +86,17 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
   const Eigen::Vector3f sun = scene.sunDirection.normalized();
   core::Rng frameRng(frameSeed);
   const float exposure = noise_.enabled ? static_cast<float>(1.0 + frameRng.normal(0.0, noise_.exposureJitter)) : 1.F;
+  // The colour camera's automatic white balance and exposure settle differently at every view.
+  Eigen::Vector3f cameraGain = Eigen::Vector3f::Ones();
+  if (light_.realistic) {
+    core::Rng cameraRng(core::mix64(frameSeed ^ 0xC0105EEDULL));
+    const float ev = static_cast<float>(std::exp(cameraRng.normal(0.0, light_.exposureSigma)));
+    for (int c = 0; c < 3; ++c) {
+      cameraGain[c] = ev * static_cast<float>(1.0 + cameraRng.normal(0.0, light_.whiteBalanceJitter));
+    }
+  }
+  const Eigen::Vector3f sunLight = light_.sunColor * light_.sunIntensity;
+  const Eigen::Vector3f skyLight = light_.skyColor * light_.skyIntensity;
 
   // Pass 1: geometry and shading, one ray per pixel centre.
   parallelRows(h, threads, [&](int v) {
@@ -95,7 +108,8 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
       Sample& s = samples[static_cast<std::size_t>(v) * w + u];
       const auto hit = caster_.intersect(ray);
       if (!hit) {
-        s.rgb = {scene.skyColor.x(), scene.skyColor.y(), scene.skyColor.z()};
+        const Eigen::Vector3f sky = scene.skyColor.cwiseProduct(cameraGain);
+        s.rgb = {sky.x(), sky.y(), sky.z()};
         s.luminance = luminance(scene.skyColor);
         continue;
       }
@@ -103,7 +117,38 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
       const Eigen::Vector3f a = albedo(object.material, hit->point, hit->local, hit->normal);
       const float diffuse = std::max(0.F, hit->normal.dot(sun));
       const float headlight = std::max(0.F, -hit->normal.dot(ray.direction));
-      const Eigen::Vector3f lit = a * (0.38F + 0.55F * diffuse + 0.22F * headlight) * exposure;
+      Eigen::Vector3f lit;
+      if (!light_.realistic) {
+        lit = a * (0.38F + 0.55F * diffuse + 0.22F * headlight) * exposure;
+      } else {
+        // Is the sun visible from here? (a shadow ray, started just off the surface)
+        float sunVisible = 1.F;
+        const Pattern pattern = object.material.pattern;
+        const bool leaf = pattern == Pattern::Leaf;
+        const float towardsSun = hit->normal.dot(sun);
+        if (light_.castShadows && (towardsSun > 0.F || leaf)) {
+          Ray shadow;
+          shadow.origin = hit->point + hit->normal * (towardsSun > 0.F ? 2e-4F : -2e-4F);
+          shadow.direction = sun;
+          if (caster_.intersect(shadow)) {
+            sunVisible = 0.F;
+          }
+        }
+        const float skyView = 0.6F + 0.4F * std::max(0.F, hit->normal.z());  // more sky above than below
+        lit = a.cwiseProduct(skyLight * skyView + sunLight * (std::max(0.F, towardsSun) * sunVisible));
+        if (leaf && towardsSun < 0.F) {  // lit from behind: light through the blade
+          lit += a.cwiseProduct(Eigen::Vector3f(1.1F, 1.25F, 0.35F)).cwiseProduct(sunLight) *
+                 (light_.leafTransmission * -towardsSun * sunVisible);
+        }
+        const bool apple =
+            pattern == Pattern::RedApple || pattern == Pattern::BicolourApple || pattern == Pattern::GreenApple;
+        if (apple && towardsSun > 0.F && sunVisible > 0.F) {
+          const Eigen::Vector3f half = (sun - ray.direction).normalized();
+          lit += sunLight * (light_.specular * std::pow(std::max(0.F, hit->normal.dot(half)), light_.shininess));
+        }
+        lit = lit.cwiseProduct(cameraGain);
+        s.sunlit = std::max(0.F, towardsSun) * sunVisible;
+      }
       s.rgb = {lit.x(), lit.y(), lit.z()};
       s.z = hit->t * rayCam.z();
       s.cosIncidence = headlight;
@@ -176,7 +221,10 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
         if (rng.uniform() < noise_.randomDropout) {
           continue;
         }
-        z += noise_.depthNoiseK * z * z * rng.fastNormal();
+        if (s.sunlit > 0.F && rng.uniform() < noise_.sunlightDropout * s.sunlit) {
+          continue;  // the sun drowns the projector's pattern
+        }
+        z += noise_.depthNoiseK * (1.0 + noise_.sunlitNoiseGain * s.sunlit) * z * z * rng.fastNormal();
       }
       if (z < noise_.minRange || z > noise_.maxRange) {
         continue;

@@ -29,7 +29,28 @@ struct SensorNoise {
   double darkLuminance = 0.03;           ///< albedo luminance below which depth starts to drop out
   double randomDropout = 0.002;          ///< everywhere
   double colorSigma = 2.5;               ///< 8-bit units, per channel
-  double exposureJitter = 0.03;          ///< relative, per frame
+  double exposureJitter = 0.03;          ///< relative, per frame (with the simple light; Illumination has its own)
+  /// Sunlight washes out the SR300's infrared pattern (it is an indoor camera): in direct sun, depth drops out with
+  /// this probability at full irradiance, and the remaining depth is noisier by sunlitNoiseGain.
+  double sunlightDropout = 0.15;
+  double sunlitNoiseGain = 1.5;
+};
+
+/// The light of an orchard and the colour camera's automatic white balance and exposure: what makes a fixed colour
+/// threshold keep some leaves and lose some apple skin. Each figure is modelled on a real one (docs/simulator.md,
+/// "Light"); `realistic = false` renders the old white, shadowless light (ideal data for tests).
+struct Illumination {
+  bool realistic = true;
+  Eigen::Vector3f sunColor{1.00F, 0.92F, 0.80F};  ///< linear, relative: direct sun ≈ 5000 K against a ≈ 10000 K sky
+  float sunIntensity = 1.1F;
+  Eigen::Vector3f skyColor{0.52F, 0.66F, 0.95F};  ///< the sky's ambient light: bluish (shadows turn cool)
+  float skyIntensity = 0.40F;                     ///< a shadowed patch gets about a third of the sunlit light
+  bool castShadows = true;                        ///< shadow rays towards the sun
+  float specular = 0.30F;                         ///< apple skin's waxy cuticle: Blinn-Phong strength ...
+  float shininess = 60.F;                         ///< ... and exponent (small, bright, white highlights)
+  float leafTransmission = 0.35F;                 ///< a leaf lit from behind glows yellow-green (backlit leaves)
+  float whiteBalanceJitter = 0.05F;  ///< per view, per channel gain σ (auto white balance hunting between views)
+  float exposureSigma = 0.22F;       ///< per view, σ of log exposure (auto exposure over- and under-shooting)
 };
 
 /// One rendered frame. `depth` is in raw units of `intrinsics.depthScale` (0 = no depth);
@@ -46,13 +67,15 @@ struct RenderedFrame {
 /// (0 = all cores). Results do not depend on the thread count.
 class Sr300Simulator {
  public:
-  Sr300Simulator(std::shared_ptr<const Scene> scene, core::CameraIntrinsics intrinsics, SensorNoise noise = {});
+  Sr300Simulator(std::shared_ptr<const Scene> scene, core::CameraIntrinsics intrinsics, SensorNoise noise = {},
+                 Illumination light = {});
 
   /// Renders from the camera optical frame `camera` (in base). `frameSeed` drives every random draw.
   [[nodiscard]] RenderedFrame render(const core::Pose& camera, std::uint64_t frameSeed, int threads = 0) const;
 
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const { return intrinsics_; }
   [[nodiscard]] const SensorNoise& noise() const { return noise_; }
+  [[nodiscard]] const Illumination& light() const { return light_; }
   [[nodiscard]] const RayCaster& caster() const { return caster_; }
   [[nodiscard]] const std::shared_ptr<const Scene>& scene() const { return scene_; }
 
@@ -61,6 +84,7 @@ class Sr300Simulator {
   RayCaster caster_;
   core::CameraIntrinsics intrinsics_;
   SensorNoise noise_;
+  Illumination light_;
   std::vector<Eigen::Vector3f> rays_;  ///< unit ray per pixel in the camera frame
 };
 

@@ -23,7 +23,7 @@ sim::ScanAim aimFromFirstSnapshot(const sim::SceneSpec& spec, const sim::Simulat
     throw core::InputError("start view", "the arm cannot reach the start view facing the row");
   }
   const auto scene = std::make_shared<const sim::Scene>(sim::generateScene(spec, options.seed));
-  const sim::Sr300Simulator camera(scene, options.intrinsics, options.noise);
+  const sim::Sr300Simulator camera(scene, options.intrinsics, options.noise, options.light);
   const core::Pose truePose = robot::cameraPose(model, ik.q, options.mount);
   const sim::RenderedFrame frame = camera.render(truePose, core::mix64(options.seed ^ 0x5A0FULL), options.threads);
   // The arm reports where it thinks the camera is; the snapshot is placed there, error and all.

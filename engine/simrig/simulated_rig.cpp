@@ -17,7 +17,8 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   rig.simulation.seed = options.seed;
   rig.simulation.fkError = {options.fkErrorMm / 1000.0, options.fkErrorDeg * std::numbers::pi / 180.0, options.seed};
   rig.scene = std::make_shared<const sim::Scene>(sim::generateScene(rig.spec, options.seed));
-  rig.sensor = std::make_shared<const sim::Sr300Simulator>(rig.scene, rig.simulation.intrinsics, rig.simulation.noise);
+  rig.sensor = std::make_shared<const sim::Sr300Simulator>(rig.scene, rig.simulation.intrinsics, rig.simulation.noise,
+                                                           rig.simulation.light);
   if (!(options.realTimeFactor >= 0.0) || options.realTimeFactor > 100.0) {
     throw core::InputError("real-time factor", "must be 0 (as fast as possible) to 100");
   }

@@ -7,7 +7,7 @@ pomeseg_add_test(engine_io_tests
 pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp LIBS pomeseg::robot LABELS engine)
 pomeseg_add_test(engine_sim_tests
   SOURCES sim/scene_spec_test.cpp sim/trellis_generator_test.cpp sim/ray_caster_test.cpp sim/sr300_noise_test.cpp
-          sim/ground_truth_test.cpp sim/simulated_arm_test.cpp sim/visibility_test.cpp
+          sim/ground_truth_test.cpp sim/simulated_arm_test.cpp sim/visibility_test.cpp sim/illumination_test.cpp
   LIBS pomeseg::sim pomeseg::perception LABELS engine)
 pomeseg_add_test(engine_session_tests SOURCES session/session_test.cpp session/session_errors_test.cpp
   LIBS pomeseg::session pomeseg::sim pomeseg::simrig pomeseg::devices pomeseg::io LABELS engine)

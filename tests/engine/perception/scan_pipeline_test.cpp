@@ -26,6 +26,9 @@ class SimulatedScan : public testing::Test {
     o.views = 5;
     o.seed = 2;
     o.fkError = {0.005, 0.5 * kDeg, 2};
+    // Issue 4's registration targets are for the SR300 in the light it is made for (indoors): the sun's washout is
+    // measured on its own below.
+    o.light.realistic = false;
     session = std::make_unique<sim::SimulatedSession>(
         simrig::simulateAimedSession(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), o));
   }
@@ -33,6 +36,25 @@ class SimulatedScan : public testing::Test {
   static std::unique_ptr<sim::SimulatedSession> session;
 };
 std::unique_ptr<sim::SimulatedSession> SimulatedScan::session;
+
+TEST(SimulatedScanInSunlight, RegistrationStillReducesTheArmsError) {
+  sim::SimulationOptions o;
+  o.views = 5;
+  o.seed = 2;
+  o.fkError = {0.005, 0.5 * kDeg, 2};
+  const auto session = simrig::simulateAimedSession(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), o);
+  ScanPipeline pipeline;
+  for (const auto& v : session.views) {
+    (void)pipeline.addView(sim::frameOf(v, session.options.intrinsics));
+  }
+  const PipelineResult r = pipeline.finish();
+  std::printf("in sunlight: prior %.2f mm / %.3f deg, aligned %.2f mm / %.3f deg\n",
+              1000 * r.summary.medianPrior.translation, r.summary.medianPrior.rotation / kDeg,
+              1000 * r.summary.medianAligned.translation, r.summary.medianAligned.rotation / kDeg);
+  EXPECT_EQ(r.summary.accepted, 4U);
+  EXPECT_LT(r.summary.medianAligned.translation, r.summary.medianPrior.translation / 2);
+  EXPECT_LT(r.summary.medianAligned.rotation, r.summary.medianPrior.rotation);
+}
 
 TEST_F(SimulatedScan, RegistrationFixesTheArmsErrorToTheTargets) {
   ScanPipeline pipeline;

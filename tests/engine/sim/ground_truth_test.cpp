@@ -82,7 +82,8 @@ TEST_F(GroundTruth, NoisyDepthStaysNearTheTruthAwayFromEdges) {
         continue;
       }
       ++inside;
-      const double sigma = sensor.noise().depthNoiseK * z * z;
+      // In full sun the depth is noisier (the SR300's pattern washes out): bound by the sunlit sigma.
+      const double sigma = sensor.noise().depthNoiseK * (1.0 + sensor.noise().sunlitNoiseGain) * z * z;
       far += std::abs(f.depth.at(u, v) * sensor.intrinsics().depthScale - z) > 5.0 * sigma + 1e-4 ? 1 : 0;
     }
   }

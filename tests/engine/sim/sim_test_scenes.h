@@ -3,6 +3,7 @@
 
 #include "engine/core/pose.h"
 #include "engine/sim/scene.h"
+#include "engine/sim/sr300_simulator.h"
 
 #include <Eigen/Geometry>
 
@@ -29,6 +30,14 @@ inline std::shared_ptr<const Scene> plateScene(double distance, double tiltDeg =
   scene->shapes.push_back(plate);
   scene->sunDirection = Eigen::Vector3f(-1.F, 0.F, 0.F);  // frontal light: uniform shading
   return scene;
+}
+
+/// The simple white light without sun effects (no shadows, washout, white balance or exposure drift): the depth
+/// model's own figures are measured under it.
+inline Illumination indoorLight() {
+  Illumination light;
+  light.realistic = false;
+  return light;
 }
 
 /// The camera at the origin looking along +x (image up = +z).

@@ -43,7 +43,7 @@ class Sr300Noise : public testing::TestWithParam<double> {};
 
 TEST_P(Sr300Noise, DepthNoiseFollowsKzSquared) {
   const double z = GetParam();
-  const Sr300Simulator sensor(test::plateScene(z), core::sr300Intrinsics());
+  const Sr300Simulator sensor(test::plateScene(z), core::sr300Intrinsics(), {}, test::indoorLight());
   const RenderedFrame f = sensor.render(test::frontCamera(), 11);
   const Stats s = centreStats(f, sensor.intrinsics());
   const double expected = sensor.noise().depthNoiseK * z * z;
@@ -73,7 +73,7 @@ TEST(Sr300Model, DepthIsQuantisedInSr300UnitsAndIdealWithoutNoise) {
 
 TEST(Sr300Model, NothingOutsideTheRange) {
   for (const double z : {0.15, 1.6}) {
-    const Sr300Simulator sensor(test::plateScene(z), core::sr300Intrinsics());
+    const Sr300Simulator sensor(test::plateScene(z), core::sr300Intrinsics(), {}, test::indoorLight());
     const RenderedFrame f = sensor.render(test::frontCamera(), 2);
     EXPECT_EQ(centreStats(f, sensor.intrinsics()).valid, 0U) << "z = " << z;
     EXPECT_EQ(f.labels.at(320, 240), 1);  // ground truth still says what is there
@@ -82,7 +82,7 @@ TEST(Sr300Model, NothingOutsideTheRange) {
 
 TEST(Sr300Model, GrazingAnglesAndDarkSurfacesDropOut) {
   const auto validShare = [](double tilt, float albedo) {
-    const Sr300Simulator sensor(test::plateScene(0.6, tilt, albedo), core::sr300Intrinsics());
+    const Sr300Simulator sensor(test::plateScene(0.6, tilt, albedo), core::sr300Intrinsics(), {}, test::indoorLight());
     const Stats s = centreStats(sensor.render(test::frontCamera(), 3), sensor.intrinsics());
     return static_cast<double>(s.valid) / static_cast<double>(s.total);
   };
