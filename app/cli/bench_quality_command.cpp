@@ -5,6 +5,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/quality_run.h"
 #include "app/cli/scene_options.h"
+#include "app/cli/seed_range.h"
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
 #include "engine/eval/summary_statistics.h"
@@ -14,12 +15,9 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <regex>
 
 namespace pomeseg::cli {
 namespace {
-
-constexpr std::uint64_t kFirstTestSeed = 1000;
 
 struct QualityBenchOptions {
   std::vector<std::string> presets{"trellis-demo", "trellis-dense", "trellis-deep"};
@@ -31,29 +29,6 @@ struct QualityBenchOptions {
   int chains = 0;
   bool json = false;
 };
-
-/// "A..B" or "A": the seeds, in order.
-std::vector<std::uint64_t> parseSeeds(const std::string& text) {
-  const std::regex range(R"(^\s*(\d+)\s*(?:\.\.\s*(\d+))?\s*$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, range)) {
-    throw core::InputError("--seeds", "'" + text + "' is not a seed or a range A..B");
-  }
-  const std::uint64_t a = std::stoull(m[1].str());
-  const std::uint64_t b = m[2].matched ? std::stoull(m[2].str()) : a;
-  if (b < a || b - a >= 10000) {
-    throw core::InputError("--seeds", "'" + text + "': the range must run upwards, at most 10000 seeds");
-  }
-  std::vector<std::uint64_t> seeds;
-  for (std::uint64_t s = a; s <= b; ++s) {
-    seeds.push_back(s);
-  }
-  return seeds;
-}
-
-const char* splitOf(std::uint64_t seed) {
-  return seed >= kFirstTestSeed ? "test" : "tuning";
-}
 
 /// Every per-scene figure of one method, gathered for the summary.
 struct Figures {

@@ -34,6 +34,8 @@ void addBenchPlannersCommand(CLI::App& bench, CommandAction& action);
 void addBenchViewsCommand(CLI::App& bench, CommandAction& action);
 /// Adds `bench quality` (segmentation quality over many scenes, with confidence intervals).
 void addBenchQualityCommand(CLI::App& bench, CommandAction& action);
+/// Adds `color-stats` (HSV statistics of apple skin and the rest, real images beside simulated frames).
+void addColorStatsCommand(CLI::App& app, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
 void addRobotCommand(CLI::App& app, CommandAction& action);
 

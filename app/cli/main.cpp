@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   cli::addExportCommand(app, action);
   cli::addExperimentCommand(app, action);
   cli::addBenchCommand(app, action);
+  cli::addColorStatsCommand(app, action);
   cli::addRobotCommand(app, action);
 
   if (argc > 1 && argv[1][0] != '-') {

@@ -8,9 +8,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <string_view>
 
 namespace pomeseg::io {
 namespace {
@@ -18,6 +21,28 @@ namespace {
 void quietOpenCv() {
   static std::once_flag once;
   std::call_once(once, [] { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT); });
+}
+
+/// A PNG must end with its IEND chunk (within the last 64 bytes, allowing a little trailing data): a truncated one is
+/// refused here, before libpng would print its own complaint on stderr.
+void checkPngIsWhole(const std::filesystem::path& path, std::uintmax_t size) {
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    throw core::InputError(path.string(), "cannot open file");
+  }
+  std::array<char, 8> head{};
+  const bool png = std::fread(head.data(), 1, head.size(), f) == head.size() &&
+                   std::memcmp(head.data(), "\x89PNG\r\n\x1a\n", head.size()) == 0;
+  std::array<char, 64> tail{};
+  const auto tailBytes = static_cast<long>(std::min<std::uintmax_t>(tail.size(), size));
+  std::size_t got = 0;
+  if (png && std::fseek(f, -tailBytes, SEEK_END) == 0) {
+    got = std::fread(tail.data(), 1, static_cast<std::size_t>(tailBytes), f);
+  }
+  std::fclose(f);
+  if (png && std::string_view(tail.data(), got).find("IEND") == std::string_view::npos) {
+    throw core::InputError(path.string(), "truncated PNG (it does not end with an IEND chunk)");
+  }
 }
 
 cv::Mat load(const std::filesystem::path& path) {
@@ -32,6 +57,7 @@ cv::Mat load(const std::filesystem::path& path) {
   if (std::filesystem::file_size(path, ec) == 0) {
     throw core::InputError(path.string(), "empty file (0 bytes)");
   }
+  checkPngIsWhole(path, std::filesystem::file_size(path, ec));
   cv::Mat image;
   try {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);

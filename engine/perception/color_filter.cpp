@@ -72,18 +72,23 @@ std::vector<std::size_t> colorFilterIndices(const core::PointCloud& cloud, const
     return kept;
   }
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f hsv = rgbToHsv(cloud.colors[i]);
-    if (hsv.y() < options.minSaturation) {
-      continue;
-    }
-    for (const auto& model : options.models) {
-      if (hsvDistance(hsv, model.hsv, options.weights) <= model.tolerance * options.toleranceScale) {
-        kept.push_back(i);
-        break;
-      }
+    if (colorFilterKeeps(rgbToHsv(cloud.colors[i]), options)) {
+      kept.push_back(i);
     }
   }
   return kept;
+}
+
+bool colorFilterKeeps(const Eigen::Vector3f& hsv, const ColorFilterOptions& options) {
+  if (!options.enabled || options.models.empty()) {
+    return true;
+  }
+  if (hsv.y() < options.minSaturation) {
+    return false;
+  }
+  return std::any_of(options.models.begin(), options.models.end(), [&](const ColorModel& model) {
+    return hsvDistance(hsv, model.hsv, options.weights) <= model.tolerance * options.toleranceScale;
+  });
 }
 
 core::PointCloud selectPoints(const core::PointCloud& cloud, const std::vector<std::size_t>& indices) {

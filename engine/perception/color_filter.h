@@ -45,6 +45,9 @@ struct ColorFilterOptions {
 [[nodiscard]] std::vector<std::size_t> colorFilterIndices(const core::PointCloud& cloud,
                                                           const ColorFilterOptions& options);
 
+/// Whether the filter keeps one colour (H, S, V in [0, 1]); a disabled or empty filter keeps everything.
+[[nodiscard]] bool colorFilterKeeps(const Eigen::Vector3f& hsv, const ColorFilterOptions& options);
+
 /// The points at `indices`, every channel and field carried along.
 [[nodiscard]] core::PointCloud selectPoints(const core::PointCloud& cloud, const std::vector<std::size_t>& indices);
 

@@ -33,9 +33,10 @@ Eigen::Vector3f appleSkin(const Material& m, const Eigen::Vector3f& local, const
       break;
     }
     case Pattern::BicolourApple: {
-      const Eigen::Vector3f red(0.62F, 0.07F, 0.05F);
-      const float blush = smoothstep(-0.35F, 0.55F, n.dot(m.blushDirection) + 0.45F * streak);
-      c = m.base + (red - m.base) * blush;
+      // The blush faces the sun side and breaks into streaks at its edge; its extent varies from apple to apple.
+      const float edge = 1.F - 2.F * m.blushCoverage;
+      const float blush = smoothstep(edge - 0.45F, edge + 0.45F, n.dot(m.blushDirection) + 0.45F * streak);
+      c = m.base + (m.blush - m.base) * blush;
       break;
     }
     default: {  // green apple
@@ -44,12 +45,52 @@ Eigen::Vector3f appleSkin(const Material& m, const Eigen::Vector3f& local, const
     }
   }
   c *= 1.F + 0.18F * mottle;
+  if (m.russet > 0.F) {  // rough brown patches, mostly around the stem cavity (the apple's +z pole)
+    const float patch = fractalNoise(local * 55.F, m.textureSeed + 13U) + 0.6F * dir.z();
+    const float share = smoothstep(0.55F - 1.4F * m.russet, 0.7F - 1.4F * m.russet, patch);
+    c += (Eigen::Vector3f(0.23F, 0.12F, 0.05F) - c) * share;
+  }
   const float dots = lenticels(local, m.textureSeed);
   c += (Eigen::Vector3f(0.8F, 0.72F, 0.45F) - c) * 0.3F * dots;
   return c;
 }
 
+float srgbToLinear(float x) {
+  return x <= 0.04045F ? x / 12.92F : std::pow((x + 0.055F) / 1.055F, 2.4F);
+}
+
 }  // namespace
+
+Eigen::Vector3f albedoFromHsv(float hueDegrees, float saturation, float value) {
+  const float h = std::fmod(std::fmod(hueDegrees, 360.F) + 360.F, 360.F) / 60.F;
+  const float s = std::clamp(saturation, 0.F, 1.F);
+  const float v = std::clamp(value, 0.F, 1.F);
+  const float c = v * s;
+  const float x = c * (1.F - std::abs(std::fmod(h, 2.F) - 1.F));
+  Eigen::Vector3f rgb;
+  switch (static_cast<int>(h)) {
+    case 0:
+      rgb = {c, x, 0.F};
+      break;
+    case 1:
+      rgb = {x, c, 0.F};
+      break;
+    case 2:
+      rgb = {0.F, c, x};
+      break;
+    case 3:
+      rgb = {0.F, x, c};
+      break;
+    case 4:
+      rgb = {x, 0.F, c};
+      break;
+    default:
+      rgb = {c, 0.F, x};
+      break;
+  }
+  rgb.array() += v - c;
+  return {srgbToLinear(rgb.x()), srgbToLinear(rgb.y()), srgbToLinear(rgb.z())};
+}
 
 Eigen::Vector3f albedo(const Material& m, const Eigen::Vector3f& p, const Eigen::Vector3f& local,
                        const Eigen::Vector3f& n) {

@@ -12,6 +12,10 @@ namespace pomeseg::sim {
 [[nodiscard]] Eigen::Vector3f albedo(const Material& material, const Eigen::Vector3f& p, const Eigen::Vector3f& local,
                                      const Eigen::Vector3f& n);
 
+/// The linear albedo of an sRGB colour given as hue (degrees), saturation and value (0..1): scene colours are drawn
+/// in HSV, the space the colour filter and the real-image statistics use (docs/simulator.md, "Colours").
+[[nodiscard]] Eigen::Vector3f albedoFromHsv(float hueDegrees, float saturation, float value);
+
 /// Rec. 709 luminance of a linear colour.
 [[nodiscard]] inline float luminance(const Eigen::Vector3f& c) {
   return 0.2126F * c.x() + 0.7152F * c.y() + 0.0722F * c.z();

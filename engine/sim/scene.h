@@ -22,6 +22,9 @@ struct Material {
   Eigen::Vector3f blushDirection{0.F, 0.F, 1.F};  ///< bicolour apples: the sun-facing side
   float variation = 0.1F;                         ///< per-object random tint already folded into base; texture strength
   std::uint32_t textureSeed = 0;
+  Eigen::Vector3f blush{0.62F, 0.07F, 0.05F};  ///< bicolour apples: the blush's linear albedo
+  float blushCoverage = 0.5F;                  ///< bicolour apples: share of the skin the blush covers (0..1)
+  float russet = 0.F;                          ///< apples: share of the skin covered by brown russet (0..1)
 };
 
 [[nodiscard]] inline Material makeMaterial(Pattern pattern, const Eigen::Vector3f& base, float variation = 0.1F) {

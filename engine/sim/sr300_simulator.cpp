@@ -108,7 +108,11 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
       Sample& s = samples[static_cast<std::size_t>(v) * w + u];
       const auto hit = caster_.intersect(ray);
       if (!hit) {
-        const Eigen::Vector3f sky = scene.skyColor.cwiseProduct(cameraGain);
+        Eigen::Vector3f sky = scene.skyColor.cwiseProduct(cameraGain);
+        if (light_.realistic) {
+          sky = Eigen::Vector3f::Constant(luminance(sky)) +
+                light_.cameraSaturation * (sky - Eigen::Vector3f::Constant(luminance(sky)));
+        }
         s.rgb = {sky.x(), sky.y(), sky.z()};
         s.luminance = luminance(scene.skyColor);
         continue;
@@ -146,7 +150,16 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
           const Eigen::Vector3f half = (sun - ray.direction).normalized();
           lit += sunLight * (light_.specular * std::pow(std::max(0.F, hit->normal.dot(half)), light_.shininess));
         }
+        if (leaf && sunVisible > 0.F) {  // the sheen shows on whichever side faces the sun and the camera
+          const Eigen::Vector3f facing = towardsSun >= 0.F ? hit->normal : Eigen::Vector3f(-hit->normal);
+          if (facing.dot(ray.direction) < 0.F) {
+            const Eigen::Vector3f half = (sun - ray.direction).normalized();
+            lit += sunLight * (light_.leafSheen * std::pow(std::max(0.F, facing.dot(half)), light_.leafShininess));
+          }
+        }
         lit = lit.cwiseProduct(cameraGain);
+        const Eigen::Vector3f grey = Eigen::Vector3f::Constant(luminance(lit));
+        lit = grey + light_.cameraSaturation * (lit - grey);
         s.sunlit = std::max(0.F, towardsSun) * sunVisible;
       }
       s.rgb = {lit.x(), lit.y(), lit.z()};

@@ -49,6 +49,11 @@ struct Illumination {
   float specular = 0.30F;                         ///< apple skin's waxy cuticle: Blinn-Phong strength ...
   float shininess = 60.F;                         ///< ... and exponent (small, bright, white highlights)
   float leafTransmission = 0.35F;                 ///< a leaf lit from behind glows yellow-green (backlit leaves)
+  float leafSheen = 0.12F;                        ///< leaves' waxy upper side: a broad, white sheen ...
+  float leafShininess = 8.F;                      ///< ... (a low Blinn-Phong exponent)
+  /// The colour camera's rendition: chroma kept after its colour processing (1 = none lost). Calibrated so that
+  /// simulated foliage has the saturation of real RGB-D camera images of orchards (docs/simulator.md, "Colours").
+  float cameraSaturation = 0.6F;
   float whiteBalanceJitter = 0.05F;  ///< per view, per channel gain σ (auto white balance hunting between views)
   float exposureSigma = 0.22F;       ///< per view, σ of log exposure (auto exposure over- and under-shooting)
 };

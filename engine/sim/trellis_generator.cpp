@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/random.h"
+#include "engine/sim/materials.h"
 
 #include <Eigen/Geometry>
 
@@ -60,6 +61,10 @@ class Builder {
     s.radius = static_cast<float>(radius);
     s.object = object;
     scene_.shapes.push_back(s);
+  }
+
+  Vector3f hsv(double hueDegrees, double saturation, double value) const {
+    return albedoFromHsv(static_cast<float>(hueDegrees), static_cast<float>(saturation), static_cast<float>(value));
   }
 
   Vector3f tint(const Vector3f& base, double amount) {
@@ -140,16 +145,23 @@ class Builder {
   Material appleMaterial(Pattern pattern) {
     Material m;
     m.pattern = pattern;
+    // Skin colours drawn in HSV (docs/simulator.md, "Colours": calibrated with `pomeseg-cli color-stats` against
+    // real Fuji images on tuning seeds): red cultivars, yellow-green skin with a blush of varying extent, green fruit.
     switch (pattern) {
       case Pattern::RedApple:
-        m.base = tint({0.55F, 0.045F, 0.04F}, 0.12);
+        m.base = hsv(rng_.normal(358.0, 7.0), rng_.uniform(0.72, 0.92), rng_.uniform(0.55, 0.8));
         break;
       case Pattern::BicolourApple:
-        m.base = tint({0.6F, 0.55F, 0.16F}, 0.1);
+        m.base = hsv(rng_.normal(48.0, 8.0), rng_.uniform(0.45, 0.75), rng_.uniform(0.7, 0.92));
+        m.blush = hsv(rng_.normal(356.0, 9.0), rng_.uniform(0.5, 0.85), rng_.uniform(0.55, 0.8));
+        m.blushCoverage = static_cast<float>(rng_.uniform(0.3, 0.9));
         break;
       default:
-        m.base = tint({0.42F, 0.56F, 0.11F}, 0.1);
+        m.base = hsv(rng_.normal(78.0, 9.0), rng_.uniform(0.45, 0.7), rng_.uniform(0.55, 0.82));
         break;
+    }
+    if (rng_.bernoulli(0.15)) {
+      m.russet = static_cast<float>(rng_.uniform(0.1, 0.4));
     }
     const double azimuth = rng_.uniform(0.0, 2.0 * std::numbers::pi);
     m.blushDirection =
@@ -313,10 +325,18 @@ class Builder {
         normal.normalize();
         Vector3d major = normal.cross(Vector3d(rng_.normal(), rng_.normal(), rng_.normal())).normalized();
         const Vector3d minor = normal.cross(major);
-        Material leaf = makeMaterial(Pattern::Leaf, tint({0.075F, 0.22F, 0.045F}, 0.25), 0.2F);
-        if (rng_.bernoulli(0.15)) {
-          leaf.base = tint({0.16F, 0.3F, 0.07F}, 0.2);  // younger, lighter leaves
+        // Leaf colours drawn in HSV: mostly dark green, some younger and lighter, some yellowing (towards the hue of
+        // yellow-green apples), some dusty (spray residue, dust: paler and greyer).
+        const double kind = rng_.uniform();
+        Vector3f colour = hsv(rng_.normal(100.0, 8.0), rng_.uniform(0.55, 0.8), rng_.uniform(0.3, 0.5));
+        if (kind < 0.15) {
+          colour = hsv(rng_.normal(88.0, 8.0), rng_.uniform(0.55, 0.75), rng_.uniform(0.5, 0.65));  // young
+        } else if (kind < 0.25) {
+          colour = hsv(rng_.normal(58.0, 8.0), rng_.uniform(0.6, 0.85), rng_.uniform(0.5, 0.7));  // yellowing
+        } else if (kind < 0.37) {
+          colour = hsv(rng_.normal(95.0, 12.0), rng_.uniform(0.2, 0.4), rng_.uniform(0.45, 0.62));  // dusty
         }
+        Material leaf = makeMaterial(Pattern::Leaf, colour, 0.2F);
         const std::uint32_t o = addObject(ObjectClass::Leaf, leaf, "leaf");
         Shape s;
         s.kind = ShapeKind::EllipticDisc;

@@ -2,7 +2,7 @@ pomeseg_add_test(engine_core_tests
   SOURCES core/point_cloud_test.cpp core/progress_test.cpp core/error_test.cpp ../support/eigen_matchers_test.cpp
   LIBS pomeseg::core LABELS engine)
 pomeseg_add_test(engine_io_tests
-  SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp
+  SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp io/box_annotations_test.cpp
   LIBS pomeseg::io LABELS engine)
 pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp LIBS pomeseg::robot LABELS engine)
 pomeseg_add_test(engine_sim_tests
@@ -20,7 +20,7 @@ pomeseg_add_test(engine_segmentation_tests
   SOURCES segmentation/incremental_cholesky_test.cpp segmentation/gpis_likelihood_test.cpp segmentation/sampler_test.cpp
           segmentation/posterior_test.cpp segmentation/segmentation_test.cpp segmentation/surface_test.cpp
   LIBS pomeseg::segmentation pomeseg::eval nlohmann_json::nlohmann_json LABELS engine)
-pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp eval/label_metrics_test.cpp eval/summary_statistics_test.cpp
+pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp eval/label_metrics_test.cpp eval/summary_statistics_test.cpp eval/color_statistics_test.cpp
   LIBS pomeseg::eval LABELS engine)
 pomeseg_add_test(engine_planning_tests
   SOURCES planning/collision_test.cpp planning/planners_test.cpp planning/time_parameterization_test.cpp planning/viewpoint_test.cpp

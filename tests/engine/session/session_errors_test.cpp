@@ -134,7 +134,7 @@ TEST_F(BrokenSession, EightBitDepth) {
 TEST_F(BrokenSession, TruncatedPng) {
   pomeseg::test::copyTruncated(dir / "color" / "000000.png", dir / "color" / "cut.png", 40);
   std::filesystem::rename(dir / "color" / "cut.png", dir / "color" / "000000.png");
-  expectError("color/000000.png", "not a readable image", true);
+  expectError("color/000000.png", "truncated PNG", true);
 }
 
 TEST_F(BrokenSession, DecreasingStamps) {

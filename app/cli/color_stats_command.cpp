@@ -1,0 +1,267 @@
+// pomeseg-cli color-stats: HSV statistics of apple skin and of the rest, on real images with boxes and on simulated
+// frames with their labels, side by side, and the share of each that the colour filter presets keep. It is how the
+// simulator's colours are calibrated against real orchards (docs/simulator.md, "Colours").
+#include "app/cli/cli_output.h"
+#include "app/cli/commands.h"
+#include "app/cli/scene_options.h"
+#include "app/cli/seed_range.h"
+#include "app/cli/stderr_progress.h"
+#include "engine/core/error.h"
+#include "engine/eval/color_statistics.h"
+#include "engine/eval/plot.h"
+#include "engine/io/box_annotations.h"
+#include "engine/io/data_paths.h"
+#include "engine/io/image_io.h"
+#include "engine/simrig/first_snapshot.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+namespace pomeseg::cli {
+namespace {
+
+struct ColorStatsOptions {
+  std::vector<std::string> images;
+  std::string boxClass = "apple_manual_annot";
+  std::vector<std::string> presets;
+  std::vector<std::string> scenes;
+  std::string seeds = "1..3";
+  int views = 3;
+  double shrink = 0.8;
+  int stride = 4;
+  std::string plots;
+  bool json = false;
+  bool quiet = false;
+};
+
+using Populations = std::vector<eval::ColorPopulation>;
+
+eval::ColorPopulation& population(Populations& all, const std::string& name) {
+  const auto it = std::find_if(all.begin(), all.end(), [&](const auto& p) { return p.name() == name; });
+  if (it != all.end()) {
+    return *it;
+  }
+  return all.emplace_back(name, eval::presetColorFilters());
+}
+
+/// The image a Supervisely annotation belongs to: X.json beside X.png / X.jpg, or X.png.json beside X.png or in
+/// ../img/ (Supervisely's project layout).
+std::filesystem::path imageOf(const std::filesystem::path& json) {
+  const std::filesystem::path stem = json.parent_path() / json.stem();
+  if (stem.has_extension() && std::filesystem::exists(stem)) {
+    return stem;
+  }
+  if (stem.has_extension() && std::filesystem::exists(json.parent_path().parent_path() / "img" / stem.filename())) {
+    return json.parent_path().parent_path() / "img" / stem.filename();
+  }
+  for (const char* ext : {".png", ".jpg", ".jpeg"}) {
+    if (std::filesystem::exists(std::filesystem::path(stem).concat(ext))) {
+      return std::filesystem::path(stem).concat(ext);
+    }
+  }
+  return {};
+}
+
+/// Real images: apple skin inside the boxes of `boxClass`, and the rest outside every box, grouped by the image's
+/// folder (e.g. the date of an orchard survey).
+void addRealImages(const ColorStatsOptions& o, Populations& out, StderrProgress& progress) {
+  for (const auto& folder : o.images) {
+    if (!std::filesystem::is_directory(folder)) {
+      throw core::InputError(folder, "no such folder (--images takes folders of images with Supervisely boxes)");
+    }
+    std::vector<std::filesystem::path> annotations;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".json" && !imageOf(entry.path()).empty()) {
+        annotations.push_back(entry.path());
+      }
+    }
+    std::sort(annotations.begin(), annotations.end());
+    if (annotations.empty()) {
+      throw core::InputError(folder, "no image with a Supervisely annotation (X.json beside X.png) in it");
+    }
+    std::size_t done = 0;
+    for (const auto& json : annotations) {
+      progress.write(static_cast<double>(done++) / static_cast<double>(annotations.size()), json.filename().string());
+      const io::BoxAnnotation boxes = io::readSuperviselyBoxes(json);
+      const core::ImageRgb8 image = io::readColorImage(imageOf(json));
+      if (image.width != boxes.width || image.height != boxes.height) {
+        throw core::InputError(json.string(), "its size (" + std::to_string(boxes.width) + "x" +
+                                                  std::to_string(boxes.height) + ") is not the image's");
+      }
+      std::vector<std::array<int, 4>> apples;
+      std::vector<std::array<int, 4>> all;
+      for (const auto& b : boxes.boxes) {
+        all.push_back({b.x0, b.y0, b.x1, b.y1});
+        if (b.label == o.boxClass) {
+          apples.push_back({b.x0, b.y0, b.x1, b.y1});
+        }
+      }
+      const std::string group = json.parent_path().filename().string();
+      eval::ColorPopulation inside("real apples " + group, eval::presetColorFilters());
+      eval::ColorPopulation outside("real outside boxes " + group, eval::presetColorFilters());
+      eval::addBoxedPixels(image, apples, all, o.shrink, o.stride, inside, outside);
+      population(out, inside.name()).merge(inside);
+      population(out, outside.name()).merge(outside);
+    }
+  }
+}
+
+const char* appleKind(sim::Pattern p) {
+  switch (p) {
+    case sim::Pattern::RedApple:
+      return "red";
+    case sim::Pattern::BicolourApple:
+      return "bicolour";
+    default:
+      return "green";
+  }
+}
+
+/// Simulated frames: every pixel by its ground-truth label (apples by colour kind, leaves, everything else).
+void addSimulatedFrames(const ColorStatsOptions& o, const std::vector<std::string>& scenes, Populations& out,
+                        StderrProgress& progress) {
+  const std::vector<std::uint64_t> seeds = parseSeeds(o.seeds);
+  const auto datasets = io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR);
+  std::size_t done = 0;
+  for (const auto& scene : scenes) {
+    const sim::SceneSpec spec = sim::loadScene(scene, datasets);
+    const std::string label = sim::sceneLabel(scene);
+    for (const std::uint64_t seed : seeds) {
+      progress.write(static_cast<double>(done++) / static_cast<double>(scenes.size() * seeds.size()),
+                     label + " seed " + std::to_string(seed));
+      sim::SimulationOptions options;
+      options.views = o.views;
+      options.seed = seed;
+      const sim::SimulatedSession session = simrig::simulateAimedSession(spec, options);
+      for (const auto& view : session.views) {
+        const auto& f = view.frame;
+        for (int v = 0; v < f.labels.height; v += 2) {
+          for (int u = 0; u < f.labels.width; u += 2) {
+            const sim::SceneObject* object = session.scene->objectByInstance(f.labels.at(u, v));
+            std::string name = "sim everything else " + label;
+            if (object != nullptr && object->cls == sim::ObjectClass::Apple) {
+              name = std::string("sim ") + appleKind(object->material.pattern) + " apples " + label;
+              population(out, "sim apples " + label).add(f.color.at(u, v, 0), f.color.at(u, v, 1), f.color.at(u, v, 2));
+            } else if (object != nullptr && object->cls == sim::ObjectClass::Leaf) {
+              name = "sim leaves " + label;
+            }
+            population(out, name).add(f.color.at(u, v, 0), f.color.at(u, v, 1), f.color.at(u, v, 2));
+          }
+        }
+      }
+    }
+  }
+}
+
+nlohmann::json populationJson(const eval::ColorPopulation& p) {
+  nlohmann::json kept = nlohmann::json::object();
+  for (std::size_t f = 0; f < p.filters().size(); ++f) {
+    kept[p.filters()[f].first] = p.keptShare(f);
+  }
+  nlohmann::json j{{"population", p.name()}, {"pixels", p.count()}, {"kept_by_filter", kept}};
+  const char* channels[] = {"hue_deg", "saturation", "value"};
+  for (int c = 0; c < 3; ++c) {
+    j[channels[c]] = {{"p10", p.quantile(c, 0.1)},
+                      {"median", p.quantile(c, 0.5)},
+                      {"p90", p.quantile(c, 0.9)},
+                      {"histogram", p.histogram(c)}};
+  }
+  return j;
+}
+
+void printTable(const Populations& all) {
+  std::printf("%-34s %9s  %-17s %-16s %-16s  kept by filter:", "population", "pixels", "hue deg p10/50/90",
+              "sat p10/50/90", "val p10/50/90");
+  for (const auto& [name, _] : eval::presetColorFilters()) {
+    std::printf(" %8s", name.c_str());
+  }
+  std::printf("\n");
+  for (const auto& p : all) {
+    std::printf("%-34s %9zu  %5.0f %5.0f %5.0f  %4.2f %4.2f %4.2f   %4.2f %4.2f %4.2f  %15s", p.name().c_str(),
+                p.count(), p.quantile(0, 0.1), p.quantile(0, 0.5), p.quantile(0, 0.9), p.quantile(1, 0.1),
+                p.quantile(1, 0.5), p.quantile(1, 0.9), p.quantile(2, 0.1), p.quantile(2, 0.5), p.quantile(2, 0.9), "");
+    for (std::size_t f = 0; f < p.filters().size(); ++f) {
+      std::printf(" %8.3f", p.keptShare(f));
+    }
+    std::printf("\n");
+  }
+}
+
+void writePlots(const std::filesystem::path& dir, const Populations& all) {
+  std::filesystem::create_directories(dir);
+  const char* files[] = {"hue.png", "saturation.png", "value.png"};
+  const char* axes[] = {"hue (degrees, reds either side of 0)", "saturation", "value"};
+  for (int c = 0; c < 3; ++c) {
+    std::vector<eval::PlotSeries> series;
+    for (const auto& p : all) {
+      eval::PlotSeries s{p.name(), {}, p.histogram(c)};
+      const double half = c == 0 ? 5.0 : 0.5 / eval::ColorPopulation::kBins;
+      for (std::size_t i = 0; i < s.y.size(); ++i) {
+        s.x.push_back(eval::ColorPopulation::binLow(c, static_cast<int>(i)) + half);
+      }
+      series.push_back(std::move(s));
+    }
+    eval::writeLineChart(dir / files[c], series, std::string("HSV ") + axes[c] + " of each population", axes[c],
+                         "share of pixels");
+  }
+}
+
+}  // namespace
+
+void addColorStatsCommand(CLI::App& app, CommandAction& action) {
+  auto o = std::make_shared<ColorStatsOptions>();
+  auto* cmd = app.add_subcommand(
+      "color-stats",
+      "HSV statistics of apple skin and of the rest: real images with boxes beside simulated frames, and what each "
+      "colour filter preset keeps");
+  cmd->add_option("--images", o->images,
+                  "Folders of colour images with Supervisely box files (X.json beside X.png), searched recursively; "
+                  "grouped by the image's folder");
+  cmd->add_option("--box-class", o->boxClass, "The box class that marks apples")->capture_default_str();
+  auto* presets = cmd->add_option("--presets", o->presets, "Simulated scene presets to render beside the images");
+  addScenesOption(*cmd, o->scenes);
+  cmd->add_option("--seeds", o->seeds, "Simulated scene seeds A..B (keep to the tuning split, 1-999, to calibrate)")
+      ->capture_default_str();
+  cmd->add_option("--views", o->views, "Views per simulated scan")->capture_default_str()->check(CLI::Range(1, 20));
+  cmd->add_option("--shrink", o->shrink, "Apple pixels: the ellipse inscribed in each box, its axes scaled by this")
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 1.0));
+  cmd->add_option("--stride", o->stride, "Pixels outside the boxes: every N-th in x and y")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  cmd->add_option("--plots", o->plots, "Folder for hue / saturation / value histogram plots (PNG)");
+  cmd->add_flag("--json", o->json, "One JSON line per population (with its histograms)");
+  cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
+  cmd->callback([o, presets, &action] {
+    action = [o, presets] {
+      const std::vector<std::string> scenes =
+          o->images.empty() || presets->count() > 0 || !o->scenes.empty()
+              ? scenesToRun(o->presets.empty() ? std::vector<std::string>{"trellis-demo"} : o->presets, *presets,
+                            o->scenes)
+              : std::vector<std::string>{};
+      Populations all;
+      {
+        StderrProgress progress("color-stats", !o->quiet && !o->json);
+        addRealImages(*o, all, progress);
+        addSimulatedFrames(*o, scenes, all, progress);
+      }
+      if (o->json) {
+        for (const auto& p : all) {
+          printJsonLine(populationJson(p));
+        }
+      } else {
+        printTable(all);
+      }
+      if (!o->plots.empty()) {
+        writePlots(o->plots, all);
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace pomeseg::cli
