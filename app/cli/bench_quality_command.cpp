@@ -4,6 +4,7 @@
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
 #include "app/cli/quality_run.h"
+#include "app/cli/realism_option.h"
 #include "app/cli/scene_options.h"
 #include "app/cli/seed_range.h"
 #include "app/cli/stderr_progress.h"
@@ -27,6 +28,7 @@ struct QualityBenchOptions {
   std::string selection = "farthest";
   int sweeps = 0;
   int chains = 0;
+  std::string ideal;
   bool json = false;
 };
 
@@ -98,6 +100,7 @@ nlohmann::json intervalJson(const eval::Interval& i) {
 
 int runQualityBench(const QualityBenchOptions& o) {
   const std::vector<std::uint64_t> seeds = parseSeeds(o.seeds);
+  const std::vector<std::string> ideal = idealEffects(o.ideal);
   StderrProgress sink("bench quality", !o.json);
   const std::size_t jobs = o.presets.size() * seeds.size();
   std::size_t job = 0;
@@ -113,6 +116,7 @@ int runQualityBench(const QualityBenchOptions& o) {
       options.selection = o.selection;
       options.sweeps = o.sweeps;
       options.chains = o.chains;
+      options.idealEffects = ideal;
       const QualityRun run = runQualityScene(options);
       label = run.scene;
       for (const auto& s : run.methods) {
@@ -177,6 +181,7 @@ void addBenchQualityCommand(CLI::App& bench, CommandAction& action) {
   cmd->add_option("--sweeps", o->sweeps, "Gibbs sweeps per chain (default: the run configuration's)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--chains", o->chains, "Gibbs chains (default: the run configuration's)")->check(CLI::Range(1, 64));
+  addIdealOption(*cmd, o->ideal);
   cmd->add_flag("--json", o->json, "One JSON object per scene and method, then one summary per scene and method");
   cmd->callback([o, presets, &action] {
     o->presets = scenesToRun(o->presets, *presets, o->scenes);

@@ -6,6 +6,7 @@
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/scan/run_config.h"
 #include "engine/segmentation/segmentation.h"
+#include "engine/sim/realism.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/visibility.h"
 #include "engine/simrig/first_snapshot.h"
@@ -32,7 +33,8 @@ struct ScannedScene {
 ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config) {
   ScannedScene out;
   if (o.selection == "pattern") {
-    const sim::SceneSpec spec = sim::loadScene(o.scene, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+    sim::SceneSpec spec = sim::loadScene(o.scene, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+    sim::turnOffEffects(o.idealEffects, out.simulation, spec);
     out.simulation.views = o.views;
     out.simulation.seed = o.seed;
     out.simulation.fkError.seed = o.seed;
@@ -48,7 +50,9 @@ ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config
                                                              out.simulation.noise, out.simulation.light);
     return out;
   }
-  SimulatedWorld world = makeSimulatedWorld(o.scene, o.seed, 3.0, 0.3);
+  simrig::RigOptions rig{o.scene, o.seed, 3.0, 0.3};
+  rig.idealEffects = o.idealEffects;
+  SimulatedWorld world = simrig::makeSimulatedRig(rig, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   scan::ActiveScanOptions options;
   options.views = o.views;
   options.selection = *planning::viewSelectionFromName(o.selection);

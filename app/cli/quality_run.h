@@ -18,6 +18,7 @@ struct QualityRunOptions {
   std::string selection = "farthest";  ///< farthest | information | pattern
   int sweeps = 0;                      ///< 0: the run configuration's
   int chains = 0;
+  std::vector<std::string> idealEffects;  ///< realism effects turned off (--ideal)
 };
 
 /// One method's result on one scene.

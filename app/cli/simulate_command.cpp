@@ -1,6 +1,7 @@
 // pomeseg-cli simulate: writes a simulated session (Sawyer + SR300 over a trellis scene).
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/realism_option.h"
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
@@ -27,6 +28,7 @@ struct SimulateOptions {
   double fkErrorMm = 3.0;
   double fkErrorDeg = 0.3;
   bool noNoise = false;
+  std::string ideal;
   bool overwrite = false;
   bool json = false;
   bool quiet = false;
@@ -52,6 +54,7 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 20.0));
   cmd->add_flag("--no-noise", o->noNoise, "Render ideal depth and colour (no sensor noise)");
+  addIdealOption(*cmd, o->ideal);
   cmd->add_flag("--overwrite", o->overwrite, "Replace a session already in --out");
   cmd->add_flag("--json", o->json, "Print one JSON summary object on stdout");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
@@ -60,14 +63,15 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       if (o->preset.empty() && o->scene.empty()) {
         o->preset = "trellis-demo";
       }
-      const sim::SceneSpec spec = o->scene.empty()
-                                      ? sim::loadPreset(o->preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR))
-                                      : sim::readSceneSpec(o->scene);
+      sim::SceneSpec spec = o->scene.empty()
+                                ? sim::loadPreset(o->preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR))
+                                : sim::readSceneSpec(o->scene);
       sim::SimulationOptions options;
       options.views = o->views;
       options.seed = o->seed;
       options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
       options.noise.enabled = !o->noNoise;
+      sim::turnOffEffects(idealEffects(o->ideal), options, spec);
       StderrProgress sink("simulate", !o->quiet && !o->json);
       const auto start = std::chrono::steady_clock::now();
       const sim::SimulatedSession session =

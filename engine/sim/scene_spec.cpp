@@ -185,6 +185,7 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
   r.range("leaves", "length", s.leafLengthMin, s.leafLengthMax, 0.01, 0.3);
   r.range("leaves", "aspect", s.leafAspectMin, s.leafAspectMax, 0.1, 1.0);
   r.number("leaves", "spread", s.leafSpread, 0.0, 0.5);
+  r.number("leaves", "on_apples", s.leavesOnApples, 0.0, 1.0);
   r.number("background", "ground_z", s.groundZ, -3.0, 0.0);
   r.number("background", "wall_x", s.wallX, 1.0, 20.0);
   if (const auto it = root.find("extra_apples"); it != root.end()) {
@@ -257,7 +258,8 @@ std::string sceneSpecToJson(const SceneSpec& s) {
                       {{"count", s.leafCount},
                        {"length", {s.leafLengthMin, s.leafLengthMax}},
                        {"aspect", {s.leafAspectMin, s.leafAspectMax}},
-                       {"spread", s.leafSpread}}},
+                       {"spread", s.leafSpread},
+                       {"on_apples", s.leavesOnApples}}},
                      {"background", {{"ground_z", s.groundZ}, {"wall_x", s.wallX}}},
                      {"extra_apples", extra}};
   return root.dump(2);

@@ -53,6 +53,9 @@ struct SceneSpec {
   double leafAspectMin = 0.38;
   double leafAspectMax = 0.55;
   double leafSpread = 0.12;
+  /// Chance that a leaf lies on an apple (touching its camera side, a few mm off the skin): the occluder a colour
+  /// filter cannot remove and that bends a fitted surface.
+  double leavesOnApples = 0.3;
   // Background.
   double groundZ = -0.92;
   double wallX = 2.8;

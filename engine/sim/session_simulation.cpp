@@ -53,8 +53,11 @@ SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions&
     clock += view.move.duration + options.settleTime;
     view.stamp = clock;
     view.joints = arm.joints();
-    view.truePose = robot::cameraPose(model, view.joints, options.mount);
-    view.reportedPose = reportedPose(view.truePose, options.fkError, i);
+    Miscalibration calibration = options.calibration;
+    calibration.seed = options.seed;
+    const CameraPoses poses = cameraPoses(model, view.joints, options.mount, options.fkError, calibration, i);
+    view.truePose = poses.truth;
+    view.reportedPose = poses.reported;
     view.frame = camera.render(view.truePose, core::mix64(options.seed ^ (0x5A17ULL + i)), options.threads);
     cameras.push_back(view.truePose);
     result.views.push_back(std::move(view));
@@ -111,6 +114,8 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
     truth.truePoses.push_back(view.truePose);
   }
   const SensorNoise& n = s.options.noise;
+  const Illumination& l = s.options.light;
+  const Miscalibration& c = s.options.calibration;
   truth.metadata = {
       {"scene", s.spec.name},
       {"seed", s.options.seed},
@@ -128,7 +133,29 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
         {"dark_luminance", n.darkLuminance},
         {"random_dropout", n.randomDropout},
         {"color_sigma", n.colorSigma},
-        {"exposure_jitter", n.exposureJitter}}}};
+        {"exposure_jitter", n.exposureJitter},
+        {"sunlight_dropout", n.sunlightDropout},
+        {"sunlit_noise_gain", n.sunlitNoiseGain},
+        {"correlated_noise_ratio", n.correlatedNoiseRatio},
+        {"correlation_px", n.correlationPx},
+        {"range_bias_k_per_m", n.rangeBiasK},
+        {"incidence_bias_k_per_m", n.incidenceBiasK},
+        {"color_shift_px", {n.colorShiftU, n.colorShiftV}},
+        {"focal_error", n.focalError},
+        {"principal_point_error_px", {n.principalPointErrorU, n.principalPointErrorV}}}},
+      {"light",
+       {{"realistic", l.realistic},
+        {"cast_shadows", l.castShadows},
+        {"specular", l.specular},
+        {"leaf_sheen", l.leafSheen},
+        {"white_balance_jitter", l.whiteBalanceJitter},
+        {"exposure_sigma", l.exposureSigma},
+        {"camera_saturation", l.cameraSaturation}}},
+      {"calibration",
+       {{"joint_offset_sigma_rad", c.jointOffsetSigma},
+        {"hand_eye_translation_m", c.handEyeTranslation},
+        {"hand_eye_rotation_rad", c.handEyeRotation}}},
+      {"leaves_on_apples", s.spec.leavesOnApples}};
   session::writeSceneGroundTruth(directory, truth);
   io::replaceFileAtomically(directory / "scene.json", [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);

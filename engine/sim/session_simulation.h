@@ -25,6 +25,7 @@ struct SimulationOptions {
   SensorNoise noise;
   Illumination light;  ///< the orchard's light and the colour camera's auto exposure (realistic by default)
   FkError fkError{0.003, 0.3 * 3.14159265358979 / 180.0, 1};  ///< 3 mm / 0.3° per view by default
+  Miscalibration calibration;  ///< the cell's fixed calibration errors (its seed is the session's: `seed`)
   robot::CameraMount mount;
   ScanPattern pattern;
   /// Where the pattern aims; required (simrig::simulateAimedSession estimates it from a first snapshot, as a real scan

@@ -3,6 +3,7 @@
 
 #include "engine/core/pose.h"
 #include "engine/robot/joint_trajectory.h"
+#include "engine/robot/kinematics.h"
 #include "engine/robot/sawyer.h"
 #include "engine/robot/trajectory_execution.h"
 
@@ -76,5 +77,28 @@ struct FkError {
   std::uint64_t seed = 1;
 };
 [[nodiscard]] core::Pose reportedPose(const core::Pose& truePose, const FkError& error, std::uint64_t view);
+
+/// What a real cell's calibration gets wrong and keeps getting wrong: unlike FkError it is the same at every view, so
+/// averaging views does not remove it, and it depends on the pose. Encoder zero offsets (σ per joint) make the
+/// arm's true joints q + offset while it reports q; the camera sits on the hand a little off the calibrated mount
+/// (hand-eye error). Drawn once from `seed`. docs/simulator.md, "Calibration".
+struct Miscalibration {
+  double jointOffsetSigma = 0.1 * 3.14159265358979 / 180.0;  ///< rad, per joint
+  double handEyeTranslation = 0.002;                         ///< m
+  double handEyeRotation = 0.3 * 3.14159265358979 / 180.0;   ///< rad
+  std::uint64_t seed = 1;
+  /// A perfectly calibrated cell (ideal-data tests).
+  [[nodiscard]] static Miscalibration none() { return {0.0, 0.0, 0.0, 1}; }
+};
+
+/// The camera's true pose at joints `q` (with the miscalibration) and the pose the arm reports for view `view` (the
+/// calibrated model at `q`, plus the per-view FK error).
+struct CameraPoses {
+  core::Pose truth = core::Pose::Identity();
+  core::Pose reported = core::Pose::Identity();
+};
+[[nodiscard]] CameraPoses cameraPoses(const robot::SawyerModel& model, const robot::JointVector& q,
+                                      const robot::CameraMount& mount, const FkError& error,
+                                      const Miscalibration& calibration, std::uint64_t view);
 
 }  // namespace pomeseg::sim

@@ -2,6 +2,7 @@
 
 #include "engine/core/random.h"
 #include "engine/sim/materials.h"
+#include "engine/sim/noise.h"
 
 #include <algorithm>
 #include <array>
@@ -68,10 +69,18 @@ std::uint8_t linearToSrgb8(float x) {
 Sr300Simulator::Sr300Simulator(std::shared_ptr<const Scene> scene, core::CameraIntrinsics intrinsics, SensorNoise noise,
                                Illumination light)
     : scene_(std::move(scene)), caster_(*scene_), intrinsics_(std::move(intrinsics)), noise_(noise), light_(light) {
+  // The rays of the true optics: the reported intrinsics are off by the unit's calibration error.
+  core::CameraIntrinsics optics = intrinsics_;
+  if (noise_.enabled) {
+    optics.fx *= 1.0 + noise_.focalError;
+    optics.fy *= 1.0 + noise_.focalError;
+    optics.cx += noise_.principalPointErrorU;
+    optics.cy += noise_.principalPointErrorV;
+  }
   rays_.reserve(static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height);
   for (int v = 0; v < intrinsics_.height; ++v) {
     for (int u = 0; u < intrinsics_.width; ++u) {
-      rays_.push_back(intrinsics_.ray(u, v).cast<float>().normalized());
+      rays_.push_back(optics.ray(u, v).cast<float>().normalized());
     }
   }
 }
@@ -186,8 +195,12 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
       core::Rng rng(frameSeed ^ core::mix64(i));
       frame.labels.data[i] = s.label;
       frame.trueDepth.data[i] = s.z;
+      // The colour pixel registered to this depth pixel sees a little beside it (misregistration).
+      const int cu = noise_.enabled ? std::clamp(u + noise_.colorShiftU, 0, w - 1) : u;
+      const int cv = noise_.enabled ? std::clamp(v + noise_.colorShiftV, 0, h - 1) : v;
+      const Sample& seen = samples[static_cast<std::size_t>(cv) * w + cu];
       for (int c = 0; c < 3; ++c) {
-        const double noisy = linearToSrgb8(s.rgb[static_cast<std::size_t>(c)]) +
+        const double noisy = linearToSrgb8(seen.rgb[static_cast<std::size_t>(c)]) +
                              (noise_.enabled ? noise_.colorSigma * rng.fastNormal() : 0.0);
         frame.color.data[3 * i + static_cast<std::size_t>(c)] =
             static_cast<std::uint8_t>(std::clamp(std::lround(noisy), 0L, 255L));
@@ -237,7 +250,15 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
         if (s.sunlit > 0.F && rng.uniform() < noise_.sunlightDropout * s.sunlit) {
           continue;  // the sun drowns the projector's pattern
         }
-        z += noise_.depthNoiseK * (1.0 + noise_.sunlitNoiseGain * s.sunlit) * z * z * rng.fastNormal();
+        const double sigma = noise_.depthNoiseK * z * z;
+        z += sigma * (1.0 + noise_.sunlitNoiseGain * s.sunlit) * rng.fastNormal();
+        // A smooth ripple over the frame (unit σ: value noise has σ ≈ 0.2 about 0.5) and the range / incidence bias.
+        const float cell = static_cast<float>(1.0 / std::max(1.0, noise_.correlationPx));
+        const float ripple =
+            (valueNoise(Eigen::Vector3f(u * cell, v * cell, 0.5F), static_cast<std::uint32_t>(frameSeed)) - 0.5F) /
+            0.2F;
+        z += noise_.correlatedNoiseRatio * sigma * ripple;
+        z += (noise_.rangeBiasK + noise_.incidenceBiasK * (1.0 - std::clamp(s.cosIncidence, 0.F, 1.F))) * s.z * s.z;
       }
       if (z < noise_.minRange || z > noise_.maxRange) {
         continue;

@@ -34,6 +34,18 @@ struct SensorNoise {
   /// this probability at full irradiance, and the remaining depth is noisier by sunlitNoiseGain.
   double sunlightDropout = 0.15;
   double sunlitNoiseGain = 1.5;
+  // Structured light's errors are not independent per pixel (docs/simulator.md, "SR300 model"):
+  double correlatedNoiseRatio = 0.5;  ///< a smooth per-frame depth ripple, σ = ratio × k·z² ...
+  double correlationPx = 24.0;        ///< ... correlated over this many pixels
+  double rangeBiasK = 0.002;          ///< depth reads long by rangeBiasK·z² (m⁻¹): 0.5 mm at 0.5 m, 2 mm at 1 m
+  double incidenceBiasK = 0.01;       ///< and longer still on oblique surfaces: incidenceBiasK·z²·(1 − cos θ)
+  // Calibration of this unit (fixed, not random): the colour camera sits off its calibrated registration, and the
+  // true optics differ from the intrinsics the camera reports. Frames carry the reported intrinsics.
+  int colorShiftU = 1;  ///< colour-to-depth misregistration, pixels
+  int colorShiftV = -1;
+  double focalError = 0.008;          ///< true focal length = reported × (1 + focalError)
+  double principalPointErrorU = 1.5;  ///< px
+  double principalPointErrorV = -1.0;
 };
 
 /// The light of an orchard and the colour camera's automatic white balance and exposure: what makes a fixed colour

@@ -308,6 +308,7 @@ class Builder {
     if (foliage_.empty() || spec_.leafCount == 0) {
       return;
     }
+    leavesOnApples();
     for (int i = 0; i < spec_.leafCount; ++i) {
       for (int tries = 0; tries < 30; ++tries) {
         const Segment& b =
@@ -323,35 +324,60 @@ class Builder {
         // Orientation: normals lean towards the camera side (-x) and the sky, with wide spread.
         Vector3d normal(-rng_.uniform(0.2, 1.0), rng_.normal(0.0, 0.6), rng_.uniform(-0.3, 1.0));
         normal.normalize();
-        Vector3d major = normal.cross(Vector3d(rng_.normal(), rng_.normal(), rng_.normal())).normalized();
-        const Vector3d minor = normal.cross(major);
-        // Leaf colours drawn in HSV: mostly dark green, some younger and lighter, some yellowing (towards the hue of
-        // yellow-green apples), some dusty (spray residue, dust: paler and greyer).
-        const double kind = rng_.uniform();
-        Vector3f colour = hsv(rng_.normal(100.0, 8.0), rng_.uniform(0.55, 0.8), rng_.uniform(0.3, 0.5));
-        if (kind < 0.15) {
-          colour = hsv(rng_.normal(88.0, 8.0), rng_.uniform(0.55, 0.75), rng_.uniform(0.5, 0.65));  // young
-        } else if (kind < 0.25) {
-          colour = hsv(rng_.normal(58.0, 8.0), rng_.uniform(0.6, 0.85), rng_.uniform(0.5, 0.7));  // yellowing
-        } else if (kind < 0.37) {
-          colour = hsv(rng_.normal(95.0, 12.0), rng_.uniform(0.2, 0.4), rng_.uniform(0.45, 0.62));  // dusty
-        }
-        Material leaf = makeMaterial(Pattern::Leaf, colour, 0.2F);
-        const std::uint32_t o = addObject(ObjectClass::Leaf, leaf, "leaf");
-        Shape s;
-        s.kind = ShapeKind::EllipticDisc;
-        s.a = centre.cast<float>();
-        s.axes.col(0) = major.cast<float>();
-        s.axes.col(1) = minor.cast<float>();
-        s.axes.col(2) = normal.cast<float>();
-        s.radii =
-            Vector3f(static_cast<float>(length / 2),
-                     static_cast<float>(length / 2 * rng_.uniform(spec_.leafAspectMin, spec_.leafAspectMax)), 0.F);
-        s.object = o;
-        scene_.shapes.push_back(s);
+        const Vector3d major = normal.cross(Vector3d(rng_.normal(), rng_.normal(), rng_.normal())).normalized();
+        addLeaf(makeMaterial(Pattern::Leaf, leafColour(), 0.2F), centre, normal, major, length);
         break;
       }
     }
+  }
+
+  Vector3f leafColour() {
+    // Leaf colours drawn in HSV: mostly dark green, some younger and lighter, some yellowing (towards the hue of
+    // yellow-green apples), some dusty (spray residue, dust: paler and greyer).
+    const double kind = rng_.uniform();
+    if (kind < 0.15) {
+      return hsv(rng_.normal(88.0, 8.0), rng_.uniform(0.55, 0.75), rng_.uniform(0.5, 0.65));  // young
+    }
+    if (kind < 0.25) {
+      return hsv(rng_.normal(58.0, 8.0), rng_.uniform(0.6, 0.85), rng_.uniform(0.5, 0.7));  // yellowing
+    }
+    if (kind < 0.37) {
+      return hsv(rng_.normal(95.0, 12.0), rng_.uniform(0.2, 0.4), rng_.uniform(0.45, 0.62));  // dusty
+    }
+    return hsv(rng_.normal(100.0, 8.0), rng_.uniform(0.55, 0.8), rng_.uniform(0.3, 0.5));
+  }
+
+  /// Leaves lying on apples: tangent to the skin on the camera side, a few millimetres off it.
+  void leavesOnApples() {
+    const std::size_t apples = scene_.apples.size();
+    for (std::size_t i = 0; i < apples; ++i) {
+      if (!rng_.bernoulli(spec_.leavesOnApples)) {
+        continue;
+      }
+      const AppleTruth& apple = scene_.apples[i];
+      Vector3d normal(-rng_.uniform(0.3, 1.0), rng_.normal(0.0, 0.6), rng_.normal(0.0, 0.6));
+      normal.normalize();
+      const double reach = apple.radii.maxCoeff() + rng_.uniform(0.001, 0.004);
+      const Vector3d major = normal.cross(Vector3d(rng_.normal(), rng_.normal(), rng_.normal())).normalized();
+      const double length = rng_.uniform(spec_.leafLengthMin, spec_.leafLengthMax);
+      addLeaf(makeMaterial(Pattern::Leaf, leafColour(), 0.2F), apple.centre + reach * normal, normal, major, length);
+    }
+  }
+
+  void addLeaf(const Material& leaf, const Vector3d& centre, const Vector3d& normal, const Vector3d& major,
+               double length) {
+    const Vector3d minor = normal.cross(major);
+    const std::uint32_t o = addObject(ObjectClass::Leaf, leaf, "leaf");
+    Shape s;
+    s.kind = ShapeKind::EllipticDisc;
+    s.a = centre.cast<float>();
+    s.axes.col(0) = major.cast<float>();
+    s.axes.col(1) = minor.cast<float>();
+    s.axes.col(2) = normal.cast<float>();
+    s.radii = Vector3f(static_cast<float>(length / 2),
+                       static_cast<float>(length / 2 * rng_.uniform(spec_.leafAspectMin, spec_.leafAspectMax)), 0.F);
+    s.object = o;
+    scene_.shapes.push_back(s);
   }
 
   void background() {

@@ -18,12 +18,13 @@ namespace pomeseg::simrig {
 class SimulatedCamera final : public devices::CameraSource {
  public:
   SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::shared_ptr<const sim::SimulatedArm> arm,
-                  robot::CameraMount mount = {}, sim::FkError fkError = {}, std::uint64_t seed = 1);
+                  robot::CameraMount mount = {}, sim::FkError fkError = {}, std::uint64_t seed = 1,
+                  sim::Miscalibration calibration = sim::Miscalibration::none());
   /// Where the joints come from when the arm is elsewhere (e.g. behind pomeseg-armd): `joints`
   /// is called once per grab and may throw core::InputError (lost connection).
   SimulatedCamera(std::shared_ptr<const sim::Sr300Simulator> sensor, std::function<robot::JointVector()> joints,
                   robot::SawyerModel model = {}, robot::CameraMount mount = {}, sim::FkError fkError = {},
-                  std::uint64_t seed = 1);
+                  std::uint64_t seed = 1, sim::Miscalibration calibration = sim::Miscalibration::none());
 
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return sensor_->intrinsics(); }
   [[nodiscard]] std::optional<core::RgbdFrame> grab(const std::stop_token& stop) override;
@@ -36,6 +37,7 @@ class SimulatedCamera final : public devices::CameraSource {
   robot::SawyerModel model_;
   robot::CameraMount mount_;
   sim::FkError fkError_;
+  sim::Miscalibration calibration_;
   std::uint64_t seed_;
   int next_ = 0;
 };

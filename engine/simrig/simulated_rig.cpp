@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
+#include "engine/sim/realism.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/simrig/planning_scene_builder.h"
 #include "engine/simrig/simulated_arm_backend.h"
@@ -16,6 +17,7 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   rig.spec = sim::loadScene(options.preset, datasets);
   rig.simulation.seed = options.seed;
   rig.simulation.fkError = {options.fkErrorMm / 1000.0, options.fkErrorDeg * std::numbers::pi / 180.0, options.seed};
+  sim::turnOffEffects(options.idealEffects, rig.simulation, rig.spec);
   rig.scene = std::make_shared<const sim::Scene>(sim::generateScene(rig.spec, options.seed));
   rig.sensor = std::make_shared<const sim::Sr300Simulator>(rig.scene, rig.simulation.intrinsics, rig.simulation.noise,
                                                            rig.simulation.light);
@@ -44,7 +46,12 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   devices::ArmController* controller = rig.arm.get();
   rig.camera = std::make_unique<SimulatedCamera>(
       rig.sensor, [controller] { return controller->state().joints; }, robot::SawyerModel{}, rig.simulation.mount,
-      rig.simulation.fkError, options.seed);
+      rig.simulation.fkError, options.seed,
+      [&] {
+        sim::Miscalibration calibration = rig.simulation.calibration;
+        calibration.seed = options.seed;
+        return calibration;
+      }());
   return rig;
 }
 

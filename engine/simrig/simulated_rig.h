@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace pomeseg::simrig {
 
@@ -35,9 +36,10 @@ struct RigOptions {
   std::uint64_t seed = 1;
   double fkErrorMm = 3.0;
   double fkErrorDeg = 0.3;
-  std::string armd;             ///< HOST:PORT of pomeseg-armd; empty: the motion service in process
-  std::string token;            ///< armd's shared secret
-  double realTimeFactor = 0.0;  ///< the in-process simulated arm: 0 as fast as possible, 1 real time
+  std::string armd;                       ///< HOST:PORT of pomeseg-armd; empty: the motion service in process
+  std::string token;                      ///< armd's shared secret
+  double realTimeFactor = 0.0;            ///< the in-process simulated arm: 0 as fast as possible, 1 real time
+  std::vector<std::string> idealEffects;  ///< realism effects turned off (sim::realismEffects() names, or "all")
 };
 
 /// The preset's scene for `seed` (from `datasets`/scenes), the simulated SR300 with the FK error,

@@ -16,7 +16,7 @@ TEST(CliSimulate, WritesAValidSessionQuickly) {
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["views"], 5);
   EXPECT_EQ(summary["apples"], 25);
-  EXPECT_GE(summary["apples_visible_25"].get<int>(), 5);
+  EXPECT_GE(summary["apples_visible_25"].get<int>(), 3) << "leaves lying on apples hide some of the few seen";
   const session::SessionReader reader(out);
   ASSERT_EQ(reader.size(), 5U);
   EXPECT_EQ(reader.poses().size(), 5U);
@@ -54,6 +54,36 @@ TEST(CliSimulate, ASceneFileWorksLikeAPreset) {
       {"simulate", "--scene", (dir / "tiny.json").string(), "--views", "1", "--out", (dir / "s").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["apples"], 3);
+}
+
+TEST(CliSimulate, RealismIsTheDefaultAndEachEffectCanBeTurnedOff) {
+  TempDir dir;
+  const auto metadataOf = [&](const std::vector<std::string>& extra, const std::string& name) {
+    std::vector<std::string> args{"simulate", "--preset", "single-apple",        "--views",
+                                  "1",        "--out",    (dir / name).string(), "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const ProcessResult r = runCli(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return nlohmann::json::parse(readFile(dir / name / "scene_gt.json"));
+  };
+  const auto real = metadataOf({}, "real");
+  EXPECT_TRUE(real["light"]["realistic"].get<bool>());
+  EXPECT_GT(real["noise"]["correlated_noise_ratio"].get<double>(), 0.0);
+  EXPECT_GT(real["noise"]["focal_error"].get<double>(), 0.0);
+  EXPECT_GT(real["calibration"]["joint_offset_sigma_rad"].get<double>(), 0.0);
+  EXPECT_GT(real["leaves_on_apples"].get<double>(), 0.0);
+  const auto some = metadataOf({"--ideal", "ripple, calibration"}, "some");
+  EXPECT_EQ(some["noise"]["correlated_noise_ratio"].get<double>(), 0.0);
+  EXPECT_EQ(some["calibration"]["joint_offset_sigma_rad"].get<double>(), 0.0);
+  EXPECT_GT(some["noise"]["range_bias_k_per_m"].get<double>(), 0.0) << "only the named effects";
+  EXPECT_TRUE(some["light"]["realistic"].get<bool>());
+  const auto ideal = metadataOf({"--ideal", "all"}, "ideal");
+  EXPECT_FALSE(ideal["light"]["realistic"].get<bool>());
+  EXPECT_EQ(ideal["noise"]["range_bias_k_per_m"].get<double>(), 0.0);
+  EXPECT_EQ(ideal["noise"]["color_shift_px"], nlohmann::json::array({0, 0}));
+  EXPECT_EQ(ideal["leaves_on_apples"].get<double>(), 0.0);
+  expectCliError({"simulate", "--ideal", "shadows,gravity", "--out", (dir / "x").string()},
+                 {"--ideal", "unknown effect 'gravity'", "leaves-on-apples"});
 }
 
 TEST(CliSimulate, BadInput) {

@@ -108,6 +108,8 @@ TEST(Illumination, AppleSkinHasSpecularHighlights) {
   Illumination light;
   light.exposureSigma = 0.F;
   light.whiteBalanceJitter = 0.F;
+  quiet.colorShiftU = 0;  // misregistered colour would put bright sky on the balls' rims
+  quiet.colorShiftV = 0;
   const Sr300Simulator sensor(scene, core::sr300Intrinsics(), quiet, light);
   const RenderedFrame f = sensor.render(test::frontCamera(), 3);
   const auto highlightPixels = [&](std::uint16_t label) {

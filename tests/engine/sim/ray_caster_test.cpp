@@ -77,7 +77,14 @@ TEST(RayCasterTest, BvhAgreesWithBruteForceOnTheDemoScene) {
     ASSERT_TRUE(hit.has_value());  // the wall catches everything
     if (bestShape >= 0 && best < hit->t + 1e-6F) {
       EXPECT_NEAR(hit->t, best, 1e-5F) << "ray " << i;
-      EXPECT_EQ(hit->object, scene.shapes[static_cast<std::size_t>(bestShape)].object) << "ray " << i;
+      // Where two objects meet (a leaf on an apple, a stem in its cavity) either may be first within a micrometre.
+      bool hitIsFirst = false;
+      for (const auto& shape : scene.shapes) {
+        const float t = intersectShape(shape, ray);
+        hitIsFirst = hitIsFirst || (shape.object == hit->object && t > 0.F && std::abs(t - best) < 1e-5F);
+      }
+      EXPECT_TRUE(hitIsFirst) << "ray " << i << ": object " << hit->object << " at " << hit->t << ", nearest "
+                              << scene.shapes[static_cast<std::size_t>(bestShape)].object << " at " << best;
     } else {
       EXPECT_EQ(scene.objects[hit->object].cls, ObjectClass::Background) << "ray " << i;
     }

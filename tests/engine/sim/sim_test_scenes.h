@@ -40,6 +40,21 @@ inline Illumination indoorLight() {
   return light;
 }
 
+/// The SR300's depth noise without its correlated ripple, biases and calibration errors: the independent per-pixel
+/// part alone (its σ = k·z² is measured under it).
+inline SensorNoise independentNoise() {
+  SensorNoise n;
+  n.correlatedNoiseRatio = 0.0;
+  n.rangeBiasK = 0.0;
+  n.incidenceBiasK = 0.0;
+  n.colorShiftU = 0;
+  n.colorShiftV = 0;
+  n.focalError = 0.0;
+  n.principalPointErrorU = 0.0;
+  n.principalPointErrorV = 0.0;
+  return n;
+}
+
 /// The camera at the origin looking along +x (image up = +z).
 inline core::Pose frontCamera() {
   return core::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ());

@@ -43,7 +43,8 @@ class Sr300Noise : public testing::TestWithParam<double> {};
 
 TEST_P(Sr300Noise, DepthNoiseFollowsKzSquared) {
   const double z = GetParam();
-  const Sr300Simulator sensor(test::plateScene(z), core::sr300Intrinsics(), {}, test::indoorLight());
+  const Sr300Simulator sensor(test::plateScene(z), core::sr300Intrinsics(), test::independentNoise(),
+                              test::indoorLight());
   const RenderedFrame f = sensor.render(test::frontCamera(), 11);
   const Stats s = centreStats(f, sensor.intrinsics());
   const double expected = sensor.noise().depthNoiseK * z * z;
@@ -55,6 +56,101 @@ TEST_P(Sr300Noise, DepthNoiseFollowsKzSquared) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Distances, Sr300Noise, testing::Values(0.3, 0.5, 0.8, 1.2));
+
+/// Standard deviation of the mean depth error of 16 x 16 pixel blocks in the centre: for independent noise it is
+/// σ / 16; a ripple correlated over ~24 px keeps most of its own σ.
+double blockMeanSigma(const RenderedFrame& f, const core::CameraIntrinsics& k) {
+  std::vector<double> means;
+  for (int v0 = 80; v0 + 16 <= 400; v0 += 16) {
+    for (int u0 = 160; u0 + 16 <= 480; u0 += 16) {
+      double sum = 0;
+      int n = 0;
+      for (int v = v0; v < v0 + 16; ++v) {
+        for (int u = u0; u < u0 + 16; ++u) {
+          if (f.depth.at(u, v) != 0) {
+            sum += f.depth.at(u, v) * k.depthScale - f.trueDepth.at(u, v);
+            ++n;
+          }
+        }
+      }
+      means.push_back(sum / std::max(n, 1));
+    }
+  }
+  double m = 0;
+  for (const double x : means) {
+    m += x / static_cast<double>(means.size());
+  }
+  double var = 0;
+  for (const double x : means) {
+    var += (x - m) * (x - m) / static_cast<double>(means.size());
+  }
+  return std::sqrt(var);
+}
+
+TEST(Sr300Model, DepthNoiseIsSpatiallyCorrelatedAndBiasedWithRangeAndIncidence) {
+  const double z = 0.8;
+  const SensorNoise noise;  // the defaults: ripple and biases on
+  const Sr300Simulator rippled(test::plateScene(z), core::sr300Intrinsics(), noise, test::indoorLight());
+  const Sr300Simulator independent(test::plateScene(z), core::sr300Intrinsics(), test::independentNoise(),
+                                   test::indoorLight());
+  const double sigma = noise.depthNoiseK * z * z;
+  const RenderedFrame a = rippled.render(test::frontCamera(), 21);
+  const RenderedFrame b = independent.render(test::frontCamera(), 21);
+  const double correlated = blockMeanSigma(a, rippled.intrinsics());
+  const double uncorrelated = blockMeanSigma(b, independent.intrinsics());
+  std::cout << "[ measured ] block-mean sigma " << correlated / sigma << " sigma (ripple), " << uncorrelated / sigma
+            << " sigma (independent)\n";
+  EXPECT_GT(correlated, 0.5 * noise.correlatedNoiseRatio * sigma) << "the ripple survives averaging over a block";
+  EXPECT_LT(uncorrelated, 0.15 * sigma) << "independent noise averages out (1/16 in theory)";
+  // Bias: frontal, the mean error is rangeBiasK z^2; at 60 degrees incidence incidenceBiasK z^2 (1 - cos) more.
+  const Stats frontal = centreStats(a, rippled.intrinsics());
+  EXPECT_NEAR(frontal.mean, noise.rangeBiasK * z * z, 0.3 * sigma) << "depth reads long with range";
+  const Sr300Simulator tilted(test::plateScene(z, 60.0), core::sr300Intrinsics(), noise, test::indoorLight());
+  const Stats oblique = centreStats(tilted.render(test::frontCamera(), 22), tilted.intrinsics());
+  const double expected = noise.incidenceBiasK * 0.5;  // × z², with z varying over the tilted plate
+  EXPECT_GT(oblique.mean - frontal.mean, 0.5 * expected * z * z) << "longer still on oblique surfaces";
+  EXPECT_LT(oblique.mean - frontal.mean, 2.0 * expected * z * z);
+}
+
+TEST(Sr300Model, ReportedIntrinsicsAndColourRegistrationAreSlightlyOff) {
+  // A vertical step between a dark and a light half at 0.6 m: the colour edge sits colorShiftU pixels off the label
+  // edge, and a point seen through the reported intrinsics lands focalError off where the true optics put it.
+  const SensorNoise noise;
+  const Sr300Simulator sensor(test::plateScene(0.6), core::sr300Intrinsics(), noise, test::indoorLight());
+  EXPECT_EQ(sensor.intrinsics().fx, core::sr300Intrinsics().fx) << "frames carry the reported intrinsics";
+  auto scene = std::make_shared<Scene>(*test::plateScene(0.6));
+  scene->objects.push_back(
+      {2, ObjectClass::Apple, makeMaterial(Pattern::Metal, Eigen::Vector3f(0.8F, 0.1F, 0.1F), 0.F), "patch"});
+  Shape patch = scene->shapes[0];
+  patch.a = Eigen::Vector3f(0.599F, 0.F, 0.F);
+  patch.radii = Eigen::Vector3f(0.1F, 0.1F, 0.F);
+  patch.object = 1;
+  scene->shapes.push_back(patch);
+  const Sr300Simulator shifted(scene, core::sr300Intrinsics(), noise, test::indoorLight());
+  const RenderedFrame f = shifted.render(test::frontCamera(), 5);
+  const auto redAt = [&](int u, int v) { return f.color.at(u, v, 0) > 2 * f.color.at(u, v, 1); };
+  // The patch's left edge in the labels, then in colour, along the middle row.
+  const int row = 240;
+  int labelEdge = -1;
+  int colourEdge = -1;
+  for (int u = 0; u < 640; ++u) {
+    if (labelEdge < 0 && f.labels.at(u, row) == 2) {
+      labelEdge = u;
+    }
+    if (colourEdge < 0 && redAt(u, row)) {
+      colourEdge = u;
+    }
+  }
+  ASSERT_GE(labelEdge, 0);
+  EXPECT_EQ(labelEdge - colourEdge, noise.colorShiftU) << "colour shows what is colorShiftU pixels to the right";
+  // The patch's width in pixels follows the true focal length: 0.2 m at 0.599 m × fx (1 + focalError).
+  int width = 0;
+  for (int u = 0; u < 640; ++u) {
+    width += f.labels.at(u, row) == 2 ? 1 : 0;
+  }
+  const double expected = 0.2 / 0.599 * core::sr300Intrinsics().fx * (1.0 + noise.focalError);
+  EXPECT_NEAR(width, expected, 1.5) << "nominal: " << 0.2 / 0.599 * core::sr300Intrinsics().fx;
+}
 
 TEST(Sr300Model, DepthIsQuantisedInSr300UnitsAndIdealWithoutNoise) {
   SensorNoise off;

@@ -94,6 +94,44 @@ TEST(TrellisGenerator, ImpossibleSpecsFailClearly) {
   }
 }
 
+/// Leaves whose disc lies within 5 mm of an apple's skin, facing the camera side.
+std::size_t leavesLyingOnApples(const Scene& scene) {
+  std::size_t n = 0;
+  for (const Shape& s : scene.shapes) {
+    if (s.kind != ShapeKind::EllipticDisc || scene.objects[s.object].cls != ObjectClass::Leaf) {
+      continue;
+    }
+    for (const AppleTruth& a : scene.apples) {
+      const double gap = (s.a.cast<double>() - a.centre).norm() - a.radii.maxCoeff();
+      const bool tangent =
+          std::abs(s.axes.col(2).cast<double>().dot((s.a.cast<double>() - a.centre).normalized())) > 0.99;
+      if (gap > 0.0 && gap < 0.005 && tangent && s.a.x() < a.centre.x()) {
+        ++n;
+        break;
+      }
+    }
+  }
+  return n;
+}
+
+TEST(TrellisGenerator, LeavesLieOnApplesAsOftenAsTheSceneSays) {
+  SceneSpec spec = loadPreset("trellis-demo", test::datasets());
+  spec.leavesOnApples = 1.0;
+  const Scene every = generateScene(spec, 4);
+  EXPECT_EQ(leavesLyingOnApples(every), every.apples.size()) << "one leaf on each apple";
+  spec.leavesOnApples = 0.0;
+  EXPECT_EQ(leavesLyingOnApples(generateScene(spec, 4)), 0U) << "other leaves keep clear of apples";
+  spec.leavesOnApples = 0.3;
+  std::size_t lying = 0;
+  std::size_t apples = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const Scene scene = generateScene(spec, seed);
+    lying += leavesLyingOnApples(scene);
+    apples += scene.apples.size();
+  }
+  EXPECT_NEAR(static_cast<double>(lying) / static_cast<double>(apples), 0.3, 0.08) << lying << " of " << apples;
+}
+
 TEST(TrellisGenerator, SingleApple) {
   const Scene scene = generateScene(loadPreset("single-apple", test::datasets()), 1);
   ASSERT_EQ(scene.apples.size(), 1U);
