@@ -8,6 +8,7 @@
 #include "engine/eval/label_metrics.h"
 #include "engine/eval/label_report.h"
 #include "engine/eval/part_metrics.h"
+#include "engine/eval/plot.h"
 
 #include <nlohmann/json.hpp>
 
@@ -220,10 +221,10 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
         std::printf("every apple: recall %.3f, F1 %.3f (%zu of %zu found)\n", m.recallAll, m.f1All,
                     m.matchedPredictions, m.truths);
         for (const auto& bin : m.bins) {
-          std::printf(
-              "  %3.0f-%3.0f %% visible: %zu of %zu found (recall %.3f, F1 %.3f), median errors %.1f / %.1f mm\n",
-              bin.low * 100, bin.high * 100, bin.matched, bin.truths, bin.recall, bin.f1, bin.medianCentreError * 1000,
-              bin.medianRadiusError * 1000);
+          std::printf("  %3.0f-%3.0f %% visible: %zu of %zu found (recall %s, F1 %s), median errors %s / %s mm\n",
+                      bin.low * 100, bin.high * 100, bin.matched, bin.truths, eval::formatFixed(bin.recall).c_str(),
+                      eval::formatFixed(bin.f1).c_str(), eval::formatFixed(bin.medianCentreError * 1000, 1).c_str(),
+                      eval::formatFixed(bin.medianRadiusError * 1000, 1).c_str());
         }
         if (parts) {
           std::printf(

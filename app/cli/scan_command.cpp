@@ -2,6 +2,7 @@
 #include "app/cli/bag_session.h"
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/realism_option.h"
 #include "app/cli/scene_options.h"
 #include "app/cli/simulated_world.h"
 #include "app/cli/stderr_progress.h"
@@ -49,6 +50,7 @@ struct ScanOptions {
   std::string saveSession;
   double fkErrorMm = 3.0;
   double fkErrorDeg = 0.3;
+  std::string ideal;
   std::string method;
   std::vector<double> viewpoint;
   std::string selection = "farthest";
@@ -149,8 +151,11 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r,
 /// or through pomeseg-armd. Returns the run's "input" record.
 nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeline, const core::Progress& progress) {
   const std::string name = o.preset.empty() ? "trellis-demo" : o.preset;
-  SimulatedWorld world = makeSimulatedWorld(name, o.seed, o.fkErrorMm, o.fkErrorDeg, o.armd,
-                                            o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile));
+  simrig::RigOptions rig{name,        o.seed,
+                         o.fkErrorMm, o.fkErrorDeg,
+                         o.armd,      o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile)};
+  rig.idealEffects = idealEffects(o.ideal);
+  SimulatedWorld world = simrig::makeSimulatedRig(rig, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   const sim::SceneSpec& spec = world.spec;
   const sim::SimulationOptions& simulation = world.simulation;
   const auto& scene = world.scene;
@@ -280,6 +285,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   scan->add_option("--out", o->out, "Run folder to write")->required();
   scan->add_option("--config", o->config, "Pipeline configuration (JSON; see docs/perception.md)");
   addSegmentationOptions(scan, *o);
+  addIdealOption(*scan, o->ideal);
   scan->add_flag("--json", o->json, "Print one JSON summary object");
   scan->add_flag("--quiet", o->quiet, "No progress on stderr");
   scan->callback([o, &action] {
@@ -313,11 +319,12 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         input = activeScan(*o, pipeline, progress.subStage("active scan", 0.0, 0.5));
       } else {
         const std::string name = o->preset.empty() ? "trellis-demo" : o->preset;
-        const sim::SceneSpec spec = sim::loadScene(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+        sim::SceneSpec spec = sim::loadScene(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
         sim::SimulationOptions options;
         options.views = o->views;
         options.seed = o->seed;
         options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
+        sim::turnOffEffects(idealEffects(o->ideal), options, spec);
         const sim::SimulatedSession simulated =
             simrig::simulateAimedSession(spec, options, progress.subStage("simulate", 0.0, 0.2));
         if (!o->saveSession.empty()) {

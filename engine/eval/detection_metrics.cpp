@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -126,10 +127,12 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
   }
   for (std::size_t b = 0; b < ranges.size(); ++b) {
     VisibilityBin& bin = m.bins[b];
-    bin.recall = bin.truths > 0 ? static_cast<double>(bin.matched) / static_cast<double>(bin.truths) : 0.0;
-    bin.f1 = f1Of(m.precision, bin.recall);
-    bin.medianCentreError = median(binCentre[b]);
-    bin.medianRadiusError = median(binRadius[b]);
+    // An empty bin has no recall (not 0: averaging scenes must leave it out), a bin without a match no error.
+    const double undefined = std::numeric_limits<double>::quiet_NaN();
+    bin.recall = bin.truths > 0 ? static_cast<double>(bin.matched) / static_cast<double>(bin.truths) : undefined;
+    bin.f1 = bin.truths > 0 ? f1Of(m.precision, bin.recall) : undefined;
+    bin.medianCentreError = binCentre[b].empty() ? undefined : median(binCentre[b]);
+    bin.medianRadiusError = binRadius[b].empty() ? undefined : median(binRadius[b]);
   }
   return m;
 }

@@ -32,6 +32,7 @@ class BagTest : public testing::Test {
     options.views = 3;
     options.seed = 4;
     options.fkError = {};
+    options.calibration = sim::Miscalibration::none();
     session_ = std::make_unique<sim::SimulatedSession>(simrig::simulateAimedSession(spec, options));
   }
   static void TearDownTestSuite() { session_.reset(); }

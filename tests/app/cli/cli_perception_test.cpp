@@ -125,7 +125,13 @@ TEST(CliScan, SimulatedPresetToARunFolder) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["views_used"], 3);
-  EXPECT_EQ(summary["registration_accepted"], 2);
+  // Views after the first are refined, or keep the arm's pose with the reason (realistic dropouts and calibration
+  // errors can leave a 3-view scan too little overlap: 2 of seeds 1-5 keep one pose).
+  EXPECT_GE(summary["registration_accepted"].get<int>(), 1);
+  if (summary["registration_accepted"].get<int>() < 2) {
+    ASSERT_TRUE(summary.contains("warnings")) << r.out;
+    EXPECT_NE(summary["warnings"].dump().find("kept the arm's pose"), std::string::npos) << r.out;
+  }
   EXPECT_GT(summary["parts"].get<int>(), 50);
   for (const char* f : {"map.pcd", "map_full.pcd", "segmentation.json", "report.json"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "run" / f)) << f;

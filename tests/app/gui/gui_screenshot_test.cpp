@@ -48,7 +48,7 @@ TEST(GuiScreenshot, DefaultsToTheSimulatedOrchard) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const QImage image(QString::fromStdString(out.string()));
   ASSERT_EQ(image.size(), QSize(400, 300));
-  // The canopy fills much of the view: mostly green leaves, with some red apples.
+  // The canopy fills much of the view: mostly (muted, camera-rendered) green leaves, with some red apples.
   EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.25)
       << saveForInspection(image, "gui_default_demo");
   int green = 0;
@@ -56,7 +56,7 @@ TEST(GuiScreenshot, DefaultsToTheSimulatedOrchard) {
   for (int y = 0; y < image.height(); ++y) {
     for (int x = 0; x < image.width(); ++x) {
       const QColor c = image.pixelColor(x, y);
-      green += c.green() > c.red() + 25 && c.green() > c.blue() + 25 ? 1 : 0;
+      green += c.hsvHueF() > 60.0 / 360.0 && c.hsvHueF() < 170.0 / 360.0 && c.hsvSaturationF() > 0.12 ? 1 : 0;
       red += c.red() > c.green() + 60 && c.red() > c.blue() + 60 ? 1 : 0;
     }
   }

@@ -80,7 +80,12 @@ TEST(DetectionMetrics, EveryAppleAndEachVisibilityBinAreCounted) {
   EXPECT_NEAR(m.bins[1].medianCentreError, 0.0015, 1e-9) << "median of 0 and 3 mm";
   EXPECT_NEAR(m.bins[1].medianRadiusError, 0.003, 1e-9);
   EXPECT_DOUBLE_EQ(m.bins[0].recall, 0.0);
-  EXPECT_DOUBLE_EQ(m.bins[0].medianCentreError, 0.0) << "no match: no error";
+  EXPECT_TRUE(std::isnan(m.bins[0].medianCentreError)) << "no match: no error";
+  for (const auto& bin : m.bins) {
+    if (bin.truths == 0) {
+      EXPECT_TRUE(std::isnan(bin.recall) && std::isnan(bin.f1)) << "an empty bin has no recall, not 0";
+    }
+  }
 }
 
 TEST(DetectionMetrics, EmptyInputs) {

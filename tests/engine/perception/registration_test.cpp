@@ -23,7 +23,13 @@ class SimulatedPair : public testing::Test {
   void SetUp() override {
     scene = std::make_shared<const sim::Scene>(
         sim::generateScene(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), 3));
-    sensor = std::make_unique<sim::Sr300Simulator>(scene, core::sr300Intrinsics());
+    // ICP's own accuracy: the SR300's noise, ripple and bias, but intrinsics as calibrated (an intrinsics error
+    // bends each view differently, which no rigid registration removes: measured in scan_pipeline_test).
+    sim::SensorNoise noise;
+    noise.focalError = 0.0;
+    noise.principalPointErrorU = 0.0;
+    noise.principalPointErrorV = 0.0;
+    sensor = std::make_unique<sim::Sr300Simulator>(scene, core::sr300Intrinsics(), noise);
     first =
         core::lookAt(Eigen::Vector3d(0.37, -0.06, 0.35), Eigen::Vector3d(1.0, -0.06, 0.35), Eigen::Vector3d::UnitZ());
     second = core::lookAt(Eigen::Vector3d(0.37, 0.08, 0.3), Eigen::Vector3d(1.0, 0.05, 0.35), Eigen::Vector3d::UnitZ());

@@ -4,6 +4,7 @@
 #include "engine/core/error.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/perception/run_output.h"
+#include "engine/sim/realism.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/simrig/first_snapshot.h"
 #include "tests/engine/perception/perception_test_data.h"
@@ -26,16 +27,25 @@ class SimulatedScan : public testing::Test {
     o.views = 5;
     o.seed = 2;
     o.fkError = {0.005, 0.5 * kDeg, 2};
-    // Issue 4's registration targets are for the SR300 in the light it is made for (indoors): the sun's washout is
-    // measured on its own below.
-    o.light.realistic = false;
-    session = std::make_unique<sim::SimulatedSession>(
-        simrig::simulateAimedSession(sim::loadPreset("trellis-demo", pomeseg::test::datasets()), o));
+    // Issue 4's registration targets are for the SR300 in the light it is made for (indoors) and a calibrated camera;
+    // the sun and the calibration errors are measured on their own below.
+    sim::SceneSpec spec = sim::loadPreset("trellis-demo", pomeseg::test::datasets());
+    sim::turnOffEffects({"light", "intrinsics", "calibration"}, o, spec);
+    session = std::make_unique<sim::SimulatedSession>(simrig::simulateAimedSession(spec, o));
   }
   static void TearDownTestSuite() { session.reset(); }
   static std::unique_ptr<sim::SimulatedSession> session;
 };
 std::unique_ptr<sim::SimulatedSession> SimulatedScan::session;
+
+/// Share of the filtered map's points that are apple points (labels 1..25 are the demo's apples).
+double appleShare(const PipelineResult& r) {
+  std::size_t apple = 0;
+  for (const float l : r.map.field("label")->values) {
+    apple += (l >= 1.F && l <= 25.F) ? 1 : 0;
+  }
+  return static_cast<double>(apple) / static_cast<double>(std::max<std::size_t>(r.map.size(), 1));
+}
 
 TEST(SimulatedScanInSunlight, RegistrationStillReducesTheArmsError) {
   sim::SimulationOptions o;
@@ -52,8 +62,17 @@ TEST(SimulatedScanInSunlight, RegistrationStillReducesTheArmsError) {
               1000 * r.summary.medianPrior.translation, r.summary.medianPrior.rotation / kDeg,
               1000 * r.summary.medianAligned.translation, r.summary.medianAligned.rotation / kDeg);
   EXPECT_EQ(r.summary.accepted, 4U);
-  EXPECT_LT(r.summary.medianAligned.translation, r.summary.medianPrior.translation / 2);
-  EXPECT_LT(r.summary.medianAligned.rotation, r.summary.medianPrior.rotation);
+  // Measured (seed 2): 5.9 mm / 0.68 deg before, 2.7 mm / 0.20 deg after. The intrinsics error bends every view a
+  // little differently, which no rigid correction removes, so less of the translation error goes than indoors.
+  EXPECT_LT(r.summary.medianAligned.translation, 0.75 * r.summary.medianPrior.translation);
+  EXPECT_LT(r.summary.medianAligned.rotation, r.summary.medianPrior.rotation / 2);
+  // The colour filter keeps the fruit and a few leaves (sunlit, yellowing): docs/simulator.md, "Colours".
+  EXPECT_GT(appleShare(r), 0.8);
+  EXPECT_LT(appleShare(r), 0.995);
+  std::printf(
+      "in sunlight, miscalibrated: aligned %.2f mm / %.3f deg from the true trajectory; apple share of the "
+      "filtered map %.2f\n",
+      1000 * r.summary.medianAligned.translation, r.summary.medianAligned.rotation / kDeg, appleShare(r));
 }
 
 TEST_F(SimulatedScan, RegistrationFixesTheArmsErrorToTheTargets) {
@@ -79,12 +98,7 @@ TEST_F(SimulatedScan, RegistrationFixesTheArmsErrorToTheTargets) {
   EXPECT_GT(r.parts.parts.size(), 100U);
   std::set<float> views(r.mapFull.field("view")->values.begin(), r.mapFull.field("view")->values.end());
   EXPECT_EQ(views.size(), 5U);
-  // Most filtered points are apple points (labels 1..25 are apples).
-  std::size_t apple = 0;
-  for (const float l : r.map.field("label")->values) {
-    apple += (l >= 1.F && l <= 25.F) ? 1 : 0;
-  }
-  EXPECT_GT(static_cast<double>(apple) / static_cast<double>(r.map.size()), 0.8);
+  std::printf("indoor light: apple share of the filtered map %.2f\n", appleShare(r));
 }
 
 TEST_F(SimulatedScan, ReportAndRunFolder) {

@@ -18,6 +18,7 @@ class SessionRoundTrip : public testing::Test {
     sim::SimulationOptions options;
     options.views = 3;
     options.seed = 4;
+    options.calibration = sim::Miscalibration::none();  // the reported pose then differs by the FK error alone
     simulated = new sim::SimulatedSession(
         simrig::simulateAimedSession(sim::loadPreset("trellis-demo", test::datasets()), options));
   }
