@@ -191,14 +191,32 @@ void printTable(const Populations& all) {
   }
 }
 
-void writePlots(const std::filesystem::path& dir, const Populations& all) {
+/// A population's name short enough for a plot legend: "outside boxes" / "everything else" become "rest", and the
+/// "real " / "sim " prefix and a single scene's name (`dropSuffix`) go.
+std::string legendName(std::string name, const std::string& dropSuffix) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"outside boxes", "rest"},
+                                 {"everything else", "rest"},
+                                 {"real ", ""},
+                                 {"sim ", ""}}) {
+    if (const auto at = name.find(from); at != std::string::npos) {
+      name.replace(at, from.size(), to);
+    }
+  }
+  if (!dropSuffix.empty() && name.size() > dropSuffix.size() &&
+      name.compare(name.size() - dropSuffix.size(), dropSuffix.size(), dropSuffix) == 0) {
+    name.erase(name.size() - dropSuffix.size() - 1);
+  }
+  return name;
+}
+
+void writePlots(const std::filesystem::path& dir, const Populations& all, const std::string& dropSuffix) {
   std::filesystem::create_directories(dir);
   const char* files[] = {"hue.png", "saturation.png", "value.png"};
   const char* axes[] = {"hue (degrees, reds either side of 0)", "saturation", "value"};
   for (int c = 0; c < 3; ++c) {
     std::vector<eval::PlotSeries> series;
     for (const auto& p : all) {
-      eval::PlotSeries s{p.name(), {}, p.histogram(c)};
+      eval::PlotSeries s{legendName(p.name(), dropSuffix), {}, p.histogram(c)};
       const double half = c == 0 ? 5.0 : 0.5 / eval::ColorPopulation::kBins;
       for (std::size_t i = 0; i < s.y.size(); ++i) {
         s.x.push_back(eval::ColorPopulation::binLow(c, static_cast<int>(i)) + half);
@@ -257,7 +275,7 @@ void addColorStatsCommand(CLI::App& app, CommandAction& action) {
         printTable(all);
       }
       if (!o->plots.empty()) {
-        writePlots(o->plots, all);
+        writePlots(o->plots, all, scenes.size() == 1 ? sim::sceneLabel(scenes.front()) : std::string());
       }
       return 0;
     };
