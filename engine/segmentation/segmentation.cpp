@@ -33,6 +33,8 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"min_probability", c.minProbability},
           {"min_reported_radius_m", c.minReportedRadius},
           {"max_reported_radius_m", c.maxReportedRadius},
+          {"min_normal_agreement", c.minNormalAgreement},
+          {"max_fit_rms_m", c.maxFitRms},
           {"surfaces", c.surfaces},
           {"concentration", s.concentration},
           {"background_weight", s.backgroundWeight},
@@ -88,6 +90,8 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "surfaces",
                                               "min_reported_radius_m",
                                               "max_reported_radius_m",
+                                              "min_normal_agreement",
+                                              "max_fit_rms_m",
                                               "concentration",
                                               "background_weight",
                                               "background_sigma_factor",
@@ -119,6 +123,8 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "min_probability", 0.0, 1.0, c.minProbability);
   number(j, "min_reported_radius_m", 0.0, 1.0, c.minReportedRadius);
   number(j, "max_reported_radius_m", 0.0, 1.0, c.maxReportedRadius);
+  number(j, "min_normal_agreement", -1.0, 1.0, c.minNormalAgreement);
+  number(j, "max_fit_rms_m", 0.0, 1.0, c.maxFitRms);
   if (c.minReportedRadius > c.maxReportedRadius) {
     fail("min_reported_radius_m", "must not exceed max_reported_radius_m");
   }
@@ -160,6 +166,29 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   return c;
 }
 
+void measureSphereFit(const std::vector<PartObservation>& observations,
+                      const std::vector<std::uint32_t>& observationIndices, AppleEstimate& apple) {
+  double squared = 0.0;
+  std::size_t points = 0;
+  double agreement = 0.0;
+  for (const std::uint32_t i : observationIndices) {
+    const PartObservation& o = observations[i];
+    for (const auto& p : o.points) {
+      const double d = (p - apple.centre).norm() - apple.radius;
+      squared += d * d;
+      ++points;
+    }
+    const Eigen::Vector3d out = o.centroid - apple.centre;
+    agreement += out.norm() > 1e-9 ? o.normal.dot(out.normalized()) : 0.0;
+  }
+  apple.fitRms = points > 0 ? std::sqrt(squared / static_cast<double>(points)) : 0.0;
+  apple.normalAgreement = observationIndices.empty() ? 1.0 : agreement / static_cast<double>(observationIndices.size());
+}
+
+bool looksLikeASphere(const AppleEstimate& a, const SegmentationConfig& config) {
+  return a.normalAgreement >= config.minNormalAgreement && a.fitRms <= config.maxFitRms;
+}
+
 SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map,
                                 const SensorViewpoints& viewpoints, const SegmentationConfig& config,
                                 const core::Progress& progress, const std::stop_token& stop, const SampleSink& sink) {
@@ -173,6 +202,7 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
     progress.report(0.0, "baseline: clusters and RANSAC spheres");
     const auto spheres = baselineSpheres(map, config.baseline);
     std::size_t inFront = 0;
+    std::size_t loose = 0;
     for (const auto& b : spheres) {
       // The same post-filters as DP-GPIS's: the reporting radius window, and the sphere behind the surface it fits
       // (most of its parts face the sensor from the sphere's outside: a concave patch is no apple).
@@ -184,9 +214,12 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
       a.centre = b.sphere.centre;
       a.radius = a.radiusLow = a.radiusHigh = b.sphere.radius;
       std::size_t facingOut = 0;
-      for (const auto& o : result.observations) {
+      std::vector<std::uint32_t> members;
+      for (std::size_t i = 0; i < result.observations.size(); ++i) {
+        const auto& o = result.observations[i];
         if (std::abs(b.sphere.signedDistance(o.centroid)) < 2.0 * config.baseline.inlierDistance) {
           a.partIds.push_back(o.part);
+          members.push_back(static_cast<std::uint32_t>(i));
           facingOut += (o.centroid - b.sphere.centre).dot(o.normal) > 0.0 ? 1 : 0;
         }
       }
@@ -194,8 +227,18 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
         ++inFront;
         continue;
       }
+      measureSphereFit(result.observations, members, a);
+      if (!looksLikeASphere(a, config)) {
+        ++loose;
+        continue;
+      }
       a.parts = static_cast<int>(a.partIds.size());
       result.apples.push_back(std::move(a));
+    }
+    if (loose > 0) {
+      result.warnings.push_back(std::to_string(loose) +
+                                " baseline sphere(s) dropped: their parts do not look like a sphere (loose fit or "
+                                "normals that disagree)");
     }
     if (inFront > 0) {
       result.warnings.push_back(
@@ -227,6 +270,7 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
       }
       progress.report(0.9, "summarising the posterior");
       result.posterior = summarise(result.run.samples, set.size(), config.minPartsPerObject);
+      std::size_t loose = 0;
       for (const ObjectEstimate& o : result.posterior.objects) {
         if (o.probability < config.minProbability || o.radius < config.minReportedRadius ||
             o.radius > config.maxReportedRadius) {
@@ -244,6 +288,11 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
           a.partIds.push_back(result.observations[p].part);
         }
         a.parts = static_cast<int>(a.partIds.size());
+        measureSphereFit(result.observations, o.parts, a);
+        if (!looksLikeASphere(a, config)) {
+          ++loose;
+          continue;  // like a low-probability object: its parts keep their association
+        }
         if (config.surfaces) {
           std::vector<Eigen::Vector3d> points;
           for (const std::uint32_t p : o.parts) {
@@ -254,6 +303,11 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
           result.surfaces.push_back(reconstructSurface(points, Sphere{o.centre, o.radius}, config.sampler.model));
         }
         result.apples.push_back(std::move(a));
+      }
+      if (loose > 0) {
+        result.warnings.push_back(std::to_string(loose) +
+                                  " object(s) not reported: their parts do not look like a sphere (loose fit or "
+                                  "normals that disagree)");
       }
       if (result.apples.empty()) {
         result.warnings.push_back("no part group reached " + std::to_string(config.minPartsPerObject) +
@@ -275,7 +329,9 @@ nlohmann::json applesJson(const SegmentationResult& r) {
                       {"radius", a.radius},
                       {"radius_ci", {a.radiusLow, a.radiusHigh}},
                       {"n_parts", a.parts},
-                      {"probability", a.probability}});
+                      {"probability", a.probability},
+                      {"fit_rms_m", a.fitRms},
+                      {"normal_agreement", a.normalAgreement}});
   }
   return {{"format", "pomeseg-apples"}, {"version", 1},    {"frame", "base"}, {"units", "m"},
           {"method", r.method},         {"apples", apples}};

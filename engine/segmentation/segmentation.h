@@ -30,6 +30,12 @@ struct SegmentationConfig {
   /// piles of leaves can look like one large sphere; apples are 35–45 mm (the paper's cultivars).
   double minReportedRadius = 0.025;
   double maxReportedRadius = 0.06;
+  /// Objects whose parts do not look like a sphere are not reported (either method): a pile of leaves that passed the
+  /// colour filter fits a sphere loosely and its parts' normals disagree with it. Chosen on tuning seeds 1-6 of
+  /// trellis-demo and trellis-dense, under realistic and white light (docs/segmentation.md): true apples have a mean
+  /// normal agreement above 0.71-0.76 and a fit RMS below 3.1 mm (95 %), leaf piles a median of 0.64 and 3.3-5.8 mm.
+  double minNormalAgreement = 0.7;
+  double maxFitRms = 0.004;
   bool surfaces = true;
   BaselineOptions baseline;
 };
@@ -49,7 +55,17 @@ struct AppleEstimate {
   int parts = 0;
   double probability = 1.0;
   std::vector<std::uint32_t> partIds;
+  /// How sphere-like its parts are: the RMS distance of their observation points from the sphere (m), and the mean
+  /// cosine between each part's outward normal and the direction from the centre to it (1: a convex cap).
+  double fitRms = 0.0;
+  double normalAgreement = 1.0;
 };
+
+/// fitRms and normalAgreement of the parts `observationIndices` of `observations` against the sphere (centre, radius).
+void measureSphereFit(const std::vector<PartObservation>& observations,
+                      const std::vector<std::uint32_t>& observationIndices, AppleEstimate& apple);
+/// Whether a measured estimate passes the shape post-filter (minNormalAgreement, maxFitRms).
+[[nodiscard]] bool looksLikeASphere(const AppleEstimate& apple, const SegmentationConfig& config);
 
 struct SegmentationResult {
   std::string method;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <numeric>
 #include <set>
 
 namespace pomeseg::segmentation {
@@ -134,6 +135,53 @@ TEST(SegmentParts, TheBaselineGetsDpGpissFiltersASphereInFrontOfItsSurfaceIsNoAp
     EXPECT_LE(a.radius, 0.03);
   }
   EXPECT_LT(small.apples.size(), 2U) << "the 35-45 mm apples are outside the window";
+}
+
+/// Parts on a sphere's camera-facing cap (outward normals), or on a flat patch in front of it (normals all along -x).
+std::vector<PartObservation> capParts(const Eigen::Vector3d& centre, double radius, bool flat) {
+  std::vector<PartObservation> parts;
+  for (int i = -2; i <= 2; ++i) {
+    for (int k = -2; k <= 2; ++k) {
+      PartObservation o;
+      o.part = static_cast<std::uint32_t>(parts.size());
+      const Eigen::Vector3d dir = Eigen::Vector3d(-1.0, 0.25 * i, 0.25 * k).normalized();
+      o.centroid = flat ? Eigen::Vector3d(centre.x() - radius, centre.y() + 0.012 * i, centre.z() + 0.012 * k)
+                        : Eigen::Vector3d(centre + radius * dir);
+      o.normal = flat ? Eigen::Vector3d(-1.0, 0.0, 0.0) : dir;
+      o.points = {o.centroid, o.centroid + 0.001 * Eigen::Vector3d::UnitY()};
+      parts.push_back(o);
+    }
+  }
+  return parts;
+}
+
+TEST(SegmentParts, TheShapeFilterKeepsSphericalCapsAndDropsFlatPatches) {
+  const Eigen::Vector3d centre(0.85, 0.0, 0.3);
+  std::vector<std::uint32_t> all(25);
+  std::iota(all.begin(), all.end(), 0U);
+  const SegmentationConfig config;
+  AppleEstimate cap;
+  cap.centre = centre;
+  cap.radius = 0.04;
+  measureSphereFit(capParts(centre, 0.04, false), all, cap);
+  EXPECT_NEAR(cap.normalAgreement, 1.0, 1e-9);
+  EXPECT_LT(cap.fitRms, 0.001);
+  EXPECT_TRUE(looksLikeASphere(cap, config));
+  // A flat patch of leaves 5 cm across, "fitted" by the same sphere: its corners stand off it, its normals do not
+  // spread out like a sphere's.
+  AppleEstimate patch = cap;
+  measureSphereFit(capParts(centre, 0.04, true), all, patch);
+  EXPECT_GT(patch.fitRms, config.maxFitRms);
+  EXPECT_FALSE(looksLikeASphere(patch, config));
+  // Normals pointing inwards (a concave bowl) disagree entirely.
+  auto bowl = capParts(centre, 0.04, false);
+  for (auto& o : bowl) {
+    o.normal = -o.normal;
+  }
+  AppleEstimate concave = cap;
+  measureSphereFit(bowl, all, concave);
+  EXPECT_NEAR(concave.normalAgreement, -1.0, 1e-9);
+  EXPECT_FALSE(looksLikeASphere(concave, config));
 }
 
 TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {
