@@ -32,9 +32,11 @@ void addBagCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--max-frames", o->session.maxFrames, "At most this many frames (0: all)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
-  cmd->add_option("--sync-ms", o->session.syncMs, "Largest depth / colour stamp difference of a frame (ms)")
+  cmd->add_option("--sync-ms", o->session.syncMs,
+                  "Largest depth / colour stamp difference of a frame (ms; 0: automatic, 20 ms or 3/4 of the slower "
+                  "stream's frame interval)")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 1000.0));
+      ->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--depth-units", o->session.depthUnits,
                   "Metres per raw depth unit (0: the recorded Depth Units option; else the SR300's 0.000124986647)")
       ->capture_default_str()
@@ -44,6 +46,9 @@ void addBagCommand(CLI::App& app, CommandAction& action) {
   cmd->callback([o, &action] {
     action = [o] {
       const nlohmann::json summary = importBagSession(o->bag, o->out, o->session, o->overwrite);
+      for (const auto& w : summary["warnings"]) {
+        printWarning(w.get<std::string>());
+      }
       if (o->json) {
         std::cout << summary.dump() << '\n';
       } else {

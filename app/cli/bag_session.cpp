@@ -21,7 +21,8 @@ nlohmann::json importBagSession(const std::filesystem::path& bag, const std::fil
   return {{"bag", bag.string()},         {"session", out.string()},       {"frames", s.frames},
           {"with_pose", s.withPose},     {"depth_images", s.depthImages}, {"color_images", s.colorImages},
           {"unmatched", s.unmatched},    {"depth_topic", s.depthTopic},   {"color_topic", s.colorTopic},
-          {"depth_units", s.depthUnits}, {"aligned", s.aligned}};
+          {"depth_units", s.depthUnits}, {"aligned", s.aligned},          {"sync_ms", s.syncTolerance * 1000.0},
+          {"warnings", s.warnings}};
 #else
   (void)out;
   (void)options;

@@ -15,7 +15,7 @@ namespace pomeseg::cli {
 struct BagSessionOptions {
   int every = 1;
   int maxFrames = 0;
-  double syncMs = 20.0;
+  double syncMs = 0.0;  ///< 0: automatic (rosbridge::BagImportOptions::syncTolerance)
   double depthUnits = 0.0;
 };
 

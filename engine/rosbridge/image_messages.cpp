@@ -52,7 +52,7 @@ std::vector<double> depthMetres(const RosImage& image, double units, const std::
       } else {
         const auto raw = image.bigEndian ? static_cast<std::uint16_t>((p[0] << 8) | p[1])
                                          : static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-        metres = raw * units;
+        metres = raw == 0xFFFF ? 0.0 : raw * units;  // 65535: no data (some firmware), not 65.5 m
       }
       if (std::isfinite(metres) && metres > 0.0) {
         out[static_cast<std::size_t>(v) * image.width + u] = metres;

@@ -80,6 +80,19 @@ std::pair<It, double> nearestTo(It begin, It end, double t, Key key) {
   return best;
 }
 
+/// The median gap between consecutive stamps (sorted), 0 with fewer than two.
+double medianInterval(const std::vector<double>& sortedStamps) {
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < sortedStamps.size(); ++i) {
+    gaps.push_back(sortedStamps[i] - sortedStamps[i - 1]);
+  }
+  if (gaps.empty()) {
+    return 0.0;
+  }
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
 struct Streams {
   std::map<std::string, BagCameraInfo> infos;
   std::map<std::string, Eigen::Isometry3d> extrinsics;
@@ -172,11 +185,16 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
   // The pairs: each depth image with the nearest colour image within the tolerance.
   std::vector<double>& colorStamps = s.stamps[colorStream];
   std::sort(colorStamps.begin(), colorStamps.end());  // file order need not be time order
-  std::map<double, double> pairOfDepth;               // depth stamp -> colour stamp
+  std::sort(s.stamps[depthStream].begin(), s.stamps[depthStream].end());
+  summary.syncTolerance =
+      options.syncTolerance > 0.0
+          ? options.syncTolerance
+          : std::clamp(0.75 * std::max(medianInterval(s.stamps[depthStream]), medianInterval(colorStamps)), 0.02, 0.5);
+  std::map<double, double> pairOfDepth;  // depth stamp -> colour stamp
   double nearestMiss = std::numeric_limits<double>::infinity();
   for (const double d : s.stamps[depthStream]) {
     const auto [c, gap] = nearestTo(colorStamps.begin(), colorStamps.end(), d, [](double v) { return v; });
-    if (gap <= options.syncTolerance) {
+    if (gap <= summary.syncTolerance) {
       pairOfDepth[d] = *c;
     } else {
       ++summary.unmatched;
@@ -184,16 +202,24 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
     }
   }
   if (pairOfDepth.empty()) {
-    throw core::InputError(
-        file, "depth and colour are out of sync: no colour image within " +
-                  formatNumber(options.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
-                  (std::isfinite(nearestMiss) ? formatNumber(nearestMiss * 1000.0) + " ms" : std::string("none")) +
-                  ")");
+    throw core::InputError(file,
+                           "depth and colour are out of sync: no colour image within " +
+                               formatNumber(summary.syncTolerance * 1000.0) + " ms of a depth image (nearest " +
+                               (std::isfinite(nearestMiss)
+                                    ? formatNumber(nearestMiss * 1000.0) + " ms: widen the pairing with --sync-ms " +
+                                          formatNumber(std::ceil(nearestMiss * 1000.0 + 1.0))
+                                    : std::string("none")) +
+                               ")");
   }
-  // Depth → colour: p_colour = T_colour⁻¹ · T_depth · p_depth (both relative to the recording's reference).
+  // Depth → colour. librealsense records each stream's extrinsics from the reference stream into the stream
+  // (p_stream = T_stream · p_reference), so p_colour = T_colour · T_depth⁻¹ · p_depth.
   const Eigen::Isometry3d depthToColor =
-      (s.extrinsics.contains(colorStream) ? s.extrinsics[colorStream] : Eigen::Isometry3d::Identity()).inverse() *
-      (s.extrinsics.contains(depthStream) ? s.extrinsics[depthStream] : Eigen::Isometry3d::Identity());
+      (s.extrinsics.contains(colorStream) ? s.extrinsics[colorStream] : Eigen::Isometry3d::Identity()) *
+      (s.extrinsics.contains(depthStream) ? s.extrinsics[depthStream] : Eigen::Isometry3d::Identity()).inverse();
+  if (!summary.aligned && !s.extrinsics.contains(colorStream)) {
+    summary.warnings.push_back("depth is not aligned to colour and the recording has no extrinsics for " + colorStream +
+                               ": depth is reprojected with identity extrinsics (colour and depth may be offset)");
+  }
   std::sort(s.joints.begin(), s.joints.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   session::SessionWriter writer(session, colorK, overwrite);
   // Pass 2: images, paired as planned; a frame is written when both halves are there.
@@ -238,24 +264,32 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
         // Unaligned: the depth pixel's footprint (its corners at its depth) projected into the
         // colour camera, every colour pixel inside it taking the depth (the nearer surface wins),
         // as librealsense's align does: no holes where colour pixels are finer than depth's.
-        const Eigen::Vector3d lo = depthToColor * (depthK.ray(u - 0.5, v - 0.5) * z);
-        const Eigen::Vector3d hi = depthToColor * (depthK.ray(u + 0.5, v + 0.5) * z);
-        if (lo.z() <= 0.0 || hi.z() <= 0.0) {
+        // The footprint's four corners (the extrinsics may rotate it), and the colour pixels within their box.
+        Eigen::Vector2d low(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+        Eigen::Vector2d high = -low;
+        bool behind = false;
+        for (const auto& [du, dv] :
+             {std::pair{-0.5, -0.5}, std::pair{0.5, -0.5}, std::pair{-0.5, 0.5}, std::pair{0.5, 0.5}}) {
+          const Eigen::Vector3d corner = depthToColor * (depthK.ray(u + du, v + dv) * z);
+          behind = behind || corner.z() <= 0.0;
+          const Eigen::Vector2d c = colorK.project(corner);
+          low = low.cwiseMin(c);
+          high = high.cwiseMax(c);
+        }
+        if (behind) {
           continue;
         }
-        const Eigen::Vector2d a = colorK.project(lo);
-        const Eigen::Vector2d b = colorK.project(hi);
         const double cz = (depthToColor * (depthK.ray(u, v) * z)).z();
         const double craw = std::round(cz / colorK.depthScale);
         if (!(craw >= 1.0 && craw <= 65535.0)) {
           continue;
         }
         const auto value = static_cast<std::uint16_t>(craw);
-        // The colour pixels whose centres lie in the footprint.
-        const int u0 = std::max(0, static_cast<int>(std::ceil(std::min(a.x(), b.x()))));
-        const int u1 = std::min(colorK.width - 1, static_cast<int>(std::floor(std::max(a.x(), b.x()))));
-        const int v0 = std::max(0, static_cast<int>(std::ceil(std::min(a.y(), b.y()))));
-        const int v1 = std::min(colorK.height - 1, static_cast<int>(std::floor(std::max(a.y(), b.y()))));
+        // The colour pixels whose centres lie in the footprint's box.
+        const int u0 = std::max(0, static_cast<int>(std::ceil(low.x())));
+        const int u1 = std::min(colorK.width - 1, static_cast<int>(std::floor(high.x())));
+        const int v0 = std::max(0, static_cast<int>(std::ceil(low.y())));
+        const int v1 = std::min(colorK.height - 1, static_cast<int>(std::floor(high.y())));
         for (int cv = v0; cv <= v1; ++cv) {
           for (int cu = u0; cu <= u1; ++cu) {
             std::uint16_t& out = frame.depth.at(cu, cv);

@@ -5,7 +5,8 @@ target_compile_definitions(rosbridge_tests PRIVATE
   POMESEG_ROS_GENERATED_DIR="${PROJECT_BINARY_DIR}/engine/rosbridge/generated/include")
 add_dependencies(rosbridge_tests pomeseg-armd pomeseg-sim-sawyer-ros pomeseg-cli)
 pomeseg_add_test(rosbridge_bag_tests SOURCES realsense_bag_test.cpp
-  LIBS pomeseg::rosbridge pomeseg::sim pomeseg::simrig pomeseg::session pomeseg::io nlohmann_json::nlohmann_json LABELS ros)
+  LIBS pomeseg::rosbridge pomeseg::sim pomeseg::simrig pomeseg::session pomeseg::io nlohmann_json::nlohmann_json
+    opencv_core opencv_imgproc LABELS ros)
 add_dependencies(rosbridge_bag_tests pomeseg-cli)
 pomeseg_add_test(rosbridge_camera_tests SOURCES ros_camera_test.cpp
   LIBS pomeseg::rosbridge pomeseg::robot nlohmann_json::nlohmann_json LABELS ros)

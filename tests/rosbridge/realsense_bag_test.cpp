@@ -15,10 +15,12 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 
 namespace pomeseg::test {
 namespace {
@@ -67,9 +69,9 @@ class BagTest : public testing::Test {
     EXPECT_EQ(r.exitCode, 0) << r.err;
     return dir / name;
   }
-  std::string importError(const std::filesystem::path& bag) {
+  std::string importError(const std::filesystem::path& bag, const rosbridge::BagImportOptions& options = {}) {
     try {
-      (void)rosbridge::importRealSenseBag(bag, dir / ("session-" + bag.filename().string()));
+      (void)rosbridge::importRealSenseBag(bag, dir / ("session-" + bag.filename().string()), options);
     } catch (const core::InputError& e) {
       return e.what();
     }
@@ -143,19 +145,28 @@ TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
        {{{"stamp", 5.0},
          {"depth", "wall_depth.raw"},
          {"color", "wall_color.raw"}}}}}.dump();
-  // The colour stream's extrinsic: its origin at x = +25.7 mm in the depth (reference) frame.
-  const double colorX = 0.0257;
-  const ProcessResult r = runProcess("/usr/bin/python3",
-                                     {(testsSource() / "rosbridge" / "write_realsense_bag.py").string(),
-                                      (dir / "wall.json").string(), (dir / "wall.bag").string(), "--no-joints",
-                                      "--depth-intrinsics", "475,475,310,245", "--color-translation", "0.0257,0,0"},
-                                     std::chrono::seconds(60));
+  // The colour stream's extrinsics in librealsense's convention (from the depth stream into the colour stream's
+  // coordinates: p_c = R p_d + t): the colour camera 25.7 mm to the right (t = -25.7 mm along x) and turned 1 degree
+  // about its optical axis — a rotation, so that its direction is tested too (the stripe leans one way).
+  const double tx = -0.0257;
+  const double theta = 1.0 * std::numbers::pi / 180.0;
+  const std::string rotation = "0,0," + std::to_string(std::sin(theta / 2)) + "," + std::to_string(std::cos(theta / 2));
+  const ProcessResult r =
+      runProcess("/usr/bin/python3",
+                 {(testsSource() / "rosbridge" / "write_realsense_bag.py").string(), (dir / "wall.json").string(),
+                  (dir / "wall.bag").string(), "--no-joints", "--depth-intrinsics", "475,475,310,245",
+                  "--color-translation=" + std::to_string(tx) + ",0,0", "--color-rotation", rotation},
+                 std::chrono::seconds(60));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto s = rosbridge::importRealSenseBag(dir / "wall.bag", dir / "session-wall");
   EXPECT_FALSE(s.aligned);
   const session::Frame f = session::SessionReader(dir / "session-wall").readFrame(0);
-  // The stripe (x = 0 in the depth frame at 0.9 m) is at u = fx_c · (0 − 0.0257) / 0.9 + c_x in colour.
-  const double expected = fxc * (0.0 - colorX) / 0.9 + cxc;
+  // The stripe (x = 0 in the depth frame at 0.9 m) is at p_c = R_z (0, y, 0.9) + t = (-y sin + tx, y cos, 0.9): in
+  // colour row v, y_c = (v - c_y) 0.9 / fx_c, so u = fx_c (-y_c tan + tx) / 0.9 + c_x.
+  const auto stripeAt = [&](int v) {
+    const double yc = (v - 242.0) * 0.9 / fxc;
+    return fxc * (-yc * std::tan(theta) + tx) / 0.9 + cxc;
+  };
   std::size_t wrong = 0;
   std::size_t holesAwayFromTheStripe = 0;
   std::size_t shadow = 0;
@@ -164,7 +175,7 @@ TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
       const std::uint16_t d = f.depth.at(u, v);
       if (d == 0) {
         // The wall behind the stripe that only the colour camera sees (parallax: fx·b·(1/0.9 − 1/1) ≈ 1.8 px).
-        (std::abs(u - expected) <= 4.0 ? shadow : holesAwayFromTheStripe) += 1;
+        (std::abs(u - stripeAt(v)) <= 4.0 ? shadow : holesAwayFromTheStripe) += 1;
       } else if (std::abs(static_cast<int>(d) - wallRaw) > 1 && std::abs(static_cast<int>(d) - stripeRaw) > 1) {
         ++wrong;
       }
@@ -173,17 +184,21 @@ TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
   EXPECT_EQ(holesAwayFromTheStripe, 0U) << "the wider depth camera covers the colour image without holes";
   EXPECT_LE(shadow, static_cast<std::size_t>(2 * f.depth.height)) << "at most the stripe's parallax shadow";
   EXPECT_EQ(wrong, 0U);
-  double sum = 0.0;
-  int n = 0;
-  for (int u = 0; u < f.depth.width; ++u) {
-    if (std::abs(static_cast<int>(f.depth.at(u, 242)) - stripeRaw) <= 1) {
-      sum += u;
-      ++n;
+  for (const int row : {40, 242, 440}) {
+    double sum = 0.0;
+    int n = 0;
+    for (int u = 0; u < f.depth.width; ++u) {
+      if (std::abs(static_cast<int>(f.depth.at(u, row)) - stripeRaw) <= 1) {
+        sum += u;
+        ++n;
+      }
     }
+    ASSERT_GT(n, 0) << row;
+    EXPECT_LE(n, 3) << "one depth column covers 1.3 colour columns";
+    EXPECT_NEAR(sum / n, stripeAt(row), 1.0)
+        << "row " << row
+        << " (the inverse convention: " << fxc * ((row - 242.0) * 0.9 / fxc * std::tan(theta) - tx) / 0.9 + cxc << ")";
   }
-  ASSERT_GT(n, 0);
-  EXPECT_LE(n, 3) << "one depth column covers 1.3 colour columns";
-  EXPECT_NEAR(sum / n, expected, 1.0);
 }
 
 TEST_F(BagTest, ScanRunsOnABagLikeOnASession) {
@@ -219,9 +234,12 @@ TEST_F(BagTest, BadRecordingsFailWithOneClearLine) {
   EXPECT_NE(importError(writeBag("bgr16.bag", {"--color-encoding", "bgr16"})).find("colour encoding 'bgr16'"),
             std::string::npos);
   EXPECT_NE(importError(writeBag("noinfo.bag", {"--no-depth-info"})).find("no CameraInfo"), std::string::npos);
-  const std::string skew = importError(writeBag("skew.bag", {"--color-skew", "0.5"}));
+  rosbridge::BagImportOptions strict;  // --sync-ms 20 (the automatic default would pair some of these frames)
+  strict.syncTolerance = 0.02;
+  const std::string skew = importError(writeBag("skew.bag", {"--color-skew", "0.5"}), strict);
   EXPECT_NE(skew.find("out of sync"), std::string::npos) << skew;
   EXPECT_NE(skew.find("500"), std::string::npos) << skew;
+  EXPECT_NE(skew.find("--sync-ms 501"), std::string::npos) << "the error says how to pair them: " << skew;
   // Every error names the file.
   EXPECT_NE(importError(dir / "cut.bag").find("cut.bag"), std::string::npos);
   // A depth image whose row step says more bytes than it holds (uncompressed chunks, so the
@@ -235,6 +253,77 @@ TEST_F(BagTest, BadRecordingsFailWithOneClearLine) {
   EXPECT_NE(e.find("too few"), std::string::npos) << e;
   EXPECT_NE(e.find("corrupt.bag"), std::string::npos) << e;
   std::cout << "[ corrupt bag ] " << e << "\n";
+}
+
+}  // namespace
+}  // namespace pomeseg::test
+
+namespace pomeseg::test {
+namespace {
+
+/// The median distance (px) from depth edges (a jump of more than 3 cm to a 4-neighbour, both with depth) to the
+/// nearest colour edge (Canny on the blurred grey image): how well depth lands on the colour it belongs to.
+double depthToColourEdgeDistance(const session::Frame& f, double depthScale) {
+  cv::Mat rgb(f.color.height, f.color.width, CV_8UC3, const_cast<std::uint8_t*>(f.color.data.data()));
+  cv::Mat grey;
+  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
+  cv::GaussianBlur(grey, grey, cv::Size(5, 5), 1.2);
+  cv::Mat edges;
+  cv::Canny(grey, edges, 40, 120);
+  cv::Mat notEdge = edges == 0;
+  cv::Mat distance;
+  cv::distanceTransform(notEdge, distance, cv::DIST_L2, 3);
+  std::vector<float> at;
+  for (int v = 1; v + 1 < f.depth.height; ++v) {
+    for (int u = 1; u + 1 < f.depth.width; ++u) {
+      const double z = f.depth.at(u, v) * depthScale;
+      if (z <= 0.0) {
+        continue;
+      }
+      bool edge = false;
+      for (const auto& [du, dv] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+        const double n = f.depth.at(u + du, v + dv) * depthScale;
+        edge = edge || (n > 0.0 && n - z > 0.03);  // the nearer side of a jump: the object's outline
+      }
+      if (edge) {
+        at.push_back(distance.at<float>(v, u));
+      }
+    }
+  }
+  if (at.empty()) {
+    return std::numeric_limits<double>::infinity();
+  }
+  std::nth_element(at.begin(), at.begin() + static_cast<std::ptrdiff_t>(at.size() / 2), at.end());
+  return at[at.size() / 2];
+}
+
+TEST(RealRealSenseBag, ADepthColourRecordingOfTheViewerImportsAlignedToItsColour) {
+  // A real D435 recording (librealsense's unit-test resource, Apache-2.0): Viewer layout, depth and colour ~100 ms
+  // apart at 6 fps, the colour stream's extrinsics ~15 mm from depth with a small rotation.
+  const TempDir dir;
+  const auto bag = testData("librealsense/single_depth_color_640x480.bag");
+  const rosbridge::BagImportSummary s = rosbridge::importRealSenseBag(bag, dir / "session");
+  EXPECT_EQ(s.depthImages, 2U);
+  EXPECT_EQ(s.colorImages, 1U);
+  EXPECT_GE(s.frames, 1U) << "the automatic pairing pairs the Viewer's unsynchronised streams";
+  EXPECT_GT(s.syncTolerance, 0.02);
+  EXPECT_LE(s.syncTolerance, 0.2);
+  EXPECT_FALSE(s.aligned);
+  EXPECT_NEAR(s.depthUnits, 0.001, 1e-9) << "the recorded Depth Units (a float32 option)";
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+  const session::SessionReader reader(dir / "session");
+  const session::Frame f = reader.readFrame(0);
+  const double median = depthToColourEdgeDistance(f, reader.camera().depthScale);
+  std::cout << "[ measured ] median depth-edge to colour-edge distance: " << median << " px\n";
+  // Measured with this edge metric: 3.7 px; with identity extrinsics 13.7 px, with the extrinsics inverted (the old
+  // import) 25.2 px. The median is bounded by colour texture: shifting the depth by +1..+12 px only brings it to 1.9.
+  EXPECT_LE(median, 4.0) << "depth lands on its own colour";
+  // No raw depth reads 65535 (no data on some firmware) as a far surface.
+  std::size_t far = 0;
+  for (const std::uint16_t d : f.depth.data) {
+    far += d * reader.camera().depthScale > 20.0 ? 1 : 0;
+  }
+  EXPECT_EQ(far, 0U);
 }
 
 }  // namespace

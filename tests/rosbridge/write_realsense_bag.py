@@ -40,7 +40,10 @@ def main():
     parser.add_argument("--no-depth-info", action="store_true")
     parser.add_argument("--compression", default="lz4")
     parser.add_argument("--depth-intrinsics", help="fx,fy,cx,cy of the depth stream (default: the colour's)")
-    parser.add_argument("--color-translation", help="tx,ty,tz (m) of the colour stream's extrinsics (tf)")
+    parser.add_argument("--color-translation",
+                        help="tx,ty,tz (m) of the colour stream's extrinsics (tf, librealsense's convention: "
+                             "p_colour = R p_depth + t)")
+    parser.add_argument("--color-rotation", help="qx,qy,qz,qw of the colour stream's extrinsics")
     args = parser.parse_args()
     with open(args.manifest) as f:
         manifest = json.load(f)
@@ -57,6 +60,9 @@ def main():
         bag.write(DEPTH + "/tf/0", identity, start)
         color_tf = Transform()
         color_tf.rotation.w = 1.0
+        if args.color_rotation:
+            q = list(map(float, args.color_rotation.split(",")))
+            color_tf.rotation.x, color_tf.rotation.y, color_tf.rotation.z, color_tf.rotation.w = q
         if args.color_translation:
             color_tf.translation.x, color_tf.translation.y, color_tf.translation.z = map(float, args.color_translation.split(","))
         bag.write(COLOR + "/tf/0", color_tf, start)
