@@ -48,7 +48,9 @@ nlohmann::json runJson(const QualityRun& run, const MethodScore& s) {
                     {"recall", b.recall},
                     {"f1", b.f1},
                     {"median_center_error_mm", b.medianCentreError * 1000},
-                    {"median_radius_error_mm", b.medianRadiusError * 1000}});
+                    {"median_radius_error_mm", b.medianRadiusError * 1000},
+                    {"diameter_mae_mm", b.diameterMae * 1000},
+                    {"diameter_bias_mm", b.diameterBias * 1000}});
   }
   nlohmann::json j = {{"type", "run"},
                       {"scene", run.scene},
@@ -65,6 +67,8 @@ nlohmann::json runJson(const QualityRun& run, const MethodScore& s) {
                       {"bins", bins},
                       {"median_center_error_mm", d.medianCentreError * 1000},
                       {"median_radius_error_mm", d.medianRadiusError * 1000},
+                      {"diameter_mae_mm", d.diameterMae * 1000},
+                      {"diameter_bias_mm", d.diameterBias * 1000},
                       {"segmentation_s", s.seconds},
                       {"scan_s", run.scanSeconds}};
   if (s.parts) {
@@ -88,6 +92,8 @@ void collect(Figures& f, const MethodScore& s) {
   }
   f.add("median_center_error_mm", d.matches.empty() ? std::nan("") : d.medianCentreError * 1000);
   f.add("median_radius_error_mm", d.matches.empty() ? std::nan("") : d.medianRadiusError * 1000);
+  f.add("diameter_mae_mm", d.diameterMae * 1000);
+  f.add("diameter_bias_mm", d.diameterBias * 1000);
   f.add("segmentation_s", s.seconds);
   if (s.parts) {
     f.add("entropy_auroc", s.parts->auroc);
@@ -151,7 +157,8 @@ int runQualityBench(const QualityBenchOptions& o) {
         std::printf("%s, %s, %zu scenes (%s seeds %s), %d views, %s:\n", label.c_str(), method.c_str(), seeds.size(),
                     split.c_str(), o.seeds.c_str(), o.views, o.selection.c_str());
         for (const char* name : {"f1", "f1_all", "f1_0_10", "f1_10_25", "f1_25_50", "f1_50_100", "precision", "recall",
-                                 "median_center_error_mm", "median_radius_error_mm", "segmentation_s"}) {
+                                 "median_center_error_mm", "median_radius_error_mm", "diameter_mae_mm",
+                                 "diameter_bias_mm", "segmentation_s"}) {
           line(name, "");
         }
         if (f.values.count("entropy_auroc") != 0) {

@@ -89,7 +89,9 @@ nlohmann::json binsJson(const eval::DetectionMetrics& m) {
                     {"recall", bin.recall},
                     {"f1", bin.f1},
                     {"median_center_error_mm", bin.medianCentreError * 1000},
-                    {"median_radius_error_mm", bin.medianRadiusError * 1000}});
+                    {"median_radius_error_mm", bin.medianRadiusError * 1000},
+                    {"diameter_mae_mm", bin.diameterMae * 1000},
+                    {"diameter_bias_mm", bin.diameterBias * 1000}});
   }
   return bins;
 }
@@ -198,6 +200,8 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
                             {"f1", m.f1},
                             {"median_center_error_mm", m.medianCentreError * 1000},
                             {"median_radius_error_mm", m.medianRadiusError * 1000},
+                            {"diameter_mae_mm", m.diameterMae * 1000},
+                            {"diameter_bias_mm", m.diameterBias * 1000},
                             {"min_visible", o->minVisible},
                             {"recall_all", m.recallAll},
                             {"f1_all", m.f1All},
@@ -216,8 +220,10 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
       } else {
         std::printf("precision %.3f, recall %.3f, F1 %.3f (%zu predictions, %zu of %zu visible apples found)\n",
                     m.precision, m.recall, m.f1, m.predictions, m.matchedVisible, m.visibleTruths);
-        std::printf("median centre error %.2f mm, median radius error %.2f mm\n", m.medianCentreError * 1000,
-                    m.medianRadiusError * 1000);
+        std::printf("median centre error %.2f mm, median radius error %.2f mm; diameter MAE %s mm, bias %s mm\n",
+                    m.medianCentreError * 1000, m.medianRadiusError * 1000,
+                    eval::formatFixed(m.diameterMae * 1000, 2).c_str(),
+                    eval::formatFixed(m.diameterBias * 1000, 2).c_str());
         std::printf("every apple: recall %.3f, F1 %.3f (%zu of %zu found)\n", m.recallAll, m.f1All,
                     m.matchedPredictions, m.truths);
         for (const auto& bin : m.bins) {

@@ -11,9 +11,25 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 
 namespace pomeseg::eval {
 namespace {
+
+/// Mean |diameter error| and mean signed diameter error of `matches` (NaN, NaN when empty).
+std::pair<double, double> diameterErrors(const std::vector<Match>& matches) {
+  if (matches.empty()) {
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  }
+  double absolute = 0.0;
+  double signedSum = 0.0;
+  for (const Match& match : matches) {
+    absolute += std::abs(match.diameterError);
+    signedSum += match.diameterError;
+  }
+  const auto n = static_cast<double>(matches.size());
+  return {absolute / n, signedSum / n};
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) {
@@ -83,8 +99,9 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
       continue;
     }
     usedP[c.p] = usedT[c.t] = true;
-    m.matches.push_back(
-        {predicted[c.p].id, truth[c.t].id, c.distance, std::abs(predicted[c.p].radius - truth[c.t].radius)});
+    m.matches.push_back({predicted[c.p].id, truth[c.t].id, c.distance,
+                         std::abs(predicted[c.p].radius - truth[c.t].radius),
+                         2.0 * (predicted[c.p].radius - truth[c.t].radius)});
     centre.push_back(c.distance);
     radius.push_back(std::abs(predicted[c.p].radius - truth[c.t].radius));
     ++m.matchedPredictions;
@@ -96,6 +113,7 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
   m.f1 = f1Of(m.precision, m.recall);
   m.medianCentreError = median(centre);
   m.medianRadiusError = median(radius);
+  std::tie(m.diameterMae, m.diameterBias) = diameterErrors(m.matches);
   m.recallAll = m.truths > 0 ? static_cast<double>(m.matchedPredictions) / static_cast<double>(m.truths) : 0.0;
   m.f1All = f1Of(m.precision, m.recallAll);
   // Per visibility bin: the last bin includes fully visible apples (visible fraction 1).
@@ -110,6 +128,7 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
   };
   std::vector<std::vector<double>> binCentre(ranges.size());
   std::vector<std::vector<double>> binRadius(ranges.size());
+  std::vector<std::vector<Match>> binMatches(ranges.size());
   m.bins.resize(ranges.size());
   for (std::size_t b = 0; b < ranges.size(); ++b) {
     m.bins[b].low = ranges[b].first;
@@ -124,6 +143,7 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
     ++m.bins[b].matched;
     binCentre[b].push_back(match.centreError);
     binRadius[b].push_back(match.radiusError);
+    binMatches[b].push_back(match);
   }
   for (std::size_t b = 0; b < ranges.size(); ++b) {
     VisibilityBin& bin = m.bins[b];
@@ -133,6 +153,7 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
     bin.f1 = bin.truths > 0 ? f1Of(m.precision, bin.recall) : undefined;
     bin.medianCentreError = binCentre[b].empty() ? undefined : median(binCentre[b]);
     bin.medianRadiusError = binRadius[b].empty() ? undefined : median(binRadius[b]);
+    std::tie(bin.diameterMae, bin.diameterBias) = diameterErrors(binMatches[b]);
   }
   return m;
 }

@@ -27,8 +27,9 @@ struct TrueApple {
 struct Match {
   int predicted = 0;  ///< ids
   int truth = 0;
-  double centreError = 0.0;  ///< m
-  double radiusError = 0.0;  ///< m, |predicted − true|
+  double centreError = 0.0;    ///< m
+  double radiusError = 0.0;    ///< m, |predicted − true|
+  double diameterError = 0.0;  ///< m, predicted − true diameter (signed: > 0 too large)
 };
 
 /// Detection of the true apples whose visible fraction (the share of the surface any view saw) is in
@@ -41,8 +42,10 @@ struct VisibilityBin {
   double recall = 0.0;  ///< matched / truths (0 when the bin is empty)
   /// 2PR / (P + R) with P the overall precision: a false positive has no visible fraction, so every bin shares it.
   double f1 = 0.0;
-  double medianCentreError = 0.0;  ///< m, over its matches (0 when none)
+  double medianCentreError = 0.0;  ///< m, over its matches (NaN when none)
   double medianRadiusError = 0.0;
+  double diameterMae = 0.0;   ///< m, mean |predicted − true diameter| over its matches (NaN when none)
+  double diameterBias = 0.0;  ///< m, mean signed diameter error (> 0: sizes come out too large)
 };
 
 /// The visibility bins every evaluation reports: 0–10, 10–25, 25–50 and 50–100 % of the surface seen.
@@ -59,6 +62,10 @@ struct DetectionMetrics {
   double f1 = 0.0;
   double medianCentreError = 0.0;  ///< m, over matches
   double medianRadiusError = 0.0;  ///< m
+  /// Fruit size as growers use it: the diameter's mean absolute error and mean signed error (bias), over every match
+  /// (m; NaN when nothing matched).
+  double diameterMae = 0.0;
+  double diameterBias = 0.0;
   /// Over every true apple, however little of it was seen.
   double recallAll = 0.0;
   double f1All = 0.0;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -98,6 +99,10 @@ TEST_F(CliSegmentedScan, EvaluateReportsDetectionAndEntropyMetrics) {
   // Sanity bounds for one 3-view scan; the quality figures come from `bench quality` on the test seeds.
   EXPECT_LE(m["median_center_error_mm"].get<double>(), 8.0);
   EXPECT_LE(m["median_radius_error_mm"].get<double>(), 4.0);
+  // Fruit size as growers use it: the diameter's mean absolute error, and its bias beside it.
+  EXPECT_GE(m["diameter_mae_mm"].get<double>(), std::abs(m["diameter_bias_mm"].get<double>()));
+  EXPECT_LE(m["diameter_mae_mm"].get<double>(), 8.0);
+  EXPECT_TRUE(m["bins"][2].contains("diameter_bias_mm"));
   // On this scan the parts' entropy does tell wrongly associated parts (0.46 vs 0.01 bits, AUROC 0.80).
   EXPECT_GT(m["mean_entropy_wrong"].get<double>(), m["mean_entropy_correct"].get<double>());
   EXPECT_GT(m["entropy_auroc"].get<double>(), 0.7);

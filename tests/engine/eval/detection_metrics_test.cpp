@@ -28,6 +28,18 @@ TEST(DetectionMetrics, PerfectDetections) {
   EXPECT_NEAR(m.medianRadiusError, 0.001, 1e-12);
 }
 
+TEST(DetectionMetrics, DiameterErrorsGiveTheBiasBesideTheMeanAbsoluteError) {
+  // Radii 41, 43 and 38 mm against 40: diameters +2, +6 and -4 mm off.
+  const auto m = evaluateDetections({predicted(0, 0.0, 0.041), predicted(1, 0.2, 0.043), predicted(2, 0.4, 0.038)},
+                                    {truth(10, 0.0), truth(11, 0.2), truth(12, 0.4)});
+  ASSERT_EQ(m.matches.size(), 3U);
+  EXPECT_NEAR(m.diameterMae, 0.004, 1e-12) << "(2 + 6 + 4) / 3 mm";
+  EXPECT_NEAR(m.diameterBias, 0.004 / 3.0, 1e-12) << "(2 + 6 - 4) / 3 mm: sizes come out a little large";
+  EXPECT_NEAR(m.bins.back().diameterBias, m.diameterBias, 1e-12) << "all three are fully visible";
+  const auto none = evaluateDetections({}, {truth(10, 0.0)});
+  EXPECT_TRUE(std::isnan(none.diameterMae) && std::isnan(none.diameterBias)) << "nothing matched: no size error";
+}
+
 TEST(DetectionMetrics, FalsePositiveAndMissedApple) {
   // One match, one prediction 3 cm off (beyond half the 4 cm radius), one apple missed.
   const auto m =
