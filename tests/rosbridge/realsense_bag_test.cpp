@@ -5,6 +5,7 @@
 
 #include "engine/core/error.h"
 #include "engine/robot/kinematics.h"
+#include "engine/rosbridge/image_messages.h"
 #include "engine/session/session_reader.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
@@ -295,6 +296,21 @@ double depthToColourEdgeDistance(const session::Frame& f, double depthScale) {
   }
   std::nth_element(at.begin(), at.begin() + static_cast<std::ptrdiff_t>(at.size() / 2), at.end());
   return at[at.size() / 2];
+}
+
+TEST(DepthImages, RawDepth65535IsNoDataAndZeroIsNoData) {
+  rosbridge::RosImage image;
+  image.topic = "/depth";
+  image.width = 3;
+  image.height = 1;
+  image.encoding = "16UC1";
+  image.step = 6;
+  image.data = {0xFF, 0xFF, 0xE8, 0x03, 0x00, 0x00};  // 65535, 1000, 0 (little-endian)
+  const std::vector<double> metres = rosbridge::depthMetres(image, 0.001, "test");
+  ASSERT_EQ(metres.size(), 3U);
+  EXPECT_TRUE(std::isnan(metres[0])) << "some firmware writes 65535 for no data: not a surface 65.5 m away";
+  EXPECT_DOUBLE_EQ(metres[1], 1.0);
+  EXPECT_TRUE(std::isnan(metres[2]));
 }
 
 TEST(RealRealSenseBag, ADepthColourRecordingOfTheViewerImportsAlignedToItsColour) {
