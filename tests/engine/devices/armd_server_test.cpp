@@ -182,7 +182,13 @@ TEST(ArmdServer, StaysUpThroughTheHostileCorpusAndServesTheNextClient) {
   }
   ArmdClient client(e);
   EXPECT_APPROX_WITHIN(client.state().joints, kNeutral, 1e-9);
-  const ArmdServerStats stats = running.server->stats();
+  // The server counts a vanished client when its connection thread sees it go: on a loaded machine that may come
+  // after the next client is served, so wait for it (bounded).
+  ArmdServerStats stats = running.server->stats();
+  for (int i = 0; i < 300 && (stats.rejected < 5U || stats.dropped < 2U); ++i) {
+    std::this_thread::sleep_for(10ms);
+    stats = running.server->stats();
+  }
   EXPECT_GE(stats.rejected, 5U);
   EXPECT_GE(stats.dropped, 2U);
 }

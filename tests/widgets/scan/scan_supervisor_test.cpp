@@ -240,7 +240,8 @@ TEST_F(ScanSupervisorTest, EscapeStopsTheScanFromAnywhereInTheWindow) {
   ASSERT_TRUE(scan->start(settings));
   QTest::qWait(500);
   QTest::keyClick(window.view(), Qt::Key_Escape);
-  ASSERT_TRUE(failed.wait(20000));
+  // The stop may already have been reported while the key was handled (a loaded machine): count it too.
+  ASSERT_TRUE(failed.count() > 0 || failed.wait(20000));
   EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("Stopped")), -1);
 }
 
