@@ -3,6 +3,7 @@
 // chosen on them); 1000 and above the test split, which is only ever reported (docs/segmentation.md).
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/detection_json.h"
 #include "app/cli/quality_run.h"
 #include "app/cli/realism_option.h"
 #include "app/cli/scene_options.h"
@@ -39,38 +40,15 @@ struct Figures {
 };
 
 nlohmann::json runJson(const QualityRun& run, const MethodScore& s) {
-  const auto& d = s.detection;
-  nlohmann::json bins = nlohmann::json::array();
-  for (const auto& b : d.bins) {
-    bins.push_back({{"visible", {b.low, b.high}},
-                    {"truths", b.truths},
-                    {"matched", b.matched},
-                    {"recall", b.recall},
-                    {"f1", b.f1},
-                    {"median_center_error_mm", b.medianCentreError * 1000},
-                    {"median_radius_error_mm", b.medianRadiusError * 1000},
-                    {"diameter_mae_mm", b.diameterMae * 1000},
-                    {"diameter_bias_mm", b.diameterBias * 1000}});
-  }
-  nlohmann::json j = {{"type", "run"},
-                      {"scene", run.scene},
-                      {"seed", run.seed},
-                      {"split", splitOf(run.seed)},
-                      {"method", s.method},
-                      {"apples", run.apples},
-                      {"predictions", d.predictions},
-                      {"precision", d.precision},
-                      {"recall", d.recall},
-                      {"f1", d.f1},
-                      {"recall_all", d.recallAll},
-                      {"f1_all", d.f1All},
-                      {"bins", bins},
-                      {"median_center_error_mm", d.medianCentreError * 1000},
-                      {"median_radius_error_mm", d.medianRadiusError * 1000},
-                      {"diameter_mae_mm", d.diameterMae * 1000},
-                      {"diameter_bias_mm", d.diameterBias * 1000},
-                      {"segmentation_s", s.seconds},
-                      {"scan_s", run.scanSeconds}};
+  nlohmann::json j = detectionJson(s.detection);
+  j.update({{"type", "run"},
+            {"scene", run.scene},
+            {"seed", run.seed},
+            {"split", splitOf(run.seed)},
+            {"method", s.method},
+            {"apples", run.apples},
+            {"segmentation_s", s.seconds},
+            {"scan_s", run.scanSeconds}});
   if (s.parts) {
     j["entropy_auroc"] = std::isfinite(s.parts->auroc) ? nlohmann::json(s.parts->auroc) : nlohmann::json(nullptr);
     j["wrong_parts"] = s.parts->wrong;

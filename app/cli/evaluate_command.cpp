@@ -1,6 +1,7 @@
 // pomeseg-cli evaluate: apples against simulated (or annotated) ground truth.
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/detection_json.h"
 #include "app/cli/label_sources.h"
 #include "engine/annotation/run_labels.h"
 #include "engine/core/error.h"
@@ -77,23 +78,6 @@ void printLabelMetrics(const eval::LabelMetrics& m) {
   if (m.hasEntropy) {
     std::printf("entropy: AUROC %.3f over points (%zu wrong of %zu)\n", m.entropyAuroc, m.wrongPoints, m.points);
   }
-}
-
-/// The per-visibility detection figures as JSON rows.
-nlohmann::json binsJson(const eval::DetectionMetrics& m) {
-  nlohmann::json bins = nlohmann::json::array();
-  for (const auto& bin : m.bins) {
-    bins.push_back({{"visible", {bin.low, bin.high}},
-                    {"truths", bin.truths},
-                    {"matched", bin.matched},
-                    {"recall", bin.recall},
-                    {"f1", bin.f1},
-                    {"median_center_error_mm", bin.medianCentreError * 1000},
-                    {"median_radius_error_mm", bin.medianRadiusError * 1000},
-                    {"diameter_mae_mm", bin.diameterMae * 1000},
-                    {"diameter_bias_mm", bin.diameterBias * 1000}});
-  }
-  return bins;
 }
 
 }  // namespace
@@ -191,21 +175,11 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
                                "and --gt-labels");
       }
       if (o->json) {
-        nlohmann::json j = {{"predictions", m.predictions},
-                            {"truths", m.truths},
-                            {"visible_truths", m.visibleTruths},
-                            {"matched", m.matchedPredictions},
-                            {"precision", m.precision},
-                            {"recall", m.recall},
-                            {"f1", m.f1},
-                            {"median_center_error_mm", m.medianCentreError * 1000},
-                            {"median_radius_error_mm", m.medianRadiusError * 1000},
-                            {"diameter_mae_mm", m.diameterMae * 1000},
-                            {"diameter_bias_mm", m.diameterBias * 1000},
-                            {"min_visible", o->minVisible},
-                            {"recall_all", m.recallAll},
-                            {"f1_all", m.f1All},
-                            {"bins", binsJson(m)}};
+        nlohmann::json j = detectionJson(m);
+        j["truths"] = m.truths;
+        j["visible_truths"] = m.visibleTruths;
+        j["matched"] = m.matchedPredictions;
+        j["min_visible"] = o->minVisible;
         if (parts) {
           j["parts"] = parts->parts;
           j["wrong_parts"] = parts->wrong;
