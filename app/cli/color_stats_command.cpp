@@ -137,20 +137,40 @@ void addSimulatedFrames(const ColorStatsOptions& o, const std::vector<std::strin
       options.views = o.views;
       options.seed = seed;
       const sim::SimulatedSession session = simrig::simulateAimedSession(spec, options);
+      // The populations of this scene, found once (not per pixel): all apples, each kind, leaves, the rest.
+      const auto filters = eval::presetColorFilters();
+      eval::ColorPopulation apples("sim apples " + label, filters);
+      std::map<sim::Pattern, eval::ColorPopulation> kinds;
+      for (const sim::Pattern p : {sim::Pattern::RedApple, sim::Pattern::BicolourApple, sim::Pattern::GreenApple}) {
+        kinds.emplace(p, eval::ColorPopulation(std::string("sim ") + appleKind(p) + " apples " + label, filters));
+      }
+      eval::ColorPopulation leaves("sim leaves " + label, filters);
+      eval::ColorPopulation rest("sim everything else " + label, filters);
       for (const auto& view : session.views) {
         const auto& f = view.frame;
         for (int v = 0; v < f.labels.height; v += 2) {
           for (int u = 0; u < f.labels.width; u += 2) {
             const sim::SceneObject* object = session.scene->objectByInstance(f.labels.at(u, v));
-            std::string name = "sim everything else " + label;
+            const std::uint8_t r = f.color.at(u, v, 0);
+            const std::uint8_t g = f.color.at(u, v, 1);
+            const std::uint8_t b = f.color.at(u, v, 2);
             if (object != nullptr && object->cls == sim::ObjectClass::Apple) {
-              name = std::string("sim ") + appleKind(object->material.pattern) + " apples " + label;
-              population(out, "sim apples " + label).add(f.color.at(u, v, 0), f.color.at(u, v, 1), f.color.at(u, v, 2));
+              apples.add(r, g, b);
+              const auto kind = kinds.find(object->material.pattern);
+              (kind != kinds.end() ? kind->second : kinds.at(sim::Pattern::GreenApple)).add(r, g, b);
             } else if (object != nullptr && object->cls == sim::ObjectClass::Leaf) {
-              name = "sim leaves " + label;
+              leaves.add(r, g, b);
+            } else {
+              rest.add(r, g, b);
             }
-            population(out, name).add(f.color.at(u, v, 0), f.color.at(u, v, 1), f.color.at(u, v, 2));
           }
+        }
+      }
+      for (const eval::ColorPopulation* p :
+           {&leaves, &rest, &apples, &kinds.at(sim::Pattern::RedApple), &kinds.at(sim::Pattern::BicolourApple),
+            &kinds.at(sim::Pattern::GreenApple)}) {
+        if (p->count() > 0) {
+          population(out, p->name()).merge(*p);
         }
       }
     }
