@@ -50,9 +50,9 @@ ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config
                                                              out.simulation.noise, out.simulation.light);
     return out;
   }
-  simrig::RigOptions rig{o.scene, o.seed, 3.0, 0.3};
+  simrig::RigOptions rig = rigOptions(o.scene, o.seed, 3.0, 0.3);
   rig.idealEffects = o.idealEffects;
-  SimulatedWorld world = simrig::makeSimulatedRig(rig, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+  SimulatedWorld world = makeSimulatedWorld(rig);
   scan::ActiveScanOptions options;
   options.views = o.views;
   options.selection = *planning::viewSelectionFromName(o.selection);

@@ -151,11 +151,11 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r,
 /// or through pomeseg-armd. Returns the run's "input" record.
 nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeline, const core::Progress& progress) {
   const std::string name = o.preset.empty() ? "trellis-demo" : o.preset;
-  simrig::RigOptions rig{name,        o.seed,
-                         o.fkErrorMm, o.fkErrorDeg,
-                         o.armd,      o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile)};
+  simrig::RigOptions rig = rigOptions(name, o.seed, o.fkErrorMm, o.fkErrorDeg);
+  rig.armd = o.armd;
+  rig.token = o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile);
   rig.idealEffects = idealEffects(o.ideal);
-  SimulatedWorld world = simrig::makeSimulatedRig(rig, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+  SimulatedWorld world = makeSimulatedWorld(rig);
   const sim::SceneSpec& spec = world.spec;
   const sim::SimulationOptions& simulation = world.simulation;
   const auto& scene = world.scene;

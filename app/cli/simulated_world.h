@@ -12,11 +12,25 @@ namespace pomeseg::cli {
 
 using SimulatedWorld = simrig::SimulatedRig;
 
+/// The rig options of a preset (or scene file), seed and per-view FK error; the rest at their defaults.
+inline simrig::RigOptions rigOptions(const std::string& preset, std::uint64_t seed, double fkErrorMm,
+                                     double fkErrorDeg) {
+  simrig::RigOptions options;
+  options.preset = preset;
+  options.seed = seed;
+  options.fkErrorMm = fkErrorMm;
+  options.fkErrorDeg = fkErrorDeg;
+  return options;
+}
+
+/// The rig of `options` (every field, e.g. armd or the realism effects turned off), datasets as above.
+inline SimulatedWorld makeSimulatedWorld(const simrig::RigOptions& options) {
+  return simrig::makeSimulatedRig(options, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+}
+
 inline SimulatedWorld makeSimulatedWorld(const std::string& preset, std::uint64_t seed, double fkErrorMm,
-                                         double fkErrorDeg, const std::string& armd = {},
-                                         const std::string& token = {}) {
-  return simrig::makeSimulatedRig({preset, seed, fkErrorMm, fkErrorDeg, armd, token},
-                                  io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+                                         double fkErrorDeg) {
+  return makeSimulatedWorld(rigOptions(preset, seed, fkErrorMm, fkErrorDeg));
 }
 
 }  // namespace pomeseg::cli

@@ -53,9 +53,8 @@ SimulatedSession simulateSession(const SceneSpec& spec, const SimulationOptions&
     clock += view.move.duration + options.settleTime;
     view.stamp = clock;
     view.joints = arm.joints();
-    Miscalibration calibration = options.calibration;
-    calibration.seed = options.seed;
-    const CameraPoses poses = cameraPoses(model, view.joints, options.mount, options.fkError, calibration, i);
+    const CameraPoses poses =
+        cameraPoses(model, view.joints, options.mount, options.fkError, options.calibration.seeded(options.seed), i);
     view.truePose = poses.truth;
     view.reportedPose = poses.reported;
     view.frame = camera.render(view.truePose, core::mix64(options.seed ^ (0x5A17ULL + i)), options.threads);

@@ -89,6 +89,12 @@ struct Miscalibration {
   std::uint64_t seed = 1;
   /// A perfectly calibrated cell (ideal-data tests).
   [[nodiscard]] static Miscalibration none() { return {0.0, 0.0, 0.0, 1}; }
+  /// The same magnitudes drawn from `drawSeed` (a session's seed: its cell).
+  [[nodiscard]] Miscalibration seeded(std::uint64_t drawSeed) const {
+    Miscalibration copy = *this;
+    copy.seed = drawSeed;
+    return copy;
+  }
 };
 
 /// The camera's true pose at joints `q` (with the miscalibration) and the pose the arm reports for view `view` (the

@@ -24,9 +24,8 @@ sim::ScanAim aimFromFirstSnapshot(const sim::SceneSpec& spec, const sim::Simulat
   }
   const auto scene = std::make_shared<const sim::Scene>(sim::generateScene(spec, options.seed));
   const sim::Sr300Simulator camera(scene, options.intrinsics, options.noise, options.light);
-  sim::Miscalibration calibration = options.calibration;
-  calibration.seed = options.seed;
-  const sim::CameraPoses poses = sim::cameraPoses(model, ik.q, options.mount, options.fkError, calibration, 0x5A0F);
+  const sim::CameraPoses poses =
+      sim::cameraPoses(model, ik.q, options.mount, options.fkError, options.calibration.seeded(options.seed), 0x5A0F);
   const core::Pose& truePose = poses.truth;
   const sim::RenderedFrame frame = camera.render(truePose, core::mix64(options.seed ^ 0x5A0FULL), options.threads);
   // The arm reports where it thinks the camera is; the snapshot is placed there, error and all.

@@ -46,12 +46,7 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   devices::ArmController* controller = rig.arm.get();
   rig.camera = std::make_unique<SimulatedCamera>(
       rig.sensor, [controller] { return controller->state().joints; }, robot::SawyerModel{}, rig.simulation.mount,
-      rig.simulation.fkError, options.seed,
-      [&] {
-        sim::Miscalibration calibration = rig.simulation.calibration;
-        calibration.seed = options.seed;
-        return calibration;
-      }());
+      rig.simulation.fkError, options.seed, rig.simulation.calibration.seeded(options.seed));
   return rig;
 }
 
