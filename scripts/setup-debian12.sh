@@ -13,7 +13,7 @@ packages=(
   # 3D, point clouds, planning, images
   libvtk9-dev libpcl-dev libompl-dev libopencv-dev libeigen3-dev libfcl-dev libccd-dev libtbb-dev
   # utilities
-  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev libtinyxml2-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the libFuzzer target (clang with its sanitizer runtimes); the code style check (build_format)

@@ -48,24 +48,6 @@ eval::ColorPopulation& population(Populations& all, const std::string& name) {
   return all.emplace_back(name, eval::presetColorFilters());
 }
 
-/// The image a Supervisely annotation belongs to: X.json beside X.png / X.jpg, or X.png.json beside X.png or in
-/// ../img/ (Supervisely's project layout).
-std::filesystem::path imageOf(const std::filesystem::path& json) {
-  const std::filesystem::path stem = json.parent_path() / json.stem();
-  if (stem.has_extension() && std::filesystem::exists(stem)) {
-    return stem;
-  }
-  if (stem.has_extension() && std::filesystem::exists(json.parent_path().parent_path() / "img" / stem.filename())) {
-    return json.parent_path().parent_path() / "img" / stem.filename();
-  }
-  for (const char* ext : {".png", ".jpg", ".jpeg"}) {
-    if (std::filesystem::exists(std::filesystem::path(stem).concat(ext))) {
-      return std::filesystem::path(stem).concat(ext);
-    }
-  }
-  return {};
-}
-
 /// Real images: apple skin inside the boxes of `boxClass`, and the rest outside every box, grouped by the image's
 /// folder (e.g. the date of an orchard survey).
 void addRealImages(const ColorStatsOptions& o, Populations& out, StderrProgress& progress) {
@@ -73,24 +55,19 @@ void addRealImages(const ColorStatsOptions& o, Populations& out, StderrProgress&
     if (!std::filesystem::is_directory(folder)) {
       throw core::InputError(folder, "no such folder (--images takes folders of images with Supervisely boxes)");
     }
-    std::vector<std::filesystem::path> annotations;
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
-      if (entry.is_regular_file() && entry.path().extension() == ".json" && !imageOf(entry.path()).empty()) {
-        annotations.push_back(entry.path());
-      }
-    }
-    std::sort(annotations.begin(), annotations.end());
-    if (annotations.empty()) {
+    const std::vector<io::AnnotatedImage> annotated = io::findAnnotatedImages(folder);
+    if (annotated.empty()) {
       throw core::InputError(folder, "no image with a Supervisely annotation (X.json beside X.png) in it");
     }
     std::size_t done = 0;
-    for (const auto& json : annotations) {
-      progress.write(static_cast<double>(done++) / static_cast<double>(annotations.size()), json.filename().string());
-      const io::BoxAnnotation boxes = io::readSuperviselyBoxes(json);
-      const core::ImageRgb8 image = io::readColorImage(imageOf(json));
+    for (const auto& a : annotated) {
+      progress.write(static_cast<double>(done++) / static_cast<double>(annotated.size()),
+                     a.annotation.filename().string());
+      const io::BoxAnnotation& boxes = a.boxes;
+      const core::ImageRgb8 image = io::readColorImage(a.image);
       if (image.width != boxes.width || image.height != boxes.height) {
-        throw core::InputError(json.string(), "its size (" + std::to_string(boxes.width) + "x" +
-                                                  std::to_string(boxes.height) + ") is not the image's");
+        throw core::InputError(a.annotation.string(), "its size (" + std::to_string(boxes.width) + "x" +
+                                                          std::to_string(boxes.height) + ") is not the image's");
       }
       std::vector<std::array<int, 4>> apples;
       std::vector<std::array<int, 4>> all;
@@ -100,7 +77,7 @@ void addRealImages(const ColorStatsOptions& o, Populations& out, StderrProgress&
           apples.push_back({b.x0, b.y0, b.x1, b.y1});
         }
       }
-      const std::string group = json.parent_path().filename().string();
+      const std::string group = a.image.parent_path().filename().string();
       eval::ColorPopulation inside("real apples " + group, eval::presetColorFilters());
       eval::ColorPopulation outside("real outside boxes " + group, eval::presetColorFilters());
       eval::addBoxedPixels(image, apples, all, o.shrink, o.stride, inside, outside);

@@ -36,6 +36,8 @@ void addBenchViewsCommand(CLI::App& bench, CommandAction& action);
 void addBenchQualityCommand(CLI::App& bench, CommandAction& action);
 /// Adds `color-stats` (HSV statistics of apple skin and the rest, real images beside simulated frames).
 void addColorStatsCommand(CLI::App& app, CommandAction& action);
+/// Adds `color-model train|evaluate|info` (colour models learned from labelled images, masks and clouds).
+void addColorModelCommand(CLI::App& app, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
 void addRobotCommand(CLI::App& app, CommandAction& action);
 

@@ -1,5 +1,7 @@
 #include "engine/eval/color_statistics.h"
 
+#include "engine/perception/color_samples.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -26,7 +28,10 @@ void ColorPopulation::add(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   ++bins_[1][std::clamp(static_cast<int>(hsv.y() * kBins), 0, kBins - 1)];
   ++bins_[2][std::clamp(static_cast<int>(hsv.z() * kBins), 0, kBins - 1)];
   for (std::size_t f = 0; f < filters_.size(); ++f) {
-    kept_[f] += perception::colorFilterKeeps(hsv, filters_[f].second) ? 1 : 0;
+    const auto& filter = filters_[f].second;
+    const bool kept =
+        filter.enabled && filter.learned ? filter.learned->keeps({r, g, b}) : perception::hsvModelsKeep(hsv, filter);
+    kept_[f] += kept ? 1 : 0;
   }
   ++count_;
 }
@@ -93,35 +98,10 @@ std::vector<std::pair<std::string, perception::ColorFilterOptions>> presetColorF
 void addBoxedPixels(const core::ImageRgb8& image, const std::vector<std::array<int, 4>>& boxes,
                     const std::vector<std::array<int, 4>>& allBoxes, double shrink, int stride, ColorPopulation& inside,
                     ColorPopulation& outside) {
-  const auto pixel = [&](int u, int v, ColorPopulation& into) {
-    into.add(image.at(u, v, 0), image.at(u, v, 1), image.at(u, v, 2));
+  const auto pixel = [&](ColorPopulation& into) {
+    return [&image, &into](int u, int v) { into.add(image.at(u, v, 0), image.at(u, v, 1), image.at(u, v, 2)); };
   };
-  for (const auto& [x0, y0, x1, y1] : boxes) {
-    const double cx = 0.5 * (x0 + x1);
-    const double cy = 0.5 * (y0 + y1);
-    const double ax = std::max(0.5, 0.5 * (x1 - x0) * shrink);
-    const double ay = std::max(0.5, 0.5 * (y1 - y0) * shrink);
-    for (int v = std::max(0, y0); v <= std::min(image.height - 1, y1); ++v) {
-      for (int u = std::max(0, x0); u <= std::min(image.width - 1, x1); ++u) {
-        const double du = (u - cx) / ax;
-        const double dv = (v - cy) / ay;
-        if (du * du + dv * dv <= 1.0) {
-          pixel(u, v, inside);
-        }
-      }
-    }
-  }
-  const int step = std::max(1, stride);
-  for (int v = 0; v < image.height; v += step) {
-    for (int u = 0; u < image.width; u += step) {
-      const bool boxed = std::any_of(allBoxes.begin(), allBoxes.end(), [&](const std::array<int, 4>& b) {
-        return u >= b[0] && u <= b[2] && v >= b[1] && v <= b[3];
-      });
-      if (!boxed) {
-        pixel(u, v, outside);
-      }
-    }
-  }
+  perception::forEachBoxedPixel(image, boxes, allBoxes, shrink, stride, pixel(inside), pixel(outside));
 }
 
 }  // namespace pomeseg::eval

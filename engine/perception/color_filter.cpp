@@ -65,21 +65,31 @@ std::optional<ColorFilterOptions> colorFilterPreset(const std::string& name) {
 std::vector<std::size_t> colorFilterIndices(const core::PointCloud& cloud, const ColorFilterOptions& options) {
   std::vector<std::size_t> kept;
   kept.reserve(cloud.size());
-  if (!options.enabled || !cloud.hasColors() || options.models.empty()) {
+  if (!options.enabled || !cloud.hasColors() || (options.models.empty() && !options.learned)) {
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       kept.push_back(i);
     }
     return kept;
   }
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (colorFilterKeeps(rgbToHsv(cloud.colors[i]), options)) {
+    if (colorFilterKeeps(cloud.colors[i], options)) {
       kept.push_back(i);
     }
   }
   return kept;
 }
 
-bool colorFilterKeeps(const Eigen::Vector3f& hsv, const ColorFilterOptions& options) {
+bool colorFilterKeeps(const core::Rgb8& color, const ColorFilterOptions& options) {
+  if (!options.enabled) {
+    return true;
+  }
+  if (options.learned) {
+    return options.learned->keeps(color);
+  }
+  return hsvModelsKeep(rgbToHsv(color), options);
+}
+
+bool hsvModelsKeep(const Eigen::Vector3f& hsv, const ColorFilterOptions& options) {
   if (!options.enabled || options.models.empty()) {
     return true;
   }

@@ -2,9 +2,11 @@
 #pragma once
 
 #include "engine/core/point_cloud.h"
+#include "engine/perception/learned_color_model.h"
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +35,10 @@ struct ColorFilterOptions {
   /// so it barely counts.
   Eigen::Vector3f weights{1.F, 0.05F, 0.01F};
   float minSaturation = 0.15F;  ///< greys (wires, posts, specular spots) never pass
+  /// A colour model learned from labels (`color_filter.model`): when set it decides alone, and the HSV models,
+  /// weights and minimum saturation above are not used.
+  std::shared_ptr<const LearnedColorModel> learned;
+  std::string learnedPath;  ///< the file `learned` was read from, as the config names it ("" when none)
 };
 
 /// Presets, calibrated on the real apple of tests/data and on simulated apples, leaves and
@@ -45,8 +51,10 @@ struct ColorFilterOptions {
 [[nodiscard]] std::vector<std::size_t> colorFilterIndices(const core::PointCloud& cloud,
                                                           const ColorFilterOptions& options);
 
-/// Whether the filter keeps one colour (H, S, V in [0, 1]); a disabled or empty filter keeps everything.
-[[nodiscard]] bool colorFilterKeeps(const Eigen::Vector3f& hsv, const ColorFilterOptions& options);
+/// Whether the filter keeps one colour; a disabled or empty filter keeps everything.
+[[nodiscard]] bool colorFilterKeeps(const core::Rgb8& color, const ColorFilterOptions& options);
+/// The HSV models alone (H, S, V in [0, 1]), without a learned model.
+[[nodiscard]] bool hsvModelsKeep(const Eigen::Vector3f& hsv, const ColorFilterOptions& options);
 
 /// The points at `indices`, every channel and field carried along.
 [[nodiscard]] core::PointCloud selectPoints(const core::PointCloud& cloud, const std::vector<std::size_t>& indices);

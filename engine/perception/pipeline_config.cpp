@@ -4,6 +4,7 @@
 #include "engine/io/json_file.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -222,6 +223,34 @@ PipelineConfig pipelineConfigFromJson(const json& root, const std::string& sourc
         c.color.weights[k] = (*w)[k].get<float>();
       }
     }
+    std::string model = c.color.learnedPath;
+    f.text("model", model);
+    if (f.has("model")) {
+      c.color.learned.reset();
+      c.color.learnedPath.clear();
+    }
+    if (!model.empty()) {
+      // Relative to the file that names it (a config beside its model stays movable).
+      std::filesystem::path resolved(model);
+      if (resolved.is_relative() && std::filesystem::is_regular_file(source)) {
+        resolved = std::filesystem::path(source).parent_path() / resolved;
+      }
+      try {
+        c.color.learned = std::make_shared<const LearnedColorModel>(LearnedColorModel::read(resolved));
+      } catch (const core::InputError& e) {
+        f.fail("model", "cannot be used: " + std::string(e.what()));
+      }
+      c.color.learnedPath = std::filesystem::absolute(resolved).lexically_normal().string();
+    }
+    if (c.color.learned) {
+      double threshold = c.color.learned->threshold();
+      f.number("model_threshold", threshold, -50.0, 50.0);
+      if (threshold != c.color.learned->threshold()) {
+        c.color.learned = std::make_shared<const LearnedColorModel>(c.color.learned->withThreshold(threshold));
+      }
+    } else if (f.has("model_threshold")) {
+      f.fail("model_threshold", "needs a model");
+    }
     f.finish();
   }
   if (const json* sv = top.child("supervoxels")) {
@@ -254,6 +283,10 @@ json pipelineConfigToJson(const PipelineConfig& c) {
                 {"tolerance_scale", c.color.toleranceScale},
                 {"min_saturation", c.color.minSaturation},
                 {"weights", {c.color.weights.x(), c.color.weights.y(), c.color.weights.z()}}};
+  if (c.color.learned) {
+    color["model"] = c.color.learnedPath;
+    color["model_threshold"] = c.color.learned->threshold();
+  }
   if (c.colorPreset.empty()) {  // custom models; a preset names its own
     json models = json::array();
     for (const auto& m : c.color.models) {

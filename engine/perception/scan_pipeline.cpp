@@ -76,8 +76,9 @@ void colourAndSupervoxels(PipelineResult& result, const PipelineConfig& config, 
   result.map = selectPoints(result.mapFull, colorFilterIndices(result.mapFull, config.color));
   result.colorFilterMs = msSince(start);
   if (result.map.empty() && !result.mapFull.empty()) {
-    result.warnings.push_back("no point passed the colour filter (preset '" + config.colorPreset +
-                              "'): nothing to segment");
+    const std::string filter =
+        config.color.learned ? "model '" + config.color.learnedPath + "'" : "preset '" + config.colorPreset + "'";
+    result.warnings.push_back("no point passed the colour filter (" + filter + "): nothing to segment");
   }
   core::throwIfStopRequested(stop);
   progress.report(0.3, "supervoxels");

@@ -2,7 +2,7 @@ pomeseg_add_test(engine_core_tests
   SOURCES core/point_cloud_test.cpp core/progress_test.cpp core/error_test.cpp ../support/eigen_matchers_test.cpp
   LIBS pomeseg::core LABELS engine)
 pomeseg_add_test(engine_io_tests
-  SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp io/box_annotations_test.cpp
+  SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp io/box_annotations_test.cpp io/voc_coco_boxes_test.cpp
   LIBS pomeseg::io LABELS engine)
 pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp LIBS pomeseg::robot LABELS engine)
 pomeseg_add_test(engine_sim_tests
@@ -13,7 +13,7 @@ pomeseg_add_test(engine_session_tests SOURCES session/session_test.cpp session/s
   LIBS pomeseg::session pomeseg::sim pomeseg::simrig pomeseg::devices pomeseg::io LABELS engine)
 pomeseg_add_test(engine_perception_tests
   SOURCES perception/back_projection_test.cpp perception/back_projection_real_test.cpp perception/voxel_map_test.cpp
-          perception/filters_test.cpp perception/registration_test.cpp perception/supervoxels_test.cpp
+          perception/filters_test.cpp perception/learned_color_model_test.cpp perception/registration_test.cpp perception/supervoxels_test.cpp
           perception/scan_pipeline_test.cpp
   LIBS pomeseg::perception pomeseg::sim pomeseg::simrig pomeseg::io pcl_common pcl_filters LABELS engine)
 pomeseg_add_test(engine_segmentation_tests

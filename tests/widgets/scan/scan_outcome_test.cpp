@@ -30,7 +30,9 @@ TEST(RunConfigOf, TheDockOverridesTheDocumentAsTheCommandLineDoes) {
 
   // The CLI's path through the same rule gives the same document.
   scan::RunConfig cli;
-  scan::applyOverrides(cli, {.sweeps = 30, .chains = 3, .concentration = 1.25, .minPartsPerObject = 4, .seed = 9});
+  scan::applyOverrides(
+      cli,
+      {.method = std::nullopt, .sweeps = 30, .chains = 3, .concentration = 1.25, .minPartsPerObject = 4, .seed = 9});
   EXPECT_EQ(scan::runConfigToJson(cli), scan::runConfigToJson(config));
 }
 
