@@ -4,6 +4,7 @@
 #include "engine/core/progress.h"
 
 #include <cmath>
+#include <exception>
 #include <iostream>
 #include <mutex>
 #include <string>
@@ -13,10 +14,17 @@ namespace pomeseg::cli {
 /// Threading: report() may come from worker threads; a mutex keeps lines whole.
 class StderrProgress final : public core::ProgressSink {
  public:
-  StderrProgress(std::string command, bool enabled) : command_(std::move(command)), enabled_(enabled) {}
+  StderrProgress(std::string command, bool enabled)
+      : command_(std::move(command)), enabled_(enabled), exceptionsAtStart_(std::uncaught_exceptions()) {}
+  /// Ends the progress line; when an error is on its way out (an exception unwinding), the line is erased instead, so
+  /// the error stays the only line on stderr.
   ~StderrProgress() override {
     if (enabled_ && started_) {
-      std::cerr << '\n';
+      if (std::uncaught_exceptions() > exceptionsAtStart_) {
+        std::cerr << '\r' << std::string(80, ' ') << '\r' << std::flush;
+      } else {
+        std::cerr << '\n';
+      }
     }
   }
   StderrProgress(const StderrProgress&) = delete;
@@ -41,6 +49,7 @@ class StderrProgress final : public core::ProgressSink {
   std::string command_;
   bool enabled_;
   bool started_ = false;
+  int exceptionsAtStart_ = 0;
   std::mutex mutex_;
 };
 

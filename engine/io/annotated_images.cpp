@@ -60,13 +60,15 @@ fs::path vocImage(const fs::path& xml, const std::string& named) {
 
 enum class Kind { None, Supervisely, Coco };
 
-/// Whether a JSON file is an annotation, judged by its top-level keys (other JSON files are not errors).
+/// Whether a JSON file is an annotation, judged by its top-level keys; other JSON files are not errors, but a file
+/// that does not parse is taken for a broken Supervisely annotation when an image of its name is beside it (so that
+/// reading it reports the fault).
 Kind jsonKind(const fs::path& path) {
   nlohmann::json j;
   try {
     j = readJsonFile(path, 256U << 20U);
   } catch (const core::InputError&) {
-    return Kind::None;  // not JSON at all: not ours to judge
+    return superviselyImage(path).empty() ? Kind::None : Kind::Supervisely;
   }
   if (!j.is_object()) {
     return Kind::None;
@@ -74,7 +76,7 @@ Kind jsonKind(const fs::path& path) {
   if (j.contains("images") && j.contains("annotations")) {
     return Kind::Coco;
   }
-  if (j.contains("size") && j.contains("objects")) {
+  if (j.contains("size") || j.contains("objects")) {
     return Kind::Supervisely;
   }
   return Kind::None;

@@ -19,6 +19,10 @@ std::vector<std::string> ProcessResult::errLines() const {
   std::vector<std::string> lines;
   std::istringstream in(err);
   for (std::string line; std::getline(in, line);) {
+    // What a terminal shows: the text after the last carriage return (a progress line rewritten in place).
+    if (const auto cr = line.rfind('\r'); cr != std::string::npos) {
+      line.erase(0, cr + 1);
+    }
     if (!line.empty() && line.find("XDG_RUNTIME_DIR") == std::string::npos) {
       lines.push_back(line);
     }

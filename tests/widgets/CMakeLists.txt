@@ -9,7 +9,7 @@ set_tests_properties(widgets_hidpi_tests PROPERTIES
   LABELS gui ENVIRONMENT "${POMESEG_TEST_ENVIRONMENT};QT_SCALE_FACTOR=2;POMESEG_EXPECT_DPR=2" TIMEOUT 300)
 pomeseg_add_test(widgets_scan_tests GUI SOURCES scan/scan_supervisor_test.cpp LIBS pomeseg::widgets_scan pomeseg::io)
 pomeseg_add_test(widgets_annotation_tests GUI
-  SOURCES annotation/annotation_test.cpp annotation/annotation_review_test.cpp
+  SOURCES annotation/annotation_test.cpp annotation/annotation_review_test.cpp annotation/color_model_training_test.cpp
   LIBS pomeseg::widgets_annotation pomeseg::io)
 pomeseg_add_test(widgets_window_tests GUI SOURCES window/main_window_test.cpp ../support/modal_dialog_watchdog_test.cpp
   LIBS pomeseg::widgets pomeseg::io)

@@ -134,6 +134,15 @@ AnnotationPanel::AnnotationPanel(AnnotationSession* session, const AnnotationAct
   reviewLayout->addWidget(reviewStatus_);
   layout->addWidget(review);
 
+  trainColor_ = new QPushButton(tr("Train colour model from these labels"), this);
+  trainColor_->setObjectName(QStringLiteral("TrainColorModel"));
+  trainColor_->setToolTip(
+      tr("Learn the colour of the points labelled apple against every other labelled class "
+         "(a few apples and some leaves are enough); the scan pipeline's colour filter then "
+         "uses it, and the suggestions show what it keeps"));
+  connect(trainColor_, &QPushButton::clicked, this, &AnnotationPanel::trainColorModelRequested);
+  layout->addWidget(trainColor_);
+
   status_ = new QLabel(this);
   status_->setObjectName(QStringLiteral("AnnotateStatus"));
   status_->setWordWrap(true);
@@ -169,6 +178,7 @@ void AnnotationPanel::refresh() {
   const QSignalBlocker blockReview(reviewKind_);
   const AnnotationSession& s = *session_;
   enabled_->setChecked(s.active());
+  trainColor_->setEnabled(s.active());
   class_->setCurrentIndex(class_->findData(s.currentClass()));
   instance_->setValue(s.currentInstance());
   tool_->setCurrentIndex(tool_->findData(static_cast<int>(s.tool())));

@@ -43,6 +43,8 @@ class AnnotationPanel : public QWidget {
   /// The "Annotate the shown cloud" box (the supervisor starts annotating the view's cloud, or ends).
   void annotateToggled(bool on);
   void editClassesRequested();
+  /// "Train colour model from these labels".
+  void trainColorModelRequested();
 
  private:
   void refresh();
@@ -64,6 +66,7 @@ class AnnotationPanel : public QWidget {
   QPushButton* acceptAll_ = nullptr;
   QLabel* reviewStatus_ = nullptr;
   QLabel* status_ = nullptr;
+  QPushButton* trainColor_ = nullptr;
 };
 
 }  // namespace pomeseg::widgets

@@ -6,12 +6,14 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDateTime>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <QMenu>
 #include <QMenuBar>
 #include <QScrollArea>
+#include <QStandardPaths>
 #include <QTimer>
 
 #include <algorithm>
@@ -84,6 +86,45 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
     }
   });
   connect(panel_, &AnnotationPanel::editClassesRequested, this, &AnnotationSupervisor::editClasses);
+  trainer_ = new ColorModelTrainer(this);
+  colorModels_ =
+      std::filesystem::path(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString()) /
+      "colour-models";
+  connect(panel_, &AnnotationPanel::trainColorModelRequested, this, [this] {
+    if (const QString problem = trainColorModel(); !problem.isEmpty()) {
+      session_->setStatus(problem);
+    }
+  });
+  connect(trainer_, &ColorModelTrainer::progress, this, [this](double fraction, const QString& message) {
+    session_->setStatus(tr("Training the colour model: %1% %2").arg(qRound(fraction * 100.0)).arg(message));
+  });
+  connect(trainer_, &ColorModelTrainer::finished, this, [this](const ColorModelTraining& r) {
+    if (!r.error.isEmpty()) {
+      session_->setStatus(tr("Colour model not trained: %1").arg(r.error));
+      emit logLine(tr("Colour model not trained: %1").arg(r.error));
+      return;
+    }
+    const QString file = QString::fromStdString(r.model.string());
+    const QString summary =
+        tr("Colour model trained in %1 s from %2 apple and %3 other labelled points: it keeps %4% of the apple "
+           "points and %5% of the others (on its own labels). Saved as %6; the scan pipeline's colour filter uses "
+           "it from the next scan, and the suggestions show what it keeps.")
+            .arg(r.seconds, 0, 'f', 1)
+            .arg(r.fruitPoints)
+            .arg(r.otherPoints)
+            .arg(r.fruitKept * 100.0, 0, 'f', 0)
+            .arg(r.otherKept * 100.0, 0, 'f', 0)
+            .arg(file);
+    if (session_->active()) {
+      if (const QString e = session_->setSuggestions(r.suggestions, {}, tr("colour model %1").arg(file));
+          !e.isEmpty()) {
+        emit logLine(tr("No suggestions from the colour model: %1").arg(e));
+      }
+    }
+    session_->setStatus(summary);
+    emit logLine(summary);
+    emit colorModelTrained(file);
+  });
   connect(view_, &PointCloudView::stroke, this, &AnnotationSupervisor::onStroke);
   connect(session_, &AnnotationSession::shownChanged, this, [this] { view_->updateCloud(session_->shown()); });
   connect(session_, &AnnotationSession::colorsChanged, view_, &PointCloudView::refreshColors);
@@ -357,6 +398,32 @@ QString AnnotationSupervisor::recover() {
   } catch (const core::InputError& e) {
     return QString::fromStdString(e.what());
   }
+}
+
+QString AnnotationSupervisor::trainColorModel() {
+  if (!session_->active()) {
+    return tr("Annotate a cloud first: label a few apples and some leaves, then train");
+  }
+  if (trainer_->running()) {
+    return tr("A colour model is being trained already");
+  }
+  const auto& table = session_->classes();
+  const auto apple =
+      std::find_if(table.entries.begin(), table.entries.end(), [](const auto& e) { return e.name == "apple"; });
+  if (apple == table.entries.end()) {
+    return tr("The class table has no class 'apple' to learn the fruit colour from");
+  }
+  const auto& source = session_->source();
+  if (!source || !source->hasColors()) {
+    return tr("This cloud has no colour to learn from");
+  }
+  const auto name =
+      QStringLiteral("labels-%1.yml").arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss")));
+  if (!trainer_->start(source, session_->document().labels(), table, apple->id, colorModels_ / name.toStdString())) {
+    return tr("A colour model is being trained already");
+  }
+  session_->setStatus(tr("Training the colour model…"));
+  return {};
 }
 
 }  // namespace pomeseg::widgets

@@ -7,6 +7,7 @@
 #include "widgets/annotation/annotation_panel.h"
 #include "widgets/annotation/annotation_recovery.h"
 #include "widgets/annotation/annotation_session.h"
+#include "widgets/annotation/color_model_trainer.h"
 
 #include <QObject>
 #include <QString>
@@ -78,9 +79,19 @@ class AnnotationSupervisor : public QObject {
   [[nodiscard]] QString recover();
   void discardRecovery() { recovery_.discard(); }
 
+  /// Trains a colour model from the labels being edited (apple against every other labelled class) on a worker;
+  /// writes it into `colorModelDirectory()` and emits colorModelTrained. The problem, "" when started.
+  [[nodiscard]] QString trainColorModel();
+  [[nodiscard]] ColorModelTrainer* colorModelTrainer() const { return trainer_; }
+  void setColorModelDirectory(std::filesystem::path directory) { colorModels_ = std::move(directory); }
+  /// Where trained models go (default <app data>/colour-models).
+  [[nodiscard]] const std::filesystem::path& colorModelDirectory() const { return colorModels_; }
+
  signals:
   void logLine(const QString& line);
   void labelsChanged();
+  /// A colour model was trained from the labels and written to `model`.
+  void colorModelTrained(const QString& model);
 
  private:
   [[nodiscard]] AnnotationActions createActions(QMenu* labelMenu);
@@ -99,6 +110,8 @@ class AnnotationSupervisor : public QObject {
   QAction* undoAction_ = nullptr;
   QAction* redoAction_ = nullptr;
   AnnotationRecovery recovery_;
+  ColorModelTrainer* trainer_ = nullptr;
+  std::filesystem::path colorModels_;
   QTimer* autosave_ = nullptr;
   // The stroke in progress.
   annotation::SelectionShape stroke_;

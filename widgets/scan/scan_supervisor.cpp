@@ -14,6 +14,8 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 
 namespace pomeseg::widgets {
@@ -281,6 +283,26 @@ void load(const QVariant& value, T& out) {
 }
 
 }  // namespace
+
+QString ScanSupervisor::useColorModel(const QString& path) {
+  const QString current = panel_->settings().pipelineJson;
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse((current.isEmpty() ? defaultPipelineSettingsJson() : current).toStdString());
+  } catch (const nlohmann::json::exception& e) {
+    return tr("the pipeline settings are not JSON: %1").arg(QString::fromStdString(e.what()));
+  }
+  document["color_filter"]["model"] = path.toStdString();
+  const QString json = QString::fromStdString(document.dump(2));
+  if (const QString problem = pipelineSettingsProblem(json); !problem.isEmpty()) {
+    return problem;
+  }
+  panel_->setPipelineJson(json);
+  emit logLine(tr("The colour filter now uses the model %1; the next scan uses it (Scan ▸ Pipeline settings to "
+                  "change)")
+                   .arg(path));
+  return {};
+}
 
 void ScanSupervisor::saveSettings() const {
   const ScanSettings s = panel_->settings();

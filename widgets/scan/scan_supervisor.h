@@ -50,6 +50,9 @@ class ScanSupervisor : public QObject {
   void stop();
   void show(ScanDisplay display);
   /// The Scan panel's settings in QSettings ("scan/…"), written on close and read at start.
+  /// The colour filter of the next scans uses the learned model `path` (the pipeline settings' color_filter.model);
+  /// the problem, "" when set.
+  [[nodiscard]] QString useColorModel(const QString& path);
   void saveSettings() const;
   void restoreSettings();
 

@@ -338,6 +338,11 @@ void MainWindow::createDocks() {
   connect(scan_, &ScanSupervisor::logLine, this, &MainWindow::log);
   annotation_ = new AnnotationSupervisor(this, view_, editMenu_, viewMenu_);
   connect(annotation_, &AnnotationSupervisor::logLine, this, &MainWindow::log);
+  connect(annotation_, &AnnotationSupervisor::colorModelTrained, this, [this](const QString& model) {
+    if (const QString problem = scan_->useColorModel(model); !problem.isEmpty()) {
+      log(tr("The colour model could not be set for scans: %1").arg(problem));
+    }
+  });
   connect(scan_, &ScanSupervisor::scanFinished, this, [this] {
     // The segmentation's point estimate: suggestions for annotating the scanned map.
     if (const QString error = annotation_->session()->setSuggestions(scan_->outcome().preLabels,
