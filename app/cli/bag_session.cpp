@@ -18,10 +18,19 @@ nlohmann::json importBagSession(const std::filesystem::path& bag, const std::fil
   o.syncTolerance = options.syncMs / 1000.0;
   o.depthUnits = options.depthUnits;
   const rosbridge::BagImportSummary s = rosbridge::importRealSenseBag(bag, out, o, overwrite);
-  return {{"bag", bag.string()},         {"session", out.string()},       {"frames", s.frames},
-          {"with_pose", s.withPose},     {"depth_images", s.depthImages}, {"color_images", s.colorImages},
-          {"unmatched", s.unmatched},    {"depth_topic", s.depthTopic},   {"color_topic", s.colorTopic},
-          {"depth_units", s.depthUnits}, {"aligned", s.aligned},          {"sync_ms", s.syncTolerance * 1000.0},
+  return {{"bag", bag.string()},
+          {"session", out.string()},
+          {"frames", s.frames},
+          {"with_pose", s.withPose},
+          {"depth_images", s.depthImages},
+          {"color_images", s.colorImages},
+          {"unmatched", s.unmatched},
+          {"depth_topic", s.depthTopic},
+          {"color_topic", s.colorTopic},
+          {"depth_units", s.depthUnits},
+          {"aligned", s.aligned},
+          {"sync_ms", s.syncTolerance * 1000.0},
+          {"extrinsics_from", s.extrinsicsFrom},
           {"warnings", s.warnings}};
 #else
   (void)out;

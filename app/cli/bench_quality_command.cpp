@@ -9,6 +9,7 @@
 #include "app/cli/scene_options.h"
 #include "app/cli/seed_range.h"
 #include "app/cli/stderr_progress.h"
+#include "engine/core/camera_profile.h"
 #include "engine/core/error.h"
 #include "engine/eval/summary_statistics.h"
 
@@ -27,9 +28,12 @@ struct QualityBenchOptions {
   std::string seeds = "1000..1019";
   int views = 5;
   std::string selection = "farthest";
+  std::string cameraProfile;
+  std::vector<double> standoff{1.2, 1.6};
   int sweeps = 0;
   int chains = 0;
   std::string ideal;
+  std::string config;
   bool json = false;
 };
 
@@ -47,6 +51,8 @@ nlohmann::json runJson(const QualityRun& run, const MethodScore& s) {
             {"split", splitOf(run.seed)},
             {"method", s.method},
             {"apples", run.apples},
+            {"camera_profile", run.cameraProfile},
+            {"standoff_m", run.standoff > 0.0 ? nlohmann::json(run.standoff) : nlohmann::json(nullptr)},
             {"segmentation_s", s.seconds},
             {"scan_s", run.scanSeconds}});
   if (s.parts) {
@@ -98,9 +104,13 @@ int runQualityBench(const QualityBenchOptions& o) {
       options.seed = seed;
       options.views = o.views;
       options.selection = o.selection;
+      options.cameraProfile = o.cameraProfile;
+      options.standoffMin = o.standoff.front();
+      options.standoffMax = o.standoff.back();
       options.sweeps = o.sweeps;
       options.chains = o.chains;
       options.idealEffects = ideal;
+      options.configFile = o.config;
       const QualityRun run = runQualityScene(options);
       label = run.scene;
       for (const auto& s : run.methods) {
@@ -114,9 +124,18 @@ int runQualityBench(const QualityBenchOptions& o) {
     const bool mixed = seeds.front() < kFirstTestSeed && seeds.back() >= kFirstTestSeed;
     const std::string split = mixed ? "mixed" : test ? "test" : "tuning";
     for (const auto& [method, f] : figures) {
-      nlohmann::json summary = {{"type", "summary"}, {"scene", label},        {"method", method},
-                                {"split", split},    {"views", o.views},      {"selection", o.selection},
-                                {"seeds", o.seeds},  {"scenes", seeds.size()}};
+      nlohmann::json summary = {{"type", "summary"},
+                                {"scene", label},
+                                {"method", method},
+                                {"split", split},
+                                {"views", o.views},
+                                {"selection", o.selection},
+                                {"seeds", o.seeds},
+                                {"scenes", seeds.size()},
+                                {"camera_profile", o.cameraProfile.empty() ? "sr300" : o.cameraProfile}};
+      if (o.selection == "row") {
+        summary["standoff_m"] = {o.standoff.front(), o.standoff.back()};
+      }
       for (const auto& [name, values] : f.values) {
         summary[name] = intervalJson(eval::meanInterval(values));
       }
@@ -132,8 +151,13 @@ int runQualityBench(const QualityBenchOptions& o) {
           std::printf("  %-24s %8.3f  [%7.3f, %7.3f]  min %7.3f  max %7.3f  (n %zu)%s\n", name, i.mean, i.low, i.high,
                       i.min, i.max, i.n, unit);
         };
-        std::printf("%s, %s, %zu scenes (%s seeds %s), %d views, %s:\n", label.c_str(), method.c_str(), seeds.size(),
-                    split.c_str(), o.seeds.c_str(), o.views, o.selection.c_str());
+        std::printf("%s, %s, %zu scenes (%s seeds %s), %d views, %s, camera %s%s:\n", label.c_str(), method.c_str(),
+                    seeds.size(), split.c_str(), o.seeds.c_str(), o.views, o.selection.c_str(),
+                    o.cameraProfile.empty() ? "sr300" : o.cameraProfile.c_str(),
+                    o.selection == "row" ? (" at " + std::to_string(o.standoff.front()).substr(0, 4) + "–" +
+                                            std::to_string(o.standoff.back()).substr(0, 4) + " m")
+                                               .c_str()
+                                         : "");
         for (const char* name : {"f1", "f1_all", "f1_0_10", "f1_10_25", "f1_25_50", "f1_50_100", "precision", "recall",
                                  "median_center_error_mm", "median_radius_error_mm", "diameter_mae_mm",
                                  "diameter_bias_mm", "segmentation_s"}) {
@@ -160,13 +184,35 @@ void addBenchQualityCommand(CLI::App& bench, CommandAction& action) {
   cmd->add_option("--seeds", o->seeds, "Scene seeds A..B (1-999: tuning split; 1000+: test split, report only)")
       ->capture_default_str();
   cmd->add_option("--views", o->views, "Views per scan")->capture_default_str()->check(CLI::Range(1, 20));
-  cmd->add_option("--selection", o->selection, "farthest | information (active scans) | pattern (fixed poses)")
+  cmd->add_option("--selection", o->selection,
+                  "farthest | information (active scans by the arm) | pattern (fixed poses by the arm) | row (a camera "
+                  "on a vehicle or tripod at --standoff from the row, no arm)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"farthest", "information", "pattern"}));
+      ->check(CLI::IsMember({"farthest", "information", "pattern", "row"}));
+  cmd->add_option(
+         "--camera-profile", o->cameraProfile,
+         "Simulated camera (pattern and row scans): " +
+             [] {
+               std::string names;
+               for (const auto& n : core::cameraProfileNames()) {
+                 names += (names.empty() ? "" : ", ") + n;
+               }
+               return names;
+             }() +
+             "; default sr300. The processing defaults follow it (docs/hardware.md, 'Camera profiles')")
+      ->check(CLI::IsMember(core::cameraProfileNames()));
+  cmd->add_option("--standoff", o->standoff,
+                  "Row scans: the camera's distance to the canopy, MIN [MAX] m (uniform per seed)")
+      ->expected(1, 2)
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 10.0));
   cmd->add_option("--sweeps", o->sweeps, "Gibbs sweeps per chain (default: the run configuration's)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--chains", o->chains, "Gibbs chains (default: the run configuration's)")->check(CLI::Range(1, 64));
   addIdealOption(*cmd, o->ideal);
+  cmd->add_option("--config", o->config,
+                  "Run configuration (JSON) over the camera's defaults; its \"camera\" object, if any, replaces "
+                  "--camera-profile's");
   cmd->add_flag("--json", o->json, "One JSON object per scene and method, then one summary per scene and method");
   cmd->callback([o, presets, &action] {
     o->presets = scenesToRun(o->presets, *presets, o->scenes);

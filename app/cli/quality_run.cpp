@@ -2,20 +2,43 @@
 
 #include "app/cli/simulated_world.h"
 #include "engine/core/error.h"
+#include "engine/core/random.h"
 #include "engine/io/data_paths.h"
+#include "engine/io/json_file.h"
 #include "engine/planning/viewpoint_planner.h"
+#include "engine/scan/camera_defaults.h"
 #include "engine/scan/run_config.h"
 #include "engine/segmentation/segmentation.h"
+#include "engine/sim/camera_simulation.h"
 #include "engine/sim/realism.h"
+#include "engine/sim/row_simulation.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/visibility.h"
 #include "engine/simrig/first_snapshot.h"
+
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <set>
 
 namespace pomeseg::cli {
 namespace {
+
+std::string profileName(const QualityRunOptions& o) {
+  return o.cameraProfile.empty() ? "sr300" : o.cameraProfile;
+}
+
+/// A row scan's standoff for this seed: uniform in [min, max], the same for every method and run of the seed.
+double standoffFor(const QualityRunOptions& o) {
+  if (o.selection != "row") {
+    return 0.0;
+  }
+  if (!(o.standoffMin > 0.0) || o.standoffMax < o.standoffMin) {
+    throw core::InputError("--standoff", "needs 0 < min ≤ max (m)");
+  }
+  const double u = static_cast<double>(core::mix64(o.seed ^ 0x57A0DULL) >> 11U) / 9007199254740992.0;
+  return o.standoffMin + u * (o.standoffMax - o.standoffMin);
+}
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -30,10 +53,42 @@ struct ScannedScene {
   sim::SimulationOptions simulation;
 };
 
-ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config) {
+/// Scans with a row rig: the chosen camera at `standoff` from the canopy, no arm.
+ScannedScene scanRow(const QualityRunOptions& o, const scan::RunConfig& config, double standoff) {
   ScannedScene out;
+  sim::SceneSpec spec = sim::loadScene(o.scene, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+  const sim::SimulatedCamera camera = sim::simulatedCamera(core::cameraProfile(profileName(o), "--camera-profile"));
+  out.simulation.intrinsics = camera.intrinsics;
+  out.simulation.noise = camera.noise;
+  sim::turnOffEffects(o.idealEffects, out.simulation, spec);
+  out.simulation.views = o.views;
+  out.simulation.seed = o.seed;
+  out.simulation.fkError.seed = o.seed;
+  sim::RowRig rig;
+  rig.standoff = standoff;
+  const sim::SimulatedSession session = sim::simulateRowSession(spec, out.simulation, rig);
+  perception::ScanPipeline pipeline(config.pipeline);
+  for (const auto& v : session.views) {
+    (void)pipeline.addView(sim::frameOf(v, out.simulation.intrinsics));
+    out.cameras.push_back(v.truePose);
+  }
+  out.map = pipeline.finish();
+  out.scene = session.scene;
+  out.sensor = std::make_shared<const sim::Sr300Simulator>(session.scene, out.simulation.intrinsics,
+                                                           out.simulation.noise, out.simulation.light);
+  return out;
+}
+
+ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config, double standoff) {
+  ScannedScene out;
+  if (o.selection == "row") {
+    return scanRow(o, config, standoff);
+  }
   if (o.selection == "pattern") {
     sim::SceneSpec spec = sim::loadScene(o.scene, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+    const sim::SimulatedCamera camera = sim::simulatedCamera(core::cameraProfile(profileName(o), "--camera-profile"));
+    out.simulation.intrinsics = camera.intrinsics;
+    out.simulation.noise = camera.noise;
     sim::turnOffEffects(o.idealEffects, out.simulation, spec);
     out.simulation.views = o.views;
     out.simulation.seed = o.seed;
@@ -94,7 +149,19 @@ MethodScore score(const std::string& method, const ScannedScene& scanned, const 
 }  // namespace
 
 QualityRun runQualityScene(const QualityRunOptions& o) {
-  scan::RunConfig config;
+  if (o.selection != "row" && o.selection != "pattern" && !o.cameraProfile.empty() && o.cameraProfile != "sr300") {
+    throw core::InputError("--camera-profile", "active scans use the SR300 on the arm; use --selection pattern or row");
+  }
+  const double standoff = standoffFor(o);
+  // The processing defaults follow the simulated camera and its working distance (explicit values would win).
+  nlohmann::json document = o.configFile.empty() ? nlohmann::json::object() : io::readJsonFile(o.configFile);
+  if (!document.is_object()) {
+    throw core::InputError(o.configFile, "a configuration must be a JSON object");
+  }
+  if (!document.contains("camera")) {
+    document["camera"] = {{"profile", profileName(o)}, {"working_distance", o.selection == "row" ? standoff : 0.0}};
+  }
+  scan::RunConfig config = scan::runConfigFromJson(document, o.configFile.empty() ? "--camera-profile" : o.configFile);
   scan::SamplerOverrides overrides;
   overrides.seed = o.seed;
   if (o.sweeps > 0) {
@@ -106,10 +173,12 @@ QualityRun runQualityScene(const QualityRunOptions& o) {
   scan::applyOverrides(config, overrides);
 
   const auto started = std::chrono::steady_clock::now();
-  const ScannedScene scanned = scanScene(o, config);
+  const ScannedScene scanned = scanScene(o, config, standoff);
   QualityRun run;
   run.scene = sim::sceneLabel(o.scene);
   run.seed = o.seed;
+  run.cameraProfile = profileName(o);
+  run.standoff = standoff;
   run.scanSeconds = secondsSince(started);
   const std::vector<double> visible =
       sim::appleVisibleFractions(scanned.sensor->caster(), scanned.simulation.intrinsics, scanned.cameras,

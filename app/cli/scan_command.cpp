@@ -6,6 +6,7 @@
 #include "app/cli/scene_options.h"
 #include "app/cli/simulated_world.h"
 #include "app/cli/stderr_progress.h"
+#include "engine/core/camera_profile.h"
 #include "engine/core/error.h"
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
@@ -18,8 +19,10 @@
 #include "engine/planning/planner.h"
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/scan/active_scan.h"
+#include "engine/scan/camera_defaults.h"
 #include "engine/scan/run_config.h"
 #include "engine/segmentation/segmentation.h"
+#include "engine/session/session_reader.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/sim/visibility.h"
@@ -63,11 +66,26 @@ struct ScanOptions {
   bool quiet = false;
   std::string camera = "sim";
   RosCameraCliOptions rosCamera;
+  std::string cameraProfile;     ///< "" = the config's (or the SR300 defaults)
+  double workingDistance = 0.0;  ///< m; 0 = the cloud's median range (segment) or the profile's typical range
 };
 
 /// The config file (perception sections plus a "segmentation" object), then the command line's overrides.
-scan::RunConfig loadConfig(const ScanOptions& o) {
-  scan::RunConfig c = o.config.empty() ? scan::RunConfig{} : scan::readRunConfig(o.config);
+/// `sessionProfile`: the camera profile the session's intrinsics state, used when neither the command line nor the
+/// document names a camera.
+scan::RunConfig loadConfig(const ScanOptions& o, double measuredDistance = 0.0,
+                           const std::string& sessionProfile = {}) {
+  nlohmann::json document = o.config.empty() ? nlohmann::json::object() : io::readJsonFile(o.config);
+  if (!document.is_object()) {
+    throw core::InputError(o.config, "a configuration must be a JSON object");
+  }
+  if (!o.cameraProfile.empty()) {  // the command line's camera replaces the document's
+    const double distance = o.workingDistance > 0.0 ? o.workingDistance : measuredDistance;
+    document["camera"] = {{"profile", o.cameraProfile}, {"working_distance", distance}};
+  } else if (!sessionProfile.empty() && !document.contains("camera")) {
+    document["camera"] = {{"profile", sessionProfile}, {"working_distance", 0.0}};
+  }
+  scan::RunConfig c = scan::runConfigFromJson(document, o.config.empty() ? "--camera-profile" : o.config);
   scan::SamplerOverrides overrides;
   if (!o.method.empty()) {
     overrides.method = o.method;
@@ -83,7 +101,33 @@ scan::RunConfig loadConfig(const ScanOptions& o) {
   return c;
 }
 
+/// The median distance of a cloud's points from `viewpoint`, clamped to the profile's range: the working distance the
+/// camera defaults follow when none is given.
+double medianRange(const core::PointCloud& cloud, const Eigen::Vector3d& viewpoint, const std::string& profile) {
+  std::vector<double> d;
+  d.reserve(cloud.size());
+  for (const auto& p : cloud.points) {
+    if (p.allFinite()) {
+      d.push_back((p.cast<double>() - viewpoint).norm());
+    }
+  }
+  if (d.empty() || profile.empty()) {
+    return 0.0;
+  }
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  const core::CameraProfile p = core::cameraProfile(profile, "--camera-profile");
+  return std::clamp(d[d.size() / 2], p.minRange, p.maxRange);
+}
+
 void addSegmentationOptions(CLI::App* cmd, ScanOptions& o) {
+  cmd->add_option("--camera-profile", o.cameraProfile,
+                  "The camera the data comes from: its range and noise set the processing defaults (voxels, "
+                  "supervoxel seeds, σ_n, registration distances, range limits); explicit --config values still win")
+      ->check(CLI::IsMember(core::cameraProfileNames()));
+  cmd->add_option("--working-distance", o.workingDistance,
+                  "m from the camera to the canopy for the camera defaults (default: the cloud's median range for "
+                  "segment, the profile's typical range for scan)")
+      ->check(CLI::Range(0.05, 10.0));
   cmd->add_option("--method", o.method, "dp-gpis (the paper's sampler, default) or baseline (Nguyen et al.)")
       ->check(CLI::IsMember({"dp-gpis", "baseline"}));
   cmd->add_option("--sweeps", o.sweeps, "Gibbs sweeps per chain (overrides the config)")->check(CLI::Range(1, 100000));
@@ -290,7 +334,9 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   scan->add_flag("--quiet", o->quiet, "No progress on stderr");
   scan->callback([o, &action] {
     action = [o] {
-      const scan::RunConfig config = loadConfig(*o);
+      const bool sessionFolder = !o->session.empty() && std::filesystem::is_directory(o->session);
+      const scan::RunConfig config =
+          loadConfig(*o, 0.0, sessionFolder ? session::SessionReader(o->session).camera().cameraProfile : "");
       StderrProgress sink("scan", !o->quiet && !o->json);
       const core::Progress progress(sink, "scan");
       perception::ScanPipeline pipeline(config.pipeline);
@@ -342,6 +388,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         }
       }
       const perception::PipelineResult result = pipeline.finish(progress.subStage("map", 0.5, 0.55));
+      input["camera_defaults"] = scan::cameraDefaultsReport(config.camera, "--camera-profile");
       perception::writeRunFolder(o->out, result, input);
       // Each part's normal is oriented towards the cameras that saw it (the map's "view" field).
       const segmentation::SensorViewpoints viewpoints = scan::sensorViewpoints(result);
@@ -365,8 +412,11 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   segment->add_flag("--quiet", o->quiet, "No progress on stderr");
   segment->callback([o, &action] {
     action = [o] {
-      const scan::RunConfig config = loadConfig(*o);
       const io::LoadedCloud loaded = io::readCloud(o->cloud);
+      const Eigen::Vector3d viewpointGuess = o->viewpoint.size() == 3
+                                                 ? Eigen::Vector3d(o->viewpoint[0], o->viewpoint[1], o->viewpoint[2])
+                                                 : Eigen::Vector3d::Zero();
+      const scan::RunConfig config = loadConfig(*o, medianRange(loaded.cloud, viewpointGuess, o->cameraProfile));
       StderrProgress sink("segment", !o->quiet && !o->json);
       const core::Progress progress(sink, "segment");
       perception::PipelineResult result =
@@ -374,7 +424,10 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       for (const auto& w : loaded.warnings) {
         result.warnings.push_back(o->cloud + ": " + w);
       }
-      perception::writeRunFolder(o->out, result, {{"cloud", o->cloud}, {"points", loaded.info.points}});
+      perception::writeRunFolder(o->out, result,
+                                 {{"cloud", o->cloud},
+                                  {"points", loaded.info.points},
+                                  {"camera_defaults", scan::cameraDefaultsReport(config.camera, "--camera-profile")}});
       const Eigen::Vector3d viewpoint = o->viewpoint.size() == 3
                                             ? Eigen::Vector3d(o->viewpoint[0], o->viewpoint[1], o->viewpoint[2])
                                             : Eigen::Vector3d::Zero();

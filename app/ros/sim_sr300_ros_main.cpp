@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       const robot::JointVector jv(Eigen::Map<const robot::JointVector>(q.data()));
       const double stamp = rosbridge::rosNow();
       const sim::RenderedFrame rendered = sensor.render(robot::cameraPose(robot::SawyerModel{}, jv, {}), ++frame);
-      rosbridge::RosImage color{topics.color, stamp, k.width, k.height, colorEncoding, 0, false, {}};
+      rosbridge::RosImage color{topics.color, stamp, k.width, k.height, colorEncoding, 0, false, {}, {}};
       if (colorEncoding == "mono8") {
         color.step = static_cast<std::uint32_t>(k.width);
         color.data.resize(static_cast<std::size_t>(k.width) * k.height);
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
           }
         }
       }
-      rosbridge::RosImage depth{topics.depth, stamp + depthSkew, k.width, k.height, depthEncoding, 0, false, {}};
+      rosbridge::RosImage depth{topics.depth, stamp + depthSkew, k.width, k.height, depthEncoding, 0, false, {}, {}};
       const std::size_t n = rendered.depth.data.size();
       if (depthEncoding == "32FC1") {
         depth.step = static_cast<std::uint32_t>(4 * k.width);

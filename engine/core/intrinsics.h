@@ -22,6 +22,9 @@ struct CameraIntrinsics {
   double depthScale = 0.000124986647;
   std::string distortionModel;  ///< "" when none
   std::vector<double> distortionCoeffs;
+  /// The camera model (a core::cameraProfiles() name, intrinsics.json / session.json "camera_profile"): its range and
+  /// noise set the processing defaults of runs on these frames. "" when not stated.
+  std::string cameraProfile;
 
   /// Ray direction (z = 1) through pixel (u, v) in the camera optical frame.
   [[nodiscard]] Eigen::Vector3d ray(double u, double v) const { return {(u - cx) / fx, (v - cy) / fy, 1.0}; }

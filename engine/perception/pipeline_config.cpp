@@ -101,8 +101,8 @@ PipelineConfig defaultPipelineConfig() {
   return c;
 }
 
-PipelineConfig pipelineConfigFromJson(const json& root, const std::string& source) {
-  PipelineConfig c = defaultPipelineConfig();
+PipelineConfig pipelineConfigFromJson(const json& root, const std::string& source, const PipelineConfig& base) {
+  PipelineConfig c = base;
   Fields top(root, "", source);
   if (const json* view = top.child("view")) {
     Fields f(*view, "view", source);

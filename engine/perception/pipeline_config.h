@@ -34,7 +34,9 @@ struct PipelineConfig {
 
 /// Reads a config object; missing fields keep their defaults, unknown ones are an error.
 /// Throws core::InputError naming `source` and the field.
-[[nodiscard]] PipelineConfig pipelineConfigFromJson(const nlohmann::json& json, const std::string& source);
+/// `base` supplies the values the document leaves out (the defaults, or a camera profile's).
+[[nodiscard]] PipelineConfig pipelineConfigFromJson(const nlohmann::json& json, const std::string& source,
+                                                    const PipelineConfig& base = defaultPipelineConfig());
 [[nodiscard]] PipelineConfig readPipelineConfig(const std::string& path);
 [[nodiscard]] nlohmann::json pipelineConfigToJson(const PipelineConfig& config);
 

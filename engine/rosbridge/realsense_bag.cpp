@@ -93,9 +93,40 @@ double medianInterval(const std::vector<double>& sortedStamps) {
   return gaps[gaps.size() / 2];
 }
 
+/// The tf tree of a recording: each child frame's pose in its parent.
+struct TfTree {
+  std::map<std::string, std::pair<std::string, Eigen::Isometry3d>> parentOf;  ///< child → (parent, T_parent_child)
+
+  /// The pose of `frame` in the root of its tree, and that root; nullopt for an unknown frame or a cycle.
+  [[nodiscard]] std::optional<std::pair<std::string, Eigen::Isometry3d>> inRoot(const std::string& frame) const {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    std::string at = frame;
+    for (std::size_t hops = 0; hops <= parentOf.size(); ++hops) {
+      const auto it = parentOf.find(at);
+      if (it == parentOf.end()) {
+        return hops == 0 ? std::nullopt : std::optional(std::pair{at, pose});
+      }
+      pose = it->second.second * pose;
+      at = it->second.first;
+    }
+    return std::nullopt;  // a cycle
+  }
+  /// T with p_to = T · p_from, when both frames are in one tree.
+  [[nodiscard]] std::optional<Eigen::Isometry3d> between(const std::string& from, const std::string& to) const {
+    const auto a = inRoot(from);
+    const auto b = inRoot(to);
+    if (!a || !b || a->first != b->first) {
+      return std::nullopt;
+    }
+    return b->second.inverse() * a->second;
+  }
+};
+
 struct Streams {
   std::map<std::string, BagCameraInfo> infos;
   std::map<std::string, Eigen::Isometry3d> extrinsics;
+  TfTree tf;
+  std::map<std::string, std::string> frameIds;        ///< stream → its images' header.frame_id
   std::map<std::string, std::vector<double>> stamps;  ///< image stamps per stream
   std::map<std::string, std::string> encodings;
   std::vector<std::pair<double, robot::JointVector>> joints;
@@ -113,6 +144,11 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
   BagVisitor scan;
   scan.cameraInfo = [&](const BagCameraInfo& info) { s.infos.emplace(streamOf(info.topic), info); };
   scan.transform = [&](const BagTransform& t) { s.extrinsics[streamOf(t.topic)] = isometryOf(t); };
+  scan.tf = [&](const BagTfTransform& t) {
+    if (!t.parent.empty() && !t.child.empty() && t.parent != t.child) {
+      s.tf.parentOf[t.child] = {t.parent, isometryOf(BagTransform{t.topic, t.translation, t.rotation})};
+    }
+  };
   scan.value = [&](const BagValue& v) {
     std::string t = lower(v.topic);
     std::replace(t.begin(), t.end(), ' ', '_');
@@ -130,6 +166,9 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
     const std::string stream = streamOf(image.topic);
     s.stamps[stream].push_back(image.stamp);
     s.encodings[stream] = image.encoding;
+    if (!image.frameId.empty()) {
+      s.frameIds.emplace(stream, image.frameId);
+    }
   };
   try {
     readBag(file, scan);
@@ -212,12 +251,28 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
                                ")");
   }
   // Depth → colour. librealsense records each stream's extrinsics from the reference stream into the stream
-  // (p_stream = T_stream · p_reference), so p_colour = T_colour · T_depth⁻¹ · p_depth.
-  const Eigen::Isometry3d depthToColor =
-      (s.extrinsics.contains(colorStream) ? s.extrinsics[colorStream] : Eigen::Isometry3d::Identity()) *
-      (s.extrinsics.contains(depthStream) ? s.extrinsics[depthStream] : Eigen::Isometry3d::Identity()).inverse();
-  if (!summary.aligned && !s.extrinsics.contains(colorStream)) {
-    summary.warnings.push_back("depth is not aligned to colour and the recording has no extrinsics for " + colorStream +
+  // (p_stream = T_stream · p_reference), so p_colour = T_colour · T_depth⁻¹ · p_depth. A realsense2_camera record
+  // has none of those: its /tf_static tree links the images' optical frames instead.
+  Eigen::Isometry3d depthToColor = Eigen::Isometry3d::Identity();
+  const auto fromTf = s.frameIds.contains(depthStream) && s.frameIds.contains(colorStream)
+                          ? s.tf.between(s.frameIds[depthStream], s.frameIds[colorStream])
+                          : std::nullopt;
+  if (s.extrinsics.contains(colorStream)) {
+    depthToColor =
+        s.extrinsics[colorStream] *
+        (s.extrinsics.contains(depthStream) ? s.extrinsics[depthStream] : Eigen::Isometry3d::Identity()).inverse();
+    summary.extrinsicsFrom = "stream extrinsics (" + colorStream + "/tf)";
+  } else if (fromTf) {
+    depthToColor = *fromTf;
+    summary.extrinsicsFrom = "tf: " + s.frameIds[depthStream] + " → " + s.frameIds[colorStream];
+  } else if (!summary.aligned) {
+    std::string why = "the recording has no extrinsics for " + colorStream;
+    if (!s.tf.parentOf.empty()) {
+      why += s.frameIds.contains(depthStream) && s.frameIds.contains(colorStream)
+                 ? " and its tf does not link " + s.frameIds[depthStream] + " to " + s.frameIds[colorStream]
+                 : " and its images name no tf frame";
+    }
+    summary.warnings.push_back("depth is not aligned to colour and " + why +
                                ": depth is reprojected with identity extrinsics (colour and depth may be offset)");
   }
   std::sort(s.joints.begin(), s.joints.end(), [](const auto& a, const auto& b) { return a.first < b.first; });

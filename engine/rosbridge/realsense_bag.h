@@ -37,6 +37,7 @@ struct BagImportSummary {
   double syncTolerance = 0.0;  ///< s, the one used
   core::CameraIntrinsics camera;
   std::vector<std::string> warnings;  ///< e.g. unaligned depth without extrinsics (identity assumed)
+  std::string extrinsicsFrom;         ///< where depth → colour came from ("" when none was needed or found)
 };
 
 /// Converts a recording into a session folder (session.json, PNGs, poses.txt) that plays back

@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <geometry_msgs/Transform.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <map>
 #include <ros/serialization.h>
 #include <roslz4/lz4s.h>
@@ -91,6 +92,25 @@ M deserialize(const std::uint8_t* data, std::uint32_t size, const Connection& c,
     throw RosError(where + ": malformed " + c.type + " on " + c.topic + " (" + e.what() + ")");
   }
   return message;
+}
+
+/// tf2_msgs/TFMessage is `geometry_msgs/TransformStamped[] transforms`: on the wire, exactly a serialised vector of
+/// TransformStamped (Debian 12 packages no tf2_msgs headers). Its MD5 is checked like every other type's.
+constexpr const char* kTfMessageMd5 = "94810edda583a504dfda3829e70d7eec";
+std::vector<geometry_msgs::TransformStamped> deserializeTfMessage(const std::uint8_t* data, std::uint32_t size,
+                                                                  const Connection& c, const std::string& where) {
+  if (c.md5 != kTfMessageMd5 && c.md5 != "*") {
+    throw RosError(where + ": topic " + c.topic + " has type " + c.type + " with MD5 " + c.md5 + ", expected " +
+                   kTfMessageMd5);
+  }
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  try {
+    ros::serialization::IStream stream(const_cast<std::uint8_t*>(data), size);
+    ros::serialization::deserialize(stream, transforms);
+  } catch (const std::exception& e) {
+    throw RosError(where + ": topic " + c.topic + ": malformed " + c.type + " (" + e.what() + ")");
+  }
+  return transforms;
 }
 
 double stampOf(const ros::Time& header, double bagTime) {
@@ -199,6 +219,12 @@ class Reader {
     } else if (c.type == "sensor_msgs/JointState" && visitor_.jointState) {
       const auto m = deserialize<sensor_msgs::JointState>(data, size, c, where);
       visitor_.jointState({c.topic, stampOf(m.header.stamp, time), m.name, m.position});
+    } else if ((c.type == "tf2_msgs/TFMessage" || c.type == "tf/tfMessage") && visitor_.tf) {
+      for (const auto& t : deserializeTfMessage(data, size, c, where)) {
+        const auto& q = t.transform.rotation;
+        const auto& v = t.transform.translation;
+        visitor_.tf({c.topic, t.header.frame_id, t.child_frame_id, {v.x, v.y, v.z}, {q.x, q.y, q.z, q.w}});
+      }
     } else if (c.type == "geometry_msgs/Transform" && visitor_.transform) {
       const auto m = deserialize<geometry_msgs::Transform>(data, size, c, where);
       visitor_.transform({c.topic,

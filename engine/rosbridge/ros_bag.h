@@ -27,18 +27,30 @@ struct BagTransform {
   std::array<double, 4> rotation{0.0, 0.0, 0.0, 1.0};  ///< x, y, z, w
 };
 
+/// One transform of a tf2_msgs/TFMessage (`/tf_static` of a realsense2_camera record): the pose of `child` in
+/// `parent` (p_parent = T · p_child).
+struct BagTfTransform {
+  std::string topic;
+  std::string parent;
+  std::string child;
+  std::array<double, 3> translation{};
+  std::array<double, 4> rotation{0.0, 0.0, 0.0, 1.0};  ///< x, y, z, w
+};
+
 struct BagValue {
   std::string topic;
   double value = 0.0;
 };
 
 /// What to do with each message of a bag (any callback may be empty). Types other than sensor_msgs/Image, CameraInfo,
-/// JointState, geometry_msgs/Transform and std_msgs/Float32 / Float64 are skipped.
+/// JointState, geometry_msgs/Transform, tf2_msgs/TFMessage (and tf/tfMessage) and std_msgs/Float32 / Float64 are
+/// skipped.
 struct BagVisitor {
   std::function<void(const BagImage&)> image;
   std::function<void(const BagCameraInfo&)> cameraInfo;
   std::function<void(const BagJointState&)> jointState;
   std::function<void(const BagTransform&)> transform;
+  std::function<void(const BagTfTransform&)> tf;
   std::function<void(const BagValue&)> value;
 };
 

@@ -27,6 +27,7 @@ struct RosImage {
   std::uint32_t step = 0;
   bool bigEndian = false;
   std::vector<std::uint8_t> data;
+  std::string frameId;  ///< header.frame_id (the tf frame of the optical centre); may be empty
 };
 
 struct RosCameraInfo {

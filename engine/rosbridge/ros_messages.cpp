@@ -20,7 +20,8 @@ RosImage imageOf(const std::string& topic, const sensor_msgs::Image& m) {
           m.encoding,
           m.step,
           m.is_bigendian != 0,
-          m.data};
+          m.data,
+          m.header.frame_id};
 }
 
 RosCameraInfo cameraInfoOf(const std::string& topic, const sensor_msgs::CameraInfo& m) {

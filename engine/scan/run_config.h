@@ -16,13 +16,23 @@ namespace pomeseg::scan {
 
 /// The document `pomeseg-cli config` prints, `--config FILE` reads and the GUI's Pipeline settings edit: the
 /// perception sections at the top level plus a "segmentation" object.
+/// Which camera a run's defaults were derived for (the document's "camera" object). Threading: a plain value.
+struct CameraChoice {
+  std::string profile;           ///< a core::cameraProfiles() name; "" keeps the SR300 defaults
+  double workingDistance = 0.0;  ///< m to the canopy; 0: the profile's typical range
+};
+
+/// The document's "camera" object, when present, decides the defaults (scan::cameraDefaults); every other value in
+/// the document overrides them.
 struct RunConfig {
+  CameraChoice camera;
   perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
   segmentation::SegmentationConfig segmentation;
 };
 
 /// The defaults, or any config, as the JSON document.
-[[nodiscard]] nlohmann::json runConfigToJson(const RunConfig& config = {});
+[[nodiscard]] nlohmann::json runConfigToJson(const RunConfig& config);
+[[nodiscard]] nlohmann::json runConfigToJson();
 /// Parses the document; an unknown key or a bad value throws core::InputError naming `origin` and the field.
 [[nodiscard]] RunConfig runConfigFromJson(const nlohmann::json& document, const std::string& origin);
 /// Parses JSON text (a syntax error is a core::InputError naming `origin` too).

@@ -59,8 +59,9 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
             {"min_sphere_points", b.minSpherePoints}}}};
 }
 
-SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std::string& source) {
-  SegmentationConfig c;
+SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std::string& source,
+                                              const SegmentationConfig& base) {
+  SegmentationConfig c = base;
   if (!j.is_object()) {
     throw core::InputError(source, "field 'segmentation' must be an object");
   }

@@ -43,7 +43,9 @@ struct SegmentationConfig {
 
 [[nodiscard]] nlohmann::json segmentationConfigToJson(const SegmentationConfig& config);
 /// Reads the "segmentation" object of a pipeline config; unknown keys are errors (InputError).
-[[nodiscard]] SegmentationConfig segmentationConfigFromJson(const nlohmann::json& json, const std::string& source);
+/// `base` supplies the values the object leaves out.
+[[nodiscard]] SegmentationConfig segmentationConfigFromJson(const nlohmann::json& json, const std::string& source,
+                                                            const SegmentationConfig& base = {});
 
 /// One apple, whatever the method.
 struct AppleEstimate {

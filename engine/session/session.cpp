@@ -1,5 +1,6 @@
 #include "engine/session/session.h"
 
+#include "engine/core/camera_profile.h"
 #include "engine/core/error.h"
 
 #include <algorithm>
@@ -21,6 +22,9 @@ nlohmann::json intrinsicsToJson(const core::CameraIntrinsics& k) {
                       {"cy", k.cy},       {"depth_scale", k.depthScale}};
   if (!k.distortionModel.empty()) {
     j["distortion"] = {{"model", k.distortionModel}, {"coeffs", k.distortionCoeffs}};
+  }
+  if (!k.cameraProfile.empty()) {
+    j["camera_profile"] = k.cameraProfile;
   }
   return j;
 }
@@ -72,6 +76,12 @@ core::CameraIntrinsics intrinsicsFromJson(const nlohmann::json& j, const std::st
         k.distortionCoeffs.push_back(c.get<double>());
       }
     }
+  }
+  if (const auto p = j.find("camera_profile"); p != j.end() && !p->is_null()) {
+    if (!p->is_string()) {
+      throw core::InputError(source, "intrinsics field 'camera_profile' must be a camera profile's name");
+    }
+    k.cameraProfile = core::cameraProfile(p->get<std::string>(), source).name;  // unknown names are refused
   }
   if (const auto problem = k.problem()) {
     throw core::InputError(source, "bad intrinsics: " + *problem);

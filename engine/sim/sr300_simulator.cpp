@@ -250,7 +250,7 @@ RenderedFrame Sr300Simulator::render(const core::Pose& camera, std::uint64_t fra
         if (s.sunlit > 0.F && rng.uniform() < noise_.sunlightDropout * s.sunlit) {
           continue;  // the sun drowns the projector's pattern
         }
-        const double sigma = noise_.depthNoiseK * z * z;
+        const double sigma = noise_.depthNoiseConstant + noise_.depthNoiseLinear * z + noise_.depthNoiseK * z * z;
         z += sigma * (1.0 + noise_.sunlitNoiseGain * s.sunlit) * rng.fastNormal();
         // A smooth ripple over the frame (unit σ: value noise has σ ≈ 0.2 about 0.5) and the range / incidence bias.
         const float cell = static_cast<float>(1.0 / std::max(1.0, noise_.correlationPx));

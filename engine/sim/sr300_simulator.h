@@ -17,7 +17,9 @@ namespace pomeseg::sim {
 /// docs/simulator.md; `enabled = false` renders ideal data (tests, ground truth).
 struct SensorNoise {
   bool enabled = true;
-  double depthNoiseK = 0.006;            ///< σ_z = k·z² (1/m): 0.54 mm at 0.3 m, 1.5 mm at 0.5 m, 6 mm at 1 m
+  double depthNoiseK = 0.006;            ///< σ_z = k·z² (1/m): 0.54 mm at 0.3 m, 1.5 mm at 0.5 m, 6 mm at 1 m ...
+  double depthNoiseConstant = 0.0;       ///< ... + this (m) ...
+  double depthNoiseLinear = 0.0;         ///< ... + this·z: time-of-flight and lidar noise grows about linearly
   double minRange = 0.2;                 ///< m: nearer surfaces give no depth
   double maxRange = 1.5;                 ///< m: farther surfaces give no depth
   double edgeThreshold = 0.02;           ///< m: depth jump to a 4-neighbour that makes a pixel an edge pixel

@@ -1,5 +1,5 @@
 pomeseg_add_test(engine_core_tests
-  SOURCES core/point_cloud_test.cpp core/progress_test.cpp core/error_test.cpp ../support/eigen_matchers_test.cpp
+  SOURCES core/point_cloud_test.cpp core/camera_profile_test.cpp core/progress_test.cpp core/error_test.cpp ../support/eigen_matchers_test.cpp
   LIBS pomeseg::core LABELS engine)
 pomeseg_add_test(engine_io_tests
   SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp io/box_annotations_test.cpp io/voc_coco_boxes_test.cpp
@@ -8,6 +8,7 @@ pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp LIBS pomes
 pomeseg_add_test(engine_sim_tests
   SOURCES sim/scene_spec_test.cpp sim/trellis_generator_test.cpp sim/ray_caster_test.cpp sim/sr300_noise_test.cpp
           sim/ground_truth_test.cpp sim/simulated_arm_test.cpp sim/visibility_test.cpp sim/illumination_test.cpp
+          sim/camera_simulation_test.cpp
   LIBS pomeseg::sim pomeseg::perception LABELS engine)
 pomeseg_add_test(engine_session_tests SOURCES session/session_test.cpp session/session_errors_test.cpp
   LIBS pomeseg::session pomeseg::sim pomeseg::simrig pomeseg::devices pomeseg::io LABELS engine)
@@ -29,7 +30,7 @@ target_compile_definitions(engine_planning_tests PRIVATE POMESEG_SOURCE_DATASETS
 pomeseg_add_test(engine_devices_tests
   SOURCES devices/armd_protocol_test.cpp devices/armd_server_test.cpp
   LIBS pomeseg::devices pomeseg::planning pomeseg::sim pomeseg::simrig LABELS engine)
-pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp LIBS pomeseg::scan pomeseg::simrig pomeseg::io LABELS engine)
+pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp scan/camera_defaults_test.cpp LIBS pomeseg::scan pomeseg::simrig pomeseg::io LABELS engine)
 target_compile_definitions(engine_scan_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp annotation/annotation_tools_test.cpp annotation/label_export_test.cpp
   LIBS pomeseg::annotation pomeseg::io nlohmann_json::nlohmann_json LABELS engine)

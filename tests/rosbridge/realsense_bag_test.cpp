@@ -119,7 +119,21 @@ TEST_F(BagTest, ARealSenseRecordingReplaysAsASessionWithItsImagesAndPoses) {
   EXPECT_EQ(noPoses.withPose, 0U);
 }
 
-TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
+class UnalignedBagTest : public BagTest {
+ protected:
+  void checkWallStripe(const std::vector<std::string>& layout, const std::string& extrinsicsFrom);
+};
+
+TEST_F(UnalignedBagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
+  checkWallStripe({}, "stream extrinsics");
+}
+
+// A realsense2_camera record: no per-stream extrinsics, the optical frames linked by /tf_static (tf2_msgs/TFMessage).
+TEST_F(UnalignedBagTest, ARealsense2CameraRecordIsReprojectedWithItsTfStatic) {
+  checkWallStripe({"--layout", "ros"}, "tf: camera_depth_optical_frame");
+}
+
+void UnalignedBagTest::checkWallStripe(const std::vector<std::string>& layout, const std::string& extrinsicsFrom) {
   // A wall 1 m away with a vertical stripe 0.9 m away at the depth camera's centre column, seen by
   // the SR300's wide depth camera (fx 475) while the colour camera (fx 617.65, narrower) sits
   // 25.7 mm to its right: after alignment the colour image is covered without holes, depths are
@@ -152,15 +166,22 @@ TEST_F(BagTest, UnalignedDepthIsReprojectedIntoTheColourCamera) {
   const double tx = -0.0257;
   const double theta = 1.0 * std::numbers::pi / 180.0;
   const std::string rotation = "0,0," + std::to_string(std::sin(theta / 2)) + "," + std::to_string(std::cos(theta / 2));
-  const ProcessResult r =
-      runProcess("/usr/bin/python3",
-                 {(testsSource() / "rosbridge" / "write_realsense_bag.py").string(), (dir / "wall.json").string(),
-                  (dir / "wall.bag").string(), "--no-joints", "--depth-intrinsics", "475,475,310,245",
-                  "--color-translation=" + std::to_string(tx) + ",0,0", "--color-rotation", rotation},
-                 std::chrono::seconds(60));
+  std::vector<std::string> args = {(testsSource() / "rosbridge" / "write_realsense_bag.py").string(),
+                                   (dir / "wall.json").string(),
+                                   (dir / "wall.bag").string(),
+                                   "--no-joints",
+                                   "--depth-intrinsics",
+                                   "475,475,310,245",
+                                   "--color-translation=" + std::to_string(tx) + ",0,0",
+                                   "--color-rotation",
+                                   rotation};
+  args.insert(args.end(), layout.begin(), layout.end());
+  const ProcessResult r = runProcess("/usr/bin/python3", args, std::chrono::seconds(60));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto s = rosbridge::importRealSenseBag(dir / "wall.bag", dir / "session-wall");
   EXPECT_FALSE(s.aligned);
+  EXPECT_EQ(s.extrinsicsFrom.rfind(extrinsicsFrom, 0), 0U) << s.extrinsicsFrom;
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
   const session::Frame f = session::SessionReader(dir / "session-wall").readFrame(0);
   // The stripe (x = 0 in the depth frame at 0.9 m) is at p_c = R_z (0, y, 0.9) + t = (-y sin + tx, y cos, 0.9): in
   // colour row v, y_c = (v - c_y) 0.9 / fx_c, so u = fx_c (-y_c tan + tx) / 0.9 + c_x.

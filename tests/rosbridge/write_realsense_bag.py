@@ -9,15 +9,59 @@ Usage: write_realsense_bag.py MANIFEST OUT.bag [--no-joints] [--color-encoding E
 import argparse
 import json
 import os
+import struct
 
 import genpy
 import rosbag
-from geometry_msgs.msg import Transform
+from geometry_msgs.msg import Transform, TransformStamped
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import Float32, UInt32
 
 DEPTH = "/device_0/sensor_0/Depth_0"
 COLOR = "/device_0/sensor_1/Color_0"
+# realsense2_camera's topics and optical frames (--layout ros)
+ROS_TOPICS = {"depth_image": "/camera/depth/image_rect_raw", "depth_info": "/camera/depth/camera_info",
+              "color_image": "/camera/color/image_raw", "color_info": "/camera/color/camera_info"}
+DEPTH_FRAME = "camera_depth_optical_frame"
+COLOR_FRAME = "camera_color_optical_frame"
+
+
+class TFMessage(genpy.Message):
+    """tf2_msgs/TFMessage (not packaged for Python on Debian 12): a TransformStamped array on the wire."""
+    _md5sum = "94810edda583a504dfda3829e70d7eec"
+    _type = "tf2_msgs/TFMessage"
+    _has_header = False
+    _full_text = "geometry_msgs/TransformStamped[] transforms\n"
+    __slots__ = ["transforms"]
+    _slot_types = ["geometry_msgs/TransformStamped[]"]
+
+    def __init__(self, transforms=None):
+        self.transforms = transforms or []
+
+    def serialize(self, buff):
+        buff.write(struct.pack("<I", len(self.transforms)))
+        for t in self.transforms:
+            t.serialize(buff)
+
+
+def stamped(parent, child, stamp, t=(0.0, 0.0, 0.0), q=(0.0, 0.0, 0.0, 1.0)):
+    m = TransformStamped()
+    m.header.stamp = stamp
+    m.header.frame_id = parent
+    m.child_frame_id = child
+    m.transform.translation.x, m.transform.translation.y, m.transform.translation.z = t
+    m.transform.rotation.x, m.transform.rotation.y, m.transform.rotation.z, m.transform.rotation.w = q
+    return m
+
+
+def inverse(t, q):
+    """The inverse of the rigid transform (t, q): (-R^T t, q*)."""
+    x, y, z, w = q
+    r = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    ti = tuple(-sum(r[k][i] * t[k] for k in range(3)) for i in range(3))
+    return ti, (-x, -y, -z, w)
 
 
 def camera_info(stamp, k, width, height):
@@ -44,6 +88,9 @@ def main():
                         help="tx,ty,tz (m) of the colour stream's extrinsics (tf, librealsense's convention: "
                              "p_colour = R p_depth + t)")
     parser.add_argument("--color-rotation", help="qx,qy,qz,qw of the colour stream's extrinsics")
+    parser.add_argument("--layout", default="viewer", choices=["viewer", "ros"],
+                        help="viewer: RealSense Viewer topics with per-stream extrinsics; ros: realsense2_camera topics "
+                             "with the extrinsics in /tf_static")
     args = parser.parse_args()
     with open(args.manifest) as f:
         manifest = json.load(f)
@@ -57,7 +104,13 @@ def main():
         bag.write("/device_0/sensor_0/option/Depth_Units/value", units, start)
         identity = Transform()
         identity.rotation.w = 1.0
-        bag.write(DEPTH + "/tf/0", identity, start)
+        ros = args.layout == "ros"
+        depth_image = ROS_TOPICS["depth_image"] if ros else DEPTH + "/image/data"
+        depth_info = ROS_TOPICS["depth_info"] if ros else DEPTH + "/info/camera_info"
+        color_image = ROS_TOPICS["color_image"] if ros else COLOR + "/image/data"
+        color_info = ROS_TOPICS["color_info"] if ros else COLOR + "/info/camera_info"
+        if not ros:
+            bag.write(DEPTH + "/tf/0", identity, start)
         color_tf = Transform()
         color_tf.rotation.w = 1.0
         if args.color_rotation:
@@ -65,13 +118,23 @@ def main():
             color_tf.rotation.x, color_tf.rotation.y, color_tf.rotation.z, color_tf.rotation.w = q
         if args.color_translation:
             color_tf.translation.x, color_tf.translation.y, color_tf.translation.z = map(float, args.color_translation.split(","))
-        bag.write(COLOR + "/tf/0", color_tf, start)
+        if ros:
+            # camera_link -> depth frame -> depth optical frame (identities), camera_link -> colour optical frame:
+            # the colour camera's pose in the depth camera's, i.e. the inverse of p_colour = R p_depth + t.
+            t = (color_tf.translation.x, color_tf.translation.y, color_tf.translation.z)
+            q = (color_tf.rotation.x, color_tf.rotation.y, color_tf.rotation.z, color_tf.rotation.w)
+            ti, qi = inverse(t, q)
+            bag.write("/tf_static", TFMessage([stamped("camera_link", "camera_depth_frame", start),
+                                               stamped("camera_depth_frame", DEPTH_FRAME, start),
+                                               stamped("camera_link", COLOR_FRAME, start, ti, qi)]), start)
+        else:
+            bag.write(COLOR + "/tf/0", color_tf, start)
         depth_k = dict(k)
         if args.depth_intrinsics:
             depth_k["fx"], depth_k["fy"], depth_k["cx"], depth_k["cy"] = map(float, args.depth_intrinsics.split(","))
         if not args.no_depth_info:
-            bag.write(DEPTH + "/info/camera_info", camera_info(start, depth_k, width, height), start)
-        bag.write(COLOR + "/info/camera_info", camera_info(start, k, width, height), start)
+            bag.write(depth_info, camera_info(start, depth_k, width, height), start)
+        bag.write(color_info, camera_info(start, k, width, height), start)
         for frame in manifest["frames"]:
             t = genpy.Time.from_sec(frame["stamp"])
             if not args.no_joints and frame.get("joints"):
@@ -82,14 +145,16 @@ def main():
                 bag.write("/robot/joint_states", js, t)
             depth = Image()
             depth.header.stamp = t
+            depth.header.frame_id = DEPTH_FRAME if ros else ""
             depth.width, depth.height = width, height
             depth.encoding, depth.step, depth.is_bigendian = "16UC1", 2 * width, 0
             with open(os.path.join(base, frame["depth"]), "rb") as f:
                 depth.data = f.read()
-            bag.write(DEPTH + "/image/data", depth, t)
+            bag.write(depth_image, depth, t)
             ct = genpy.Time.from_sec(frame["stamp"] + args.color_skew)
             color = Image()
             color.header.stamp = ct
+            color.header.frame_id = COLOR_FRAME if ros else ""
             color.width, color.height = width, height
             color.encoding, color.is_bigendian = args.color_encoding, 0
             with open(os.path.join(base, frame["color"]), "rb") as f:
@@ -100,7 +165,7 @@ def main():
             if args.color_encoding == "bgr16":
                 rgb = bytes(b for v in rgb for b in (0, v))
             color.data = rgb
-            bag.write(COLOR + "/image/data", color, ct)
+            bag.write(color_image, color, ct)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 #include "widgets/scan/scan_panels.h"
 
+#include "engine/core/camera_profile.h"
 #include "engine/core/color_map.h"
 #include "engine/planning/planner.h"
 #include "engine/sim/scene_spec.h"
@@ -97,6 +98,18 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
     planner_->addItem(QString::fromStdString(name));
   }
   planner_->setCurrentText(defaults.planner);
+  cameraProfile_ = new QComboBox(this);
+  cameraProfile_->setObjectName(QStringLiteral("CameraProfile"));
+  cameraProfile_->addItem(tr("from the pipeline settings"), QString());
+  for (const auto& p : core::cameraProfiles()) {
+    cameraProfile_->addItem(QString::fromStdString(p.name), QString::fromStdString(p.name));
+    cameraProfile_->setItemData(cameraProfile_->count() - 1,
+                                QString::fromStdString(p.description + " — σ(z): " + p.noiseSource), Qt::ToolTipRole);
+  }
+  cameraProfile_->setToolTip(
+      tr("The camera the frames come from: its range and depth noise set the processing "
+         "defaults (voxels, supervoxel seeds, σ_n, registration distances, range limits); "
+         "values in the pipeline settings still win"));
   sweeps_ = new QSpinBox(this);
   sweeps_->setRange(10, 100000);
   sweeps_->setValue(defaults.sweeps);
@@ -135,6 +148,7 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Views"), views_);
   form->addRow(tr("Next view"), selection_);
   form->addRow(tr("Planner"), planner_);
+  form->addRow(tr("Camera profile"), cameraProfile_);
   form->addRow(tr("Sweeps"), sweeps_);
   form->addRow(tr("Chains"), chains_);
   form->addRow(tr("α (new fruit)"), alpha_);
@@ -222,6 +236,7 @@ ScanSettings ScanPanel::settings() const {
   s.views = views_->value();
   s.selection = static_cast<planning::ViewSelection>(selection_->currentData().toInt());
   s.planner = planner_->currentText();
+  s.cameraProfile = cameraProfile_->currentData().toString();
   s.armd = source_->currentIndex() == 1 ? address_->text().trimmed() : QString();
   s.sweeps = sweeps_->value();
   s.chains = chains_->value();
@@ -262,6 +277,9 @@ void ScanPanel::setSettings(const ScanSettings& s) {
   views_->setValue(s.views);
   selection_->setCurrentIndex(std::max(0, selection_->findData(static_cast<int>(s.selection))));
   planner_->setCurrentText(s.planner);
+  if (const int i = cameraProfile_->findData(s.cameraProfile); i >= 0) {
+    cameraProfile_->setCurrentIndex(i);
+  }
   source_->setCurrentIndex(s.armd.isEmpty() ? 0 : 1);
   camera_->setCurrentIndex(s.camera == CameraChoice::Ros ? 1 : 0);
   rosColor_->setText(s.rosColor);
@@ -296,8 +314,9 @@ void ScanPanel::setRunning(bool running) {
     progress_->setValue(0);
     setStatus({});
   }
-  for (QWidget* w : std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_,
-                                                    sweeps_, chains_, alpha_, minParts_, previewMoves_, realTimeArm_}) {
+  for (QWidget* w :
+       std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_, cameraProfile_,
+                                       sweeps_, chains_, alpha_, minParts_, previewMoves_, realTimeArm_}) {
     w->setEnabled(!running);
   }
   address_->setEnabled(!running && source_->currentIndex() == 1);

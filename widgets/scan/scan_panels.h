@@ -78,6 +78,7 @@ class ScanPanel : public QWidget {
   QSpinBox* views_ = nullptr;
   QComboBox* selection_ = nullptr;
   QComboBox* planner_ = nullptr;
+  QComboBox* cameraProfile_ = nullptr;
   QSpinBox* sweeps_ = nullptr;
   QSpinBox* chains_ = nullptr;
   QDoubleSpinBox* alpha_ = nullptr;

@@ -1,5 +1,9 @@
 #include "widgets/scan/scan_settings.h"
 
+#include "engine/io/json_file.h"
+
+#include <nlohmann/json.hpp>
+
 namespace pomeseg::widgets {
 
 const char* cameraChoiceName(CameraChoice camera) {
@@ -17,9 +21,13 @@ std::optional<CameraChoice> cameraChoiceFromName(const QString& name) {
 }
 
 scan::RunConfig runConfigOf(const ScanSettings& settings) {
-  scan::RunConfig config = settings.pipelineJson.isEmpty()
-                               ? scan::RunConfig{}
-                               : scan::runConfigFromText(settings.pipelineJson.toStdString(), "pipeline settings");
+  nlohmann::json document = settings.pipelineJson.isEmpty()
+                                ? nlohmann::json::object()
+                                : io::parseJson(settings.pipelineJson.toStdString(), "pipeline settings");
+  if (!settings.cameraProfile.isEmpty() && document.is_object() && !document.contains("camera")) {
+    document["camera"] = {{"profile", settings.cameraProfile.toStdString()}, {"working_distance", 0.0}};
+  }
+  scan::RunConfig config = scan::runConfigFromJson(document, "pipeline settings");
   scan::SamplerOverrides overrides;
   overrides.sweeps = settings.sweeps;
   overrides.chains = settings.chains;

@@ -34,6 +34,7 @@ struct ScanSettings {
   double alpha = segmentation::SegmentationConfig{}.sampler.concentration;
   int minPartsPerObject = segmentation::SegmentationConfig{}.minPartsPerObject;
   QString pipelineJson;       ///< every pipeline parameter (see PipelineSettings); empty: the defaults
+  QString cameraProfile;      ///< the camera's profile for the processing defaults ("" = the document's / SR300)
   bool previewMoves = true;   ///< show each planned move (the arm animated along it) before executing it
   bool confirmMoves = false;  ///< with previews: wait for Execute / Skip instead of executing after one playthrough
   bool realTimeArm = true;    ///< the simulated arm moves in real time (false: as fast as it can)

@@ -237,6 +237,7 @@ void forEachScanSetting(Settings& s, Visit&& visit) {
   visit(QStringLiteral("scan/views"), s.views);
   visit(QStringLiteral("scan/selection"), s.selection);
   visit(QStringLiteral("scan/planner"), s.planner);
+  visit(QStringLiteral("scan/camera_profile"), s.cameraProfile);
   visit(QStringLiteral("scan/armd"), s.armd);
   visit(QStringLiteral("scan/sweeps"), s.sweeps);
   visit(QStringLiteral("scan/chains"), s.chains);
