@@ -133,6 +133,30 @@ TEST_F(UnalignedBagTest, ARealsense2CameraRecordIsReprojectedWithItsTfStatic) {
   checkWallStripe({"--layout", "ros"}, "tf: camera_depth_optical_frame");
 }
 
+TEST_F(UnalignedBagTest, ATfTreeThatDoesNotLinkTheOpticalFramesIsWarnedAbout) {
+  writeFile(dir / "wall_depth.raw", std::string(static_cast<std::size_t>(640 * 480 * 2), '\x10'));
+  writeFile(dir / "wall_color.raw", std::string(static_cast<std::size_t>(640 * 480 * 3), '\x80'));
+  std::ofstream(dir / "wall.json") << nlohmann::json{
+      {"camera", {{"width", 640}, {"height", 480}, {"fx", 617.65}, {"fy", 617.65}, {"cx", 312.0}, {"cy", 242.0}}},
+      {"depth_units", 0.001},
+      {"frames",
+       {{{"stamp", 5.0},
+         {"depth", "wall_depth.raw"},
+         {"color", "wall_color.raw"}}}}}.dump();
+  const ProcessResult r = runProcess("/usr/bin/python3",
+                                     {(testsSource() / "rosbridge" / "write_realsense_bag.py").string(),
+                                      (dir / "wall.json").string(), (dir / "broken.bag").string(), "--no-joints",
+                                      "--depth-intrinsics", "475,475,310,245", "--layout", "ros", "--tf-unlinked"},
+                                     std::chrono::seconds(60));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto s = rosbridge::importRealSenseBag(dir / "broken.bag", dir / "session-broken");
+  EXPECT_TRUE(s.extrinsicsFrom.empty());
+  ASSERT_EQ(s.warnings.size(), 1U);
+  EXPECT_NE(s.warnings[0].find("does not link camera_depth_optical_frame to camera_color_optical_frame"),
+            std::string::npos)
+      << s.warnings[0];
+}
+
 void UnalignedBagTest::checkWallStripe(const std::vector<std::string>& layout, const std::string& extrinsicsFrom) {
   // A wall 1 m away with a vertical stripe 0.9 m away at the depth camera's centre column, seen by
   // the SR300's wide depth camera (fx 475) while the colour camera (fx 617.65, narrower) sits

@@ -88,6 +88,8 @@ def main():
                         help="tx,ty,tz (m) of the colour stream's extrinsics (tf, librealsense's convention: "
                              "p_colour = R p_depth + t)")
     parser.add_argument("--color-rotation", help="qx,qy,qz,qw of the colour stream's extrinsics")
+    parser.add_argument("--tf-unlinked", action="store_true",
+                        help="ros layout: the colour optical frame hangs from a root of its own (a broken tf tree)")
     parser.add_argument("--layout", default="viewer", choices=["viewer", "ros"],
                         help="viewer: RealSense Viewer topics with per-stream extrinsics; ros: realsense2_camera topics "
                              "with the extrinsics in /tf_static")
@@ -126,7 +128,8 @@ def main():
             ti, qi = inverse(t, q)
             bag.write("/tf_static", TFMessage([stamped("camera_link", "camera_depth_frame", start),
                                                stamped("camera_depth_frame", DEPTH_FRAME, start),
-                                               stamped("camera_link", COLOR_FRAME, start, ti, qi)]), start)
+                                               stamped("other_link" if args.tf_unlinked else "camera_link",
+                                                       COLOR_FRAME, start, ti, qi)]), start)
         else:
             bag.write(COLOR + "/tf/0", color_tf, start)
         depth_k = dict(k)

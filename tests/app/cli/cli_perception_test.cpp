@@ -177,6 +177,34 @@ TEST(CliSegment, OneRealCloud) {
                  {"none.pcd", "no such file"});
 }
 
+TEST(CliSegment, ACameraProfileSetsTheDefaultsAndTheReportStatesThem) {
+  TempDir dir;
+  // The real apple is about 0.74 m from the camera: the D435's defaults follow that range.
+  ProcessResult r = runCli({"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--camera-profile", "d435",
+                            "--out", (dir / "run").string(), "--quiet"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto report = nlohmann::json::parse(readFile(dir / "run" / "report.json"));
+  const auto& camera = report["input"]["camera_defaults"];
+  EXPECT_EQ(camera["profile"], "d435");
+  EXPECT_NEAR(camera["working_distance_m"].get<double>(), 0.74, 0.05) << "the cloud's median range";
+  EXPECT_EQ(camera["working_distance_from"], "configuration");
+  EXPECT_GT(camera["derived"]["gpis_noise_sigma"].get<double>(), 0.0);
+  // An explicit config value wins over the profile's.
+  writeFile(dir / "voxel.json", R"({"map": {"voxel": 0.005}})");
+  r = runCli({"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--camera-profile", "azure-kinect-nfov",
+              "--working-distance", "1.2", "--config", (dir / "voxel.json").string(), "--out", (dir / "run2").string(),
+              "--quiet"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto second = nlohmann::json::parse(readFile(dir / "run2" / "report.json"));
+  EXPECT_EQ(second["input"]["camera_defaults"]["working_distance_m"], 1.2);
+  expectCliError({"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--camera-profile", "kinect-v9",
+                  "--out", (dir / "x").string()},
+                 {"kinect-v9"});
+  expectCliError({"segment", "--cloud", testData("uw-apple/apple.pcd").string(), "--camera-profile", "sr300",
+                  "--working-distance", "4", "--out", (dir / "x").string()},
+                 {"outside", "sr300"});
+}
+
 TEST(CliConfig, PrintsAConfigThatScanAccepts) {
   TempDir dir;
   const ProcessResult printed = runCli({"config"});

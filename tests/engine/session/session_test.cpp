@@ -1,4 +1,6 @@
 // Session round trip: simulate, write, read back (also through the SessionCamera playback source).
+#include "engine/session/session.h"
+
 #include "engine/core/error.h"
 #include "engine/devices/session_camera.h"
 #include "engine/session/session_reader.h"
@@ -8,6 +10,7 @@
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace pomeseg::session {
 namespace {
@@ -111,6 +114,24 @@ TEST_F(SessionRoundTrip, VisibleFractionsAreConsistentWithTheLabels) {
     if (simulated->visibleFractions[a] > 0.05) {
       EXPECT_GT(pixels, 0U) << "apple " << id;
     }
+  }
+}
+
+TEST(SessionIntrinsics, TheCameraProfileIsReadCheckedAndWrittenBack) {
+  nlohmann::json j = intrinsicsToJson(core::sr300Intrinsics());
+  EXPECT_FALSE(j.contains("camera_profile")) << "not stated, not written";
+  j["camera_profile"] = "d435";
+  const core::CameraIntrinsics k = intrinsicsFromJson(j, "intrinsics.json");
+  EXPECT_EQ(k.cameraProfile, "d435");
+  EXPECT_EQ(intrinsicsToJson(k)["camera_profile"], "d435");
+  j["camera_profile"] = "kinect-v9";
+  EXPECT_THROW((void)intrinsicsFromJson(j, "intrinsics.json"), core::InputError);
+  j["camera_profile"] = 4;
+  try {
+    (void)intrinsicsFromJson(j, "intrinsics.json");
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera_profile"), std::string::npos) << e.what();
   }
 }
 

@@ -13,6 +13,20 @@
 namespace pomeseg::widgets {
 namespace {
 
+TEST(RunConfigOf, TheDocksCameraProfileSetsTheDefaultsUnlessTheDocumentNamesACamera) {
+  ScanSettings settings;
+  settings.cameraProfile = QStringLiteral("azure-kinect-nfov");
+  const scan::RunConfig fromDock = runConfigOf(settings);
+  EXPECT_EQ(fromDock.camera.profile, "azure-kinect-nfov");
+  EXPECT_EQ(fromDock.pipeline.rangeMin, 0.5) << "the NFOV mode's near limit";
+  settings.pipelineJson = QStringLiteral(R"({"camera": {"profile": "d435", "working_distance": 1.4}})");
+  EXPECT_EQ(runConfigOf(settings).camera.profile, "d435") << "the document's camera wins";
+  settings.pipelineJson = QStringLiteral(R"({"map": {"voxel": 0.006}})");
+  const scan::RunConfig both = runConfigOf(settings);
+  EXPECT_EQ(both.camera.profile, "azure-kinect-nfov");
+  EXPECT_EQ(both.pipeline.mapVoxel, 0.006) << "explicit values win over the profile's";
+}
+
 TEST(RunConfigOf, TheDockOverridesTheDocumentAsTheCommandLineDoes) {
   ScanSettings settings;
   settings.sweeps = 30;
