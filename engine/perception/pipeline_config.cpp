@@ -110,6 +110,8 @@ PipelineConfig pipelineConfigFromJson(const json& root, const std::string& sourc
     f.number("range_min", c.rangeMin, 0.0, 10.0);
     f.number("range_max", c.rangeMax, 0.0, 20.0);
     f.number("voxel", c.viewVoxel, 0.0005, 0.1);
+    f.number("smoothing_range_m", c.depthSmoothing.rangeSigma, 0.0, 0.2);
+    f.number("smoothing_sigma_px", c.depthSmoothing.spatialSigma, 0.1, 10.0);
     f.finish();
     if (c.rangeMin >= c.rangeMax) {
       f.fail("range_min", "must be smaller than range_max");
@@ -300,7 +302,9 @@ json pipelineConfigToJson(const PipelineConfig& c) {
            {{"range_enabled", c.rangeEnabled},
             {"range_min", c.rangeMin},
             {"range_max", c.rangeMax},
-            {"voxel", c.viewVoxel}}},
+            {"voxel", c.viewVoxel},
+            {"smoothing_range_m", c.depthSmoothing.rangeSigma},
+            {"smoothing_sigma_px", c.depthSmoothing.spatialSigma}}},
           {"outliers",
            {{"enabled", c.outliers.enabled},
             {"neighbours", c.outliers.neighbours},

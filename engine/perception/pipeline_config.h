@@ -2,6 +2,7 @@
 #pragma once
 
 #include "engine/perception/color_filter.h"
+#include "engine/perception/depth_smoothing.h"
 #include "engine/perception/outlier_filter.h"
 #include "engine/perception/registration.h"
 #include "engine/perception/supervoxels.h"
@@ -15,9 +16,10 @@ namespace pomeseg::perception {
 struct PipelineConfig {
   // Per view.
   bool rangeEnabled = true;
-  double rangeMin = 0.2;     ///< m along the optical axis (the SR300's near limit)
-  double rangeMax = 1.0;     ///< m; farther points are noisy (σ ≈ 6 mm at 1 m)
-  double viewVoxel = 0.003;  ///< m: each view is down-sampled to this before filtering
+  double rangeMin = 0.2;                 ///< m along the optical axis (the SR300's near limit)
+  double rangeMax = 1.0;                 ///< m; farther points are noisy (σ ≈ 6 mm at 1 m)
+  double viewVoxel = 0.003;              ///< m: each view is down-sampled to this before filtering
+  DepthSmoothingOptions depthSmoothing;  ///< off by default (the SR300 at 0.3–0.5 m does not need it)
   OutlierOptions outliers;
   RegistrationOptions registration;
   bool anchorToArm = true;  ///< after registration, move the whole map to agree best with every arm pose

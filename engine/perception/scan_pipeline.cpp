@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/perception/back_projection.h"
 #include "engine/perception/color_filter.h"
+#include "engine/perception/depth_smoothing.h"
 #include "engine/perception/outlier_filter.h"
 
 #include <Eigen/Geometry>
@@ -130,7 +131,8 @@ const ViewReport& ScanPipeline::addView(const core::RgbdFrame& frame, const std:
     }
     const core::ImageRgb8* color = frame.color.empty() ? nullptr : &frame.color;
     const core::ImageU16* labels = frame.labels ? &*frame.labels : nullptr;
-    camera = backProject(frame.depth, color, *rays_, std::nullopt, labels, frame.index, bp);
+    const core::ImageU16 depth = smoothDepth(frame.depth, frame.intrinsics.depthScale, config_.depthSmoothing);
+    camera = backProject(depth, color, *rays_, std::nullopt, labels, frame.index, bp);
   } catch (const core::InputError& e) {
     view.skipped = std::string("bad frame: ") + e.what();
     views_.push_back(view);

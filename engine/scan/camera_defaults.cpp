@@ -10,6 +10,8 @@
 namespace pomeseg::scan {
 namespace {
 
+constexpr double kSmoothingFromSigma = 0.004;  ///< m: depth noise from which each view's depth is smoothed
+
 double distanceOf(const CameraChoice& choice, const core::CameraProfile& p, const std::string& origin) {
   const double z = choice.workingDistance > 0.0 ? choice.workingDistance : p.typicalRange;
   if (!std::isfinite(z) || z < p.minRange || z > p.maxRange) {
@@ -37,6 +39,13 @@ RunConfig cameraDefaults(const CameraChoice& choice, const std::string& origin) 
   const double voxel = std::clamp(std::max(sigma, 1.5 * p.pixelFootprint(z)), 0.003, 0.008);
   pipe.viewVoxel = voxel;
   pipe.mapVoxel = voxel;
+  // Edge-preserving smoothing of each view's depth, as RealSense's spatial filter, for noise of 4 mm and more. Chosen
+  // on tuning seeds 1-6 (docs/hardware.md): on the D435 at 1.4 m (σ 7 mm) it lifts F1 from 0.43 to 0.75 and takes
+  // the diameter bias from −5.7 to −1.8 mm (2σ to 5σ give the same); on the Azure Kinect (σ 2.7 mm) it merges
+  // touching apples (trellis-dense F1 0.81 → 0.66), so it stays off there.
+  if (sigma >= kSmoothingFromSigma) {
+    pipe.depthSmoothing.rangeSigma = 3.0 * sigma;
+  }
   pipe.rangeMin = std::max(p.minRange, 0.2);
   pipe.rangeMax = std::min(p.maxRange, z + 0.6);
   pipe.supervoxels.voxelResolution = voxel + 0.001;
@@ -71,6 +80,7 @@ nlohmann::json cameraDefaultsReport(const CameraChoice& choice, const std::strin
           {"derived",
            {{"view_voxel", c.pipeline.viewVoxel},
             {"map_voxel", c.pipeline.mapVoxel},
+            {"depth_smoothing_range_m", c.pipeline.depthSmoothing.rangeSigma},
             {"range_min", c.pipeline.rangeMin},
             {"range_max", c.pipeline.rangeMax},
             {"supervoxel_voxel_resolution", c.pipeline.supervoxels.voxelResolution},

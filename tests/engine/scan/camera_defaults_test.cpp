@@ -28,6 +28,10 @@ TEST(CameraDefaults, FollowTheProfilesNoiseAndTheWorkingDistance) {
   EXPECT_GE(far.pipeline.registration.distances.back(), 2 * sigma);
   EXPECT_GE(far.pipeline.registration.maxRmsResidual, 0.8 * sigma);
   EXPECT_GE(far.pipeline.supervoxels.seedResolution, 0.025);
+  EXPECT_NEAR(far.pipeline.depthSmoothing.rangeSigma, 3 * sigma, 1e-12) << "each view's depth is smoothed";
+  EXPECT_EQ(near.pipeline.depthSmoothing.rangeSigma, 0.0) << "not below 4 mm of noise (it merges touching apples)";
+  const RunConfig defaults;
+  EXPECT_EQ(defaults.pipeline.depthSmoothing.rangeSigma, 0.0) << "not for the SR300 at 0.3-0.5 m";
   EXPECT_TRUE(std::is_sorted(far.pipeline.registration.distances.rbegin(), far.pipeline.registration.distances.rend()))
       << "coarse to fine";
   const nlohmann::json report = cameraDefaultsReport({"d435", 1.4}, "t");
