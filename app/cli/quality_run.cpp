@@ -53,8 +53,9 @@ struct ScannedScene {
   sim::SimulationOptions simulation;
 };
 
-/// Scans with a row rig: the chosen camera at `standoff` from the canopy, no arm.
-ScannedScene scanRow(const QualityRunOptions& o, const scan::RunConfig& config, double standoff) {
+/// A fixed-pose scan (the arm's pattern, or a row rig at `standoff` from the canopy with no arm) with the chosen
+/// camera, mapped by the pipeline.
+ScannedScene scanFixedPoses(const QualityRunOptions& o, const scan::RunConfig& config, double standoff) {
   ScannedScene out;
   sim::SceneSpec spec = sim::loadScene(o.scene, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   const sim::SimulatedCamera camera = sim::simulatedCamera(core::cameraProfile(profileName(o), "--camera-profile"));
@@ -66,7 +67,8 @@ ScannedScene scanRow(const QualityRunOptions& o, const scan::RunConfig& config, 
   out.simulation.fkError.seed = o.seed;
   sim::RowRig rig;
   rig.standoff = standoff;
-  const sim::SimulatedSession session = sim::simulateRowSession(spec, out.simulation, rig);
+  const sim::SimulatedSession session = o.selection == "row" ? sim::simulateRowSession(spec, out.simulation, rig)
+                                                             : simrig::simulateAimedSession(spec, out.simulation);
   perception::ScanPipeline pipeline(config.pipeline);
   for (const auto& v : session.views) {
     (void)pipeline.addView(sim::frameOf(v, out.simulation.intrinsics));
@@ -80,31 +82,10 @@ ScannedScene scanRow(const QualityRunOptions& o, const scan::RunConfig& config, 
 }
 
 ScannedScene scanScene(const QualityRunOptions& o, const scan::RunConfig& config, double standoff) {
+  if (o.selection == "row" || o.selection == "pattern") {
+    return scanFixedPoses(o, config, standoff);
+  }
   ScannedScene out;
-  if (o.selection == "row") {
-    return scanRow(o, config, standoff);
-  }
-  if (o.selection == "pattern") {
-    sim::SceneSpec spec = sim::loadScene(o.scene, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
-    const sim::SimulatedCamera camera = sim::simulatedCamera(core::cameraProfile(profileName(o), "--camera-profile"));
-    out.simulation.intrinsics = camera.intrinsics;
-    out.simulation.noise = camera.noise;
-    sim::turnOffEffects(o.idealEffects, out.simulation, spec);
-    out.simulation.views = o.views;
-    out.simulation.seed = o.seed;
-    out.simulation.fkError.seed = o.seed;
-    const sim::SimulatedSession session = simrig::simulateAimedSession(spec, out.simulation);
-    perception::ScanPipeline pipeline(config.pipeline);
-    for (const auto& v : session.views) {
-      (void)pipeline.addView(sim::frameOf(v, out.simulation.intrinsics));
-      out.cameras.push_back(v.truePose);
-    }
-    out.map = pipeline.finish();
-    out.scene = session.scene;
-    out.sensor = std::make_shared<const sim::Sr300Simulator>(session.scene, out.simulation.intrinsics,
-                                                             out.simulation.noise, out.simulation.light);
-    return out;
-  }
   simrig::RigOptions rig = rigOptions(o.scene, o.seed, 3.0, 0.3);
   rig.idealEffects = o.idealEffects;
   SimulatedWorld world = makeSimulatedWorld(rig);

@@ -56,6 +56,27 @@ TEST(CliBenchQuality, ScoresBothMethodsPerSceneAndSummarisesWithIntervals) {
   EXPECT_EQ(lines(again.out)[0]["f1_all"], all[0]["f1_all"]);
 }
 
+TEST(CliBenchQuality, ARowRigScansWithTheChosenCameraAtItsStandoff) {
+  const TempDir dir;
+  writeFile(dir / "cfg.json", R"({"segmentation": {"sweeps": 30, "burn_in": 10}})");
+  const ProcessResult r = runCli({"bench", "quality", "--presets", "trellis-demo", "--seeds", "5", "--views", "1",
+                                  "--selection", "row", "--camera-profile", "d435", "--standoff", "1.3", "1.5",
+                                  "--config", (dir / "cfg.json").string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto all = lines(r.out);
+  ASSERT_EQ(all.size(), 4U) << r.out;
+  EXPECT_EQ(all[0]["camera_profile"], "d435");
+  const double standoff = all[0]["standoff_m"].get<double>();
+  EXPECT_GE(standoff, 1.3);
+  EXPECT_LE(standoff, 1.5);
+  EXPECT_EQ(all[1]["standoff_m"], all[0]["standoff_m"]) << "both methods score the same scan";
+  EXPECT_EQ(all[2]["camera_profile"], "d435");
+  EXPECT_EQ(all[2]["standoff_m"], (nlohmann::json{1.3, 1.5}));
+  expectCliError({"bench", "quality", "--seeds", "5", "--camera-profile", "d435"}, {"--camera-profile", "row"});
+  expectCliError({"bench", "quality", "--seeds", "5", "--selection", "row", "--camera-profile", "kinect-v9"},
+                 {"--camera-profile"});
+}
+
 TEST(CliBenchQuality, BadSeedRangesAreOneLine) {
   expectCliError({"bench", "quality", "--seeds", "9..3"}, {"--seeds", "upwards"});
   expectCliError({"bench", "quality", "--seeds", "many"}, {"--seeds", "many"});
