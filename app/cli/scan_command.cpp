@@ -23,6 +23,7 @@
 #include "engine/scan/run_config.h"
 #include "engine/segmentation/segmentation.h"
 #include "engine/session/session_reader.h"
+#include "engine/session/session_writer.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/sim/visibility.h"
@@ -235,7 +236,23 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
   for (const auto& w : active.warnings) {
     printWarning(w);
   }
-  if (!o.saveSession.empty()) {
+  if (!o.saveSession.empty() && rosCamera) {
+    // A real camera: the frames as recorded, with the arm's joints and reported poses, and no ground truth (there
+    // is none: the preset's apples and "true" poses would be fabricated).
+    session::SessionWriter writer(o.saveSession,
+                                  active.frames.empty() ? core::sr300Intrinsics() : active.frames.front().intrinsics);
+    for (const auto& f : active.frames) {
+      session::Frame frame;
+      frame.info.index = f.index;
+      frame.info.stamp = f.stamp;
+      frame.info.joints = f.joints;
+      frame.color = f.color;
+      frame.depth = f.depth;
+      frame.reportedPose = f.reportedPose;
+      writer.add(frame);
+    }
+    writer.finish({{"source", "ros camera"}});
+  } else if (!o.saveSession.empty()) {
     sim::SimulatedSession session;
     session.spec = spec;
     session.options = simulation;
@@ -334,6 +351,17 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   scan->add_flag("--quiet", o->quiet, "No progress on stderr");
   scan->callback([o, &action] {
     action = [o] {
+      if (o->camera == "ros" && (!o->session.empty() || (o->selection == "pattern" && o->armd.empty()))) {
+        throw core::InputError("--camera ros", !o->session.empty()
+                                                   ? "the frames come from --session; a ROS camera drives a live scan"
+                                                   : "the fixed pattern renders the simulated camera; use --selection "
+                                                     "farthest or information with a ROS camera");
+      }
+      if (o->selection == "pattern" && !o->armd.empty()) {
+        throw core::InputError("--selection pattern",
+                               "runs the simulated arm in process; with --armd use --selection "
+                               "farthest or information");
+      }
       const bool sessionFolder = !o->session.empty() && std::filesystem::is_directory(o->session);
       const scan::RunConfig config =
           loadConfig(*o, 0.0, sessionFolder ? session::SessionReader(o->session).camera().cameraProfile : "");

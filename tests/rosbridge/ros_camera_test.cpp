@@ -6,6 +6,7 @@
 
 #include "engine/core/error.h"
 #include "engine/robot/kinematics.h"
+#include "engine/session/session_reader.h"
 #include "tests/rosbridge/ros_fixture.h"
 #include "tests/support/eigen_matchers.h"
 #include "tests/support/run_process.h"
@@ -35,12 +36,21 @@ TEST_F(RosTest, AWholeScanRunsWithTheArmAndTheCameraOnRos) {
   ASSERT_TRUE(line.has_value());
   const int armdPort = std::stoi(line->substr(line->find("127.0.0.1:") + 10));
   const TempDir dir;
-  const ProcessResult scan = runProcess(
-      program("pomeseg-cli"),
-      {"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30", "--armd",
-       "127.0.0.1:" + std::to_string(armdPort), "--camera", "ros", "--out", (dir.path() / "run").string(), "--quiet"},
-      std::chrono::seconds(240));
+  const ProcessResult scan =
+      runProcess(program("pomeseg-cli"),
+                 {"scan", "--preset", "trellis-demo", "--views", "3", "--seed", "1", "--sweeps", "30", "--armd",
+                  "127.0.0.1:" + std::to_string(armdPort), "--camera", "ros", "--save-session",
+                  (dir.path() / "ses").string(), "--out", (dir.path() / "run").string(), "--quiet"},
+                 std::chrono::seconds(240));
   ASSERT_EQ(scan.exitCode, 0) << scan.err;
+  // The saved session is what the camera and the arm recorded, with no fabricated ground truth.
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "ses" / "scene_gt.json"));
+  const session::SessionReader saved(dir.path() / "ses");
+  ASSERT_EQ(saved.size(), 3U);
+  const session::Frame first = saved.readFrame(0);
+  EXPECT_TRUE(first.info.joints.has_value());
+  EXPECT_TRUE(first.reportedPose.has_value());
+  EXPECT_FALSE(first.labels.has_value()) << "a real camera has no ground-truth labels";
   const nlohmann::json report = nlohmann::json::parse(readFile(dir.path() / "run" / "report.json"));
   EXPECT_NE(report["input"]["camera"].get<std::string>().find("through ROS"), std::string::npos) << report["input"];
   EXPECT_EQ(report["input"]["views_captured"], 3);

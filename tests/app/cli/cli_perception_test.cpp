@@ -155,6 +155,14 @@ TEST(CliScan, BadInput) {
                   (dir / "run").string()},
                  {"bad.json", "registration.voxl"});
   expectCliError({"scan", "--out", (dir / "run").string(), "--preset", "nope"}, {"unknown preset 'nope'"});
+  // Combinations that used to be ignored or undefined: a ROS camera with recorded frames or the simulated pattern,
+  // the in-process pattern with a remote arm.
+  expectCliError({"scan", "--session", (dir / "none").string(), "--camera", "ros", "--out", (dir / "run").string()},
+                 {"--camera ros", "--session"});
+  expectCliError({"scan", "--selection", "pattern", "--camera", "ros", "--out", (dir / "run").string()},
+                 {"--camera ros", "pattern"});
+  expectCliError({"scan", "--selection", "pattern", "--armd", "127.0.0.1:9", "--out", (dir / "run").string()},
+                 {"--selection pattern", "--armd"});
 }
 
 TEST(CliSegment, OneRealCloud) {
