@@ -9,6 +9,8 @@
 #include "engine/devices/armd_server.h"
 #include "engine/devices/motion_service.h"
 #include "engine/io/data_paths.h"
+#include "engine/io/json_file.h"
+#include "engine/planning/workcell.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/simrig/planning_scene_builder.h"
@@ -96,6 +98,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-message", maxMessage, "Largest message (bytes)")
       ->capture_default_str()
       ->check(CLI::Range(1024, 1 << 30));
+  std::string workcell;
+  std::string writeWorkcell;
+  app.add_option(
+      "--workcell", workcell,
+      "The cell's fixed obstacles (docs/interfaces.md, 'Workcell file'); required by the ros backend, which "
+      "never plans around a simulated scene. Simulated backend: replaces the scene's trellis, floor and wall");
+  app.add_option(
+      "--write-workcell", writeWorkcell,
+      "Write the simulated scene's fixed obstacles as a workcell file to start a real cell's from, and exit");
   app.add_flag("--quiet", quiet, "No log lines on stderr");
   app.failure_message([](const CLI::App* /*app*/, const CLI::Error& e) {
     return std::string("pomeseg-armd: ") + e.what() + " (see --help)\n";
@@ -117,8 +128,29 @@ int main(int argc, char** argv) {
     if (!tokenFile.empty()) {
       options.token = devices::readTokenFile(tokenFile);
     }
-    const sim::SceneSpec spec = sim::loadScene(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
-    const sim::Scene scene = sim::generateScene(spec, seed);
+    if (backend == "ros" && workcell.empty()) {
+      throw core::InputError("--backend ros",
+                             "needs --workcell FILE: a real robot plans only around its own cell's "
+                             "obstacles, never a simulated scene's (pomeseg-armd --write-workcell "
+                             "FILE writes one to start from)");
+    }
+    // The obstacles: the workcell file, or (simulated backend only) the simulated scene's trellis, floor and wall.
+    planning::PlanningScene obstacles;
+    std::string obstaclesFrom;
+    if (!workcell.empty()) {
+      obstacles = planning::readWorkcell(workcell);
+      obstaclesFrom = "workcell " + workcell;
+    } else {
+      const sim::SceneSpec spec = sim::loadScene(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+      obstacles = simrig::planningSceneOf(sim::generateScene(spec, seed), {.trueCanopy = false});
+      obstaclesFrom = "scene '" + preset + "' seed " + std::to_string(seed);
+    }
+    if (!writeWorkcell.empty()) {
+      io::writeJsonFile(writeWorkcell, planning::workcellToJson(obstacles));
+      std::cout << "wrote " << writeWorkcell << " (" << obstacles.obstacles.size() << " obstacles from "
+                << obstaclesFrom << ")" << std::endl;
+      return 0;
+    }
     std::shared_ptr<devices::ArmBackend> arm;
     if (backend == "ros") {
 #if defined(POMESEG_HAVE_ROS)
@@ -131,8 +163,7 @@ int main(int argc, char** argv) {
     } else {
       arm = std::make_shared<simrig::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>(), realTime);
     }
-    auto controller =
-        std::make_shared<devices::MotionService>(arm, simrig::planningSceneOf(scene, {.trueCanopy = false}));
+    auto controller = std::make_shared<devices::MotionService>(arm, std::move(obstacles));
     devices::ArmdServer server(controller, options);
     if (!quiet) {
       server.setLog([](const std::string& line) { std::cerr << "pomeseg-armd: " << line << '\n'; });
@@ -141,7 +172,7 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onSignal);
     std::signal(SIGPIPE, SIG_IGN);
     std::cout << "pomeseg-armd listening on " << endpoint.host << ":" << server.port() << " (" << controller->describe()
-              << ", scene '" << preset << "' seed " << seed << (options.token.empty() ? "" : ", token required") << ")"
+              << ", obstacles from " << obstaclesFrom << (options.token.empty() ? "" : ", token required") << ")"
               << std::endl;
     server.serve(shutdownSource().get_token());
     const devices::ArmdServerStats stats = server.stats();

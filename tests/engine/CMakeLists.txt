@@ -24,7 +24,7 @@ pomeseg_add_test(engine_segmentation_tests
 pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp eval/label_metrics_test.cpp eval/summary_statistics_test.cpp eval/color_statistics_test.cpp
   LIBS pomeseg::eval LABELS engine)
 pomeseg_add_test(engine_planning_tests
-  SOURCES planning/collision_test.cpp planning/planners_test.cpp planning/time_parameterization_test.cpp planning/viewpoint_test.cpp
+  SOURCES planning/collision_test.cpp planning/workcell_test.cpp planning/planners_test.cpp planning/time_parameterization_test.cpp planning/viewpoint_test.cpp
   LIBS pomeseg::planning pomeseg::sim pomeseg::simrig pomeseg::io pomeseg::perception LABELS engine)
 target_compile_definitions(engine_planning_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
 pomeseg_add_test(engine_devices_tests

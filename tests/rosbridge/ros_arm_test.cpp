@@ -42,7 +42,8 @@ TEST(RosMessages, TheGeneratedFollowJointTrajectoryMatchesControlMsgsChecksums) 
 
 TEST_F(RosTest, AFullScanRunsThroughArmdsRosBackend) {
   startSimulatedSawyer();
-  BackgroundProcess armd(program("pomeseg-armd"), {"--backend", "ros", "--listen", "127.0.0.1:0", "--quiet"});
+  BackgroundProcess armd(program("pomeseg-armd"),
+                         {"--backend", "ros", "--workcell", demoWorkcell(), "--listen", "127.0.0.1:0", "--quiet"});
   const auto line = armd.readLine(std::chrono::seconds(30));
   ASSERT_TRUE(line.has_value()) << "pomeseg-armd did not start";
   ASSERT_NE(line->find("Sawyer through ROS (" + uri), std::string::npos) << *line;
@@ -113,11 +114,30 @@ TEST_F(RosTest, TheBackendFollowsStopsAndNamesEveryRejection) {
   EXPECT_FALSE(aborted.text.empty());
 }
 
+TEST_F(RosTest, TheRosBackendRefusesToStartWithoutAWorkcellAndReadsOne) {
+  // Never the simulated scene's obstacles around a real robot.
+  const ProcessResult none =
+      runProcess(program("pomeseg-armd"), {"--backend", "ros", "--listen", "127.0.0.1:0"}, std::chrono::seconds(30));
+  EXPECT_EQ(none.exitCode, 1);
+  EXPECT_NE(none.err.find("--workcell"), std::string::npos) << none.err;
+  const TempDir dir;
+  writeFile(dir / "bad.json", R"({"format": "pomeseg-workcell", "version": 1, "floor_z": -0.9,
+                                  "obstacles": [{"type": "box", "centre": [1, 0, 0], "size": [0, 1, 1]}]})");
+  const ProcessResult bad =
+      runProcess(program("pomeseg-armd"),
+                 {"--backend", "ros", "--workcell", (dir / "bad.json").string(), "--listen", "127.0.0.1:0"},
+                 std::chrono::seconds(30));
+  EXPECT_EQ(bad.exitCode, 1);
+  EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("obstacle 0"), std::string::npos) << bad.err;
+}
+
 TEST_F(RosTest, NoActionServerOrNoMasterEndsWithAClearMessageInTime) {
   // The master is up but nothing serves the arm: armd names the joint state topic.
   const auto started = std::chrono::steady_clock::now();
   const ProcessResult noServer =
-      runProcess(program("pomeseg-armd"), {"--backend", "ros", "--ros-timeout", "2", "--listen", "127.0.0.1:0"},
+      runProcess(program("pomeseg-armd"),
+                 {"--backend", "ros", "--workcell", demoWorkcell(), "--ros-timeout", "2", "--listen", "127.0.0.1:0"},
                  std::chrono::seconds(60));
   EXPECT_FALSE(noServer.timedOut);
   EXPECT_EQ(noServer.exitCode, 1);
@@ -126,7 +146,8 @@ TEST_F(RosTest, NoActionServerOrNoMasterEndsWithAClearMessageInTime) {
   // No master at all: named, within the timeout.
   const std::string nowhere = "http://127.0.0.1:" + std::to_string(freePort());
   const ProcessResult noMaster =
-      runProcess(program("pomeseg-armd"), {"--backend", "ros", "--ros-timeout", "1", "--listen", "127.0.0.1:0"},
+      runProcess(program("pomeseg-armd"),
+                 {"--backend", "ros", "--workcell", demoWorkcell(), "--ros-timeout", "1", "--listen", "127.0.0.1:0"},
                  std::chrono::seconds(30), {{"ROS_MASTER_URI", nowhere}});
   EXPECT_FALSE(noMaster.timedOut);
   EXPECT_EQ(noMaster.exitCode, 1);

@@ -31,7 +31,8 @@ std::string errorOf(const std::function<void()>& f) {
 TEST_F(RosTest, AWholeScanRunsWithTheArmAndTheCameraOnRos) {
   startSimulatedSawyer();
   startSimulatedCamera();
-  BackgroundProcess armd(program("pomeseg-armd"), {"--backend", "ros", "--listen", "127.0.0.1:0", "--quiet"});
+  BackgroundProcess armd(program("pomeseg-armd"),
+                         {"--backend", "ros", "--workcell", demoWorkcell(), "--listen", "127.0.0.1:0", "--quiet"});
   const auto line = armd.readLine(std::chrono::seconds(30));
   ASSERT_TRUE(line.has_value());
   const int armdPort = std::stoi(line->substr(line->find("127.0.0.1:") + 10));

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "tests/support/background_process.h"
+#include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -31,6 +32,19 @@ inline int freePort() {
   const int port = ntohs(a.sin_port);
   ::close(s);
   return port;
+}
+
+/// A workcell file listing the trellis-demo scene's fixed obstacles (posts, wires, floor, wall), as a real cell's
+/// file would list its own: written once per test process by `pomeseg-armd --write-workcell`.
+inline std::string demoWorkcell() {
+  static const TempDir dir;
+  static const std::string path = [] {
+    const std::string file = (dir / "workcell.json").string();
+    const ProcessResult r = runProcess(program("pomeseg-armd"), {"--write-workcell", file}, std::chrono::seconds(60));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return file;
+  }();
+  return path;
 }
 
 /// roscore on a free loopback port for this test process (ROS_MASTER_URI, ROS_IP, ROS_HOME
