@@ -279,7 +279,19 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
                                                           simulation.noise.minRange, simulation.noise.maxRange);
     sim::writeSimulatedSession(session, o.saveSession);
   }
+  nlohmann::json contacts = nullptr;  // through armd the arm's side knows; in process the true scene is checked
+  if (world.contacts) {
+    const simrig::ContactCounts c = world.contacts->counts();
+    contacts = {{"moves_checked", c.moves},
+                {"fixed_obstacles", c.fixedContacts},
+                {"canopy", c.canopyContacts},
+                {"descriptions", c.descriptions}};
+    if (c.fixedContacts > 0) {
+      printWarning(std::to_string(c.fixedContacts) + " executed move(s) touched a post, wire, the floor or the wall");
+    }
+  }
   return {{"preset", name},
+          {"contacts", contacts},
           {"views", o.views},
           {"views_captured", active.views.size()},
           {"seed", o.seed},

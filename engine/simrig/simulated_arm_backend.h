@@ -4,6 +4,7 @@
 
 #include "engine/devices/arm_backend.h"
 #include "engine/sim/simulated_arm.h"
+#include "engine/simrig/contact_check.h"
 
 #include <memory>
 
@@ -15,8 +16,10 @@ namespace pomeseg::simrig {
 /// Threading: as devices::ArmBackend (the simulated arm serialises its own state).
 class SimulatedArmBackend final : public devices::ArmBackend {
  public:
-  explicit SimulatedArmBackend(std::shared_ptr<sim::SimulatedArm> arm, double realTimeFactor = 0.0)
-      : arm_(std::move(arm)), realTimeFactor_(realTimeFactor) {}
+  /// `contacts`, when given, checks every executed trajectory against the true scene.
+  explicit SimulatedArmBackend(std::shared_ptr<sim::SimulatedArm> arm, double realTimeFactor = 0.0,
+                               std::shared_ptr<ContactCheck> contacts = nullptr)
+      : arm_(std::move(arm)), realTimeFactor_(realTimeFactor), contacts_(std::move(contacts)) {}
   [[nodiscard]] const robot::SawyerModel& model() const override { return arm_->model(); }
   [[nodiscard]] robot::JointVector joints() const override { return arm_->joints(); }
   [[nodiscard]] std::optional<std::string> validate(const robot::JointTrajectory& trajectory) const override {
@@ -27,6 +30,9 @@ class SimulatedArmBackend final : public devices::ArmBackend {
   }
   [[nodiscard]] robot::ExecutionResult execute(const robot::JointTrajectory& trajectory,
                                                const std::stop_token& stop) override {
+    if (contacts_) {
+      contacts_->check(trajectory);
+    }
     return arm_->execute(trajectory, stop, {}, realTimeFactor_);
   }
   [[nodiscard]] std::string describe() const override { return "simulated Sawyer"; }
@@ -35,6 +41,7 @@ class SimulatedArmBackend final : public devices::ArmBackend {
  private:
   std::shared_ptr<sim::SimulatedArm> arm_;
   double realTimeFactor_;
+  std::shared_ptr<ContactCheck> contacts_;
 };
 
 }  // namespace pomeseg::simrig

@@ -26,9 +26,10 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
   }
   if (options.armd.empty()) {
     auto arm = std::make_shared<sim::SimulatedArm>();
-    rig.arm =
-        std::make_unique<devices::MotionService>(std::make_shared<SimulatedArmBackend>(arm, options.realTimeFactor),
-                                                 planningSceneOf(*rig.scene, {.trueCanopy = false}));
+    rig.contacts = std::make_shared<ContactCheck>(*rig.scene);
+    rig.arm = std::make_unique<devices::MotionService>(
+        std::make_shared<SimulatedArmBackend>(arm, options.realTimeFactor, rig.contacts),
+        planningSceneOf(*rig.scene, {.trueCanopy = false}));
     rig.liveJoints = [arm]() -> std::optional<robot::JointVector> { return arm->joints(); };
   } else {
     const devices::ArmdEndpoint endpoint = devices::ArmdEndpoint::parse(options.armd, "--armd");

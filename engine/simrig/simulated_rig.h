@@ -7,6 +7,7 @@
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/sim/sr300_simulator.h"
+#include "engine/simrig/contact_check.h"
 #include "engine/simrig/simulated_camera.h"
 
 #include <filesystem>
@@ -29,6 +30,8 @@ struct SimulatedRig {
   /// The arm's joints now, from any thread, also while a move runs on another (in process: the
   /// simulated Sawyer; armd: a second connection); nullopt when the arm cannot be reached.
   std::function<std::optional<robot::JointVector>()> liveJoints;
+  /// In process: every executed move checked against the true scene (null through armd).
+  std::shared_ptr<ContactCheck> contacts;
 };
 
 struct RigOptions {

@@ -136,6 +136,12 @@ TEST(CliScan, SimulatedPresetToARunFolder) {
   for (const char* f : {"map.pcd", "map_full.pcd", "segmentation.json", "report.json"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "run" / f)) << f;
   }
+  // Every executed move was checked against the true scene: none touched a post, wire, the floor or the wall.
+  const auto scanReport = nlohmann::json::parse(readFile(dir / "run" / "report.json"));
+  const auto& contacts = scanReport["input"]["contacts"];
+  ASSERT_TRUE(contacts.is_object()) << scanReport["input"];
+  EXPECT_EQ(contacts["moves_checked"], 3) << "a move to each of the three views";
+  EXPECT_EQ(contacts["fixed_obstacles"], 0) << contacts["descriptions"];
   // The saved session replays through scan --session to the same map.
   const ProcessResult again =
       runCli({"scan", "--session", (dir / "session").string(), "--out", (dir / "run2").string(), "--json"});
