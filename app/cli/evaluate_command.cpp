@@ -107,6 +107,16 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
   cmd->add_flag("--json", o->json, "Print one JSON object");
   cmd->callback([o, &action] {
     action = [o] {
+      if (!o->gt.empty()) {
+        // A recorded session (a real camera, a .bag) has no scene_gt.json: say so rather than "no such file".
+        const std::filesystem::path gt(o->gt);
+        const std::filesystem::path folder = std::filesystem::is_directory(gt) ? gt : gt.parent_path();
+        if (!std::filesystem::is_regular_file(gt) && std::filesystem::is_regular_file(folder / "session.json")) {
+          throw core::InputError(o->gt,
+                                 "this session has no ground truth: only simulated sessions have a "
+                                 "scene_gt.json; label the scan in the GUI and compare with --gt-labels");
+        }
+      }
       const core::ClassTable table = classTableOption(o->classes);
       if (!o->predLabels.empty()) {
         // Label metrics alone: predicted against annotated or simulated labels of the same cloud.

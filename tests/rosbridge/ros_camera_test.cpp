@@ -52,6 +52,12 @@ TEST_F(RosTest, AWholeScanRunsWithTheArmAndTheCameraOnRos) {
   EXPECT_TRUE(first.info.joints.has_value());
   EXPECT_TRUE(first.reportedPose.has_value());
   EXPECT_FALSE(first.labels.has_value()) << "a real camera has no ground-truth labels";
+  const ProcessResult evaluate = runProcess(program("pomeseg-cli"),
+                                            {"evaluate", "--pred", (dir.path() / "run" / "apples.json").string(),
+                                             "--gt", (dir.path() / "ses" / "scene_gt.json").string()},
+                                            std::chrono::seconds(60));
+  EXPECT_NE(evaluate.exitCode, 0);
+  EXPECT_NE(evaluate.err.find("no ground truth"), std::string::npos) << evaluate.err;
   const nlohmann::json report = nlohmann::json::parse(readFile(dir.path() / "run" / "report.json"));
   EXPECT_NE(report["input"]["camera"].get<std::string>().find("through ROS"), std::string::npos) << report["input"];
   EXPECT_EQ(report["input"]["views_captured"], 3);

@@ -169,6 +169,13 @@ TEST(CliScan, BadInput) {
                  {"--camera ros", "pattern"});
   expectCliError({"scan", "--selection", "pattern", "--armd", "127.0.0.1:9", "--out", (dir / "run").string()},
                  {"--selection pattern", "--armd"});
+  // A recorded session has no scene_gt.json, and evaluate says so.
+  std::filesystem::create_directories(dir / "recorded");
+  writeFile(dir / "recorded" / "session.json", "{}");
+  writeFile(dir / "apples.json", R"({"apples": []})");
+  expectCliError(
+      {"evaluate", "--pred", (dir / "apples.json").string(), "--gt", (dir / "recorded" / "scene_gt.json").string()},
+      {"no ground truth", "--gt-labels"});
 }
 
 TEST(CliSegment, OneRealCloud) {
