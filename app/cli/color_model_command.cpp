@@ -60,27 +60,12 @@ struct EvaluateOptions {
 
 /// One labelled image: its group (the image's folder name), fruit boxes, leaf boxes and every box.
 struct LabelledImage {
-  fs::path image;
+  io::AnnotatedImage source;  ///< the image, its annotation file and the size that file states
   std::string group;
   std::vector<perception::PixelBox> fruit;
   std::vector<perception::PixelBox> leaves;
   std::vector<perception::PixelBox> all;  ///< every box of the dataset's own annotation (not the extra ones)
-  fs::path annotation;
-  int width = 0;  ///< the size the annotation states
-  int height = 0;
 };
-
-/// The image, checked against the size its annotation states (boxes for another size would label the wrong pixels).
-core::ImageRgb8 readImage(const LabelledImage& li) {
-  core::ImageRgb8 image = io::readColorImage(li.image);
-  if (image.width != li.width || image.height != li.height) {
-    throw core::InputError(li.annotation.string(), "its size (" + std::to_string(li.width) + "x" +
-                                                       std::to_string(li.height) + ") is not the image's (" +
-                                                       std::to_string(image.width) + "x" +
-                                                       std::to_string(image.height) + ")");
-  }
-  return image;
-}
 
 perception::PixelBox pixelBox(const io::ImageBox& b) {
   return {b.x0, b.y0, b.x1, b.y1};
@@ -136,11 +121,8 @@ std::vector<LabelledImage> labelledImages(const ImageSourceOptions& o) {
     }
     for (const auto& a : found) {
       LabelledImage li;
-      li.image = a.image;
+      li.source = a;
       li.group = a.image.parent_path().filename().string();
-      li.annotation = a.annotation;
-      li.width = a.boxes.width;
-      li.height = a.boxes.height;
       for (const auto& b : a.boxes.boxes) {
         li.all.push_back(pixelBox(b));
         if (fruitClasses.count(b.label) > 0) {
@@ -179,10 +161,11 @@ perception::ColorSamples samplesFromImages(const std::vector<LabelledImage>& ima
   perception::ColorSamples all;
   std::size_t done = 0;
   for (const auto& li : images) {
-    progress.write(static_cast<double>(done++) / static_cast<double>(images.size()), li.image.filename().string());
-    const core::ImageRgb8 image = readImage(li);
+    progress.write(static_cast<double>(done++) / static_cast<double>(images.size()),
+                   li.source.image.filename().string());
+    const core::ImageRgb8 image = io::readAnnotatedImage(li.source);
     auto s = perception::samplesFromBoxes(image, li.fruit, li.all, o.shrink, o.stride);
-    s.sources.push_back(li.image.string());
+    s.sources.push_back(li.source.image.string());
     all.merge(s);
   }
   return all;
@@ -346,8 +329,9 @@ int runEvaluate(const EvaluateOptions& o) {
       if (li.group != g) {
         continue;
       }
-      progress.write(static_cast<double>(done++) / static_cast<double>(images.size()), "scoring " + li.image.string());
-      addScoredPixels(readImage(li), li, o.source.stride, score.fruit, score.leaves, score.rest);
+      progress.write(static_cast<double>(done++) / static_cast<double>(images.size()),
+                     "scoring " + li.source.image.string());
+      addScoredPixels(io::readAnnotatedImage(li.source), li, o.source.stride, score.fruit, score.leaves, score.rest);
     }
     scores.push_back(std::move(score));
   }

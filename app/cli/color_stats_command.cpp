@@ -11,7 +11,6 @@
 #include "engine/eval/plot.h"
 #include "engine/io/box_annotations.h"
 #include "engine/io/data_paths.h"
-#include "engine/io/image_io.h"
 #include "engine/simrig/first_snapshot.h"
 
 #include <nlohmann/json.hpp>
@@ -64,11 +63,7 @@ void addRealImages(const ColorStatsOptions& o, Populations& out, StderrProgress&
       progress.write(static_cast<double>(done++) / static_cast<double>(annotated.size()),
                      a.annotation.filename().string());
       const io::BoxAnnotation& boxes = a.boxes;
-      const core::ImageRgb8 image = io::readColorImage(a.image);
-      if (image.width != boxes.width || image.height != boxes.height) {
-        throw core::InputError(a.annotation.string(), "its size (" + std::to_string(boxes.width) + "x" +
-                                                          std::to_string(boxes.height) + ") is not the image's");
-      }
+      const core::ImageRgb8 image = io::readAnnotatedImage(a);
       std::vector<std::array<int, 4>> apples;
       std::vector<std::array<int, 4>> all;
       for (const auto& b : boxes.boxes) {

@@ -2,6 +2,7 @@
 // tools export (Supervisely, Pascal VOC, COCO).
 #include "engine/core/error.h"
 #include "engine/io/box_annotations.h"
+#include "engine/io/image_io.h"
 #include "engine/io/json_file.h"
 
 #include <algorithm>
@@ -129,6 +130,18 @@ void addFile(const fs::path& file, std::vector<AnnotatedImage>& out, std::vector
 }
 
 }  // namespace
+
+core::ImageRgb8 readAnnotatedImage(const AnnotatedImage& annotated) {
+  core::ImageRgb8 image = readColorImage(annotated.image);
+  const BoxAnnotation& boxes = annotated.boxes;
+  if (image.width != boxes.width || image.height != boxes.height) {
+    throw core::InputError(annotated.annotation.string(), "its size (" + std::to_string(boxes.width) + "x" +
+                                                              std::to_string(boxes.height) + ") is not the image's (" +
+                                                              std::to_string(image.width) + "x" +
+                                                              std::to_string(image.height) + ")");
+  }
+  return image;
+}
 
 std::vector<AnnotatedImage> findAnnotatedImages(const fs::path& path, std::vector<std::string>* skipped) {
   std::vector<AnnotatedImage> out;

@@ -2,6 +2,8 @@
 /// models learn from.
 #pragma once
 
+#include "engine/core/image.h"
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -53,6 +55,10 @@ struct AnnotatedImage {
   std::filesystem::path annotation;  ///< the file the boxes came from
   BoxAnnotation boxes;
 };
+
+/// The image of `annotated`, checked against the size its annotation states (boxes drawn for another size would
+/// label the wrong pixels). Throws core::InputError naming the annotation file (and io::readColorImage's errors).
+[[nodiscard]] core::ImageRgb8 readAnnotatedImage(const AnnotatedImage& annotated);
 
 /// Every annotated image under `path` (a folder, searched recursively, or one annotation file): Supervisely
 /// `X.json` beside `X.png|jpg` (or `ann/X.png.json` with `img/X.png`), VOC `X.xml` beside its image (or

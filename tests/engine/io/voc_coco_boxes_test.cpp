@@ -148,6 +148,14 @@ TEST(AnnotatedImages, FindsSuperviselyVocAndCocoLayoutsAndNamesWhatHasNoImage) {
                                               "voc/JPEGImages/tree.png"}));
   ASSERT_EQ(skipped.size(), 1U);
   EXPECT_NE(skipped[0].find("b.png"), std::string::npos) << skipped[0];
+  // The image, checked against the size its annotation states (the Supervisely file says 8 x 6, as written).
+  const auto p1 =
+      std::find_if(found.begin(), found.end(), [](const auto& a) { return a.image.filename() == "P1.png"; });
+  ASSERT_NE(p1, found.end());
+  EXPECT_EQ(readAnnotatedImage(*p1).width, 8);
+  AnnotatedImage resized = *p1;
+  resized.boxes.height = 7;
+  expectError([&] { (void)readAnnotatedImage(resized); }, "P1.json", "8x7");
   // One file on its own.
   EXPECT_EQ(findAnnotatedImages(dir / "voc" / "Annotations" / "x.xml").size(), 1U);
   expectError([&] { (void)findAnnotatedImages(dir / "nowhere"); }, "nowhere", "no such");
