@@ -38,7 +38,7 @@ foreach(pcl_target IN ITEMS pcl_common pcl_io pcl_io_ply pcl_kdtree pcl_search p
   endif()
 endforeach()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d OPTIONAL_COMPONENTS aruco)
 
 # Planning: FCL (collision checking; its config pulls octomap and libccd) and OMPL (RRT-Connect).
 find_package(fcl 0.7 REQUIRED)

@@ -38,6 +38,8 @@ void addBenchQualityCommand(CLI::App& bench, CommandAction& action);
 void addColorStatsCommand(CLI::App& app, CommandAction& action);
 /// Adds `color-model train|evaluate|info` (colour models learned from labelled images, masks and clouds).
 void addColorModelCommand(CLI::App& app, CommandAction& action);
+/// Adds `calibrate hand-eye --session S --board B --out mount.json`.
+void addCalibrateCommand(CLI::App& app, CommandAction& action);
 /// Adds `robot fk Q0..Q6` and `robot ik --pose ...`.
 void addRobotCommand(CLI::App& app, CommandAction& action);
 

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   cli::addBenchCommand(app, action);
   cli::addColorStatsCommand(app, action);
   cli::addColorModelCommand(app, action);
+  cli::addCalibrateCommand(app, action);
   cli::addRobotCommand(app, action);
 
   if (argc > 1 && argv[1][0] != '-') {

@@ -5,6 +5,7 @@
 #include "app/cli/stderr_progress.h"
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
+#include "engine/robot/mount_file.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/simrig/first_snapshot.h"
 
@@ -29,6 +30,10 @@ struct SimulateOptions {
   double fkErrorDeg = 0.3;
   bool noNoise = false;
   std::string ideal;
+  double rollDeg = 0.0;
+  std::vector<double> mountError;  ///< mm, deg
+  double jointOffsetDeg = -1.0;    ///< < 0: the simulator's default
+  std::string mount;
   bool overwrite = false;
   bool json = false;
   bool quiet = false;
@@ -55,6 +60,20 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       ->check(CLI::Range(0.0, 20.0));
   cmd->add_flag("--no-noise", o->noNoise, "Render ideal depth and colour (no sensor noise)");
   addIdealOption(*cmd, o->ideal);
+  cmd->add_option("--roll-deg", o->rollDeg,
+                  "Turn each view about its optical axis by up to this many degrees (calibration sessions)")
+      ->check(CLI::Range(0.0, 90.0));
+  cmd->add_option(
+         "--mount-error", o->mountError,
+         "MM,DEG: how far the simulated camera truly sits from the nominal mount (default 2,0.3; scene_gt.json "
+         "records the true mount)")
+      ->delimiter(',')
+      ->expected(2);
+  cmd->add_option("--joint-offset-deg", o->jointOffsetDeg,
+                  "Sigma of the simulated encoders' zero offsets, degrees per joint (default 0.1)")
+      ->check(CLI::Range(0.0, 5.0));
+  cmd->add_option("--mount", o->mount, "Mount file the simulated arm reports poses with (default: the nominal mount)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--overwrite", o->overwrite, "Replace a session already in --out");
   cmd->add_flag("--json", o->json, "Print one JSON summary object on stdout");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
@@ -71,6 +90,24 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       options.seed = o->seed;
       options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
       options.noise.enabled = !o->noNoise;
+      options.pattern.rollDeg = o->rollDeg;
+      if (spec.board) {  // a calibration session: every view looks at the board's centre from the standoff
+        options.pattern.radius = options.pattern.standoff;
+        options.pattern.centreZ = spec.board->centre.z();
+      }
+      if (!o->mountError.empty()) {
+        if (o->mountError[0] < 0.0 || o->mountError[0] > 100.0 || o->mountError[1] < 0.0 || o->mountError[1] > 45.0) {
+          throw core::InputError("--mount-error", "must be MM,DEG with 0 <= MM <= 100 and 0 <= DEG <= 45");
+        }
+        options.calibration.handEyeTranslation = o->mountError[0] / 1000.0;
+        options.calibration.handEyeRotation = o->mountError[1] * std::numbers::pi / 180.0;
+      }
+      if (o->jointOffsetDeg >= 0.0) {
+        options.calibration.jointOffsetSigma = o->jointOffsetDeg * std::numbers::pi / 180.0;
+      }
+      if (!o->mount.empty()) {
+        options.mount = robot::readMountFile(o->mount).mount;
+      }
       sim::turnOffEffects(idealEffects(o->ideal), options, spec);
       StderrProgress sink("simulate", !o->quiet && !o->json);
       const auto start = std::chrono::steady_clock::now();

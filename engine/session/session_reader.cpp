@@ -233,7 +233,7 @@ void SessionReader::readGroundTruth() {
       truth.truePoses.push_back(*pose);
     }
   }
-  for (const char* key : {"scene", "seed", "noise", "fk_error", "sensor"}) {
+  for (const char* key : {"scene", "seed", "noise", "fk_error", "sensor", "calibration", "light"}) {
     if (j.contains(key)) {
       truth.metadata[key] = j[key];
     }

@@ -92,6 +92,25 @@ Eigen::Vector3f albedoFromHsv(float hueDegrees, float saturation, float value) {
   return {srgbToLinear(rgb.x()), srgbToLinear(rgb.y()), srgbToLinear(rgb.z())};
 }
 
+namespace {
+
+/// Matte white paper (`base`) with black squares (4 % of it: printer ink), the squares centred on the board.
+Eigen::Vector3f chessboardPrint(const Material& m, const Eigen::Vector3f& local) {
+  const ChessboardPrint& board = m.chessboard;
+  if (board.square <= 0.F) {
+    return m.base;
+  }
+  const float x = local.x() / board.square + 0.5F * static_cast<float>(board.squaresX);
+  const float y = local.y() / board.square + 0.5F * static_cast<float>(board.squaresY);
+  if (x < 0.F || y < 0.F || x >= static_cast<float>(board.squaresX) || y >= static_cast<float>(board.squaresY)) {
+    return m.base;
+  }
+  const bool black = (static_cast<int>(x) + static_cast<int>(y)) % 2 == 0;
+  return black ? Eigen::Vector3f(m.base * 0.04F) : m.base;
+}
+
+}  // namespace
+
 Eigen::Vector3f albedo(const Material& m, const Eigen::Vector3f& p, const Eigen::Vector3f& local,
                        const Eigen::Vector3f& n) {
   Eigen::Vector3f c = m.base;
@@ -123,6 +142,9 @@ Eigen::Vector3f albedo(const Material& m, const Eigen::Vector3f& p, const Eigen:
       break;
     case Pattern::Wall:
       c = m.base * (1.F + 0.1F * fractalNoise(p * 3.F, m.textureSeed));
+      break;
+    case Pattern::Chessboard:
+      c = chessboardPrint(m, local);
       break;
   }
   return c.cwiseMax(0.F).cwiseMin(1.F);

@@ -84,6 +84,9 @@ float intersectDisc(const Shape& s, const Ray& ray) {
   const Eigen::Vector3f q = ray.origin + t * ray.direction - s.a;
   const float u = q.dot(s.axes.col(0)) / s.radii.x();
   const float v = q.dot(s.axes.col(1)) / s.radii.y();
+  if (s.kind == ShapeKind::Rectangle) {
+    return std::abs(u) <= 1.F && std::abs(v) <= 1.F ? t : -1.F;
+  }
   return u * u + v * v <= 1.F ? t : -1.F;
 }
 
@@ -121,6 +124,7 @@ float intersectShape(const Shape& shape, const Ray& ray) {
     case ShapeKind::Capsule:
       return intersectCapsule(shape, ray);
     case ShapeKind::EllipticDisc:
+    case ShapeKind::Rectangle:
       return intersectDisc(shape, ray);
   }
   return -1.F;
@@ -144,7 +148,8 @@ void describeHit(const Shape& s, const Ray& ray, float t, Hit& hit) {
       hit.local = hit.point;
       break;
     }
-    case ShapeKind::EllipticDisc: {
+    case ShapeKind::EllipticDisc:
+    case ShapeKind::Rectangle: {
       const Eigen::Vector3f q = hit.point - s.a;
       hit.local = Eigen::Vector3f(q.dot(s.axes.col(0)), q.dot(s.axes.col(1)), 0.F);
       hit.normal = s.axes.col(2);

@@ -2,6 +2,8 @@
 
 #include "engine/core/error.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <numbers>
 
@@ -60,7 +62,9 @@ std::vector<ScanView> planScanViews(const ScanAim& aim, const ScanPattern& patte
       const Eigen::Vector3d direction(-std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
                                       std::sin(elevation));
       const Eigen::Vector3d eye = centre + pattern.radius * direction;
-      const core::Pose camera = core::lookAt(eye, centre, Eigen::Vector3d::UnitZ());
+      core::Pose camera = core::lookAt(eye, centre, Eigen::Vector3d::UnitZ());
+      const double roll = pattern.rollDeg * kDeg * std::sin(2.4 * static_cast<double>(i) + 0.5);
+      camera.linear() = camera.linear() * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       robot::IkOptions options;
       options.rngSeed = 1000 + i;
       const robot::IkResult ik = robot::solveIk(model, camera, mount.handToCamera, {seed}, options, stop);

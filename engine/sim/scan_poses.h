@@ -21,6 +21,9 @@ struct ScanPattern {
   double azimuthDeg = 22.0;    ///< half-range
   double elevationDeg = 18.0;  ///< half-range
   double centreZ = 0.35;       ///< m, height of the patch's middle in base
+  /// Each view turned about its optical axis by up to ±rollDeg (spread over the views): a calibration session's
+  /// wrist must turn about several axes. 0 keeps the image upright.
+  double rollDeg = 0.0;
 };
 
 /// Where a fixed-pattern scan aims: the canopy's front (x, along the robot's forward axis) and the middle of the row

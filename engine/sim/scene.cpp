@@ -47,7 +47,8 @@ void shapeBounds(const Shape& s, Eigen::Vector3f& lo, Eigen::Vector3f& hi) {
       lo = s.a.cwiseMin(s.b) - Eigen::Vector3f::Constant(s.radius);
       hi = s.a.cwiseMax(s.b) + Eigen::Vector3f::Constant(s.radius);
       return;
-    case ShapeKind::EllipticDisc: {
+    case ShapeKind::EllipticDisc:
+    case ShapeKind::Rectangle: {
       const Eigen::Vector3f u = s.axes.col(0) * s.radii.x();
       const Eigen::Vector3f v = s.axes.col(1) * s.radii.y();
       const Eigen::Vector3f e = (u.cwiseAbs2() + v.cwiseAbs2()).cwiseSqrt();

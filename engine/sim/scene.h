@@ -14,7 +14,26 @@ enum class ObjectClass : std::uint8_t { Background = 0, Apple = 1, Leaf = 2, Bra
 [[nodiscard]] const char* className(ObjectClass cls);
 
 /// How an object's surface is coloured (see materials.h).
-enum class Pattern : std::uint8_t { RedApple, BicolourApple, GreenApple, Leaf, Bark, Metal, Wood, Ground, Wall };
+enum class Pattern : std::uint8_t {
+  RedApple,
+  BicolourApple,
+  GreenApple,
+  Leaf,
+  Bark,
+  Metal,
+  Wood,
+  Ground,
+  Wall,
+  Chessboard
+};
+
+/// A printed chessboard (Pattern::Chessboard) in a Rectangle's own frame: `squaresX` × `squaresY` squares of
+/// `square` metres centred on the shape, the square at local (−x, −y) black, a white margin around them.
+struct ChessboardPrint {
+  int squaresX = 0;
+  int squaresY = 0;
+  float square = 0.F;
+};
 
 struct Material {
   Pattern pattern = Pattern::Wall;
@@ -25,6 +44,7 @@ struct Material {
   Eigen::Vector3f blush{0.62F, 0.07F, 0.05F};  ///< bicolour apples: the blush's linear albedo
   float blushCoverage = 0.5F;                  ///< bicolour apples: share of the skin the blush covers (0..1)
   float russet = 0.F;                          ///< apples: share of the skin covered by brown russet (0..1)
+  ChessboardPrint chessboard;                  ///< Pattern::Chessboard only
 };
 
 [[nodiscard]] inline Material makeMaterial(Pattern pattern, const Eigen::Vector3f& base, float variation = 0.1F) {
@@ -43,13 +63,14 @@ struct SceneObject {
   std::string name;  ///< e.g. "apple 3", "post left"
 };
 
-enum class ShapeKind : std::uint8_t { Ellipsoid, Capsule, EllipticDisc };
+enum class ShapeKind : std::uint8_t { Ellipsoid, Capsule, EllipticDisc, Rectangle };
 
 /// A ray-castable shape (floats: the tracer's precision is far below sensor noise).
 /// - Ellipsoid: centre `a`, semi-axes `radii` along the columns of `axes`.
 /// - Capsule: segment `a`..`b`, `radius`.
 /// - EllipticDisc (a leaf): centre `a`, unit normal `axes.col(2)`, semi-axes `radii.x()` along
 ///   `axes.col(0)` and `radii.y()` along `axes.col(1)`.
+/// - Rectangle (a calibration board): as EllipticDisc, with half extents `radii.x()` and `radii.y()`.
 struct Shape {
   ShapeKind kind = ShapeKind::Ellipsoid;
   Eigen::Vector3f a = Eigen::Vector3f::Zero();

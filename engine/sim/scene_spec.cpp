@@ -97,6 +97,45 @@ class Reader {
   std::string source_;
 };
 
+/// Three finite numbers at `key` of `object` (`field` names it in messages).
+Eigen::Vector3d vector3(const Reader& r, const json& object, const std::string& key, const std::string& field) {
+  const json& v = object[key];
+  if (!v.is_array() || v.size() != 3) {
+    r.fail(field, "must be [x, y, z]");
+  }
+  Eigen::Vector3d out;
+  for (int k = 0; k < 3; ++k) {
+    if (!v[k].is_number() || !std::isfinite(v[k].get<double>())) {
+      r.fail(field, "must hold three finite numbers");
+    }
+    out[k] = v[k].get<double>();
+  }
+  return out;
+}
+
+BoardSpec parseBoard(const Reader& r, const json& board) {
+  if (!board.is_object()) {
+    r.fail("calibration_board", "must be an object");
+  }
+  BoardSpec b;
+  r.integer("calibration_board", "columns", b.squaresX, 3, 40);
+  r.integer("calibration_board", "rows", b.squaresY, 3, 40);
+  r.number("calibration_board", "square", b.square, 0.005, 0.2);
+  r.number("calibration_board", "margin", b.margin, 0.0, 0.2);
+  r.number("calibration_board", "roll_deg", b.rollDeg, -180.0, 180.0);
+  if (board.contains("center")) {
+    b.centre = vector3(r, board, "center", "calibration_board.center");
+  }
+  if (board.contains("facing")) {
+    b.facing = vector3(r, board, "facing", "calibration_board.facing");
+    if (b.facing.norm() < 1e-6) {
+      r.fail("calibration_board.facing", "must not be the zero vector");
+    }
+  }
+  b.facing.normalize();
+  return b;
+}
+
 }  // namespace
 
 SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
@@ -117,13 +156,14 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
   if (const auto it = root.find("version"); it != root.end() && (!it->is_number_integer() || it->get<int>() != 1)) {
     r.fail("version", "must be 1 (this build reads version 1 scene files)");
   }
-  static const std::vector<std::string> known = {"format", "version", "name",       "description", "trellis",
-                                                 "apples", "leaves",  "background", "extra_apples"};
+  static const std::vector<std::string> known = {"format",       "version",          "name",   "description",
+                                                 "trellis",      "apples",           "leaves", "background",
+                                                 "extra_apples", "calibration_board"};
   for (const auto& [key, value] : root.items()) {
     if (std::find(known.begin(), known.end(), key) == known.end()) {
       r.fail(key,
              "unknown field (expected one of format, version, name, description, trellis, apples, leaves, "
-             "background, extra_apples)");
+             "background, extra_apples, calibration_board)");
     }
   }
   SceneSpec s;
@@ -220,6 +260,9 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
       s.extraApples.push_back(apple);
     }
   }
+  if (const auto it = root.find("calibration_board"); it != root.end() && !it->is_null()) {
+    s.board = parseBoard(r, *it);
+  }
   return s;
 }
 
@@ -262,7 +305,18 @@ std::string sceneSpecToJson(const SceneSpec& s) {
                        {"on_apples", s.leavesOnApples}}},
                      {"background", {{"ground_z", s.groundZ}, {"wall_x", s.wallX}}},
                      {"extra_apples", extra}};
-  return root.dump(2);
+  json out = root;
+  if (s.board) {
+    const BoardSpec& b = *s.board;
+    out["calibration_board"] = {{"columns", b.squaresX},
+                                {"rows", b.squaresY},
+                                {"square", b.square},
+                                {"margin", b.margin},
+                                {"center", {b.centre.x(), b.centre.y(), b.centre.z()}},
+                                {"facing", {b.facing.x(), b.facing.y(), b.facing.z()}},
+                                {"roll_deg", b.rollDeg}};
+  }
+  return out.dump(2);
 }
 
 namespace {

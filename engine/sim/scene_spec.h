@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,19 @@ struct AppleSpec {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.04;
   std::string color = "red";  ///< red, bicolour, green
+};
+
+/// A printed chessboard on a stand, for hand-eye calibration (`calibration_board` in a scene file): `squaresX` ×
+/// `squaresY` squares of `square` metres ((squaresX − 1) × (squaresY − 1) inner corners, OpenCV's pattern size) with a
+/// white `margin`, centred at `centre`, its printed side facing `facing`, turned by `rollDeg` about that normal.
+struct BoardSpec {
+  int squaresX = 10;
+  int squaresY = 7;
+  double square = 0.03;
+  double margin = 0.02;
+  Eigen::Vector3d centre{0.75, 0.0, 0.35};
+  Eigen::Vector3d facing{-1.0, 0.0, 0.0};
+  double rollDeg = 0.0;
 };
 
 /// Parameters of the procedural trellis. Units: metres, base frame (x forward from the robot, z up).
@@ -60,6 +74,7 @@ struct SceneSpec {
   double groundZ = -0.92;
   double wallX = 2.8;
   std::vector<AppleSpec> extraApples;
+  std::optional<BoardSpec> board;
 };
 
 /// Parses a scene file's JSON text. Throws core::InputError naming `source` and the bad field.

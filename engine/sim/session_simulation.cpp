@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/core/random.h"
 #include "engine/io/atomic_file.h"
+#include "engine/robot/mount_file.h"
 #include "engine/session/session_writer.h"
 #include "engine/sim/trellis_generator.h"
 #include "engine/sim/visibility.h"
@@ -98,7 +99,10 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
     frame.reportedPose = view.reportedPose;
     writer.add(frame);
   }
-  writer.finish({{"source", "pomeseg simulator (Sawyer + SR300)"}, {"scene", s.spec.name}, {"seed", s.options.seed}});
+  writer.finish({{"source", "pomeseg simulator (Sawyer + SR300)"},
+                 {"scene", s.spec.name},
+                 {"seed", s.options.seed},
+                 {"mount", robot::mountToJson({s.options.mount, "as configured", nullptr})}});
 
   session::SceneGroundTruth truth;
   for (std::size_t i = 0; i < s.scene->apples.size(); ++i) {
@@ -115,6 +119,7 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
   const SensorNoise& n = s.options.noise;
   const Illumination& l = s.options.light;
   const Miscalibration& c = s.options.calibration;
+  const CellErrors cell = cellErrors(c.seeded(s.options.seed));
   truth.metadata = {
       {"scene", s.spec.name},
       {"seed", s.options.seed},
@@ -155,7 +160,9 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
       {"calibration",
        {{"joint_offset_sigma_rad", c.jointOffsetSigma},
         {"hand_eye_translation_m", c.handEyeTranslation},
-        {"hand_eye_rotation_rad", c.handEyeRotation}}},
+        {"hand_eye_rotation_rad", c.handEyeRotation},
+        {"true_mount", robot::mountToJson({cell.mount, "the simulated cell's true mount", nullptr})},
+        {"true_joint_offsets_rad", std::vector<double>(cell.jointOffsets.data(), cell.jointOffsets.data() + 7)}}},
       {"leaves_on_apples", s.spec.leavesOnApples}};
   session::writeSceneGroundTruth(directory, truth);
   io::replaceFileAtomically(directory / "scene.json", [&](const std::filesystem::path& tmp) {

@@ -304,22 +304,28 @@ ExecutionResult SimulatedArm::execute(const robot::JointTrajectory& input, const
   return result;
 }
 
-CameraPoses cameraPoses(const robot::SawyerModel& model, const robot::JointVector& q, const robot::CameraMount& mount,
-                        const FkError& error, const Miscalibration& calibration, std::uint64_t view) {
+CellErrors cellErrors(const Miscalibration& calibration) {
   core::Rng rng = core::Rng::stream(calibration.seed, 0xCA11B8A7EULL);
-  robot::JointVector offsets;
-  for (int j = 0; j < offsets.size(); ++j) {
-    offsets[j] = rng.normal(0.0, calibration.jointOffsetSigma);
+  CellErrors cell;
+  for (int j = 0; j < cell.jointOffsets.size(); ++j) {
+    cell.jointOffsets[j] = rng.normal(0.0, calibration.jointOffsetSigma);
   }
   const Eigen::Vector3d shift = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
   const Eigen::Vector3d axis = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
-  robot::CameraMount actual = mount;
   core::Pose handEye = core::Pose::Identity();
   handEye.linear() = Eigen::AngleAxisd(calibration.handEyeRotation, axis).toRotationMatrix();
   handEye.translation() = calibration.handEyeTranslation * shift;
-  actual.handToCamera = mount.handToCamera * handEye;
-  const robot::JointVector trueJoints = (q + offsets).cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
-  return {robot::cameraPose(model, trueJoints, actual), reportedPose(robot::cameraPose(model, q, mount), error, view)};
+  cell.mount.handToCamera = robot::CameraMount{}.handToCamera * handEye;
+  return cell;
+}
+
+CameraPoses cameraPoses(const robot::SawyerModel& model, const robot::JointVector& q, const robot::CameraMount& mount,
+                        const FkError& error, const Miscalibration& calibration, std::uint64_t view) {
+  const CellErrors cell = cellErrors(calibration);
+  const robot::JointVector trueJoints =
+      (q + cell.jointOffsets).cwiseMax(model.lowerLimits()).cwiseMin(model.upperLimits());
+  return {robot::cameraPose(model, trueJoints, cell.mount),
+          reportedPose(robot::cameraPose(model, q, mount), error, view)};
 }
 
 core::Pose reportedPose(const core::Pose& truePose, const FkError& error, std::uint64_t view) {

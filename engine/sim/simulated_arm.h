@@ -97,8 +97,17 @@ struct Miscalibration {
   }
 };
 
-/// The camera's true pose at joints `q` (with the miscalibration) and the pose the arm reports for view `view` (the
-/// calibrated model at `q`, plus the per-view FK error).
+/// What a cell's Miscalibration draws: the encoders' zero offsets and where the camera truly sits on the hand (the
+/// nominal mount, robot::CameraMount{}, moved by the hand-eye error). The true mount belongs to the cell, not to the
+/// mount the software believes: a calibrated mount file changes what is reported, never where the camera is.
+struct CellErrors {
+  robot::JointVector jointOffsets = robot::JointVector::Zero();
+  robot::CameraMount mount;
+};
+[[nodiscard]] CellErrors cellErrors(const Miscalibration& calibration);
+
+/// The camera's true pose at joints `q` (the cell's true joints and mount, cellErrors) and the pose the arm reports
+/// for view `view` (the believed `mount` on the arm's model at `q`, plus the per-view FK error).
 struct CameraPoses {
   core::Pose truth = core::Pose::Identity();
   core::Pose reported = core::Pose::Identity();

@@ -39,6 +39,9 @@ class Builder {
     }
     fruitingSpurs();
     leaves();
+    if (spec_.board) {
+      calibrationBoard(*spec_.board);
+    }
     background();
     return std::move(scene_);
   }
@@ -376,6 +379,30 @@ class Builder {
     s.axes.col(2) = normal.cast<float>();
     s.radii = Vector3f(static_cast<float>(length / 2),
                        static_cast<float>(length / 2 * rng_.uniform(spec_.leafAspectMin, spec_.leafAspectMax)), 0.F);
+    s.object = o;
+    scene_.shapes.push_back(s);
+  }
+
+  /// The printed board: a white rectangle with its squares (materials.cpp), its x axis along the columns (to the
+  /// viewer's right), y along the rows (up for an upright board).
+  void calibrationBoard(const BoardSpec& b) {
+    Material paper = makeMaterial(Pattern::Chessboard, {0.80F, 0.80F, 0.78F}, 0.F);
+    paper.chessboard = {b.squaresX, b.squaresY, static_cast<float>(b.square)};
+    const std::uint32_t o = addObject(ObjectClass::Background, paper, "calibration board");
+    const Vector3d normal = b.facing.normalized();
+    Vector3d right = Vector3d::UnitZ().cross(normal);
+    if (right.norm() < 1e-6) {
+      right = Vector3d::UnitY();
+    }
+    right = Eigen::AngleAxisd(b.rollDeg * std::numbers::pi / 180.0, normal) * right.normalized();
+    Shape s;
+    s.kind = ShapeKind::Rectangle;
+    s.a = b.centre.cast<float>();
+    s.axes.col(0) = right.cast<float>();
+    s.axes.col(1) = normal.cross(right).cast<float>();
+    s.axes.col(2) = normal.cast<float>();
+    s.radii = Vector3f(static_cast<float>(b.square * b.squaresX / 2 + b.margin),
+                       static_cast<float>(b.square * b.squaresY / 2 + b.margin), 0.F);
     s.object = o;
     scene_.shapes.push_back(s);
   }

@@ -50,6 +50,8 @@ void sampleShape(const Shape& s, double spacing, core::PointCloud& out) {
       }
       break;
     }
+    case ShapeKind::Rectangle:  // boards are fixed obstacles (boxes), never canopy
+      break;
     case ShapeKind::EllipticDisc: {
       const int nx = std::max(1, static_cast<int>(std::ceil(2 * s.radii.x() / spacing)));
       const int ny = std::max(1, static_cast<int>(std::ceil(2 * s.radii.y() / spacing)));
@@ -85,7 +87,11 @@ planning::PlanningScene planningSceneOf(const Scene& scene, const PlanningSceneO
   core::PointCloud canopy;
   for (const auto& shape : scene.shapes) {
     const ObjectClass cls = scene.objects[shape.object].cls;
-    if ((cls == ObjectClass::Post || cls == ObjectClass::Wire) && shape.kind == ShapeKind::Capsule) {
+    if (shape.kind == ShapeKind::Rectangle) {
+      // A calibration board on its stand: a fixed obstacle 2 cm thick.
+      out.obstacles.push_back(planning::Obstacle::box(
+          shape.a.cast<double>(), {2.0 * shape.radii.x(), 2.0 * shape.radii.y(), 0.02}, shape.axes.cast<double>()));
+    } else if ((cls == ObjectClass::Post || cls == ObjectClass::Wire) && shape.kind == ShapeKind::Capsule) {
       out.obstacles.push_back(
           planning::Obstacle::capsule(shape.a.cast<double>(), shape.b.cast<double>(), shape.radius));
     } else if (options.trueCanopy &&

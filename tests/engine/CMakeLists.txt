@@ -4,7 +4,10 @@ pomeseg_add_test(engine_core_tests
 pomeseg_add_test(engine_io_tests
   SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp io/box_annotations_test.cpp io/voc_coco_boxes_test.cpp
   LIBS pomeseg::io LABELS engine)
-pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp LIBS pomeseg::robot LABELS engine)
+pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp robot/mount_file_test.cpp LIBS pomeseg::robot LABELS engine)
+pomeseg_add_test(engine_calibration_tests
+  SOURCES calibration/hand_eye_test.cpp calibration/calibration_board_test.cpp
+  LIBS pomeseg::calibration pomeseg::sim LABELS engine)
 pomeseg_add_test(engine_sim_tests
   SOURCES sim/scene_spec_test.cpp sim/trellis_generator_test.cpp sim/ray_caster_test.cpp sim/sr300_noise_test.cpp
           sim/ground_truth_test.cpp sim/simulated_arm_test.cpp sim/visibility_test.cpp sim/illumination_test.cpp
