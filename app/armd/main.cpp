@@ -11,8 +11,10 @@
 #include "engine/io/data_paths.h"
 #include "engine/io/json_file.h"
 #include "engine/planning/workcell.h"
+#include "engine/robot/mount_file.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
+#include "engine/simrig/contact_check.h"
 #include "engine/simrig/planning_scene_builder.h"
 
 #include <CLI/CLI.hpp>
@@ -107,6 +109,10 @@ int main(int argc, char** argv) {
   app.add_option(
       "--write-workcell", writeWorkcell,
       "Write the simulated scene's fixed obstacles as a workcell file to start a real cell's from, and exit");
+  std::string mountFile;
+  app.add_option("--mount", mountFile,
+                 "Mount file: where the camera sits on the hand (pomeseg-cli calibrate hand-eye writes one; default: "
+                 "the nominal bracket): the camera body it plans around and the poses it reports");
   app.add_flag("--quiet", quiet, "No log lines on stderr");
   app.failure_message([](const CLI::App* /*app*/, const CLI::Error& e) {
     return std::string("pomeseg-armd: ") + e.what() + " (see --help)\n";
@@ -151,7 +157,14 @@ int main(int argc, char** argv) {
                 << obstaclesFrom << ")" << std::endl;
       return 0;
     }
+    devices::MotionOptions motion;
+    std::string mountFrom = "nominal mount";
+    if (!mountFile.empty()) {
+      motion.mount = robot::readMountFile(mountFile).mount;
+      mountFrom = "mount " + mountFile;
+    }
     std::shared_ptr<devices::ArmBackend> arm;
+    std::shared_ptr<simrig::ContactCheck> contacts;
     if (backend == "ros") {
 #if defined(POMESEG_HAVE_ROS)
       rosbridge::RosArmOptions ros;
@@ -161,9 +174,12 @@ int main(int argc, char** argv) {
       arm = std::make_shared<rosbridge::RosArmBackend>(ros);
 #endif
     } else {
-      arm = std::make_shared<simrig::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>(), realTime);
+      // Every executed move is checked against the simulated scene itself (canopy included), as in process.
+      const sim::SceneSpec spec = sim::loadScene(preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
+      contacts = std::make_shared<simrig::ContactCheck>(sim::generateScene(spec, seed));
+      arm = std::make_shared<simrig::SimulatedArmBackend>(std::make_shared<sim::SimulatedArm>(), realTime, contacts);
     }
-    auto controller = std::make_shared<devices::MotionService>(arm, std::move(obstacles));
+    auto controller = std::make_shared<devices::MotionService>(arm, std::move(obstacles), motion);
     devices::ArmdServer server(controller, options);
     if (!quiet) {
       server.setLog([](const std::string& line) { std::cerr << "pomeseg-armd: " << line << '\n'; });
@@ -172,13 +188,19 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onSignal);
     std::signal(SIGPIPE, SIG_IGN);
     std::cout << "pomeseg-armd listening on " << endpoint.host << ":" << server.port() << " (" << controller->describe()
-              << ", obstacles from " << obstaclesFrom << (options.token.empty() ? "" : ", token required") << ")"
-              << std::endl;
+              << ", obstacles from " << obstaclesFrom << ", " << mountFrom
+              << (options.token.empty() ? "" : ", token required") << ")" << std::endl;
     server.serve(shutdownSource().get_token());
     const devices::ArmdServerStats stats = server.stats();
     if (!quiet) {
       std::cerr << "pomeseg-armd: stopped after " << stats.connections << " connections, " << stats.requests
-                << " requests, " << stats.rejected << " rejected, " << stats.dropped << " dropped\n";
+                << " requests, " << stats.rejected << " rejected, " << stats.dropped << " dropped";
+      if (contacts) {
+        const simrig::ContactCounts c = contacts->counts();
+        std::cerr << "; " << c.moves << " executed moves checked against the simulated scene: " << c.fixedContacts
+                  << " touched a fixed obstacle, " << c.canopyContacts << " the canopy";
+      }
+      std::cerr << '\n';
     }
     return 0;
   } catch (const core::InputError& e) {

@@ -49,6 +49,7 @@ std::unique_ptr<devices::CameraSource> makeRosCamera(const RosCameraCliOptions& 
   o.depthUnits = options.depthUnits;
   o.syncTolerance = options.syncMs / 1000.0;
   o.timeout = options.timeout;
+  o.mount = options.mount;
   return std::make_unique<rosbridge::RosCamera>(o);
 #else
   (void)options;

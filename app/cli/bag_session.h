@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/devices/camera_source.h"
+#include "engine/robot/kinematics.h"
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,7 @@ struct RosCameraCliOptions {
   double depthUnits = 0.001;
   double syncMs = 20.0;
   double timeout = 5.0;
+  robot::CameraMount mount;  ///< the camera on the hand (--mount), for the frames' reported poses
 };
 
 /// The RGB-D camera on ROS topics (poses from /robot/joint_states). Throws core::InputError

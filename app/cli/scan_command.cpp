@@ -18,6 +18,7 @@
 #include "engine/perception/scan_pipeline.h"
 #include "engine/planning/planner.h"
 #include "engine/planning/viewpoint_planner.h"
+#include "engine/robot/mount_file.h"
 #include "engine/scan/active_scan.h"
 #include "engine/scan/camera_defaults.h"
 #include "engine/scan/run_config.h"
@@ -67,6 +68,7 @@ struct ScanOptions {
   bool quiet = false;
   std::string camera = "sim";
   RosCameraCliOptions rosCamera;
+  std::string mountFile;         ///< "" = the nominal mount
   std::string cameraProfile;     ///< "" = the config's (or the SR300 defaults)
   double workingDistance = 0.0;  ///< m; 0 = the cloud's median range (segment) or the profile's typical range
 };
@@ -192,6 +194,26 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r,
   }
 }
 
+/// The --mount file, or the nominal mount.
+robot::MountRecord mountOf(const ScanOptions& o) {
+  return o.mountFile.empty() ? robot::MountRecord{} : robot::readMountFile(o.mountFile);
+}
+
+/// A recorded frame's camera pose with another mount: forward kinematics of its joints. Throws core::InputError for a
+/// frame without joints (its pose cannot be re-derived).
+core::Pose cameraPoseWith(const core::RgbdFrame& frame, const robot::CameraMount& mount) {
+  if (!frame.joints) {
+    throw core::InputError("--mount", "frame " + std::to_string(frame.index) +
+                                          " of the session has no joints: its camera pose cannot be re-derived with "
+                                          "another mount (drop --mount to use the recorded poses)");
+  }
+  robot::JointVector q;
+  for (int k = 0; k < robot::kJoints; ++k) {
+    q[k] = (*frame.joints)[static_cast<std::size_t>(k)];
+  }
+  return robot::cameraPose(robot::SawyerModel{}, q, mount);
+}
+
 /// A simulated scan driven by the arm: next-view selection, planning and execution, in process
 /// or through pomeseg-armd. Returns the run's "input" record.
 nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeline, const core::Progress& progress) {
@@ -200,6 +222,8 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
   rig.armd = o.armd;
   rig.token = o.tokenFile.empty() ? std::string() : devices::readTokenFile(o.tokenFile);
   rig.idealEffects = idealEffects(o.ideal);
+  const robot::MountRecord mount = mountOf(o);
+  rig.mount = mount.mount;
   SimulatedWorld world = makeSimulatedWorld(rig);
   const sim::SceneSpec& spec = world.spec;
   const sim::SimulationOptions& simulation = world.simulation;
@@ -213,9 +237,12 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
   options.sphere.seed = o.seed;
   options.pipeline = pipeline.config();
   options.keepFrames = !o.saveSession.empty();
+  options.mount = mount.mount;
   std::unique_ptr<devices::CameraSource> rosCamera;
   if (o.camera == "ros") {
-    rosCamera = makeRosCamera(o.rosCamera);  // a real (or ROS-simulated) camera on the arm
+    RosCameraCliOptions ros = o.rosCamera;
+    ros.mount = mount.mount;
+    rosCamera = makeRosCamera(ros);  // a real (or ROS-simulated) camera on the arm
   }
   scan::ActiveScanResult active =
       scan::runActiveScan(rosCamera ? *rosCamera : *world.camera, controller, options, progress);
@@ -251,7 +278,7 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
       frame.reportedPose = f.reportedPose;
       writer.add(frame);
     }
-    writer.finish({{"source", "ros camera"}});
+    writer.finish({{"source", "ros camera"}, {"mount", robot::mountToJson(mount)}});
   } else if (!o.saveSession.empty()) {
     sim::SimulatedSession session;
     session.spec = spec;
@@ -291,6 +318,8 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
     }
   }
   return {{"preset", name},
+          {"mount", robot::mountToJson(mount)},
+          {"mount_file", o.mountFile},
           {"contacts", contacts},
           {"views", o.views},
           {"views_captured", active.views.size()},
@@ -338,6 +367,9 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       ->capture_default_str()
       ->check(CLI::IsMember(planning::plannerNames()));
   scan->add_option("--armd", o->armd, "Drive the arm through pomeseg-armd at HOST:PORT (default: in process)");
+  scan->add_option("--mount", o->mountFile,
+                   "Mount file: where the camera sits on the hand (pomeseg-cli calibrate hand-eye writes one; "
+                   "default: the nominal bracket). Give pomeseg-armd the same file");
   scan->add_option("--camera", o->camera,
                    "Where the frames come from in an active scan: sim (the simulated SR300 at the arm's pose) or ros "
                    "(colour, aligned depth and CameraInfo topics; poses from /robot/joint_states)")
@@ -395,10 +427,19 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         if (!bag.is_null()) {
           input["bag"] = bag;
         }
+        std::optional<robot::MountRecord> remount;
+        if (!o->mountFile.empty()) {  // the recorded joints, composed with this mount instead of the recorder's
+          remount = mountOf(*o);
+          input["mount"] = robot::mountToJson(*remount);
+          input["mount_file"] = o->mountFile;
+        }
         std::size_t i = 0;
         while (auto frame = camera.grab({})) {
           ++i;
           progress.report(0.5 * static_cast<double>(i - 1) / camera.reader().size(), "view " + std::to_string(i));
+          if (remount) {
+            frame->reportedPose = cameraPoseWith(*frame, remount->mount);
+          }
           (void)pipeline.addView(*frame);
         }
       } else if (o->selection != "pattern" || !o->armd.empty()) {
@@ -410,6 +451,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
         options.views = o->views;
         options.seed = o->seed;
         options.fkError = {o->fkErrorMm / 1000.0, o->fkErrorDeg * std::numbers::pi / 180.0, o->seed};
+        options.mount = mountOf(*o).mount;
         sim::turnOffEffects(idealEffects(o->ideal), options, spec);
         const sim::SimulatedSession simulated =
             simrig::simulateAimedSession(spec, options, progress.subStage("simulate", 0.0, 0.2));
@@ -417,6 +459,8 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
           sim::writeSimulatedSession(simulated, o->saveSession);
         }
         input = {{"preset", name},
+                 {"mount", robot::mountToJson(mountOf(*o))},
+                 {"mount_file", o->mountFile},
                  {"views", o->views},
                  {"seed", o->seed},
                  {"fk_error_mm", o->fkErrorMm},

@@ -17,6 +17,8 @@ namespace pomeseg::calibration {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
+/// Views agree when the refined mount reprojects within this factor of the corners' own noise.
+constexpr double kConsistentViews = 2.0;
 
 /// The camera model in OpenCV's form.
 struct CvCamera {
@@ -101,6 +103,27 @@ std::vector<core::Pose> boardPoses(const std::vector<CalibrationView>& views, co
   return out;
 }
 
+double squaredPixelError(const BoardDetection& d, const std::vector<cv::Point2d>& projected) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < projected.size(); ++k) {
+    sum += (Eigen::Vector2d(projected[k].x, projected[k].y) - d.pixels[k]).squaredNorm();
+  }
+  return sum;
+}
+
+/// RMS pixel error of the corners reprojected from each view's own board pose: the corner noise, the floor any mount's
+/// reprojection error can reach.
+double cornerNoisePx(const std::vector<CalibrationView>& views, const std::vector<core::Pose>& boards,
+                     const CvCamera& camera) {
+  double sum = 0.0;
+  std::size_t corners = 0;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    sum += squaredPixelError(views[i].detection, project(views[i].detection, boards[i], camera));
+    corners += views[i].detection.pixels.size();
+  }
+  return std::sqrt(sum / static_cast<double>(corners));
+}
+
 /// The chordal mean of rotations (sign-aligned quaternion average) and the mean translation.
 core::Pose meanPose(const std::vector<core::Pose>& poses) {
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
@@ -118,14 +141,6 @@ core::Pose meanPose(const std::vector<core::Pose>& poses) {
   mean.linear() = Eigen::Quaterniond(sum.normalized()).toRotationMatrix();
   mean.translation() = translation / static_cast<double>(poses.size());
   return mean;
-}
-
-double squaredPixelError(const BoardDetection& d, const std::vector<cv::Point2d>& projected) {
-  double sum = 0.0;
-  for (std::size_t k = 0; k < projected.size(); ++k) {
-    sum += (Eigen::Vector2d(projected[k].x, projected[k].y) - d.pixels[k]).squaredNorm();
-  }
-  return sum;
 }
 
 /// Residuals of a mount; the board's mean place in base and per-view RMS pixel errors as by-products.
@@ -382,12 +397,26 @@ HandEyeResult calibrateHandEye(const std::vector<CalibrationView>& views, const 
     const core::CameraIntrinsics refinedK = f.intrinsics(x);
     const CvCamera refinedCamera = cvCamera(refinedK);
     refined.residual = residualOf(refined.handToCamera, views, boardPoses(views, refinedCamera), refinedCamera);
-    if (refined.residual.reprojectionPx <= result.best().residual.reprojectionPx) {
+    // The refinement is the maximum-likelihood mount only when the hand poses are right: when the views disagree
+    // with each other by much more than the corners' own noise, the arm's kinematics are off (encoder offsets, link
+    // lengths) and the refinement would bend the mount and the intrinsics to absorb them. Then the closed form stays.
+    const double noise = cornerNoisePx(views, boardPoses(views, refinedCamera), refinedCamera);
+    result.cornerNoisePx = noise;
+    if (refined.residual.reprojectionPx > result.best().residual.reprojectionPx) {
+      result.warnings.push_back("the joint refinement did not improve on " + result.best().method + "; kept it");
+    } else if (refined.residual.reprojectionPx > kConsistentViews * noise) {
+      result.methods.push_back(refined);
+      result.warnings.push_back("the arm's poses and the board disagree by " +
+                                std::to_string(result.best().residual.spreadMm) + " mm RMS (reprojection " +
+                                std::to_string(refined.residual.reprojectionPx) + " px against " +
+                                std::to_string(noise) +
+                                " px of corner noise): the arm's own kinematic calibration limits this mount to "
+                                "about that; kept " +
+                                result.best().method + " (the refinement would absorb the arm's error)");
+    } else {
       result.methods.push_back(refined);
       result.chosen = result.methods.size() - 1;
       result.intrinsics = refinedK;
-    } else {
-      result.warnings.push_back("the joint refinement did not improve on " + result.best().method + "; kept it");
     }
   }
   const CvCamera finalCamera = cvCamera(result.intrinsics);

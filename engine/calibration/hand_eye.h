@@ -27,8 +27,10 @@ struct HandEyeOptions {
   /// on 10–15 views of one board distortion trades against the focal length, which moves the mount along the view
   /// axis.
   bool refineDistortion = false;
-  /// Refine the best closed-form mount and the board's place in base together by Levenberg–Marquardt on the corners'
-  /// reprojection error over all views.
+  /// Refine the best closed-form mount and the board's place in base (and, with refineIntrinsics, fx, fy, cx, cy)
+  /// together by Levenberg–Marquardt on the corners' reprojection error over all views. The refined mount is chosen
+  /// only when the views then agree within twice the corners' own noise; otherwise the arm's poses carry errors of
+  /// their own and the best closed form is kept (with a warning saying by how much the views disagree).
   bool refine = true;
 };
 
@@ -50,6 +52,7 @@ struct MethodResult {
 struct HandEyeResult {
   core::CameraIntrinsics intrinsics;  ///< as used for the board poses (refined or as stated)
   double intrinsicsRmsPx = 0.0;       ///< cv::calibrateCamera's RMS reprojection error (refined only)
+  double cornerNoisePx = 0.0;         ///< RMS error of each view's corners against its own board pose
   std::vector<MethodResult> methods;  ///< every closed form, then "refined" when asked
   std::size_t chosen = 0;             ///< the method with the smallest reprojection error
   core::Pose baseToBoard = core::Pose::Identity();

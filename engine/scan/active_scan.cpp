@@ -155,7 +155,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
   ActiveScanResult result{{}, std::nullopt, perception::ScanPipeline(options.pipeline), {}, {}};
   const std::stop_callback halt(stop, [&arm] { arm.stop(); });
   const robot::SawyerModel model;
-  robot::CameraMount mount;
+  const robot::CameraMount& mount = options.mount;
   auto body = std::make_shared<const planning::RobotBody>(model, mount);
   std::vector<core::Pose> history;
 

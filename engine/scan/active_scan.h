@@ -58,6 +58,9 @@ struct ActiveScanOptions {
     return c;
   }();
   bool keepFrames = false;  ///< keep the captured frames in the result (experiments)
+  /// Where the camera sits on the hand (a calibrated mount file, robot::readMountFile, or the nominal bracket): the
+  /// viewpoints are reached, and the camera's body checked for collisions, with it.
+  robot::CameraMount mount;
   /// Set: every move is planned first (execute = false), shown, and executed as previewed
   /// (the path is validated again) or skipped. Empty: plan and execute in one request.
   PreviewCallback preview;

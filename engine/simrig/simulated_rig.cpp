@@ -12,10 +12,21 @@
 
 namespace pomeseg::simrig {
 
+namespace {
+
+devices::MotionOptions motionWith(const robot::CameraMount& mount) {
+  devices::MotionOptions motion;
+  motion.mount = mount;
+  return motion;
+}
+
+}  // namespace
+
 SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::path& datasets) {
   SimulatedRig rig;
   rig.spec = sim::loadScene(options.preset, datasets);
   rig.simulation.seed = options.seed;
+  rig.simulation.mount = options.mount;
   rig.simulation.fkError = {options.fkErrorMm / 1000.0, options.fkErrorDeg * std::numbers::pi / 180.0, options.seed};
   sim::turnOffEffects(options.idealEffects, rig.simulation, rig.spec);
   rig.scene = std::make_shared<const sim::Scene>(sim::generateScene(rig.spec, options.seed));
@@ -29,7 +40,7 @@ SimulatedRig makeSimulatedRig(const RigOptions& options, const std::filesystem::
     rig.contacts = std::make_shared<ContactCheck>(*rig.scene);
     rig.arm = std::make_unique<devices::MotionService>(
         std::make_shared<SimulatedArmBackend>(arm, options.realTimeFactor, rig.contacts),
-        planningSceneOf(*rig.scene, {.trueCanopy = false}));
+        planningSceneOf(*rig.scene, {.trueCanopy = false}), motionWith(options.mount));
     rig.liveJoints = [arm]() -> std::optional<robot::JointVector> { return arm->joints(); };
   } else {
     const devices::ArmdEndpoint endpoint = devices::ArmdEndpoint::parse(options.armd, "--armd");

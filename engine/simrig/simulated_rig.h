@@ -43,6 +43,9 @@ struct RigOptions {
   std::string token;                      ///< armd's shared secret
   double realTimeFactor = 0.0;            ///< the in-process simulated arm: 0 as fast as possible, 1 real time
   std::vector<std::string> idealEffects;  ///< realism effects turned off (sim::realismEffects() names, or "all")
+  /// The mount the software believes (a calibrated mount file): the simulated camera's reported poses and the motion
+  /// service's camera body use it; the camera's true place on the hand is the simulated cell's (sim::cellErrors).
+  robot::CameraMount mount;
 };
 
 /// The preset's scene for `seed` (from `datasets`/scenes), the simulated SR300 with the FK error,

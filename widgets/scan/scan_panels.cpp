@@ -8,6 +8,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -110,6 +111,25 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
       tr("The camera the frames come from: its range and depth noise set the processing "
          "defaults (voxels, supervoxel seeds, σ_n, registration distances, range limits); "
          "values in the pipeline settings still win"));
+  mountFile_ = new QLineEdit(this);
+  mountFile_->setObjectName(QStringLiteral("MountFile"));
+  mountFile_->setPlaceholderText(tr("nominal bracket"));
+  mountFile_->setClearButtonEnabled(true);
+  mountFile_->setToolTip(
+      tr("Where the camera sits on the hand: a mount file written by pomeseg-cli calibrate hand-eye "
+         "(give pomeseg-armd the same file). Empty: the nominal bracket"));
+  chooseMount_ = new QPushButton(tr("Choose…"), this);
+  chooseMount_->setObjectName(QStringLiteral("ChooseMount"));
+  connect(chooseMount_, &QPushButton::clicked, this, [this] {
+    const QString file = QFileDialog::getOpenFileName(this, tr("Camera mount file"), mountFile_->text(),
+                                                      tr("Mount files (*.json);;All files (*)"));
+    if (!file.isEmpty()) {
+      mountFile_->setText(file);
+    }
+  });
+  auto* mountRow = new QHBoxLayout;
+  mountRow->addWidget(mountFile_, 1);
+  mountRow->addWidget(chooseMount_);
   sweeps_ = new QSpinBox(this);
   sweeps_->setRange(10, 100000);
   sweeps_->setValue(defaults.sweeps);
@@ -149,6 +169,7 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Next view"), selection_);
   form->addRow(tr("Planner"), planner_);
   form->addRow(tr("Camera profile"), cameraProfile_);
+  form->addRow(tr("Camera mount"), mountRow);
   form->addRow(tr("Sweeps"), sweeps_);
   form->addRow(tr("Chains"), chains_);
   form->addRow(tr("α (new fruit)"), alpha_);
@@ -251,6 +272,7 @@ ScanSettings ScanPanel::settings() const {
   s.rosDepth = rosDepth_->text().trimmed();
   s.rosInfo = rosInfo_->text().trimmed();
   s.rosDepthUnits = rosDepthUnits_->value();
+  s.mountFile = mountFile_->text().trimmed();
   return s;
 }
 
@@ -286,6 +308,7 @@ void ScanPanel::setSettings(const ScanSettings& s) {
   rosDepth_->setText(s.rosDepth);
   rosInfo_->setText(s.rosInfo);
   rosDepthUnits_->setValue(s.rosDepthUnits);
+  mountFile_->setText(s.mountFile);
   if (!s.armd.isEmpty()) {
     address_->setText(s.armd);
   }
@@ -314,9 +337,9 @@ void ScanPanel::setRunning(bool running) {
     progress_->setValue(0);
     setStatus({});
   }
-  for (QWidget* w :
-       std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_, cameraProfile_,
-                                       sweeps_, chains_, alpha_, minParts_, previewMoves_, realTimeArm_}) {
+  for (QWidget* w : std::initializer_list<QWidget*>{pipeline_, source_, preset_, seed_, views_, selection_, planner_,
+                                                    cameraProfile_, mountFile_, chooseMount_, sweeps_, chains_, alpha_,
+                                                    minParts_, previewMoves_, realTimeArm_}) {
     w->setEnabled(!running);
   }
   address_->setEnabled(!running && source_->currentIndex() == 1);

@@ -79,6 +79,8 @@ class ScanPanel : public QWidget {
   QComboBox* selection_ = nullptr;
   QComboBox* planner_ = nullptr;
   QComboBox* cameraProfile_ = nullptr;
+  QLineEdit* mountFile_ = nullptr;
+  QPushButton* chooseMount_ = nullptr;
   QSpinBox* sweeps_ = nullptr;
   QSpinBox* chains_ = nullptr;
   QDoubleSpinBox* alpha_ = nullptr;

@@ -11,6 +11,7 @@
 #include "engine/planning/time_parameterization.h"
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/robot/kinematics.h"
+#include "engine/robot/mount_file.h"
 #include "engine/scan/active_scan.h"
 #include "engine/simrig/simulated_rig.h"
 #include "widgets/scan/frame_images.h"
@@ -205,9 +206,11 @@ class ObservedCamera final : public devices::CameraSource {
 };
 
 /// The camera on ROS topics the settings name; a build without ROS refuses with a clear line.
-std::unique_ptr<devices::CameraSource> rosCamera([[maybe_unused]] const ScanSettings& settings) {
+std::unique_ptr<devices::CameraSource> rosCamera([[maybe_unused]] const ScanSettings& settings,
+                                                 [[maybe_unused]] const robot::CameraMount& mount) {
 #if defined(POMESEG_HAVE_ROS)
   rosbridge::RosCameraOptions ros;
+  ros.mount = mount;
   ros.colorTopic = settings.rosColor.toStdString();
   ros.depthTopic = settings.rosDepth.toStdString();
   ros.infoTopic = settings.rosInfo.toStdString();
@@ -235,6 +238,8 @@ class ScanRun {
   ScanOutcome run(const std::filesystem::path& datasets) {
     const auto started = std::chrono::steady_clock::now();
     const scan::RunConfig config = runConfigOf(settings_);
+    mount_ = settings_.mountFile.isEmpty() ? robot::CameraMount{}
+                                           : robot::readMountFile(settings_.mountFile.toStdString()).mount;
     simrig::SimulatedRig rig = openRig(datasets);
     std::jthread armMonitor = watchArm(rig);
     const std::stop_callback halt(stop_, [arm = rig.arm.get()] {
@@ -243,7 +248,8 @@ class ScanRun {
       } catch (const core::InputError&) {
       }
     });
-    std::unique_ptr<devices::CameraSource> ros = settings_.camera == CameraChoice::Ros ? rosCamera(settings_) : nullptr;
+    std::unique_ptr<devices::CameraSource> ros =
+        settings_.camera == CameraChoice::Ros ? rosCamera(settings_, mount_) : nullptr;
     ObservedCamera camera(ros ? *ros : static_cast<devices::CameraSource&>(*rig.camera));
     scan::ActiveScanResult active = scanViews(camera, *rig.arm, config);
     armMonitor.request_stop();
@@ -263,6 +269,7 @@ class ScanRun {
     options.armd = settings_.armd.toStdString();
     options.token = settings_.token.toStdString();
     options.realTimeFactor = settings_.realTimeArm ? 1.0 : 0.0;
+    options.mount = mount_;
     return simrig::makeSimulatedRig(options, datasets);
   }
 
@@ -291,6 +298,7 @@ class ScanRun {
     options.sphere.seed = settings_.seed;
     options.keepFrames = true;
     options.pipeline = config.pipeline;
+    options.mount = mount_;
     if (settings_.previewMoves) {
       options.preview = [this](const scan::MovePreview& preview) { return previewMove(preview); };
     }
@@ -393,6 +401,7 @@ class ScanRun {
 
   ScanSession& session_;
   const ScanSettings& settings_;
+  robot::CameraMount mount_;  ///< the Scan dock's mount file, read when the run starts
   const std::stop_token& stop_;
   const core::Progress& progress_;
   std::vector<core::Pose> cameras_;  ///< every captured view's camera, for the frustums

@@ -43,6 +43,7 @@ struct ScanSettings {
   QString rosDepth = QStringLiteral("/camera/aligned_depth_to_color/image_raw");
   QString rosInfo = QStringLiteral("/camera/color/camera_info");
   double rosDepthUnits = 0.001;  ///< m per 16UC1 unit (32FC1 is metres)
+  QString mountFile;             ///< a mount file (pomeseg-cli calibrate hand-eye); empty: the nominal bracket
 };
 
 /// The run configuration of a scan: the pipeline document (defaults when empty), then the dock's sweeps, chains, α,

@@ -252,6 +252,7 @@ void forEachScanSetting(Settings& s, Visit&& visit) {
   visit(QStringLiteral("scan/rosDepth"), s.rosDepth);
   visit(QStringLiteral("scan/rosInfo"), s.rosInfo);
   visit(QStringLiteral("scan/rosDepthUnits"), s.rosDepthUnits);
+  visit(QStringLiteral("scan/mount_file"), s.mountFile);
 }
 
 /// The seed is stored as qulonglong (as it always was), the rules by name; the rest as QVariant holds them.

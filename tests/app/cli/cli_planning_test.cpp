@@ -1,4 +1,5 @@
 // pomeseg-cli bench planners, active scans (farthest / information), and scans through pomeseg-armd.
+#include "engine/robot/mount_file.h"
 #include "tests/app/cli/cli_test_helpers.h"
 #include "tests/support/background_process.h"
 
@@ -36,9 +37,11 @@ struct Armd {
     }
     const auto colon = line->find("127.0.0.1:");
     port = std::stoi(line->substr(colon + 10));
+    firstLine = *line;
   }
   std::unique_ptr<BackgroundProcess> process;
   int port = 0;
+  std::string firstLine;
 };
 
 TEST(CliBenchPlanners, ReportsEveryPlannerAsJson) {
@@ -132,6 +135,29 @@ TEST(CliArmd, NoServerIsOneClearError) {
                  {"pomeseg-armd at 127.0.0.1:1", "cannot connect"});
   expectCliError({"scan", "--preset", "trellis-demo", "--armd", "nonsense", "--out", "/tmp/pomeseg-never", "--quiet"},
                  {"--armd", "HOST:PORT"});
+}
+
+TEST(CliArmd, ArmdPlansWithTheCalibratedMountAndRefusesABadOne) {
+  const TempDir dir;
+  robot::MountRecord calibrated;
+  calibrated.mount.handToCamera.translation() += Eigen::Vector3d(0.004, 0.0, 0.006);
+  calibrated.source = "calibrate hand-eye";
+  robot::writeMountFile(dir / "mount.json", calibrated);
+  {
+    Armd armd({"--mount", (dir / "mount.json").string()});
+    EXPECT_NE(armd.firstLine.find("mount " + (dir / "mount.json").string()), std::string::npos) << armd.firstLine;
+    const ProcessResult r = runCli({"scan", "--preset", "trellis-demo", "--views", "2", "--sweeps", "20", "--armd",
+                                    "127.0.0.1:" + std::to_string(armd.port), "--mount", (dir / "mount.json").string(),
+                                    "--out", (dir / "run").string(), "--quiet"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json report = nlohmann::json::parse(readFile(dir / "run" / "report.json"));
+    EXPECT_EQ(report["input"]["mount"]["source"], "calibrate hand-eye");
+  }
+  writeFile(dir / "bad.json", "{\"format\": \"pomeseg-mount\", \"version\": 1}");
+  const ProcessResult bad = runProcess(program("pomeseg-armd"), {"--mount", (dir / "bad.json").string()});
+  EXPECT_EQ(bad.exitCode, 1);
+  EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("translation_m"), std::string::npos) << bad.err;
 }
 
 TEST(CliArmd, ArmdRefusesBadOptions) {

@@ -3,6 +3,7 @@
 #include "engine/calibration/hand_eye.h"
 
 #include "engine/calibration/board_detection.h"
+#include "engine/core/error.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/session_simulation.h"
 #include "tests/support/test_paths.h"
@@ -72,6 +73,41 @@ TEST(HandEye, RecoversAnOffNominalMountFromTwelveSimulatedViews) {
   const core::PoseDifference error = core::poseDifference(r.best().handToCamera, s.trueMount);
   EXPECT_LT(error.translation, 0.002);
   EXPECT_LT(error.rotation, 0.2 * kDeg);
+}
+
+TEST(HandEye, AnArmWithEncoderOffsetsKeepsTheClosedFormAndSaysWhy) {
+  // Encoder zero offsets (σ 0.1° per joint) make the hand poses wrong by millimetres, pose by pose: the views then
+  // disagree by far more than the corners' noise, and the refinement would bend the mount to absorb the arm's error.
+  const CalibrationBoard board = parseCalibrationBoard("chessboard:9x6:0.03");
+  const BoardSession s = boardSession(7, 12, 10.0, 2.0, 0.1);
+  const HandEyeResult r = calibrateHandEye(detect(s.session, board), s.session.options.intrinsics);
+  EXPECT_NE(r.best().method, "refined");
+  bool said = false;
+  for (const auto& w : r.warnings) {
+    said = said || w.find("kinematic calibration") != std::string::npos;
+  }
+  EXPECT_TRUE(said) << "the warning names the arm's calibration as the limit";
+  const core::PoseDifference error = core::poseDifference(r.best().handToCamera, s.trueMount);
+  std::cout << "[ measured ] with encoder offsets: " << r.best().method << " " << error.translation * 1000 << " mm, "
+            << error.rotation / kDeg << " deg\n";
+  EXPECT_LT(error.translation, 0.005);
+  EXPECT_LT(error.rotation, 0.5 * kDeg);
+}
+
+TEST(HandEye, TooFewViewsOrNoRotationAreRefused) {
+  const CalibrationBoard board = parseCalibrationBoard("chessboard:9x6:0.03");
+  const BoardSession s = boardSession(8, 3, 10.0, 2.0, 0.0);
+  std::vector<CalibrationView> views = detect(s.session, board);
+  ASSERT_EQ(views.size(), 3U);
+  std::vector<CalibrationView> two(views.begin(), views.begin() + 2);
+  EXPECT_THROW((void)calibrateHandEye(two, s.session.options.intrinsics), core::InputError);
+  std::vector<CalibrationView> still = {views[0], views[0], views[0]};  // the hand never turns
+  try {
+    (void)calibrateHandEye(still, s.session.options.intrinsics);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("turn the wrist"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

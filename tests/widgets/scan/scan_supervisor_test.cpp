@@ -13,6 +13,7 @@
 
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QLineEdit>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QSettings>
@@ -259,6 +260,7 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
     s.previewMoves = true;
     s.confirmMoves = true;
     s.realTimeArm = false;
+    s.mountFile = QStringLiteral("/calibrations/mount.json");
     window.scan()->panel()->setSettings(s);
     window.saveSettings();
   }
@@ -273,6 +275,7 @@ TEST_F(ScanSupervisorTest, ScanSettingsSurviveARestart) {
   EXPECT_DOUBLE_EQ(back.alpha, 1.25);
   EXPECT_TRUE(back.confirmMoves);
   EXPECT_FALSE(back.realTimeArm);
+  EXPECT_EQ(back.mountFile, QStringLiteral("/calibrations/mount.json")) << "the camera mount file is kept";
 }
 
 TEST_F(ScanSupervisorTest, TheHeightColouringHasAColourBarWithTheCloudsRange) {
@@ -337,6 +340,27 @@ TEST_F(ScanSupervisorTest, ABadPipelineDocumentFailsTheScanWithItsReason) {
   ASSERT_TRUE(failed.wait(10000));
   EXPECT_NE(failed.first().first().toString().indexOf(QStringLiteral("no_such_stage")), -1)
       << failed.first().first().toString().toStdString();
+}
+
+TEST_F(ScanSupervisorTest, TheScanDockTakesAMountFileAndABadOneFailsTheScanWithItsReason) {
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  auto* field = window.findChild<QLineEdit*>(QStringLiteral("MountFile"));
+  ASSERT_NE(field, nullptr) << "the Scan dock has a camera mount row";
+  ASSERT_NE(window.findChild<QPushButton*>(QStringLiteral("ChooseMount")), nullptr);
+  const TempDir dir;
+  writeFile(dir / "mount.json", R"({"format": "pomeseg-mount", "version": 1, "translation_m": [0, 0, 0]})");
+  field->setText(QString::fromStdString((dir / "mount.json").string()));
+  ScanSettings settings = window.scan()->panel()->settings();
+  EXPECT_EQ(settings.mountFile.toStdString(), (dir / "mount.json").string());
+  settings.views = 2;
+  QSignalSpy failed(window.scan(), &ScanSupervisor::scanFailed);
+  ASSERT_TRUE(window.scan()->start(settings));
+  ASSERT_TRUE(failed.wait(10000));
+  const std::string reason = failed.first().first().toString().toStdString();
+  EXPECT_NE(reason.find("mount.json"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("rotation_xyzw"), std::string::npos) << reason;
 }
 
 }  // namespace
