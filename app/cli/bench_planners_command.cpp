@@ -10,6 +10,7 @@
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/sim/scene_spec.h"
 #include "engine/sim/trellis_generator.h"
+#include "engine/simrig/contact_check.h"
 #include "engine/simrig/planning_scene_builder.h"
 
 #include <nlohmann/json.hpp>
@@ -31,6 +32,7 @@ struct PlannerBenchOptions {
   double timeout = 2.0;
   std::vector<std::string> planners{"trajopt", "gpmp2", "chomp", "ranked", "ranked+rrt"};
   bool json = false;
+  bool canopyUnknown = false;  ///< plan around the fixed obstacles only, as a scan does before it has seen the row
 };
 
 double medianOf(std::vector<double> v) {
@@ -54,7 +56,7 @@ int runPlannerBench(const PlannerBenchOptions& o) {
   const core::Progress progress(sink, "bench planners");
   const sim::SceneSpec spec = sim::loadScene(o.preset, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
   const sim::Scene scene = sim::generateScene(spec, o.seed);
-  const planning::PlanningScene planningScene = simrig::planningSceneOf(scene);
+  const planning::PlanningScene planningScene = simrig::planningSceneOf(scene, {.trueCanopy = !o.canopyUnknown});
   auto body = std::make_shared<const planning::RobotBody>();
   const planning::PlanningContext context = planning::makePlanningContext(planningScene, body);
 
@@ -112,6 +114,7 @@ int runPlannerBench(const PlannerBenchOptions& o) {
                    {"straight_line_valid", straightValid},
                    {"field_build_ms", context.field->buildMs()},
                    {"canopy_voxels", planningScene.canopy.size()},
+                   {"canopy", o.canopyUnknown ? "unknown" : "known"},
                    {"timeout_s", o.timeout}});
   } else {
     std::printf(
@@ -119,7 +122,8 @@ int runPlannerBench(const PlannerBenchOptions& o) {
         "%zu\n",
         o.preset.c_str(), static_cast<unsigned long long>(o.seed), o.targets, reachable.size(), candidates.size(),
         straightValid);
-    std::printf("%-11s %9s %9s %9s %8s  %s\n", "planner", "mean s", "median s", "max s", "success", "traj. s (median)");
+    std::printf("%-11s %9s %9s %9s %8s  %s\n", "planner", "mean s", "median s", "max s", "success",
+                "traj. s (median)   executed paths touching: fixed obstacles, canopy");
   }
   for (std::size_t p = 0; p < o.planners.size(); ++p) {
     const auto planner = planning::makePlanner(o.planners[p], context);
@@ -130,6 +134,8 @@ int runPlannerBench(const PlannerBenchOptions& o) {
     std::vector<double> hardTimes;
     std::map<std::string, int> winners;
     std::vector<std::string> failures;
+    // Every successful path, timed as it would be executed, checked against the true scene (no padding).
+    simrig::ContactCheck contacts(scene);
     for (std::size_t i = 0; i < requests.size(); ++i) {
       progress.report((static_cast<double>(p) + static_cast<double>(i) / requests.size()) / o.planners.size(),
                       o.planners[p] + " target " + std::to_string(i + 1));
@@ -142,12 +148,15 @@ int runPlannerBench(const PlannerBenchOptions& o) {
       if (r.success) {
         ++successes;
         ++winners[r.planner];
-        durations.push_back(planning::timeParameterize(body->model(), r.path).duration());
+        const robot::JointTrajectory executed = planning::timeParameterize(body->model(), r.path);
+        durations.push_back(executed.duration());
+        contacts.check(executed);
       } else if (failures.size() < 5) {
         failures.push_back("target " + std::to_string(i + 1) + ": " + r.reason);
       }
     }
     const double rate = static_cast<double>(successes) / static_cast<double>(requests.size());
+    const simrig::ContactCounts touched = contacts.counts();
     if (o.json) {
       printJsonLine(
           {{"type", "planner"},
@@ -163,12 +172,21 @@ int runPlannerBench(const PlannerBenchOptions& o) {
            {"hard_success_rate", hardTimes.empty() ? 1.0 : static_cast<double>(hardSuccesses) / hardTimes.size()},
            {"hard_mean_s", meanOf(hardTimes)},
            {"winners", winners},
-           {"failures", failures}});
+           {"failures", failures},
+           {"paths_checked", touched.moves},
+           {"fixed_contacts", touched.fixedContacts},
+           {"canopy_contacts", touched.canopyContacts},
+           {"canopy_contact_rate",
+            touched.moves == 0 ? 0.0
+                               : static_cast<double>(touched.canopyContacts) / static_cast<double>(touched.moves)},
+           {"contacts", touched.descriptions}});
     } else {
-      std::printf("%-11s %9.3f %9.3f %9.3f %7.1f%%  %.2f    hard targets: %5.1f%% in %.3f s mean\n",
-                  o.planners[p].c_str(), meanOf(times), medianOf(times), *std::max_element(times.begin(), times.end()),
-                  100.0 * rate, medianOf(durations),
-                  hardTimes.empty() ? 100.0 : 100.0 * hardSuccesses / hardTimes.size(), meanOf(hardTimes));
+      std::printf(
+          "%-11s %9.3f %9.3f %9.3f %7.1f%%  %.2f    hard targets: %5.1f%% in %.3f s mean; touching %zu, %zu "
+          "of %zu\n",
+          o.planners[p].c_str(), meanOf(times), medianOf(times), *std::max_element(times.begin(), times.end()),
+          100.0 * rate, medianOf(durations), hardTimes.empty() ? 100.0 : 100.0 * hardSuccesses / hardTimes.size(),
+          meanOf(hardTimes), touched.fixedContacts, touched.canopyContacts, touched.moves);
       for (const auto& f : failures) {
         std::printf("            %s\n", f.c_str());
       }
@@ -193,6 +211,9 @@ void addBenchPlannersCommand(CLI::App& bench, CommandAction& action) {
   cmd->add_option("--planners", o->planners, "Planners to compare")
       ->capture_default_str()
       ->check(CLI::IsMember(planning::plannerNames()));
+  cmd->add_flag("--canopy-unknown", o->canopyUnknown,
+                "Plan around the fixed obstacles only (a scan before it has mapped the row); the executed paths' "
+                "contacts with the true canopy are counted");
   cmd->add_flag("--json", o->json, "One JSON object per result line");
   cmd->callback([o, &action] { action = [o] { return runPlannerBench(*o); }; });
 }

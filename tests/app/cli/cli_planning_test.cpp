@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <iostream>
 #include <sstream>
 #include <thread>
 
@@ -61,9 +62,30 @@ TEST(CliBenchPlanners, ReportsEveryPlannerAsJson) {
     // A target whose straight joint-space line is free is planned by every optimiser.
     EXPECT_GE(successes, lines[0]["straight_line_valid"].get<int>()) << lines[i]["planner"];
     EXPECT_GT(lines[i]["mean_s"].get<double>(), 0.0);
+    // Every executed path checked against the true scene: none touches a post, wire, the floor or the wall.
+    EXPECT_EQ(lines[i]["paths_checked"].get<int>(), successes);
+    EXPECT_EQ(lines[i]["fixed_contacts"].get<int>(), 0) << lines[i]["contacts"].dump();
+    std::cout << "[ measured ] " << lines[i]["planner"] << ": canopy contacts " << lines[i]["canopy_contacts"] << " of "
+              << lines[i]["paths_checked"] << " (canopy known to the planner)\n";
   }
   EXPECT_EQ(lines[2]["planner"], "ranked+rrt");
   EXPECT_DOUBLE_EQ(lines[2]["success_rate"].get<double>(), 1.0);
+}
+
+TEST(CliBenchPlanners, WithTheCanopyUnknownPathsStillMissEveryFixedObstacle) {
+  const ProcessResult r = runCli(
+      {"bench", "planners", "--targets", "6", "--seed", "3", "--planners", "ranked+rrt", "--canopy-unknown", "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto lines = jsonLines(r.out);
+  ASSERT_EQ(lines.size(), 2U) << r.out;
+  EXPECT_EQ(lines[0]["canopy"], "unknown");
+  EXPECT_EQ(lines[0]["canopy_voxels"].get<int>(), 0);
+  EXPECT_EQ(lines[1]["fixed_contacts"].get<int>(), 0) << lines[1]["contacts"].dump();
+  const double rate = lines[1]["canopy_contact_rate"].get<double>();
+  EXPECT_GE(rate, 0.0);
+  EXPECT_LE(rate, 1.0);
+  std::cout << "[ measured ] ranked+rrt, canopy unknown: " << lines[1]["canopy_contacts"] << " of "
+            << lines[1]["paths_checked"] << " executed paths touch the canopy\n";
 }
 
 TEST(CliBenchPlanners, RefusesAnUnknownPlanner) {
