@@ -7,7 +7,10 @@ pomeseg_add_test(engine_io_tests
 pomeseg_add_test(engine_robot_tests SOURCES robot/kinematics_test.cpp robot/mount_file_test.cpp LIBS pomeseg::robot LABELS engine)
 pomeseg_add_test(engine_calibration_tests
   SOURCES calibration/hand_eye_test.cpp calibration/calibration_board_test.cpp
-  LIBS pomeseg::calibration pomeseg::sim LABELS engine)
+  LIBS pomeseg::calibration pomeseg::sim opencv_core opencv_imgproc LABELS engine)
+if(TARGET opencv_aruco)
+  target_link_libraries(engine_calibration_tests PRIVATE opencv_aruco)
+endif()
 pomeseg_add_test(engine_sim_tests
   SOURCES sim/scene_spec_test.cpp sim/trellis_generator_test.cpp sim/ray_caster_test.cpp sim/sr300_noise_test.cpp
           sim/ground_truth_test.cpp sim/simulated_arm_test.cpp sim/visibility_test.cpp sim/illumination_test.cpp
