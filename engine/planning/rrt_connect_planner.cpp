@@ -66,27 +66,41 @@ PlanResult RrtConnectPlanner::plan(const PlanRequest& request, const std::stop_t
   const auto deadline = started + std::chrono::duration<double>(request.timeout);
   const ompl::base::PlannerTerminationCondition condition(
       [&] { return stop.stop_requested() || std::chrono::steady_clock::now() >= deadline; });
-  const ompl::base::PlannerStatus status = setup.solve(condition);
-  if (status == ompl::base::PlannerStatus::EXACT_SOLUTION) {
-    if (options_.simplify) {
-      setup.simplifySolution(ompl::base::PlannerTerminationCondition([&] {
-        return stop.stop_requested() || std::chrono::steady_clock::now() >= deadline + std::chrono::milliseconds(200);
-      }));
+  // OMPL checks motions at checkResolution, the motion service validates finer: a path that grazes an obstacle
+  // between OMPL's checks is thrown away and the search starts again while the budget lasts.
+  std::string lastProblem;
+  while (true) {
+    const ompl::base::PlannerStatus status = setup.solve(condition);
+    if (status == ompl::base::PlannerStatus::EXACT_SOLUTION) {
+      if (options_.simplify) {
+        setup.simplifySolution(ompl::base::PlannerTerminationCondition([&] {
+          return stop.stop_requested() || std::chrono::steady_clock::now() >= deadline + std::chrono::milliseconds(200);
+        }));
+      }
+      result.path.clear();
+      for (const auto* s : setup.getSolutionPath().getStates()) {
+        result.path.push_back(toJoints(s));
+      }
+      result.path.front() = request.start;
+      result.path.back() = request.goal;
+      lastProblem = pathProblem(checker_, result.path, request, context_.validationResolution);
+      if (lastProblem.empty()) {
+        result.success = true;
+        break;
+      }
+      if (!condition()) {
+        setup.clear();  // the same start and goal, a fresh search
+        continue;
+      }
+      result.reason = lastProblem;
+    } else if (stop.stop_requested()) {
+      result.cancelled = true;
+      result.reason = "cancelled";
+    } else {
+      result.reason = "no path found within " + std::to_string(request.timeout) + " s (" + status.asString() + ")" +
+                      (lastProblem.empty() ? "" : "; the last path found failed validation: " + lastProblem);
     }
-    auto& path = setup.getSolutionPath();
-    for (const auto* s : path.getStates()) {
-      result.path.push_back(toJoints(s));
-    }
-    result.path.front() = request.start;
-    result.path.back() = request.goal;
-    const std::string problem = pathProblem(checker_, result.path, request, context_.validationResolution);
-    result.success = problem.empty();
-    result.reason = problem;
-  } else if (stop.stop_requested()) {
-    result.cancelled = true;
-    result.reason = "cancelled";
-  } else {
-    result.reason = "no path found within " + std::to_string(request.timeout) + " s (" + status.asString() + ")";
+    break;
   }
   if (!result.success) {
     result.path.clear();
