@@ -188,6 +188,28 @@ double GpisComponent::marginalLogLikelihood() const {
   return -0.5 * alpha_.squaredNorm() - chol_.halfLogDet() - static_cast<double>(x_.size()) * kHalfLog2Pi;
 }
 
+double GpisComponent::marginalLogLikelihoodAt(const Sphere& sphere) const {
+  if (x_.empty()) {
+    return 0.0;
+  }
+  Eigen::VectorXd e(static_cast<Eigen::Index>(x_.size()));
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    e[static_cast<Eigen::Index>(i)] = -sphere.signedDistance(x_[i]);
+  }
+  chol_.solveLowerVector(e);
+  return -0.5 * e.squaredNorm() - chol_.halfLogDet() - static_cast<double>(x_.size()) * kHalfLog2Pi;
+}
+
+bool GpisComponent::centreBehindEveryPart(const Eigen::Vector3d& centre) const {
+  for (const std::uint32_t part : parts_) {
+    const auto& obs = (*observations_)[part];
+    if ((centre - obs.centroid).dot(obs.normal) >= 0.0) {
+      return false;
+    }
+  }
+  return true;
+}
+
 std::vector<Eigen::Vector3d> GpisComponent::points() const {
   return x_;
 }

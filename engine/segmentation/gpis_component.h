@@ -43,6 +43,13 @@ class GpisComponent {
 
   /// log p(D_k) (marginal likelihood of all its observations).
   [[nodiscard]] double marginalLogLikelihood() const;
+  /// log p(D_k | sphere) for another sphere: O(n²), the factor does not depend on the sphere.
+  [[nodiscard]] double marginalLogLikelihoodAt(const Sphere& sphere) const;
+  /// Whether `centre` lies behind every part (on the inner side of each part's outward normal): the camera sees a
+  /// fruit's outside, so a sphere whose centre is in front of one of its parts cannot have produced it.
+  [[nodiscard]] bool centreBehindEveryPart(const Eigen::Vector3d& centre) const;
+  /// Σ of its parts' outward normals (the direction a fit starts from).
+  [[nodiscard]] const Eigen::Vector3d& normalSum() const { return normalSum_; }
 
   [[nodiscard]] const std::vector<std::uint32_t>& parts() const { return parts_; }
   [[nodiscard]] std::size_t partCount() const { return parts_.size(); }

@@ -2,6 +2,9 @@
 
 #include "engine/core/random.h"
 #include "engine/segmentation/gpis_component.h"
+#include "engine/segmentation/new_fruit.h"
+#include "engine/segmentation/shape_prior.h"
+#include "engine/segmentation/shape_sampler.h"
 
 #include <algorithm>
 #include <chrono>
@@ -42,10 +45,36 @@ double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t par
   return -0.5 * e.squaredNorm() - parts.ownHalfLogDet(part) - static_cast<double>(e.size()) * kHalfLog2Pi;
 }
 
+const char* shapeInferenceName(ShapeInference mode) {
+  return mode == ShapeInference::Sampled ? "sampled" : "refit";
+}
+
+ShapePrior shapePriorFor(const PartObservationSet& parts, const SamplerConfig& config) {
+  ShapePrior prior;
+  prior.model = config.model;
+  prior.centreVolume = config.centreVolume;
+  if (prior.centreVolume <= 0.0) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30);
+    Eigen::Vector3d hi = Eigen::Vector3d::Constant(-1e30);
+    for (const auto& p : parts.parts()) {
+      lo = lo.cwiseMin(p.centroid);
+      hi = hi.cwiseMax(p.centroid);
+    }
+    const Eigen::Vector3d extent = parts.size() == 0
+                                       ? Eigen::Vector3d::Constant(2.0 * config.model.maxRadius)
+                                       : Eigen::Vector3d((hi - lo).array() + 2.0 * config.model.maxRadius);
+    prior.centreVolume = extent.prod();
+  }
+  return prior;
+}
+
 struct GibbsChain::Impl {
   const PartObservationSet& parts;
   const SamplerConfig& config;
   core::Rng rng;
+  ShapePrior prior;
+  std::shared_ptr<const NewFruitTable> newFruit;
+  ShapeMoves shapeMoves;
   std::vector<std::unique_ptr<GpisComponent>> slots;  ///< null = free
   std::vector<std::size_t> freeSlots;
   std::vector<std::int32_t> assign;                                  ///< slot or −1
@@ -53,15 +82,15 @@ struct GibbsChain::Impl {
   std::vector<std::uint64_t> cellOf;                                 ///< per slot
   double cell = 0.12;
   double bgPerObservation = 0.0;
-  std::vector<double> newRadiusLogPrior;
+  std::vector<double> newRadiusLogPrior;  ///< Refit: the four radii's prior weights
   bool naive = false;
 
-  Impl(const PartObservationSet& p, const SamplerConfig& c, std::uint64_t seed) : parts(p), config(c), rng(seed) {
-    assign.assign(parts.size(), -1);
-    const double s = std::hypot(config.model.signalSigma, config.model.noiseSigma);
-    const double k = config.backgroundSigmaFactor;
-    bgPerObservation = -0.5 * k * k - std::log(s) - kHalfLog2Pi;
-    cell = config.model.maxRadius + config.candidateCutoff + 0.02;
+  Impl(const PartObservationSet& p, const SamplerConfig& c, std::uint64_t seed,
+       std::shared_ptr<const NewFruitTable> table)
+      : parts(p), config(c), rng(seed), prior(shapePriorFor(p, c)), newFruit(std::move(table)) {
+    if (!newFruit && config.shapes == ShapeInference::Sampled) {
+      newFruit = std::make_shared<const NewFruitTable>(parts, prior, 1);
+    }
     double total = 0.0;
     for (const double r : config.newFruitRadii) {
       const double z = (r - config.model.radiusPrior) / config.model.radiusPriorSigma;
@@ -71,6 +100,11 @@ struct GibbsChain::Impl {
     for (double& v : newRadiusLogPrior) {
       v -= std::log(total);
     }
+    assign.assign(parts.size(), -1);
+    const double s = std::hypot(config.model.signalSigma, config.model.noiseSigma);
+    const double k = config.backgroundSigmaFactor;
+    bgPerObservation = -0.5 * k * k - std::log(s) - kHalfLog2Pi;
+    cell = config.model.maxRadius + config.candidateCutoff + 0.02;
   }
 
   [[nodiscard]] std::uint64_t cellKey(const Eigen::Vector3d& p) const {
@@ -145,8 +179,9 @@ struct GibbsChain::Impl {
   }
 };
 
-GibbsChain::GibbsChain(const PartObservationSet& parts, const SamplerConfig& config, std::uint64_t seed)
-    : impl_(std::make_unique<Impl>(parts, config, seed)) {
+GibbsChain::GibbsChain(const PartObservationSet& parts, const SamplerConfig& config, std::uint64_t seed,
+                       std::shared_ptr<const NewFruitTable> newFruit)
+    : impl_(std::make_unique<Impl>(parts, config, seed, std::move(newFruit))) {
   backgroundCount_ = static_cast<int>(parts.size());  // start with everything in the background
 }
 
@@ -173,7 +208,7 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
   }
   std::vector<std::size_t> candidates;
   std::vector<double> logWeights;
-  std::vector<Sphere> newSpheres;
+  std::vector<double> radiusTerms;
   for (const std::uint32_t part : order) {
     if (stop.stop_requested()) {
       return false;
@@ -194,27 +229,36 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
     // Score: every nearby fruit (weighted by its size), a new fruit (α), the background (n_bg + β).
     s.candidates(part, candidates);
     logWeights.clear();
+    const bool sampled = s.config.shapes == ShapeInference::Sampled;
     for (const std::size_t slot : candidates) {
-      logWeights.push_back(std::log(static_cast<double>(s.slots[slot]->partCount())) +
-                           s.slots[slot]->predictiveLogLikelihood(part));
+      // Sampled shapes: a fruit whose centre is in front of the part cannot have produced it (its outside is seen).
+      const bool possible =
+          !sampled || (s.slots[slot]->sphere().centre - s.parts[part].centroid).dot(s.parts[part].normal) < 0.0;
+      logWeights.push_back(possible ? std::log(static_cast<double>(s.slots[slot]->partCount())) +
+                                          s.slots[slot]->predictiveLogLikelihood(part)
+                                    : -INFINITY);
     }
-    const auto& obs = s.parts[part];
-    std::vector<double> radiusTerms;
-    newSpheres.clear();
-    double bestNew = -INFINITY;
-    std::size_t bestRadius = 0;
-    for (std::size_t r = 0; r < s.config.newFruitRadii.size(); ++r) {
-      const double radius = s.config.newFruitRadii[r];
-      const Sphere sphere{obs.centroid - radius * obs.normal, radius};
-      const double ll = s.newRadiusLogPrior[r] + priorPartLogLikelihood(s.parts, part, sphere);
-      radiusTerms.push_back(ll);
-      newSpheres.push_back(sphere);
-      if (ll > bestNew) {
-        bestNew = ll;
-        bestRadius = r;
+    // A new fruit: α times the part's likelihood integrated over the sphere prior (NewFruitPredictive), or, refitting,
+    // averaged over spheres tangent to the part at four radii.
+    Sphere tangent;
+    if (sampled) {
+      logWeights.push_back(std::log(s.config.concentration) + (*s.newFruit)[part].logMarginal());
+    } else {
+      const auto& obs = s.parts[part];
+      radiusTerms.clear();
+      double bestNew = -INFINITY;
+      for (std::size_t r = 0; r < s.config.newFruitRadii.size(); ++r) {
+        const double radius = s.config.newFruitRadii[r];
+        const Sphere sphere{obs.centroid - radius * obs.normal, radius};
+        const double ll = s.newRadiusLogPrior[r] + priorPartLogLikelihood(s.parts, part, sphere);
+        radiusTerms.push_back(ll);
+        if (ll > bestNew) {
+          bestNew = ll;
+          tangent = sphere;
+        }
       }
+      logWeights.push_back(std::log(s.config.concentration) + logSumExp(radiusTerms));
     }
-    logWeights.push_back(std::log(s.config.concentration) + logSumExp(radiusTerms));
     logWeights.push_back(std::log(backgroundCount_ + s.config.backgroundWeight) + s.backgroundLogLikelihood(part));
     // Normalise in log space and draw.
     const double norm = logSumExp(logWeights);
@@ -234,7 +278,7 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
     } else if (choice == candidates.size()) {
       const std::size_t slot = s.newSlot();
       s.slots[slot]->add(part);
-      s.slots[slot]->setSphere(newSpheres[bestRadius]);
+      s.slots[slot]->setSphere(sampled ? (*s.newFruit)[part].draw(s.rng) : tangent);  // sampled: the 1-part posterior
       s.indexSlot(slot);
       s.assign[part] = static_cast<std::int32_t>(slot);
     } else {
@@ -242,14 +286,23 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
       ++backgroundCount_;
     }
   }
-  // Re-estimate every sphere with the radius prior, then re-index.
+  // The spheres given the assignment: Metropolis–Hastings moves on each (shape_sampler.h), then re-index.
   for (auto& c : s.slots) {
-    if (c) {
+    if (!c) {
+      continue;
+    }
+    if (s.config.shapes == ShapeInference::Sampled) {
+      sampleSphere(*c, s.prior, s.rng, s.config.shapeSteps, s.shapeMoves);
+    } else {
       c->refitSphere();
     }
   }
   s.rebuildIndex();
   return true;
+}
+
+std::pair<long long, long long> GibbsChain::shapeMoves() const {
+  return {impl_->shapeMoves.proposed, impl_->shapeMoves.accepted};
 }
 
 int GibbsChain::componentCount() const {
@@ -270,8 +323,12 @@ double GibbsChain::logJoint() const {
     ++k;
     lp += std::log(alpha) + std::lgamma(static_cast<double>(c->partCount()));  // CRP prior
     lp += c->marginalLogLikelihood();
-    const double z = (c->sphere().radius - s.config.model.radiusPrior) / s.config.model.radiusPriorSigma;
-    lp += -0.5 * z * z;
+    if (s.config.shapes == ShapeInference::Sampled) {
+      lp += s.prior.logDensity(c->sphere());
+    } else {
+      const double z = (c->sphere().radius - s.config.model.radiusPrior) / s.config.model.radiusPriorSigma;
+      lp += -0.5 * z * z;
+    }
   }
   lp += std::lgamma(backgroundCount_ + beta) - std::lgamma(beta);
   for (std::size_t i = 0; i < s.parts.size(); ++i) {
@@ -341,8 +398,14 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
   std::vector<std::vector<Sample>> kept(static_cast<std::size_t>(chains));
   std::vector<int> done(static_cast<std::size_t>(chains), 0);
   std::vector<double> sweepSeconds(static_cast<std::size_t>(chains), 0.0);
+  std::vector<std::pair<long long, long long>> moves(static_cast<std::size_t>(chains), {0, 0});
+  const auto tableStart = std::chrono::steady_clock::now();
+  const auto newFruit = config.shapes == ShapeInference::Sampled
+                            ? std::make_shared<const NewFruitTable>(parts, shapePriorFor(parts, config), config.threads)
+                            : nullptr;
+  run.newFruitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tableStart).count();
   const auto runChain = [&](int c) {
-    GibbsChain chain(parts, config, core::mix64(config.seed * 1000003ULL + static_cast<std::uint64_t>(c)));
+    GibbsChain chain(parts, config, core::mix64(config.seed * 1000003ULL + static_cast<std::uint64_t>(c)), newFruit);
     const auto chainStart = std::chrono::steady_clock::now();
     for (int sweep = 0; sweep < config.sweeps; ++sweep) {
       if (!chain.sweep(stop)) {
@@ -359,6 +422,7 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
         kept[static_cast<std::size_t>(c)].push_back(std::move(sample));
       }
     }
+    moves[static_cast<std::size_t>(c)] = chain.shapeMoves();
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - chainStart).count();
     sweepSeconds[static_cast<std::size_t>(c)] =
         done[static_cast<std::size_t>(c)] > 0 ? elapsed / done[static_cast<std::size_t>(c)] : 0.0;
@@ -399,6 +463,13 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
     total += s;
   }
   run.secondsPerSweep = total / chains;
+  long long proposed = 0;
+  long long accepted = 0;
+  for (const auto& [p, a] : moves) {
+    proposed += p;
+    accepted += a;
+  }
+  run.shapeAcceptance = proposed > 0 ? static_cast<double>(accepted) / static_cast<double>(proposed) : 0.0;
   return run;
 }
 

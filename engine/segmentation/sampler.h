@@ -6,10 +6,19 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <stop_token>
 #include <vector>
 
 namespace pomeseg::segmentation {
+
+/// How each fruit's sphere is treated.
+/// - Refit: re-fitted to its parts (MAP with the radius prior) after every sweep, a new fruit scored with spheres
+///   tangent to the part at four radii — the sampler as it was; intervals measure only how the assignments vary.
+/// - Sampled: the sphere is part of the posterior — Metropolis–Hastings moves on the exact GP marginal with the
+///   ShapePrior, a new fruit scored by its prior predictive (NewFruitPredictive) and its sphere drawn from it.
+enum class ShapeInference { Refit, Sampled };
+[[nodiscard]] const char* shapeInferenceName(ShapeInference mode);
 
 struct SamplerConfig {
   GpisModel model;
@@ -27,8 +36,21 @@ struct SamplerConfig {
   /// Components whose sphere is further than this beyond its surface from a part are not scored
   /// for it: their weight is below e⁻⁷⁰ of the alternatives (exact to double precision).
   double candidateCutoff = 0.03;
-  std::vector<double> newFruitRadii{0.033, 0.038, 0.043, 0.048};  ///< a new fruit's prior radius, averaged
+  /// m³ of the region a fruit's centre is uniformly likely in (the position prior); 0 = the box around every part's
+  /// centroid grown by the largest radius on each side (the space the scan saw).
+  double centreVolume = 0.0;
+  ShapeInference shapes = ShapeInference::Refit;
+  std::vector<double> newFruitRadii{0.033, 0.038, 0.043, 0.048};  ///< Refit: a new fruit's radii, averaged
+  /// Random-walk Metropolis steps on each fruit's sphere per sweep (after one independence proposal).
+  int shapeSteps = 2;
 };
+
+class NewFruitTable;
+struct ShapePrior;
+
+/// The shape prior of a run: the model's radius prior and the position prior's volume (config.centreVolume, or the
+/// box the parts span grown by the largest radius).
+[[nodiscard]] ShapePrior shapePriorFor(const PartObservationSet& parts, const SamplerConfig& config);
 
 /// One state of a chain. `assignment[i]` is the component label of part i (0, 1, … in order of
 /// first appearance), or −1 for background; `spheres[label]` is that component's sphere.
@@ -52,6 +74,8 @@ struct SamplerRun {
   int sweepsDone = 0;                              ///< per chain (fewer than config.sweeps when stopped)
   double seconds = 0.0;
   double secondsPerSweep = 0.0;  ///< mean over chains
+  double newFruitSeconds = 0.0;  ///< the new-fruit table (once, shared by the chains)
+  double shapeAcceptance = 0.0;  ///< accepted / proposed sphere moves over all chains
   bool stopped = false;
 };
 
@@ -64,7 +88,9 @@ struct SamplerRun {
 /// One chain, exposed for tests and benchmarks.
 class GibbsChain {
  public:
-  GibbsChain(const PartObservationSet& parts, const SamplerConfig& config, std::uint64_t seed);
+  /// `newFruit`: every part's prior predictive as a new fruit (computed here when not given; runSampler shares one).
+  GibbsChain(const PartObservationSet& parts, const SamplerConfig& config, std::uint64_t seed,
+             std::shared_ptr<const NewFruitTable> newFruit = nullptr);
   ~GibbsChain();
   GibbsChain(const GibbsChain&) = delete;
   GibbsChain& operator=(const GibbsChain&) = delete;
@@ -75,6 +101,8 @@ class GibbsChain {
   [[nodiscard]] double logJoint() const;
   [[nodiscard]] int componentCount() const;
   [[nodiscard]] int backgroundCount() const { return backgroundCount_; }
+  /// Metropolis–Hastings moves on the spheres so far: proposed and accepted.
+  [[nodiscard]] std::pair<long long, long long> shapeMoves() const;
   /// Benchmarks and tests: score every component by refactoring its covariance from scratch (the
   /// textbook sampler), instead of trial block appends against the nearby components only.
   void setNaiveReference(bool naive);

@@ -45,6 +45,9 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"chains", s.chains},
           {"seed", s.seed},
           {"candidate_cutoff_m", s.candidateCutoff},
+          {"centre_volume_m3", s.centreVolume},
+          {"shape_steps", s.shapeSteps},
+          {"shapes", shapeInferenceName(s.shapes)},
           {"length_scale_m", m.lengthScale},
           {"signal_sigma_m", m.signalSigma},
           {"noise_sigma_m", m.noiseSigma},
@@ -102,6 +105,9 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "chains",
                                               "seed",
                                               "candidate_cutoff_m",
+                                              "centre_volume_m3",
+                                              "shape_steps",
+                                              "shapes",
                                               "length_scale_m",
                                               "signal_sigma_m",
                                               "noise_sigma_m",
@@ -147,6 +153,14 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "seed", 0, 9e15, seed);
   s.seed = static_cast<std::uint64_t>(seed);
   number(j, "candidate_cutoff_m", 0.001, 1.0, s.candidateCutoff);
+  number(j, "centre_volume_m3", 0.0, 1e6, s.centreVolume);
+  integer(j, "shape_steps", 0, 100, s.shapeSteps);
+  if (const auto it = j.find("shapes"); it != j.end()) {
+    if (!it->is_string() || (it->get<std::string>() != "refit" && it->get<std::string>() != "sampled")) {
+      fail("shapes", "must be \"refit\" (each fruit's sphere re-fitted per sweep) or \"sampled\" (in the posterior)");
+    }
+    s.shapes = it->get<std::string>() == "sampled" ? ShapeInference::Sampled : ShapeInference::Refit;
+  }
   number(j, "length_scale_m", 1e-4, 1.0, s.model.lengthScale);
   number(j, "signal_sigma_m", 1e-5, 1.0, s.model.signalSigma);
   number(j, "noise_sigma_m", 1e-5, 1.0, s.model.noiseSigma);

@@ -1,0 +1,21 @@
+/// @brief ShapePrior: the prior over one fruit's sphere (radius, centre) of the DP-GPIS model, and its log density.
+#pragma once
+
+#include "engine/segmentation/gpis_model.h"
+
+namespace pomeseg::segmentation {
+
+/// r ~ N(r₀, σ_r²) truncated to [minRadius, maxRadius] (GpisModel), the centre uniform over a region of volume
+/// `centreVolume` m³ (the space the scan covers). docs/segmentation.md, "The model".
+struct ShapePrior {
+  GpisModel model;
+  double centreVolume = 1.0;
+
+  /// log p(r) (normalised over the truncation); −∞ outside [minRadius, maxRadius].
+  [[nodiscard]] double logRadius(double radius) const;
+  /// log p(c) = −log V inside the region (the region itself is not tested: fruit are where the parts are).
+  [[nodiscard]] double logCentre() const;
+  [[nodiscard]] double logDensity(const Sphere& sphere) const { return logRadius(sphere.radius) + logCentre(); }
+};
+
+}  // namespace pomeseg::segmentation
