@@ -41,7 +41,39 @@ struct QualityBenchOptions {
 struct Figures {
   std::map<std::string, std::vector<double>> values;
   void add(const std::string& name, double v) { values[name].push_back(v); }
+  /// Credible-interval coverage over every matched apple of every scene, per visibility bin ("all" for the lot).
+  struct Coverage {
+    int apples = 0;
+    int radius90 = 0;
+    int radius50 = 0;
+    int centre90 = 0;  ///< coordinates (three per apple)
+    int centre50 = 0;
+  };
+  std::map<std::string, Coverage> coverage;
 };
+
+/// The visibility bin a matched apple falls in, as the bins are named ("0_10" … "50_100").
+std::string binName(double visible) {
+  for (const auto& [low, high] : eval::visibilityBins()) {
+    if (visible >= low && visible < high) {
+      return std::to_string(static_cast<int>(low * 100)) + "_" + std::to_string(static_cast<int>(high * 100));
+    }
+  }
+  return "50_100";
+}
+
+nlohmann::json coverageJson(const std::map<std::string, Figures::Coverage>& coverage) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [bin, c] : coverage) {
+    const double n = std::max(1, c.apples);
+    out[bin] = {{"apples", c.apples},
+                {"radius_in_90", c.radius90 / n},
+                {"radius_in_50", c.radius50 / n},
+                {"centre_in_90", c.centre90 / (3.0 * n)},
+                {"centre_in_50", c.centre50 / (3.0 * n)}};
+  }
+  return out;
+}
 
 nlohmann::json runJson(const QualityRun& run, const MethodScore& s) {
   nlohmann::json j = detectionJson(s.detection);
@@ -79,6 +111,19 @@ void collect(Figures& f, const MethodScore& s) {
   f.add("diameter_mae_mm", d.diameterMae * 1000);
   f.add("diameter_bias_mm", d.diameterBias * 1000);
   f.add("segmentation_s", s.seconds);
+  for (const auto& m : d.matches) {
+    if (!m.hasIntervals) {
+      continue;
+    }
+    for (const std::string& bin : {binName(m.visibleFraction), std::string("all")}) {
+      Figures::Coverage& c = f.coverage[bin];
+      ++c.apples;
+      c.radius90 += m.radiusIn90 ? 1 : 0;
+      c.radius50 += m.radiusIn50 ? 1 : 0;
+      c.centre90 += m.centreAxesIn90;
+      c.centre50 += m.centreAxesIn50;
+    }
+  }
   if (s.parts) {
     f.add("entropy_auroc", s.parts->auroc);
   }
@@ -139,6 +184,9 @@ int runQualityBench(const QualityBenchOptions& o) {
       for (const auto& [name, values] : f.values) {
         summary[name] = intervalJson(eval::meanInterval(values));
       }
+      if (!f.coverage.empty()) {
+        summary["coverage"] = coverageJson(f.coverage);
+      }
       if (o.json) {
         printJsonLine(summary);
       } else {
@@ -165,6 +213,14 @@ int runQualityBench(const QualityBenchOptions& o) {
         }
         if (f.values.count("entropy_auroc") != 0) {
           line("entropy_auroc", "");
+        }
+        for (const auto& [bin, c] : f.coverage) {
+          const double n = std::max(1, c.apples);
+          std::printf(
+              "  coverage %-8s %4d apples: radius in 90 %% / 50 %% intervals %5.1f / %5.1f %%, centre "
+              "coordinates %5.1f / %5.1f %%\n",
+              bin.c_str(), c.apples, 100.0 * c.radius90 / n, 100.0 * c.radius50 / n, 100.0 * c.centre90 / (3 * n),
+              100.0 * c.centre50 / (3 * n));
         }
       }
     }

@@ -37,7 +37,13 @@ namespace pomeseg::cli {
           {"median_center_error_mm", m.medianCentreError * 1000},
           {"median_radius_error_mm", m.medianRadiusError * 1000},
           {"diameter_mae_mm", m.diameterMae * 1000},
-          {"diameter_bias_mm", m.diameterBias * 1000}};
+          {"diameter_bias_mm", m.diameterBias * 1000},
+          {"interval_coverage", m.intervalMatches == 0 ? nlohmann::json(nullptr)
+                                                       : nlohmann::json{{"apples", m.intervalMatches},
+                                                                        {"radius_in_90", m.radiusCoverage90},
+                                                                        {"radius_in_50", m.radiusCoverage50},
+                                                                        {"centre_in_90", m.centreCoverage90},
+                                                                        {"centre_in_50", m.centreCoverage50}}}};
 }
 
 }  // namespace pomeseg::cli

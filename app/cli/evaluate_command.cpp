@@ -210,6 +210,13 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
                     eval::formatFixed(m.diameterBias * 1000, 2).c_str());
         std::printf("every apple: recall %.3f, F1 %.3f (%zu of %zu found)\n", m.recallAll, m.f1All,
                     m.matchedPredictions, m.truths);
+        if (m.intervalMatches > 0) {
+          std::printf(
+              "credible intervals over %zu matched apples: true radius in the 90 %% / 50 %% interval %.1f / "
+              "%.1f %%, true centre coordinates %.1f / %.1f %%\n",
+              m.intervalMatches, 100 * m.radiusCoverage90, 100 * m.radiusCoverage50, 100 * m.centreCoverage90,
+              100 * m.centreCoverage50);
+        }
         for (const auto& bin : m.bins) {
           std::printf("  %3.0f-%3.0f %% visible: %zu of %zu found (recall %s, F1 %s), median errors %s / %s mm\n",
                       bin.low * 100, bin.high * 100, bin.matched, bin.truths, eval::formatFixed(bin.recall).c_str(),

@@ -1,6 +1,7 @@
 // pomeseg-cli experiment fig4 | fig5: the paper's experiments on simulated scenes, as CSV and PNG plots.
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
+#include "app/cli/predicted_apples.h"
 #include "app/cli/scene_options.h"
 #include "app/cli/simulated_world.h"
 #include "app/cli/stderr_progress.h"
@@ -169,11 +170,7 @@ int runFig5(const Fig5Options& o) {
           segmentation::segmentParts(parts, map.map, viewpoints, config, {}, {}, timing);
       const double msPerSample =
           samples > 1 ? std::chrono::duration<double, std::milli>(last - first).count() / (samples - 1) : 0.0;
-      std::vector<eval::PredictedApple> predicted;
-      for (const auto& a : seg.apples) {
-        predicted.push_back({a.id, a.centre, a.radius, a.probability});
-      }
-      const eval::DetectionMetrics m = eval::evaluateDetections(predicted, truth, 0.0);
+      const eval::DetectionMetrics m = eval::evaluateDetections(predictedApples(seg), truth, 0.0);
       csv << voxel << ',' << seedSize << ',' << parts.parts.size() << ',' << svMs << ',' << msPerSample << ','
           << m.matchedPredictions << ',' << truth.size() << ',' << m.f1 << '\n';
       const std::string name = "seed " + eval::formatFixed(seedSize * 1000, 0) + " mm";

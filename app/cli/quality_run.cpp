@@ -1,5 +1,6 @@
 #include "app/cli/quality_run.h"
 
+#include "app/cli/predicted_apples.h"
 #include "app/cli/simulated_world.h"
 #include "engine/core/error.h"
 #include "engine/core/random.h"
@@ -116,11 +117,7 @@ MethodScore score(const std::string& method, const ScannedScene& scanned, const 
   MethodScore s;
   s.method = method;
   s.seconds = result.seconds;
-  std::vector<eval::PredictedApple> predicted;
-  for (const auto& a : result.apples) {
-    predicted.push_back({a.id, a.centre, a.radius, a.probability});
-  }
-  s.detection = eval::evaluateDetections(predicted, truth);
+  s.detection = eval::evaluateDetections(predictedApples(result), truth);
   if (method == "dp-gpis" && !result.posterior.cluster.empty()) {
     s.parts = eval::partAssociations(scanned.map.map, result.posterior.cluster, result.posterior.entropy, appleIds);
   }

@@ -1,5 +1,6 @@
 #include "app/cli/view_experiment.h"
 
+#include "app/cli/predicted_apples.h"
 #include "app/cli/simulated_world.h"
 #include "engine//planning/viewpoint_planner.h"
 #include "engine/segmentation/segmentation.h"
@@ -29,11 +30,7 @@ std::vector<eval::DetectionMetrics> applesPerViewCount(const scan::ActiveScanRes
     const perception::PipelineResult r = pipeline.finish();
     const segmentation::SensorViewpoints viewpoints = scan::sensorViewpoints(r);
     const segmentation::SegmentationResult seg = segmentation::segmentParts(r.parts, r.map, viewpoints, config);
-    std::vector<eval::PredictedApple> predicted;
-    for (const auto& a : seg.apples) {
-      predicted.push_back({a.id, a.centre, a.radius, a.probability});
-    }
-    out.push_back(eval::evaluateDetections(predicted, truth, 0.0));
+    out.push_back(eval::evaluateDetections(predictedApples(seg), truth, 0.0));
   }
   return out;
 }

@@ -99,13 +99,50 @@ DetectionMetrics evaluateDetections(const std::vector<PredictedApple>& predicted
       continue;
     }
     usedP[c.p] = usedT[c.t] = true;
-    m.matches.push_back({predicted[c.p].id, truth[c.t].id, c.distance,
-                         std::abs(predicted[c.p].radius - truth[c.t].radius),
-                         2.0 * (predicted[c.p].radius - truth[c.t].radius)});
+    Match match;
+    match.predicted = predicted[c.p].id;
+    match.truth = truth[c.t].id;
+    match.centreError = c.distance;
+    match.radiusError = std::abs(predicted[c.p].radius - truth[c.t].radius);
+    match.diameterError = 2.0 * (predicted[c.p].radius - truth[c.t].radius);
+    match.visibleFraction = truth[c.t].visibleFraction;
+    if (const auto& iv = predicted[c.p].intervals) {
+      const double r = truth[c.t].radius;
+      match.hasIntervals = true;
+      match.radiusIn90 = r >= iv->radiusLow90 && r <= iv->radiusHigh90;
+      match.radiusIn50 = r >= iv->radiusLow50 && r <= iv->radiusHigh50;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double x = truth[c.t].centre[axis];
+        match.centreAxesIn90 += x >= iv->centreLow90[axis] && x <= iv->centreHigh90[axis] ? 1 : 0;
+        match.centreAxesIn50 += x >= iv->centreLow50[axis] && x <= iv->centreHigh50[axis] ? 1 : 0;
+      }
+    }
+    m.matches.push_back(match);
     centre.push_back(c.distance);
     radius.push_back(std::abs(predicted[c.p].radius - truth[c.t].radius));
     ++m.matchedPredictions;
     m.matchedVisible += truth[c.t].visibleFraction >= minVisible ? 1 : 0;
+  }
+  {
+    double r90 = 0.0;
+    double r50 = 0.0;
+    double c90 = 0.0;
+    double c50 = 0.0;
+    for (const Match& match : m.matches) {
+      if (match.hasIntervals) {
+        ++m.intervalMatches;
+        r90 += match.radiusIn90 ? 1.0 : 0.0;
+        r50 += match.radiusIn50 ? 1.0 : 0.0;
+        c90 += match.centreAxesIn90;
+        c50 += match.centreAxesIn50;
+      }
+    }
+    const double n = static_cast<double>(m.intervalMatches);
+    const double none = std::nan("");
+    m.radiusCoverage90 = n > 0 ? r90 / n : none;
+    m.radiusCoverage50 = n > 0 ? r50 / n : none;
+    m.centreCoverage90 = n > 0 ? c90 / (3 * n) : none;
+    m.centreCoverage50 = n > 0 ? c50 / (3 * n) : none;
   }
   m.precision =
       m.predictions > 0 ? static_cast<double>(m.matchedPredictions) / static_cast<double>(m.predictions) : 0.0;
@@ -207,6 +244,24 @@ std::vector<PredictedApple> readApples(const std::filesystem::path& path) {
     p.centre = point(a["center"], path, where + ".center");
     p.radius = a["radius"].get<double>();
     p.probability = a.value("probability", 1.0);
+    if (a.contains("radius_ci") && a.contains("radius_ci50") && a.contains("center_ci") && a.contains("center_ci50")) {
+      try {  // credible intervals, when the method gives them (apples.json of DP-GPIS)
+        AppleIntervals iv;
+        iv.radiusLow90 = a["radius_ci"].at(0).get<double>();
+        iv.radiusHigh90 = a["radius_ci"].at(1).get<double>();
+        iv.radiusLow50 = a["radius_ci50"].at(0).get<double>();
+        iv.radiusHigh50 = a["radius_ci50"].at(1).get<double>();
+        iv.centreLow90 = point(a["center_ci"].at(0), path, where + ".center_ci");
+        iv.centreHigh90 = point(a["center_ci"].at(1), path, where + ".center_ci");
+        iv.centreLow50 = point(a["center_ci50"].at(0), path, where + ".center_ci50");
+        iv.centreHigh50 = point(a["center_ci50"].at(1), path, where + ".center_ci50");
+        p.intervals = iv;
+      } catch (const nlohmann::json::exception&) {
+        throw core::InputError(path.string(), where +
+                                                  ": radius_ci, radius_ci50, center_ci and center_ci50 must be "
+                                                  "[low, high] pairs of numbers / points");
+      }
+    }
     out.push_back(p);
   }
   return out;

@@ -4,17 +4,31 @@
 #include <Eigen/Core>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace pomeseg::eval {
 
+/// A predicted apple's credible intervals (empty: the method gives none, e.g. the baseline).
+struct AppleIntervals {
+  double radiusLow90 = 0.0;
+  double radiusHigh90 = 0.0;
+  double radiusLow50 = 0.0;
+  double radiusHigh50 = 0.0;
+  Eigen::Vector3d centreLow90 = Eigen::Vector3d::Zero();  ///< per axis
+  Eigen::Vector3d centreHigh90 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centreLow50 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centreHigh50 = Eigen::Vector3d::Zero();
+};
+
 struct PredictedApple {
   int id = 0;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0;
   double probability = 1.0;
+  std::optional<AppleIntervals> intervals;
 };
 
 struct TrueApple {
@@ -27,9 +41,17 @@ struct TrueApple {
 struct Match {
   int predicted = 0;  ///< ids
   int truth = 0;
-  double centreError = 0.0;    ///< m
-  double radiusError = 0.0;    ///< m, |predicted − true|
-  double diameterError = 0.0;  ///< m, predicted − true diameter (signed: > 0 too large)
+  double centreError = 0.0;      ///< m
+  double radiusError = 0.0;      ///< m, |predicted − true|
+  double diameterError = 0.0;    ///< m, predicted − true diameter (signed: > 0 too large)
+  double visibleFraction = 0.0;  ///< of the true apple
+  /// Whether the truth lies in the prediction's credible intervals (when it has them): the radius in its 90 % and
+  /// 50 % intervals, and how many of the centre's three coordinates lie in theirs.
+  bool hasIntervals = false;
+  bool radiusIn90 = false;
+  bool radiusIn50 = false;
+  int centreAxesIn90 = 0;
+  int centreAxesIn50 = 0;
 };
 
 /// Detection of the true apples whose visible fraction (the share of the surface any view saw) is in
@@ -71,6 +93,13 @@ struct DetectionMetrics {
   double f1All = 0.0;
   std::vector<VisibilityBin> bins;  ///< visibilityBins(), in order
   std::vector<Match> matches;
+  /// Over the matches whose prediction has credible intervals: how many, and the share whose true radius (centre
+  /// coordinates) lie in the 90 % and 50 % intervals — a calibrated posterior covers 90 % and 50 % (NaN when none).
+  std::size_t intervalMatches = 0;
+  double radiusCoverage90 = 0.0;
+  double radiusCoverage50 = 0.0;
+  double centreCoverage90 = 0.0;
+  double centreCoverage50 = 0.0;
 };
 
 /// A prediction matches a true apple when their centres are within `matchFraction` of the true

@@ -187,8 +187,8 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     est.probability = static_cast<double>(spheres.size()) * inv;
     if (spheres.empty()) {
       const Sphere& s = chosen.spheres[static_cast<std::size_t>(chosen.assignment[est.parts.front()])];
-      est.centre = s.centre;
-      est.radius = est.radiusLow = est.radiusHigh = s.radius;
+      est.centre = est.centreLow = est.centreHigh = est.centreQ25 = est.centreQ75 = s.centre;
+      est.radius = est.radiusLow = est.radiusHigh = est.radiusMean = est.radiusQ25 = est.radiusQ75 = s.radius;
       continue;
     }
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -216,6 +216,19 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     est.radiusStd = std::sqrt(rVar / denom);
     est.radiusLow = percentile(radii, 0.05);
     est.radiusHigh = percentile(radii, 0.95);
+    est.radiusMean = rMean;
+    est.radiusQ25 = percentile(radii, 0.25);
+    est.radiusQ75 = percentile(radii, 0.75);
+    for (int axis = 0; axis < 3; ++axis) {
+      std::vector<double> values;
+      for (const Sphere& s : spheres) {
+        values.push_back(s.centre[axis]);
+      }
+      est.centreLow[axis] = percentile(values, 0.05);
+      est.centreHigh[axis] = percentile(values, 0.95);
+      est.centreQ25[axis] = percentile(values, 0.25);
+      est.centreQ75[axis] = percentile(values, 0.75);
+    }
   }
   return post;
 }

@@ -18,8 +18,15 @@ struct ObjectEstimate {
   Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();  ///< per axis
   double radius = 0.0;                                  ///< posterior median over those samples
   double radiusStd = 0.0;
-  double radiusLow = 0.0;    ///< 5th percentile (90% credible interval)
-  double radiusHigh = 0.0;   ///< 95th percentile
+  double radiusLow = 0.0;   ///< 5th percentile (90% credible interval)
+  double radiusHigh = 0.0;  ///< 95th percentile
+  double radiusMean = 0.0;
+  double radiusQ25 = 0.0;  ///< 50 % credible interval
+  double radiusQ75 = 0.0;
+  Eigen::Vector3d centreLow = Eigen::Vector3d::Zero();  ///< per axis: 5th and 95th percentiles (90 % intervals) ...
+  Eigen::Vector3d centreHigh = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centreQ25 = Eigen::Vector3d::Zero();  ///< ... and 25th and 75th (50 %)
+  Eigen::Vector3d centreQ75 = Eigen::Vector3d::Zero();
   double probability = 0.0;  ///< share of samples in which this object exists (≥ minParts, most of its parts)
 };
 

@@ -227,7 +227,8 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
       AppleEstimate a;
       a.id = static_cast<int>(result.apples.size());
       a.centre = b.sphere.centre;
-      a.radius = a.radiusLow = a.radiusHigh = b.sphere.radius;
+      a.radius = a.radiusLow = a.radiusHigh = a.radiusMean = a.radiusQ25 = a.radiusQ75 = b.sphere.radius;
+      a.centreLow = a.centreHigh = a.centreQ25 = a.centreQ75 = b.sphere.centre;  // the baseline has no intervals
       std::size_t facingOut = 0;
       std::vector<std::uint32_t> members;
       for (std::size_t i = 0; i < result.observations.size(); ++i) {
@@ -298,6 +299,14 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
         a.radius = o.radius;
         a.radiusLow = o.radiusLow;
         a.radiusHigh = o.radiusHigh;
+        a.radiusStd = o.radiusStd;
+        a.radiusMean = o.radiusMean;
+        a.radiusQ25 = o.radiusQ25;
+        a.radiusQ75 = o.radiusQ75;
+        a.centreLow = o.centreLow;
+        a.centreHigh = o.centreHigh;
+        a.centreQ25 = o.centreQ25;
+        a.centreQ75 = o.centreQ75;
         a.probability = o.probability;
         for (const std::uint32_t p : o.parts) {
           a.partIds.push_back(result.observations[p].part);
@@ -343,6 +352,13 @@ nlohmann::json applesJson(const SegmentationResult& r) {
                       {"center_std", vec(a.centreStd)},
                       {"radius", a.radius},
                       {"radius_ci", {a.radiusLow, a.radiusHigh}},
+                      {"radius_mean", a.radiusMean},
+                      {"radius_std", a.radiusStd},
+                      {"radius_ci50", {a.radiusQ25, a.radiusQ75}},
+                      {"center_ci", {vec(a.centreLow), vec(a.centreHigh)}},
+                      {"center_ci50", {vec(a.centreQ25), vec(a.centreQ75)}},
+                      {"diameter_mm", 2000.0 * a.radius},
+                      {"diameter_ci_mm", {2000.0 * a.radiusLow, 2000.0 * a.radiusHigh}},
                       {"n_parts", a.parts},
                       {"probability", a.probability},
                       {"fit_rms_m", a.fitRms},

@@ -53,8 +53,16 @@ struct AppleEstimate {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();
   double radius = 0.0;
-  double radiusLow = 0.0;
+  double radiusLow = 0.0;  ///< 90 % credible interval (5th, 95th percentiles)
   double radiusHigh = 0.0;
+  double radiusStd = 0.0;
+  double radiusMean = 0.0;
+  double radiusQ25 = 0.0;  ///< 50 % credible interval
+  double radiusQ75 = 0.0;
+  Eigen::Vector3d centreLow = Eigen::Vector3d::Zero();  ///< per axis, 90 % ...
+  Eigen::Vector3d centreHigh = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centreQ25 = Eigen::Vector3d::Zero();  ///< ... and 50 % credible intervals
+  Eigen::Vector3d centreQ75 = Eigen::Vector3d::Zero();
   int parts = 0;
   double probability = 1.0;
   std::vector<std::uint32_t> partIds;

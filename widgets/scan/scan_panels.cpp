@@ -416,9 +416,13 @@ void PlannerTable::addMove(const ViewUpdate& view) {
 ApplesTable::ApplesTable(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  table_ = makeTable({tr("Apple"), tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("Radius (mm)"), tr("90 % interval"),
-                      tr("P"), tr("Parts")},
+  table_ = makeTable({tr("Apple"), tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("Diameter (mm)"), tr("90 % interval"),
+                      tr("Centre ± (mm)"), tr("P(apple)"), tr("Parts")},
                      this);
+  table_->setToolTip(
+      tr("Diameter: twice the posterior median radius, with its 90 % credible interval; centre ±: the posterior "
+         "standard deviation of the centre (the largest axis); P(apple): the share of samples in which the fruit "
+         "exists"));
   layout->addWidget(table_);
   connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) {
     if (row >= 0 && static_cast<std::size_t>(row) < apples_.size()) {
@@ -435,9 +439,10 @@ void ApplesTable::setApples(const std::vector<segmentation::AppleEstimate>& appl
     table_->insertRow(row);
     setRow(table_, row,
            {QString::number(a.id), QString::number(a.centre.x(), 'f', 3), QString::number(a.centre.y(), 'f', 3),
-            QString::number(a.centre.z(), 'f', 3), QString::number(a.radius * 1000, 'f', 1),
-            QStringLiteral("%1–%2").arg(a.radiusLow * 1000, 0, 'f', 1).arg(a.radiusHigh * 1000, 0, 'f', 1),
-            QString::number(a.probability, 'f', 2), QString::number(a.parts)});
+            QString::number(a.centre.z(), 'f', 3), QString::number(a.radius * 2000, 'f', 1),
+            QStringLiteral("%1–%2").arg(a.radiusLow * 2000, 0, 'f', 1).arg(a.radiusHigh * 2000, 0, 'f', 1),
+            QString::number(a.centreStd.maxCoeff() * 1000, 'f', 1), QString::number(a.probability, 'f', 2),
+            QString::number(a.parts)});
   }
 }
 

@@ -15,7 +15,7 @@ TrueApple truth(int id, double x, double visible = 1.0) {
   return TrueApple{id, Eigen::Vector3d(x, 0, 0.5), 0.04, visible};
 }
 PredictedApple predicted(int id, double x, double radius = 0.041) {
-  return PredictedApple{id, Eigen::Vector3d(x, 0, 0.5), radius, 1.0};
+  return PredictedApple{id, Eigen::Vector3d(x, 0, 0.5), radius, 1.0, std::nullopt};
 }
 
 TEST(DetectionMetrics, PerfectDetections) {
@@ -119,15 +119,39 @@ TEST(Auroc, KnownValuesTiesAndEmptyClasses) {
   EXPECT_TRUE(std::isnan(auroc({}, {})));
 }
 
-TEST(ReadApples, ReadsTheRunFormat) {
-  const test::TempDir dir;
-  test::writeFile(dir / "apples.json", R"({"frame":"base","units":"m","apples":[
-    {"id":3,"center":[0.1,0.2,0.3],"center_std":[0,0,0],"radius":0.04,"radius_ci":[0.039,0.041],"n_parts":5,"probability":0.97}]})");
-  const auto apples = readApples(dir / "apples.json");
-  ASSERT_EQ(apples.size(), 1U);
-  EXPECT_EQ(apples[0].id, 3);
-  EXPECT_DOUBLE_EQ(apples[0].centre.y(), 0.2);
-  EXPECT_DOUBLE_EQ(apples[0].probability, 0.97);
+TEST(DetectionMetrics, CredibleIntervalCoverageCountsTheTruthInsideEachInterval) {
+  // Two predictions with intervals around radius 41 mm: the first's contain the truth (40 mm) in 90 % but not 50 %,
+  // the second's in neither; its centre interval holds x only. The baseline-like third has none.
+  const auto shifted = [](PredictedApple p) {
+    p.centre += Eigen::Vector3d(0.0, 0.002, 0.002);  // y and z 2 mm off the truth, outside their ±1 mm intervals
+    return p;
+  };
+  const auto withIntervals = [](PredictedApple p, double r90lo, double r90hi, double r50lo, double r50hi,
+                                const Eigen::Vector3d& halfWidth) {
+    p.intervals = AppleIntervals{r90lo,
+                                 r90hi,
+                                 r50lo,
+                                 r50hi,
+                                 p.centre - halfWidth,
+                                 p.centre + halfWidth,
+                                 p.centre - 0.5 * halfWidth,
+                                 p.centre + 0.5 * halfWidth};
+    return p;
+  };
+  const auto m = evaluateDetections(
+      {withIntervals(predicted(0, 0.0), 0.038, 0.044, 0.0405, 0.042, Eigen::Vector3d::Constant(0.01)),
+       withIntervals(shifted(predicted(1, 0.2 + 0.003)), 0.0405, 0.044, 0.0407, 0.042,
+                     Eigen::Vector3d(0.004, 1e-3, 1e-3)),
+       predicted(2, 0.4)},
+      {truth(10, 0.0), truth(11, 0.2), truth(12, 0.4)});
+  ASSERT_EQ(m.matches.size(), 3U);
+  EXPECT_EQ(m.intervalMatches, 2U);
+  EXPECT_DOUBLE_EQ(m.radiusCoverage90, 0.5);
+  EXPECT_DOUBLE_EQ(m.radiusCoverage50, 0.0);
+  EXPECT_DOUBLE_EQ(m.centreCoverage90, 4.0 / 6.0) << "3 coordinates of the first, x of the second";
+  const auto none = evaluateDetections({predicted(0, 0.0)}, {truth(10, 0.0)});
+  EXPECT_EQ(none.intervalMatches, 0U);
+  EXPECT_TRUE(std::isnan(none.radiusCoverage90));
 }
 
 void expectInputError(const std::filesystem::path& file, const std::string& bytes, const std::string& part,
@@ -144,6 +168,28 @@ void expectInputError(const std::filesystem::path& file, const std::string& byte
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos) << e.what();
   }
+}
+
+TEST(ReadApples, ReadsTheRunFormat) {
+  const test::TempDir dir;
+  test::writeFile(dir / "apples.json", R"({"frame":"base","units":"m","apples":[
+    {"id":3,"center":[0.1,0.2,0.3],"center_std":[0,0,0],"radius":0.04,"radius_ci":[0.039,0.041],"n_parts":5,"probability":0.97}]})");
+  const auto apples = readApples(dir / "apples.json");
+  ASSERT_EQ(apples.size(), 1U);
+  EXPECT_EQ(apples[0].id, 3);
+  EXPECT_DOUBLE_EQ(apples[0].centre.y(), 0.2);
+  EXPECT_DOUBLE_EQ(apples[0].probability, 0.97);
+  EXPECT_FALSE(apples[0].intervals.has_value()) << "a file with the 90 % radius interval only has no coverage";
+  test::writeFile(dir / "intervals.json", R"({"frame":"base","apples":[{"id":1,"center":[0.1,0.2,0.3],"radius":0.04,
+    "radius_ci":[0.036,0.045],"radius_ci50":[0.039,0.042],"center_ci":[[0.09,0.19,0.29],[0.11,0.21,0.31]],
+    "center_ci50":[[0.095,0.195,0.295],[0.105,0.205,0.305]]}]})");
+  const auto withIntervals = readApples(dir / "intervals.json");
+  ASSERT_TRUE(withIntervals.at(0).intervals.has_value());
+  EXPECT_DOUBLE_EQ(withIntervals[0].intervals->radiusLow50, 0.039);
+  EXPECT_DOUBLE_EQ(withIntervals[0].intervals->centreHigh90.z(), 0.31);
+  expectInputError(dir / "bad.json", R"({"apples":[{"id":1,"center":[0,0,0],"radius":0.04,"radius_ci":[0.03],
+    "radius_ci50":[0.039,0.042],"center_ci":[[0,0,0],[0,0,0]],"center_ci50":[[0,0,0],[0,0,0]]}]})",
+                   "[low, high]");
 }
 
 TEST(ReadApples, BadFilesGiveClearErrors) {

@@ -5,6 +5,7 @@
 #include "engine/segmentation/new_fruit.h"
 #include "engine/segmentation/part_observations.h"
 #include "engine/segmentation/sampler.h"
+#include "engine/segmentation/segmentation.h"
 #include "engine/segmentation/shape_prior.h"
 #include "engine/segmentation/shape_sampler.h"
 #include "engine/segmentation/synthetic_parts.h"
@@ -344,6 +345,48 @@ TEST(GibbsChain, PartitionFrequenciesMatchFullEnumeration) {
   std::cout << "[ measured ] " << kept << " kept states over " << dof + 1 << " cells: chi-square " << chi2 << " (0.1 % "
             << "critical " << critical << "); the likeliest state has p = " << largest << "\n";
   EXPECT_LT(chi2, critical);
+}
+
+TEST(SegmentParts, SampledShapesGiveIntervalsThatHoldTheTruthWhereRefittingGivesPoints) {
+  const TinyField f;
+  SegmentationConfig config;
+  config.sampler.sweeps = 80;
+  config.sampler.burnIn = 20;
+  config.surfaces = false;
+  double refitWidth = 0.0;
+  for (const ShapeInference mode : {ShapeInference::Refit, ShapeInference::Sampled}) {
+    config.sampler.shapes = mode;
+    const SegmentationResult r =
+        segmentParts(f.field.parts, f.field.map, SensorViewpoints{f.field.viewpoint, {}}, config);
+    ASSERT_EQ(r.apples.size(), 2U) << shapeInferenceName(mode);
+    for (const Sphere& truth : f.field.apples) {
+      const auto a = std::min_element(r.apples.begin(), r.apples.end(), [&](const auto& x, const auto& y) {
+        return (x.centre - truth.centre).norm() < (y.centre - truth.centre).norm();
+      });
+      const double width = a->radiusHigh - a->radiusLow;
+      std::cout << "[ measured ] " << shapeInferenceName(mode) << ": true radius " << truth.radius * 1000
+                << " mm, 90 % interval " << a->radiusLow * 1000 << "–" << a->radiusHigh * 1000 << " mm\n";
+      if (mode == ShapeInference::Refit) {
+        refitWidth = std::max(refitWidth, width);
+      } else {
+        EXPECT_GE(truth.radius, a->radiusLow);
+        EXPECT_LE(truth.radius, a->radiusHigh);
+        EXPECT_GT(width, 0.002) << "a one-sided view leaves millimetres of doubt";
+        EXPECT_LE(a->radiusQ25, a->radius);
+        EXPECT_GE(a->radiusQ75, a->radius);
+        EXPECT_LE(a->radiusLow, a->radiusQ25);
+        EXPECT_GE(a->radiusHigh, a->radiusQ75);
+        for (int axis = 0; axis < 3; ++axis) {
+          EXPECT_LE(a->centreLow[axis], a->centreHigh[axis]);
+        }
+      }
+    }
+    if (mode == ShapeInference::Sampled) {
+      EXPECT_GT(r.run.shapeAcceptance, 0.1);
+      EXPECT_GT(r.run.newFruitSeconds, 0.0);
+    }
+  }
+  EXPECT_LT(refitWidth, 0.002) << "refitting: the interval measures only how the assignments vary";
 }
 
 }  // namespace
