@@ -25,6 +25,7 @@ struct GibbsBenchOptions {
   int naiveSweeps = 1;
   int naiveMaxParts = 4000;  ///< the naive reference is skipped above this (it grows quadratically)
   std::uint64_t seed = 7;
+  std::string shapes = "refit";
   bool json = false;
 };
 
@@ -84,14 +85,16 @@ double appleAccuracy(const segmentation::Sample& sample, const std::vector<std::
 
 int runGibbsBench(const GibbsBenchOptions& o) {
   segmentation::SamplerConfig config;
+  config.shapes = o.shapes == "sampled" ? segmentation::ShapeInference::Sampled : segmentation::ShapeInference::Refit;
   std::vector<double> sizes;
   std::vector<double> incremental;
   std::vector<double> naive;
   std::vector<double> naiveSizes;
   double speedupAt1000 = std::nan("");
   if (!o.json) {
-    std::printf("%7s %6s %6s %8s %14s %12s %9s\n", "parts", "apples", "comps", "apple ok", "sampler ms", "naive ms",
-                "speedup");
+    std::printf("shapes: %s\n", o.shapes.c_str());
+    std::printf("%7s %6s %6s %8s %12s %12s %12s %9s %9s\n", "parts", "apples", "comps", "apple ok", "sampler ms",
+                "unculled ms", "naive ms", "culling", "algebra");
   }
   for (const int n : o.parts) {
     segmentation::SyntheticFieldOptions fieldOptions;
@@ -107,8 +110,12 @@ int runGibbsBench(const GibbsBenchOptions& o) {
     const double samplerMs = timeSweeps(chain, o.timedSweeps);
     const auto state = chain.sample(0, o.warmupSweeps + o.timedSweeps);
     const double accuracy = appleAccuracy(state, field.partApple);
+    double unculledMs = std::nan("");
     double naiveMs = std::nan("");
     if (n <= o.naiveMaxParts && o.naiveSweeps > 0) {
+      chain.setUnculled(true);  // the same state, every component scored, factors cached
+      unculledMs = timeSweeps(chain, o.naiveSweeps);
+      chain.setUnculled(false);
       chain.setNaiveReference(true);
       naiveMs = timeSweeps(chain, o.naiveSweeps);
       naive.push_back(naiveMs);
@@ -129,15 +136,19 @@ int runGibbsBench(const GibbsBenchOptions& o) {
                           {"apple_part_accuracy", accuracy},
                           {"sampler_ms_per_sweep", samplerMs},
                           {"timed_sweeps", o.timedSweeps}};
+      line["shapes"] = o.shapes;
       if (std::isfinite(naiveMs)) {
+        line["unculled_ms_per_sweep"] = unculledMs;
         line["naive_ms_per_sweep"] = naiveMs;
         line["naive_sweeps"] = o.naiveSweeps;
         line["speedup"] = speedup;
+        line["culling_speedup"] = unculledMs / samplerMs;
+        line["algebra_speedup"] = naiveMs / unculledMs;
       }
       printJsonLine(line);
     } else {
-      std::printf("%7d %6zu %6d %7.0f%% %14.2f %12.1f %8.0fx\n", n, field.apples.size(), state.components,
-                  100.0 * accuracy, samplerMs, naiveMs, speedup);
+      std::printf("%7d %6zu %6d %7.0f%% %12.2f %12.1f %12.1f %8.1fx %8.1fx\n", n, field.apples.size(), state.components,
+                  100.0 * accuracy, samplerMs, unculledMs, naiveMs, unculledMs / samplerMs, naiveMs / unculledMs);
     }
   }
   const double exponent = fittedExponent(sizes, incremental);
@@ -179,6 +190,11 @@ void addBenchGibbsCommand(CLI::App& bench, CommandAction& action) {
   gibbs->add_option("--naive-max-parts", o->naiveMaxParts, "Skip the naive reference above this many parts")
       ->capture_default_str();
   gibbs->add_option("--seed", o->seed, "Seed of the synthetic field and the chain")->capture_default_str();
+  gibbs
+      ->add_option("--shapes", o->shapes,
+                   "refit (each fruit's sphere re-fitted per sweep) or sampled (in the posterior)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"refit", "sampled"}));
   gibbs->add_flag("--json", o->json, "One JSON object per result line");
   gibbs->callback([o, &action] { action = [o] { return runGibbsBench(*o); }; });
 }

@@ -84,6 +84,7 @@ struct GibbsChain::Impl {
   double bgPerObservation = 0.0;
   std::vector<double> newRadiusLogPrior;  ///< Refit: the four radii's prior weights
   bool naive = false;
+  bool unculled = false;
 
   Impl(const PartObservationSet& p, const SamplerConfig& c, std::uint64_t seed,
        std::shared_ptr<const NewFruitTable> table)
@@ -137,7 +138,7 @@ struct GibbsChain::Impl {
   /// Components whose sphere surface is within the cutoff of the part's centroid.
   void candidates(std::uint32_t part, std::vector<std::size_t>& out) const {
     out.clear();
-    if (naive) {
+    if (naive || unculled) {
       for (std::size_t slot = 0; slot < slots.size(); ++slot) {
         if (slots[slot]) {
           out.push_back(slot);
@@ -186,6 +187,10 @@ GibbsChain::GibbsChain(const PartObservationSet& parts, const SamplerConfig& con
 }
 
 GibbsChain::~GibbsChain() = default;
+
+void GibbsChain::setUnculled(bool unculled) {
+  impl_->unculled = unculled;
+}
 
 void GibbsChain::setNaiveReference(bool naive) {
   impl_->naive = naive;

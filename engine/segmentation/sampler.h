@@ -106,6 +106,9 @@ class GibbsChain {
   /// Benchmarks and tests: score every component by refactoring its covariance from scratch (the
   /// textbook sampler), instead of trial block appends against the nearby components only.
   void setNaiveReference(bool naive);
+  /// Benchmarks: score every component for every part (no spatial culling), with the incremental algebra kept — the
+  /// fair reference for the culling's share of the speed-up.
+  void setUnculled(bool unculled);
   /// Consistency check for tests: sizes match assignments, no empty components.
   [[nodiscard]] bool consistent() const;
 

@@ -260,27 +260,33 @@ TEST(CliSegmentMethod, TheRealAppleIsOneApple) {
   EXPECT_LT((centre - spheres[0].centre).norm(), 0.01);
 }
 
-TEST(CliBenchGibbs, JsonLinesWithBothSamplers) {
-  const ProcessResult r =
-      runCli({"bench", "gibbs", "--parts", "100", "200", "--warmup", "3", "--sweeps", "2", "--json"});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  std::istringstream lines(r.out);
-  int sweeps = 0;
-  bool summary = false;
-  for (std::string line; std::getline(lines, line);) {
-    const auto j = nlohmann::json::parse(line);
-    if (j["type"] == "gibbs_sweep") {
-      ++sweeps;
-      EXPECT_GT(j["sampler_ms_per_sweep"].get<double>(), 0.0);
-      EXPECT_GT(j["naive_ms_per_sweep"].get<double>(), 0.0);
-      EXPECT_GT(j["apple_part_accuracy"].get<double>(), 0.5);
-    } else if (j["type"] == "gibbs_summary") {
-      summary = true;
-      EXPECT_TRUE(j.contains("sampler_exponent"));
+TEST(CliBenchGibbs, JsonLinesWithEveryReference) {
+  for (const char* shapes : {"refit", "sampled"}) {
+    const ProcessResult r = runCli(
+        {"bench", "gibbs", "--parts", "100", "200", "--warmup", "3", "--sweeps", "2", "--shapes", shapes, "--json"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::istringstream lines(r.out);
+    int sweeps = 0;
+    bool summary = false;
+    for (std::string line; std::getline(lines, line);) {
+      const auto j = nlohmann::json::parse(line);
+      if (j["type"] == "gibbs_sweep") {
+        ++sweeps;
+        EXPECT_GT(j["sampler_ms_per_sweep"].get<double>(), 0.0);
+        EXPECT_GT(j["naive_ms_per_sweep"].get<double>(), 0.0);
+        EXPECT_GT(j["unculled_ms_per_sweep"].get<double>(), 0.0) << "the cached-factor, unculled reference";
+        EXPECT_NEAR(j["culling_speedup"].get<double>() * j["algebra_speedup"].get<double>(), j["speedup"].get<double>(),
+                    1e-9 * j["speedup"].get<double>());
+        EXPECT_EQ(j["shapes"], shapes);
+        EXPECT_GT(j["apple_part_accuracy"].get<double>(), 0.5);
+      } else if (j["type"] == "gibbs_summary") {
+        summary = true;
+        EXPECT_TRUE(j.contains("sampler_exponent"));
+      }
     }
+    EXPECT_EQ(sweeps, 2);
+    EXPECT_TRUE(summary);
   }
-  EXPECT_EQ(sweeps, 2);
-  EXPECT_TRUE(summary);
 }
 
 }  // namespace
