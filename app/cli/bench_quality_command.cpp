@@ -50,6 +50,19 @@ struct Figures {
     int centre50 = 0;
   };
   std::map<std::string, Coverage> coverage;
+  /// The reliability diagram pooled over every part of every scene: per bin, parts and the sums of their stated
+  /// probabilities and of their rightness.
+  std::vector<eval::CalibrationBin> reliability;
+  /// ECE of the pooled diagram (NaN when no part was scored).
+  [[nodiscard]] double pooledEce() const {
+    double parts = 0.0;
+    double gap = 0.0;
+    for (const auto& b : reliability) {
+      parts += static_cast<double>(b.parts);
+      gap += std::abs(b.accuracy - b.meanConfidence);  // sums, not means (see collect)
+    }
+    return parts > 0.0 ? gap / parts : std::nan("");
+  }
 };
 
 /// The visibility bin a matched apple falls in, as the bins are named ("0_10" … "50_100").
@@ -126,6 +139,22 @@ void collect(Figures& f, const MethodScore& s) {
   }
   if (s.parts) {
     f.add("entropy_auroc", s.parts->auroc);
+    if (std::isfinite(s.parts->ece)) {
+      f.add("ece", s.parts->ece);
+      if (f.reliability.empty()) {
+        f.reliability = s.parts->reliability;
+        for (auto& b : f.reliability) {
+          b.parts = 0;
+          b.meanConfidence = b.accuracy = 0.0;
+        }
+      }
+      for (std::size_t k = 0; k < f.reliability.size() && k < s.parts->reliability.size(); ++k) {
+        const auto& b = s.parts->reliability[k];
+        f.reliability[k].parts += b.parts;
+        f.reliability[k].meanConfidence += b.meanConfidence * static_cast<double>(b.parts);
+        f.reliability[k].accuracy += b.accuracy * static_cast<double>(b.parts);
+      }
+    }
   }
 }
 
@@ -187,6 +216,19 @@ int runQualityBench(const QualityBenchOptions& o) {
       if (!f.coverage.empty()) {
         summary["coverage"] = coverageJson(f.coverage);
       }
+      if (!f.reliability.empty()) {
+        nlohmann::json bins = nlohmann::json::array();
+        for (const auto& b : f.reliability) {
+          const double n = std::max<double>(1.0, static_cast<double>(b.parts));
+          bins.push_back({{"low", b.low},
+                          {"high", b.high},
+                          {"parts", b.parts},
+                          {"confidence", b.meanConfidence / n},
+                          {"accuracy", b.accuracy / n}});
+        }
+        summary["ece_pooled"] = f.pooledEce();
+        summary["reliability"] = bins;
+      }
       if (o.json) {
         printJsonLine(summary);
       } else {
@@ -213,6 +255,17 @@ int runQualityBench(const QualityBenchOptions& o) {
         }
         if (f.values.count("entropy_auroc") != 0) {
           line("entropy_auroc", "");
+        }
+        if (f.values.count("ece") != 0) {
+          line("ece", "");
+          std::printf("  ece over every part     %.3f; reliability (stated -> right, parts):", f.pooledEce());
+          for (const auto& b : f.reliability) {
+            if (b.parts > 0) {
+              const double n = static_cast<double>(b.parts);
+              std::printf(" %.2f->%.2f (%zu)", b.meanConfidence / n, b.accuracy / n, b.parts);
+            }
+          }
+          std::printf("\n");
         }
         for (const auto& [bin, c] : f.coverage) {
           const double n = std::max(1, c.apples);

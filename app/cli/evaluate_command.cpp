@@ -196,6 +196,7 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
           j["entropy_auroc"] = std::isfinite(parts->auroc) ? nlohmann::json(parts->auroc) : nlohmann::json(nullptr);
           j["mean_entropy_wrong"] = parts->meanEntropyWrong;
           j["mean_entropy_correct"] = parts->meanEntropyCorrect;
+          j["ece"] = std::isfinite(parts->ece) ? nlohmann::json(parts->ece) : nlohmann::json(nullptr);
         }
         if (labels) {
           j["labels"] = labelMetricsJson(*labels);
@@ -227,6 +228,18 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
           std::printf(
               "parts: %zu, wrongly associated %zu; entropy AUROC %.3f (mean entropy %.3f wrong vs %.3f correct)\n",
               parts->parts, parts->wrong, parts->auroc, parts->meanEntropyWrong, parts->meanEntropyCorrect);
+          if (std::isfinite(parts->ece)) {
+            std::printf(
+                "association probabilities: expected calibration error %.3f; reliability (stated -> right, "
+                "parts):",
+                parts->ece);
+            for (const auto& b : parts->reliability) {
+              if (b.parts > 0) {
+                std::printf(" %.2f->%.2f (%zu)", b.meanConfidence, b.accuracy, b.parts);
+              }
+            }
+            std::printf("\n");
+          }
         }
         if (labels) {
           printLabelMetrics(*labels);

@@ -119,7 +119,8 @@ MethodScore score(const std::string& method, const ScannedScene& scanned, const 
   s.seconds = result.seconds;
   s.detection = eval::evaluateDetections(predictedApples(result), truth);
   if (method == "dp-gpis" && !result.posterior.cluster.empty()) {
-    s.parts = eval::partAssociations(scanned.map.map, result.posterior.cluster, result.posterior.entropy, appleIds);
+    s.parts = eval::partAssociations(scanned.map.map, result.posterior.cluster, result.posterior.entropy, appleIds,
+                                     result.posterior.associationProbability);
   }
   return s;
 }

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -35,7 +36,8 @@ int majority(const std::map<int, std::size_t>& votes) {
 }  // namespace
 
 PartAssociationMetrics partAssociations(const core::PointCloud& map, const std::vector<std::int32_t>& partCluster,
-                                        const std::vector<double>& partEntropy, const std::set<int>& appleIds) {
+                                        const std::vector<double>& partEntropy, const std::set<int>& appleIds,
+                                        const std::vector<double>& associationProbability) {
   const auto* label = map.field("label");
   const auto* part = map.field("part");
   if (label == nullptr || part == nullptr) {
@@ -61,6 +63,8 @@ PartAssociationMetrics partAssociations(const core::PointCloud& map, const std::
   }
   PartAssociationMetrics m;
   std::vector<bool> wrong;
+  std::vector<bool> right;
+  std::vector<double> confidence;
   std::vector<double> scores;
   double sumWrong = 0.0;
   double sumRight = 0.0;
@@ -76,12 +80,41 @@ PartAssociationMetrics partAssociations(const core::PointCloud& map, const std::
     m.wrong += isWrong ? 1 : 0;
     wrong.push_back(isWrong);
     scores.push_back(entropy);
+    if (i < associationProbability.size()) {
+      confidence.push_back(associationProbability[i]);
+      right.push_back(!isWrong);
+    }
     (isWrong ? sumWrong : sumRight) += entropy;
   }
   m.auroc = auroc(scores, wrong);
   m.meanEntropyWrong = m.wrong > 0 ? sumWrong / static_cast<double>(m.wrong) : 0.0;
   m.meanEntropyCorrect = m.parts > m.wrong ? sumRight / static_cast<double>(m.parts - m.wrong) : 0.0;
+  reliabilityOf(confidence, right, m);
   return m;
+}
+
+void reliabilityOf(const std::vector<double>& confidence, const std::vector<bool>& right, PartAssociationMetrics& m) {
+  constexpr int kBins = 10;
+  m.reliability.clear();
+  for (int b = 0; b < kBins; ++b) {
+    m.reliability.push_back({b / static_cast<double>(kBins), (b + 1) / static_cast<double>(kBins), 0, 0.0, 0.0});
+  }
+  for (std::size_t i = 0; i < confidence.size(); ++i) {
+    const int b = std::clamp(static_cast<int>(confidence[i] * kBins), 0, kBins - 1);
+    CalibrationBin& bin = m.reliability[static_cast<std::size_t>(b)];
+    ++bin.parts;
+    bin.meanConfidence += confidence[i];
+    bin.accuracy += right[i] ? 1.0 : 0.0;
+  }
+  double ece = 0.0;
+  for (CalibrationBin& bin : m.reliability) {
+    if (bin.parts > 0) {
+      bin.meanConfidence /= static_cast<double>(bin.parts);
+      bin.accuracy /= static_cast<double>(bin.parts);
+      ece += static_cast<double>(bin.parts) * std::abs(bin.accuracy - bin.meanConfidence);
+    }
+  }
+  m.ece = confidence.empty() ? std::nan("") : ece / static_cast<double>(confidence.size());
 }
 
 std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesystem::path& run,
@@ -110,11 +143,18 @@ std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesy
   }
   std::vector<std::int32_t> cluster;
   std::vector<double> entropy;
+  std::vector<double> probability;
   for (const auto& p : seg["parts"]) {
     cluster.push_back(p.value("cluster", p.value("object", -1)));
     entropy.push_back(p.value("entropy", 0.0));
+    if (p.contains("association_probability") && p["association_probability"].is_number()) {
+      probability.push_back(p["association_probability"].get<double>());
+    }
   }
-  return partAssociations(map.cloud, cluster, entropy, appleIds);
+  if (probability.size() != cluster.size()) {
+    probability.clear();  // an older run: no calibration figures
+  }
+  return partAssociations(map.cloud, cluster, entropy, appleIds, probability);
 }
 
 }  // namespace pomeseg::eval

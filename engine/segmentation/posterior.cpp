@@ -172,7 +172,11 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
       counts[i][static_cast<std::size_t>(bucket)] += inv;
     }
   }
+  post.associationProbability.assign(parts, 1.0);
   for (std::size_t i = 0; i < parts; ++i) {
+    const std::int32_t own = post.cluster[i];
+    post.associationProbability[i] =
+        counts[i][own >= 0 ? static_cast<std::size_t>(own) : static_cast<std::size_t>(clusters + 1)];
     double h = 0.0;
     for (const double p : counts[i]) {
       if (p > 0.0) {

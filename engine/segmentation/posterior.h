@@ -38,6 +38,9 @@ struct Posterior {
   std::vector<std::int32_t> object;   ///< per part: object id (clusters with ≥ minParts), or −1
   std::vector<double> entropy;        ///< per part, bits, over {point-estimate clusters, other fruit, background}
   std::vector<double> backgroundProbability;  ///< per part
+  /// Per part: the posterior probability of its association in the point estimate (its cluster, or the background
+  /// for a background part) — what a calibrated sampler gets right that often.
+  std::vector<double> associationProbability;
   std::vector<ObjectEstimate> objects;
   std::vector<std::tuple<std::uint32_t, std::uint32_t, float>> coassociation;  ///< (i < j, P) for P ≥ 0.01
 };

@@ -383,6 +383,8 @@ void writeSegmentation(const std::filesystem::path& directory, const Segmentatio
       parts[i]["object"] = i < r.posterior.object.size() ? r.posterior.object[i] : -1;
       parts[i]["background_probability"] =
           i < r.posterior.backgroundProbability.size() ? r.posterior.backgroundProbability[i] : 1.0;
+      parts[i]["association_probability"] =
+          i < r.posterior.associationProbability.size() ? r.posterior.associationProbability[i] : 1.0;
       parts[i]["normal"] = vec(r.observations[i].normal);
     }
     nlohmann::json traces = nlohmann::json::array();

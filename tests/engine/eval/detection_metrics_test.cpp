@@ -2,6 +2,7 @@
 #include "engine/eval/detection_metrics.h"
 
 #include "engine/core/error.h"
+#include "engine/eval/part_metrics.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -168,6 +169,24 @@ void expectInputError(const std::filesystem::path& file, const std::string& byte
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(file.filename().string()), std::string::npos) << e.what();
   }
+}
+
+TEST(PartCalibration, TheExpectedCalibrationErrorOfKnownPairs) {
+  // Four parts stated 0.95 sure, three right; two stated 0.35 sure, one right: |0.75 − 0.95| · 4/6 + |0.5 − 0.35| ·
+  // 2/6.
+  PartAssociationMetrics m;
+  reliabilityOf({0.95, 0.95, 0.95, 0.95, 0.35, 0.35}, {true, true, true, false, true, false}, m);
+  ASSERT_EQ(m.reliability.size(), 10U);
+  EXPECT_EQ(m.reliability[9].parts, 4U);
+  EXPECT_DOUBLE_EQ(m.reliability[9].accuracy, 0.75);
+  EXPECT_EQ(m.reliability[3].parts, 2U);
+  EXPECT_NEAR(m.ece, 0.2 * 4.0 / 6.0 + 0.15 * 2.0 / 6.0, 1e-12);
+  PartAssociationMetrics perfect;
+  reliabilityOf({1.0, 1.0, 0.0}, {true, true, false}, perfect);
+  EXPECT_NEAR(perfect.ece, 0.0, 1e-12) << "certain and right, certain of nothing and wrong: calibrated";
+  PartAssociationMetrics none;
+  reliabilityOf({}, {}, none);
+  EXPECT_TRUE(std::isnan(none.ece));
 }
 
 TEST(ReadApples, ReadsTheRunFormat) {
