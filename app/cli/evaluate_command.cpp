@@ -175,7 +175,8 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
           labels = eval::evaluateLabels(annotation::pointEstimateLabels(run, table).labels, *trueLabels, table);
           if (!o->report.empty()) {
             eval::writeLabelReport(o->report, *labels, "pomeseg evaluation of " + run.string(),
-                                   {"prediction: the point estimate of " + run.string(), "ground truth: " + o->gt});
+                                   {"prediction: the point estimate of " + run.string(), "ground truth: " + o->gt}, &m,
+                                   parts ? &*parts : nullptr);
           }
         }
       }

@@ -17,7 +17,8 @@ std::string fixed(double v, int digits = 3) {
 }  // namespace
 
 void writeLabelReport(const std::filesystem::path& directory, const LabelMetrics& m, const std::string& title,
-                      const std::vector<std::string>& sources) {
+                      const std::vector<std::string>& sources, const DetectionMetrics* detection,
+                      const PartAssociationMetrics* parts) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec || !std::filesystem::is_directory(directory)) {
@@ -66,6 +67,40 @@ void writeLabelReport(const std::filesystem::path& directory, const LabelMetrics
     }
     writeBarChart(directory / "reliability.png", binNames, rates, "Error rate per entropy bin", "error rate");
     md << "\n![Reliability](reliability.png)\n";
+  }
+  if (detection != nullptr) {
+    md << "\n## Apple sizes\n\n"
+       << detection->matches.size() << " matched apples: diameter MAE " << fixed(detection->diameterMae * 1000, 2)
+       << " mm, bias " << fixed(detection->diameterBias * 1000, 2) << " mm.\n";
+    if (detection->intervalMatches > 0) {
+      md << "\nCredible intervals over " << detection->intervalMatches
+         << " apples (a calibrated posterior holds the truth 90 % and 50 % of the time):\n\n"
+         << "| interval | true radius inside | true centre coordinates inside |\n|---|---|---|\n"
+         << "| 90 % | " << fixed(100 * detection->radiusCoverage90, 1) << " % | "
+         << fixed(100 * detection->centreCoverage90, 1) << " % |\n"
+         << "| 50 % | " << fixed(100 * detection->radiusCoverage50, 1) << " % | "
+         << fixed(100 * detection->centreCoverage50, 1) << " % |\n";
+    }
+  }
+  if (parts != nullptr && std::isfinite(parts->ece)) {
+    md << "\n## Part associations\n\nThe posterior's probability of each part's association against how often "
+          "it was right: expected calibration error "
+       << fixed(parts->ece) << " over " << parts->parts << " parts.\n\n| stated | parts | mean stated | right |\n"
+       << "|---|---|---|---|\n";
+    PlotSeries stated{"parts", {}, {}};
+    PlotSeries diagonal{"perfectly calibrated", {0.0, 1.0}, {0.0, 1.0}};
+    for (const auto& b : parts->reliability) {
+      md << "| " << fixed(b.low, 1) << "–" << fixed(b.high, 1) << " | " << b.parts << " | "
+         << (b.parts > 0 ? fixed(b.meanConfidence) : std::string("–")) << " | "
+         << (b.parts > 0 ? fixed(b.accuracy) : std::string("–")) << " |\n";
+      if (b.parts > 0) {
+        stated.x.push_back(b.meanConfidence);
+        stated.y.push_back(b.accuracy);
+      }
+    }
+    writeLineChart(directory / "association_reliability.png", {stated, diagonal}, "Association reliability",
+                   "stated probability", "share right");
+    md << "\n![Association reliability](association_reliability.png)\n";
   }
   io::writeTextFile(directory / "report.md", md.str());
 }

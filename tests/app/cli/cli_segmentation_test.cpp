@@ -199,7 +199,17 @@ TEST_F(CliSegmentedScan, EvaluateGivesLabelMetricsAndAReportAgainstTheSimulatedT
                            "class_iou.png", "reliability.png"}) {
     EXPECT_NE(report.find(part), std::string::npos) << part;
   }
-  for (const char* png : {"class_iou.png", "reliability.png"}) {
+  // The sizes with their credible intervals and the parts' calibration (the scan's run is a refit one: its intervals
+  // are reported as they are, whatever they cover).
+  for (const char* part : {"## Apple sizes", "diameter MAE", "Credible intervals over", "## Part associations",
+                           "expected calibration error", "association_reliability.png"}) {
+    EXPECT_NE(report.find(part), std::string::npos) << part;
+  }
+  const auto full = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(full["interval_coverage"].is_object()) << full.dump();
+  EXPECT_GT(full["interval_coverage"]["apples"].get<int>(), 0);
+  EXPECT_TRUE(full["ece"].is_number());
+  for (const char* png : {"class_iou.png", "reliability.png", "association_reliability.png"}) {
     const std::string bytes = readFile(out / "report" / png);
     ASSERT_GT(bytes.size(), 1000U) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
