@@ -1,5 +1,6 @@
 #include "engine/segmentation/sampler.h"
 
+#include "engine/core/error.h"
 #include "engine/core/random.h"
 #include "engine/segmentation/gpis_component.h"
 #include "engine/segmentation/new_fruit.h"
@@ -306,6 +307,39 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
   return true;
 }
 
+void GibbsChain::setState(const std::vector<std::int32_t>& assignment, const std::vector<Sphere>& spheres) {
+  Impl& s = *impl_;
+  if (assignment.size() != s.parts.size()) {
+    throw core::InputError("sampler state", "has " + std::to_string(assignment.size()) + " assignments for " +
+                                                std::to_string(s.parts.size()) + " parts");
+  }
+  for (auto& c : s.slots) {
+    c.reset();
+  }
+  s.slots.clear();
+  s.freeSlots.clear();
+  s.assign.assign(s.parts.size(), -1);
+  std::map<std::int32_t, std::size_t> slotOf;
+  backgroundCount_ = 0;
+  for (std::uint32_t i = 0; i < s.parts.size(); ++i) {
+    const std::int32_t label = assignment[i];
+    if (label < 0 || static_cast<std::size_t>(label) >= spheres.size()) {
+      ++backgroundCount_;
+      continue;
+    }
+    auto [it, fresh] = slotOf.try_emplace(label, 0);
+    if (fresh) {
+      it->second = s.newSlot();
+    }
+    s.slots[it->second]->add(i);
+    s.assign[i] = static_cast<std::int32_t>(it->second);
+  }
+  for (const auto& [label, slot] : slotOf) {
+    s.slots[slot]->setSphere(spheres[static_cast<std::size_t>(label)]);
+  }
+  s.rebuildIndex();
+}
+
 std::pair<long long, long long> GibbsChain::shapeMoves() const {
   return {impl_->shapeMoves.proposed, impl_->shapeMoves.accepted};
 }
@@ -394,13 +428,14 @@ bool GibbsChain::consistent() const {
 }
 
 SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config, const SampleSink& sink,
-                      const std::stop_token& stop) {
+                      const std::stop_token& stop, const std::vector<Sample>& starts) {
   const auto start = std::chrono::steady_clock::now();
   SamplerRun run;
   const int chains = std::max(1, config.chains);
   run.logJointTrace.resize(static_cast<std::size_t>(chains));
   run.componentTrace.resize(static_cast<std::size_t>(chains));
   std::vector<std::vector<Sample>> kept(static_cast<std::size_t>(chains));
+  run.finalStates.resize(static_cast<std::size_t>(chains));
   std::vector<int> done(static_cast<std::size_t>(chains), 0);
   std::vector<double> sweepSeconds(static_cast<std::size_t>(chains), 0.0);
   std::vector<std::pair<long long, long long>> moves(static_cast<std::size_t>(chains), {0, 0});
@@ -411,6 +446,10 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
   run.newFruitSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tableStart).count();
   const auto runChain = [&](int c) {
     GibbsChain chain(parts, config, core::mix64(config.seed * 1000003ULL + static_cast<std::uint64_t>(c)), newFruit);
+    if (!starts.empty()) {
+      const Sample& initial = starts[static_cast<std::size_t>(c) % starts.size()];
+      chain.setState(initial.assignment, initial.spheres);
+    }
     const auto chainStart = std::chrono::steady_clock::now();
     for (int sweep = 0; sweep < config.sweeps; ++sweep) {
       if (!chain.sweep(stop)) {
@@ -428,6 +467,7 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
       }
     }
     moves[static_cast<std::size_t>(c)] = chain.shapeMoves();
+    run.finalStates[static_cast<std::size_t>(c)] = chain.sample(c, done[static_cast<std::size_t>(c)]);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - chainStart).count();
     sweepSeconds[static_cast<std::size_t>(c)] =
         done[static_cast<std::size_t>(c)] > 0 ? elapsed / done[static_cast<std::size_t>(c)] : 0.0;

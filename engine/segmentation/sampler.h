@@ -73,17 +73,20 @@ struct SamplerRun {
   std::vector<std::vector<int>> componentTrace;    ///< per chain, per sweep
   int sweepsDone = 0;                              ///< per chain (fewer than config.sweeps when stopped)
   double seconds = 0.0;
-  double secondsPerSweep = 0.0;  ///< mean over chains
-  double newFruitSeconds = 0.0;  ///< the new-fruit table (once, shared by the chains)
-  double shapeAcceptance = 0.0;  ///< accepted / proposed sphere moves over all chains
+  double secondsPerSweep = 0.0;     ///< mean over chains
+  double newFruitSeconds = 0.0;     ///< the new-fruit table (once, shared by the chains)
+  std::vector<Sample> finalStates;  ///< each chain's last state (where a streaming posterior continues from)
+  double shapeAcceptance = 0.0;     ///< accepted / proposed sphere moves over all chains
   bool stopped = false;
 };
 
 /// Runs the chains. A stop request ends every chain within the current sweep; the samples kept
 /// so far are returned (stopped = true). Same config and seed give the same samples, whatever
 /// the thread count.
+/// `starts`, when not empty: chain c starts from starts[c % starts.size()] (GibbsChain::setState).
 [[nodiscard]] SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& config,
-                                    const SampleSink& sink = {}, const std::stop_token& stop = {});
+                                    const SampleSink& sink = {}, const std::stop_token& stop = {},
+                                    const std::vector<Sample>& starts = {});
 
 /// One chain, exposed for tests and benchmarks.
 class GibbsChain {
@@ -95,6 +98,10 @@ class GibbsChain {
   GibbsChain(const GibbsChain&) = delete;
   GibbsChain& operator=(const GibbsChain&) = delete;
 
+  /// Starts the chain from a state instead of everything in the background (a streaming posterior continues from the
+  /// previous view's): `assignment[i]` a label or −1, `spheres[label]` that fruit's sphere. Labels without parts are
+  /// dropped; throws core::InputError when the sizes do not match the parts.
+  void setState(const std::vector<std::int32_t>& assignment, const std::vector<Sphere>& spheres);
   /// One sweep over all parts in random order; false if stopped midway.
   bool sweep(const std::stop_token& stop = {});
   [[nodiscard]] Sample sample(int chain, int sweepIndex) const;

@@ -204,9 +204,46 @@ bool looksLikeASphere(const AppleEstimate& a, const SegmentationConfig& config) 
   return a.normalAgreement >= config.minNormalAgreement && a.fitRms <= config.maxFitRms;
 }
 
-SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map,
-                                const SensorViewpoints& viewpoints, const SegmentationConfig& config,
-                                const core::Progress& progress, const std::stop_token& stop, const SampleSink& sink) {
+std::vector<Sample> carryOver(const SegmentationResult& previous, const std::vector<PartObservation>& now,
+                              double reach) {
+  std::vector<Sample> starts;
+  const auto& before = previous.observations;
+  // Each new part's nearest previous part (or none within reach).
+  std::vector<std::int64_t> nearest(now.size(), -1);
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    double best = reach * reach;
+    for (std::size_t j = 0; j < before.size(); ++j) {
+      const double d = (now[i].centroid - before[j].centroid).squaredNorm();
+      if (d <= best) {
+        best = d;
+        nearest[i] = static_cast<std::int64_t>(j);
+      }
+    }
+  }
+  for (const Sample& last : previous.run.finalStates) {
+    if (last.assignment.size() != before.size()) {
+      continue;
+    }
+    Sample start;
+    start.chain = last.chain;
+    start.spheres = last.spheres;
+    start.assignment.assign(now.size(), -1);
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      if (nearest[i] >= 0) {
+        start.assignment[i] = last.assignment[static_cast<std::size_t>(nearest[i])];
+      }
+    }
+    starts.push_back(std::move(start));
+  }
+  return starts;
+}
+
+namespace {
+
+SegmentationResult segment(const perception::PartSet& parts, const core::PointCloud& map,
+                           const SensorViewpoints& viewpoints, const SegmentationConfig& config,
+                           const SegmentationResult* previous, const core::Progress& progress,
+                           const std::stop_token& stop, const SampleSink& sink) {
   const auto start = std::chrono::steady_clock::now();
   SegmentationResult result;
   result.method = config.method;
@@ -279,7 +316,8 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
           sink(s);
         }
       };
-      result.run = runSampler(set, config.sampler, relay, stop);
+      result.run = runSampler(set, config.sampler, relay, stop,
+                              previous != nullptr ? carryOver(*previous, result.observations) : std::vector<Sample>{});
       core::throwIfStopRequested(stop);
       if (result.run.samples.empty()) {
         result.warnings.push_back("the sampler kept no samples (fewer sweeps than the burn-in?)");
@@ -342,6 +380,21 @@ SegmentationResult segmentParts(const perception::PartSet& parts, const core::Po
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map,
+                                const SensorViewpoints& viewpoints, const SegmentationConfig& config,
+                                const core::Progress& progress, const std::stop_token& stop, const SampleSink& sink) {
+  return segment(parts, map, viewpoints, config, nullptr, progress, stop, sink);
+}
+
+SegmentationResult segmentPartsContinuing(const perception::PartSet& parts, const core::PointCloud& map,
+                                          const SensorViewpoints& viewpoints, const SegmentationConfig& config,
+                                          const SegmentationResult& previous, const core::Progress& progress,
+                                          const std::stop_token& stop, const SampleSink& sink) {
+  return segment(parts, map, viewpoints, config, &previous, progress, stop, sink);
 }
 
 nlohmann::json applesJson(const SegmentationResult& r) {

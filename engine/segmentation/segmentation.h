@@ -98,6 +98,22 @@ struct SegmentationResult {
                                               const core::Progress& progress = {}, const std::stop_token& stop = {},
                                               const SampleSink& sink = {});
 
+/// A streaming posterior's start: each chain's last state of `previous` carried over to the parts `now` (a new view
+/// re-made the supervoxels): every new part takes the label and sphere its nearest previous part had (centroids
+/// within `reach`), parts in new places start in the background and the first sweep draws them from their
+/// conditional. One start per chain of `previous`.
+[[nodiscard]] std::vector<Sample> carryOver(const SegmentationResult& previous, const std::vector<PartObservation>& now,
+                                            double reach = 0.015);
+
+/// segmentParts continuing from `previous` (the last view's result) instead of starting every chain in the
+/// background: the same model and outputs, reached in fewer sweeps (config.sampler.sweeps and burnIn as given).
+[[nodiscard]] SegmentationResult segmentPartsContinuing(const perception::PartSet& parts, const core::PointCloud& map,
+                                                        const SensorViewpoints& viewpoints,
+                                                        const SegmentationConfig& config,
+                                                        const SegmentationResult& previous,
+                                                        const core::Progress& progress = {},
+                                                        const std::stop_token& stop = {}, const SampleSink& sink = {});
+
 /// Writes apples.json, adds objects / per-part entropy / samples to `segmentation` (the parts
 /// JSON of the perception stage) and writes it as segmentation.json, and surfaces/<id>.ply.
 void writeSegmentation(const std::filesystem::path& directory, const SegmentationResult& result,
