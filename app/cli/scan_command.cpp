@@ -258,7 +258,9 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
                      {"trajectory_s", v.move.trajectoryDuration},
                      {"attempts", v.attempts},
                      {"candidates", v.candidates},
-                     {"reachable", v.reachable}});
+                     {"reachable", v.reachable},
+                     {"selection_ms", v.selectionMs},
+                     {"posterior_ms", v.posteriorMs}});
   }
   for (const auto& w : active.warnings) {
     printWarning(w);

@@ -202,6 +202,8 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
   progress.report(0.02, "view 1");
   capture(first);
 
+  // Information mode: the interim posterior streams from view to view (the chains continue, they do not restart).
+  std::optional<segmentation::SegmentationResult> lastInterim;
   for (int index = 1; index < options.views; ++index) {
     core::throwIfStopRequested(stop);
     const double base = static_cast<double>(index) / options.views;
@@ -226,6 +228,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
         planning::viewCandidates(*result.plane, sphere, model, mount, checker, state.joints, stop);
     planning::SelectionInput input;
     input.history = history;
+    double posteriorMs = 0.0;
     if (options.selection == planning::ViewSelection::Information) {
       perception::PipelineResult interim = perception::processCloud(snapshot, options.pipeline, {}, stop);
       segmentation::SensorViewpoints viewpoints;
@@ -236,15 +239,24 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
       for (std::size_t v = 0; v < result.pipeline.views().size(); ++v) {
         viewpoints.cameraCentres[result.pipeline.views()[v].index] = result.pipeline.views()[v].finalPose.translation();
       }
-      const segmentation::SegmentationResult seg =
-          segmentation::segmentParts(interim.parts, interim.map, viewpoints, options.interim, {}, stop);
+      const auto posteriorStart = std::chrono::steady_clock::now();
+      segmentation::SegmentationConfig continued = options.interim;
+      continued.sampler.sweeps = std::max(2, options.interimContinuedSweeps);
+      continued.sampler.burnIn = continued.sampler.sweeps / 3;
+      segmentation::SegmentationResult seg =
+          lastInterim ? segmentation::segmentPartsContinuing(interim.parts, interim.map, viewpoints, continued,
+                                                             *lastInterim, {}, stop)
+                      : segmentation::segmentParts(interim.parts, interim.map, viewpoints, options.interim, {}, stop);
+      posteriorMs = msSince(posteriorStart);
       input.interest = interestPoints(interim, seg);
+      lastInterim = std::move(seg);
       const auto frontier = frontierPoints(*result.plane, snapshot, history, camera.intrinsics());
       input.interest.insert(input.interest.end(), frontier.begin(), frontier.end());
       input.map = &snapshot;
     }
     ActiveView view;
     view.index = index;
+    view.posteriorMs = posteriorMs;
     view.candidates = static_cast<int>(candidates.size());
     view.reachable = static_cast<int>(
         std::count_if(candidates.begin(), candidates.end(), [](const auto& c) { return c.reachable; }));

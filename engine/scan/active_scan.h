@@ -57,6 +57,9 @@ struct ActiveScanOptions {
     c.surfaces = false;
     return c;
   }();
+  /// Information mode: sweeps (and a third as burn-in) of an interim posterior that continues the last view's chains
+  /// — they start near the posterior, so a third of a fresh run's sweeps gives the same answer (streaming_test).
+  int interimContinuedSweeps = 15;
   bool keepFrames = false;  ///< keep the captured frames in the result (experiments)
   /// Where the camera sits on the hand (a calibrated mount file, robot::readMountFile, or the nominal bracket): the
   /// viewpoints are reached, and the camera's body checked for collisions, with it.
@@ -76,6 +79,9 @@ struct ActiveView {
   int attempts = 0;    ///< candidates tried for this view
   double score = 0.0;  ///< of the chosen candidate
   double selectionMs = 0.0;
+  /// Information mode: ms from the view's map to its updated interim posterior (the chains continued from the last
+  /// view's, not restarted).
+  double posteriorMs = 0.0;
   std::vector<planning::ViewCandidate> candidateList;  ///< as scored (unreachable ones say why)
   int chosen = -1;                                     ///< index of the candidate moved to
 };

@@ -345,6 +345,7 @@ class ScanRun {
     update.move = view.move;
     update.candidates = view.candidates;
     update.reachable = view.reachable;
+    update.posteriorMs = view.posteriorMs;
     update.color = camera.lastColor;
     update.depth = camera.lastDepth;
     update.map = std::make_shared<const core::PointCloud>(pipeline.snapshotMap());

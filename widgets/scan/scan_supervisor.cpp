@@ -331,12 +331,16 @@ void ScanSupervisor::onView(const ViewUpdate& v) {
   }
   planners_->addMove(v);
   if (v.index >= 0) {
-    emit logLine(v.index == 0 ? tr("View 1 captured at the start view")
-                              : tr("View %1 captured (%2, %3 s planning, %4 s motion)")
-                                    .arg(v.index + 1)
-                                    .arg(QString::fromStdString(v.move.planner))
-                                    .arg(v.move.planMs / 1000.0, 0, 'f', 3)
-                                    .arg(v.move.trajectoryDuration, 0, 'f', 2));
+    QString line = v.index == 0 ? tr("View 1 captured at the start view")
+                                : tr("View %1 captured (%2, %3 s planning, %4 s motion)")
+                                      .arg(v.index + 1)
+                                      .arg(QString::fromStdString(v.move.planner))
+                                      .arg(v.move.planMs / 1000.0, 0, 'f', 3)
+                                      .arg(v.move.trajectoryDuration, 0, 'f', 2);
+    if (v.posteriorMs > 0.0) {
+      line += tr("; interim posterior updated in %1 ms (its chains continued)").arg(v.posteriorMs, 0, 'f', 0);
+    }
+    emit logLine(line);
   }
   if (!v.overlay.empty()) {
     view_->setOverlay(v.overlay);

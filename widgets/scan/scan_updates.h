@@ -42,7 +42,8 @@ struct ViewUpdate {
   devices::MoveResult move;                     ///< empty stage for the first view
   int candidates = 0;
   int reachable = 0;
-  SceneOverlay overlay;  ///< past frustums, this view's candidates and chosen pose, the arm, the trajectory
+  double posteriorMs = 0.0;  ///< information mode: the interim posterior's update (continued from the last view's)
+  SceneOverlay overlay;      ///< past frustums, this view's candidates and chosen pose, the arm, the trajectory
 };
 
 /// One Gibbs sweep of one chain (chain 0's also carry the parts coloured by the sample, every few sweeps).

@@ -110,6 +110,9 @@ TEST(CliActiveScan, InformationSelectionScansAndRecordsItsMoves) {
   for (const auto& m : input["moves"]) {
     EXPECT_FALSE(m["planner"].get<std::string>().empty());
     EXPECT_GT(m["trajectory_s"].get<double>(), 0.0);
+    // Each view's interim posterior (the second continues the first's chains) and how long the update took.
+    EXPECT_GT(m["posterior_ms"].get<double>(), 0.0) << m.dump();
+    std::cout << "[ measured ] view " << m["view"] << ": interim posterior updated in " << m["posterior_ms"] << " ms\n";
   }
 }
 
