@@ -86,6 +86,12 @@ struct GibbsChain::Impl {
   std::vector<double> newRadiusLogPrior;  ///< Refit: the four radii's prior weights
   bool naive = false;
   bool unculled = false;
+  int sweepsDone = 0;
+
+  /// Whether this sweep samples the spheres (Sampled, past the refitting start).
+  [[nodiscard]] bool sampledNow() const {
+    return config.shapes == ShapeInference::Sampled && sweepsDone >= config.refitStartSweeps;
+  }
 
   Impl(const PartObservationSet& p, const SamplerConfig& c, std::uint64_t seed,
        std::shared_ptr<const NewFruitTable> table)
@@ -235,7 +241,7 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
     // Score: every nearby fruit (weighted by its size), a new fruit (α), the background (n_bg + β).
     s.candidates(part, candidates);
     logWeights.clear();
-    const bool sampled = s.config.shapes == ShapeInference::Sampled;
+    const bool sampled = s.sampledNow();
     for (const std::size_t slot : candidates) {
       // Sampled shapes: a fruit whose centre is in front of the part cannot have produced it (its outside is seen).
       const bool possible =
@@ -297,13 +303,14 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
     if (!c) {
       continue;
     }
-    if (s.config.shapes == ShapeInference::Sampled) {
+    if (s.sampledNow()) {
       sampleSphere(*c, s.prior, s.rng, s.config.shapeSteps, s.shapeMoves);
     } else {
       c->refitSphere();
     }
   }
   s.rebuildIndex();
+  ++s.sweepsDone;
   return true;
 }
 
@@ -362,7 +369,7 @@ double GibbsChain::logJoint() const {
     ++k;
     lp += std::log(alpha) + std::lgamma(static_cast<double>(c->partCount()));  // CRP prior
     lp += c->marginalLogLikelihood();
-    if (s.config.shapes == ShapeInference::Sampled) {
+    if (s.sampledNow()) {
       lp += s.prior.logDensity(c->sphere());
     } else {
       const double z = (c->sphere().radius - s.config.model.radiusPrior) / s.config.model.radiusPriorSigma;

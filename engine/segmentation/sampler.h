@@ -43,6 +43,10 @@ struct SamplerConfig {
   std::vector<double> newFruitRadii{0.033, 0.038, 0.043, 0.048};  ///< Refit: a new fruit's radii, averaged
   /// Random-walk Metropolis steps on each fruit's sphere per sweep (after one independence proposal).
   int shapeSteps = 2;
+  /// Sampled shapes: the first this many sweeps of every chain refit instead (a starting point only: they fall in
+  /// the burn-in, which must be longer): the proper new-fruit predictive starts fruit slowly from an all-background
+  /// state, the refitting sweeps find the fruit quickly, then the chain samples the sampled-shape posterior.
+  int refitStartSweeps = 0;
 };
 
 class NewFruitTable;

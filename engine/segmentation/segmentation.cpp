@@ -48,6 +48,7 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"centre_volume_m3", s.centreVolume},
           {"shape_steps", s.shapeSteps},
           {"shapes", shapeInferenceName(s.shapes)},
+          {"refit_start_sweeps", s.refitStartSweeps},
           {"length_scale_m", m.lengthScale},
           {"signal_sigma_m", m.signalSigma},
           {"noise_sigma_m", m.noiseSigma},
@@ -108,6 +109,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "centre_volume_m3",
                                               "shape_steps",
                                               "shapes",
+                                              "refit_start_sweeps",
                                               "length_scale_m",
                                               "signal_sigma_m",
                                               "noise_sigma_m",
@@ -155,6 +157,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "candidate_cutoff_m", 0.001, 1.0, s.candidateCutoff);
   number(j, "centre_volume_m3", 0.0, 1e6, s.centreVolume);
   integer(j, "shape_steps", 0, 100, s.shapeSteps);
+  integer(j, "refit_start_sweeps", 0, 100000, s.refitStartSweeps);
   if (const auto it = j.find("shapes"); it != j.end()) {
     if (!it->is_string() || (it->get<std::string>() != "refit" && it->get<std::string>() != "sampled")) {
       fail("shapes", "must be \"refit\" (each fruit's sphere re-fitted per sweep) or \"sampled\" (in the posterior)");
@@ -168,6 +171,9 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "radius_prior_sigma_m", 1e-4, 0.5, s.model.radiusPriorSigma);
   if (s.burnIn >= s.sweeps) {
     fail("burn_in", "must be smaller than sweeps");
+  }
+  if (s.shapes == ShapeInference::Sampled && s.refitStartSweeps > s.burnIn) {
+    fail("refit_start_sweeps", "must not exceed burn_in (the refitting sweeps are only a starting point)");
   }
   if (const auto it = j.find("baseline"); it != j.end()) {
     auto& b = c.baseline;

@@ -1,6 +1,7 @@
 // The sampler with the spheres in the posterior (ShapeInference::Sampled) against exact answers: a new fruit's prior
 // predictive against importance sampling of the same integral, the sphere moves' long-run moments against the exact
 // posterior, and the partition frequencies of a whole chain against full enumeration.
+#include "engine/core/error.h"
 #include "engine/segmentation/gpis_component.h"
 #include "engine/segmentation/new_fruit.h"
 #include "engine/segmentation/part_observations.h"
@@ -387,6 +388,29 @@ TEST(SegmentParts, SampledShapesGiveIntervalsThatHoldTheTruthWhereRefittingGives
     }
   }
   EXPECT_LT(refitWidth, 0.002) << "refitting: the interval measures only how the assignments vary";
+}
+
+TEST(SegmentationConfig, ShapeSettingsRoundTripAndBadOnesAreNamed) {
+  SegmentationConfig c;
+  c.sampler.shapes = ShapeInference::Sampled;
+  c.sampler.refitStartSweeps = 20;
+  c.sampler.centreVolume = 0.5;
+  const SegmentationConfig back = segmentationConfigFromJson(segmentationConfigToJson(c), "config.json");
+  EXPECT_EQ(back.sampler.shapes, ShapeInference::Sampled);
+  EXPECT_EQ(back.sampler.refitStartSweeps, 20);
+  EXPECT_DOUBLE_EQ(back.sampler.centreVolume, 0.5);
+  for (const auto& [json, part] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"shapes": "exact"})", "shapes"},
+           {R"({"shapes": "sampled", "refit_start_sweeps": 500})", "refit_start_sweeps"},
+           {R"({"centre_volume_m3": -1})", "centre_volume_m3"},
+           {R"({"shape_steps": 1000})", "shape_steps"}}) {
+    try {
+      (void)segmentationConfigFromJson(nlohmann::json::parse(json), "config.json");
+      ADD_FAILURE() << "accepted " << json;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
