@@ -207,11 +207,7 @@ core::Pose cameraPoseWith(const core::RgbdFrame& frame, const robot::CameraMount
                                           " of the session has no joints: its camera pose cannot be re-derived with "
                                           "another mount (drop --mount to use the recorded poses)");
   }
-  robot::JointVector q;
-  for (int k = 0; k < robot::kJoints; ++k) {
-    q[k] = (*frame.joints)[static_cast<std::size_t>(k)];
-  }
-  return robot::cameraPose(robot::SawyerModel{}, q, mount);
+  return robot::cameraPose(robot::SawyerModel{}, robot::jointsFromArray(*frame.joints), mount);
 }
 
 /// A simulated scan driven by the arm: next-view selection, planning and execution, in process
@@ -295,9 +291,7 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
       view.frame.depth = f.depth;
       view.frame.labels = f.labels.value_or(core::ImageU16{});
       if (f.joints) {
-        for (int k = 0; k < 7; ++k) {
-          view.joints[k] = (*f.joints)[static_cast<std::size_t>(k)];
-        }
+        view.joints = robot::jointsFromArray(*f.joints);
       }
       view.truePose = f.truePose.value_or(core::Pose::Identity());
       view.reportedPose = f.reportedPose.value_or(view.truePose);

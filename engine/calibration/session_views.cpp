@@ -18,11 +18,7 @@ SessionViews collectBoardViews(const session::SessionReader& session, const Cali
     CalibrationView view;
     view.frame = info.index;
     if (info.joints) {
-      robot::JointVector q;
-      for (int k = 0; k < robot::kJoints; ++k) {
-        q[k] = (*info.joints)[static_cast<std::size_t>(k)];
-      }
-      view.hand = robot::handPose(model, q);
+      view.hand = robot::handPose(model, robot::jointsFromArray(*info.joints));
     } else if (i < session.poses().size()) {
       out.handFromJoints = false;
       view.hand = session.poses()[i] * reportedWith.handToCamera.inverse();

@@ -12,6 +12,16 @@ namespace pomeseg::robot {
 
 constexpr int kJoints = 7;
 using JointVector = Eigen::Matrix<double, kJoints, 1>;
+/// The joints as recorded frames and sessions carry them (right_j0..right_j6), and back.
+using JointArray = std::array<double, kJoints>;
+[[nodiscard]] inline JointVector jointsFromArray(const JointArray& joints) {
+  return Eigen::Map<const JointVector>(joints.data());
+}
+[[nodiscard]] inline JointArray jointsToArray(const JointVector& q) {
+  JointArray out{};
+  Eigen::Map<JointVector>(out.data()) = q;
+  return out;
+}
 
 /// One revolute joint: parent -> child via origin (xyz, rpy), rotating about the child's local z.
 struct JointSpec {

@@ -88,11 +88,7 @@ void writeSimulatedSession(const SimulatedSession& s, const std::filesystem::pat
     session::Frame frame;
     frame.info.index = view.index;
     frame.info.stamp = view.stamp;
-    std::array<double, 7> joints{};
-    for (int k = 0; k < 7; ++k) {
-      joints[static_cast<std::size_t>(k)] = view.joints[k];
-    }
-    frame.info.joints = joints;
+    frame.info.joints = robot::jointsToArray(view.joints);
     frame.color = view.frame.color;
     frame.depth = view.frame.depth;
     frame.labels = view.frame.labels;

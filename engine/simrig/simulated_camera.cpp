@@ -47,11 +47,7 @@ std::optional<core::RgbdFrame> SimulatedCamera::grab(const std::stop_token& stop
   frame.intrinsics = sensor_->intrinsics();
   frame.truePose = truth;
   frame.reportedPose = poses.reported;
-  std::array<double, 7> joints{};
-  for (int k = 0; k < 7; ++k) {
-    joints[static_cast<std::size_t>(k)] = q[k];
-  }
-  frame.joints = joints;
+  frame.joints = robot::jointsToArray(q);
   ++next_;
   return frame;
 }
