@@ -4,17 +4,15 @@
 #include "app/cli/stderr_progress.h"
 #include "engine/calibration/session_views.h"
 #include "engine/core/error.h"
+#include "engine/core/utc_time.h"
 #include "engine/robot/mount_file.h"
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
-#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <numbers>
-#include <sstream>
 
 namespace pomeseg::cli {
 namespace {
@@ -31,15 +29,6 @@ struct CalibrateOptions {
   bool json = false;
   bool quiet = false;
 };
-
-std::string utcNow() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  std::ostringstream out;
-  out << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
-  return out.str();
-}
 
 nlohmann::json difference(const core::Pose& a, const core::Pose& b) {
   const core::PoseDifference d = core::poseDifference(a, b);
@@ -63,7 +52,7 @@ nlohmann::json calibrationRecord(const CalibrateOptions& o, const calibration::C
   }
   const core::CameraIntrinsics& k = r.intrinsics;
   return {{"tool", "pomeseg-cli calibrate hand-eye"},
-          {"date", utcNow()},
+          {"date", core::utcTimestamp()},
           {"session", o.session},
           {"board", board.describe()},
           {"frames", frames},

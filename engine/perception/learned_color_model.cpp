@@ -1,6 +1,7 @@
 #include "engine/perception/learned_color_model.h"
 
 #include "engine/core/error.h"
+#include "engine/core/utc_time.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/json_file.h"
 
@@ -9,9 +10,7 @@
 #include <opencv2/ml.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -145,15 +144,6 @@ class Mixture {
   std::vector<Component> components_;
 };
 
-std::string utcNow() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
 }  // namespace
 
 void ColorSamples::merge(const ColorSamples& other) {
@@ -223,7 +213,7 @@ LearnedColorModel LearnedColorModel::train(const ColorSamples& samples, const Co
   trained->record.fruitSamples = samples.fruit.size();
   trained->record.backgroundSamples = samples.background.size();
   trained->record.sources = samples.sources;
-  trained->record.created = utcNow();
+  trained->record.created = core::utcTimestamp();
 
   progress.report(0.0, "fitting the fruit mixture");
   const cv::Mat fruit = features(subsample(samples.fruit, options.maxSamplesPerClass, rng), options.space);
