@@ -202,8 +202,7 @@ double GpisComponent::marginalLogLikelihoodAt(const Sphere& sphere) const {
 
 bool GpisComponent::centreBehindEveryPart(const Eigen::Vector3d& centre) const {
   for (const std::uint32_t part : parts_) {
-    const auto& obs = (*observations_)[part];
-    if ((centre - obs.centroid).dot(obs.normal) >= 0.0) {
+    if (!centreBehind((*observations_)[part], centre)) {
       return false;
     }
   }

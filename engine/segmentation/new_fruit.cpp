@@ -1,5 +1,7 @@
 #include "engine/segmentation/new_fruit.h"
 
+#include "engine/perception/point_search.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <thread>
 
 namespace pomeseg::segmentation {
 namespace {
@@ -121,21 +122,13 @@ Sphere NewFruitPredictive::draw(core::Rng& rng) const {
 }
 
 NewFruitTable::NewFruitTable(const PartObservationSet& parts, const ShapePrior& prior, int threads) {
-  entries_.reserve(parts.size());
   std::vector<std::optional<NewFruitPredictive>> slots(parts.size());
-  const int workers =
-      std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
-                                static_cast<int>(parts.size() / 64 + 1)));
-  {
-    std::vector<std::jthread> pool;
-    for (int w = 0; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        for (std::size_t i = static_cast<std::size_t>(w); i < parts.size(); i += static_cast<std::size_t>(workers)) {
-          slots[i].emplace(parts, static_cast<std::uint32_t>(i), prior);
-        }
-      });
+  perception::parallelFor(parts.size(), threads, [&](std::size_t begin, std::size_t end, int /*worker*/) {
+    for (std::size_t i = begin; i < end; ++i) {
+      slots[i].emplace(parts, static_cast<std::uint32_t>(i), prior);
     }
-  }
+  });
+  entries_.reserve(parts.size());
   for (auto& s : slots) {
     entries_.push_back(std::move(*s));
   }

@@ -24,6 +24,12 @@ struct PartObservation {
   std::size_t memberPoints = 0;  ///< map points of the part
 };
 
+/// Whether `centre` lies behind the part, on the inner side of its outward normal: the camera sees a fruit's outside,
+/// so a sphere centred in front of a part cannot have produced it.
+[[nodiscard]] inline bool centreBehind(const PartObservation& part, const Eigen::Vector3d& centre) {
+  return (centre - part.centroid).dot(part.normal) < 0.0;
+}
+
 /// Where the sensor was: camera centres by the map's "view" field (the frame index), and a
 /// fallback for parts whose points carry no view (a single cloud: its sensor origin).
 struct SensorViewpoints {

@@ -244,8 +244,7 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
     const bool sampled = s.sampledNow();
     for (const std::size_t slot : candidates) {
       // Sampled shapes: a fruit whose centre is in front of the part cannot have produced it (its outside is seen).
-      const bool possible =
-          !sampled || (s.slots[slot]->sphere().centre - s.parts[part].centroid).dot(s.parts[part].normal) < 0.0;
+      const bool possible = !sampled || centreBehind(s.parts[part], s.slots[slot]->sphere().centre);
       logWeights.push_back(possible ? std::log(static_cast<double>(s.slots[slot]->partCount())) +
                                           s.slots[slot]->predictiveLogLikelihood(part)
                                     : -INFINITY);
