@@ -319,6 +319,8 @@ HandEyeResult calibrateHandEye(const std::vector<CalibrationView>& views, const 
   }
   const CvCamera camera = cvCamera(result.intrinsics);
   const std::vector<core::Pose> boards = boardPoses(views, camera);
+  CvCamera finalCamera = camera;  // the camera and board poses the chosen mount is reported with
+  std::vector<core::Pose> finalBoards = boards;
 
   std::vector<cv::Mat> handR;
   std::vector<cv::Mat> handT;
@@ -396,11 +398,12 @@ HandEyeResult calibrateHandEye(const std::vector<CalibrationView>& views, const 
     refined.handToCamera = f.mount(x);
     const core::CameraIntrinsics refinedK = f.intrinsics(x);
     const CvCamera refinedCamera = cvCamera(refinedK);
-    refined.residual = residualOf(refined.handToCamera, views, boardPoses(views, refinedCamera), refinedCamera);
+    const std::vector<core::Pose> refinedBoards = boardPoses(views, refinedCamera);
+    refined.residual = residualOf(refined.handToCamera, views, refinedBoards, refinedCamera);
     // The refinement is the maximum-likelihood mount only when the hand poses are right: when the views disagree
     // with each other by much more than the corners' own noise, the arm's kinematics are off (encoder offsets, link
     // lengths) and the refinement would bend the mount and the intrinsics to absorb them. Then the closed form stays.
-    const double noise = cornerNoisePx(views, boardPoses(views, refinedCamera), refinedCamera);
+    const double noise = cornerNoisePx(views, refinedBoards, refinedCamera);
     result.cornerNoisePx = noise;
     if (refined.residual.reprojectionPx > result.best().residual.reprojectionPx) {
       result.warnings.push_back("the joint refinement did not improve on " + result.best().method + "; kept it");
@@ -417,10 +420,11 @@ HandEyeResult calibrateHandEye(const std::vector<CalibrationView>& views, const 
       result.methods.push_back(refined);
       result.chosen = result.methods.size() - 1;
       result.intrinsics = refinedK;
+      finalCamera = refinedCamera;
+      finalBoards = refinedBoards;
     }
   }
-  const CvCamera finalCamera = cvCamera(result.intrinsics);
-  (void)residualOf(result.best().handToCamera, views, boardPoses(views, finalCamera), finalCamera, &result.baseToBoard,
+  (void)residualOf(result.best().handToCamera, views, finalBoards, finalCamera, &result.baseToBoard,
                    &result.viewReprojectionPx);
   return result;
 }
