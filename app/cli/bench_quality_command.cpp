@@ -50,29 +50,23 @@ struct Figures {
     int centre50 = 0;
   };
   std::map<std::string, Coverage> coverage;
-  /// The reliability diagram pooled over every part of every scene: per bin, parts and the sums of their stated
-  /// probabilities and of their rightness.
+  /// The reliability diagram pooled over every part of every scene.
   std::vector<eval::CalibrationBin> reliability;
-  /// ECE of the pooled diagram (NaN when no part was scored).
-  [[nodiscard]] double pooledEce() const {
-    double parts = 0.0;
-    double gap = 0.0;
-    for (const auto& b : reliability) {
-      parts += static_cast<double>(b.parts);
-      gap += std::abs(b.accuracy - b.meanConfidence);  // sums, not means (see collect)
-    }
-    return parts > 0.0 ? gap / parts : std::nan("");
-  }
 };
 
-/// The visibility bin a matched apple falls in, as the bins are named ("0_10" … "50_100").
-std::string binName(double visible) {
+/// A visibility bin's name in the summary ("0_10" … "50_100").
+std::string binName(double low, double high) {
+  return std::to_string(static_cast<int>(low * 100)) + "_" + std::to_string(static_cast<int>(high * 100));
+}
+
+/// The name of the visibility bin a matched apple falls in.
+std::string binNameOf(double visible) {
   for (const auto& [low, high] : eval::visibilityBins()) {
     if (visible >= low && visible < high) {
-      return std::to_string(static_cast<int>(low * 100)) + "_" + std::to_string(static_cast<int>(high * 100));
+      return binName(low, high);
     }
   }
-  return "50_100";
+  return binName(eval::visibilityBins().back().first, eval::visibilityBins().back().second);
 }
 
 nlohmann::json coverageJson(const std::map<std::string, Figures::Coverage>& coverage) {
@@ -115,9 +109,7 @@ void collect(Figures& f, const MethodScore& s) {
   f.add("precision", d.precision);
   f.add("recall", d.recall);
   for (const auto& b : d.bins) {
-    const std::string name =
-        "f1_" + std::to_string(static_cast<int>(b.low * 100)) + "_" + std::to_string(static_cast<int>(b.high * 100));
-    f.add(name, b.truths > 0 ? b.f1 : std::nan(""));
+    f.add("f1_" + binName(b.low, b.high), b.truths > 0 ? b.f1 : std::nan(""));
   }
   f.add("median_center_error_mm", d.matches.empty() ? std::nan("") : d.medianCentreError * 1000);
   f.add("median_radius_error_mm", d.matches.empty() ? std::nan("") : d.medianRadiusError * 1000);
@@ -128,7 +120,7 @@ void collect(Figures& f, const MethodScore& s) {
     if (!m.hasIntervals) {
       continue;
     }
-    for (const std::string& bin : {binName(m.visibleFraction), std::string("all")}) {
+    for (const std::string& bin : {binNameOf(m.visibleFraction), std::string("all")}) {
       Figures::Coverage& c = f.coverage[bin];
       ++c.apples;
       c.radius90 += m.radiusIn90 ? 1 : 0;
@@ -141,19 +133,7 @@ void collect(Figures& f, const MethodScore& s) {
     f.add("entropy_auroc", s.parts->auroc);
     if (std::isfinite(s.parts->ece)) {
       f.add("ece", s.parts->ece);
-      if (f.reliability.empty()) {
-        f.reliability = s.parts->reliability;
-        for (auto& b : f.reliability) {
-          b.parts = 0;
-          b.meanConfidence = b.accuracy = 0.0;
-        }
-      }
-      for (std::size_t k = 0; k < f.reliability.size() && k < s.parts->reliability.size(); ++k) {
-        const auto& b = s.parts->reliability[k];
-        f.reliability[k].parts += b.parts;
-        f.reliability[k].meanConfidence += b.meanConfidence * static_cast<double>(b.parts);
-        f.reliability[k].accuracy += b.accuracy * static_cast<double>(b.parts);
-      }
+      eval::poolCalibrationBins(f.reliability, s.parts->reliability);
     }
   }
 }
@@ -219,14 +199,13 @@ int runQualityBench(const QualityBenchOptions& o) {
       if (!f.reliability.empty()) {
         nlohmann::json bins = nlohmann::json::array();
         for (const auto& b : f.reliability) {
-          const double n = std::max<double>(1.0, static_cast<double>(b.parts));
           bins.push_back({{"low", b.low},
                           {"high", b.high},
                           {"parts", b.parts},
-                          {"confidence", b.meanConfidence / n},
-                          {"accuracy", b.accuracy / n}});
+                          {"confidence", b.meanConfidence},
+                          {"accuracy", b.accuracy}});
         }
-        summary["ece_pooled"] = f.pooledEce();
+        summary["ece_pooled"] = eval::expectedCalibrationError(f.reliability);
         summary["reliability"] = bins;
       }
       if (o.json) {
@@ -258,14 +237,8 @@ int runQualityBench(const QualityBenchOptions& o) {
         }
         if (f.values.count("ece") != 0) {
           line("ece", "");
-          std::printf("  ece over every part     %.3f; reliability (stated -> right, parts):", f.pooledEce());
-          for (const auto& b : f.reliability) {
-            if (b.parts > 0) {
-              const double n = static_cast<double>(b.parts);
-              std::printf(" %.2f->%.2f (%zu)", b.meanConfidence / n, b.accuracy / n, b.parts);
-            }
-          }
-          std::printf("\n");
+          std::printf("  ece over every part     %.3f; reliability (stated -> right, parts):%s\n",
+                      eval::expectedCalibrationError(f.reliability), calibrationBinsText(f.reliability).c_str());
         }
         for (const auto& [bin, c] : f.coverage) {
           const double n = std::max(1, c.apples);

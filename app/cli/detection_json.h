@@ -1,9 +1,15 @@
-/// @brief The JSON of detection metrics, as `evaluate` and `bench quality` print them (one writer for both).
+/// @brief The JSON and text of detection and calibration metrics, as `evaluate` and `bench quality` print them (one
+/// writer for both).
 #pragma once
 
 #include "engine/eval/detection_metrics.h"
+#include "engine/eval/part_metrics.h"
 
 #include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
 
 namespace pomeseg::cli {
 
@@ -22,6 +28,19 @@ namespace pomeseg::cli {
                     {"diameter_bias_mm", bin.diameterBias * 1000}});
   }
   return bins;
+}
+
+/// " 0.95->0.88 (1805)" per non-empty bin of a reliability diagram: stated probability, share right, parts.
+[[nodiscard]] inline std::string calibrationBinsText(const std::vector<eval::CalibrationBin>& bins) {
+  std::string out;
+  char cell[64];
+  for (const auto& b : bins) {
+    if (b.parts > 0) {
+      std::snprintf(cell, sizeof cell, " %.2f->%.2f (%zu)", b.meanConfidence, b.accuracy, b.parts);
+      out += cell;
+    }
+  }
+  return out;
 }
 
 /// The figures every detection report carries: counts of predictions, precision / recall / F1 (≥ the visibility

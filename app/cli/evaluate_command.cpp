@@ -232,14 +232,8 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action) {
           if (std::isfinite(parts->ece)) {
             std::printf(
                 "association probabilities: expected calibration error %.3f; reliability (stated -> right, "
-                "parts):",
-                parts->ece);
-            for (const auto& b : parts->reliability) {
-              if (b.parts > 0) {
-                std::printf(" %.2f->%.2f (%zu)", b.meanConfidence, b.accuracy, b.parts);
-              }
-            }
-            std::printf("\n");
+                "parts):%s\n",
+                parts->ece, calibrationBinsText(parts->reliability).c_str());
           }
         }
         if (labels) {

@@ -106,15 +106,41 @@ void reliabilityOf(const std::vector<double>& confidence, const std::vector<bool
     bin.meanConfidence += confidence[i];
     bin.accuracy += right[i] ? 1.0 : 0.0;
   }
-  double ece = 0.0;
   for (CalibrationBin& bin : m.reliability) {
     if (bin.parts > 0) {
       bin.meanConfidence /= static_cast<double>(bin.parts);
       bin.accuracy /= static_cast<double>(bin.parts);
-      ece += static_cast<double>(bin.parts) * std::abs(bin.accuracy - bin.meanConfidence);
     }
   }
-  m.ece = confidence.empty() ? std::nan("") : ece / static_cast<double>(confidence.size());
+  m.ece = expectedCalibrationError(m.reliability);
+}
+
+void poolCalibrationBins(std::vector<CalibrationBin>& pooled, const std::vector<CalibrationBin>& more) {
+  if (pooled.empty()) {
+    pooled = more;
+    return;
+  }
+  for (std::size_t k = 0; k < pooled.size() && k < more.size(); ++k) {
+    CalibrationBin& p = pooled[k];
+    const CalibrationBin& m = more[k];
+    const auto n = static_cast<double>(p.parts + m.parts);
+    if (n > 0.0) {
+      p.meanConfidence =
+          (p.meanConfidence * static_cast<double>(p.parts) + m.meanConfidence * static_cast<double>(m.parts)) / n;
+      p.accuracy = (p.accuracy * static_cast<double>(p.parts) + m.accuracy * static_cast<double>(m.parts)) / n;
+    }
+    p.parts += m.parts;
+  }
+}
+
+double expectedCalibrationError(const std::vector<CalibrationBin>& bins) {
+  double parts = 0.0;
+  double gap = 0.0;
+  for (const CalibrationBin& b : bins) {
+    parts += static_cast<double>(b.parts);
+    gap += static_cast<double>(b.parts) * std::abs(b.accuracy - b.meanConfidence);
+  }
+  return parts > 0.0 ? gap / parts : std::nan("");
 }
 
 std::optional<PartAssociationMetrics> evaluatePartAssociations(const std::filesystem::path& run,

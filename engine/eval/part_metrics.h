@@ -34,6 +34,11 @@ struct PartAssociationMetrics {
 
 /// ECE and the ten-bin reliability diagram of (confidence, right) pairs.
 void reliabilityOf(const std::vector<double>& confidence, const std::vector<bool>& right, PartAssociationMetrics& m);
+/// Adds the diagram `more` to `pooled` (the same ten bins; an empty `pooled` takes `more`'s), each bin's means
+/// weighted by its parts: the diagram of every part of both.
+void poolCalibrationBins(std::vector<CalibrationBin>& pooled, const std::vector<CalibrationBin>& more);
+/// Σ nᵢ |accuracyᵢ − confidenceᵢ| / Σ nᵢ over a diagram's bins (NaN when it holds no part).
+[[nodiscard]] double expectedCalibrationError(const std::vector<CalibrationBin>& bins);
 
 /// The same from memory: `map` carries the points' "label" (true instance) and "part" fields; per part its cluster in
 /// the point estimate (−1: background) and its association entropy; `appleIds` are the true instances that are apples.
