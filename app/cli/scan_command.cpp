@@ -22,6 +22,7 @@
 #include "engine/scan/active_scan.h"
 #include "engine/scan/camera_defaults.h"
 #include "engine/scan/run_config.h"
+#include "engine/scan/scan_segmentation.h"
 #include "engine/segmentation/segmentation.h"
 #include "engine/session/session_reader.h"
 #include "engine/session/session_writer.h"
@@ -39,6 +40,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace pomeseg::cli {
@@ -59,6 +61,7 @@ struct ScanOptions {
   std::string method;
   std::vector<double> viewpoint;
   std::string selection = "farthest";
+  bool streamPosterior = false;
   std::string planner = "ranked+rrt";
   std::string armd;
   std::string tokenFile;
@@ -158,6 +161,7 @@ void printSummary(const ScanOptions& o, const perception::PipelineResult& r,
          {"method", seg.method},
          {"apples", seg.apples.size()},
          {"segmentation_seconds", seg.seconds},
+         {"segmentation_continued", seg.continued},
          {"seconds_per_sweep", seg.run.secondsPerSweep},
          {"views_used", s.views},
          {"registration_accepted", s.accepted},
@@ -211,8 +215,11 @@ core::Pose cameraPoseWith(const core::RgbdFrame& frame, const robot::CameraMount
 }
 
 /// A simulated scan driven by the arm: next-view selection, planning and execution, in process
-/// or through pomeseg-armd. Returns the run's "input" record.
-nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeline, const core::Progress& progress) {
+/// or through pomeseg-armd. Returns the run's "input" record; `posterior` gets the scan's last interim posterior (the
+/// final segmentation continues it).
+nlohmann::json activeScan(const ScanOptions& o, const segmentation::SegmentationConfig& segmentation,
+                          perception::ScanPipeline& pipeline, const core::Progress& progress,
+                          std::optional<segmentation::SegmentationResult>& posterior) {
   const std::string name = o.preset.empty() ? "trellis-demo" : o.preset;
   simrig::RigOptions rig = rigOptions(name, o.seed, o.fkErrorMm, o.fkErrorDeg);
   rig.armd = o.armd;
@@ -234,6 +241,8 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
   options.pipeline = pipeline.config();
   options.keepFrames = !o.saveSession.empty();
   options.mount = mount.mount;
+  options.interim = scan::interimConfig(segmentation);
+  options.streamPosterior = o.streamPosterior;
   std::unique_ptr<devices::CameraSource> rosCamera;
   if (o.camera == "ros") {
     RosCameraCliOptions ros = o.rosCamera;
@@ -243,6 +252,7 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
   scan::ActiveScanResult active =
       scan::runActiveScan(rosCamera ? *rosCamera : *world.camera, controller, options, progress);
   pipeline = std::move(active.pipeline);
+  posterior = std::move(active.posterior);
   nlohmann::json moves = nlohmann::json::array();
   for (const auto& v : active.views) {
     if (v.index == 0) {
@@ -256,7 +266,8 @@ nlohmann::json activeScan(const ScanOptions& o, perception::ScanPipeline& pipeli
                      {"candidates", v.candidates},
                      {"reachable", v.reachable},
                      {"selection_ms", v.selectionMs},
-                     {"posterior_ms", v.posteriorMs}});
+                     {"posterior_ms", v.posteriorMs},
+                     {"posterior_continued", v.posteriorContinued}});
   }
   for (const auto& w : active.warnings) {
     printWarning(w);
@@ -359,6 +370,9 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
                    "surface), or pattern (a precomputed grid of poses, no planning)")
       ->capture_default_str()
       ->check(CLI::IsMember({"farthest", "information", "pattern"}));
+  scan->add_flag("--stream-posterior", o->streamPosterior,
+                 "Update the posterior after every view, continuing the last one's chains (information selection "
+                 "always does); the final segmentation then continues it instead of starting over");
   scan->add_option("--planner", o->planner, "Arm planner for the moves between views")
       ->capture_default_str()
       ->check(CLI::IsMember(planning::plannerNames()));
@@ -409,6 +423,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       const core::Progress progress(sink, "scan");
       perception::ScanPipeline pipeline(config.pipeline);
       nlohmann::json input;
+      std::optional<segmentation::SegmentationResult> posterior;  // an active scan's streamed posterior
       if (!o->session.empty()) {
         std::filesystem::path sessionDir = o->session;
         nlohmann::json bag;
@@ -439,7 +454,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
           (void)pipeline.addView(*frame);
         }
       } else if (o->selection != "pattern" || !o->armd.empty()) {
-        input = activeScan(*o, pipeline, progress.subStage("active scan", 0.0, 0.5));
+        input = activeScan(*o, config.segmentation, pipeline, progress.subStage("active scan", 0.0, 0.5), posterior);
       } else {
         const std::string name = o->preset.empty() ? "trellis-demo" : o->preset;
         sim::SceneSpec spec = sim::loadScene(name, io::datasetsDirectory(POMESEG_SOURCE_DATASETS_DIR));
@@ -471,8 +486,10 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
       input["camera_defaults"] = scan::cameraDefaultsReport(config.camera, "--camera-profile");
       perception::writeRunFolder(o->out, result, input);
       // Each part's normal is oriented towards the cameras that saw it (the map's "view" field).
-      const segmentation::SensorViewpoints viewpoints = scan::sensorViewpoints(result);
-      const auto seg = segmentAndWrite(*o, config, result, viewpoints, progress.subStage("segment", 0.55, 1.0));
+      // A scan that streamed its posterior continues it (scan::segmentScan); otherwise the chains start afresh.
+      const segmentation::SegmentationResult seg =
+          scan::segmentScan(result, config.segmentation, posterior, progress.subStage("segment", 0.55, 1.0));
+      segmentation::writeSegmentation(o->out, seg, perception::segmentationJson(result.parts));
       printSummary(*o, result, seg);
       return 0;
     };

@@ -54,6 +54,16 @@ std::vector<planning::InterestPoint> interestPoints(const perception::PipelineRe
   return out;
 }
 
+segmentation::SegmentationConfig interimConfig(const segmentation::SegmentationConfig& final) {
+  segmentation::SegmentationConfig c = final;
+  c.method = "dp-gpis";  // the information selection needs the sampler's entropy
+  c.sampler.chains = 1;
+  c.sampler.sweeps = 40;
+  c.sampler.burnIn = 15;
+  c.surfaces = false;
+  return c;
+}
+
 segmentation::SensorViewpoints sensorViewpoints(const perception::PipelineResult& result) {
   segmentation::SensorViewpoints viewpoints;
   int used = 0;
@@ -152,7 +162,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
   if (options.views < 1 || options.views > 200) {
     throw core::InputError("views", "must be 1..200, got " + std::to_string(options.views));
   }
-  ActiveScanResult result{{}, std::nullopt, perception::ScanPipeline(options.pipeline), {}, {}};
+  ActiveScanResult result{{}, std::nullopt, perception::ScanPipeline(options.pipeline), {}, {}, std::nullopt};
   const std::stop_callback halt(stop, [&arm] { arm.stop(); });
   const robot::SawyerModel model;
   const robot::CameraMount& mount = options.mount;
@@ -229,7 +239,8 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
     planning::SelectionInput input;
     input.history = history;
     double posteriorMs = 0.0;
-    if (options.selection == planning::ViewSelection::Information) {
+    const bool information = options.selection == planning::ViewSelection::Information;
+    if (information || options.streamPosterior) {
       perception::PipelineResult interim = perception::processCloud(snapshot, options.pipeline, {}, stop);
       segmentation::SensorViewpoints viewpoints;
       for (const auto& p : history) {
@@ -248,15 +259,18 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
                                                              *lastInterim, {}, stop)
                       : segmentation::segmentParts(interim.parts, interim.map, viewpoints, options.interim, {}, stop);
       posteriorMs = msSince(posteriorStart);
-      input.interest = interestPoints(interim, seg);
+      if (information) {
+        input.interest = interestPoints(interim, seg);
+        const auto frontier = frontierPoints(*result.plane, snapshot, history, camera.intrinsics());
+        input.interest.insert(input.interest.end(), frontier.begin(), frontier.end());
+        input.map = &snapshot;
+      }
       lastInterim = std::move(seg);
-      const auto frontier = frontierPoints(*result.plane, snapshot, history, camera.intrinsics());
-      input.interest.insert(input.interest.end(), frontier.begin(), frontier.end());
-      input.map = &snapshot;
     }
     ActiveView view;
     view.index = index;
     view.posteriorMs = posteriorMs;
+    view.posteriorContinued = posteriorMs > 0.0 && index > 1;
     view.candidates = static_cast<int>(candidates.size());
     view.reachable = static_cast<int>(
         std::count_if(candidates.begin(), candidates.end(), [](const auto& c) { return c.reachable; }));
@@ -298,6 +312,7 @@ ActiveScanResult runActiveScan(devices::CameraSource& camera, devices::ArmContro
     capture(view);
   }
   progress.report(1.0, "captured " + std::to_string(result.views.size()) + " views");
+  result.posterior = std::move(lastInterim);
   return result;
 }
 

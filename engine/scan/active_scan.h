@@ -34,6 +34,10 @@ enum class PreviewDecision {
 /// Decides on a preview; may block (the operator) and throws core::Cancelled on a stop request.
 using PreviewCallback = std::function<PreviewDecision(const MovePreview&)>;
 
+/// The interim posterior's settings for a run segmented with `final`: the same model, shapes and priors, one chain of
+/// 40 sweeps (15 burn-in), no surfaces; always the sampler (its entropy scores the candidates).
+[[nodiscard]] segmentation::SegmentationConfig interimConfig(const segmentation::SegmentationConfig& final);
+
 struct ActiveScanOptions {
   int views = 5;  ///< frames to capture, the first at `startView`
                   /// Where the first snapshot is taken (the camera facing the row, before anything is known of
@@ -48,18 +52,14 @@ struct ActiveScanOptions {
   int attemptsPerView = 4;    ///< candidates tried (best first) before a view is given up
   double canopyVoxel = 0.03;  ///< m: the map's points become planning obstacles at this size
   perception::PipelineConfig pipeline = perception::defaultPipelineConfig();
-  /// Information mode: the quick segmentation between views that scores candidates.
-  segmentation::SegmentationConfig interim = [] {
-    segmentation::SegmentationConfig c;
-    c.sampler.chains = 1;
-    c.sampler.sweeps = 40;
-    c.sampler.burnIn = 15;
-    c.surfaces = false;
-    return c;
-  }();
+  /// The quick segmentation between views (information mode, streamPosterior): scan::interimConfig of the run's.
+  segmentation::SegmentationConfig interim = interimConfig(segmentation::SegmentationConfig{});
   /// Information mode: sweeps (and a third as burn-in) of an interim posterior that continues the last view's chains
   /// — they start near the posterior, so a third of a fresh run's sweeps gives the same answer (streaming_test).
   int interimContinuedSweeps = 15;
+  /// Update the interim posterior after every view in any selection mode (information mode always does): the
+  /// result's `posterior` is then the last one, which the final segmentation continues (scan::segmentScan).
+  bool streamPosterior = false;
   bool keepFrames = false;  ///< keep the captured frames in the result (experiments)
   /// Where the camera sits on the hand (a calibrated mount file, robot::readMountFile, or the nominal bracket): the
   /// viewpoints are reached, and the camera's body checked for collisions, with it.
@@ -79,9 +79,10 @@ struct ActiveView {
   int attempts = 0;    ///< candidates tried for this view
   double score = 0.0;  ///< of the chosen candidate
   double selectionMs = 0.0;
-  /// Information mode: ms from the view's map to its updated interim posterior (the chains continued from the last
-  /// view's, not restarted).
+  /// Information mode or streamPosterior: ms from the view's map to its updated interim posterior (the chains continued
+  /// from the last view's, not restarted).
   double posteriorMs = 0.0;
+  bool posteriorContinued = false;  ///< posteriorMs was a continued update (false: the first, fresh posterior)
   std::vector<planning::ViewCandidate> candidateList;  ///< as scored (unreachable ones say why)
   int chosen = -1;                                     ///< index of the candidate moved to
 };
@@ -92,6 +93,8 @@ struct ActiveScanResult {
   perception::ScanPipeline pipeline;    ///< every view added; call finish()
   std::vector<core::RgbdFrame> frames;  ///< with keepFrames
   std::vector<std::string> warnings;
+  /// The last interim posterior (information mode or streamPosterior; on the map before the last view).
+  std::optional<segmentation::SegmentationResult> posterior;
 };
 
 /// Called after each captured view with the pipeline so far (its map) — GUI updates, experiments.

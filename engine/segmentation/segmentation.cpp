@@ -254,6 +254,7 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
   SegmentationResult result;
   result.method = config.method;
   result.config = config;
+  result.continued = previous != nullptr;
   result.observations =
       observationsFromParts(parts, partViewpoints(parts, map, viewpoints), config.observationsPerPart);
   if (config.method == "baseline") {
@@ -458,6 +459,7 @@ void writeSegmentation(const std::filesystem::path& directory, const Segmentatio
         {"seconds", r.run.seconds},
         {"seconds_per_sweep", r.run.secondsPerSweep},
         {"stopped", r.run.stopped},
+        {"continued", r.continued},
         {"point_estimate", {{"sample", r.posterior.chosenSample}, {"loss", "binder (Dahl 2006)"}}},
         {"traces", traces}};
     nlohmann::json co = nlohmann::json::array();

@@ -87,6 +87,7 @@ struct SegmentationResult {
   std::vector<AppleEstimate> apples;
   std::vector<SurfaceMesh> surfaces;  ///< parallel to apples (dp-gpis, when enabled)
   double seconds = 0.0;
+  bool continued = false;  ///< the chains continued a previous posterior (segmentPartsContinuing)
   std::vector<std::string> warnings;
 };
 

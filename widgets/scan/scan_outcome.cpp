@@ -74,6 +74,8 @@ ScanOutcome makeScanOutcome(const perception::PipelineResult& result,
     outcome.warnings << QString::fromStdString(w);
   }
   outcome.seconds = seconds;
+  outcome.segmentationSeconds = segmentation.seconds;
+  outcome.segmentationContinued = segmentation.continued;
   return outcome;
 }
 

@@ -13,6 +13,7 @@
 #include "engine/robot/kinematics.h"
 #include "engine/robot/mount_file.h"
 #include "engine/scan/active_scan.h"
+#include "engine/scan/scan_segmentation.h"
 #include "engine/simrig/simulated_rig.h"
 #include "widgets/scan/frame_images.h"
 #include "widgets/scan/scan_outcome.h"
@@ -255,7 +256,7 @@ class ScanRun {
     armMonitor.request_stop();
     session_.waitWhilePaused(stop_);
     const perception::PipelineResult map = makeMap(active.pipeline);
-    const segmentation::SegmentationResult segmentation = segment(map, config);
+    const segmentation::SegmentationResult segmentation = segment(map, config, active.posterior);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return makeScanOutcome(map, segmentation, cameras_, active.warnings, seconds);
   }
@@ -299,6 +300,9 @@ class ScanRun {
     options.keepFrames = true;
     options.pipeline = config.pipeline;
     options.mount = mount_;
+    // The posterior streams from view to view and the final segmentation continues it (the sampler never restarts).
+    options.interim = scan::interimConfig(config.segmentation);
+    options.streamPosterior = true;
     if (settings_.previewMoves) {
       options.preview = [this](const scan::MovePreview& preview) { return previewMove(preview); };
     }
@@ -346,6 +350,7 @@ class ScanRun {
     update.candidates = view.candidates;
     update.reachable = view.reachable;
     update.posteriorMs = view.posteriorMs;
+    update.posteriorContinued = view.posteriorContinued;
     update.color = camera.lastColor;
     update.depth = camera.lastDepth;
     update.map = std::make_shared<const core::PointCloud>(pipeline.snapshotMap());
@@ -372,8 +377,10 @@ class ScanRun {
     return map;
   }
 
-  /// The sampler over the map's parts; every sweep is posted (chain 0's with the parts coloured by its sample).
-  segmentation::SegmentationResult segment(const perception::PipelineResult& map, const scan::RunConfig& config) {
+  /// The sampler over the map's parts, continuing the scan's streamed posterior; every sweep is posted (chain 0's with
+  /// the parts coloured by its sample).
+  segmentation::SegmentationResult segment(const perception::PipelineResult& map, const scan::RunConfig& config,
+                                           const std::optional<segmentation::SegmentationResult>& streamed) {
     const auto& pointPart = map.parts.pointPart;
     const std::size_t parts = map.parts.parts.size();
     const segmentation::SampleSink sampleSink = [&](const segmentation::Sample& s) {
@@ -391,8 +398,8 @@ class ScanRun {
       }
       post([session = &session_, u] { emit session->sweepDone(u); });
     };
-    return segmentation::segmentParts(map.parts, map.map, scan::sensorViewpoints(map), config.segmentation,
-                                      progress_.subStage("segment", 0.65, 1.0), stop_, sampleSink);
+    return scan::segmentScan(map, config.segmentation, streamed, progress_.subStage("segment", 0.65, 1.0), stop_,
+                             sampleSink);
   }
 
   template <typename F>

@@ -338,7 +338,9 @@ void ScanSupervisor::onView(const ViewUpdate& v) {
                                       .arg(v.move.planMs / 1000.0, 0, 'f', 3)
                                       .arg(v.move.trajectoryDuration, 0, 'f', 2);
     if (v.posteriorMs > 0.0) {
-      line += tr("; interim posterior updated in %1 ms (its chains continued)").arg(v.posteriorMs, 0, 'f', 0);
+      line += v.posteriorContinued
+                  ? tr("; posterior updated in %1 ms (its chains continued)").arg(v.posteriorMs, 0, 'f', 0)
+                  : tr("; first posterior in %1 ms").arg(v.posteriorMs, 0, 'f', 0);
     }
     emit logLine(line);
   }
@@ -382,6 +384,10 @@ void ScanSupervisor::onFinished(const ScanOutcome& outcome) {
   for (const auto& w : outcome.warnings) {
     emit logLine(tr("Warning: %1").arg(w));
   }
+  emit logLine(tr("Segmentation: %1 s, %2")
+                   .arg(outcome.segmentationSeconds, 0, 'f', 2)
+                   .arg(outcome.segmentationContinued ? tr("the chains continued the scan's posterior")
+                                                      : tr("the chains started afresh")));
   emit logLine(tr("Scan finished: %n apple(s)", nullptr, static_cast<int>(outcome.apples.size())));
   show(panel_->display());
   emit scanFinished();

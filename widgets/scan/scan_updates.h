@@ -42,8 +42,10 @@ struct ViewUpdate {
   devices::MoveResult move;                     ///< empty stage for the first view
   int candidates = 0;
   int reachable = 0;
-  double posteriorMs = 0.0;  ///< information mode: the interim posterior's update (continued from the last view's)
-  SceneOverlay overlay;      ///< past frustums, this view's candidates and chosen pose, the arm, the trajectory
+  double posteriorMs = 0.0;
+  bool posteriorContinued = false;  ///< the update continued the last view's chains  ///< information mode: the interim
+                                    ///< posterior's update (continued from the last view's)
+  SceneOverlay overlay;             ///< past frustums, this view's candidates and chosen pose, the arm, the trajectory
 };
 
 /// One Gibbs sweep of one chain (chain 0's also carry the parts coloured by the sample, every few sweeps).
@@ -67,6 +69,8 @@ struct ScanOutcome {
   SceneOverlay overlay;                 ///< frustums, and each apple's surface coloured by its uncertainty
   double surfaceStdMax = 0.02;          ///< m at the top of the surfaces' colour scale
   double seconds = 0.0;
+  double segmentationSeconds = 0.0;
+  bool segmentationContinued = false;  ///< the final sampler continued the scan's streamed posterior
   QStringList warnings;
 };
 

@@ -112,8 +112,54 @@ TEST(CliActiveScan, InformationSelectionScansAndRecordsItsMoves) {
     EXPECT_GT(m["trajectory_s"].get<double>(), 0.0);
     // Each view's interim posterior (the second continues the first's chains) and how long the update took.
     EXPECT_GT(m["posterior_ms"].get<double>(), 0.0) << m.dump();
+    EXPECT_EQ(m["posterior_continued"].get<bool>(), m["view"].get<int>() > 1) << m.dump();
     std::cout << "[ measured ] view " << m["view"] << ": interim posterior updated in " << m["posterior_ms"] << " ms\n";
   }
+  // The final segmentation continued the streamed posterior: a third of the burn-in, as many kept sweeps.
+  EXPECT_TRUE(summary["segmentation_continued"].get<bool>()) << summary.dump();
+  const nlohmann::json seg = nlohmann::json::parse(readFile(dir.path() / "run" / "segmentation.json"));
+  EXPECT_TRUE(seg["samples"]["continued"].get<bool>());
+  EXPECT_LT(seg["samples"]["sweeps"].get<int>(), 40) << seg["samples"].dump();
+}
+
+TEST(CliActiveScan, AStreamedPosteriorIsContinuedByTheFinalSegmentationInAnySelectionMode) {
+  const TempDir dir;
+  const auto scan = [&](const std::string& name, bool stream) {
+    std::vector<std::string> args{"scan",
+                                  "--preset",
+                                  "trellis-demo",
+                                  "--views",
+                                  "2",
+                                  "--seed",
+                                  "5",
+                                  "--sweeps",
+                                  "60",
+                                  "--out",
+                                  (dir.path() / name).string(),
+                                  "--json",
+                                  "--quiet"};
+    if (stream) {
+      args.emplace_back("--stream-posterior");
+    }
+    const ProcessResult r = runCli(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return r.exitCode == 0 ? jsonLines(r.out).at(0) : nlohmann::json::object();
+  };
+  const nlohmann::json fresh = scan("fresh", false);
+  const nlohmann::json streamed = scan("streamed", true);
+  ASSERT_FALSE(fresh.empty());
+  ASSERT_FALSE(streamed.empty());
+  EXPECT_FALSE(fresh["segmentation_continued"].get<bool>());
+  EXPECT_TRUE(streamed["segmentation_continued"].get<bool>());
+  const nlohmann::json report = nlohmann::json::parse(readFile(dir.path() / "streamed" / "report.json"));
+  ASSERT_EQ(report["input"]["moves"].size(), 1U);
+  EXPECT_GT(report["input"]["moves"][0]["posterior_ms"].get<double>(), 0.0);
+  // Continuing reaches the same kind of answer: a streamed scan finds apples like a fresh one (the scans' maps
+  // differ a little, the planners run against the clock).
+  EXPECT_GT(streamed["apples"].get<int>(), 0);
+  EXPECT_NEAR(streamed["apples"].get<int>(), fresh["apples"].get<int>(), 3);
+  std::cout << "[ measured ] final segmentation " << streamed["segmentation_seconds"] << " s continued, "
+            << fresh["segmentation_seconds"] << " s fresh\n";
 }
 
 TEST(CliArmd, ScanDrivesTheArmThroughArmdAndFailsCleanlyWhenItDies) {

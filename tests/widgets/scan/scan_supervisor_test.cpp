@@ -51,6 +51,8 @@ TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNe
   QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
   QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
   QSignalSpy previews(scan->session(), &widgets::ScanSession::previewReady);
+  QStringList log;
+  QObject::connect(scan, &ScanSupervisor::logLine, [&](const QString& line) { log << line; });
   std::vector<robot::JointVector> armPoses;
   QObject::connect(scan->session(), &widgets::ScanSession::armMoved,
                    [&](const robot::JointVector& q) { armPoses.push_back(q); });
@@ -100,6 +102,11 @@ TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNe
   EXPECT_GT(scan->planners()->table()->rowCount(), 2);
   ASSERT_FALSE(armPoses.empty());
   EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 8U);
+  // The posterior streamed: a first one before view 2, and the final sampler continued it (it did not restart).
+  EXPECT_TRUE(scan->outcome().segmentationContinued);
+  EXPECT_FALSE(log.filter(QStringLiteral("first posterior in")).isEmpty()) << log.join('\n').toStdString();
+  EXPECT_FALSE(log.filter(QStringLiteral("the chains continued the scan's posterior")).isEmpty())
+      << log.join('\n').toStdString();
   // The segmentation's point estimate becomes the annotation's suggestions: one review item per
   // apple found, and accepting one labels its points.
   widgets::AnnotationSupervisor* annotation = window.annotation();
