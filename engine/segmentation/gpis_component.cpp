@@ -11,6 +11,13 @@ namespace {
 
 const double kHalfLog2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
 
+/// The part's observed values after `values` (0 for a part without: its points are on the skin).
+void appendValues(const PartObservation& part, std::vector<double>& values) {
+  for (std::size_t i = 0; i < part.points.size(); ++i) {
+    values.push_back(i < part.values.size() ? part.values[i] : 0.0);
+  }
+}
+
 }  // namespace
 
 GpisComponent::GpisComponent(const GpisModel& model, const PartObservationSet& observations, bool naiveReference)
@@ -31,12 +38,13 @@ void GpisComponent::refactorFromScratch() {
   }
 }
 
-double GpisComponent::denseMarginalLogLikelihood(const std::vector<Eigen::Vector3d>& x) const {
+double GpisComponent::denseMarginalLogLikelihood(const std::vector<Eigen::Vector3d>& x,
+                                                 const std::vector<double>& y) const {
   if (x.empty()) {
     return 0.0;
   }
   const Eigen::LLT<Eigen::MatrixXd> llt(model_->covarianceWithNoise(x));
-  Eigen::VectorXd e = residuals(x);
+  Eigen::VectorXd e = residuals(x, y);
   llt.matrixL().solveInPlace(e);
   const Eigen::MatrixXd& l = llt.matrixLLT();
   double halfLogDet = 0.0;
@@ -46,16 +54,17 @@ double GpisComponent::denseMarginalLogLikelihood(const std::vector<Eigen::Vector
   return -0.5 * e.squaredNorm() - halfLogDet - static_cast<double>(e.size()) * kHalfLog2Pi;
 }
 
-Eigen::VectorXd GpisComponent::residuals(const std::vector<Eigen::Vector3d>& x) const {
+Eigen::VectorXd GpisComponent::residuals(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& y) const {
   Eigen::VectorXd r(static_cast<Eigen::Index>(x.size()));
   for (std::size_t i = 0; i < x.size(); ++i) {
-    r[static_cast<Eigen::Index>(i)] = -sphere_.signedDistance(x[i]);  // y − m(x), y = 0 on the skin
+    const double value = i < y.size() ? y[i] : 0.0;
+    r[static_cast<Eigen::Index>(i)] = value - sphere_.signedDistance(x[i]);  // y − m(x)
   }
   return r;
 }
 
 void GpisComponent::refreshAlpha() {
-  alpha_ = residuals(x_);
+  alpha_ = residuals(x_, y_);
   chol_.solveLowerVector(alpha_);
 }
 
@@ -74,17 +83,19 @@ bool GpisComponent::withinReach(std::uint32_t part) const {
 
 double GpisComponent::priorLogLikelihood(std::uint32_t part) const {
   const auto& obs = (*observations_)[part];
-  Eigen::VectorXd e = residuals(obs.points);
+  Eigen::VectorXd e = residuals(obs.points, obs.values);
   observations_->ownFactor(part).triangularView<Eigen::Lower>().solveInPlace(e);
   return -0.5 * e.squaredNorm() - observations_->ownHalfLogDet(part) - static_cast<double>(e.size()) * kHalfLog2Pi;
 }
 
 double GpisComponent::predictiveLogLikelihood(std::uint32_t part) const {
   if (naive_) {
+    const auto& obs = (*observations_)[part];
     std::vector<Eigen::Vector3d> joint = x_;
-    const auto& own = (*observations_)[part].points;
-    joint.insert(joint.end(), own.begin(), own.end());
-    return denseMarginalLogLikelihood(joint) - denseMarginalLogLikelihood(x_);
+    joint.insert(joint.end(), obs.points.begin(), obs.points.end());
+    std::vector<double> values = y_;
+    appendValues(obs, values);
+    return denseMarginalLogLikelihood(joint, values) - denseMarginalLogLikelihood(x_, y_);
   }
   if (!withinReach(part)) {
     return priorLogLikelihood(part);  // K(X, X_s) vanishes to double precision
@@ -96,7 +107,7 @@ double GpisComponent::predictiveLogLikelihood(std::uint32_t part) const {
   if (!trialAppend(chol_, cross, observations_->ownCovariance(part), l21, l22)) {
     return priorLogLikelihood(part);
   }
-  Eigen::VectorXd e = residuals(obs.points) - l21 * alpha_;
+  Eigen::VectorXd e = residuals(obs.points, obs.values) - l21 * alpha_;
   l22.triangularView<Eigen::Lower>().solveInPlace(e);
   double halfLogDet = 0.0;
   for (Eigen::Index i = 0; i < l22.rows(); ++i) {
@@ -123,6 +134,7 @@ void GpisComponent::add(std::uint32_t part) {
     lo_ = lo_.cwiseMin(p);
     hi_ = hi_.cwiseMax(p);
   }
+  appendValues(obs, y_);
   normalSum_ += obs.normal;
   if (naive_) {
     refactorFromScratch();
@@ -144,6 +156,7 @@ void GpisComponent::remove(std::uint32_t part) {
   const Eigen::Index start = starts_[index];
   const auto count = static_cast<Eigen::Index>((*observations_)[part].points.size());
   x_.erase(x_.begin() + start, x_.begin() + start + count);
+  y_.erase(y_.begin() + start, y_.begin() + start + count);
   if (naive_) {
     refactorFromScratch();
   } else {
@@ -194,7 +207,7 @@ double GpisComponent::marginalLogLikelihoodAt(const Sphere& sphere) const {
   }
   Eigen::VectorXd e(static_cast<Eigen::Index>(x_.size()));
   for (std::size_t i = 0; i < x_.size(); ++i) {
-    e[static_cast<Eigen::Index>(i)] = -sphere.signedDistance(x_[i]);
+    e[static_cast<Eigen::Index>(i)] = y_[i] - sphere.signedDistance(x_[i]);
   }
   chol_.solveLowerVector(e);
   return -0.5 * e.squaredNorm() - chol_.halfLogDet() - static_cast<double>(x_.size()) * kHalfLog2Pi;

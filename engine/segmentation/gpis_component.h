@@ -12,10 +12,10 @@
 
 namespace pomeseg::segmentation {
 
-/// Holds the factor of C = K(X, X) + σ_n² I over its observations X and α = L⁻¹ r, r = −m(X) (the
-/// targets are 0 on the skin). Scoring a part appends its block on trial (O(n² m)); adding
-/// commits it; removing updates the factor by rank-one updates (O(n² m)); a new sphere needs
-/// only α again (O(n²)): the covariance does not depend on the sphere.
+/// Holds the factor of C = K(X, X) + σ_n² I over its observations X and α = L⁻¹ r, r = y − m(X) (the
+/// targets y are 0 on the skin unless a part carries values). Scoring a part appends its block on trial (O(n² m));
+/// adding commits it; removing updates the factor by rank-one updates (O(n² m)); a new sphere needs only α again
+/// (O(n²)): the covariance does not depend on the sphere.
 ///
 /// In *naive reference* mode (benchmarks and tests only) every score, add and remove refactors
 /// the covariance from scratch, as a textbook implementation would; results are the same to
@@ -68,14 +68,17 @@ class GpisComponent {
   void refreshAlpha();
   void refactorFromScratch();
   /// log N(0 − m(X); 0, K(X, X) + σ_n² I), factored densely.
-  [[nodiscard]] double denseMarginalLogLikelihood(const std::vector<Eigen::Vector3d>& x) const;
-  [[nodiscard]] Eigen::VectorXd residuals(const std::vector<Eigen::Vector3d>& x) const;
+  [[nodiscard]] double denseMarginalLogLikelihood(const std::vector<Eigen::Vector3d>& x,
+                                                  const std::vector<double>& y) const;
+  /// y − m(x) for the current sphere; `y` empty: 0 (the skin).
+  [[nodiscard]] Eigen::VectorXd residuals(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& y) const;
 
   const GpisModel* model_;
   const PartObservationSet* observations_;
   std::vector<std::uint32_t> parts_;
   std::vector<Eigen::Index> starts_;  ///< first observation row of each part (parallel to parts_)
   std::vector<Eigen::Vector3d> x_;
+  std::vector<double> y_;  ///< observed values, parallel to x_ (0 on the skin)
   IncrementalCholesky chol_;
   Eigen::VectorXd alpha_;
   Sphere sphere_;

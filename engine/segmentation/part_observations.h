@@ -21,6 +21,10 @@ struct PartObservation {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< outward (towards the viewpoint)
   std::vector<Eigen::Vector3d> points;
+  /// The implicit surface's observed value at each of `points` (empty: 0 at every one, the skin). Off-surface
+  /// observations (f = ±d along the normal) and the shape moves' Geweke test use it; the sphere refit and the
+  /// new-fruit table assume the skin.
+  std::vector<double> values;
   std::size_t memberPoints = 0;  ///< map points of the part
 };
 

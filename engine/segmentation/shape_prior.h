@@ -3,6 +3,8 @@
 
 #include "engine/segmentation/gpis_model.h"
 
+#include <Eigen/Geometry>
+
 namespace pomeseg::segmentation {
 
 /// r ~ N(r₀, σ_r²) truncated to [minRadius, maxRadius] (GpisModel), the centre uniform over a region of volume
@@ -10,6 +12,13 @@ namespace pomeseg::segmentation {
 struct ShapePrior {
   GpisModel model;
   double centreVolume = 1.0;
+  /// Where a centre may be, when stated (empty, the default: not tested — fruit are where the parts are, and
+  /// centreVolume only normalises). The sphere moves reject a centre outside a stated region.
+  Eigen::AlignedBox3d centreRegion;
+
+  [[nodiscard]] bool centreAllowed(const Eigen::Vector3d& centre) const {
+    return centreRegion.isEmpty() || centreRegion.contains(centre);
+  }
 
   /// log p(r) (normalised over the truncation); −∞ outside [minRadius, maxRadius].
   [[nodiscard]] double logRadius(double radius) const;

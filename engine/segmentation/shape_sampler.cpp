@@ -54,7 +54,8 @@ void proposal(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d&
 
 double logTarget(const GpisComponent& component, const ShapePrior& prior, const Vector4& theta) {
   const double logR = prior.logRadius(theta[3]);
-  if (!std::isfinite(logR) || !component.centreBehindEveryPart(theta.head<3>())) {
+  const Eigen::Vector3d centre = theta.head<3>();
+  if (!std::isfinite(logR) || !prior.centreAllowed(centre) || !component.centreBehindEveryPart(centre)) {
     return -INFINITY;
   }
   return component.marginalLogLikelihoodAt(toSphere(theta)) + logR;
