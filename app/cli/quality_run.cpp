@@ -9,6 +9,7 @@
 #include "engine/planning/viewpoint_planner.h"
 #include "engine/scan/camera_defaults.h"
 #include "engine/scan/run_config.h"
+#include "engine/scan/scan_segmentation.h"
 #include "engine/segmentation/segmentation.h"
 #include "engine/sim/camera_simulation.h"
 #include "engine/sim/realism.h"
@@ -112,8 +113,7 @@ MethodScore score(const std::string& method, const ScannedScene& scanned, const 
   segmentation::SegmentationConfig segmentation = config.segmentation;
   segmentation.method = method;
   segmentation.surfaces = false;  // scoring needs the apples, not their surfaces
-  const segmentation::SegmentationResult result =
-      segmentation::segmentParts(scanned.map.parts, scanned.map.map, scan::sensorViewpoints(scanned.map), segmentation);
+  const segmentation::SegmentationResult result = scan::segmentScan(scanned.map, segmentation, std::nullopt);
   MethodScore s;
   s.method = method;
   s.seconds = result.seconds;

@@ -3,9 +3,12 @@
 #include "app/cli/commands.h"
 #include "app/cli/realism_option.h"
 #include "app/cli/stderr_progress.h"
+#include "engine/core/camera_profile.h"
 #include "engine/core/error.h"
 #include "engine/io/data_paths.h"
 #include "engine/robot/mount_file.h"
+#include "engine/sim/camera_simulation.h"
+#include "engine/sim/row_simulation.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/simrig/first_snapshot.h"
 
@@ -34,6 +37,8 @@ struct SimulateOptions {
   std::vector<double> mountError;  ///< mm, deg
   double jointOffsetDeg = -1.0;    ///< < 0: the simulator's default
   std::string mount;
+  std::string cameraProfile;  ///< "" = the SR300 on the arm
+  double rowStandoff = 0.0;   ///< m; > 0: a row rig at this distance from the canopy, no arm
   bool overwrite = false;
   bool json = false;
   bool quiet = false;
@@ -43,8 +48,9 @@ struct SimulateOptions {
 
 void addSimulateCommand(CLI::App& app, CommandAction& action) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd =
-      app.add_subcommand("simulate", "Simulate a scan (Sawyer + SR300) of a trellis scene and write a session folder");
+  CLI::App* cmd = app.add_subcommand("simulate",
+                                     "Simulate a scan (Sawyer + SR300, or another camera, or a row rig) of a trellis "
+                                     "scene and write a session folder");
   auto* preset = cmd->add_option("--preset", o->preset, "Scene preset: trellis-demo, trellis-dense, single-apple");
   auto* scene = cmd->add_option("--scene", o->scene, "Scene file (JSON, see datasets/scenes/README.md)");
   preset->excludes(scene);
@@ -74,6 +80,13 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       ->check(CLI::Range(0.0, 5.0));
   cmd->add_option("--mount", o->mount, "Mount file the simulated arm reports poses with (default: the nominal mount)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--camera-profile", o->cameraProfile,
+                  "Simulate this camera instead of the SR300 (its depth stream, range and noise; docs/hardware.md)")
+      ->check(CLI::IsMember(core::cameraProfileNames()));
+  cmd->add_option("--row-standoff", o->rowStandoff,
+                  "A camera on a vehicle or tripod this many m from the canopy front, views spread along the row (no "
+                  "arm: joints zero, --fk-error is the rig's pose error), instead of the arm's views")
+      ->check(CLI::Range(0.2, 10.0));
   cmd->add_flag("--overwrite", o->overwrite, "Replace a session already in --out");
   cmd->add_flag("--json", o->json, "Print one JSON summary object on stdout");
   cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
@@ -108,11 +121,22 @@ void addSimulateCommand(CLI::App& app, CommandAction& action) {
       if (!o->mount.empty()) {
         options.mount = robot::readMountFile(o->mount).mount;
       }
+      if (!o->cameraProfile.empty()) {
+        const sim::SimulatedCamera camera =
+            sim::simulatedCamera(core::cameraProfile(o->cameraProfile, "--camera-profile"));
+        options.intrinsics = camera.intrinsics;
+        const bool noiseOn = options.noise.enabled;
+        options.noise = camera.noise;
+        options.noise.enabled = noiseOn;
+      }
       sim::turnOffEffects(idealEffects(o->ideal), options, spec);
       StderrProgress sink("simulate", !o->quiet && !o->json);
       const auto start = std::chrono::steady_clock::now();
+      sim::RowRig rig;
+      rig.standoff = o->rowStandoff;
       const sim::SimulatedSession session =
-          simrig::simulateAimedSession(spec, options, core::Progress(sink, "simulate"));
+          o->rowStandoff > 0.0 ? sim::simulateRowSession(spec, options, rig, core::Progress(sink, "simulate"))
+                               : simrig::simulateAimedSession(spec, options, core::Progress(sink, "simulate"));
       sim::writeSimulatedSession(session, o->out, o->overwrite);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       for (const auto& w : session.warnings) {

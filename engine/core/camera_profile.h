@@ -34,7 +34,8 @@ struct CameraProfile {
   [[nodiscard]] double pixelFootprint(double z) const { return z / depth.fx; }
 };
 
-/// Every profile: sr300, d415, d435, l515, azure-kinect-nfov, azure-kinect-wfov, generic.
+/// Every profile: sr300, d415, d435, l515, azure-kinect-nfov, azure-kinect-1080p, azure-kinect-wfov,
+/// generic.
 [[nodiscard]] const std::vector<CameraProfile>& cameraProfiles();
 [[nodiscard]] std::vector<std::string> cameraProfileNames();
 /// nullopt for an unknown name.

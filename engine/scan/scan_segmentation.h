@@ -11,7 +11,8 @@ namespace pomeseg::scan {
 
 /// The final segmentation of a scan's map: continues `previous` (the scan's last interim posterior) when there is one
 /// and the method samples: each chain starts from its carried-over state, so a third of the burn-in is kept and the
-/// same number of samples follows; otherwise a fresh segmentParts.
+/// same number of samples follows; otherwise a fresh segmentParts. Then the apples' free-space evidence against the map
+/// before the colour filter (segmentation::applyFreeSpace).
 [[nodiscard]] segmentation::SegmentationResult segmentScan(
     const perception::PipelineResult& map, const segmentation::SegmentationConfig& config,
     const std::optional<segmentation::SegmentationResult>& previous, const core::Progress& progress = {},

@@ -36,6 +36,8 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"min_normal_agreement", c.minNormalAgreement},
           {"max_fit_rms_m", c.maxFitRms},
           {"surfaces", c.surfaces},
+          {"free_space_margin_m", c.freeSpace.margin},
+          {"max_seen_through", c.freeSpace.maxSeenThrough},
           {"concentration", s.concentration},
           {"background_weight", s.backgroundWeight},
           {"background_sigma_factor", s.backgroundSigmaFactor},
@@ -97,6 +99,8 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "max_reported_radius_m",
                                               "min_normal_agreement",
                                               "max_fit_rms_m",
+                                              "free_space_margin_m",
+                                              "max_seen_through",
                                               "concentration",
                                               "background_weight",
                                               "background_sigma_factor",
@@ -134,6 +138,8 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "max_reported_radius_m", 0.0, 1.0, c.maxReportedRadius);
   number(j, "min_normal_agreement", -1.0, 1.0, c.minNormalAgreement);
   number(j, "max_fit_rms_m", 0.0, 1.0, c.maxFitRms);
+  number(j, "free_space_margin_m", 0.0, 1.0, c.freeSpace.margin);
+  number(j, "max_seen_through", 0.0, 1.0, c.freeSpace.maxSeenThrough);
   if (c.minReportedRadius > c.maxReportedRadius) {
     fail("min_reported_radius_m", "must not exceed max_reported_radius_m");
   }
@@ -404,6 +410,40 @@ SegmentationResult segmentPartsContinuing(const perception::PartSet& parts, cons
   return segment(parts, map, viewpoints, config, &previous, progress, stop, sink);
 }
 
+void applyFreeSpace(SegmentationResult& result, const core::PointCloud& seen, const SensorViewpoints& viewpoints) {
+  const FreeSpaceOptions& options = result.config.freeSpace;
+  std::vector<Sphere> spheres;
+  for (const AppleEstimate& a : result.apples) {
+    spheres.push_back({a.centre, a.radius});
+  }
+  const std::vector<FreeSpaceEvidence> evidence = freeSpaceEvidence(spheres, seen, viewpoints, options);
+  const bool withSurfaces = result.surfaces.size() == result.apples.size();
+  std::vector<AppleEstimate> kept;
+  std::vector<SurfaceMesh> keptSurfaces;
+  for (std::size_t i = 0; i < result.apples.size(); ++i) {
+    AppleEstimate& a = result.apples[i];
+    a.freeSpaceRays = evidence[i].rays;
+    a.seenThrough = evidence[i].fraction();
+    if (a.freeSpaceRays >= options.minRays && a.seenThrough > options.maxSeenThrough) {
+      continue;
+    }
+    kept.push_back(std::move(a));
+    if (withSurfaces) {
+      keptSurfaces.push_back(std::move(result.surfaces[i]));
+    }
+  }
+  const std::size_t dropped = result.apples.size() - kept.size();
+  if (dropped > 0) {
+    result.warnings.push_back(std::to_string(dropped) + " apple(s) not reported: the cameras saw through more than " +
+                              std::to_string(static_cast<int>(std::lround(100.0 * options.maxSeenThrough))) +
+                              " % of their silhouette (free space where the sphere would be)");
+  }
+  result.apples = std::move(kept);
+  if (withSurfaces) {
+    result.surfaces = std::move(keptSurfaces);
+  }
+}
+
 nlohmann::json applesJson(const SegmentationResult& r) {
   nlohmann::json apples = nlohmann::json::array();
   for (const auto& a : r.apples) {
@@ -418,6 +458,8 @@ nlohmann::json applesJson(const SegmentationResult& r) {
                       {"center_ci", {vec(a.centreLow), vec(a.centreHigh)}},
                       {"center_ci50", {vec(a.centreQ25), vec(a.centreQ75)}},
                       {"diameter_mm", 2000.0 * a.radius},
+                      {"free_space_rays", a.freeSpaceRays},
+                      {"seen_through", a.seenThrough},
                       {"diameter_ci_mm", {2000.0 * a.radiusLow, 2000.0 * a.radiusHigh}},
                       {"n_parts", a.parts},
                       {"probability", a.probability},

@@ -5,6 +5,7 @@
 #include "engine/core/progress.h"
 #include "engine/perception/supervoxels.h"
 #include "engine/segmentation/baseline.h"
+#include "engine/segmentation/free_space.h"
 #include "engine/segmentation/part_observations.h"
 #include "engine/segmentation/posterior.h"
 #include "engine/segmentation/sampler.h"
@@ -39,6 +40,9 @@ struct SegmentationConfig {
   double maxFitRms = 0.006;
   bool surfaces = true;
   BaselineOptions baseline;
+  /// Apples the cameras saw through are not reported (scan::segmentScan measures it against the map before the
+  /// colour filter; docs/segmentation.md, "Free space").
+  FreeSpaceOptions freeSpace;
 };
 
 [[nodiscard]] nlohmann::json segmentationConfigToJson(const SegmentationConfig& config);
@@ -70,6 +74,10 @@ struct AppleEstimate {
   /// cosine between each part's outward normal and the direction from the centre to it (1: a convex cap).
   double fitRms = 0.0;
   double normalAgreement = 1.0;
+  /// Free-space evidence (applyFreeSpace): rays through the core of its silhouette, and the share of them that ended
+  /// beyond its near surface (0 when not measured).
+  int freeSpaceRays = 0;
+  double seenThrough = 0.0;
 };
 
 /// fitRms and normalAgreement of the parts `observationIndices` of `observations` against the sphere (centre, radius).
@@ -114,6 +122,10 @@ struct SegmentationResult {
                                                         const SegmentationResult& previous,
                                                         const core::Progress& progress = {},
                                                         const std::stop_token& stop = {}, const SampleSink& sink = {});
+
+/// Measures every apple's free-space evidence against `seen` (the map before the colour filter) and drops the apples
+/// seen through more than config.freeSpace.maxSeenThrough, with their surfaces (a warning says how many).
+void applyFreeSpace(SegmentationResult& result, const core::PointCloud& seen, const SensorViewpoints& viewpoints);
 
 /// Writes apples.json, adds objects / per-part entropy / samples to `segmentation` (the parts
 /// JSON of the perception stage) and writes it as segmentation.json, and surfaces/<id>.ply.

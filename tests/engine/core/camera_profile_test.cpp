@@ -11,7 +11,7 @@ namespace {
 
 TEST(CameraProfiles, EveryProfileIsUsableAndSourced) {
   EXPECT_EQ(cameraProfileNames(), (std::vector<std::string>{"sr300", "d415", "d435", "l515", "azure-kinect-nfov",
-                                                            "azure-kinect-wfov", "generic"}));
+                                                            "azure-kinect-1080p", "azure-kinect-wfov", "generic"}));
   for (const auto& p : cameraProfiles()) {
     EXPECT_FALSE(p.depth.problem().has_value()) << p.name;
     EXPECT_FALSE(p.noiseSource.empty()) << p.name;

@@ -1,0 +1,177 @@
+// Free-space evidence: a sphere whose silhouette the camera saw through is not a fruit; an apple seen on its front,
+// or hidden behind a leaf, is.
+#include "engine/segmentation/free_space.h"
+
+#include "engine/core/error.h"
+#include "engine/segmentation/segmentation.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace pomeseg::segmentation {
+namespace {
+
+const Sphere kApple{Eigen::Vector3d(0.0, 0.0, 1.0), 0.04};
+
+/// Points on a grid of rays from the origin (the camera) over ±`halfAngle` rad about `axis`, each ending where
+/// `depth` says (NaN: no return).
+core::PointCloud raysTo(const std::function<double(const Eigen::Vector3d&)>& depth, double halfAngle = 0.1,
+                        const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ()) {
+  core::PointCloud cloud;
+  const Eigen::Vector3d w = axis.normalized();
+  const Eigen::Vector3d u = w.unitOrthogonal();
+  const Eigen::Vector3d v = w.cross(u);
+  const int n = 81;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double ax = -halfAngle + 2.0 * halfAngle * i / (n - 1);
+      const double ay = -halfAngle + 2.0 * halfAngle * j / (n - 1);
+      const Eigen::Vector3d d = (std::tan(ax) * u + std::tan(ay) * v + w).normalized();
+      const double range = depth(d);
+      if (std::isfinite(range)) {
+        cloud.points.push_back((range * d).cast<float>());
+      }
+    }
+  }
+  return cloud;
+}
+
+/// Where a ray from the origin enters `s` (NaN: it misses).
+double entry(const Eigen::Vector3d& d, const Sphere& s) {
+  const double dv = d.dot(s.centre);
+  const double disc = s.radius * s.radius - s.centre.squaredNorm() + dv * dv;
+  return disc < 0.0 ? NAN : dv - std::sqrt(disc);
+}
+
+constexpr double kWall = 1.3;  ///< m: the canopy behind
+
+TEST(FreeSpace, AnAppleSeenOnItsFrontIsNotSeenThrough) {
+  const core::PointCloud cloud = raysTo([](const Eigen::Vector3d& d) {
+    const double e = entry(d, kApple);
+    return std::isfinite(e) ? e : kWall;
+  });
+  const auto evidence = freeSpaceEvidence({kApple}, cloud, SensorViewpoints{}, FreeSpaceOptions{});
+  ASSERT_EQ(evidence.size(), 1U);
+  EXPECT_GT(evidence[0].rays, 100);
+  EXPECT_EQ(evidence[0].seenThrough, 0);
+}
+
+TEST(FreeSpace, ASphereWhereTheCameraSawTheCanopyBehindIsSeenThrough) {
+  // Only a small leaf at the sphere's front; the rest of its silhouette shows the wall behind.
+  const core::PointCloud cloud = raysTo([](const Eigen::Vector3d& d) {
+    const double e = entry(d, kApple);
+    const bool leaf = std::isfinite(e) && std::abs(d.x()) < 0.01 && std::abs(d.y()) < 0.01;
+    return leaf ? e : kWall;
+  });
+  const auto evidence = freeSpaceEvidence({kApple}, cloud, SensorViewpoints{}, FreeSpaceOptions{});
+  EXPECT_GT(evidence[0].fraction(), 0.7) << evidence[0].seenThrough << " of " << evidence[0].rays;
+}
+
+TEST(FreeSpace, AnAppleBehindALeafOrWithoutReturnsIsNotSeenThrough) {
+  // The left half of the silhouette hidden by a leaf 10 cm in front, the right half gave no depth (a dark skin).
+  const core::PointCloud cloud = raysTo([](const Eigen::Vector3d& d) {
+    const double e = entry(d, kApple);
+    if (!std::isfinite(e)) {
+      return kWall;
+    }
+    return d.x() < 0.0 ? e - 0.1 : NAN;
+  });
+  const auto evidence = freeSpaceEvidence({kApple}, cloud, SensorViewpoints{}, FreeSpaceOptions{});
+  EXPECT_GT(evidence[0].rays, 50);
+  EXPECT_EQ(evidence[0].seenThrough, 0);
+}
+
+TEST(FreeSpace, EachPointIsJudgedFromTheCameraOfItsView) {
+  // The same apple seen from a camera to its side (view 1): from the origin the points of its side would lie beyond
+  // the silhouette's near surface and look like free space.
+  const Eigen::Vector3d side(1.0, 0.0, 0.6);
+  core::PointCloud cloud = raysTo([](const Eigen::Vector3d& d) {
+    const double e = entry(d, kApple);
+    return std::isfinite(e) ? e : kWall;
+  });
+  core::ScalarField view{"view", std::vector<float>(cloud.size(), 0.0F)};
+  const Sphere fromSide{kApple.centre - side, kApple.radius};  // the apple relative to the side camera
+  const core::PointCloud sideCloud = raysTo(
+      [&](const Eigen::Vector3d& d) {
+        const double e = entry(d, fromSide);
+        return std::isfinite(e) ? e : NAN;
+      },
+      0.05, fromSide.centre);
+  for (const auto& p : sideCloud.points) {
+    cloud.points.push_back(p + side.cast<float>());
+    view.values.push_back(1.0F);
+  }
+  cloud.fields.push_back(view);
+  SensorViewpoints viewpoints;
+  viewpoints.cameraCentres[0] = Eigen::Vector3d::Zero();
+  viewpoints.cameraCentres[1] = side;
+  const auto evidence = freeSpaceEvidence({kApple}, cloud, viewpoints, FreeSpaceOptions{});
+  EXPECT_EQ(evidence[0].seenThrough, 0) << "of " << evidence[0].rays;
+  // Judged all from the origin instead, the side view's points land behind the near surface.
+  cloud.fields.clear();
+  const auto wrong = freeSpaceEvidence({kApple}, cloud, SensorViewpoints{}, FreeSpaceOptions{});
+  EXPECT_GT(wrong[0].seenThrough, 0);
+}
+
+TEST(FreeSpace, ApplyFreeSpaceDropsOnlyApplesSeenThroughAndKeepsThoseWithoutEvidence) {
+  SegmentationResult result;
+  result.config.freeSpace.maxSeenThrough = 0.3;
+  AppleEstimate real;
+  real.id = 1;
+  real.centre = kApple.centre;
+  real.radius = kApple.radius;
+  AppleEstimate phantom = real;
+  phantom.id = 2;
+  phantom.centre = Eigen::Vector3d(0.06, 0.0, 1.15);  // inside the canopy gap behind the apple's side
+  AppleEstimate unseen = real;
+  unseen.id = 3;
+  unseen.centre = Eigen::Vector3d(0.0, 0.5, 1.0);  // outside the camera's view: no rays, no verdict
+  result.apples = {real, phantom, unseen};
+  const core::PointCloud cloud = raysTo([](const Eigen::Vector3d& d) {
+    const double e = entry(d, kApple);
+    return std::isfinite(e) ? e : kWall;
+  });
+  applyFreeSpace(result, cloud, SensorViewpoints{});
+  ASSERT_EQ(result.apples.size(), 2U);
+  EXPECT_EQ(result.apples[0].id, 1);
+  EXPECT_EQ(result.apples[1].id, 3);
+  EXPECT_EQ(result.apples[1].freeSpaceRays, 0);
+  ASSERT_EQ(result.warnings.size(), 1U);
+  EXPECT_NE(result.warnings[0].find("saw through"), std::string::npos) << result.warnings[0];
+  // Off (the threshold 1): measured, nothing dropped.
+  SegmentationResult off;
+  off.config.freeSpace.maxSeenThrough = 1.0;
+  off.apples = {real, phantom};
+  applyFreeSpace(off, cloud, SensorViewpoints{});
+  EXPECT_EQ(off.apples.size(), 2U);
+  EXPECT_GT(off.apples[1].seenThrough, 0.3);
+  // An empty cloud or NaN points: no evidence, nothing dropped, no crash.
+  SegmentationResult empty;
+  empty.config.freeSpace.maxSeenThrough = 0.3;
+  empty.apples = {phantom};
+  core::PointCloud nan;
+  nan.points.assign(10, Eigen::Vector3f::Constant(NAN));
+  applyFreeSpace(empty, nan, SensorViewpoints{});
+  EXPECT_EQ(empty.apples.size(), 1U);
+}
+
+TEST(FreeSpace, ItsSettingsRoundTripAndBadOnesAreNamed) {
+  SegmentationConfig config;
+  config.freeSpace.margin = 0.03;
+  config.freeSpace.maxSeenThrough = 0.4;
+  const SegmentationConfig back = segmentationConfigFromJson(segmentationConfigToJson(config), "test");
+  EXPECT_DOUBLE_EQ(back.freeSpace.margin, 0.03);
+  EXPECT_DOUBLE_EQ(back.freeSpace.maxSeenThrough, 0.4);
+  try {
+    (void)segmentationConfigFromJson(nlohmann::json{{"max_seen_through", 1.5}}, "cfg.json");
+    FAIL() << "accepted a share above 1";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_seen_through"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pomeseg::segmentation
