@@ -411,6 +411,7 @@ SegmentationResult segmentPartsContinuing(const perception::PartSet& parts, cons
 }
 
 void applyFreeSpace(SegmentationResult& result, const core::PointCloud& seen, const SensorViewpoints& viewpoints) {
+  const auto start = std::chrono::steady_clock::now();
   const FreeSpaceOptions& options = result.config.freeSpace;
   std::vector<Sphere> spheres;
   for (const AppleEstimate& a : result.apples) {
@@ -442,6 +443,8 @@ void applyFreeSpace(SegmentationResult& result, const core::PointCloud& seen, co
   if (withSurfaces) {
     result.surfaces = std::move(keptSurfaces);
   }
+  result.freeSpaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds += result.freeSpaceSeconds;
 }
 
 nlohmann::json applesJson(const SegmentationResult& r) {

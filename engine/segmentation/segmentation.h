@@ -94,8 +94,9 @@ struct SegmentationResult {
   Posterior posterior;  ///< dp-gpis only
   std::vector<AppleEstimate> apples;
   std::vector<SurfaceMesh> surfaces;  ///< parallel to apples (dp-gpis, when enabled)
-  double seconds = 0.0;
-  bool continued = false;  ///< the chains continued a previous posterior (segmentPartsContinuing)
+  double seconds = 0.0;               ///< sampling and summarising, with the free-space test when applied
+  double freeSpaceSeconds = 0.0;      ///< of which the free-space test (applyFreeSpace)
+  bool continued = false;             ///< the chains continued a previous posterior (segmentPartsContinuing)
   std::vector<std::string> warnings;
 };
 
