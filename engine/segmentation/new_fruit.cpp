@@ -18,6 +18,13 @@ constexpr int kRings = 12;                ///< over 0–90° from the inward nor
 constexpr double kRadiusHalfRange = 2.5;  ///< radius nodes over ±2.5 σ_r ...
 constexpr double kRadiusStep = 0.5;       ///< ... in steps of σ_r / 2
 const double kHalfLog2Pi = 0.5 * std::log(2.0 * kPi);
+constexpr double kRingStep = 0.5 * kPi / kRings;
+
+/// Directions in ring `ring` (their count) and the angles of direction `a` of it.
+int directionsInRing(int ring) {
+  const double phi = (ring + 0.5) * kRingStep;
+  return std::max(1, static_cast<int>(std::lround(2.0 * kPi * std::sin(phi) / kRingStep)));
+}
 
 }  // namespace
 
@@ -25,14 +32,15 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
   const PartObservation& obs = parts[part];
   const auto m = static_cast<Eigen::Index>(obs.points.size());
   origin_ = obs.centroid;
-  const Eigen::Vector3d inward =
+  inward_ =
       obs.normal.norm() > 1e-9 ? Eigen::Vector3d(-obs.normal.normalized()) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
-  const Eigen::Vector3d e1 = inward.unitOrthogonal();
-  const Eigen::Vector3d e2 = inward.cross(e1);
+  e1_ = inward_.unitOrthogonal();
+  e2_ = inward_.cross(e1_);
   const auto lower = parts.ownFactor(part).triangularView<Eigen::Lower>();
   const double constant = -parts.ownHalfLogDet(part) - static_cast<double>(m) * kHalfLog2Pi + prior.logCentre();
   const double sigmaR = prior.model.radiusPriorSigma;
-  const double dPhi = 0.5 * kPi / kRings;
+  const double dPhi = kRingStep;
+  radiusStep_ = kRadiusStep * sigmaR;
   std::vector<double> logWeights;
   Eigen::VectorXd b(m);
   Eigen::VectorXd q(m);
@@ -42,15 +50,15 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
     if (!std::isfinite(logR)) {
       continue;
     }
-    const double dr = kRadiusStep * sigmaR;
+    const double dr = radiusStep_;
+    const auto radiusIndex = static_cast<std::uint8_t>(radii_.size());
+    radii_.push_back(r);
     for (int ring = 0; ring < kRings; ++ring) {
       const double phi = (ring + 0.5) * dPhi;
-      const int around = std::max(1, static_cast<int>(std::lround(2.0 * kPi * std::sin(phi) / dPhi)));
+      const int around = directionsInRing(ring);
       const double dPsi = 2.0 * kPi / around;
       for (int a = 0; a < around; ++a) {
-        const double psi = (a + 0.5 * (ring % 2 + 1)) * dPsi;
-        const Eigen::Vector3d radial = std::cos(psi) * e1 + std::sin(psi) * e2;
-        const Eigen::Vector3d v = std::cos(phi) * inward + std::sin(phi) * radial;
+        const Eigen::Vector3d v = direction(ring, a);
         // Residuals e(ρ) = r − |x − (p + ρ v)| at ρ = r, and their slope in ρ.
         const Eigen::Vector3d c = origin_ + r * v;
         for (Eigen::Index j = 0; j < m; ++j) {
@@ -76,15 +84,11 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
         logWeights.push_back(-0.5 * quadratic + 0.5 * std::log(2.0 * kPi / kk) + 2.0 * std::log(rho) + logR + cell +
                              constant);
         Node node;
-        node.radius = r;
-        node.radiusStep = dr;
-        node.direction = v;
-        node.tangentA = (-std::sin(phi) * inward + std::cos(phi) * radial).normalized();
-        node.tangentB = v.cross(node.tangentA).normalized();
-        node.angleStepA = dPhi;
-        node.angleStepB = dPsi * std::sin(phi);
-        node.rhoMean = rho;
-        node.rhoSigma = 1.0 / std::sqrt(kk);
+        node.rhoMean = static_cast<float>(rho);
+        node.rhoSigma = static_cast<float>(1.0 / std::sqrt(kk));
+        node.around = static_cast<std::uint16_t>(a);
+        node.radiusIndex = radiusIndex;
+        node.ring = static_cast<std::uint8_t>(ring);
         nodes_.push_back(node);
       }
     }
@@ -95,29 +99,62 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
   }
   const double top = *std::max_element(logWeights.begin(), logWeights.end());
   double sum = 0.0;
-  cumulative_.reserve(logWeights.size());
   for (const double w : logWeights) {
     sum += std::exp(w - top);
-    cumulative_.push_back(sum);
-  }
-  for (double& c : cumulative_) {
-    c /= sum;
   }
   logMarginal_ = top + std::log(sum);
+  // Only the nodes a draw can pick are kept: those below 1e-12 of the largest weight hold less than 2e-9 of the mass
+  // together (at most ~2000 nodes), so dropping them changes no draw measurably and the table of a 2000-part frame
+  // shrinks from about a gigabyte to a few megabytes.
+  constexpr double kNegligible = -27.6;  // log 1e-12
+  std::vector<Node> kept;
+  std::vector<double> keptCumulative;
+  double keptSum = 0.0;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (logWeights[i] - top < kNegligible) {
+      continue;
+    }
+    keptSum += std::exp(logWeights[i] - top);
+    kept.push_back(nodes_[i]);
+    keptCumulative.push_back(keptSum);
+  }
+  cumulative_.reserve(keptCumulative.size());
+  for (const double c : keptCumulative) {
+    cumulative_.push_back(static_cast<float>(c / keptSum));
+  }
+  nodes_ = std::move(kept);
+  nodes_.shrink_to_fit();
+}
+
+Eigen::Vector3d NewFruitPredictive::direction(int ring, int a) const {
+  const double phi = (ring + 0.5) * kRingStep;
+  const double dPsi = 2.0 * kPi / directionsInRing(ring);
+  const double psi = (a + 0.5 * (ring % 2 + 1)) * dPsi;
+  const Eigen::Vector3d radial = std::cos(psi) * e1_ + std::sin(psi) * e2_;
+  return std::cos(phi) * inward_ + std::sin(phi) * radial;
 }
 
 Sphere NewFruitPredictive::draw(core::Rng& rng) const {
   if (nodes_.empty()) {
     return {origin_, 0.04};
   }
-  const double u = rng.uniform();
+  const auto u = static_cast<float>(rng.uniform());
   const auto it = std::lower_bound(cumulative_.begin(), cumulative_.end(), u);
   const Node& n = nodes_[std::min(static_cast<std::size_t>(it - cumulative_.begin()), nodes_.size() - 1)];
-  const double r = n.radius + (rng.uniform() - 0.5) * n.radiusStep;
-  const double a = (rng.uniform() - 0.5) * n.angleStepA;
-  const double b = (rng.uniform() - 0.5) * n.angleStepB;
-  const Eigen::Vector3d v = (n.direction + a * n.tangentA + b * n.tangentB).normalized();
-  const double rho = std::max(1e-3, n.rhoMean + (r - n.radius) + n.rhoSigma * rng.normal());
+  const double phi = (n.ring + 0.5) * kRingStep;
+  const double dPsi = 2.0 * kPi / directionsInRing(n.ring);
+  const double psi = (n.around + 0.5 * (n.ring % 2 + 1)) * dPsi;
+  const Eigen::Vector3d radial = std::cos(psi) * e1_ + std::sin(psi) * e2_;
+  const Eigen::Vector3d centreDirection = std::cos(phi) * inward_ + std::sin(phi) * radial;
+  // Jitter within the cell: along the ring's meridian and along the ring.
+  const Eigen::Vector3d tangentA = (-std::sin(phi) * inward_ + std::cos(phi) * radial).normalized();
+  const Eigen::Vector3d tangentB = centreDirection.cross(tangentA).normalized();
+  const double radius = radii_[n.radiusIndex];
+  const double r = radius + (rng.uniform() - 0.5) * radiusStep_;
+  const double a = (rng.uniform() - 0.5) * kRingStep;
+  const double b = (rng.uniform() - 0.5) * dPsi * std::sin(phi);
+  const Eigen::Vector3d v = (centreDirection + a * tangentA + b * tangentB).normalized();
+  const double rho = std::max(1e-3, n.rhoMean + (r - radius) + n.rhoSigma * rng.normal());
   return {origin_ + rho * v, r};
 }
 

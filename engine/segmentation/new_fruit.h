@@ -28,20 +28,26 @@ class NewFruitPredictive {
   [[nodiscard]] Sphere draw(core::Rng& rng) const;
 
  private:
+  /// The centre direction of direction `a` of ring `ring` (unit, from the part into the fruit).
+  [[nodiscard]] Eigen::Vector3d direction(int ring, int a) const;
+
+  /// One quadrature cell, compactly (a 2000-part frame holds millions): which radius, ring and direction in the ring,
+  /// and the closed-form Gaussian of ρ along that direction. draw() recomputes the geometry from the indices.
   struct Node {
-    double radius = 0.0;
-    double radiusStep = 0.0;
-    Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit, from the part into the fruit
-    Eigen::Vector3d tangentA = Eigen::Vector3d::Zero();   ///< the cell's jitter directions (unit, ⊥ direction)
-    Eigen::Vector3d tangentB = Eigen::Vector3d::Zero();
-    double angleStepA = 0.0;  ///< rad: the cell's extent along tangentA and tangentB
-    double angleStepB = 0.0;
-    double rhoMean = 0.0;
-    double rhoSigma = 0.0;
+    float rhoMean = 0.0F;
+    float rhoSigma = 0.0F;
+    std::uint16_t around = 0;      ///< index in its ring
+    std::uint8_t radiusIndex = 0;  ///< radius = radii_[radiusIndex]
+    std::uint8_t ring = 0;
   };
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d inward_ = Eigen::Vector3d::Zero();  ///< −normal: from the part into the fruit
+  Eigen::Vector3d e1_ = Eigen::Vector3d::Zero();      ///< ⊥ inward_, with e2_ the frame the directions turn in
+  Eigen::Vector3d e2_ = Eigen::Vector3d::Zero();
+  std::vector<double> radii_;
+  double radiusStep_ = 0.0;
   std::vector<Node> nodes_;
-  std::vector<double> cumulative_;  ///< normalised cumulative weights of nodes_
+  std::vector<float> cumulative_;  ///< normalised cumulative weights of nodes_
   double logMarginal_ = 0.0;
 };
 

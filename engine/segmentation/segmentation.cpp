@@ -503,6 +503,7 @@ void writeSegmentation(const std::filesystem::path& directory, const Segmentatio
         {"kept", r.run.samples.size()},
         {"seconds", r.run.seconds},
         {"seconds_per_sweep", r.run.secondsPerSweep},
+        {"new_fruit_table_seconds", r.run.newFruitSeconds},
         {"stopped", r.run.stopped},
         {"continued", r.continued},
         {"point_estimate", {{"sample", r.posterior.chosenSample}, {"loss", "binder (Dahl 2006)"}}},
