@@ -1,12 +1,18 @@
-// pomeseg-cli export: a run's point estimate as SemanticKITTI, labelled PCD / PLY, or apples.json.
+// pomeseg-cli export: a run's point estimate as SemanticKITTI, labelled PCD / PLY, or apples.json; or its labels
+// propagated to every view of its session as 2D training data (COCO, VOC, YOLO, mask PNGs).
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
 #include "app/cli/label_sources.h"
 #include "engine/annotation/label_export.h"
 #include "engine/annotation/run_labels.h"
+#include "engine/annotation/run_views.h"
+#include "engine/annotation/training_export.h"
+#include "engine/annotation/view_masks.h"
+#include "engine/core/error.h"
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
 
@@ -18,16 +24,67 @@ struct ExportOptions {
   std::string format;
   std::string out;
   std::string classes;
+  std::string session;
+  std::string labels;
   bool json = false;
 };
 
-/// The formats' names, as --format takes them.
+/// The formats' names, as --format takes them: the 3D label formats, then the 2D training-data ones.
 std::vector<std::string> formatNames() {
   std::vector<std::string> names;
   for (const auto& f : annotation::labelFormats()) {
     names.emplace_back(f.name);
   }
+  for (const auto& n : annotation::trainingFormatNames()) {
+    names.push_back(n);
+  }
   return names;
+}
+
+/// The run's labels (or --labels') propagated to every view of its session, written as training data.
+int exportTrainingData(const ExportOptions& o, annotation::TrainingFormat format, const core::ClassTable& table) {
+  const auto start = std::chrono::steady_clock::now();
+  annotation::RunLabels run = annotation::pointEstimateLabels(o.run, table);
+  if (!o.labels.empty()) {
+    run.labels = loadLabels(o.labels, table, run.map.size());
+    if (run.labels.size() != run.map.size()) {
+      throw core::InputError(o.labels, "has " + std::to_string(run.labels.size()) + " labels for the run's " +
+                                           std::to_string(run.map.size()) + " map points");
+    }
+  }
+  const std::filesystem::path session = annotation::sessionOfRun(o.run, o.session);
+  std::vector<std::string> colorFiles;
+  const std::vector<annotation::CapturedView> views = annotation::runViews(o.run, session, &colorFiles);
+  const std::vector<annotation::InstanceShape> shapes = annotation::instanceShapes(run.map, run.labels, table);
+  const annotation::ViewMaskOptions options;
+  const annotation::LabelledSurface surface(run.map, run.labels, options.surfaceTolerance);
+  std::vector<annotation::TrainingView> training;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    annotation::TrainingView t;
+    t.imageFile = (session / colorFiles[i]).string();
+    t.width = views[i].intrinsics.width;
+    t.height = views[i].intrinsics.height;
+    t.masks = annotation::propagateToView(surface, shapes, views[i], options);
+    training.push_back(std::move(t));
+  }
+  const auto written =
+      annotation::writeTrainingData(o.out, format, training, annotation::runFruitAttributes(o.run), table);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::size_t objects = 0;
+  for (const auto& t : training) {
+    objects += t.masks.objects.size();
+  }
+  if (o.json) {
+    printJsonLine({{"views", training.size()},
+                   {"instances_in_views", objects},
+                   {"files", written.size()},
+                   {"session", session.string()},
+                   {"seconds", seconds}});
+  } else {
+    std::printf("wrote %zu file(s) to %s: %zu views of %s, %zu instance views, in %.2f s\n", written.size(),
+                o.out.c_str(), training.size(), session.string().c_str(), objects, seconds);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -37,17 +94,30 @@ void addExportCommand(CLI::App& app, CommandAction& action) {
   CLI::App* cmd =
       app.add_subcommand("export", "Export a run's point-estimate labels (SemanticKITTI, PCD, PLY, apples.json)");
   cmd->add_option("--run", o->run, "Run folder (scan or segment --out)")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--format", o->format, "semantickitti | pcd | ply | json")
+  cmd->add_option(
+         "--format", o->format,
+         "semantickitti | pcd | ply | json (the 3D labels), or coco | voc | yolo | masks (the labels propagated "
+         "to every view of the run's session: 2D training data with visible and amodal masks)")
       ->required()
       ->check(CLI::IsMember(formatNames()));
-  cmd->add_option("--out", o->out,
-                  "Output path; semantickitti writes OUT.label with OUT.bin and OUT.pcd beside it (same point order)")
+  cmd->add_option(
+         "--out", o->out,
+         "Output path; semantickitti writes OUT.label with OUT.bin and OUT.pcd beside it (same point order); the 2D "
+         "formats write a folder")
       ->required();
   cmd->add_option("--classes", o->classes, "Class table JSON (default: the standard table)");
+  cmd->add_option("--session", o->session,
+                  "2D formats: the session the run was made from (default: the one its report.json names)");
+  cmd->add_option("--labels", o->labels,
+                  "2D formats: labels of the run's map to propagate instead of its point estimate (a labelled PCD / "
+                  "PLY or a .label from the annotation tool, in map.pcd's point order)");
   cmd->add_flag("--json", o->json, "Print one JSON object");
   cmd->callback([o, &action] {
     action = [o] {
       const core::ClassTable table = classTableOption(o->classes);
+      if (const auto training = annotation::trainingFormatFromName(o->format)) {
+        return exportTrainingData(*o, *training, table);
+      }
       const annotation::RunLabels run = annotation::pointEstimateLabels(o->run, table);
       // A run's SemanticKITTI export carries its map beside the labels (the same point order).
       const std::vector<std::filesystem::path> written = annotation::writeLabels(

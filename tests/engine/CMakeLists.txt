@@ -39,6 +39,6 @@ pomeseg_add_test(engine_devices_tests
   LIBS pomeseg::devices pomeseg::planning pomeseg::sim pomeseg::simrig LABELS engine)
 pomeseg_add_test(engine_scan_tests SOURCES scan/active_scan_preview_test.cpp scan/camera_defaults_test.cpp scan/scan_segmentation_test.cpp LIBS pomeseg::scan pomeseg::simrig pomeseg::io LABELS engine)
 target_compile_definitions(engine_scan_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")
-pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp annotation/annotation_tools_test.cpp annotation/label_export_test.cpp
+pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp annotation/annotation_tools_test.cpp annotation/label_export_test.cpp annotation/coco_rle_test.cpp
   LIBS pomeseg::annotation pomeseg::io nlohmann_json::nlohmann_json LABELS engine)
 pomeseg_add_test(engine_simrig_tests SOURCES simrig/first_snapshot_test.cpp simrig/contact_check_test.cpp LIBS pomeseg::simrig LABELS engine)

@@ -1,0 +1,117 @@
+#include "engine/annotation/run_views.h"
+
+#include "engine/annotation/instance_spheres.h"
+#include "engine/core/error.h"
+#include "engine/io/json_file.h"
+#include "engine/session/session_reader.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace pomeseg::annotation {
+
+std::filesystem::path sessionOfRun(const std::filesystem::path& run, const std::filesystem::path& session) {
+  if (!session.empty()) {
+    return session;
+  }
+  const std::filesystem::path reportPath = run / "report.json";
+  const nlohmann::json report = io::readJsonFile(reportPath);
+  const auto input = report.find("input");
+  if (input != report.end() && input->is_object() && input->contains("session") && (*input)["session"].is_string()) {
+    return (*input)["session"].get<std::string>();
+  }
+  throw core::InputError(reportPath.string(),
+                         "names no session (an active scan keeps its frames only with --save-session): give --session");
+}
+
+std::vector<CapturedView> runViews(const std::filesystem::path& run, const std::filesystem::path& sessionPath,
+                                   std::vector<std::string>* colorFiles) {
+  const std::filesystem::path reportPath = run / "report.json";
+  const nlohmann::json report = io::readJsonFile(reportPath);
+  if (!report.contains("views") || !report["views"].is_array()) {
+    throw core::InputError(reportPath.string(), "has no 'views' list");
+  }
+  const session::SessionReader session(sessionPath);
+  std::vector<CapturedView> out;
+  for (const auto& v : report["views"]) {
+    if (!v.is_object() || !v.value("used", false)) {
+      continue;
+    }
+    const int index = v.value("index", -1);
+    const auto& pose =
+        v.contains("registration") ? v["registration"].value("pose", nlohmann::json()) : nlohmann::json();
+    std::array<double, 7> tum{};
+    if (!pose.is_array() || pose.size() != 7) {
+      throw core::InputError(reportPath.string(), "view " + std::to_string(index) + " has no registered pose");
+    }
+    for (std::size_t i = 0; i < 7; ++i) {
+      tum[i] = pose[i].is_number() ? pose[i].get<double>() : NAN;
+    }
+    const std::optional<core::Pose> registered = core::fromTum(tum);
+    if (!registered) {
+      throw core::InputError(reportPath.string(), "view " + std::to_string(index) + " has a malformed pose");
+    }
+    std::size_t position = session.size();
+    for (std::size_t i = 0; i < session.size(); ++i) {
+      if (session.frames()[i].index == index) {
+        position = i;
+        break;
+      }
+    }
+    if (position == session.size()) {
+      throw core::InputError(sessionPath.string(), "has no frame " + std::to_string(index) + " (used by the run " +
+                                                       run.string() + "): is it the run's session?");
+    }
+    session::Frame frame = session.readFrame(position);
+    CapturedView view;
+    view.index = index;
+    view.depth = std::move(frame.depth);
+    view.intrinsics = session.camera();
+    view.pose = *registered;
+    if (colorFiles != nullptr) {
+      colorFiles->push_back(frame.info.color);
+    }
+    out.push_back(std::move(view));
+  }
+  return out;
+}
+
+std::vector<InstanceShape> instanceShapes(const core::PointCloud& map, const core::PointLabels& labels,
+                                          const core::ClassTable& table) {
+  std::vector<InstanceShape> out;
+  for (const InstanceSphere& s : fitInstanceSpheres(map, labels, table)) {
+    out.push_back({s.instance, s.classId, s.centre, s.radius});
+  }
+  return out;
+}
+
+std::map<std::uint16_t, FruitAttributes> runFruitAttributes(const std::filesystem::path& run) {
+  std::map<std::uint16_t, FruitAttributes> out;
+  const std::filesystem::path path = run / "apples.json";
+  if (!std::filesystem::exists(path)) {
+    return out;
+  }
+  const nlohmann::json j = io::readJsonFile(path);
+  const nlohmann::json& apples = j.is_object() ? j.value("apples", nlohmann::json::array()) : j;
+  for (const auto& a : apples) {
+    if (!a.is_object() || !a.contains("id") || !a["id"].is_number_integer()) {
+      continue;
+    }
+    const long id = a["id"].get<long>();
+    if (id < 0 || id >= 65535) {
+      continue;
+    }
+    FruitAttributes f;
+    f.diameterMm = a.value("diameter_mm", 2000.0 * a.value("radius", 0.0));
+    if (a.contains("diameter_ci_mm") && a["diameter_ci_mm"].is_array() && a["diameter_ci_mm"].size() == 2) {
+      f.diameterLowMm = a["diameter_ci_mm"][0].get<double>();
+      f.diameterHighMm = a["diameter_ci_mm"][1].get<double>();
+    }
+    f.probability = a.value("probability", 1.0);
+    out[static_cast<std::uint16_t>(id + 1)] = f;
+  }
+  return out;
+}
+
+}  // namespace pomeseg::annotation

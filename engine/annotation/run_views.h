@@ -1,0 +1,34 @@
+/// @brief A run's views for label propagation: the session's depth with the run's registered poses, the instances'
+/// spheres and the apples' attributes.
+#pragma once
+
+#include "engine/annotation/training_export.h"
+#include "engine/annotation/view_masks.h"
+#include "engine/core/point_labels.h"
+
+#include <filesystem>
+#include <map>
+#include <vector>
+
+namespace pomeseg::annotation {
+
+/// The session a run was made from (report.json input.session), or `session` when given. Throws core::InputError
+/// when neither names one (an active scan without --save-session keeps no frames).
+[[nodiscard]] std::filesystem::path sessionOfRun(const std::filesystem::path& run,
+                                                 const std::filesystem::path& session = {});
+
+/// Every view the run used (report.json views[], used, with its registered pose in the map's frame) with the session
+/// frame of the same index: its depth and intrinsics; `colorFiles` gets each view's colour image path relative to the
+/// session. Throws core::InputError naming the file at fault (no report, a view the session lacks, a bad pose).
+[[nodiscard]] std::vector<CapturedView> runViews(const std::filesystem::path& run, const std::filesystem::path& session,
+                                                 std::vector<std::string>* colorFiles = nullptr);
+
+/// One sphere per instance of a "things" class (fitInstanceSpheres of the labelled points), for the amodal masks.
+[[nodiscard]] std::vector<InstanceShape> instanceShapes(const core::PointCloud& map, const core::PointLabels& labels,
+                                                        const core::ClassTable& table);
+
+/// The run's apples.json as attributes by instance id (apple id + 1, as the point-estimate labels number them);
+/// empty when the run has no apples.json.
+[[nodiscard]] std::map<std::uint16_t, FruitAttributes> runFruitAttributes(const std::filesystem::path& run);
+
+}  // namespace pomeseg::annotation
