@@ -6,8 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 namespace pomeseg::cli {
@@ -71,12 +73,12 @@ void printHuman(const io::LoadedCloud& loaded) {
     std::cout << ' ' << f.name << ':' << typeName(f);
   }
   std::cout << '\n' << "colour:    " << (loaded.cloud.hasColors() ? "rgb" : "none") << '\n';
-  char line[256];
-  std::snprintf(line, sizeof line, "bounds:    x [%.4f, %.4f]  y [%.4f, %.4f]  z [%.4f, %.4f] m\n", b.min.x(),
-                b.max.x(), b.min.y(), b.max.y(), b.min.z(), b.max.z());
-  std::cout << line;
-  std::snprintf(line, sizeof line, "extent:    %.4f x %.4f x %.4f m\n", e.x(), e.y(), e.z());
-  std::cout << line;
+  // Streamed, not printed into a fixed buffer: a float's largest value has 39 digits before the point.
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(4) << "bounds:    x [" << b.min.x() << ", " << b.max.x() << "]  y ["
+       << b.min.y() << ", " << b.max.y() << "]  z [" << b.min.z() << ", " << b.max.z() << "] m\n"
+       << "extent:    " << e.x() << " x " << e.y() << " x " << e.z() << " m\n";
+  std::cout << text.str();
 }
 
 }  // namespace

@@ -69,6 +69,25 @@ TEST(CliInfoErrors, MalformedHeader) {
   expectCliError({"info", (dir / "bad.pcd").string()}, {"bad.pcd", "SIZE"});
 }
 
+TEST(CliInfo, HugeBoundsArePrintedWhole) {
+  // The largest float has 39 digits before the point: six of them once overflowed a fixed-size line.
+  TempDir dir;
+  writeFile(dir / "huge.ply",
+            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+            "end_header\n-3.4e38 -3.4e38 -3.4e38\n3.4e38 3.4e38 3.4e38\n");
+  const ProcessResult r = runCli({"info", (dir / "huge.ply").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto bounds = r.out.find("bounds:");
+  ASSERT_NE(bounds, std::string::npos) << r.out;
+  const std::string line = r.out.substr(bounds, r.out.find('\n', bounds) - bounds);
+  EXPECT_EQ(line.substr(line.size() - 2), " m") << line;
+  EXPECT_NE(
+      line.find("z [-339999995214436424907732413799364296704.0000, 339999995214436424907732413799364296704.0000]"),
+      std::string::npos)
+      << line;
+  EXPECT_NE(r.out.find("extent:"), std::string::npos);
+}
+
 TEST(CliInfoErrors, EmptyCloud) {
   TempDir dir;
   writeFile(dir / "empty.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
