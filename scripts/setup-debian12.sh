@@ -22,6 +22,8 @@ packages=(
   xvfb xauth libgl1-mesa-dri mesa-utils
   # packaging
   dpkg-dev file
+  # interop tests against the programs labellers use: CloudCompare's command line
+  cloudcompare
   # ROS 1 (the Sawyer's Intera interface, RealSense topics and .bag recordings; CMake option
   # POMESEG_WITH_ROS): roscore, roscpp, actionlib, the message packages, the message generators
   # (control_msgs is generated at build time), LZ4 / BZ2 for bag chunks, and the Python rosbag

@@ -23,9 +23,10 @@ core::PointLabels loadLabels(const std::filesystem::path& source, const core::Cl
     }
     return io::readSemanticKittiLabels(source, *points, table);
   }
-  io::LabelledCloud labelled = io::readLabelledCloud(source, table);
+  // NaN points keep their labels: an organised cloud's .label counts every point.
+  io::LabelledCloud labelled = io::readLabelledCloud(source, table, true);
   if (!labelled.hadLabels) {
-    throw core::InputError(source.string(), "has no class field ('label' in PCD, 'class' in PLY)");
+    throw core::InputError(source.string(), io::kNoClassFieldMessage);
   }
   return std::move(labelled.labels);
 }

@@ -69,6 +69,17 @@ std::vector<std::uint16_t> idsOf(const core::ScalarField& field, const std::file
   return ids;
 }
 
+/// The names label fields go by in the files pomeseg reads and writes (a write replaces every one of them).
+bool isLabelFieldName(const std::string& name) {
+  for (const char* n : {kPcdClassField, kPcdInstanceField, kPlyClassField, kPlyInstanceField, kPlyEntropyField,
+                        kEntropyField, "class", "instance", "scalar_label", "scalar_object"}) {
+    if (name == n) {
+      return true;
+    }
+  }
+  return false;
+}
+
 core::ScalarField idField(const std::string& name, const std::vector<std::uint16_t>& ids) {
   core::ScalarField f{name, std::vector<float>(ids.begin(), ids.end()), core::ScalarField::Storage::UInt32};
   return f;
@@ -180,39 +191,45 @@ void writeLabelledCloud(const std::filesystem::path& path, const core::PointClou
   const bool ply = formatFromPath(path) == CloudFormat::Ply;
   const std::string classField = ply ? kPlyClassField : kPcdClassField;
   const std::string instanceField = ply ? kPlyInstanceField : kPcdInstanceField;
+  const std::string entropyField = ply ? kPlyEntropyField : kEntropyField;
   core::PointCloud out = cloud;
   if (!out.isOrganized()) {
     out.width = static_cast<std::uint32_t>(out.size());  // an unorganised cloud built in memory may not say its width
   }
-  std::erase_if(out.fields, [&](const core::ScalarField& f) {
-    return f.name == kPcdClassField || f.name == kPcdInstanceField || f.name == kPlyClassField ||
-           f.name == kPlyInstanceField || f.name == kEntropyField;
-  });
+  std::erase_if(out.fields, [&](const core::ScalarField& f) { return isLabelFieldName(f.name); });
   out.fields.push_back(idField(classField, labels.classes));
   out.fields.push_back(idField(instanceField, labels.instances));
   if (!labels.entropy.empty()) {
-    out.fields.push_back({kEntropyField, labels.entropy});
+    out.fields.push_back({entropyField, labels.entropy});
   }
   writeCloud(path, out, encoding);
 }
 
-LabelledCloud readLabelledCloud(const std::filesystem::path& path, const core::ClassTable& table) {
-  LoadedCloud loaded = readCloud(path);
+LabelledCloud readLabelledCloud(const std::filesystem::path& path, const core::ClassTable& table, bool keepNonFinite) {
+  CloudReadOptions options;
+  options.keepNonFinite = keepNonFinite;
+  LoadedCloud loaded = readCloud(path, options);
   LabelledCloud result;
   result.cloud = std::move(loaded.cloud);
-  const auto take = [&](const char* a, const char* b) -> std::optional<core::ScalarField> {
-    for (auto it = result.cloud.fields.begin(); it != result.cloud.fields.end(); ++it) {
-      if (it->name == a || it->name == b) {
-        core::ScalarField f = std::move(*it);
-        result.cloud.fields.erase(it);
-        return f;
+  // The first field present among `names` (in that order of preference); every other one of them is dropped too.
+  const auto take = [&](std::initializer_list<const char*> names) -> std::optional<core::ScalarField> {
+    std::optional<core::ScalarField> found;
+    for (const char* name : names) {
+      for (auto it = result.cloud.fields.begin(); it != result.cloud.fields.end(); ++it) {
+        if (it->name == name) {
+          if (!found) {
+            found = std::move(*it);
+          }
+          result.cloud.fields.erase(it);
+          break;
+        }
       }
     }
-    return std::nullopt;
+    return found;
   };
-  const auto classes = take(kPcdClassField, kPlyClassField);
-  const auto instances = take(kPcdInstanceField, kPlyInstanceField);
-  const auto entropy = take(kEntropyField, kEntropyField);
+  const auto classes = take({kPcdClassField, "class", kPlyClassField, "scalar_label"});
+  const auto instances = take({kPcdInstanceField, "instance", kPlyInstanceField, "scalar_object"});
+  const auto entropy = take({kEntropyField, kPlyEntropyField});
   result.labels = core::PointLabels::unlabelled(result.cloud.size());
   if (classes) {
     result.hadLabels = true;

@@ -15,9 +15,11 @@ namespace pomeseg::io {
 /// Field names in PCD files (Hitachi SSE / PointXYZRGBL: uint32 `label` = class, `object` = instance).
 inline constexpr const char* kPcdClassField = "label";
 inline constexpr const char* kPcdInstanceField = "object";
-/// Vertex property names in PLY files (CloudCompare shows each as a scalar field).
-inline constexpr const char* kPlyClassField = "class";
-inline constexpr const char* kPlyInstanceField = "instance";
+/// Vertex property names in PLY files: CloudCompare (Debian's 2.11) loads a PLY property as a scalar field only when
+/// its name starts with `scalar_` (it drops `class`, `label`, `entropy` silently), and saves them back as floats.
+inline constexpr const char* kPlyClassField = "scalar_class";
+inline constexpr const char* kPlyInstanceField = "scalar_instance";
+inline constexpr const char* kPlyEntropyField = "scalar_entropy";
 inline constexpr const char* kEntropyField = "entropy";
 
 /// Why `labels` do not fit a cloud of `points` points and `table` (count mismatch, an unknown
@@ -42,8 +44,8 @@ void writeKittiBin(const std::filesystem::path& path, const core::PointCloud& cl
 [[nodiscard]] core::PointCloud readKittiBin(const std::filesystem::path& path);
 
 /// Writes the cloud with its labels as fields: PCD `label` (uint32 class) and `object` (uint32
-/// instance), PLY `class` and `instance` (uint), and `entropy` (float) when known. Other fields
-/// of the cloud named like these are replaced. Atomic; throws core::InputError.
+/// instance) and `entropy` (float) when known; PLY `scalar_class`, `scalar_instance` (uint) and `scalar_entropy`. Other
+/// fields of the cloud named like these are replaced. Atomic; throws core::InputError.
 void writeLabelledCloud(const std::filesystem::path& path, const core::PointCloud& cloud,
                         const core::PointLabels& labels, CloudEncoding encoding = CloudEncoding::Binary);
 
@@ -53,9 +55,18 @@ struct LabelledCloud {
   bool hadLabels = false;    ///< the file had a class field
 };
 
-/// Reads a PCD or PLY file and its label fields (either naming: label/object or class/instance),
-/// validated against `table` (non-integer or unknown ids → core::InputError naming the point).
-[[nodiscard]] LabelledCloud readLabelledCloud(const std::filesystem::path& path, const core::ClassTable& table);
+/// Reads a PCD or PLY file and its label fields — the class from `label`, `class`, `scalar_class` or `scalar_label`;
+/// the instance from `object`, `instance`, `scalar_instance` or `scalar_object`; the entropy from `entropy` or
+/// `scalar_entropy` (whole-number floats as CloudCompare saves them are ids too) — validated against `table`
+/// (non-integer or unknown ids → core::InputError naming the point). `keepNonFinite`: NaN points stay, one label
+/// each (an organised cloud whose .label covers every point); otherwise they are dropped with their labels.
+[[nodiscard]] LabelledCloud readLabelledCloud(const std::filesystem::path& path, const core::ClassTable& table,
+                                              bool keepNonFinite = false);
+
+/// What a file without a class field is told (the names readLabelledCloud accepts).
+inline constexpr const char* kNoClassFieldMessage =
+    "has no class field: readable names are 'label' or 'class' (PCD, PLY) and 'scalar_class' or 'scalar_label' "
+    "(PLY as CloudCompare saves it)";
 
 /// A class table as JSON: {"classes": [{"id", "name", "color": [r,g,b], "things"?}]}.
 [[nodiscard]] core::ClassTable readClassTable(const std::filesystem::path& path);

@@ -10,6 +10,7 @@
 
 #include <fstream>
 #include <random>
+#include <tuple>
 
 namespace pomeseg::io {
 namespace {
@@ -131,9 +132,50 @@ TEST(LabelFiles, LabelledPcdAndPlyRoundTripLosslessly) {
   EXPECT_NE(header.find("TYPE F F F "), std::string::npos) << header;
   EXPECT_NE(header.find(" U U F\n"), std::string::npos) << header;  // label, object: uint32; entropy: float
   const std::string ply = bytesOf(dir / "labelled.ply").substr(0, 1200);
-  EXPECT_NE(ply.find("property uint class"), std::string::npos) << ply;
-  EXPECT_NE(ply.find("property uint instance"), std::string::npos) << ply;
-  EXPECT_NE(ply.find("property float entropy"), std::string::npos) << ply;
+  // CloudCompare loads a PLY property only when its name starts with scalar_ (tests/app/cli/cli_cloudcompare_test).
+  EXPECT_NE(ply.find("property uint scalar_class"), std::string::npos) << ply;
+  EXPECT_NE(ply.find("property uint scalar_instance"), std::string::npos) << ply;
+  EXPECT_NE(ply.find("property float scalar_entropy"), std::string::npos) << ply;
+}
+
+TEST(LabelFiles, EveryNamingOfTheLabelFieldsReads) {
+  TempDir dir;
+  const core::ClassTable table = core::ClassTable::standard();
+  // As CloudCompare saves edited labels: floats named scalar_*; as older pomeseg and PCL wrote: class / label.
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string body = "end_header\n0 0 0 1 7 0.5\n1 0 0 2 0 0.25\n0 1 0 1 7 0\n";
+  for (const auto& [cls, instance, entropy] :
+       {std::tuple{"scalar_class", "scalar_instance", "scalar_entropy"}, std::tuple{"class", "instance", "entropy"},
+        std::tuple{"label", "object", "entropy"}, std::tuple{"scalar_label", "scalar_object", "scalar_entropy"}}) {
+    std::ofstream(dir / "named.ply") << header << "property float " << cls << "\nproperty float " << instance
+                                     << "\nproperty float " << entropy << "\n"
+                                     << body;
+    const LabelledCloud back = readLabelledCloud(dir / "named.ply", table);
+    EXPECT_TRUE(back.hadLabels) << cls;
+    EXPECT_EQ(back.labels.classes, (std::vector<std::uint16_t>{1, 2, 1})) << cls;
+    EXPECT_EQ(back.labels.instances, (std::vector<std::uint16_t>{7, 0, 7})) << instance;
+    EXPECT_EQ(back.labels.entropy, (std::vector<float>{0.5F, 0.25F, 0.0F})) << entropy;
+    EXPECT_TRUE(back.cloud.fields.empty()) << cls;
+  }
+}
+
+TEST(LabelFiles, AnOrganisedCloudKeepsOneLabelPerPointNaNIncludedWhenAsked) {
+  TempDir dir;
+  const core::ClassTable table = core::ClassTable::standard();
+  core::PointCloud cloud = randomCloud(6);
+  cloud.points[2] = Eigen::Vector3f::Constant(NAN);
+  cloud.points[4] = Eigen::Vector3f::Constant(NAN);
+  cloud.width = 3;
+  cloud.height = 2;
+  core::PointLabels labels = core::PointLabels::unlabelled(6);
+  labels.classes = {1, 1, 0, 2, 0, 5};
+  writeLabelledCloud(dir / "organised.pcd", cloud, labels);
+  const LabelledCloud kept = readLabelledCloud(dir / "organised.pcd", table, true);
+  EXPECT_EQ(kept.labels.classes, labels.classes) << "every stored point keeps its label";
+  EXPECT_EQ(kept.cloud.size(), 6U);
+  const LabelledCloud dropped = readLabelledCloud(dir / "organised.pcd", table);
+  EXPECT_EQ(dropped.labels.classes, (std::vector<std::uint16_t>{1, 1, 2, 5})) << "NaN points go with their labels";
 }
 
 TEST(LabelFiles, ACloudWithoutLabelFieldsIsUnlabelledAndBadFieldsAreRefused) {
