@@ -109,7 +109,7 @@ void writeSurfacePly(const std::filesystem::path& path, const SurfaceMesh& mesh)
     out << "ply\nformat binary_little_endian 1.0\ncomment pomeseg GPIS surface: posterior mean zero level set, base "
            "frame, metres\n"
         << "element vertex " << mesh.vertices.size()
-        << "\nproperty float x\nproperty float y\nproperty float z\nproperty float std\n"
+        << "\nproperty float x\nproperty float y\nproperty float z\nproperty float scalar_std\n"
         << "element face " << mesh.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
       out.write(reinterpret_cast<const char*>(mesh.vertices[i].data()),

@@ -1,6 +1,7 @@
 // Round trips with the real CloudCompare (Debian's 2.11, `CloudCompare -SILENT`): pomeseg's labelled PLY opens with
 // every field, CloudCompare's save of it (float scalar_* fields) imports back exactly, and the CLI takes it.
 #include "engine/io/label_files.h"
+#include "engine/segmentation/surface.h"
 #include "tests/app/cli/cli_test_helpers.h"
 
 #include <gtest/gtest.h>
@@ -70,6 +71,25 @@ TEST(CloudCompare, OpensALabelledPlyWithEveryFieldAndItsSaveImportsBackExactly) 
   ASSERT_EQ(eval.exitCode, 0) << eval.err;
   const auto j = nlohmann::json::parse(eval.out);
   EXPECT_DOUBLE_EQ(j["labels"]["accuracy"].get<double>(), 1.0) << eval.out;
+}
+
+TEST(CloudCompare, AnApplesSurfaceMeshKeepsItsUncertainty) {
+  ASSERT_TRUE(std::filesystem::exists(kCloudCompare)) << "CloudCompare is missing: run scripts/setup-debian12.sh";
+  const TempDir dir;
+  segmentation::SurfaceMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {0.01F, 0, 0}, {0, 0.01F, 0}, {0, 0, 0.01F}};
+  mesh.stddev = {0.001F, 0.002F, 0.003F, 0.004F};
+  mesh.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  segmentation::writeSurfacePly(dir / "surface.ply", mesh);
+  const ProcessResult cc =
+      runProcess(kCloudCompare,
+                 {"-SILENT", "-AUTO_SAVE", "OFF", "-O", (dir / "surface.ply").string(), "-M_EXPORT_FMT", "PLY",
+                  "-PLY_EXPORT_FMT", "ASCII", "-SAVE_MESHES", "FILE", (dir / "cc.ply").string()},
+                 std::chrono::seconds(120));
+  ASSERT_EQ(cc.exitCode, 0) << cc.out << cc.err;
+  const std::string header = headerOf(dir / "cc.ply");
+  EXPECT_NE(header.find("scalar_std"), std::string::npos) << header;
+  EXPECT_NE(header.find("element face 4"), std::string::npos) << header;
 }
 
 TEST(CloudCompare, APlyWithoutLabelsNamesTheFieldsThatWouldDo) {

@@ -105,7 +105,7 @@ TEST(Surface, PlyFileHasTheMeshAndFailsClearly) {
   const std::string header = bytes.substr(0, headerEnd);
   EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos);
   EXPECT_NE(header.find("element vertex " + std::to_string(mesh.vertices.size())), std::string::npos);
-  EXPECT_NE(header.find("property float std"), std::string::npos);
+  EXPECT_NE(header.find("property float scalar_std"), std::string::npos);
   EXPECT_NE(header.find("element face " + std::to_string(mesh.faces.size())), std::string::npos);
   // 4 floats per vertex, 1 count byte + 3 uint32 per face.
   EXPECT_EQ(bytes.size() - headerEnd - 11, mesh.vertices.size() * 16 + mesh.faces.size() * 13);
