@@ -1,5 +1,6 @@
 #include "engine/annotation/training_export.h"
 
+#include "engine/core/color_map.h"
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/image_io.h"
@@ -138,6 +139,62 @@ std::filesystem::path writeYolo(const std::filesystem::path& out, const Training
   return path;
 }
 
+/// The pixels of a run-length mask, row-major (width × height), set to 1.
+std::vector<std::uint8_t> maskPixels(const RleMask& rle) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(rle.width) * rle.height, 0);
+  std::uint64_t position = 0;
+  for (std::size_t i = 0; i < rle.counts.size(); ++i) {
+    if (i % 2 == 1) {
+      for (std::uint64_t p = position; p < position + rle.counts[i]; ++p) {
+        const auto u = static_cast<std::size_t>(p / static_cast<std::uint64_t>(rle.height));
+        const auto v = static_cast<std::size_t>(p % static_cast<std::uint64_t>(rle.height));
+        out[v * static_cast<std::size_t>(rle.width) + u] = 1;
+      }
+    }
+    position += rle.counts[i];
+  }
+  return out;
+}
+
+/// The view's colour image with each instance's visible mask tinted in its colour and its amodal outline drawn
+/// white: what a reviewer looks at.
+core::ImageRgb8 overlayOf(const TrainingView& view, core::ImageRgb8 image) {
+  const int w = image.width;
+  const int h = image.height;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::uint16_t instance = view.masks.instances.at(u, v);
+      if (instance == 0) {
+        continue;
+      }
+      const core::Rgb8 c = core::categoricalColor(instance);
+      const std::array<std::uint8_t, 3> tint{c.r, c.g, c.b};
+      for (int k = 0; k < 3; ++k) {
+        image.at(u, v, k) = static_cast<std::uint8_t>((image.at(u, v, k) + tint[static_cast<std::size_t>(k)]) / 2);
+      }
+    }
+  }
+  for (const InstanceInView& o : view.masks.objects) {
+    if (o.amodalPixels == 0) {
+      continue;
+    }
+    const std::vector<std::uint8_t> amodal = maskPixels(o.amodal);
+    const auto at = [&](int u, int v) {
+      return u >= 0 && v >= 0 && u < w && v < h && amodal[static_cast<std::size_t>(v) * w + u] != 0;
+    };
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        if (at(u, v) && (!at(u - 1, v) || !at(u + 1, v) || !at(u, v - 1) || !at(u, v + 1))) {
+          for (int k = 0; k < 3; ++k) {
+            image.at(u, v, k) = 255;
+          }
+        }
+      }
+    }
+  }
+  return image;
+}
+
 void writeMasks(const std::filesystem::path& out, const TrainingView& view,
                 std::vector<std::filesystem::path>& written) {
   const std::string stem = stemOf(view);
@@ -150,19 +207,19 @@ void writeMasks(const std::filesystem::path& out, const TrainingView& view,
       continue;
     }
     core::ImageU16 amodal(view.masks.classes.width, view.masks.classes.height);
-    std::uint64_t position = 0;
-    for (std::size_t i = 0; i < o.amodal.counts.size(); ++i) {
-      if (i % 2 == 1) {
-        for (std::uint64_t p = position; p < position + o.amodal.counts[i]; ++p) {
-          const auto u = static_cast<int>(p / static_cast<std::uint64_t>(amodal.height));
-          const auto v = static_cast<int>(p % static_cast<std::uint64_t>(amodal.height));
-          amodal.at(u, v) = o.instance;
-        }
-      }
-      position += o.amodal.counts[i];
+    const std::vector<std::uint8_t> pixels = maskPixels(o.amodal);
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      amodal.data[i] = pixels[i] != 0 ? o.instance : 0;
     }
     written.push_back(out / (stem + "_amodal_" + std::to_string(o.instance) + ".png"));
     io::writeU16Png(written.back(), amodal);
+  }
+  if (std::filesystem::exists(view.imageFile)) {
+    const core::ImageRgb8 color = io::readColorImage(view.imageFile);
+    if (color.width == view.masks.instances.width && color.height == view.masks.instances.height) {
+      written.push_back(out / (stem + "_overlay.png"));
+      io::writeColorPng(written.back(), overlayOf(view, color));
+    }
   }
 }
 

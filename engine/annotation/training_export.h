@@ -41,7 +41,9 @@ struct TrainingView {
 ///   labels), `visible_fraction`, `diameter_mm`, `diameter_ci_mm`, `probability`);
 /// - voc: `<image stem>.xml` per view (visible boxes, 1-based pixels as VOC counts);
 /// - yolo: `<image stem>.txt` per view (class index, centre and size over the image size) and `classes.txt`;
-/// - masks: `<stem>_class.png` and `<stem>_instance.png` (16-bit ids) and `<stem>_amodal_<id>.png` per instance.
+/// - masks: `<stem>_class.png` and `<stem>_instance.png` (16-bit ids), `<stem>_amodal_<id>.png` per instance, and
+///   `<stem>_overlay.png` (the colour image with the visible masks tinted and the amodal outlines, for review) when
+///   the view's colour image is at `imageFile`.
 /// Throws core::InputError when `out` cannot be written.
 std::vector<std::filesystem::path> writeTrainingData(const std::filesystem::path& out, TrainingFormat format,
                                                      const std::vector<TrainingView>& views,

@@ -242,6 +242,7 @@ TEST(TrainingData, EveryFormatIsWrittenAndReadsBack) {
       ++yoloLines;
     }
     EXPECT_TRUE(std::filesystem::exists(out / "masks" / (stem + "_instance.png")));
+    EXPECT_TRUE(std::filesystem::exists(out / "masks" / (stem + "_overlay.png"))) << "the review picture";
   }
   EXPECT_EQ(vocBoxes, static_cast<int>(coco["annotations"].size()));
   EXPECT_EQ(yoloLines, vocBoxes);
