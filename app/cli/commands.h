@@ -24,6 +24,8 @@ void addBagCommand(CLI::App& app, CommandAction& action);
 void addEvaluateCommand(CLI::App& app, CommandAction& action);
 /// Adds `export --run RUN --format semantickitti|pcd|ply|json --out PATH`.
 void addExportCommand(CLI::App& app, CommandAction& action);
+/// transfer-labels: one scan's labels proposed for another scan of the same trellis.
+void addTransferLabelsCommand(CLI::App& app, CommandAction& action);
 /// Adds `experiment fig4 --out DIR` and `experiment fig5 --out DIR`.
 void addExperimentCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench pipeline` (later: gibbs, planners).

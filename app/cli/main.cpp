@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   cli::addScanCommands(app, action);
   cli::addEvaluateCommand(app, action);
   cli::addExportCommand(app, action);
+  cli::addTransferLabelsCommand(app, action);
   cli::addExperimentCommand(app, action);
   cli::addBenchCommand(app, action);
   cli::addColorStatsCommand(app, action);
