@@ -7,12 +7,10 @@
 #include "engine/annotation/run_labels.h"
 #include "engine/annotation/run_views.h"
 #include "engine/annotation/training_export.h"
-#include "engine/annotation/view_masks.h"
 #include "engine/core/error.h"
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <memory>
 
@@ -43,46 +41,21 @@ std::vector<std::string> formatNames() {
 
 /// The run's labels (or --labels') propagated to every view of its session, written as training data.
 int exportTrainingData(const ExportOptions& o, annotation::TrainingFormat format, const core::ClassTable& table) {
-  const auto start = std::chrono::steady_clock::now();
-  annotation::RunLabels run = annotation::pointEstimateLabels(o.run, table);
+  std::optional<core::PointLabels> labels;
   if (!o.labels.empty()) {
-    run.labels = loadLabels(o.labels, table, run.map.size());
-    if (run.labels.size() != run.map.size()) {
-      throw core::InputError(o.labels, "has " + std::to_string(run.labels.size()) + " labels for the run's " +
-                                           std::to_string(run.map.size()) + " map points");
-    }
+    labels = loadLabels(o.labels, table, annotation::pointEstimateLabels(o.run, table).map.size());
   }
-  const std::filesystem::path session = annotation::sessionOfRun(o.run, o.session);
-  std::vector<std::string> colorFiles;
-  const std::vector<annotation::CapturedView> views = annotation::runViews(o.run, session, &colorFiles);
-  const std::vector<annotation::InstanceShape> shapes = annotation::instanceShapes(run.map, run.labels, table);
-  const annotation::ViewMaskOptions options;
-  const annotation::LabelledSurface surface(run.map, run.labels, options.surfaceTolerance);
-  std::vector<annotation::TrainingView> training;
-  for (std::size_t i = 0; i < views.size(); ++i) {
-    annotation::TrainingView t;
-    t.imageFile = (session / colorFiles[i]).string();
-    t.width = views[i].intrinsics.width;
-    t.height = views[i].intrinsics.height;
-    t.masks = annotation::propagateToView(surface, shapes, views[i], options);
-    training.push_back(std::move(t));
-  }
-  const auto written =
-      annotation::writeTrainingData(o.out, format, training, annotation::runFruitAttributes(o.run), table);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::size_t objects = 0;
-  for (const auto& t : training) {
-    objects += t.masks.objects.size();
-  }
+  const annotation::TrainingExport done =
+      annotation::exportRunTrainingData(o.run, o.session, labels, format, o.out, table);
   if (o.json) {
-    printJsonLine({{"views", training.size()},
-                   {"instances_in_views", objects},
-                   {"files", written.size()},
-                   {"session", session.string()},
-                   {"seconds", seconds}});
+    printJsonLine({{"views", done.views},
+                   {"instances_in_views", done.instanceViews},
+                   {"files", done.files.size()},
+                   {"session", done.session.string()},
+                   {"seconds", done.seconds}});
   } else {
-    std::printf("wrote %zu file(s) to %s: %zu views of %s, %zu instance views, in %.2f s\n", written.size(),
-                o.out.c_str(), training.size(), session.string().c_str(), objects, seconds);
+    std::printf("wrote %zu file(s) to %s: %zu views of %s, %zu instance views, in %.2f s\n", done.files.size(),
+                o.out.c_str(), done.views, done.session.string().c_str(), done.instanceViews, done.seconds);
   }
   return 0;
 }

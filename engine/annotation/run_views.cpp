@@ -1,12 +1,14 @@
 #include "engine/annotation/run_views.h"
 
 #include "engine/annotation/instance_spheres.h"
+#include "engine/annotation/run_labels.h"
 #include "engine/core/error.h"
 #include "engine/io/json_file.h"
 #include "engine/session/session_reader.h"
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 
 namespace pomeseg::annotation {
@@ -112,6 +114,48 @@ std::map<std::uint16_t, FruitAttributes> runFruitAttributes(const std::filesyste
     out[static_cast<std::uint16_t>(id + 1)] = f;
   }
   return out;
+}
+
+TrainingExport exportRunTrainingData(const std::filesystem::path& run, const std::filesystem::path& session,
+                                     const std::optional<core::PointLabels>& labels, TrainingFormat format,
+                                     const std::filesystem::path& out, const core::ClassTable& table,
+                                     const core::Progress& progress, const std::stop_token& stop) {
+  const auto start = std::chrono::steady_clock::now();
+  RunLabels labelled = pointEstimateLabels(run, table);
+  if (labels) {
+    if (labels->size() != labelled.map.size() || !labels->valid()) {
+      throw core::InputError("labels", "has " + std::to_string(labels->size()) + " labels for the " +
+                                           std::to_string(labelled.map.size()) + " map points of " + run.string());
+    }
+    labelled.labels = *labels;
+  }
+  TrainingExport result;
+  result.session = sessionOfRun(run, session);
+  progress.report(0.0, "reading the session's views");
+  std::vector<std::string> colorFiles;
+  const std::vector<CapturedView> views = runViews(run, result.session, &colorFiles);
+  const std::vector<InstanceShape> shapes = instanceShapes(labelled.map, labelled.labels, table);
+  const ViewMaskOptions options;
+  const LabelledSurface surface(labelled.map, labelled.labels, options.surfaceTolerance);
+  std::vector<TrainingView> training;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    core::throwIfStopRequested(stop);
+    progress.report(0.1 + 0.8 * static_cast<double>(i) / static_cast<double>(views.size()),
+                    "view " + std::to_string(i + 1) + " of " + std::to_string(views.size()));
+    TrainingView t;
+    t.imageFile = (result.session / colorFiles[i]).string();
+    t.width = views[i].intrinsics.width;
+    t.height = views[i].intrinsics.height;
+    t.masks = propagateToView(surface, shapes, views[i], options, stop);
+    result.instanceViews += t.masks.objects.size();
+    training.push_back(std::move(t));
+  }
+  progress.report(0.9, "writing");
+  result.files = writeTrainingData(out, format, training, runFruitAttributes(run), table);
+  result.views = training.size();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.report(1.0, "done");
+  return result;
 }
 
 }  // namespace pomeseg::annotation

@@ -5,9 +5,12 @@
 #include "engine/annotation/training_export.h"
 #include "engine/annotation/view_masks.h"
 #include "engine/core/point_labels.h"
+#include "engine/core/progress.h"
 
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <stop_token>
 #include <vector>
 
 namespace pomeseg::annotation {
@@ -30,5 +33,23 @@ namespace pomeseg::annotation {
 /// The run's apples.json as attributes by instance id (apple id + 1, as the point-estimate labels number them);
 /// empty when the run has no apples.json.
 [[nodiscard]] std::map<std::uint16_t, FruitAttributes> runFruitAttributes(const std::filesystem::path& run);
+
+/// What an export of a run's training data did.
+struct TrainingExport {
+  std::filesystem::path session;
+  std::size_t views = 0;
+  std::size_t instanceViews = 0;  ///< (instance, view) pairs with a visible or amodal mask
+  std::vector<std::filesystem::path> files;
+  double seconds = 0.0;
+};
+
+/// The run's labels — `labels` when given (one per map.pcd point, e.g. corrected in the annotation tool), else its
+/// point estimate — propagated to every view of its session (sessionOfRun(run, session)) and written as `format`
+/// under `out`. Reports a step per view; throws core::InputError (naming the file or the mismatch) and
+/// core::Cancelled.
+TrainingExport exportRunTrainingData(const std::filesystem::path& run, const std::filesystem::path& session,
+                                     const std::optional<core::PointLabels>& labels, TrainingFormat format,
+                                     const std::filesystem::path& out, const core::ClassTable& table,
+                                     const core::Progress& progress = {}, const std::stop_token& stop = {});
 
 }  // namespace pomeseg::annotation

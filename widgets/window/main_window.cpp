@@ -149,6 +149,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_
                               : tr("Frame %1 ms").arg(ms, 0, 'f', 0));
   });
   connect(&loader_, &QFutureWatcher<LoadedScene>::finished, this, &MainWindow::onLoaded);
+  connect(&trainingExport_, &QFutureWatcher<std::pair<bool, QString>>::finished, this, [this] {
+    const auto [ok, text] = trainingExport_.result();
+    log(ok ? tr("Training data: %1").arg(text) : tr("Training data not exported: %1").arg(text));
+    if (ok) {
+      emit trainingDataExported(text);
+    } else {
+      emit trainingDataFailed(text);
+    }
+  });
 }
 
 MainWindow::~MainWindow() {
@@ -281,6 +290,9 @@ void MainWindow::createMenus() {
       reportError(tr("Project not saved"), error);
     }
   });
+  file->addAction(tr("Export &Training Data…"), this, &MainWindow::chooseTrainingDataExport)
+      ->setToolTip(tr("The shown run's labels propagated to every view of its session: COCO, VOC, YOLO or mask PNGs "
+                      "with visible and amodal masks"));
   file->addSeparator();
   file->addAction(screenshotAction_);
   file->addSeparator();

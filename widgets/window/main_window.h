@@ -78,9 +78,17 @@ class MainWindow : public QMainWindow {
   /// Appends one line to the log panel (and to stderr in batch mode).
   void log(const QString& line);
 
+  /// File > Export Training Data without its dialogs: the shown run map's labels (RUN/map.pcd; the annotation side's
+  /// when they cover its points, else the point estimate) propagated to every view of the run's session and written
+  /// as `format` (coco, voc, yolo, masks) under `folder`, on a worker thread. trainingDataExported() or
+  /// trainingDataFailed() follows; returns false (and says why) when nothing is started.
+  bool exportTrainingData(const QString& format, const QString& folder);
+
  signals:
   void loadFinished(const QString& path);
   void loadFailed(const QString& path, const QString& message);
+  void trainingDataExported(const QString& summary);
+  void trainingDataFailed(const QString& message);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -98,6 +106,7 @@ class MainWindow : public QMainWindow {
   void rebuildRecentMenu();
   void chooseFileToOpen();
   void chooseScreenshotFile();
+  void chooseTrainingDataExport();
   void showShortcuts();
   void showAbout();
   void reportError(const QString& title, const QString& message);
@@ -136,6 +145,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<ProgressRelay> relay_;
   std::stop_source jobStop_;
   QFutureWatcher<LoadedScene> loader_;
+  QFutureWatcher<std::pair<bool, QString>> trainingExport_;  ///< (succeeded, summary or error)
   QString datasets_;
   QString loadingFile_;
   QString currentFile_;

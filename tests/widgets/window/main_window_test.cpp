@@ -2,6 +2,7 @@
 #include "widgets/window/main_window.h"
 
 #include "tests/support/gui_test_main.h"
+#include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/window/key_bindings.h"
@@ -205,6 +206,41 @@ TEST_F(MainWindowTest, SavesScreenshots) {
   EXPECT_EQ(image.size(), window.view()->renderPixelSize());
   const QString error = window.saveScreenshot(QStringLiteral("/nonexistent/dir/shot.png"));
   EXPECT_TRUE(error.contains(QStringLiteral("cannot write screenshot"))) << error.toStdString();
+}
+
+TEST_F(MainWindowTest, ExportsTrainingDataForTheShownRunAndSaysWhyNotForAnotherCloud) {
+  const TempDir dir;
+  const auto cli = program("pomeseg-cli");
+  ASSERT_EQ(runProcess(cli, {"simulate", "--preset", "trellis-demo", "--views", "2", "--seed", "1006", "--out",
+                             (dir / "s").string(), "--quiet"})
+                .exitCode,
+            0);
+  ASSERT_EQ(
+      runProcess(cli, {"scan", "--session", (dir / "s").string(), "--out", (dir / "r").string(), "--quiet"}).exitCode,
+      0);
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  // Not a run's map: nothing starts, and the window says what to open.
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString(testData("uw-apple/apple.pcd").string())));
+  QSignalSpy failed(&window, &MainWindow::trainingDataFailed);
+  EXPECT_FALSE(window.exportTrainingData(QStringLiteral("coco"), QString::fromStdString((dir / "x").string())));
+  ASSERT_EQ(failed.size(), 1);
+  EXPECT_NE(failed.first().first().toString().indexOf(QStringLiteral("map.pcd")), -1);
+  // The run's map: COCO for both views, from the point estimate (nothing labelled yet).
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString((dir / "r" / "map.pcd").string())));
+  QSignalSpy exported(&window, &MainWindow::trainingDataExported);
+  ASSERT_TRUE(window.exportTrainingData(QStringLiteral("coco"), QString::fromStdString((dir / "coco").string())));
+  ASSERT_TRUE(exported.wait(60000)) << (failed.size() > 1 ? failed.last().first().toString().toStdString() : "");
+  EXPECT_NE(exported.first().first().toString().indexOf(QStringLiteral("2 views")), -1)
+      << exported.first().first().toString().toStdString();
+  EXPECT_TRUE(std::filesystem::exists(dir / "coco" / "annotations.json"));
+  // The menu offers it.
+  bool inMenu = false;
+  for (QAction* a : window.menuBar()->actions().first()->menu()->actions()) {
+    inMenu = inMenu || a->text().contains(QStringLiteral("Training Data"));
+  }
+  EXPECT_TRUE(inMenu);
 }
 
 }  // namespace
