@@ -130,6 +130,9 @@ class AnnotationSession : public QObject {
   /// Labels for the cloud from a labelled .pcd / .ply of the same points or a .label; a run folder's point estimate
   /// becomes suggestions. Nothing changes on error.
   [[nodiscard]] QString importLabels(const std::filesystem::path& path);
+  /// Suggestions for the cloud from a labelled .pcd / .ply of the same points (e.g. `transfer-labels` output, whose
+  /// entropy orders the review), reviewed and accepted like a run's point estimate. Nothing changes on error.
+  [[nodiscard]] QString importSuggestions(const std::filesystem::path& path);
   /// An annotation project (*.pomeseg: the cloud, labels, class table, suggestions); `source` names what was
   /// annotated when the suggestions do not.
   [[nodiscard]] QString saveProject(const std::filesystem::path& path, const QString& source);

@@ -30,6 +30,25 @@ QString AnnotationSession::save(const std::filesystem::path& path) {
   }
 }
 
+QString AnnotationSession::importSuggestions(const std::filesystem::path& path) {
+  if (!active_) {
+    return tr("nothing to label: open a cloud first");
+  }
+  try {
+    io::LabelledCloud labelled = io::readLabelledCloud(path, table_);
+    if (!labelled.hadLabels) {
+      return QString::fromStdString(path.string() + ": " + io::kNoClassFieldMessage);
+    }
+    if (const auto problem = io::labelProblem(labelled.labels, source_->size(), table_)) {
+      return QString::fromStdString(path.string() + ": " + *problem);
+    }
+    return setSuggestions(std::move(labelled.labels), {},
+                          tr("suggestions %1").arg(QString::fromStdString(path.filename().string())));
+  } catch (const core::InputError& e) {
+    return QString::fromStdString(e.what());
+  }
+}
+
 QString AnnotationSession::importLabels(const std::filesystem::path& path) {
   if (!active_) {
     return tr("nothing to label: open a cloud first");

@@ -364,6 +364,13 @@ QString AnnotationSupervisor::openProject(const std::filesystem::path& path) {
   return error;
 }
 
+QString AnnotationSupervisor::importSuggestions(const std::filesystem::path& path) {
+  if (!session_->active() && !begin().isEmpty()) {
+    return tr("nothing to label: open a cloud first");
+  }
+  return session_->importSuggestions(path);
+}
+
 QString AnnotationSupervisor::importLabels(const std::filesystem::path& path) {
   if (!session_->active() && !begin().isEmpty()) {
     return tr("nothing to label: open a cloud first");

@@ -67,6 +67,8 @@ class AnnotationSupervisor : public QObject {
   [[nodiscard]] QString openProject(const std::filesystem::path& path);
   /// Imports labels for the view's cloud (annotating it first when needed).
   [[nodiscard]] QString importLabels(const std::filesystem::path& path);
+  /// Imports suggestions (a labelled cloud of the same points) for the view's cloud, to review and accept.
+  [[nodiscard]] QString importSuggestions(const std::filesystem::path& path);
 
   /// Crash recovery (the folder defaults to <app data>/recovery).
   void setAutosaveInterval(int milliseconds);

@@ -266,6 +266,16 @@ void MainWindow::createMenus() {
       }
     }
   });
+  file->addAction(tr("Import Su&ggestions…"), this, [this] {
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Import suggestions for the shown cloud (e.g. transfer-labels output)"),
+                                     QString(), tr("Labelled clouds (*.pcd *.ply)"));
+    if (!path.isEmpty()) {
+      if (const QString error = annotation_->importSuggestions(path.toStdString()); !error.isEmpty()) {
+        reportError(tr("Suggestions not imported"), error);
+      }
+    }
+  });
   file->addAction(tr("Open Label &Project…"), this, [this] {
     const QString path = QFileDialog::getOpenFileName(this, tr("Open an annotation project"), QString(),
                                                       tr("pomeseg projects (*.pomeseg)"));

@@ -108,6 +108,31 @@ TEST_F(AnnotationSessionTest, LabelsAreEditsThatUndoRedoAndResume) {
   EXPECT_NE(session.documentGeneration(), generation);
 }
 
+TEST_F(AnnotationSessionTest, TransferredLabelsComeInAsSuggestionsToReview) {
+  const auto cloud = wall(40);
+  ASSERT_TRUE(session.begin(cloud).isEmpty());
+  const test::TempDir dir;
+  core::PointLabels proposed = core::PointLabels::unlabelled(cloud->size());
+  proposed.entropy.assign(cloud->size(), 0.0F);
+  for (std::size_t i = 0; i < 12; ++i) {
+    proposed.classes[i] = 1;
+    proposed.instances[i] = 3;
+    proposed.entropy[i] = i < 2 ? 0.9F : 0.0F;  // two boundary points the transfer was unsure of
+  }
+  io::writeLabelledCloud(dir / "proposed.ply", *cloud, proposed);
+  ASSERT_TRUE(session.importSuggestions(dir / "proposed.ply").isEmpty());
+  EXPECT_TRUE(session.hasSuggestions());
+  EXPECT_FALSE(session.reviewItems().empty());
+  EXPECT_EQ(labelled(1), 0U) << "suggestions are not labels until accepted";
+  ASSERT_TRUE(session.reviewNext());
+  EXPECT_EQ(session.acceptReviewItem(), 12U);
+  EXPECT_EQ(labelled(1), 12U);
+  // Suggestions for another cloud: refused, nothing changes.
+  io::writeLabelledCloud(dir / "other.ply", *wall(10), core::PointLabels::unlabelled(wall(10)->size()));
+  EXPECT_FALSE(session.importSuggestions(dir / "other.ply").isEmpty());
+  EXPECT_EQ(labelled(1), 12U);
+}
+
 TEST_F(AnnotationSessionTest, AnEmptyCloudIsRefusedWithAReason) {
   EXPECT_FALSE(session.begin(nullptr).isEmpty());
   EXPECT_FALSE(session.begin(std::make_shared<core::PointCloud>()).isEmpty());
