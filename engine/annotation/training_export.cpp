@@ -156,45 +156,6 @@ std::vector<std::uint8_t> maskPixels(const RleMask& rle) {
   return out;
 }
 
-/// The view's colour image with each instance's visible mask tinted in its colour and its amodal outline drawn
-/// white: what a reviewer looks at.
-core::ImageRgb8 overlayOf(const TrainingView& view, core::ImageRgb8 image) {
-  const int w = image.width;
-  const int h = image.height;
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const std::uint16_t instance = view.masks.instances.at(u, v);
-      if (instance == 0) {
-        continue;
-      }
-      const core::Rgb8 c = core::categoricalColor(instance);
-      const std::array<std::uint8_t, 3> tint{c.r, c.g, c.b};
-      for (int k = 0; k < 3; ++k) {
-        image.at(u, v, k) = static_cast<std::uint8_t>((image.at(u, v, k) + tint[static_cast<std::size_t>(k)]) / 2);
-      }
-    }
-  }
-  for (const InstanceInView& o : view.masks.objects) {
-    if (o.amodalPixels == 0) {
-      continue;
-    }
-    const std::vector<std::uint8_t> amodal = maskPixels(o.amodal);
-    const auto at = [&](int u, int v) {
-      return u >= 0 && v >= 0 && u < w && v < h && amodal[static_cast<std::size_t>(v) * w + u] != 0;
-    };
-    for (int v = 0; v < h; ++v) {
-      for (int u = 0; u < w; ++u) {
-        if (at(u, v) && (!at(u - 1, v) || !at(u + 1, v) || !at(u, v - 1) || !at(u, v + 1))) {
-          for (int k = 0; k < 3; ++k) {
-            image.at(u, v, k) = 255;
-          }
-        }
-      }
-    }
-  }
-  return image;
-}
-
 void writeMasks(const std::filesystem::path& out, const TrainingView& view,
                 std::vector<std::filesystem::path>& written) {
   const std::string stem = stemOf(view);
@@ -218,12 +179,49 @@ void writeMasks(const std::filesystem::path& out, const TrainingView& view,
     const core::ImageRgb8 color = io::readColorImage(view.imageFile);
     if (color.width == view.masks.instances.width && color.height == view.masks.instances.height) {
       written.push_back(out / (stem + "_overlay.png"));
-      io::writeColorPng(written.back(), overlayOf(view, color));
+      io::writeColorPng(written.back(), maskOverlay(view.masks, color));
     }
   }
 }
 
 }  // namespace
+
+core::ImageRgb8 maskOverlay(const ViewMasks& masks, core::ImageRgb8 image) {
+  const int w = image.width;
+  const int h = image.height;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::uint16_t instance = masks.instances.at(u, v);
+      if (instance == 0) {
+        continue;
+      }
+      const core::Rgb8 c = core::categoricalColor(instance);
+      const std::array<std::uint8_t, 3> tint{c.r, c.g, c.b};
+      for (int k = 0; k < 3; ++k) {
+        image.at(u, v, k) = static_cast<std::uint8_t>((image.at(u, v, k) + tint[static_cast<std::size_t>(k)]) / 2);
+      }
+    }
+  }
+  for (const InstanceInView& o : masks.objects) {
+    if (o.amodalPixels == 0) {
+      continue;
+    }
+    const std::vector<std::uint8_t> amodal = maskPixels(o.amodal);
+    const auto at = [&](int u, int v) {
+      return u >= 0 && v >= 0 && u < w && v < h && amodal[static_cast<std::size_t>(v) * w + u] != 0;
+    };
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        if (at(u, v) && (!at(u - 1, v) || !at(u + 1, v) || !at(u, v - 1) || !at(u, v + 1))) {
+          for (int k = 0; k < 3; ++k) {
+            image.at(u, v, k) = 255;
+          }
+        }
+      }
+    }
+  }
+  return image;
+}
 
 std::optional<TrainingFormat> trainingFormatFromName(const std::string& name) {
   if (name == "coco") {

@@ -34,6 +34,10 @@ struct TrainingView {
   ViewMasks masks;
 };
 
+/// `color` (the view's image, same size as the masks) with each instance's visible mask tinted in its colour and each
+/// amodal outline drawn white: what a reviewer looks at.
+[[nodiscard]] core::ImageRgb8 maskOverlay(const ViewMasks& masks, core::ImageRgb8 color);
+
 /// Writes `views` in `format` under `out` (created) and returns the files written:
 /// - coco: `annotations.json` — one image per view (id = view index + 1), categories = the table's "things" classes,
 ///   one annotation per instance seen in a view (`segmentation` visible RLE, `amodal_segmentation` the whole fruit,

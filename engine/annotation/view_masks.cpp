@@ -216,4 +216,43 @@ ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<Inst
   return out;
 }
 
+struct MapPixelPicker::Impl {
+  std::vector<Eigen::Vector3f> points;
+  std::unique_ptr<perception::PointSearch> search;
+};
+
+MapPixelPicker::MapPixelPicker(const core::PointCloud& map) : impl_(std::make_unique<Impl>()) {
+  impl_->points = map.points;
+  impl_->search = std::make_unique<perception::PointSearch>(impl_->points);
+}
+
+MapPixelPicker::~MapPixelPicker() = default;
+
+std::vector<std::uint32_t> MapPixelPicker::pointsAt(const CapturedView& view,
+                                                    const std::vector<std::pair<int, int>>& pixels,
+                                                    double tolerance) const {
+  const core::CameraIntrinsics& k = view.intrinsics;
+  const perception::PixelRays rays(k);
+  std::vector<std::uint32_t> out;
+  for (const auto& [u, v] : pixels) {
+    if (!view.depth.contains(u, v)) {
+      continue;
+    }
+    const double z = view.depth.at(u, v) * k.depthScale;
+    if (!(z > 0.0)) {
+      continue;
+    }
+    const Eigen::Vector2f& r = rays.at(u, v);
+    const Eigen::Vector3d p = view.pose * Eigen::Vector3d(r.x() * z, r.y() * z, z);
+    std::uint32_t index = 0;
+    float squared = 0.0F;
+    if (impl_->search->nearest(p.cast<float>(), index, squared) && squared <= tolerance * tolerance) {
+      out.push_back(index);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 }  // namespace pomeseg::annotation

@@ -86,6 +86,26 @@ class LabelledSurface {
   std::unique_ptr<Grid> grid_;
 };
 
+/// The map points behind pixels of a view, for fixing a view's mask in 2D: the fix goes back to the 3D labels.
+/// Threading: immutable after construction; queries from many threads.
+class MapPixelPicker {
+ public:
+  explicit MapPixelPicker(const core::PointCloud& map);
+  ~MapPixelPicker();
+  MapPixelPicker(const MapPixelPicker&) = delete;
+  MapPixelPicker& operator=(const MapPixelPicker&) = delete;
+
+  /// For each pixel (u, v) of `pixels` with depth in `view`, the map point nearest the surface it shows, within
+  /// `tolerance` (m); each point once, in increasing order. Pixels outside the image or without depth are skipped.
+  [[nodiscard]] std::vector<std::uint32_t> pointsAt(const CapturedView& view,
+                                                    const std::vector<std::pair<int, int>>& pixels,
+                                                    double tolerance = 0.006) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The labels seen by `view`: each pixel with depth is back-projected to the surface the camera saw and takes the
 /// class and instance of the nearest labelled point within the surface's tolerance — so a label shows only where its
 /// surface was the one seen (occluders take their own). Pixels left over whose surface lies within fillTolerance of

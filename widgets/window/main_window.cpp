@@ -6,6 +6,7 @@
 #include "engine/io/data_paths.h"
 #include "engine/sim/scene_spec.h"
 #include "widgets/annotation/annotation_supervisor.h"
+#include "widgets/annotation/view_review_panel.h"
 #include "widgets/scan/scan_panels.h"
 #include "widgets/scan/scan_supervisor.h"
 #include "widgets/view/point_cloud_view.h"
@@ -373,6 +374,16 @@ void MainWindow::createDocks() {
       log(tr("No suggestions from the scan: %1").arg(error));
     }
   });
+  // The 2D review of a run's views (a shown RUN/map.pcd); fixes go to the annotation's labels.
+  review_ = new ViewReviewPanel(annotation_->session(),
+                                [this] { return annotation_->session()->active() || annotation_->begin().isEmpty(); });
+  connect(review_, &ViewReviewPanel::logLine, this, &MainWindow::log);
+  reviewDock_ = new QDockWidget(tr("Views (2D review)"), this);
+  reviewDock_->setObjectName(QStringLiteral("ViewReviewDock"));
+  reviewDock_->setWidget(review_);
+  addDockWidget(Qt::RightDockWidgetArea, reviewDock_);
+  reviewDock_->hide();
+  viewMenu_->addAction(reviewDock_->toggleViewAction());
   // Esc (File > Stop) stops a load and a scan alike: it is always enabled.
   stopAction_->setText(tr("S&top (load, scan and arm)"));
   stopAction_->setEnabled(true);
@@ -509,7 +520,22 @@ void MainWindow::onLoaded() {
     addRecentFile(scene.source);  // scripted runs (--screenshot) leave the user's settings alone
   }
   log(tr("Showing %1: %2 points").arg(scene.source, formatCount(view_->shownPoints())));
+  showRunViews();
   emit loadFinished(scene.source);
+}
+
+void MainWindow::showRunViews() {
+  const std::filesystem::path shown = currentFile_.toStdString();
+  const bool run = shown.filename() == "map.pcd" && std::filesystem::exists(shown.parent_path() / "report.json");
+  if (!run) {
+    (void)review_->setRun({});
+    return;
+  }
+  if (const QString error = review_->setRun(shown.parent_path()); !error.isEmpty()) {
+    log(tr("No 2D review of this run's views: %1").arg(error));
+  } else {
+    log(tr("Its %1 view(s) can be reviewed in 2D (View > Views (2D review))").arg(review_->viewCount()));
+  }
 }
 
 void MainWindow::showCloudInfo(const LoadedScene& scene) {

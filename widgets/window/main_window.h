@@ -26,6 +26,7 @@ class QTreeWidget;
 namespace pomeseg::widgets {
 
 class ColorBar;
+class ViewReviewPanel;
 class PointCloudView;
 class ScanSupervisor;
 class AnnotationSupervisor;
@@ -50,6 +51,7 @@ class MainWindow : public QMainWindow {
   /// The scan docks (control, camera, sampler, apples, planners) and their session.
   [[nodiscard]] ScanSupervisor* scan() const { return scan_; }
   [[nodiscard]] AnnotationSupervisor* annotation() const { return annotation_; }
+  [[nodiscard]] ViewReviewPanel* review() const { return review_; }
   [[nodiscard]] ColorBar* heightColorBar() const { return heightBar_; }
 
   /// Starts loading `path` in the background; loadFinished() or loadFailed() follows.
@@ -107,6 +109,8 @@ class MainWindow : public QMainWindow {
   void chooseFileToOpen();
   void chooseScreenshotFile();
   void chooseTrainingDataExport();
+  /// A shown run map (RUN/map.pcd): its views go to the 2D review.
+  void showRunViews();
   void showShortcuts();
   void showAbout();
   void reportError(const QString& title, const QString& message);
@@ -117,6 +121,8 @@ class MainWindow : public QMainWindow {
   QMenu* editMenu_ = nullptr;
   QDockWidget* infoDock_ = nullptr;
   QDockWidget* logDock_ = nullptr;
+  QDockWidget* reviewDock_ = nullptr;
+  ViewReviewPanel* review_ = nullptr;
   QTreeWidget* info_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QLabel* statusPoints_ = nullptr;

@@ -4,6 +4,9 @@
 #include "tests/support/gui_test_main.h"
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
+#include "widgets/annotation/annotation_session.h"
+#include "widgets/annotation/annotation_supervisor.h"
+#include "widgets/annotation/view_review_panel.h"
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/window/key_bindings.h"
 
@@ -241,6 +244,57 @@ TEST_F(MainWindowTest, ExportsTrainingDataForTheShownRunAndSaysWhyNotForAnotherC
     inMenu = inMenu || a->text().contains(QStringLiteral("Training Data"));
   }
   EXPECT_TRUE(inMenu);
+}
+
+TEST_F(MainWindowTest, ARunsViewsAreReviewedIn2DAndAFixGoesBackToThe3DLabelsAsOneUndoStep) {
+  const TempDir dir;
+  const auto cli = program("pomeseg-cli");
+  ASSERT_EQ(runProcess(cli, {"simulate", "--preset", "trellis-demo", "--views", "2", "--seed", "1007", "--out",
+                             (dir / "s").string(), "--quiet"})
+                .exitCode,
+            0);
+  ASSERT_EQ(
+      runProcess(cli, {"scan", "--session", (dir / "s").string(), "--out", (dir / "r").string(), "--quiet"}).exitCode,
+      0);
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString((dir / "r" / "map.pcd").string())));
+  widgets::ViewReviewPanel* review = window.review();
+  ASSERT_EQ(review->viewCount(), 2);
+  ASSERT_NE(review->masks(), nullptr);
+  const QPixmap shown = review->image()->pixmap();
+  ASSERT_FALSE(shown.isNull());
+  EXPECT_EQ(shown.size(), QSize(640, 480));
+  review->showView(1);
+  EXPECT_EQ(review->currentView(), 1);
+  review->showView(5);
+  EXPECT_EQ(review->currentView(), 1) << "clamped to the last view";
+  // A fix: the middle of the view becomes a new apple; the 3D labels change and one undo takes it back.
+  ASSERT_TRUE(window.annotation()->begin().isEmpty());
+  widgets::AnnotationSession* session = window.annotation()->session();
+  const core::PointLabels before = session->document().labels();
+  session->setCurrentClass(1);
+  session->newInstance();
+  const std::uint16_t instance = session->currentInstance();
+  // Drag over an apple the view shows (its visible box): the map's points there are the filtered map's.
+  const auto seen = std::find_if(review->masks()->objects.begin(), review->masks()->objects.end(),
+                                 [](const auto& o) { return o.visiblePixels > 200; });
+  ASSERT_NE(seen, review->masks()->objects.end()) << "the view shows an apple";
+  const auto box = seen->visible.box();
+  const QPoint from(box[0], box[1]);
+  const QPoint to(box[0] + box[2] - 1, box[1] + box[3] - 1);
+  QTest::mousePress(review->image(), Qt::LeftButton, {}, from);
+  QTest::mouseMove(review->image(), to);
+  QTest::mouseRelease(review->image(), Qt::LeftButton, {}, to);
+  const core::PointLabels& after = session->document().labels();
+  const auto fixed = static_cast<std::size_t>(std::count(after.instances.begin(), after.instances.end(), instance));
+  EXPECT_GT(fixed, 0U) << "the points behind the dragged rectangle took the new instance";
+  EXPECT_TRUE(std::any_of(review->masks()->objects.begin(), review->masks()->objects.end(), [&](const auto& o) {
+    return o.instance == instance && o.visiblePixels > 0;
+  })) << "the view shows the fix";
+  ASSERT_TRUE(session->undo());
+  EXPECT_EQ(session->document().labels(), before) << "one undo step takes the whole fix back";
 }
 
 }  // namespace
