@@ -44,6 +44,22 @@ std::array<int, 4> RleMask::box() const {
   return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
 }
 
+std::vector<std::uint8_t> decodeMask(const RleMask& rle) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(rle.width) * static_cast<std::size_t>(rle.height), 0);
+  std::uint64_t position = 0;
+  for (std::size_t i = 0; i < rle.counts.size(); ++i) {
+    if (i % 2 == 1) {
+      for (std::uint64_t p = position; p < position + rle.counts[i] && p < out.size(); ++p) {
+        const auto u = static_cast<std::size_t>(p / static_cast<std::uint64_t>(rle.height));
+        const auto v = static_cast<std::size_t>(p % static_cast<std::uint64_t>(rle.height));
+        out[v * static_cast<std::size_t>(rle.width) + u] = 1;
+      }
+    }
+    position += rle.counts[i];
+  }
+  return out;
+}
+
 std::string compressCounts(const std::vector<std::uint32_t>& counts) {
   std::string out;
   for (std::size_t i = 0; i < counts.size(); ++i) {

@@ -44,6 +44,9 @@ template <typename IsSet>
   return rle;
 }
 
+/// The mask's pixels, row-major (v * width + u), 1 where set.
+[[nodiscard]] std::vector<std::uint8_t> decodeMask(const RleMask& rle);
+
 /// COCO's compressed counts string (the "counts" of an RLE with "size": [h, w]): each count from the fourth on as the
 /// difference from the count two before, written in 5-bit groups, least significant first, each character 48 + the
 /// group, with 0x20 set on every group but the last and the sign carried by bit 0x10 of the last.

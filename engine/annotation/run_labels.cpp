@@ -101,10 +101,14 @@ core::PointLabels labelsFromParts(const std::vector<std::int32_t>& pointPart, co
   return labels;
 }
 
+core::PointCloud runMap(const std::filesystem::path& run, const std::string& mapFile) {
+  return withoutRunFields(io::readCloud(run / mapFile).cloud);
+}
+
 std::optional<core::PointLabels> simulatedGroundTruth(const std::filesystem::path& run,
                                                       const std::filesystem::path& sceneGroundTruth,
-                                                      const core::ClassTable& table) {
-  const std::filesystem::path mapPath = run / "map.pcd";
+                                                      const core::ClassTable& table, const std::string& mapFile) {
+  const std::filesystem::path mapPath = run / mapFile;
   const io::LoadedCloud map = io::readCloud(mapPath);
   const core::ScalarField* label = map.cloud.field("label");
   if (label == nullptr) {

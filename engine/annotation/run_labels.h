@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace pomeseg::annotation {
@@ -22,6 +23,9 @@ struct RunLabels {
 /// a part assigned to apple k is class "apple", instance k + 1, with the part's association
 /// entropy; a point of any other part is "background" (instance 0, the part's entropy); a point
 /// in no part is "unlabelled" (entropy 0). Throws core::InputError naming the file at fault.
+/// RUN/`mapFile` without its run fields (label, part, view, object): the cloud labels of that map belong to.
+[[nodiscard]] core::PointCloud runMap(const std::filesystem::path& run, const std::string& mapFile);
+
 [[nodiscard]] RunLabels pointEstimateLabels(const std::filesystem::path& run, const core::ClassTable& table);
 
 /// Labels from per-part results: a point of part p (pointPart, −1: none) is class "apple",
@@ -35,9 +39,11 @@ struct RunLabels {
 /// The simulated ground truth of RUN's map (map.pcd's `label` field: the scene's instance id per
 /// point) with the classes of `sceneGroundTruth` (scene_gt.json "instances"): apples keep their
 /// instance id, stuff (leaf, branch, trellis posts and wires, background) has instance 0.
-/// nullopt when the map has no `label` field (a real scan).
+/// nullopt when the map has no `label` field (a real scan). `mapFile`: "map.pcd", or "map_full.pcd" (the map before
+/// the colour filter).
 [[nodiscard]] std::optional<core::PointLabels> simulatedGroundTruth(const std::filesystem::path& run,
                                                                     const std::filesystem::path& sceneGroundTruth,
-                                                                    const core::ClassTable& table);
+                                                                    const core::ClassTable& table,
+                                                                    const std::string& mapFile = "map.pcd");
 
 }  // namespace pomeseg::annotation

@@ -123,9 +123,14 @@ TrainingExport exportRunTrainingData(const std::filesystem::path& run, const std
   const auto start = std::chrono::steady_clock::now();
   RunLabels labelled = pointEstimateLabels(run, table);
   if (labels) {
+    // Labels of map.pcd, or of map_full.pcd (the map before the colour filter: every surface the cameras saw).
+    if (labels->size() != labelled.map.size() && std::filesystem::exists(run / "map_full.pcd")) {
+      labelled.map = runMap(run, "map_full.pcd");
+    }
     if (labels->size() != labelled.map.size() || !labels->valid()) {
-      throw core::InputError("labels", "has " + std::to_string(labels->size()) + " labels for the " +
-                                           std::to_string(labelled.map.size()) + " map points of " + run.string());
+      throw core::InputError("labels", "has " + std::to_string(labels->size()) + " labels for neither map of " +
+                                           run.string() + " (map.pcd or map_full.pcd; the last has " +
+                                           std::to_string(labelled.map.size()) + " points)");
     }
     labelled.labels = *labels;
   }

@@ -43,10 +43,10 @@ struct TrainingExport {
   double seconds = 0.0;
 };
 
-/// The run's labels — `labels` when given (one per map.pcd point, e.g. corrected in the annotation tool), else its
-/// point estimate — propagated to every view of its session (sessionOfRun(run, session)) and written as `format`
-/// under `out`. Reports a step per view; throws core::InputError (naming the file or the mismatch) and
-/// core::Cancelled.
+/// The run's labels — `labels` when given (one per point of map.pcd or of map_full.pcd, the map before the colour
+/// filter, e.g. labelled in the annotation tool), else its point estimate — propagated to every view of its session
+/// (sessionOfRun(run, session)) and written as `format` under `out`. Reports a step per view; throws core::InputError
+/// (naming the file or the mismatch) and core::Cancelled.
 TrainingExport exportRunTrainingData(const std::filesystem::path& run, const std::filesystem::path& session,
                                      const std::optional<core::PointLabels>& labels, TrainingFormat format,
                                      const std::filesystem::path& out, const core::ClassTable& table,

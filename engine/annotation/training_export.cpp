@@ -139,23 +139,6 @@ std::filesystem::path writeYolo(const std::filesystem::path& out, const Training
   return path;
 }
 
-/// The pixels of a run-length mask, row-major (width × height), set to 1.
-std::vector<std::uint8_t> maskPixels(const RleMask& rle) {
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(rle.width) * rle.height, 0);
-  std::uint64_t position = 0;
-  for (std::size_t i = 0; i < rle.counts.size(); ++i) {
-    if (i % 2 == 1) {
-      for (std::uint64_t p = position; p < position + rle.counts[i]; ++p) {
-        const auto u = static_cast<std::size_t>(p / static_cast<std::uint64_t>(rle.height));
-        const auto v = static_cast<std::size_t>(p % static_cast<std::uint64_t>(rle.height));
-        out[v * static_cast<std::size_t>(rle.width) + u] = 1;
-      }
-    }
-    position += rle.counts[i];
-  }
-  return out;
-}
-
 void writeMasks(const std::filesystem::path& out, const TrainingView& view,
                 std::vector<std::filesystem::path>& written) {
   const std::string stem = stemOf(view);
@@ -168,7 +151,7 @@ void writeMasks(const std::filesystem::path& out, const TrainingView& view,
       continue;
     }
     core::ImageU16 amodal(view.masks.classes.width, view.masks.classes.height);
-    const std::vector<std::uint8_t> pixels = maskPixels(o.amodal);
+    const std::vector<std::uint8_t> pixels = decodeMask(o.amodal);
     for (std::size_t i = 0; i < pixels.size(); ++i) {
       amodal.data[i] = pixels[i] != 0 ? o.instance : 0;
     }
@@ -206,7 +189,7 @@ core::ImageRgb8 maskOverlay(const ViewMasks& masks, core::ImageRgb8 image) {
     if (o.amodalPixels == 0) {
       continue;
     }
-    const std::vector<std::uint8_t> amodal = maskPixels(o.amodal);
+    const std::vector<std::uint8_t> amodal = decodeMask(o.amodal);
     const auto at = [&](int u, int v) {
       return u >= 0 && v >= 0 && u < w && v < h && amodal[static_cast<std::size_t>(v) * w + u] != 0;
     };

@@ -26,10 +26,11 @@ bool MainWindow::exportTrainingData(const QString& format, const QString& folder
     why = tr("unknown format '%1' (coco, voc, yolo, masks)").arg(format);
   } else if (trainingExport_.isRunning()) {
     why = tr("an export is still running");
-  } else if (shown.filename() != "map.pcd" || !std::filesystem::exists(run / "report.json")) {
+  } else if ((shown.filename() != "map.pcd" && shown.filename() != "map_full.pcd") ||
+             !std::filesystem::exists(run / "report.json")) {
     why =
-        tr("open a run's map first (RUN/map.pcd of a scan's run folder): its report names the session whose views "
-           "are labelled");
+        tr("open a run's map first (RUN/map.pcd or RUN/map_full.pcd of a scan's run folder): its report names the "
+           "session whose views are labelled");
   }
   if (!why.isEmpty()) {
     log(tr("Training data not exported: %1").arg(why));

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -24,6 +25,13 @@
 namespace pomeseg::test {
 namespace {
 
+/// The scene seed: 1003, or POMESEG_TRAINING_SEED (the figures in docs/labels.md are over seeds 1000–1004, one run
+/// of TrainingData.PropagatedMasks* each).
+std::string trainingSeed() {
+  const char* seed = std::getenv("POMESEG_TRAINING_SEED");
+  return seed != nullptr && *seed != '\0' ? std::string(seed) : std::string("1003");
+}
+
 /// A simulated session and its scan (5 views, trellis-demo), made once for the suite.
 struct SimulatedRunFixture {
   TempDir dir;
@@ -31,8 +39,8 @@ struct SimulatedRunFixture {
   std::filesystem::path run = dir / "run";
   bool ok = false;
   SimulatedRunFixture() {
-    const ProcessResult s = runCli({"simulate", "--preset", "trellis-demo", "--views", "5", "--seed", "1003", "--out",
-                                    session.string(), "--quiet"});
+    const ProcessResult s = runCli({"simulate", "--preset", "trellis-demo", "--views", "5", "--seed", trainingSeed(),
+                                    "--out", session.string(), "--quiet"});
     const ProcessResult r = runCli({"scan", "--session", session.string(), "--out", run.string(), "--quiet"});
     ok = s.exitCode == 0 && r.exitCode == 0;
     EXPECT_TRUE(ok) << s.err << r.err;
@@ -55,19 +63,8 @@ double iou(const std::vector<char>& a, const std::vector<char>& b) {
 }
 
 std::vector<char> decoded(const annotation::RleMask& rle) {
-  std::vector<char> out(static_cast<std::size_t>(rle.width) * rle.height, 0);  // row-major
-  std::uint64_t position = 0;
-  for (std::size_t i = 0; i < rle.counts.size(); ++i) {
-    if (i % 2 == 1) {
-      for (std::uint64_t p = position; p < position + rle.counts[i]; ++p) {
-        const auto u = static_cast<std::size_t>(p / static_cast<std::uint64_t>(rle.height));
-        const auto v = static_cast<std::size_t>(p % static_cast<std::uint64_t>(rle.height));
-        out[v * static_cast<std::size_t>(rle.width) + u] = 1;
-      }
-    }
-    position += rle.counts[i];
-  }
-  return out;
+  const std::vector<std::uint8_t> pixels = annotation::decodeMask(rle);
+  return {pixels.begin(), pixels.end()};
 }
 
 /// The bounding box [x0, y0, x1, y1] of a row-major mask.
@@ -87,16 +84,18 @@ TEST(TrainingData, PropagatedMasksMatchTheSimulatorsLabelImagesAndSpheres) {
   const auto& f = fixture();
   ASSERT_TRUE(f.ok);
   const core::ClassTable table = core::ClassTable::standard();
-  const annotation::RunLabels run = annotation::pointEstimateLabels(f.run, table);
-  const auto truthLabels = annotation::simulatedGroundTruth(f.run, f.session / "scene_gt.json", table);
+  // The labelled map: the map before the colour filter with the simulated truth on every point (a labeller's
+  // labels of map_full.pcd; map.pcd lacks the apples the colour filter dropped, green ones mostly).
+  const core::PointCloud map = annotation::runMap(f.run, "map_full.pcd");
+  const auto truthLabels = annotation::simulatedGroundTruth(f.run, f.session / "scene_gt.json", table, "map_full.pcd");
   ASSERT_TRUE(truthLabels.has_value());
   const session::SessionReader session(f.session);
   ASSERT_TRUE(session.groundTruth().has_value());
   const auto& truth = *session.groundTruth();
   const auto start = std::chrono::steady_clock::now();
   const std::vector<annotation::CapturedView> views = annotation::runViews(f.run, f.session);
-  const std::vector<annotation::InstanceShape> shapes = annotation::instanceShapes(run.map, *truthLabels, table);
-  const annotation::LabelledSurface surface(run.map, *truthLabels, annotation::ViewMaskOptions{}.surfaceTolerance);
+  const std::vector<annotation::InstanceShape> shapes = annotation::instanceShapes(map, *truthLabels, table);
+  const annotation::LabelledSurface surface(map, *truthLabels, annotation::ViewMaskOptions{}.surfaceTolerance);
   std::vector<annotation::ViewMasks> masks;
   for (const auto& v : views) {
     masks.push_back(annotation::propagateToView(surface, shapes, v));
@@ -107,6 +106,7 @@ TEST(TrainingData, PropagatedMasksMatchTheSimulatorsLabelImagesAndSpheres) {
   std::vector<double> amodalIou;
   std::vector<double> fractionError;
   int boxesWithin3 = 0;
+  int notInTheMap = 0;
   for (std::size_t i = 0; i < views.size(); ++i) {
     const session::Frame frame = session.readFrame(static_cast<std::size_t>(views[i].index));
     ASSERT_TRUE(frame.labels.has_value());
@@ -148,6 +148,7 @@ TEST(TrainingData, PropagatedMasksMatchTheSimulatorsLabelImagesAndSpheres) {
       const auto found = std::find_if(masks[i].objects.begin(), masks[i].objects.end(),
                                       [&](const auto& o) { return o.instance == apple.id; });
       if (found == masks[i].objects.end()) {
+        ++notInTheMap;  // nothing labelled of it (the colour filter dropped it from the map): IoU 0
         visibleIou.push_back(0.0);
         amodalIou.push_back(0.0);
         fractionError.push_back(1.0);
@@ -167,7 +168,7 @@ TEST(TrainingData, PropagatedMasksMatchTheSimulatorsLabelImagesAndSpheres) {
       boxesWithin3 += worst <= 3 ? 1 : 0;
     }
   }
-  ASSERT_GE(visibleIou.size(), 10U) << "too few apples ≥ 25 % visible in the views to judge";
+  ASSERT_FALSE(visibleIou.empty()) << "no apple ≥ 25 % visible in any view";
   const auto mean = [](const std::vector<double>& x) {
     double s = 0.0;
     for (const double v : x) {
@@ -178,11 +179,13 @@ TEST(TrainingData, PropagatedMasksMatchTheSimulatorsLabelImagesAndSpheres) {
   const auto minimum = [](const std::vector<double>& x) { return *std::min_element(x.begin(), x.end()); };
   std::vector<double> sortedError = fractionError;
   std::sort(sortedError.begin(), sortedError.end());
-  std::cout << "[ measured ] seed 1003, " << visibleIou.size() << " apple views ≥ 25 % visible: visible IoU mean "
-            << mean(visibleIou) << " (min " << minimum(visibleIou) << "), amodal IoU mean " << mean(amodalIou)
-            << " (min " << minimum(amodalIou) << "), boxes within 3 px " << boxesWithin3 << "/" << visibleIou.size()
+  std::cout << "[ measured ] seed " << trainingSeed() << ", " << visibleIou.size()
+            << " apple views ≥ 25 % visible: visible IoU mean " << mean(visibleIou) << " (min " << minimum(visibleIou)
+            << "), amodal IoU mean " << mean(amodalIou) << " (min " << minimum(amodalIou) << "), " << notInTheMap
+            << " without a mask, boxes within 3 px " << boxesWithin3 << "/" << visibleIou.size()
             << ", visible fraction error median " << sortedError[sortedError.size() / 2] << " max "
             << sortedError.back() << "; propagation of 5 views " << seconds << " s\n";
+  ASSERT_GE(visibleIou.size(), 10U) << "too few apples ≥ 25 % visible in the views to judge";
   EXPECT_GE(mean(visibleIou), 0.85);
   EXPECT_GE(mean(amodalIou), 0.85);
   EXPECT_LE(sortedError[sortedError.size() / 2], 0.05);

@@ -211,16 +211,19 @@ TEST_F(MainWindowTest, SavesScreenshots) {
   EXPECT_TRUE(error.contains(QStringLiteral("cannot write screenshot"))) << error.toStdString();
 }
 
+/// A 2-view simulated session (dir/s) of trellis-demo and its scan (dir/r), by pomeseg-cli.
+bool simulatedRun(const TempDir& dir, const std::string& seed) {
+  const auto cli = program("pomeseg-cli");
+  return runProcess(cli, {"simulate", "--preset", "trellis-demo", "--views", "2", "--seed", seed, "--out",
+                          (dir / "s").string(), "--quiet"})
+                 .exitCode == 0 &&
+         runProcess(cli, {"scan", "--session", (dir / "s").string(), "--out", (dir / "r").string(), "--quiet"})
+                 .exitCode == 0;
+}
+
 TEST_F(MainWindowTest, ExportsTrainingDataForTheShownRunAndSaysWhyNotForAnotherCloud) {
   const TempDir dir;
-  const auto cli = program("pomeseg-cli");
-  ASSERT_EQ(runProcess(cli, {"simulate", "--preset", "trellis-demo", "--views", "2", "--seed", "1006", "--out",
-                             (dir / "s").string(), "--quiet"})
-                .exitCode,
-            0);
-  ASSERT_EQ(
-      runProcess(cli, {"scan", "--session", (dir / "s").string(), "--out", (dir / "r").string(), "--quiet"}).exitCode,
-      0);
+  ASSERT_TRUE(simulatedRun(dir, "1006"));
   MainWindow window;
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
@@ -248,14 +251,7 @@ TEST_F(MainWindowTest, ExportsTrainingDataForTheShownRunAndSaysWhyNotForAnotherC
 
 TEST_F(MainWindowTest, ARunsViewsAreReviewedIn2DAndAFixGoesBackToThe3DLabelsAsOneUndoStep) {
   const TempDir dir;
-  const auto cli = program("pomeseg-cli");
-  ASSERT_EQ(runProcess(cli, {"simulate", "--preset", "trellis-demo", "--views", "2", "--seed", "1007", "--out",
-                             (dir / "s").string(), "--quiet"})
-                .exitCode,
-            0);
-  ASSERT_EQ(
-      runProcess(cli, {"scan", "--session", (dir / "s").string(), "--out", (dir / "r").string(), "--quiet"}).exitCode,
-      0);
+  ASSERT_TRUE(simulatedRun(dir, "1007"));
   MainWindow window;
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
