@@ -188,6 +188,49 @@ ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<Inst
       }
     }
   }
+  // Rim growth into unexplained pixels inside the neighbour instance's amodal mask.
+  if (options.rimPixels > 0 && !objects.empty()) {
+    std::map<std::uint16_t, std::vector<std::uint8_t>> amodal;
+    std::map<std::uint16_t, const InstanceShape*> shapeOf;
+    for (const InstanceShape& shape : shapes) {
+      shapeOf[shape.instance] = &shape;
+    }
+    for (const auto& [instance, object] : objects) {
+      if (object.amodalPixels > 0) {
+        amodal[instance] = decodeMask(object.amodal);
+      }
+    }
+    for (int pass = 0; pass < options.rimPixels; ++pass) {
+      const core::ImageU16 before = out.instances;
+      for (int v = 0; v < h; ++v) {
+        for (int u = 0; u < w; ++u) {
+          if (out.classes.at(u, v) != 0) {
+            continue;
+          }
+          const std::size_t pixel = static_cast<std::size_t>(v) * w + u;
+          for (const auto& [du, dv] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+            if (!before.contains(u + du, v + dv)) {
+              continue;
+            }
+            const std::uint16_t neighbour = before.at(u + du, v + dv);
+            const auto mask = amodal.find(neighbour);
+            if (neighbour == 0 || mask == amodal.end() || mask->second[pixel] == 0) {
+              continue;
+            }
+            const InstanceShape& shape = *shapeOf.at(neighbour);
+            const bool unexplained = !seen[pixel].allFinite() ||
+                                     std::abs((seen[pixel].cast<double>() - shape.centre).norm() - shape.radius) <=
+                                         2.0 * options.fillTolerance;
+            if (unexplained) {
+              out.classes.at(u, v) = shape.classId;
+              out.instances.at(u, v) = neighbour;
+              break;
+            }
+          }
+        }
+      }
+    }
+  }
   // Visible masks of every instance in the view.
   std::map<std::uint16_t, std::uint16_t> classOf;
   for (int v = 0; v < h; ++v) {

@@ -41,6 +41,12 @@ struct ViewMaskOptions {
   /// m: a pixel no labelled point explains, whose surface lies within this of an instance's sphere and inside its
   /// amodal mask, is filled with that instance (apple skin the colour filter dropped: shadows, highlights).
   double fillTolerance = 0.006;
+  /// Passes of rim growth: a pixel left unexplained — no depth (grazing returns at a fruit's rim are lost), or a
+  /// surface within twice fillTolerance of the sphere — beside an instance's pixel and inside its amodal mask takes
+  /// it, one pixel ring per pass. 1: on tuning seeds 1–5 (trellis-demo, 5 views) it lifted the visible IoU from
+  /// 0.90–0.92 to 0.95–0.96 and brought the visible-fraction error's median from 0.03–0.07 to 0.01–0.03; 2 did no
+  /// better.
+  int rimPixels = 1;
   double minDepth = 0.05;  ///< m; nearer depth is no return
   int threads = 0;         ///< 0 = all cores
 };
