@@ -8,19 +8,20 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <unordered_map>
-#include <unordered_set>
+#include <optional>
 
 namespace pomeseg::annotation {
 namespace {
 
-using CellKey = std::uint64_t;
-
-/// 21 bits per axis around a large offset: ±2 km at millimetre cells is more than any map.
-CellKey keyOf(std::int64_t x, std::int64_t y, std::int64_t z) {
-  constexpr std::int64_t kOffset = 1 << 20;
-  const auto wrap = [](std::int64_t v) { return static_cast<CellKey>((v + kOffset) & 0x1FFFFF); };
-  return wrap(x) | (wrap(y) << 21U) | (wrap(z) << 42U);
+/// The surface pixel (u, v) of `view` shows, in the map's frame; nullopt without a return beyond `minDepth`.
+std::optional<Eigen::Vector3f> seenSurface(const CapturedView& view, const perception::PixelRays& rays, int u, int v,
+                                           double minDepth) {
+  const double z = view.depth.at(u, v) * view.intrinsics.depthScale;
+  if (!(z > minDepth)) {
+    return std::nullopt;
+  }
+  const Eigen::Vector2f& r = rays.at(u, v);
+  return (view.pose * Eigen::Vector3d(r.x() * z, r.y() * z, z)).cast<float>();
 }
 
 }  // namespace
@@ -29,22 +30,16 @@ double InstanceInView::visibleFraction() const {
   return amodalPixels > 0 ? std::min(1.0, static_cast<double>(visiblePixels) / static_cast<double>(amodalPixels)) : 0.0;
 }
 
-/// Cells of `tolerance` holding the labelled points (sorted by cell), and the set of cells within one cell of any
-/// point (one lookup rejects the pixels far from every label).
-struct LabelledSurface::Grid {
-  double cell = 0.006;
-  std::vector<std::uint32_t> order;  ///< labelled point indices sorted by cell
-  std::unordered_map<CellKey, std::pair<std::uint32_t, std::uint32_t>> ranges;
-  std::unordered_set<CellKey> near;
-
-  [[nodiscard]] std::array<std::int64_t, 3> cellOf(const Eigen::Vector3f& p) const {
-    return {static_cast<std::int64_t>(std::floor(p.x() / cell)), static_cast<std::int64_t>(std::floor(p.y() / cell)),
-            static_cast<std::int64_t>(std::floor(p.z() / cell))};
-  }
+/// The labelled points (class ≠ 0, finite) in a kd-tree, with their indices in the map.
+struct LabelledSurface::Index {
+  std::vector<std::uint32_t> ids;
+  std::vector<Eigen::Vector3f> points;
+  std::unique_ptr<perception::PointSearch> search;
+  float limit = 0.0F;  ///< squared tolerance
 };
 
 LabelledSurface::LabelledSurface(const core::PointCloud& map, const core::PointLabels& labels, double tolerance)
-    : map_(map), labels_(labels), grid_(std::make_unique<Grid>()) {
+    : labels_(labels), index_(std::make_unique<Index>()) {
   if (labels.size() != map.size() || !labels.valid()) {
     throw core::InputError("labels", "have " + std::to_string(labels.size()) + " entries for a map of " +
                                          std::to_string(map.size()) + " points");
@@ -52,62 +47,25 @@ LabelledSurface::LabelledSurface(const core::PointCloud& map, const core::PointL
   if (!(tolerance > 0.0)) {
     throw core::InputError("surface tolerance", "must be positive");
   }
-  grid_->cell = tolerance;
-  std::vector<std::pair<CellKey, std::uint32_t>> keyed;
+  index_->limit = static_cast<float>(tolerance * tolerance);
   for (std::uint32_t i = 0; i < map.size(); ++i) {
-    if (labels.classes[i] == 0 || !map.points[i].allFinite()) {
-      continue;
-    }
-    const auto c = grid_->cellOf(map.points[i]);
-    keyed.emplace_back(keyOf(c[0], c[1], c[2]), i);
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          grid_->near.insert(keyOf(c[0] + dx, c[1] + dy, c[2] + dz));
-        }
-      }
+    if (labels.classes[i] != 0 && map.points[i].allFinite()) {
+      index_->ids.push_back(i);
+      index_->points.push_back(map.points[i]);
     }
   }
-  std::sort(keyed.begin(), keyed.end());
-  grid_->order.reserve(keyed.size());
-  for (std::size_t i = 0; i < keyed.size(); ++i) {
-    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
-      grid_->ranges[keyed[i].first] = {static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i)};
-    }
-    grid_->ranges[keyed[i].first].second = static_cast<std::uint32_t>(i + 1);
-    grid_->order.push_back(keyed[i].second);
-  }
+  index_->search = std::make_unique<perception::PointSearch>(index_->points);
 }
 
 LabelledSurface::~LabelledSurface() = default;
 
 std::int64_t LabelledSurface::nearest(const Eigen::Vector3f& p) const {
-  const auto c = grid_->cellOf(p);
-  if (!grid_->near.contains(keyOf(c[0], c[1], c[2]))) {
+  std::uint32_t k = 0;
+  float squared = 0.0F;
+  if (!index_->search->nearest(p, k, squared) || squared > index_->limit) {
     return -1;
   }
-  const auto limit = static_cast<float>(grid_->cell * grid_->cell);
-  float best = limit;
-  std::int64_t found = -1;
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
-        const auto it = grid_->ranges.find(keyOf(c[0] + dx, c[1] + dy, c[2] + dz));
-        if (it == grid_->ranges.end()) {
-          continue;
-        }
-        for (std::uint32_t k = it->second.first; k < it->second.second; ++k) {
-          const std::uint32_t i = grid_->order[k];
-          const float d = (map_.points[i] - p).squaredNorm();
-          if (d <= best) {
-            best = d;
-            found = i;
-          }
-        }
-      }
-    }
-  }
-  return found;
+  return index_->ids[k];
 }
 
 ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<InstanceShape>& shapes,
@@ -126,8 +84,6 @@ ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<Inst
   out.classes = core::ImageU16(w, h);
   out.instances = core::ImageU16(w, h);
   const core::PointLabels& labels = surface.labels();
-  const Eigen::Matrix3f rotation = view.pose.rotation().cast<float>();
-  const Eigen::Vector3f translation = view.pose.translation().cast<float>();
   // The surface each pixel saw, in the map's frame (NaN: no return).
   std::vector<Eigen::Vector3f> seen(static_cast<std::size_t>(w) * h, Eigen::Vector3f::Constant(NAN));
   perception::parallelFor(static_cast<std::size_t>(h), options.threads, [&](std::size_t begin, std::size_t end, int) {
@@ -136,17 +92,12 @@ ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<Inst
         return;
       }
       for (int u = 0; u < w; ++u) {
-        const double z = view.depth.at(u, v) * k.depthScale;
-        if (!(z > options.minDepth)) {
+        const std::optional<Eigen::Vector3f> p = seenSurface(view, rays, u, v, options.minDepth);
+        if (!p) {
           continue;
         }
-        const Eigen::Vector2f& r = rays.at(u, v);
-        const Eigen::Vector3f p = rotation * Eigen::Vector3f(r.x() * static_cast<float>(z),
-                                                             r.y() * static_cast<float>(z), static_cast<float>(z)) +
-                                  translation;
-        const std::size_t pixel = static_cast<std::size_t>(v) * w + u;
-        seen[pixel] = p;
-        const std::int64_t i = surface.nearest(p);
+        seen[static_cast<std::size_t>(v) * w + u] = *p;
+        const std::int64_t i = surface.nearest(*p);
         if (i >= 0) {
           out.classes.at(u, v) = labels.classes[static_cast<std::size_t>(i)];
           out.instances.at(u, v) = labels.instances[static_cast<std::size_t>(i)];
@@ -158,6 +109,8 @@ ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<Inst
   // Amodal masks (each sphere's projection), and the fill of unexplained pixels on an instance's skin.
   const Eigen::Matrix3d toCamera = view.pose.rotation().transpose();
   std::map<std::uint16_t, InstanceInView> objects;
+  std::map<std::uint16_t, std::vector<std::uint8_t>> amodal;  ///< each shape's amodal pixels, row-major
+  std::map<std::uint16_t, const InstanceShape*> shapeOf;
   for (const InstanceShape& shape : shapes) {
     const Eigen::Vector3d c = toCamera * (shape.centre - view.pose.translation());
     if (c.z() <= shape.radius || !(shape.radius > 0.0)) {
@@ -165,19 +118,25 @@ ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<Inst
     }
     const double cosLimit = std::sqrt(1.0 - shape.radius * shape.radius / c.squaredNorm());
     const Eigen::Vector3d axis = c.normalized();
-    const auto inside = [&](int u, int v) {
-      const Eigen::Vector2f& r = rays.at(u, v);
-      return Eigen::Vector3d(r.x(), r.y(), 1.0).normalized().dot(axis) >= cosLimit;  // the ray meets the sphere
-    };
+    std::vector<std::uint8_t>& inside = amodal[shape.instance];
+    inside.assign(static_cast<std::size_t>(w) * h, 0);
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const Eigen::Vector2f& r = rays.at(u, v);  // the ray meets the sphere
+        inside[static_cast<std::size_t>(v) * w + u] =
+            Eigen::Vector3d(r.x(), r.y(), 1.0).normalized().dot(axis) >= cosLimit ? 1 : 0;
+      }
+    }
+    shapeOf[shape.instance] = &shape;
     InstanceInView& object = objects[shape.instance];
     object.instance = shape.instance;
     object.classId = shape.classId;
-    object.amodal = encodeMask(w, h, inside);
+    object.amodal = encodeMask(w, h, [&](int u, int v) { return inside[static_cast<std::size_t>(v) * w + u] != 0; });
     object.amodalPixels = object.amodal.area();
     for (int v = 0; v < h; ++v) {
       for (int u = 0; u < w; ++u) {
         const std::size_t pixel = static_cast<std::size_t>(v) * w + u;
-        if (out.classes.at(u, v) != 0 || !seen[pixel].allFinite() || !inside(u, v)) {
+        if (out.classes.at(u, v) != 0 || !seen[pixel].allFinite() || inside[pixel] == 0) {
           continue;
         }
         const double off = std::abs((seen[pixel].cast<double>() - shape.centre).norm() - shape.radius);
@@ -189,17 +148,7 @@ ViewMasks propagateToView(const LabelledSurface& surface, const std::vector<Inst
     }
   }
   // Rim growth into unexplained pixels inside the neighbour instance's amodal mask.
-  if (options.rimPixels > 0 && !objects.empty()) {
-    std::map<std::uint16_t, std::vector<std::uint8_t>> amodal;
-    std::map<std::uint16_t, const InstanceShape*> shapeOf;
-    for (const InstanceShape& shape : shapes) {
-      shapeOf[shape.instance] = &shape;
-    }
-    for (const auto& [instance, object] : objects) {
-      if (object.amodalPixels > 0) {
-        amodal[instance] = decodeMask(object.amodal);
-      }
-    }
+  if (options.rimPixels > 0 && !amodal.empty()) {
     for (int pass = 0; pass < options.rimPixels; ++pass) {
       const core::ImageU16 before = out.instances;
       for (int v = 0; v < h; ++v) {
@@ -274,22 +223,16 @@ MapPixelPicker::~MapPixelPicker() = default;
 std::vector<std::uint32_t> MapPixelPicker::pointsAt(const CapturedView& view,
                                                     const std::vector<std::pair<int, int>>& pixels,
                                                     double tolerance) const {
-  const core::CameraIntrinsics& k = view.intrinsics;
-  const perception::PixelRays rays(k);
+  const perception::PixelRays rays(view.intrinsics);
   std::vector<std::uint32_t> out;
   for (const auto& [u, v] : pixels) {
     if (!view.depth.contains(u, v)) {
       continue;
     }
-    const double z = view.depth.at(u, v) * k.depthScale;
-    if (!(z > 0.0)) {
-      continue;
-    }
-    const Eigen::Vector2f& r = rays.at(u, v);
-    const Eigen::Vector3d p = view.pose * Eigen::Vector3d(r.x() * z, r.y() * z, z);
+    const std::optional<Eigen::Vector3f> p = seenSurface(view, rays, u, v, 0.0);
     std::uint32_t index = 0;
     float squared = 0.0F;
-    if (impl_->search->nearest(p.cast<float>(), index, squared) && squared <= tolerance * tolerance) {
+    if (p && impl_->search->nearest(*p, index, squared) && squared <= tolerance * tolerance) {
       out.push_back(index);
     }
   }

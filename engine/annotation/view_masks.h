@@ -71,8 +71,8 @@ struct ViewMasks {
   std::vector<InstanceInView> objects;  ///< by instance id; instances with a visible or amodal pixel
 };
 
-/// The labelled points of a map (class ≠ 0) in a hash grid, for the nearest-labelled-point queries of many views:
-/// build it once per map. Threading: immutable after construction; queries from many threads.
+/// The labelled points of a map (class ≠ 0) in a kd-tree (perception::PointSearch), for the nearest-labelled-point
+/// queries of many views: build it once per map. Threading: immutable after construction; queries from many threads.
 class LabelledSurface {
  public:
   /// Throws core::InputError when `labels` does not have one entry per point of `map`.
@@ -86,10 +86,9 @@ class LabelledSurface {
   [[nodiscard]] const core::PointLabels& labels() const { return labels_; }
 
  private:
-  struct Grid;
-  const core::PointCloud& map_;
+  struct Index;
   const core::PointLabels& labels_;
-  std::unique_ptr<Grid> grid_;
+  std::unique_ptr<Index> index_;
 };
 
 /// The map points behind pixels of a view, for fixing a view's mask in 2D: the fix goes back to the 3D labels.
