@@ -112,18 +112,11 @@ std::vector<CameraProfile> makeProfiles() {
     // (k4a_transformation_depth_image_to_color_camera), one depth per colour pixel. Its depth is interpolated from
     // the 640×576 sensor, so neighbouring pixels' errors are not independent as the simulator draws them: a frame
     // of it is right in size and cost (about half a million points), optimistic in detail.
-    CameraProfile p;
+    CameraProfile p = all.back();  // the NFOV sensor's range and noise, on the colour camera's pixels
     p.name = "azure-kinect-1080p";
     p.description =
         "Microsoft Azure Kinect, NFOV depth registered to the 1920×1080 colour camera (time of flight, 90°×59°)";
-    p.technology = DepthTechnology::TimeOfFlight;
     p.depth = pinhole(1920, 1080, 913.0, 0.001);
-    p.minRange = 0.5;
-    p.maxRange = 3.86;
-    p.typicalRange = 1.4;
-    p.noiseConstant = 0.0006;
-    p.noiseLinear = 0.0014;
-    p.noiseQuadratic = 0.0;
     p.noiseSource =
         "as azure-kinect-nfov (the depth is the NFOV sensor's, resampled); colour intrinsics of a typical factory "
         "calibration at 1080p (f ≈ 913 px)";

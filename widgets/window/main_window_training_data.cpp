@@ -1,5 +1,4 @@
 // MainWindow's File > Export Training Data: a run's labels as 2D training data for every view of its session.
-#include "engine/annotation/run_labels.h"
 #include "engine/annotation/run_views.h"
 #include "engine/annotation/training_export.h"
 #include "engine/core/error.h"
@@ -49,19 +48,16 @@ bool MainWindow::exportTrainingData(const QString& format, const QString& folder
   log(tr("Exporting training data (%1) to %2…").arg(format, folder));
   trainingExport_.setFuture(QtConcurrent::run([run, labels, format = *trainingFormat, out] {
     try {
-      const core::ClassTable table = core::ClassTable::standard();
-      std::optional<core::PointLabels> used = labels;
-      if (used && used->size() != annotation::pointEstimateLabels(run, table).map.size()) {
-        used.reset();  // the annotation side labels another cloud
-      }
-      const annotation::TrainingExport done = annotation::exportRunTrainingData(run, {}, used, format, out, table);
+      // The annotation labels the shown map (map.pcd or map_full.pcd); the export checks them against both.
+      const annotation::TrainingExport done =
+          annotation::exportRunTrainingData(run, {}, labels, format, out, core::ClassTable::standard());
       return std::pair<bool, QString>{
           true, QObject::tr("%1 file(s) for %2 views, %3 instance views, in %4 s (%5 labels)")
                     .arg(done.files.size())
                     .arg(done.views)
                     .arg(done.instanceViews)
                     .arg(done.seconds, 0, 'f', 2)
-                    .arg(used ? QObject::tr("the annotation's") : QObject::tr("the point estimate's"))};
+                    .arg(labels ? QObject::tr("the annotation's") : QObject::tr("the point estimate's"))};
     } catch (const std::exception& e) {
       return std::pair<bool, QString>{false, QString::fromUtf8(e.what())};
     }

@@ -25,6 +25,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
 
 namespace pomeseg::test {
 namespace {
@@ -241,6 +242,19 @@ TEST_F(MainWindowTest, ExportsTrainingDataForTheShownRunAndSaysWhyNotForAnotherC
   EXPECT_NE(exported.first().first().toString().indexOf(QStringLiteral("2 views")), -1)
       << exported.first().first().toString().toStdString();
   EXPECT_TRUE(std::filesystem::exists(dir / "coco" / "annotations.json"));
+  // The map before the colour filter, labelled in the annotation: its labels are the ones exported.
+  ASSERT_TRUE(openAndWait(window, QString::fromStdString((dir / "r" / "map_full.pcd").string())));
+  ASSERT_TRUE(window.annotation()->begin().isEmpty());
+  widgets::AnnotationSession* session = window.annotation()->session();
+  session->setCurrentClass(1);
+  session->newInstance();
+  std::vector<std::uint32_t> some(200);
+  std::iota(some.begin(), some.end(), 0U);
+  ASSERT_GT(session->label(some, false, QStringLiteral("test")), 0U);
+  ASSERT_TRUE(window.exportTrainingData(QStringLiteral("yolo"), QString::fromStdString((dir / "yolo").string())));
+  ASSERT_TRUE(exported.wait(60000)) << (failed.size() > 1 ? failed.last().first().toString().toStdString() : "");
+  EXPECT_NE(exported.last().first().toString().indexOf(QStringLiteral("the annotation's")), -1)
+      << exported.last().first().toString().toStdString();
   // The menu offers it.
   bool inMenu = false;
   for (QAction* a : window.menuBar()->actions().first()->menu()->actions()) {
