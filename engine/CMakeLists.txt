@@ -12,6 +12,7 @@ add_subdirectory(annotation)
 add_subdirectory(sim)
 add_subdirectory(devices)
 add_subdirectory(scan)
+add_subdirectory(batch)
 add_subdirectory(simrig)
 if(POMESEG_WITH_ROS)
   add_subdirectory(rosbridge)  # sets POMESEG_ROS_ENABLED when the ROS packages are there

@@ -14,6 +14,8 @@ packages=(
   libvtk9-dev libpcl-dev libompl-dev libopencv-dev libeigen3-dev libfcl-dev libccd-dev libtbb-dev
   # utilities
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev libtinyxml2-dev
+  # SHA-256 of batch inputs (provenance records)
+  libssl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the libFuzzer target (clang with its sanitizer runtimes); the code style check (build_format)
@@ -24,6 +26,8 @@ packages=(
   dpkg-dev file
   # interop tests against the programs labellers use: CloudCompare's command line
   cloudcompare
+  # batch runs on a cluster: the tests start a one-node Slurm (slurmctld, slurmd, munged) on loopback
+  slurm-wlm munge
   # ROS 1 (the Sawyer's Intera interface, RealSense topics and .bag recordings; CMake option
   # POMESEG_WITH_ROS): roscore, roscpp, actionlib, the message packages, the message generators
   # (control_msgs is generated at build time), LZ4 / BZ2 for bag chunks, and the Python rosbag

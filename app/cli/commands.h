@@ -26,6 +26,8 @@ void addEvaluateCommand(CLI::App& app, CommandAction& action);
 void addExportCommand(CLI::App& app, CommandAction& action);
 /// transfer-labels: one scan's labels proposed for another scan of the same trellis.
 void addTransferLabelsCommand(CLI::App& app, CommandAction& action);
+/// Adds `batch run|status|collect|slurm` (many recordings from one manifest, locally or on Slurm).
+void addBatchCommand(CLI::App& app, CommandAction& action);
 /// Adds `experiment fig4 --out DIR` and `experiment fig5 --out DIR`.
 void addExperimentCommand(CLI::App& app, CommandAction& action);
 /// Adds `bench pipeline` (later: gibbs, planners).

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   cli::addEvaluateCommand(app, action);
   cli::addExportCommand(app, action);
   cli::addTransferLabelsCommand(app, action);
+  cli::addBatchCommand(app, action);
   cli::addExperimentCommand(app, action);
   cli::addBenchCommand(app, action);
   cli::addColorStatsCommand(app, action);

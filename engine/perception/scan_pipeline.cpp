@@ -94,6 +94,8 @@ void colourAndSupervoxels(PipelineResult& result, const PipelineConfig& config, 
   for (std::size_t i = 0; i < result.parts.pointPart.size() && i < part.size(); ++i) {
     part[i] = static_cast<float>(result.parts.pointPart[i]);
   }
+  // An input that is itself a run's map (re-segmented) brings a "part" field of its own: this one replaces it.
+  std::erase_if(result.map.fields, [](const core::ScalarField& f) { return f.name == "part"; });
   result.map.fields.push_back({"part", std::move(part)});
   progress.report(1.0, "done");
 }
