@@ -11,7 +11,8 @@ set(POMESEG_TEST_ENVIRONMENT
   "XDG_RUNTIME_DIR=${POMESEG_TEST_HOME}/runtime"
   "QT_QPA_PLATFORM=xcb")
 
-add_library(pomeseg_test_support STATIC support/test_paths.cpp support/run_process.cpp support/background_process.cpp)
+add_library(pomeseg_test_support STATIC support/test_paths.cpp support/run_process.cpp support/background_process.cpp
+  support/local_slurm.cpp)
 target_include_directories(pomeseg_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(pomeseg_test_support PUBLIC GTest::gtest)
 target_compile_definitions(pomeseg_test_support PUBLIC

@@ -50,6 +50,7 @@ constexpr int kExitPipeFd = 3;
 [[noreturn]] void becomeChild(pid_t parent, const char* folder, int out, int err, int in, int exitPipe,
                               const char* program, char* const* argv, int reportPipe) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  ::setpgid(0, 0);  // a group of its own: a stop reaches whatever it started too
   if (::getppid() != parent) {
     ::_exit(127);  // the parent already died
   }
@@ -110,6 +111,7 @@ ChildExit runChild(const fs::path& program, const std::vector<std::string>& args
     becomeChild(parent, folder.c_str(), out.get(), err.get(), in.get(), exitPipe[1], strings.front().c_str(),
                 argv.data(), report[1]);
   }
+  ::setpgid(pid, pid);  // also here: whichever of parent and child runs first, the group exists before a stop
   ::close(report[1]);
   ::close(exitPipe[1]);
   int execError = 0;
@@ -138,10 +140,10 @@ ChildExit runChild(const fs::path& program, const std::vector<std::string>& args
       }
       if (ready > 0 && waits[1].revents != 0 && !exit.stopped) {
         exit.stopped = true;
-        ::kill(pid, SIGTERM);
+        ::kill(-pid, SIGTERM);
       } else if (ready == 0 && !killed) {
         killed = true;
-        ::kill(pid, SIGKILL);
+        ::kill(-pid, SIGKILL);
       } else if (ready == 0) {
         break;  // killed, and something it started still holds the pipe: reap the child anyway
       }

@@ -18,7 +18,8 @@ struct ChildExit {
 };
 
 /// Runs `program args…` with `workingFolder` as its current folder, stdout appended to `stdoutFile` and stderr to
-/// `stderrFile` (one file may be both), stdin from /dev/null. The child is killed (SIGKILL) when the calling thread
+/// `stderrFile` (one file may be both), stdin from /dev/null, in a process group of its own (a stop signals the
+/// group). The child is killed (SIGKILL) when the calling thread
 /// ends (Linux's parent-death signal), so call it from a thread that waits. Throws std::system_error when the program
 /// cannot be started (the message names it).
 /// Threading: may be called from several threads at once; each call blocks its own thread.

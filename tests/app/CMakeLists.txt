@@ -1,5 +1,5 @@
 pomeseg_add_test(app_cli_tests
-  SOURCES cli/cli_info_test.cpp cli/cli_planning_test.cpp cli/cli_usage_test.cpp cli/cli_robot_test.cpp cli/cli_simulate_test.cpp cli/cli_perception_test.cpp cli/cli_segmentation_test.cpp cli/cli_experiment_test.cpp cli/cli_scene_file_test.cpp cli/cli_bench_quality_test.cpp cli/cli_color_stats_test.cpp cli/cli_color_model_test.cpp cli/cli_calibrate_test.cpp cli/cli_training_data_test.cpp cli/cli_cloudcompare_test.cpp cli/cli_label_transfer_test.cpp
+  SOURCES cli/cli_info_test.cpp cli/cli_planning_test.cpp cli/cli_usage_test.cpp cli/cli_robot_test.cpp cli/cli_simulate_test.cpp cli/cli_perception_test.cpp cli/cli_segmentation_test.cpp cli/cli_experiment_test.cpp cli/cli_scene_file_test.cpp cli/cli_bench_quality_test.cpp cli/cli_color_stats_test.cpp cli/cli_color_model_test.cpp cli/cli_calibrate_test.cpp cli/cli_training_data_test.cpp cli/cli_cloudcompare_test.cpp cli/cli_label_transfer_test.cpp cli/cli_batch_test.cpp cli/cli_batch_slurm_test.cpp
   LIBS nlohmann_json::nlohmann_json pomeseg::session pomeseg::io pomeseg::annotation pomeseg::robot pomeseg::segmentation
   LABELS app)
 add_dependencies(app_cli_tests pomeseg-cli pomeseg-armd)

@@ -42,3 +42,5 @@ target_compile_definitions(engine_scan_tests PRIVATE POMESEG_SOURCE_DATASETS_DIR
 pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp annotation/annotation_tools_test.cpp annotation/label_export_test.cpp annotation/coco_rle_test.cpp
   LIBS pomeseg::annotation pomeseg::io nlohmann_json::nlohmann_json LABELS engine)
 pomeseg_add_test(engine_simrig_tests SOURCES simrig/first_snapshot_test.cpp simrig/contact_check_test.cpp LIBS pomeseg::simrig LABELS engine)
+pomeseg_add_test(engine_batch_tests SOURCES batch/manifest_test.cpp batch/batch_folder_test.cpp
+  LIBS pomeseg::batch pomeseg::io nlohmann_json::nlohmann_json LABELS engine)
