@@ -27,15 +27,13 @@ std::filesystem::path sessionOfRun(const std::filesystem::path& run, const std::
                          "names no session (an active scan keeps its frames only with --save-session): give --session");
 }
 
-std::vector<CapturedView> runViews(const std::filesystem::path& run, const std::filesystem::path& sessionPath,
-                                   std::vector<std::string>* colorFiles) {
+std::vector<std::pair<int, core::Pose>> runCameraPoses(const std::filesystem::path& run) {
   const std::filesystem::path reportPath = run / "report.json";
   const nlohmann::json report = io::readJsonFile(reportPath);
   if (!report.contains("views") || !report["views"].is_array()) {
     throw core::InputError(reportPath.string(), "has no 'views' list");
   }
-  const session::SessionReader session(sessionPath);
-  std::vector<CapturedView> out;
+  std::vector<std::pair<int, core::Pose>> poses;
   for (const auto& v : report["views"]) {
     if (!v.is_object() || !v.value("used", false)) {
       continue;
@@ -54,6 +52,17 @@ std::vector<CapturedView> runViews(const std::filesystem::path& run, const std::
     if (!registered) {
       throw core::InputError(reportPath.string(), "view " + std::to_string(index) + " has a malformed pose");
     }
+    poses.emplace_back(index, *registered);
+  }
+  return poses;
+}
+
+std::vector<CapturedView> runViews(const std::filesystem::path& run, const std::filesystem::path& sessionPath,
+                                   std::vector<std::string>* colorFiles) {
+  const std::vector<std::pair<int, core::Pose>> poses = runCameraPoses(run);
+  const session::SessionReader session(sessionPath);
+  std::vector<CapturedView> out;
+  for (const auto& [index, pose] : poses) {
     std::size_t position = session.size();
     for (std::size_t i = 0; i < session.size(); ++i) {
       if (session.frames()[i].index == index) {
@@ -70,7 +79,7 @@ std::vector<CapturedView> runViews(const std::filesystem::path& run, const std::
     view.index = index;
     view.depth = std::move(frame.depth);
     view.intrinsics = session.camera();
-    view.pose = *registered;
+    view.pose = pose;
     if (colorFiles != nullptr) {
       colorFiles->push_back(frame.info.color);
     }

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <stop_token>
+#include <utility>
 #include <vector>
 
 namespace pomeseg::annotation {
@@ -19,6 +20,10 @@ namespace pomeseg::annotation {
 /// when neither names one (an active scan without --save-session keeps no frames).
 [[nodiscard]] std::filesystem::path sessionOfRun(const std::filesystem::path& run,
                                                  const std::filesystem::path& session = {});
+
+/// The registered camera pose (in the map's frame) of every view the run used (report.json views[]), with its index.
+/// Throws core::InputError naming report.json when it has no views or a view has a malformed pose.
+[[nodiscard]] std::vector<std::pair<int, core::Pose>> runCameraPoses(const std::filesystem::path& run);
 
 /// Every view the run used (report.json views[], used, with its registered pose in the map's frame) with the session
 /// frame of the same index: its depth and intrinsics; `colorFiles` gets each view's colour image path relative to the

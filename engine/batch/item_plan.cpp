@@ -81,14 +81,8 @@ ItemPlan planItem(const BatchItem& item, const json& baseConfig) {
     if (step.kind == BatchStep::Kind::Evaluate) {
       const std::string gt =
           item.groundTruth ? item.groundTruth->string() : std::string(item_files::kSession) + "/scene_gt.json";
-      std::vector<std::string> args = {"evaluate", "--pred", run + "/apples.json", "--gt", gt, "--json"};
-      // Point labels are scored when the truth is a simulated session's (its label images give per-point truth).
-      const bool sessionTruth =
-          item.kind == InputKind::Simulated || (item.kind == InputKind::Session && item.groundTruth &&
-                                                *item.groundTruth == item.inputs.front() / "scene_gt.json");
-      if (sessionTruth) {
-        args.insert(args.begin() + 5, {"--pred-labels", run});
-      }
+      // Detection, part association and (with a simulated session's truth) point labels, in one JSON object.
+      const std::vector<std::string> args = {"evaluate", "--pred", run + "/apples.json", "--gt", gt, "--json"};
       plan.commands.push_back({step.name(), args, item_files::kEvaluation, {}});
     } else if (step.kind == BatchStep::Kind::Export) {
       std::vector<std::string> args = {

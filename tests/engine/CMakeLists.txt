@@ -26,8 +26,8 @@ pomeseg_add_test(engine_perception_tests
 pomeseg_add_test(engine_segmentation_tests
   SOURCES segmentation/incremental_cholesky_test.cpp segmentation/gpis_likelihood_test.cpp segmentation/sampler_test.cpp
           segmentation/posterior_test.cpp segmentation/segmentation_test.cpp segmentation/surface_test.cpp
-          segmentation/shape_posterior_test.cpp segmentation/shape_geweke_test.cpp segmentation/free_space_test.cpp segmentation/streaming_test.cpp
-  LIBS pomeseg::segmentation pomeseg::eval nlohmann_json::nlohmann_json LABELS engine)
+          segmentation/shape_posterior_test.cpp segmentation/shape_geweke_test.cpp segmentation/free_space_test.cpp segmentation/streaming_test.cpp segmentation/segmentation_reader_test.cpp
+  LIBS pomeseg::segmentation pomeseg::eval pomeseg::io nlohmann_json::nlohmann_json LABELS engine)
 pomeseg_add_test(engine_eval_tests SOURCES eval/detection_metrics_test.cpp eval/label_metrics_test.cpp eval/summary_statistics_test.cpp eval/color_statistics_test.cpp
   LIBS pomeseg::eval LABELS engine)
 pomeseg_add_test(engine_planning_tests

@@ -1,7 +1,11 @@
 #include "widgets/scan/scan_outcome.h"
 
 #include "engine/annotation/run_labels.h"
+#include "engine/annotation/run_views.h"
 #include "engine/core/color_map.h"
+#include "engine/core/error.h"
+#include "engine/io/cloud_reader.h"
+#include "engine/segmentation/segmentation_reader.h"
 #include "widgets/scan/scan_overlays.h"
 
 #include <algorithm>
@@ -23,15 +27,10 @@ std::vector<int> partApples(std::size_t parts, const std::vector<segmentation::A
   return partApple;
 }
 
-}  // namespace
-
-ScanOutcome makeScanOutcome(const perception::PipelineResult& result,
-                            const segmentation::SegmentationResult& segmentation,
-                            const std::vector<core::Pose>& cameras, const std::vector<std::string>& warnings,
-                            double seconds) {
-  const core::PointCloud& map = result.map;
-  const std::vector<std::int32_t>& pointPart = result.parts.pointPart;
-  const std::size_t parts = result.parts.parts.size();
+/// The outcome of a map whose points are in `pointPart` of `parts` supervoxels.
+ScanOutcome outcomeOf(const core::PointCloud& map, const std::vector<std::int32_t>& pointPart, std::size_t parts,
+                      const segmentation::SegmentationResult& segmentation, const std::vector<core::Pose>& cameras,
+                      const std::vector<std::string>& warnings, double seconds) {
   ScanOutcome outcome;
   outcome.map = std::make_shared<const core::PointCloud>(map);
 
@@ -77,6 +76,51 @@ ScanOutcome makeScanOutcome(const perception::PipelineResult& result,
   outcome.segmentationSeconds = segmentation.seconds;
   outcome.segmentationContinued = segmentation.continued;
   return outcome;
+}
+
+}  // namespace
+
+ScanOutcome makeScanOutcome(const perception::PipelineResult& result,
+                            const segmentation::SegmentationResult& segmentation,
+                            const std::vector<core::Pose>& cameras, const std::vector<std::string>& warnings,
+                            double seconds) {
+  return outcomeOf(result.map, result.parts.pointPart, result.parts.parts.size(), segmentation, cameras, warnings,
+                   seconds);
+}
+
+RunOutcome runOutcome(const std::filesystem::path& run) {
+  const core::PointCloud map = io::readCloud(run / "map.pcd").cloud;
+  const core::ScalarField* part = map.field("part");
+  if (part == nullptr) {
+    throw core::InputError((run / "map.pcd").string(), "has no part field: not a run's map");
+  }
+  const segmentation::SegmentationResult segmentation = segmentation::readSegmentation(run);
+  const std::size_t parts = segmentation.posterior.entropy.size();
+  std::vector<std::int32_t> pointPart(map.size(), -1);
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const float p = part->values[i];
+    if (std::isfinite(p) && p >= 0.0F) {
+      if (static_cast<std::size_t>(p) >= parts) {
+        throw core::InputError((run / "map.pcd").string(), "point " + std::to_string(i) + " is in part " +
+                                                               std::to_string(static_cast<long>(p)) +
+                                                               ", but segmentation.json has " + std::to_string(parts));
+      }
+      pointPart[i] = static_cast<std::int32_t>(p);
+    }
+  }
+  std::vector<core::Pose> cameras;
+  try {
+    for (const auto& [index, pose] : annotation::runCameraPoses(run)) {
+      cameras.push_back(pose);
+    }
+  } catch (const core::InputError&) {
+    // A segmented cloud has no views: no frustums.
+  }
+  RunOutcome result;
+  result.outcome = outcomeOf(map, pointPart, parts, segmentation, cameras, {}, segmentation.seconds);
+  result.logJointTrace = segmentation.run.logJointTrace;
+  result.componentTrace = segmentation.run.componentTrace;
+  return result;
 }
 
 }  // namespace pomeseg::widgets

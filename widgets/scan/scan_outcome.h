@@ -7,6 +7,7 @@
 #include "engine/segmentation/segmentation.h"
 #include "widgets/scan/scan_updates.h"
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -23,5 +24,18 @@ namespace pomeseg::widgets {
                                           const segmentation::SegmentationResult& segmentation,
                                           const std::vector<core::Pose>& cameras,
                                           const std::vector<std::string>& warnings, double seconds);
+
+/// A finished run folder shown as a scan's outcome, with its chains' traces for the Sampler dock.
+struct RunOutcome {
+  ScanOutcome outcome;
+  std::vector<std::vector<double>> logJointTrace;  ///< per chain, per sweep
+  std::vector<std::vector<int>> componentTrace;
+};
+
+/// A run folder (RUN/map.pcd with its part field, segmentation.json, apples.json, report.json's registered cameras
+/// when it has views) as the outcome a scan would show: the same colourings, apples and pre-labels. Surfaces are not
+/// re-read. Throws core::InputError naming the file at fault.
+/// Threading: pure; call it on a worker.
+[[nodiscard]] RunOutcome runOutcome(const std::filesystem::path& run);
 
 }  // namespace pomeseg::widgets

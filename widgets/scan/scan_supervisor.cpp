@@ -2,6 +2,7 @@
 
 #include "engine/robot/kinematics.h"
 #include "widgets/scan/pipeline_settings.h"
+#include "widgets/scan/scan_outcome.h"
 #include "widgets/scan/scan_overlays.h"
 #include "widgets/view/point_cloud_view.h"
 
@@ -391,6 +392,32 @@ void ScanSupervisor::onFinished(const ScanOutcome& outcome) {
   emit logLine(tr("Scan finished: %n apple(s)", nullptr, static_cast<int>(outcome.apples.size())));
   show(panel_->display());
   emit scanFinished();
+}
+
+bool ScanSupervisor::showRun(const RunOutcome& run, const QString& name) {
+  if (session_->isRunning()) {
+    return false;
+  }
+  endPreview();
+  outcome_ = run.outcome;
+  map_ = run.outcome.map;
+  apples_->setApples(outcome_.apples);
+  view_->setOverlay(outcome_.overlay);
+  surfaceBar_->setVisible(false);
+  chainPlot_->clear();
+  for (std::size_t chain = 0; chain < run.logJointTrace.size(); ++chain) {
+    const auto& logJoint = run.logJointTrace[chain];
+    for (std::size_t sweep = 0; sweep < logJoint.size(); ++sweep) {
+      const int components = chain < run.componentTrace.size() && sweep < run.componentTrace[chain].size()
+                                 ? run.componentTrace[chain][sweep]
+                                 : 0;
+      chainPlot_->addSweep({static_cast<int>(chain), static_cast<int>(sweep), logJoint[sweep], components, nullptr});
+    }
+  }
+  panel_->setStatus(tr("%1: %n apple(s)", nullptr, static_cast<int>(outcome_.apples.size())).arg(name));
+  emit logLine(tr("Showing the run %1: %n apple(s)", nullptr, static_cast<int>(outcome_.apples.size())).arg(name));
+  show(panel_->display());
+  return true;
 }
 
 void ScanSupervisor::show(ScanDisplay display) {

@@ -18,6 +18,8 @@ class QTimer;
 
 namespace pomeseg::widgets {
 
+struct RunOutcome;
+
 class PointCloudView;
 
 /// Owns the session and the panels' docks (added to `window`). The view shows the map as it
@@ -49,6 +51,9 @@ class ScanSupervisor : public QObject {
   [[nodiscard]] const std::optional<MovePreviewUpdate>& preview() const { return preview_; }
   void stop();
   void show(ScanDisplay display);
+  /// Shows a finished run (File > Open Batch): its map in the display chosen, its apples, its chains' traces, as a
+  /// scan's outcome would be; `name` goes to the status line. False (nothing changes) while a scan runs.
+  bool showRun(const RunOutcome& run, const QString& name);
   /// The Scan panel's settings in QSettings ("scan/…"), written on close and read at start.
   /// The colour filter of the next scans uses the learned model `path` (the pipeline settings' color_filter.model);
   /// the problem, "" when set.

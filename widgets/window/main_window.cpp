@@ -165,6 +165,7 @@ MainWindow::~MainWindow() {
   scan_->stop();
   jobStop_.request_stop();
   loader_.waitForFinished();
+  runReader_.waitForFinished();
 }
 
 void MainWindow::createActions() {
@@ -301,6 +302,8 @@ void MainWindow::createMenus() {
       reportError(tr("Project not saved"), error);
     }
   });
+  file->addAction(tr("Open &Batch…"), this, &MainWindow::chooseBatchToOpen)
+      ->setToolTip(tr("A batch folder (pomeseg-cli batch run / slurm): its items, their status and figures"));
   file->addAction(tr("Export &Training Data…"), this, &MainWindow::chooseTrainingDataExport)
       ->setToolTip(tr("The shown run's labels propagated to every view of its session: COCO, VOC, YOLO or mask PNGs "
                       "with visible and amodal masks"));
@@ -384,6 +387,7 @@ void MainWindow::createDocks() {
   addDockWidget(Qt::RightDockWidgetArea, reviewDock_);
   reviewDock_->hide();
   viewMenu_->addAction(reviewDock_->toggleViewAction());
+  createBatchDock();
   // Esc (File > Stop) stops a load and a scan alike: it is always enabled.
   stopAction_->setText(tr("S&top (load, scan and arm)"));
   stopAction_->setEnabled(true);

@@ -1,6 +1,7 @@
 /// @brief MainWindow: pomeseg's main window (3D view, docks, menus, file loading, screenshots).
 #pragma once
 
+#include "widgets/scan/scan_outcome.h"
 #include "widgets/view/color_mode.h"
 #include "widgets/window/scene_jobs.h"
 
@@ -25,6 +26,7 @@ class QTreeWidget;
 
 namespace pomeseg::widgets {
 
+class BatchPanel;
 class ColorBar;
 class ViewReviewPanel;
 class PointCloudView;
@@ -86,11 +88,20 @@ class MainWindow : public QMainWindow {
   /// trainingDataFailed() follows; returns false (and says why) when nothing is started.
   bool exportTrainingData(const QString& format, const QString& folder);
 
+  /// File > Open Batch without its dialog: the folder's items in the Batch dock (read on a worker).
+  void openBatch(const QString& folder);
+  /// Shows a run folder (a batch item's run) as a scan's outcome: its map, entropy, apples, chain traces; runShown()
+  /// or runFailed() follows.
+  void openBatchRun(const QString& runFolder, const QString& itemId);
+  [[nodiscard]] BatchPanel* batchPanel() const { return batchPanel_; }
+
  signals:
   void loadFinished(const QString& path);
   void loadFailed(const QString& path, const QString& message);
   void trainingDataExported(const QString& summary);
   void trainingDataFailed(const QString& message);
+  void runShown(const QString& itemId);
+  void runFailed(const QString& message);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -109,6 +120,8 @@ class MainWindow : public QMainWindow {
   void chooseFileToOpen();
   void chooseScreenshotFile();
   void chooseTrainingDataExport();
+  void createBatchDock();
+  void chooseBatchToOpen();
   /// A shown run map (RUN/map.pcd): its views go to the 2D review.
   void showRunViews();
   void showShortcuts();
@@ -123,6 +136,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* logDock_ = nullptr;
   QDockWidget* reviewDock_ = nullptr;
   ViewReviewPanel* review_ = nullptr;
+  QDockWidget* batchDock_ = nullptr;
+  BatchPanel* batchPanel_ = nullptr;
   QTreeWidget* info_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QLabel* statusPoints_ = nullptr;
@@ -151,7 +166,9 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<ProgressRelay> relay_;
   std::stop_source jobStop_;
   QFutureWatcher<LoadedScene> loader_;
-  QFutureWatcher<std::pair<bool, QString>> trainingExport_;  ///< (succeeded, summary or error)
+  QFutureWatcher<std::pair<bool, QString>> trainingExport_;                  ///< (succeeded, summary or error)
+  QFutureWatcher<std::pair<std::optional<RunOutcome>, QString>> runReader_;  ///< (the run, or why not; item id)
+  QString runShown_;
   QString datasets_;
   QString loadingFile_;
   QString currentFile_;

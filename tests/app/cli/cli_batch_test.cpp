@@ -99,11 +99,12 @@ TEST(LocalBatch, KilledMidwayResumesAndMatchesOneOffScans) {
         {"scan", "--session", session.string(), "--seed", std::to_string(s.seed), "--out", oneOff.string(), "--quiet"});
     ASSERT_EQ(scan.exitCode, 0) << scan.err;
     EXPECT_EQ(compareFolders(oneOff, out / "items" / s.id / "run"), "") << s.id;
-    const ProcessResult evaluation =
-        runCli({"evaluate", "--pred", (oneOff / "apples.json").string(), "--gt", (session / "scene_gt.json").string(),
-                "--pred-labels", oneOff.string(), "--json"});
+    const ProcessResult evaluation = runCli({"evaluate", "--pred", (oneOff / "apples.json").string(), "--gt",
+                                             (session / "scene_gt.json").string(), "--json"});
     ASSERT_EQ(evaluation.exitCode, 0) << evaluation.err;
-    EXPECT_EQ(json::parse(evaluation.out), json::parse(readBytes(out / "items" / s.id / "evaluation.json"))) << s.id;
+    const json itemEvaluation = json::parse(readBytes(out / "items" / s.id / "evaluation.json"));
+    EXPECT_EQ(json::parse(evaluation.out), itemEvaluation) << s.id;
+    EXPECT_TRUE(itemEvaluation.contains("f1") && itemEvaluation.contains("labels")) << itemEvaluation.dump();
   }
 
   // Collect: one CSV row per item with its figures and configuration hash, and the report.
@@ -189,6 +190,30 @@ TEST(LocalBatch, BadRowsAreNamedOneLineEachAndTheOthersRun) {
   expectCliError({"batch", "run", (dir / "m.json").string(), "--out", (dir / "b3").string(), "--shard", "2/2"},
                  {"--shard '2/2'"});
   EXPECT_FALSE(fs::exists(dir / "b3"));
+}
+
+}  // namespace
+}  // namespace pomeseg::test
+
+namespace pomeseg::test {
+namespace {
+
+TEST(LocalBatch, ARunsOwnMapSegmentsAgainWithOnePartField) {
+  // A batch of clouds may well hold an earlier run's map: its part field is replaced, not doubled.
+  const TempDir dir;
+  const std::string apple = testData("uw-apple/apple.pcd").string();
+  ASSERT_EQ(runCli({"segment", "--cloud", apple, "--out", (dir / "r1").string(), "--quiet"}).exitCode, 0);
+  const ProcessResult again =
+      runCli({"segment", "--cloud", (dir / "r1" / "map.pcd").string(), "--out", (dir / "r2").string(), "--quiet"});
+  ASSERT_EQ(again.exitCode, 0) << again.err;
+  const ProcessResult info = runCli({"info", (dir / "r2" / "map.pcd").string()});
+  ASSERT_EQ(info.exitCode, 0) << info.err;
+  const auto fields = info.out.substr(info.out.find("fields:"));
+  const std::string line = fields.substr(0, fields.find('\n'));
+  EXPECT_EQ(line.find("part"), line.rfind("part")) << line;
+  const ProcessResult exported =
+      runCli({"export", "--run", (dir / "r2").string(), "--format", "ply", "--out", (dir / "labels.ply").string()});
+  EXPECT_EQ(exported.exitCode, 0) << exported.err;
 }
 
 }  // namespace

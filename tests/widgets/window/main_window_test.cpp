@@ -2,12 +2,16 @@
 #include "widgets/window/main_window.h"
 
 #include "tests/support/gui_test_main.h"
+#include "tests/support/image_compare.h"
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
 #include "widgets/annotation/annotation_session.h"
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/annotation/view_review_panel.h"
+#include "widgets/scan/scan_panels.h"
+#include "widgets/scan/scan_supervisor.h"
 #include "widgets/view/point_cloud_view.h"
+#include "widgets/window/batch_panel.h"
 #include "widgets/window/key_bindings.h"
 
 #include <QAction>
@@ -18,13 +22,17 @@
 #include <QRegularExpression>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QTableWidget>
 #include <QTest>
 #include <QTimer>
 #include <QTreeWidget>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <numeric>
 
 namespace pomeseg::test {
@@ -259,6 +267,62 @@ TEST_F(MainWindowTest, ExportsTrainingDataForTheShownRunAndSaysWhyNotForAnotherC
   bool inMenu = false;
   for (QAction* a : window.menuBar()->actions().first()->menu()->actions()) {
     inMenu = inMenu || a->text().contains(QStringLiteral("Training Data"));
+  }
+  EXPECT_TRUE(inMenu);
+}
+
+TEST_F(MainWindowTest, OpensABatchFolderAndShowsAnItemsRunWithItsEntropyAndApples) {
+  const TempDir dir;
+  ASSERT_TRUE(simulatedRun(dir, "1007"));
+  const auto cli = program("pomeseg-cli");
+  // One item done, one that fails (the pipeline refuses its configuration), one invalid row.
+  std::ofstream(dir / "manifest.json") << R"([{"id": "good", "input": "s", "steps": "scan;evaluate", "seed": 1},
+      {"id": "broken", "input": "s", "config": {"segmentation": {"chains": 0}}},
+      {"id": "typo", "input": "s", "steps": "scan;segmnt"}])";
+  const ProcessResult batch =
+      runProcess(cli, {"batch", "run", (dir / "manifest.json").string(), "--out", (dir / "b").string(), "--quiet"});
+  ASSERT_EQ(batch.exitCode, 2) << batch.err;
+
+  MainWindow window;
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  widgets::BatchPanel* panel = window.batchPanel();
+  ASSERT_NE(panel, nullptr);
+  QSignalSpy loaded(panel, &widgets::BatchPanel::loaded);
+  window.openBatch(QString::fromStdString((dir / "b").string()));
+  ASSERT_TRUE(loaded.wait(30000));
+  ASSERT_EQ(panel->rows().size(), 3U);
+  EXPECT_EQ(panel->rows()[0].status, "done");
+  EXPECT_EQ(panel->rows()[1].status, "failed");
+  EXPECT_NE(panel->rows()[1].error.find("chains"), std::string::npos) << panel->rows()[1].error;
+  EXPECT_EQ(panel->rows()[2].status, "invalid");
+  EXPECT_TRUE(std::isfinite(panel->rows()[0].f1));  // its evaluation's figures are in the table
+  EXPECT_EQ(panel->table()->rowCount(), 3);
+  EXPECT_FALSE(panel->openRow(1));  // a failed item has no run
+
+  QSignalSpy shown(&window, &MainWindow::runShown);
+  QSignalSpy failedRun(&window, &MainWindow::runFailed);
+  ASSERT_TRUE(panel->openRow(0));
+  ASSERT_TRUE(shown.wait(30000)) << (failedRun.isEmpty() ? "" : failedRun.first().first().toString().toStdString());
+  const auto apples = nlohmann::json::parse(std::ifstream(dir / "b" / "items" / "good" / "run" / "apples.json"));
+  EXPECT_EQ(window.scan()->outcome().apples.size(), apples["apples"].size());
+  ASSERT_TRUE(window.scan()->outcome().entropy != nullptr);
+  EXPECT_EQ(window.scan()->outcome().entropy->size(), window.scan()->outcome().map->size());
+  EXPECT_GT(window.scan()->chainPlot()->samples(), 0U);  // the chains' traces
+  window.scan()->show(widgets::ScanDisplay::Entropy);
+  const QImage image = window.view()->renderImage();
+  EXPECT_GT(foregroundFraction(image, image.pixelColor(1, 1)), 0.01) << saveForInspection(image, "batch_run_entropy");
+  EXPECT_TRUE(window.currentFile().endsWith(QStringLiteral("good/run/map.pcd")));
+
+  // A folder that is not a batch: a dialog-free failure in batch mode.
+  window.setBatchMode(true);
+  QSignalSpy failed(panel, &widgets::BatchPanel::failed);
+  window.openBatch(QString::fromStdString(dir.path().string()));
+  ASSERT_TRUE(failed.wait(30000));
+  EXPECT_NE(failed.first().last().toString().indexOf(QStringLiteral("not a batch folder")), -1);
+  bool inMenu = false;
+  for (QAction* a : window.menuBar()->actions().first()->menu()->actions()) {
+    inMenu = inMenu || a->text().contains(QStringLiteral("Batch"));
   }
   EXPECT_TRUE(inMenu);
 }
