@@ -28,6 +28,8 @@ packages=(
   cloudcompare
   # batch runs on a cluster: the tests start a one-node Slurm (slurmctld, slurmd, munged) on loopback
   slurm-wlm munge
+  # the documented Snakemake workflow (docs/examples/Snakefile) is tested with the real snakemake
+  snakemake
   # ROS 1 (the Sawyer's Intera interface, RealSense topics and .bag recordings; CMake option
   # POMESEG_WITH_ROS): roscore, roscpp, actionlib, the message packages, the message generators
   # (control_msgs is generated at build time), LZ4 / BZ2 for bag chunks, and the Python rosbag

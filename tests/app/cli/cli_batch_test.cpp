@@ -198,6 +198,9 @@ TEST(LocalBatch, BadRowsAreNamedOneLineEachAndTheOthersRun) {
 namespace pomeseg::test {
 namespace {
 
+namespace fs = std::filesystem;
+using nlohmann::json;
+
 TEST(LocalBatch, ARunsOwnMapSegmentsAgainWithOnePartField) {
   // A batch of clouds may well hold an earlier run's map: its part field is replaced, not doubled.
   const TempDir dir;
@@ -214,6 +217,35 @@ TEST(LocalBatch, ARunsOwnMapSegmentsAgainWithOnePartField) {
   const ProcessResult exported =
       runCli({"export", "--run", (dir / "r2").string(), "--format", "ply", "--out", (dir / "labels.ply").string()});
   EXPECT_EQ(exported.exitCode, 0) << exported.err;
+}
+
+TEST(LocalBatch, SnakemakeDrivesTheShardsWithTheDocumentedSnakefile) {
+  const ProcessResult version = runProcess("/usr/bin/env", {"snakemake", "--version"});
+  if (version.exitCode != 0) {
+    GTEST_SKIP() << "snakemake is not installed (Debian package snakemake; scripts/setup-debian12.sh installs it)";
+  }
+  const TempDir dir;
+  ASSERT_TRUE(writeSessionManifest(dir.path(), {{"a21", "single-apple", 2, 21}, {"a22", "single-apple", 2, 22},
+                                                {"a23", "single-apple", 2, 23}}));
+  const fs::path snakefile = testsSource().parent_path() / "docs" / "examples" / "Snakefile";
+  const fs::path out = dir / "season";
+  const ProcessResult run = runProcess(
+      "/usr/bin/env",
+      {"snakemake", "-s", snakefile.string(), "--directory", dir.path().string(), "--cores", "2", "--quiet",
+       "--config", "manifest=" + (dir / "manifest.csv").string(), "out=" + out.string(), "shards=3",
+       "pomeseg=" + program("pomeseg-cli").string()},
+      std::chrono::seconds(240));
+  ASSERT_EQ(run.exitCode, 0) << run.out << run.err;
+  EXPECT_TRUE(fs::exists(out / "collect" / "report.md"));
+  const json status = json::parse(runCli({"batch", "status", out.string(), "--json"}).out);
+  EXPECT_EQ(status["done"], 3) << status.dump();
+  // The same items as a one-off run of each.
+  const ProcessResult local =
+      runCli({"batch", "run", (dir / "manifest.csv").string(), "--out", (dir / "local").string(), "--quiet"});
+  ASSERT_EQ(local.exitCode, 0) << local.err;
+  for (const char* id : {"a21", "a22", "a23"}) {
+    EXPECT_EQ(compareFolders(dir / "local" / "items" / id / "run", out / "items" / id / "run"), "") << id;
+  }
 }
 
 }  // namespace
