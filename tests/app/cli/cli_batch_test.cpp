@@ -225,16 +225,16 @@ TEST(LocalBatch, SnakemakeDrivesTheShardsWithTheDocumentedSnakefile) {
     GTEST_SKIP() << "snakemake is not installed (Debian package snakemake; scripts/setup-debian12.sh installs it)";
   }
   const TempDir dir;
-  ASSERT_TRUE(writeSessionManifest(dir.path(), {{"a21", "single-apple", 2, 21}, {"a22", "single-apple", 2, 22},
-                                                {"a23", "single-apple", 2, 23}}));
+  ASSERT_TRUE(writeSessionManifest(
+      dir.path(), {{"a21", "single-apple", 2, 21}, {"a22", "single-apple", 2, 22}, {"a23", "single-apple", 2, 23}}));
   const fs::path snakefile = testsSource().parent_path() / "docs" / "examples" / "Snakefile";
   const fs::path out = dir / "season";
-  const ProcessResult run = runProcess(
-      "/usr/bin/env",
-      {"snakemake", "-s", snakefile.string(), "--directory", dir.path().string(), "--cores", "2", "--quiet",
-       "--config", "manifest=" + (dir / "manifest.csv").string(), "out=" + out.string(), "shards=3",
-       "pomeseg=" + program("pomeseg-cli").string()},
-      std::chrono::seconds(240));
+  const ProcessResult run =
+      runProcess("/usr/bin/env",
+                 {"snakemake", "-s", snakefile.string(), "--directory", dir.path().string(), "--cores", "2", "--quiet",
+                  "--config", "manifest=" + (dir / "manifest.csv").string(), "out=" + out.string(), "shards=3",
+                  "pomeseg=" + program("pomeseg-cli").string()},
+                 std::chrono::seconds(240));
   ASSERT_EQ(run.exitCode, 0) << run.out << run.err;
   EXPECT_TRUE(fs::exists(out / "collect" / "report.md"));
   const json status = json::parse(runCli({"batch", "status", out.string(), "--json"}).out);

@@ -170,8 +170,9 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
     }
   }
   EXPECT_GT(lowPixels, 100);
-  // A few parts (often one) reach the top fifth; how many pixels depends on the run's view.
-  EXPECT_GT(highPixels, 5) << "the most uncertain parts are drawn at the top of the scale";
+  // A few parts (often one, sometimes a small one seen edge-on: 4 pixels in one CI run) reach the top fifth; the
+  // scale ends at the largest entropy, so that part is drawn there whatever its size.
+  EXPECT_GT(highPixels, 0) << "the most uncertain parts are drawn at the top of the scale";
   std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels
             << " in the top fifth\n";
 
