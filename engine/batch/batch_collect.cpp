@@ -110,9 +110,9 @@ const std::vector<Column>& numericColumns() {
       {"centre_error_mm", "median centre error (mm)", &ItemFigures::centreErrorMm, 2},
       {"diameter_interval_mm", "mean 90 % diameter interval (mm)", &ItemFigures::meanDiameterIntervalMm, 2},
       {"radius_in_90", "radius inside its 90 % interval", &ItemFigures::radiusIn90, 3},
-      {"mean_part_entropy", "mean part entropy (nats)", &ItemFigures::meanPartEntropy, 3},
+      {"mean_part_entropy", "mean part entropy (bits)", &ItemFigures::meanPartEntropy, 3},
       {"entropy_auroc", "entropy AUROC (wrong parts)", &ItemFigures::entropyAuroc, 3},
-      {"ece", "ECE (apple probability)", &ItemFigures::ece, 3},
+      {"ece", "ECE (part association)", &ItemFigures::ece, 3},
       {"label_accuracy", "point label accuracy", &ItemFigures::labelAccuracy, 3},
   };
   return columns;

@@ -21,7 +21,7 @@ struct ItemFigures {
   double overheadSeconds = 0.0;         ///< outside its steps' processes
   double scanSeconds = 0.0;             ///< the scan step (import included)
   double apples = 0.0;                  ///< predicted apples (apples.json)
-  double meanPartEntropy = 0.0;         ///< nats, over the run's parts
+  double meanPartEntropy = 0.0;         ///< bits, over the run's parts
   double meanDiameterIntervalMm = 0.0;  ///< mean width of the apples' 90 % diameter intervals
   double precision = 0.0;
   double recall = 0.0;
@@ -31,7 +31,7 @@ struct ItemFigures {
   double centreErrorMm = 0.0;  ///< median over matched apples
   double radiusIn90 = 0.0;     ///< fraction of matched apples whose radius is inside their 90 % interval
   double entropyAuroc = 0.0;
-  double ece = 0.0;
+  double ece = 0.0;  ///< expected calibration error of the parts' association probabilities
   double labelAccuracy = 0.0;
   std::string error;
 };
