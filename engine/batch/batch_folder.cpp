@@ -60,7 +60,7 @@ BatchRecord readBatchRecord(const fs::path& out) {
     throw core::InputError(out.string(), "not a batch folder (no batch.json; batch run or batch slurm makes one)");
   }
   const json document = io::readJsonFile(file);
-  if (!document.is_object() || document.value("format", std::string()) != kRecordFormat) {
+  if (!document.is_object() || !document.contains("format") || document["format"] != kRecordFormat) {
     throw core::InputError(file.string(), "not a batch record");
   }
   try {

@@ -367,6 +367,9 @@ class ManifestBuilder {
     } catch (const core::InputError& error) {
       id = fields.id;
       manifest_.problems.push_back({index, row, id, error.what(), manifest_.file});
+    } catch (const json::exception& error) {
+      id = fields.id;
+      manifest_.problems.push_back({index, row, id, std::string("malformed: ") + error.what(), manifest_.file});
     }
   }
 
@@ -469,7 +472,8 @@ Manifest parseJsonManifest(const std::string& text, const fs::path& file) {
   const json document = io::parseJson(text, file.string());
   const json* entries = &document;
   if (document.is_object()) {
-    if (document.value("format", std::string()) != "pomeseg-batch-manifest" || !document.contains("items")) {
+    const auto format = document.find("format");
+    if (format == document.end() || *format != "pomeseg-batch-manifest" || !document.contains("items")) {
       throw core::InputError(file.string(),
                              "not a batch manifest (expected {\"format\": \"pomeseg-batch-manifest\", "
                              "\"items\": [...]} or an array of items)");
@@ -518,7 +522,22 @@ std::string BatchStep::name() const {
 
 std::string ManifestProblem::line() const {
   const std::string where = file.filename().string() + (row > 0 ? ":" + std::to_string(row) : std::string());
-  return where + (id.empty() ? std::string() : " (item " + id + ")") + ": " + message;
+  const std::string text = where + (id.empty() ? std::string() : " (item " + id + ")") + ": " + message;
+  // A quoted CSV field may hold line breaks and control bytes: shown escaped, so the message stays one line.
+  std::string shown;
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      shown += c == '\n'   ? std::string("\\n")
+               : c == '\t' ? std::string("\\t")
+               : c == '\r' ? std::string("\\r")
+                           : std::string("\\x") + kHex[(static_cast<unsigned char>(c) >> 4U) & 15U] +
+                                 kHex[static_cast<unsigned char>(c) & 15U];
+    } else {
+      shown += c;
+    }
+  }
+  return shown;
 }
 
 json parseConfigCell(const std::string& cell) {

@@ -48,10 +48,12 @@ json provenanceToJson(const Provenance& p) {
 }
 
 Provenance provenanceFromJson(const json& d, const std::string& origin) {
-  if (!d.is_object() || d.value("format", std::string()) != kFormat) {
+  if (!d.is_object() || !d.contains("format") || d["format"] != kFormat) {
     throw core::InputError(origin, "not a batch item's provenance record");
   }
-  if (d.value("version", 0) > kVersion) {
+  if (const auto version = d.find("version"); version == d.end() || !version->is_number_integer()) {
+    throw core::InputError(origin, "a provenance record needs a whole-number version");
+  } else if (version->get<long long>() > kVersion) {
     throw core::InputError(origin, "written by a newer pomeseg (record version " + d.at("version").dump() + ")");
   }
   try {

@@ -146,6 +146,23 @@ TEST_F(ManifestTest, QuotedFieldsAndAnUnclosedQuote) {
   EXPECT_NE(m.problems[0].line().find("a quoted field is not closed"), std::string::npos);
 }
 
+TEST_F(ManifestTest, AProblemIsOneLineWhateverTheRowHolds) {
+  // Found by the manifest fuzzer: a quoted field may hold line breaks and control bytes.
+  const Manifest m = parse("id,input,steps\n\"two\nlines\",sessions/s1,scan\nok,sessions/s1,\"scan;a\tb\x01\"\n");
+  ASSERT_EQ(m.problems.size(), 2U);
+  const std::string first = m.problems[0].line();
+  const std::string second = m.problems[1].line();
+  EXPECT_EQ(first.find('\n'), std::string::npos) << first;
+  EXPECT_NE(first.find("two\\nlines"), std::string::npos) << first;
+  EXPECT_NE(second.find("a\\tb\\x01"), std::string::npos) << second;
+  EXPECT_EQ(m.problems[1].row, 4U);  // rows count the lines inside the quoted field
+
+  // Also found by it: a JSON manifest whose fields have the wrong types is refused, not a crash.
+  EXPECT_THROW((void)parse(R"({"format": 2222, "items": []})", "typed.json"), core::InputError);
+  const Manifest typed = parse(R"([{"id": 7.5, "input": "sessions/s1"}, {"id": "x", "input": ["a"]}])", "typed2.json");
+  EXPECT_EQ(typed.problems.size(), 2U);
+}
+
 TEST_F(ManifestTest, JsonManifestsInBothForms) {
   const Manifest object = parse(R"({"format": "pomeseg-batch-manifest", "version": 1, "items": [
       {"id": "s1", "input": "sessions/s1", "steps": ["scan", "export:masks"], "seed": 5,
