@@ -71,7 +71,7 @@ ShapePrior shapePriorFor(const PartObservationSet& parts, const SamplerConfig& c
 
 struct GibbsChain::Impl {
   const PartObservationSet& parts;
-  const SamplerConfig& config;
+  const SamplerConfig config;  ///< a copy: a chain made from a temporary configuration must not dangle (found by ASan)
   core::Rng rng;
   ShapePrior prior;
   std::shared_ptr<const NewFruitTable> newFruit;

@@ -96,6 +96,7 @@ struct SamplerRun {
 class GibbsChain {
  public:
   /// `newFruit`: every part's prior predictive as a new fruit (computed here when not given; runSampler shares one).
+  /// `parts` must outlive the chain; `config` is copied.
   GibbsChain(const PartObservationSet& parts, const SamplerConfig& config, std::uint64_t seed,
              std::shared_ptr<const NewFruitTable> newFruit = nullptr);
   ~GibbsChain();
