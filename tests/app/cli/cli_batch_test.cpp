@@ -248,5 +248,44 @@ TEST(LocalBatch, SnakemakeDrivesTheShardsWithTheDocumentedSnakefile) {
   }
 }
 
+TEST(LocalBatch, EveryInputKindRuns) {
+  // Sessions and simulated scans are the other tests' items; here an RGB-D frame (a simulated session's first view
+  // with its intrinsics) and a real RealSense .bag (imported to a session first; needs the ROS build).
+  const TempDir dir;
+  ASSERT_TRUE(writeSessionManifest(dir.path(), {{"s", "trellis-demo", 2, 31}}));
+  const json session = json::parse(readBytes(dir / "sessions" / "s" / "session.json"));
+  std::ofstream(dir / "intrinsics.json") << session["camera"].dump();
+  const bool haveBags = runCli({"import-bag", "--help"}).exitCode == 0;
+  std::string manifest =
+      "id,kind,input,steps,seed\n"
+      "frame,rgbd,sessions/s/color/000000.png;sessions/s/depth/000000.png;intrinsics.json,"
+      "scan;export:pcd,3\n";
+  if (haveBags) {
+    manifest += "bag,bag," + testData("librealsense/single_depth_color_640x480.bag").string() + ",scan;export:coco,4\n";
+  }
+  std::ofstream(dir / "kinds.csv") << manifest;
+  const ProcessResult r =
+      runCli({"batch", "run", (dir / "kinds.csv").string(), "--out", (dir / "b").string(), "--quiet"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "b" / "items" / "frame" / "cloud.pcd"));
+  EXPECT_TRUE(fs::exists(dir / "b" / "items" / "frame" / "export" / "pcd" / "labels.pcd"));
+  // The frame's item equals importing and segmenting it by hand.
+  const fs::path manual = dir / "manual";
+  ASSERT_EQ(runCli({"import-rgbd", "--color", (dir / "sessions" / "s" / "color" / "000000.png").string(), "--depth",
+                    (dir / "sessions" / "s" / "depth" / "000000.png").string(), "--intrinsics",
+                    (dir / "intrinsics.json").string(), "--out", (dir / "manual.pcd").string()})
+                .exitCode,
+            0);
+  ASSERT_EQ(
+      runCli({"segment", "--cloud", (dir / "manual.pcd").string(), "--seed", "3", "--out", manual.string(), "--quiet"})
+          .exitCode,
+      0);
+  EXPECT_EQ(readBytes(manual / "apples.json"), readBytes(dir / "b" / "items" / "frame" / "run" / "apples.json"));
+  if (haveBags) {
+    EXPECT_TRUE(fs::exists(dir / "b" / "items" / "bag" / "session" / "session.json"));
+    EXPECT_TRUE(fs::exists(dir / "b" / "items" / "bag" / "export" / "coco" / "annotations.json"));
+  }
+}
+
 }  // namespace
 }  // namespace pomeseg::test
