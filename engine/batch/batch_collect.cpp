@@ -6,6 +6,7 @@
 #include "engine/eval/summary_statistics.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/json_file.h"
+#include "engine/segmentation/segmentation_reader.h"
 
 #include <cmath>
 #include <fstream>
@@ -37,33 +38,34 @@ std::optional<json> readIfThere(const fs::path& file) {
   }
 }
 
+/// The run's apples (their count and mean 90 % diameter interval) and its parts' mean entropy, read by the run
+/// folder's own reader; a run it refuses leaves the figures NaN.
 void readRun(const fs::path& run, ItemFigures& row) {
-  if (const auto apples = readIfThere(run / "apples.json"); apples && apples->contains("apples")) {
-    row.apples = static_cast<double>(apples->at("apples").size());
-    double widths = 0.0;
-    std::size_t n = 0;
-    for (const json& apple : apples->at("apples")) {
-      const auto ci = apple.find("diameter_ci_mm");
-      if (ci != apple.end() && ci->is_array() && ci->size() == 2 && (*ci)[0].is_number() && (*ci)[1].is_number()) {
-        widths += (*ci)[1].get<double>() - (*ci)[0].get<double>();
-        ++n;
-      }
-    }
-    row.meanDiameterIntervalMm = n > 0 ? widths / static_cast<double>(n) : kNaN;
+  segmentation::SegmentationResult result;
+  try {
+    result = segmentation::readSegmentation(run);
+  } catch (const core::InputError&) {
+    return;
   }
-  if (const auto segmentation = readIfThere(run / "segmentation.json");
-      segmentation && segmentation->contains("parts")) {
-    double sum = 0.0;
-    std::size_t n = 0;
-    for (const json& part : segmentation->at("parts")) {
-      const double entropy = number(part, "entropy");
-      if (std::isfinite(entropy)) {
-        sum += entropy;
-        ++n;
-      }
-    }
-    row.meanPartEntropy = n > 0 ? sum / static_cast<double>(n) : kNaN;
+  row.apples = static_cast<double>(result.apples.size());
+  double widths = 0.0;
+  for (const segmentation::AppleEstimate& apple : result.apples) {
+    widths += 2000.0 * (apple.radiusHigh - apple.radiusLow);
   }
+  row.meanDiameterIntervalMm = result.apples.empty() ? kNaN : widths / static_cast<double>(result.apples.size());
+  if (result.method != "dp-gpis") {
+    return;  // the baseline writes no entropy: the figure stays NaN
+  }
+  const std::vector<double>& entropy = result.posterior.entropy;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const double e : entropy) {
+    if (std::isfinite(e)) {
+      sum += e;
+      ++n;
+    }
+  }
+  row.meanPartEntropy = n > 0 ? sum / static_cast<double>(n) : kNaN;
 }
 
 void readEvaluation(const fs::path& file, ItemFigures& row) {
