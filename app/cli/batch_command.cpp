@@ -192,26 +192,6 @@ int runCommand(const BatchOptions& o) {
   return static_cast<int>(std::min<std::size_t>(failures, 100));
 }
 
-/// The folder's state, with the queue's view of its Slurm tasks.
-struct FolderState {
-  batch::BatchRecord record;
-  batch::Manifest manifest;
-  std::vector<batch::ItemState> items;
-  batch::QueueState queue;
-};
-
-FolderState readFolderState(const fs::path& out, bool checkInputs) {
-  FolderState state;
-  state.record = batch::readBatchRecord(out);
-  state.manifest = batch::readManifest(state.record.manifest);
-  state.items = batch::assessBatch(out, state.manifest, state.record.baseConfig, checkInputs);
-  const auto jobs = batch::readSubmittedJobs(out);
-  if (!jobs.empty()) {
-    state.queue = batch::queryQueue(out, jobs);
-  }
-  return state;
-}
-
 /// "queued" / "running" (Slurm) for a row that is not done, when a listed task covers it.
 std::string queueStateOf(const batch::QueueState& queue, const batch::ItemState& item) {
   for (const batch::QueuedTask& task : queue.tasks) {
@@ -224,7 +204,9 @@ std::string queueStateOf(const batch::QueueState& queue, const batch::ItemState&
 
 int statusCommand(const BatchOptions& o) {
   const fs::path out = absolute(o.out);
-  const FolderState state = readFolderState(out, !o.quick);
+  const batch::BatchFolderState state = batch::readBatchFolder(out, !o.quick);
+  const std::vector<batch::SubmittedJob> jobs = batch::readSubmittedJobs(out);
+  const batch::QueueState queue = jobs.empty() ? batch::QueueState{} : batch::queryQueue(out, jobs);
   std::map<std::string, std::size_t> counts;
   for (const char* name : {"done", "failed", "pending", "stale", "running", "invalid"}) {
     counts[name] = 0;
@@ -233,7 +215,7 @@ int statusCommand(const BatchOptions& o) {
   json items = json::array();
   for (const batch::ItemState& item : state.items) {
     ++counts[batch::statusName(item.status)];
-    const std::string slurm = item.status == batch::ItemStatus::Done ? std::string() : queueStateOf(state.queue, item);
+    const std::string slurm = item.status == batch::ItemStatus::Done ? std::string() : queueStateOf(queue, item);
     queued += slurm.empty() ? 0 : 1;
     items.push_back({{"id", item.id},
                      {"row", item.row},
@@ -247,8 +229,8 @@ int statusCommand(const BatchOptions& o) {
     for (const auto& [name, n] : counts) {
       summary[name] = n;
     }
-    if (!state.queue.message.empty() && state.queue.message != "no Slurm jobs recorded") {
-      summary["slurm_message"] = state.queue.message;
+    if (!queue.message.empty()) {
+      summary["slurm_message"] = queue.message;
     }
     printJsonLine(summary);
   } else {
@@ -268,10 +250,10 @@ int statusCommand(const BatchOptions& o) {
         std::cout << '\n';
       }
     }
-    if (!state.queue.tasks.empty()) {
-      std::cout << "slurm: " << state.queue.tasks.size() << " task(s) still in the queue\n";
-    } else if (!state.queue.message.empty() && state.queue.message != "no Slurm jobs recorded") {
-      std::cout << "slurm: " << state.queue.message << '\n';
+    if (!queue.tasks.empty()) {
+      std::cout << "slurm: " << queue.tasks.size() << " task(s) still in the queue\n";
+    } else if (!queue.message.empty()) {
+      std::cout << "slurm: " << queue.message << '\n';
     }
   }
   return counts["failed"] + counts["invalid"] > 0 ? 1 : 0;
@@ -279,11 +261,10 @@ int statusCommand(const BatchOptions& o) {
 
 int collectCommand(const BatchOptions& o) {
   std::vector<batch::CollectedBatch> batches;
-  std::vector<batch::ItemFigures> all;
   std::set<std::string> names;
   for (const std::string& folder : o.folders) {
     const fs::path out = absolute(folder);
-    const FolderState state = readFolderState(out, false);
+    const batch::BatchFolderState state = batch::readBatchFolder(out, false);
     std::string name = out.filename().string();
     for (int n = 2; !names.insert(name).second; ++n) {
       name = out.filename().string() + "-" + std::to_string(n);

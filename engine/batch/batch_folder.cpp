@@ -221,4 +221,12 @@ std::vector<ItemState> assessBatch(const fs::path& out, const Manifest& manifest
   return states;
 }
 
+BatchFolderState readBatchFolder(const fs::path& out, bool checkInputs) {
+  BatchFolderState state;
+  state.record = readBatchRecord(out);
+  state.manifest = readManifest(state.record.manifest);
+  state.items = assessBatch(out, state.manifest, state.record.baseConfig, checkInputs);
+  return state;
+}
+
 }  // namespace pomeseg::batch

@@ -74,6 +74,18 @@ struct ItemState {
 [[nodiscard]] std::vector<ItemState> assessBatch(const std::filesystem::path& out, const Manifest& manifest,
                                                  const nlohmann::json& baseConfig, bool checkInputs = true);
 
+/// A batch folder read back: what it was asked to run and every row's state (what `batch status`, `batch collect`
+/// and the GUI's Batch dock show).
+struct BatchFolderState {
+  BatchRecord record;
+  Manifest manifest;
+  std::vector<ItemState> items;
+};
+
+/// readBatchRecord, the manifest it names, and assessBatch with its base configuration. Throws core::InputError when
+/// OUT is not a batch folder or its manifest cannot be read.
+[[nodiscard]] BatchFolderState readBatchFolder(const std::filesystem::path& out, bool checkInputs = true);
+
 /// The digests of an item's inputs (its input paths and its ground truth).
 [[nodiscard]] std::vector<InputDigest> digestInputs(const BatchItem& item);
 

@@ -22,11 +22,8 @@ BatchTable readBatchTable(const std::filesystem::path& folder) {
   BatchTable table;
   table.folder = folder;
   try {
-    const batch::BatchRecord record = batch::readBatchRecord(folder);
-    const batch::Manifest manifest = batch::readManifest(record.manifest);
     // Build and settings only: the inputs' checksums are for `batch status`, not for a table that should open fast.
-    const auto states = batch::assessBatch(folder, manifest, record.baseConfig, false);
-    table.rows = batch::collectFigures(folder, states);
+    table.rows = batch::collectFigures(folder, batch::readBatchFolder(folder, false).items);
   } catch (const std::exception& e) {
     table.error = QString::fromUtf8(e.what());
   }
