@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <unistd.h>
 
@@ -63,14 +62,8 @@ std::string runClient(const fs::path& out, const std::string& name, const std::v
   fs::remove(stdoutFile);
   fs::remove(stderrFile);
   const ChildExit exit = runChild(program, args, folder, stdoutFile, stderrFile, std::stop_token{});
-  const auto slurp = [](const fs::path& file) {
-    std::ifstream in(file);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
-  const std::string text = slurp(stdoutFile);
-  std::string errors = slurp(stderrFile);
+  const std::string text = io::readTextFile(stdoutFile);
+  std::string errors = io::readTextFile(stderrFile);
   fs::remove(stdoutFile);
   fs::remove(stderrFile);
   if (exit.status != 0) {
