@@ -4,7 +4,6 @@
 #include "engine/annotation/run_views.h"
 #include "engine/core/color_map.h"
 #include "engine/core/error.h"
-#include "engine/io/cloud_reader.h"
 #include "engine/segmentation/segmentation_reader.h"
 #include "widgets/scan/scan_overlays.h"
 
@@ -89,25 +88,9 @@ ScanOutcome makeScanOutcome(const perception::PipelineResult& result,
 }
 
 RunOutcome runOutcome(const std::filesystem::path& run) {
-  const core::PointCloud map = io::readCloud(run / "map.pcd").cloud;
-  const core::ScalarField* part = map.field("part");
-  if (part == nullptr) {
-    throw core::InputError((run / "map.pcd").string(), "has no part field: not a run's map");
-  }
+  // The run's map and each point's part, checked against segmentation.json's parts, as the annotation side reads it.
+  const annotation::RunLabels map = annotation::pointEstimateLabels(run, core::ClassTable::standard());
   const segmentation::SegmentationResult segmentation = segmentation::readSegmentation(run);
-  const std::size_t parts = segmentation.posterior.entropy.size();
-  std::vector<std::int32_t> pointPart(map.size(), -1);
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    const float p = part->values[i];
-    if (std::isfinite(p) && p >= 0.0F) {
-      if (static_cast<std::size_t>(p) >= parts) {
-        throw core::InputError((run / "map.pcd").string(), "point " + std::to_string(i) + " is in part " +
-                                                               std::to_string(static_cast<long>(p)) +
-                                                               ", but segmentation.json has " + std::to_string(parts));
-      }
-      pointPart[i] = static_cast<std::int32_t>(p);
-    }
-  }
   std::vector<core::Pose> cameras;
   try {
     for (const auto& [index, pose] : annotation::runCameraPoses(run)) {
@@ -117,7 +100,8 @@ RunOutcome runOutcome(const std::filesystem::path& run) {
     // A segmented cloud has no views: no frustums.
   }
   RunOutcome result;
-  result.outcome = outcomeOf(map, pointPart, parts, segmentation, cameras, {}, segmentation.seconds);
+  result.outcome = outcomeOf(map.map, map.pointPart, segmentation.posterior.entropy.size(), segmentation, cameras, {},
+                             segmentation.seconds);
   result.logJointTrace = segmentation.run.logJointTrace;
   result.componentTrace = segmentation.run.componentTrace;
   return result;
