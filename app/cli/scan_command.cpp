@@ -145,8 +145,8 @@ segmentation::SegmentationResult segmentAndWrite(const ScanOptions& o, const sca
                                                  const perception::PipelineResult& r,
                                                  const segmentation::SensorViewpoints& viewpoints,
                                                  const core::Progress& progress) {
-  segmentation::SegmentationResult seg =
-      segmentation::segmentParts(r.parts, r.map, viewpoints, c.segmentation, progress);
+  segmentation::SegmentationResult seg = segmentation::segmentParts(
+      r.parts, r.map, viewpoints, c.segmentation, progress, {}, {}, r.mapFull.empty() ? nullptr : &r.mapFull);
   segmentation::writeSegmentation(o.out, seg, perception::segmentationJson(r.parts));
   return seg;
 }

@@ -22,12 +22,13 @@ segmentation::SegmentationResult segmentScan(const perception::PipelineResult& m
                                              const core::Progress& progress, const std::stop_token& stop,
                                              const segmentation::SampleSink& sink) {
   const segmentation::SensorViewpoints viewpoints = sensorViewpoints(map);
+  const core::PointCloud& seen = map.mapFull.empty() ? map.map : map.mapFull;
   segmentation::SegmentationResult result =
       previous && config.method != "baseline" && previous->method == config.method && !previous->run.finalStates.empty()
           ? segmentation::segmentPartsContinuing(map.parts, map.map, viewpoints, continuedConfig(config), *previous,
-                                                 progress, stop, sink)
-          : segmentation::segmentParts(map.parts, map.map, viewpoints, config, progress, stop, sink);
-  segmentation::applyFreeSpace(result, map.mapFull.empty() ? map.map : map.mapFull, viewpoints);
+                                                 progress, stop, sink, &seen)
+          : segmentation::segmentParts(map.parts, map.map, viewpoints, config, progress, stop, sink, &seen);
+  segmentation::applyFreeSpace(result, seen, viewpoints);
   return result;
 }
 

@@ -6,12 +6,15 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace pomeseg::segmentation {
 
+class FreeSpaceMap;
+
 /// Precomputed per part: K(X_s, X_s) + σ_n² I and its Cholesky factor (used by every trial).
-/// Threading: immutable after construction; chains share it.
+/// Threading: immutable once the chains start (setFreeSpace comes before); chains share it.
 class PartObservationSet {
  public:
   PartObservationSet(std::vector<PartObservation> parts, const GpisModel& model);
@@ -22,12 +25,16 @@ class PartObservationSet {
   [[nodiscard]] const Eigen::MatrixXd& ownFactor(std::size_t i) const { return ownL_[i]; }
   [[nodiscard]] double ownHalfLogDet(std::size_t i) const { return ownHalfLogDet_[i]; }
   [[nodiscard]] const std::vector<PartObservation>& parts() const { return parts_; }
+  /// What the cameras saw through (the free-space factor of the sampled spheres; null: none). Set before the chains.
+  void setFreeSpace(std::shared_ptr<const FreeSpaceMap> map) { freeSpace_ = std::move(map); }
+  [[nodiscard]] const std::shared_ptr<const FreeSpaceMap>& freeSpace() const { return freeSpace_; }
 
  private:
   std::vector<PartObservation> parts_;
   std::vector<Eigen::MatrixXd> own_;
   std::vector<Eigen::MatrixXd> ownL_;
   std::vector<double> ownHalfLogDet_;
+  std::shared_ptr<const FreeSpaceMap> freeSpace_;
 };
 
 }  // namespace pomeseg::segmentation

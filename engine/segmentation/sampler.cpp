@@ -54,6 +54,7 @@ ShapePrior shapePriorFor(const PartObservationSet& parts, const SamplerConfig& c
   ShapePrior prior;
   prior.model = config.model;
   prior.centreVolume = config.centreVolume;
+  prior.freeSpace = parts.freeSpace();
   if (prior.centreVolume <= 0.0) {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30);
     Eigen::Vector3d hi = Eigen::Vector3d::Constant(-1e30);
@@ -369,7 +370,7 @@ double GibbsChain::logJoint() const {
     lp += std::log(alpha) + std::lgamma(static_cast<double>(c->partCount()));  // CRP prior
     lp += c->marginalLogLikelihood();
     if (s.sampledNow()) {
-      lp += s.prior.logDensity(c->sphere());
+      lp += s.prior.logDensity(c->sphere()) + s.prior.logFreeSpace(c->sphere());
     } else {
       const double z = (c->sphere().radius - s.config.model.radiusPrior) / s.config.model.radiusPriorSigma;
       lp += -0.5 * z * z;

@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/json_file.h"
+#include "engine/segmentation/free_space_map.h"
 
 #include <atomic>
 #include <chrono>
@@ -38,6 +39,8 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"surfaces", c.surfaces},
           {"free_space_margin_m", c.freeSpace.margin},
           {"max_seen_through", c.freeSpace.maxSeenThrough},
+          {"shape_free_space_pass_probability", c.shapeFreeSpace.passProbability},
+          {"shape_free_space_independent_rays", c.shapeFreeSpace.independentRays},
           {"concentration", s.concentration},
           {"background_weight", s.backgroundWeight},
           {"background_sigma_factor", s.backgroundSigmaFactor},
@@ -101,6 +104,8 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "max_fit_rms_m",
                                               "free_space_margin_m",
                                               "max_seen_through",
+                                              "shape_free_space_pass_probability",
+                                              "shape_free_space_independent_rays",
                                               "concentration",
                                               "background_weight",
                                               "background_sigma_factor",
@@ -140,6 +145,8 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "max_fit_rms_m", 0.0, 1.0, c.maxFitRms);
   number(j, "free_space_margin_m", 0.0, 1.0, c.freeSpace.margin);
   number(j, "max_seen_through", 0.0, 1.0, c.freeSpace.maxSeenThrough);
+  number(j, "shape_free_space_pass_probability", 1e-9, 1.0, c.shapeFreeSpace.passProbability);
+  number(j, "shape_free_space_independent_rays", 1.0, 1e6, c.shapeFreeSpace.independentRays);
   if (c.minReportedRadius > c.maxReportedRadius) {
     fail("min_reported_radius_m", "must not exceed max_reported_radius_m");
   }
@@ -255,7 +262,7 @@ namespace {
 SegmentationResult segment(const perception::PartSet& parts, const core::PointCloud& map,
                            const SensorViewpoints& viewpoints, const SegmentationConfig& config,
                            const SegmentationResult* previous, const core::Progress& progress,
-                           const std::stop_token& stop, const SampleSink& sink) {
+                           const std::stop_token& stop, const SampleSink& sink, const core::PointCloud* seen) {
   const auto start = std::chrono::steady_clock::now();
   SegmentationResult result;
   result.method = config.method;
@@ -317,7 +324,10 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
       result.warnings.push_back("no parts to segment: no apples");
     } else {
       progress.report(0.0, "Gibbs sampling");
-      const PartObservationSet set(result.observations, config.sampler.model);
+      PartObservationSet set(result.observations, config.sampler.model);
+      if (seen != nullptr && config.sampler.shapes == ShapeInference::Sampled && config.shapeFreeSpace.enabled()) {
+        set.setFreeSpace(std::make_shared<const FreeSpaceMap>(*seen, viewpoints, config.shapeFreeSpace));
+      }
       std::atomic<int> sweeps{0};
       const int total = config.sampler.sweeps * std::max(1, config.sampler.chains);
       const SampleSink relay = [&](const Sample& s) {
@@ -399,15 +409,17 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
 
 SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map,
                                 const SensorViewpoints& viewpoints, const SegmentationConfig& config,
-                                const core::Progress& progress, const std::stop_token& stop, const SampleSink& sink) {
-  return segment(parts, map, viewpoints, config, nullptr, progress, stop, sink);
+                                const core::Progress& progress, const std::stop_token& stop, const SampleSink& sink,
+                                const core::PointCloud* seen) {
+  return segment(parts, map, viewpoints, config, nullptr, progress, stop, sink, seen);
 }
 
 SegmentationResult segmentPartsContinuing(const perception::PartSet& parts, const core::PointCloud& map,
                                           const SensorViewpoints& viewpoints, const SegmentationConfig& config,
                                           const SegmentationResult& previous, const core::Progress& progress,
-                                          const std::stop_token& stop, const SampleSink& sink) {
-  return segment(parts, map, viewpoints, config, &previous, progress, stop, sink);
+                                          const std::stop_token& stop, const SampleSink& sink,
+                                          const core::PointCloud* seen) {
+  return segment(parts, map, viewpoints, config, &previous, progress, stop, sink, seen);
 }
 
 void applyFreeSpace(SegmentationResult& result, const core::PointCloud& seen, const SensorViewpoints& viewpoints) {

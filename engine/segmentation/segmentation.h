@@ -6,6 +6,7 @@
 #include "engine/perception/supervoxels.h"
 #include "engine/segmentation/baseline.h"
 #include "engine/segmentation/free_space.h"
+#include "engine/segmentation/free_space_map.h"
 #include "engine/segmentation/part_observations.h"
 #include "engine/segmentation/posterior.h"
 #include "engine/segmentation/sampler.h"
@@ -43,6 +44,9 @@ struct SegmentationConfig {
   /// Apples the cameras saw through are not reported (scan::segmentScan measures it against the map before the
   /// colour filter; docs/segmentation.md, "Free space").
   FreeSpaceOptions freeSpace;
+  /// Sampled shapes: free space as a factor of each fruit's likelihood inside the sphere moves (needs the map before
+  /// the colour filter, `seen` of segmentParts; docs/segmentation.md, "Free space in the sphere moves").
+  FreeSpaceTerm shapeFreeSpace;
 };
 
 [[nodiscard]] nlohmann::json segmentationConfigToJson(const SegmentationConfig& config);
@@ -103,10 +107,11 @@ struct SegmentationResult {
 /// `map` is the filtered map the parts were made from (the baseline works on its points);
 /// `viewpoints` says where the sensor was for each view, to orient part normals outwards.
 /// No parts, one part, or everything in the background are valid inputs with a clear result.
+/// `seen`, when given: the map before the colour filter, for the free-space factor of sampled shapes.
 [[nodiscard]] SegmentationResult segmentParts(const perception::PartSet& parts, const core::PointCloud& map,
                                               const SensorViewpoints& viewpoints, const SegmentationConfig& config,
                                               const core::Progress& progress = {}, const std::stop_token& stop = {},
-                                              const SampleSink& sink = {});
+                                              const SampleSink& sink = {}, const core::PointCloud* seen = nullptr);
 
 /// A streaming posterior's start: each chain's last state of `previous` carried over to the parts `now` (a new view
 /// re-made the supervoxels): every new part takes the label and sphere its nearest previous part had (centroids
@@ -117,12 +122,10 @@ struct SegmentationResult {
 
 /// segmentParts continuing from `previous` (the last view's result) instead of starting every chain in the
 /// background: the same model and outputs, reached in fewer sweeps (config.sampler.sweeps and burnIn as given).
-[[nodiscard]] SegmentationResult segmentPartsContinuing(const perception::PartSet& parts, const core::PointCloud& map,
-                                                        const SensorViewpoints& viewpoints,
-                                                        const SegmentationConfig& config,
-                                                        const SegmentationResult& previous,
-                                                        const core::Progress& progress = {},
-                                                        const std::stop_token& stop = {}, const SampleSink& sink = {});
+[[nodiscard]] SegmentationResult segmentPartsContinuing(
+    const perception::PartSet& parts, const core::PointCloud& map, const SensorViewpoints& viewpoints,
+    const SegmentationConfig& config, const SegmentationResult& previous, const core::Progress& progress = {},
+    const std::stop_token& stop = {}, const SampleSink& sink = {}, const core::PointCloud* seen = nullptr);
 
 /// Measures every apple's free-space evidence against `seen` (the map before the colour filter) and drops the apples
 /// seen through more than config.freeSpace.maxSeenThrough, with their surfaces (a warning says how many).

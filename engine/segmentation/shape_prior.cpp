@@ -1,5 +1,7 @@
 #include "engine/segmentation/shape_prior.h"
 
+#include "engine/segmentation/free_space_map.h"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -19,6 +21,10 @@ double ShapePrior::logRadius(double radius) const {
 
 double ShapePrior::logCentre() const {
   return -std::log(centreVolume);
+}
+
+double ShapePrior::logFreeSpace(const Sphere& sphere) const {
+  return freeSpace ? freeSpace->logLikelihood(sphere) : 0.0;
 }
 
 }  // namespace pomeseg::segmentation

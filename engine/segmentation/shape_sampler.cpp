@@ -58,7 +58,8 @@ double logTarget(const GpisComponent& component, const ShapePrior& prior, const 
   if (!std::isfinite(logR) || !prior.centreAllowed(centre) || !component.centreBehindEveryPart(centre)) {
     return -INFINITY;
   }
-  return component.marginalLogLikelihoodAt(toSphere(theta)) + logR;
+  const Sphere sphere = toSphere(theta);
+  return component.marginalLogLikelihoodAt(sphere) + logR + prior.logFreeSpace(sphere);
 }
 
 }  // namespace

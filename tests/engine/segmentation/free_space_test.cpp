@@ -3,12 +3,19 @@
 #include "engine/segmentation/free_space.h"
 
 #include "engine/core/error.h"
+#include "engine/core/random.h"
+#include "engine/segmentation/free_space_map.h"
+#include "engine/segmentation/gpis_component.h"
 #include "engine/segmentation/segmentation.h"
+#include "engine/segmentation/shape_sampler.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <memory>
 #include <numbers>
 
 namespace pomeseg::segmentation {
@@ -171,6 +178,144 @@ TEST(FreeSpace, ItsSettingsRoundTripAndBadOnesAreNamed) {
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("max_seen_through"), std::string::npos) << e.what();
   }
+}
+
+// --- The free-space factor of the sphere moves (FreeSpaceMap) ---
+
+FreeSpaceTerm termOn() {
+  FreeSpaceTerm t;
+  t.passProbability = 0.05;
+  return t;
+}
+
+/// The apple in front of the canopy, every ray returning.
+core::PointCloud appleBeforeTheWall() {
+  return raysTo([](const Eigen::Vector3d& d) {
+    const double e = entry(d, kApple);
+    return std::isfinite(e) ? e : kWall;
+  });
+}
+
+TEST(FreeSpaceMap, TheTrueSphereIsNotSeenThroughALargerOneAndAWrongPlaceAre) {
+  const core::PointCloud cloud = appleBeforeTheWall();
+  const FreeSpaceMap map(cloud, SensorViewpoints{}, termOn());
+  ASSERT_EQ(map.cameraCount(), 1U);
+  const FreeSpaceEvidence truth = map.evidence(kApple);
+  EXPECT_GT(truth.rays, 100);
+  EXPECT_EQ(truth.seenThrough, 0);
+  EXPECT_DOUBLE_EQ(map.logLikelihood(kApple), 0.0);
+  // 20 mm larger, with the same front: its rim stands where the camera saw the canopy behind.
+  const Sphere larger{Eigen::Vector3d(0.0, 0.0, 1.02), 0.06};
+  const FreeSpaceEvidence big = map.evidence(larger);
+  EXPECT_GT(big.fraction(), 0.3);
+  EXPECT_LT(big.fraction(), 0.7);
+  EXPECT_LT(map.logLikelihood(larger), -5.0);
+  // Beside the apple, in front of the canopy: seen through everywhere; the factor is capped at independentRays rays.
+  const Sphere beside{Eigen::Vector3d(0.07, 0.0, 1.0), 0.02};
+  EXPECT_GT(map.evidence(beside).fraction(), 0.95);
+  EXPECT_NEAR(map.logLikelihood(beside), termOn().independentRays * std::log(0.05), 1.5);
+  // Behind the canopy: the rays ended on the canopy in front of it, no evidence against it.
+  const Sphere hidden{Eigen::Vector3d(0.07, 0.0, 1.5), 0.04};
+  EXPECT_GT(map.evidence(hidden).rays, 20);
+  EXPECT_EQ(map.evidence(hidden).seenThrough, 0);
+  // The grid agrees with the exact pass over the points (the post-filter's test) on the core it shares.
+  FreeSpaceOptions exact;
+  exact.coreFraction = termOn().coreFraction;
+  exact.margin = termOn().margin;
+  const auto byPoints = freeSpaceEvidence({larger}, cloud, SensorViewpoints{}, exact);
+  EXPECT_NEAR(big.fraction(), byPoints[0].fraction(), 0.08);
+}
+
+TEST(FreeSpaceMap, NoReturnsOffOrEmptyGiveNoEvidence) {
+  const core::PointCloud none = raysTo([](const Eigen::Vector3d&) { return NAN; });
+  EXPECT_EQ(FreeSpaceMap(none, SensorViewpoints{}, termOn()).cameraCount(), 0U);
+  EXPECT_DOUBLE_EQ(FreeSpaceMap(none, SensorViewpoints{}, termOn()).logLikelihood(kApple), 0.0);
+  const core::PointCloud cloud = appleBeforeTheWall();
+  const FreeSpaceMap off(cloud, SensorViewpoints{}, FreeSpaceTerm{});
+  EXPECT_EQ(off.cameraCount(), 0U);
+  EXPECT_DOUBLE_EQ(off.logLikelihood(Sphere{Eigen::Vector3d(0.07, 0.0, 1.0), 0.02}), 0.0);
+  // A camera inside the sphere, or a sphere behind the camera: no silhouette, no evidence.
+  const FreeSpaceMap map(cloud, SensorViewpoints{}, termOn());
+  EXPECT_EQ(map.evidence(Sphere{Eigen::Vector3d::Zero(), 0.05}).rays, 0);
+  EXPECT_EQ(map.evidence(Sphere{Eigen::Vector3d(0.0, 0.0, -1.0), 0.04}).rays, 0);
+  // NaN points are skipped, not binned.
+  core::PointCloud withNan = cloud;
+  withNan.points.push_back(Eigen::Vector3f(NAN, 0.0F, 1.0F));
+  EXPECT_EQ(FreeSpaceMap(withNan, SensorViewpoints{}, termOn()).evidence(kApple).rays, map.evidence(kApple).rays);
+}
+
+/// A cap of the apple within `polarDegrees` of the point facing the camera, cut into parts of four points.
+std::vector<PartObservation> capOfTheApple(double polarDegrees) {
+  std::vector<PartObservation> parts;
+  const double maxPolar = polarDegrees * std::numbers::pi / 180.0;
+  std::uint32_t id = 0;
+  for (int ring = 0; ring <= 2; ++ring) {
+    const double polar = maxPolar * ring / 2.0;
+    const int around = ring == 0 ? 1 : 6 * ring;
+    for (int k = 0; k < around; ++k) {
+      const double azimuth = 2.0 * std::numbers::pi * k / around;
+      PartObservation part;
+      part.part = id++;
+      for (int q = 0; q < 4; ++q) {
+        const double p = std::max(0.0, polar + (q % 2 == 0 ? 0.03 : -0.03));
+        const double a = azimuth + (q < 2 ? 0.2 : -0.2);
+        const Eigen::Vector3d outward(std::sin(p) * std::cos(a), std::sin(p) * std::sin(a), -std::cos(p));
+        part.points.push_back(kApple.centre + kApple.radius * outward);
+      }
+      part.centroid = part.points.front();
+      part.normal = (part.centroid - kApple.centre).normalized();
+      parts.push_back(std::move(part));
+    }
+  }
+  return parts;
+}
+
+struct RadiusPosterior {
+  double mean = 0.0;
+  double upper = 0.0;  ///< 95th percentile
+};
+
+RadiusPosterior sampleRadius(const PartObservationSet& set, const ShapePrior& prior, std::uint64_t seed) {
+  GpisComponent component(prior.model, set);
+  for (std::uint32_t i = 0; i < set.size(); ++i) {
+    component.add(i);
+  }
+  core::Rng rng(seed);
+  ShapeMoves moves;
+  std::vector<double> radii;
+  for (int i = 0; i < 6000; ++i) {
+    sampleSphere(component, prior, rng, 2, moves);
+    if (i >= 1000) {
+      radii.push_back(component.sphere().radius);
+    }
+  }
+  std::sort(radii.begin(), radii.end());
+  RadiusPosterior out;
+  for (const double r : radii) {
+    out.mean += r / static_cast<double>(radii.size());
+  }
+  out.upper = radii[radii.size() * 95 / 100];
+  return out;
+}
+
+TEST(FreeSpaceMap, InTheSphereMovesItKeepsAPartlySeenFruitFromGrowingWhereTheCameraSawPast) {
+  // A 25° cap leaves the radius loose: larger spheres through the same cap fit it as well.
+  const PartObservationSet set(capOfTheApple(25.0), GpisModel{});
+  ShapePrior prior;
+  prior.centreVolume = 1e-3;
+  const RadiusPosterior without = sampleRadius(set, prior, 11);
+  const core::PointCloud cloud = appleBeforeTheWall();
+  prior.freeSpace = std::make_shared<const FreeSpaceMap>(cloud, SensorViewpoints{}, termOn());
+  const RadiusPosterior with = sampleRadius(set, prior, 11);
+  std::cout << "[ measured ] radius mean / 95th percentile, mm: without free space " << without.mean * 1000 << " / "
+            << without.upper * 1000 << ", with " << with.mean * 1000 << " / " << with.upper * 1000 << " (truth "
+            << kApple.radius * 1000 << ")\n";
+  // Spheres larger than the apple put their rim where the camera saw the canopy: the posterior loses them (smaller
+  // ones stay as likely as the cap and the radius prior say: the parts cover only the cap).
+  EXPECT_LT(with.upper, without.upper - 0.002);
+  EXPECT_LT(with.mean, without.mean - 0.002);
+  EXPECT_LT(with.upper, kApple.radius + 0.004);
+  EXPECT_GT(with.upper, kApple.radius);  // the truth stays inside the interval
 }
 
 }  // namespace
