@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "widgets/annotation/class_table_dialog.h"
 #include "widgets/view/point_cloud_view.h"
+#include "widgets/view/wheel_guard.h"
 
 #include <QAction>
 #include <QApplication>
@@ -53,6 +54,7 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
   dock_->setObjectName(QStringLiteral("AnnotateDock"));
   auto* scroll = new QScrollArea(window);  // the controls scroll, so that the window can be small
   scroll->setWidget(panel_);
+  guardWheel(panel_);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
   dock_->setWidget(scroll);

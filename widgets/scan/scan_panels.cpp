@@ -131,6 +131,7 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   mountRow->addWidget(mountFile_, 1);
   mountRow->addWidget(chooseMount_);
   sweeps_ = new QSpinBox(this);
+  sweeps_->setObjectName(QStringLiteral("Sweeps"));
   sweeps_->setRange(10, 100000);
   sweeps_->setValue(defaults.sweeps);
   chains_ = new QSpinBox(this);

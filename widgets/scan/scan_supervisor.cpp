@@ -5,6 +5,7 @@
 #include "widgets/scan/scan_outcome.h"
 #include "widgets/scan/scan_overlays.h"
 #include "widgets/view/point_cloud_view.h"
+#include "widgets/view/wheel_guard.h"
 
 #include <QDockWidget>
 #include <QMainWindow>
@@ -49,6 +50,7 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   // The controls scroll, so that the window can be small.
   auto* scroll = new QScrollArea(window);
   scroll->setWidget(control);
+  guardWheel(control);  // the wheel scrolls the dock; it edits a field only once clicked
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
   addDock(tr("Scan"), QStringLiteral("ScanDock"), scroll, Qt::LeftDockWidgetArea);

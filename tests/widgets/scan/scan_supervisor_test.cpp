@@ -11,16 +11,21 @@
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/window/main_window.h"
 
+#include <QApplication>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QLineEdit>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
+#include <QWheelEvent>
 
 #include <gtest/gtest.h>
 
@@ -307,6 +312,44 @@ TEST_F(ScanSupervisorTest, TheHeightColouringHasAColourBarWithTheCloudsRange) {
   QTest::qWait(100);
   EXPECT_FALSE(window.view()->heightRange().has_value());
   EXPECT_FALSE(window.heightColorBar()->isVisible());
+}
+
+/// A wheel turn over `target` at its centre (one notch, 120 eighths of a degree, down when negative).
+void turnWheel(QWidget* target, int notches) {
+  const QPointF at(target->width() / 2.0, target->height() / 2.0);
+  QWheelEvent wheel(at, target->mapToGlobal(at), QPoint(), QPoint(0, 120 * notches), Qt::NoButton, Qt::NoModifier,
+                    Qt::NoScrollPhase, false);
+  QApplication::sendEvent(target, &wheel);
+}
+
+TEST_F(ScanSupervisorTest, TheWheelScrollsTheScanDockAndEditsAFieldOnlyOnceItHasTheFocus) {
+  MainWindow window;
+  window.resize(1280, 800);
+  window.show();
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  auto* dock = window.findChild<QDockWidget*>(QStringLiteral("ScanDock"));
+  ASSERT_NE(dock, nullptr);
+  auto* scroll = qobject_cast<QScrollArea*>(dock->widget());
+  ASSERT_NE(scroll, nullptr);
+  auto* sweeps = dock->findChild<QSpinBox*>(QStringLiteral("Sweeps"));
+  ASSERT_NE(sweeps, nullptr);
+  scroll->ensureWidgetVisible(sweeps);
+  QTest::qWait(50);
+  const int value = sweeps->value();
+  const int scrolled = scroll->verticalScrollBar()->value();
+  window.view()->setFocus();
+  turnWheel(sweeps, -3);
+  QTest::qWait(50);
+  EXPECT_EQ(sweeps->value(), value) << "an unfocused spin box must not take the wheel";
+  if (scroll->verticalScrollBar()->maximum() > 0) {
+    EXPECT_NE(scroll->verticalScrollBar()->value(), scrolled) << "the wheel scrolls the dock instead";
+  }
+  sweeps->setFocus();
+  QTest::qWait(50);
+  ASSERT_TRUE(sweeps->hasFocus());
+  turnWheel(sweeps, 1);
+  EXPECT_EQ(sweeps->value(), value + sweeps->singleStep()) << "a focused field still takes the wheel";
 }
 
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
