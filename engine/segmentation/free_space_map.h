@@ -18,7 +18,9 @@ namespace pomeseg::segmentation {
 /// of a sphere counts as at most `independentRays` rays: log-likelihood = min(rays, independentRays) · (seen-through
 /// share) · log passProbability.
 struct FreeSpaceTerm {
-  double passProbability = 1.0;  ///< 1: the term is off
+  /// 1: the term is off. 0.2: chosen on tuning seeds 1–6 of trellis-demo and trellis-dense (3 views) against 0.05 and
+  /// off — diameter bias +2.6 / +3.3 mm off, −0.6 / −1.5 mm at 0.05, −0.2 / −0.6 mm at 0.2 (docs/segmentation.md).
+  double passProbability = 0.2;
   double independentRays = 25.0;
   double coreFraction = 0.95;  ///< of the silhouette's angular radius (the post-filter uses 0.7)
   double margin = 0.01;        ///< m beyond the near surface before a ray counts as seen through

@@ -169,9 +169,23 @@ TEST(FreeSpace, ItsSettingsRoundTripAndBadOnesAreNamed) {
   SegmentationConfig config;
   config.freeSpace.margin = 0.03;
   config.freeSpace.maxSeenThrough = 0.4;
+  config.shapeFreeSpace.passProbability = 0.5;
+  config.shapeFreeSpace.independentRays = 40.0;
   const SegmentationConfig back = segmentationConfigFromJson(segmentationConfigToJson(config), "test");
   EXPECT_DOUBLE_EQ(back.freeSpace.margin, 0.03);
   EXPECT_DOUBLE_EQ(back.freeSpace.maxSeenThrough, 0.4);
+  EXPECT_DOUBLE_EQ(back.shapeFreeSpace.passProbability, 0.5);
+  EXPECT_DOUBLE_EQ(back.shapeFreeSpace.independentRays, 40.0);
+  for (const auto& bad : {nlohmann::json{{"shape_free_space_pass_probability", 0.0}},
+                          nlohmann::json{{"shape_free_space_pass_probability", "high"}},
+                          nlohmann::json{{"shape_free_space_independent_rays", 0.5}}}) {
+    try {
+      (void)segmentationConfigFromJson(bad, "cfg.json");
+      FAIL() << "accepted " << bad.dump();
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad.begin().key()), std::string::npos) << e.what();
+    }
+  }
   try {
     (void)segmentationConfigFromJson(nlohmann::json{{"max_seen_through", 1.5}}, "cfg.json");
     FAIL() << "accepted a share above 1";
@@ -231,7 +245,9 @@ TEST(FreeSpaceMap, NoReturnsOffOrEmptyGiveNoEvidence) {
   EXPECT_EQ(FreeSpaceMap(none, SensorViewpoints{}, termOn()).cameraCount(), 0U);
   EXPECT_DOUBLE_EQ(FreeSpaceMap(none, SensorViewpoints{}, termOn()).logLikelihood(kApple), 0.0);
   const core::PointCloud cloud = appleBeforeTheWall();
-  const FreeSpaceMap off(cloud, SensorViewpoints{}, FreeSpaceTerm{});
+  FreeSpaceTerm offTerm;
+  offTerm.passProbability = 1.0;
+  const FreeSpaceMap off(cloud, SensorViewpoints{}, offTerm);
   EXPECT_EQ(off.cameraCount(), 0U);
   EXPECT_DOUBLE_EQ(off.logLikelihood(Sphere{Eigen::Vector3d(0.07, 0.0, 1.0), 0.02}), 0.0);
   // A camera inside the sphere, or a sphere behind the camera: no silhouette, no evidence.
