@@ -13,9 +13,14 @@
 
 namespace {
 
-int fail(const QString& message) {
+/// Exit statuses, as pomeseg-cli's: 1 a failure (no display, a file that cannot be read or written), 2 a bad
+/// command line.
+constexpr int kFailure = 1;
+constexpr int kUsage = 2;
+
+int fail(const QString& message, int status = kFailure) {
   std::fprintf(stderr, "pomeseg: %s\n", qPrintable(message));
-  return 1;
+  return status;
 }
 
 }  // namespace
@@ -39,7 +44,7 @@ int main(int argc, char** argv) {
   try {
     options = app::parseGuiOptions(QApplication::arguments());
   } catch (const core::InputError& e) {
-    return fail(QString::fromStdString(e.reason()) + QStringLiteral(" (see --help)"));
+    return fail(QString::fromStdString(e.reason()) + QStringLiteral(" (see --help)"), kUsage);
   }
 
   if (options->listBindings) {

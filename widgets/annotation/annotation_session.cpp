@@ -295,10 +295,13 @@ void AnnotationSession::updateStatus() {
     const auto& classes = document_.labels().classes;
     const auto labelled =
         static_cast<std::size_t>(std::count_if(classes.begin(), classes.end(), [](auto c) { return c != 0; }));
-    status_ = tr("%1 of %2 points labelled%3. Left drag: %4; Ctrl erases; Shift goes through.")
+    // Brush, box and lasso are dragged; the fills and the eyedropper are clicks.
+    const bool dragged = tool_ == Tool::Brush || tool_ == Tool::Box || tool_ == Tool::Lasso;
+    status_ = tr("%1 of %2 points labelled%3. %4: %5; Ctrl erases; Shift goes through.")
                   .arg(labelled)
                   .arg(document_.size())
                   .arg(document_.modified() ? tr(" (unsaved)") : QString())
+                  .arg(dragged ? tr("Left drag") : tr("Left click"))
                   .arg(toolName(tool_).toLower());
   }
   emit stateChanged();

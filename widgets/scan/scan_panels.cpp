@@ -145,6 +145,7 @@ ScanPanel::ScanPanel(QWidget* parent) : QWidget(parent) {
   minParts_->setRange(1, 100);
   minParts_->setValue(defaults.minPartsPerObject);
   display_ = new QComboBox(this);
+  display_->setObjectName(QStringLiteral("ScanShow"));
   display_->addItems(
       {tr("Map (RGB)"), tr("Current sample"), tr("Objects (point estimate)"), tr("Association entropy")});
   connect(display_, &QComboBox::currentIndexChanged, this,
@@ -368,6 +369,10 @@ QString ScanPanel::previewText() const {
 
 ScanDisplay ScanPanel::display() const {
   return static_cast<ScanDisplay>(display_->currentIndex());
+}
+
+void ScanPanel::setDisplay(ScanDisplay display) {
+  display_->setCurrentIndex(static_cast<int>(display));
 }
 
 PlannerTable::PlannerTable(QWidget* parent) : QWidget(parent) {

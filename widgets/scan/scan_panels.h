@@ -41,6 +41,8 @@ class ScanPanel : public QWidget {
   void setStage(const QString& stage, double fraction, const QString& message);
   void setStatus(const QString& status, bool error = false);
   [[nodiscard]] ScanDisplay display() const;
+  /// Selects what the view shows (displayChanged follows, as if the operator had picked it).
+  void setDisplay(ScanDisplay display);
   [[nodiscard]] QPushButton* startButton() const { return start_; }
   [[nodiscard]] QPushButton* pauseButton() const { return pause_; }
   [[nodiscard]] QPushButton* stopButton() const { return stop_; }

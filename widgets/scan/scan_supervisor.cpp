@@ -89,6 +89,13 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
     drawArm();
   });
   connect(panel_, &ScanPanel::displayChanged, this, &ScanSupervisor::show);
+  // Height or uniform colour (keys 2 / 3) recolours the map: a sample's, the objects' or the entropy's colours are no
+  // longer what the view shows, so the Show box says Map.
+  connect(view_, &PointCloudView::colorModeChanged, this, [this](ColorMode mode) {
+    if (mode != ColorMode::Rgb && panel_->display() != ScanDisplay::Map) {
+      panel_->setDisplay(ScanDisplay::Map);
+    }
+  });
   connect(panel_, &ScanPanel::pipelineSettingsRequested, this, [this] {
     PipelineSettingsDialog dialog(panel_->settings().pipelineJson, window_);
     if (dialog.exec() == QDialog::Accepted) {
@@ -440,8 +447,10 @@ void ScanSupervisor::show(ScanDisplay display) {
       colorBar_->setRange(tr("association entropy (bits)"), 0.0, outcome_.entropyMax);
       break;
   }
+  if (display != ScanDisplay::Map) {
+    view_->setColorMode(ColorMode::Rgb);  // a sample's, the objects' and the entropy's colours are the points' own
+  }
   if (cloud) {
-    view_->setColorMode(ColorMode::Rgb);
     view_->updateCloud(cloud);
   }
 }

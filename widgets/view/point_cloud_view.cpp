@@ -220,8 +220,12 @@ std::size_t PointCloudView::shownPoints() const {
 }
 
 void PointCloudView::setColorMode(ColorMode mode) {
+  const bool changed = mode != layer_->colorMode();
   layer_->setColorMode(mode);
   requestRender();
+  if (changed) {
+    emit colorModeChanged(mode);
+  }
 }
 
 ColorMode PointCloudView::colorMode() const {

@@ -144,6 +144,8 @@ class PointCloudView : public QWidget {
   void pickMissed(QPoint widgetPosition);
   void frameRendered(double milliseconds, bool lowDetail);
   void cameraChanged();
+  /// setColorMode changed the mode (the menus and the Scan dock's Show box follow it).
+  void colorModeChanged(pomeseg::widgets::ColorMode mode);
 
  protected:
   void paintEvent(QPaintEvent* event) override;

@@ -223,6 +223,12 @@ void MainWindow::createActions() {
     colorActions_[i] = action;
   }
   colorActions_[0]->setChecked(true);
+  // Whoever changes the view's colour mode (a key, the menu, the Scan dock), the menu's check follows.
+  connect(view_, &PointCloudView::colorModeChanged, this, [this](ColorMode mode) {
+    for (QAction* a : colorActions_) {
+      a->setChecked(a->data().toString() == colorModeName(mode));
+    }
+  });
 
   upGroup_ = new QActionGroup(this);
   upActions_[0] = new QAction(tr("Up Is +Z (Robot Base Frame)"), upGroup_);

@@ -14,9 +14,10 @@ ProcessResult runGui(const std::vector<std::string>& args, const std::map<std::s
   return runProcess(program("pomeseg"), args, std::chrono::seconds(120), env);
 }
 
-void expectGuiError(const ProcessResult& r, const std::vector<std::string>& parts) {
+/// One line on stderr naming `parts`, and the exit status: 1 for a failure, 2 for a bad command line (as the CLI's).
+void expectGuiError(const ProcessResult& r, const std::vector<std::string>& parts, int status = 1) {
   EXPECT_FALSE(r.timedOut);
-  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_EQ(r.exitCode, status) << r.err;
   const auto lines = r.errLines();
   ASSERT_EQ(lines.size(), 1U) << r.err;
   EXPECT_EQ(lines[0].rfind("pomeseg: ", 0), 0U) << lines[0];
@@ -72,8 +73,8 @@ TEST(GuiScreenshot, OtherPresetsAndSeeds) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const QImage image(QString::fromStdString(out.string()));
   EXPECT_GT(foregroundFraction(image, image.pixelColor(2, 2), 20), 0.1) << saveForInspection(image, "gui_single_apple");
-  expectGuiError(runGui({"--preset", "mars", "--screenshot", (dir / "x.png").string()}), {"--preset 'mars'"});
-  expectGuiError(runGui({"--views", "0", "--screenshot", (dir / "x.png").string()}), {"--views '0'"});
+  expectGuiError(runGui({"--preset", "mars", "--screenshot", (dir / "x.png").string()}), {"--preset 'mars'"}, 2);
+  expectGuiError(runGui({"--views", "0", "--screenshot", (dir / "x.png").string()}), {"--views '0'"}, 2);
 }
 
 TEST(GuiScreenshot, BrokenFileFailsWithOneLine) {
@@ -97,10 +98,10 @@ TEST(GuiScreenshot, UnwritableOutputFails) {
 }
 
 TEST(GuiCommandLine, BadOptionValues) {
-  expectGuiError(runGui({"--size", "huge", "--screenshot", "/tmp/x.png"}), {"--size 'huge'"});
-  expectGuiError(runGui({"--color-mode", "purple", "--screenshot", "/tmp/x.png"}), {"--color-mode 'purple'"});
-  expectGuiError(runGui({"--point-size", "0", "--screenshot", "/tmp/x.png"}), {"--point-size '0'"});
-  expectGuiError(runGui({"--frobnicate"}), {"frobnicate"});
+  expectGuiError(runGui({"--size", "huge", "--screenshot", "/tmp/x.png"}), {"--size 'huge'"}, 2);
+  expectGuiError(runGui({"--color-mode", "purple", "--screenshot", "/tmp/x.png"}), {"--color-mode 'purple'"}, 2);
+  expectGuiError(runGui({"--point-size", "0", "--screenshot", "/tmp/x.png"}), {"--point-size '0'"}, 2);
+  expectGuiError(runGui({"--frobnicate"}), {"frobnicate"}, 2);
 }
 
 TEST(GuiCommandLine, HelpExitsCleanly) {

@@ -12,6 +12,7 @@
 #include "widgets/window/main_window.h"
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QLineEdit>
@@ -350,6 +351,48 @@ TEST_F(ScanSupervisorTest, TheWheelScrollsTheScanDockAndEditsAFieldOnlyOnceItHas
   ASSERT_TRUE(sweeps->hasFocus());
   turnWheel(sweeps, 1);
   EXPECT_EQ(sweeps->value(), value + sweeps->singleStep()) << "a focused field still takes the wheel";
+}
+
+TEST_F(ScanSupervisorTest, ColourKeysAndTheShowBoxAgreeWithWhatTheViewShows) {
+  MainWindow window;
+  window.show();
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  auto* dock = window.findChild<QDockWidget*>(QStringLiteral("ScanDock"));
+  ASSERT_NE(dock, nullptr);
+  auto* showBox = dock->findChild<QComboBox*>(QStringLiteral("ScanShow"));
+  ASSERT_NE(showBox, nullptr);
+  const auto checkedColour = [&window] {
+    for (QAction* a : window.findChildren<QAction*>()) {
+      if (a->isCheckable() && a->isChecked() && a->shortcut() == QKeySequence(Qt::Key_1)) {
+        return 1;
+      }
+      if (a->isCheckable() && a->isChecked() && a->shortcut() == QKeySequence(Qt::Key_2)) {
+        return 2;
+      }
+      if (a->isCheckable() && a->isChecked() && a->shortcut() == QKeySequence(Qt::Key_3)) {
+        return 3;
+      }
+    }
+    return 0;
+  };
+  showBox->setCurrentIndex(static_cast<int>(ScanDisplay::Entropy));
+  EXPECT_EQ(window.view()->colorMode(), widgets::ColorMode::Rgb);
+  window.view()->setFocus();
+  QTest::keyClick(window.view(), Qt::Key_2);
+  QTest::qWait(50);
+  EXPECT_EQ(window.view()->colorMode(), widgets::ColorMode::Height);
+  EXPECT_EQ(window.scan()->panel()->display(), ScanDisplay::Map) << "height colours the map, not the entropy";
+  EXPECT_EQ(checkedColour(), 2);
+  QTest::keyClick(window.view(), Qt::Key_3);
+  QTest::qWait(50);
+  EXPECT_EQ(window.view()->colorMode(), widgets::ColorMode::Uniform);
+  EXPECT_EQ(window.scan()->panel()->display(), ScanDisplay::Map);
+  EXPECT_EQ(checkedColour(), 3);
+  // Picking the entropy again shows its own colours, and the menu says RGB.
+  showBox->setCurrentIndex(static_cast<int>(ScanDisplay::Entropy));
+  EXPECT_EQ(window.view()->colorMode(), widgets::ColorMode::Rgb);
+  EXPECT_EQ(checkedColour(), 1);
 }
 
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
