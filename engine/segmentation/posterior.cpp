@@ -1,6 +1,9 @@
 #include "engine/segmentation/posterior.h"
 
+#include "engine/core/random.h"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -34,9 +37,21 @@ double percentile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+/// Φ⁻¹((j + ½) / 16), j = 0..15: a stratified standard normal sample, the same every run.
+const std::array<double, 16>& frameQuantiles() {
+  static const std::array<double, 16> z = [] {
+    std::array<double, 16> out{};
+    for (std::size_t j = 0; j < out.size(); ++j) {
+      out[j] = core::detail::normalQuantiles()[(2 * j + 1) * 128];
+    }
+    return out;
+  }();
+  return z;
+}
+
 }  // namespace
 
-Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts) {
+Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts, double frameSigma) {
   Posterior post;
   post.samples = samples.size();
   post.object.assign(parts, -1);
@@ -215,7 +230,7 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     }
     const double denom = std::max<double>(1.0, static_cast<double>(spheres.size()) - 1.0);
     est.centre = mean;
-    est.centreStd = (var / denom).cwiseSqrt();
+    est.centreStd = (var / denom + Eigen::Vector3d::Constant(frameSigma * frameSigma)).cwiseSqrt();
     est.radius = percentile(radii, 0.5);  // the posterior median: inside its credible interval, robust to rare outliers
     est.radiusStd = std::sqrt(rVar / denom);
     est.radiusLow = percentile(radii, 0.05);
@@ -226,7 +241,13 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     for (int axis = 0; axis < 3; ++axis) {
       std::vector<double> values;
       for (const Sphere& s : spheres) {
-        values.push_back(s.centre[axis]);
+        if (frameSigma > 0.0) {
+          for (const double z : frameQuantiles()) {
+            values.push_back(s.centre[axis] + frameSigma * z);
+          }
+        } else {
+          values.push_back(s.centre[axis]);
+        }
       }
       est.centreLow[axis] = percentile(values, 0.05);
       est.centreHigh[axis] = percentile(values, 0.95);

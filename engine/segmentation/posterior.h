@@ -51,6 +51,10 @@ struct Posterior {
 /// components that hold most of its parts (so label switching between samples does not matter),
 /// and each part's entropy is over which point-estimate cluster (or other fruit, or background)
 /// the samples put it in — again label-switching free.
-[[nodiscard]] Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts);
+/// `frameSigma` (m, per axis): the error of the map's frame itself (hand-eye and kinematic calibration, the same for
+/// every sample), so the centre's spread and intervals are those of the centre in the base frame: each sample's
+/// centre convolved with N(0, frameSigma² I) (16 stratified normal quantiles per sample).
+[[nodiscard]] Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts,
+                                  double frameSigma = 0.0);
 
 }  // namespace pomeseg::segmentation

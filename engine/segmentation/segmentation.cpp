@@ -5,10 +5,12 @@
 #include "engine/io/json_file.h"
 #include "engine/segmentation/free_space_map.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <set>
 
 namespace pomeseg::segmentation {
@@ -39,6 +41,7 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"surfaces", c.surfaces},
           {"free_space_margin_m", c.freeSpace.margin},
           {"max_seen_through", c.freeSpace.maxSeenThrough},
+          {"frame_sigma_m", c.frameSigma},
           {"shape_free_space_pass_probability", c.shapeFreeSpace.passProbability},
           {"shape_free_space_independent_rays", c.shapeFreeSpace.independentRays},
           {"concentration", s.concentration},
@@ -104,6 +107,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "max_fit_rms_m",
                                               "free_space_margin_m",
                                               "max_seen_through",
+                                              "frame_sigma_m",
                                               "shape_free_space_pass_probability",
                                               "shape_free_space_independent_rays",
                                               "concentration",
@@ -145,6 +149,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "max_fit_rms_m", 0.0, 1.0, c.maxFitRms);
   number(j, "free_space_margin_m", 0.0, 1.0, c.freeSpace.margin);
   number(j, "max_seen_through", 0.0, 1.0, c.freeSpace.maxSeenThrough);
+  number(j, "frame_sigma_m", 0.0, 0.1, c.frameSigma);
   number(j, "shape_free_space_pass_probability", 1e-9, 1.0, c.shapeFreeSpace.passProbability);
   number(j, "shape_free_space_independent_rays", 1.0, 1e6, c.shapeFreeSpace.independentRays);
   if (c.minReportedRadius > c.maxReportedRadius) {
@@ -200,6 +205,52 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   return c;
 }
 
+namespace {
+
+/// The share of 400 Fibonacci directions about `centre` within some part's cap: the cone from the centre through the
+/// part's observations (its half-angle the widest of them from the part's centroid, plus 3° for the gaps between
+/// them).
+double coveredFraction(const std::vector<PartObservation>& observations, const std::vector<std::uint32_t>& indices,
+                       const Eigen::Vector3d& centre) {
+  struct Cap {
+    Eigen::Vector3d axis;
+    double cosHalfAngle;
+  };
+  std::vector<Cap> caps;
+  for (const std::uint32_t i : indices) {
+    const PartObservation& o = observations[i];
+    const Eigen::Vector3d axis = o.centroid - centre;
+    if (!(axis.norm() > 1e-9)) {
+      continue;
+    }
+    const Eigen::Vector3d a = axis.normalized();
+    double widest = 0.0;
+    for (const auto& p : o.points) {
+      const Eigen::Vector3d d = p - centre;
+      if (d.norm() > 1e-9) {
+        widest = std::max(widest, std::acos(std::clamp(a.dot(d.normalized()), -1.0, 1.0)));
+      }
+    }
+    caps.push_back({a, std::cos(std::min(std::numbers::pi, widest + 3.0 * std::numbers::pi / 180.0))});
+  }
+  if (caps.empty()) {
+    return 0.0;
+  }
+  constexpr int kDirections = 400;
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  int covered = 0;
+  for (int k = 0; k < kDirections; ++k) {
+    const double z = 1.0 - (2.0 * k + 1.0) / kDirections;
+    const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d d(ring * std::cos(golden * k), ring * std::sin(golden * k), z);
+    covered +=
+        std::any_of(caps.begin(), caps.end(), [&](const Cap& c) { return c.axis.dot(d) >= c.cosHalfAngle; }) ? 1 : 0;
+  }
+  return static_cast<double>(covered) / kDirections;
+}
+
+}  // namespace
+
 void measureSphereFit(const std::vector<PartObservation>& observations,
                       const std::vector<std::uint32_t>& observationIndices, AppleEstimate& apple) {
   double squared = 0.0;
@@ -217,6 +268,7 @@ void measureSphereFit(const std::vector<PartObservation>& observations,
   }
   apple.fitRms = points > 0 ? std::sqrt(squared / static_cast<double>(points)) : 0.0;
   apple.normalAgreement = observationIndices.empty() ? 1.0 : agreement / static_cast<double>(observationIndices.size());
+  apple.seenFraction = coveredFraction(observations, observationIndices, apple.centre);
 }
 
 bool looksLikeASphere(const AppleEstimate& a, const SegmentationConfig& config) {
@@ -346,7 +398,7 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
         result.warnings.push_back("the sampler kept no samples (fewer sweeps than the burn-in?)");
       }
       progress.report(0.9, "summarising the posterior");
-      result.posterior = summarise(result.run.samples, set.size(), config.minPartsPerObject);
+      result.posterior = summarise(result.run.samples, set.size(), config.minPartsPerObject, config.frameSigma);
       std::size_t loose = 0;
       for (const ObjectEstimate& o : result.posterior.objects) {
         if (o.probability < config.minProbability || o.radius < config.minReportedRadius ||
@@ -479,7 +531,8 @@ nlohmann::json applesJson(const SegmentationResult& r) {
                       {"n_parts", a.parts},
                       {"probability", a.probability},
                       {"fit_rms_m", a.fitRms},
-                      {"normal_agreement", a.normalAgreement}});
+                      {"normal_agreement", a.normalAgreement},
+                      {"seen_fraction", a.seenFraction}});
   }
   return {{"format", "pomeseg-apples"}, {"version", 1},    {"frame", "base"}, {"units", "m"},
           {"method", r.method},         {"apples", apples}};

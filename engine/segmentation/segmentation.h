@@ -47,6 +47,10 @@ struct SegmentationConfig {
   /// Sampled shapes: free space as a factor of each fruit's likelihood inside the sphere moves (needs the map before
   /// the colour filter, `seen` of segmentParts; docs/segmentation.md, "Free space in the sphere moves").
   FreeSpaceTerm shapeFreeSpace;
+  /// m per axis: the error of the map's frame against the robot's base (hand-eye and kinematic calibration), the same
+  /// for every apple of a scan and so invisible to the sampler. The centre intervals are of the centre in the base
+  /// frame, so they include it (summarise's frameSigma). 0: intervals of the centre in the map's frame.
+  double frameSigma = 0.0;
 };
 
 [[nodiscard]] nlohmann::json segmentationConfigToJson(const SegmentationConfig& config);
@@ -78,6 +82,10 @@ struct AppleEstimate {
   /// cosine between each part's outward normal and the direction from the centre to it (1: a convex cap).
   double fitRms = 0.0;
   double normalAgreement = 1.0;
+  /// Share of the sphere's surface its parts cover (each part a cap through its observations, seen from the centre):
+  /// an estimate of how much of the apple the scan saw, from the data alone (evaluation compares it with the truth's
+  /// visible fraction).
+  double seenFraction = 0.0;
   /// Free-space evidence (applyFreeSpace): rays through the core of its silhouette, and the share of them that ended
   /// beyond its near surface (0 when not measured).
   int freeSpaceRays = 0;

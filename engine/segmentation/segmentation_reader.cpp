@@ -49,6 +49,7 @@ AppleEstimate appleFromJson(const json& a) {
   apple.normalAgreement = a.value("normal_agreement", 1.0);
   apple.freeSpaceRays = a.value("free_space_rays", 0);
   apple.seenThrough = a.value("seen_through", 0.0);
+  apple.seenFraction = a.value("seen_fraction", 0.0);
   return apple;
 }
 

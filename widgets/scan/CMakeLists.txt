@@ -5,7 +5,7 @@ pomeseg_widget_module(scan
           scan_settings.cpp scan_supervisor.cpp
   PUBLIC_DEPS pomeseg::widgets_view pomeseg::core pomeseg::devices pomeseg::planning pomeseg::segmentation
               pomeseg::scan Qt6::Widgets
-  PRIVATE_DEPS pomeseg::annotation pomeseg::perception pomeseg::robot pomeseg::sim pomeseg::simrig)
+  PRIVATE_DEPS pomeseg::annotation pomeseg::io pomeseg::perception pomeseg::robot pomeseg::sim pomeseg::simrig)
 if(POMESEG_ROS_ENABLED)
   target_link_libraries(pomeseg_widgets_scan PRIVATE pomeseg::rosbridge)
   target_compile_definitions(pomeseg_widgets_scan PRIVATE POMESEG_HAVE_ROS=1)

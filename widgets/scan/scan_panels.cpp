@@ -2,6 +2,7 @@
 
 #include "engine/core/camera_profile.h"
 #include "engine/core/color_map.h"
+#include "engine/io/atomic_file.h"
 #include "engine/planning/planner.h"
 #include "engine/sim/scene_spec.h"
 
@@ -14,6 +15,7 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QPainter>
 #include <QPainterPath>
 #include <QProgressBar>
@@ -26,6 +28,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace pomeseg::widgets {
 namespace {
@@ -39,6 +42,24 @@ QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
   table->setSelectionMode(QAbstractItemView::SingleSelection);
   table->horizontalHeader()->setStretchLastSection(true);
   return table;
+}
+
+/// Where an Apples row keeps the index of its apple (the rows sort; the apples do not).
+constexpr int kAppleIndexRole = Qt::UserRole + 1;
+
+/// A table cell shown as text and sorted by a number.
+class SortedItem : public QTableWidgetItem {
+ public:
+  SortedItem(const QString& text, double key) : QTableWidgetItem(text) { setData(Qt::UserRole, key); }
+  bool operator<(const QTableWidgetItem& other) const override {
+    return data(Qt::UserRole).toDouble() < other.data(Qt::UserRole).toDouble();
+  }
+};
+
+/// "83.9–85.6", with a second decimal when one would hide the interval's width.
+QString intervalText(double low, double high) {
+  const int digits = high - low < 0.2 ? 2 : 1;
+  return QStringLiteral("%1–%2").arg(low, 0, 'f', digits).arg(high, 0, 'f', digits);
 }
 
 void setRow(QTableWidget* table, int row, const QStringList& values) {
@@ -422,34 +443,93 @@ void PlannerTable::addMove(const ViewUpdate& view) {
 ApplesTable::ApplesTable(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  table_ = makeTable({tr("Apple"), tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("Diameter (mm)"), tr("90 % interval"),
-                      tr("Centre ± (mm)"), tr("P(apple)"), tr("Parts")},
-                     this);
+  table_ = makeTable(
+      {tr("Apple"), tr("⌀ mm"), tr("90 % ⌀ mm"), tr("P(apple)"), tr("Parts"), tr("Seen"), tr("Centre ± mm")}, this);
+  table_->setObjectName(QStringLiteral("ApplesGrid"));
   table_->setToolTip(
-      tr("Diameter: twice the posterior median radius, with its 90 % credible interval; centre ±: the posterior "
-         "standard deviation of the centre (the largest axis); P(apple): the share of samples in which the fruit "
-         "exists"));
+      tr("⌀: the diameter, twice the posterior median radius, with its 90 % credible interval; P(apple): the share of "
+         "samples in which the fruit exists; Seen: the share of the sphere its parts cover; centre ±: the posterior "
+         "standard deviation of the centre (the largest axis). Click a header to sort; Export CSV writes every "
+         "figure at full precision."));
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(false);
+  table_->horizontalHeader()->setSortIndicator(0, Qt::AscendingOrder);  // by id until the user picks a column
+  table_->setSortingEnabled(true);
   layout->addWidget(table_);
+  exportCsv_ = new QPushButton(tr("Export CSV…"), this);
+  exportCsv_->setObjectName(QStringLiteral("ExportApplesCsv"));
+  exportCsv_->setEnabled(false);
+  exportCsv_->setToolTip(tr("Every apple with its centre, diameter and intervals, probability, parts and seen share"));
+  layout->addWidget(exportCsv_, 0, Qt::AlignRight);
+  connect(exportCsv_, &QPushButton::clicked, this, [this] {
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Export apples"), QStringLiteral("apples.csv"), tr("CSV (*.csv)"));
+    if (path.isEmpty()) {
+      return;
+    }
+    if (const QString error =
+            writeCsv(path.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive) ? path : path + QStringLiteral(".csv"));
+        !error.isEmpty()) {
+      QMessageBox::warning(this, tr("Export apples"), error);
+    }
+  });
   connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) {
-    if (row >= 0 && static_cast<std::size_t>(row) < apples_.size()) {
-      emit appleSelected(apples_[static_cast<std::size_t>(row)].centre, apples_[static_cast<std::size_t>(row)].radius);
+    const QTableWidgetItem* item = row >= 0 ? table_->item(row, 0) : nullptr;
+    if (item == nullptr) {
+      return;
+    }
+    const auto index = static_cast<std::size_t>(item->data(kAppleIndexRole).toInt());
+    if (index < apples_.size()) {
+      emit appleSelected(apples_[index].centre, apples_[index].radius);
     }
   });
 }
 
 void ApplesTable::setApples(const std::vector<segmentation::AppleEstimate>& apples) {
   apples_ = apples;
+  table_->setSortingEnabled(false);  // rows are filled in order, then sorted by the header the user chose
   table_->setRowCount(0);
-  for (const auto& a : apples) {
+  for (std::size_t i = 0; i < apples.size(); ++i) {
+    const auto& a = apples[i];
     const int row = table_->rowCount();
     table_->insertRow(row);
-    setRow(table_, row,
-           {QString::number(a.id), QString::number(a.centre.x(), 'f', 3), QString::number(a.centre.y(), 'f', 3),
-            QString::number(a.centre.z(), 'f', 3), QString::number(a.radius * 2000, 'f', 1),
-            QStringLiteral("%1–%2").arg(a.radiusLow * 2000, 0, 'f', 1).arg(a.radiusHigh * 2000, 0, 'f', 1),
-            QString::number(a.centreStd.maxCoeff() * 1000, 'f', 1), QString::number(a.probability, 'f', 2),
-            QString::number(a.parts)});
+    const auto cell = [&](int column, const QString& text, double sortKey) {
+      auto* item = new SortedItem(text, sortKey);
+      item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      table_->setItem(row, column, item);
+      return item;
+    };
+    cell(0, QString::number(a.id), a.id)->setData(kAppleIndexRole, static_cast<int>(i));
+    cell(1, QString::number(a.radius * 2000, 'f', 1), a.radius);
+    cell(2, intervalText(a.radiusLow * 2000, a.radiusHigh * 2000), a.radiusHigh - a.radiusLow);
+    cell(3, QString::number(a.probability, 'f', 3), a.probability);
+    cell(4, QString::number(a.parts), a.parts);
+    cell(5, QStringLiteral("%1 %").arg(std::lround(100.0 * a.seenFraction)), a.seenFraction);
+    cell(6, QString::number(a.centreStd.maxCoeff() * 1000, 'f', 1), a.centreStd.maxCoeff());
   }
+  table_->setSortingEnabled(true);
+  exportCsv_->setEnabled(!apples.empty());
+}
+
+QString ApplesTable::writeCsv(const QString& path) const {
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "id,x_m,y_m,z_m,diameter_mm,diameter_low_mm,diameter_high_mm,diameter_q25_mm,diameter_q75_mm,"
+         "center_std_x_mm,center_std_y_mm,center_std_z_mm,probability,parts,seen_fraction,fit_rms_mm,"
+         "normal_agreement\n";
+  for (const auto& a : apples_) {
+    csv << a.id << ',' << a.centre.x() << ',' << a.centre.y() << ',' << a.centre.z() << ',' << 2000.0 * a.radius << ','
+        << 2000.0 * a.radiusLow << ',' << 2000.0 * a.radiusHigh << ',' << 2000.0 * a.radiusQ25 << ','
+        << 2000.0 * a.radiusQ75 << ',' << 1000.0 * a.centreStd.x() << ',' << 1000.0 * a.centreStd.y() << ','
+        << 1000.0 * a.centreStd.z() << ',' << a.probability << ',' << a.parts << ',' << a.seenFraction << ','
+        << 1000.0 * a.fitRms << ',' << a.normalAgreement << '\n';
+  }
+  try {
+    io::writeTextFile(path.toStdString(), csv.str());
+  } catch (const std::exception& e) {
+    return QString::fromStdString(e.what());
+  }
+  return {};
 }
 
 CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {

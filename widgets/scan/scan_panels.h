@@ -123,8 +123,9 @@ class PlannerTable : public QWidget {
   QTableWidget* table_ = nullptr;
 };
 
-/// The apples found: centre, radius with its 90 % interval, probability, parts. Selecting a row
-/// emits appleSelected (the window focuses the view on it).
+/// The apples found: diameter with its 90 % interval, probability, parts, the share seen, centre spread; the columns
+/// sort, Export CSV writes every figure. Selecting a row emits appleSelected (the view frames the apple among its
+/// neighbours).
 class ApplesTable : public QWidget {
   Q_OBJECT
 
@@ -132,12 +133,15 @@ class ApplesTable : public QWidget {
   explicit ApplesTable(QWidget* parent = nullptr);
   void setApples(const std::vector<segmentation::AppleEstimate>& apples);
   [[nodiscard]] QTableWidget* table() const { return table_; }
+  /// Writes the apples as CSV (atomically); an empty string, or the reason it could not.
+  [[nodiscard]] QString writeCsv(const QString& path) const;
 
  signals:
   void appleSelected(const Eigen::Vector3d& centre, double radius);
 
  private:
   QTableWidget* table_ = nullptr;
+  QPushButton* exportCsv_ = nullptr;
   std::vector<segmentation::AppleEstimate> apples_;
 };
 

@@ -106,7 +106,8 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   connect(apples_, &ApplesTable::appleSelected, this, [this](const Eigen::Vector3d& centre, double radius) {
     CameraPose pose;
     pose.focalPoint = centre;
-    pose.position = centre + Eigen::Vector3d(-1.0, 0.0, 0.25).normalized() * std::max(0.15, 6.0 * radius);
+    // Far enough to show the apple among its neighbours (about 30 cm of canopy round it), not filling the view.
+    pose.position = centre + Eigen::Vector3d(-1.0, 0.0, 0.25).normalized() * std::max(0.5, 12.0 * radius);
     pose.viewUp = Eigen::Vector3d::UnitZ();
     view_->setCameraPose(pose);
   });

@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <numeric>
 #include <set>
 
@@ -182,6 +184,55 @@ TEST(SegmentParts, TheShapeFilterKeepsSphericalCapsAndDropsFlatPatches) {
   measureSphereFit(bowl, all, concave);
   EXPECT_NEAR(concave.normalAgreement, -1.0, 1e-9);
   EXPECT_FALSE(looksLikeASphere(concave, config));
+}
+
+/// Parts tiling the directions of a sphere with polar angle (from −x) up to `maxPolarDegrees`: 4 points each, 10°
+/// apart.
+std::vector<PartObservation> tiledParts(const Eigen::Vector3d& centre, double radius, double maxPolarDegrees) {
+  std::vector<PartObservation> parts;
+  const double step = 10.0 * std::numbers::pi / 180.0;
+  for (double polar = 0.0; polar <= maxPolarDegrees * std::numbers::pi / 180.0 + 1e-9; polar += 2.0 * step) {
+    const int around =
+        polar < 1e-9 ? 1 : static_cast<int>(std::ceil(2.0 * std::numbers::pi * std::sin(polar) / (2.0 * step)));
+    for (int k = 0; k < around; ++k) {
+      const double azimuth = 2.0 * std::numbers::pi * k / around;
+      PartObservation o;
+      o.part = static_cast<std::uint32_t>(parts.size());
+      const auto direction = [&](double p, double a) {
+        return Eigen::Vector3d(-std::cos(p), std::sin(p) * std::cos(a), std::sin(p) * std::sin(a));
+      };
+      o.centroid = centre + radius * direction(polar, azimuth);
+      o.normal = direction(polar, azimuth);
+      for (const auto& [dp, da] : {std::pair{step, 0.0}, std::pair{-step, 0.0}, std::pair{0.0, step}}) {
+        const double p = std::abs(polar + dp);
+        o.points.push_back(centre + radius * direction(p, azimuth + (polar > 1e-9 ? da / std::sin(polar) : da)));
+      }
+      o.points.push_back(o.centroid);
+      parts.push_back(std::move(o));
+    }
+  }
+  return parts;
+}
+
+TEST(SegmentParts, TheSeenFractionIsTheShareOfTheSphereItsPartsCover) {
+  const Eigen::Vector3d centre(0.85, 0.0, 0.3);
+  for (const double polar : {180.0, 90.0, 60.0, 30.0}) {
+    const auto parts = tiledParts(centre, 0.04, polar);
+    std::vector<std::uint32_t> all(parts.size());
+    std::iota(all.begin(), all.end(), 0U);
+    AppleEstimate apple;
+    apple.centre = centre;
+    apple.radius = 0.04;
+    measureSphereFit(parts, all, apple);
+    // The rings are 20° apart and the parts' points reach 10° past the last one: a cap of polar angle θ covers
+    // (1 − cos θ) / 2 of the sphere.
+    const double lastRing = 20.0 * std::floor(polar / 20.0 + 1e-9);
+    const double reach = std::min(180.0, lastRing + 10.0) * std::numbers::pi / 180.0;
+    EXPECT_NEAR(apple.seenFraction, (1.0 - std::cos(reach)) / 2.0, 0.05) << "parts up to " << polar << "°";
+  }
+  AppleEstimate none;
+  measureSphereFit({}, {}, none);
+  EXPECT_EQ(none.seenFraction, 0.0);
 }
 
 TEST(SegmentParts, NoPartsGiveNoApplesAndSayWhy) {

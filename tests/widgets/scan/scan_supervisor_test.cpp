@@ -15,6 +15,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QHeaderView>
 #include <QLineEdit>
 #include <QPlainTextEdit>
 #include <QPushButton>
@@ -31,6 +32,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 
 namespace pomeseg::test {
@@ -393,6 +395,68 @@ TEST_F(ScanSupervisorTest, ColourKeysAndTheShowBoxAgreeWithWhatTheViewShows) {
   showBox->setCurrentIndex(static_cast<int>(ScanDisplay::Entropy));
   EXPECT_EQ(window.view()->colorMode(), widgets::ColorMode::Rgb);
   EXPECT_EQ(checkedColour(), 1);
+}
+
+segmentation::AppleEstimate appleWith(int id, double radius, double low, double high, double probability) {
+  segmentation::AppleEstimate a;
+  a.id = id;
+  a.centre = Eigen::Vector3d(0.8, 0.05 * id, 0.9);
+  a.radius = radius;
+  a.radiusLow = low;
+  a.radiusHigh = high;
+  a.radiusQ25 = a.radiusQ75 = radius;
+  a.probability = probability;
+  a.parts = 4 + id;
+  a.seenFraction = 0.1 * id;
+  a.centreStd = Eigen::Vector3d(0.001, 0.002, 0.0015);
+  return a;
+}
+
+TEST_F(ScanSupervisorTest, TheApplesDockShowsDiametersWithTheirIntervalsSortsExportsAndFramesTheChosenApple) {
+  MainWindow window;
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  widgets::ApplesTable* apples = window.scan()->apples();
+  apples->setApples({appleWith(0, 0.0424, 0.04238, 0.04242, 0.9996), appleWith(1, 0.0380, 0.0361, 0.0402, 0.912),
+                     appleWith(2, 0.0451, 0.0440, 0.0460, 0.97)});
+  QTableWidget* table = apples->table();
+  ASSERT_EQ(table->rowCount(), 3);
+  EXPECT_EQ(table->item(0, 1)->text(), QStringLiteral("84.8"));
+  EXPECT_EQ(table->item(0, 2)->text(), QStringLiteral("84.76–84.84")) << "a narrow interval keeps its width visible";
+  EXPECT_EQ(table->item(1, 2)->text(), QStringLiteral("72.2–80.4"));
+  EXPECT_EQ(table->item(0, 3)->text(), QStringLiteral("1.000"));
+  EXPECT_EQ(table->item(1, 3)->text(), QStringLiteral("0.912"));
+  EXPECT_EQ(table->item(2, 5)->text(), QStringLiteral("20 %"));
+  // The columns fit a 600 px dock without scrolling sideways.
+  auto* dock = window.findChild<QDockWidget*>(QStringLiteral("ApplesDock"));
+  ASSERT_NE(dock, nullptr);
+  EXPECT_LE(table->horizontalHeader()->length(), 600 - 20) << "the columns need more than a 600 px dock";
+  // Sorting by diameter, descending: the largest apple first; choosing a row frames that apple, from afar enough to
+  // show its neighbours.
+  table->sortByColumn(1, Qt::DescendingOrder);
+  EXPECT_EQ(table->item(0, 0)->text(), QStringLiteral("2"));
+  table->selectRow(0);
+  const widgets::CameraPose pose = window.view()->cameraPose();
+  EXPECT_NEAR((pose.focalPoint - Eigen::Vector3d(0.8, 0.1, 0.9)).norm(), 0.0, 1e-6);
+  EXPECT_GE((pose.position - pose.focalPoint).norm(), 0.45) << "the apple among its neighbours, not filling the view";
+  // CSV: a header and one line per apple at full precision; a path that cannot be written is a message.
+  const test::TempDir dir;
+  const auto csv = dir / "apples.csv";
+  EXPECT_TRUE(apples->writeCsv(QString::fromStdString(csv.string())).isEmpty());
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("id,x_m,y_m,z_m,diameter_mm,diameter_low_mm,diameter_high_mm", 0), 0U) << header;
+  std::string first;
+  std::getline(in, first);
+  EXPECT_EQ(first.rfind("0,0.8,0,0.9,84.8,84.76,84.84", 0), 0U) << first;
+  int lines = 1;
+  for (std::string line; std::getline(in, line);) {
+    ++lines;
+  }
+  EXPECT_EQ(lines, 3);
+  EXPECT_FALSE(apples->writeCsv(QStringLiteral("/nonexistent/dir/apples.csv")).isEmpty());
 }
 
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
