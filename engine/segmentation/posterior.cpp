@@ -37,12 +37,13 @@ double percentile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-/// Φ⁻¹((j + ½) / 16), j = 0..15: a stratified standard normal sample, the same every run.
-const std::array<double, 16>& frameQuantiles() {
-  static const std::array<double, 16> z = [] {
-    std::array<double, 16> out{};
+/// Φ⁻¹((j + ½) / 64), j = 0..63: a stratified standard normal sample, the same every run (fine enough for the 5 %
+/// and 95 % points).
+const std::array<double, 64>& frameQuantiles() {
+  static const std::array<double, 64> z = [] {
+    std::array<double, 64> out{};
     for (std::size_t j = 0; j < out.size(); ++j) {
-      out[j] = core::detail::normalQuantiles()[(2 * j + 1) * 128];
+      out[j] = core::detail::normalQuantiles()[(2 * j + 1) * 32];
     }
     return out;
   }();

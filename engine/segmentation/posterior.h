@@ -53,7 +53,7 @@ struct Posterior {
 /// the samples put it in — again label-switching free.
 /// `frameSigma` (m, per axis): the error of the map's frame itself (hand-eye and kinematic calibration, the same for
 /// every sample), so the centre's spread and intervals are those of the centre in the base frame: each sample's
-/// centre convolved with N(0, frameSigma² I) (16 stratified normal quantiles per sample).
+/// centre convolved with N(0, frameSigma² I) (64 stratified normal quantiles per sample).
 [[nodiscard]] Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts,
                                   double frameSigma = 0.0);
 

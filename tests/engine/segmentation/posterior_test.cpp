@@ -126,6 +126,28 @@ TEST(Posterior, ApplePositionStatisticsAndCredibleInterval) {
   EXPECT_NEAR(o.radiusStd, 0.5 * o.centreStd.x(), 1e-9);
 }
 
+TEST(Posterior, TheFramesOwnErrorWidensTheCentreIntervalsAndNotTheRadius) {
+  // A fruit that never moves: its centre interval in the map's frame is a point; with the frame's error of 2 mm per
+  // axis the centre in the base frame has a normal interval of ±1.645 σ (90 %) and ±0.674 σ (50 %).
+  std::vector<Sample> samples(40, makeSample({0, 0, 0}, {kA}));
+  const Posterior inMap = summarise(samples, 3, 3);
+  const Posterior inBase = summarise(samples, 3, 3, 0.002);
+  ASSERT_EQ(inMap.objects.size(), 1U);
+  ASSERT_EQ(inBase.objects.size(), 1U);
+  const ObjectEstimate& m = inMap.objects[0];
+  const ObjectEstimate& b = inBase.objects[0];
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_NEAR(m.centreHigh[axis] - m.centreLow[axis], 0.0, 1e-12);
+    EXPECT_NEAR(b.centreHigh[axis] - kA.centre[axis], 1.645 * 0.002, 0.0002) << "axis " << axis;
+    EXPECT_NEAR(kA.centre[axis] - b.centreLow[axis], 1.645 * 0.002, 0.0002) << "axis " << axis;
+    EXPECT_NEAR(b.centreQ75[axis] - b.centreQ25[axis], 2.0 * 0.674 * 0.002, 0.0002) << "axis " << axis;
+    EXPECT_NEAR(b.centreStd[axis], 0.002, 1e-12);
+  }
+  EXPECT_NEAR(b.centre.x(), m.centre.x(), 1e-12) << "the point estimate does not move";
+  EXPECT_EQ(b.radiusLow, m.radiusLow);
+  EXPECT_EQ(b.radiusHigh, m.radiusHigh);
+}
+
 TEST(Posterior, NoSamplesOrNoPartsGiveAnEmptySummary) {
   const Posterior none = summarise({}, 5, 3);
   EXPECT_EQ(none.samples, 0U);
