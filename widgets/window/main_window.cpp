@@ -12,6 +12,7 @@
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/view/view_defaults.h"
 #include "widgets/window/key_bindings.h"
+#include "widgets/window/label_file_dialog.h"
 
 #include <QAction>
 #include <QActionGroup>
@@ -54,19 +55,6 @@ QString cloudFileFilter() {
 
 /// The file-dialog filter of the label formats (annotation::labelFormats()): one entry per format to save, or one
 /// entry of every readable format to import.
-QString labelFileFilter(bool import) {
-  QStringList entries;
-  QStringList readable;
-  for (const auto& f : annotation::labelFormats()) {
-    entries << QStringLiteral("%1 (*%2)").arg(QString::fromLatin1(f.description), QString::fromLatin1(f.extension));
-    if (f.readable) {
-      readable << QStringLiteral("*%1").arg(QString::fromLatin1(f.extension));
-    }
-  }
-  return import ? MainWindow::tr("Labels (%1)").arg(readable.join(QLatin1Char(' ')))
-                : entries.join(QStringLiteral(";;"));
-}
-
 QString formatCount(std::uint64_t n) {
   return QLocale().toString(static_cast<qulonglong>(n));
 }
@@ -257,7 +245,7 @@ void MainWindow::createMenus() {
   file->addAction(stopAction_);
   file->addSeparator();
   QAction* saveLabels = file->addAction(tr("Save &Labels…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save labels"), QString(), labelFileFilter(false));
+    const QString path = askLabelSavePath(this, currentFile_);
     if (!path.isEmpty()) {
       if (const QString error = annotation_->save(path.toStdString()); !error.isEmpty()) {
         reportError(tr("Labels not saved"), error);

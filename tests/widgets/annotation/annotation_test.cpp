@@ -10,10 +10,16 @@
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/scan/scan_session.h"
 #include "widgets/view/point_cloud_view.h"
+#include "widgets/window/label_file_dialog.h"
 #include "widgets/window/main_window.h"
 
+#include <QAction>
+#include <QApplication>
+#include <QFileDialog>
+#include <QLineEdit>
 #include <QSettings>
 #include <QTest>
+#include <QTimer>
 
 #include <gtest/gtest.h>
 
@@ -124,6 +130,59 @@ TEST_F(AnnotationTest, LabelsSaveAndLoadBackAndABadImportChangesNothing) {
   EXPECT_NE(error.indexOf(QStringLiteral("other.label")), -1) << error.toStdString();
   EXPECT_NE(error.indexOf(QStringLiteral("has 17 labels")), -1) << error.toStdString();
   EXPECT_EQ(annotation->session()->document().labels().classes, labels.classes);
+}
+
+TEST_F(AnnotationTest, SaveLabelsAddsTheChosenTypesExtensionSuggestsANameAndRemembersTheFolder) {
+  TempDir dir;
+  const QString folder = QString::fromStdString(dir.path().string());
+  // The rules.
+  EXPECT_EQ(widgets::labelPathForFilter(folder + QStringLiteral("/scan"), QStringLiteral("SemanticKITTI (*.label)")),
+            folder + QStringLiteral("/scan.label"));
+  EXPECT_EQ(
+      widgets::labelPathForFilter(folder + QStringLiteral("/scan.ply"), QStringLiteral("SemanticKITTI (*.label)")),
+      folder + QStringLiteral("/scan.ply"))
+      << "a name with a label extension is what the user meant";
+  EXPECT_EQ(widgets::suggestedLabelPath(QStringLiteral("/data/row3/apple.pcd"), folder),
+            QStringLiteral("/data/row3/apple_labels.pcd"))
+      << "beside the cloud, never the cloud itself";
+  EXPECT_EQ(widgets::suggestedLabelPath(QString(), folder), folder + QStringLiteral("/labels.pcd"));
+  EXPECT_TRUE(widgets::labelFileFilter(false).contains(QStringLiteral("SemanticKITTI (*.label)")));
+  // The dialog, as a user drives it: Ctrl+S, a name without extension, the SemanticKITTI type.
+  QSettings().setValue(QStringLiteral("files/labelDirectory"), folder);
+  annotation->session()->setCurrentClass(1);
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  drag({centre - QPoint(30, 0), centre + QPoint(30, 0)});
+  ASSERT_GT(labelled(1), 0U);
+  QString offered;
+  QTimer::singleShot(300, [&] {
+    auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+    ASSERT_NE(dialog, nullptr) << "no file dialog";
+    offered = dialog->selectedFiles().value(0);
+    dialog->selectNameFilter(QStringLiteral("SemanticKITTI (*.label)"));
+    auto* name = dialog->findChild<QLineEdit*>(QStringLiteral("fileNameEdit"));
+    ASSERT_NE(name, nullptr);
+    name->setText(QStringLiteral("scan"));  // typed, as a user does
+    QMetaObject::invokeMethod(dialog, "accept", Qt::QueuedConnection);
+  });
+  QAction* save = nullptr;
+  for (QAction* a : window->findChildren<QAction*>()) {
+    if (a->shortcut() == QKeySequence(QKeySequence::Save)) {
+      save = a;
+    }
+  }
+  ASSERT_NE(save, nullptr);
+  save->trigger();
+  EXPECT_EQ(offered, folder + QStringLiteral("/labels.pcd")) << offered.toStdString();
+  std::string present;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    present += e.path().filename().string() + " ";
+  }
+  ASSERT_TRUE(std::filesystem::exists(dir / "scan.label"))
+      << "the chosen type's extension was added; present: " << present;
+  EXPECT_FALSE(annotation->session()->document().modified());
+  EXPECT_EQ(io::readSemanticKittiLabels(dir / "scan.label", cloud->size(), core::ClassTable::standard()),
+            annotation->session()->document().labels());
+  EXPECT_EQ(QSettings().value(QStringLiteral("files/labelDirectory")).toString(), folder);
 }
 
 TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
