@@ -18,23 +18,45 @@ Rgb8 viridis(double t) {
   return {mix(0), mix(1), mix(2)};
 }
 
+namespace {
+
+constexpr std::array<Rgb8, 12> kPalette{{{230, 25, 75},
+                                         {60, 180, 75},
+                                         {255, 225, 25},
+                                         {0, 130, 200},
+                                         {245, 130, 48},
+                                         {145, 30, 180},
+                                         {70, 240, 240},
+                                         {240, 50, 230},
+                                         {210, 245, 60},
+                                         {250, 190, 212},
+                                         {0, 128, 128},
+                                         {170, 110, 40}}};
+
+double distance(const Rgb8& a, const Rgb8& b) {
+  const double dr = static_cast<double>(a.r) - b.r;
+  const double dg = static_cast<double>(a.g) - b.g;
+  const double db = static_cast<double>(a.b) - b.b;
+  return std::sqrt(dr * dr + dg * dg + db * db);
+}
+
+}  // namespace
+
 Rgb8 categoricalColor(int label) {
-  static constexpr std::array<Rgb8, 12> palette{{{230, 25, 75},
-                                                 {60, 180, 75},
-                                                 {255, 225, 25},
-                                                 {0, 130, 200},
-                                                 {245, 130, 48},
-                                                 {145, 30, 180},
-                                                 {70, 240, 240},
-                                                 {240, 50, 230},
-                                                 {210, 245, 60},
-                                                 {250, 190, 212},
-                                                 {0, 128, 128},
-                                                 {170, 110, 40}}};
   if (label < 0) {
     return {150, 150, 150};
   }
-  return palette[static_cast<std::size_t>(label) % palette.size()];
+  return kPalette[static_cast<std::size_t>(label) % kPalette.size()];
+}
+
+std::vector<Rgb8> paletteAvoiding(const std::vector<Rgb8>& reserved, double minDistance) {
+  std::vector<Rgb8> out;
+  for (const Rgb8& c : kPalette) {
+    if (std::all_of(reserved.begin(), reserved.end(), [&](const Rgb8& r) { return distance(c, r) >= minDistance; })) {
+      out.push_back(c);
+    }
+  }
+  return out.empty() ? std::vector<Rgb8>(kPalette.begin(), kPalette.end()) : out;
 }
 
 }  // namespace pomeseg::core

@@ -14,4 +14,13 @@ namespace pomeseg::core {
 /// labels (background, no object) are grey.
 [[nodiscard]] Rgb8 categoricalColor(int label);
 
+/// The categorical colours at least `minDistance` (RGB, 0–441) from every colour of `reserved` (a class table's, a
+/// highlight), in palette order: instance colours that can never be taken for a class. The whole palette when none is
+/// far enough.
+[[nodiscard]] std::vector<Rgb8> paletteAvoiding(const std::vector<Rgb8>& reserved, double minDistance = 80.0);
+
+/// The review highlight of the 3D view: magenta, which neither viridis (entropy, heights) nor the standard classes
+/// use.
+inline constexpr Rgb8 kHighlightColor{255, 0, 255};
+
 }  // namespace pomeseg::core

@@ -114,6 +114,7 @@ QString AnnotationSession::setClassTable(core::ClassTable table) {
     }
   }
   table_ = std::move(table);
+  instanceColors_ = instancePalette(table_);
   const core::ClassTable::Entry* apple = table_.find(std::string("apple"));
   if (currentClass_ == 0 || table_.find(currentClass_) == nullptr) {
     currentClass_ = apple != nullptr ? apple->id : 0;
@@ -171,10 +172,18 @@ void AnnotationSession::setVisibleOnly(bool on) {
   }
 }
 
+std::vector<core::Rgb8> AnnotationSession::instancePalette(const core::ClassTable& table) {
+  std::vector<core::Rgb8> reserved{core::kHighlightColor, core::Rgb8{255, 255, 255}};  // the highlight, the eraser
+  for (const auto& e : table.entries) {
+    reserved.push_back(e.color);
+  }
+  return core::paletteAvoiding(reserved);
+}
+
 core::Rgb8 AnnotationSession::labelColor(std::uint16_t classId, std::uint16_t instance) const {
   const core::ClassTable::Entry* e = table_.find(classId);
   if (e != nullptr && e->things && instance != 0) {
-    return core::categoricalColor(static_cast<int>(instance) - 1);
+    return instanceColors_[static_cast<std::size_t>(instance - 1) % instanceColors_.size()];
   }
   return e != nullptr ? e->color : core::Rgb8{255, 0, 255};
 }

@@ -186,6 +186,10 @@ class AnnotationSession : public QObject {
   void updateStatus();
 
   core::ClassTable table_ = core::ClassTable::standard();
+  /// Instance colours: the categorical palette without the table's colours and the review highlight (refreshed with
+  /// the table).
+  std::vector<core::Rgb8> instanceColors_ = instancePalette(table_);
+  [[nodiscard]] static std::vector<core::Rgb8> instancePalette(const core::ClassTable& table);
   std::uint16_t currentClass_ = 1;
   std::uint16_t currentInstance_ = 0;
   Tool tool_ = Tool::Brush;

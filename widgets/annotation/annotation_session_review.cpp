@@ -1,5 +1,6 @@
 // AnnotationSession: suggestions (a segmentation's point estimate), the review walk from the highest association
 // entropy down, accepting suggested objects and parts.
+#include "engine/core/color_map.h"
 #include "engine/io/label_files.h"
 #include "widgets/annotation/annotation_session.h"
 
@@ -8,7 +9,6 @@
 namespace pomeseg::widgets {
 namespace {
 
-constexpr core::Rgb8 kHighlight{255, 235, 0};
 /// Parts below this entropy (bits) are certain enough to skip in the parts review.
 constexpr double kMinPartEntropy = 0.01;
 
@@ -113,7 +113,7 @@ void AnnotationSession::showReviewItem() {
   highlighted_ = item.points;
   float extent = 0.0F;
   for (const std::uint32_t p : highlighted_) {
-    shown_->colors[p] = kHighlight;
+    shown_->colors[p] = core::kHighlightColor;  // magenta: not the entropy map's yellow top, nor a class colour
     if (source_->points[p].allFinite()) {
       extent = std::max(extent, (source_->points[p] - item.centroid).norm());
     }

@@ -77,7 +77,7 @@ TEST_F(AnnotationReviewTest, TheReviewWalksObjectsMostUncertainFirstAndAccepting
   int highlighted = 0;
   for (int y = 0; y < framed.height(); ++y) {
     for (int x = 0; x < framed.width(); ++x) {
-      if (colorNear(framed.pixelColor(x, y), QColor(255, 235, 0), 60)) {
+      if (colorNear(framed.pixelColor(x, y), QColor(255, 0, 255), 60)) {
         sx += x;
         sy += y;
         ++highlighted;

@@ -3,6 +3,7 @@
 // projects, and crash recovery.
 #include "widgets/annotation/annotation_session.h"
 
+#include "engine/core/color_map.h"
 #include "engine/core/error.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/label_files.h"
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace pomeseg::test {
@@ -106,6 +108,35 @@ TEST_F(AnnotationSessionTest, LabelsAreEditsThatUndoRedoAndResume) {
   EXPECT_EQ(labelled(kApple), 0U);
   EXPECT_FALSE(session.document().canUndo());
   EXPECT_NE(session.documentGeneration(), generation);
+}
+
+double rgbDistance(const core::Rgb8& a, const core::Rgb8& b) {
+  return std::sqrt(std::pow(a.r - b.r, 2.0) + std::pow(a.g - b.g, 2.0) + std::pow(a.b - b.b, 2.0));
+}
+
+TEST_F(AnnotationSessionTest, InstanceColoursAreNeverAClassColourAndTheHighlightIsNotTheEntropyMapsTop) {
+  const core::ClassTable table = core::ClassTable::standard();
+  const core::ClassTable::Entry* apple = table.find(std::string("apple"));
+  ASSERT_NE(apple, nullptr);
+  for (std::uint16_t instance = 1; instance <= 24; ++instance) {
+    const core::Rgb8 c = session.labelColor(apple->id, instance);
+    for (const auto& e : table.entries) {
+      EXPECT_GE(rgbDistance(c, e.color), 80.0) << "instance " << instance << " looks like class " << e.name;
+    }
+    EXPECT_GE(rgbDistance(c, core::kHighlightColor), 80.0) << "instance " << instance << " looks like the highlight";
+  }
+  EXPECT_NE(session.labelColor(apple->id, 1), session.labelColor(apple->id, 2));
+  // The review highlight against the whole entropy / height scale and every class.
+  for (double t = 0.0; t <= 1.0; t += 0.01) {
+    EXPECT_GE(rgbDistance(core::kHighlightColor, core::viridis(t)), 120.0) << "at t = " << t;
+  }
+  for (const auto& e : table.entries) {
+    EXPECT_GE(rgbDistance(core::kHighlightColor, e.color), 120.0) << e.name;
+  }
+  // A table whose classes take most of the palette still leaves instance colours (the whole palette at worst).
+  EXPECT_FALSE(core::paletteAvoiding({{230, 25, 75}, {60, 180, 75}, {255, 225, 25}}).empty());
+  EXPECT_EQ(core::paletteAvoiding({}).size(), 12U);
+  EXPECT_EQ(core::paletteAvoiding({{0, 0, 0}}, 1000.0).size(), 12U) << "nothing far enough: the whole palette";
 }
 
 TEST_F(AnnotationSessionTest, TransferredLabelsComeInAsSuggestionsToReview) {
@@ -270,7 +301,7 @@ TEST_F(AnnotationSessionTest, TheReviewWalksSuggestionsMostUncertainFirst) {
   EXPECT_EQ(session.reviewItems()[0].id, 2) << "b (0.8 bits) first";
   EXPECT_LT((framedAt - kCentreB).norm(), 0.005F) << "the view is asked to frame it";
   EXPECT_NEAR(framedExtent, kRadius, 0.002F);
-  EXPECT_EQ(session.shown()->colors[s.b.front()], (core::Rgb8{255, 235, 0})) << "highlighted";
+  EXPECT_EQ(session.shown()->colors[s.b.front()], core::kHighlightColor) << "highlighted";
   EXPECT_NE(session.reviewStatus().indexOf(QStringLiteral("0.80 bits")), -1) << session.reviewStatus().toStdString();
   // Accepting labels b as a new instance and moves on to a.
   EXPECT_EQ(session.acceptReviewItem(), s.b.size());

@@ -50,7 +50,7 @@ TEST_F(AnnotationTest, ABrushStrokeLabelsWhatItCoversAsOneUndoableEdit) {
   std::cout << "[ measured ] stroke update " << annotation->lastStrokeMs() << " ms on " << cloud->size() << " points\n";
   // The painted band is drawn in the instance's colour.
   const QImage frame = window->view()->renderImage();
-  const core::Rgb8 c = core::categoricalColor(3);
+  const core::Rgb8 c = annotation->session()->labelColor(1, 4);
   const double ratio = window->view()->devicePixelRatioF();
   const QPoint at(static_cast<int>(centre.x() * ratio), static_cast<int>(centre.y() * ratio));
   EXPECT_TRUE(colorNear(frame.pixelColor(at), QColor(c.r, c.g, c.b), 40))
