@@ -6,9 +6,9 @@
 
 namespace pomeseg::core {
 
-Rgb8 viridis(double t) {
-  static constexpr std::array<std::array<double, 3>, 5> stops{
-      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+namespace {
+
+Rgb8 interpolate(const std::array<std::array<double, 3>, 5>& stops, double t) {
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (stops.size() - 1);
   const auto k = std::min<std::size_t>(static_cast<std::size_t>(t), stops.size() - 2);
   const double f = t - static_cast<double>(k);
@@ -16,6 +16,24 @@ Rgb8 viridis(double t) {
     return static_cast<std::uint8_t>(std::lround(stops[k][c] + f * (stops[k + 1][c] - stops[k][c])));
   };
   return {mix(0), mix(1), mix(2)};
+}
+
+}  // namespace
+
+Rgb8 viridis(double t) {
+  static constexpr std::array<std::array<double, 3>, 5> stops{
+      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+  return interpolate(stops, t);
+}
+
+Rgb8 magma(double t) {
+  static constexpr std::array<std::array<double, 3>, 5> stops{
+      {{0, 0, 4}, {81, 18, 124}, {183, 55, 121}, {252, 137, 97}, {252, 253, 191}}};
+  return interpolate(stops, t);
+}
+
+Rgb8 scalarColor(ScalarPalette palette, double t) {
+  return palette == ScalarPalette::Magma ? magma(t) : viridis(t);
 }
 
 namespace {

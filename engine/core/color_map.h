@@ -10,6 +10,14 @@ namespace pomeseg::core {
 /// interpolated. The 3D view's lookup tables (heights, entropies, surface std) and the 2D plots all sample this.
 [[nodiscard]] Rgb8 viridis(double t);
 
+/// Magma (perceptually uniform, black through purple and orange to pale yellow), same conventions: the palette of a
+/// second quantity shown beside viridis (the apple surfaces' standard deviation beside the parts' entropy).
+[[nodiscard]] Rgb8 magma(double t);
+
+/// Which scalar palette a quantity uses.
+enum class ScalarPalette { Viridis, Magma };
+[[nodiscard]] Rgb8 scalarColor(ScalarPalette palette, double t);
+
 /// The colour of object / chain / instance `label` (0, 1, …): twelve well-separated colours, repeating; negative
 /// labels (background, no object) are grey.
 [[nodiscard]] Rgb8 categoricalColor(int label);

@@ -7,6 +7,7 @@
 #include <QSet>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 namespace pomeseg::test {
@@ -112,6 +113,23 @@ int distinctColours(const QImage& image) {
     }
   }
   return static_cast<int>(colours.size());
+}
+
+int scalarBarPixels(const QImage& image, core::ScalarPalette palette) {
+  int count = 0;
+  for (int y = image.height() * 12 / 100; y < image.height() * 88 / 100; ++y) {
+    for (int x = image.width() * 88 / 100; x < image.width(); ++x) {
+      const QColor c = image.pixelColor(x, y);
+      for (double t = 0.0; t <= 1.0; t += 0.05) {
+        const core::Rgb8 p = core::scalarColor(palette, t);
+        if (std::abs(c.red() - p.r) < 20 && std::abs(c.green() - p.g) < 20 && std::abs(c.blue() - p.b) < 20) {
+          ++count;
+          break;
+        }
+      }
+    }
+  }
+  return count;
 }
 
 }  // namespace pomeseg::test

@@ -1,6 +1,8 @@
 /// @brief Image checks for GUI tests: pixel probes, baseline comparison with tolerance, saved failures.
 #pragma once
 
+#include "engine/core/color_map.h"
+
 #include <QColor>
 #include <QImage>
 
@@ -32,6 +34,10 @@ std::string saveForInspection(const QImage& image, const std::string& name);
 /// How many distinct colours (each channel quantised to 16 levels, every second pixel) an image
 /// holds: a blank panel has one or two.
 [[nodiscard]] int distinctColours(const QImage& image);
+
+/// Pixels of the view's right-edge strip (x from 88 %, y from 12 % to 88 %: where the in-view colour bar sits) within
+/// 20 of some colour of `palette` (sampled every 5 %).
+[[nodiscard]] int scalarBarPixels(const QImage& image, core::ScalarPalette palette);
 
 /// Share of pixels not within `tolerance` of `background`.
 [[nodiscard]] double foregroundFraction(const QImage& image, const QColor& background, int tolerance = 12);

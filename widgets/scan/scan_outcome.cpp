@@ -61,7 +61,7 @@ ScanOutcome outcomeOf(const core::PointCloud& map, const std::vector<std::int32_
     mesh.vertices = surface.vertices;
     mesh.faces = surface.faces;
     for (const float sd : surface.stddev) {
-      mesh.colors.push_back(core::viridis(sd / outcome.surfaceStdMax));
+      mesh.colors.push_back(core::magma(sd / outcome.surfaceStdMax));  // its own palette beside the entropy's
     }
     outcome.overlay.meshes.push_back(std::move(mesh));
   }

@@ -648,10 +648,11 @@ ColorBar::ColorBar(QWidget* parent) : QWidget(parent) {
   setMinimumHeight(34);
 }
 
-void ColorBar::setRange(const QString& title, double low, double high) {
+void ColorBar::setRange(const QString& title, double low, double high, core::ScalarPalette palette) {
   title_ = title;
   low_ = low;
   high_ = high;
+  palette_ = palette;
   update();
 }
 
@@ -660,7 +661,7 @@ void ColorBar::paintEvent(QPaintEvent* /*event*/) {
   painter.fillRect(rect(), palette().window());
   const QRect bar(60, 4, std::max(10, width() - 120), 14);
   for (int x = 0; x < bar.width(); ++x) {
-    const core::Rgb8 c = core::viridis(static_cast<double>(x) / std::max(1, bar.width() - 1));
+    const core::Rgb8 c = core::scalarColor(palette_, static_cast<double>(x) / std::max(1, bar.width() - 1));
     painter.setPen(QColor(c.r, c.g, c.b));
     painter.drawLine(bar.left() + x, bar.top(), bar.left() + x, bar.bottom());
   }

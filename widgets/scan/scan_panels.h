@@ -2,6 +2,7 @@
 /// a colour bar.
 #pragma once
 
+#include "engine/core/color_map.h"
 #include "widgets/scan/scan_session.h"
 
 #include <QElapsedTimer>
@@ -192,7 +193,8 @@ class ColorBar : public QWidget {
 
  public:
   explicit ColorBar(QWidget* parent = nullptr);
-  void setRange(const QString& title, double low, double high);
+  void setRange(const QString& title, double low, double high,
+                core::ScalarPalette palette = core::ScalarPalette::Viridis);
   [[nodiscard]] QSize sizeHint() const override { return {260, 36}; }
 
  protected:
@@ -202,6 +204,7 @@ class ColorBar : public QWidget {
   QString title_;
   double low_ = 0.0;
   double high_ = 1.0;
+  core::ScalarPalette palette_ = core::ScalarPalette::Viridis;
 };
 
 }  // namespace pomeseg::widgets

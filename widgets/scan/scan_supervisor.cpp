@@ -158,6 +158,7 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   endPreview();
   surfaceBar_->hide();
   colorBar_->hide();
+  view_->setScalarBar(std::nullopt);
   sample_.reset();
   shownOnce_ = false;
   emit logLine(tr("Scan started: %1, %2 views, %3 next view, planner %4, arm %5")
@@ -388,7 +389,7 @@ void ScanSupervisor::onFinished(const ScanOutcome& outcome) {
   panel_->setRunning(false);
   apples_->setApples(outcome.apples);
   view_->setOverlay(outcome.overlay);
-  surfaceBar_->setRange(tr("apple surface std (mm)"), 0.0, outcome.surfaceStdMax * 1000.0);
+  surfaceBar_->setRange(tr("apple surface std (mm)"), 0.0, outcome.surfaceStdMax * 1000.0, core::ScalarPalette::Magma);
   surfaceBar_->setVisible(!outcome.overlay.meshes.empty());
   panel_->setStatus(tr("%n apple(s) found in %1 s", nullptr, static_cast<int>(outcome.apples.size()))
                         .arg(outcome.seconds, 0, 'f', 1));
@@ -450,6 +451,15 @@ void ScanSupervisor::show(ScanDisplay display) {
   }
   if (display != ScanDisplay::Map) {
     view_->setColorMode(ColorMode::Rgb);  // a sample's, the objects' and the entropy's colours are the points' own
+  }
+  // The bar in the view: the entropy's while it is shown, else the apple surfaces' spread while they are drawn.
+  if (display == ScanDisplay::Entropy && outcome_.entropy) {
+    view_->setScalarBar(ScalarBarSpec{tr("entropy (bits)"), 0.0, outcome_.entropyMax, core::ScalarPalette::Viridis});
+  } else if (!outcome_.overlay.meshes.empty() && outcome_.surfaceStdMax > 0.0) {
+    view_->setScalarBar(
+        ScalarBarSpec{tr("surface std (mm)"), 0.0, outcome_.surfaceStdMax * 1000.0, core::ScalarPalette::Magma});
+  } else {
+    view_->setScalarBar(std::nullopt);
   }
   if (cloud) {
     view_->updateCloud(cloud);

@@ -94,6 +94,7 @@ PointCloudView::PointCloudView(QWidget* parent)
   layer_ = std::make_unique<PointCloudLayer>(renderer_);
   overlay_ = std::make_unique<OverlayLayer>(renderer_);
   armOverlay_ = std::make_unique<OverlayLayer>(renderer_);
+  scalarBar_ = std::make_unique<ScalarBarLayer>(renderer_);
   layer_->setPointSize(pointSize_);
 
   // The picked-point marker: one large yellow point drawn over the cloud.
@@ -115,6 +116,7 @@ PointCloudView::~PointCloudView() {
   vtk_->interactor->RemoveObserver(vtk_->renderRequested);
   overlay_.reset();
   armOverlay_.reset();
+  scalarBar_.reset();
   layer_.reset();
   vtk_.reset();
   surface_.reset();
@@ -270,6 +272,18 @@ void PointCloudView::setBackground(const QColor& top, const QColor& bottom) {
   requestRender();
 }
 
+void PointCloudView::setScalarBar(const std::optional<ScalarBarSpec>& spec) {
+  if (spec == externalBar_) {
+    return;
+  }
+  externalBar_ = spec;
+  requestRender();
+}
+
+const std::optional<ScalarBarSpec>& PointCloudView::scalarBar() const {
+  return scalarBar_->spec();
+}
+
 void PointCloudView::setOrientationAxesVisible(bool visible) {
   vtk_->axesWidget->SetEnabled(visible ? 1 : 0);
   if (visible) {
@@ -397,6 +411,13 @@ void PointCloudView::renderFrame(bool lowDetail) {
   layer_->setPointSize(pointSize_ * devicePixelRatioF());
   vtk_->markerActor->GetProperty()->SetPointSize(static_cast<float>((pointSize_ + 8.0) * devicePixelRatioF()));
   layer_->setLowDetail(lowDetail);
+  // The bar of what the points are coloured by: the height while colouring by height, otherwise whatever the owner of
+  // the shown colours set (entropy, the surfaces' spread).
+  if (const auto range = heightRange()) {
+    scalarBar_->set(ScalarBarSpec{tr("height (m)"), range->first, range->second, core::ScalarPalette::Viridis});
+  } else {
+    scalarBar_->set(externalBar_);
+  }
   renderer_->ResetCameraClippingRange();
   frame_ = surface_->render();
   frame_.setDevicePixelRatio(devicePixelRatioF());

@@ -4,6 +4,7 @@
 #include "engine/annotation/screen_selection.h"
 #include "engine/core/point_cloud.h"
 #include "widgets/view/color_mode.h"
+#include "widgets/view/scalar_bar_layer.h"
 
 #include <QElapsedTimer>
 #include <QImage>
@@ -108,6 +109,11 @@ class PointCloudView : public QWidget {
   [[nodiscard]] double pointSize() const { return pointSize_; }
   void setBackground(const QColor& top, const QColor& bottom);
   void setOrientationAxesVisible(bool visible);
+  /// The colour bar drawn in the view, at its right edge (nullopt: none), for colours its owner set (the Scan dock's
+  /// entropy, the apple surfaces' spread). While the view colours by height it draws the height's bar instead.
+  void setScalarBar(const std::optional<ScalarBarSpec>& spec);
+  /// The bar the last frame drew (nullopt: none).
+  [[nodiscard]] const std::optional<ScalarBarSpec>& scalarBar() const;
 
   /// Points drawn while the camera moves (clouds at most this big always draw in full).
   void setLevelOfDetailBudget(std::size_t points);
@@ -171,6 +177,8 @@ class PointCloudView : public QWidget {
   std::unique_ptr<PointCloudLayer> layer_;
   std::unique_ptr<OverlayLayer> overlay_;
   std::unique_ptr<OverlayLayer> armOverlay_;
+  std::unique_ptr<ScalarBarLayer> scalarBar_;
+  std::optional<ScalarBarSpec> externalBar_;  ///< set by setScalarBar; the height colouring's bar takes precedence
   bool strokeMode_ = false;
   bool stroking_ = false;
   struct VtkParts;

@@ -151,6 +151,11 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   EXPECT_GT(distinctColours(grabPanel(scan->colorBar(), QStringLiteral("colorbar"))), 10);
   const QImage view = window.view()->renderImage();
   view.save(QString::fromStdString((failureArtifacts() / "scan_entropy_view.png").string()));
+  // The entropy's colour bar is in the view itself, not only at the bottom of the scrolled Scan dock.
+  ASSERT_TRUE(window.view()->scalarBar().has_value());
+  EXPECT_TRUE(window.view()->scalarBar()->title.contains(QStringLiteral("entropy")));
+  EXPECT_NEAR(window.view()->scalarBar()->high, scan->outcome().entropyMax, 1e-9);
+  EXPECT_GT(scalarBarPixels(view, core::ScalarPalette::Viridis), 150) << "no colour bar at the view's right edge";
   const core::Rgb8 low = core::viridis(0.0);
   int lowPixels = 0;
   int highPixels = 0;

@@ -2,6 +2,7 @@
 // planner states, camera images, entropy colouring with its colour bar, errors and stop.
 #include "widgets/scan/scan_supervisor.h"
 
+#include "engine/core/color_map.h"
 #include "tests/support/eigen_matchers.h"
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
@@ -310,11 +311,21 @@ TEST_F(ScanSupervisorTest, TheHeightColouringHasAColourBarWithTheCloudsRange) {
   EXPECT_NEAR(range->first, -0.2, 1e-5);
   EXPECT_NEAR(range->second, 0.8, 1e-5);
   EXPECT_TRUE(window.heightColorBar()->isVisible());
+  // The bar is drawn in the 3D view too, at its right edge, in the points' palette.
+  ASSERT_TRUE(window.view()->scalarBar().has_value());
+  EXPECT_TRUE(window.view()->scalarBar()->title.contains(QStringLiteral("height")));
+  EXPECT_NEAR(window.view()->scalarBar()->low, -0.2, 1e-5);
+  const QImage withBar = window.view()->renderImage();
+  const int barPixels = scalarBarPixels(withBar, core::ScalarPalette::Viridis);
+  EXPECT_GT(barPixels, 150) << saveForInspection(withBar, "height_bar_in_view");
   window.setColorMode(widgets::ColorMode::Uniform);
-  (void)window.view()->renderImage();
+  const QImage withoutBar = window.view()->renderImage();
   QTest::qWait(100);
   EXPECT_FALSE(window.view()->heightRange().has_value());
   EXPECT_FALSE(window.heightColorBar()->isVisible());
+  EXPECT_FALSE(window.view()->scalarBar().has_value());
+  EXPECT_LT(scalarBarPixels(withoutBar, core::ScalarPalette::Viridis), barPixels / 10)
+      << saveForInspection(withoutBar, "no_bar_in_view");
 }
 
 /// A wheel turn over `target` at its centre (one notch, 120 eighths of a degree, down when negative).

@@ -1,0 +1,68 @@
+#include "widgets/view/scalar_bar_layer.h"
+
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+
+namespace pomeseg::widgets {
+
+struct ScalarBarLayer::Parts {
+  vtkRenderer* renderer = nullptr;
+  vtkNew<vtkLookupTable> table;
+  vtkNew<vtkScalarBarActor> bar;
+};
+
+ScalarBarLayer::ScalarBarLayer(vtkRenderer* renderer) : parts_(std::make_unique<Parts>()) {
+  parts_->renderer = renderer;
+  vtkScalarBarActor* bar = parts_->bar;
+  bar->SetLookupTable(parts_->table);
+  bar->SetOrientationToVertical();
+  bar->SetNumberOfLabels(5);
+  bar->SetLabelFormat("%-#6.3g");
+  bar->SetPosition(0.84, 0.12);  // right edge, clear of the orientation axes (bottom left)
+  bar->SetPosition2(0.12, 0.76);
+  bar->SetBarRatio(0.3);
+  bar->UnconstrainedFontSizeOn();
+  for (vtkTextProperty* text : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+    text->SetColor(0.92, 0.92, 0.92);
+    text->SetFontSize(13);
+    text->ShadowOff();
+    text->ItalicOff();
+    text->BoldOff();
+  }
+  bar->GetTitleTextProperty()->SetFontSize(14);
+  bar->SetVisibility(0);
+  bar->PickableOff();
+  renderer->AddViewProp(bar);
+}
+
+ScalarBarLayer::~ScalarBarLayer() {
+  parts_->renderer->RemoveViewProp(parts_->bar);
+}
+
+void ScalarBarLayer::set(const std::optional<ScalarBarSpec>& spec) {
+  spec_ = spec;
+  if (!spec) {
+    parts_->bar->SetVisibility(0);
+    return;
+  }
+  constexpr int kEntries = 256;
+  vtkLookupTable* table = parts_->table;
+  table->SetNumberOfTableValues(kEntries);
+  for (int i = 0; i < kEntries; ++i) {
+    const core::Rgb8 c = core::scalarColor(spec->palette, static_cast<double>(i) / (kEntries - 1));
+    table->SetTableValue(i, c.r / 255.0, c.g / 255.0, c.b / 255.0, 1.0);
+  }
+  const double high = spec->high > spec->low ? spec->high : spec->low + 1e-9;  // a flat range still draws
+  table->SetTableRange(spec->low, high);
+  table->Modified();
+  const QByteArray title = spec->title.toUtf8();
+  parts_->bar->SetTitle(title.constData());
+  parts_->bar->SetVisibility(1);
+}
+
+}  // namespace pomeseg::widgets
