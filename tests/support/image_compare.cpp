@@ -118,7 +118,7 @@ int distinctColours(const QImage& image) {
 int scalarBarPixels(const QImage& image, core::ScalarPalette palette) {
   int count = 0;
   for (int y = image.height() * 12 / 100; y < image.height() * 88 / 100; ++y) {
-    for (int x = image.width() * 88 / 100; x < image.width(); ++x) {
+    for (int x = image.width() * 80 / 100; x < image.width(); ++x) {
       const QColor c = image.pixelColor(x, y);
       for (double t = 0.0; t <= 1.0; t += 0.05) {
         const core::Rgb8 p = core::scalarColor(palette, t);

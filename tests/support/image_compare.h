@@ -35,7 +35,7 @@ std::string saveForInspection(const QImage& image, const std::string& name);
 /// holds: a blank panel has one or two.
 [[nodiscard]] int distinctColours(const QImage& image);
 
-/// Pixels of the view's right-edge strip (x from 88 %, y from 12 % to 88 %: where the in-view colour bar sits) within
+/// Pixels of the view's right-edge strip (x from 80 %, y from 12 % to 88 %: where the in-view colour bar sits) within
 /// 20 of some colour of `palette` (sampled every 5 %).
 [[nodiscard]] int scalarBarPixels(const QImage& image, core::ScalarPalette palette);
 
