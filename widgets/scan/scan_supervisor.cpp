@@ -159,6 +159,7 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   surfaceBar_->hide();
   colorBar_->hide();
   view_->setScalarBar(std::nullopt);
+  view_->forgetCameraMoves();  // the view follows the scan until the operator moves it
   sample_.reset();
   shownOnce_ = false;
   emit logLine(tr("Scan started: %1, %2 views, %3 next view, planner %4, arm %5")
@@ -370,6 +371,27 @@ void ScanSupervisor::onView(const ViewUpdate& v) {
       }
     }
   }
+  // The scene as it grows — map, arm, frustums, candidates and target — stays in frame unless the operator has moved
+  // the camera since the scan started.
+  if (!view_->cameraMovedByUser()) {
+    view_->frameBounds(sceneBounds());
+  }
+}
+
+core::Bounds ScanSupervisor::sceneBounds() const {
+  core::Bounds box = map_ ? map_->bounds() : core::Bounds{};
+  for (const SceneOverlay* overlay : {&view_->overlay(), &view_->armOverlay()}) {
+    for (const auto& lines : {overlay->lines, overlay->thickLines}) {
+      for (const auto& l : lines) {
+        box.extend(l.a);
+        box.extend(l.b);
+      }
+    }
+    for (const auto& m : overlay->markers) {
+      box.extend(m.position);
+    }
+  }
+  return box;
 }
 
 void ScanSupervisor::onSweep(const SweepUpdate& s) {

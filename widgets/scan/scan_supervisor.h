@@ -61,12 +61,16 @@ class ScanSupervisor : public QObject {
   void saveSettings() const;
   void restoreSettings();
 
+  /// The box round the map, the arm and the overlay (frustums, trajectory, candidates, target): what the view keeps in
+  /// frame during a scan.
+  [[nodiscard]] core::Bounds sceneBounds() const;
+
  signals:
   void logLine(const QString& line);
   void scanFinished();
   void scanFailed(const QString& message);
 
- private:
+  private:
   QDockWidget* addDock(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area);
   void onView(const ViewUpdate& view);
   void onSweep(const SweepUpdate& sweep);

@@ -147,6 +147,7 @@ void PointCloudView::setCloud(std::shared_ptr<const core::PointCloud> cloud, UpA
   layer_->setUpAxis(up);
   layer_->setCloud(std::move(cloud));
   resetCamera();
+  cameraMovedByUser_ = false;
 }
 
 void PointCloudView::updateCloud(std::shared_ptr<const core::PointCloud> cloud) {
@@ -326,6 +327,17 @@ void PointCloudView::resetCamera() {
   emit cameraChanged();
 }
 
+void PointCloudView::frameBounds(const core::Bounds& box) {
+  if (box.empty()) {
+    return;
+  }
+  renderer_->ResetCamera(box.min.x(), box.max.x(), box.min.y(), box.max.y(), box.min.z(), box.max.z());
+  fitBoxInView(box);
+  renderer_->ResetCameraClippingRange();
+  requestRender();
+  emit cameraChanged();
+}
+
 void PointCloudView::fitBoxInView(const core::Bounds& box) {
   // VTK fits the bounding sphere, which leaves flat or elongated clouds small. Dolly until the
   // box's projected corners fill kFitFraction of the tighter view axis (a few fixed-point steps:
@@ -478,6 +490,7 @@ void PointCloudView::mousePressEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
+  cameraMovedByUser_ = true;  // every other press drives the camera (trackball, pan, zoom)
   switch (event->button()) {
     case Qt::LeftButton:
       forwardMouse(event, vtkCommand::LeftButtonPressEvent);
@@ -583,6 +596,7 @@ void PointCloudView::wheelEvent(QWheelEvent* event) {
     return;
   }
   wheelSettle_.start();
+  cameraMovedByUser_ = true;
   const QPoint p = toVtk(event->position());
   const QSize pixels = renderPixelSize();
   vtk_->interactor->SetSize(pixels.width(), pixels.height());
@@ -661,6 +675,7 @@ std::vector<Binding> PointCloudView::bindings() {
 void PointCloudView::keyPressEvent(QKeyEvent* event) {
   for (const ViewKey& key : viewKeys()) {
     if (std::find(key.keys.begin(), key.keys.end(), event->key()) != key.keys.end()) {
+      cameraMovedByUser_ = true;
       key.apply(*this);
       event->accept();
       return;

@@ -120,6 +120,12 @@ class PointCloudView : public QWidget {
   [[nodiscard]] std::size_t levelOfDetailBudget() const;
 
   void resetCamera();
+  /// Fits `box` in the view, keeping the viewing direction (a growing scan's map, arm, frustums and target).
+  void frameBounds(const core::Bounds& box);
+  /// Whether the user moved the camera (drag, wheel, keys) since the last cloud was set or forgetCameraMoves: then
+  /// programmatic framing leaves the camera alone.
+  [[nodiscard]] bool cameraMovedByUser() const { return cameraMovedByUser_; }
+  void forgetCameraMoves() { cameraMovedByUser_ = false; }
   void rotateCamera(double azimuthDegrees, double elevationDegrees);
   void zoomCamera(double factor);  ///< > 1 moves closer
   [[nodiscard]] CameraPose cameraPose() const;
@@ -178,7 +184,8 @@ class PointCloudView : public QWidget {
   std::unique_ptr<OverlayLayer> overlay_;
   std::unique_ptr<OverlayLayer> armOverlay_;
   std::unique_ptr<ScalarBarLayer> scalarBar_;
-  std::optional<ScalarBarSpec> externalBar_;  ///< set by setScalarBar; the height colouring's bar takes precedence
+  std::optional<ScalarBarSpec> externalBar_;
+  bool cameraMovedByUser_ = false;  ///< set by setScalarBar; the height colouring's bar takes precedence
   bool strokeMode_ = false;
   bool stroking_ = false;
   struct VtkParts;

@@ -99,6 +99,26 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
 
   QSignalSpy finished(scan, &ScanSupervisor::scanFinished);
   QSignalSpy failed(scan, &ScanSupervisor::scanFailed);
+  // After each view the whole scene (map, arm, frustums, candidates) projects inside the view.
+  int viewsInFrame = 0;
+  int viewsSeen = 0;
+  QObject::connect(scan->session(), &widgets::ScanSession::viewCaptured, [&](const widgets::ViewUpdate& v) {
+    if (!v.map) {
+      return;
+    }
+    ++viewsSeen;
+    const core::Bounds box = scan->sceneBounds();
+    const annotation::ScreenProjection projection = window.view()->screenProjection();
+    bool inside = !box.empty();
+    for (int corner = 0; corner < 8 && inside; ++corner) {
+      const Eigen::Vector4d p((corner & 1) != 0 ? box.max.x() : box.min.x(),
+                              (corner & 2) != 0 ? box.max.y() : box.min.y(),
+                              (corner & 4) != 0 ? box.max.z() : box.min.z(), 1.0);
+      const Eigen::Vector4d clip = projection.worldToClip * p;
+      inside = clip.w() > 0.0 && std::abs(clip.x() / clip.w()) <= 1.02 && std::abs(clip.y() / clip.w()) <= 1.02;
+    }
+    viewsInFrame += inside ? 1 : 0;
+  });
   std::size_t candidateMarkers = 0;
   std::size_t trajectoryLines = 0;
   QObject::connect(scan->session(), &widgets::ScanSession::viewCaptured, [&](const widgets::ViewUpdate& v) {
@@ -116,6 +136,8 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   // The event loop's latency is measured by a benchmark (pomeseg-bench-gui-latency), not asserted here.
 
   EXPECT_TRUE(scan->panel()->startButton()->isEnabled());
+  EXPECT_GE(viewsSeen, 3);
+  EXPECT_EQ(viewsInFrame, viewsSeen) << "the scene left the frame after some view";
   EXPECT_GT(scan->apples()->table()->rowCount(), 1);
   EXPECT_GE(scan->planners()->table()->rowCount(), 3);  // start view + 2 moves, with their attempts
   EXPECT_FALSE(scan->camera()->colorImage().isNull());

@@ -69,6 +69,34 @@ TEST_F(PointCloudViewInteraction, WheelAndRightDragZoom) {
   EXPECT_LT(distance(view->cameraPose()), beforeRight * 0.95);
 }
 
+TEST_F(PointCloudViewInteraction, FramingABoxKeepsTheDirectionAndTheUsersMovesAreRemembered) {
+  EXPECT_FALSE(view->cameraMovedByUser()) << "a new cloud starts unmoved";
+  // A box four times the plane's size: framed from the same direction, every corner inside the view.
+  core::Bounds box;
+  box.extend(Eigen::Vector3f(-2.0F, -2.0F, 0.5F));
+  box.extend(Eigen::Vector3f(2.0F, 2.0F, 3.0F));
+  view->frameBounds(box);
+  const CameraPose framed = view->cameraPose();
+  EXPECT_APPROX_WITHIN(direction(framed), direction(initial), 1e-6);
+  const annotation::ScreenProjection projection = view->screenProjection();
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector4d p((corner & 1) != 0 ? 2.0 : -2.0, (corner & 2) != 0 ? 2.0 : -2.0,
+                            (corner & 4) != 0 ? 3.0 : 0.5, 1.0);
+    const Eigen::Vector4d clip = projection.worldToClip * p;
+    EXPECT_LE(std::abs(clip.x() / clip.w()), 1.0) << "corner " << corner;
+    EXPECT_LE(std::abs(clip.y() / clip.w()), 1.0) << "corner " << corner;
+  }
+  EXPECT_FALSE(view->cameraMovedByUser()) << "framing is not the user's move";
+  sendWheel(view.get(), {200, 150}, 120);
+  EXPECT_TRUE(view->cameraMovedByUser());
+  view->forgetCameraMoves();
+  EXPECT_FALSE(view->cameraMovedByUser());
+  drag(view.get(), {200, 150}, {260, 150}, Qt::LeftButton);
+  EXPECT_TRUE(view->cameraMovedByUser());
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  EXPECT_FALSE(view->cameraMovedByUser());
+}
+
 TEST_F(PointCloudViewInteraction, KeysRotateZoomAndReset) {
   view->setFocus();
   QTest::keyClick(view.get(), Qt::Key_Left);
