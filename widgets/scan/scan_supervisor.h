@@ -70,7 +70,7 @@ class ScanSupervisor : public QObject {
   void scanFinished();
   void scanFailed(const QString& message);
 
-  private:
+ private:
   QDockWidget* addDock(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area);
   void onView(const ViewUpdate& view);
   void onSweep(const SweepUpdate& sweep);
