@@ -94,6 +94,7 @@ void AnnotationSession::end() {
   active_ = false;
   review_.clear();
   reviewIndex_ = -1;
+  status_ = tr("Not annotating (earlier labels were autosaved). Tick \"Annotate the shown cloud\" to label it.");
   emit stateChanged();
 }
 

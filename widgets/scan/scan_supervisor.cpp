@@ -146,6 +146,9 @@ QDockWidget* ScanSupervisor::addDock(const QString& title, const QString& name, 
 }
 
 bool ScanSupervisor::start(const ScanSettings& settings) {
+  if (session_->isRunning() || (startGuard_ && !startGuard_())) {
+    return false;
+  }
   if (!session_->start(settings)) {
     return false;
   }

@@ -8,6 +8,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -61,6 +62,10 @@ class ScanSupervisor : public QObject {
   void saveSettings() const;
   void restoreSettings();
 
+  /// Asked before a scan starts (the window asks about unsaved labels the scan's map would replace); false: the scan
+  /// does not start.
+  void setStartGuard(std::function<bool()> guard) { startGuard_ = std::move(guard); }
+
   /// The box round the map, the arm and the overlay (frustums, trajectory, candidates, target): what the view keeps in
   /// frame during a scan.
   [[nodiscard]] core::Bounds sceneBounds() const;
@@ -71,6 +76,7 @@ class ScanSupervisor : public QObject {
   void scanFailed(const QString& message);
 
  private:
+  std::function<bool()> startGuard_;
   QDockWidget* addDock(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area);
   void onView(const ViewUpdate& view);
   void onSweep(const SweepUpdate& sweep);

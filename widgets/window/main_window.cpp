@@ -30,6 +30,7 @@
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTreeWidget>
@@ -372,6 +373,7 @@ void MainWindow::createDocks() {
     }
   });
   // The 2D review of a run's views (a shown RUN/map.pcd); fixes go to the annotation's labels.
+  scan_->setStartGuard([this] { return mayReplaceAnnotatedCloud(tr("Start the scan")); });
   review_ = new ViewReviewPanel(annotation_->session(),
                                 [this] { return annotation_->session()->active() || annotation_->begin().isEmpty(); });
   connect(review_, &ViewReviewPanel::logLine, this, &MainWindow::log);
@@ -420,6 +422,38 @@ void MainWindow::saveSettings() const {
   settings.setValue(QStringLiteral("view/pointSize"), view_->pointSize());
   settings.setValue(QStringLiteral("view/orientationAxes"), axesAction_->isChecked());
   scan_->saveSettings();
+}
+
+bool MainWindow::mayReplaceAnnotatedCloud(const QString& action) {
+  if (!annotation_->active()) {
+    return true;
+  }
+  if (annotation_->session()->document().modified() && !batch_) {
+    QMessageBox box(QMessageBox::Question, action,
+                    tr("The labels of the shown cloud are not saved. %1 replaces the cloud in the view.").arg(action),
+                    QMessageBox::NoButton, this);
+    QPushButton* save = box.addButton(tr("Save Labels…"), QMessageBox::AcceptRole);
+    QPushButton* anyway = box.addButton(tr("Continue (labels kept for recovery)"), QMessageBox::DestructiveRole);
+    box.addButton(QMessageBox::Cancel);
+    box.setDefaultButton(save);
+    box.setObjectName(QStringLiteral("UnsavedLabelsPrompt"));
+    box.exec();
+    if (box.clickedButton() == save) {
+      const QString path = askLabelSavePath(this, currentFile_);
+      if (path.isEmpty()) {
+        return false;
+      }
+      if (const QString error = annotation_->save(path.toStdString()); !error.isEmpty()) {
+        reportError(tr("Labels not saved"), error);
+        return false;
+      }
+    } else if (box.clickedButton() != anyway) {
+      return false;
+    }
+  }
+  annotation_->end();  // autosaves unsaved work; the Annotate dock now says nothing is being annotated
+  log(tr("Annotation ended: %1").arg(action.toLower()));
+  return true;
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -107,6 +107,9 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
+  /// Before something replaces the annotated cloud: asks about unsaved labels (save, continue with them kept for
+  /// recovery, cancel) and ends annotating. False: the user cancelled.
+  bool mayReplaceAnnotatedCloud(const QString& action);
   void createActions();
   void createMenus();
   void createDocks();

@@ -9,15 +9,19 @@
 #include "tests/widgets/annotation/annotation_fixture.h"
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/scan/scan_session.h"
+#include "widgets/scan/scan_supervisor.h"
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/window/label_file_dialog.h"
 #include "widgets/window/main_window.h"
 
+#include <QAbstractButton>
 #include <QAction>
 #include <QApplication>
 #include <QFileDialog>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QTest>
 #include <QTimer>
 
@@ -183,6 +187,49 @@ TEST_F(AnnotationTest, SaveLabelsAddsTheChosenTypesExtensionSuggestsANameAndReme
   EXPECT_EQ(io::readSemanticKittiLabels(dir / "scan.label", cloud->size(), core::ClassTable::standard()),
             annotation->session()->document().labels());
   EXPECT_EQ(QSettings().value(QStringLiteral("files/labelDirectory")).toString(), folder);
+}
+
+TEST_F(AnnotationTest, StartingAScanOverUnsavedLabelsAsksFirstAndEndsAnnotatingWhenItGoesOn) {
+  annotation->session()->setCurrentClass(1);
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  drag({centre - QPoint(30, 0), centre + QPoint(30, 0)});
+  ASSERT_TRUE(annotation->session()->document().modified());
+  widgets::ScanSettings settings;
+  settings.views = 1;
+  settings.sweeps = 10;
+  settings.chains = 1;
+  settings.realTimeArm = false;
+  const auto answer = [](const QString& buttonText) {
+    QTimer::singleShot(300, [buttonText] {
+      auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+      ASSERT_NE(box, nullptr) << "no question asked";
+      for (QAbstractButton* b : box->buttons()) {
+        if (b->text().contains(buttonText)) {
+          b->click();
+          return;
+        }
+      }
+      FAIL() << "no button " << buttonText.toStdString();
+    });
+  };
+  // Cancel: no scan, the labels and the session as they were.
+  answer(QStringLiteral("Cancel"));
+  EXPECT_FALSE(window->scan()->start(settings));
+  EXPECT_FALSE(window->scan()->session()->isRunning());
+  EXPECT_TRUE(annotation->active());
+  EXPECT_GT(labelled(1), 0U);
+  // Continue: the scan starts, annotating ends (the Annotate dock says so), the work is in the recovery files.
+  answer(QStringLiteral("Continue"));
+  ASSERT_TRUE(window->scan()->start(settings));
+  EXPECT_FALSE(annotation->active());
+  EXPECT_FALSE(annotation->session()->status().contains(QStringLiteral("unsaved")))
+      << annotation->session()->status().toStdString();
+  window->scan()->stop();
+  QSignalSpy done(window->scan(), &widgets::ScanSupervisor::scanFailed);
+  for (int i = 0; i < 100 && window->scan()->session()->isRunning(); ++i) {
+    QTest::qWait(50);
+  }
+  EXPECT_FALSE(window->scan()->session()->isRunning());
 }
 
 TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
