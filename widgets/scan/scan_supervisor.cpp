@@ -10,6 +10,7 @@
 #include <QDockWidget>
 #include <QMainWindow>
 #include <QMenu>
+#include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
@@ -60,6 +61,9 @@ ScanSupervisor::ScanSupervisor(QMainWindow* window, PointCloudView* view, const 
   addDock(tr("Planners"), QStringLiteral("PlannersDock"), planners_, Qt::BottomDockWidgetArea);
 
   connect(panel_, &ScanPanel::startRequested, this, [this](const ScanSettings& s) { (void)start(s); });
+  // F5 starts a scan from anywhere in the window while the Scan dock is open, scrolled out of sight or not.
+  panel_->startButton()->setShortcut(QKeySequence(Qt::Key_F5));
+  panel_->startButton()->setToolTip(tr("Start a scan with these settings (F5)"));
   connect(panel_, &ScanPanel::pauseToggled, session_, &ScanSession::setPaused);
   connect(panel_, &ScanPanel::stopRequested, this, &ScanSupervisor::stop);
   connect(panel_, &ScanPanel::nextViewRequested, this, &ScanSupervisor::nextView);

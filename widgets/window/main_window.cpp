@@ -125,6 +125,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_
   createActions();
   createMenus();
   createDocks();
+  createLayoutActions();
+  defaultState_ = saveState();
   restoreSettings();
 
   connect(view_, &PointCloudView::pointPicked, this, &MainWindow::showPicked);

@@ -34,6 +34,9 @@ class ScanSupervisor;
 class AnnotationSupervisor;
 struct PickedPoint;
 
+/// The docks arranged for one task (View menu; main_window_layouts.cpp): scanning, reviewing apples, labelling.
+enum class TaskLayout { Scan, Review, Label };
+
 /// The application window. Files load, and scans are simulated, on a worker thread (QtConcurrent);
 /// results reach the GUI thread as shared_ptr<const PointCloud>; the window never blocks. One job
 /// runs at a time; closing the window stops it.
@@ -69,6 +72,11 @@ class MainWindow : public QMainWindow {
   void setDatasetsDirectory(const QString& path) { datasets_ = path; }
 
   void setBatchMode(bool batch) { batch_ = batch; }
+  /// Shows the task's docks where and as big as the task needs them and hides the others (Ctrl+Alt+1 / 2 / 3).
+  void applyLayout(TaskLayout layout);
+  /// The docks as at the first start (Ctrl+Alt+0).
+  void resetLayout();
+  [[nodiscard]] std::optional<TaskLayout> currentLayout() const { return currentLayout_; }
   /// Renders the view and writes it as PNG/JPEG (format from the suffix). Returns an error
   /// message, or an empty string on success.
   QString saveScreenshot(const QString& path);
@@ -110,6 +118,7 @@ class MainWindow : public QMainWindow {
   /// Before something replaces the annotated cloud: asks about unsaved labels (save, continue with them kept for
   /// recovery, cancel) and ends annotating. False: the user cancelled.
   bool mayReplaceAnnotatedCloud(const QString& action);
+  void createLayoutActions();
   void createActions();
   void createMenus();
   void createDocks();
@@ -135,6 +144,8 @@ class MainWindow : public QMainWindow {
   ScanSupervisor* scan_ = nullptr;
   AnnotationSupervisor* annotation_ = nullptr;
   QMenu* editMenu_ = nullptr;
+  QByteArray defaultState_;  ///< the docks before any saved state was restored (Reset Layout)
+  std::optional<TaskLayout> currentLayout_;
   QDockWidget* infoDock_ = nullptr;
   QDockWidget* logDock_ = nullptr;
   QDockWidget* reviewDock_ = nullptr;

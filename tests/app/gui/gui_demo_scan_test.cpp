@@ -203,6 +203,23 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   std::cout << "[ measured ] entropy view: " << lowPixels << " pixels at the low end, " << highPixels
             << " in the top fifth\n";
 
+  // The task layouts over a finished scan, at 1280 × 800 (their images are docs/images/layout_*.png).
+  window.resize(1280, 800);
+  scan->show(ScanDisplay::Objects);
+  for (const auto& [layout, name] :
+       {std::pair{widgets::TaskLayout::Scan, "scan"}, std::pair{widgets::TaskLayout::Review, "review"},
+        std::pair{widgets::TaskLayout::Label, "label"}}) {
+    window.applyLayout(layout);
+    if (layout == widgets::TaskLayout::Label) {
+      (void)window.annotation()->begin();
+    }
+    QTest::qWait(200);
+    window.grab().save(
+        QString::fromStdString((failureArtifacts() / (std::string("layout_") + name + ".png")).string()));
+  }
+  window.annotation()->end();
+  window.resetLayout();
+
   // Selecting an apple focuses the view on it.
   const widgets::CameraPose before = window.view()->cameraPose();
   scan->apples()->table()->selectRow(0);

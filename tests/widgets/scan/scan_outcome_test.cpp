@@ -130,7 +130,7 @@ TEST(MakeScanOutcome, ColoursTheMapByObjectAndEntropyAndLabelsEveryPoint) {
   EXPECT_EQ(outcome.pointPart, scan.map.parts.pointPart);
 
   ASSERT_EQ(outcome.overlay.meshes.size(), 1U);
-  EXPECT_EQ(outcome.overlay.meshes[0].colors[2], core::viridis(0.04 / outcome.surfaceStdMax));
+  EXPECT_EQ(outcome.overlay.meshes[0].colors[2], core::magma(0.04 / outcome.surfaceStdMax));
   EXPECT_FALSE(outcome.overlay.lines.empty()) << "the two cameras' frustums";
   ASSERT_EQ(outcome.warnings.size(), 2);
   EXPECT_EQ(outcome.warnings[0], QStringLiteral("scan warning"));

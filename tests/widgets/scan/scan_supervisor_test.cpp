@@ -470,6 +470,28 @@ TEST_F(ScanSupervisorTest, TheApplesDockShowsDiametersWithTheirIntervalsSortsExp
   EXPECT_FALSE(apples->writeCsv(QStringLiteral("/nonexistent/dir/apples.csv")).isEmpty());
 }
 
+TEST_F(ScanSupervisorTest, F5StartsTheScanFromAnywhereInTheWindow) {
+  MainWindow window;
+  window.show();
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  ScanSettings settings = window.scan()->panel()->settings();
+  settings.views = 1;
+  settings.sweeps = 10;
+  settings.chains = 1;
+  settings.realTimeArm = false;
+  window.scan()->panel()->setSettings(settings);
+  QSignalSpy finished(window.scan(), &ScanSupervisor::scanFinished);
+  QSignalSpy failed(window.scan(), &ScanSupervisor::scanFailed);
+  window.view()->setFocus();
+  ASSERT_TRUE(window.scan()->panel()->startButton()->isVisible());
+  QTest::keyClick(window.view(), Qt::Key_F5);
+  QTest::qWait(300);  // a button's shortcut clicks it after its 100 ms press animation
+  EXPECT_TRUE(window.scan()->session()->isRunning() || !finished.isEmpty()) << "F5 did not start the scan";
+  ASSERT_TRUE(finished.wait(120000) || !failed.isEmpty());
+  EXPECT_TRUE(failed.isEmpty());
+}
+
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
   EXPECT_TRUE(widgets::pipelineSettingsProblem(widgets::defaultPipelineSettingsJson()).isEmpty());
   const scan::RunConfig defaults =

@@ -19,6 +19,7 @@
 #include <QDockWidget>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QRegularExpression>
 #include <QSettings>
 #include <QSignalSpy>
@@ -202,6 +203,69 @@ TEST_F(MainWindowTest, HasTheCloudAndLogDocksAndTheMenus) {
   }
   EXPECT_EQ(menus, (QStringList{QStringLiteral("File"), QStringLiteral("Edit"), QStringLiteral("View"),
                                 QStringLiteral("Label"), QStringLiteral("Help")}));
+}
+
+TEST_F(MainWindowTest, TaskLayoutsArrangeTheDocksForScanningReviewingAndLabellingAndResetRestoresThem) {
+  MainWindow window;
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  const auto dock = [&](const char* name) { return window.findChild<QDockWidget*>(QString::fromLatin1(name)); };
+  const auto shown = [&](const char* name) {
+    QDockWidget* d = dock(name);
+    return d != nullptr && d->isVisible() && !d->visibleRegion().isEmpty();
+  };
+  const auto saveLayoutImage = [&](const char* name) {
+    QTest::qWait(100);
+    const QString path =
+        QString::fromStdString((failureArtifacts() / (std::string("layout_") + name + ".png")).string());
+    window.grab().save(path);
+  };
+
+  window.applyLayout(widgets::TaskLayout::Scan);
+  QTest::qWait(100);
+  for (const char* name : {"ScanDock", "SamplerDock", "CameraDock"}) {
+    EXPECT_TRUE(shown(name)) << name;
+  }
+  for (const char* name : {"AnnotateDock", "ViewReviewDock", "ApplesDock", "BatchDock"}) {
+    EXPECT_FALSE(dock(name)->isVisible()) << name;
+  }
+  // Start is above the fold of the Scan dock at 1280 × 800.
+  QPushButton* start = window.scan()->panel()->startButton();
+  EXPECT_FALSE(start->visibleRegion().isEmpty()) << "Start scan is scrolled out of sight";
+  saveLayoutImage("scan");
+
+  window.applyLayout(widgets::TaskLayout::Review);
+  QTest::qWait(100);
+  EXPECT_TRUE(shown("ApplesDock"));
+  EXPECT_FALSE(dock("ScanDock")->isVisible());
+  EXPECT_GE(dock("ApplesDock")->width(), 420) << "the apples' columns need the room";
+  saveLayoutImage("review");
+
+  window.applyLayout(widgets::TaskLayout::Label);
+  QTest::qWait(100);
+  EXPECT_TRUE(shown("AnnotateDock"));
+  for (const char* name : {"ScanDock", "SamplerDock", "ApplesDock", "CameraDock", "PlannersDock"}) {
+    EXPECT_FALSE(dock(name)->isVisible()) << name;
+  }
+  EXPECT_GE(dock("AnnotateDock")->height(), 500) << "the Annotate dock gets the column's height";
+  EXPECT_GE(dock("AnnotateDock")->width(), 300);
+  EXPECT_EQ(window.currentLayout(), widgets::TaskLayout::Label);
+  saveLayoutImage("label");
+
+  // The shortcuts are in the View menu, and Reset brings back the first start's docks.
+  QAction* reset = nullptr;
+  for (QAction* a : window.findChildren<QAction*>()) {
+    if (a->shortcut() == QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_0)) {
+      reset = a;
+    }
+  }
+  ASSERT_NE(reset, nullptr);
+  reset->trigger();
+  QTest::qWait(100);
+  EXPECT_FALSE(window.currentLayout().has_value());
+  EXPECT_TRUE(shown("ScanDock"));
+  EXPECT_TRUE(shown("CloudDock") || dock("CloudDock")->isVisible());
 }
 
 TEST_F(MainWindowTest, SavesScreenshots) {
