@@ -9,6 +9,7 @@
 #include <QPainter>
 #include <QWheelEvent>
 
+#include <Eigen/Eigenvalues>
 #include <vtkActor.h>
 #include <vtkAxesActor.h>
 #include <vtkCallbackCommand.h>
@@ -322,6 +323,62 @@ void PointCloudView::resetCamera() {
     renderer_->ResetCamera(b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(), b.max.z());
     fitBoxInView(b);
   }
+  renderer_->ResetCameraClippingRange();
+  requestRender();
+  emit cameraChanged();
+}
+
+void PointCloudView::facePrincipalPlane() {
+  const auto cloud = layer_->cloud();
+  const core::Bounds b = layer_->bounds();
+  if (!cloud || b.empty()) {
+    return;
+  }
+  // Mean and covariance over at most ~20 000 finite points (strided).
+  const std::size_t stride = std::max<std::size_t>(1, cloud->size() / 20000);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  double n = 0.0;
+  for (std::size_t i = 0; i < cloud->size(); i += stride) {
+    const Eigen::Vector3d p = cloud->points[i].cast<double>();
+    if (p.allFinite()) {
+      mean += p;
+      second += p * p.transpose();
+      n += 1.0;
+    }
+  }
+  if (n < 3.0) {
+    return;
+  }
+  mean /= n;
+  const Eigen::Matrix3d covariance = second / n - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  const Eigen::Vector3d spread = solver.eigenvalues();  // ascending
+  if (solver.info() != Eigen::Success || !(spread[0] < 0.5 * spread[1])) {
+    return;  // no clear plane (a ball, a line): resetCamera's view stands
+  }
+  Eigen::Vector3d towardsCamera = solver.eigenvectors().col(0);
+  const double originSide = (-mean).dot(towardsCamera);
+  const Eigen::Vector3d up =
+      upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 0.0, 1.0) : Eigen::Vector3d(0.0, -1.0, 0.0);
+  if (std::abs(originSide) > 1e-6 * std::max(1.0, mean.norm())) {
+    towardsCamera *= originSide < 0.0 ? -1.0 : 1.0;
+  } else if (towardsCamera.dot(upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(-1.0, 0.0, 0.3)
+                                                        : Eigen::Vector3d(0.0, 0.0, -1.0)) < 0.0) {
+    towardsCamera = -towardsCamera;  // a plane through the origin: from resetCamera's side
+  }
+  Eigen::Vector3d viewUp = up - up.dot(towardsCamera) * towardsCamera;
+  if (viewUp.norm() < 1e-3) {
+    viewUp = solver.eigenvectors().col(2);  // looking along the up axis: the widest axis is up
+  }
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  camera->SetFocalPoint(mean.data());
+  const Eigen::Vector3d position = mean + towardsCamera;
+  camera->SetPosition(position.data());
+  const Eigen::Vector3d upNormalised = viewUp.normalized();
+  camera->SetViewUp(upNormalised.data());
+  renderer_->ResetCamera(b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(), b.max.z());
+  fitBoxInView(b);
   renderer_->ResetCameraClippingRange();
   requestRender();
   emit cameraChanged();

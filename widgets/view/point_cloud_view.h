@@ -120,6 +120,10 @@ class PointCloudView : public QWidget {
   [[nodiscard]] std::size_t levelOfDetailBudget() const;
 
   void resetCamera();
+  /// Turns the camera to face the cloud's principal plane (the normal of its two widest principal axes), from the
+  /// side of the origin, where a sensor-frame cloud's sensor is; a cloud without a clear plane keeps resetCamera's
+  /// view. A file opens this way: a patch of fruit skin faces the camera instead of showing its edge.
+  void facePrincipalPlane();
   /// Fits `box` in the view, keeping the viewing direction (a growing scan's map, arm, frustums and target).
   void frameBounds(const core::Bounds& box);
   /// Whether the user moved the camera (drag, wheel, keys) since the last cloud was set or forgetCameraMoves: then

@@ -104,6 +104,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_
   setCentralWidget(view_);
 
   statusPoints_ = new QLabel(tr("No cloud"), this);
+  statusPoints_->setObjectName(QStringLiteral("StatusPoints"));
   statusFrame_ = new QLabel(this);
   statusPick_ = new QLabel(this);
   statusBar()->addWidget(statusPoints_);
@@ -137,6 +138,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), relay_(std::make_
       heightBar_->setRange(tr("height (m)"), range->first, range->second);
     }
     heightBar_->setVisible(range.has_value());
+    describeShownCloud();
     statusFrame_->setText(low ? tr("Frame %1 ms (moving: reduced detail)").arg(ms, 0, 'f', 0)
                               : tr("Frame %1 ms").arg(ms, 0, 'f', 0));
   });
@@ -544,6 +546,9 @@ void MainWindow::onLoaded() {
   (void)annotation_->session()->setSuggestions({}, {}, {});
   upActions_[scene.up == UpAxis::PlusZ ? 0 : 1]->setChecked(true);
   view_->setCloud(scene.cloud, scene.up);
+  if (QFileInfo::exists(scene.source)) {
+    view_->facePrincipalPlane();  // a file: face its surface (a simulated scene keeps the view from the robot)
+  }
   showCloudInfo(scene);
   for (const auto& w : scene.warnings) {
     log(tr("%1: %2").arg(scene.title, w));
@@ -577,6 +582,45 @@ void MainWindow::showCloudInfo(const LoadedScene& scene) {
   for (const auto& [key, value] : scene.info) {
     auto* item = new QTreeWidgetItem(info_, {key, value});
     item->setToolTip(1, value);
+  }
+  describedCloud_ = view_->cloud().get();
+}
+
+void MainWindow::describeShownCloud() {
+  if (isLoading()) {
+    return;  // the status bar says what is loading
+  }
+  const std::shared_ptr<const core::PointCloud> cloud = view_->cloud();
+  statusPoints_->setText(cloud ? tr("%1 points").arg(formatCount(view_->shownPoints())) : tr("No cloud"));
+  if (cloud.get() == describedCloud_) {
+    return;
+  }
+  // A cloud the window did not load itself (a scan's map, its live sample or result, recovered labels' cloud): its
+  // own figures replace those of the file shown before.
+  describedCloud_ = cloud.get();
+  info_->clear();
+  if (!cloud) {
+    return;
+  }
+  const auto add = [this](const QString& key, const QString& value) {
+    auto* item = new QTreeWidgetItem(info_, {key, value});
+    item->setToolTip(1, value);
+  };
+  add(tr("Shown"),
+      scan_->session()->isRunning() ? tr("the scan's map, as it grows") : tr("not a file (a scan or run)"));
+  add(tr("Points"), formatCount(cloud->size()));
+  if (const core::Bounds b = cloud->bounds(); !b.empty()) {
+    add(tr("Extent (m)"), formatVector(b.extent()));
+    add(tr("Min (m)"), formatVector(b.min));
+    add(tr("Max (m)"), formatVector(b.max));
+  }
+  QStringList fields;
+  for (const auto& f : cloud->fields) {
+    fields << QString::fromStdString(f.name);
+  }
+  add(tr("Colours"), cloud->hasColors() ? tr("yes") : tr("no"));
+  if (!fields.isEmpty()) {
+    add(tr("Fields"), fields.join(QStringLiteral(", ")));
   }
 }
 

@@ -119,6 +119,8 @@ class MainWindow : public QMainWindow {
   /// recovery, cancel) and ends annotating. False: the user cancelled.
   bool mayReplaceAnnotatedCloud(const QString& action);
   void createLayoutActions();
+  /// The status bar's count and the Cloud panel follow the shown cloud, whoever set it (a scan, a run, a recovery).
+  void describeShownCloud();
   void createActions();
   void createMenus();
   void createDocks();
@@ -144,7 +146,8 @@ class MainWindow : public QMainWindow {
   ScanSupervisor* scan_ = nullptr;
   AnnotationSupervisor* annotation_ = nullptr;
   QMenu* editMenu_ = nullptr;
-  QByteArray defaultState_;  ///< the docks before any saved state was restored (Reset Layout)
+  const core::PointCloud* describedCloud_ = nullptr;  ///< the cloud the Cloud panel describes (compared, not owned)
+  QByteArray defaultState_;                           ///< the docks before any saved state was restored (Reset Layout)
   std::optional<TaskLayout> currentLayout_;
   QDockWidget* infoDock_ = nullptr;
   QDockWidget* logDock_ = nullptr;

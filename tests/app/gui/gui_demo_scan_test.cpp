@@ -16,6 +16,7 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QSet>
@@ -272,6 +273,11 @@ TEST_F(DemoScanTest, TheProgramOffersWorkAnUnsavedSessionLeftBehind) {
   EXPECT_EQ(launch->window->annotation()->session()->document().size(), 400U);
   const auto& classes = launch->window->annotation()->session()->document().labels().classes;
   EXPECT_GT(std::count(classes.begin(), classes.end(), std::uint16_t{1}), 100);
+  // The status bar and the Cloud panel describe the recovered cloud, not "No cloud".
+  (void)launch->window->view()->renderImage();
+  auto* status = launch->window->findChild<QLabel*>(QStringLiteral("StatusPoints"));
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->text(), QStringLiteral("400 points")) << status->text().toStdString();
   launch->window->annotation()->discardRecovery();
 }
 

@@ -17,7 +17,9 @@
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QHeaderView>
+#include <QLabel>
 #include <QLineEdit>
+#include <QLocale>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScrollArea>
@@ -28,6 +30,7 @@
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
+#include <QTreeWidget>
 #include <QWheelEvent>
 
 #include <gtest/gtest.h>
@@ -490,6 +493,21 @@ TEST_F(ScanSupervisorTest, F5StartsTheScanFromAnywhereInTheWindow) {
   EXPECT_TRUE(window.scan()->session()->isRunning() || !finished.isEmpty()) << "F5 did not start the scan";
   ASSERT_TRUE(finished.wait(120000) || !failed.isEmpty());
   EXPECT_TRUE(failed.isEmpty());
+  // The status bar and the Cloud panel describe the scan's map now shown, not the demo cloud of before.
+  (void)window.view()->renderImage();
+  const QString shownPoints = QLocale().toString(static_cast<qulonglong>(window.view()->shownPoints()));
+  auto* status = window.findChild<QLabel*>(QStringLiteral("StatusPoints"));
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->text(), shownPoints + QStringLiteral(" points"));
+  auto* info = window.findChild<QTreeWidget*>(QStringLiteral("CloudInfo"));
+  ASSERT_NE(info, nullptr);
+  QString points;
+  for (int i = 0; i < info->topLevelItemCount(); ++i) {
+    if (info->topLevelItem(i)->text(0) == QStringLiteral("Points")) {
+      points = info->topLevelItem(i)->text(1);
+    }
+  }
+  EXPECT_EQ(points, QLocale().toString(static_cast<qulonglong>(window.view()->cloud()->size())));
 }
 
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {

@@ -105,6 +105,40 @@ TEST_F(PointCloudViewTest, CloudWithoutColourFallsBackToHeight) {
   EXPECT_GT(foregroundFraction(view->renderImage(), Qt::black), 0.25);
 }
 
+TEST_F(PointCloudViewTest, AFileOpensFacingItsPrincipalPlaneFromTheSensorsSide) {
+  // A 20 cm disc 1 m in front of the origin (the sensor) along z, tilted 10°: a camera-frame patch of skin, which the
+  // default base-frame view (along +x) sees edge-on.
+  auto cloud = std::make_shared<core::PointCloud>();
+  const Eigen::Vector3d centre(0.0, 0.0, 1.0);
+  const Eigen::Vector3d normal = Eigen::Vector3d(std::sin(0.1745), 0.0, -std::cos(0.1745)).normalized();
+  const Eigen::Vector3d u = normal.unitOrthogonal();
+  const Eigen::Vector3d v = normal.cross(u);
+  for (int i = -40; i <= 40; ++i) {
+    for (int j = -40; j <= 40; ++j) {
+      if (i * i + j * j <= 1600) {
+        cloud->points.push_back((centre + 0.0025 * i * u + 0.0025 * j * v).cast<float>());
+        cloud->colors.push_back({220, 60, 60});
+      }
+    }
+  }
+  auto view = makeView();
+  view->setCloud(cloud, UpAxis::PlusZ);
+  const double edgeOn = foregroundFraction(view->renderImage(), Qt::black);
+  view->facePrincipalPlane();
+  const widgets::CameraPose pose = view->cameraPose();
+  const Eigen::Vector3d looking = (pose.focalPoint - pose.position).normalized();
+  EXPECT_GT(std::abs(looking.dot(normal)), 0.999) << "the camera looks along the plane's normal";
+  EXPECT_LT((pose.position - Eigen::Vector3d::Zero()).norm(), (pose.focalPoint - Eigen::Vector3d::Zero()).norm())
+      << "from the origin's (the sensor's) side";
+  const double facing = foregroundFraction(view->renderImage(), Qt::black);
+  EXPECT_GT(facing, 1.15 * edgeOn) << edgeOn << " vs " << facing;  // the disc, not its edge (both fitted to the view)
+  // A ball has no principal plane: the view stays.
+  view->setCloud(randomCloud(3000), UpAxis::PlusZ);
+  const widgets::CameraPose before = view->cameraPose();
+  view->facePrincipalPlane();
+  EXPECT_LT((view->cameraPose().position - before.position).norm(), 1e-9);
+}
+
 TEST_F(PointCloudViewTest, PointSizeChangesCoverage) {
   auto view = makeView();
   view->setCloud(randomCloud(2000), UpAxis::PlusZ);
