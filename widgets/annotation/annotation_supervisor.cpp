@@ -267,6 +267,7 @@ void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardMod
     strokePoints_ = unite(strokePoints_, selected);
     session_->preview(selected, erase);
   }
+  view_->setStrokeOutline(phase == 2 ? std::nullopt : std::optional(stroke_));  // the tool, drawn while dragging
   if (phase == 2) {
     if (tool != Tool::Brush) {
       strokePoints_ = annotation::selectOnScreen(shown, projection_, stroke_, options, &depth_);

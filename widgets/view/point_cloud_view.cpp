@@ -7,6 +7,8 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPen>
+#include <QPolygonF>
 #include <QWheelEvent>
 
 #include <Eigen/Eigenvalues>
@@ -29,6 +31,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace pomeseg::widgets {
 namespace {
@@ -508,6 +511,45 @@ void PointCloudView::paintEvent(QPaintEvent* /*event*/) {
   }
   QPainter painter(this);
   painter.drawImage(QPointF(0.0, 0.0), frame_);
+  if (strokeOutline_ && !strokeOutline_->path.empty()) {
+    drawStrokeOutline(painter);
+  }
+}
+
+void PointCloudView::setStrokeOutline(std::optional<annotation::SelectionShape> outline) {
+  strokeOutline_ = std::move(outline);
+  update();
+}
+
+void PointCloudView::drawStrokeOutline(QPainter& painter) const {
+  const annotation::SelectionShape& s = *strokeOutline_;
+  const double toLogical = 1.0 / devicePixelRatioF();
+  const auto at = [&](const Eigen::Vector2f& p) { return QPointF(p.x() * toLogical, p.y() * toLogical); };
+  painter.setRenderHint(QPainter::Antialiasing);
+  painter.setBrush(Qt::NoBrush);
+  // A dark halo under a white dashed line: visible over bright and dark points alike.
+  for (const auto& [color, width, style] : {std::tuple{QColor(0, 0, 0, 160), 3.0, Qt::SolidLine},
+                                            std::tuple{QColor(255, 255, 255, 235), 1.5, Qt::DashLine}}) {
+    painter.setPen(QPen(color, width, style));
+    switch (s.kind) {
+      case annotation::SelectionShape::Kind::Brush: {
+        const double r = s.radius * toLogical;
+        painter.drawEllipse(at(s.path.back()), r, r);
+        break;
+      }
+      case annotation::SelectionShape::Kind::Box:
+        painter.drawRect(QRectF(at(s.path.front()), at(s.path.back())).normalized());
+        break;
+      case annotation::SelectionShape::Kind::Lasso: {
+        QPolygonF polygon;
+        for (const auto& p : s.path) {
+          polygon << at(p);
+        }
+        painter.drawPolygon(polygon);  // closed: what the release would select
+        break;
+      }
+    }
+  }
 }
 
 void PointCloudView::resizeEvent(QResizeEvent* event) {

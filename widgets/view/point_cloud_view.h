@@ -120,6 +120,10 @@ class PointCloudView : public QWidget {
   [[nodiscard]] std::size_t levelOfDetailBudget() const;
 
   void resetCamera();
+  /// The labelling tool's outline drawn over the view while a stroke lasts (path in device pixels, as the stroke
+  /// signal gives them): the brush's circle at the cursor, the box, the lasso so far. nullopt: none.
+  void setStrokeOutline(std::optional<annotation::SelectionShape> outline);
+  [[nodiscard]] const std::optional<annotation::SelectionShape>& strokeOutline() const { return strokeOutline_; }
   /// Turns the camera to face the cloud's principal plane (the normal of its two widest principal axes), from the
   /// side of the origin, where a sensor-frame cloud's sensor is; a cloud without a clear plane keeps resetCamera's
   /// view. A file opens this way: a patch of fruit skin faces the camera instead of showing its edge.
@@ -165,6 +169,7 @@ class PointCloudView : public QWidget {
 
  protected:
   void paintEvent(QPaintEvent* event) override;
+  void drawStrokeOutline(QPainter& painter) const;
   void resizeEvent(QResizeEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
@@ -189,7 +194,9 @@ class PointCloudView : public QWidget {
   std::unique_ptr<OverlayLayer> armOverlay_;
   std::unique_ptr<ScalarBarLayer> scalarBar_;
   std::optional<ScalarBarSpec> externalBar_;
-  bool cameraMovedByUser_ = false;  ///< set by setScalarBar; the height colouring's bar takes precedence
+  bool cameraMovedByUser_ = false;
+  std::optional<annotation::SelectionShape>
+      strokeOutline_;  ///< set by setScalarBar; the height colouring's bar takes precedence
   bool strokeMode_ = false;
   bool stroking_ = false;
   struct VtkParts;

@@ -232,6 +232,40 @@ TEST_F(AnnotationTest, StartingAScanOverUnsavedLabelsAsksFirstAndEndsAnnotatingW
   EXPECT_FALSE(window->scan()->session()->isRunning());
 }
 
+TEST_F(AnnotationTest, TheToolIsDrawnWhileDraggingAndGoneOnRelease) {
+  QWidget* v = window->view();
+  const QPoint from(v->width() / 2 - 60, v->height() / 2 - 40);
+  const QPoint to(v->width() / 2 + 60, v->height() / 2 + 40);
+  const auto whitePixels = [&] {
+    const QImage image = v->grab().toImage();
+    int count = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        const QColor c = image.pixelColor(x, y);
+        count += c.red() > 190 && c.green() > 190 && c.blue() > 190 ? 1 : 0;  // the dashes, antialiased
+      }
+    }
+    return count;
+  };
+  const int before = whitePixels();
+  for (const auto tool : {widgets::AnnotationSession::Tool::Box, widgets::AnnotationSession::Tool::Lasso,
+                          widgets::AnnotationSession::Tool::Brush}) {
+    annotation->session()->setTool(tool);
+    QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, from);
+    for (const QPoint p : {QPoint(to.x(), from.y()), to}) {
+      QMouseEvent move(QEvent::MouseMove, QPointF(p), v->mapToGlobal(QPointF(p)), Qt::NoButton, Qt::LeftButton,
+                       Qt::NoModifier);
+      QApplication::sendEvent(v, &move);
+    }
+    ASSERT_TRUE(window->view()->strokeOutline().has_value());
+    const int during = whitePixels();
+    // The box's perimeter is 400 px, dashed: well over a hundred white pixels; the brush's 20 px circle fewer.
+    EXPECT_GT(during, before + 40) << saveForInspection(v->grab().toImage(), "stroke_outline");
+    QTest::mouseRelease(v, Qt::LeftButton, Qt::NoModifier, to);
+    EXPECT_FALSE(window->view()->strokeOutline().has_value()) << "the outline goes with the release";
+  }
+}
+
 TEST_F(AnnotationTest, UnsavedWorkIsAutosavedAndRecoveredAfterACrash) {
   TempDir dir;
   annotation->setRecoveryDirectory(dir / "recovery");
