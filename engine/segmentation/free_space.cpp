@@ -6,18 +6,12 @@
 
 namespace pomeseg::segmentation {
 
-std::vector<FreeSpaceEvidence> freeSpaceEvidence(const std::vector<Sphere>& spheres, const core::PointCloud& seen,
-                                                 const SensorViewpoints& viewpoints, const FreeSpaceOptions& options) {
-  std::vector<FreeSpaceEvidence> out(spheres.size());
-  if (spheres.empty() || seen.empty()) {
-    return out;
-  }
-  const std::size_t stride = std::max<std::size_t>(1, seen.size() / std::max<std::size_t>(1, options.maxPoints));
-  const core::ScalarField* view = seen.field("view");
-  // Each camera's points (strided), so each sphere's silhouette is tested from the camera that took them.
+std::map<int, std::vector<Eigen::Vector3d>> pointsByCamera(const core::PointCloud& cloud,
+                                                           const SensorViewpoints& viewpoints, std::size_t stride) {
+  const core::ScalarField* view = cloud.field("view");
   std::map<int, std::vector<Eigen::Vector3d>> byCamera;
-  for (std::size_t i = 0; i < seen.size(); i += stride) {
-    const Eigen::Vector3d p = seen.points[i].cast<double>();
+  for (std::size_t i = 0; i < cloud.size(); i += std::max<std::size_t>(1, stride)) {
+    const Eigen::Vector3d p = cloud.points[i].cast<double>();
     if (!p.allFinite()) {
       continue;
     }
@@ -28,6 +22,18 @@ std::vector<FreeSpaceEvidence> freeSpaceEvidence(const std::vector<Sphere>& sphe
     }
     byCamera[camera].push_back(p);
   }
+  return byCamera;
+}
+
+std::vector<FreeSpaceEvidence> freeSpaceEvidence(const std::vector<Sphere>& spheres, const core::PointCloud& seen,
+                                                 const SensorViewpoints& viewpoints, const FreeSpaceOptions& options) {
+  std::vector<FreeSpaceEvidence> out(spheres.size());
+  if (spheres.empty() || seen.empty()) {
+    return out;
+  }
+  const std::size_t stride = std::max<std::size_t>(1, seen.size() / std::max<std::size_t>(1, options.maxPoints));
+  // Each camera's points (strided), so each sphere's silhouette is tested from the camera that took them.
+  const std::map<int, std::vector<Eigen::Vector3d>> byCamera = pointsByCamera(seen, viewpoints, stride);
   for (std::size_t s = 0; s < spheres.size(); ++s) {
     const Sphere& sphere = spheres[s];
     for (const auto& [camera, points] : byCamera) {

@@ -5,6 +5,9 @@
 #include "engine/segmentation/gpis_model.h"
 #include "engine/segmentation/part_observations.h"
 
+#include <map>
+#include <vector>
+
 namespace pomeseg::segmentation {
 
 /// The test of a sphere against what the cameras saw. Rays from a camera through the core of the sphere's silhouette
@@ -27,6 +30,12 @@ struct FreeSpaceEvidence {
   int seenThrough = 0;  ///< of them, beyond the near surface by more than the margin
   [[nodiscard]] double fraction() const { return rays > 0 ? static_cast<double>(seenThrough) / rays : 0.0; }
 };
+
+/// The cloud's finite points (every `stride`-th) by the camera that took them: the "view" field's camera, or −1 (the
+/// fallback viewpoint) where a point has no known view.
+[[nodiscard]] std::map<int, std::vector<Eigen::Vector3d>> pointsByCamera(const core::PointCloud& cloud,
+                                                                         const SensorViewpoints& viewpoints,
+                                                                         std::size_t stride = 1);
 
 /// Free-space evidence of every sphere against `seen` (the registered map before the colour filter: leaves and what
 /// lies behind them block or pass rays too), each point's camera from its "view" field (or the fallback).

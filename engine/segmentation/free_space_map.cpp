@@ -1,5 +1,7 @@
 #include "engine/segmentation/free_space_map.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,20 +22,7 @@ FreeSpaceMap::FreeSpaceMap(const core::PointCloud& seen, const SensorViewpoints&
   if (!term.enabled() || seen.empty() || !(term.cellTangent > 0.0)) {
     return;
   }
-  const core::ScalarField* view = seen.field("view");
-  std::map<int, std::vector<Eigen::Vector3d>> byCamera;
-  for (std::size_t i = 0; i < seen.size(); ++i) {
-    const Eigen::Vector3d p = seen.points[i].cast<double>();
-    if (!p.allFinite()) {
-      continue;
-    }
-    int camera = -1;
-    if (view != nullptr && i < view->values.size() && std::isfinite(view->values[i])) {
-      const int v = static_cast<int>(std::lround(view->values[i]));
-      camera = viewpoints.cameraCentres.contains(v) ? v : -1;
-    }
-    byCamera[camera].push_back(p);
-  }
+  const std::map<int, std::vector<Eigen::Vector3d>> byCamera = pointsByCamera(seen, viewpoints);
   for (const auto& [id, points] : byCamera) {
     Camera c;
     c.centre = id >= 0 ? viewpoints.cameraCentres.at(id) : viewpoints.fallback;
@@ -53,10 +42,7 @@ FreeSpaceMap::FreeSpaceMap(const core::PointCloud& seen, const SensorViewpoints&
     c.right = c.axis.cross(helper).normalized();
     c.up = c.axis.cross(c.right);
     // The tangent-plane extent of the camera's points, then one cell per pitch (capped: a pathological spread).
-    double uMin = 1e30;
-    double uMax = -1e30;
-    double vMin = 1e30;
-    double vMax = -1e30;
+    Eigen::AlignedBox2d extent;
     std::vector<Eigen::Vector3d> kept;  // (u, v, range)
     kept.reserve(points.size());
     for (const auto& p : points) {
@@ -66,22 +52,19 @@ FreeSpaceMap::FreeSpaceMap(const core::PointCloud& seen, const SensorViewpoints&
       if (!(range > 0.0) || along < kMinAxisCosine * range) {
         continue;
       }
-      const double u = d.dot(c.right) / along;
-      const double v = d.dot(c.up) / along;
-      uMin = std::min(uMin, u);
-      uMax = std::max(uMax, u);
-      vMin = std::min(vMin, v);
-      vMax = std::max(vMax, v);
-      kept.emplace_back(u, v, range);
+      const Eigen::Vector2d uv(d.dot(c.right) / along, d.dot(c.up) / along);
+      extent.extend(uv);
+      kept.emplace_back(uv.x(), uv.y(), range);
     }
     if (kept.empty()) {
       continue;
     }
-    const double pitch = std::max(term.cellTangent, std::max(uMax - uMin, vMax - vMin) / kMaxGridSide);
-    c.u0 = uMin;
-    c.v0 = vMin;
-    c.width = static_cast<int>((uMax - uMin) / pitch) + 1;
-    c.height = static_cast<int>((vMax - vMin) / pitch) + 1;
+    const Eigen::Vector2d size = extent.sizes();
+    const double pitch = std::max(term.cellTangent, size.maxCoeff() / kMaxGridSide);
+    c.u0 = extent.min().x();
+    c.v0 = extent.min().y();
+    c.width = static_cast<int>(size.x() / pitch) + 1;
+    c.height = static_cast<int>(size.y() / pitch) + 1;
     c.nearest.assign(static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height), kNothing);
     for (const auto& k : kept) {
       const int iu = std::min(c.width - 1, static_cast<int>((k.x() - c.u0) / pitch));
@@ -112,10 +95,7 @@ void FreeSpaceMap::accumulate(const Camera& c, const Sphere& sphere, FreeSpaceEv
   }
   side.normalize();
   const Eigen::Vector3d side2 = axis.cross(side);
-  double uMin = 1e30;
-  double uMax = -1e30;
-  double vMin = 1e30;
-  double vMax = -1e30;
+  Eigen::AlignedBox2d core;
   for (int k = 0; k < 8; ++k) {
     const double bearing = k * 0.25 * 3.14159265358979323846;
     const Eigen::Vector3d d =
@@ -124,13 +104,12 @@ void FreeSpaceMap::accumulate(const Camera& c, const Sphere& sphere, FreeSpaceEv
     if (along <= 0.0) {
       return;
     }
-    const double u = d.dot(c.right) / along;
-    const double v = d.dot(c.up) / along;
-    uMin = std::min(uMin, u);
-    uMax = std::max(uMax, u);
-    vMin = std::min(vMin, v);
-    vMax = std::max(vMax, v);
+    core.extend(Eigen::Vector2d(d.dot(c.right) / along, d.dot(c.up) / along));
   }
+  const double uMin = core.min().x();
+  const double uMax = core.max().x();
+  const double vMin = core.min().y();
+  const double vMax = core.max().y();
   const double pitch = term_.cellTangent;
   const int i0 = std::max(0, static_cast<int>(std::floor((uMin - c.u0) / pitch)) - 1);
   const int i1 = std::min(c.width - 1, static_cast<int>(std::floor((uMax - c.u0) / pitch)) + 1);
