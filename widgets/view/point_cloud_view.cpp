@@ -289,6 +289,15 @@ const std::optional<ScalarBarSpec>& PointCloudView::scalarBar() const {
   return scalarBar_->spec();
 }
 
+void PointCloudView::setSurfacesVisible(bool visible) {
+  overlay_->setMeshesVisible(visible);
+  requestRender();
+}
+
+bool PointCloudView::surfacesVisible() const {
+  return overlay_->meshesVisible();
+}
+
 void PointCloudView::setOrientationAxesVisible(bool visible) {
   vtk_->axesWidget->SetEnabled(visible ? 1 : 0);
   if (visible) {

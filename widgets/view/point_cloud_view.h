@@ -109,6 +109,9 @@ class PointCloudView : public QWidget {
   [[nodiscard]] double pointSize() const { return pointSize_; }
   void setBackground(const QColor& top, const QColor& bottom);
   void setOrientationAxesVisible(bool visible);
+  /// Draws or hides the overlay's apple surfaces (translucent when drawn), so the points under them show.
+  void setSurfacesVisible(bool visible);
+  [[nodiscard]] bool surfacesVisible() const;
   /// The colour bar drawn in the view, at its right edge (nullopt: none), for colours its owner set (the Scan dock's
   /// entropy, the apple surfaces' spread). While the view colours by height it draws the height's bar instead.
   void setScalarBar(const std::optional<ScalarBarSpec>& spec);

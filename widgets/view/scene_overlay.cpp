@@ -143,8 +143,13 @@ void OverlayLayer::set(const SceneOverlay& overlay) {
     part.data->SetPolys(cells);
     part.data->GetPointData()->SetScalars(colors);
     part.data->Modified();
-    part.actor->SetVisibility(!overlay.meshes.empty());
+    part.actor->SetVisibility(meshesVisible_ && !overlay.meshes.empty());
   }
+}
+
+void OverlayLayer::setMeshesVisible(bool visible) {
+  meshesVisible_ = visible;
+  actors_->meshes.actor->SetVisibility(visible && !current_.meshes.empty());
 }
 
 }  // namespace pomeseg::widgets

@@ -49,11 +49,15 @@ class OverlayLayer {
   OverlayLayer& operator=(const OverlayLayer&) = delete;
   void set(const SceneOverlay& overlay);
   [[nodiscard]] const SceneOverlay& current() const { return current_; }
+  /// Draws or hides the meshes (the apple surfaces: they can hide the points and their entropy colours).
+  void setMeshesVisible(bool visible);
+  [[nodiscard]] bool meshesVisible() const { return meshesVisible_; }
 
  private:
   struct Actors;
   std::unique_ptr<Actors> actors_;
   SceneOverlay current_;
+  bool meshesVisible_ = true;
 };
 
 }  // namespace pomeseg::widgets

@@ -326,6 +326,12 @@ void MainWindow::createMenus() {
     viewMenu_->addAction(a);
   }
   viewMenu_->addAction(axesAction_);
+  QAction* surfaces = viewMenu_->addAction(tr("Apple &Surfaces"));
+  surfaces->setCheckable(true);
+  surfaces->setChecked(true);
+  surfaces->setShortcut(QKeySequence(Qt::Key_S));
+  surfaces->setToolTip(tr("Draw the apples' reconstructed surfaces (translucent) or hide them to see the points"));
+  connect(surfaces, &QAction::toggled, view_, &PointCloudView::setSurfacesVisible);
   viewMenu_->addSeparator();
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));

@@ -4,6 +4,7 @@
 #include "tests/support/gui_test_main.h"
 #include "tests/support/image_compare.h"
 #include "tests/widgets/view/view_test_helpers.h"
+#include "widgets/view/scene_overlay.h"
 
 #include <gtest/gtest.h>
 
@@ -137,6 +138,37 @@ TEST_F(PointCloudViewTest, AFileOpensFacingItsPrincipalPlaneFromTheSensorsSide) 
   const widgets::CameraPose before = view->cameraPose();
   view->facePrincipalPlane();
   EXPECT_LT((view->cameraPose().position - before.position).norm(), 1e-9);
+}
+
+TEST_F(PointCloudViewTest, AppleSurfacesCanBeHiddenToSeeThePointsUnderThem) {
+  auto view = makeView();
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  const QImage bare = view->renderImage();
+  // A large magenta triangle between the camera and the plane, through the view's centre.
+  const widgets::CameraPose pose = view->cameraPose();
+  const Eigen::Vector3f mid = (0.5 * (pose.position + pose.focalPoint)).cast<float>();
+  const Eigen::Vector3f side = (pose.focalPoint - pose.position).normalized().unitOrthogonal().cast<float>();
+  const Eigen::Vector3f other = (pose.focalPoint - pose.position).normalized().cast<float>().cross(side);
+  widgets::SceneOverlay overlay;
+  widgets::SceneOverlay::Mesh mesh;
+  const float size = static_cast<float>((pose.position - pose.focalPoint).norm());
+  mesh.vertices = {mid - size * side - size * other, mid + size * side - size * other, mid + size * other};
+  mesh.colors.assign(3, core::Rgb8{255, 0, 255});
+  mesh.faces = {{0, 1, 2}};
+  overlay.meshes.push_back(mesh);
+  view->setOverlay(overlay);
+  const QImage covered = view->renderImage();
+  const QPoint centre(bare.width() / 2, bare.height() / 2);
+  EXPECT_FALSE(colorNear(covered.pixelColor(centre), bare.pixelColor(centre), 20)) << "the surface is drawn";
+  view->setSurfacesVisible(false);
+  EXPECT_FALSE(view->surfacesVisible());
+  const QImage hidden = view->renderImage();
+  EXPECT_TRUE(colorNear(hidden.pixelColor(centre), bare.pixelColor(centre), 4)) << "hidden: the points show";
+  // A new overlay keeps the choice; showing again draws it.
+  view->setOverlay(overlay);
+  EXPECT_TRUE(colorNear(view->renderImage().pixelColor(centre), bare.pixelColor(centre), 4));
+  view->setSurfacesVisible(true);
+  EXPECT_FALSE(colorNear(view->renderImage().pixelColor(centre), bare.pixelColor(centre), 20));
 }
 
 TEST_F(PointCloudViewTest, PointSizeChangesCoverage) {
