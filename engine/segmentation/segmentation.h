@@ -51,7 +51,7 @@ struct SegmentationConfig {
   /// for every apple of a scan and so invisible to the sampler. The centre intervals are of the centre in the base
   /// frame, so they include it (summarise's frameSigma). 0: intervals of the centre in the map's frame (a cloud in its
   /// own sensor frame). 2 mm: a typical hand-eye calibration residual (docs/hardware.md); on tuning seeds 1–6 it
-  /// brought the sampled shapes' centre coverage to 0.94 / 0.97 at 90 % (0.78 / 0.89 without, 0.95 / 0.98 at 3 mm).
+  /// brought the sampled shapes' centre coverage at 90 % from 0.71 / 0.89 to 0.90 / 0.94 (3 mm: 0.95 / 0.98).
   double frameSigma = 0.002;
 };
 
