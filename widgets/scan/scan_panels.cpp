@@ -585,6 +585,38 @@ std::size_t ChainPlot::samples() const {
   return n;
 }
 
+QString ChainPlot::summary() const {
+  int maxSweep = -1;
+  for (const auto& [chain, points] : chains_) {
+    for (const auto& p : points) {
+      maxSweep = std::max(maxSweep, p.sweep);
+    }
+  }
+  if (maxSweep < 0) {
+    return {};
+  }
+  const int from = maxSweep / 2;
+  double sum = 0.0;
+  double squares = 0.0;
+  double n = 0.0;
+  for (const auto& [chain, points] : chains_) {
+    for (const auto& p : points) {
+      if (p.sweep >= from) {
+        sum += p.components;
+        squares += static_cast<double>(p.components) * p.components;
+        n += 1.0;
+      }
+    }
+  }
+  const double mean = sum / n;
+  const double sd = std::sqrt(std::max(0.0, squares / n - mean * mean));
+  return tr("fruit %1 ± %2, %n chain(s), sweeps %3–%4", nullptr, static_cast<int>(chains_.size()))
+      .arg(mean, 0, 'f', 1)
+      .arg(sd, 0, 'f', 1)
+      .arg(from + 1)
+      .arg(maxSweep + 1);
+}
+
 void ChainPlot::paintEvent(QPaintEvent* /*event*/) {
   QPainter painter(this);
   painter.setRenderHint(QPainter::Antialiasing);
@@ -642,6 +674,31 @@ void ChainPlot::paintEvent(QPaintEvent* /*event*/) {
     painter.drawPath(joint);
     painter.drawPath(components);
   }
+  // The sweep axis (ticks at 0, half and the last sweep), the chains' legend and the posterior's fruit count.
+  painter.setPen(Qt::black);
+  for (const int tick : {0, maxSweep / 2, maxSweep}) {
+    const int x = bottom.left() + static_cast<int>(bottom.width() * static_cast<double>(tick) / maxSweep);
+    painter.drawLine(x, bottom.bottom(), x, bottom.bottom() + 4);
+    painter.drawText(QRect(x - 30, bottom.bottom() + 4, 60, 14), Qt::AlignHCenter, QString::number(tick + 1));
+  }
+  int legendX = top.left() + 6;
+  int legendWidth = 0;
+  for (const auto& [chain, points] : chains_) {
+    legendWidth += 32 + painter.fontMetrics().horizontalAdvance(tr("chain %1").arg(chain + 1));
+  }
+  painter.fillRect(QRect(top.left() + 2, top.top() + 2, legendWidth, 15), QColor(255, 255, 255, 215));
+  for (const auto& [chain, points] : chains_) {
+    const core::Rgb8 c = core::categoricalColor(chain);
+    painter.setPen(QPen(QColor(c.r, c.g, c.b), 3.0));
+    painter.drawLine(legendX, top.top() + 9, legendX + 16, top.top() + 9);
+    painter.setPen(Qt::black);
+    const QString name = tr("chain %1").arg(chain + 1);
+    painter.drawText(QRect(legendX + 20, top.top() + 2, 70, 14), Qt::AlignLeft | Qt::AlignVCenter, name);
+    legendX += 24 + painter.fontMetrics().horizontalAdvance(name) + 8;
+  }
+  // The posterior's fruit count in place of the lower plot's title, where no trace runs.
+  painter.fillRect(QRect(0, height() / 2, width(), 14), Qt::white);
+  painter.drawText(QRect(0, height() / 2, width(), 14), Qt::AlignCenter, summary());
 }
 
 ColorBar::ColorBar(QWidget* parent) : QWidget(parent) {

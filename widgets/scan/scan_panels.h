@@ -173,6 +173,9 @@ class ChainPlot : public QWidget {
   void clear();
   void addSweep(const SweepUpdate& sweep);
   [[nodiscard]] std::size_t samples() const;
+  /// The posterior's number of fruit so far: mean ± standard deviation over the second half of every chain's sweeps
+  /// ("fruit 24.0 ± 1.3, 2 chain(s), sweeps 30–59"; it replaces the lower plot's title); empty before any sweep.
+  [[nodiscard]] QString summary() const;
   [[nodiscard]] QSize sizeHint() const override { return {320, 220}; }
 
  protected:

@@ -9,6 +9,7 @@
 #include "tests/support/test_paths.h"
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/scan/pipeline_settings.h"
+#include "widgets/scan/scan_panels.h"
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/window/main_window.h"
 
@@ -508,6 +509,32 @@ TEST_F(ScanSupervisorTest, F5StartsTheScanFromAnywhereInTheWindow) {
     }
   }
   EXPECT_EQ(points, QLocale().toString(static_cast<qulonglong>(window.view()->cloud()->size())));
+}
+
+TEST_F(ScanSupervisorTest, TheSamplerDockHasALegendASweepAxisAndThePosteriorsFruitCount) {
+  widgets::ChainPlot plot;
+  plot.resize(360, 260);
+  EXPECT_TRUE(plot.summary().isEmpty());
+  for (int chain = 0; chain < 2; ++chain) {
+    for (int sweep = 0; sweep < 10; ++sweep) {
+      plot.addSweep({chain, sweep, -100.0 - sweep, chain == 0 && sweep < 5 ? 10 : 20, nullptr});
+    }
+  }
+  // Sweeps 5–10 of both chains: eleven at 20 fruit and one at 10.
+  EXPECT_EQ(plot.summary(), QStringLiteral("fruit 19.2 ± 2.8, 2 chain(s), sweeps 5–10"))
+      << plot.summary().toStdString();
+  // The legend's line of each chain's colour is drawn inside the top plot.
+  const QImage image = plot.grab().toImage();
+  for (int chain = 0; chain < 2; ++chain) {
+    const core::Rgb8 c = core::categoricalColor(chain);
+    int found = 0;
+    for (int y = 16; y < 40; ++y) {
+      for (int x = 40; x < 200; ++x) {
+        found += colorNear(image.pixelColor(x, y), QColor(c.r, c.g, c.b), 30) ? 1 : 0;
+      }
+    }
+    EXPECT_GT(found, 20) << "no legend for chain " << chain + 1 << saveForInspection(image, "chain_plot");
+  }
 }
 
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
