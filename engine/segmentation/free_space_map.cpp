@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 
 namespace pomeseg::segmentation {
 namespace {
@@ -73,7 +74,7 @@ FreeSpaceMap::FreeSpaceMap(const core::PointCloud& seen, const SensorViewpoints&
           c.nearest[static_cast<std::size_t>(iv) * static_cast<std::size_t>(c.width) + static_cast<std::size_t>(iu)];
       cell = std::min(cell, static_cast<float>(k.z()));
     }
-    term_.cellTangent = pitch;  // the same for every camera unless a spread forced a coarser grid
+    c.pitch = pitch;  // the term's pitch unless this camera's spread forced a coarser grid
     cameras_.push_back(std::move(c));
   }
 }
@@ -88,6 +89,7 @@ void FreeSpaceMap::accumulate(const Camera& c, const Sphere& sphere, FreeSpaceEv
   const double halfAngle = std::asin(sphere.radius / distance);
   const double coreAngle = term_.coreFraction * halfAngle;
   const double cosCore = std::cos(coreAngle);
+  const double sinCore = std::sin(coreAngle);
   // The core's bounding box in the tangent plane: the image of its boundary at eight bearings, padded by a cell.
   Eigen::Vector3d side = axis.cross(c.up);
   if (side.norm() < 1e-9) {
@@ -97,9 +99,8 @@ void FreeSpaceMap::accumulate(const Camera& c, const Sphere& sphere, FreeSpaceEv
   const Eigen::Vector3d side2 = axis.cross(side);
   Eigen::AlignedBox2d core;
   for (int k = 0; k < 8; ++k) {
-    const double bearing = k * 0.25 * 3.14159265358979323846;
-    const Eigen::Vector3d d =
-        std::cos(coreAngle) * axis + std::sin(coreAngle) * (std::cos(bearing) * side + std::sin(bearing) * side2);
+    const double bearing = k * 0.25 * std::numbers::pi;
+    const Eigen::Vector3d d = cosCore * axis + sinCore * (std::cos(bearing) * side + std::sin(bearing) * side2);
     const double along = d.dot(c.axis);
     if (along <= 0.0) {
       return;
@@ -110,7 +111,7 @@ void FreeSpaceMap::accumulate(const Camera& c, const Sphere& sphere, FreeSpaceEv
   const double uMax = core.max().x();
   const double vMin = core.min().y();
   const double vMax = core.max().y();
-  const double pitch = term_.cellTangent;
+  const double pitch = c.pitch;
   const int i0 = std::max(0, static_cast<int>(std::floor((uMin - c.u0) / pitch)) - 1);
   const int i1 = std::min(c.width - 1, static_cast<int>(std::floor((uMax - c.u0) / pitch)) + 1);
   const int j0 = std::max(0, static_cast<int>(std::floor((vMin - c.v0) / pitch)) - 1);

@@ -53,6 +53,7 @@ class FreeSpaceMap {
     Eigen::Vector3d up;
     double u0 = 0.0;  ///< tangent-plane coordinates of cell (0, 0)'s corner
     double v0 = 0.0;
+    double pitch = 0.0;  ///< cell size in tangent units
     int width = 0;
     int height = 0;
     std::vector<float> nearest;  ///< per cell, the nearest range (m); +∞ where nothing returned
