@@ -1,6 +1,7 @@
 #include "widgets/view/point_cloud_layer.h"
 
 #include "engine/core/color_map.h"
+#include "widgets/view/palette_table.h"
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
@@ -27,17 +28,6 @@ namespace {
 
 constexpr const char* kRgbArray = "rgb";
 constexpr const char* kHeightArray = "height";
-
-/// The height lookup table: core::viridis sampled at 256 entries (the same map as every other scalar colouring).
-void fillViridis(vtkLookupTable* lut) {
-  constexpr int entries = 256;
-  lut->SetNumberOfTableValues(entries);
-  for (int i = 0; i < entries; ++i) {
-    const core::Rgb8 c = core::viridis(static_cast<double>(i) / (entries - 1));
-    lut->SetTableValue(i, c.r / 255.0, c.g / 255.0, c.b / 255.0, 1.0);
-  }
-  lut->Build();
-}
 
 /// Fills `poly` with the points `indices` of `cloud` as vertices, with rgb and height arrays.
 void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>& indices, UpAxis up,
@@ -84,7 +74,7 @@ void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>
 }  // namespace
 
 PointCloudLayer::PointCloudLayer(vtkRenderer* renderer) : renderer_(renderer) {
-  fillViridis(heightColors_);
+  fillPaletteTable(heightColors_, core::ScalarPalette::Viridis);  // the same map as every scalar colouring
   const std::array<std::tuple<vtkPolyData*, vtkPolyDataMapper*, vtkActor*>, 2> parts = {
       {{full_, fullMapper_, fullActor_}, {lod_, lodMapper_, lodActor_}}};
   for (const auto& [data, mapper, actor] : parts) {

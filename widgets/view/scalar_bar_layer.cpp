@@ -1,12 +1,12 @@
 #include "widgets/view/scalar_bar_layer.h"
 
+#include "widgets/view/palette_table.h"
+
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkTextProperty.h>
-
-#include <algorithm>
 
 namespace pomeseg::widgets {
 
@@ -45,18 +45,16 @@ ScalarBarLayer::~ScalarBarLayer() {
 }
 
 void ScalarBarLayer::set(const std::optional<ScalarBarSpec>& spec) {
+  if (spec == spec_) {
+    return;  // called before every frame: the table and title change only with the spec
+  }
   spec_ = spec;
   if (!spec) {
     parts_->bar->SetVisibility(0);
     return;
   }
-  constexpr int kEntries = 256;
   vtkLookupTable* table = parts_->table;
-  table->SetNumberOfTableValues(kEntries);
-  for (int i = 0; i < kEntries; ++i) {
-    const core::Rgb8 c = core::scalarColor(spec->palette, static_cast<double>(i) / (kEntries - 1));
-    table->SetTableValue(i, c.r / 255.0, c.g / 255.0, c.b / 255.0, 1.0);
-  }
+  fillPaletteTable(table, spec->palette);
   const double high = spec->high > spec->low ? spec->high : spec->low + 1e-9;  // a flat range still draws
   table->SetTableRange(spec->low, high);
   table->Modified();
