@@ -318,12 +318,8 @@ void PointCloudView::resetCamera() {
   vtkCamera* camera = renderer_->GetActiveCamera();
   const core::Bounds b = layer_->bounds();
   const Eigen::Vector3d centre = b.empty() ? Eigen::Vector3d::Zero().eval() : b.centre().cast<double>().eval();
-  // Base frame: from behind the robot towards the scene (+x, the arm's forward), slightly from
-  // above; camera frame: along +z, as the sensor saw it.
-  const Eigen::Vector3d direction =
-      upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(1.0, 0.0, -0.3).normalized() : Eigen::Vector3d(0.0, 0.0, 1.0);
-  const Eigen::Vector3d up =
-      upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 0.0, 1.0) : Eigen::Vector3d(0.0, -1.0, 0.0);
+  const Eigen::Vector3d direction = defaultViewDirection();
+  const Eigen::Vector3d up = upVector();
   camera->SetFocalPoint(centre.data());
   const Eigen::Vector3d position = centre - direction;
   camera->SetPosition(position.data());
@@ -338,6 +334,16 @@ void PointCloudView::resetCamera() {
   renderer_->ResetCameraClippingRange();
   requestRender();
   emit cameraChanged();
+}
+
+Eigen::Vector3d PointCloudView::defaultViewDirection() const {
+  // Base frame: from behind the robot towards the scene (+x, the arm's forward), slightly from above; camera frame:
+  // along +z, as the sensor saw it.
+  return upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(1.0, 0.0, -0.3).normalized() : Eigen::Vector3d(0.0, 0.0, 1.0);
+}
+
+Eigen::Vector3d PointCloudView::upVector() const {
+  return upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 0.0, 1.0) : Eigen::Vector3d(0.0, -1.0, 0.0);
 }
 
 void PointCloudView::facePrincipalPlane() {
@@ -371,12 +377,10 @@ void PointCloudView::facePrincipalPlane() {
   }
   Eigen::Vector3d towardsCamera = solver.eigenvectors().col(0);
   const double originSide = (-mean).dot(towardsCamera);
-  const Eigen::Vector3d up =
-      upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(0.0, 0.0, 1.0) : Eigen::Vector3d(0.0, -1.0, 0.0);
+  const Eigen::Vector3d up = upVector();
   if (std::abs(originSide) > 1e-6 * std::max(1.0, mean.norm())) {
     towardsCamera *= originSide < 0.0 ? -1.0 : 1.0;
-  } else if (towardsCamera.dot(upAxis_ == UpAxis::PlusZ ? Eigen::Vector3d(-1.0, 0.0, 0.3)
-                                                        : Eigen::Vector3d(0.0, 0.0, -1.0)) < 0.0) {
+  } else if (towardsCamera.dot(defaultViewDirection()) > 0.0) {
     towardsCamera = -towardsCamera;  // a plane through the origin: from resetCamera's side
   }
   Eigen::Vector3d viewUp = up - up.dot(towardsCamera) * towardsCamera;

@@ -173,6 +173,9 @@ class PointCloudView : public QWidget {
  protected:
   void paintEvent(QPaintEvent* event) override;
   void drawStrokeOutline(QPainter& painter) const;
+  /// Where resetCamera looks (per up axis), and the up axis as a vector.
+  [[nodiscard]] Eigen::Vector3d defaultViewDirection() const;
+  [[nodiscard]] Eigen::Vector3d upVector() const;
   void resizeEvent(QResizeEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
@@ -196,10 +199,9 @@ class PointCloudView : public QWidget {
   std::unique_ptr<OverlayLayer> overlay_;
   std::unique_ptr<OverlayLayer> armOverlay_;
   std::unique_ptr<ScalarBarLayer> scalarBar_;
-  std::optional<ScalarBarSpec> externalBar_;
+  std::optional<ScalarBarSpec> externalBar_;  ///< set by setScalarBar; the height colouring's bar takes precedence
   bool cameraMovedByUser_ = false;
-  std::optional<annotation::SelectionShape>
-      strokeOutline_;  ///< set by setScalarBar; the height colouring's bar takes precedence
+  std::optional<annotation::SelectionShape> strokeOutline_;  ///< the labelling tool, drawn while a stroke lasts
   bool strokeMode_ = false;
   bool stroking_ = false;
   struct VtkParts;

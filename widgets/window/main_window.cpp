@@ -479,10 +479,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 void MainWindow::setColorMode(ColorMode mode) {
-  view_->setColorMode(mode);
-  for (QAction* a : colorActions_) {
-    a->setChecked(a->data().toString() == colorModeName(mode));
-  }
+  view_->setColorMode(mode);  // the menu's check follows through PointCloudView::colorModeChanged
 }
 
 void MainWindow::setPointSize(double size) {
