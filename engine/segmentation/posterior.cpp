@@ -52,6 +52,49 @@ const std::array<double, 64>& frameQuantiles() {
 
 }  // namespace
 
+std::vector<Sample> withoutClutter(const std::vector<Sample>& samples, const SummaryOptions& options) {
+  std::vector<Sample> out;
+  out.reserve(samples.size());
+  for (const Sample& s : samples) {
+    std::vector<std::size_t> points(static_cast<std::size_t>(s.components), 0);
+    if (!options.partPoints.empty()) {
+      for (std::size_t i = 0; i < s.assignment.size() && i < options.partPoints.size(); ++i) {
+        if (s.assignment[i] >= 0) {
+          points[static_cast<std::size_t>(s.assignment[i])] += options.partPoints[i];
+        }
+      }
+    }
+    Sample kept = s;
+    kept.spheres.clear();
+    kept.sizes.clear();
+    std::vector<std::int32_t> relabel(static_cast<std::size_t>(s.components), -2);  // −2: not seen yet
+    for (std::int32_t& label : kept.assignment) {
+      if (label < 0) {
+        continue;
+      }
+      auto& to = relabel[static_cast<std::size_t>(label)];
+      if (to == -2) {
+        const auto from = static_cast<std::size_t>(label);
+        const bool apple =
+            s.sizes[from] >= options.minParts && (options.partPoints.empty() || points[from] >= options.minPoints);
+        to = apple ? static_cast<std::int32_t>(kept.sizes.size()) : -1;
+        if (apple) {
+          kept.sizes.push_back(s.sizes[from]);
+          kept.spheres.push_back(s.spheres[from]);
+        }
+      }
+      label = to;
+    }
+    kept.components = static_cast<int>(kept.sizes.size());
+    out.push_back(std::move(kept));
+  }
+  return out;
+}
+
+Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, const SummaryOptions& options) {
+  return summarise(withoutClutter(samples, options), parts, options.minParts, options.frameSigma);
+}
+
 Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts, double frameSigma) {
   Posterior post;
   post.samples = samples.size();

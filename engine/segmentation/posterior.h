@@ -57,4 +57,22 @@ struct Posterior {
 [[nodiscard]] Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int minParts,
                                   double frameSigma = 0.0);
 
+/// What counts as an apple when the posterior is read, and the frame's error.
+struct SummaryOptions {
+  int minParts = 3;  ///< a sample's fruit is an apple when it holds at least this many parts ...
+  /// ... and at least this many map points (by `partPoints`); smaller fruit are clutter and read as background
+  /// everywhere in the summary (co-association, point estimate, entropy, association probability): the sampler
+  /// explains a few tiny leaf patches by a fruit as readily as a cap of an apple (docs/segmentation.md, "Clutter").
+  std::size_t minPoints = 0;
+  std::vector<std::size_t> partPoints;  ///< per part: its map points (empty: the point rule is off)
+  double frameSigma = 0.0;              ///< as in summarise above
+};
+
+/// As above, with fruit smaller than `options` read as background first.
+[[nodiscard]] Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, const SummaryOptions& options);
+
+/// The samples with every fruit smaller than `options` (parts, points) moved to the background and the labels
+/// renumbered in order of first appearance (sizes and spheres follow).
+[[nodiscard]] std::vector<Sample> withoutClutter(const std::vector<Sample>& samples, const SummaryOptions& options);
+
 }  // namespace pomeseg::segmentation

@@ -33,6 +33,7 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
   return {{"method", c.method},
           {"observations_per_part", c.observationsPerPart},
           {"min_parts_per_object", c.minPartsPerObject},
+          {"min_points_per_object", c.minPointsPerObject},
           {"min_probability", c.minProbability},
           {"min_reported_radius_m", c.minReportedRadius},
           {"max_reported_radius_m", c.maxReportedRadius},
@@ -99,6 +100,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   static const std::set<std::string> known = {"method",
                                               "observations_per_part",
                                               "min_parts_per_object",
+                                              "min_points_per_object",
                                               "min_probability",
                                               "surfaces",
                                               "min_reported_radius_m",
@@ -142,6 +144,9 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   }
   integer(j, "observations_per_part", 1, 32, c.observationsPerPart);
   integer(j, "min_parts_per_object", 1, 1000, c.minPartsPerObject);
+  int minPoints = static_cast<int>(c.minPointsPerObject);
+  integer(j, "min_points_per_object", 0, 1000000, minPoints);
+  c.minPointsPerObject = static_cast<std::size_t>(minPoints);
   number(j, "min_probability", 0.0, 1.0, c.minProbability);
   number(j, "min_reported_radius_m", 0.0, 1.0, c.minReportedRadius);
   number(j, "max_reported_radius_m", 0.0, 1.0, c.maxReportedRadius);
@@ -398,7 +403,14 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
         result.warnings.push_back("the sampler kept no samples (fewer sweeps than the burn-in?)");
       }
       progress.report(0.9, "summarising the posterior");
-      result.posterior = summarise(result.run.samples, set.size(), config.minPartsPerObject, config.frameSigma);
+      SummaryOptions reading;
+      reading.minParts = config.minPartsPerObject;
+      reading.minPoints = config.minPointsPerObject;
+      reading.frameSigma = config.frameSigma;
+      for (const PartObservation& o : result.observations) {
+        reading.partPoints.push_back(o.memberPoints);
+      }
+      result.posterior = summarise(result.run.samples, set.size(), reading);
       std::size_t loose = 0;
       for (const ObjectEstimate& o : result.posterior.objects) {
         if (o.probability < config.minProbability || o.radius < config.minReportedRadius ||

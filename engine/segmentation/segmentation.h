@@ -25,6 +25,10 @@ struct SegmentationConfig {
   SamplerConfig sampler;
   int observationsPerPart = 4;
   int minPartsPerObject = 3;  ///< objects need at least this many parts (the paper's minimum)
+  /// Fruit with fewer map points than this are clutter when the posterior is read (summarise's SummaryOptions): on
+  /// tuning seeds 1-6, nine in ten fruit under 30 points were a few leaf patches held with certainty
+  /// (docs/segmentation.md, "Clutter"). In map points of the map's voxel (3 mm by default: 30 points ≈ 2.7 cm²).
+  std::size_t minPointsPerObject = 30;
   /// Objects less probable than this are not reported (their parts count as background). 0.85: on
   /// simulated scans, true apples reach ≥ 0.96 unless barely visible, false ones 0.5–0.8.
   double minProbability = 0.85;

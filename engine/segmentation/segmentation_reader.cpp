@@ -94,6 +94,7 @@ SegmentationResult readSegmentation(const std::filesystem::path& run) {
     }
     if (const auto samples = segmentation.find("samples"); samples != segmentation.end() && samples->is_object()) {
       result.run.sweepsDone = samples->value("sweeps", 0);
+      result.config.sampler.burnIn = samples->value("burn_in", result.config.sampler.burnIn);
       result.run.seconds = samples->value("seconds", 0.0);
       result.run.secondsPerSweep = samples->value("seconds_per_sweep", 0.0);
       result.seconds = result.run.seconds;

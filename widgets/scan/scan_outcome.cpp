@@ -104,6 +104,7 @@ RunOutcome runOutcome(const std::filesystem::path& run) {
                              segmentation.seconds);
   result.logJointTrace = segmentation.run.logJointTrace;
   result.componentTrace = segmentation.run.componentTrace;
+  result.burnIn = segmentation.run.logJointTrace.empty() ? 0 : segmentation.config.sampler.burnIn;
   return result;
 }
 

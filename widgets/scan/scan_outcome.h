@@ -30,6 +30,7 @@ struct RunOutcome {
   ScanOutcome outcome;
   std::vector<std::vector<double>> logJointTrace;  ///< per chain, per sweep
   std::vector<std::vector<int>> componentTrace;
+  int burnIn = 0;  ///< the sampler's burn-in sweeps (0: unknown)
 };
 
 /// A run folder (RUN/map.pcd with its part field, segmentation.json, apples.json, report.json's registered cameras

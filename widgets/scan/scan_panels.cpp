@@ -46,6 +46,7 @@ QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
 
 /// Where an Apples row keeps the index of its apple (the rows sort; the apples do not).
 constexpr int kAppleIndexRole = Qt::UserRole + 1;
+constexpr QColor kBurnInShade(235, 235, 235);  // the sampler plot's burn-in sweeps
 
 /// A table cell shown as text and sorted by a number.
 class SortedItem : public QTableWidgetItem {
@@ -577,6 +578,21 @@ void ChainPlot::addSweep(const SweepUpdate& sweep) {
   update();
 }
 
+void ChainPlot::setBurnIn(int sweeps) {
+  burnIn_ = std::max(0, sweeps);
+  update();
+}
+
+int ChainPlot::lastSweep() const {
+  int last = -1;
+  for (const auto& [chain, points] : chains_) {
+    for (const auto& p : points) {
+      last = std::max(last, p.sweep);
+    }
+  }
+  return last;
+}
+
 std::size_t ChainPlot::samples() const {
   std::size_t n = 0;
   for (const auto& [chain, points] : chains_) {
@@ -586,16 +602,11 @@ std::size_t ChainPlot::samples() const {
 }
 
 QString ChainPlot::summary() const {
-  int maxSweep = -1;
-  for (const auto& [chain, points] : chains_) {
-    for (const auto& p : points) {
-      maxSweep = std::max(maxSweep, p.sweep);
-    }
-  }
-  if (maxSweep < 0) {
+  const int last = lastSweep();
+  if (last < 0) {
     return {};
   }
-  const int from = maxSweep / 2;
+  const int from = burnIn_ > 0 && last >= burnIn_ ? burnIn_ : last / 2;
   double sum = 0.0;
   double squares = 0.0;
   double n = 0.0;
@@ -614,7 +625,7 @@ QString ChainPlot::summary() const {
       .arg(mean, 0, 'f', 1)
       .arg(sd, 0, 'f', 1)
       .arg(from + 1)
-      .arg(maxSweep + 1);
+      .arg(last + 1);
 }
 
 void ChainPlot::paintEvent(QPaintEvent* /*event*/) {
@@ -648,6 +659,22 @@ void ChainPlot::paintEvent(QPaintEvent* /*event*/) {
   }
   if (hi - lo < 1e-9) {
     hi = lo + 1.0;
+  }
+  // The burn-in: shaded in both plots up to its last sweep, with a dashed end line and its name.
+  if (burnIn_ > 0) {
+    const double end = std::min(1.0, static_cast<double>(burnIn_) / maxSweep);
+    const QString name = tr("burn-in");
+    for (const QRect& plot : {top, bottom}) {
+      const int x = plot.left() + static_cast<int>(std::lround(plot.width() * end));
+      painter.fillRect(QRect(plot.left() + 1, plot.top() + 1, x - plot.left() - 1, plot.height() - 1), kBurnInShade);
+      painter.setPen(QPen(QColor(120, 120, 120), 1.0, Qt::DashLine));
+      painter.drawLine(x, plot.top(), x, plot.bottom());
+    }
+    painter.setPen(QColor(90, 90, 90));
+    const int x = bottom.left() + static_cast<int>(std::lround(bottom.width() * end));
+    const int textWidth = painter.fontMetrics().horizontalAdvance(name);
+    painter.drawText(QRect(std::max(bottom.left() + 2, x - textWidth - 4), bottom.top() + 2, textWidth + 2, 14),
+                     Qt::AlignRight | Qt::AlignVCenter, name);
   }
   painter.setPen(Qt::black);
   painter.drawText(QRect(0, top.top(), 38, 14), Qt::AlignRight, QString::number(hi, 'g', 4));

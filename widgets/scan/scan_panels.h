@@ -164,17 +164,23 @@ class CameraPanel : public QWidget {
   QImage depth_;
 };
 
-/// Log joint probability (top) and number of components (bottom) against sweep, one line per chain.
+/// Log joint probability (top) and number of components (bottom) against sweep, one line per chain; the burn-in
+/// sweeps shaded and marked.
 class ChainPlot : public QWidget {
   Q_OBJECT
 
  public:
   explicit ChainPlot(QWidget* parent = nullptr);
+  /// Forgets the sweeps (the burn-in stays until set again).
   void clear();
   void addSweep(const SweepUpdate& sweep);
+  /// Sweeps discarded before samples are kept (0: unknown, nothing marked).
+  void setBurnIn(int sweeps);
+  [[nodiscard]] int burnIn() const { return burnIn_; }
   [[nodiscard]] std::size_t samples() const;
-  /// The posterior's number of fruit so far: mean ± standard deviation over the second half of every chain's sweeps
-  /// ("fruit 24.0 ± 1.3, 2 chain(s), sweeps 30–59"; it replaces the lower plot's title); empty before any sweep.
+  /// The posterior's number of fruit so far: mean ± standard deviation over every chain's sweeps after the burn-in
+  /// (the second half while the burn-in is unknown or not yet over): "fruit 24.0 ± 1.3, 2 chain(s), sweeps 41–120"
+  /// (it replaces the lower plot's title); empty before any sweep.
   [[nodiscard]] QString summary() const;
   [[nodiscard]] QSize sizeHint() const override { return {320, 220}; }
 
@@ -187,7 +193,9 @@ class ChainPlot : public QWidget {
     double logJoint;
     int components;
   };
+  [[nodiscard]] int lastSweep() const;  ///< the highest sweep of any chain, −1 before any
   std::map<int, std::vector<Point>> chains_;
+  int burnIn_ = 0;
 };
 
 /// A horizontal colour scale with its end values, for scalar colourings.

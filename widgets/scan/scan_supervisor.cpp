@@ -160,6 +160,7 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   panel_->setRunning(true);
   planners_->clear();
   chainPlot_->clear();
+  chainPlot_->setBurnIn(runConfigOf(settings).segmentation.sampler.burnIn);  // valid: the session has started
   apples_->setApples({});
   outcome_ = {};
   endPreview();
@@ -445,6 +446,7 @@ bool ScanSupervisor::showRun(const RunOutcome& run, const QString& name) {
   view_->setOverlay(outcome_.overlay);
   surfaceBar_->setVisible(false);
   chainPlot_->clear();
+  chainPlot_->setBurnIn(run.burnIn);
   for (std::size_t chain = 0; chain < run.logJointTrace.size(); ++chain) {
     const auto& logJoint = run.logJointTrace[chain];
     for (std::size_t sweep = 0; sweep < logJoint.size(); ++sweep) {

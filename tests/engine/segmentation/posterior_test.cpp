@@ -148,6 +148,41 @@ TEST(Posterior, TheFramesOwnErrorWidensTheCentreIntervalsAndNotTheRadius) {
   EXPECT_EQ(b.radiusHigh, m.radiusHigh);
 }
 
+const Sphere kC{Eigen::Vector3d(0.2, 0, 0.5), 0.041};
+
+TEST(Posterior, FruitTooSmallToBeAnAppleAreReadAsBackground) {
+  // Labels: 0 = three parts of 40 points (an apple, sphere kB), 1 = three tiny parts (clutter by points), 2 = two parts
+  // (clutter by parts); part 8 in the background.
+  const Sample s = makeSample({1, 1, 1, 0, 0, 0, 2, 2, -1}, {kB, kA, kC});
+  SummaryOptions options;
+  options.minParts = 3;
+  options.minPoints = 30;
+  options.partPoints = {3, 4, 5, 40, 40, 40, 50, 50, 10};
+  const std::vector<Sample> kept = withoutClutter({s}, options);
+  ASSERT_EQ(kept.size(), 1U);
+  EXPECT_EQ(kept[0].assignment, (std::vector<std::int32_t>{-1, -1, -1, 0, 0, 0, -1, -1, -1}));
+  EXPECT_EQ(kept[0].components, 1);
+  EXPECT_EQ(kept[0].sizes, (std::vector<std::int32_t>{3}));
+  ASSERT_EQ(kept[0].spheres.size(), 1U);
+  EXPECT_EQ(kept[0].spheres[0].radius, kB.radius);
+
+  const Posterior p = summarise(std::vector<Sample>(4, s), 9, options);
+  ASSERT_EQ(p.objects.size(), 1U);
+  EXPECT_DOUBLE_EQ(p.objects[0].radius, kB.radius);
+  for (const std::size_t clutter : {0U, 1U, 2U, 6U, 7U}) {
+    EXPECT_EQ(p.cluster[clutter], -1) << "part " << clutter;
+    EXPECT_DOUBLE_EQ(p.backgroundProbability[clutter], 1.0) << "part " << clutter;
+    EXPECT_DOUBLE_EQ(p.associationProbability[clutter], 1.0) << "part " << clutter;
+  }
+  EXPECT_TRUE(p.coassociation.size() == 3U) << "only the apple's three pairs";
+
+  // Without per-part points only the part count applies: the tiny fruit is an apple again.
+  options.partPoints.clear();
+  const std::vector<Sample> byParts = withoutClutter({s}, options);
+  EXPECT_EQ(byParts[0].assignment, (std::vector<std::int32_t>{0, 0, 0, 1, 1, 1, -1, -1, -1}));
+  EXPECT_EQ(byParts[0].spheres[0].radius, kA.radius) << "relabelled in order of first appearance";
+}
+
 TEST(Posterior, NoSamplesOrNoPartsGiveAnEmptySummary) {
   const Posterior none = summarise({}, 5, 3);
   EXPECT_EQ(none.samples, 0U);

@@ -24,6 +24,7 @@ SegmentationResult threeParts() {
   r.run.logJointTrace = {{-10.0, -8.0, -7.5}, {-11.0, -7.9, -7.6}};
   r.run.componentTrace = {{1, 1, 1}, {2, 1, 1}};
   r.run.sweepsDone = 3;
+  r.config.sampler.burnIn = 2;
   AppleEstimate apple;
   apple.id = 4;
   apple.centre = {0.8, 0.1, 0.3};
@@ -64,6 +65,7 @@ TEST(SegmentationReader, ReadsBackWhatWasWritten) {
   EXPECT_DOUBLE_EQ(a.probability, 0.8);
   ASSERT_EQ(back.run.logJointTrace.size(), 2U);
   EXPECT_EQ(back.run.componentTrace[1], (std::vector<int>{2, 1, 1}));
+  EXPECT_EQ(back.config.sampler.burnIn, 2);
 }
 
 TEST(SegmentationReader, BrokenFilesAreNamed) {

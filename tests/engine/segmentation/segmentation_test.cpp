@@ -82,9 +82,11 @@ TEST(SegmentParts, TwoTouchingApplesAreSegmentedCorrectly) {
   for (std::size_t i = 0; i < r.posterior.entropy.size(); ++i) {
     EXPECT_LE(r.posterior.entropy[i], std::log2(static_cast<double>(r.posterior.objects.size()) + 2.0) + 1e-9);
     certain += r.posterior.entropy[i] < 0.1 ? 1 : 0;
+    EXPECT_GE(r.posterior.associationProbability[i], 0.9) << "part " << i;
   }
-  // Most parts' association is certain (34 of 40 here); the uncertain ones are where the apples touch.
-  EXPECT_GE(certain, r.posterior.entropy.size() * 3 / 4);
+  // Most parts' association is certain (27 of 40 here); the rest are in doubt by a few samples, in which they sit where
+  // the apples touch or split off as a fragment too small to be an apple (read as background).
+  EXPECT_GE(certain, r.posterior.entropy.size() * 3 / 5);
   EXPECT_LT(certain, r.posterior.entropy.size()) << "touching apples leave some parts in doubt";
   ASSERT_EQ(r.surfaces.size(), 2U);
   EXPECT_TRUE(r.warnings.empty());
@@ -346,10 +348,16 @@ TEST(SegmentationConfig, RoundTripsAndRejectsBadSettings) {
   c.sampler.sweeps = 77;
   c.method = "baseline";
   c.minPartsPerObject = 4;
+  c.minPointsPerObject = 55;
   const SegmentationConfig back = segmentationConfigFromJson(segmentationConfigToJson(c), "test");
   EXPECT_EQ(back.sampler.sweeps, 77);
   EXPECT_EQ(back.method, "baseline");
   EXPECT_EQ(back.minPartsPerObject, 4);
+  EXPECT_EQ(back.minPointsPerObject, 55U);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"min_points_per_object", -1}}, "cfg.json"),
+               core::InputError);
+  EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"min_points_per_object", 2.5}}, "cfg.json"),
+               core::InputError);
   EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"sweepz", 3}}, "cfg.json"), core::InputError);
   EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"method", "kmeans"}}, "cfg.json"), core::InputError);
   EXPECT_THROW((void)segmentationConfigFromJson(nlohmann::json{{"sweeps", -1}}, "cfg.json"), core::InputError);

@@ -537,6 +537,39 @@ TEST_F(ScanSupervisorTest, TheSamplerDockHasALegendASweepAxisAndThePosteriorsFru
   }
 }
 
+TEST_F(ScanSupervisorTest, TheSamplerDockShadesTheBurnInAndSummarisesTheSweepsAfterIt) {
+  widgets::ChainPlot plot;
+  plot.resize(360, 260);
+  for (int chain = 0; chain < 2; ++chain) {
+    for (int sweep = 0; sweep < 10; ++sweep) {
+      plot.addSweep({chain, sweep, -100.0 - sweep, chain == 0 && sweep < 5 ? 10 : 20, nullptr});
+    }
+  }
+  plot.setBurnIn(3);
+  // Sweeps 4–10: chain 1 has two at 10 fruit and five at 20, chain 2 seven at 20.
+  EXPECT_EQ(plot.summary(), QStringLiteral("fruit 18.6 ± 3.5, 2 chain(s), sweeps 4–10"))
+      << plot.summary().toStdString();
+  plot.setBurnIn(50);  // not over yet: the second half
+  EXPECT_EQ(plot.summary(), QStringLiteral("fruit 19.2 ± 2.8, 2 chain(s), sweeps 5–10"));
+  plot.setBurnIn(3);
+  // The burn-in's shade fills the lower plot left of the burn-in's end (sweep 3 of 9: a third) and not right of it.
+  const QImage image = plot.grab().toImage();
+  const int y = plot.height() - 22;  // just above the lower plot's bottom edge, below every trace
+  const auto shaded = [&](int from, int to) {
+    int n = 0;
+    for (int x = from; x < to; ++x) {
+      n += colorNear(image.pixelColor(x, y), QColor(235, 235, 235), 6) ? 1 : 0;
+    }
+    return n;
+  };
+  const int left = 40;
+  const int width = plot.width() - 50;
+  EXPECT_GT(shaded(left + 3, left + width / 3 - 3), width / 3 - 20) << saveForInspection(image, "chain_plot_burn_in");
+  EXPECT_LT(shaded(left + width / 3 + 3, left + width - 3), 5) << saveForInspection(image, "chain_plot_burn_in");
+  plot.clear();
+  EXPECT_EQ(plot.burnIn(), 3) << "clearing the sweeps keeps the run's burn-in";
+}
+
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {
   EXPECT_TRUE(widgets::pipelineSettingsProblem(widgets::defaultPipelineSettingsJson()).isEmpty());
   const scan::RunConfig defaults =
