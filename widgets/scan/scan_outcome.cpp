@@ -4,11 +4,15 @@
 #include "engine/annotation/run_views.h"
 #include "engine/core/color_map.h"
 #include "engine/core/error.h"
+#include "engine/io/cloud_reader.h"
 #include "engine/segmentation/segmentation_reader.h"
 #include "widgets/scan/scan_overlays.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <optional>
+#include <unordered_set>
 
 namespace pomeseg::widgets {
 namespace {
@@ -26,12 +30,49 @@ std::vector<int> partApples(std::size_t parts, const std::vector<segmentation::A
   return partApple;
 }
 
-/// The outcome of a map whose points are in `pointPart` of `parts` supervoxels.
-ScanOutcome outcomeOf(const core::PointCloud& map, const std::vector<std::int32_t>& pointPart, std::size_t parts,
+std::uint64_t pointKey(const Eigen::Vector3f& p) {
+  return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(p.x())) * 0x9E3779B97F4A7C15ULL) ^
+         (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(p.y())) * 0xC2B2AE3D27D4EB4FULL) ^
+         std::bit_cast<std::uint32_t>(p.z());
+}
+
+/// The finite points of `full` that `kept` does not hold (the same coordinates), without colours or fields: what the
+/// colour filter removed from the map. A rare hash collision only drops a context point.
+std::shared_ptr<const core::PointCloud> filteredOut(const core::PointCloud& full, const core::PointCloud& kept) {
+  std::unordered_set<std::uint64_t> keptKeys;
+  keptKeys.reserve(kept.size());
+  for (const auto& p : kept.points) {
+    keptKeys.insert(pointKey(p));
+  }
+  auto context = std::make_shared<core::PointCloud>();
+  for (const auto& p : full.points) {
+    if (core::isFinitePoint(p) && keptKeys.count(pointKey(p)) == 0) {
+      context->points.push_back(p);
+    }
+  }
+  context->width = static_cast<std::uint32_t>(context->points.size());
+  return context;
+}
+
+/// The apples' ids, drawn just above each apple in its Objects colour.
+void addAppleLabels(SceneOverlay& overlay, const std::vector<segmentation::AppleEstimate>& apples) {
+  for (const auto& apple : apples) {
+    const Eigen::Vector3d top = apple.centre + Eigen::Vector3d(0.0, 0.0, apple.radius + 0.006);
+    overlay.labels.push_back({top.cast<float>(), "#" + std::to_string(apple.id), core::categoricalColor(apple.id)});
+  }
+}
+
+/// The outcome of a map whose points are in `pointPart` of `parts` supervoxels; `full` (may be null) is the map before
+/// the colour filter, for the context.
+ScanOutcome outcomeOf(const core::PointCloud& map, const core::PointCloud* full,
+                      const std::vector<std::int32_t>& pointPart, std::size_t parts,
                       const segmentation::SegmentationResult& segmentation, const std::vector<core::Pose>& cameras,
                       const std::vector<std::string>& warnings, double seconds) {
   ScanOutcome outcome;
   outcome.map = std::make_shared<const core::PointCloud>(map);
+  if (full != nullptr && !full->empty()) {
+    outcome.context = filteredOut(*full, map);
+  }
 
   const auto& object = segmentation.posterior.object;
   std::vector<core::Rgb8> objectColors(parts);
@@ -65,6 +106,7 @@ ScanOutcome outcomeOf(const core::PointCloud& map, const std::vector<std::int32_
     }
     outcome.overlay.meshes.push_back(std::move(mesh));
   }
+  addAppleLabels(outcome.overlay, segmentation.apples);
   for (const auto& w : warnings) {
     outcome.warnings << QString::fromStdString(w);
   }
@@ -83,8 +125,8 @@ ScanOutcome makeScanOutcome(const perception::PipelineResult& result,
                             const segmentation::SegmentationResult& segmentation,
                             const std::vector<core::Pose>& cameras, const std::vector<std::string>& warnings,
                             double seconds) {
-  return outcomeOf(result.map, result.parts.pointPart, result.parts.parts.size(), segmentation, cameras, warnings,
-                   seconds);
+  return outcomeOf(result.map, &result.mapFull, result.parts.pointPart, result.parts.parts.size(), segmentation,
+                   cameras, warnings, seconds);
 }
 
 RunOutcome runOutcome(const std::filesystem::path& run) {
@@ -99,9 +141,13 @@ RunOutcome runOutcome(const std::filesystem::path& run) {
   } catch (const core::InputError&) {
     // A segmented cloud has no views: no frustums.
   }
+  std::optional<core::PointCloud> full;
+  if (std::filesystem::exists(run / "map_full.pcd")) {
+    full = io::readCloud(run / "map_full.pcd").cloud;  // a bad file is named like the others
+  }
   RunOutcome result;
-  result.outcome = outcomeOf(map.map, map.pointPart, segmentation.posterior.entropy.size(), segmentation, cameras, {},
-                             segmentation.seconds);
+  result.outcome = outcomeOf(map.map, full ? &*full : nullptr, map.pointPart, segmentation.posterior.entropy.size(),
+                             segmentation, cameras, {}, segmentation.seconds);
   result.logJointTrace = segmentation.run.logJointTrace;
   result.componentTrace = segmentation.run.componentTrace;
   result.burnIn = segmentation.run.logJointTrace.empty() ? 0 : segmentation.config.sampler.burnIn;

@@ -1,5 +1,6 @@
 #include "widgets/scan/scan_supervisor.h"
 
+#include "engine/core/error.h"
 #include "engine/robot/kinematics.h"
 #include "widgets/scan/pipeline_settings.h"
 #include "widgets/scan/scan_outcome.h"
@@ -160,13 +161,18 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   panel_->setRunning(true);
   planners_->clear();
   chainPlot_->clear();
-  chainPlot_->setBurnIn(runConfigOf(settings).segmentation.sampler.burnIn);  // valid: the session has started
+  try {
+    chainPlot_->setBurnIn(runConfigOf(settings).segmentation.sampler.burnIn);
+  } catch (const core::InputError&) {
+    chainPlot_->setBurnIn(0);  // the session's worker reports the bad document as the scan's failure
+  }
   apples_->setApples({});
   outcome_ = {};
   endPreview();
   surfaceBar_->hide();
   colorBar_->hide();
   view_->setScalarBar(std::nullopt);
+  view_->setContext(nullptr);
   view_->forgetCameraMoves();  // the view follows the scan until the operator moves it
   sample_.reset();
   shownOnce_ = false;
@@ -419,6 +425,7 @@ void ScanSupervisor::onFinished(const ScanOutcome& outcome) {
   panel_->setRunning(false);
   apples_->setApples(outcome.apples);
   view_->setOverlay(outcome.overlay);
+  view_->setContext(outcome.context);
   surfaceBar_->setRange(tr("apple surface std (mm)"), 0.0, outcome.surfaceStdMax * 1000.0, core::ScalarPalette::Magma);
   surfaceBar_->setVisible(!outcome.overlay.meshes.empty());
   panel_->setStatus(tr("%n apple(s) found in %1 s", nullptr, static_cast<int>(outcome.apples.size()))
@@ -444,6 +451,7 @@ bool ScanSupervisor::showRun(const RunOutcome& run, const QString& name) {
   map_ = run.outcome.map;
   apples_->setApples(outcome_.apples);
   view_->setOverlay(outcome_.overlay);
+  view_->setContext(outcome_.context);
   surfaceBar_->setVisible(false);
   chainPlot_->clear();
   chainPlot_->setBurnIn(run.burnIn);

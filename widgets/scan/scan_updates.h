@@ -60,14 +60,15 @@ struct SweepUpdate {
 /// A finished scan, ready to show: the map in each colouring, the apples, the pre-labels for annotating.
 struct ScanOutcome {
   std::shared_ptr<const core::PointCloud> map;      ///< filtered map, colour
+  std::shared_ptr<const core::PointCloud> context;  ///< the points the colour filter removed (null: not known)
   std::shared_ptr<const core::PointCloud> objects;  ///< coloured by point-estimate object
   std::shared_ptr<const core::PointCloud> entropy;  ///< coloured by part entropy (see entropyMax)
   double entropyMax = 1.0;                          ///< bits at the top of the entropy colour scale
   std::vector<segmentation::AppleEstimate> apples;
   core::PointLabels preLabels;  ///< the point estimate per map point (apple instances = apples' ids + 1, entropy)
   std::vector<std::int32_t> pointPart;  ///< each map point's supervoxel, −1 none
-  SceneOverlay overlay;                 ///< frustums, and each apple's surface coloured by its uncertainty
-  double surfaceStdMax = 0.02;          ///< m at the top of the surfaces' colour scale
+  SceneOverlay overlay;         ///< frustums, each apple's surface coloured by its uncertainty, and its id as a label
+  double surfaceStdMax = 0.02;  ///< m at the top of the surfaces' colour scale
   double seconds = 0.0;
   double segmentationSeconds = 0.0;
   bool segmentationContinued = false;  ///< the final sampler continued the scan's streamed posterior

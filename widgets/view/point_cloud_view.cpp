@@ -37,6 +37,7 @@ namespace pomeseg::widgets {
 namespace {
 
 constexpr int kDragThresholdPixels = 3;
+const QColor kContextColor(84, 86, 92);  // the filtered-out context points: dim against the background gradient
 constexpr int kWheelSettleMs = 250;
 
 Eigen::Vector3d toEigen(const double* v) {
@@ -96,6 +97,9 @@ PointCloudView::PointCloudView(QWidget* parent)
   vtk_->axesWidget->InteractiveOff();
 
   layer_ = std::make_unique<PointCloudLayer>(renderer_);
+  context_ = std::make_unique<PointCloudLayer>(renderer_);
+  context_->setColorMode(ColorMode::Uniform);
+  context_->setUniformColor(kContextColor);
   overlay_ = std::make_unique<OverlayLayer>(renderer_);
   armOverlay_ = std::make_unique<OverlayLayer>(renderer_);
   scalarBar_ = std::make_unique<ScalarBarLayer>(renderer_);
@@ -122,6 +126,7 @@ PointCloudView::~PointCloudView() {
   armOverlay_.reset();
   scalarBar_.reset();
   layer_.reset();
+  context_.reset();
   vtk_.reset();
   surface_.reset();
 }
@@ -150,6 +155,8 @@ void PointCloudView::setCloud(std::shared_ptr<const core::PointCloud> cloud, UpA
   upAxis_ = up;
   layer_->setUpAxis(up);
   layer_->setCloud(std::move(cloud));
+  contextCloud_.reset();
+  context_->setCloud(nullptr);
   resetCamera();
   cameraMovedByUser_ = false;
 }
@@ -298,6 +305,27 @@ bool PointCloudView::surfacesVisible() const {
   return overlay_->meshesVisible();
 }
 
+void PointCloudView::setLabelsVisible(bool visible) {
+  labelsVisible_ = visible;
+  requestRender();
+}
+
+void PointCloudView::setContext(std::shared_ptr<const core::PointCloud> context) {
+  contextCloud_ = std::move(context);
+  context_->setCloud(contextVisible_ ? contextCloud_ : nullptr);
+  requestRender();
+}
+
+std::shared_ptr<const core::PointCloud> PointCloudView::context() const {
+  return contextCloud_;
+}
+
+void PointCloudView::setContextVisible(bool visible) {
+  contextVisible_ = visible;
+  context_->setCloud(visible ? contextCloud_ : nullptr);
+  requestRender();
+}
+
 void PointCloudView::setOrientationAxesVisible(bool visible) {
   vtk_->axesWidget->SetEnabled(visible ? 1 : 0);
   if (visible) {
@@ -308,6 +336,7 @@ void PointCloudView::setOrientationAxesVisible(bool visible) {
 
 void PointCloudView::setLevelOfDetailBudget(std::size_t points) {
   layer_->setLodBudget(points);
+  context_->setLodBudget(points);
 }
 
 std::size_t PointCloudView::levelOfDetailBudget() const {
@@ -496,6 +525,8 @@ void PointCloudView::renderFrame(bool lowDetail) {
   layer_->setPointSize(pointSize_ * devicePixelRatioF());
   vtk_->markerActor->GetProperty()->SetPointSize(static_cast<float>((pointSize_ + 8.0) * devicePixelRatioF()));
   layer_->setLowDetail(lowDetail);
+  context_->setPointSize(std::max(1.0, 0.5 * pointSize_ * devicePixelRatioF()));
+  context_->setLowDetail(lowDetail);
   // The bar of what the points are coloured by: the height while colouring by height, otherwise whatever the owner of
   // the shown colours set (entropy, the surfaces' spread).
   if (const auto range = heightRange()) {
@@ -506,6 +537,9 @@ void PointCloudView::renderFrame(bool lowDetail) {
   renderer_->ResetCameraClippingRange();
   frame_ = surface_->render();
   frame_.setDevicePixelRatio(devicePixelRatioF());
+  if (labelsVisible_ && !overlay_->current().labels.empty()) {
+    drawLabels(frame_);
+  }
   dirty_ = false;
   lastFrameLowDetail_ = lowDetail && layer_->lowDetail() && layer_->lodPoints() < layer_->shownPoints();
   lastFrameMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
@@ -526,6 +560,34 @@ void PointCloudView::paintEvent(QPaintEvent* /*event*/) {
   painter.drawImage(QPointF(0.0, 0.0), frame_);
   if (strokeOutline_ && !strokeOutline_->path.empty()) {
     drawStrokeOutline(painter);
+  }
+}
+
+void PointCloudView::drawLabels(QImage& frame) const {
+  const annotation::ScreenProjection projection = screenProjection();
+  QPainter painter(&frame);
+  painter.setRenderHint(QPainter::Antialiasing);
+  painter.setRenderHint(QPainter::TextAntialiasing);
+  QFont font = painter.font();
+  font.setBold(true);
+  painter.setFont(font);  // the frame's device pixel ratio scales the logical font and coordinates
+  const double toLogical = 1.0 / frame.devicePixelRatio();
+  const QFontMetrics metrics(font);
+  for (const SceneOverlay::Label& label : overlay_->current().labels) {
+    const Eigen::Vector4d clip = projection.worldToClip * label.position.cast<double>().homogeneous();
+    if (clip.w() <= 1e-9) {
+      continue;  // behind the camera
+    }
+    const double x = (clip.x() / clip.w() + 1.0) * 0.5 * projection.width * toLogical;
+    const double y = (1.0 - clip.y() / clip.w()) * 0.5 * projection.height * toLogical;
+    const QString text = QString::fromStdString(label.text);
+    const QRectF box(x - metrics.horizontalAdvance(text) / 2.0 - 4.0, y - metrics.height() - 4.0,
+                     metrics.horizontalAdvance(text) + 8.0, metrics.height() + 2.0);
+    painter.setPen(Qt::NoPen);
+    painter.setBrush(QColor(20, 20, 20, 185));
+    painter.drawRoundedRect(box, 3.0, 3.0);
+    painter.setPen(QColor(label.color.r, label.color.g, label.color.b));
+    painter.drawText(box, Qt::AlignCenter, text);
   }
 }
 

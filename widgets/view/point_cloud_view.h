@@ -112,6 +112,16 @@ class PointCloudView : public QWidget {
   /// Draws or hides the overlay's apple surfaces (translucent when drawn), so the points under them show.
   void setSurfacesVisible(bool visible);
   [[nodiscard]] bool surfacesVisible() const;
+  /// Draws or hides the overlay's labels (the apples' ids), painted over the frame so leaves in front of an apple do
+  /// not hide its id.
+  void setLabelsVisible(bool visible);
+  [[nodiscard]] bool labelsVisible() const { return labelsVisible_; }
+  /// Context drawn dim grey with smaller points behind the shown cloud: the scan's points the colour filter removed,
+  /// so the apples sit in their scene. Not framed, picked or counted; setCloud clears it, updateCloud keeps it.
+  void setContext(std::shared_ptr<const core::PointCloud> context);
+  [[nodiscard]] std::shared_ptr<const core::PointCloud> context() const;
+  void setContextVisible(bool visible);
+  [[nodiscard]] bool contextVisible() const { return contextVisible_; }
   /// The colour bar drawn in the view, at its right edge (nullopt: none), for colours its owner set (the Scan dock's
   /// entropy, the apple surfaces' spread). While the view colours by height it draws the height's bar instead.
   void setScalarBar(const std::optional<ScalarBarSpec>& spec);
@@ -173,6 +183,8 @@ class PointCloudView : public QWidget {
  protected:
   void paintEvent(QPaintEvent* event) override;
   void drawStrokeOutline(QPainter& painter) const;
+  /// Paints the overlay's labels on `frame` (device pixels) at their projected anchors; behind the camera: none.
+  void drawLabels(QImage& frame) const;
   /// Where resetCamera looks (per up axis), and the up axis as a vector.
   [[nodiscard]] Eigen::Vector3d defaultViewDirection() const;
   [[nodiscard]] Eigen::Vector3d upVector() const;
@@ -196,6 +208,10 @@ class PointCloudView : public QWidget {
   std::unique_ptr<OffscreenRenderSurface> surface_;
   vtkRenderer* renderer_ = nullptr;  // owned by surface_'s window (smart pointer inside)
   std::unique_ptr<PointCloudLayer> layer_;
+  std::unique_ptr<PointCloudLayer> context_;  ///< draws contextCloud_ while contextVisible_
+  std::shared_ptr<const core::PointCloud> contextCloud_;
+  bool contextVisible_ = true;
+  bool labelsVisible_ = true;
   std::unique_ptr<OverlayLayer> overlay_;
   std::unique_ptr<OverlayLayer> armOverlay_;
   std::unique_ptr<ScalarBarLayer> scalarBar_;

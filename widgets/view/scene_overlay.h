@@ -1,5 +1,5 @@
 /// @brief SceneOverlay: what the 3D view draws over the cloud — camera frustums, candidates, the arm, a trajectory,
-/// apple surfaces — and its VTK layer.
+/// apple surfaces and labels — and its VTK layer (all but the labels).
 #pragma once
 
 #include "engine/core/point_cloud.h"
@@ -8,6 +8,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 class vtkRenderer;
@@ -25,6 +26,11 @@ struct SceneOverlay {
     Eigen::Vector3f position = Eigen::Vector3f::Zero();
     core::Rgb8 color;
   };
+  struct Label {
+    Eigen::Vector3f position = Eigen::Vector3f::Zero();  ///< where the text's bottom centre sits
+    std::string text;
+    core::Rgb8 color;
+  };
   struct Mesh {
     std::vector<Eigen::Vector3f> vertices;
     std::vector<core::Rgb8> colors;  ///< per vertex
@@ -34,7 +40,10 @@ struct SceneOverlay {
   std::vector<Line> thickLines;  ///< the arm's links
   std::vector<Marker> markers;   ///< candidate viewpoints
   std::vector<Mesh> meshes;      ///< apple surfaces
-  [[nodiscard]] bool empty() const { return lines.empty() && thickLines.empty() && markers.empty() && meshes.empty(); }
+  std::vector<Label> labels;     ///< apple ids beside the apples (PointCloudView paints them over the frame)
+  [[nodiscard]] bool empty() const {
+    return lines.empty() && thickLines.empty() && markers.empty() && meshes.empty() && labels.empty();
+  }
 };
 
 /// Adds the four edges and the apex lines of a camera's viewing pyramid (`depth` m deep, SR300 field of view).

@@ -332,6 +332,22 @@ void MainWindow::createMenus() {
   surfaces->setShortcut(QKeySequence(Qt::Key_S));
   surfaces->setToolTip(tr("Draw the apples' reconstructed surfaces (translucent) or hide them to see the points"));
   connect(surfaces, &QAction::toggled, view_, &PointCloudView::setSurfacesVisible);
+  QAction* labels = viewMenu_->addAction(tr("Apple &Ids"));
+  labels->setObjectName(QStringLiteral("AppleIdsAction"));
+  labels->setCheckable(true);
+  labels->setChecked(true);
+  labels->setShortcut(QKeySequence(Qt::Key_T));
+  labels->setToolTip(tr("Label each found apple with its id (as in the Apples dock) beside it in the view"));
+  connect(labels, &QAction::toggled, view_, &PointCloudView::setLabelsVisible);
+  QAction* context = viewMenu_->addAction(tr("Filtered-out &Context"));
+  context->setObjectName(QStringLiteral("ContextAction"));
+  context->setCheckable(true);
+  context->setChecked(true);
+  context->setShortcut(QKeySequence(Qt::Key_C));
+  context->setToolTip(
+      tr("After a scan, draw the points the colour filter removed as dim grey context around the "
+         "apples"));
+  connect(context, &QAction::toggled, view_, &PointCloudView::setContextVisible);
   viewMenu_->addSeparator();
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));

@@ -158,6 +158,9 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   std::cout << "[ measured ] " << armUpdates << " arm poses drawn during the scan's moves\n";
   EXPECT_GT(armUpdates, 3 * 10) << "the arm is animated while it moves";
   EXPECT_EQ(overlay.meshes.size(), scan->outcome().apples.size());
+  EXPECT_EQ(overlay.labels.size(), scan->outcome().apples.size()) << "each apple's id beside it";
+  ASSERT_NE(window.view()->context(), nullptr) << "the filtered-out points as context";
+  EXPECT_GT(window.view()->context()->size(), window.view()->cloud()->size()) << "the canopy outnumbers the apples";
   EXPECT_TRUE(scan->surfaceColorBar()->isVisible());
   window.view()->renderImage().save(QString::fromStdString((failureArtifacts() / "scan_view_overlay.png").string()));
 
@@ -205,6 +208,7 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
             << " in the top fifth\n";
 
   // The task layouts over a finished scan, at 1280 × 800 (their images are docs/images/layout_*.png).
+  window.view()->setOverlay(scan->outcome().overlay);
   window.resize(1280, 800);
   scan->show(ScanDisplay::Objects);
   for (const auto& [layout, name] :

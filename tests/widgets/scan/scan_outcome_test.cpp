@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace pomeseg::widgets {
 namespace {
 
@@ -136,6 +138,35 @@ TEST(MakeScanOutcome, ColoursTheMapByObjectAndEntropyAndLabelsEveryPoint) {
   EXPECT_EQ(outcome.warnings[0], QStringLiteral("scan warning"));
   EXPECT_EQ(outcome.warnings[1], QStringLiteral("sampler warning"));
   EXPECT_DOUBLE_EQ(outcome.seconds, 12.5);
+}
+
+TEST(MakeScanOutcome, TheFilteredOutPointsAreTheContextAndEachAppleHasItsIdAsALabel) {
+  FakeScan scan;
+  scan.segmentation.apples[0].centre = {0.8, 0.1, 0.3};
+  scan.segmentation.apples[0].radius = 0.04;
+  // Before the colour filter: the 8 map points, 3 more the filter removed, and a NaN.
+  scan.map.mapFull = scan.map.map;
+  for (const float y : {0.1F, 0.2F, 0.3F}) {
+    scan.map.mapFull.points.emplace_back(0.F, y, 0.F);
+    scan.map.mapFull.colors.push_back({20, 120, 20});
+  }
+  scan.map.mapFull.points.emplace_back(std::nanf(""), 0.F, 0.F);
+  scan.map.mapFull.colors.push_back({0, 0, 0});
+  const ScanOutcome outcome = makeScanOutcome(scan.map, scan.segmentation, {}, {}, 0.0);
+  ASSERT_NE(outcome.context, nullptr);
+  ASSERT_EQ(outcome.context->size(), 3U);
+  EXPECT_FLOAT_EQ(outcome.context->points[2].y(), 0.3F);
+  EXPECT_TRUE(outcome.context->valid());
+
+  ASSERT_EQ(outcome.overlay.labels.size(), 1U);
+  const SceneOverlay::Label& label = outcome.overlay.labels[0];
+  EXPECT_EQ(label.text, "#7");
+  EXPECT_EQ(label.color, core::categoricalColor(7)) << "its colour in the Objects colouring";
+  EXPECT_NEAR(label.position.z(), 0.3 + 0.04, 0.01) << "just above the apple";
+  EXPECT_NEAR(label.position.x(), 0.8, 1e-6);
+
+  scan.map.mapFull = {};
+  EXPECT_EQ(makeScanOutcome(scan.map, scan.segmentation, {}, {}, 0.0).context, nullptr) << "no full map: none";
 }
 
 TEST(MakeScanOutcome, AnEmptySegmentationStillGivesAMapAndAScale) {

@@ -171,6 +171,84 @@ TEST_F(PointCloudViewTest, AppleSurfacesCanBeHiddenToSeeThePointsUnderThem) {
   EXPECT_FALSE(colorNear(view->renderImage().pixelColor(centre), bare.pixelColor(centre), 20));
 }
 
+TEST_F(PointCloudViewTest, AppleIdsAreDrawnAsLabelsThatCanBeHidden) {
+  auto view = makeView();
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  const widgets::CameraPose pose = view->cameraPose();
+  widgets::SceneOverlay overlay;
+  overlay.labels.push_back({pose.focalPoint.cast<float>(), "#12", core::Rgb8{255, 0, 255}});
+  // Leaves in front of the apple: a plane nearer to the camera than the label's anchor hides nothing of the label.
+  auto leaves = std::make_shared<core::PointCloud>(*knownPlane());
+  const Eigen::Vector3f towardsCamera = (pose.position - pose.focalPoint).normalized().cast<float>();
+  for (auto& p : leaves->points) {
+    p += 0.2F * towardsCamera;
+  }
+  leaves->colors.assign(leaves->size(), core::Rgb8{90, 90, 90});
+  const auto magenta = [](const QImage& image) {
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        n += colorNear(image.pixelColor(x, y), QColor(255, 0, 255), 40) ? 1 : 0;
+      }
+    }
+    return n;
+  };
+  EXPECT_EQ(magenta(view->renderImage()), 0);
+  view->setOverlay(overlay);
+  view->setContext(leaves);
+  const QImage labelled = view->renderImage();
+  EXPECT_GT(magenta(labelled), 15) << "the label's text" << saveForInspection(labelled, "apple_id_label");
+  view->setLabelsVisible(false);
+  EXPECT_FALSE(view->labelsVisible());
+  EXPECT_EQ(magenta(view->renderImage()), 0);
+  view->setOverlay(overlay);  // a new overlay keeps the choice
+  EXPECT_EQ(magenta(view->renderImage()), 0);
+  view->setLabelsVisible(true);
+  EXPECT_GT(magenta(view->renderImage()), 15);
+}
+
+TEST_F(PointCloudViewTest, FilteredOutContextIsDrawnDimAndNotFramed) {
+  // The plane's left half is the shown cloud, its right half (uncoloured) the context.
+  auto shown = std::make_shared<core::PointCloud>();
+  auto context = std::make_shared<core::PointCloud>();
+  const auto plane = knownPlane();
+  for (std::size_t i = 0; i < plane->size(); ++i) {
+    if (plane->points[i].x() < 0.0F) {
+      shown->points.push_back(plane->points[i]);
+      shown->colors.push_back(plane->colors[i]);
+    } else {
+      context->points.push_back(plane->points[i]);
+    }
+  }
+  auto view = makeView();
+  view->setCloud(shown, UpAxis::MinusY);
+  const widgets::CameraPose framed = view->cameraPose();
+  const auto grey = [](const QImage& image) {
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        n += colorNear(image.pixelColor(x, y), QColor(84, 86, 92), 8) ? 1 : 0;
+      }
+    }
+    return n;
+  };
+  const int before = grey(view->renderImage());
+  view->setContext(context);
+  const QImage withContext = view->renderImage();
+  EXPECT_GT(grey(withContext), before + 500) << saveForInspection(withContext, "context_points");
+  EXPECT_LT((view->cameraPose().position - framed.position).norm(), 1e-9) << "the context does not move the camera";
+  EXPECT_EQ(view->shownPoints(), shown->size()) << "nor counts as shown";
+  view->setContextVisible(false);
+  EXPECT_LT(grey(view->renderImage()), before + 20);
+  EXPECT_EQ(view->context(), context) << "hidden, not forgotten";
+  view->setContextVisible(true);
+  EXPECT_GT(grey(view->renderImage()), before + 500);
+  view->updateCloud(shown);
+  EXPECT_EQ(view->context(), context) << "a live update keeps it";
+  view->setCloud(shown, UpAxis::MinusY);
+  EXPECT_EQ(view->context(), nullptr) << "a new cloud has no context";
+}
+
 TEST_F(PointCloudViewTest, PointSizeChangesCoverage) {
   auto view = makeView();
   view->setCloud(randomCloud(2000), UpAxis::PlusZ);
