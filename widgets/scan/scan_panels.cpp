@@ -533,37 +533,6 @@ QString ApplesTable::writeCsv(const QString& path) const {
   return {};
 }
 
-CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(200, 80);
-}
-
-void CameraPanel::setImages(const QImage& color, const QImage& depth) {
-  color_ = color;
-  depth_ = depth;
-  update();
-}
-
-void CameraPanel::paintEvent(QPaintEvent* /*event*/) {
-  QPainter painter(this);
-  painter.fillRect(rect(), palette().window());
-  if (color_.isNull()) {
-    painter.drawText(rect(), Qt::AlignCenter, tr("No frame yet"));
-    return;
-  }
-  const int half = width() / 2;
-  const auto draw = [&](const QImage& image, QRect box, const QString& title) {
-    if (image.isNull()) {
-      return;
-    }
-    const QSize size = image.size().scaled(box.size() - QSize(4, 20), Qt::KeepAspectRatio);
-    const QRect target(box.x() + (box.width() - size.width()) / 2, box.y() + 18, size.width(), size.height());
-    painter.drawImage(target, image);
-    painter.drawText(QRect(box.x(), box.y(), box.width(), 16), Qt::AlignCenter, title);
-  };
-  draw(color_, QRect(0, 0, half, height()), tr("colour"));
-  draw(depth_, QRect(half, 0, width() - half, height()), tr("depth (near = yellow)"));
-}
-
 ChainPlot::ChainPlot(QWidget* parent) : QWidget(parent) {
   setMinimumSize(220, 160);
 }

@@ -1,8 +1,9 @@
-/// @brief The scan supervision panels: scan control, planners per move, apples, camera images, the Gibbs chain plot and
-/// a colour bar.
+/// @brief The scan supervision panels: scan control, planners per move, apples, the Gibbs chain plot and a colour bar
+/// (the camera's images: camera_panel.h).
 #pragma once
 
 #include "engine/core/color_map.h"
+#include "widgets/scan/camera_panel.h"
 #include "widgets/scan/scan_session.h"
 
 #include <QElapsedTimer>
@@ -144,24 +145,6 @@ class ApplesTable : public QWidget {
   QTableWidget* table_ = nullptr;
   QPushButton* exportCsv_ = nullptr;
   std::vector<segmentation::AppleEstimate> apples_;
-};
-
-/// The last colour and depth images.
-class CameraPanel : public QWidget {
-  Q_OBJECT
-
- public:
-  explicit CameraPanel(QWidget* parent = nullptr);
-  void setImages(const QImage& color, const QImage& depth);
-  [[nodiscard]] QImage colorImage() const { return color_; }
-  [[nodiscard]] QImage depthImage() const { return depth_; }
-
- protected:
-  void paintEvent(QPaintEvent* event) override;
-
- private:
-  QImage color_;
-  QImage depth_;
 };
 
 /// Log joint probability (top) and number of components (bottom) against sweep, one line per chain; the burn-in

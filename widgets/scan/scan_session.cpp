@@ -187,19 +187,22 @@ namespace {
 /// A camera whose last frame is kept as images, for the view update that follows each capture.
 class ObservedCamera final : public devices::CameraSource {
  public:
-  explicit ObservedCamera(devices::CameraSource& inner) : inner_(inner), depthScale_(inner.intrinsics().depthScale) {}
+  /// `depthFar`: m at the far end of the depth images' false colour.
+  ObservedCamera(devices::CameraSource& inner, double depthFar)
+      : depthFar(depthFar), inner_(inner), depthScale_(inner.intrinsics().depthScale) {}
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return inner_.intrinsics(); }
   [[nodiscard]] std::optional<core::RgbdFrame> grab(const std::stop_token& stop) override {
     auto frame = inner_.grab(stop);
     if (frame) {
       lastColor = colorImage(frame->color);
-      lastDepth = depthImage(frame->depth, depthScale_);
+      lastDepth = depthImage(frame->depth, depthScale_, depthFar);
     }
     return frame;
   }
   [[nodiscard]] std::string describe() const override { return inner_.describe(); }
   QImage lastColor;
   QImage lastDepth;
+  const double depthFar;
 
  private:
   devices::CameraSource& inner_;
@@ -251,7 +254,9 @@ class ScanRun {
     });
     std::unique_ptr<devices::CameraSource> ros =
         settings_.camera == CameraChoice::Ros ? rosCamera(settings_, mount_) : nullptr;
-    ObservedCamera camera(ros ? *ros : static_cast<devices::CameraSource&>(*rig.camera));
+    // The depth's colour scale reaches the camera's working range (1.5 m at least), in half metres.
+    const double depthFar = std::max(1.5, std::ceil(2.0 * config.pipeline.rangeMax) / 2.0);
+    ObservedCamera camera(ros ? *ros : static_cast<devices::CameraSource&>(*rig.camera), depthFar);
     scan::ActiveScanResult active = scanViews(camera, *rig.arm, config);
     armMonitor.request_stop();
     session_.waitWhilePaused(stop_);
@@ -353,6 +358,7 @@ class ScanRun {
     update.posteriorContinued = view.posteriorContinued;
     update.color = camera.lastColor;
     update.depth = camera.lastDepth;
+    update.depthFar = camera.depthFar;
     update.map = std::make_shared<const core::PointCloud>(pipeline.snapshotMap());
     cameras_.push_back(view.camera);
     update.overlay = viewsOverlay(cameras_, view.move.path);

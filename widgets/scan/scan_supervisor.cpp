@@ -354,7 +354,7 @@ void ScanSupervisor::restoreSettings() {
 
 void ScanSupervisor::onView(const ViewUpdate& v) {
   if (!v.color.isNull()) {
-    camera_->setImages(v.color, v.depth);
+    camera_->setImages(v.color, v.depth, v.depthFar);
   }
   planners_->addMove(v);
   if (v.index >= 0) {

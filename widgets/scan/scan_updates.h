@@ -38,6 +38,7 @@ struct ViewUpdate {
   int index = 0;
   QImage color;
   QImage depth;                                 ///< false colour, near = warm
+  double depthFar = 1.5;                        ///< m at the depth's far (purple) end
   std::shared_ptr<const core::PointCloud> map;  ///< the registered map so far (colour)
   devices::MoveResult move;                     ///< empty stage for the first view
   int candidates = 0;

@@ -58,7 +58,13 @@ void ScalarBarLayer::set(const std::optional<ScalarBarSpec>& spec) {
   const double high = spec->high > spec->low ? spec->high : spec->low + 1e-9;  // a flat range still draws
   table->SetTableRange(spec->low, high);
   table->Modified();
-  const QByteArray title = spec->title.toUtf8();
+  // A long title breaks before its unit ("surface std\n(mm)"): the bar sits at the view's right edge, and a title
+  // wider than the bar would be cut there in a narrow view.
+  QString text = spec->title;
+  if (const auto unit = text.lastIndexOf(QStringLiteral(" (")); unit > 0 && text.size() > 12) {
+    text[unit] = QLatin1Char('\n');
+  }
+  const QByteArray title = text.toUtf8();
   parts_->bar->SetTitle(title.constData());
   parts_->bar->SetVisibility(1);
 }

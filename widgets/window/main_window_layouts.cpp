@@ -24,6 +24,7 @@ struct LayoutPlan {
   int leftWidth = 0;
   int rightWidth = 0;
   int bottomHeight = 0;
+  std::vector<int> rightHeights;  ///< per right dock (untabbed, in order); empty: Qt's split
 };
 
 LayoutPlan planFor(TaskLayout layout) {
@@ -38,8 +39,9 @@ LayoutPlan planFor(TaskLayout layout) {
                {"LogDock", Qt::BottomDockWidgetArea}},
               {{"PlannersDock", "LogDock"}},
               400,
-              320,
-              150};
+              340,
+              150,
+              {320, 260}};  // the chains, and the camera frames side by side with their scale
     case TaskLayout::Review:
       // The apples and their uncertainty: the Apples dock wide on the right over the chains, the cloud's figures
       // tabbed with them.
@@ -108,6 +110,9 @@ void MainWindow::applyLayout(TaskLayout layout) {
   }
   if (plan.rightWidth > 0 && !right.isEmpty()) {
     resizeDocks({right.front()}, {plan.rightWidth}, Qt::Horizontal);
+  }
+  if (!plan.rightHeights.empty() && static_cast<std::size_t>(right.size()) == plan.rightHeights.size()) {
+    resizeDocks(right, QList<int>(plan.rightHeights.begin(), plan.rightHeights.end()), Qt::Vertical);
   }
   if (plan.bottomHeight > 0 && !bottom.isEmpty()) {
     resizeDocks({bottom.front()}, {plan.bottomHeight}, Qt::Vertical);

@@ -511,6 +511,52 @@ TEST_F(ScanSupervisorTest, F5StartsTheScanFromAnywhereInTheWindow) {
   EXPECT_EQ(points, QLocale().toString(static_cast<qulonglong>(window.view()->cloud()->size())));
 }
 
+TEST_F(ScanSupervisorTest, TheCameraDockHasADepthScaleInMetresAndOpensAnImageLargeOnAClick) {
+  widgets::CameraPanel panel;
+  panel.resize(440, 210);
+  QImage color(64, 48, QImage::Format_RGB888);
+  color.fill(QColor(200, 30, 30));
+  QImage depth(64, 48, QImage::Format_RGB888);
+  depth.fill(QColor(40, 40, 40));
+  panel.setImages(color, depth, 2.5);
+  EXPECT_DOUBLE_EQ(panel.depthFar(), 2.5);
+  panel.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&panel));
+  const QImage shot = panel.grab().toImage();
+  ASSERT_FALSE(panel.depthRect().isEmpty());
+  EXPECT_GT(panel.colorRect().width(), 150) << "the images fill their half of the dock";
+  // Under the depth image: the scale from yellow (0 m, left) to purple (far, right).
+  const QRect d = panel.depthRect();
+  const int y = d.bottom() + 8;
+  const core::Rgb8 near = core::viridis(1.0);
+  const core::Rgb8 far = core::viridis(0.0);
+  EXPECT_TRUE(colorNear(shot.pixelColor(d.left() + 2, y), QColor(near.r, near.g, near.b), 30))
+      << saveForInspection(shot, "camera_panel");
+  EXPECT_TRUE(colorNear(shot.pixelColor(d.right() - 2, y), QColor(far.r, far.g, far.b), 30))
+      << saveForInspection(shot, "camera_panel");
+  // A click on the colour image opens it large.
+  QTest::mouseClick(&panel, Qt::LeftButton, Qt::NoModifier, panel.colorRect().center());
+  QWidget* large = nullptr;
+  for (QWidget* w : QApplication::topLevelWidgets()) {
+    if (w->objectName() == QStringLiteral("CameraImageDialog") && w->isVisible()) {
+      large = w;
+    }
+  }
+  ASSERT_NE(large, nullptr);
+  EXPECT_NE(large->windowTitle().indexOf(QStringLiteral("64 × 48")), -1) << large->windowTitle().toStdString();
+  auto* label = large->findChild<QLabel*>();
+  ASSERT_NE(label, nullptr);
+  EXPECT_EQ(label->pixmap().size(), QSize(128, 96)) << "twice its size (the screen has room)";
+  large->close();
+  // A click beside the images opens nothing; no frame: nothing to click.
+  panel.setImages({}, {}, 1.5);
+  QTest::mouseClick(&panel, Qt::LeftButton, Qt::NoModifier, QPoint(5, 5));
+  QApplication::processEvents();
+  for (QWidget* w : QApplication::topLevelWidgets()) {
+    EXPECT_FALSE(w->objectName() == QStringLiteral("CameraImageDialog") && w->isVisible());
+  }
+}
+
 TEST_F(ScanSupervisorTest, TheSamplerDockHasALegendASweepAxisAndThePosteriorsFruitCount) {
   widgets::ChainPlot plot;
   plot.resize(360, 260);
