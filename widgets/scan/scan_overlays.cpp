@@ -4,7 +4,7 @@
 
 namespace pomeseg::widgets {
 
-SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color) {
+SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color, bool volumes) {
   SceneOverlay o;
   const robot::SawyerModel model;
   const robot::ChainFrames frames = robot::forwardKinematics(model, joints);
@@ -15,6 +15,27 @@ SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color) {
     previous = p;
   }
   o.thickLines.push_back({previous, frames.hand.translation().cast<float>(), color});
+  if (!volumes) {
+    return o;
+  }
+  // The links' volumes: the model's collision capsules and spheres of the arm and its head (not the pedestal and the
+  // controller), a little lighter than the centre line so both show.
+  const core::Rgb8 shade{static_cast<std::uint8_t>(color.r + (255 - color.r) / 4),
+                         static_cast<std::uint8_t>(color.g + (255 - color.g) / 4),
+                         static_cast<std::uint8_t>(color.b + (255 - color.b) / 4)};
+  SceneOverlay::Mesh links;
+  for (const robot::CollisionShape& shape : model.collisionShapes()) {
+    if (shape.link == "base" || shape.kind == robot::CollisionShape::Kind::Box) {
+      continue;
+    }
+    const Eigen::Isometry3d frame = frames.frame(shape.link);
+    const Eigen::Vector3d half = shape.kind == robot::CollisionShape::Kind::Capsule
+                                     ? Eigen::Vector3d(0.0, 0.0, shape.length / 2.0)
+                                     : Eigen::Vector3d::Zero();
+    addCapsule(links, (frame * (shape.centre - half)).cast<float>(), (frame * (shape.centre + half)).cast<float>(),
+               static_cast<float>(shape.radius), shade, 10);
+  }
+  o.solids.push_back(std::move(links));
   return o;
 }
 

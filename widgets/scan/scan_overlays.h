@@ -13,8 +13,11 @@
 
 namespace pomeseg::widgets {
 
-/// The arm's links as thick lines at `joints` (the live arm grey, a preview's ghost in its colour).
-[[nodiscard]] SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color = {120, 130, 145});
+/// The arm at `joints`: its links as thick centre lines and its collision capsules as solid volumes (the live arm grey,
+/// a preview's ghost in its colour).
+/// `volumes` false: the centre lines only.
+[[nodiscard]] SceneOverlay armLinks(const robot::JointVector& joints, core::Rgb8 color = {120, 130, 145},
+                                    bool volumes = true);
 
 /// Camera frustums of the past views (white) and the camera's path along the joint path `path` (cyan).
 [[nodiscard]] SceneOverlay viewsOverlay(const std::vector<core::Pose>& cameras,

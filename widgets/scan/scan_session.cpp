@@ -364,8 +364,9 @@ class ScanRun {
     update.overlay = viewsOverlay(cameras_, view.move.path);
     for (std::size_t c = 0; c < view.candidateList.size(); ++c) {
       const auto& candidate = view.candidateList[c];
-      update.overlay.markers.push_back({candidate.camera.translation().cast<float>(),
-                                        candidate.reachable ? core::Rgb8{60, 200, 90} : core::Rgb8{220, 60, 50}});
+      const core::Rgb8 color = candidate.reachable ? core::Rgb8{60, 200, 90} : core::Rgb8{220, 60, 50};
+      update.overlay.markers.push_back({candidate.camera.translation().cast<float>(), color});
+      addFrustum(update.overlay, candidate.camera, color, 0.035);  // a small glyph: where it would look
       if (static_cast<int>(c) == view.chosen) {
         addFrustum(update.overlay, candidate.camera, {255, 210, 0}, 0.16);
       }

@@ -241,7 +241,7 @@ void ScanSupervisor::drawArm() {
       t = std::fmod(t, duration + 0.5);  // loops, with a short rest at the goal
     }
     constexpr core::Rgb8 kGhost{0, 200, 230};
-    const SceneOverlay ghost = armLinks(preview_->jointsAt(t), kGhost);
+    const SceneOverlay ghost = armLinks(preview_->jointsAt(t), kGhost, false);  // lines only: the live arm shows
     overlay.thickLines.insert(overlay.thickLines.end(), ghost.thickLines.begin(), ghost.thickLines.end());
     const robot::SawyerModel model;
     const robot::CameraMount mount;
@@ -403,6 +403,11 @@ core::Bounds ScanSupervisor::sceneBounds() const {
     }
     for (const auto& m : overlay->markers) {
       box.extend(m.position);
+    }
+    for (const auto& solid : overlay->solids) {
+      for (const auto& v : solid.vertices) {
+        box.extend(v);
+      }
     }
   }
   return box;

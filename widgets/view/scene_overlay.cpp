@@ -11,6 +11,9 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <cmath>
+#include <numbers>
+
 namespace pomeseg::widgets {
 namespace {
 
@@ -55,7 +58,68 @@ void setLines(Part& part, const std::vector<SceneOverlay::Line>& lines) {
   part.actor->SetVisibility(!lines.empty());
 }
 
+void setMeshes(Part& part, const std::vector<SceneOverlay::Mesh>& meshes, bool visible) {
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  auto colors = colorArray();
+  for (const auto& mesh : meshes) {
+    const vtkIdType offset = points->GetNumberOfPoints();
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+      points->InsertNextPoint(mesh.vertices[i].x(), mesh.vertices[i].y(), mesh.vertices[i].z());
+      const core::Rgb8 c = i < mesh.colors.size() ? mesh.colors[i] : core::Rgb8{200, 200, 200};
+      colors->InsertNextTuple3(c.r, c.g, c.b);
+    }
+    for (const auto& f : mesh.faces) {
+      const vtkIdType ids[3] = {offset + f[0], offset + f[1], offset + f[2]};
+      cells->InsertNextCell(3, ids);
+    }
+  }
+  part.data->Initialize();
+  part.data->SetPoints(points);
+  part.data->SetPolys(cells);
+  part.data->GetPointData()->SetScalars(colors);
+  part.data->Modified();
+  part.actor->SetVisibility(visible && !meshes.empty());
+}
+
 }  // namespace
+
+void addCapsule(SceneOverlay::Mesh& mesh, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius,
+                core::Rgb8 color, int segments) {
+  // Rings from the pole beyond `a` to the pole beyond `b`: a half sphere at each end, joined by the cylinder between
+  // the two equators.
+  const Eigen::Vector3f along =
+      (b - a).norm() > 1e-6F ? Eigen::Vector3f((b - a).normalized()) : Eigen::Vector3f::UnitZ();
+  const Eigen::Vector3f u = along.unitOrthogonal();
+  const Eigen::Vector3f v = along.cross(u);
+  constexpr int kLatitudes = 4;  // rings per half sphere, the equator included
+  const auto first = static_cast<std::uint32_t>(mesh.vertices.size());
+  std::vector<std::pair<Eigen::Vector3f, float>> rings;  // centre, radius
+  for (int k = 0; k <= kLatitudes; ++k) {
+    const float phi = -std::numbers::pi_v<float> / 2.0F * (1.0F - static_cast<float>(k) / kLatitudes);
+    rings.emplace_back(a + along * (radius * std::sin(phi)), radius * std::cos(phi));
+  }
+  for (int k = 0; k <= kLatitudes; ++k) {
+    const float phi = std::numbers::pi_v<float> / 2.0F * static_cast<float>(k) / kLatitudes;
+    rings.emplace_back(b + along * (radius * std::sin(phi)), radius * std::cos(phi));
+  }
+  for (const auto& [centre, rho] : rings) {
+    for (int j = 0; j < segments; ++j) {
+      const float theta = 2.0F * std::numbers::pi_v<float> * static_cast<float>(j) / segments;
+      mesh.vertices.push_back(centre + rho * (std::cos(theta) * u + std::sin(theta) * v));
+      mesh.colors.push_back(color);
+    }
+  }
+  const auto n = static_cast<std::uint32_t>(segments);
+  for (std::uint32_t r = 0; r + 1 < rings.size(); ++r) {
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const std::uint32_t p = first + r * n + j;
+      const std::uint32_t q = first + r * n + (j + 1) % n;
+      mesh.faces.push_back({p, q, p + n});
+      mesh.faces.push_back({q, q + n, p + n});
+    }
+  }
+}
 
 void addFrustum(SceneOverlay& overlay, const Eigen::Isometry3d& camera, core::Rgb8 color, double depth) {
   // SR300 depth: about 68° × 54° (fx 475 px over 640 × 480).
@@ -79,6 +143,7 @@ struct OverlayLayer::Actors {
   Part thick;
   Part markers;
   Part meshes;
+  Part solids;
 };
 
 OverlayLayer::OverlayLayer(vtkRenderer* renderer) : actors_(std::make_unique<Actors>()) {
@@ -88,14 +153,15 @@ OverlayLayer::OverlayLayer(vtkRenderer* renderer) : actors_(std::make_unique<Act
   actors_->markers.actor->GetProperty()->SetPointSize(9.0F);
   actors_->markers.actor->GetProperty()->SetRenderPointsAsSpheres(true);
   actors_->meshes.actor->GetProperty()->SetOpacity(0.55);
-  for (Part* p : {&actors_->thin, &actors_->thick, &actors_->markers, &actors_->meshes}) {
+  actors_->solids.actor->GetProperty()->SetOpacity(0.45);  // the arm's bulk without hiding the map and paths behind it
+  for (Part* p : {&actors_->thin, &actors_->thick, &actors_->markers, &actors_->meshes, &actors_->solids}) {
     p->actor->SetVisibility(false);
     renderer->AddActor(p->actor);
   }
 }
 
 OverlayLayer::~OverlayLayer() {
-  for (Part* p : {&actors_->thin, &actors_->thick, &actors_->markers, &actors_->meshes}) {
+  for (Part* p : {&actors_->thin, &actors_->thick, &actors_->markers, &actors_->meshes, &actors_->solids}) {
     actors_->renderer->RemoveActor(p->actor);
   }
 }
@@ -121,30 +187,8 @@ void OverlayLayer::set(const SceneOverlay& overlay) {
     part.data->Modified();
     part.actor->SetVisibility(!overlay.markers.empty());
   }
-  {
-    auto points = vtkSmartPointer<vtkPoints>::New();
-    auto cells = vtkSmartPointer<vtkCellArray>::New();
-    auto colors = colorArray();
-    for (const auto& mesh : overlay.meshes) {
-      const vtkIdType offset = points->GetNumberOfPoints();
-      for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-        points->InsertNextPoint(mesh.vertices[i].x(), mesh.vertices[i].y(), mesh.vertices[i].z());
-        const core::Rgb8 c = i < mesh.colors.size() ? mesh.colors[i] : core::Rgb8{200, 200, 200};
-        colors->InsertNextTuple3(c.r, c.g, c.b);
-      }
-      for (const auto& f : mesh.faces) {
-        const vtkIdType ids[3] = {offset + f[0], offset + f[1], offset + f[2]};
-        cells->InsertNextCell(3, ids);
-      }
-    }
-    Part& part = actors_->meshes;
-    part.data->Initialize();
-    part.data->SetPoints(points);
-    part.data->SetPolys(cells);
-    part.data->GetPointData()->SetScalars(colors);
-    part.data->Modified();
-    part.actor->SetVisibility(meshesVisible_ && !overlay.meshes.empty());
-  }
+  setMeshes(actors_->meshes, overlay.meshes, meshesVisible_);
+  setMeshes(actors_->solids, overlay.solids, true);
 }
 
 void OverlayLayer::setMeshesVisible(bool visible) {

@@ -39,15 +39,20 @@ struct SceneOverlay {
   std::vector<Line> lines;       ///< thin: frustums, trajectory
   std::vector<Line> thickLines;  ///< the arm's links
   std::vector<Marker> markers;   ///< candidate viewpoints
-  std::vector<Mesh> meshes;      ///< apple surfaces
+  std::vector<Mesh> meshes;      ///< apple surfaces (translucent, hideable)
+  std::vector<Mesh> solids;      ///< opaque volumes: the arm's links (its collision capsules and spheres)
   std::vector<Label> labels;     ///< apple ids beside the apples (PointCloudView paints them over the frame)
   [[nodiscard]] bool empty() const {
-    return lines.empty() && thickLines.empty() && markers.empty() && meshes.empty() && labels.empty();
+    return lines.empty() && thickLines.empty() && markers.empty() && meshes.empty() && solids.empty() && labels.empty();
   }
 };
 
 /// Adds the four edges and the apex lines of a camera's viewing pyramid (`depth` m deep, SR300 field of view).
 void addFrustum(SceneOverlay& overlay, const Eigen::Isometry3d& camera, core::Rgb8 color, double depth = 0.12);
+
+/// Appends a capsule from `a` to `b` of `radius` (a sphere when a == b) to `mesh`, `segments` around its axis.
+void addCapsule(SceneOverlay::Mesh& mesh, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius,
+                core::Rgb8 color, int segments = 12);
 
 /// Owns the VTK actors of an overlay. Threading: GUI thread only (VTK objects).
 class OverlayLayer {

@@ -4,7 +4,9 @@
 
 #include "engine/core/color_map.h"
 #include "engine/core/error.h"
+#include "engine/robot/sawyer.h"
 #include "engine/scan/run_config.h"
+#include "widgets/scan/scan_overlays.h"
 #include "widgets/scan/scan_settings.h"
 
 #include <gtest/gtest.h>
@@ -167,6 +169,27 @@ TEST(MakeScanOutcome, TheFilteredOutPointsAreTheContextAndEachAppleHasItsIdAsALa
 
   scan.map.mapFull = {};
   EXPECT_EQ(makeScanOutcome(scan.map, scan.segmentation, {}, {}, 0.0).context, nullptr) << "no full map: none";
+}
+
+TEST(ArmLinks, TheArmIsDrawnAsItsCentreLineAndItsCollisionVolumes) {
+  const robot::JointVector neutral = *robot::SawyerModel::namedPose("neutral");
+  const SceneOverlay arm = armLinks(neutral);
+  EXPECT_EQ(arm.thickLines.size(), 8U);
+  ASSERT_EQ(arm.solids.size(), 1U);
+  const robot::SawyerModel model;
+  std::size_t shapes = 0;
+  for (const auto& shape : model.collisionShapes()) {
+    shapes += shape.link != "base" && shape.kind != robot::CollisionShape::Kind::Box ? 1 : 0;
+  }
+  EXPECT_EQ(arm.solids[0].vertices.size(), shapes * 10 * 10) << "10 rings of 10 vertices per capsule";
+  // Every joint of the centre line lies inside the volumes (within some capsule's radius of one of its vertices' ring).
+  for (const auto& line : arm.thickLines) {
+    double nearest = 1e9;
+    for (const auto& v : arm.solids[0].vertices) {
+      nearest = std::min(nearest, static_cast<double>((v - line.b).norm()));
+    }
+    EXPECT_LT(nearest, 0.12) << "a joint far from every volume";
+  }
 }
 
 TEST(MakeScanOutcome, AnEmptySegmentationStillGivesAMapAndAScale) {

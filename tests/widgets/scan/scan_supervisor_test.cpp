@@ -85,6 +85,7 @@ TEST_F(ScanSupervisorTest, AConfirmedPreviewWaitsForTheOperatorAndSkipTriesTheNe
   EXPECT_EQ(armPoses.size(), posesBefore) << "the arm moved before the operator confirmed";
   EXPECT_EQ(window.view()->armOverlay().thickLines.size(), 16U) << "the live arm and the preview's ghost";
   EXPECT_GT(window.view()->armOverlay().lines.size(), 8U) << "the target's frustum and the planned camera path";
+  window.view()->frameBounds(scan->sceneBounds());  // the whole arm in view, as after each captured view
   const QImage ghost = window.view()->renderImage();
   int ghostPixels = 0;
   for (int y = 0; y < ghost.height(); ++y) {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pomeseg::test {
@@ -169,6 +170,47 @@ TEST_F(PointCloudViewTest, AppleSurfacesCanBeHiddenToSeeThePointsUnderThem) {
   EXPECT_TRUE(colorNear(view->renderImage().pixelColor(centre), bare.pixelColor(centre), 4));
   view->setSurfacesVisible(true);
   EXPECT_FALSE(colorNear(view->renderImage().pixelColor(centre), bare.pixelColor(centre), 20));
+}
+
+TEST(SceneOverlayGeometry, ACapsulesVerticesLieAtItsRadiusFromItsAxis) {
+  widgets::SceneOverlay::Mesh mesh;
+  const Eigen::Vector3f a(0.1F, 0.2F, 0.3F);
+  const Eigen::Vector3f b(0.4F, 0.2F, 0.7F);
+  widgets::addCapsule(mesh, a, b, 0.05F, core::Rgb8{1, 2, 3}, 8);
+  ASSERT_EQ(mesh.vertices.size(), 10U * 8U);
+  EXPECT_EQ(mesh.colors.size(), mesh.vertices.size());
+  for (const auto& v : mesh.vertices) {
+    const float t = std::clamp((v - a).dot(b - a) / (b - a).squaredNorm(), 0.0F, 1.0F);
+    EXPECT_NEAR((v - (a + t * (b - a))).norm(), 0.05F, 1e-5F);
+  }
+  for (const auto& f : mesh.faces) {
+    for (const std::uint32_t i : f) {
+      EXPECT_LT(i, mesh.vertices.size());
+    }
+  }
+  widgets::SceneOverlay::Mesh sphere;
+  widgets::addCapsule(sphere, a, a, 0.02F, core::Rgb8{1, 2, 3});
+  for (const auto& v : sphere.vertices) {
+    EXPECT_NEAR((v - a).norm(), 0.02F, 1e-5F) << "a == b: a sphere";
+  }
+}
+
+TEST_F(PointCloudViewTest, SolidVolumesAreDrawnOpaqueAndStayWhenSurfacesAreHidden) {
+  auto view = makeView();
+  view->setCloud(knownPlane(), UpAxis::MinusY);
+  const QImage bare = view->renderImage();
+  const widgets::CameraPose pose = view->cameraPose();
+  const Eigen::Vector3f mid = (0.5 * (pose.position + pose.focalPoint)).cast<float>();
+  const Eigen::Vector3f side = (pose.focalPoint - pose.position).normalized().unitOrthogonal().cast<float>();
+  widgets::SceneOverlay overlay;
+  overlay.solids.emplace_back();
+  widgets::addCapsule(overlay.solids.back(), mid - 0.1F * side, mid + 0.1F * side, 0.05F, core::Rgb8{255, 0, 255});
+  view->setOverlay(overlay);
+  view->setSurfacesVisible(false);  // the apples' switch: not the arm's
+  const QPoint centre(bare.width() / 2, bare.height() / 2);
+  const QImage drawn = view->renderImage();
+  EXPECT_FALSE(colorNear(drawn.pixelColor(centre), bare.pixelColor(centre), 20))
+      << saveForInspection(drawn, "solid_capsule");
 }
 
 TEST_F(PointCloudViewTest, AppleIdsAreDrawnAsLabelsThatCanBeHidden) {
