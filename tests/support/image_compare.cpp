@@ -44,6 +44,16 @@ bool colorNear(const QColor& actual, const QColor& expected, int tolerance) {
          std::abs(actual.blue() - expected.blue()) <= tolerance;
 }
 
+int pixelsNear(const QImage& image, const QColor& expected, int tolerance) {
+  int n = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      n += colorNear(image.pixelColor(x, y), expected, tolerance) ? 1 : 0;
+    }
+  }
+  return n;
+}
+
 std::string saveForInspection(const QImage& image, const std::string& name) {
   const auto path = failureArtifacts() / (name + ".png");
   image.save(QString::fromStdString(path.string()));

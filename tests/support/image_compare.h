@@ -21,6 +21,9 @@ struct ImageDifference {
 /// True when every channel of `actual` is within `tolerance` of `expected`.
 [[nodiscard]] bool colorNear(const QColor& actual, const QColor& expected, int tolerance);
 
+/// How many pixels of `image` are colorNear `expected`.
+[[nodiscard]] int pixelsNear(const QImage& image, const QColor& expected, int tolerance);
+
 /// Saves `image` as <build>/test-failures/<name>.png and returns the path (for messages).
 std::string saveForInspection(const QImage& image, const std::string& name);
 

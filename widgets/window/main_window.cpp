@@ -326,28 +326,26 @@ void MainWindow::createMenus() {
     viewMenu_->addAction(a);
   }
   viewMenu_->addAction(axesAction_);
-  QAction* surfaces = viewMenu_->addAction(tr("Apple &Surfaces"));
-  surfaces->setCheckable(true);
-  surfaces->setChecked(true);
-  surfaces->setShortcut(QKeySequence(Qt::Key_S));
-  surfaces->setToolTip(tr("Draw the apples' reconstructed surfaces (translucent) or hide them to see the points"));
-  connect(surfaces, &QAction::toggled, view_, &PointCloudView::setSurfacesVisible);
-  QAction* labels = viewMenu_->addAction(tr("Apple &Ids"));
-  labels->setObjectName(QStringLiteral("AppleIdsAction"));
-  labels->setCheckable(true);
-  labels->setChecked(true);
-  labels->setShortcut(QKeySequence(Qt::Key_T));
-  labels->setToolTip(tr("Label each found apple with its id (as in the Apples dock) beside it in the view"));
-  connect(labels, &QAction::toggled, view_, &PointCloudView::setLabelsVisible);
-  QAction* context = viewMenu_->addAction(tr("Filtered-out &Context"));
-  context->setObjectName(QStringLiteral("ContextAction"));
-  context->setCheckable(true);
-  context->setChecked(true);
-  context->setShortcut(QKeySequence(Qt::Key_C));
-  context->setToolTip(
-      tr("After a scan, draw the points the colour filter removed as dim grey context around the "
-         "apples"));
-  connect(context, &QAction::toggled, view_, &PointCloudView::setContextVisible);
+  // Overlay switches, each on at start: a checkable View action with its key, wired to the view.
+  const auto addSwitch = [&](const QString& text, const char* name, Qt::Key key, const QString& tip,
+                             void (PointCloudView::*slot)(bool)) {
+    QAction* action = viewMenu_->addAction(text);
+    action->setObjectName(QString::fromLatin1(name));
+    action->setCheckable(true);
+    action->setChecked(true);
+    action->setShortcut(QKeySequence(key));
+    action->setToolTip(tip);
+    connect(action, &QAction::toggled, view_, slot);
+  };
+  addSwitch(tr("Apple &Surfaces"), "AppleSurfacesAction", Qt::Key_S,
+            tr("Draw the apples' reconstructed surfaces (translucent) or hide them to see the points"),
+            &PointCloudView::setSurfacesVisible);
+  addSwitch(tr("Apple &Ids"), "AppleIdsAction", Qt::Key_T,
+            tr("Label each found apple with its id (as in the Apples dock) beside it in the view"),
+            &PointCloudView::setLabelsVisible);
+  addSwitch(tr("Filtered-out &Context"), "ContextAction", Qt::Key_C,
+            tr("After a scan, draw the points the colour filter removed as dim grey context around the apples"),
+            &PointCloudView::setContextVisible);
   viewMenu_->addSeparator();
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));

@@ -226,15 +226,7 @@ TEST_F(PointCloudViewTest, AppleIdsAreDrawnAsLabelsThatCanBeHidden) {
     p += 0.2F * towardsCamera;
   }
   leaves->colors.assign(leaves->size(), core::Rgb8{90, 90, 90});
-  const auto magenta = [](const QImage& image) {
-    int n = 0;
-    for (int y = 0; y < image.height(); ++y) {
-      for (int x = 0; x < image.width(); ++x) {
-        n += colorNear(image.pixelColor(x, y), QColor(255, 0, 255), 40) ? 1 : 0;
-      }
-    }
-    return n;
-  };
+  const auto magenta = [](const QImage& image) { return pixelsNear(image, QColor(255, 0, 255), 40); };
   EXPECT_EQ(magenta(view->renderImage()), 0);
   view->setOverlay(overlay);
   view->setContext(leaves);
@@ -265,15 +257,7 @@ TEST_F(PointCloudViewTest, FilteredOutContextIsDrawnDimAndNotFramed) {
   auto view = makeView();
   view->setCloud(shown, UpAxis::MinusY);
   const widgets::CameraPose framed = view->cameraPose();
-  const auto grey = [](const QImage& image) {
-    int n = 0;
-    for (int y = 0; y < image.height(); ++y) {
-      for (int x = 0; x < image.width(); ++x) {
-        n += colorNear(image.pixelColor(x, y), QColor(84, 86, 92), 8) ? 1 : 0;
-      }
-    }
-    return n;
-  };
+  const auto grey = [](const QImage& image) { return pixelsNear(image, QColor(84, 86, 92), 8); };
   const int before = grey(view->renderImage());
   view->setContext(context);
   const QImage withContext = view->renderImage();
