@@ -364,9 +364,15 @@ TEST_F(ScanSupervisorTest, TheWheelScrollsTheScanDockAndEditsAFieldOnlyOnceItHas
   if (scroll->verticalScrollBar()->maximum() > 0) {
     EXPECT_NE(scroll->verticalScrollBar()->value(), scrolled) << "the wheel scrolls the dock instead";
   }
-  sweeps->setFocus();
-  QTest::qWait(50);
-  ASSERT_TRUE(sweeps->hasFocus());
+  // Another test's window on the shared display can take the activation for a moment (ctest -j2 under one Xvfb):
+  // activate and focus until the field has the focus.
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&] {
+        window.activateWindow();
+        sweeps->setFocus();
+        return sweeps->hasFocus();
+      },
+      5000));
   turnWheel(sweeps, 1);
   EXPECT_EQ(sweeps->value(), value + sweeps->singleStep()) << "a focused field still takes the wheel";
 }
