@@ -56,31 +56,35 @@ std::vector<Sample> withoutClutter(const std::vector<Sample>& samples, const Sum
   std::vector<Sample> out;
   out.reserve(samples.size());
   for (const Sample& s : samples) {
-    std::vector<std::size_t> points(static_cast<std::size_t>(s.components), 0);
-    if (!options.partPoints.empty()) {
-      for (std::size_t i = 0; i < s.assignment.size() && i < options.partPoints.size(); ++i) {
-        if (s.assignment[i] >= 0) {
-          points[static_cast<std::size_t>(s.assignment[i])] += options.partPoints[i];
-        }
+    // Parts and points per label, counted from the assignment (not trusting `sizes` to be filled).
+    const auto labels = static_cast<std::size_t>(std::max(0, s.components));
+    std::vector<int> members(labels, 0);
+    std::vector<std::size_t> points(labels, 0);
+    for (std::size_t i = 0; i < s.assignment.size(); ++i) {
+      const std::int32_t label = s.assignment[i];
+      if (label >= 0 && static_cast<std::size_t>(label) < labels) {
+        ++members[static_cast<std::size_t>(label)];
+        points[static_cast<std::size_t>(label)] += i < options.partPoints.size() ? options.partPoints[i] : 0;
       }
     }
     Sample kept = s;
     kept.spheres.clear();
     kept.sizes.clear();
-    std::vector<std::int32_t> relabel(static_cast<std::size_t>(s.components), -2);  // −2: not seen yet
+    std::vector<std::int32_t> relabel(labels, -2);  // −2: not seen yet
     for (std::int32_t& label : kept.assignment) {
-      if (label < 0) {
+      if (label < 0 || static_cast<std::size_t>(label) >= labels) {
+        label = -1;
         continue;
       }
       auto& to = relabel[static_cast<std::size_t>(label)];
       if (to == -2) {
         const auto from = static_cast<std::size_t>(label);
         const bool apple =
-            s.sizes[from] >= options.minParts && (options.partPoints.empty() || points[from] >= options.minPoints);
+            members[from] >= options.minParts && (options.partPoints.empty() || points[from] >= options.minPoints);
         to = apple ? static_cast<std::int32_t>(kept.sizes.size()) : -1;
         if (apple) {
-          kept.sizes.push_back(s.sizes[from]);
-          kept.spheres.push_back(s.spheres[from]);
+          kept.sizes.push_back(members[from]);
+          kept.spheres.push_back(from < s.spheres.size() ? s.spheres[from] : Sphere{});
         }
       }
       label = to;

@@ -183,6 +183,19 @@ TEST(Posterior, FruitTooSmallToBeAnAppleAreReadAsBackground) {
   EXPECT_EQ(byParts[0].spheres[0].radius, kA.radius) << "relabelled in order of first appearance";
 }
 
+TEST(Posterior, ClutterIsCountedFromTheAssignmentNotFromTheSampleSizes) {
+  Sample bare;  // no sizes, and a label beyond the components: read as background, not a crash
+  bare.assignment = {0, 0, 0, 5, -1};
+  bare.spheres = {kA};
+  bare.components = 1;
+  SummaryOptions options;
+  options.minParts = 3;
+  const std::vector<Sample> kept = withoutClutter({bare}, options);
+  EXPECT_EQ(kept[0].assignment, (std::vector<std::int32_t>{0, 0, 0, -1, -1}));
+  EXPECT_EQ(kept[0].sizes, (std::vector<std::int32_t>{3}));
+  EXPECT_EQ(kept[0].components, 1);
+}
+
 TEST(Posterior, NoSamplesOrNoPartsGiveAnEmptySummary) {
   const Posterior none = summarise({}, 5, 3);
   EXPECT_EQ(none.samples, 0U);
