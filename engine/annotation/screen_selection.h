@@ -18,6 +18,23 @@ struct ScreenProjection {
   Eigen::Matrix4d worldToClip = Eigen::Matrix4d::Identity();
   int width = 1;
   int height = 1;
+
+  /// `world`'s normalised device coordinates (x right, y up, in [-1, 1] inside the view); nullopt behind the camera.
+  [[nodiscard]] std::optional<Eigen::Vector2d> ndc(const Eigen::Vector3d& world) const {
+    const Eigen::Vector4d clip = worldToClip * world.homogeneous();
+    if (!(clip.w() > 1e-9)) {
+      return std::nullopt;
+    }
+    return Eigen::Vector2d(clip.x() / clip.w(), clip.y() / clip.w());
+  }
+  /// `world`'s position on the viewport in pixels (y down); nullopt behind the camera.
+  [[nodiscard]] std::optional<Eigen::Vector2d> pixel(const Eigen::Vector3d& world) const {
+    const auto n = ndc(world);
+    if (!n) {
+      return std::nullopt;
+    }
+    return Eigen::Vector2d((n->x() + 1.0) * 0.5 * width, (1.0 - n->y()) * 0.5 * height);
+  }
 };
 
 /// The rendered depth (window z in [0, 1], 1 = nothing) of the whole viewport, row 0 at the

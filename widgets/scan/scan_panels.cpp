@@ -543,6 +543,9 @@ void ChainPlot::clear() {
 }
 
 void ChainPlot::addSweep(const SweepUpdate& sweep) {
+  if (sweep.burnIn > 0) {
+    burnIn_ = sweep.burnIn;
+  }
   chains_[sweep.chain].push_back({sweep.sweep, sweep.logJoint, sweep.components});
   update();
 }

@@ -156,6 +156,7 @@ class ChainPlot : public QWidget {
   explicit ChainPlot(QWidget* parent = nullptr);
   /// Forgets the sweeps (the burn-in stays until set again).
   void clear();
+  /// Adds a sweep; one that knows its run's burn-in sets it.
   void addSweep(const SweepUpdate& sweep);
   /// Sweeps discarded before samples are kept (0: unknown, nothing marked).
   void setBurnIn(int sweeps);

@@ -396,6 +396,7 @@ class ScanRun {
       u.sweep = s.sweep;
       u.logJoint = s.logJoint;
       u.components = s.components;
+      u.burnIn = config.segmentation.sampler.burnIn;
       if (s.chain == 0 && s.sweep % 4 == 0) {
         std::vector<core::Rgb8> colors(parts);
         for (std::size_t p = 0; p < parts; ++p) {

@@ -1,6 +1,5 @@
 #include "widgets/scan/scan_supervisor.h"
 
-#include "engine/core/error.h"
 #include "engine/robot/kinematics.h"
 #include "widgets/scan/pipeline_settings.h"
 #include "widgets/scan/scan_outcome.h"
@@ -161,11 +160,7 @@ bool ScanSupervisor::start(const ScanSettings& settings) {
   panel_->setRunning(true);
   planners_->clear();
   chainPlot_->clear();
-  try {
-    chainPlot_->setBurnIn(runConfigOf(settings).segmentation.sampler.burnIn);
-  } catch (const core::InputError&) {
-    chainPlot_->setBurnIn(0);  // the session's worker reports the bad document as the scan's failure
-  }
+  chainPlot_->setBurnIn(0);  // the sweeps bring this run's
   apples_->setApples({});
   outcome_ = {};
   endPreview();
@@ -395,19 +390,10 @@ void ScanSupervisor::onView(const ViewUpdate& v) {
 core::Bounds ScanSupervisor::sceneBounds() const {
   core::Bounds box = map_ ? map_->bounds() : core::Bounds{};
   for (const SceneOverlay* overlay : {&view_->overlay(), &view_->armOverlay()}) {
-    for (const auto& lines : {overlay->lines, overlay->thickLines}) {
-      for (const auto& l : lines) {
-        box.extend(l.a);
-        box.extend(l.b);
-      }
-    }
-    for (const auto& m : overlay->markers) {
-      box.extend(m.position);
-    }
-    for (const auto& solid : overlay->solids) {
-      for (const auto& v : solid.vertices) {
-        box.extend(v);
-      }
+    const core::Bounds drawn = overlay->bounds();
+    if (!drawn.empty()) {
+      box.extend(drawn.min);
+      box.extend(drawn.max);
     }
   }
   return box;

@@ -56,6 +56,7 @@ struct SweepUpdate {
   double logJoint = 0.0;
   int components = 0;
   std::shared_ptr<const core::PointCloud> sampleCloud;
+  int burnIn = 0;  ///< the run's burn-in sweeps (0: unknown)
 };
 
 /// A finished scan, ready to show: the map in each colouring, the apples, the pre-labels for annotating.

@@ -354,12 +354,11 @@ void PointCloudView::resetCamera() {
   camera->SetPosition(position.data());
   camera->SetViewUp(up.data());
   camera->SetViewAngle(30.0);
-  if (b.empty()) {
-    renderer_->ResetCamera(-1, 1, -1, 1, -1, 1);
-  } else {
-    renderer_->ResetCamera(b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(), b.max.z());
-    fitBoxInView(b);
+  if (!b.empty()) {
+    frameBounds(b);
+    return;
   }
+  renderer_->ResetCamera(-1, 1, -1, 1, -1, 1);
   renderer_->ResetCameraClippingRange();
   requestRender();
   emit cameraChanged();
@@ -422,11 +421,7 @@ void PointCloudView::facePrincipalPlane() {
   camera->SetPosition(position.data());
   const Eigen::Vector3d upNormalised = viewUp.normalized();
   camera->SetViewUp(upNormalised.data());
-  renderer_->ResetCamera(b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(), b.max.z());
-  fitBoxInView(b);
-  renderer_->ResetCameraClippingRange();
-  requestRender();
-  emit cameraChanged();
+  frameBounds(b);
 }
 
 void PointCloudView::frameBounds(const core::Bounds& box) {
@@ -574,15 +569,15 @@ void PointCloudView::drawLabels(QImage& frame) const {
   const double toLogical = 1.0 / frame.devicePixelRatio();
   const QFontMetrics metrics(font);
   for (const SceneOverlay::Label& label : overlay_->current().labels) {
-    const Eigen::Vector4d clip = projection.worldToClip * label.position.cast<double>().homogeneous();
-    if (clip.w() <= 1e-9) {
+    const auto at = projection.pixel(label.position.cast<double>());
+    if (!at) {
       continue;  // behind the camera
     }
-    const double x = (clip.x() / clip.w() + 1.0) * 0.5 * projection.width * toLogical;
-    const double y = (1.0 - clip.y() / clip.w()) * 0.5 * projection.height * toLogical;
+    const double x = at->x() * toLogical;
+    const double y = at->y() * toLogical;
     const QString text = QString::fromStdString(label.text);
-    const QRectF box(x - metrics.horizontalAdvance(text) / 2.0 - 4.0, y - metrics.height() - 4.0,
-                     metrics.horizontalAdvance(text) + 8.0, metrics.height() + 2.0);
+    const double textWidth = metrics.horizontalAdvance(text);
+    const QRectF box(x - textWidth / 2.0 - 4.0, y - metrics.height() - 4.0, textWidth + 8.0, metrics.height() + 2.0);
     painter.setPen(Qt::NoPen);
     painter.setBrush(QColor(20, 20, 20, 185));
     painter.drawRoundedRect(box, 3.0, 3.0);

@@ -84,6 +84,27 @@ void setMeshes(Part& part, const std::vector<SceneOverlay::Mesh>& meshes, bool v
 
 }  // namespace
 
+core::Bounds SceneOverlay::bounds() const {
+  core::Bounds box;
+  for (const auto* set : {&lines, &thickLines}) {
+    for (const auto& l : *set) {
+      box.extend(l.a);
+      box.extend(l.b);
+    }
+  }
+  for (const auto& m : markers) {
+    box.extend(m.position);
+  }
+  for (const auto* set : {&meshes, &solids}) {
+    for (const auto& mesh : *set) {
+      for (const auto& v : mesh.vertices) {
+        box.extend(v);
+      }
+    }
+  }
+  return box;
+}
+
 void addCapsule(SceneOverlay::Mesh& mesh, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius,
                 core::Rgb8 color, int segments) {
   // Rings from the pole beyond `a` to the pole beyond `b`: a half sphere at each end, joined by the cylinder between

@@ -42,6 +42,8 @@ struct SceneOverlay {
   std::vector<Mesh> meshes;      ///< apple surfaces (translucent, hideable)
   std::vector<Mesh> solids;      ///< opaque volumes: the arm's links (its collision capsules and spheres)
   std::vector<Label> labels;     ///< apple ids beside the apples (PointCloudView paints them over the frame)
+  /// The box of every line, marker, mesh and solid (labels are text: not included).
+  [[nodiscard]] core::Bounds bounds() const;
   [[nodiscard]] bool empty() const {
     return lines.empty() && thickLines.empty() && markers.empty() && meshes.empty() && solids.empty() && labels.empty();
   }

@@ -9,6 +9,7 @@
 #include "tests/support/test_paths.h"
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/scan/scan_panels.h"
+#include "widgets/scan/scan_settings.h"
 #include "widgets/scan/scan_supervisor.h"
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/window/main_window.h"
@@ -112,11 +113,10 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
     const annotation::ScreenProjection projection = window.view()->screenProjection();
     bool inside = !box.empty();
     for (int corner = 0; corner < 8 && inside; ++corner) {
-      const Eigen::Vector4d p((corner & 1) != 0 ? box.max.x() : box.min.x(),
-                              (corner & 2) != 0 ? box.max.y() : box.min.y(),
-                              (corner & 4) != 0 ? box.max.z() : box.min.z(), 1.0);
-      const Eigen::Vector4d clip = projection.worldToClip * p;
-      inside = clip.w() > 0.0 && std::abs(clip.x() / clip.w()) <= 1.02 && std::abs(clip.y() / clip.w()) <= 1.02;
+      const auto ndc = projection.ndc(Eigen::Vector3d((corner & 1) != 0 ? box.max.x() : box.min.x(),
+                                                      (corner & 2) != 0 ? box.max.y() : box.min.y(),
+                                                      (corner & 4) != 0 ? box.max.z() : box.min.z()));
+      inside = ndc && ndc->cwiseAbs().maxCoeff() <= 1.02;
     }
     viewsInFrame += inside ? 1 : 0;
   });
@@ -144,6 +144,8 @@ TEST_F(DemoScanTest, QTestDrivesACompleteSimulatedScanFromTheDemoProgram) {
   EXPECT_FALSE(scan->camera()->colorImage().isNull());
   EXPECT_FALSE(scan->camera()->depthImage().isNull());
   EXPECT_GT(scan->chainPlot()->samples(), 45U);
+  EXPECT_EQ(scan->chainPlot()->burnIn(), widgets::runConfigOf(settings).segmentation.sampler.burnIn)
+      << "the sweeps brought the run's burn-in";
   EXPECT_NE(scan->panel()->statusText().indexOf(QStringLiteral("apple")), -1)
       << scan->panel()->statusText().toStdString();
   ASSERT_TRUE(scan->outcome().entropy);

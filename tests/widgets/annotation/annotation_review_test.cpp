@@ -35,11 +35,10 @@ class AnnotationReviewTest : public AnnotationTest {
   }
   /// Where `p` is drawn, in the view's logical pixels.
   [[nodiscard]] QPoint screenOf(const Eigen::Vector3f& p) const {
-    const auto projection = window->view()->screenProjection();
-    const Eigen::Vector4d c = projection.worldToClip * p.cast<double>().homogeneous();
+    const auto at = window->view()->screenProjection().pixel(p.cast<double>());
     const double ratio = window->view()->devicePixelRatioF();
-    return {static_cast<int>(std::lround((c.x() / c.w() + 1.0) * 0.5 * projection.width / ratio)),
-            static_cast<int>(std::lround((1.0 - c.y() / c.w()) * 0.5 * projection.height / ratio))};
+    return at ? QPoint(static_cast<int>(std::lround(at->x() / ratio)), static_cast<int>(std::lround(at->y() / ratio)))
+              : QPoint(-1, -1);
   }
   void key(Qt::Key k, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
     QTest::keyClick(window->view(), k, modifiers);

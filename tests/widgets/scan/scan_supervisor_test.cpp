@@ -621,6 +621,10 @@ TEST_F(ScanSupervisorTest, TheSamplerDockShadesTheBurnInAndSummarisesTheSweepsAf
   EXPECT_LT(shaded(left + width / 3 + 3, left + width - 3), 5) << saveForInspection(image, "chain_plot_burn_in");
   plot.clear();
   EXPECT_EQ(plot.burnIn(), 3) << "clearing the sweeps keeps the run's burn-in";
+  plot.addSweep({0, 0, -1.0, 3, nullptr, 7});
+  EXPECT_EQ(plot.burnIn(), 7) << "a live sweep brings its run's burn-in";
+  plot.addSweep({0, 1, -1.0, 3, nullptr, 0});
+  EXPECT_EQ(plot.burnIn(), 7) << "a sweep that does not know it leaves it";
 }
 
 TEST(PipelineSettings, TheDefaultsParseAndBadDocumentsNameTheirFault) {

@@ -80,11 +80,11 @@ TEST_F(PointCloudViewInteraction, FramingABoxKeepsTheDirectionAndTheUsersMovesAr
   EXPECT_APPROX_WITHIN(direction(framed), direction(initial), 1e-6);
   const annotation::ScreenProjection projection = view->screenProjection();
   for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector4d p((corner & 1) != 0 ? 2.0 : -2.0, (corner & 2) != 0 ? 2.0 : -2.0,
-                            (corner & 4) != 0 ? 3.0 : 0.5, 1.0);
-    const Eigen::Vector4d clip = projection.worldToClip * p;
-    EXPECT_LE(std::abs(clip.x() / clip.w()), 1.0) << "corner " << corner;
-    EXPECT_LE(std::abs(clip.y() / clip.w()), 1.0) << "corner " << corner;
+    const auto ndc = projection.ndc(
+        Eigen::Vector3d((corner & 1) != 0 ? 2.0 : -2.0, (corner & 2) != 0 ? 2.0 : -2.0, (corner & 4) != 0 ? 3.0 : 0.5));
+    ASSERT_TRUE(ndc.has_value()) << "corner " << corner << " behind the camera";
+    EXPECT_LE(std::abs(ndc->x()), 1.0) << "corner " << corner;
+    EXPECT_LE(std::abs(ndc->y()), 1.0) << "corner " << corner;
   }
   EXPECT_FALSE(view->cameraMovedByUser()) << "framing is not the user's move";
   sendWheel(view.get(), {200, 150}, 120);

@@ -141,14 +141,23 @@ TEST_F(PointCloudViewTest, AFileOpensFacingItsPrincipalPlaneFromTheSensorsSide) 
   EXPECT_LT((view->cameraPose().position - before.position).norm(), 1e-9);
 }
 
+/// Halfway between the camera and its focal point, and a direction across the view there: where a test puts geometry
+/// over the cloud.
+Eigen::Vector3f midway(const widgets::CameraPose& pose) {
+  return (0.5 * (pose.position + pose.focalPoint)).cast<float>();
+}
+Eigen::Vector3f across(const widgets::CameraPose& pose) {
+  return (pose.focalPoint - pose.position).normalized().unitOrthogonal().cast<float>();
+}
+
 TEST_F(PointCloudViewTest, AppleSurfacesCanBeHiddenToSeeThePointsUnderThem) {
   auto view = makeView();
   view->setCloud(knownPlane(), UpAxis::MinusY);
   const QImage bare = view->renderImage();
   // A large magenta triangle between the camera and the plane, through the view's centre.
   const widgets::CameraPose pose = view->cameraPose();
-  const Eigen::Vector3f mid = (0.5 * (pose.position + pose.focalPoint)).cast<float>();
-  const Eigen::Vector3f side = (pose.focalPoint - pose.position).normalized().unitOrthogonal().cast<float>();
+  const Eigen::Vector3f mid = midway(pose);
+  const Eigen::Vector3f side = across(pose);
   const Eigen::Vector3f other = (pose.focalPoint - pose.position).normalized().cast<float>().cross(side);
   widgets::SceneOverlay overlay;
   widgets::SceneOverlay::Mesh mesh;
@@ -195,13 +204,31 @@ TEST(SceneOverlayGeometry, ACapsulesVerticesLieAtItsRadiusFromItsAxis) {
   }
 }
 
+TEST(SceneOverlayGeometry, TheBoundsHoldEveryLineMarkerMeshAndSolidButNotTheLabels) {
+  widgets::SceneOverlay overlay;
+  EXPECT_TRUE(overlay.bounds().empty());
+  overlay.lines.push_back({{0.F, 0.F, 0.F}, {1.F, 0.F, 0.F}, {}});
+  overlay.thickLines.push_back({{0.F, -2.F, 0.F}, {0.F, 0.F, 0.F}, {}});
+  overlay.markers.push_back({{0.F, 0.F, 3.F}, {}});
+  overlay.meshes.push_back({{{-4.F, 0.F, 0.F}}, {}, {}});
+  overlay.solids.emplace_back();
+  widgets::addCapsule(overlay.solids.back(), {0.F, 5.F, 0.F}, {0.F, 5.F, 0.F}, 0.5F, {});
+  overlay.labels.push_back({{100.F, 100.F, 100.F}, "#1", {}});
+  const core::Bounds box = overlay.bounds();
+  EXPECT_FLOAT_EQ(box.min.x(), -4.F);
+  EXPECT_FLOAT_EQ(box.max.x(), 1.F);
+  EXPECT_FLOAT_EQ(box.min.y(), -2.F);
+  EXPECT_NEAR(box.max.y(), 5.5F, 1e-5F);
+  EXPECT_FLOAT_EQ(box.max.z(), 3.F);
+}
+
 TEST_F(PointCloudViewTest, SolidVolumesAreDrawnOpaqueAndStayWhenSurfacesAreHidden) {
   auto view = makeView();
   view->setCloud(knownPlane(), UpAxis::MinusY);
   const QImage bare = view->renderImage();
   const widgets::CameraPose pose = view->cameraPose();
-  const Eigen::Vector3f mid = (0.5 * (pose.position + pose.focalPoint)).cast<float>();
-  const Eigen::Vector3f side = (pose.focalPoint - pose.position).normalized().unitOrthogonal().cast<float>();
+  const Eigen::Vector3f mid = midway(pose);
+  const Eigen::Vector3f side = across(pose);
   widgets::SceneOverlay overlay;
   overlay.solids.emplace_back();
   widgets::addCapsule(overlay.solids.back(), mid - 0.1F * side, mid + 0.1F * side, 0.05F, core::Rgb8{255, 0, 255});
