@@ -1,6 +1,6 @@
 #include "widgets/scan/camera_panel.h"
 
-#include "engine/core/color_map.h"
+#include "widgets/scan/palette_gradient.h"
 
 #include <QDialog>
 #include <QGuiApplication>
@@ -71,12 +71,7 @@ void CameraPanel::paintEvent(QPaintEvent* /*event*/) {
 
 void CameraPanel::drawDepthScale(QPainter& painter, const QRect& under) const {
   const QRect bar(under.left(), under.bottom() + 4, under.width(), 8);
-  for (int x = 0; x < bar.width(); ++x) {
-    // Near (0 m, left) is yellow, as in the image: viridis(1 − d / far).
-    const core::Rgb8 c = core::viridis(1.0 - static_cast<double>(x) / std::max(1, bar.width() - 1));
-    painter.setPen(QColor(c.r, c.g, c.b));
-    painter.drawLine(bar.left() + x, bar.top(), bar.left() + x, bar.bottom());
-  }
+  paintPaletteGradient(painter, bar, core::ScalarPalette::Viridis, true);  // near (0 m, left) yellow, as the image
   painter.setPen(palette().windowText().color());
   const int textTop = bar.bottom() + 1;
   const auto metres = [](double m) { return QString::number(m, 'g', 3); };

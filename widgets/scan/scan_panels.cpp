@@ -5,6 +5,7 @@
 #include "engine/io/atomic_file.h"
 #include "engine/planning/planner.h"
 #include "engine/sim/scene_spec.h"
+#include "widgets/scan/palette_gradient.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -716,11 +717,7 @@ void ColorBar::paintEvent(QPaintEvent* /*event*/) {
   QPainter painter(this);
   painter.fillRect(rect(), palette().window());
   const QRect bar(60, 4, std::max(10, width() - 120), 14);
-  for (int x = 0; x < bar.width(); ++x) {
-    const core::Rgb8 c = core::scalarColor(palette_, static_cast<double>(x) / std::max(1, bar.width() - 1));
-    painter.setPen(QColor(c.r, c.g, c.b));
-    painter.drawLine(bar.left() + x, bar.top(), bar.left() + x, bar.bottom());
-  }
+  paintPaletteGradient(painter, bar, palette_);
   painter.setPen(palette().windowText().color());
   painter.drawText(QRect(0, bar.top(), 56, bar.height()), Qt::AlignRight | Qt::AlignVCenter,
                    QString::number(low_, 'g', 3));

@@ -11,6 +11,7 @@
 #include "widgets/scan/scan_supervisor.h"
 #include "widgets/view/point_cloud_view.h"
 #include "widgets/view/view_defaults.h"
+#include "widgets/window/cloud_figures.h"
 #include "widgets/window/key_bindings.h"
 #include "widgets/window/label_file_dialog.h"
 
@@ -52,16 +53,6 @@ QString cloudFileFilter() {
     patterns << QStringLiteral("*%1").arg(e) << QStringLiteral("*%1").arg(e.toUpper());
   }
   return MainWindow::tr("Point clouds (%1);;All files (*)").arg(patterns.join(QLatin1Char(' ')));
-}
-
-/// The file-dialog filter of the label formats (annotation::labelFormats()): one entry per format to save, or one
-/// entry of every readable format to import.
-QString formatCount(std::uint64_t n) {
-  return QLocale().toString(static_cast<qulonglong>(n));
-}
-
-QString formatVector(const Eigen::Vector3f& v) {
-  return QStringLiteral("%1, %2, %3").arg(v.x(), 0, 'f', 4).arg(v.y(), 0, 'f', 4).arg(v.z(), 0, 'f', 4);
 }
 
 }  // namespace

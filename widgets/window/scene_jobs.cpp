@@ -5,20 +5,12 @@
 #include "engine/perception/scan_pipeline.h"
 #include "engine/sim/session_simulation.h"
 #include "engine/simrig/first_snapshot.h"
+#include "widgets/window/cloud_figures.h"
 
 #include <QFileInfo>
-#include <QLocale>
 
 namespace pomeseg::widgets {
 namespace {
-
-QString formatCount(std::uint64_t n) {
-  return QLocale().toString(static_cast<qulonglong>(n));
-}
-
-QString formatVector(const Eigen::Vector3f& v) {
-  return QStringLiteral("%1, %2, %3").arg(v.x(), 0, 'f', 4).arg(v.y(), 0, 'f', 4).arg(v.z(), 0, 'f', 4);
-}
 
 void addBounds(LoadedScene& scene, const core::PointCloud& cloud) {
   const auto b = cloud.bounds();
