@@ -1,6 +1,7 @@
 // Frame time of the 3D view (VTK offscreen render + read-back) for 100k and 1M points, at full
-// detail and at the level of detail used while the camera moves, with an empty view as the
-// reference measured in the same run. Run: xvfb-run -a pomeseg-bench-view [--benchmark_format=json]
+// detail (each pixel's nearest point; every point drawn as the reference) and at the level of
+// detail used while the camera moves, with an empty view as the reference measured in the same run. Run: xvfb-run -a
+// pomeseg-bench-view [--benchmark_format=json]
 #include "widgets/annotation/annotation_supervisor.h"
 #include "widgets/view/point_cloud_view.h"
 
@@ -11,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -60,6 +62,40 @@ void BM_FrameFullDetail(benchmark::State& state) {
     benchmark::DoNotOptimize(view->renderImage());
   }
   state.counters["points"] = static_cast<double>(view->shownPoints());
+  state.counters["drawn"] = static_cast<double>(view->drawnPoints());
+}
+
+/// A full-detail frame after the camera turned by a degree (as when a drag, a key or a review step ends): the pixels'
+/// nearest points are chosen again before the frame.
+void BM_FrameFullDetailAfterCameraMove(benchmark::State& state) {
+  const auto view = makeView(static_cast<std::size_t>(state.range(0)));
+  double step = 1.0;
+  for (auto _ : state) {
+    view->rotateCamera(step, 0.0);
+    benchmark::DoNotOptimize(view->renderImage());
+    step = -step;
+  }
+  state.counters["drawn"] = static_cast<double>(view->drawnPoints());
+}
+
+/// The reference for the two above: every point drawn, as before each pixel's nearest was chosen.
+void BM_FrameFullDetailEveryPoint(benchmark::State& state) {
+  const auto view = makeView(static_cast<std::size_t>(state.range(0)));
+  view->setNearestPerPixelAbove(std::numeric_limits<std::size_t>::max());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(view->renderImage());
+  }
+  state.counters["drawn"] = static_cast<double>(view->drawnPoints());
+}
+
+/// Full-detail frames of 1M points at point size 1, 2 (the default) and 3 pixels.
+void BM_FrameFullDetailPointSize(benchmark::State& state) {
+  const auto view = makeView(1'000'000);
+  view->setPointSize(static_cast<double>(state.range(0)));
+  (void)view->renderImage();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(view->renderImage());
+  }
 }
 
 void BM_FrameWhileMoving(benchmark::State& state) {
@@ -200,6 +236,13 @@ void BM_AnnotationTools1M(benchmark::State& state) {
 }
 
 BENCHMARK(BM_FrameFullDetail)->Arg(0)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameFullDetailAfterCameraMove)
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_FrameFullDetailEveryPoint)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameFullDetailPointSize)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FrameWhileMoving)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UpdateCloudAndFrame)->Arg(100'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_AnnotationStrokeUpdate1M)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);

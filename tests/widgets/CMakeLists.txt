@@ -1,6 +1,7 @@
 # @brief GUI tests of the widget modules (label "gui": real windows under xvfb-run -a), one program per module.
 pomeseg_add_test(widgets_view_tests GUI
   SOURCES view/point_cloud_view_test.cpp view/point_cloud_view_interaction_test.cpp view/view_defaults_test.cpp
+          view/nearest_per_pixel_test.cpp
           view/view_test_helpers.cpp
   LIBS pomeseg::widgets_view pomeseg::io)
 # The same view tests at a device pixel ratio of 2 (HiDPI).

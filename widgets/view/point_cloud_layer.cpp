@@ -1,6 +1,7 @@
 #include "widgets/view/point_cloud_layer.h"
 
 #include "engine/core/color_map.h"
+#include "widgets/view/nearest_per_pixel.h"
 #include "widgets/view/palette_table.h"
 
 #include <vtkActor.h>
@@ -29,9 +30,10 @@ namespace {
 constexpr const char* kRgbArray = "rgb";
 constexpr const char* kHeightArray = "height";
 
-/// Fills `poly` with the points `indices` of `cloud` as vertices, with rgb and height arrays.
+/// Fills `poly` with the points `indices` of `cloud`, with rgb and height arrays; each point a vertex when
+/// `everyPointAVertex`, otherwise no vertices yet (fitToView chooses them before the first frame).
 void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>& indices, UpAxis up,
-                   vtkPolyData* poly) {
+                   bool everyPointAVertex, vtkPolyData* poly) {
   const auto n = static_cast<vtkIdType>(indices.size());
   vtkNew<vtkPoints> points;
   points->SetDataTypeToFloat();
@@ -46,8 +48,10 @@ void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>
     height->SetValue(i, up == UpAxis::PlusZ ? p.z() : -p.y());
   }
   vtkNew<vtkIdTypeArray> connectivity;
-  connectivity->SetNumberOfValues(n);
-  std::iota(connectivity->GetPointer(0), connectivity->GetPointer(0) + n, vtkIdType{0});
+  if (everyPointAVertex) {
+    connectivity->SetNumberOfValues(n);
+    std::iota(connectivity->GetPointer(0), connectivity->GetPointer(0) + n, vtkIdType{0});
+  }
   vtkNew<vtkCellArray> verts;
   verts->SetData(1, connectivity);
 
@@ -104,6 +108,34 @@ std::size_t PointCloudLayer::shownPoints() const {
   return shownToCloud_.size();
 }
 
+std::size_t PointCloudLayer::drawnPoints() const {
+  return static_cast<std::size_t>(full_->GetNumberOfVerts());
+}
+
+void PointCloudLayer::fitToView(const annotation::ScreenProjection& projection) {
+  if (shownToCloud_.size() <= fitAbove_) {
+    return;  // every point is a vertex
+  }
+  const bool lod = lowDetail_ && lod_->GetNumberOfPoints() > 0;
+  vtkPolyData* poly = lod ? lod_.Get() : full_.Get();
+  std::optional<FittedView>& fitted = lod ? lodFitted_ : fullFitted_;
+  FittedView view{projection.worldToClip, projection.width, projection.height};
+  if (fitted == view) {
+    return;
+  }
+  const auto* xyz = static_cast<const float*>(poly->GetPoints()->GetVoidPointer(0));
+  const std::vector<std::uint32_t> kept =
+      nearestPerPixel(xyz, static_cast<std::size_t>(poly->GetNumberOfPoints()), projection);
+  const auto n = static_cast<vtkIdType>(kept.size());
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfValues(n);
+  std::copy(kept.begin(), kept.end(), connectivity->GetPointer(0));
+  vtkNew<vtkCellArray> verts;
+  verts->SetData(1, connectivity);
+  poly->SetVerts(verts);  // the point arrays keep their times: the mapper uploads the new indices only
+  fitted = std::move(view);
+}
+
 std::size_t PointCloudLayer::lodPoints() const {
   return static_cast<std::size_t>(lod_->GetNumberOfPoints() > 0 ? lod_->GetNumberOfPoints()
                                                                 : full_->GetNumberOfPoints());
@@ -143,6 +175,8 @@ void PointCloudLayer::refreshColors(const std::vector<std::uint32_t>& cloudIndic
 
 void PointCloudLayer::rebuild() {
   shownToCloud_.clear();
+  fullFitted_.reset();
+  lodFitted_.reset();
   bounds_ = core::Bounds{};
   locator_ = nullptr;
   if (cloud_) {
@@ -158,18 +192,23 @@ void PointCloudLayer::rebuild() {
     full_->Initialize();
     lod_->Initialize();
   } else {
-    buildPolyData(*cloud_, shownToCloud_, upAxis_, full_);
+    const bool fitted = shownToCloud_.size() > fitAbove_;  // fitToView chooses the vertices
+    buildPolyData(*cloud_, shownToCloud_, upAxis_, !fitted, full_);
     if (shownToCloud_.size() > lodBudget_) {
-      // A fixed-seed random subset: uniform over the cloud, identical from run to run.
-      std::vector<std::size_t> subset = shownToCloud_;
+      // A fixed-seed random subset of exactly lodBudget_ points, uniform over the cloud and identical from run to run;
+      // selection sampling keeps it in ascending order in one pass.
+      std::vector<std::size_t> subset;
+      subset.reserve(lodBudget_);
       std::mt19937_64 rng(42);
-      for (std::size_t i = 0; i < lodBudget_; ++i) {
-        std::uniform_int_distribution<std::size_t> pick(i, subset.size() - 1);
-        std::swap(subset[i], subset[pick(rng)]);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      const std::size_t total = shownToCloud_.size();
+      for (std::size_t i = 0; i < total && subset.size() < lodBudget_; ++i) {
+        const auto needed = static_cast<double>(lodBudget_ - subset.size());
+        if (static_cast<double>(total - i) * unit(rng) < needed) {
+          subset.push_back(shownToCloud_[i]);
+        }
       }
-      subset.resize(lodBudget_);
-      std::sort(subset.begin(), subset.end());
-      buildPolyData(*cloud_, subset, upAxis_, lod_);
+      buildPolyData(*cloud_, subset, upAxis_, !fitted, lod_);
       lodToCloud_ = std::move(subset);
     } else {
       lod_->Initialize();
@@ -243,6 +282,13 @@ void PointCloudLayer::setLodBudget(std::size_t points) {
   rebuild();
 }
 
+void PointCloudLayer::setNearestPerPixelAbove(std::size_t points) {
+  if (points != fitAbove_) {
+    fitAbove_ = points;
+    rebuild();
+  }
+}
+
 void PointCloudLayer::setLowDetail(bool low) {
   lowDetail_ = low;
   const bool haveData = !shownToCloud_.empty();
@@ -256,8 +302,11 @@ std::optional<std::size_t> PointCloudLayer::nearestPoint(const Eigen::Vector3d& 
     return std::nullopt;
   }
   if (!locator_) {
+    // Over the points alone: fitToView's new vertices must not make the locator rebuild itself on the next pick.
+    vtkNew<vtkPolyData> points;
+    points->SetPoints(full_->GetPoints());
     locator_ = vtkSmartPointer<vtkStaticPointLocator>::New();
-    locator_->SetDataSet(full_);
+    locator_->SetDataSet(points);
     locator_->BuildLocator();
   }
   double distance2 = 0.0;

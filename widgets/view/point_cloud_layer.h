@@ -1,6 +1,7 @@
 /// @brief PointCloudLayer: the VTK actors showing one core::PointCloud, with colouring and level of detail.
 #pragma once
 
+#include "engine/annotation/screen_selection.h"
 #include "engine/core/point_cloud.h"
 #include "widgets/view/color_mode.h"
 
@@ -23,7 +24,10 @@ class vtkStaticPointLocator;
 namespace pomeseg::widgets {
 
 /// Two actors over the same cloud: the full cloud, and a random subset of at most
-/// `lodBudget` points shown while the camera moves (llvmpipe renders ~1M points in ~0.5 s).
+/// `lodBudget` points shown while the camera moves (llvmpipe renders ~1M points in ~0.3 s).
+/// A cloud of more than `nearestPerPixelAbove` points (50k) draws, of either set, only the point
+/// nearest the camera in each pixel (fitToView, nearestPerPixel): the frame looks the same and
+/// costs what the covered pixels cost.
 ///
 /// Threading: GUI thread only. The cloud is shared read-only with whoever produced it.
 class PointCloudLayer {
@@ -42,6 +46,13 @@ class PointCloudLayer {
   [[nodiscard]] std::size_t shownPoints() const;
   /// Points drawn while the camera moves.
   [[nodiscard]] std::size_t lodPoints() const;
+  /// Points the full-detail frame draws: shownPoints(), or fewer once fitToView kept each pixel's nearest.
+  [[nodiscard]] std::size_t drawnPoints() const;
+
+  /// Before a frame seen through `projection`: a cloud above nearestPerPixelAbove draws, of the points of the
+  /// detail shown (all, or the subset while the camera moves), each pixel's nearest. Nothing to do when neither the
+  /// camera, the viewport, the detail nor the cloud changed.
+  void fitToView(const annotation::ScreenProjection& projection);
 
   void setColorMode(ColorMode mode);
   [[nodiscard]] ColorMode colorMode() const { return mode_; }
@@ -54,6 +65,8 @@ class PointCloudLayer {
   void setPointSize(double pixels);
 
   void setLodBudget(std::size_t points);
+  /// Clouds of more points draw each pixel's nearest only (a huge value: always every point).
+  void setNearestPerPixelAbove(std::size_t points);
   [[nodiscard]] std::size_t lodBudget() const { return lodBudget_; }
   /// Shows the subset (true) or the full cloud (false). No-op when the cloud fits the budget.
   void setLowDetail(bool low);
@@ -86,7 +99,17 @@ class PointCloudLayer {
   UpAxis upAxis_ = UpAxis::PlusZ;
   QColor uniform_{200, 200, 200};
   std::size_t lodBudget_ = 200'000;
+  std::size_t fitAbove_ = 50'000;
   bool lowDetail_ = false;
+  /// The view a poly's vertices were last fitted to (nullopt: every point is a vertex).
+  struct FittedView {
+    Eigen::Matrix4d worldToClip;
+    int width = 0;
+    int height = 0;
+    bool operator==(const FittedView&) const = default;
+  };
+  std::optional<FittedView> fullFitted_;
+  std::optional<FittedView> lodFitted_;
 };
 
 }  // namespace pomeseg::widgets

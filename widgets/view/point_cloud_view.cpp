@@ -233,6 +233,10 @@ std::size_t PointCloudView::shownPoints() const {
   return layer_->shownPoints();
 }
 
+std::size_t PointCloudView::drawnPoints() const {
+  return layer_->drawnPoints();
+}
+
 void PointCloudView::setColorMode(ColorMode mode) {
   const bool changed = mode != layer_->colorMode();
   layer_->setColorMode(mode);
@@ -337,6 +341,12 @@ void PointCloudView::setOrientationAxesVisible(bool visible) {
 void PointCloudView::setLevelOfDetailBudget(std::size_t points) {
   layer_->setLodBudget(points);
   context_->setLodBudget(points);
+}
+
+void PointCloudView::setNearestPerPixelAbove(std::size_t points) {
+  layer_->setNearestPerPixelAbove(points);
+  context_->setNearestPerPixelAbove(points);
+  requestRender();
 }
 
 std::size_t PointCloudView::levelOfDetailBudget() const {
@@ -522,6 +532,9 @@ void PointCloudView::renderFrame(bool lowDetail) {
   layer_->setLowDetail(lowDetail);
   context_->setPointSize(std::max(1.0, 0.5 * pointSize_ * devicePixelRatioF()));
   context_->setLowDetail(lowDetail);
+  const annotation::ScreenProjection projection = screenProjection();
+  layer_->fitToView(projection);
+  context_->fitToView(projection);
   // The bar of what the points are coloured by: the height while colouring by height, otherwise whatever the owner of
   // the shown colours set (entropy, the surfaces' spread).
   if (const auto range = heightRange()) {

@@ -95,6 +95,8 @@ class PointCloudView : public QWidget {
   void refreshColors(const std::vector<std::uint32_t>& cloudIndices);
   [[nodiscard]] std::shared_ptr<const core::PointCloud> cloud() const;
   [[nodiscard]] std::size_t shownPoints() const;
+  /// Points the full-detail frame draws: a cloud above the level-of-detail budget draws each pixel's nearest only.
+  [[nodiscard]] std::size_t drawnPoints() const;
 
   void setColorMode(ColorMode mode);
   [[nodiscard]] ColorMode colorMode() const;
@@ -131,6 +133,9 @@ class PointCloudView : public QWidget {
   /// Points drawn while the camera moves (clouds at most this big always draw in full).
   void setLevelOfDetailBudget(std::size_t points);
   [[nodiscard]] std::size_t levelOfDetailBudget() const;
+  /// Clouds of more points (default 50k) draw only the point nearest the camera in each pixel: the same frame at a
+  /// fraction of llvmpipe's cost. SIZE_MAX draws every point (the reference the tests and benchmarks compare with).
+  void setNearestPerPixelAbove(std::size_t points);
 
   void resetCamera();
   /// The labelling tool's outline drawn over the view while a stroke lasts (path in device pixels, as the stroke

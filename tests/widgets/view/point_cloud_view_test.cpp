@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pomeseg::test {
 namespace {
@@ -366,6 +367,47 @@ TEST_F(PointCloudViewTest, LargeCloudsKeepAReducedSubsetForInteraction) {
   sendMouse(view.get(), QEvent::MouseButtonRelease, centre + QPointF(30, 0), Qt::LeftButton, Qt::NoButton);
   view->repaint();
   EXPECT_FALSE(view->lastFrameWasLowDetail());
+}
+
+TEST_F(PointCloudViewTest, FullDetailDrawsEachPixelsNearestPointAndLooksTheSameAsDrawingAll) {
+  // 300k points in a 400 x 300 view: above the threshold, only each pixel's nearest point is drawn.
+  const auto cloud = randomCloud(300'000);
+  const auto frameOf = [&](std::size_t fitAbove, double azimuth) {
+    auto view = makeView();
+    view->setNearestPerPixelAbove(fitAbove);
+    view->setCloud(cloud, UpAxis::PlusZ);
+    view->rotateCamera(azimuth, 0.0);
+    const QImage image = view->renderImage();
+    return std::make_pair(image, view->drawnPoints());
+  };
+  for (const double azimuth : {0.0, 35.0}) {
+    const auto [all, drawnAll] = frameOf(std::numeric_limits<std::size_t>::max(), azimuth);
+    const auto [nearest, drawnNearest] = frameOf(50'000, azimuth);
+    EXPECT_EQ(drawnAll, 300'000U);
+    const auto pixels = static_cast<std::size_t>(nearest.width()) * static_cast<std::size_t>(nearest.height());
+    EXPECT_LE(drawnNearest, pixels);
+    EXPECT_LT(drawnNearest, 300'000U / 2) << "most points share a pixel with a nearer one";
+    const ImageDifference difference = compareImages(nearest, all, 24);
+    EXPECT_LT(difference.fractionDifferent, 0.02) << "azimuth " << azimuth;  // measured: 0.6-0.8 %, 0.05 % at DPR 2
+    if (difference.fractionDifferent >= 0.02) {
+      (void)saveForInspection(nearest, "full_detail_nearest_per_pixel_" + std::to_string(static_cast<int>(azimuth)));
+      (void)saveForInspection(all, "full_detail_all_points_" + std::to_string(static_cast<int>(azimuth)));
+    }
+  }
+}
+
+TEST_F(PointCloudViewTest, TheNearestPointsFollowTheCamera) {
+  auto view = makeView();
+  view->setCloud(randomCloud(300'000), UpAxis::PlusZ);
+  (void)view->renderImage();
+  const std::size_t before = view->drawnPoints();
+  view->zoomCamera(0.3);  // farther: the cube covers a tenth of the pixels, so fewer points win one
+  (void)view->renderImage();
+  EXPECT_LT(view->drawnPoints(), before / 3);
+  EXPECT_GT(view->drawnPoints(), 0U);
+  view->setNearestPerPixelAbove(400'000);
+  (void)view->renderImage();
+  EXPECT_EQ(view->drawnPoints(), 300'000U) << "under the threshold every point is drawn again";
 }
 
 TEST_F(PointCloudViewTest, WheelZoomUsesLowDetailUntilItSettles) {
