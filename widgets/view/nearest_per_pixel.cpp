@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <limits>
 
 namespace pomeseg::widgets {
@@ -12,9 +14,10 @@ std::vector<std::uint32_t> nearestPerPixel(const float* xyz, std::size_t count,
   const int width = std::max(1, projection.width);
   const int height = std::max(1, projection.height);
   const auto pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  std::vector<float> nearest(pixels, std::numeric_limits<float>::infinity());
-  std::vector<std::uint32_t> winner(pixels, kNone);
+  // One word per pixel: the depth's order-preserving bits above the point's index, so the smallest word is the nearest
+  // point (the lower index on a tie) and each point costs one read and at most one write.
+  constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
+  std::vector<std::uint64_t> best(pixels, kNone);
   // NDC z = clip z / clip w grows with the distance from the camera for perspective and parallel projections alike
   // (for any clipping range), so it orders the points of one pixel; the clipping range need not be final yet.
   const Eigen::Matrix4f m = projection.worldToClip.cast<float>();
@@ -35,17 +38,20 @@ std::vector<std::uint32_t> nearestPerPixel(const float* xyz, std::size_t count,
       continue;  // outside the viewport, or NaN
     }
     const float depth = (m(2, 0) * x + m(2, 1) * y + m(2, 2) * z + m(2, 3)) * inverse;
+    if (std::isnan(depth)) {
+      continue;
+    }
     const std::size_t pixel =
         static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(column);
-    if (depth < nearest[pixel]) {
-      nearest[pixel] = depth;
-      winner[pixel] = static_cast<std::uint32_t>(i);
-    }
+    const auto bits = std::bit_cast<std::uint32_t>(depth);
+    const std::uint32_t ordered = (bits & 0x80000000U) != 0 ? ~bits : bits | 0x80000000U;  // floats' order as integers
+    const std::uint64_t word = (static_cast<std::uint64_t>(ordered) << 32U) | static_cast<std::uint64_t>(i);
+    best[pixel] = std::min(best[pixel], word);
   }
   std::vector<std::uint32_t> kept;
-  for (const std::uint32_t index : winner) {
-    if (index != kNone) {
-      kept.push_back(index);
+  for (const std::uint64_t word : best) {
+    if (word != kNone) {
+      kept.push_back(static_cast<std::uint32_t>(word & 0xFFFFFFFFU));
     }
   }
   return kept;

@@ -11,7 +11,7 @@ namespace pomeseg::widgets {
 
 /// Of the `count` points at `xyz` (x, y, z per point, in the world frame), the index of the point nearest the camera in
 /// each pixel of `projection`'s viewport, in pixel order (rows, then columns). Points behind the camera or outside the
-/// viewport are left out; non-finite coordinates never win a pixel. Ties keep the lower index.
+/// viewport are left out; non-finite coordinates never win a pixel. Ties keep the lower index. `count` < 2^32.
 ///
 /// Why: llvmpipe's cost grows with the points drawn, not the pixels covered, and a 1M-point cloud in an 800x600 view
 /// puts several points in each covered pixel. Drawing only each pixel's nearest point keeps what the eye sees (a point
