@@ -301,12 +301,14 @@ std::size_t AnnotationSupervisor::fillAt(QPointF position, Qt::KeyboardModifiers
   if (!seed) {
     return 0;
   }
-  const bool computesParts = !region && !session_->partsKnown();
-  if (computesParts) {
-    QApplication::setOverrideCursor(Qt::WaitCursor);  // supervoxels of the whole cloud, once
+  // Supervoxels of the whole cloud (once), or a flood that may reach most of a big cloud (~1.7 us per point reached:
+  // a second for 667k points): the wait cursor says the click was taken.
+  const bool mayTakeLong = region ? session_->document().size() > 200'000 : !session_->partsKnown();
+  if (mayTakeLong) {
+    QApplication::setOverrideCursor(Qt::WaitCursor);
   }
   const std::size_t changed = session_->fill(*seed, region, (modifiers & Qt::ControlModifier) != 0);
-  if (computesParts) {
+  if (mayTakeLong) {
     QApplication::restoreOverrideCursor();
   }
   return changed;
