@@ -23,15 +23,17 @@ struct LabelProject {
   std::uint16_t currentInstance = 0;
 };
 
-/// Writes `path` (a JSON document, conventionally *.pomeseg) and beside it `<stem>.cloud.pcd`
+/// Writes `path` (a JSON document, conventionally *.pomeseg) and beside it `<stem>.cloud.<g>.pcd`
 /// (binary, the cloud with `label` / `object` and the suggestions' `entropy`) and, with
-/// suggestions, `<stem>.suggestions.label` (SemanticKITTI). The data files are written first and
-/// the JSON last, each atomically: a crash mid-save leaves the previous project readable.
-/// Throws core::InputError.
+/// suggestions, `<stem>.suggestions.<g>.label` (SemanticKITTI), g the save's generation. The data
+/// files are written first under new names and the JSON last, atomically, naming them; the
+/// previous generation's files are removed after. A save killed at any moment leaves the previous
+/// project whole. Throws core::InputError.
 void writeLabelProject(const std::filesystem::path& path, const LabelProject& project);
 
 /// Reads and validates a project (format, the data files, counts and class ids against the
-/// project's class table); throws core::InputError naming the file at fault.
+/// project's class table); throws core::InputError naming the file at fault. The data files must
+/// be plain names beside the project (no path, no link out of its folder).
 [[nodiscard]] LabelProject readLabelProject(const std::filesystem::path& path);
 
 }  // namespace pomeseg::annotation

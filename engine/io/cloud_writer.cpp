@@ -3,12 +3,16 @@
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/cloud_reader.h"
+#include "engine/io/pcd_header.h"
 #include "engine/io/pcl_cloud_conversion.h"
 #include "engine/io/pcl_silence.h"
+#include "engine/io/ply_header.h"
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
+
+#include <limits>
 
 namespace pomeseg::io {
 
@@ -37,6 +41,19 @@ void writeCloud(const std::filesystem::path& path, const core::PointCloud& cloud
     }
     if (status < 0) {
       throw core::InputError(path.string(), "cannot write the file (disk full or no permission?)");
+    }
+    // PCL's writers do not report every failed write (PLY's ignores a full disk or the file-size limit): the file
+    // replaces the previous one only once its header reads back and its size holds every point.
+    std::uint64_t points = 0;
+    try {
+      const ReadLimits unlimited{.maxPoints = std::numeric_limits<std::uint64_t>::max(),
+                                 .maxFields = std::numeric_limits<std::uint32_t>::max()};
+      points = (format == CloudFormat::Pcd ? readPcdHeader(tmp, unlimited) : readPlyHeader(tmp, unlimited)).points;
+    } catch (const core::InputError&) {
+      throw core::InputError(path.string(), "cannot write the file (disk full or file too large?)");
+    }
+    if (points != cloud.size()) {
+      throw core::InputError(path.string(), "cannot write the file (disk full or file too large?)");
     }
   });
 }

@@ -44,3 +44,18 @@ pomeseg_add_test(engine_annotation_tests SOURCES annotation/annotation_test.cpp 
 pomeseg_add_test(engine_simrig_tests SOURCES simrig/first_snapshot_test.cpp simrig/contact_check_test.cpp LIBS pomeseg::simrig LABELS engine)
 pomeseg_add_test(engine_batch_tests SOURCES batch/manifest_test.cpp batch/batch_folder_test.cpp
   LIBS pomeseg::batch pomeseg::io nlohmann_json::nlohmann_json LABELS engine)
+
+# The kill harness (tests/engine/reliability): crash_writer saves one kind of user file over and over until it is
+# killed; the test kills it 200 times per kind and reads what is left.
+add_library(pomeseg_versioned_writes STATIC reliability/versioned_writes.cpp)
+target_link_libraries(pomeseg_versioned_writes PUBLIC pomeseg::annotation pomeseg::batch pomeseg::io
+                                                      nlohmann_json::nlohmann_json)
+target_include_directories(pomeseg_versioned_writes PUBLIC "${PROJECT_SOURCE_DIR}")
+pomeseg_target_defaults(pomeseg_versioned_writes)
+add_executable(crash_writer reliability/crash_writer_main.cpp)
+target_link_libraries(crash_writer PRIVATE pomeseg_versioned_writes)
+pomeseg_target_defaults(crash_writer)
+pomeseg_add_test(engine_crash_safety_tests SOURCES reliability/crash_safety_test.cpp
+  LIBS pomeseg_versioned_writes LABELS engine)
+target_compile_definitions(engine_crash_safety_tests PRIVATE CRASH_WRITER_PATH="$<TARGET_FILE:crash_writer>")
+add_dependencies(engine_crash_safety_tests crash_writer)

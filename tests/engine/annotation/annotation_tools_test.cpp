@@ -206,8 +206,8 @@ TEST(LabelProject, RoundTripsEverything) {
   const test::TempDir dir;
   const LabelProject project = sampleProject();
   writeLabelProject(dir / "work.pomeseg", project);
-  EXPECT_TRUE(std::filesystem::exists(dir / "work.cloud.pcd"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "work.suggestions.label"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "work.cloud.1.pcd"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "work.suggestions.1.label"));
   const LabelProject back = readLabelProject(dir / "work.pomeseg");
   EXPECT_EQ(back.labels, project.labels);
   ASSERT_TRUE(back.suggestions.has_value());
@@ -265,13 +265,85 @@ TEST(LabelProject, BadFilesGiveOneClearErrorAndASaveNeverLosesThePreviousProject
   test::writeFile(dir / "p.pomeseg", j.dump());
   expectError("0");  // no class 0 in the table
   test::writeFile(dir / "p.pomeseg", good);
-  std::filesystem::remove(dir / "p.suggestions.label");
-  expectError("p.suggestions.label");
+  std::filesystem::remove(dir / "p.suggestions.1.label");
+  expectError("p.suggestions.1.label");
+  writeLabelProject(dir / "p.pomeseg", project);                          // generation 2
+  test::writeFile(dir / "p.suggestions.2.label", std::string(12, '\0'));  // truncated
+  expectError("p.suggestions.2.label");
+  std::filesystem::remove(dir / "p.cloud.2.pcd");
+  expectError("p.cloud.2.pcd");
+}
+
+TEST(LabelProject, EachSaveWritesNewDataFilesAndRemovesThePreviousOnesAfterItsJson) {
+  const test::TempDir dir;
+  LabelProject project = sampleProject();
   writeLabelProject(dir / "p.pomeseg", project);
-  test::writeFile(dir / "p.suggestions.label", std::string(12, '\0'));  // truncated
-  expectError("p.suggestions.label");
-  std::filesystem::remove(dir / "p.cloud.pcd");
-  expectError("p.cloud.pcd");
+  project.labels.classes[3] = 6;
+  writeLabelProject(dir / "p.pomeseg", project);
+  const auto j = nlohmann::json::parse(test::readFile(dir / "p.pomeseg"));
+  EXPECT_EQ(j["generation"], 2);
+  EXPECT_EQ(j["cloud"], "p.cloud.2.pcd");
+  EXPECT_EQ(j["suggestions"], "p.suggestions.2.label");
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.cloud.1.pcd"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.suggestions.1.label"));
+  EXPECT_EQ(readLabelProject(dir / "p.pomeseg").labels.classes[3], 6);
+  // A save killed before its JSON left generation 3's files: the next save skips the name, and removes them.
+  test::writeFile(dir / "p.cloud.3.pcd", "torn");
+  test::writeFile(dir / "other.cloud.3.pcd", "another project's");
+  writeLabelProject(dir / "p.pomeseg", project);
+  EXPECT_EQ(nlohmann::json::parse(test::readFile(dir / "p.pomeseg"))["cloud"], "p.cloud.4.pcd");
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.cloud.3.pcd"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "other.cloud.3.pcd"));
+  // A project saved before generations (NAME.cloud.pcd, no "generation") still opens, and its next save replaces it.
+  std::filesystem::rename(dir / "p.cloud.4.pcd", dir / "p.cloud.pcd");
+  std::filesystem::rename(dir / "p.suggestions.4.label", dir / "p.suggestions.label");
+  nlohmann::json old = nlohmann::json::parse(test::readFile(dir / "p.pomeseg"));
+  old.erase("generation");
+  old["cloud"] = "p.cloud.pcd";
+  old["suggestions"] = "p.suggestions.label";
+  test::writeFile(dir / "p.pomeseg", old.dump());
+  EXPECT_EQ(readLabelProject(dir / "p.pomeseg").labels.classes[3], 6);
+  writeLabelProject(dir / "p.pomeseg", project);
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.cloud.pcd"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.suggestions.label"));
+  EXPECT_EQ(readLabelProject(dir / "p.pomeseg").labels, project.labels);
+}
+
+TEST(LabelProject, ItsDataFilesMustLieBesideIt) {
+  const test::TempDir dir;
+  std::filesystem::create_directories(dir / "project");
+  writeLabelProject(dir / "project" / "p.pomeseg", sampleProject());
+  const nlohmann::json good = nlohmann::json::parse(test::readFile(dir / "project" / "p.pomeseg"));
+  // Someone else's project naming files elsewhere: refused before anything is read.
+  std::filesystem::copy_file(dir / "project" / "p.cloud.1.pcd", dir / "outside.pcd");
+  for (const std::string name : {"../outside.pcd", "/etc/passwd", "sub/p.cloud.1.pcd", "..", ""}) {
+    nlohmann::json j = good;
+    j["cloud"] = name;
+    test::writeFile(dir / "project" / "p.pomeseg", j.dump());
+    try {
+      (void)readLabelProject(dir / "project" / "p.pomeseg");
+      ADD_FAILURE() << "accepted '" << name << "'";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a file beside the project"), std::string::npos) << e.what();
+    }
+  }
+  // A link beside it that leads out of the folder.
+  std::filesystem::create_symlink(dir / "outside.pcd", dir / "project" / "link.pcd");
+  nlohmann::json j = good;
+  j["suggestions"] = "link.pcd";
+  test::writeFile(dir / "project" / "p.pomeseg", j.dump());
+  try {
+    (void)readLabelProject(dir / "project" / "p.pomeseg");
+    ADD_FAILURE() << "followed the link";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the project's folder"), std::string::npos) << e.what();
+  }
+  // A link that stays in the folder is fine.
+  std::filesystem::create_symlink("p.cloud.1.pcd", dir / "project" / "inside.pcd");
+  j = good;
+  j["cloud"] = "inside.pcd";
+  test::writeFile(dir / "project" / "p.pomeseg", j.dump());
+  EXPECT_NO_THROW((void)readLabelProject(dir / "project" / "p.pomeseg"));
 }
 
 }  // namespace

@@ -1,0 +1,99 @@
+// The kill harness: a writer process saving one kind of user file over and over is SIGKILLed at random moments, 200
+// times per kind; after every kill the file must be one whole version (the old or the new), accepted by pomeseg's
+// reader. And a save that hits the file-size limit (as on a full disk) fails with one clear message, the previous
+// version intact.
+#include "tests/engine/reliability/versioned_writes.h"
+#include "tests/support/background_process.h"
+#include "tests/support/run_process.h"
+#include "tests/support/test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <random>
+#include <thread>
+
+namespace pomeseg::test {
+namespace {
+
+constexpr int kKills = 200;
+
+/// Temporaries a killed write left (hidden ".NAME.tmp-PID-N" files: nothing reads them).
+int temporariesIn(const std::filesystem::path& folder) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    n += entry.path().filename().string().find(".tmp-") != std::string::npos ? 1 : 0;
+  }
+  return n;
+}
+
+class CrashSafety : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CrashSafety, EveryKillLeavesOneWholeVersionThatTheReaderAccepts) {
+  const std::string kind = GetParam();
+  const TempDir dir;
+  // Version 1 on disk, and how long one save takes (the kills spread over three saves).
+  const auto start = std::chrono::steady_clock::now();
+  writeVersion(kind, dir.path(), 1);
+  const auto saveTime = std::chrono::steady_clock::now() - start;
+  ASSERT_EQ(readVersion(kind, dir.path()), 1);
+  const auto spread = std::chrono::duration_cast<std::chrono::microseconds>(saveTime * 3).count() + 1000;
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<long> delay(0, spread);
+  int leftBehind = temporariesIn(dir.path());
+  int killedMidWrite = 0;
+  int seenVersion2 = 0;
+  for (int k = 0; k < kKills; ++k) {
+    BackgroundProcess writer(CRASH_WRITER_PATH, {kind, dir.path().string()});
+    ASSERT_EQ(writer.readLine(std::chrono::seconds(30)), "ready") << "kill " << k;
+    std::this_thread::sleep_for(std::chrono::microseconds(delay(rng)));
+    ASSERT_EQ(writer.kill(SIGKILL), -SIGKILL) << "the writer ended by itself at kill " << k;
+    int version = 0;
+    try {
+      version = readVersion(kind, dir.path());
+    } catch (const std::exception& e) {
+      FAIL() << "after kill " << k << ": " << e.what();
+    }
+    EXPECT_TRUE(version == 1 || version == 2) << version;
+    seenVersion2 += version == 2 ? 1 : 0;
+    const int temporaries = temporariesIn(dir.path());
+    killedMidWrite += temporaries > leftBehind ? 1 : 0;
+    leftBehind = temporaries;
+  }
+  // Some kills landed while the file was being written (a killed save leaves its temporary; a PCD save compresses
+  // before it opens the file, so most of its kills land before), and saves also completed between kills.
+  EXPECT_GT(killedMidWrite, 0);
+  EXPECT_GT(seenVersion2, 0);
+  RecordProperty("kills", kKills);
+  RecordProperty("kills_mid_write", killedMidWrite);
+  std::printf("[ %s ] %d kills, %d mid-write, version 2 on disk after %d\n", kind.c_str(), kKills, killedMidWrite,
+              seenVersion2);
+  // A save after all that still works.
+  writeVersion(kind, dir.path(), 2);
+  EXPECT_EQ(readVersion(kind, dir.path()), 2);
+}
+
+TEST_P(CrashSafety, ASaveOverTheFileSizeLimitFailsClearlyAndKeepsThePreviousVersion) {
+  const std::string kind = GetParam();
+  const TempDir dir;
+  writeVersion(kind, dir.path(), 1);
+  const ProcessResult r = runProcess(CRASH_WRITER_PATH, {kind, dir.path().string(), "--fsize-limit", "4096"});
+  EXPECT_EQ(r.exitCode, 3) << r.out << r.err;
+  const std::string message = r.out.substr(0, r.out.find('\n'));
+  EXPECT_FALSE(message.empty());
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+  EXPECT_TRUE(message.find("cannot write") != std::string::npos || message.find("too large") != std::string::npos)
+      << message;
+  EXPECT_EQ(readVersion(kind, dir.path()), 1);
+  EXPECT_EQ(temporariesIn(dir.path()), 0) << "a failed save removes its temporary";
+}
+
+INSTANTIATE_TEST_SUITE_P(EachKind, CrashSafety, ::testing::ValuesIn(writeKinds()), [](const auto& param) {
+  std::string name = param.param;
+  std::erase(name, '-');
+  return name;
+});
+
+}  // namespace
+}  // namespace pomeseg::test
