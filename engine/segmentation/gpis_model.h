@@ -15,7 +15,8 @@ struct GpisModel {
   double signalSigma = 0.004;  ///< σ_f (m): how far the skin may depart from the sphere
   double noiseSigma = 0.002;   ///< σ_n (m): SR300 noise at 0.3–0.5 m plus voxel quantisation
   double radiusPrior = 0.04;   ///< m: apples 35–45 mm
-  /// m: the spread of one block's fruit (simulator U(35, 45 mm): 2.9 mm; a real Fuji block: 2–3 mm; docs/segmentation.md)
+  /// m: the spread of one block's fruit (simulator U(35, 45 mm): 2.9 mm; a real Fuji block: 2–3 mm;
+  /// docs/segmentation.md)
   double radiusPriorSigma = 0.003;
   double minRadius = 0.02;  ///< a fitted sphere is kept within [minRadius, maxRadius]
   double maxRadius = 0.07;
