@@ -4,6 +4,7 @@
 #include "engine/io/image_io.h"
 #include "engine/io/json_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -102,9 +103,21 @@ void SessionReader::readManifest() {
     info.color = relativeFile(f, "color", where, path, true);
     info.depth = relativeFile(f, "depth", where, path, true);
     info.labels = relativeFile(f, "labels", where, path, false);
+    std::error_code ec;
+    const std::filesystem::path home = std::filesystem::weakly_canonical(directory_, ec);
     for (const std::string* file : {&info.color, &info.depth, &info.labels}) {
-      if (!file->empty() && !std::filesystem::exists(directory_ / *file)) {
+      if (file->empty()) {
+        continue;
+      }
+      if (!std::filesystem::exists(directory_ / *file)) {
         throw core::InputError((directory_ / *file).string(), "missing (listed in session.json " + where + ")");
+      }
+      // A session may come from someone else: a link inside it must not lead out of its folder.
+      const std::filesystem::path target = std::filesystem::weakly_canonical(directory_ / *file, ec);
+      const auto [end, unused] = std::mismatch(home.begin(), home.end(), target.begin(), target.end());
+      if (ec || end != home.end()) {
+        throw core::InputError((directory_ / *file).string(),
+                               "leads out of the session folder (a link; listed in session.json " + where + ")");
       }
     }
     if (const auto joints = f.find("joints"); joints != f.end() && !joints->is_null()) {

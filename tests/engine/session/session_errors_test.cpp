@@ -121,6 +121,18 @@ TEST_F(BrokenSession, PathOutsideTheSession) {
   expectError("session.json", "leaves the session folder");
 }
 
+TEST_F(BrokenSession, ALinkOutOfTheSession) {
+  const pomeseg::test::TempDir elsewhere;
+  std::filesystem::copy_file(dir / "color" / "000001.png", elsewhere / "secret.png");
+  std::filesystem::remove(dir / "color" / "000001.png");
+  std::filesystem::create_symlink(elsewhere / "secret.png", dir / "color" / "000001.png");
+  expectError("color/000001.png", "leads out of the session folder");
+  // A link that stays inside the session is fine.
+  std::filesystem::remove(dir / "color" / "000001.png");
+  std::filesystem::create_symlink("000000.png", dir / "color" / "000001.png");
+  EXPECT_NO_THROW(SessionReader{dir.path()});
+}
+
 TEST_F(BrokenSession, WrongImageSize) {
   io::writeU16Png(dir / "depth" / "000001.png", core::ImageU16(32, 24, 1, 5));
   expectError("depth/000001.png", "32 x 24", true);
