@@ -34,7 +34,14 @@ RegistrationTarget::RegistrationTarget(const core::PointCloud& cloudInBase, cons
     }
     cloud->width = static_cast<std::uint32_t>(reduced.size());
     cloud->height = 1;
+#if defined(__SANITIZE_THREAD__)
+    // ThreadSanitizer cannot see libgomp's barriers (Debian's libgomp is not instrumented), so an OpenMP team reading
+    // this thread's stack is reported once the stack is reused; one OpenMP thread keeps the sanitized build's reports
+    // to our own threads.
+    pcl::NormalEstimationOMP<pcl::PointNormal, pcl::PointNormal> estimation(1);
+#else
     pcl::NormalEstimationOMP<pcl::PointNormal, pcl::PointNormal> estimation(workerCount(options.threads));
+#endif
     estimation.setInputCloud(cloud);
     estimation.setKSearch(options.normalNeighbours);
     estimation.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointNormal>>());

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <math.h>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -19,6 +20,13 @@
 
 namespace pomeseg::segmentation {
 namespace {
+
+/// log Γ(x). std::lgamma writes the global `signgam`, a data race between the chains' threads (ThreadSanitizer
+/// found it); lgamma_r returns the sign instead.
+double logGamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);
+}
 
 const double kHalfLog2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
 
@@ -367,7 +375,7 @@ double GibbsChain::logJoint() const {
       continue;
     }
     ++k;
-    lp += std::log(alpha) + std::lgamma(static_cast<double>(c->partCount()));  // CRP prior
+    lp += std::log(alpha) + logGamma(static_cast<double>(c->partCount()));  // CRP prior
     lp += c->marginalLogLikelihood();
     if (s.sampledNow()) {
       lp += s.prior.logDensity(c->sphere()) + s.prior.logFreeSpace(c->sphere());
@@ -376,14 +384,14 @@ double GibbsChain::logJoint() const {
       lp += -0.5 * z * z;
     }
   }
-  lp += std::lgamma(backgroundCount_ + beta) - std::lgamma(beta);
+  lp += logGamma(backgroundCount_ + beta) - logGamma(beta);
   for (std::size_t i = 0; i < s.parts.size(); ++i) {
     if (s.assign[i] < 0) {
       lp += s.backgroundLogLikelihood(static_cast<std::uint32_t>(i));
     }
   }
   const double n = static_cast<double>(s.parts.size());
-  lp -= std::lgamma(n + alpha + beta) - std::lgamma(alpha + beta);
+  lp -= logGamma(n + alpha + beta) - logGamma(alpha + beta);
   (void)k;
   return lp;
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -282,7 +283,7 @@ TEST(SegmentParts, StopRequestCancelsWithinASweep) {
   SegmentationConfig config = quickConfig();
   config.sampler.sweeps = 100000;
   std::stop_source stop;
-  int samples = 0;
+  std::atomic<int> samples = 0;  // the sink is called from every chain's thread
   EXPECT_THROW(
       (void)segmentParts(field.parts, field.map, SensorViewpoints{field.viewpoint, {}}, config, {}, stop.get_token(),
                          [&](const Sample&) {
