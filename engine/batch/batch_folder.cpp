@@ -45,7 +45,11 @@ bool lockedElsewhere(const fs::path& out, const std::string& id) {
 }  // namespace
 
 void writeBatchRecord(const fs::path& out, const BatchRecord& record) {
-  fs::create_directories(out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) {  // e.g. a file where the folder should be
+    throw core::InputError(out.string(), "cannot create the output folder: " + ec.message());
+  }
   io::writeJsonFile(out / "batch.json", {{"format", kRecordFormat},
                                          {"version", 1},
                                          {"manifest", record.manifest.string()},

@@ -2,6 +2,7 @@
 // times per kind; after every kill the file must be one whole version (the old or the new), accepted by pomeseg's
 // reader. And a save that hits the file-size limit (as on a full disk) fails with one clear message, the previous
 // version intact.
+#include "engine/core/error.h"
 #include "tests/engine/reliability/versioned_writes.h"
 #include "tests/support/background_process.h"
 #include "tests/support/run_process.h"
@@ -87,6 +88,31 @@ TEST_P(CrashSafety, ASaveOverTheFileSizeLimitFailsClearlyAndKeepsThePreviousVers
       << message;
   EXPECT_EQ(readVersion(kind, dir.path()), 1);
   EXPECT_EQ(temporariesIn(dir.path()), 0) << "a failed save removes its temporary";
+}
+
+TEST_P(CrashSafety, AMissingFolderOrAFileInsteadOfAFolderIsOneClearError) {
+  const std::string kind = GetParam();
+  const TempDir dir;
+  const auto expectRefused = [&](const std::filesystem::path& folder, const std::string& why) {
+    try {
+      writeVersion(kind, folder, 1);
+      ADD_FAILURE() << kind << " saved into " << folder << " (" << why << ")";
+    } catch (const core::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(folder.string()), std::string::npos) << "does not name the place: " << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+    }
+  };
+  if (kind == "batch-record") {
+    writeVersion(kind, dir / "new" / "out", 1);  // a batch makes its output folder
+    EXPECT_EQ(readVersion(kind, dir / "new" / "out"), 1);
+  } else {
+    expectRefused(dir / "missing", "no such folder");
+    EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
+  }
+  writeFile(dir / "a-file", "not a folder");
+  expectRefused(dir / "a-file", "a file, not a folder");
+  EXPECT_EQ(readFile(dir / "a-file"), "not a folder");
 }
 
 INSTANTIATE_TEST_SUITE_P(EachKind, CrashSafety, ::testing::ValuesIn(writeKinds()), [](const auto& param) {
