@@ -1,6 +1,7 @@
 #include "engine/annotation/label_project.h"
 
 #include "engine/core/error.h"
+#include "engine/io/folder_confinement.h"
 #include "engine/io/json_file.h"
 #include "engine/io/label_files.h"
 
@@ -20,6 +21,17 @@ constexpr int kVersion = 1;
 
 std::filesystem::path besides(const std::filesystem::path& project, const std::string& suffix) {
   return project.parent_path() / (project.stem().string() + suffix);
+}
+
+/// The folder `path` lies in ("." for a bare name).
+std::filesystem::path folderOf(const std::filesystem::path& path) {
+  return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+}
+
+/// A data file of generation `generation`: NAME.cloud.<g>.pcd, NAME.suggestions.<g>.label.
+std::filesystem::path dataFile(const std::filesystem::path& project, const std::string& kind,
+                               const std::string& extension, std::uint64_t generation) {
+  return besides(project, kind + "." + std::to_string(generation) + extension);
 }
 
 /// The generation the project at `path` was saved with (0: none, unreadable or an older project).
@@ -55,8 +67,7 @@ bool isDataFileOf(const std::string& stem, const std::string& name) {
 /// Removes the project's data files that `keep` does not name (earlier generations); errors are ignored.
 void removeStaleDataFiles(const std::filesystem::path& path, const std::vector<std::string>& keep) {
   std::error_code ec;
-  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+  for (const auto& entry : std::filesystem::directory_iterator(folderOf(path), ec)) {
     const std::string name = entry.path().filename().string();
     if (isDataFileOf(path.stem().string(), name) && std::find(keep.begin(), keep.end(), name) == keep.end()) {
       std::filesystem::remove(entry.path(), ec);
@@ -64,22 +75,17 @@ void removeStaleDataFiles(const std::filesystem::path& path, const std::vector<s
   }
 }
 
-/// `name` as a file in `folder`: a plain file name, no path, and not a link leading out of the folder. A project may
-/// come from someone else, so what it names must stay beside it.
+/// `name` as a file beside `project`: a plain file name, no path, and not a link leading out of the folder (a link to
+/// another file right beside it is fine). A project may come from someone else, so what it names must stay beside it.
 std::filesystem::path fileBeside(const std::filesystem::path& project, const std::string& name) {
   const std::filesystem::path relative(name);
   if (name.empty() || relative.is_absolute() || relative.has_parent_path() || name == "." || name == "..") {
     throw core::InputError(project.string(), "names '" + name + "', which is not a file beside the project");
   }
-  const std::filesystem::path folder = project.has_parent_path() ? project.parent_path() : std::filesystem::path(".");
-  const std::filesystem::path file = folder / relative;
-  std::error_code ec;
-  if (std::filesystem::is_symlink(file, ec)) {
-    const auto target = std::filesystem::weakly_canonical(file, ec);
-    const auto home = std::filesystem::weakly_canonical(folder, ec);
-    if (ec || target.parent_path() != home) {
-      throw core::InputError(project.string(), "names '" + name + "', a link to a file outside the project's folder");
-    }
+  const std::filesystem::path file = folderOf(project) / relative;
+  const auto resolved = io::resolvedInside(folderOf(project), file);
+  if (!resolved || resolved->has_parent_path()) {
+    throw core::InputError(project.string(), "names '" + name + "', a link to a file outside the project's folder");
   }
   return file;
 }
@@ -98,12 +104,12 @@ void writeLabelProject(const std::filesystem::path& path, const LabelProject& pr
   // The data files of each save get names of their own (NAME.cloud.<generation>.pcd), and the JSON, written last,
   // names them: a save killed at any moment leaves the previous JSON naming the previous, untouched data files.
   std::uint64_t generation = savedGeneration(path) + 1;
-  while (std::filesystem::exists(besides(path, ".cloud." + std::to_string(generation) + ".pcd")) ||
-         std::filesystem::exists(besides(path, ".suggestions." + std::to_string(generation) + ".label"))) {
+  while (std::filesystem::exists(dataFile(path, ".cloud", ".pcd", generation)) ||
+         std::filesystem::exists(dataFile(path, ".suggestions", ".label", generation))) {
     ++generation;  // left by a save that was killed before its JSON
   }
-  const std::filesystem::path cloudFile = besides(path, ".cloud." + std::to_string(generation) + ".pcd");
-  const std::filesystem::path suggestionsFile = besides(path, ".suggestions." + std::to_string(generation) + ".label");
+  const std::filesystem::path cloudFile = dataFile(path, ".cloud", ".pcd", generation);
+  const std::filesystem::path suggestionsFile = dataFile(path, ".suggestions", ".label", generation);
   core::PointLabels stored = project.labels;
   stored.entropy.clear();
   if (project.suggestions) {

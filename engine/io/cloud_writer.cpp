@@ -44,17 +44,17 @@ void writeCloud(const std::filesystem::path& path, const core::PointCloud& cloud
     }
     // PCL's writers do not report every failed write (PLY's ignores a full disk or the file-size limit): the file
     // replaces the previous one only once its header reads back and its size holds every point.
-    std::uint64_t points = 0;
     try {
       const ReadLimits unlimited{.maxPoints = std::numeric_limits<std::uint64_t>::max(),
                                  .maxFields = std::numeric_limits<std::uint32_t>::max()};
-      points = (format == CloudFormat::Pcd ? readPcdHeader(tmp, unlimited) : readPlyHeader(tmp, unlimited)).points;
-    } catch (const core::InputError&) {
-      throw core::InputError(path.string(), "cannot write the file (disk full or file too large?)");
+      const CloudFileInfo written =
+          format == CloudFormat::Pcd ? readPcdHeader(tmp, unlimited) : readPlyHeader(tmp, unlimited);
+      if (written.points == cloud.size()) {
+        return;
+      }
+    } catch (const core::InputError&) {  // a torn header or a body shorter than its points
     }
-    if (points != cloud.size()) {
-      throw core::InputError(path.string(), "cannot write the file (disk full or file too large?)");
-    }
+    throw core::InputError(path.string(), "cannot write the file (disk full or file too large?)");
   });
 }
 

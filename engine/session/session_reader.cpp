@@ -1,10 +1,10 @@
 #include "engine/session/session_reader.h"
 
 #include "engine/core/error.h"
+#include "engine/io/folder_confinement.h"
 #include "engine/io/image_io.h"
 #include "engine/io/json_file.h"
 
-#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -103,8 +103,6 @@ void SessionReader::readManifest() {
     info.color = relativeFile(f, "color", where, path, true);
     info.depth = relativeFile(f, "depth", where, path, true);
     info.labels = relativeFile(f, "labels", where, path, false);
-    std::error_code ec;
-    const std::filesystem::path home = std::filesystem::weakly_canonical(directory_, ec);
     for (const std::string* file : {&info.color, &info.depth, &info.labels}) {
       if (file->empty()) {
         continue;
@@ -113,9 +111,7 @@ void SessionReader::readManifest() {
         throw core::InputError((directory_ / *file).string(), "missing (listed in session.json " + where + ")");
       }
       // A session may come from someone else: a link inside it must not lead out of its folder.
-      const std::filesystem::path target = std::filesystem::weakly_canonical(directory_ / *file, ec);
-      const auto [end, unused] = std::mismatch(home.begin(), home.end(), target.begin(), target.end());
-      if (ec || end != home.end()) {
+      if (!io::resolvedInside(directory_, directory_ / *file)) {
         throw core::InputError((directory_ / *file).string(),
                                "leads out of the session folder (a link; listed in session.json " + where + ")");
       }
