@@ -30,6 +30,17 @@ namespace {
 constexpr const char* kRgbArray = "rgb";
 constexpr const char* kHeightArray = "height";
 
+/// Makes `poly`'s vertices `count` single points, whose point indices `fill(first, count)` writes.
+template <typename Fill>
+void setVertices(vtkPolyData* poly, vtkIdType count, const Fill& fill) {
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfValues(count);
+  fill(connectivity->GetPointer(0), count);
+  vtkNew<vtkCellArray> verts;
+  verts->SetData(1, connectivity);
+  poly->SetVerts(verts);
+}
+
 /// Fills `poly` with the points `indices` of `cloud`, with rgb and height arrays; each point a vertex when
 /// `everyPointAVertex`, otherwise no vertices yet (fitToView chooses them before the first frame).
 void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>& indices, UpAxis up,
@@ -47,17 +58,10 @@ void buildPolyData(const core::PointCloud& cloud, const std::vector<std::size_t>
     std::copy(p.data(), p.data() + 3, xyz + 3 * i);
     height->SetValue(i, up == UpAxis::PlusZ ? p.z() : -p.y());
   }
-  vtkNew<vtkIdTypeArray> connectivity;
-  if (everyPointAVertex) {
-    connectivity->SetNumberOfValues(n);
-    std::iota(connectivity->GetPointer(0), connectivity->GetPointer(0) + n, vtkIdType{0});
-  }
-  vtkNew<vtkCellArray> verts;
-  verts->SetData(1, connectivity);
-
   poly->Initialize();
   poly->SetPoints(points);
-  poly->SetVerts(verts);
+  setVertices(poly, everyPointAVertex ? n : 0,
+              [](vtkIdType* ids, vtkIdType count) { std::iota(ids, ids + count, vtkIdType{0}); });
   poly->GetPointData()->AddArray(height);
   if (cloud.hasColors()) {
     vtkNew<vtkUnsignedCharArray> rgb;
@@ -126,13 +130,9 @@ void PointCloudLayer::fitToView(const annotation::ScreenProjection& projection) 
   const auto* xyz = static_cast<const float*>(poly->GetPoints()->GetVoidPointer(0));
   const std::vector<std::uint32_t> kept =
       nearestPerPixel(xyz, static_cast<std::size_t>(poly->GetNumberOfPoints()), projection);
-  const auto n = static_cast<vtkIdType>(kept.size());
-  vtkNew<vtkIdTypeArray> connectivity;
-  connectivity->SetNumberOfValues(n);
-  std::copy(kept.begin(), kept.end(), connectivity->GetPointer(0));
-  vtkNew<vtkCellArray> verts;
-  verts->SetData(1, connectivity);
-  poly->SetVerts(verts);  // the point arrays keep their times: the mapper uploads the new indices only
+  // The point arrays keep their times: the mapper uploads the new indices only.
+  setVertices(poly, static_cast<vtkIdType>(kept.size()),
+              [&kept](vtkIdType* ids, vtkIdType /*count*/) { std::copy(kept.begin(), kept.end(), ids); });
   fitted = std::move(view);
 }
 

@@ -65,9 +65,9 @@ class PointCloudLayer {
   void setPointSize(double pixels);
 
   void setLodBudget(std::size_t points);
+  [[nodiscard]] std::size_t lodBudget() const { return lodBudget_; }
   /// Clouds of more points draw each pixel's nearest only (a huge value: always every point).
   void setNearestPerPixelAbove(std::size_t points);
-  [[nodiscard]] std::size_t lodBudget() const { return lodBudget_; }
   /// Shows the subset (true) or the full cloud (false). No-op when the cloud fits the budget.
   void setLowDetail(bool low);
   [[nodiscard]] bool lowDetail() const { return lowDetail_; }

@@ -95,7 +95,7 @@ class PointCloudView : public QWidget {
   void refreshColors(const std::vector<std::uint32_t>& cloudIndices);
   [[nodiscard]] std::shared_ptr<const core::PointCloud> cloud() const;
   [[nodiscard]] std::size_t shownPoints() const;
-  /// Points the full-detail frame draws: a cloud above the level-of-detail budget draws each pixel's nearest only.
+  /// Points the full-detail frame draws: a cloud above setNearestPerPixelAbove draws each pixel's nearest only.
   [[nodiscard]] std::size_t drawnPoints() const;
 
   void setColorMode(ColorMode mode);

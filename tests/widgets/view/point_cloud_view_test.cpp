@@ -151,14 +151,32 @@ Eigen::Vector3f across(const widgets::CameraPose& pose) {
   return (pose.focalPoint - pose.position).normalized().unitOrthogonal().cast<float>();
 }
 
+/// The known plane in a fresh view: its frame with nothing over it, the camera, where a test puts geometry over it
+/// (midway, across) and the frame's centre pixel.
+struct PlaneScene {
+  std::unique_ptr<widgets::PointCloudView> view;
+  QImage bare;
+  widgets::CameraPose pose;
+  Eigen::Vector3f mid;
+  Eigen::Vector3f side;
+  QPoint centre;
+};
+
+PlaneScene planeScene() {
+  PlaneScene scene;
+  scene.view = makeView();
+  scene.view->setCloud(knownPlane(), UpAxis::MinusY);
+  scene.bare = scene.view->renderImage();
+  scene.pose = scene.view->cameraPose();
+  scene.mid = midway(scene.pose);
+  scene.side = across(scene.pose);
+  scene.centre = QPoint(scene.bare.width() / 2, scene.bare.height() / 2);
+  return scene;
+}
+
 TEST_F(PointCloudViewTest, AppleSurfacesCanBeHiddenToSeeThePointsUnderThem) {
-  auto view = makeView();
-  view->setCloud(knownPlane(), UpAxis::MinusY);
-  const QImage bare = view->renderImage();
+  const auto [view, bare, pose, mid, side, centre] = planeScene();
   // A large magenta triangle between the camera and the plane, through the view's centre.
-  const widgets::CameraPose pose = view->cameraPose();
-  const Eigen::Vector3f mid = midway(pose);
-  const Eigen::Vector3f side = across(pose);
   const Eigen::Vector3f other = (pose.focalPoint - pose.position).normalized().cast<float>().cross(side);
   widgets::SceneOverlay overlay;
   widgets::SceneOverlay::Mesh mesh;
@@ -169,7 +187,6 @@ TEST_F(PointCloudViewTest, AppleSurfacesCanBeHiddenToSeeThePointsUnderThem) {
   overlay.meshes.push_back(mesh);
   view->setOverlay(overlay);
   const QImage covered = view->renderImage();
-  const QPoint centre(bare.width() / 2, bare.height() / 2);
   EXPECT_FALSE(colorNear(covered.pixelColor(centre), bare.pixelColor(centre), 20)) << "the surface is drawn";
   view->setSurfacesVisible(false);
   EXPECT_FALSE(view->surfacesVisible());
@@ -224,18 +241,12 @@ TEST(SceneOverlayGeometry, TheBoundsHoldEveryLineMarkerMeshAndSolidButNotTheLabe
 }
 
 TEST_F(PointCloudViewTest, SolidVolumesAreDrawnOpaqueAndStayWhenSurfacesAreHidden) {
-  auto view = makeView();
-  view->setCloud(knownPlane(), UpAxis::MinusY);
-  const QImage bare = view->renderImage();
-  const widgets::CameraPose pose = view->cameraPose();
-  const Eigen::Vector3f mid = midway(pose);
-  const Eigen::Vector3f side = across(pose);
+  const auto [view, bare, pose, mid, side, centre] = planeScene();
   widgets::SceneOverlay overlay;
   overlay.solids.emplace_back();
   widgets::addCapsule(overlay.solids.back(), mid - 0.1F * side, mid + 0.1F * side, 0.05F, core::Rgb8{255, 0, 255});
   view->setOverlay(overlay);
   view->setSurfacesVisible(false);  // the apples' switch: not the arm's
-  const QPoint centre(bare.width() / 2, bare.height() / 2);
   const QImage drawn = view->renderImage();
   EXPECT_FALSE(colorNear(drawn.pixelColor(centre), bare.pixelColor(centre), 20))
       << saveForInspection(drawn, "solid_capsule");
