@@ -6,11 +6,15 @@
 #include "widgets/view/point_cloud_view.h"
 
 #include <QApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
 #include <QMainWindow>
 #include <QMouseEvent>
+#include <QTimer>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -183,7 +187,8 @@ void BM_AnnotationStrokeUpdate1M(benchmark::State& state) {
 /// The click tools and view filters on 1M points, as the operator sees them (the frame
 /// included): 0 region fill (the 667k-point shell: the largest region there is), 1 supervoxel
 /// fill (parts from the cloud's "part" field), 2 toggling "hide labelled", 3 one review step
-/// (highlight + framing of a suggested object).
+/// (highlight + framing of a suggested object). The time is until the edit is shown; a region fill this big floods on
+/// a worker, and gui_ms is the longest the GUI thread was held (the click, or applying the edit).
 void BM_AnnotationTools1M(benchmark::State& state) {
   QMainWindow window;
   PointCloudView* view = viewIn(window);
@@ -217,11 +222,41 @@ void BM_AnnotationTools1M(benchmark::State& state) {
   } else {
     (void)annotation.fillAt(centre);  // builds the kd-tree / reads the parts once
   }
+  if (mode == 0) {  // the first fill floods on a worker: wait for it
+    while (annotation.session()->fillRunning()) {
+      QApplication::processEvents(QEventLoop::WaitForMoreEvents);
+    }
+  }
   std::size_t changed = 0;
+  std::size_t labelledByFill = 0;
   bool hide = true;
+  double longestClickMs = 0.0;
+  QObject::connect(annotation.session(), &pomeseg::widgets::AnnotationSession::fillFinished,
+                   [&labelledByFill](std::size_t points) { labelledByFill = points; });
   for (auto _ : state) {
     if (mode <= 1) {
+      QElapsedTimer click;
+      click.start();
       changed = annotation.fillAt(centre);
+      longestClickMs = std::max(longestClickMs, static_cast<double>(click.nsecsElapsed()) / 1e6);
+      if (annotation.session()->fillRunning()) {  // a region fill of 1M points runs on a worker; the view stays live
+        // The longest gap between ticks of a 5 ms timer while it runs (the edit applied at the end included).
+        QEventLoop loop;
+        QObject::connect(annotation.session(), &pomeseg::widgets::AnnotationSession::fillFinished, &loop,
+                         &QEventLoop::quit);
+        QElapsedTimer sinceTick;
+        QTimer tick;
+        tick.setInterval(5);
+        QObject::connect(&tick, &QTimer::timeout, [&] {
+          longestClickMs = std::max(longestClickMs, static_cast<double>(sinceTick.nsecsElapsed()) / 1e6);
+          sinceTick.restart();
+        });
+        sinceTick.start();
+        tick.start();
+        loop.exec();
+        longestClickMs = std::max(longestClickMs, static_cast<double>(sinceTick.nsecsElapsed()) / 1e6);
+        changed = labelledByFill;
+      }
     } else if (mode == 2) {
       annotation.session()->setVisibility(hide ? pomeseg::widgets::AnnotationSupervisor::Visibility::HideLabelled
                                                : pomeseg::widgets::AnnotationSupervisor::Visibility::All);
@@ -233,6 +268,10 @@ void BM_AnnotationTools1M(benchmark::State& state) {
   }
   state.counters["changed"] = static_cast<double>(changed);
   state.counters["shown"] = static_cast<double>(view->shownPoints());
+  if (mode <= 1) {
+    // The longest the GUI thread was held: the click, or a gap in the event loop while the fill ran and was applied.
+    state.counters["gui_ms"] = longestClickMs;
+  }
 }
 
 BENCHMARK(BM_FrameFullDetail)->Arg(0)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();

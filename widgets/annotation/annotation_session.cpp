@@ -36,6 +36,7 @@ const std::vector<AnnotationSession::Tool>& allTools() {
 
 AnnotationSession::AnnotationSession(QObject* parent) : QObject(parent) {
   status_ = tr("Open a cloud or scan, then tick Annotate.");
+  connect(&backgroundFill_, &QFutureWatcher<BackgroundFill>::finished, this, &AnnotationSession::finishBackgroundFill);
 }
 
 AnnotationSession::~AnnotationSession() = default;

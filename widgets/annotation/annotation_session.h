@@ -8,6 +8,7 @@
 #include "engine/core/point_cloud.h"
 #include "engine/core/point_labels.h"
 
+#include <QFutureWatcher>
 #include <QObject>
 #include <QString>
 
@@ -35,7 +36,9 @@ namespace pomeseg::widgets {
 /// docs/architecture.md, "Errors").
 ///
 /// Threading: GUI thread only (one thread; its signals are direct). Supervoxels of a cloud without a "part" field
-/// are computed on the calling thread at the first supervoxel fill or parts review (once per cloud).
+/// are computed on the calling thread at the first supervoxel fill or parts review (once per cloud). A region fill
+/// on a cloud above backgroundFillAbove() points floods on QtConcurrent's pool (over a copy of the labels and the
+/// immutable RegionFiller) and is applied on the GUI thread when it ends (fillFinished).
 class AnnotationSession : public QObject {
   Q_OBJECT
 
@@ -92,7 +95,14 @@ class AnnotationSession : public QObject {
   void preview(const std::vector<std::uint32_t>& points, bool erase);
   /// Supervoxel fill (the seed's part) or region fill (the points connected to the seed that carry its label)
   /// from point `seed`, with the current class and instance (erase: unlabelled). Hidden points stay. Points changed.
+  /// A region fill on a cloud above backgroundFillAbove() points runs on a worker (a flood over most of a 1M-point
+  /// cloud takes about a second): it returns 0 at once, and fillFinished(changed) tells when the edit is applied.
+  /// It is dropped (fillFinished(0), a status line) when the labels or the cloud changed meanwhile. No fill starts
+  /// while one runs.
   std::size_t fill(std::uint32_t seed, bool region, bool erase);
+  [[nodiscard]] bool fillRunning() const { return pendingFill_.has_value(); }
+  [[nodiscard]] std::size_t backgroundFillAbove() const { return backgroundFillAbove_; }
+  void setBackgroundFillAbove(std::size_t points) { backgroundFillAbove_ = points; }
   /// Eyedropper: the current class and instance become those of `point`.
   bool pick(std::uint32_t point);
   /// Instance `from` joins `into` (one edit); split divides `instance` in two (2-means on the positions), the far
@@ -159,8 +169,25 @@ class AnnotationSession : public QObject {
   void classTableChanged();
   void logLine(const QString& line);
   void labelsChanged();
+  /// A background region fill ended: the points it changed (0 when dropped).
+  void fillFinished(std::size_t changed);
 
  private:
+  /// What a background region fill's worker hands back: its flood, and the filler it built (kept for the next fill).
+  struct BackgroundFill {
+    std::shared_ptr<const annotation::RegionFiller> filler;
+    std::vector<std::uint32_t> points;
+  };
+  /// What the fill started from: applied only onto the same document, unchanged since.
+  struct PendingFill {
+    std::size_t generation = 0;
+    std::size_t edits = 0;
+    annotation::LabelChange change;
+  };
+  void startBackgroundFill(std::uint32_t seed, bool erase);
+  void finishBackgroundFill();
+  /// Applies a fill's points (hidden points left out) as one edit.
+  std::size_t applyFill(std::vector<std::uint32_t> points, const annotation::LabelChange& change, bool region);
   /// Applies `change` to `points` as one edit named `description`, recolours, refilters.
   std::size_t edit(const std::vector<std::uint32_t>& points, const annotation::LabelChange& change,
                    const QString& description);
@@ -207,7 +234,10 @@ class AnnotationSession : public QObject {
   std::vector<std::int32_t> parts_;            ///< per point; empty until known
   std::vector<std::int32_t> suggestionParts_;  ///< the suggestions' parts (kept across begin())
   QString suggestionOrigin_;
-  std::unique_ptr<annotation::RegionFiller> filler_;
+  std::shared_ptr<const annotation::RegionFiller> filler_;  ///< shared with a running background fill
+  QFutureWatcher<BackgroundFill> backgroundFill_;
+  std::optional<PendingFill> pendingFill_;
+  std::size_t backgroundFillAbove_ = 200'000;
   std::vector<annotation::ReviewItem> review_;
   int reviewIndex_ = -1;
   bool reviewAtEnd_ = false;  ///< the last reviewNext() found no more items

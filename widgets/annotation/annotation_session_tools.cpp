@@ -4,6 +4,7 @@
 #include "widgets/annotation/annotation_session.h"
 
 #include <QElapsedTimer>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
 #include <limits>
@@ -86,18 +87,63 @@ std::size_t AnnotationSession::fill(std::uint32_t seed, bool region, bool erase)
   if (!active_ || seed >= source_->size()) {
     return 0;
   }
+  if (fillRunning()) {
+    setStatus(tr("A region fill is still running."));
+    return 0;
+  }
+  if (region && source_->size() > backgroundFillAbove_) {
+    startBackgroundFill(seed, erase);
+    return 0;
+  }
   std::vector<std::uint32_t> points;
   if (!region) {
     points = annotation::partRegion(parts(), seed);
   } else {
     if (!filler_) {
-      filler_ = std::make_unique<annotation::RegionFiller>(*source_);
+      filler_ = std::make_shared<const annotation::RegionFiller>(*source_);
     }
     points = filler_->fill(seed, document_.labels());
   }
+  return applyFill(std::move(points), currentChange(erase), region);
+}
+
+std::size_t AnnotationSession::applyFill(std::vector<std::uint32_t> points, const annotation::LabelChange& change,
+                                         bool region) {
   std::erase_if(points, [this](std::uint32_t i) { return !shown_->points[i].allFinite(); });  // hidden points stay
-  const annotation::LabelChange change = currentChange(erase);
   return edit(points, change, changeDescription(change, region ? tr("region fill") : tr("supervoxel fill")));
+}
+
+void AnnotationSession::startBackgroundFill(std::uint32_t seed, bool erase) {
+  pendingFill_ = PendingFill{generation_, document_.edits(), currentChange(erase)};
+  backgroundFill_.setFuture(
+      QtConcurrent::run([filler = filler_, source = source_, labels = document_.labels(), seed]() {
+        BackgroundFill out;
+        out.filler = filler ? filler : std::make_shared<const annotation::RegionFiller>(*source);
+        out.points = out.filler->fill(seed, labels);
+        return out;
+      }));
+  setStatus(tr("Region fill running…"));
+}
+
+void AnnotationSession::finishBackgroundFill() {
+  if (!pendingFill_) {
+    return;
+  }
+  const PendingFill pending = *std::exchange(pendingFill_, std::nullopt);
+  BackgroundFill result = backgroundFill_.result();
+  if (!active_ || pending.generation != generation_) {
+    setStatus(tr("Region fill dropped: another cloud is being annotated."));
+    emit fillFinished(0);
+    return;
+  }
+  filler_ = std::move(result.filler);  // the same cloud: the next fill reuses its kd-tree
+  if (document_.edits() != pending.edits) {
+    setStatus(tr("Region fill dropped: the labels changed while it ran. Click again."));
+    emit fillFinished(0);
+    return;
+  }
+  const std::size_t changed = applyFill(std::move(result.points), pending.change, true);
+  emit fillFinished(changed);
 }
 
 bool AnnotationSession::pick(std::uint32_t point) {

@@ -134,6 +134,12 @@ AnnotationSupervisor::AnnotationSupervisor(QMainWindow* window, PointCloudView* 
   connect(session_, &AnnotationSession::stateChanged, this, &AnnotationSupervisor::updateUndoActions);
   connect(session_, &AnnotationSession::logLine, this, &AnnotationSupervisor::logLine);
   connect(session_, &AnnotationSession::labelsChanged, this, &AnnotationSupervisor::labelsChanged);
+  connect(session_, &AnnotationSession::fillFinished, this, [this] {
+    if (busyCursor_) {
+      QApplication::restoreOverrideCursor();
+      busyCursor_ = false;
+    }
+  });
 
   autosave_ = new QTimer(this);
   autosave_->setInterval(60000);
@@ -278,6 +284,12 @@ void AnnotationSupervisor::onStroke(int phase, QPointF position, Qt::KeyboardMod
   lastStrokeMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
 }
 
+AnnotationSupervisor::~AnnotationSupervisor() {
+  if (busyCursor_) {
+    QApplication::restoreOverrideCursor();  // a background fill was still running
+  }
+}
+
 std::optional<std::uint32_t> AnnotationSupervisor::pointUnderCursor(QPointF position, bool visibleOnly) {
   annotation::SelectionOptions options;
   options.visibleOnly = visibleOnly;
@@ -301,15 +313,19 @@ std::size_t AnnotationSupervisor::fillAt(QPointF position, Qt::KeyboardModifiers
   if (!seed) {
     return 0;
   }
-  // Supervoxels of the whole cloud (once), or a flood that may reach most of a big cloud (~1.7 us per point reached:
-  // a second for 667k points): the wait cursor says the click was taken.
-  const bool mayTakeLong = region ? session_->document().size() > 200'000 : !session_->partsKnown();
-  if (mayTakeLong) {
+  // Supervoxels of the whole cloud are computed once, here: the wait cursor says the click was taken. A region fill on
+  // a big cloud floods on a worker (the view keeps turning); the busy cursor shows until it is applied.
+  const bool computesParts = !region && !session_->partsKnown();
+  if (computesParts) {
     QApplication::setOverrideCursor(Qt::WaitCursor);
   }
   const std::size_t changed = session_->fill(*seed, region, (modifiers & Qt::ControlModifier) != 0);
-  if (mayTakeLong) {
+  if (computesParts) {
     QApplication::restoreOverrideCursor();
+  }
+  if (session_->fillRunning() && !busyCursor_) {
+    QApplication::setOverrideCursor(Qt::BusyCursor);
+    busyCursor_ = true;
   }
   return changed;
 }

@@ -42,6 +42,9 @@ class AnnotationSupervisor : public QObject {
   using ReviewKind = AnnotationSession::ReviewKind;
 
   AnnotationSupervisor(QMainWindow* window, PointCloudView* view, QMenu* editMenu, QMenu* viewMenu);
+  ~AnnotationSupervisor() override;
+  AnnotationSupervisor(const AnnotationSupervisor&) = delete;
+  AnnotationSupervisor& operator=(const AnnotationSupervisor&) = delete;
 
   [[nodiscard]] AnnotationSession* session() const { return session_; }
   [[nodiscard]] AnnotationPanel* panel() const { return panel_; }
@@ -53,7 +56,8 @@ class AnnotationSupervisor : public QObject {
   /// Ends annotating (autosaving unsaved work first).
   void end();
   /// Selects, as the tools do, the points a click at `position` (device pixels) reaches with the current fill tool;
-  /// applies the current class / instance (Ctrl: erase). Points changed.
+  /// applies the current class / instance (Ctrl: erase). Points changed (0 while a region fill of a big cloud runs on
+  /// a worker: AnnotationSession::fillFinished).
   std::size_t fillAt(QPointF position, Qt::KeyboardModifiers modifiers = {});
   /// Eyedropper: the current class and instance become those of the point at `position`.
   bool pickAt(QPointF position);
@@ -108,6 +112,7 @@ class AnnotationSupervisor : public QObject {
   PointCloudView* view_;
   AnnotationSession* session_;
   AnnotationPanel* panel_ = nullptr;
+  bool busyCursor_ = false;  ///< the busy cursor shows while a background region fill runs
   QDockWidget* dock_ = nullptr;
   QAction* undoAction_ = nullptr;
   QAction* redoAction_ = nullptr;

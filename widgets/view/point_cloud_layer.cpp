@@ -137,8 +137,7 @@ void PointCloudLayer::fitToView(const annotation::ScreenProjection& projection) 
 }
 
 std::size_t PointCloudLayer::lodPoints() const {
-  return static_cast<std::size_t>(lod_->GetNumberOfPoints() > 0 ? lod_->GetNumberOfPoints()
-                                                                : full_->GetNumberOfPoints());
+  return std::min(lodBudget_, shownToCloud_.size());
 }
 
 void PointCloudLayer::refreshColors(const std::vector<std::uint32_t>& cloudIndices) {
@@ -190,31 +189,15 @@ void PointCloudLayer::rebuild() {
   }
   if (shownToCloud_.empty()) {
     full_->Initialize();
-    lod_->Initialize();
   } else {
     const bool fitted = shownToCloud_.size() > fitAbove_;  // fitToView chooses the vertices
     buildPolyData(*cloud_, shownToCloud_, upAxis_, !fitted, full_);
-    if (shownToCloud_.size() > lodBudget_) {
-      // A fixed-seed random subset of exactly lodBudget_ points, uniform over the cloud and identical from run to run;
-      // selection sampling keeps it in ascending order in one pass.
-      std::vector<std::size_t> subset;
-      subset.reserve(lodBudget_);
-      std::mt19937_64 rng(42);
-      std::uniform_real_distribution<double> unit(0.0, 1.0);
-      const std::size_t total = shownToCloud_.size();
-      for (std::size_t i = 0; i < total && subset.size() < lodBudget_; ++i) {
-        const auto needed = static_cast<double>(lodBudget_ - subset.size());
-        if (static_cast<double>(total - i) * unit(rng) < needed) {
-          subset.push_back(shownToCloud_[i]);
-        }
-      }
-      buildPolyData(*cloud_, subset, upAxis_, !fitted, lod_);
-      lodToCloud_ = std::move(subset);
-    } else {
-      lod_->Initialize();
-      lodToCloud_.clear();
-    }
   }
+  // The subset is built on the first moving frame (buildLod): a rebuild with a still camera (hide labelled, a new
+  // cloud) costs only the full set.
+  lod_->Initialize();
+  lodToCloud_.clear();
+  lodBuilt_ = false;
   full_->Modified();
   lod_->Modified();
   applyColoring();
@@ -289,8 +272,35 @@ void PointCloudLayer::setNearestPerPixelAbove(std::size_t points) {
   }
 }
 
+void PointCloudLayer::buildLod() {
+  lodBuilt_ = true;
+  lodFitted_.reset();
+  if (shownToCloud_.size() <= lodBudget_) {
+    return;  // the full set is drawn while moving too
+  }
+  // A fixed-seed random subset of exactly lodBudget_ points, uniform over the cloud and identical from run to run;
+  // selection sampling keeps it in ascending order in one pass.
+  std::vector<std::size_t> subset;
+  subset.reserve(lodBudget_);
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::size_t total = shownToCloud_.size();
+  for (std::size_t i = 0; i < total && subset.size() < lodBudget_; ++i) {
+    const auto needed = static_cast<double>(lodBudget_ - subset.size());
+    if (static_cast<double>(total - i) * unit(rng) < needed) {
+      subset.push_back(shownToCloud_[i]);
+    }
+  }
+  buildPolyData(*cloud_, subset, upAxis_, shownToCloud_.size() <= fitAbove_, lod_);
+  lodToCloud_ = std::move(subset);
+  lod_->Modified();
+}
+
 void PointCloudLayer::setLowDetail(bool low) {
   lowDetail_ = low;
+  if (low && !lodBuilt_) {
+    buildLod();
+  }
   const bool haveData = !shownToCloud_.empty();
   const bool useLod = low && lod_->GetNumberOfPoints() > 0;
   fullActor_->SetVisibility(haveData && !useLod ? 1 : 0);

@@ -24,7 +24,8 @@ class vtkStaticPointLocator;
 namespace pomeseg::widgets {
 
 /// Two actors over the same cloud: the full cloud, and a random subset of at most
-/// `lodBudget` points shown while the camera moves (llvmpipe renders ~1M points in ~0.3 s).
+/// `lodBudget` points shown while the camera moves (llvmpipe renders ~1M points in ~0.3 s), built on the first
+/// moving frame after the cloud changed.
 /// A cloud of more than `nearestPerPixelAbove` points (50k) draws, of either set, only the point
 /// nearest the camera in each pixel (fitToView, nearestPerPixel): the frame looks the same and
 /// costs what the covered pixels cost.
@@ -44,7 +45,7 @@ class PointCloudLayer {
   [[nodiscard]] const std::shared_ptr<const core::PointCloud>& cloud() const { return cloud_; }
   /// Points drawn at full detail (finite points of the cloud).
   [[nodiscard]] std::size_t shownPoints() const;
-  /// Points drawn while the camera moves.
+  /// Points drawn while the camera moves (the subset is built on the first moving frame).
   [[nodiscard]] std::size_t lodPoints() const;
   /// Points the full-detail frame draws: shownPoints(), or fewer once fitToView kept each pixel's nearest.
   [[nodiscard]] std::size_t drawnPoints() const;
@@ -80,6 +81,8 @@ class PointCloudLayer {
 
  private:
   void rebuild();
+  /// Builds the subset drawn while the camera moves (once per rebuild, on the first moving frame).
+  void buildLod();
   void applyColoring();
 
   vtkRenderer* renderer_;
@@ -101,6 +104,7 @@ class PointCloudLayer {
   std::size_t lodBudget_ = 200'000;
   std::size_t fitAbove_ = 50'000;
   bool lowDetail_ = false;
+  bool lodBuilt_ = false;  ///< buildLod ran since the last rebuild
   /// The view a poly's vertices were last fitted to (nullopt: every point is a vertex).
   struct FittedView {
     Eigen::Matrix4d worldToClip;

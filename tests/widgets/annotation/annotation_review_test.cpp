@@ -10,6 +10,7 @@
 
 #include <QComboBox>
 #include <QLabel>
+#include <QSignalSpy>
 #include <QTableWidget>
 
 #include <cmath>
@@ -120,6 +121,44 @@ TEST_F(AnnotationReviewTest, TheReviewWalksObjectsMostUncertainFirstAndAccepting
       annotation->session()->reviewItems()[static_cast<std::size_t>(annotation->session()->reviewIndex())].points;
   EXPECT_EQ(annotation->session()->acceptReviewItem(), part.size());
   EXPECT_EQ(count(part, 2), part.size());
+}
+
+TEST_F(AnnotationReviewTest, ARegionFillOfABigCloudRunsOnAWorkerAndIsAppliedAsOneEdit) {
+  const TwoAppleScene s = twoApples();
+  show(s);
+  widgets::AnnotationSession* session = annotation->session();
+  session->setBackgroundFillAbove(1000);  // the 40k-point wall counts as big
+  QSignalSpy finished(session, &widgets::AnnotationSession::fillFinished);
+  key(Qt::Key_G);
+  session->setCurrentClass(5);
+  // fillAt is what a click calls; the worker's result can only arrive through the event loop, which these direct
+  // calls do not run, so the fill is still running on the next lines.
+  const QPointF wall = QPointF(screenOf({1.0F, 0.0F, 0.35F})) * window->view()->devicePixelRatioF();
+  EXPECT_EQ(annotation->fillAt(wall), 0U) << "the click returns before the flood";
+  ASSERT_TRUE(session->fillRunning());
+  EXPECT_EQ(labelled(5), 0U);
+  EXPECT_EQ(QGuiApplication::overrideCursor() != nullptr ? QGuiApplication::overrideCursor()->shape() : Qt::ArrowCursor,
+            Qt::BusyCursor);
+  EXPECT_EQ(annotation->fillAt(wall), 0U);
+  EXPECT_EQ(session->status(), QStringLiteral("A region fill is still running."));
+  ASSERT_TRUE(finished.wait(20000)) << "the fill never finished";
+  ASSERT_EQ(finished.size(), 1);
+  EXPECT_EQ(finished.front().front().value<std::size_t>(), 40000U);
+  EXPECT_FALSE(session->fillRunning());
+  EXPECT_EQ(labelled(5), 40000U);
+  EXPECT_EQ(count(s.a, 5) + count(s.b, 5), 0U) << "the same region as the fill on the GUI thread";
+  EXPECT_EQ(QGuiApplication::overrideCursor(), nullptr) << "the busy cursor is gone";
+  ASSERT_TRUE(session->undo()) << "one edit";
+  EXPECT_EQ(labelled(5), 0U);
+
+  // Labels edited while the flood runs: it was computed over the old labels, so it is dropped with a message.
+  EXPECT_EQ(annotation->fillAt(wall), 0U);
+  ASSERT_TRUE(session->fillRunning());
+  ASSERT_GT(session->label({s.a.front()}, false, QStringLiteral("brush")), 0U);
+  ASSERT_TRUE(finished.wait(20000));
+  EXPECT_EQ(finished.back().front().value<std::size_t>(), 0U);
+  EXPECT_EQ(labelled(5), 1U) << "only the brushed point";
+  EXPECT_TRUE(session->status().startsWith(QStringLiteral("Region fill dropped"))) << session->status().toStdString();
 }
 
 TEST_F(AnnotationReviewTest, FillsAndTheEyedropperWorkByClicking) {
