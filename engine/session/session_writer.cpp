@@ -15,11 +15,14 @@ std::string frameName(int index) {
   return name;
 }
 
+/// The pose in 17 significant digits, which read back to the same doubles: a replayed session starts registration
+/// from exactly the poses the live scan used (with 9 decimals, ICP converged a few micrometres apart and the replayed
+/// map differed from the live one by tens of points).
 std::string tumLine(double stamp, const core::Pose& pose) {
   const auto t = core::toTum(pose);
-  char line[256];
-  std::snprintf(line, sizeof line, "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp, t[0], t[1], t[2], t[3], t[4],
-                t[5], t[6]);
+  char line[512];
+  std::snprintf(line, sizeof line, "%.6f %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", stamp, t[0], t[1], t[2], t[3],
+                t[4], t[5], t[6]);
   return line;
 }
 
