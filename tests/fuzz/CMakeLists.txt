@@ -4,40 +4,60 @@ if(NOT POMESEG_CLANGXX)
   message(STATUS "pomeseg: clang++ not found; the libFuzzer targets are not built")
   return()
 endif()
-set(fuzzer "${PROJECT_BINARY_DIR}/bin/armd_request_fuzzer")
-set(sources
-  "${CMAKE_CURRENT_SOURCE_DIR}/armd_request_fuzzer.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/devices/armd_protocol.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/devices/tcp_socket.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/planning/planner_names.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/core/error.cpp")
-add_custom_command(OUTPUT "${fuzzer}"
-  COMMAND "${POMESEG_CLANGXX}" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-          -I "${PROJECT_SOURCE_DIR}" -I "${EIGEN3_INCLUDE_DIR}" ${sources} -o "${fuzzer}"
-  DEPENDS ${sources}
-  COMMENT "Building the armd request fuzzer with clang (libFuzzer, ASan, UBSan)"
-  VERBATIM)
-add_custom_target(armd_request_fuzzer ALL DEPENDS "${fuzzer}")
-# A short deterministic run in the suite; new inputs go to the build tree, the seeds stay as they are.
-add_test(NAME fuzz_armd_request
-  COMMAND sh -c "mkdir -p '${PROJECT_BINARY_DIR}/fuzz-corpus/armd' && exec '${fuzzer}' -seed=1 -runs=40000 -max_len=4096 -timeout=10 '${PROJECT_BINARY_DIR}/fuzz-corpus/armd' '${CMAKE_CURRENT_SOURCE_DIR}/corpus/armd'")
-set_tests_properties(fuzz_armd_request PROPERTIES LABELS "fuzz" TIMEOUT 300)
+
+# pomeseg_add_fuzzer(NAME SOURCES <engine sources> [FLAGS <compile flags>] [LINK <link flags>] CORPUS <dir> RUNS <n>):
+# bin/NAME from NAME.cpp and the given engine sources, compiled with clang (libFuzzer, ASan, UBSan: the engine's
+# code is instrumented, the libraries it calls are not), and a short deterministic run in the suite (ctest -L fuzz)
+# from the committed seeds in corpus/CORPUS; new inputs go to the build tree, the seeds stay as they are.
+function(pomeseg_add_fuzzer name)
+  cmake_parse_arguments(PARSE_ARGV 1 FUZZ "" "CORPUS;RUNS" "SOURCES;FLAGS;LINK;DEPENDS")
+  set(binary "${PROJECT_BINARY_DIR}/bin/${name}")
+  set(sources "${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp")
+  foreach(source IN LISTS FUZZ_SOURCES)
+    list(APPEND sources "${PROJECT_SOURCE_DIR}/${source}")
+  endforeach()
+  add_custom_command(OUTPUT "${binary}"
+    COMMAND "${POMESEG_CLANGXX}" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+            -I "${PROJECT_SOURCE_DIR}" -I "${EIGEN3_INCLUDE_DIR}" ${FUZZ_FLAGS} ${sources} ${FUZZ_LINK} -o "${binary}"
+    DEPENDS ${sources} ${FUZZ_DEPENDS}
+    COMMENT "Building ${name} with clang (libFuzzer, ASan, UBSan)"
+    VERBATIM)
+  add_custom_target(${name} ALL DEPENDS "${binary}")
+  set(corpus "${PROJECT_BINARY_DIR}/fuzz-corpus/${FUZZ_CORPUS}")
+  string(REGEX REPLACE "_fuzzer$" "" test "fuzz_${name}")
+  add_test(NAME ${test}
+    COMMAND sh -c "mkdir -p '${corpus}' && exec '${binary}' -seed=1 -runs=${FUZZ_RUNS} -max_len=4096 -timeout=10 '${corpus}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus/${FUZZ_CORPUS}'")
+  set_tests_properties(${test} PROPERTIES LABELS "fuzz" TIMEOUT 300)
+endfunction()
+
+# pomeseg-armd's request parser.
+pomeseg_add_fuzzer(armd_request_fuzzer CORPUS armd RUNS 40000
+  SOURCES engine/devices/armd_protocol.cpp engine/devices/tcp_socket.cpp engine/planning/planner_names.cpp
+          engine/core/error.cpp)
 
 # Batch manifests (CSV, JSON) and the CSV config cell.
-set(manifest_fuzzer "${PROJECT_BINARY_DIR}/bin/batch_manifest_fuzzer")
-set(manifest_sources
-  "${CMAKE_CURRENT_SOURCE_DIR}/batch_manifest_fuzzer.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/batch/manifest.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/io/json_file.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/io/atomic_file.cpp"
-  "${PROJECT_SOURCE_DIR}/engine/core/error.cpp")
-add_custom_command(OUTPUT "${manifest_fuzzer}"
-  COMMAND "${POMESEG_CLANGXX}" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-          -I "${PROJECT_SOURCE_DIR}" ${manifest_sources} -o "${manifest_fuzzer}"
-  DEPENDS ${manifest_sources} "${PROJECT_SOURCE_DIR}/engine/batch/manifest.h"
-  COMMENT "Building the batch manifest fuzzer with clang (libFuzzer, ASan, UBSan)"
-  VERBATIM)
-add_custom_target(batch_manifest_fuzzer ALL DEPENDS "${manifest_fuzzer}")
-add_test(NAME fuzz_batch_manifest
-  COMMAND sh -c "mkdir -p '${PROJECT_BINARY_DIR}/fuzz-corpus/batch-manifest' && exec '${manifest_fuzzer}' -seed=1 -runs=20000 -max_len=4096 -timeout=10 '${PROJECT_BINARY_DIR}/fuzz-corpus/batch-manifest' '${CMAKE_CURRENT_SOURCE_DIR}/corpus/batch-manifest'")
-set_tests_properties(fuzz_batch_manifest PROPERTIES LABELS "fuzz" TIMEOUT 300)
+pomeseg_add_fuzzer(batch_manifest_fuzzer CORPUS batch-manifest RUNS 20000
+  SOURCES engine/batch/manifest.cpp engine/io/json_file.cpp engine/io/atomic_file.cpp engine/core/error.cpp
+  DEPENDS "${PROJECT_SOURCE_DIR}/engine/batch/manifest.h")
+
+# Point clouds (PCD ascii / binary / binary_compressed, PLY ascii / binary LE / BE) through pomeseg's checks and
+# PCL's readers, labelled clouds, SemanticKITTI .label / .bin, class tables.
+find_library(POMESEG_PCL_IO pcl_io REQUIRED)
+find_library(POMESEG_PCL_IO_PLY pcl_io_ply REQUIRED)
+find_library(POMESEG_PCL_COMMON pcl_common REQUIRED)
+set(pcl_include_flags "${PCL_INCLUDE_DIRS}")
+list(TRANSFORM pcl_include_flags PREPEND "-I")
+pomeseg_add_fuzzer(cloud_file_fuzzer CORPUS cloud-file RUNS 1500
+  SOURCES engine/io/cloud_reader.cpp engine/io/cloud_writer.cpp engine/io/ascii_body_check.cpp engine/io/pcd_header.cpp
+          engine/io/ply_header.cpp engine/io/header_text.cpp engine/io/pcl_cloud_conversion.cpp
+          engine/io/pcl_silence.cpp engine/io/cloud_file_info.cpp engine/io/label_files.cpp engine/io/atomic_file.cpp
+          engine/io/json_file.cpp engine/core/point_cloud.cpp engine/core/point_labels.cpp engine/core/error.cpp
+  FLAGS ${pcl_include_flags}
+  LINK "${POMESEG_PCL_IO}" "${POMESEG_PCL_IO_PLY}" "${POMESEG_PCL_COMMON}")
+
+# Scene files, intrinsics.json, workcell and camera mount files, poses.txt lines.
+pomeseg_add_fuzzer(config_file_fuzzer CORPUS config-file RUNS 20000
+  SOURCES engine/sim/scene_spec.cpp engine/session/session.cpp engine/planning/workcell.cpp
+          engine/planning/planning_scene.cpp engine/robot/mount_file.cpp engine/robot/kinematics.cpp
+          engine/robot/sawyer.cpp engine/core/pose.cpp engine/core/error.cpp engine/core/intrinsics.cpp
+          engine/core/camera_profile.cpp engine/io/json_file.cpp engine/io/atomic_file.cpp)
