@@ -4,6 +4,7 @@
 #include "engine/io/header_text.h"
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <optional>
 
@@ -37,6 +38,54 @@ std::optional<PlyType> plyType(const std::string& name) {
       {"float", {'F', 4}}, {"float32", {'F', 4}}, {"double", {'F', 8}}, {"float64", {'F', 8}}};
   const auto it = types.find(name);
   return it == types.end() ? std::nullopt : std::optional<PlyType>(it->second);
+}
+
+/// PCL's PLY reader packs uchar red, green and blue (or diffuse_red, …) into one rgb field, and alpha into it: it
+/// needs the three side by side in that order, and alpha after them. Otherwise it writes past its buffer (an
+/// assertion aborts Debian's build: a PLY with 'blue' but no 'red' killed the program) or shifts the fields. Why the
+/// vertex's colour properties break that, or nullopt.
+std::optional<std::string> colorLayoutProblem(const std::vector<FieldInfo>& scalars) {
+  const auto isByte = [](const FieldInfo& f) { return f.type == 'U' && f.size == 1; };
+  const auto channel = [&](const FieldInfo& f) -> int {  // 0 red, 1 green, 2 blue, -1 not a colour byte
+    if (!isByte(f)) {
+      return -1;
+    }
+    for (int c = 0; c < 3; ++c) {
+      const std::string name = std::array{"red", "green", "blue"}[static_cast<std::size_t>(c)];
+      if (f.name == name || f.name == "diffuse_" + name) {
+        return c;
+      }
+    }
+    return -1;
+  };
+  std::vector<std::size_t> colors;
+  std::vector<std::size_t> alphas;
+  for (std::size_t i = 0; i < scalars.size(); ++i) {
+    if (channel(scalars[i]) >= 0) {
+      colors.push_back(i);
+    } else if (isByte(scalars[i]) && scalars[i].name == "alpha") {
+      alphas.push_back(i);
+    }
+  }
+  constexpr const char* kRule = "colour properties must be uchar red, green, blue side by side in that order";
+  if (colors.empty()) {
+    return alphas.empty()
+               ? std::nullopt
+               : std::optional<std::string>(std::string("vertex has 'alpha' but no red, green, blue (") + kRule + ")");
+  }
+  const std::size_t first = colors.front();
+  if (colors.size() != 3 || colors[2] != first + 2 || channel(scalars[first]) != 0 ||
+      channel(scalars[first + 1]) != 1 || channel(scalars[first + 2]) != 2) {
+    std::string names;
+    for (const std::size_t i : colors) {
+      names += (names.empty() ? "'" : ", '") + scalars[i].name.substr(0, 40) + "'";
+    }
+    return std::string("vertex ") + kRule + " (it has " + names + ")";
+  }
+  if (alphas.size() > 1 || (alphas.size() == 1 && alphas.front() < first + 3)) {
+    return std::string("vertex ") + kRule + ", and one 'alpha' after them";
+  }
+  return std::nullopt;
 }
 
 struct Element {
@@ -155,6 +204,9 @@ CloudFileInfo readPlyHeader(const std::filesystem::path& path, const ReadLimits&
     if (it->type != 'F') {
       fail(path, std::string("vertex property '") + axis + "' must be float or double");
     }
+  }
+  if (const auto problem = colorLayoutProblem(vertex->scalars)) {
+    fail(path, *problem);
   }
   if (vertex->count > limits.maxPoints) {
     fail(path, "header claims " + std::to_string(vertex->count) + " vertices, more than the limit of " +

@@ -6,6 +6,10 @@
 
 #include <algorithm>
 #include <cstring>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace pomeseg::io {
 namespace {
@@ -144,6 +148,51 @@ TEST_F(PlyReader, UnknownPropertyType) {
   writeFile(dir / "type.ply",
             plyHeader("ascii", "element vertex 1\nproperty float x\nproperty float y\nproperty half z\n") + "1 2 3\n");
   expectReadError(dir / "type.ply", {"unknown property type 'half'"});
+}
+
+// Found by cloud_file_fuzzer: PCL's reader packs uchar red, green, blue into one field and wrote past its buffer
+// (Debian's build then aborts on an assertion) for 'blue' without 'red'; other layouts shift the fields silently.
+TEST_F(PlyReader, ColourPropertiesPclCannotPackAreRefusedBeforePclReadsThem) {
+  const std::string xyz = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+  const auto colours = [&](const std::string& names) {
+    std::string body = xyz;
+    std::string values = "1 2 3";
+    std::istringstream words(names);
+    for (std::string name; words >> name;) {
+      body += "property uchar " + name + "\n";
+      values += " 7";
+    }
+    return plyHeader("ascii", body) + values + "\n";
+  };
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"rel gredn blue", "(it has 'blue')"},  // the fuzzer's file
+      {"green blue", "(it has 'green', 'blue')"},
+      {"red green", "(it has 'red', 'green')"},
+      {"blue green red", "side by side in that order"},
+      {"red green intensity blue", "side by side"},
+      {"red green blue red", "(it has 'red', 'green', 'blue', 'red')"},
+      {"alpha", "'alpha' but no red, green, blue"},
+      {"red alpha green blue", "side by side"},
+      {"red green blue alpha alpha", "one 'alpha' after them"}};
+  for (const auto& [names, expected] : refused) {
+    writeFile(dir / "colours.ply", colours(names));
+    SCOPED_TRACE(names);
+    expectReadError(dir / "colours.ply", {"colour properties must be uchar red, green, blue", expected.c_str()});
+  }
+  for (const std::string names : {"red green blue", "diffuse_red diffuse_green diffuse_blue", "red green blue alpha",
+                                  "red green blue intensity alpha"}) {
+    writeFile(dir / "colours.ply", colours(names));
+    SCOPED_TRACE(names);
+    const LoadedCloud loaded = readCloud(dir / "colours.ply");
+    ASSERT_EQ(loaded.cloud.size(), 1U);
+    ASSERT_TRUE(loaded.cloud.hasColors());
+    EXPECT_EQ(loaded.cloud.colors[0], (core::Rgb8{7, 7, 7}));
+  }
+  // A colour name of another type is an ordinary field.
+  writeFile(dir / "float-red.ply", plyHeader("ascii", xyz + "property float red\n") + "1 2 3 0.5\n");
+  const LoadedCloud floatRed = readCloud(dir / "float-red.ply");
+  ASSERT_NE(floatRed.cloud.field("red"), nullptr);
+  EXPECT_FLOAT_EQ(floatRed.cloud.field("red")->values[0], 0.5F);
 }
 
 TEST_F(PlyReader, NoVertexElement) {
