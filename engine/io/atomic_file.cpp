@@ -3,10 +3,78 @@
 #include "engine/core/error.h"
 
 #include <atomic>
+#include <cerrno>
+#include <charconv>
 #include <fstream>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <signal.h>
 #include <unistd.h>
 
 namespace pomeseg::io {
+namespace {
+
+constexpr std::string_view kTemporaryMark = ".tmp-";
+
+const std::string& hostName() {
+  static const std::string name = [] {
+    char buffer[256] = {};
+    if (::gethostname(buffer, sizeof buffer - 1) != 0 || buffer[0] == '\0') {
+      return std::string("host");
+    }
+    std::string out(buffer);
+    for (char& c : out) {
+      c = c == '/' ? '_' : c;
+    }
+    return out;
+  }();
+  return name;
+}
+
+/// The process that wrote temporary `name` (".NAME.tmp-HOST-PID-N"), when it was a process of this host.
+std::optional<pid_t> writerOnThisHost(const std::string& name) {
+  const auto mark = name.rfind(kTemporaryMark);
+  if (name.empty() || name.front() != '.' || mark == std::string::npos) {
+    return std::nullopt;
+  }
+  const std::string rest = name.substr(mark + kTemporaryMark.size());  // HOST-PID-N
+  const auto lastDash = rest.rfind('-');
+  const auto pidDash =
+      lastDash == std::string::npos || lastDash == 0 ? std::string::npos : rest.rfind('-', lastDash - 1);
+  if (pidDash == std::string::npos || rest.substr(0, pidDash) != hostName()) {
+    return std::nullopt;
+  }
+  pid_t pid = 0;
+  const char* first = rest.data() + pidDash + 1;
+  const char* last = rest.data() + lastDash;
+  const auto [end, error] = std::from_chars(first, last, pid);
+  return error == std::errc() && end == last && pid > 0 ? std::optional<pid_t>(pid) : std::nullopt;
+}
+
+/// Once per folder and process: removes the temporaries that writers of this host killed mid-save left behind (their
+/// process is gone). Temporaries of live processes, and of other hosts sharing the folder, stay.
+void removeDeadWritersTemporaries(const std::filesystem::path& dir) {
+  static std::mutex mutex;
+  static std::set<std::filesystem::path> cleaned;
+  {
+    const std::lock_guard lock(mutex);
+    if (!cleaned.insert(std::filesystem::absolute(dir)).second) {
+      return;
+    }
+  }
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto pid = writerOnThisHost(name);
+    if (pid && *pid != ::getpid() && ::kill(*pid, 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      std::filesystem::remove(it->path(), ignored);
+    }
+  }
+}
+
+}  // namespace
 
 void replaceFileAtomically(const std::filesystem::path& target,
                            const std::function<void(const std::filesystem::path& tmpPath)>& write) {
@@ -16,11 +84,12 @@ void replaceFileAtomically(const std::filesystem::path& target,
   if (!std::filesystem::is_directory(dir, ec)) {
     throw core::InputError(target.string(), "folder '" + dir.string() + "' does not exist");
   }
-  const auto tmp =
-      dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  const auto tmp = dir / ("." + target.filename().string() + std::string(kTemporaryMark) + hostName() + "-" +
+                          std::to_string(::getpid()) + "-" + std::to_string(counter++));
   try {
     write(tmp);
     std::filesystem::rename(tmp, target);
+    removeDeadWritersTemporaries(dir);
   } catch (const std::filesystem::filesystem_error& e) {
     std::filesystem::remove(tmp, ec);
     throw core::InputError(target.string(), std::string("cannot write: ") + e.code().message());

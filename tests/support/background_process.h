@@ -23,6 +23,8 @@ class BackgroundProcess {
   /// Sends `signal` and waits for the child to end; returns its exit status (or -signal).
   int kill(int signal);
   [[nodiscard]] bool running() const { return pid_ > 0; }
+  /// The process id (-1 once it was waited for).
+  [[nodiscard]] int pid() const { return pid_; }
 
  private:
   int pid_ = -1;

@@ -8,6 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
 namespace pomeseg::io {
 namespace {
 
@@ -133,6 +138,35 @@ TEST(AtomicFile, ASuccessfulWriteReplacesTheFile) {
   writeFile(dir / "map.pcd", "previous content");
   replaceFileAtomically(dir / "map.pcd", [](const std::filesystem::path& tmp) { writeFile(tmp, "new content"); });
   EXPECT_EQ(readFile(dir / "map.pcd"), "new content");
+}
+
+TEST(AtomicFile, TheFirstSaveIntoAFolderRemovesTheTemporariesOfDeadWritersOfThisHostOnly) {
+  TempDir dir;
+  const pid_t dead = ::fork();
+  ASSERT_GE(dead, 0);
+  if (dead == 0) {
+    ::_exit(0);
+  }
+  ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);  // a process id that no longer runs
+  char host[256] = {};
+  ASSERT_EQ(::gethostname(host, sizeof host - 1), 0);
+  const std::string here = host;
+  const std::string deadTemporary = ".map.pcd.tmp-" + here + "-" + std::to_string(dead) + "-3";
+  const std::vector<std::string> kept = {
+      ".map.pcd.tmp-" + here + "-" + std::to_string(::getppid()) + "-0",  // a live process is still writing it
+      ".map.pcd.tmp-another-host-" + std::to_string(dead) + "-0",         // another host sharing the folder
+      ".map.pcd.tmp-" + std::to_string(dead) + "-0",                      // the old name, without the host
+      "map.pcd.tmp-" + here + "-" + std::to_string(dead) + "-0"};         // not hidden: not one of ours
+  writeFile(dir / deadTemporary, "half a save");
+  for (const std::string& name : kept) {
+    writeFile(dir / name, "x");
+  }
+  replaceFileAtomically(dir / "map.pcd", [](const std::filesystem::path& tmp) { writeFile(tmp, "new content"); });
+  EXPECT_EQ(readFile(dir / "map.pcd"), "new content");
+  EXPECT_FALSE(std::filesystem::exists(dir / deadTemporary));
+  for (const std::string& name : kept) {
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  }
 }
 
 }  // namespace

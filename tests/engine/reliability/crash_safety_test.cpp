@@ -20,11 +20,15 @@ namespace {
 
 constexpr int kKills = 200;
 
-/// Temporaries a killed write left (hidden ".NAME.tmp-PID-N" files: nothing reads them).
-int temporariesIn(const std::filesystem::path& folder) {
+/// Temporaries a killed write left (hidden ".NAME.tmp-HOST-PID-N" files: nothing reads them; the next process's
+/// first save into the folder removes them), of any writer or of process `pid`.
+int temporariesIn(const std::filesystem::path& folder, int pid = 0) {
+  const std::string mark = "-" + std::to_string(pid) + "-";
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    n += entry.path().filename().string().find(".tmp-") != std::string::npos ? 1 : 0;
+    const std::string name = entry.path().filename().string();
+    const auto at = name.find(".tmp-");
+    n += at != std::string::npos && (pid == 0 || name.find(mark, at) != std::string::npos) ? 1 : 0;
   }
   return n;
 }
@@ -42,12 +46,12 @@ TEST_P(CrashSafety, EveryKillLeavesOneWholeVersionThatTheReaderAccepts) {
   const auto spread = std::chrono::duration_cast<std::chrono::microseconds>(saveTime * 3).count() + 1000;
   std::mt19937 rng(7);
   std::uniform_int_distribution<long> delay(0, spread);
-  int leftBehind = temporariesIn(dir.path());
   int killedMidWrite = 0;
   int seenVersion2 = 0;
   for (int k = 0; k < kKills; ++k) {
     BackgroundProcess writer(CRASH_WRITER_PATH, {kind, dir.path().string()});
     ASSERT_EQ(writer.readLine(std::chrono::seconds(30)), "ready") << "kill " << k;
+    const int writerPid = writer.pid();
     std::this_thread::sleep_for(std::chrono::microseconds(delay(rng)));
     ASSERT_EQ(writer.kill(SIGKILL), -SIGKILL) << "the writer ended by itself at kill " << k;
     int version = 0;
@@ -58,9 +62,7 @@ TEST_P(CrashSafety, EveryKillLeavesOneWholeVersionThatTheReaderAccepts) {
     }
     EXPECT_TRUE(version == 1 || version == 2) << version;
     seenVersion2 += version == 2 ? 1 : 0;
-    const int temporaries = temporariesIn(dir.path());
-    killedMidWrite += temporaries > leftBehind ? 1 : 0;
-    leftBehind = temporaries;
+    killedMidWrite += temporariesIn(dir.path(), writerPid) > 0 ? 1 : 0;  // its own temporary: killed mid-write
   }
   // Some kills landed while the file was being written (a killed save leaves its temporary; a PCD save compresses
   // before it opens the file, so most of its kills land before), and saves also completed between kills.
@@ -70,6 +72,14 @@ TEST_P(CrashSafety, EveryKillLeavesOneWholeVersionThatTheReaderAccepts) {
   RecordProperty("kills_mid_write", killedMidWrite);
   std::printf("[ %s ] %d kills, %d mid-write, version 2 on disk after %d\n", kind.c_str(), kKills, killedMidWrite,
               seenVersion2);
+  // A later process's first save into the folder removes the temporaries the killed writers left (a save that
+  // completes, in a process of its own: crash_writer under a file-size limit no save reaches).
+  const int leftByKills = temporariesIn(dir.path());
+  const ProcessResult once = runProcess(CRASH_WRITER_PATH, {kind, dir.path().string(), "--fsize-limit", "1073741824"});
+  ASSERT_EQ(once.exitCode, 0) << once.out << once.err;
+  EXPECT_EQ(temporariesIn(dir.path()), 0) << "of the " << leftByKills << " temporaries the killed writers left";
+  RecordProperty("temporaries_removed", leftByKills);
+  std::printf("[ %s ] %d temporaries of killed writers removed by the next save\n", kind.c_str(), leftByKills);
   // A save after all that still works.
   writeVersion(kind, dir.path(), 2);
   EXPECT_EQ(readVersion(kind, dir.path()), 2);

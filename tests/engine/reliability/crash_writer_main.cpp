@@ -1,6 +1,7 @@
 // crash_writer KIND FOLDER: says "ready", then saves versions 1, 2, 1, 2, ... of KIND's file in FOLDER until it is
 // killed (the kill harness, crash_safety_test.cpp). With --fsize-limit BYTES it first caps the file size it may write
-// (RLIMIT_FSIZE, SIGXFSZ ignored: the write fails as on a full disk), saves once and exits 3 when the save failed.
+// (RLIMIT_FSIZE, SIGXFSZ ignored: the write fails as on a full disk), saves once and exits 3 when the save failed, 0
+// when it succeeded.
 #include "tests/engine/reliability/versioned_writes.h"
 
 #include <csignal>
