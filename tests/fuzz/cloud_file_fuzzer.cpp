@@ -9,8 +9,6 @@
 #include "engine/io/cloud_reader.h"
 #include "engine/io/label_files.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <unistd.h>
 
 namespace {
 
@@ -35,8 +34,8 @@ const std::filesystem::path& fuzzFolder() {
 
 std::filesystem::path writeInput(const std::string& name, const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path path = fuzzFolder() / name;
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 

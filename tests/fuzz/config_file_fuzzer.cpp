@@ -1,7 +1,8 @@
 // libFuzzer target: the JSON and text files that configure pomeseg, on arbitrary bytes: scene files (--scene),
-// intrinsics.json, workcell files, camera mount files, and a pose line of poses.txt (TUM). Each parse gives a value or throws core::InputError with a one-line reason; anything else
-// (another exception, a crash, ASan / UBSan) is a finding. Values that are read must hold what their readers
-// promise: intrinsics without a problem, a scene spec that writes back and reads again, finite poses.
+// intrinsics.json, workcell files, camera mount files, and a pose line of poses.txt (TUM). Each parse gives a value or
+// throws core::InputError with a one-line reason; anything else (another exception, a crash, ASan / UBSan) is a
+// finding. Values that are read must hold what their readers promise: intrinsics without a problem, a scene spec that
+// writes back and reads again, finite poses.
 #include "engine/core/error.h"
 #include "engine/core/pose.h"
 #include "engine/io/json_file.h"
