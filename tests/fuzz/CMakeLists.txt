@@ -19,7 +19,7 @@ function(pomeseg_add_fuzzer name)
   add_custom_command(OUTPUT "${binary}"
     COMMAND "${POMESEG_CLANGXX}" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
             -I "${PROJECT_SOURCE_DIR}" -I "${EIGEN3_INCLUDE_DIR}" ${FUZZ_FLAGS} ${sources} ${FUZZ_LINK} -o "${binary}"
-    DEPENDS ${sources} ${FUZZ_DEPENDS}
+    DEPENDS ${sources} ${FUZZ_DEPENDS} "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_checks.h"
     COMMENT "Building ${name} with clang (libFuzzer, ASan, UBSan)"
     VERBATIM)
   add_custom_target(${name} ALL DEPENDS "${binary}")

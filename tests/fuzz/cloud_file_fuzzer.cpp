@@ -8,6 +8,7 @@
 #include "engine/core/point_labels.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/label_files.h"
+#include "tests/fuzz/fuzz_checks.h"
 
 #include <cmath>
 #include <cstddef>
@@ -22,6 +23,7 @@
 namespace {
 
 using namespace pomeseg;
+using fuzz::expectValueOrInputError;
 
 const std::filesystem::path& fuzzFolder() {
   static const std::filesystem::path folder = [] {
@@ -37,18 +39,6 @@ std::filesystem::path writeInput(const std::string& name, const std::uint8_t* da
   std::ofstream(path, std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
-}
-
-/// Runs `read`; an InputError must be one line, any other exception is a finding.
-void expectValueOrInputError(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const core::InputError& e) {
-    const std::string line = e.what();
-    if (line.empty() || line.find('\n') != std::string::npos) {
-      std::abort();
-    }
-  }
 }
 
 void checkCloud(const core::PointCloud& cloud, bool finiteOnly) {

@@ -10,6 +10,7 @@
 #include "engine/robot/mount_file.h"
 #include "engine/session/session.h"
 #include "engine/sim/scene_spec.h"
+#include "tests/fuzz/fuzz_checks.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -20,18 +21,7 @@
 namespace {
 
 using namespace pomeseg;
-
-/// Runs `read`; an InputError must be one line, any other exception is a finding.
-void expectValueOrInputError(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const core::InputError& e) {
-    const std::string line = e.what();
-    if (line.empty() || line.find('\n') != std::string::npos) {
-      std::abort();
-    }
-  }
-}
+using fuzz::expectValueOrInputError;
 
 }  // namespace
 
