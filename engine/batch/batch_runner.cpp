@@ -4,6 +4,7 @@
 #include "engine/batch/item_plan.h"
 #include "engine/core/build_info.h"
 #include "engine/core/error.h"
+#include "engine/core/host_name.h"
 #include "engine/core/utc_time.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/json_file.h"
@@ -60,7 +61,7 @@ ItemOutcome runItem(const BatchItem& item, const RunOptions& options, const std:
   record.commit = core::buildCommit();
   record.kind = kindName(item.kind);
   record.start = core::utcTimestamp();
-  record.host = hostName();
+  record.host = core::hostName();
   record.shard = std::to_string(options.shardIndex) + "/" + std::to_string(options.shardCount);
   record.slurmJob = options.slurmJob;
 

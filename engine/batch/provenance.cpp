@@ -4,9 +4,6 @@
 #include "engine/core/error.h"
 #include "engine/io/json_file.h"
 
-#include <array>
-#include <unistd.h>
-
 namespace pomeseg::batch {
 namespace {
 
@@ -117,14 +114,6 @@ std::string staleReason(const Provenance& done, const ItemPlan& plan, const std:
     }
   }
   return {};
-}
-
-std::string hostName() {
-  std::array<char, 256> name{};
-  if (gethostname(name.data(), name.size() - 1) != 0) {
-    return "unknown";
-  }
-  return name.data();
 }
 
 }  // namespace pomeseg::batch

@@ -51,7 +51,4 @@ struct Provenance {
 [[nodiscard]] std::string staleReason(const Provenance& done, const ItemPlan& plan,
                                       const std::vector<InputDigest>& inputs);
 
-/// This machine's host name.
-[[nodiscard]] std::string hostName();
-
 }  // namespace pomeseg::batch

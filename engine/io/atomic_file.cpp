@@ -1,7 +1,9 @@
 #include "engine/io/atomic_file.h"
 
 #include "engine/core/error.h"
+#include "engine/core/host_name.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -17,16 +19,11 @@ namespace {
 
 constexpr std::string_view kTemporaryMark = ".tmp-";
 
-const std::string& hostName() {
+/// The host part of a temporary's name (a host name holding '/' could not be one).
+const std::string& temporaryHostPart() {
   static const std::string name = [] {
-    char buffer[256] = {};
-    if (::gethostname(buffer, sizeof buffer - 1) != 0 || buffer[0] == '\0') {
-      return std::string("host");
-    }
-    std::string out(buffer);
-    for (char& c : out) {
-      c = c == '/' ? '_' : c;
-    }
+    std::string out = core::hostName();
+    std::replace(out.begin(), out.end(), '/', '_');
     return out;
   }();
   return name;
@@ -42,7 +39,7 @@ std::optional<pid_t> writerOnThisHost(const std::string& name) {
   const auto lastDash = rest.rfind('-');
   const auto pidDash =
       lastDash == std::string::npos || lastDash == 0 ? std::string::npos : rest.rfind('-', lastDash - 1);
-  if (pidDash == std::string::npos || rest.substr(0, pidDash) != hostName()) {
+  if (pidDash == std::string::npos || rest.substr(0, pidDash) != temporaryHostPart()) {
     return std::nullopt;
   }
   pid_t pid = 0;
@@ -57,13 +54,13 @@ std::optional<pid_t> writerOnThisHost(const std::string& name) {
 void removeDeadWritersTemporaries(const std::filesystem::path& dir) {
   static std::mutex mutex;
   static std::set<std::filesystem::path> cleaned;
+  std::error_code ec;
   {
     const std::lock_guard lock(mutex);
-    if (!cleaned.insert(std::filesystem::absolute(dir)).second) {
+    if (!cleaned.insert(std::filesystem::absolute(dir, ec)).second) {
       return;
     }
   }
-  std::error_code ec;
   for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     const auto pid = writerOnThisHost(name);
@@ -84,18 +81,21 @@ void replaceFileAtomically(const std::filesystem::path& target,
   if (!std::filesystem::is_directory(dir, ec)) {
     throw core::InputError(target.string(), "folder '" + dir.string() + "' does not exist");
   }
-  const auto tmp = dir / ("." + target.filename().string() + std::string(kTemporaryMark) + hostName() + "-" +
+  const auto tmp = dir / ("." + target.filename().string() + std::string(kTemporaryMark) + temporaryHostPart() + "-" +
                           std::to_string(::getpid()) + "-" + std::to_string(counter++));
   try {
     write(tmp);
     std::filesystem::rename(tmp, target);
-    removeDeadWritersTemporaries(dir);
   } catch (const std::filesystem::filesystem_error& e) {
     std::filesystem::remove(tmp, ec);
     throw core::InputError(target.string(), std::string("cannot write: ") + e.code().message());
   } catch (...) {
     std::filesystem::remove(tmp, ec);
     throw;
+  }
+  try {
+    removeDeadWritersTemporaries(dir);  // best effort, after the save: tidying must not turn it into an error
+  } catch (const std::exception&) {
   }
 }
 

@@ -37,7 +37,8 @@ pomeseg_add_fuzzer(armd_request_fuzzer CORPUS armd RUNS 40000
 
 # Batch manifests (CSV, JSON) and the CSV config cell.
 pomeseg_add_fuzzer(batch_manifest_fuzzer CORPUS batch-manifest RUNS 20000
-  SOURCES engine/batch/manifest.cpp engine/io/json_file.cpp engine/io/atomic_file.cpp engine/core/error.cpp
+  SOURCES engine/batch/manifest.cpp engine/io/json_file.cpp engine/io/atomic_file.cpp engine/core/host_name.cpp
+          engine/core/error.cpp
   DEPENDS "${PROJECT_SOURCE_DIR}/engine/batch/manifest.h")
 
 # Point clouds (PCD ascii / binary / binary_compressed, PLY ascii / binary LE / BE) through pomeseg's checks and
@@ -51,6 +52,7 @@ pomeseg_add_fuzzer(cloud_file_fuzzer CORPUS cloud-file RUNS 1500
   SOURCES engine/io/cloud_reader.cpp engine/io/cloud_writer.cpp engine/io/ascii_body_check.cpp engine/io/pcd_header.cpp
           engine/io/ply_header.cpp engine/io/header_text.cpp engine/io/pcl_cloud_conversion.cpp
           engine/io/pcl_silence.cpp engine/io/cloud_file_info.cpp engine/io/label_files.cpp engine/io/atomic_file.cpp
+          engine/core/host_name.cpp
           engine/io/json_file.cpp engine/core/point_cloud.cpp engine/core/point_labels.cpp engine/core/error.cpp
   FLAGS ${pcl_include_flags}
   LINK "${POMESEG_PCL_IO}" "${POMESEG_PCL_IO_PLY}" "${POMESEG_PCL_COMMON}")
@@ -60,4 +62,4 @@ pomeseg_add_fuzzer(config_file_fuzzer CORPUS config-file RUNS 20000
   SOURCES engine/sim/scene_spec.cpp engine/session/session.cpp engine/planning/workcell.cpp
           engine/planning/planning_scene.cpp engine/robot/mount_file.cpp engine/robot/kinematics.cpp
           engine/robot/sawyer.cpp engine/core/pose.cpp engine/core/error.cpp engine/core/intrinsics.cpp
-          engine/core/camera_profile.cpp engine/io/json_file.cpp engine/io/atomic_file.cpp)
+          engine/core/camera_profile.cpp engine/io/json_file.cpp engine/io/atomic_file.cpp engine/core/host_name.cpp)
