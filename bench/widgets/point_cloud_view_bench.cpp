@@ -222,39 +222,43 @@ void BM_AnnotationTools1M(benchmark::State& state) {
   } else {
     (void)annotation.fillAt(centre);  // builds the kd-tree / reads the parts once
   }
-  if (mode == 0) {  // the first fill floods on a worker: wait for it
-    while (annotation.session()->fillRunning()) {
-      QApplication::processEvents(QEventLoop::WaitForMoreEvents);
-    }
-  }
-  std::size_t changed = 0;
   std::size_t labelledByFill = 0;
-  bool hide = true;
-  double longestClickMs = 0.0;
   QObject::connect(annotation.session(), &pomeseg::widgets::AnnotationSession::fillFinished,
                    [&labelledByFill](std::size_t points) { labelledByFill = points; });
+  // Runs the event loop until a region fill running on a worker is applied; the longest gap between ticks of a 5 ms
+  // timer meanwhile (the edit applied at the end included), ms.
+  const auto awaitFill = [&annotation] {
+    double longestGapMs = 0.0;
+    if (!annotation.session()->fillRunning()) {
+      return longestGapMs;
+    }
+    QEventLoop loop;
+    QObject::connect(annotation.session(), &pomeseg::widgets::AnnotationSession::fillFinished, &loop,
+                     &QEventLoop::quit);
+    QElapsedTimer sinceTick;
+    QTimer tick;
+    tick.setInterval(5);
+    QObject::connect(&tick, &QTimer::timeout, [&] {
+      longestGapMs = std::max(longestGapMs, static_cast<double>(sinceTick.nsecsElapsed()) / 1e6);
+      sinceTick.restart();
+    });
+    sinceTick.start();
+    tick.start();
+    loop.exec();
+    return std::max(longestGapMs, static_cast<double>(sinceTick.nsecsElapsed()) / 1e6);
+  };
+  (void)awaitFill();  // the first region fill floods on a worker too
+  std::size_t changed = 0;
+  bool hide = true;
+  double longestGuiHoldMs = 0.0;
   for (auto _ : state) {
     if (mode <= 1) {
       QElapsedTimer click;
       click.start();
       changed = annotation.fillAt(centre);
-      longestClickMs = std::max(longestClickMs, static_cast<double>(click.nsecsElapsed()) / 1e6);
+      longestGuiHoldMs = std::max(longestGuiHoldMs, static_cast<double>(click.nsecsElapsed()) / 1e6);
       if (annotation.session()->fillRunning()) {  // a region fill of 1M points runs on a worker; the view stays live
-        // The longest gap between ticks of a 5 ms timer while it runs (the edit applied at the end included).
-        QEventLoop loop;
-        QObject::connect(annotation.session(), &pomeseg::widgets::AnnotationSession::fillFinished, &loop,
-                         &QEventLoop::quit);
-        QElapsedTimer sinceTick;
-        QTimer tick;
-        tick.setInterval(5);
-        QObject::connect(&tick, &QTimer::timeout, [&] {
-          longestClickMs = std::max(longestClickMs, static_cast<double>(sinceTick.nsecsElapsed()) / 1e6);
-          sinceTick.restart();
-        });
-        sinceTick.start();
-        tick.start();
-        loop.exec();
-        longestClickMs = std::max(longestClickMs, static_cast<double>(sinceTick.nsecsElapsed()) / 1e6);
+        longestGuiHoldMs = std::max(longestGuiHoldMs, awaitFill());
         changed = labelledByFill;
       }
     } else if (mode == 2) {
@@ -270,7 +274,7 @@ void BM_AnnotationTools1M(benchmark::State& state) {
   state.counters["shown"] = static_cast<double>(view->shownPoints());
   if (mode <= 1) {
     // The longest the GUI thread was held: the click, or a gap in the event loop while the fill ran and was applied.
-    state.counters["gui_ms"] = longestClickMs;
+    state.counters["gui_ms"] = longestGuiHoldMs;
   }
 }
 

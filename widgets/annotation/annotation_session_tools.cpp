@@ -132,7 +132,8 @@ void AnnotationSession::finishBackgroundFill() {
   const PendingFill pending = *std::exchange(pendingFill_, std::nullopt);
   BackgroundFill result = backgroundFill_.result();
   if (!active_ || pending.generation != generation_) {
-    setStatus(tr("Region fill dropped: another cloud is being annotated."));
+    setStatus(active_ ? tr("Region fill dropped: another cloud is being annotated.")
+                      : tr("Region fill dropped: annotating ended while it ran."));
     emit fillFinished(0);
     return;
   }
