@@ -35,13 +35,13 @@ ArmdServer::ArmdServer(std::shared_ptr<ArmController> arm, ArmdServerOptions opt
 
 ArmdServer::~ArmdServer() {
   stop();
-  std::list<std::jthread> clients;
+  std::list<ClientThread> clients;
   {
     const std::lock_guard lock(mutex_);
     clients.swap(clients_);
   }
   for (auto& c : clients) {
-    c.request_stop();
+    c.thread.request_stop();
   }
   clients.clear();  // joins
 }
@@ -62,13 +62,19 @@ void ArmdServer::log(const std::string& line) const {
   }
 }
 
+void ArmdServer::reapFinishedClients() {
+  // A finished thread's join returns at once; until then its stack stays allocated (a leak per connection).
+  clients_.remove_if([](const ClientThread& c) { return c.finished; });
+}
+
 void ArmdServer::serve(const std::stop_token& stop) {
   while (!stopping_ && !stop.stop_requested()) {
     TcpSocket client = listener_.accept(std::chrono::milliseconds(100));
+    const std::lock_guard lock(mutex_);
+    reapFinishedClients();
     if (!client.valid()) {
       continue;
     }
-    const std::lock_guard lock(mutex_);
     ++stats_.connections;
     if (active_ >= options_.maxClients) {
       ++stats_.dropped;
@@ -78,12 +84,12 @@ void ArmdServer::serve(const std::stop_token& stop) {
       continue;
     }
     ++active_;
-    // Finished client threads are reaped here (their jthread joins at once).
-    clients_.remove_if([](const std::jthread& t) { return !t.joinable(); });
-    clients_.emplace_back([this, socket = std::move(client)](const std::stop_token& st) mutable {
+    ClientThread& slot = clients_.emplace_back();
+    slot.thread = std::jthread([this, &slot, socket = std::move(client)](const std::stop_token& st) mutable {
       serveClient(std::move(socket), st);
       const std::lock_guard innerLock(mutex_);
       --active_;
+      slot.finished = true;
     });
   }
 }

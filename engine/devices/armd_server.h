@@ -55,7 +55,14 @@ class ArmdServer {
   [[nodiscard]] nlohmann::json handle(std::string_view text, bool& closeConnection);
 
  private:
+  /// A client's thread and whether it has finished (then serve() joins it and frees its stack).
+  struct ClientThread {
+    std::jthread thread;
+    bool finished = false;  ///< guarded by mutex_
+  };
   void serveClient(TcpSocket socket, const std::stop_token& stop);
+  /// Joins the threads of clients that have gone; the caller holds mutex_.
+  void reapFinishedClients();
   void log(const std::string& line) const;
 
   std::shared_ptr<ArmController> arm_;
@@ -66,7 +73,7 @@ class ArmdServer {
   mutable std::mutex mutex_;
   ArmdServerStats stats_;
   int active_ = 0;
-  std::list<std::jthread> clients_;
+  std::list<ClientThread> clients_;
   std::function<void(const std::string&)> log_;
 };
 

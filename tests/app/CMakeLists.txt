@@ -8,3 +8,7 @@ if(POMESEG_BUILD_GUI)
     LIBS pomeseg::io pomeseg::gui_app LABELS app)
   add_dependencies(app_gui_tests pomeseg)
 endif()
+# pomeseg-armd soaked for a minute by eight clients (docs/reliability.md).
+pomeseg_add_test(app_armd_soak_tests SOURCES armd/armd_soak_test.cpp LIBS pomeseg::devices pomeseg::robot
+  LABELS "app;soak")
+add_dependencies(app_armd_soak_tests pomeseg-armd)
