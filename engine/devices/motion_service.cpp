@@ -237,7 +237,13 @@ MoveResult MotionService::timeValidateAndExecute(const MoveRequest& request, con
     return failure("execute", "stopped before the motion", result);
   }
   const auto executeStart = std::chrono::steady_clock::now();
-  const robot::ExecutionResult executed = backend_->execute(trajectory, stop);
+  robot::ExecutionResult executed;
+  try {
+    executed = backend_->execute(trajectory, stop);
+  } catch (const core::InputError& e) {
+    // The arm could not be reached at all (a real robot's master or driver gone): a failed move, not a failed call.
+    return failure("execute", e.what(), result);
+  }
   result.executeSeconds = msSince(executeStart) / 1000.0;
   result.finalJoints = executed.finalJoints;
   if (!executed.ok()) {

@@ -16,6 +16,8 @@ const char* executionCodeName(ExecutionCode code) {
       return "goal_tolerance_violated";
     case ExecutionCode::Preempted:
       return "preempted";
+    case ExecutionCode::ConnectionLost:
+      return "connection_lost";
   }
   return "invalid_goal";
 }

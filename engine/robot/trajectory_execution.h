@@ -15,10 +15,12 @@ enum class ExecutionCode {
   InvalidGoal,
   PathToleranceViolated,
   GoalToleranceViolated,
-  Preempted
+  Preempted,
+  ConnectionLost  ///< the controller (or what connects to it) went away mid-motion
 };
 
-/// "succeeded", "invalid_joints", "invalid_goal", "path_tolerance_violated", "goal_tolerance_violated", "preempted".
+/// "succeeded", "invalid_joints", "invalid_goal", "path_tolerance_violated", "goal_tolerance_violated", "preempted",
+/// "connection_lost".
 [[nodiscard]] const char* executionCodeName(ExecutionCode code);
 
 struct ExecutionResult {

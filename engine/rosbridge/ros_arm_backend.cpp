@@ -86,7 +86,11 @@ robot::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& traj
     r.finalJoints = joints();
     return r;
   }
-  if (!masterReachable() || !impl_->client->serverConnected()) {
+  if (!masterReachable()) {
+    throw core::InputError("ROS master " + masterUri(),
+                           "does not answer (roscore stopped?); moves resume when it is back");
+  }
+  if (!impl_->client->serverConnected()) {
     throw core::InputError(impl_->options.actionName, "the action server went away (master " + masterUri() + ")");
   }
   const GoalOutcome outcome =
@@ -121,6 +125,11 @@ robot::ExecutionResult RosArmBackend::execute(const robot::JointTrajectory& traj
       break;
     case GoalOutcome::State::TimedOut:
       r.code = robot::ExecutionCode::InvalidGoal;
+      r.reason = impl_->options.actionName + ": " + outcome.text;
+      break;
+    case GoalOutcome::State::ServerLost:
+    case GoalOutcome::State::MasterLost:
+      r.code = robot::ExecutionCode::ConnectionLost;
       r.reason = impl_->options.actionName + ": " + outcome.text;
       break;
   }

@@ -240,9 +240,34 @@ GoalOutcome TrajectoryClient::follow(const TrajectoryData& trajectory, double ti
                             ++feedbacks;
                           });
   const auto started = Clock::now();
+  auto masterCheckedAt = started;
   bool cancelled = false;
+  const auto lost = [&](GoalOutcome::State state, std::string text) {
+    impl_->client->stopTrackingGoal();
+    outcome.state = state;
+    outcome.text = std::move(text);
+    const std::lock_guard<std::mutex> lock(feedbackMutex);
+    outcome.feedbacks = feedbacks;
+    return outcome;
+  };
   while (!impl_->client->waitForResult(ros::Duration(0.02))) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
+    if (!impl_->client->isServerConnected()) {
+      return lost(GoalOutcome::State::ServerLost, "the action server went away mid-move (its node stopped?)");
+    }
+    if (Clock::now() - masterCheckedAt > std::chrono::milliseconds(250)) {
+      masterCheckedAt = Clock::now();
+      if (!ros::master::check()) {
+        // No master: nothing new can connect (an operator's tools, a restarted driver), so the arm is stopped. The
+        // cancel travels over the connection the master set up earlier.
+        impl_->client->cancelGoal();
+        const bool answered = impl_->client->waitForResult(ros::Duration(1.0));
+        return lost(GoalOutcome::State::MasterLost,
+                    "the ROS master at " + masterUri() + " stopped answering mid-move (roscore stopped?): " +
+                        (answered ? "the goal was cancelled and the arm stopped"
+                                  : "the goal was cancelled; the controller did not confirm within 1 s"));
+      }
+    }
     if (!cancelled && stopRequested && stopRequested()) {
       impl_->client->cancelGoal();
       cancelled = true;

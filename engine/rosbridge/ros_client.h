@@ -97,7 +97,9 @@ struct TrajectoryData {
 
 /// How a FollowJointTrajectory goal ended.
 struct GoalOutcome {
-  enum class State { Succeeded, Preempted, Rejected, Aborted, Lost, TimedOut };
+  /// ServerLost: the action server's connection dropped mid-goal (its node died); MasterLost: the ROS master stopped
+  /// answering mid-goal, and the goal was cancelled over the connections already made.
+  enum class State { Succeeded, Preempted, Rejected, Aborted, Lost, TimedOut, ServerLost, MasterLost };
   State state = State::Lost;
   int errorCode = 0;  ///< control_msgs error_code (0 SUCCESSFUL, −1 INVALID_GOAL, …, −5 GOAL_TOLERANCE_VIOLATED)
   std::string errorName;  ///< "PATH_TOLERANCE_VIOLATED", …
@@ -159,7 +161,9 @@ class TrajectoryClient {
   bool latestJoints(std::vector<double>& positions, double& ageSeconds) const;
   [[nodiscard]] bool serverConnected() const;
   /// Sends the goal (header stamp 0: now) and waits for its end; `stopRequested` is polled every
-  /// 20 ms and cancels the goal; after `timeoutSeconds` the goal is cancelled and TimedOut.
+  /// 20 ms and cancels the goal; after `timeoutSeconds` the goal is cancelled and TimedOut. The
+  /// server's connection is checked every 20 ms (ServerLost) and the master every 250 ms
+  /// (MasterLost: the goal is cancelled, and the cancel's answer awaited for up to 1 s).
   GoalOutcome follow(const TrajectoryData& trajectory, double timeoutSeconds,
                      const std::function<bool()>& stopRequested);
 

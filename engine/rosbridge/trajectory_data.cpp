@@ -60,6 +60,8 @@ int errorCodeOf(robot::ExecutionCode code) {
       return kPathToleranceViolated;
     case robot::ExecutionCode::GoalToleranceViolated:
       return kGoalToleranceViolated;
+    case robot::ExecutionCode::ConnectionLost:
+      return kInvalidGoal;
     case robot::ExecutionCode::Succeeded:
     case robot::ExecutionCode::Preempted:
       break;

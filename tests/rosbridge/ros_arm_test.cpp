@@ -4,6 +4,7 @@
 // that must end with a clear message within a timeout. The generated control_msgs match the
 // upstream MD5 sums.
 #include "engine/core/error.h"
+#include "engine/devices/armd_client.h"
 #include "engine/robot/joint_trajectory.h"
 #include "engine/rosbridge/ros_arm_backend.h"
 #include "engine/rosbridge/ros_client.h"
@@ -18,6 +19,10 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
 #include <thread>
 
 namespace pomeseg::test {
@@ -130,6 +135,132 @@ TEST_F(RosTest, TheRosBackendRefusesToStartWithoutAWorkcellAndReadsOne) {
   EXPECT_EQ(bad.exitCode, 1);
   EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("obstacle 0"), std::string::npos) << bad.err;
+}
+
+/// pomeseg-armd's ros backend on a free port; the endpoint from its first line.
+devices::ArmdEndpoint startArmd(std::unique_ptr<BackgroundProcess>& armd, const std::string& workcell) {
+  armd = std::make_unique<BackgroundProcess>(
+      program("pomeseg-armd"), std::vector<std::string>{"--backend", "ros", "--workcell", workcell, "--listen",
+                                                        "127.0.0.1:0", "--quiet", "--ros-timeout", "20"});
+  const auto line = armd->readLine(std::chrono::seconds(40));
+  EXPECT_TRUE(line.has_value()) << "pomeseg-armd did not start";
+  return {"127.0.0.1", line ? std::stoi(line->substr(line->find("127.0.0.1:") + 10)) : 1};
+}
+
+/// A long joint move (about 6 s of motion at real time) started on its own thread; its reply and when it came.
+struct LongMove {
+  explicit LongMove(const devices::ArmdEndpoint& endpoint) {
+    thread = std::jthread([this, endpoint] {
+      devices::ArmdClient client(endpoint);
+      devices::MoveRequest request;
+      robot::JointVector target = *robot::SawyerModel::namedPose("neutral");
+      target[0] -= 1.2;
+      target[3] += 0.4;
+      request.joints = target;
+      request.speedScale = 0.15;
+      try {
+        result = client.move(request);
+      } catch (const std::exception& e) {
+        result.reason = std::string("no reply: ") + e.what();
+      }
+      ended = std::chrono::steady_clock::now();
+    });
+  }
+  devices::MoveResult result;
+  std::chrono::steady_clock::time_point ended;
+  std::jthread thread;
+};
+
+/// Kills roscore's rosmaster (its child: SIGKILL to roscore itself would leave the master running).
+void killRosmaster(int roscorePid) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream stat(entry.path() / "stat");
+    std::string pid;
+    std::string comm;
+    std::string state;
+    int parent = 0;
+    if (stat >> pid >> comm >> state >> parent && parent == roscorePid && comm == "(rosmaster)") {
+      ::kill(std::stoi(pid), SIGKILL);
+    }
+  }
+}
+
+/// Joints from armd twice, 0.5 s apart: how far they moved (rad, the largest joint).
+double driftOverHalfASecond(devices::ArmdClient& client) {
+  const robot::JointVector a = client.state().joints;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  return (client.state().joints - a).cwiseAbs().maxCoeff();
+}
+
+TEST_F(RosTest, KillingTheMasterMidMoveStopsTheArmWithANamedErrorAndArmdServesOn) {
+  startSimulatedSawyer(1.0);
+  const std::string workcell = demoWorkcell();
+  std::unique_ptr<BackgroundProcess> armd;
+  const devices::ArmdEndpoint endpoint = startArmd(armd, workcell);
+  devices::ArmdClient client(endpoint);
+  const robot::JointVector before = client.state().joints;
+  std::optional<LongMove> move;
+  move.emplace(endpoint);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // planned, and under way
+  ASSERT_TRUE(client.state().moving) << "the move did not start";
+  const auto killedAt = std::chrono::steady_clock::now();
+  killRosmaster(master->pid());
+  move->thread.join();
+  const double seconds = std::chrono::duration<double>(move->ended - killedAt).count();
+  std::cout << "master killed mid-move: armd answered after " << seconds << " s: " << move->result.stage << ": "
+            << move->result.reason << std::endl;
+  EXPECT_FALSE(move->result.success);
+  EXPECT_EQ(move->result.stage, "execute");
+  EXPECT_NE(move->result.reason.find("ROS master"), std::string::npos) << move->result.reason;
+  EXPECT_LT(seconds, 3.0);
+  // The arm stopped where it was (the goal was cancelled over the connection the master set up), short of the target.
+  EXPECT_LT(driftOverHalfASecond(client), 1e-3);
+  EXPECT_GT((client.state().joints - before).cwiseAbs().maxCoeff(), 0.05) << "it had moved";
+  // armd still serves: a ping, the state, and a new move refused at once, naming the master.
+  EXPECT_GT(client.ping(), 0.0);
+  devices::MoveRequest again;
+  again.joints = before;
+  const auto askedAt = std::chrono::steady_clock::now();
+  const devices::MoveResult refused = client.move(again);
+  EXPECT_FALSE(refused.success);
+  EXPECT_NE(refused.reason.find("ROS master"), std::string::npos) << refused.reason;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - askedAt).count(), 5.0);
+}
+
+TEST_F(RosTest, KillingTheActionServerMidMoveEndsTheMoveWithANamedErrorAndArmdServesOn) {
+  startSimulatedSawyer(1.0);
+  std::unique_ptr<BackgroundProcess> armd;
+  const devices::ArmdEndpoint endpoint = startArmd(armd, demoWorkcell());
+  devices::ArmdClient client(endpoint);
+  std::optional<LongMove> move;
+  move.emplace(endpoint);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  ASSERT_TRUE(client.state().moving) << "the move did not start";
+  const auto killedAt = std::chrono::steady_clock::now();
+  (void)sim->kill(SIGKILL);
+  sim.reset();
+  move->thread.join();
+  const double seconds = std::chrono::duration<double>(move->ended - killedAt).count();
+  std::cout << "action server killed mid-move: armd answered after " << seconds << " s: " << move->result.stage << ": "
+            << move->result.reason << std::endl;
+  EXPECT_FALSE(move->result.success);
+  EXPECT_EQ(move->result.stage, "execute");
+  EXPECT_NE(move->result.reason.find("/robot/limb/right/follow_joint_trajectory"), std::string::npos)
+      << move->result.reason;
+  EXPECT_LT(seconds, 3.0);
+  EXPECT_GT(client.ping(), 0.0);
+  // The Sawyer back: armd moves it again without a restart.
+  startSimulatedSawyer(5.0);
+  devices::MoveRequest toNeutral;
+  toNeutral.joints = *robot::SawyerModel::namedPose("neutral");
+  devices::MoveResult homed;
+  for (int attempt = 0; attempt < 20 && !homed.success; ++attempt) {
+    homed = client.move(toNeutral);
+    if (!homed.success) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+  }
+  EXPECT_TRUE(homed.success) << homed.stage << ": " << homed.reason;
 }
 
 TEST_F(RosTest, NoActionServerOrNoMasterEndsWithAClearMessageInTime) {
