@@ -2,6 +2,7 @@
 #include "app/cli/cli_output.h"
 #include "app/cli/commands.h"
 #include "engine/core/error.h"
+#include "engine/core/memory_ceiling.h"
 #include "engine/core/progress.h"
 
 #include <CLI/CLI.hpp>
@@ -21,6 +22,17 @@ int main(int argc, char** argv) {
     return std::string("pomeseg-cli: ") + e.what() + " (see --help)\n";
   });
 
+  std::string memoryLimit;
+  app.add_option("--memory-limit", memoryLimit,
+                 "Refuse inputs that would need more memory than this (512M, 8G; 0: no ceiling; default: "
+                 "POMESEG_MEMORY_LIMIT, else 80 % of the memory this process may use)")
+      ->each([&](const std::string& text) {
+        const auto bytes = core::parseByteSize(text);
+        if (!bytes) {
+          throw CLI::ValidationError("--memory-limit", "'" + text + "' is not a size such as 512M or 8G");
+        }
+        core::setMemoryCeiling(*bytes, "--memory-limit " + text);
+      });
   cli::CommandAction action;
   cli::addInfoCommand(app, action);
   cli::addImportCommand(app, action);

@@ -1,6 +1,7 @@
 #include "app/gui/gui_options.h"
 
 #include "engine/core/error.h"
+#include "engine/core/memory_ceiling.h"
 #include "engine/sim/scene_spec.h"
 
 #include <QCommandLineParser>
@@ -62,8 +63,13 @@ GuiOptions parseGuiOptions(const QStringList& arguments) {
       QStringLiteral("Print every key and mouse binding (Markdown, as docs/keyboard.md) and exit."));
   const QCommandLineOption sceneFile(
       QStringLiteral("scene"), QStringLiteral("A scene file (JSON) instead of the preset."), QStringLiteral("FILE"));
-  parser.addOptions(
-      {open, demo, preset, sceneFile, views, seed, scan, screenshot, size, color, pointSize, listBindings});
+  const QCommandLineOption memoryLimit(
+      QStringLiteral("memory-limit"),
+      QStringLiteral("Refuse files that would need more memory than SIZE (512M, 8G; 0: no ceiling; default: "
+                     "POMESEG_MEMORY_LIMIT, else 80 % of the memory this process may use)."),
+      QStringLiteral("SIZE"));
+  parser.addOptions({open, demo, preset, sceneFile, views, seed, scan, screenshot, size, color, pointSize, listBindings,
+                     memoryLimit});
   parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("Point cloud to open (same as --open)."),
                                QStringLiteral("[FILE]"));
 
@@ -116,6 +122,13 @@ GuiOptions parseGuiOptions(const QStringList& arguments) {
   options.seed = parser.value(seed).toULongLong(&ok);
   if (!ok) {
     fail(QStringLiteral("--seed '%1': expected a non-negative whole number").arg(parser.value(seed)));
+  }
+  if (parser.isSet(memoryLimit)) {
+    const std::string text = parser.value(memoryLimit).toStdString();
+    options.memoryLimit = core::parseByteSize(text);
+    if (!options.memoryLimit) {
+      fail(QStringLiteral("--memory-limit '%1': expected a size such as 512M or 8G").arg(parser.value(memoryLimit)));
+    }
   }
   options.screenshot = parser.value(screenshot);
   if (parser.isSet(size)) {

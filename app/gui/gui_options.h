@@ -7,6 +7,7 @@
 #include <QString>
 #include <QStringList>
 
+#include <cstdint>
 #include <optional>
 
 namespace pomeseg::app {
@@ -24,6 +25,8 @@ struct GuiOptions {
   QSize viewSize;             ///< --size WxH of the 3D view (screenshots default to 1024x768)
   std::optional<widgets::ColorMode> colorMode;
   std::optional<double> pointSize;
+  std::optional<std::uint64_t>
+      memoryLimit;  ///< --memory-limit SIZE: the ceiling for files opened (core::memoryCeiling)
 };
 
 /// Parses `arguments` (argv as strings). A bad command line throws core::InputError (its reason is the one line the

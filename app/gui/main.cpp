@@ -2,6 +2,7 @@
 #include "app/gui/gui_launch.h"
 #include "app/gui/gui_options.h"
 #include "engine/core/error.h"
+#include "engine/core/memory_ceiling.h"
 #include "widgets/view/vtk_message_log.h"
 #include "widgets/window/key_bindings.h"
 
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
     return fail(QString::fromStdString(e.reason()) + QStringLiteral(" (see --help)"), kUsage);
   }
 
+  if (options->memoryLimit) {
+    core::setMemoryCeiling(*options->memoryLimit, "--memory-limit " + core::formatBytes(*options->memoryLimit));
+  }
   if (options->listBindings) {
     const widgets::MainWindow window;  // never shown: its actions, buttons and view carry the bindings
     std::fputs(qPrintable(widgets::keyBindingsMarkdown(widgets::keyBindings(window))), stdout);

@@ -1,5 +1,5 @@
 pomeseg_engine_module(core
-  SOURCES color_map.cpp point_cloud.cpp point_labels.cpp progress.cpp error.cpp intrinsics.cpp camera_profile.cpp pose.cpp random.cpp utc_time.cpp host_name.cpp
+  SOURCES color_map.cpp point_cloud.cpp point_labels.cpp progress.cpp error.cpp intrinsics.cpp camera_profile.cpp pose.cpp random.cpp utc_time.cpp host_name.cpp memory_ceiling.cpp
           build_version.cpp "${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp"
   PUBLIC_DEPS Eigen3::Eigen)
 target_compile_definitions(pomeseg_core PRIVATE POMESEG_PROJECT_VERSION="${PROJECT_VERSION}")

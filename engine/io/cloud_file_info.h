@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,8 @@ struct CloudFileInfo {
 struct ReadLimits {
   std::uint64_t maxPoints = 200'000'000;  ///< ~3 GiB of xyz; raise for huge registered maps
   std::uint32_t maxFields = 4096;         ///< values per point (sum of counts)
+  /// Bytes reading a whole cloud may take (estimatedReadBytes); nullopt: core::memoryCeiling(), 0: no ceiling.
+  std::optional<std::uint64_t> maxMemoryBytes;
 };
 
 }  // namespace pomeseg::io

@@ -1,6 +1,7 @@
 #include "engine/io/cloud_reader.h"
 
 #include "engine/core/error.h"
+#include "engine/core/memory_ceiling.h"
 #include "engine/io/ascii_body_check.h"
 #include "engine/io/pcd_header.h"
 #include "engine/io/pcl_cloud_conversion.h"
@@ -38,10 +39,49 @@ CloudFileInfo readCloudHeader(const std::filesystem::path& path, const ReadLimit
   return formatFromPath(path) == CloudFormat::Pcd ? readPcdHeader(path, limits) : readPlyHeader(path, limits);
 }
 
+std::uint64_t estimatedReadBytes(const CloudFileInfo& info) {
+  const std::uint64_t n = info.points;
+  std::uint64_t pcl = n * info.pointStep();
+  if (info.encoding == "binary_compressed") {
+    pcl = 2 * pcl + info.fileSize;  // the compressed bytes, their decompressed copy and the unpacked blob
+  }
+  std::uint64_t ours = n * sizeof(float) * 3;
+  for (const auto& f : info.fields) {
+    if (f.name == "rgb" || f.name == "rgba") {
+      ours += n * 3;
+    } else if (f.name != "x" && f.name != "y" && f.name != "z" && f.name != "_" && f.count == 1) {
+      ours += n * sizeof(float);
+    }
+  }
+  return pcl + ours;
+}
+
+namespace {
+
+void refuseAboveMemoryCeiling(const CloudFileInfo& info, const ReadLimits& limits, std::uint64_t extraBytesPerPoint) {
+  const core::MemoryCeiling ceiling =
+      limits.maxMemoryBytes ? core::MemoryCeiling{*limits.maxMemoryBytes, "the reader's limit"} : core::memoryCeiling();
+  if (ceiling.bytes == 0) {
+    return;
+  }
+  // What the process holds already counts: the program itself, and in the GUI the clouds it has open.
+  const std::uint64_t needed = estimatedReadBytes(info) + info.points * extraBytesPerPoint;
+  const std::uint64_t held = core::residentBytes();
+  if (held + needed > ceiling.bytes) {
+    throw core::InputError(info.path.string(), "reading its " + std::to_string(info.points) + " points needs about " +
+                                                   core::formatBytes(needed) + " more than the " +
+                                                   core::formatBytes(held) + " in use, above the memory ceiling of " +
+                                                   core::formatBytes(ceiling.bytes) + " (" + ceiling.source + ")");
+  }
+}
+
+}  // namespace
+
 LoadedCloud readCloud(const std::filesystem::path& path, const CloudReadOptions& options) {
   detail::silencePclConsole();
   LoadedCloud loaded;
   loaded.info = readCloudHeader(path, options.limits);
+  refuseAboveMemoryCeiling(loaded.info, options.limits, options.extraBytesPerPoint);
   if (loaded.info.encoding == "ascii") {
     detail::checkAsciiBody(loaded.info);
   }

@@ -46,7 +46,8 @@ void writeCloud(const std::filesystem::path& path, const core::PointCloud& cloud
     // replaces the previous one only once its header reads back and its size holds every point.
     try {
       const ReadLimits unlimited{.maxPoints = std::numeric_limits<std::uint64_t>::max(),
-                                 .maxFields = std::numeric_limits<std::uint32_t>::max()};
+                                 .maxFields = std::numeric_limits<std::uint32_t>::max(),
+                                 .maxMemoryBytes = 0};
       const CloudFileInfo written =
           format == CloudFormat::Pcd ? readPcdHeader(tmp, unlimited) : readPlyHeader(tmp, unlimited);
       if (written.points == cloud.size()) {

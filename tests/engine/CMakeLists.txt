@@ -1,5 +1,5 @@
 pomeseg_add_test(engine_core_tests
-  SOURCES core/point_cloud_test.cpp core/camera_profile_test.cpp core/progress_test.cpp core/error_test.cpp ../support/eigen_matchers_test.cpp
+  SOURCES core/point_cloud_test.cpp core/memory_ceiling_test.cpp core/camera_profile_test.cpp core/progress_test.cpp core/error_test.cpp ../support/eigen_matchers_test.cpp
   LIBS pomeseg::core LABELS engine)
 pomeseg_add_test(engine_io_tests
   SOURCES io/pcd_reader_test.cpp io/ply_reader_test.cpp io/cloud_writer_test.cpp io/header_limits_test.cpp io/json_file_test.cpp io/label_files_test.cpp io/box_annotations_test.cpp io/voc_coco_boxes_test.cpp

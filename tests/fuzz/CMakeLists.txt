@@ -52,7 +52,7 @@ pomeseg_add_fuzzer(cloud_file_fuzzer CORPUS cloud-file RUNS 1500
   SOURCES engine/io/cloud_reader.cpp engine/io/cloud_writer.cpp engine/io/ascii_body_check.cpp engine/io/pcd_header.cpp
           engine/io/ply_header.cpp engine/io/header_text.cpp engine/io/pcl_cloud_conversion.cpp
           engine/io/pcl_silence.cpp engine/io/cloud_file_info.cpp engine/io/label_files.cpp engine/io/atomic_file.cpp
-          engine/core/host_name.cpp
+          engine/core/host_name.cpp engine/core/memory_ceiling.cpp
           engine/io/json_file.cpp engine/core/point_cloud.cpp engine/core/point_labels.cpp engine/core/error.cpp
   FLAGS ${pcl_include_flags}
   LINK "${POMESEG_PCL_IO}" "${POMESEG_PCL_IO_PLY}" "${POMESEG_PCL_COMMON}")

@@ -12,6 +12,10 @@
 namespace pomeseg::widgets {
 namespace {
 
+/// What the view adds per point of an opened cloud (its VTK arrays, colours and moving-camera subset): 33 bytes
+/// measured at 20 M points (docs/reliability.md), with a margin.
+constexpr std::uint64_t kViewBytesPerPoint = 36;
+
 void addBounds(LoadedScene& scene, const core::PointCloud& cloud) {
   const auto b = cloud.bounds();
   scene.info.append({QObject::tr("Min"), formatVector(b.min)});
@@ -26,7 +30,9 @@ LoadedScene loadCloudFile(const QString& path) {
   scene.source = path;
   scene.title = QFileInfo(path).fileName();
   try {
-    auto loaded = std::make_shared<const io::LoadedCloud>(io::readCloud(path.toStdString()));
+    io::CloudReadOptions options;
+    options.extraBytesPerPoint = kViewBytesPerPoint;
+    auto loaded = std::make_shared<const io::LoadedCloud>(io::readCloud(path.toStdString(), options));
     const auto& info = loaded->info;
     // Organised sensor clouds are in the camera optical frame (y down); maps are z-up.
     scene.up = info.height > 1 ? UpAxis::MinusY : UpAxis::PlusZ;

@@ -63,6 +63,27 @@ TEST(CliInfoErrors, TruncatedFile) {
   expectCliError({"info", (dir / "cut.pcd").string()}, {"cut.pcd", "truncated"});
 }
 
+TEST(CliInfoErrors, ACloudAboveTheMemoryCeilingIsRefusedInOneLine) {
+  // 20 M points declared, the body a hole: the refusal comes from the header, before any point is read.
+  TempDir dir;
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 20000000\nHEIGHT 1\n"
+      "POINTS 20000000\nDATA binary\n";
+  writeFile(dir / "huge.pcd", header);
+  std::filesystem::resize_file(dir / "huge.pcd", header.size() + 20'000'000ULL * 16);
+  const std::string file = (dir / "huge.pcd").string();
+  expectCliError({"--memory-limit", "256M", "info", file}, {"huge.pcd", "20000000 points", "needs about 591 MiB",
+                                                            "memory ceiling of 256 MiB (--memory-limit 256M)"});
+  const ProcessResult fromEnvironment =
+      runProcess(program("pomeseg-cli"), {"info", file}, std::chrono::seconds(60), {{"POMESEG_MEMORY_LIMIT", "300M"}});
+  EXPECT_EQ(fromEnvironment.exitCode, 1);
+  EXPECT_NE(fromEnvironment.err.find("memory ceiling of 300 MiB (POMESEG_MEMORY_LIMIT=300M)"), std::string::npos)
+      << fromEnvironment.err;
+  const ProcessResult badSize = runCli({"--memory-limit", "lots", "info", file});
+  EXPECT_EQ(badSize.exitCode, 2);
+  EXPECT_NE(badSize.err.find("'lots' is not a size such as 512M or 8G"), std::string::npos) << badSize.err;
+}
+
 TEST(CliInfoErrors, MalformedHeader) {
   TempDir dir;
   writeFile(dir / "bad.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");

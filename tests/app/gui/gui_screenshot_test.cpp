@@ -42,6 +42,21 @@ TEST(GuiScreenshot, RendersARealFileAndExits) {
   EXPECT_LT(covered, 0.9) << saveForInspection(image, "gui_screenshot_apple");
 }
 
+TEST(GuiScreenshot, ACloudAboveTheMemoryCeilingIsRefusedInOneLine) {
+  // 20 M points declared, the body a hole: refused from the header, the view's own copies counted.
+  TempDir dir;
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 20000000\nHEIGHT 1\n"
+      "POINTS 20000000\nDATA binary\n";
+  writeFile(dir / "huge.pcd", header);
+  std::filesystem::resize_file(dir / "huge.pcd", header.size() + 20'000'000ULL * 16);
+  expectGuiError(runGui({"--memory-limit", "1G", "--open", (dir / "huge.pcd").string(), "--screenshot",
+                         (dir / "out.png").string()}),
+                 {"huge.pcd", "20000000 points", "needs about 1.2 GiB", "memory ceiling of 1.0 GiB"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+  expectGuiError(runGui({"--memory-limit", "lots"}), {"--memory-limit 'lots'"}, 2);
+}
+
 TEST(GuiScreenshot, DefaultsToTheSimulatedOrchard) {
   TempDir dir;
   const auto out = dir / "default.png";

@@ -31,6 +31,45 @@ TEST(ReadLimits, HeaderWithoutNewlinesDoesNotHang) {
   expectReadError(dir / "oneline.pcd", {"no 'DATA' line"});
 }
 
+/// A binary x y z rgb PCD declaring `points` points, its body a hole (sparse: no disk, nothing to read).
+std::filesystem::path sparseCloud(const TempDir& dir, std::uint64_t points) {
+  const auto path = dir / "huge.pcd";
+  const std::string header = pcdHeader(points, "binary", "x y z rgb", "4 4 4 4", "F F F U", "1 1 1 1");
+  writeFile(path, header);
+  std::filesystem::resize_file(path, header.size() + points * 16);
+  return path;
+}
+
+TEST(MemoryCeiling, TheEstimateCountsPclsCopyAndOurs) {
+  TempDir dir;
+  const CloudFileInfo info = readCloudHeader(sparseCloud(dir, 1'000'000));
+  // PCL's blob (16 bytes a point) and pomeseg's positions (12) and colours (3).
+  EXPECT_EQ(estimatedReadBytes(info), 1'000'000U * (16 + 12 + 3));
+  CloudFileInfo compressed = info;
+  compressed.encoding = "binary_compressed";
+  compressed.fileSize = 5'000'000;
+  EXPECT_EQ(estimatedReadBytes(compressed), 1'000'000U * (2 * 16 + 12 + 3) + 5'000'000U);
+  CloudFileInfo withIntensity = info;
+  withIntensity.fields.push_back({"intensity", 'F', 4, 1});
+  EXPECT_EQ(estimatedReadBytes(withIntensity), 1'000'000U * (20 + 12 + 3 + 4));
+}
+
+TEST(MemoryCeiling, A20MillionPointCloudAboveTheCeilingIsRefusedBeforeAnyAllocation) {
+  TempDir dir;
+  const auto path = sparseCloud(dir, 20'000'000);
+  CloudReadOptions options;
+  options.limits.maxMemoryBytes = 256U << 20U;
+  expectReadError(path, {"20000000 points", "needs about 591 MiB", "memory ceiling of 256 MiB"}, options);
+  // What the caller adds per point counts too: 1 M points fit in 256 MiB alone, not with 300 bytes each on top.
+  const auto small = sparseCloud(dir, 1'000'000);
+  options.extraBytesPerPoint = 300;
+  expectReadError(small, {"needs about 316 MiB"}, options);
+  // No ceiling (0): the read goes ahead and reaches the data (all zero here: a million points at the origin).
+  options.limits.maxMemoryBytes = 0;
+  options.extraBytesPerPoint = 0;
+  EXPECT_EQ(readCloud(small, options).cloud.size(), 1'000'000U);
+}
+
 TEST(CloudHeader, ReportsFieldsWithoutReadingTheBody) {
   const CloudFileInfo info = readCloudHeader(testData("pcl-data/mOSD/test55.pcd"));
   EXPECT_EQ(info.format, CloudFormat::Pcd);
