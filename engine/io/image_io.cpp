@@ -1,6 +1,7 @@
 #include "engine/io/image_io.h"
 
 #include "engine/core/error.h"
+#include "engine/core/memory_ceiling.h"
 #include "engine/io/atomic_file.h"
 
 #include <opencv2/core.hpp>
@@ -45,6 +46,27 @@ void checkPngIsWhole(const std::filesystem::path& path, std::uintmax_t size) {
   }
 }
 
+std::uint32_t bigEndian32(const unsigned char* p) {
+  return (std::uint32_t{p[0]} << 24U) | (std::uint32_t{p[1]} << 16U) | (std::uint32_t{p[2]} << 8U) | p[3];
+}
+
+/// A PNG declaring more pixels than memory allows is refused before OpenCV allocates them (decoding, the colour
+/// conversion and pomeseg's image: three copies).
+void refuseAboveMemoryCeiling(const std::filesystem::path& path) {
+  const std::optional<PngHeader> header = readPngHeader(path);
+  if (!header) {
+    return;
+  }
+  const core::MemoryCeiling ceiling = core::memoryCeiling();
+  const std::uint64_t needed = 3 * header->decodedBytes();
+  if (ceiling.bytes != 0 && core::residentBytes() + needed > ceiling.bytes) {
+    throw core::InputError(path.string(), "declares " + std::to_string(header->width) + " x " +
+                                              std::to_string(header->height) + " pixels: reading it needs about " +
+                                              core::formatBytes(needed) + ", above the memory ceiling of " +
+                                              core::formatBytes(ceiling.bytes) + " (" + ceiling.source + ")");
+  }
+}
+
 cv::Mat load(const std::filesystem::path& path) {
   quietOpenCv();
   std::error_code ec;
@@ -58,6 +80,7 @@ cv::Mat load(const std::filesystem::path& path) {
     throw core::InputError(path.string(), "empty file (0 bytes)");
   }
   checkPngIsWhole(path, std::filesystem::file_size(path, ec));
+  refuseAboveMemoryCeiling(path);
   cv::Mat image;
   try {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
@@ -101,6 +124,54 @@ void write(const std::filesystem::path& path, const cv::Mat& mat, const char* ex
 }
 
 }  // namespace
+
+std::optional<PngHeader> readPngHeader(const std::filesystem::path& path) {
+  std::array<unsigned char, 26> head{};
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    throw core::InputError(path.string(), "cannot open file");
+  }
+  const std::size_t got = std::fread(head.data(), 1, head.size(), f);
+  std::fclose(f);
+  if (got < 8 || std::memcmp(head.data(), "\x89PNG\r\n\x1a\n", 8) != 0) {
+    return std::nullopt;
+  }
+  if (got < head.size() || std::memcmp(head.data() + 12, "IHDR", 4) != 0) {
+    throw core::InputError(path.string(), "PNG without its IHDR chunk first");
+  }
+  PngHeader header;
+  header.width = bigEndian32(head.data() + 16);
+  header.height = bigEndian32(head.data() + 20);
+  const int bitDepth = head[24];
+  const int colourType = head[25];
+  // PNG sizes are at most 2^31 - 1 a side.
+  if (header.width == 0 || header.height == 0 || header.width > 0x7fffffffU || header.height > 0x7fffffffU) {
+    throw core::InputError(path.string(), "PNG declares " + std::to_string(header.width) + " x " +
+                                              std::to_string(header.height) + " pixels");
+  }
+  switch (colourType) {
+    case 0:
+      header.channels = 1;
+      break;
+    case 2:
+    case 3:
+      header.channels = 3;
+      break;
+    case 4:
+      header.channels = 2;
+      break;
+    case 6:
+      header.channels = 4;
+      break;
+    default:
+      throw core::InputError(path.string(), "PNG colour type " + std::to_string(colourType) + " does not exist");
+  }
+  if (bitDepth != 1 && bitDepth != 2 && bitDepth != 4 && bitDepth != 8 && bitDepth != 16) {
+    throw core::InputError(path.string(), "PNG bit depth " + std::to_string(bitDepth) + " does not exist");
+  }
+  header.bytesPerChannel = bitDepth == 16 && colourType != 3 ? 2 : 1;
+  return header;
+}
 
 core::ImageRgb8 readColorImage(const std::filesystem::path& path) {
   cv::Mat m = load(path);

@@ -3,12 +3,31 @@
 
 #include "engine/core/image.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 
 namespace pomeseg::io {
 
+/// What a PNG's IHDR chunk declares, read without decoding anything.
+struct PngHeader {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  int channels = 0;         ///< as decoded (a palette decodes to 3)
+  int bytesPerChannel = 0;  ///< 1 or 2
+  [[nodiscard]] std::uint64_t decodedBytes() const {
+    return std::uint64_t{width} * height * static_cast<std::uint64_t>(channels * bytesPerChannel);
+  }
+};
+
+/// The header of a PNG file; nullopt when the file is not a PNG (another format OpenCV reads). Throws
+/// core::InputError when it is a PNG whose IHDR is missing or declares a zero size, a bit depth or colour type PNG
+/// does not have.
+[[nodiscard]] std::optional<PngHeader> readPngHeader(const std::filesystem::path& path);
+
 /// Reads an 8-bit colour image (grey and RGBA are converted to RGB). Throws core::InputError
-/// naming the file when it is missing, undecodable, or not 8-bit.
+/// naming the file when it is missing, undecodable, or not 8-bit, and before decoding when the PNG's declared size
+/// would take more memory than the ceiling (core::memoryCeiling).
 [[nodiscard]] core::ImageRgb8 readColorImage(const std::filesystem::path& path);
 
 /// Reads a 16-bit single-channel PNG (depth in raw units, or instance labels). 8-bit or

@@ -257,21 +257,36 @@ Frame SessionReader::readFrame(std::size_t i) const {
   }
   Frame frame;
   frame.info = frames_[i];
-  const auto checkSize = [&](const auto& image, const std::string& file) {
-    if (image.width != camera_.width || image.height != camera_.height) {
-      throw core::InputError((directory_ / file).string(),
-                             std::to_string(image.width) + " x " + std::to_string(image.height) +
-                                 " pixels, session.json's camera is " + std::to_string(camera_.width) + " x " +
-                                 std::to_string(camera_.height));
+  const auto checkSize = [&](std::int64_t width, std::int64_t height, const std::string& file) {
+    if (width != camera_.width || height != camera_.height) {
+      throw core::InputError((directory_ / file).string(), std::to_string(width) + " x " + std::to_string(height) +
+                                                               " pixels, session.json's camera is " +
+                                                               std::to_string(camera_.width) + " x " +
+                                                               std::to_string(camera_.height));
     }
   };
+  // A PNG's declared size is checked before it is decoded: a hostile header allocates nothing.
+  const auto checkDeclaredSize = [&](const std::string& file) {
+    std::optional<io::PngHeader> header;
+    try {
+      header = io::readPngHeader(directory_ / file);
+    } catch (const core::InputError&) {
+      return;  // the reader names what is wrong with it
+    }
+    if (header) {
+      checkSize(header->width, header->height, file);
+    }
+  };
+  checkDeclaredSize(frame.info.color);
   frame.color = io::readColorImage(directory_ / frame.info.color);
-  checkSize(frame.color, frame.info.color);
+  checkSize(frame.color.width, frame.color.height, frame.info.color);
+  checkDeclaredSize(frame.info.depth);
   frame.depth = io::readU16Image(directory_ / frame.info.depth);
-  checkSize(frame.depth, frame.info.depth);
+  checkSize(frame.depth.width, frame.depth.height, frame.info.depth);
   if (!frame.info.labels.empty()) {
+    checkDeclaredSize(frame.info.labels);
     frame.labels = io::readU16Image(directory_ / frame.info.labels);
-    checkSize(*frame.labels, frame.info.labels);
+    checkSize(frame.labels->width, frame.labels->height, frame.info.labels);
   }
   if (!poses_.empty()) {
     frame.reportedPose = poses_[i];

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 
 namespace pomeseg::session {
@@ -136,6 +137,57 @@ TEST_F(BrokenSession, ALinkOutOfTheSession) {
 TEST_F(BrokenSession, WrongImageSize) {
   io::writeU16Png(dir / "depth" / "000001.png", core::ImageU16(32, 24, 1, 5));
   expectError("depth/000001.png", "32 x 24", true);
+}
+
+/// A real PNG's bytes with its IHDR's width and height replaced (the CRC left stale: the size is read first).
+std::string withDeclaredSize(std::string png, std::uint32_t width, std::uint32_t height) {
+  for (int k = 0; k < 4; ++k) {
+    png[static_cast<std::size_t>(16 + k)] = static_cast<char>(width >> (24U - 8U * static_cast<unsigned>(k)));
+    png[static_cast<std::size_t>(20 + k)] = static_cast<char>(height >> (24U - 8U * static_cast<unsigned>(k)));
+  }
+  return png;
+}
+
+TEST_F(BrokenSession, AHugeDeclaredImageSizeIsRefusedBeforeDecoding) {
+  // 60000 x 60000 RGB would be 10 GiB decoded: named from the header alone, nothing allocated.
+  const auto path = dir / "color" / "000001.png";
+  pomeseg::test::writeFile(path, withDeclaredSize(pomeseg::test::readFile(path), 60000, 60000));
+  const auto start = std::chrono::steady_clock::now();
+  expectError("color/000001.png", "60000 x 60000 pixels, session.json's camera is 64 x 48", true);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+}
+
+TEST(PngHeader, OutOfRangeSizesAreRefusedBeforeDecoding) {
+  const pomeseg::test::TempDir dir;
+  io::writeColorPng(dir / "ok.png", core::ImageRgb8(8, 6, 3, 7));
+  const std::string png = pomeseg::test::readFile(dir / "ok.png");
+  const auto header = io::readPngHeader(dir / "ok.png");
+  ASSERT_TRUE(header.has_value());
+  EXPECT_EQ(header->width, 8U);
+  EXPECT_EQ(header->height, 6U);
+  EXPECT_EQ(header->channels, 3);
+  EXPECT_EQ(header->decodedBytes(), 8U * 6U * 3U);
+  // Above the memory ceiling: refused by the reader itself, naming the size and the ceiling.
+  pomeseg::test::writeFile(dir / "huge.png", withDeclaredSize(png, 2'000'000'000, 2'000'000'000));
+  try {
+    (void)io::readColorImage(dir / "huge.png");
+    ADD_FAILURE() << "accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares 2000000000 x 2000000000 pixels"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("memory ceiling"), std::string::npos) << e.what();
+  }
+  // Sizes PNG cannot have.
+  pomeseg::test::writeFile(dir / "zero.png", withDeclaredSize(png, 0, 6));
+  EXPECT_THROW((void)io::readU16Image(dir / "zero.png"), core::InputError);
+  pomeseg::test::writeFile(dir / "wide.png", withDeclaredSize(png, 0x80000000U, 1));
+  EXPECT_THROW((void)io::readPngHeader(dir / "wide.png"), core::InputError);
+  std::string badType = png;
+  badType[25] = 5;
+  pomeseg::test::writeFile(dir / "type.png", badType);
+  EXPECT_THROW((void)io::readPngHeader(dir / "type.png"), core::InputError);
+  // Not a PNG: no header, the decoder decides.
+  pomeseg::test::writeFile(dir / "text.png", "hello");
+  EXPECT_FALSE(io::readPngHeader(dir / "text.png").has_value());
 }
 
 TEST_F(BrokenSession, EightBitDepth) {
