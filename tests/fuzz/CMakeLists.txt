@@ -63,3 +63,21 @@ pomeseg_add_fuzzer(config_file_fuzzer CORPUS config-file RUNS 20000
           engine/planning/planning_scene.cpp engine/robot/mount_file.cpp engine/robot/kinematics.cpp
           engine/robot/sawyer.cpp engine/core/pose.cpp engine/core/error.cpp engine/core/intrinsics.cpp
           engine/core/camera_profile.cpp engine/io/json_file.cpp engine/io/atomic_file.cpp engine/core/host_name.cpp)
+
+# Session folders (session.json, poses.txt, scene_gt.json, a frame's PNGs) and label projects (JSON, cloud,
+# suggestions). Seeds: POMESEG_FUZZ_WRITE_SEEDS=tests/fuzz/corpus/folder build/bin/folder_fuzzer
+find_library(POMESEG_OPENCV_CORE opencv_core REQUIRED)
+find_library(POMESEG_OPENCV_IMGPROC opencv_imgproc REQUIRED)
+find_library(POMESEG_OPENCV_IMGCODECS opencv_imgcodecs REQUIRED)
+pomeseg_add_fuzzer(folder_fuzzer CORPUS folder RUNS 1500
+  SOURCES engine/session/session_reader.cpp engine/session/session_writer.cpp engine/session/session.cpp
+          engine/annotation/label_project.cpp engine/io/image_io.cpp engine/io/folder_confinement.cpp
+          engine/io/cloud_reader.cpp engine/io/cloud_writer.cpp engine/io/ascii_body_check.cpp engine/io/pcd_header.cpp
+          engine/io/ply_header.cpp engine/io/header_text.cpp engine/io/pcl_cloud_conversion.cpp
+          engine/io/pcl_silence.cpp engine/io/cloud_file_info.cpp engine/io/label_files.cpp engine/io/atomic_file.cpp
+          engine/io/json_file.cpp engine/core/host_name.cpp engine/core/memory_ceiling.cpp engine/core/point_cloud.cpp
+          engine/core/point_labels.cpp engine/core/error.cpp engine/core/intrinsics.cpp engine/core/camera_profile.cpp
+          engine/core/pose.cpp
+  FLAGS ${pcl_include_flags} -I/usr/include/opencv4
+  LINK "${POMESEG_PCL_IO}" "${POMESEG_PCL_IO_PLY}" "${POMESEG_PCL_COMMON}" "${POMESEG_OPENCV_CORE}"
+       "${POMESEG_OPENCV_IMGPROC}" "${POMESEG_OPENCV_IMGCODECS}")
