@@ -27,8 +27,11 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sys/resource.h>
 
 namespace pomeseg::test {
 namespace {
@@ -134,6 +137,94 @@ TEST_F(AnnotationTest, LabelsSaveAndLoadBackAndABadImportChangesNothing) {
   EXPECT_NE(error.indexOf(QStringLiteral("other.label")), -1) << error.toStdString();
   EXPECT_NE(error.indexOf(QStringLiteral("has 17 labels")), -1) << error.toStdString();
   EXPECT_EQ(annotation->session()->document().labels().classes, labels.classes);
+}
+
+/// Writes fail past `bytes` while it lives, as on a full disk (RLIMIT_FSIZE with SIGXFSZ ignored); restored after.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    ::getrlimit(RLIMIT_FSIZE, &saved_);
+    previousHandler_ = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit limit = saved_;
+    limit.rlim_cur = bytes;
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &saved_);
+    std::signal(SIGXFSZ, previousHandler_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit saved_{};
+  void (*previousHandler_)(int) = SIG_DFL;
+};
+
+TEST_F(AnnotationTest, ASaveOnAFullDiskSaysSoAndKeepsTheWorkAndThePreviousFile) {
+  TempDir dir;
+  const QPoint centre(window->view()->width() / 2, window->view()->height() / 2);
+  annotation->session()->setCurrentClass(1);
+  drag({centre - QPoint(30, 0), centre + QPoint(30, 0)});
+  ASSERT_TRUE(annotation->save(dir / "labels.pcd").isEmpty());
+  const core::PointLabels saved = annotation->session()->document().labels();
+  annotation->session()->setCurrentClass(2);
+  drag({centre - QPoint(0, 40), centre + QPoint(0, 40)});
+  const core::PointLabels unsaved = annotation->session()->document().labels();
+  ASSERT_NE(unsaved, saved);
+  ASSERT_GT(std::filesystem::file_size(dir / "labels.pcd"), 8192U);
+  QSettings().setValue(QStringLiteral("files/labelDirectory"), QString::fromStdString(dir.path().string()));
+  // File > Save Labels onto the same file, the disk full: the dialog names the problem.
+  QString warning;
+  QTimer::singleShot(300, [&] {
+    auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+    ASSERT_NE(dialog, nullptr) << "no file dialog";
+    auto* name = dialog->findChild<QLineEdit*>(QStringLiteral("fileNameEdit"));
+    ASSERT_NE(name, nullptr);
+    name->setText(QStringLiteral("labels.pcd"));
+    QMetaObject::invokeMethod(dialog, "accept", Qt::QueuedConnection);
+  });
+  // Then: the file dialog's "replace it?" (yes), and the save's own message (recorded, closed).
+  QTimer answer;
+  answer.setInterval(100);
+  QObject::connect(&answer, &QTimer::timeout, [&] {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (box == nullptr) {
+      return;
+    }
+    if (box->text().contains(QStringLiteral("already exists"))) {
+      box->button(QMessageBox::Yes)->click();
+      return;
+    }
+    warning = box->windowTitle() + QStringLiteral(": ") + box->text();
+    box->accept();
+  });
+  answer.start();
+  QAction* save = nullptr;
+  for (QAction* a : window->findChildren<QAction*>()) {
+    if (a->shortcut() == QKeySequence(QKeySequence::Save)) {
+      save = a;
+    }
+  }
+  ASSERT_NE(save, nullptr);
+  {
+    const FileSizeLimit full(8192);
+    save->trigger();
+  }
+  EXPECT_NE(warning.indexOf(QStringLiteral("Labels not saved")), -1) << warning.toStdString();
+  EXPECT_NE(warning.indexOf(QStringLiteral("labels.pcd")), -1) << warning.toStdString();
+  EXPECT_NE(warning.indexOf(QStringLiteral("disk full")), -1) << warning.toStdString();
+  // The work is kept and still counts as unsaved (a quit would ask); the file on disk is the previous save, whole.
+  EXPECT_TRUE(annotation->session()->document().modified());
+  EXPECT_EQ(annotation->session()->document().labels(), unsaved);
+  EXPECT_EQ(io::readLabelledCloud(dir / "labels.pcd", core::ClassTable::standard()).labels, saved);
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  // Space again: the same save goes through.
+  ASSERT_TRUE(annotation->save(dir / "labels.pcd").isEmpty());
+  EXPECT_FALSE(annotation->session()->document().modified());
+  EXPECT_EQ(io::readLabelledCloud(dir / "labels.pcd", core::ClassTable::standard()).labels, unsaved);
 }
 
 TEST_F(AnnotationTest, SaveLabelsAddsTheChosenTypesExtensionSuggestsANameAndRemembersTheFolder) {
