@@ -1,4 +1,5 @@
 #include "tests/app/cli/cli_test_helpers.h"
+#include "tests/support/sparse_cloud.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -66,11 +67,7 @@ TEST(CliInfoErrors, TruncatedFile) {
 TEST(CliInfoErrors, ACloudAboveTheMemoryCeilingIsRefusedInOneLine) {
   // 20 M points declared, the body a hole: the refusal comes from the header, before any point is read.
   TempDir dir;
-  const std::string header =
-      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 20000000\nHEIGHT 1\n"
-      "POINTS 20000000\nDATA binary\n";
-  writeFile(dir / "huge.pcd", header);
-  std::filesystem::resize_file(dir / "huge.pcd", header.size() + 20'000'000ULL * 16);
+  writeSparsePcd(dir / "huge.pcd", 20'000'000);
   const std::string file = (dir / "huge.pcd").string();
   expectCliError({"--memory-limit", "256M", "info", file}, {"huge.pcd", "20000000 points", "needs about 591 MiB",
                                                             "memory ceiling of 256 MiB (--memory-limit 256M)"});

@@ -1,6 +1,7 @@
 // The pomeseg program's command line: --open FILE --screenshot OUT.png renders and exits.
 #include "tests/support/image_compare.h"
 #include "tests/support/run_process.h"
+#include "tests/support/sparse_cloud.h"
 #include "tests/support/test_paths.h"
 
 #include <QImage>
@@ -45,11 +46,7 @@ TEST(GuiScreenshot, RendersARealFileAndExits) {
 TEST(GuiScreenshot, ACloudAboveTheMemoryCeilingIsRefusedInOneLine) {
   // 20 M points declared, the body a hole: refused from the header, the view's own copies counted.
   TempDir dir;
-  const std::string header =
-      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 20000000\nHEIGHT 1\n"
-      "POINTS 20000000\nDATA binary\n";
-  writeFile(dir / "huge.pcd", header);
-  std::filesystem::resize_file(dir / "huge.pcd", header.size() + 20'000'000ULL * 16);
+  writeSparsePcd(dir / "huge.pcd", 20'000'000);
   expectGuiError(runGui({"--memory-limit", "1G", "--open", (dir / "huge.pcd").string(), "--screenshot",
                          (dir / "out.png").string()}),
                  {"huge.pcd", "20000000 points", "needs about 1.2 GiB", "memory ceiling of 1.0 GiB"});

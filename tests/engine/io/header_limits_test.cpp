@@ -1,5 +1,6 @@
 #include "engine/io/cloud_reader.h"
 #include "tests/engine/io/io_test_helpers.h"
+#include "tests/support/sparse_cloud.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
@@ -31,12 +32,10 @@ TEST(ReadLimits, HeaderWithoutNewlinesDoesNotHang) {
   expectReadError(dir / "oneline.pcd", {"no 'DATA' line"});
 }
 
-/// A binary x y z rgb PCD declaring `points` points, its body a hole (sparse: no disk, nothing to read).
+/// A binary x y z rgb PCD of `points` points whose body is a hole, in `dir`.
 std::filesystem::path sparseCloud(const TempDir& dir, std::uint64_t points) {
-  const auto path = dir / "huge.pcd";
-  const std::string header = pcdHeader(points, "binary", "x y z rgb", "4 4 4 4", "F F F U", "1 1 1 1");
-  writeFile(path, header);
-  std::filesystem::resize_file(path, header.size() + points * 16);
+  const auto path = dir / ("huge-" + std::to_string(points) + ".pcd");
+  pomeseg::test::writeSparsePcd(path, points);
   return path;
 }
 
