@@ -53,6 +53,7 @@ function(pomeseg_write_module_graph file)
     file(RELATIVE_PATH folder "${PROJECT_SOURCE_DIR}" "${folder}")
     set(deps "")
     foreach(link IN LISTS links)
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" link "${link}")  # a link-only dependency is one too
       if(TARGET ${link})
         get_target_property(aliased ${link} ALIASED_TARGET)
         if(aliased)

@@ -11,6 +11,7 @@
 #include "engine/devices/armd_client.h"
 #include "engine/devices/motion_service.h"
 #include "engine/devices/session_camera.h"
+#include "engine/io/atomic_file.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/data_paths.h"
 #include "engine/io/json_file.h"
@@ -419,6 +420,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
                                "runs the simulated arm in process; with --armd use --selection "
                                "farthest or information");
       }
+      io::requireCreatable(o->out);  // before the scan, not after it
       const bool sessionFolder = !o->session.empty() && std::filesystem::is_directory(o->session);
       const scan::RunConfig config =
           loadConfig(*o, 0.0, sessionFolder ? session::SessionReader(o->session).camera().cameraProfile : "");
@@ -512,6 +514,7 @@ void addScanCommands(CLI::App& app, CommandAction& action) {
   segment->add_flag("--quiet", o->quiet, "No progress on stderr");
   segment->callback([o, &action] {
     action = [o] {
+      io::requireCreatable(o->out);
       const io::LoadedCloud loaded = io::readCloud(o->cloud);
       const Eigen::Vector3d viewpointGuess = o->viewpoint.size() == 3
                                                  ? Eigen::Vector3d(o->viewpoint[0], o->viewpoint[1], o->viewpoint[2])

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -142,14 +143,15 @@ LabelProject readLabelProject(const std::filesystem::path& path) {
   }
   LabelProject project;
   try {
-    if (j.at("version").get<int>() > kVersion) {
-      throw core::InputError(path.string(),
-                             "written by a newer pomeseg (version " + std::to_string(j.at("version").get<int>()) + ")");
+    if (const auto version = io::integerIn(j.at("version"), 1, 1'000'000, path.string(), "version");
+        version > kVersion) {
+      throw core::InputError(path.string(), "written by a newer pomeseg (version " + std::to_string(version) + ")");
     }
     project.classes = io::classTableFromJson(j, path.string());
     const std::filesystem::path cloudFile = fileBeside(path, j.at("cloud").get<std::string>());
     io::LabelledCloud labelled = io::readLabelledCloud(cloudFile, project.classes);
-    const auto points = j.at("points").get<std::size_t>();
+    const auto points = static_cast<std::size_t>(
+        io::integerIn(j.at("points"), 0, std::numeric_limits<std::int64_t>::max(), path.string(), "points"));
     if (labelled.cloud.size() != points) {
       throw core::InputError(cloudFile.string(), "has " + std::to_string(labelled.cloud.size()) +
                                                      " points, the project says " + std::to_string(points));

@@ -1,9 +1,11 @@
 #include "engine/batch/batch_folder.h"
 
 #include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
 #include "engine/io/json_file.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/file.h>
@@ -45,6 +47,7 @@ bool lockedElsewhere(const fs::path& out, const std::string& id) {
 }  // namespace
 
 void writeBatchRecord(const fs::path& out, const BatchRecord& record) {
+  io::requireCreatable(out);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) {  // e.g. a file where the folder should be
@@ -147,7 +150,14 @@ void publishItem(const fs::path& out, const std::string& id) {
   fs::remove_all(aside);
   std::error_code error;
   if (fs::exists(target, error)) {
-    fs::rename(target, aside);
+    // One atomic swap where the file system has it (ext4, xfs, btrfs, tmpfs): the item is always there, old or new;
+    // the partial folder then holds the old item and is removed (or, after a kill, by the next run).
+    if (::renameat2(AT_FDCWD, partial.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+      syncPath(itemsFolder(out));
+      fs::remove_all(partial);
+      return;
+    }
+    fs::rename(target, aside);  // e.g. NFS: a kill between these two renames leaves the item only as .old-ID
   }
   fs::rename(partial, target);
   syncPath(itemsFolder(out));

@@ -48,8 +48,9 @@ class ItemLock {
   int fd_ = -1;
 };
 
-/// Replaces OUT/items/ID by its partial folder in renames only (the old folder, if any, is moved aside first and
-/// removed after), syncing the files and folders so a crash leaves either the old item or the new one.
+/// Replaces OUT/items/ID by its partial folder in renames only, syncing the files and folders so a crash leaves
+/// either the old item or the new one: an atomic exchange of the two folders (renameat2 RENAME_EXCHANGE), then the
+/// old one removed; where the file system cannot exchange, the old folder is moved aside first and removed after.
 void publishItem(const std::filesystem::path& out, const std::string& id);
 /// Removes what an interrupted run left of an item (its partial folder, a folder moved aside).
 void removeLeftovers(const std::filesystem::path& out, const std::string& id);

@@ -91,6 +91,7 @@ ItemOutcome runItem(const BatchItem& item, const RunOptions& options, const std:
         previous && previous->succeeded) {
       const std::string reason = staleReason(*previous, *plan, record.inputs);
       if (reason.empty()) {
+        removeLeftovers(options.out, item.id);  // a killed re-run's partial folder (the item stayed as it was)
         outcome.kind = ItemOutcome::Kind::Skipped;
         outcome.message = "done (same inputs, settings and build)";
         outcome.seconds = secondsSince(started);

@@ -1,5 +1,7 @@
 #include "engine/core/memory_ceiling.h"
 
+#include "engine/core/error.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -84,6 +86,20 @@ std::uint64_t residentBytes() {
     return 0;
   }
   return resident * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+}
+
+void refuseAboveMemoryCeiling(std::uint64_t needed, const std::string& subject, const std::string& what,
+                              const MemoryCeiling& ceiling) {
+  if (ceiling.bytes == 0) {
+    return;
+  }
+  // What the process holds already counts: the program itself, and in the GUI the clouds it has open.
+  const std::uint64_t held = residentBytes();
+  if (needed > ceiling.bytes || held + needed > ceiling.bytes) {
+    throw InputError(subject, what + " needs about " + formatBytes(needed) + " more than the " + formatBytes(held) +
+                                  " in use, above the memory ceiling of " + formatBytes(ceiling.bytes) + " (" +
+                                  ceiling.source + ")");
+  }
 }
 
 std::optional<std::uint64_t> parseByteSize(const std::string& text) {

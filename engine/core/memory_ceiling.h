@@ -26,6 +26,11 @@ void setMemoryCeiling(std::uint64_t bytes, std::string source);
 /// The process's resident memory now (bytes; 0 when /proc cannot tell).
 [[nodiscard]] std::uint64_t residentBytes();
 
+/// Throws core::InputError naming `subject` when `needed` more bytes, on top of what the process holds already, would
+/// pass `ceiling` (none: never). `what` says what needs them, e.g. "reading its 20000000 points".
+void refuseAboveMemoryCeiling(std::uint64_t needed, const std::string& subject, const std::string& what,
+                              const MemoryCeiling& ceiling = memoryCeiling());
+
 /// "512M", "8G", "1.5GiB", "2000000000", "0" (no ceiling): bytes; nullopt when not a size.
 [[nodiscard]] std::optional<std::uint64_t> parseByteSize(const std::string& text);
 

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <fcntl.h>
 #include <fstream>
 #include <mutex>
 #include <optional>
@@ -73,6 +74,39 @@ void removeDeadWritersTemporaries(const std::filesystem::path& dir) {
 
 }  // namespace
 
+void requireWritableFolder(const std::filesystem::path& folder, const std::string& what) {
+  // The effective user's permissions (AT_EACCESS), so a process that lowered root's override is refused too.
+  if (::faccessat(AT_FDCWD, folder.c_str(), W_OK | X_OK, AT_EACCESS) == 0) {
+    return;
+  }
+  const int error = errno;
+  if (error == EACCES || error == EPERM) {
+    throw core::InputError(what, "folder '" + folder.string() + "' is read-only for this user (permission denied)");
+  }
+  if (error == EROFS) {
+    throw core::InputError(what, "folder '" + folder.string() + "' is on a read-only file system");
+  }
+  // Anything else (a missing folder, a file in the way) is named by the caller's own checks or by the write itself.
+}
+
+void requireCreatable(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::path existing = std::filesystem::absolute(path, ec);
+  if (ec) {
+    return;  // named by the write itself
+  }
+  while (!std::filesystem::exists(existing, ec) && existing.has_relative_path()) {
+    existing = existing.parent_path();
+  }
+  if (std::filesystem::is_directory(existing, ec)) {
+    requireWritableFolder(existing, path.string());
+  } else if (existing != std::filesystem::absolute(path, ec)) {
+    throw core::InputError(path.string(), "'" + existing.string() + "' is a file, not a folder");
+  } else {
+    requireWritableFolder(existing.parent_path(), path.string());  // an existing file, to be replaced
+  }
+}
+
 void replaceFileAtomically(const std::filesystem::path& target,
                            const std::function<void(const std::filesystem::path& tmpPath)>& write) {
   static std::atomic<unsigned> counter{0};
@@ -81,6 +115,7 @@ void replaceFileAtomically(const std::filesystem::path& target,
   if (!std::filesystem::is_directory(dir, ec)) {
     throw core::InputError(target.string(), "folder '" + dir.string() + "' does not exist");
   }
+  requireWritableFolder(dir, target.string());
   const auto tmp = dir / ("." + target.filename().string() + std::string(kTemporaryMark) + temporaryHostPart() + "-" +
                           std::to_string(::getpid()) + "-" + std::to_string(counter++));
   try {

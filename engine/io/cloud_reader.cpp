@@ -59,20 +59,11 @@ std::uint64_t estimatedReadBytes(const CloudFileInfo& info) {
 namespace {
 
 void refuseAboveMemoryCeiling(const CloudFileInfo& info, const ReadLimits& limits, std::uint64_t extraBytesPerPoint) {
-  const core::MemoryCeiling ceiling =
-      limits.maxMemoryBytes ? core::MemoryCeiling{*limits.maxMemoryBytes, "the reader's limit"} : core::memoryCeiling();
-  if (ceiling.bytes == 0) {
-    return;
-  }
-  // What the process holds already counts: the program itself, and in the GUI the clouds it has open.
-  const std::uint64_t needed = estimatedReadBytes(info) + info.points * extraBytesPerPoint;
-  const std::uint64_t held = core::residentBytes();
-  if (held + needed > ceiling.bytes) {
-    throw core::InputError(info.path.string(), "reading its " + std::to_string(info.points) + " points needs about " +
-                                                   core::formatBytes(needed) + " more than the " +
-                                                   core::formatBytes(held) + " in use, above the memory ceiling of " +
-                                                   core::formatBytes(ceiling.bytes) + " (" + ceiling.source + ")");
-  }
+  core::refuseAboveMemoryCeiling(estimatedReadBytes(info) + info.points * extraBytesPerPoint, info.path.string(),
+                                 "reading its " + std::to_string(info.points) + " points",
+                                 limits.maxMemoryBytes
+                                     ? core::MemoryCeiling{*limits.maxMemoryBytes, "the reader's limit"}
+                                     : core::memoryCeiling());
 }
 
 }  // namespace

@@ -57,14 +57,9 @@ void refuseAboveMemoryCeiling(const std::filesystem::path& path) {
   if (!header) {
     return;
   }
-  const core::MemoryCeiling ceiling = core::memoryCeiling();
-  const std::uint64_t needed = 3 * header->decodedBytes();
-  if (ceiling.bytes != 0 && core::residentBytes() + needed > ceiling.bytes) {
-    throw core::InputError(path.string(), "declares " + std::to_string(header->width) + " x " +
-                                              std::to_string(header->height) + " pixels: reading it needs about " +
-                                              core::formatBytes(needed) + ", above the memory ceiling of " +
-                                              core::formatBytes(ceiling.bytes) + " (" + ceiling.source + ")");
-  }
+  core::refuseAboveMemoryCeiling(
+      header->decodedBytes(3), path.string(),
+      "declares " + std::to_string(header->width) + " x " + std::to_string(header->height) + " pixels: reading it");
 }
 
 cv::Mat load(const std::filesystem::path& path) {

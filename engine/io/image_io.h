@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 
 namespace pomeseg::io {
@@ -15,8 +16,10 @@ struct PngHeader {
   std::uint32_t height = 0;
   int channels = 0;         ///< as decoded (a palette decodes to 3)
   int bytesPerChannel = 0;  ///< 1 or 2
-  [[nodiscard]] std::uint64_t decodedBytes() const {
-    return std::uint64_t{width} * height * static_cast<std::uint64_t>(channels * bytesPerChannel);
+  /// Bytes of the decoded pixels, `copies` times; the largest uint64 when that does not fit one (2^31 x 2^31 RGBA16).
+  [[nodiscard]] std::uint64_t decodedBytes(std::uint64_t copies = 1) const {
+    const long double bytes = static_cast<long double>(width) * height * channels * bytesPerChannel * copies;
+    return bytes >= 1.8e19L ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(bytes);
   }
 };
 

@@ -4,6 +4,7 @@
 #include "engine/io/atomic_file.h"
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace pomeseg::io {
@@ -36,6 +37,23 @@ nlohmann::json parseJson(const std::string& text, const std::string& source) {
   } catch (const nlohmann::json::exception& e) {
     throw core::InputError(source, std::string("not valid JSON: ") + e.what());
   }
+}
+
+std::int64_t integerIn(const nlohmann::json& value, std::int64_t lo, std::int64_t hi, const std::string& source,
+                       const std::string& what) {
+  const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
+  const std::string shown = value.dump().substr(0, 40);
+  if (!value.is_number_integer()) {
+    throw core::InputError(source, what + " must be an integer in " + range + " (got " + shown + ")");
+  }
+  // nlohmann keeps a non-negative integer as unsigned: one above the int64 range is out of any range here.
+  const bool huge = value.is_number_unsigned() &&
+                    value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+  const std::int64_t number = huge ? std::numeric_limits<std::int64_t>::max() : value.get<std::int64_t>();
+  if (huge || number < lo || number > hi) {
+    throw core::InputError(source, what + " is " + shown + ", outside " + range);
+  }
+  return number;
 }
 
 nlohmann::json readJsonFile(const std::filesystem::path& path, std::uintmax_t maxBytes) {

@@ -23,6 +23,11 @@ constexpr std::uintmax_t kMaxJsonFileBytes = 64U << 20U;
 /// Parses `text` from `source` with the same error as readJsonFile.
 [[nodiscard]] nlohmann::json parseJson(const std::string& text, const std::string& source);
 
+/// `value` as an integer in [lo, hi]. Throws core::InputError naming `source` and `what` when it is not an integer
+/// (3.5, 1e300, "7", null: nlohmann's get<int>() would truncate a float, or overflow on it) or is out of range.
+[[nodiscard]] std::int64_t integerIn(const nlohmann::json& value, std::int64_t lo, std::int64_t hi,
+                                     const std::string& source, const std::string& what);
+
 /// Writes `json` (indented) to a temporary file renamed over `path`; throws core::InputError
 /// when the folder is missing or the disk is full.
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json);

@@ -1,6 +1,7 @@
 #include "engine/io/label_files.h"
 
 #include "engine/core/error.h"
+#include "engine/core/memory_ceiling.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/cloud_reader.h"
 #include "engine/io/json_file.h"
@@ -136,6 +137,8 @@ core::PointLabels readSemanticKittiLabels(const std::filesystem::path& path, std
     throw core::InputError(path.string(), "has " + std::to_string(bytes / 4) + " labels but the cloud has " +
                                               std::to_string(points) + " points");
   }
+  // The file's words, then a class and an instance per point.
+  core::refuseAboveMemoryCeiling(2 * bytes, path.string(), "reading its " + std::to_string(bytes / 4) + " labels");
   const auto packed = readWhole<std::uint32_t>(path, bytes);
   core::PointLabels labels;
   labels.classes.resize(packed.size());
@@ -168,6 +171,8 @@ core::PointCloud readKittiBin(const std::filesystem::path& path) {
     throw core::InputError(path.string(), "is " + std::to_string(bytes) +
                                               " bytes: not a KITTI point file (16 bytes per point: x y z intensity)");
   }
+  // The file's floats, then a point and an intensity per point (as many bytes again).
+  core::refuseAboveMemoryCeiling(2 * bytes, path.string(), "reading its " + std::to_string(bytes / 16) + " points");
   const auto values = readWhole<float>(path, bytes);
   core::PointCloud cloud;
   const std::size_t n = values.size() / 4;
@@ -252,18 +257,16 @@ core::ClassTable classTableFromJson(const nlohmann::json& j, const std::string& 
   try {
     for (const auto& c : j.at("classes")) {
       core::ClassTable::Entry e;
-      const int id = c.at("id").get<int>();
-      if (id < 0 || id > 65535) {
-        throw core::InputError(source, "class id " + std::to_string(id) + " is outside 0..65535");
-      }
-      e.id = static_cast<std::uint16_t>(id);
+      e.id = static_cast<std::uint16_t>(integerIn(c.at("id"), 0, 65535, source, "class id"));
       e.name = c.at("name").get<std::string>();
-      const auto rgb = c.at("color").get<std::vector<int>>();
-      if (rgb.size() != 3 || std::any_of(rgb.begin(), rgb.end(), [](int v) { return v < 0 || v > 255; })) {
+      const nlohmann::json& rgb = c.at("color");
+      if (!rgb.is_array() || rgb.size() != 3) {
         throw core::InputError(source, "class '" + e.name + "': color must be [r, g, b] in 0..255");
       }
-      e.color = {static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]),
-                 static_cast<std::uint8_t>(rgb[2])};
+      const auto channel = [&](std::size_t k) {
+        return static_cast<std::uint8_t>(integerIn(rgb[k], 0, 255, source, "class '" + e.name + "': a colour channel"));
+      };
+      e.color = {channel(0), channel(1), channel(2)};
       e.things = c.value("things", false);
       table.entries.push_back(std::move(e));
     }

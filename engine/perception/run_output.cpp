@@ -44,6 +44,7 @@ nlohmann::json segmentationJson(const PartSet& set) {
 }
 
 void writeRunFolder(const std::filesystem::path& directory, const PipelineResult& result, const nlohmann::json& input) {
+  io::requireCreatable(directory);
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec || !std::filesystem::is_directory(directory)) {

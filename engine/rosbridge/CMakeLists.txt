@@ -48,11 +48,12 @@ target_link_libraries(pomeseg_ros_msgs INTERFACE PkgConfig::POMESEG_ROS)
 # its header has plain standard types only.
 find_library(POMESEG_ROSLZ4 roslz4 REQUIRED)  # bag chunks (the bag reader is our own: see ros_bag.h)
 find_library(POMESEG_BZ2 bz2 REQUIRED)
-add_library(pomeseg_ros_client STATIC ros_client.cpp ros_bag.cpp ros_messages.cpp)
+add_library(pomeseg_ros_client STATIC ros_client.cpp ros_plain_values.cpp ros_bag.cpp ros_messages.cpp)
 add_library(pomeseg::ros_client ALIAS pomeseg_ros_client)
 set_target_properties(pomeseg_ros_client PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 target_include_directories(pomeseg_ros_client PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(pomeseg_ros_client PRIVATE pomeseg::ros_msgs ${POMESEG_ROSLZ4} ${POMESEG_BZ2})
+# core for the memory ceiling, link only: its C++20 requirement must not reach these C++17 sources
+target_link_libraries(pomeseg_ros_client PRIVATE pomeseg::ros_msgs $<LINK_ONLY:pomeseg::core> ${POMESEG_ROSLZ4} ${POMESEG_BZ2})
 target_compile_options(pomeseg_ros_client PRIVATE ${POMESEG_WARNING_FLAGS} -Wno-deprecated-declarations)
 pomeseg_register_module(pomeseg_ros_client engine)
 

@@ -69,7 +69,8 @@ core::ImageRgb8 colorImage(const RosImage& image, const std::string& source) {
   }
   const int channels = image.encoding == "rgba8" || image.encoding == "bgra8" ? 4 : 3;
   const bool bgr = image.encoding[0] == 'b';
-  if (image.width <= 0 || image.height <= 0 || image.step < static_cast<std::uint32_t>(image.width * channels) ||
+  if (image.width <= 0 || image.height <= 0 ||
+      image.step < static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels) ||
       image.data.size() < static_cast<std::size_t>(image.step) * static_cast<std::size_t>(image.height)) {
     throw core::InputError(source, image.topic + ": a colour image holds too few bytes for " +
                                        std::to_string(image.width) + " x " + std::to_string(image.height) + " " +

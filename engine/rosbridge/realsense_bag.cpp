@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 
 namespace pomeseg::rosbridge {
 namespace {
@@ -54,6 +55,20 @@ Eigen::Isometry3d isometryOf(const BagTransform& t) {
       Eigen::Quaterniond(t.rotation[3], t.rotation[0], t.rotation[1], t.rotation[2]).normalized().toRotationMatrix();
   out.translation() = Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
   return out;
+}
+
+/// The pixels [first, last] of an image `size` pixels wide whose centres lie in [low, high] (projected coordinates,
+/// which a recording's calibration can put anywhere, NaN included); first > last when there are none.
+std::pair<int, int> pixelSpan(double low, double high, int size) {
+  if (std::isnan(low) || std::isnan(high)) {
+    return {1, 0};
+  }
+  const double first = std::max(0.0, std::ceil(low));
+  const double last = std::min(static_cast<double>(size) - 1.0, std::floor(high));
+  if (first > last) {
+    return {1, 0};
+  }
+  return {static_cast<int>(first), static_cast<int>(last)};
 }
 
 /// RosError texts start with the file name already.
@@ -341,10 +356,8 @@ BagImportSummary importRealSenseBag(const std::filesystem::path& bag, const std:
         }
         const auto value = static_cast<std::uint16_t>(craw);
         // The colour pixels whose centres lie in the footprint's box.
-        const int u0 = std::max(0, static_cast<int>(std::ceil(low.x())));
-        const int u1 = std::min(colorK.width - 1, static_cast<int>(std::floor(high.x())));
-        const int v0 = std::max(0, static_cast<int>(std::ceil(low.y())));
-        const int v1 = std::min(colorK.height - 1, static_cast<int>(std::floor(high.y())));
+        const auto [u0, u1] = pixelSpan(low.x(), high.x(), colorK.width);
+        const auto [v0, v1] = pixelSpan(low.y(), high.y(), colorK.height);
         for (int cv = v0; cv <= v1; ++cv) {
           for (int cu = u0; cu <= u1; ++cu) {
             std::uint16_t& out = frame.depth.at(cu, cv);

@@ -3,6 +3,8 @@
 // chunks hold connection and message records, compressed with LZ4 (roslz4) or BZ2.
 #include "engine/rosbridge/ros_bag.h"
 
+#include "engine/core/error.h"
+#include "engine/core/memory_ceiling.h"
 #include "engine/rosbridge/ros_messages.h"
 
 #include <bzlib.h>
@@ -13,6 +15,8 @@
 #include <geometry_msgs/Transform.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <map>
+#include <memory>
+#include <ros/exception.h>
 #include <ros/serialization.h>
 #include <roslz4/lz4s.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -26,6 +30,80 @@
 
 namespace pomeseg::rosbridge {
 namespace {
+
+/// The allocator of messages read from a bag. roscpp resizes an array to the length its message claims before it
+/// checks that the bytes are there, so four bytes of a corrupt file could ask for gigabytes; with this allocator any
+/// single allocation above the budget of the message being read (kBytesPerWireByte per byte of it, which every real
+/// message stays well within: an array element takes at least one byte on the wire, and no element type here is
+/// more than 8 times its smallest wire size) throws ArrayPastTheMessage instead. Outside a MessageAllocationBudget
+/// there is no limit. Threading: the budget is per thread.
+template <class T>
+struct BoundedMessageAllocator {
+  using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = BoundedMessageAllocator<U>;
+  };
+
+  BoundedMessageAllocator() = default;
+  template <class U>
+  BoundedMessageAllocator(const BoundedMessageAllocator<U>& /*other*/) {}  // NOLINT(google-explicit-constructor)
+
+  T* allocate(std::size_t n);
+  void deallocate(T* p, std::size_t n) { std::allocator<T>().deallocate(p, n); }
+
+  template <class U>
+  bool operator==(const BoundedMessageAllocator<U>& /*other*/) const {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const BoundedMessageAllocator<U>& /*other*/) const {
+    return false;
+  }
+};
+
+/// What a bounded allocation throws (a ros::Exception, so the reader reports it as a malformed message).
+class ArrayPastTheMessage : public ros::Exception {
+ public:
+  explicit ArrayPastTheMessage(std::size_t bytes)
+      : ros::Exception("an array of " + std::to_string(bytes) + " bytes claimed, more than the message holds") {}
+};
+
+/// While alive, bounded allocations on this thread may take at most kBytesPerWireByte × `messageBytes` (+ 256)
+/// bytes each.
+class MessageAllocationBudget {
+ public:
+  static constexpr std::size_t kBytesPerWireByte = 8;
+
+  explicit MessageAllocationBudget(std::size_t messageBytes) : previous_(limit()) {
+    limit() = kBytesPerWireByte * messageBytes + 256;
+  }
+  ~MessageAllocationBudget() { limit() = previous_; }
+  MessageAllocationBudget(const MessageAllocationBudget&) = delete;
+  MessageAllocationBudget& operator=(const MessageAllocationBudget&) = delete;
+
+  /// The current thread's limit in bytes (0: none).
+  static std::size_t& limit() {
+    thread_local std::size_t bytes = 0;
+    return bytes;
+  }
+
+ private:
+  std::size_t previous_;
+};
+
+template <class T>
+T* BoundedMessageAllocator<T>::allocate(std::size_t n) {
+  const std::size_t limit = MessageAllocationBudget::limit();
+  if (limit != 0 && n > limit / sizeof(T)) {
+    throw ArrayPastTheMessage(n * sizeof(T));
+  }
+  return std::allocator<T>().allocate(n);
+}
+
+/// A message type read from a file: `Message<sensor_msgs::Image_>`.
+template <template <class> class MessageTemplate>
+using BoundedMessage = MessageTemplate<BoundedMessageAllocator<void>>;
 
 constexpr char kMagic[] = "#ROSBAG V2.0\n";
 constexpr std::uint8_t kMessageData = 0x02;
@@ -86,6 +164,7 @@ M deserialize(const std::uint8_t* data, std::uint32_t size, const Connection& c,
   }
   M message;
   try {
+    const MessageAllocationBudget budget(size);  // a corrupt array length cannot ask for more than the bytes justify
     ros::serialization::IStream stream(const_cast<std::uint8_t*>(data), size);
     ros::serialization::deserialize(stream, message);
   } catch (const ros::Exception& e) {
@@ -97,14 +176,24 @@ M deserialize(const std::uint8_t* data, std::uint32_t size, const Connection& c,
 /// tf2_msgs/TFMessage is `geometry_msgs/TransformStamped[] transforms`: on the wire, exactly a serialised vector of
 /// TransformStamped (Debian 12 packages no tf2_msgs headers). Its MD5 is checked like every other type's.
 constexpr const char* kTfMessageMd5 = "94810edda583a504dfda3829e70d7eec";
-std::vector<geometry_msgs::TransformStamped> deserializeTfMessage(const std::uint8_t* data, std::uint32_t size,
-                                                                  const Connection& c, const std::string& where) {
+using BagTransformStamped = BoundedMessage<geometry_msgs::TransformStamped_>;
+using BagTfMessage = std::vector<BagTransformStamped, BoundedMessageAllocator<BagTransformStamped>>;
+
+/// A string of a bounded message as a std::string.
+template <class Text>
+std::string text(const Text& t) {
+  return {t.begin(), t.end()};
+}
+
+BagTfMessage deserializeTfMessage(const std::uint8_t* data, std::uint32_t size, const Connection& c,
+                                  const std::string& where) {
   if (c.md5 != kTfMessageMd5 && c.md5 != "*") {
     throw RosError(where + ": topic " + c.topic + " has type " + c.type + " with MD5 " + c.md5 + ", expected " +
                    kTfMessageMd5);
   }
-  std::vector<geometry_msgs::TransformStamped> transforms;
+  BagTfMessage transforms;
   try {
+    const MessageAllocationBudget budget(size);
     ros::serialization::IStream stream(const_cast<std::uint8_t*>(data), size);
     ros::serialization::deserialize(stream, transforms);
   } catch (const std::exception& e) {
@@ -174,6 +263,18 @@ class Reader {
         records(data, size, base);
         return;
       }
+      // LZ4 expands at most 255 times (a match adds at most 255 bytes per byte of its length); BZ2's bound is far
+      // looser, so a chunk's claim must also fit the memory ceiling before its buffer is allocated.
+      if (kind == "lz4" && uncompressed > 255ULL * size + 64) {
+        throw RosError(where + ": an lz4 chunk of " + std::to_string(size) + " bytes claims " +
+                       std::to_string(uncompressed) + " (more than LZ4 can expand to)");
+      }
+      try {
+        core::refuseAboveMemoryCeiling(uncompressed, where,
+                                       "a " + kind + " chunk of " + std::to_string(uncompressed) + " bytes");
+      } catch (const core::InputError& e) {
+        throw RosError(e.what());
+      }
       std::vector<std::uint8_t> out(uncompressed);
       unsigned int outSize = uncompressed;
       int rc = 0;
@@ -211,29 +312,35 @@ class Reader {
   void message(const Connection& c, double time, const std::uint8_t* data, std::uint32_t size,
                const std::string& where) {
     if (c.type == "sensor_msgs/Image" && visitor_.image) {
-      BagImage image = imageOf(c.topic, deserialize<sensor_msgs::Image>(data, size, c, where));
+      BagImage image = imageOf(c.topic, deserialize<BoundedMessage<sensor_msgs::Image_>>(data, size, c, where));
       image.stamp = image.stamp > 0.0 ? image.stamp : time;  // no header stamp: the bag's time
       visitor_.image(image);
     } else if (c.type == "sensor_msgs/CameraInfo" && visitor_.cameraInfo) {
-      visitor_.cameraInfo(cameraInfoOf(c.topic, deserialize<sensor_msgs::CameraInfo>(data, size, c, where)));
+      visitor_.cameraInfo(
+          cameraInfoOf(c.topic, deserialize<BoundedMessage<sensor_msgs::CameraInfo_>>(data, size, c, where)));
     } else if (c.type == "sensor_msgs/JointState" && visitor_.jointState) {
-      const auto m = deserialize<sensor_msgs::JointState>(data, size, c, where);
-      visitor_.jointState({c.topic, stampOf(m.header.stamp, time), m.name, m.position});
+      const auto m = deserialize<BoundedMessage<sensor_msgs::JointState_>>(data, size, c, where);
+      BagJointState joints{c.topic, stampOf(m.header.stamp, time), {}, {m.position.begin(), m.position.end()}};
+      for (const auto& name : m.name) {
+        joints.names.push_back(text(name));
+      }
+      visitor_.jointState(joints);
     } else if ((c.type == "tf2_msgs/TFMessage" || c.type == "tf/tfMessage") && visitor_.tf) {
       for (const auto& t : deserializeTfMessage(data, size, c, where)) {
         const auto& q = t.transform.rotation;
         const auto& v = t.transform.translation;
-        visitor_.tf({c.topic, t.header.frame_id, t.child_frame_id, {v.x, v.y, v.z}, {q.x, q.y, q.z, q.w}});
+        visitor_.tf({c.topic, text(t.header.frame_id), text(t.child_frame_id), {v.x, v.y, v.z}, {q.x, q.y, q.z, q.w}});
       }
     } else if (c.type == "geometry_msgs/Transform" && visitor_.transform) {
-      const auto m = deserialize<geometry_msgs::Transform>(data, size, c, where);
+      const auto m = deserialize<BoundedMessage<geometry_msgs::Transform_>>(data, size, c, where);
       visitor_.transform({c.topic,
                           {m.translation.x, m.translation.y, m.translation.z},
                           {m.rotation.x, m.rotation.y, m.rotation.z, m.rotation.w}});
     } else if (c.type == "std_msgs/Float32" && visitor_.value) {
-      visitor_.value({c.topic, static_cast<double>(deserialize<std_msgs::Float32>(data, size, c, where).data)});
+      visitor_.value(
+          {c.topic, static_cast<double>(deserialize<BoundedMessage<std_msgs::Float32_>>(data, size, c, where).data)});
     } else if (c.type == "std_msgs/Float64" && visitor_.value) {
-      visitor_.value({c.topic, deserialize<std_msgs::Float64>(data, size, c, where).data});
+      visitor_.value({c.topic, deserialize<BoundedMessage<std_msgs::Float64_>>(data, size, c, where).data});
     }
   }
 

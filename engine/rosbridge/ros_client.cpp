@@ -59,12 +59,6 @@ TrajectoryData fromMessage(const trajectory_msgs::JointTrajectory& m) {
 
 }  // namespace
 
-std::string formatNumber(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", value);
-  return text;
-}
-
 std::string errorCodeName(int code) {
   switch (code) {
     case Result::SUCCESSFUL:
@@ -118,20 +112,6 @@ void connectToRos(const std::string& nodeName, double timeoutSeconds) {
     spinner = std::make_unique<ros::AsyncSpinner>(2);
     spinner->start();
   }
-}
-
-bool positionsOf(const std::vector<std::string>& names, const std::vector<double>& positions,
-                 const std::vector<std::string>& wanted, std::vector<double>& out) {
-  out.assign(wanted.size(), 0.0);
-  for (std::size_t j = 0; j < wanted.size(); ++j) {
-    const auto it = std::find(names.begin(), names.end(), wanted[j]);
-    const auto at = static_cast<std::size_t>(it - names.begin());
-    if (it == names.end() || at >= positions.size() || !std::isfinite(positions[at])) {
-      return false;
-    }
-    out[j] = positions[at];
-  }
-  return true;
 }
 
 struct JointStateListener::Impl {

@@ -12,31 +12,6 @@ ros::Time timeOf(double stamp) {
 
 }  // namespace
 
-RosImage imageOf(const std::string& topic, const sensor_msgs::Image& m) {
-  return {topic,
-          m.header.stamp.toSec(),
-          static_cast<int>(m.width),
-          static_cast<int>(m.height),
-          m.encoding,
-          m.step,
-          m.is_bigendian != 0,
-          m.data,
-          m.header.frame_id};
-}
-
-RosCameraInfo cameraInfoOf(const std::string& topic, const sensor_msgs::CameraInfo& m) {
-  RosCameraInfo info;
-  info.topic = topic;
-  info.width = static_cast<int>(m.width);
-  info.height = static_cast<int>(m.height);
-  for (std::size_t i = 0; i < 9; ++i) {
-    info.k[i] = m.K[i];
-  }
-  info.distortionModel = m.distortion_model;
-  info.distortion = m.D;
-  return info;
-}
-
 sensor_msgs::Image imageMessage(const RosImage& image) {
   sensor_msgs::Image m;
   m.header.stamp = timeOf(image.stamp);

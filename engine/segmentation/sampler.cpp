@@ -54,10 +54,6 @@ double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t par
   return -0.5 * e.squaredNorm() - parts.ownHalfLogDet(part) - static_cast<double>(e.size()) * kHalfLog2Pi;
 }
 
-const char* shapeInferenceName(ShapeInference mode) {
-  return mode == ShapeInference::Sampled ? "sampled" : "refit";
-}
-
 ShapePrior shapePriorFor(const PartObservationSet& parts, const SamplerConfig& config) {
   ShapePrior prior;
   prior.model = config.model;

@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <limits>
+
 namespace pomeseg::segmentation {
 namespace {
 
@@ -17,9 +20,24 @@ Eigen::Vector3d vector3(const json& value) {
   return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
 }
 
+/// An int field (a float such as 1e50 would overflow nlohmann's get<int>()): a json type error when it is not one.
+int intOf(const json& value) {
+  if (!value.is_number_integer() || value.get<std::int64_t>() < std::numeric_limits<int>::min() ||
+      value.get<std::int64_t>() > std::numeric_limits<int>::max()) {
+    throw json::type_error::create(302, "expected an int, got " + value.dump().substr(0, 40), &value);
+  }
+  return static_cast<int>(value.get<std::int64_t>());
+}
+
+/// An optional int field of `object`, or `fallback`.
+int intOr(const json& object, const char* key, int fallback) {
+  const auto it = object.find(key);
+  return it == object.end() ? fallback : intOf(*it);
+}
+
 AppleEstimate appleFromJson(const json& a) {
   AppleEstimate apple;
-  apple.id = a.at("id").get<int>();
+  apple.id = intOf(a.at("id"));
   apple.centre = vector3(a.at("center"));
   apple.centreStd = vector3(a.value("center_std", json::array({0.0, 0.0, 0.0})));
   apple.radius = a.at("radius").get<double>();
@@ -43,11 +61,11 @@ AppleEstimate appleFromJson(const json& a) {
   } else {
     apple.centreQ25 = apple.centreQ75 = apple.centre;
   }
-  apple.parts = a.value("n_parts", 0);
+  apple.parts = intOr(a, "n_parts", 0);
   apple.probability = a.value("probability", 1.0);
   apple.fitRms = a.value("fit_rms_m", 0.0);
   apple.normalAgreement = a.value("normal_agreement", 1.0);
-  apple.freeSpaceRays = a.value("free_space_rays", 0);
+  apple.freeSpaceRays = intOr(a, "free_space_rays", 0);
   apple.seenThrough = a.value("seen_through", 0.0);
   apple.seenFraction = a.value("seen_fraction", 0.0);
   return apple;
@@ -79,29 +97,40 @@ SegmentationResult readSegmentation(const std::filesystem::path& run) {
     const json& parts = segmentation.at("parts");
     for (const json& part : parts) {
       result.posterior.entropy.push_back(part.value("entropy", 0.0));
-      result.posterior.object.push_back(part.value("object", -1));
-      result.posterior.cluster.push_back(part.value("cluster", -1));
+      result.posterior.object.push_back(intOr(part, "object", -1));
+      result.posterior.cluster.push_back(intOr(part, "cluster", -1));
       result.posterior.backgroundProbability.push_back(part.value("background_probability", 1.0));
       result.posterior.associationProbability.push_back(part.value("association_probability", 1.0));
     }
     for (const json& object : segmentation.value("objects", json::array())) {
-      const int id = object.at("id").get<int>();
+      const int id = intOf(object.at("id"));
       for (AppleEstimate& apple : result.apples) {
         if (apple.id == id) {
-          apple.partIds = object.at("parts").get<std::vector<std::uint32_t>>();
+          apple.partIds.clear();
+          for (const json& part : object.at("parts")) {
+            const int index = intOf(part);
+            if (index < 0) {
+              throw json::type_error::create(302, "a part index is negative", &part);
+            }
+            apple.partIds.push_back(static_cast<std::uint32_t>(index));
+          }
         }
       }
     }
     if (const auto samples = segmentation.find("samples"); samples != segmentation.end() && samples->is_object()) {
-      result.run.sweepsDone = samples->value("sweeps", 0);
-      result.config.sampler.burnIn = samples->value("burn_in", result.config.sampler.burnIn);
+      result.run.sweepsDone = intOr(*samples, "sweeps", 0);
+      result.config.sampler.burnIn = intOr(*samples, "burn_in", result.config.sampler.burnIn);
       result.run.seconds = samples->value("seconds", 0.0);
       result.run.secondsPerSweep = samples->value("seconds_per_sweep", 0.0);
       result.seconds = result.run.seconds;
       result.continued = samples->value("continued", false);
       for (const json& trace : samples->value("traces", json::array())) {
         result.run.logJointTrace.push_back(trace.at("log_joint").get<std::vector<double>>());
-        result.run.componentTrace.push_back(trace.at("components").get<std::vector<int>>());
+        std::vector<int> components;
+        for (const json& count : trace.at("components")) {
+          components.push_back(intOf(count));
+        }
+        result.run.componentTrace.push_back(std::move(components));
       }
     }
   } catch (const json::exception& e) {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace pomeseg::session {
@@ -92,7 +93,8 @@ void SessionReader::readManifest() {
     if (!f.contains("index") || !f["index"].is_number_integer() || f["index"].get<long long>() < 0) {
       throw core::InputError(source, where + ".index must be a non-negative integer");
     }
-    info.index = f["index"].get<int>();
+    info.index =
+        static_cast<int>(io::integerIn(f["index"], 0, std::numeric_limits<int>::max(), source, where + ".index"));
     if (!f.contains("stamp") || !f["stamp"].is_number() || !std::isfinite(f["stamp"].get<double>())) {
       throw core::InputError(source, where + ".stamp must be a finite number of seconds");
     }
@@ -201,7 +203,8 @@ void SessionReader::readGroundTruth() {
       throw core::InputError(source, where + " needs id, center [x, y, z] and radius");
     }
     AppleGroundTruth apple;
-    apple.id = a["id"].get<int>();
+    apple.id = static_cast<int>(io::integerIn(a["id"], std::numeric_limits<int>::min(), std::numeric_limits<int>::max(),
+                                              source, where + ".id"));
     for (int k = 0; k < 3; ++k) {
       if (!a["center"][k].is_number()) {
         throw core::InputError(source, where + ".center must hold numbers");

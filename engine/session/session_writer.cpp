@@ -41,6 +41,7 @@ SessionWriter::SessionWriter(std::filesystem::path directory, core::CameraIntrin
   if (std::filesystem::exists(directory_, ec) && !std::filesystem::is_directory(directory_, ec)) {
     throw core::InputError(directory_.string(), "exists and is not a folder");
   }
+  io::requireCreatable(directory_);
   for (const char* sub : {"color", "depth", "labels"}) {
     std::filesystem::create_directories(directory_ / sub, ec);
     if (ec) {

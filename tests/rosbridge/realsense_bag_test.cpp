@@ -299,6 +299,29 @@ TEST_F(BagTest, BadRecordingsFailWithOneClearLine) {
   EXPECT_NE(e.find("too few"), std::string::npos) << e;
   EXPECT_NE(e.find("corrupt.bag"), std::string::npos) << e;
   std::cout << "[ corrupt bag ] " << e << "\n";
+  // Array lengths of gigabytes in a few bytes (roscpp resizes before it checks): refused before allocating them.
+  // The image's data (4 GB of bytes) and the joint names (4 G strings: 128 GB).
+  std::string hugeImage = readFile(dir / "plain.bag");
+  hugeImage.replace(at + 5 + 1 + 4, 4, "\xf0\xff\xff\xff");  // data's length, after encoding, is_bigendian, step
+  writeFile(dir / "huge-image.bag", hugeImage);
+  std::string hugeNames = readFile(dir / "plain.bag");
+  const auto name = hugeNames.find("head_pan");
+  ASSERT_NE(name, std::string::npos);
+  hugeNames.replace(name - 8, 4, "\xf0\xff\xff\xff");  // the name array's length, before the first name's
+  writeFile(dir / "huge-names.bag", hugeNames);
+  // An LZ4 chunk claiming 1 GiB for its few kilobytes: refused before the buffer is allocated.
+  std::string hugeChunk = readFile(good);
+  const auto size = hugeChunk.find("size=", hugeChunk.find("compression=lz4"));
+  ASSERT_NE(size, std::string::npos);
+  hugeChunk.replace(size + 5, 4, "\xff\xff\xff\x3f");
+  writeFile(dir / "huge-chunk.bag", hugeChunk);
+  const std::string chunk = importError(dir / "huge-chunk.bag");
+  EXPECT_NE(chunk.find("more than LZ4 can expand to"), std::string::npos) << chunk;
+  for (const char* file : {"huge-image.bag", "huge-names.bag"}) {
+    const std::string huge = importError(dir / file);
+    EXPECT_NE(huge.find("more than the message holds"), std::string::npos) << huge;
+    EXPECT_NE(huge.find(file), std::string::npos) << huge;
+  }
 }
 
 }  // namespace
@@ -356,6 +379,23 @@ TEST(DepthImages, RawDepth65535IsNoDataAndZeroIsNoData) {
   EXPECT_TRUE(std::isnan(metres[0])) << "some firmware writes 65535 for no data: not a surface 65.5 m away";
   EXPECT_DOUBLE_EQ(metres[1], 1.0);
   EXPECT_TRUE(std::isnan(metres[2]));
+}
+
+TEST(ColourImages, AWidthWhoseRowBytesPassAnIntIsRefusedNotOverflowed) {
+  // Found by bag_fuzzer: 989 855 748 pixels x 3 bytes overflowed an int, and a small row step then passed the check.
+  rosbridge::RosImage image;
+  image.topic = "/color";
+  image.width = 989'855'748;
+  image.height = 1;
+  image.encoding = "rgb8";
+  image.step = 12;
+  image.data.assign(12, 0);
+  try {
+    (void)rosbridge::colorImage(image, "test");
+    ADD_FAILURE() << "a colour image wider than its bytes was read";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("too few bytes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RealRealSenseBag, ADepthColourRecordingOfTheViewerImportsAlignedToItsColour) {

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <unistd.h>
 
 namespace pomeseg::test {
 namespace {
@@ -214,6 +215,46 @@ TEST_F(CliSegmentedScan, EvaluateGivesLabelMetricsAndAReportAgainstTheSimulatedT
     ASSERT_GT(bytes.size(), 1000U) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
   }
+}
+
+/// pomeseg-cli as a user without root's permission override (CI runs as root, who writes into read-only folders).
+ProcessResult runCliAsAnyUser(const std::vector<std::string>& args) {
+  std::vector<std::string> wrapped = {"--bounding-set", "-dac_override,-dac_read_search,-fowner",
+                                      program("pomeseg-cli").string()};
+  wrapped.insert(wrapped.end(), args.begin(), args.end());
+  return geteuid() == 0 ? runProcess("/usr/bin/setpriv", wrapped) : runCli(args);
+}
+
+TEST_F(CliSegmentedScan, AReadOnlyOutputFolderIsOneLineAndNothingIsWritten) {
+  if (geteuid() == 0 && !std::filesystem::exists("/usr/bin/setpriv")) {
+    GTEST_SKIP() << "running as root without setpriv (util-linux) to drop the permission override";
+  }
+  TempDir dir;
+  const auto folder = dir / "read-only";
+  std::filesystem::create_directories(folder);
+  { std::ofstream(folder / "keep.txt") << "kept"; }
+  std::filesystem::permissions(folder, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  const auto expectRefused = [&](const std::vector<std::string>& args) {
+    const ProcessResult r = runCliAsAnyUser(args);
+    EXPECT_NE(r.exitCode, 0) << args[0];
+    EXPECT_NE(r.exitCode, -1) << args[0] << ": crashed";
+    const auto lines = r.errLines();
+    ASSERT_EQ(lines.size(), 1U) << args[0] << ": " << r.err;
+    EXPECT_NE(lines[0].find(folder.string()), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find("read-only"), std::string::npos) << lines[0];
+  };
+  expectRefused({"export", "--run", run().string(), "--format", "ply", "--out", (folder / "map.ply").string()});
+  expectRefused({"scan", "--preset", "single-apple", "--views", "1", "--sweeps", "10", "--out",
+                 (folder / "run").string(), "--quiet"});
+  { std::ofstream(dir / "manifest.csv") << "id,kind,input,steps,seed\napple,simulated,preset:single-apple,scan,1\n"; }
+  expectRefused({"batch", "run", (dir / "manifest.csv").string(), "--out", (folder / "batch").string()});
+  std::filesystem::permissions(folder, std::filesystem::perms::owner_write, std::filesystem::perm_options::add);
+  std::vector<std::string> left;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    left.push_back(entry.path().filename().string());
+  }
+  EXPECT_EQ(left, std::vector<std::string>{"keep.txt"});
+  EXPECT_EQ(readFile(folder / "keep.txt"), "kept");
 }
 
 TEST_F(CliSegmentedScan, LabelCommandsRefuseBadInputWithOneLine) {

@@ -1,9 +1,15 @@
+#include "engine/core/memory_ceiling.h"
 #include "engine/io/cloud_reader.h"
+#include "engine/io/label_files.h"
 #include "tests/engine/io/io_test_helpers.h"
 #include "tests/support/sparse_cloud.h"
 #include "tests/support/test_paths.h"
 
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
 
 namespace pomeseg::io {
 namespace {
@@ -67,6 +73,34 @@ TEST(MemoryCeiling, A20MillionPointCloudAboveTheCeilingIsRefusedBeforeAnyAllocat
   options.limits.maxMemoryBytes = 0;
   options.extraBytesPerPoint = 0;
   EXPECT_EQ(readCloud(small, options).cloud.size(), 1'000'000U);
+}
+
+TEST(MemoryCeiling, SemanticKittiFilesAboveTheCeilingAreRefusedBeforeTheirBytesAreRead) {
+  TempDir dir;
+  const core::MemoryCeiling previous = core::memoryCeiling();
+  core::setMemoryCeiling(256U << 20U, "the test's ceiling");
+  // Sparse files: 25 M points of x y z intensity (400 MB) and 50 M labels (200 MB), reading each needs twice that.
+  const auto bin = dir / "huge.bin";
+  writeFile(bin, "");
+  std::filesystem::resize_file(bin, 25'000'000ULL * 16U);
+  const auto label = dir / "huge.label";
+  writeFile(label, "");
+  std::filesystem::resize_file(label, 50'000'000ULL * 4U);
+  const auto expectRefused = [](const auto& read, const std::vector<std::string>& parts) {
+    try {
+      read();
+      ADD_FAILURE() << "read above the ceiling";
+    } catch (const core::InputError& e) {
+      for (const std::string& part : parts) {
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+      }
+    }
+  };
+  expectRefused([&] { (void)readKittiBin(bin); },
+                {"huge.bin", "25000000 points", "needs about 763 MiB", "memory ceiling of 256 MiB"});
+  expectRefused([&] { (void)readSemanticKittiLabels(label, 50'000'000U, core::ClassTable::standard()); },
+                {"huge.label", "50000000 labels", "needs about 381 MiB", "memory ceiling of 256 MiB"});
+  core::setMemoryCeiling(previous.bytes, previous.source);
 }
 
 TEST(CloudHeader, ReportsFieldsWithoutReadingTheBody) {

@@ -228,6 +228,10 @@ TEST(LabelFiles, ClassTablesRoundTripAndBadOnesAreRefused) {
   bad(R"({"classes":[{"id":0,"name":"a","color":[1,2]}]})", "color");
   bad(R"({"classes":[{"id":70000,"name":"a","color":[1,2,3]}]})", "outside");
   bad(R"({"classes":[{"id":0,"name":"a"}]})", "not a class table");
+  // Numbers that are not integers (found by folder_fuzzer: 4.2e52 overflowed an int): refused, not truncated.
+  bad(R"({"classes":[{"id":0,"name":"a","color":[1,4.22e52,3]}]})", "a colour channel must be an integer in 0..255");
+  bad(R"({"classes":[{"id":0.5,"name":"a","color":[1,2,3]}]})", "class id must be an integer");
+  bad(R"({"classes":[{"id":0,"name":"a","color":[1,2,300]}]})", "a colour channel is 300, outside 0..255");
   bad("not json", "not valid JSON");
 }
 

@@ -7,6 +7,7 @@
 #include "tests/support/background_process.h"
 #include "tests/support/run_process.h"
 #include "tests/support/test_paths.h"
+#include "tests/support/without_file_permission_override.h"
 
 #include <gtest/gtest.h>
 
@@ -123,6 +124,34 @@ TEST_P(CrashSafety, AMissingFolderOrAFileInsteadOfAFolderIsOneClearError) {
   writeFile(dir / "a-file", "not a folder");
   expectRefused(dir / "a-file", "a file, not a folder");
   EXPECT_EQ(readFile(dir / "a-file"), "not a folder");
+}
+
+TEST_P(CrashSafety, AReadOnlyFolderIsOneClearErrorAndThePreviousVersionStays) {
+  const std::string kind = GetParam();
+  const TempDir dir;
+  const std::filesystem::path folder = dir / (kind == "batch-record" ? "out" : "saved");
+  std::filesystem::create_directories(folder);
+  writeVersion(kind, folder, 1);
+  namespace perms = std::filesystem;
+  perms::permissions(folder, perms::perms::owner_write | perms::perms::group_write | perms::perms::others_write,
+                     perms::perm_options::remove);
+  std::string refusal;
+  {
+    const WithoutFilePermissionOverride asAnyUser;  // CI runs as root, who writes anyway
+    ASSERT_TRUE(asAnyUser.active() || geteuid() != 0) << "cannot lower root's permission override here";
+    try {
+      writeVersion(kind, folder, 2);
+    } catch (const core::InputError& e) {
+      refusal = e.what();
+    }
+  }
+  perms::permissions(folder, perms::perms::owner_write, perms::perm_options::add);
+  ASSERT_FALSE(refusal.empty()) << kind << " saved into a read-only folder";
+  EXPECT_NE(refusal.find(folder.string()), std::string::npos) << "does not name the place: " << refusal;
+  EXPECT_NE(refusal.find("permission denied"), std::string::npos) << "does not say why: " << refusal;
+  EXPECT_EQ(refusal.find('\n'), std::string::npos) << "one line: " << refusal;
+  EXPECT_EQ(readVersion(kind, folder), 1);
+  EXPECT_EQ(temporariesIn(folder), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(EachKind, CrashSafety, ::testing::ValuesIn(writeKinds()), [](const auto& param) {
