@@ -138,7 +138,8 @@ void writeLabelProject(const std::filesystem::path& path, const LabelProject& pr
 
 LabelProject readLabelProject(const std::filesystem::path& path) {
   const nlohmann::json j = io::readJsonFile(path);
-  if (!j.is_object() || j.value("format", std::string()) != kFormat) {
+  // (A "format" that is not a string would make nlohmann's value() throw its own type error: found by folder_fuzzer.)
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kFormat) {
     throw core::InputError(path.string(), std::string("not a pomeseg label project (format is not '") + kFormat + "')");
   }
   LabelProject project;

@@ -61,6 +61,14 @@ RunConfig cameraDefaults(const CameraChoice& choice, const std::string& origin) 
   model.noiseSigma = std::max(model.noiseSigma, 0.5 * sigma);
   // The shape check's RMS bound holds sphere-fit residuals; with noisier depth they grow with σ_w.
   c.segmentation.maxFitRms = std::max(c.segmentation.maxFitRms, sigma);
+  // Every value derived here must be one the configuration's readers accept, so that the document a run writes reads
+  // back (found by run_config_fuzzer: the D435 at 5.2 m derived a smoothing range of 0.30 m, beyond its 0.2 m).
+  const std::string derived = origin + ": the " + p.name + " at " + std::to_string(std::lround(z * 100.0)) +
+                              " cm (depth noise " + std::to_string(std::lround(sigma * 1000.0)) +
+                              " mm) is too far for the pipeline";
+  (void)perception::pipelineConfigFromJson(perception::pipelineConfigToJson(c.pipeline), derived, c.pipeline);
+  (void)segmentation::segmentationConfigFromJson(segmentation::segmentationConfigToJson(c.segmentation), derived,
+                                                 c.segmentation);
   return c;
 }
 

@@ -65,7 +65,7 @@ void SessionReader::readManifest() {
   if (!manifest_.is_object()) {
     throw core::InputError(source, "must be a JSON object");
   }
-  if (manifest_.value("format", std::string()) != kFormat) {
+  if (!manifest_.contains("format") || !manifest_["format"].is_string() || manifest_["format"] != kFormat) {
     throw core::InputError(source, "field 'format' must be \"pomeseg-session\"");
   }
   if (!manifest_.contains("version") || !manifest_["version"].is_number_integer() ||

@@ -252,6 +252,16 @@ TEST(LabelProject, BadFilesGiveOneClearErrorAndASaveNeverLosesThePreviousProject
   expectError("not valid JSON");
   test::writeFile(dir / "p.pomeseg", "{\"format\": \"something-else\"}");
   expectError("not a pomeseg label project");
+  test::writeFile(dir / "p.pomeseg", "{\"format\": 7}");  // found by folder_fuzzer: nlohmann's own error escaped
+  expectError("not a pomeseg label project");
+  nlohmann::json numbers = nlohmann::json::parse(good);
+  numbers["version"] = 1.5;  // and a version or a count that is not an integer (4.2e52 overflowed an int)
+  test::writeFile(dir / "p.pomeseg", numbers.dump());
+  expectError("version must be an integer");
+  numbers = nlohmann::json::parse(good);
+  numbers["points"] = 4.2e52;
+  test::writeFile(dir / "p.pomeseg", numbers.dump());
+  expectError("points must be an integer");
   nlohmann::json j = nlohmann::json::parse(good);
   j["version"] = 99;
   test::writeFile(dir / "p.pomeseg", j.dump());

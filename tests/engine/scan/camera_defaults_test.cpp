@@ -72,6 +72,26 @@ TEST(CameraDefaults, BadCameraObjectsNameTheField) {
   expectError(R"({"camera": {"profile": "d435", "working_distance": -1}})", "working_distance");
   expectError(R"({"camera": {"profile": "sr300", "working_distance": 3.0}})", "outside");
   expectError(R"({"camera": {"profile": "d435", "lens": "wide"}})", "lens");
+  // Within the camera's range but too far for the pipeline's settings (found by run_config_fuzzer: the derived
+  // smoothing range was one the document's own reader refuses, so the run's written configuration did not read back).
+  expectError(R"({"camera": {"profile": "d435", "working_distance": 5.2}})", "the d435 at 520 cm");
+  expectError(R"({"camera": {"profile": "d435", "working_distance": 5.2}})", "too far for the pipeline");
+}
+
+TEST(CameraDefaults, EveryProfilesDefaultsReadBackAsWritten) {
+  for (const core::CameraProfile& profile : core::cameraProfiles()) {
+    for (const double distance : {profile.minRange, profile.typicalRange}) {
+      RunConfig config;
+      try {
+        config = runConfigFromJson({{"camera", {{"profile", profile.name}, {"working_distance", distance}}}}, "run");
+      } catch (const core::InputError& e) {
+        ADD_FAILURE() << profile.name << " at " << distance << " m: " << e.what();
+        continue;
+      }
+      const nlohmann::json written = runConfigToJson(config);
+      EXPECT_EQ(runConfigToJson(runConfigFromJson(written, "written")), written) << profile.name << " at " << distance;
+    }
+  }
 }
 
 }  // namespace
