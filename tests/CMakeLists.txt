@@ -27,11 +27,14 @@ if(POMESEG_BUILD_GUI)
   pomeseg_target_defaults(pomeseg_gui_test_support)
 endif()
 
-# pomeseg_add_test(<name> SOURCES ... LIBS ... [GUI] [LABELS ...])
+# pomeseg_add_test(<name> SOURCES ... LIBS ... [GUI] [LABELS ...] [TIMEOUT <s>])
 # One executable per test file group; each TEST becomes its own CTest test (discovered at test
-# time, so GUI executables are only started under the display).
+# time, so GUI executables are only started under the display). TIMEOUT: each test's limit (default 300 s).
 function(pomeseg_add_test name)
-  cmake_parse_arguments(ARG "GUI" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "GUI" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   if(ARG_GUI)
     set_target_properties(${name} PROPERTIES AUTOMOC ON)
@@ -44,7 +47,7 @@ function(pomeseg_add_test name)
   pomeseg_target_defaults(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${labels}" ENVIRONMENT "${POMESEG_TEST_ENVIRONMENT}" TIMEOUT 300)
+    PROPERTIES LABELS "${labels}" ENVIRONMENT "${POMESEG_TEST_ENVIRONMENT}" TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 add_subdirectory(engine)

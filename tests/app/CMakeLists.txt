@@ -12,3 +12,7 @@ endif()
 pomeseg_add_test(app_armd_soak_tests SOURCES armd/armd_soak_test.cpp LIBS pomeseg::devices pomeseg::robot
   LABELS "app;soak")
 add_dependencies(app_armd_soak_tests pomeseg-armd)
+# pomeseg-cli batch SIGKILLed 200 times at random moments (docs/reliability.md): minutes on 2 cores, its own limit.
+pomeseg_add_test(app_batch_kill_tests SOURCES cli/cli_batch_kill_test.cpp LIBS nlohmann_json::nlohmann_json
+  LABELS "app;kill" TIMEOUT 900)
+add_dependencies(app_batch_kill_tests pomeseg-cli)
