@@ -125,7 +125,9 @@ TEST(LocalBatch, RandomKillsNeverLeaveAHalfItemAndTheResumedBatchEqualsAnUninter
   // The batch's own reader accepts what the kills left, and a run resumes it to the uninterrupted batch.
   const ProcessResult status = runCli({"batch", "status", out.string(), "--json"});
   ASSERT_NE(status.exitCode, -1) << status.err;
-  EXPECT_NO_THROW((void)json::parse(status.out)) << status.out << status.err;
+  json counts;
+  EXPECT_NO_THROW(counts = json::parse(status.out)) << status.out << status.err;
+  EXPECT_TRUE(counts.contains("done")) << status.out;
   ASSERT_EQ(runCli({"batch", "run", manifest, "--out", out.string(), "--jobs", "2", "--quiet"}).exitCode, 0);
   EXPECT_EQ(checkItemsWhole(out, reference, landed, published), static_cast<int>(specs.size()));
   for (const auto& entry : fs::directory_iterator(out / "items")) {
