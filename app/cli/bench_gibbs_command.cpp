@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <memory>
 
 namespace pomeseg::cli {
@@ -60,29 +59,6 @@ double timeSweeps(segmentation::GibbsChain& chain, int sweeps) {
          std::max(1, sweeps);
 }
 
-/// Share of apple parts that sit in their apple's main component (the one holding most of that
-/// apple's parts): a sanity check that the timed chain is in a realistic state, with apples
-/// neither fragmented nor lost to the background.
-double appleAccuracy(const segmentation::Sample& sample, const std::vector<std::int32_t>& partApple) {
-  std::map<std::int32_t, std::map<std::int32_t, int>> votes;  // apple -> label -> parts
-  int appleParts = 0;
-  for (std::size_t i = 0; i < partApple.size(); ++i) {
-    if (partApple[i] >= 0) {
-      ++appleParts;
-      if (sample.assignment[i] >= 0) {
-        ++votes[partApple[i]][sample.assignment[i]];
-      }
-    }
-  }
-  int inMain = 0;
-  for (const auto& [apple, labels] : votes) {
-    inMain += std::max_element(labels.begin(), labels.end(), [](const auto& a, const auto& b) {
-                return a.second < b.second;
-              })->second;
-  }
-  return appleParts > 0 ? static_cast<double>(inMain) / appleParts : 0.0;
-}
-
 int runGibbsBench(const GibbsBenchOptions& o) {
   segmentation::SamplerConfig config;
   config.shapes = o.shapes == "sampled" ? segmentation::ShapeInference::Sampled : segmentation::ShapeInference::Refit;
@@ -109,7 +85,7 @@ int runGibbsBench(const GibbsBenchOptions& o) {
     }
     const double samplerMs = timeSweeps(chain, o.timedSweeps);
     const auto state = chain.sample(0, o.warmupSweeps + o.timedSweeps);
-    const double accuracy = appleAccuracy(state, field.partApple);
+    const double accuracy = segmentation::appleAccuracy(state.assignment, field.partApple);
     double unculledMs = std::nan("");
     double naiveMs = std::nan("");
     if (n <= o.naiveMaxParts && o.naiveSweeps > 0) {

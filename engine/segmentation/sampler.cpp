@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/random.h"
+#include "engine/segmentation/fruit_birth_death.h"
 #include "engine/segmentation/gpis_component.h"
 #include "engine/segmentation/new_fruit.h"
 #include "engine/segmentation/shape_prior.h"
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <math.h>
 #include <memory>
@@ -81,6 +83,8 @@ struct GibbsChain::Impl {
   ShapePrior prior;
   std::shared_ptr<const NewFruitTable> newFruit;
   ShapeMoves shapeMoves;
+  std::unique_ptr<FruitBirthDeath> birthDeath;  ///< sampled shapes with fruit moves: whole-fruit births and deaths
+  BirthDeathMoves fruitMoves;
   std::vector<std::unique_ptr<GpisComponent>> slots;  ///< null = free
   std::vector<std::size_t> freeSlots;
   std::vector<std::int32_t> assign;                                  ///< slot or −1
@@ -118,6 +122,14 @@ struct GibbsChain::Impl {
     const double k = config.backgroundSigmaFactor;
     bgPerObservation = -0.5 * k * k - std::log(s) - kHalfLog2Pi;
     cell = config.model.maxRadius + config.candidateCutoff + 0.02;
+    if (config.shapes == ShapeInference::Sampled && config.fruitMoves > 0) {
+      BirthDeathModel weights;
+      weights.concentration = config.concentration;
+      weights.backgroundWeight = config.backgroundWeight;
+      weights.backgroundPerObservation = bgPerObservation;
+      weights.cutoff = config.candidateCutoff;
+      birthDeath = std::make_unique<FruitBirthDeath>(parts, prior, config.model, newFruit, weights);
+    }
   }
 
   [[nodiscard]] std::uint64_t cellKey(const Eigen::Vector3d& p) const {
@@ -189,6 +201,72 @@ struct GibbsChain::Impl {
     }
     slots.push_back(std::make_unique<GpisComponent>(config.model, parts, naive));
     return slots.size() - 1;
+  }
+  /// Puts a ready component in a free slot; its index.
+  std::size_t installSlot(std::unique_ptr<GpisComponent> component) {
+    component->setNaiveReference(naive);
+    if (!freeSlots.empty()) {
+      const std::size_t slot = freeSlots.back();
+      freeSlots.pop_back();
+      slots[slot] = std::move(component);
+      return slot;
+    }
+    slots.push_back(std::move(component));
+    return slots.size() - 1;
+  }
+  /// config.fruitMoves whole-fruit moves, each a birth or a death with probability ½ (FruitBirthDeath). The slot
+  /// index is stale afterwards: the caller rebuilds it.
+  void birthDeathMoves(int& backgroundCount) {
+    std::vector<std::uint32_t> background;
+    for (std::uint32_t i = 0; i < assign.size(); ++i) {
+      if (assign[i] < 0) {
+        background.push_back(i);
+      }
+    }
+    std::vector<std::size_t> live;
+    for (std::size_t slot = 0; slot < slots.size(); ++slot) {
+      if (slots[slot]) {
+        live.push_back(slot);
+      }
+    }
+    std::vector<std::uint32_t> merged;
+    for (int move = 0; move < config.fruitMoves; ++move) {
+      if (rng.uniform() < 0.5) {
+        auto birth = birthDeath->tryBirth(assign, background, static_cast<int>(live.size()), rng, fruitMoves);
+        if (!birth) {
+          continue;
+        }
+        const std::size_t slot = installSlot(std::move(birth->component));
+        for (const std::uint32_t part : birth->parts) {
+          assign[part] = static_cast<std::int32_t>(slot);
+        }
+        backgroundCount -= static_cast<int>(birth->parts.size());
+        merged.clear();
+        std::set_difference(background.begin(), background.end(), birth->parts.begin(), birth->parts.end(),
+                            std::back_inserter(merged));
+        background.swap(merged);
+        live.push_back(slot);
+      } else if (!live.empty()) {
+        const auto index = static_cast<std::size_t>(rng.integer(0, static_cast<std::int64_t>(live.size()) - 1));
+        const std::size_t slot = live[index];
+        if (!birthDeath->tryDeath(assign, static_cast<std::int32_t>(slot), *slots[slot], backgroundCount,
+                                  static_cast<int>(live.size()), rng, fruitMoves)) {
+          continue;
+        }
+        std::vector<std::uint32_t> freed = slots[slot]->parts();
+        std::sort(freed.begin(), freed.end());
+        for (const std::uint32_t part : freed) {
+          assign[part] = -1;
+        }
+        backgroundCount += static_cast<int>(freed.size());
+        merged.clear();
+        std::merge(background.begin(), background.end(), freed.begin(), freed.end(), std::back_inserter(merged));
+        background.swap(merged);
+        slots[slot].reset();
+        freeSlots.push_back(slot);
+        live.erase(live.begin() + static_cast<std::ptrdiff_t>(index));
+      }
+    }
   }
 };
 
@@ -302,6 +380,10 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
       ++backgroundCount_;
     }
   }
+  // Whole fruits born from the background or dissolved into it (sampled shapes).
+  if (s.sampledNow() && s.birthDeath) {
+    s.birthDeathMoves(backgroundCount_);
+  }
   // The spheres given the assignment: Metropolis–Hastings moves on each (shape_sampler.h), then re-index.
   for (auto& c : s.slots) {
     if (!c) {
@@ -353,6 +435,10 @@ void GibbsChain::setState(const std::vector<std::int32_t>& assignment, const std
 
 std::pair<long long, long long> GibbsChain::shapeMoves() const {
   return {impl_->shapeMoves.proposed, impl_->shapeMoves.accepted};
+}
+
+const BirthDeathMoves& GibbsChain::fruitMoves() const {
+  return impl_->fruitMoves;
 }
 
 int GibbsChain::componentCount() const {
@@ -450,6 +536,7 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
   std::vector<int> done(static_cast<std::size_t>(chains), 0);
   std::vector<double> sweepSeconds(static_cast<std::size_t>(chains), 0.0);
   std::vector<std::pair<long long, long long>> moves(static_cast<std::size_t>(chains), {0, 0});
+  std::vector<BirthDeathMoves> fruitMoves(static_cast<std::size_t>(chains));
   const auto tableStart = std::chrono::steady_clock::now();
   const auto newFruit = config.shapes == ShapeInference::Sampled
                             ? std::make_shared<const NewFruitTable>(parts, shapePriorFor(parts, config), config.threads)
@@ -478,6 +565,7 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
       }
     }
     moves[static_cast<std::size_t>(c)] = chain.shapeMoves();
+    fruitMoves[static_cast<std::size_t>(c)] = chain.fruitMoves();
     run.finalStates[static_cast<std::size_t>(c)] = chain.sample(c, done[static_cast<std::size_t>(c)]);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - chainStart).count();
     sweepSeconds[static_cast<std::size_t>(c)] =
@@ -524,6 +612,9 @@ SamplerRun runSampler(const PartObservationSet& parts, const SamplerConfig& conf
   for (const auto& [p, a] : moves) {
     proposed += p;
     accepted += a;
+  }
+  for (const auto& m : fruitMoves) {
+    run.fruitMoves += m;
   }
   run.shapeAcceptance = proposed > 0 ? static_cast<double>(accepted) / static_cast<double>(proposed) : 0.0;
   return run;

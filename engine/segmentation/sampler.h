@@ -47,6 +47,24 @@ struct SamplerConfig {
   /// the burn-in, which must be longer): the proper new-fruit predictive starts fruit slowly from an all-background
   /// state, the refitting sweeps find the fruit quickly, then the chain samples the sampled-shape posterior.
   int refitStartSweeps = 0;
+  /// Sampled shapes: Metropolis–Hastings moves per sweep that start a fruit from several background parts at once or
+  /// dissolve a whole fruit (FruitBirthDeath), after the sweep over the parts; 0 = single-site moves only.
+  int fruitMoves = 10;
+};
+
+/// Whole-fruit moves (FruitBirthDeath) proposed and accepted, per kind.
+struct BirthDeathMoves {
+  long long births = 0;
+  long long birthsAccepted = 0;
+  long long deaths = 0;
+  long long deathsAccepted = 0;
+  BirthDeathMoves& operator+=(const BirthDeathMoves& other) {
+    births += other.births;
+    birthsAccepted += other.birthsAccepted;
+    deaths += other.deaths;
+    deathsAccepted += other.deathsAccepted;
+    return *this;
+  }
 };
 
 class NewFruitTable;
@@ -81,6 +99,7 @@ struct SamplerRun {
   double newFruitSeconds = 0.0;     ///< the new-fruit table (once, shared by the chains)
   std::vector<Sample> finalStates;  ///< each chain's last state (where a streaming posterior continues from)
   double shapeAcceptance = 0.0;     ///< accepted / proposed sphere moves over all chains
+  BirthDeathMoves fruitMoves;       ///< whole-fruit moves over all chains
   bool stopped = false;
 };
 
@@ -115,6 +134,8 @@ class GibbsChain {
   [[nodiscard]] int backgroundCount() const { return backgroundCount_; }
   /// Metropolis–Hastings moves on the spheres so far: proposed and accepted.
   [[nodiscard]] std::pair<long long, long long> shapeMoves() const;
+  /// Whole-fruit birth and death moves so far (sampled shapes).
+  [[nodiscard]] const BirthDeathMoves& fruitMoves() const;
   /// Benchmarks and tests: score every component by refactoring its covariance from scratch (the
   /// textbook sampler), instead of trial block appends against the nearby components only.
   void setNaiveReference(bool naive);

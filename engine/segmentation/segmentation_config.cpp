@@ -48,6 +48,7 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"shape_steps", s.shapeSteps},
           {"shapes", shapeInferenceName(s.shapes)},
           {"refit_start_sweeps", s.refitStartSweeps},
+          {"fruit_moves", s.fruitMoves},
           {"length_scale_m", m.lengthScale},
           {"signal_sigma_m", m.signalSigma},
           {"noise_sigma_m", m.noiseSigma},
@@ -115,6 +116,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "shape_steps",
                                               "shapes",
                                               "refit_start_sweeps",
+                                              "fruit_moves",
                                               "length_scale_m",
                                               "signal_sigma_m",
                                               "noise_sigma_m",
@@ -171,6 +173,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   number(j, "centre_volume_m3", 0.0, 1e6, s.centreVolume);
   integer(j, "shape_steps", 0, 100, s.shapeSteps);
   integer(j, "refit_start_sweeps", 0, 100000, s.refitStartSweeps);
+  integer(j, "fruit_moves", 0, 100000, s.fruitMoves);
   if (const auto it = j.find("shapes"); it != j.end()) {
     if (!it->is_string() || (it->get<std::string>() != "refit" && it->get<std::string>() != "sampled")) {
       fail("shapes", "must be \"refit\" (each fruit's sphere re-fitted per sweep) or \"sampled\" (in the posterior)");

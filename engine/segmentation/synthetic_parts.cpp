@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <random>
 
@@ -160,6 +161,26 @@ SyntheticField makeSyntheticField(const SyntheticFieldOptions& options) {
     }
   }
   return field;
+}
+
+double appleAccuracy(const std::vector<std::int32_t>& assignment, const std::vector<std::int32_t>& partApple) {
+  std::map<std::int32_t, std::map<std::int32_t, int>> votes;  // apple -> label -> parts
+  int appleParts = 0;
+  for (std::size_t i = 0; i < partApple.size() && i < assignment.size(); ++i) {
+    if (partApple[i] >= 0) {
+      ++appleParts;
+      if (assignment[i] >= 0) {
+        ++votes[partApple[i]][assignment[i]];
+      }
+    }
+  }
+  int inMain = 0;
+  for (const auto& [apple, labels] : votes) {
+    inMain += std::max_element(labels.begin(), labels.end(), [](const auto& a, const auto& b) {
+                return a.second < b.second;
+              })->second;
+  }
+  return appleParts > 0 ? static_cast<double>(inMain) / appleParts : 0.0;
 }
 
 }  // namespace pomeseg::segmentation

@@ -37,4 +37,10 @@ struct SyntheticField {
 
 [[nodiscard]] SyntheticField makeSyntheticField(const SyntheticFieldOptions& options);
 
+/// Share of apple parts that sit in their apple's main component (the label holding most of that apple's parts), for
+/// `assignment` (per part: a label or −1) against the truth `partApple`: whether a chain's state has its apples
+/// neither fragmented nor lost to the background.
+[[nodiscard]] double appleAccuracy(const std::vector<std::int32_t>& assignment,
+                                   const std::vector<std::int32_t>& partApple);
+
 }  // namespace pomeseg::segmentation

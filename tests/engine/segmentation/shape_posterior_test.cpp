@@ -231,7 +231,7 @@ void enumerate(std::size_t n, std::size_t i, std::vector<std::int32_t>& labels, 
   }
 }
 
-TEST(GibbsChain, PartitionFrequenciesMatchFullEnumeration) {
+TEST(GibbsChain, PartitionFrequenciesMatchFullEnumerationWithAndWithoutFruitMoves) {
   // Four parts: three of one apple (adjacent), one of the other. The exact posterior of every state from the
   // model's joint (the CRP with a background table, blocks' spheres integrated by importance sampling), then the
   // chain's long-run frequencies against it by a chi-square test at the 0.1 % level (fixed seeds).
@@ -302,50 +302,92 @@ TEST(GibbsChain, PartitionFrequenciesMatchFullEnumeration) {
   for (std::size_t k = 0; k < states.size(); ++k) {
     exact[states[k]] = std::exp(logP[k] - top) / z;
   }
-  // The chains: 4 of 30 000 sweeps, every 10th kept after 200.
-  std::map<std::vector<std::int32_t>, double> counts;
-  double kept = 0.0;
-  for (std::uint64_t chainSeed = 1; chainSeed <= 4; ++chainSeed) {
-    GibbsChain chain(parts, config, 900 + chainSeed);
-    for (int sweep = 0; sweep < 30000; ++sweep) {
-      ASSERT_TRUE(chain.sweep());
-      if (sweep >= 200 && sweep % 10 == 0) {
-        counts[chain.sample(0, sweep).assignment] += 1.0;
-        kept += 1.0;
+  // The chains: 4 of 30 000 sweeps, every 10th kept after 200; with the single-site moves alone, then with three
+  // whole-fruit births or deaths per sweep as well (their proposal must keep the same posterior).
+  for (const int fruitMoves : {0, 3}) {
+    SCOPED_TRACE("fruit moves per sweep: " + std::to_string(fruitMoves));
+    config.fruitMoves = fruitMoves;
+    std::map<std::vector<std::int32_t>, double> counts;
+    double kept = 0.0;
+    BirthDeathMoves moves;
+    for (std::uint64_t chainSeed = 1; chainSeed <= 4; ++chainSeed) {
+      GibbsChain chain(parts, config, 900 + chainSeed);
+      for (int sweep = 0; sweep < 30000; ++sweep) {
+        ASSERT_TRUE(chain.sweep());
+        if (sweep >= 200 && sweep % 10 == 0) {
+          counts[chain.sample(0, sweep).assignment] += 1.0;
+          kept += 1.0;
+        }
+      }
+      moves += chain.fruitMoves();
+    }
+    if (fruitMoves > 0) {
+      EXPECT_GT(moves.birthsAccepted, 100) << moves.births << " births proposed";
+      EXPECT_GT(moves.deathsAccepted, 100) << moves.deaths << " deaths proposed";
+      std::cout << "[ measured ] whole-fruit moves: " << moves.birthsAccepted << " of " << moves.births
+                << " births and " << moves.deathsAccepted << " of " << moves.deaths << " deaths accepted\n";
+    }
+    // Chi-square over the states expected at least 10 times (the rest pooled).
+    double chi2 = 0.0;
+    int dof = -1;
+    double pooledExpected = 0.0;
+    double pooledSeen = 0.0;
+    double largest = 0.0;
+    for (const auto& [state, p] : exact) {
+      const double expected = p * kept;
+      const double seen = counts.count(state) ? counts[state] : 0.0;
+      largest = std::max(largest, p);
+      if (expected >= 10.0) {
+        chi2 += (seen - expected) * (seen - expected) / expected;
+        ++dof;
+      } else {
+        pooledExpected += expected;
+        pooledSeen += seen;
       }
     }
-  }
-  // Chi-square over the states expected at least 10 times (the rest pooled).
-  double chi2 = 0.0;
-  int dof = -1;
-  double pooledExpected = 0.0;
-  double pooledSeen = 0.0;
-  double largest = 0.0;
-  for (const auto& [state, p] : exact) {
-    const double expected = p * kept;
-    const double seen = counts.count(state) ? counts[state] : 0.0;
-    largest = std::max(largest, p);
-    if (expected >= 10.0) {
-      chi2 += (seen - expected) * (seen - expected) / expected;
+    if (pooledExpected >= 10.0) {
+      chi2 += (pooledSeen - pooledExpected) * (pooledSeen - pooledExpected) / pooledExpected;
       ++dof;
-    } else {
-      pooledExpected += expected;
-      pooledSeen += seen;
     }
+    ASSERT_GE(dof, 4) << "the test needs several states with weight";
+    EXPECT_LT(largest, 0.9);
+    // The 0.1 % critical value of chi-square (Wilson–Hilferty).
+    const double zq = 3.090;
+    const double k = dof;
+    const double critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + zq * std::sqrt(2.0 / (9.0 * k)), 3);
+    std::cout << "[ measured ] " << kept << " kept states over " << dof + 1 << " cells: chi-square " << chi2
+              << " (0.1 % "
+              << "critical " << critical << "); the likeliest state has p = " << largest << "\n";
+    EXPECT_LT(chi2, critical);
   }
-  if (pooledExpected >= 10.0) {
-    chi2 += (pooledSeen - pooledExpected) * (pooledSeen - pooledExpected) / pooledExpected;
-    ++dof;
+}
+
+TEST(GibbsChain, FruitMovesOpenTheApplesOfALargeFieldThatSingleSiteMovesOpenOnePartAtATime) {
+  // From the all-background start the proper new-fruit predictive opens a fruit one part at a time; births of
+  // several parts at once find a 1000-part field's apples within a few sweeps.
+  SyntheticFieldOptions options;
+  options.parts = 1000;
+  options.seed = 11;
+  const SyntheticField field = makeSyntheticField(options);
+  SamplerConfig config;
+  config.shapes = ShapeInference::Sampled;
+  const PartObservationSet parts(observationsFromParts(field.parts, field.viewpoint), config.model);
+  std::map<int, double> share;
+  for (const int fruitMoves : {0, 10}) {
+    config.fruitMoves = fruitMoves;
+    GibbsChain chain(parts, config, 21);
+    for (int sweep = 0; sweep < 10; ++sweep) {
+      ASSERT_TRUE(chain.sweep());
+    }
+    ASSERT_TRUE(chain.consistent());
+    share[fruitMoves] = appleAccuracy(chain.sample(0, 10).assignment, field.partApple);
+    const BirthDeathMoves& moves = chain.fruitMoves();
+    std::cout << "[ measured ] " << fruitMoves << " fruit moves per sweep: " << 100.0 * share[fruitMoves]
+              << " % of apple parts in their apple's fruit after 10 sweeps (" << chain.componentCount()
+              << " fruits; births " << moves.birthsAccepted << " / " << moves.births << ", deaths "
+              << moves.deathsAccepted << " / " << moves.deaths << ")\n";
   }
-  ASSERT_GE(dof, 4) << "the test needs several states with weight";
-  EXPECT_LT(largest, 0.9);
-  // The 0.1 % critical value of chi-square (Wilson–Hilferty).
-  const double zq = 3.090;
-  const double k = dof;
-  const double critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + zq * std::sqrt(2.0 / (9.0 * k)), 3);
-  std::cout << "[ measured ] " << kept << " kept states over " << dof + 1 << " cells: chi-square " << chi2 << " (0.1 % "
-            << "critical " << critical << "); the likeliest state has p = " << largest << "\n";
-  EXPECT_LT(chi2, critical);
+  EXPECT_GT(share[10], share[0] + 0.03);
 }
 
 TEST(SegmentParts, SampledShapesGiveIntervalsThatHoldTheTruthWhereRefittingGivesPoints) {
@@ -395,15 +437,18 @@ TEST(SegmentationConfig, ShapeSettingsRoundTripAndBadOnesAreNamed) {
   c.sampler.shapes = ShapeInference::Sampled;
   c.sampler.refitStartSweeps = 20;
   c.sampler.centreVolume = 0.5;
+  c.sampler.fruitMoves = 7;
   const SegmentationConfig back = segmentationConfigFromJson(segmentationConfigToJson(c), "config.json");
   EXPECT_EQ(back.sampler.shapes, ShapeInference::Sampled);
   EXPECT_EQ(back.sampler.refitStartSweeps, 20);
   EXPECT_DOUBLE_EQ(back.sampler.centreVolume, 0.5);
+  EXPECT_EQ(back.sampler.fruitMoves, 7);
   for (const auto& [json, part] : std::vector<std::pair<std::string, std::string>>{
            {R"({"shapes": "exact"})", "shapes"},
            {R"({"shapes": "sampled", "refit_start_sweeps": 500})", "refit_start_sweeps"},
            {R"({"centre_volume_m3": -1})", "centre_volume_m3"},
-           {R"({"shape_steps": 1000})", "shape_steps"}}) {
+           {R"({"shape_steps": 1000})", "shape_steps"},
+           {R"({"fruit_moves": -1})", "fruit_moves"}}) {
     try {
       (void)segmentationConfigFromJson(nlohmann::json::parse(json), "config.json");
       ADD_FAILURE() << "accepted " << json;

@@ -1,0 +1,219 @@
+#include "engine/segmentation/fruit_birth_death.h"
+
+#include "engine/segmentation/sampler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <math.h>
+
+namespace pomeseg::segmentation {
+namespace {
+
+constexpr double kMinInclusion = 1e-3;
+/// A one-part posterior's draws keep the radius within ±2.5 σ_r of the prior's mean, jittered by a quarter σ_r
+/// (NewFruitPredictive): no draw falls outside.
+constexpr double kDrawRadiusReach = 2.75;
+
+double logGamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);  // std::lgamma writes the global signgam: a race between chains
+}
+
+double logSumExp(const std::vector<double>& v) {
+  const double m = v.empty() ? -std::numeric_limits<double>::infinity() : *std::max_element(v.begin(), v.end());
+  if (!std::isfinite(m)) {
+    return m;
+  }
+  double s = 0.0;
+  for (const double x : v) {
+    s += std::exp(x - m);
+  }
+  return m + std::log(s);
+}
+
+}  // namespace
+
+PartGrid::PartGrid(const PartObservationSet& parts, double cell) : parts_(parts), cell_(cell) {
+  for (std::uint32_t i = 0; i < parts.size(); ++i) {
+    cells_[key(parts[i].centroid, 0, 0, 0)].push_back(i);
+  }
+}
+
+std::uint64_t PartGrid::key(const Eigen::Vector3d& p, int dx, int dy, int dz) const {
+  const auto c = [&](double x, int d) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell_)) + d + (1LL << 20)) & 0x1FFFFFULL;
+  };
+  return c(p.x(), dx) | (c(p.y(), dy) << 21U) | (c(p.z(), dz) << 42U);
+}
+
+void PartGrid::near(const Eigen::Vector3d& centre, double reach, std::vector<std::uint32_t>& out) const {
+  out.clear();
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = cells_.find(key(centre, dx, dy, dz));
+        if (it == cells_.end()) {
+          continue;
+        }
+        for (const std::uint32_t part : it->second) {
+          if ((parts_[part].centroid - centre).norm() <= reach) {
+            out.push_back(part);
+          }
+        }
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+}
+
+FruitBirthDeath::FruitBirthDeath(const PartObservationSet& parts, const ShapePrior& prior, const GpisModel& model,
+                                 std::shared_ptr<const NewFruitTable> newFruit, const BirthDeathModel& weights)
+    : parts_(parts),
+      prior_(prior),
+      model_(model),
+      newFruit_(std::move(newFruit)),
+      weights_(weights),
+      grid_(parts, model.maxRadius + weights.cutoff) {}
+
+double FruitBirthDeath::backgroundLogLikelihood(std::uint32_t part) const {
+  return weights_.backgroundPerObservation * static_cast<double>(parts_[part].points.size());
+}
+
+double FruitBirthDeath::logInclusion(std::uint32_t part, const Sphere& sphere) const {
+  const double logit = priorPartLogLikelihood(parts_, part, sphere) - backgroundLogLikelihood(part);
+  const double p = 1.0 / (1.0 + std::exp(-std::clamp(logit, -700.0, 700.0)));
+  return std::log(std::clamp(p, kMinInclusion, 1.0 - kMinInclusion));
+}
+
+double FruitBirthDeath::logAnchorDensity(std::uint32_t anchor, const Sphere& sphere) const {
+  const double logR = prior_.logRadius(sphere.radius);
+  const double reach = kDrawRadiusReach * model_.radiusPriorSigma;
+  if (!std::isfinite(logR) || std::abs(sphere.radius - model_.radiusPrior) > reach ||
+      !centreBehind(parts_[anchor], sphere.centre) || !std::isfinite((*newFruit_)[anchor].logMarginal())) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  return priorPartLogLikelihood(parts_, anchor, sphere) + prior_.logDensity(sphere) -
+         (*newFruit_)[anchor].logMarginal();
+}
+
+template <typename InBackground>
+double FruitBirthDeath::logBirthProposal(const std::vector<std::uint32_t>& members, const Sphere& sphere,
+                                         const InBackground& inBackground, int backgroundCount) const {
+  // The candidates C(s): background parts within the cutoff of the surface with the centre behind them.
+  std::vector<std::uint32_t> nearby;
+  grid_.near(sphere.centre, sphere.radius + weights_.cutoff, nearby);
+  double inclusionSum = 0.0;                                 // Σ_{j ∈ C} log b_j
+  std::vector<double> memberInclusion(members.size(), 0.0);  // log π_a for members in C, 0 otherwise
+  std::vector<bool> memberInCandidates(members.size(), false);
+  for (const std::uint32_t j : nearby) {
+    if (!inBackground(j) || std::abs(sphere.signedDistance(parts_[j].centroid)) > weights_.cutoff ||
+        !centreBehind(parts_[j], sphere.centre)) {
+      continue;
+    }
+    const double logPi = logInclusion(j, sphere);
+    const auto it = std::lower_bound(members.begin(), members.end(), j);
+    if (it != members.end() && *it == j) {
+      const auto index = static_cast<std::size_t>(it - members.begin());
+      memberInclusion[index] = logPi;
+      memberInCandidates[index] = true;
+      inclusionSum += logPi;
+    } else {
+      inclusionSum += std::log1p(-std::exp(logPi));
+    }
+  }
+  const auto outside = std::count(memberInCandidates.begin(), memberInCandidates.end(), false);
+  if (outside > 1) {
+    return -std::numeric_limits<double>::infinity();  // no anchor reaches every other member
+  }
+  std::vector<double> anchorTerms;
+  for (std::size_t a = 0; a < members.size(); ++a) {
+    if (outside == 1 && memberInCandidates[a]) {
+      continue;  // the one member outside C(s) must be the anchor
+    }
+    anchorTerms.push_back(logAnchorDensity(members[a], sphere) + inclusionSum - memberInclusion[a]);
+  }
+  return -std::log(static_cast<double>(backgroundCount)) + logSumExp(anchorTerms);
+}
+
+double FruitBirthDeath::logJointGain(const GpisComponent& fruit, int backgroundCount) const {
+  const Sphere& s = fruit.sphere();
+  if (!prior_.centreAllowed(s.centre) || !fruit.centreBehindEveryPart(s.centre)) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  const auto size = static_cast<double>(fruit.partCount());
+  const double beta = weights_.backgroundWeight;
+  double gain = std::log(weights_.concentration) + logGamma(size) + logGamma(backgroundCount + beta) -
+                logGamma(backgroundCount + size + beta);
+  gain += fruit.marginalLogLikelihood() + prior_.logDensity(s) + prior_.logFreeSpace(s);
+  for (const std::uint32_t part : fruit.parts()) {
+    gain -= backgroundLogLikelihood(part);
+  }
+  return gain;
+}
+
+std::optional<FruitBirthDeath::Birth> FruitBirthDeath::tryBirth(const std::vector<std::int32_t>& assign,
+                                                                const std::vector<std::uint32_t>& background,
+                                                                int fruits, core::Rng& rng,
+                                                                BirthDeathMoves& moves) const {
+  if (background.empty()) {
+    return std::nullopt;
+  }
+  ++moves.births;
+  const std::uint32_t anchor =
+      background[static_cast<std::size_t>(rng.integer(0, static_cast<std::int64_t>(background.size()) - 1))];
+  const Sphere sphere = (*newFruit_)[anchor].draw(rng);
+  if (!std::isfinite(logAnchorDensity(anchor, sphere))) {
+    return std::nullopt;
+  }
+  std::vector<std::uint32_t> nearby;
+  grid_.near(sphere.centre, sphere.radius + weights_.cutoff, nearby);
+  Birth birth;
+  for (const std::uint32_t j : nearby) {
+    if (j == anchor) {
+      birth.parts.push_back(j);
+    } else if (assign[j] < 0 && std::abs(sphere.signedDistance(parts_[j].centroid)) <= weights_.cutoff &&
+               centreBehind(parts_[j], sphere.centre) && rng.uniform() < std::exp(logInclusion(j, sphere))) {
+      birth.parts.push_back(j);
+    }
+  }
+  if (std::find(birth.parts.begin(), birth.parts.end(), anchor) == birth.parts.end()) {
+    birth.parts.insert(std::lower_bound(birth.parts.begin(), birth.parts.end(), anchor), anchor);
+  }
+  const int backgroundCount = static_cast<int>(background.size());
+  const auto inBackground = [&](std::uint32_t j) { return assign[j] < 0; };
+  const double forward = logBirthProposal(birth.parts, sphere, inBackground, backgroundCount);
+  birth.component = std::make_unique<GpisComponent>(model_, parts_);
+  for (const std::uint32_t part : birth.parts) {
+    birth.component->add(part);
+  }
+  birth.component->setSphere(sphere);
+  const double gain = logJointGain(*birth.component, backgroundCount - static_cast<int>(birth.parts.size()));
+  const double reverse = -std::log(static_cast<double>(fruits + 1));
+  const double logRatio = gain + reverse - forward;
+  if (!(std::log(rng.uniform()) < logRatio)) {
+    return std::nullopt;
+  }
+  ++moves.birthsAccepted;
+  return birth;
+}
+
+bool FruitBirthDeath::tryDeath(const std::vector<std::int32_t>& assign, std::int32_t slot, const GpisComponent& fruit,
+                               int backgroundCount, int fruits, core::Rng& rng, BirthDeathMoves& moves) const {
+  ++moves.deaths;
+  std::vector<std::uint32_t> members = fruit.parts();
+  std::sort(members.begin(), members.end());
+  const int backgroundAfter = backgroundCount + static_cast<int>(members.size());
+  const auto inBackground = [&](std::uint32_t j) { return assign[j] < 0 || assign[j] == slot; };
+  const double forward = logBirthProposal(members, fruit.sphere(), inBackground, backgroundAfter);
+  const double gain = logJointGain(fruit, backgroundCount);
+  const double reverse = -std::log(static_cast<double>(fruits));
+  const double logRatio = forward - gain - reverse;
+  if (!(std::log(rng.uniform()) < logRatio)) {
+    return false;
+  }
+  ++moves.deathsAccepted;
+  return true;
+}
+
+}  // namespace pomeseg::segmentation
