@@ -59,32 +59,43 @@ void IncrementalCholesky::remove(Eigen::Index start, Eigen::Index count) {
   const Eigen::Index end = start + count;
   const Eigen::Index trailing = n_ - end;
   if (trailing > 0) {
-    // L33' L33'ᵀ = L33 L33ᵀ + L32 L32ᵀ: one rank-one update per removed column.
-    Eigen::MatrixXd l33 = l_.block(end, end, trailing, trailing);
-    const Eigen::MatrixXd l32 = l_.block(end, start, trailing, count);
-    for (Eigen::Index c = 0; c < count; ++c) {
-      Eigen::VectorXd x = l32.col(c);
-      for (Eigen::Index k = 0; k < trailing; ++k) {  // the classic stable update (no downdate)
+    // L33' L33'ᵀ = L33 L33ᵀ + L32 L32ᵀ: one stable rank-one update (no downdate) per removed column, in place and
+    // interleaved by column of L33 — update c at column k needs only column k after the updates before it and its own
+    // vector after the columns before k — so each column is read once for all of them.
+    Eigen::MatrixXd x = l_.block(end, start, trailing, count);
+    auto l33 = l_.block(end, end, trailing, trailing);
+    for (Eigen::Index k = 0; k < trailing; ++k) {
+      const Eigen::Index tail = trailing - k - 1;
+      for (Eigen::Index c = 0; c < count; ++c) {
         const double lkk = l33(k, k);
-        const double r = std::hypot(lkk, x[k]);
+        const double xk = x(k, c);
+        const double r = std::sqrt(lkk * lkk + xk * xk);  // factor entries are O(σ): no overflow, no need for hypot
         const double cosine = r / lkk;
-        const double sine = x[k] / lkk;
+        const double sine = xk / lkk;
         l33(k, k) = r;
-        if (k + 1 < trailing) {
-          l33.col(k).tail(trailing - k - 1) =
-              (l33.col(k).tail(trailing - k - 1) + sine * x.tail(trailing - k - 1)) / cosine;
-          x.tail(trailing - k - 1) = cosine * x.tail(trailing - k - 1) - sine * l33.col(k).tail(trailing - k - 1);
+        if (tail > 0) {
+          auto column = l33.col(k).tail(tail);
+          auto vector = x.col(c).tail(tail);
+          column = (column + sine * vector) / cosine;
+          vector = cosine * vector - sine * column;
         }
       }
     }
-    // Shift the rows and columns after the block up and left.
-    l_.block(start, 0, trailing, start) = l_.block(end, 0, trailing, start).eval();  // overlapping: copy first
-    l_.block(start, start, trailing, trailing) = l33.triangularView<Eigen::Lower>();
-    l_.block(0, start, start, trailing).setZero();
+    // Shift the rows and columns after the block up and left. Only entries on and below the diagonal move, so the
+    // strict upper part stays zero. Column-major: the rows of a column are contiguous, and a column moves to an
+    // earlier one that the loop has already emptied.
+    double* const data = l_.data();
+    const Eigen::Index stride = l_.rows();
+    for (Eigen::Index col = 0; col < start; ++col) {
+      double* const column = data + col * stride;
+      std::copy(column + end, column + n_, column + start);  // upwards within the column: overlap-safe
+    }
+    for (Eigen::Index j = 0; j < trailing; ++j) {
+      const double* const from = data + (end + j) * stride + end + j;
+      std::copy(from, from + (trailing - j), data + (start + j) * stride + start + j);
+    }
   }
   n_ -= count;
-  // Keep the strict upper part of the active block zero (it is never read, but tidy for factor()).
-  l_.topLeftCorner(n_, n_).triangularView<Eigen::StrictlyUpper>().setZero();
 }
 
 void IncrementalCholesky::solveLower(Eigen::Ref<Eigen::MatrixXd> b) const {

@@ -26,6 +26,36 @@ int directionsInRing(int ring) {
   return std::max(1, static_cast<int>(std::lround(2.0 * kPi * std::sin(phi) / kRingStep)));
 }
 
+/// The quadrature's directions in the part's frame — the same for every part and radius, so their sines and cosines
+/// are computed once: direction = cos φ · inward + sin φ (cos ψ e1 + sin ψ e2), and the log of its cell's solid angle.
+struct RingDirection {
+  double cosPhi;
+  double sinPhi;
+  double cosPsi;
+  double sinPsi;
+  double logCell;  ///< log(sin φ dφ dψ)
+  int ring;
+  int around;
+};
+
+const std::vector<RingDirection>& ringDirections() {
+  static const std::vector<RingDirection> table = [] {
+    std::vector<RingDirection> out;
+    for (int ring = 0; ring < kRings; ++ring) {
+      const double phi = (ring + 0.5) * kRingStep;
+      const int around = directionsInRing(ring);
+      const double dPsi = 2.0 * kPi / around;
+      for (int a = 0; a < around; ++a) {
+        const double psi = (a + 0.5 * (ring % 2 + 1)) * dPsi;
+        out.push_back({std::cos(phi), std::sin(phi), std::cos(psi), std::sin(psi),
+                       std::log(std::sin(phi) * kRingStep * dPsi), ring, a});
+      }
+    }
+    return out;
+  }();
+  return table;
+}
+
 }  // namespace
 
 NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uint32_t part, const ShapePrior& prior) {
@@ -39,8 +69,8 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
   const auto lower = parts.ownFactor(part).triangularView<Eigen::Lower>();
   const double constant = -parts.ownHalfLogDet(part) - static_cast<double>(m) * kHalfLog2Pi + prior.logCentre();
   const double sigmaR = prior.model.radiusPriorSigma;
-  const double dPhi = kRingStep;
   radiusStep_ = kRadiusStep * sigmaR;
+  const double logRadiusCell = std::log(radiusStep_);
   std::vector<double> logWeights;
   Eigen::VectorXd b(m);
   Eigen::VectorXd q(m);
@@ -50,47 +80,40 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
     if (!std::isfinite(logR)) {
       continue;
     }
-    const double dr = radiusStep_;
     const auto radiusIndex = static_cast<std::uint8_t>(radii_.size());
     radii_.push_back(r);
-    for (int ring = 0; ring < kRings; ++ring) {
-      const double phi = (ring + 0.5) * dPhi;
-      const int around = directionsInRing(ring);
-      const double dPsi = 2.0 * kPi / around;
-      for (int a = 0; a < around; ++a) {
-        const Eigen::Vector3d v = direction(ring, a);
-        // Residuals e(ρ) = r − |x − (p + ρ v)| at ρ = r, and their slope in ρ.
-        const Eigen::Vector3d c = origin_ + r * v;
-        for (Eigen::Index j = 0; j < m; ++j) {
-          const Eigen::Vector3d d = obs.points[static_cast<std::size_t>(j)] - c;
-          const double len = std::max(d.norm(), 1e-12);
-          b[j] = r - len;
-          q[j] = d.dot(v) / len;
-        }
-        lower.solveInPlace(b);
-        lower.solveInPlace(q);
-        const double kk = q.squaredNorm();
-        if (kk < 1e-300) {
-          continue;
-        }
-        const double hk = b.dot(q);
-        const double shift = -hk / kk;
-        const double rho = r + shift;
-        if (rho <= 0.0) {
-          continue;
-        }
-        const double quadratic = b.squaredNorm() - hk * hk / kk;
-        const double cell = std::log(std::sin(phi) * dPhi * dPsi * dr);
-        logWeights.push_back(-0.5 * quadratic + 0.5 * std::log(2.0 * kPi / kk) + 2.0 * std::log(rho) + logR + cell +
-                             constant);
-        Node node;
-        node.rhoMean = static_cast<float>(rho);
-        node.rhoSigma = static_cast<float>(1.0 / std::sqrt(kk));
-        node.around = static_cast<std::uint16_t>(a);
-        node.radiusIndex = radiusIndex;
-        node.ring = static_cast<std::uint8_t>(ring);
-        nodes_.push_back(node);
+    for (const RingDirection& d : ringDirections()) {
+      const Eigen::Vector3d v = d.cosPhi * inward_ + d.sinPhi * (d.cosPsi * e1_ + d.sinPsi * e2_);
+      // Residuals e(ρ) = r − |x − (p + ρ v)| at ρ = r, and their slope in ρ.
+      const Eigen::Vector3d c = origin_ + r * v;
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const Eigen::Vector3d delta = obs.points[static_cast<std::size_t>(j)] - c;
+        const double len = std::max(delta.norm(), 1e-12);
+        b[j] = r - len;
+        q[j] = delta.dot(v) / len;
       }
+      lower.solveInPlace(b);
+      lower.solveInPlace(q);
+      const double kk = q.squaredNorm();
+      if (kk < 1e-300) {
+        continue;
+      }
+      const double hk = b.dot(q);
+      const double shift = -hk / kk;
+      const double rho = r + shift;
+      if (rho <= 0.0) {
+        continue;
+      }
+      const double quadratic = b.squaredNorm() - hk * hk / kk;
+      logWeights.push_back(-0.5 * quadratic + 0.5 * std::log(2.0 * kPi / kk) + 2.0 * std::log(rho) + logR + d.logCell +
+                           logRadiusCell + constant);
+      Node node;
+      node.rhoMean = static_cast<float>(rho);
+      node.rhoSigma = static_cast<float>(1.0 / std::sqrt(kk));
+      node.around = static_cast<std::uint16_t>(d.around);
+      node.radiusIndex = radiusIndex;
+      node.ring = static_cast<std::uint8_t>(d.ring);
+      nodes_.push_back(node);
     }
   }
   if (nodes_.empty()) {
