@@ -113,12 +113,19 @@ double GpisComponent::predictiveLogLikelihood(std::uint32_t part) const {
   for (Eigen::Index i = 0; i < l22.rows(); ++i) {
     halfLogDet += std::log(l22(i, i));
   }
+  trial_.valid = true;
+  trial_.part = part;
+  trial_.factorVersion = factorVersion_;
+  trial_.l21.swap(l21);
+  trial_.l22.swap(l22);
   return -0.5 * e.squaredNorm() - halfLogDet - static_cast<double>(e.size()) * kHalfLog2Pi;
 }
 
 void GpisComponent::add(std::uint32_t part) {
   const auto& obs = (*observations_)[part];
-  if (!naive_) {
+  if (!naive_ && trial_.valid && trial_.part == part && trial_.factorVersion == factorVersion_) {
+    chol_.commit(trial_.l21, trial_.l22);  // the block its score computed: the same as append's
+  } else if (!naive_) {
     const Eigen::MatrixXd cross = model_->covariance(x_, obs.points);
     if (!chol_.append(cross, observations_->ownCovariance(part))) {
       // Numerically coincident observations: add a little jitter to the part's own block.
@@ -127,6 +134,8 @@ void GpisComponent::add(std::uint32_t part) {
       chol_.append(cross, own);
     }
   }
+  trial_.valid = false;
+  ++factorVersion_;
   parts_.push_back(part);
   starts_.push_back(static_cast<Eigen::Index>(x_.size()));
   for (const auto& p : obs.points) {
@@ -162,6 +171,8 @@ void GpisComponent::remove(std::uint32_t part) {
   } else {
     chol_.remove(start, count);
   }
+  trial_.valid = false;
+  ++factorVersion_;
   parts_.erase(it);
   starts_.erase(starts_.begin() + static_cast<std::ptrdiff_t>(index));
   for (std::size_t k = index; k < starts_.size(); ++k) {

@@ -21,7 +21,8 @@ namespace pomeseg::segmentation {
 /// the covariance from scratch, as a textbook implementation would; results are the same to
 /// rounding.
 ///
-/// Threading: not thread-safe; owned by one sampler chain.
+/// Threading: not thread-safe, not even its const scoring (predictiveLogLikelihood keeps the block it computed for
+/// add); owned by one sampler chain.
 class GpisComponent {
  public:
   GpisComponent(const GpisModel& model, const PartObservationSet& observations, bool naiveReference = false);
@@ -86,6 +87,18 @@ class GpisComponent {
   Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1e30);  ///< observation bounds (for reach tests)
   Eigen::Vector3d hi_ = Eigen::Vector3d::Constant(-1e30);
   bool naive_ = false;
+  /// The factor block of the last part scored by predictiveLogLikelihood, kept so that add() of that part commits it
+  /// instead of computing it again (the part usually joins a component it was just scored against). Valid while the
+  /// factor is unchanged since (factorVersion_).
+  struct TrialBlock {
+    bool valid = false;
+    std::uint32_t part = 0;
+    std::uint64_t factorVersion = 0;
+    Eigen::MatrixXd l21;
+    Eigen::MatrixXd l22;
+  };
+  mutable TrialBlock trial_;
+  std::uint64_t factorVersion_ = 0;  ///< changes whenever the factor does
 };
 
 }  // namespace pomeseg::segmentation

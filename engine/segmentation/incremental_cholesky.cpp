@@ -43,13 +43,17 @@ bool IncrementalCholesky::append(const Eigen::MatrixXd& cross, const Eigen::Matr
   if (!trialAppend(*this, cross, own, l21, l22)) {
     return false;
   }
-  const Eigen::Index m = own.rows();
+  commit(l21, l22);
+  return true;
+}
+
+void IncrementalCholesky::commit(const Eigen::MatrixXd& l21, const Eigen::MatrixXd& l22) {
+  const Eigen::Index m = l22.rows();
   reserve(n_ + m);
   l_.block(n_, 0, m, n_) = l21;
-  l_.block(n_, n_, m, m) = l22;
+  l_.block(n_, n_, m, m) = l22.triangularView<Eigen::Lower>();
   l_.block(0, n_, n_, m).setZero();
   n_ += m;
-  return true;
 }
 
 void IncrementalCholesky::remove(Eigen::Index start, Eigen::Index count) {

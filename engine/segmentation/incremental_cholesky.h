@@ -25,6 +25,8 @@ class IncrementalCholesky {
   /// definite with the noise on its diagonal). Returns false (and changes nothing) if the
   /// Schur complement is not positive definite.
   bool append(const Eigen::MatrixXd& cross, const Eigen::MatrixXd& own);
+  /// Appends the block a successful trialAppend against this factor (unchanged since) computed: L21 (m×n), L22.
+  void commit(const Eigen::MatrixXd& l21, const Eigen::MatrixXd& l22);
 
   /// Removes `count` rows/columns starting at `start`.
   void remove(Eigen::Index start, Eigen::Index count);
