@@ -6,14 +6,9 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <unordered_map>
 
 namespace pomeseg::segmentation {
 namespace {
-
-std::uint64_t pairKey(std::uint32_t a, std::uint32_t b) {
-  return (static_cast<std::uint64_t>(std::min(a, b)) << 32U) | std::max(a, b);
-}
 
 /// Parts of each label of a sample.
 std::vector<std::vector<std::uint32_t>> groups(const Sample& s) {
@@ -26,11 +21,11 @@ std::vector<std::vector<std::uint32_t>> groups(const Sample& s) {
   return g;
 }
 
-double percentile(std::vector<double> v, double q) {
+/// The q-quantile of values sorted ascending (linear between order statistics).
+double percentileOfSorted(const std::vector<double>& v, double q) {
   if (v.empty()) {
     return 0.0;
   }
-  std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));
   const auto hi = std::min(lo + 1, v.size() - 1);
@@ -111,46 +106,64 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
   }
   const double inv = 1.0 / static_cast<double>(samples.size());
 
-  // Co-association P_ij over fruit components.
-  std::unordered_map<std::uint64_t, std::uint32_t> together;
+  // Co-association P_ij over fruit components, and each sample's Binder loss Σ_{i<j} (δ − P)² = const +
+  // Σ_{δ=1} (1 − 2P), part by part: the counts of part i's pairs (i, j > i) over every sample go into a dense row
+  // (touched entries only), and each sample adds the terms of its pairs from that row — no hash of pairs, O(Σ |g|²)
+  // in all.
+  std::vector<std::vector<std::vector<std::uint32_t>>> grouped;
+  grouped.reserve(samples.size());
   for (const Sample& s : samples) {
-    for (const auto& g : groups(s)) {
-      for (std::size_t a = 0; a < g.size(); ++a) {
-        for (std::size_t b = a + 1; b < g.size(); ++b) {
-          ++together[pairKey(g[a], g[b])];
-        }
-      }
-    }
+    grouped.push_back(groups(s));  // each group's parts ascending
     for (std::size_t i = 0; i < parts; ++i) {
       if (s.assignment[i] < 0) {
         post.backgroundProbability[i] += inv;
       }
     }
   }
-  for (const auto& [key, count] : together) {
-    const double p = count * inv;
-    if (p >= 0.01) {
-      post.coassociation.emplace_back(static_cast<std::uint32_t>(key >> 32U),
-                                      static_cast<std::uint32_t>(key & 0xFFFFFFFFULL), static_cast<float>(p));
+  /// The parts after `part` in its group of sample `t` (empty in the background).
+  const auto laterInGroup = [&](std::size_t t, std::uint32_t part) {
+    const std::int32_t label = samples[t].assignment[part];
+    if (label < 0) {
+      return std::pair<const std::uint32_t*, const std::uint32_t*>{nullptr, nullptr};
     }
-  }
-  std::sort(post.coassociation.begin(), post.coassociation.end());
-
-  // Point estimate: Σ_{i<j} (δ − P)² = const + Σ_{δ=1} (1 − 2P).
-  double best = INFINITY;
-  for (std::size_t t = 0; t < samples.size(); ++t) {
-    double loss = 0.0;
-    for (const auto& g : groups(samples[t])) {
-      for (std::size_t a = 0; a < g.size(); ++a) {
-        for (std::size_t b = a + 1; b < g.size(); ++b) {
-          const auto it = together.find(pairKey(g[a], g[b]));
-          const double p = it == together.end() ? 0.0 : it->second * inv;
-          loss += 1.0 - 2.0 * p;
+    const auto& g = grouped[t][static_cast<std::size_t>(label)];
+    const auto* const after = std::upper_bound(g.data(), g.data() + g.size(), part);
+    return std::pair<const std::uint32_t*, const std::uint32_t*>{after, g.data() + g.size()};
+  };
+  std::vector<std::uint32_t> together(parts, 0);
+  std::vector<std::uint32_t> touched;
+  std::vector<double> loss(samples.size(), 0.0);
+  for (std::uint32_t i = 0; i < parts; ++i) {
+    touched.clear();
+    for (std::size_t t = 0; t < samples.size(); ++t) {
+      const auto [begin, end] = laterInGroup(t, i);
+      for (const auto* j = begin; j != end; ++j) {
+        if (together[*j]++ == 0) {
+          touched.push_back(*j);
         }
       }
     }
-    if (loss < best) {
-      best = loss;
+    for (const std::uint32_t j : touched) {
+      const double p = together[j] * inv;
+      if (p >= 0.01) {
+        post.coassociation.emplace_back(i, j, static_cast<float>(p));
+      }
+    }
+    for (std::size_t t = 0; t < samples.size(); ++t) {
+      const auto [begin, end] = laterInGroup(t, i);
+      for (const auto* j = begin; j != end; ++j) {
+        loss[t] += 1.0 - 2.0 * together[*j] * inv;
+      }
+    }
+    for (const std::uint32_t j : touched) {
+      together[j] = 0;
+    }
+  }
+  std::sort(post.coassociation.begin(), post.coassociation.end());
+  double best = INFINITY;
+  for (std::size_t t = 0; t < samples.size(); ++t) {
+    if (loss[t] < best) {
+      best = loss[t];
       post.chosenSample = static_cast<int>(t);
     }
   }
@@ -183,8 +196,9 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
   std::vector<std::vector<double>> counts(
       parts, std::vector<double>(static_cast<std::size_t>(clusters + 2), 0.0));  // clusters, other, bg
   std::vector<std::vector<Sphere>> matched(static_cast<std::size_t>(objects));
-  for (const Sample& s : samples) {
-    const auto g = groups(s);
+  for (std::size_t t = 0; t < samples.size(); ++t) {
+    const Sample& s = samples[t];
+    const auto& g = grouped[t];
     std::vector<int> labelCluster(g.size(), -1);
     for (std::size_t l = 0; l < g.size(); ++l) {
       std::map<int, int> overlap;
@@ -279,13 +293,15 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
     const double denom = std::max<double>(1.0, static_cast<double>(spheres.size()) - 1.0);
     est.centre = mean;
     est.centreStd = (var / denom + Eigen::Vector3d::Constant(frameSigma * frameSigma)).cwiseSqrt();
-    est.radius = percentile(radii, 0.5);  // the posterior median: inside its credible interval, robust to rare outliers
+    std::sort(radii.begin(), radii.end());  // once, for every quantile below
+    est.radius =
+        percentileOfSorted(radii, 0.5);  // the posterior median: inside its credible interval, robust to rare outliers
     est.radiusStd = std::sqrt(rVar / denom);
-    est.radiusLow = percentile(radii, 0.05);
-    est.radiusHigh = percentile(radii, 0.95);
+    est.radiusLow = percentileOfSorted(radii, 0.05);
+    est.radiusHigh = percentileOfSorted(radii, 0.95);
     est.radiusMean = rMean;
-    est.radiusQ25 = percentile(radii, 0.25);
-    est.radiusQ75 = percentile(radii, 0.75);
+    est.radiusQ25 = percentileOfSorted(radii, 0.25);
+    est.radiusQ75 = percentileOfSorted(radii, 0.75);
     for (int axis = 0; axis < 3; ++axis) {
       std::vector<double> values;
       for (const Sphere& s : spheres) {
@@ -297,10 +313,11 @@ Posterior summarise(const std::vector<Sample>& samples, std::size_t parts, int m
           values.push_back(s.centre[axis]);
         }
       }
-      est.centreLow[axis] = percentile(values, 0.05);
-      est.centreHigh[axis] = percentile(values, 0.95);
-      est.centreQ25[axis] = percentile(values, 0.25);
-      est.centreQ75[axis] = percentile(values, 0.75);
+      std::sort(values.begin(), values.end());
+      est.centreLow[axis] = percentileOfSorted(values, 0.05);
+      est.centreHigh[axis] = percentileOfSorted(values, 0.95);
+      est.centreQ25[axis] = percentileOfSorted(values, 0.25);
+      est.centreQ75[axis] = percentileOfSorted(values, 0.75);
     }
   }
   return post;
