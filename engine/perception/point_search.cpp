@@ -1,6 +1,7 @@
 #include "engine/perception/point_search.h"
 
 #include <algorithm>
+#include <atomic>
 #include <nanoflann.hpp>
 #include <thread>
 
@@ -112,6 +113,25 @@ void parallelFor(std::size_t n, int threads, const std::function<void(std::size_
     const std::size_t begin = std::min(n, static_cast<std::size_t>(w) * block);
     const std::size_t end = std::min(n, begin + block);
     pool.emplace_back([&fn, begin, end, w] { fn(begin, end, w); });
+  }
+}
+
+void parallelForEachItem(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
+  const int workers = std::min<int>(workerCount(threads), static_cast<int>(n));
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      fn(i);
+    }
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::jthread> pool;
+  for (int w = 0; w < workers; ++w) {
+    pool.emplace_back([&] {
+      for (std::size_t i = next++; i < n; i = next++) {
+        fn(i);
+      }
+    });
   }
 }
 

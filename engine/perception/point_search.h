@@ -40,6 +40,11 @@ class PointSearch {
 /// workers (0 = all cores); returns when all are done.
 void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t, std::size_t, int)>& fn);
 
+/// Runs fn(i) for every i in [0, n) on up to `threads` workers (0 = all cores), each worker taking the next item when
+/// it is free: for a few items of uneven cost (parallelFor splits into blocks of at least 256). Returns when all are
+/// done; fn must not throw.
+void parallelForEachItem(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
+
 /// Worker count parallelFor uses for `threads` (0 = all cores).
 [[nodiscard]] int workerCount(int threads);
 

@@ -3,6 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/json_file.h"
+#include "engine/perception/point_search.h"
 #include "engine/segmentation/free_space_map.h"
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <utility>
 
 namespace pomeseg::segmentation {
 namespace {
@@ -228,6 +230,7 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
       }
       result.posterior = summarise(result.run.samples, set.size(), reading);
       std::size_t loose = 0;
+      std::vector<std::pair<std::vector<Eigen::Vector3d>, Sphere>> surfaceJobs;  ///< points and sphere per apple
       for (const ObjectEstimate& o : result.posterior.objects) {
         if (o.probability < config.minProbability || o.radius < config.minReportedRadius ||
             o.radius > config.maxReportedRadius) {
@@ -265,10 +268,15 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
               points.push_back(x);
             }
           }
-          result.surfaces.push_back(reconstructSurface(points, Sphere{o.centre, o.radius}, config.sampler.model));
+          surfaceJobs.emplace_back(std::move(points), Sphere{o.centre, o.radius});
         }
         result.apples.push_back(std::move(a));
       }
+      // The apples' surfaces are independent: reconstructed on all cores, in the apples' order.
+      result.surfaces.resize(surfaceJobs.size());
+      perception::parallelForEachItem(surfaceJobs.size(), config.sampler.threads, [&](std::size_t k) {
+        result.surfaces[k] = reconstructSurface(surfaceJobs[k].first, surfaceJobs[k].second, config.sampler.model);
+      });
       if (loose > 0) {
         result.warnings.push_back(std::to_string(loose) +
                                   " object(s) not reported: their parts do not look like a sphere (loose fit or "
