@@ -1,5 +1,6 @@
 #include "engine/segmentation/fruit_birth_death.h"
 
+#include "engine/segmentation/log_math.h"
 #include "engine/segmentation/sampler.h"
 
 #include <algorithm>
@@ -14,23 +15,6 @@ constexpr double kMinInclusion = 1e-3;
 /// A one-part posterior's draws keep the radius within ±2.5 σ_r of the prior's mean, jittered by a quarter σ_r
 /// (NewFruitPredictive): no draw falls outside.
 constexpr double kDrawRadiusReach = 2.75;
-
-double logGamma(double x) {
-  int sign = 0;
-  return ::lgamma_r(x, &sign);  // std::lgamma writes the global signgam: a race between chains
-}
-
-double logSumExp(const std::vector<double>& v) {
-  const double m = v.empty() ? -std::numeric_limits<double>::infinity() : *std::max_element(v.begin(), v.end());
-  if (!std::isfinite(m)) {
-    return m;
-  }
-  double s = 0.0;
-  for (const double x : v) {
-    s += std::exp(x - m);
-  }
-  return m + std::log(s);
-}
 
 }  // namespace
 

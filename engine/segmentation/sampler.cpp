@@ -4,6 +4,7 @@
 #include "engine/core/random.h"
 #include "engine/segmentation/fruit_birth_death.h"
 #include "engine/segmentation/gpis_component.h"
+#include "engine/segmentation/log_math.h"
 #include "engine/segmentation/new_fruit.h"
 #include "engine/segmentation/shape_prior.h"
 #include "engine/segmentation/shape_sampler.h"
@@ -23,26 +24,7 @@
 namespace pomeseg::segmentation {
 namespace {
 
-/// log Γ(x). std::lgamma writes the global `signgam`, a data race between the chains' threads (ThreadSanitizer
-/// found it); lgamma_r returns the sign instead.
-double logGamma(double x) {
-  int sign = 0;
-  return ::lgamma_r(x, &sign);
-}
-
 const double kHalfLog2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
-
-double logSumExp(const std::vector<double>& v) {
-  const double m = *std::max_element(v.begin(), v.end());
-  if (!std::isfinite(m)) {
-    return m;
-  }
-  double s = 0.0;
-  for (const double x : v) {
-    s += std::exp(x - m);
-  }
-  return m + std::log(s);
-}
 
 }  // namespace
 

@@ -161,6 +161,7 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
       a.centre = b.sphere.centre;
       a.radius = a.radiusLow = a.radiusHigh = a.radiusMean = a.radiusQ25 = a.radiusQ75 = b.sphere.radius;
       a.centreLow = a.centreHigh = a.centreQ25 = a.centreQ75 = b.sphere.centre;  // the baseline has no intervals
+      a.intervals = IntervalKind::None;
       std::size_t facingOut = 0;
       std::vector<std::uint32_t> members;
       for (std::size_t i = 0; i < result.observations.size(); ++i) {
@@ -238,6 +239,8 @@ SegmentationResult segment(const perception::PartSet& parts, const core::PointCl
         }
         AppleEstimate a;
         a.id = o.id;
+        a.intervals =
+            config.sampler.shapes == ShapeInference::Sampled ? IntervalKind::Posterior : IntervalKind::AssignmentsOnly;
         a.centre = o.centre;
         a.centreStd = o.centreStd;
         a.radius = o.radius;
@@ -347,6 +350,18 @@ void applyFreeSpace(SegmentationResult& result, const core::PointCloud& seen, co
   result.seconds += result.freeSpaceSeconds;
 }
 
+const char* intervalKindName(IntervalKind kind) {
+  switch (kind) {
+    case IntervalKind::Posterior:
+      return "posterior";
+    case IntervalKind::AssignmentsOnly:
+      return "assignments";
+    case IntervalKind::None:
+      return "none";
+  }
+  return "posterior";
+}
+
 nlohmann::json applesJson(const SegmentationResult& r) {
   nlohmann::json apples = nlohmann::json::array();
   for (const auto& a : r.apples) {
@@ -354,6 +369,7 @@ nlohmann::json applesJson(const SegmentationResult& r) {
                       {"center", vec(a.centre)},
                       {"center_std", vec(a.centreStd)},
                       {"radius", a.radius},
+                      {"intervals", intervalKindName(a.intervals)},
                       {"radius_ci", {a.radiusLow, a.radiusHigh}},
                       {"radius_mean", a.radiusMean},
                       {"radius_std", a.radiusStd},

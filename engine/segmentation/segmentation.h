@@ -66,8 +66,15 @@ struct SegmentationConfig {
                                                             const SegmentationConfig& base = {});
 
 /// One apple, whatever the method.
+/// What an apple's intervals are: the posterior's credible intervals (sampled shapes), the spread of the sphere over
+/// the assignments alone (refit shapes: on a stable assignment a point, not a credible interval), or none (the
+/// baseline).
+enum class IntervalKind { Posterior, AssignmentsOnly, None };
+[[nodiscard]] const char* intervalKindName(IntervalKind kind);
+
 struct AppleEstimate {
   int id = 0;
+  IntervalKind intervals = IntervalKind::Posterior;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d centreStd = Eigen::Vector3d::Zero();
   double radius = 0.0;

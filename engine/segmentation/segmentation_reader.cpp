@@ -40,6 +40,17 @@ AppleEstimate appleFromJson(const json& a) {
   apple.id = intOf(a.at("id"));
   apple.centre = vector3(a.at("center"));
   apple.centreStd = vector3(a.value("center_std", json::array({0.0, 0.0, 0.0})));
+  // Files written before the intervals were named came from runs whose intervals were read as the posterior's.
+  if (const auto kind = a.find("intervals"); kind != a.end()) {
+    const std::string name = kind->is_string() ? kind->get<std::string>() : std::string();
+    if (name == "assignments") {
+      apple.intervals = IntervalKind::AssignmentsOnly;
+    } else if (name == "none") {
+      apple.intervals = IntervalKind::None;
+    } else if (name != "posterior") {
+      throw json::type_error::create(302, "intervals must be \"posterior\", \"assignments\" or \"none\"", &*kind);
+    }
+  }
   apple.radius = a.at("radius").get<double>();
   apple.radiusMean = a.value("radius_mean", apple.radius);
   apple.radiusStd = a.value("radius_std", 0.0);

@@ -509,6 +509,17 @@ void ApplesTable::setApples(const std::vector<segmentation::AppleEstimate>& appl
     cell(5, QStringLiteral("%1 %").arg(std::lround(100.0 * a.seenFraction)), a.seenFraction);
     cell(6, QString::number(a.centreStd.maxCoeff() * 1000, 'f', 1), a.centreStd.maxCoeff());
   }
+  // Refit shapes give the spread over the assignments, not a credible interval (on a stable assignment, a point):
+  // the column says which it shows.
+  const bool credible = std::all_of(apples.begin(), apples.end(), [](const segmentation::AppleEstimate& a) {
+    return a.intervals == segmentation::IntervalKind::Posterior;
+  });
+  auto* header = table_->horizontalHeaderItem(2);
+  header->setText(credible ? tr("90 % ⌀ mm") : tr("⌀ spread mm"));
+  header->setToolTip(credible ? tr("The diameter's 90 % credible interval (the shapes are in the posterior)")
+                              : tr("Not a credible interval: the spread of the diameter over the assignments only "
+                                   "(refit shapes, or none for the baseline). segmentation.shapes = \"sampled\" "
+                                   "gives the posterior's interval."));
   table_->setSortingEnabled(true);
   exportCsv_->setEnabled(!apples.empty());
 }
@@ -518,13 +529,13 @@ QString ApplesTable::writeCsv(const QString& path) const {
   csv.precision(9);
   csv << "id,x_m,y_m,z_m,diameter_mm,diameter_low_mm,diameter_high_mm,diameter_q25_mm,diameter_q75_mm,"
          "center_std_x_mm,center_std_y_mm,center_std_z_mm,probability,parts,seen_fraction,fit_rms_mm,"
-         "normal_agreement\n";
+         "normal_agreement,intervals\n";
   for (const auto& a : apples_) {
     csv << a.id << ',' << a.centre.x() << ',' << a.centre.y() << ',' << a.centre.z() << ',' << 2000.0 * a.radius << ','
         << 2000.0 * a.radiusLow << ',' << 2000.0 * a.radiusHigh << ',' << 2000.0 * a.radiusQ25 << ','
         << 2000.0 * a.radiusQ75 << ',' << 1000.0 * a.centreStd.x() << ',' << 1000.0 * a.centreStd.y() << ','
         << 1000.0 * a.centreStd.z() << ',' << a.probability << ',' << a.parts << ',' << a.seenFraction << ','
-        << 1000.0 * a.fitRms << ',' << a.normalAgreement << '\n';
+        << 1000.0 * a.fitRms << ',' << a.normalAgreement << ',' << segmentation::intervalKindName(a.intervals) << '\n';
   }
   try {
     io::writeTextFile(path.toStdString(), csv.str());

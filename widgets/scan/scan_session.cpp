@@ -187,9 +187,9 @@ namespace {
 /// A camera whose last frame is kept as images, for the view update that follows each capture.
 class ObservedCamera final : public devices::CameraSource {
  public:
-  /// `depthFar`: m at the far end of the depth images' false colour.
-  ObservedCamera(devices::CameraSource& inner, double depthFar)
-      : depthFar(depthFar), inner_(inner), depthScale_(inner.intrinsics().depthScale) {}
+  /// `farEnd`: m at the far end of the depth images' false colour.
+  ObservedCamera(devices::CameraSource& inner, double farEnd)
+      : depthFar(farEnd), inner_(inner), depthScale_(inner.intrinsics().depthScale) {}
   [[nodiscard]] const core::CameraIntrinsics& intrinsics() const override { return inner_.intrinsics(); }
   [[nodiscard]] std::optional<core::RgbdFrame> grab(const std::stop_token& stop) override {
     auto frame = inner_.grab(stop);

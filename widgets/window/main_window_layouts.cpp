@@ -52,7 +52,8 @@ LayoutPlan planFor(TaskLayout layout) {
               {{"SamplerDock", "CloudDock"}},
               0,
               600,
-              110};
+              110,
+              {}};
     case TaskLayout::Label:
       // The Annotate dock gets the right column's height (its tools and labels unclipped), the 2D view review under
       // it in a tab.
@@ -62,7 +63,8 @@ LayoutPlan planFor(TaskLayout layout) {
               {{"AnnotateDock", "ViewReviewDock"}},
               0,
               340,
-              110};
+              110,
+              {}};
   }
   return {};
 }

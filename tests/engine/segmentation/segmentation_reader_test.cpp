@@ -41,6 +41,7 @@ SegmentationResult threeParts() {
   apple.parts = 2;
   apple.probability = 0.8;
   apple.partIds = {0, 1};
+  apple.intervals = IntervalKind::AssignmentsOnly;
   r.apples = {apple};
   return r;
 }
@@ -63,6 +64,7 @@ TEST(SegmentationReader, ReadsBackWhatWasWritten) {
   EXPECT_DOUBLE_EQ(a.radiusQ75, 0.037);
   EXPECT_NEAR(a.centreHigh.z(), 0.302, 1e-12);
   EXPECT_DOUBLE_EQ(a.probability, 0.8);
+  EXPECT_EQ(a.intervals, IntervalKind::AssignmentsOnly);
   ASSERT_EQ(back.run.logJointTrace.size(), 2U);
   EXPECT_EQ(back.run.componentTrace[1], (std::vector<int>{2, 1, 1}));
   EXPECT_EQ(back.config.sampler.burnIn, 2);
@@ -89,6 +91,10 @@ TEST(SegmentationReader, BrokenFilesAreNamed) {
   expectError("apples.json", R"({"format": "pomeseg-apples", "apples": [{"id": 1)", "not valid JSON");
   expectError("apples.json", R"({"format": "something else", "apples": []})", "not a pomeseg apples file");
   expectError("apples.json", R"({"format": "pomeseg-apples", "apples": [{"id": 1, "center": [1, 2]}]})", "malformed");
+  expectError("apples.json",
+              R"({"format": "pomeseg-apples", "apples": [{"id": 1, "center": [1, 2, 3], "radius": 0.04,
+                  "intervals": "exact"}]})",
+              "intervals must be");
   expectError("segmentation.json", R"({"objects": []})", "no parts");
   expectError("segmentation.json", R"({"parts": [{}], "objects": [{"id": 4, "parts": [0, 7]}]})", "names part 7");
   EXPECT_NO_THROW((void)readSegmentation(dir.path()));  // restored

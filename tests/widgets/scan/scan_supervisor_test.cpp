@@ -479,6 +479,19 @@ TEST_F(ScanSupervisorTest, TheApplesDockShowsDiametersWithTheirIntervalsSortsExp
   }
   EXPECT_EQ(lines, 3);
   EXPECT_FALSE(apples->writeCsv(QStringLiteral("/nonexistent/dir/apples.csv")).isEmpty());
+  EXPECT_EQ(table->horizontalHeaderItem(2)->text(), QStringLiteral("90 % ⌀ mm"));
+  // Refit shapes: the spread over the assignments is not called a credible interval, in the dock or the CSV.
+  auto refit = appleWith(0, 0.0424, 0.0424, 0.0424, 1.0);
+  refit.intervals = segmentation::IntervalKind::AssignmentsOnly;
+  apples->setApples({refit});
+  EXPECT_EQ(table->horizontalHeaderItem(2)->text(), QStringLiteral("⌀ spread mm"));
+  EXPECT_NE(table->horizontalHeaderItem(2)->toolTip().indexOf(QStringLiteral("Not a credible interval")), -1);
+  EXPECT_TRUE(apples->writeCsv(QString::fromStdString(csv.string())).isEmpty());
+  std::ifstream again(csv);
+  std::getline(again, header);
+  std::getline(again, first);
+  EXPECT_NE(header.find(",intervals"), std::string::npos) << header;
+  EXPECT_NE(first.find(",assignments"), std::string::npos) << first;
 }
 
 TEST_F(ScanSupervisorTest, F5StartsTheScanFromAnywhereInTheWindow) {
