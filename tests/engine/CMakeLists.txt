@@ -21,7 +21,7 @@ pomeseg_add_test(engine_session_tests SOURCES session/session_test.cpp session/s
 pomeseg_add_test(engine_perception_tests
   SOURCES perception/back_projection_test.cpp perception/back_projection_real_test.cpp perception/voxel_map_test.cpp
           perception/filters_test.cpp perception/depth_smoothing_test.cpp perception/learned_color_model_test.cpp perception/registration_test.cpp perception/supervoxels_test.cpp
-          perception/scan_pipeline_test.cpp
+          perception/scan_pipeline_test.cpp perception/point_search_test.cpp
   LIBS pomeseg::perception pomeseg::sim pomeseg::simrig pomeseg::io pcl_common pcl_filters LABELS engine)
 pomeseg_add_test(engine_segmentation_tests
   SOURCES segmentation/incremental_cholesky_test.cpp segmentation/gpis_likelihood_test.cpp segmentation/sampler_test.cpp
