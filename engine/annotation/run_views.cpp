@@ -120,6 +120,9 @@ std::map<std::uint16_t, FruitAttributes> runFruitAttributes(const std::filesyste
       f.diameterHighMm = a["diameter_ci_mm"][1].get<double>();
     }
     f.probability = a.value("probability", 1.0);
+    if (const auto kind = a.find("intervals"); kind != a.end() && kind->is_string()) {
+      f.intervals = kind->get<std::string>();
+    }
     out[static_cast<std::uint16_t>(id + 1)] = f;
   }
   return out;

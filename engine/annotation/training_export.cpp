@@ -77,6 +77,7 @@ std::filesystem::path writeCoco(const std::filesystem::path& out, const std::vec
         attrs["diameter_mm"] = it->second.diameterMm;
         attrs["diameter_ci_mm"] = {it->second.diameterLowMm, it->second.diameterHighMm};
         attrs["probability"] = it->second.probability;
+        attrs["intervals"] = it->second.intervals;
       }
       a["attributes"] = attrs;
       annotations.push_back(std::move(a));

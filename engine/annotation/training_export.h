@@ -24,6 +24,9 @@ struct FruitAttributes {
   double diameterLowMm = 0.0;  ///< 90 % interval
   double diameterHighMm = 0.0;
   double probability = 1.0;  ///< that it is an apple (the segmentation's)
+  /// What the interval is (apples.json "intervals"): "posterior" (credible), "assignments" (refit shapes' spread over
+  /// the assignments, not a credible interval) or "none".
+  std::string intervals = "posterior";
 };
 
 /// One view as the export writes it.

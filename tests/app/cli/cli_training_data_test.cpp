@@ -206,6 +206,13 @@ TEST(TrainingData, EveryFormatIsWrittenAndReadsBack) {
   const nlohmann::json coco = io::readJsonFile(out / "coco" / "annotations.json");
   ASSERT_FALSE(coco["annotations"].empty());
   std::map<int, std::set<int>> viewsOfApple;
+  std::map<int, std::string> intervalsOfApple;  // apples.json: what each apple's interval is
+  int intervalsChecked = 0;
+  // Kept in a variable: a range-for over a member of a temporary would dangle.
+  const nlohmann::json runApples = io::readJsonFile(f.run / "apples.json");
+  for (const auto& apple : runApples["apples"]) {
+    intervalsOfApple[apple["id"].get<int>()] = apple.value("intervals", std::string("posterior"));
+  }
   for (const auto& a : coco["annotations"]) {
     const auto counts = annotation::decompressCounts(a["segmentation"]["counts"].get<std::string>());
     ASSERT_TRUE(counts.has_value());
@@ -215,10 +222,16 @@ TEST(TrainingData, EveryFormatIsWrittenAndReadsBack) {
     EXPECT_EQ(nlohmann::json(box), a["bbox"]);
     EXPECT_TRUE(a["attributes"].contains("visible_fraction"));
     EXPECT_TRUE(a["attributes"].contains("diameter_mm")) << "the run's apples carry their diameter";
+    if (const auto it = intervalsOfApple.find(a["attributes"]["apple_id"].get<int>() - 1);
+        it != intervalsOfApple.end()) {
+      EXPECT_EQ(a["attributes"].value("intervals", std::string()), it->second) << "the interval says what it is";
+      ++intervalsChecked;
+    }
     viewsOfApple[a["attributes"]["apple_id"].get<int>()].insert(a["image_id"].get<int>());
   }
   EXPECT_TRUE(std::any_of(viewsOfApple.begin(), viewsOfApple.end(), [](const auto& e) { return e.second.size() > 1; }))
       << "the same apple id labels it in several views";
+  EXPECT_GT(intervalsChecked, 0) << "no annotation matched an apple of apples.json";
   const ProcessResult check = runProcess(
       "/usr/bin/python3",
       {(testsSource() / "app" / "cli" / "coco_rle_check.py").string(), (out / "coco" / "annotations.json").string()});
