@@ -114,8 +114,10 @@ TEST(LocalBatch, RandomKillsNeverLeaveAHalfItemAndTheResumedBatchEqualsAnUninter
     ASSERT_GE(items, 0);
     itemsSeen += items;
     bool partial = false;
-    for (const auto& entry : fs::directory_iterator(out / "items")) {
-      partial = partial || entry.path().filename().string().rfind(".partial-", 0) == 0;
+    if (fs::exists(out / "items")) {  // a kill can land before the batch has made its items folder
+      for (const auto& entry : fs::directory_iterator(out / "items")) {
+        partial = partial || entry.path().filename().string().rfind(".partial-", 0) == 0;
+      }
     }
     withPartial += partial ? 1 : 0;
   }
