@@ -1,5 +1,6 @@
 #include "engine/segmentation/fruit_birth_death.h"
 
+#include "engine/segmentation/cell_key.h"
 #include "engine/segmentation/log_math.h"
 #include "engine/segmentation/sampler.h"
 
@@ -20,15 +21,8 @@ constexpr double kDrawRadiusReach = 2.75;
 
 PartGrid::PartGrid(const PartObservationSet& parts, double cell) : parts_(parts), cell_(cell) {
   for (std::uint32_t i = 0; i < parts.size(); ++i) {
-    cells_[key(parts[i].centroid, 0, 0, 0)].push_back(i);
+    cells_[cellKey(parts[i].centroid, cell_)].push_back(i);
   }
-}
-
-std::uint64_t PartGrid::key(const Eigen::Vector3d& p, int dx, int dy, int dz) const {
-  const auto c = [&](double x, int d) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell_)) + d + (1LL << 20)) & 0x1FFFFFULL;
-  };
-  return c(p.x(), dx) | (c(p.y(), dy) << 21U) | (c(p.z(), dz) << 42U);
 }
 
 void PartGrid::near(const Eigen::Vector3d& centre, double reach, std::vector<std::uint32_t>& out) const {
@@ -36,7 +30,7 @@ void PartGrid::near(const Eigen::Vector3d& centre, double reach, std::vector<std
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
-        const auto it = cells_.find(key(centre, dx, dy, dz));
+        const auto it = cells_.find(cellKey(centre, cell_, Eigen::Vector3i(dx, dy, dz)));
         if (it == cells_.end()) {
           continue;
         }
@@ -82,20 +76,28 @@ double FruitBirthDeath::logAnchorDensity(std::uint32_t anchor, const Sphere& sph
 }
 
 template <typename InBackground>
-double FruitBirthDeath::logBirthProposal(const std::vector<std::uint32_t>& members, const Sphere& sphere,
-                                         const InBackground& inBackground, int backgroundCount) const {
-  // The candidates C(s): background parts within the cutoff of the surface with the centre behind them.
+FruitBirthDeath::Candidates FruitBirthDeath::candidates(const Sphere& sphere, const InBackground& inBackground) const {
   std::vector<std::uint32_t> nearby;
   grid_.near(sphere.centre, sphere.radius + weights_.cutoff, nearby);
+  Candidates out;
+  for (const std::uint32_t j : nearby) {
+    if (inBackground(j) && std::abs(sphere.signedDistance(parts_[j].centroid)) <= weights_.cutoff &&
+        centreBehind(parts_[j], sphere.centre)) {
+      out.parts.push_back(j);
+      out.logInclusion.push_back(logInclusion(j, sphere));
+    }
+  }
+  return out;
+}
+
+double FruitBirthDeath::logBirthProposal(const std::vector<std::uint32_t>& members, const Sphere& sphere,
+                                         const Candidates& candidates, int backgroundCount) const {
   double inclusionSum = 0.0;                                 // Σ_{j ∈ C} log b_j
   std::vector<double> memberInclusion(members.size(), 0.0);  // log π_a for members in C, 0 otherwise
   std::vector<bool> memberInCandidates(members.size(), false);
-  for (const std::uint32_t j : nearby) {
-    if (!inBackground(j) || std::abs(sphere.signedDistance(parts_[j].centroid)) > weights_.cutoff ||
-        !centreBehind(parts_[j], sphere.centre)) {
-      continue;
-    }
-    const double logPi = logInclusion(j, sphere);
+  for (std::size_t k = 0; k < candidates.parts.size(); ++k) {
+    const std::uint32_t j = candidates.parts[k];
+    const double logPi = candidates.logInclusion[k];
     const auto it = std::lower_bound(members.begin(), members.end(), j);
     if (it != members.end() && *it == j) {
       const auto index = static_cast<std::size_t>(it - members.begin());
@@ -150,23 +152,18 @@ std::optional<FruitBirthDeath::Birth> FruitBirthDeath::tryBirth(const std::vecto
   if (!std::isfinite(logAnchorDensity(anchor, sphere))) {
     return std::nullopt;
   }
-  std::vector<std::uint32_t> nearby;
-  grid_.near(sphere.centre, sphere.radius + weights_.cutoff, nearby);
+  const auto inBackground = [&](std::uint32_t j) { return assign[j] < 0; };
+  const Candidates near = candidates(sphere, inBackground);
   Birth birth;
-  for (const std::uint32_t j : nearby) {
-    if (j == anchor) {
-      birth.parts.push_back(j);
-    } else if (assign[j] < 0 && std::abs(sphere.signedDistance(parts_[j].centroid)) <= weights_.cutoff &&
-               centreBehind(parts_[j], sphere.centre) && rng.uniform() < std::exp(logInclusion(j, sphere))) {
+  for (std::size_t k = 0; k < near.parts.size(); ++k) {
+    const std::uint32_t j = near.parts[k];
+    if (j != anchor && rng.uniform() < std::exp(near.logInclusion[k])) {
       birth.parts.push_back(j);
     }
   }
-  if (std::find(birth.parts.begin(), birth.parts.end(), anchor) == birth.parts.end()) {
-    birth.parts.insert(std::lower_bound(birth.parts.begin(), birth.parts.end(), anchor), anchor);
-  }
+  birth.parts.insert(std::lower_bound(birth.parts.begin(), birth.parts.end(), anchor), anchor);
   const int backgroundCount = static_cast<int>(background.size());
-  const auto inBackground = [&](std::uint32_t j) { return assign[j] < 0; };
-  const double forward = logBirthProposal(birth.parts, sphere, inBackground, backgroundCount);
+  const double forward = logBirthProposal(birth.parts, sphere, near, backgroundCount);
   birth.component = std::make_unique<GpisComponent>(model_, parts_);
   for (const std::uint32_t part : birth.parts) {
     birth.component->add(part);
@@ -189,7 +186,8 @@ bool FruitBirthDeath::tryDeath(const std::vector<std::int32_t>& assign, std::int
   std::sort(members.begin(), members.end());
   const int backgroundAfter = backgroundCount + static_cast<int>(members.size());
   const auto inBackground = [&](std::uint32_t j) { return assign[j] < 0 || assign[j] == slot; };
-  const double forward = logBirthProposal(members, fruit.sphere(), inBackground, backgroundAfter);
+  const double forward =
+      logBirthProposal(members, fruit.sphere(), candidates(fruit.sphere(), inBackground), backgroundAfter);
   const double gain = logJointGain(fruit, backgroundCount);
   const double reverse = -std::log(static_cast<double>(fruits));
   const double logRatio = forward - gain - reverse;

@@ -27,7 +27,6 @@ class PartGrid {
   void near(const Eigen::Vector3d& centre, double reach, std::vector<std::uint32_t>& out) const;
 
  private:
-  [[nodiscard]] std::uint64_t key(const Eigen::Vector3d& p, int dx, int dy, int dz) const;
   const PartObservationSet& parts_;
   double cell_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
@@ -73,11 +72,18 @@ class FruitBirthDeath {
                               int backgroundCount, int fruits, core::Rng& rng, BirthDeathMoves& moves) const;
 
  private:
-  /// log of the birth's proposal density for fruit `members` (ascending) with sphere `sphere`, from a state whose
-  /// background is where `inBackground` holds (the fruit's parts included) and holds `backgroundCount` parts.
+  /// The parts a birth with sphere `sphere` may take, C(s): those where `inBackground` holds, within the cutoff of the
+  /// surface and with the centre behind them (ascending), each with log π_j.
+  struct Candidates {
+    std::vector<std::uint32_t> parts;
+    std::vector<double> logInclusion;
+  };
   template <typename InBackground>
+  [[nodiscard]] Candidates candidates(const Sphere& sphere, const InBackground& inBackground) const;
+  /// log of the birth's proposal density for fruit `members` (ascending) with sphere `sphere`, from a state whose
+  /// background (the fruit's parts included) holds `backgroundCount` parts and gives `candidates` for the sphere.
   [[nodiscard]] double logBirthProposal(const std::vector<std::uint32_t>& members, const Sphere& sphere,
-                                        const InBackground& inBackground, int backgroundCount) const;
+                                        const Candidates& candidates, int backgroundCount) const;
   /// log π(with the fruit) − log π(its parts in the background), `backgroundCount` counted without the fruit.
   [[nodiscard]] double logJointGain(const GpisComponent& fruit, int backgroundCount) const;
   /// log q_a(s): the density of the anchor's one-part posterior at the sphere (−∞ where a draw cannot fall).

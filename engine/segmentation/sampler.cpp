@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/random.h"
+#include "engine/segmentation/cell_key.h"
 #include "engine/segmentation/fruit_birth_death.h"
 #include "engine/segmentation/gpis_component.h"
 #include "engine/segmentation/log_math.h"
@@ -114,17 +115,11 @@ struct GibbsChain::Impl {
     }
   }
 
-  [[nodiscard]] std::uint64_t cellKey(const Eigen::Vector3d& p) const {
-    const auto c = [&](double x) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + (1LL << 20)) & 0x1FFFFFULL;
-    };
-    return c(p.x()) | (c(p.y()) << 21U) | (c(p.z()) << 42U);
-  }
   void indexSlot(std::size_t slot) {
     if (cellOf.size() <= slot) {
       cellOf.resize(slot + 1, ~0ULL);
     }
-    const std::uint64_t key = cellKey(slots[slot]->sphere().centre);
+    const std::uint64_t key = cellKey(slots[slot]->sphere().centre, cell);
     cellOf[slot] = key;
     grid[key].push_back(slot);
   }
@@ -156,7 +151,7 @@ struct GibbsChain::Impl {
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(cellKey(c + Eigen::Vector3d(dx, dy, dz) * cell));
+          const auto it = grid.find(cellKey(c, cell, Eigen::Vector3i(dx, dy, dz)));
           if (it == grid.end()) {
             continue;
           }
