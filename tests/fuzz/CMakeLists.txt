@@ -11,6 +11,9 @@ endif()
 # code is instrumented, the libraries it calls are not), and a short deterministic run in the suite (ctest -L fuzz)
 # from the committed seeds in corpus/CORPUS; new inputs go to the build tree, the seeds stay as they are.
 # CXX17_SOURCES are compiled apart as C++17 (the ROS-facing sources: ROS 1's generated messages are not C++20).
+# Every engine header, a dependency of every fuzzer: the binaries are built by one clang command each, without a
+# depfile, so without this a changed header (a default, a struct) left the fuzzers testing the code before it.
+file(GLOB_RECURSE POMESEG_FUZZ_ENGINE_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/engine/*.h")
 function(pomeseg_add_fuzzer name)
   cmake_parse_arguments(PARSE_ARGV 1 FUZZ "" "CORPUS;RUNS;MAX_LEN" "SOURCES;CXX17_SOURCES;FLAGS;LINK;DEPENDS")
   if(NOT FUZZ_MAX_LEN)
@@ -30,7 +33,7 @@ function(pomeseg_add_fuzzer name)
       COMMAND "${CMAKE_COMMAND}" -E make_directory "${CMAKE_CURRENT_BINARY_DIR}/${name}-objects"
       COMMAND "${POMESEG_CLANGXX}" -std=c++17 -Wno-deprecated-declarations -fsanitize=fuzzer-no-link,address,undefined
               ${sanitize} ${FUZZ_FLAGS} -c "${PROJECT_SOURCE_DIR}/${source}" -o "${object}"
-      DEPENDS "${PROJECT_SOURCE_DIR}/${source}" ${FUZZ_DEPENDS}
+      DEPENDS "${PROJECT_SOURCE_DIR}/${source}" ${FUZZ_DEPENDS} ${POMESEG_FUZZ_ENGINE_HEADERS}
       COMMENT "Compiling ${source} (C++17) for ${name}"
       VERBATIM)
     list(APPEND objects "${object}")
@@ -38,7 +41,7 @@ function(pomeseg_add_fuzzer name)
   add_custom_command(OUTPUT "${binary}"
     COMMAND "${POMESEG_CLANGXX}" -std=c++20 -fsanitize=fuzzer,address,undefined ${sanitize} ${FUZZ_FLAGS} ${sources}
             ${objects} ${FUZZ_LINK} -o "${binary}"
-    DEPENDS ${sources} ${objects} ${FUZZ_DEPENDS} "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_checks.h"
+    DEPENDS ${sources} ${objects} ${FUZZ_DEPENDS} ${POMESEG_FUZZ_ENGINE_HEADERS} "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_checks.h"
     COMMENT "Building ${name} with clang (libFuzzer, ASan, UBSan)"
     VERBATIM)
   add_custom_target(${name} ALL DEPENDS "${binary}")
