@@ -26,12 +26,12 @@ BoxAnnotation readSuperviselyBoxes(const std::filesystem::path& path) {
   }
   BoxAnnotation out;
   const auto& size = j["size"];
-  if (!size.contains("width") || !size.contains("height") || !size["width"].is_number_integer() ||
-      !size["height"].is_number_integer() || size["width"].get<int>() <= 0 || size["height"].get<int>() <= 0) {
+  if (!size.contains("width") || !size.contains("height")) {
     throw core::InputError(file, "\"size\" needs positive integer \"width\" and \"height\"");
   }
-  out.width = size["width"].get<int>();
-  out.height = size["height"].get<int>();
+  // In range before narrowing: get<int>() of 4294967297 would wrap to a width of 1.
+  out.width = static_cast<int>(integerIn(size["width"], 1, 1'000'000, file + ": \"size\"", "width"));
+  out.height = static_cast<int>(integerIn(size["height"], 1, 1'000'000, file + ": \"size\"", "height"));
   if (!j.contains("objects")) {
     return out;
   }

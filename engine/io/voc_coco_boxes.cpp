@@ -12,6 +12,8 @@ namespace pomeseg::io {
 namespace {
 
 constexpr std::uintmax_t kMaxAnnotationBytes = 256U << 20U;  // COCO files of large datasets are big
+/// The widest or tallest image a box file may describe (VOC's numbers are bounded the same way).
+constexpr std::int64_t kMaxImageSide = 1'000'000;
 
 /// Orders and clips a box to the image.
 ImageBox clippedBox(std::string label, double ax, double ay, double bx, double by, int width, int height) {
@@ -103,18 +105,19 @@ std::vector<CocoImageBoxes> readCocoBoxes(const std::filesystem::path& path) {
   for (const auto& im : j["images"]) {
     const std::string subject = file + ": images[" + std::to_string(index++) + "]";
     if (!im.is_object() || !im.contains("id") || !im["id"].is_number_integer() || !im.contains("file_name") ||
-        !im["file_name"].is_string() || !im.contains("width") || !im["width"].is_number_integer() ||
-        !im.contains("height") || !im["height"].is_number_integer() || im["width"].get<int>() <= 0 ||
-        im["height"].get<int>() <= 0) {
+        !im["file_name"].is_string() || !im.contains("width") || !im.contains("height")) {
       throw core::InputError(subject, "needs an integer id, a file_name and positive integer width and height");
     }
+    // In range before narrowing: get<int>() of 4294967297 would wrap to a width of 1.
+    const auto width = static_cast<int>(integerIn(im["width"], 1, kMaxImageSide, subject, "width"));
+    const auto height = static_cast<int>(integerIn(im["height"], 1, kMaxImageSide, subject, "height"));
     if (!byId.emplace(im["id"].get<std::int64_t>(), out.size()).second) {
       throw core::InputError(subject, "its id is used twice");
     }
     CocoImageBoxes entry;
     entry.fileName = im["file_name"].get<std::string>();
-    entry.boxes.width = im["width"].get<int>();
-    entry.boxes.height = im["height"].get<int>();
+    entry.boxes.width = width;
+    entry.boxes.height = height;
     out.push_back(std::move(entry));
   }
   index = 0;

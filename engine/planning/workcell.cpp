@@ -79,8 +79,8 @@ PlanningScene workcellFromJson(const json& j, const std::string& source) {
   if (!j.contains("format") || j["format"] != kWorkcellFormat) {
     top.fail(std::string("is not a workcell file (needs \"format\": \"") + kWorkcellFormat + "\")");
   }
-  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() < 1 ||
-      j["version"].get<int>() > kWorkcellVersion) {
+  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<std::int64_t>() < 1 ||
+      j["version"].get<std::int64_t>() > kWorkcellVersion) {
     top.fail("has version " + (j.contains("version") ? j["version"].dump() : std::string("none")) +
              " (this pomeseg reads 1 to " + std::to_string(kWorkcellVersion) + ")");
   }

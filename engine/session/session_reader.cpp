@@ -69,7 +69,7 @@ void SessionReader::readManifest() {
     throw core::InputError(source, "field 'format' must be \"pomeseg-session\"");
   }
   if (!manifest_.contains("version") || !manifest_["version"].is_number_integer() ||
-      manifest_["version"].get<int>() != kVersion) {
+      manifest_["version"].get<std::int64_t>() != kVersion) {
     throw core::InputError(source, "field 'version' must be 1 (this build reads version 1 sessions)");
   }
   if (!manifest_.contains("camera")) {
@@ -225,7 +225,10 @@ void SessionReader::readGroundTruth() {
     for (const auto& inst : *it) {
       if (inst.is_object() && inst.contains("id") && inst["id"].is_number_integer() && inst.contains("class") &&
           inst["class"].is_string()) {
-        truth.instances.push_back({inst["id"].get<int>(), inst["class"].get<std::string>()});
+        truth.instances.push_back(
+            {static_cast<int>(io::integerIn(inst["id"], std::numeric_limits<int>::min(),
+                                            std::numeric_limits<int>::max(), source, "instances id")),
+             inst["class"].get<std::string>()});
       }
     }
   }

@@ -153,7 +153,8 @@ SceneSpec parseSceneSpec(const std::string& text, const std::string& source) {
       it != root.end() && (!it->is_string() || it->get<std::string>() != "pomeseg-scene")) {
     r.fail("format", "must be \"pomeseg-scene\"");
   }
-  if (const auto it = root.find("version"); it != root.end() && (!it->is_number_integer() || it->get<int>() != 1)) {
+  if (const auto it = root.find("version");
+      it != root.end() && (!it->is_number_integer() || it->get<std::int64_t>() != 1)) {
     r.fail("version", "must be 1 (this build reads version 1 scene files)");
   }
   static const std::vector<std::string> known = {"format",       "version",          "name",   "description",

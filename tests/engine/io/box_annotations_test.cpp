@@ -59,7 +59,10 @@ TEST(SuperviselyBoxes, BadFilesNameTheFileAndTheFault) {
   expectError("", "JSON");
   expectError(std::string(kTwoBoxes).substr(0, 120), "JSON");  // truncated
   expectError("[1, 2]", "size");
-  expectError(R"({"size": {"height": 0, "width": 10}})", "width");
+  expectError(R"({"size": {"height": 0, "width": 10}})", "height");
+  // Out of range is refused, not narrowed: get<int>() of 4294967297 wrapped to a 1 px wide image.
+  expectError(R"({"size": {"height": 10, "width": 4294967297}})", "width");
+  expectError(R"({"size": {"height": 10.5, "width": 10}})", "height");
   expectError(R"({"size": {"height": 10, "width": 10}, "objects": {}})", "array");
   expectError(R"({"size": {"height": 10, "width": 10}, "objects": [{"geometryType": "rectangle"}]})", "object 0");
   expectError(R"({"size": {"height": 10, "width": 10}, "objects": [{"geometryType": "rectangle",

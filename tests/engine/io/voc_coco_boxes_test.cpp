@@ -98,6 +98,13 @@ TEST(CocoBoxes, BadFilesNameTheFileAndTheEntry) {
   bad(std::string(kCoco).substr(0, 100), "JSON");
   bad(R"({"images": []})", "annotations");
   bad(R"({"images": [{"id": 1}], "annotations": []})", "images[0]");
+  // Sizes out of range are refused, not narrowed (4294967297 would have wrapped to a 1 px wide image).
+  bad(R"({"images": [{"id": 1, "file_name": "a", "width": 4294967297, "height": 4}], "annotations": []})", "width");
+  bad(R"({"images": [{"id": 1, "file_name": "a", "width": 4, "height": -4}], "annotations": []})", "height");
+  bad(R"({"images": [{"id": 1, "file_name": "a", "width": 4.5, "height": 4}], "annotations": []})", "width");
+  bad(R"({"images": [{"id": 1, "file_name": "a", "width": 1e300, "height": 4}], "annotations": []})", "width");
+  bad(R"({"images": [{"id": 1, "file_name": "a", "width": 4, "height": 18446744073709551615}], "annotations": []})",
+      "height");
   bad(R"({"images": [{"id": 1, "file_name": "a", "width": 4, "height": 4}, {"id": 1, "file_name": "b", "width": 4,
       "height": 4}], "annotations": []})",
       "twice");

@@ -105,6 +105,9 @@ TEST_F(BrokenSession, WrongFormatAndVersion) {
   replaceInManifest("\"rosbag\"", "\"pomeseg-session\"");
   replaceInManifest("\"version\": 1", "\"version\": 2");
   expectError("session.json", "'version'");
+  // 4294967297 is not version 1: get<int>() would have wrapped it to 1.
+  replaceInManifest("\"version\": 2", "\"version\": 4294967297");
+  expectError("session.json", "'version'");
 }
 
 TEST_F(BrokenSession, BadIntrinsics) {
@@ -249,6 +252,10 @@ TEST_F(BrokenSession, BadGroundTruth) {
   expectError("scene_gt.json", "apples[0]");
   pomeseg::test::writeFile(dir / "scene_gt.json", R"({"apples": [{"id": 1, "center": [0, 0, 1], "radius": -1}]})");
   expectError("scene_gt.json", "radius positive");
+  // An instance id beyond an int is refused, not wrapped onto another instance's.
+  pomeseg::test::writeFile(dir / "scene_gt.json",
+                           R"({"apples": [], "instances": [{"id": 4294967297, "class": "apple"}]})");
+  expectError("scene_gt.json", "instances id");
 }
 
 TEST(SessionWriterErrors, ImageSizesMustMatchTheCamera) {
