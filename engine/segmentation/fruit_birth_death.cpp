@@ -131,7 +131,7 @@ double FruitBirthDeath::logJointGain(const GpisComponent& fruit, int backgroundC
   const double beta = weights_.backgroundWeight;
   double gain = std::log(weights_.concentration) + logGamma(size) + logGamma(backgroundCount + beta) -
                 logGamma(backgroundCount + size + beta);
-  gain += fruit.marginalLogLikelihood() + prior_.logDensity(s) + prior_.logFreeSpace(s);
+  gain += fruit.marginalLogLikelihood() + fruit.normalLogLikelihood(s) + prior_.logDensity(s) + prior_.logFreeSpace(s);
   for (const std::uint32_t part : fruit.parts()) {
     gain -= backgroundLogLikelihood(part);
   }

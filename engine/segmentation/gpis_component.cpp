@@ -1,5 +1,7 @@
 #include "engine/segmentation/gpis_component.h"
 
+#include "engine/segmentation/normal_likelihood.h"
+
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -203,6 +205,17 @@ void GpisComponent::refitSphere() {
 void GpisComponent::setSphere(const Sphere& sphere) {
   sphere_ = sphere;
   refreshAlpha();
+}
+
+double GpisComponent::normalLogLikelihood(const Sphere& sphere) const {
+  if (model_->normalConcentration <= 0.0) {
+    return 0.0;
+  }
+  double sum = 0.0;
+  for (const std::uint32_t part : parts_) {
+    sum += normalLogRatio((*observations_)[part], sphere, model_->normalConcentration);
+  }
+  return sum;
 }
 
 double GpisComponent::marginalLogLikelihood() const {

@@ -51,6 +51,9 @@ class GpisComponent {
   [[nodiscard]] bool centreBehindEveryPart(const Eigen::Vector3d& centre) const;
   /// Σ of its parts' outward normals (the direction a fit starts from).
   [[nodiscard]] const Eigen::Vector3d& normalSum() const { return normalSum_; }
+  /// Σ over the parts of normalLogRatio at `sphere` (0 with the model's κ at 0): the normals' factor of the fruit's
+  /// likelihood, which the GP marginals above leave out.
+  [[nodiscard]] double normalLogLikelihood(const Sphere& sphere) const;
 
   [[nodiscard]] const std::vector<std::uint32_t>& parts() const { return parts_; }
   [[nodiscard]] std::size_t partCount() const { return parts_.size(); }

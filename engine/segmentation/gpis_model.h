@@ -20,6 +20,9 @@ struct GpisModel {
   double radiusPriorSigma = 0.003;
   double minRadius = 0.02;  ///< a fitted sphere is kept within [minRadius, maxRadius]
   double maxRadius = 0.07;
+  /// κ of the parts' normals about their fruit's sphere normal (von Mises–Fisher; normal_likelihood.h); 0: the normals
+  /// say nothing beyond which side of a part a fruit's centre is (the model before 2026-12-25).
+  double normalConcentration = 0.0;
   double centrePriorSigma = 0.02;  ///< m: small components' centre near "inward along the mean normal"
 
   [[nodiscard]] double kernel(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;

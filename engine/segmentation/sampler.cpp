@@ -7,6 +7,7 @@
 #include "engine/segmentation/gpis_component.h"
 #include "engine/segmentation/log_math.h"
 #include "engine/segmentation/new_fruit.h"
+#include "engine/segmentation/normal_likelihood.h"
 #include "engine/segmentation/shape_prior.h"
 #include "engine/segmentation/shape_sampler.h"
 
@@ -36,7 +37,8 @@ double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t par
     e[static_cast<Eigen::Index>(i)] = -sphere.signedDistance(obs.points[i]);
   }
   parts.ownFactor(part).triangularView<Eigen::Lower>().solveInPlace(e);
-  return -0.5 * e.squaredNorm() - parts.ownHalfLogDet(part) - static_cast<double>(e.size()) * kHalfLog2Pi;
+  return -0.5 * e.squaredNorm() - parts.ownHalfLogDet(part) - static_cast<double>(e.size()) * kHalfLog2Pi +
+         normalLogRatio(obs, sphere, parts.normalConcentration());
 }
 
 ShapePrior shapePriorFor(const PartObservationSet& parts, const SamplerConfig& config) {
@@ -302,11 +304,13 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
     s.candidates(part, candidates);
     logWeights.clear();
     const bool sampled = s.sampledNow();
+    const double normalKappa = s.config.model.normalConcentration;
     for (const std::size_t slot : candidates) {
       // Sampled shapes: a fruit whose centre is in front of the part cannot have produced it (its outside is seen).
       const bool possible = !sampled || centreBehind(s.parts[part], s.slots[slot]->sphere().centre);
       logWeights.push_back(possible ? std::log(static_cast<double>(s.slots[slot]->partCount())) +
-                                          s.slots[slot]->predictiveLogLikelihood(part)
+                                          s.slots[slot]->predictiveLogLikelihood(part) +
+                                          normalLogRatio(s.parts[part], s.slots[slot]->sphere(), normalKappa)
                                     : -INFINITY);
     }
     // A new fruit: α times the part's likelihood integrated over the sphere prior (NewFruitPredictive), or, refitting,
@@ -435,7 +439,7 @@ double GibbsChain::logJoint() const {
     }
     ++k;
     lp += std::log(alpha) + logGamma(static_cast<double>(c->partCount()));  // CRP prior
-    lp += c->marginalLogLikelihood();
+    lp += c->marginalLogLikelihood() + c->normalLogLikelihood(c->sphere());
     if (s.sampledNow()) {
       lp += s.prior.logDensity(c->sphere()) + s.prior.logFreeSpace(c->sphere());
     } else {

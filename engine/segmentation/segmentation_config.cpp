@@ -51,6 +51,7 @@ nlohmann::json segmentationConfigToJson(const SegmentationConfig& c) {
           {"fruit_moves", s.fruitMoves},
           {"length_scale_m", m.lengthScale},
           {"signal_sigma_m", m.signalSigma},
+          {"normal_concentration", m.normalConcentration},
           {"noise_sigma_m", m.noiseSigma},
           {"radius_prior_m", m.radiusPrior},
           {"radius_prior_sigma_m", m.radiusPriorSigma},
@@ -119,6 +120,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
                                               "fruit_moves",
                                               "length_scale_m",
                                               "signal_sigma_m",
+                                              "normal_concentration",
                                               "noise_sigma_m",
                                               "radius_prior_m",
                                               "radius_prior_sigma_m",
@@ -182,6 +184,7 @@ SegmentationConfig segmentationConfigFromJson(const nlohmann::json& j, const std
   }
   number(j, "length_scale_m", 1e-4, 1.0, s.model.lengthScale);
   number(j, "signal_sigma_m", 1e-5, 1.0, s.model.signalSigma);
+  number(j, "normal_concentration", 0.0, 1000.0, s.model.normalConcentration);
   number(j, "noise_sigma_m", 1e-5, 1.0, s.model.noiseSigma);
   number(j, "radius_prior_m", 0.005, 0.5, s.model.radiusPrior);
   number(j, "radius_prior_sigma_m", 1e-4, 0.5, s.model.radiusPriorSigma);

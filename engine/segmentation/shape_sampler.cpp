@@ -59,7 +59,8 @@ double logTarget(const GpisComponent& component, const ShapePrior& prior, const 
     return -INFINITY;
   }
   const Sphere sphere = toSphere(theta);
-  return component.marginalLogLikelihoodAt(sphere) + logR + prior.logFreeSpace(sphere);
+  return component.marginalLogLikelihoodAt(sphere) + component.normalLogLikelihood(sphere) + logR +
+         prior.logFreeSpace(sphere);
 }
 
 }  // namespace

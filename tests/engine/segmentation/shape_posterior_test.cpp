@@ -108,7 +108,8 @@ Importance importance(const GpisComponent& component, const ShapePrior& prior, i
     if (!std::isfinite(logR) || !component.centreBehindEveryPart(sphere.centre)) {
       continue;
     }
-    logW.push_back(component.marginalLogLikelihoodAt(sphere) + logR + prior.logCentre() - q);
+    logW.push_back(component.marginalLogLikelihoodAt(sphere) + component.normalLogLikelihood(sphere) + logR +
+                   prior.logCentre() - q);
     thetas.push_back(t);
   }
   const double top = *std::max_element(logW.begin(), logW.end());
@@ -242,123 +243,130 @@ TEST(GibbsChain, PartitionFrequenciesMatchFullEnumerationWithAndWithoutFruitMove
   for (const std::uint32_t p : chosen) {
     four.push_back((*f.observations)[p]);
   }
-  SamplerConfig config;
-  config.shapes = ShapeInference::Sampled;
-  config.centreVolume = 0.01;
-  config.concentration = 1.0;
-  config.backgroundSigmaFactor = 1.6;  // a background that competes, so that several states carry weight
-  const PartObservationSet parts(four, config.model);
-  const ShapePrior prior = shapePriorFor(parts, config);
-  const std::size_t n = parts.size();
-  std::vector<std::vector<std::int32_t>> states;
-  std::vector<std::int32_t> labels(n, -1);
-  enumerate(n, 0, labels, 0, states);
-  ASSERT_EQ(states.size(), 52U);
-  const double s = std::hypot(config.model.signalSigma, config.model.noiseSigma);
-  const double bgPerObservation = -0.5 * config.backgroundSigmaFactor * config.backgroundSigmaFactor - std::log(s) -
-                                  0.5 * std::log(2.0 * std::numbers::pi);
-  std::map<unsigned, double> blockLog;  // subset bitmask -> log M(B)
-  const auto blockMarginal = [&](unsigned mask) {
-    if (const auto it = blockLog.find(mask); it != blockLog.end()) {
-      return it->second;
-    }
-    GpisComponent c(config.model, parts);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if ((mask >> i) & 1U) {
-        c.add(i);
+  // Without the normals' factor (κ = 0, with and without the whole-fruit moves), then with it (κ = 3, with the moves):
+  // the factor enters every score, the new-fruit table, the sphere moves and the births' joint, and the exact
+  // posterior below includes it through the blocks' marginals.
+  for (const double kappa : {0.0, 3.0}) {
+    SamplerConfig config;
+    config.shapes = ShapeInference::Sampled;
+    config.centreVolume = 0.01;
+    config.concentration = 1.0;
+    // A background that competes, so that several states carry weight (the normals' factor favours the fruit).
+    config.backgroundSigmaFactor = kappa > 0.0 ? 1.0 : 1.6;
+    config.model.normalConcentration = kappa;
+    const PartObservationSet parts(four, config.model);
+    const ShapePrior prior = shapePriorFor(parts, config);
+    const std::size_t n = parts.size();
+    std::vector<std::vector<std::int32_t>> states;
+    std::vector<std::int32_t> labels(n, -1);
+    enumerate(n, 0, labels, 0, states);
+    ASSERT_EQ(states.size(), 52U);
+    const double s = std::hypot(config.model.signalSigma, config.model.noiseSigma);
+    const double bgPerObservation = -0.5 * config.backgroundSigmaFactor * config.backgroundSigmaFactor - std::log(s) -
+                                    0.5 * std::log(2.0 * std::numbers::pi);
+    std::map<unsigned, double> blockLog;  // subset bitmask -> log M(B)
+    const auto blockMarginal = [&](unsigned mask) {
+      if (const auto it = blockLog.find(mask); it != blockLog.end()) {
+        return it->second;
       }
-    }
-    const double v = importance(c, prior, 300000, 1000 + mask).logMarginal;
-    blockLog[mask] = v;
-    return v;
-  };
-  const double alpha = config.concentration;
-  const double beta = config.backgroundWeight;
-  std::vector<double> logP;
-  for (const auto& st : states) {
-    int background = 0;
-    double lp = 0.0;
-    std::map<int, unsigned> masks;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (st[i] < 0) {
-        ++background;
-        lp += bgPerObservation * static_cast<double>(parts[i].points.size());
-      } else {
-        masks[st[i]] |= 1U << i;
-      }
-    }
-    lp += std::lgamma(background + beta) - std::lgamma(beta);
-    for (const auto& [label, mask] : masks) {
-      lp += std::log(alpha) + std::lgamma(static_cast<double>(std::popcount(mask))) + blockMarginal(mask);
-    }
-    logP.push_back(lp);
-  }
-  const double top = *std::max_element(logP.begin(), logP.end());
-  double z = 0.0;
-  for (const double v : logP) {
-    z += std::exp(v - top);
-  }
-  std::map<std::vector<std::int32_t>, double> exact;
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    exact[states[k]] = std::exp(logP[k] - top) / z;
-  }
-  // The chains: 4 of 30 000 sweeps, every 10th kept after 200; with the single-site moves alone, then with three
-  // whole-fruit births or deaths per sweep as well (their proposal must keep the same posterior).
-  for (const int fruitMoves : {0, 3}) {
-    SCOPED_TRACE("fruit moves per sweep: " + std::to_string(fruitMoves));
-    config.fruitMoves = fruitMoves;
-    std::map<std::vector<std::int32_t>, double> counts;
-    double kept = 0.0;
-    BirthDeathMoves moves;
-    for (std::uint64_t chainSeed = 1; chainSeed <= 4; ++chainSeed) {
-      GibbsChain chain(parts, config, 900 + chainSeed);
-      for (int sweep = 0; sweep < 30000; ++sweep) {
-        ASSERT_TRUE(chain.sweep());
-        if (sweep >= 200 && sweep % 10 == 0) {
-          counts[chain.sample(0, sweep).assignment] += 1.0;
-          kept += 1.0;
+      GpisComponent c(config.model, parts);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        if ((mask >> i) & 1U) {
+          c.add(i);
         }
       }
-      moves += chain.fruitMoves();
-    }
-    if (fruitMoves > 0) {
-      EXPECT_GT(moves.birthsAccepted, 100) << moves.births << " births proposed";
-      EXPECT_GT(moves.deathsAccepted, 100) << moves.deaths << " deaths proposed";
-      std::cout << "[ measured ] whole-fruit moves: " << moves.birthsAccepted << " of " << moves.births
-                << " births and " << moves.deathsAccepted << " of " << moves.deaths << " deaths accepted\n";
-    }
-    // Chi-square over the states expected at least 10 times (the rest pooled).
-    double chi2 = 0.0;
-    int dof = -1;
-    double pooledExpected = 0.0;
-    double pooledSeen = 0.0;
-    double largest = 0.0;
-    for (const auto& [state, p] : exact) {
-      const double expected = p * kept;
-      const double seen = counts.count(state) ? counts[state] : 0.0;
-      largest = std::max(largest, p);
-      if (expected >= 10.0) {
-        chi2 += (seen - expected) * (seen - expected) / expected;
-        ++dof;
-      } else {
-        pooledExpected += expected;
-        pooledSeen += seen;
+      const double v = importance(c, prior, 300000, 1000 + mask).logMarginal;
+      blockLog[mask] = v;
+      return v;
+    };
+    const double alpha = config.concentration;
+    const double beta = config.backgroundWeight;
+    std::vector<double> logP;
+    for (const auto& st : states) {
+      int background = 0;
+      double lp = 0.0;
+      std::map<int, unsigned> masks;
+      for (std::uint32_t i = 0; i < n; ++i) {
+        if (st[i] < 0) {
+          ++background;
+          lp += bgPerObservation * static_cast<double>(parts[i].points.size());
+        } else {
+          masks[st[i]] |= 1U << i;
+        }
       }
+      lp += std::lgamma(background + beta) - std::lgamma(beta);
+      for (const auto& [label, mask] : masks) {
+        lp += std::log(alpha) + std::lgamma(static_cast<double>(std::popcount(mask))) + blockMarginal(mask);
+      }
+      logP.push_back(lp);
     }
-    if (pooledExpected >= 10.0) {
-      chi2 += (pooledSeen - pooledExpected) * (pooledSeen - pooledExpected) / pooledExpected;
-      ++dof;
+    const double top = *std::max_element(logP.begin(), logP.end());
+    double z = 0.0;
+    for (const double v : logP) {
+      z += std::exp(v - top);
     }
-    ASSERT_GE(dof, 4) << "the test needs several states with weight";
-    EXPECT_LT(largest, 0.9);
-    // The 0.1 % critical value of chi-square (Wilson–Hilferty).
-    const double zq = 3.090;
-    const double k = dof;
-    const double critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + zq * std::sqrt(2.0 / (9.0 * k)), 3);
-    std::cout << "[ measured ] " << kept << " kept states over " << dof + 1 << " cells: chi-square " << chi2
-              << " (0.1 % "
-              << "critical " << critical << "); the likeliest state has p = " << largest << "\n";
-    EXPECT_LT(chi2, critical);
+    std::map<std::vector<std::int32_t>, double> exact;
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      exact[states[k]] = std::exp(logP[k] - top) / z;
+    }
+    // The chains: 4 of 30 000 sweeps, every 10th kept after 200; with the single-site moves alone, then with three
+    // whole-fruit births or deaths per sweep as well (their proposal must keep the same posterior).
+    for (const int fruitMoves : kappa > 0.0 ? std::vector<int>{3} : std::vector<int>{0, 3}) {
+      SCOPED_TRACE("normal κ " + std::to_string(kappa) + ", fruit moves per sweep: " + std::to_string(fruitMoves));
+      config.fruitMoves = fruitMoves;
+      std::map<std::vector<std::int32_t>, double> counts;
+      double kept = 0.0;
+      BirthDeathMoves moves;
+      for (std::uint64_t chainSeed = 1; chainSeed <= 4; ++chainSeed) {
+        GibbsChain chain(parts, config, 900 + chainSeed);
+        for (int sweep = 0; sweep < 30000; ++sweep) {
+          ASSERT_TRUE(chain.sweep());
+          if (sweep >= 200 && sweep % 10 == 0) {
+            counts[chain.sample(0, sweep).assignment] += 1.0;
+            kept += 1.0;
+          }
+        }
+        moves += chain.fruitMoves();
+      }
+      if (fruitMoves > 0) {
+        EXPECT_GT(moves.birthsAccepted, 100) << moves.births << " births proposed";
+        EXPECT_GT(moves.deathsAccepted, 100) << moves.deaths << " deaths proposed";
+        std::cout << "[ measured ] whole-fruit moves: " << moves.birthsAccepted << " of " << moves.births
+                  << " births and " << moves.deathsAccepted << " of " << moves.deaths << " deaths accepted\n";
+      }
+      // Chi-square over the states expected at least 10 times (the rest pooled).
+      double chi2 = 0.0;
+      int dof = -1;
+      double pooledExpected = 0.0;
+      double pooledSeen = 0.0;
+      double largest = 0.0;
+      for (const auto& [state, p] : exact) {
+        const double expected = p * kept;
+        const double seen = counts.count(state) ? counts[state] : 0.0;
+        largest = std::max(largest, p);
+        if (expected >= 10.0) {
+          chi2 += (seen - expected) * (seen - expected) / expected;
+          ++dof;
+        } else {
+          pooledExpected += expected;
+          pooledSeen += seen;
+        }
+      }
+      if (pooledExpected >= 10.0) {
+        chi2 += (pooledSeen - pooledExpected) * (pooledSeen - pooledExpected) / pooledExpected;
+        ++dof;
+      }
+      ASSERT_GE(dof, 4) << "the test needs several states with weight";
+      EXPECT_LT(largest, 0.9);
+      // The 0.1 % critical value of chi-square (Wilson–Hilferty).
+      const double zq = 3.090;
+      const double k = dof;
+      const double critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + zq * std::sqrt(2.0 / (9.0 * k)), 3);
+      std::cout << "[ measured ] κ " << kappa << ": " << kept << " kept states over " << dof + 1
+                << " cells: chi-square " << chi2 << " (0.1 % "
+                << "critical " << critical << "); the likeliest state has p = " << largest << "\n";
+      EXPECT_LT(chi2, critical);
+    }
   }
 }
 
