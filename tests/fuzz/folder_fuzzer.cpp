@@ -169,10 +169,7 @@ void writeSeeds(const std::filesystem::path& out) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
-  if (const char* out = std::getenv("POMESEG_FUZZ_WRITE_SEEDS"); out != nullptr) {
-    writeSeeds(out);
-    std::exit(0);
-  }
+  fuzz::writeSeedsIfAsked(writeSeeds);
   return 0;
 }
 
