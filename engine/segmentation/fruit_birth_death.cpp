@@ -59,7 +59,7 @@ double FruitBirthDeath::backgroundLogLikelihood(std::uint32_t part) const {
 }
 
 double FruitBirthDeath::logInclusion(std::uint32_t part, const Sphere& sphere) const {
-  const double logit = priorPartLogLikelihood(parts_, part, sphere) - backgroundLogLikelihood(part);
+  const double logit = priorPartLogLikelihood(parts_, part, sphere, model_) - backgroundLogLikelihood(part);
   const double p = 1.0 / (1.0 + std::exp(-std::clamp(logit, -700.0, 700.0)));
   return std::log(std::clamp(p, kMinInclusion, 1.0 - kMinInclusion));
 }
@@ -71,7 +71,7 @@ double FruitBirthDeath::logAnchorDensity(std::uint32_t anchor, const Sphere& sph
       !centreBehind(parts_[anchor], sphere.centre) || !std::isfinite((*newFruit_)[anchor].logMarginal())) {
     return -std::numeric_limits<double>::infinity();
   }
-  return priorPartLogLikelihood(parts_, anchor, sphere) + prior_.logDensity(sphere) -
+  return priorPartLogLikelihood(parts_, anchor, sphere, model_) + prior_.logDensity(sphere) -
          (*newFruit_)[anchor].logMarginal();
 }
 

@@ -1,6 +1,7 @@
 #include "engine/segmentation/new_fruit.h"
 
 #include "engine/perception/point_search.h"
+#include "engine/segmentation/normal_likelihood.h"
 
 #include <Eigen/Geometry>
 
@@ -73,9 +74,7 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
   const double logRadiusCell = std::log(radiusStep_);
   // The normal's factor (normal_likelihood.h) at a centre along v: the sphere's normal at the centroid is −v and the
   // part's normal is −inward, so n·u = cos φ, the same along the whole ray.
-  const double kappa = parts.normalConcentration();
-  const double normalConstant = kappa > 0.0 ? std::log(2.0 * kappa) - std::log1p(-std::exp(-2.0 * kappa)) : 0.0;
-  const auto normalTerm = [&](double cosPhi) { return kappa > 0.0 ? normalConstant + kappa * (cosPhi - 1.0) : 0.0; };
+  const double kappa = prior.model.normalConcentration;
   std::vector<double> logWeights;
   Eigen::VectorXd b(m);
   Eigen::VectorXd q(m);
@@ -111,7 +110,7 @@ NewFruitPredictive::NewFruitPredictive(const PartObservationSet& parts, std::uin
       }
       const double quadratic = b.squaredNorm() - hk * hk / kk;
       logWeights.push_back(-0.5 * quadratic + 0.5 * std::log(2.0 * kPi / kk) + 2.0 * std::log(rho) + logR + d.logCell +
-                           logRadiusCell + constant + normalTerm(d.cosPhi));
+                           logRadiusCell + constant + normalLogRatioAt(d.cosPhi, kappa));
       Node node;
       node.rhoMean = static_cast<float>(rho);
       node.rhoSigma = static_cast<float>(1.0 / std::sqrt(kk));

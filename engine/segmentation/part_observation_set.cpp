@@ -7,7 +7,7 @@
 namespace pomeseg::segmentation {
 
 PartObservationSet::PartObservationSet(std::vector<PartObservation> parts, const GpisModel& model)
-    : parts_(std::move(parts)), normalConcentration_(model.normalConcentration) {
+    : parts_(std::move(parts)) {
   own_.reserve(parts_.size());
   ownL_.reserve(parts_.size());
   for (const auto& p : parts_) {

@@ -25,8 +25,6 @@ class PartObservationSet {
   [[nodiscard]] const Eigen::MatrixXd& ownFactor(std::size_t i) const { return ownL_[i]; }
   [[nodiscard]] double ownHalfLogDet(std::size_t i) const { return ownHalfLogDet_[i]; }
   [[nodiscard]] const std::vector<PartObservation>& parts() const { return parts_; }
-  /// The model's κ of the normals (GpisModel::normalConcentration), for the one-part likelihoods.
-  [[nodiscard]] double normalConcentration() const { return normalConcentration_; }
   /// What the cameras saw through (the free-space factor of the sampled spheres; null: none). Set before the chains.
   void setFreeSpace(std::shared_ptr<const FreeSpaceMap> map) { freeSpace_ = std::move(map); }
   [[nodiscard]] const std::shared_ptr<const FreeSpaceMap>& freeSpace() const { return freeSpace_; }
@@ -37,7 +35,6 @@ class PartObservationSet {
   std::vector<Eigen::MatrixXd> ownL_;
   std::vector<double> ownHalfLogDet_;
   std::shared_ptr<const FreeSpaceMap> freeSpace_;
-  double normalConcentration_ = 0.0;
 };
 
 }  // namespace pomeseg::segmentation

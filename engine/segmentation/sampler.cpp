@@ -30,7 +30,8 @@ const double kHalfLog2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
 
 }  // namespace
 
-double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t part, const Sphere& sphere) {
+double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t part, const Sphere& sphere,
+                              const GpisModel& model) {
   const auto& obs = parts[part];
   Eigen::VectorXd e(static_cast<Eigen::Index>(obs.points.size()));
   for (std::size_t i = 0; i < obs.points.size(); ++i) {
@@ -38,7 +39,7 @@ double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t par
   }
   parts.ownFactor(part).triangularView<Eigen::Lower>().solveInPlace(e);
   return -0.5 * e.squaredNorm() - parts.ownHalfLogDet(part) - static_cast<double>(e.size()) * kHalfLog2Pi +
-         normalLogRatio(obs, sphere, parts.normalConcentration());
+         normalLogRatio(obs, sphere, model.normalConcentration);
 }
 
 ShapePrior shapePriorFor(const PartObservationSet& parts, const SamplerConfig& config) {
@@ -325,7 +326,7 @@ bool GibbsChain::sweep(const std::stop_token& stop) {
       for (std::size_t r = 0; r < s.config.newFruitRadii.size(); ++r) {
         const double radius = s.config.newFruitRadii[r];
         const Sphere sphere{obs.centroid - radius * obs.normal, radius};
-        const double ll = s.newRadiusLogPrior[r] + priorPartLogLikelihood(s.parts, part, sphere);
+        const double ll = s.newRadiusLogPrior[r] + priorPartLogLikelihood(s.parts, part, sphere, s.config.model);
         radiusTerms.push_back(ll);
         if (ll > bestNew) {
           bestNew = ll;

@@ -151,7 +151,9 @@ class GibbsChain {
   int backgroundCount_ = 0;
 };
 
-/// log p(Y_s) of part s under the prior GP with sphere `sphere` (no other data).
-[[nodiscard]] double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t part, const Sphere& sphere);
+/// log p(Y_s) of part s under the prior GP with sphere `sphere` (no other data), with its normal's factor under
+/// `model`'s κ (normal_likelihood.h; the set's covariances are `model`'s too).
+[[nodiscard]] double priorPartLogLikelihood(const PartObservationSet& parts, std::uint32_t part, const Sphere& sphere,
+                                            const GpisModel& model);
 
 }  // namespace pomeseg::segmentation
