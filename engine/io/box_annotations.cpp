@@ -10,7 +10,8 @@ namespace pomeseg::io {
 namespace {
 
 int pixelOf(const nlohmann::json& v, const std::string& subject) {
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > 1e6) {
+  if (!v.is_number() || !std::isfinite(v.get<double>()) ||
+      std::abs(v.get<double>()) > static_cast<double>(kMaxBoxPixels)) {
     throw core::InputError(subject, "a corner coordinate is not a finite number");
   }
   return static_cast<int>(std::lround(v.get<double>()));
@@ -30,8 +31,8 @@ BoxAnnotation readSuperviselyBoxes(const std::filesystem::path& path) {
     throw core::InputError(file, "\"size\" needs positive integer \"width\" and \"height\"");
   }
   // In range before narrowing: get<int>() of 4294967297 would wrap to a width of 1.
-  out.width = static_cast<int>(integerIn(size["width"], 1, 1'000'000, file + ": \"size\"", "width"));
-  out.height = static_cast<int>(integerIn(size["height"], 1, 1'000'000, file + ": \"size\"", "height"));
+  out.width = static_cast<int>(integerIn(size["width"], 1, kMaxBoxPixels, file + ": \"size\"", "width"));
+  out.height = static_cast<int>(integerIn(size["height"], 1, kMaxBoxPixels, file + ": \"size\"", "height"));
   if (!j.contains("objects")) {
     return out;
   }

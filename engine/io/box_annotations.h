@@ -4,11 +4,15 @@
 
 #include "engine/core/image.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace pomeseg::io {
+
+/// The largest coordinate, and the widest or tallest image, a box file may state (pixels): beyond it a file is refused.
+inline constexpr std::int64_t kMaxBoxPixels = 1'000'000;
 
 /// One axis-aligned box in pixel coordinates (inclusive corners, x right, y down).
 struct ImageBox {

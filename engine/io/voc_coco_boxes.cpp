@@ -12,8 +12,6 @@ namespace pomeseg::io {
 namespace {
 
 constexpr std::uintmax_t kMaxAnnotationBytes = 256U << 20U;  // COCO files of large datasets are big
-/// The widest or tallest image a box file may describe (VOC's numbers are bounded the same way).
-constexpr std::int64_t kMaxImageSide = 1'000'000;
 
 /// Orders and clips a box to the image.
 ImageBox clippedBox(std::string label, double ax, double ay, double bx, double by, int width, int height) {
@@ -30,7 +28,8 @@ ImageBox clippedBox(std::string label, double ax, double ay, double bx, double b
 double xmlNumber(const tinyxml2::XMLElement* parent, const char* name, const std::string& subject) {
   const tinyxml2::XMLElement* e = parent == nullptr ? nullptr : parent->FirstChildElement(name);
   double v = 0.0;
-  if (e == nullptr || e->QueryDoubleText(&v) != tinyxml2::XML_SUCCESS || !std::isfinite(v) || std::abs(v) > 1e6) {
+  if (e == nullptr || e->QueryDoubleText(&v) != tinyxml2::XML_SUCCESS || !std::isfinite(v) ||
+      std::abs(v) > static_cast<double>(kMaxBoxPixels)) {
     throw core::InputError(subject, std::string("<") + name + "> is missing or not a finite number");
   }
   return v;
@@ -109,8 +108,8 @@ std::vector<CocoImageBoxes> readCocoBoxes(const std::filesystem::path& path) {
       throw core::InputError(subject, "needs an integer id, a file_name and positive integer width and height");
     }
     // In range before narrowing: get<int>() of 4294967297 would wrap to a width of 1.
-    const auto width = static_cast<int>(integerIn(im["width"], 1, kMaxImageSide, subject, "width"));
-    const auto height = static_cast<int>(integerIn(im["height"], 1, kMaxImageSide, subject, "height"));
+    const auto width = static_cast<int>(integerIn(im["width"], 1, kMaxBoxPixels, subject, "width"));
+    const auto height = static_cast<int>(integerIn(im["height"], 1, kMaxBoxPixels, subject, "height"));
     if (!byId.emplace(im["id"].get<std::int64_t>(), out.size()).second) {
       throw core::InputError(subject, "its id is used twice");
     }
@@ -134,7 +133,8 @@ std::vector<CocoImageBoxes> readCocoBoxes(const std::filesystem::path& path) {
     double v[4];
     for (int k = 0; k < 4; ++k) {
       const auto& n = a["bbox"][k];
-      if (!n.is_number() || !std::isfinite(n.get<double>()) || std::abs(n.get<double>()) > 1e6) {
+      if (!n.is_number() || !std::isfinite(n.get<double>()) ||
+          std::abs(n.get<double>()) > static_cast<double>(kMaxBoxPixels)) {
         throw core::InputError(subject, "its bbox holds something that is not a finite number");
       }
       v[k] = n.get<double>();
